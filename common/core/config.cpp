@@ -1,0 +1,214 @@
+#include "core/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+namespace swap::core {
+
+namespace {
+
+std::string formatRange(Range r) {
+  std::ostringstream s;
+  s << "[" << r.min << ", " << r.max << "]";
+  return s.str();
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void collectLeafKeys(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const auto key = kv.first.as<std::string>();
+      collectLeafKeys(kv.second, prefix.empty() ? key : prefix + "." + key, out);
+    }
+  } else {
+    out.push_back(prefix);
+  }
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file, const std::string& key, const std::string& problem)
+    : std::runtime_error(key.empty() ? file + ": " + problem : file + ": key '" + key + "': " + problem),
+      key_(key) {}
+
+Config::Config(std::unique_ptr<YAML::Node> root, std::string origin)
+    : root_(std::move(root)), origin_(std::move(origin)) {}
+Config::Config(const Config& o)
+    : root_(std::make_unique<YAML::Node>(YAML::Clone(*o.root_))), origin_(o.origin_), used_(o.used_) {}
+Config& Config::operator=(const Config& o) {
+  if (this != &o) {
+    root_ = std::make_unique<YAML::Node>(YAML::Clone(*o.root_));
+    origin_ = o.origin_;
+    used_ = o.used_;
+  }
+  return *this;
+}
+Config::~Config() = default;
+
+Config Config::fromString(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin, "", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(origin, "", "top level must be a mapping of keys to values");
+  return Config(std::make_unique<YAML::Node>(root), origin);
+}
+
+Config Config::fromFile(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string(), "", "cannot open config file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return fromString(buffer.str(), file.string());
+}
+
+std::optional<YAML::Node> Config::find(const std::string& key) const {
+  // Dotted path lookup; YAML::Node assignment rebinds, so walk with fresh nodes.
+  std::function<std::optional<YAML::Node>(const YAML::Node&, size_t)> walk =
+      [&](const YAML::Node& node, size_t pos) -> std::optional<YAML::Node> {
+    const auto dot = key.find('.', pos);
+    const auto part = key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    if (!node.IsMap()) return std::nullopt;
+    const YAML::Node child = node[part];
+    if (!child.IsDefined()) return std::nullopt;
+    if (dot == std::string::npos) return child;
+    return walk(child, dot + 1);
+  };
+  return walk(*root_, 0);
+}
+
+bool Config::has(const std::string& key) const { return find(key).has_value(); }
+
+void Config::fail(const std::string& key, const std::string& problem) const {
+  throw ConfigError(origin_, key, problem);
+}
+
+template <typename T>
+T Config::scalar(const std::string& key, const char* type_name) const {
+  used_.insert(key);
+  const auto node = find(key);
+  if (!node) fail(key, "missing (required)");
+  if (!node->IsScalar()) fail(key, std::string("must be a ") + type_name);
+  try {
+    return node->as<T>();
+  } catch (const YAML::Exception&) {
+    fail(key, std::string("must be a ") + type_name + " (got '" + node->Scalar() + "')");
+  }
+}
+
+double Config::getDouble(const std::string& key, Range range) const {
+  const double v = scalar<double>(key, "number");
+  if (!std::isfinite(v)) fail(key, "must be finite");
+  if (v < range.min || v > range.max)
+    fail(key, "must be in " + formatRange(range) + " (got " + find(key)->Scalar() + ")");
+  return v;
+}
+
+double Config::getDouble(const std::string& key, double fallback, Range range) const {
+  used_.insert(key);
+  return has(key) ? getDouble(key, range) : fallback;
+}
+
+int64_t Config::getInt(const std::string& key, Range range) const {
+  const auto v = scalar<int64_t>(key, "whole number");
+  if (static_cast<double>(v) < range.min || static_cast<double>(v) > range.max)
+    fail(key, "must be in " + formatRange(range) + " (got " + std::to_string(v) + ")");
+  return v;
+}
+
+int64_t Config::getInt(const std::string& key, int64_t fallback, Range range) const {
+  used_.insert(key);
+  return has(key) ? getInt(key, range) : fallback;
+}
+
+bool Config::getBool(const std::string& key) const { return scalar<bool>(key, "boolean (true/false)"); }
+
+bool Config::getBool(const std::string& key, bool fallback) const {
+  used_.insert(key);
+  return has(key) ? getBool(key) : fallback;
+}
+
+std::string Config::getString(const std::string& key) const { return scalar<std::string>(key, "string"); }
+
+std::string Config::getString(const std::string& key, const std::string& fallback) const {
+  used_.insert(key);
+  return has(key) ? getString(key) : fallback;
+}
+
+std::string Config::getChoice(const std::string& key, const std::vector<std::string>& choices,
+                              std::optional<std::string> fallback) const {
+  used_.insert(key);
+  if (!has(key) && fallback) return *fallback;
+  const auto v = getString(key);
+  for (const auto& c : choices)
+    if (lower(v) == lower(c)) return c;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  fail(key, "must be one of " + list + " (got '" + v + "')");
+}
+
+std::vector<double> Config::getDoubles(const std::string& key, size_t count, Range range) const {
+  used_.insert(key);
+  const auto node = find(key);
+  if (!node) fail(key, "missing (required)");
+  if (!node->IsSequence() || node->size() != count)
+    fail(key, "must be a list of " + std::to_string(count) + " numbers");
+  std::vector<double> out;
+  for (const auto& item : *node) {
+    double v = 0;
+    try {
+      v = item.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a list of numbers (got '" + item.Scalar() + "')");
+    }
+    if (!std::isfinite(v) || v < range.min || v > range.max)
+      fail(key, "every element must be in " + formatRange(range) + " (got " + item.Scalar() + ")");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void Config::rejectUnknownKeys() const {
+  std::vector<std::string> keys;
+  collectLeafKeys(*root_, "", keys);
+  for (const auto& k : keys) {
+    if (k.empty()) continue;
+    bool known = used_.count(k) > 0;
+    // A key whose whole subtree was consumed as a list or a parent prefix counts as known.
+    for (auto prefix = k; !known && prefix.find('.') != std::string::npos;) {
+      prefix = prefix.substr(0, prefix.rfind('.'));
+      known = used_.count(prefix) > 0;
+    }
+    if (!known) fail(k, "unknown key (misspelt, or not a parameter of this service)");
+  }
+}
+
+std::filesystem::path sourceConfigDir() { return std::filesystem::path(SWAP_SOURCE_DIR) / "config"; }
+
+std::filesystem::path resolveConfigPath(const std::string& service_name,
+                                        const std::optional<std::filesystem::path>& explicit_path) {
+  if (explicit_path) return *explicit_path;
+  std::string env_name = "SWAP_";
+  for (char c : service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name)
+    env_name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  env_name += "_CONFIG";
+  if (const char* env = std::getenv(env_name.c_str()); env && *env) return env;
+  const auto short_name = service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name;
+  const std::filesystem::path etc = std::filesystem::path("/etc/swap") / (short_name + ".yaml");
+  if (std::filesystem::exists(etc)) return etc;
+  return sourceConfigDir() / (short_name + ".yaml");
+}
+
+}  // namespace swap::core

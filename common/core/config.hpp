@@ -1,0 +1,94 @@
+#pragma once
+// Declared, validated service configuration read from YAML.
+//
+// A service reads its parameters through a Config, naming each key with its type, range and
+// (optionally) default. Every problem - a malformed file, a missing key, a value of the wrong
+// type or out of range, a key nobody declared - is a ConfigError whose message names the file
+// and the key, so a bad config stops the service at start, never mid-flight.
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
+
+namespace swap::core {
+
+/// A configuration problem; what() is one line: "<file>: key '<key>': <problem>".
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string& file, const std::string& key, const std::string& problem);
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+/// Inclusive numeric range for a parameter.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+};
+
+/// One YAML document with typed, range-checked accessors. Keys are dotted paths ("camera.hfov_deg").
+class Config {
+ public:
+  /// Parses a file; throws ConfigError (key "") when it cannot be read or is not valid YAML.
+  static Config fromFile(const std::filesystem::path& file);
+  /// Parses YAML text; `origin` names it in error messages.
+  static Config fromString(const std::string& yaml, const std::string& origin = "<string>");
+
+  Config(const Config&);
+  Config& operator=(const Config&);
+  ~Config();
+
+  const std::string& origin() const { return origin_; }
+  bool has(const std::string& key) const;
+
+  double getDouble(const std::string& key, Range range = {}) const;
+  double getDouble(const std::string& key, double fallback, Range range = {}) const;
+  int64_t getInt(const std::string& key, Range range = {}) const;
+  int64_t getInt(const std::string& key, int64_t fallback, Range range = {}) const;
+  bool getBool(const std::string& key) const;
+  bool getBool(const std::string& key, bool fallback) const;
+  std::string getString(const std::string& key) const;
+  std::string getString(const std::string& key, const std::string& fallback) const;
+  /// A string that must be one of `choices`.
+  std::string getChoice(const std::string& key, const std::vector<std::string>& choices,
+                        std::optional<std::string> fallback = std::nullopt) const;
+  std::vector<double> getDoubles(const std::string& key, size_t count, Range range = {}) const;
+
+  /// Throws for the first key present in the file that no accessor asked for (typos).
+  void rejectUnknownKeys() const;
+
+  /// Throws a ConfigError for `key` with this file's name (for cross-key checks).
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+
+ private:
+  Config(std::unique_ptr<YAML::Node> root, std::string origin);
+  std::optional<YAML::Node> find(const std::string& key) const;
+  template <typename T>
+  T scalar(const std::string& key, const char* type_name) const;
+
+  std::unique_ptr<YAML::Node> root_;
+  std::string origin_;
+  mutable std::set<std::string> used_;
+};
+
+/// Where a service's config file is looked for, first hit wins: the explicit path (command
+/// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml, <source>/config/<name>.yaml.
+std::filesystem::path resolveConfigPath(const std::string& service_name,
+                                        const std::optional<std::filesystem::path>& explicit_path);
+
+/// The repository's config/ directory (compiled in), used for built-in defaults.
+std::filesystem::path sourceConfigDir();
+
+}  // namespace swap::core

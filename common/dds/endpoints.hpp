@@ -1,0 +1,151 @@
+#pragma once
+// Typed DDS writer and reader over a Participant, with QoS from the named XML profiles.
+
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "dds/participant.hpp"
+
+namespace swap::dds {
+
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+/// Polls `count()` until it reaches `n` or the timeout passes.
+template <class CountFn>
+bool waitForCount(CountFn count, int n, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (count() < n) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+/// Publishes messages of one IDL type on one topic.
+template <class PubSubType>
+class Writer {
+ public:
+  using Message = typename PubSubType::type;
+
+  Writer(Participant& participant, const TopicSpec& spec) : participant_(participant) {
+    const auto profile = std::string(spec.qos) + "_writer";
+    writer_ = participant.publisher().create_datawriter_with_profile(&participant.topic<PubSubType>(spec), profile);
+    if (!writer_)
+      throw std::runtime_error("cannot create DDS writer for '" + std::string(spec.name) + "' with profile '" +
+                               profile + "'");
+  }
+  ~Writer() { participant_.publisher().delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Sends one sample; false if it could not be queued (e.g. history full past max_blocking_time).
+  bool write(const Message& message) { return writer_->write(const_cast<Message*>(&message)); }
+
+  int matchedReaders() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  bool waitForReaders(int n, std::chrono::milliseconds timeout) const {
+    return waitForCount([this] { return matchedReaders(); }, n, timeout);
+  }
+  /// Blocks until every matched reliable reader acknowledged all samples (or the timeout).
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) {
+    const eprosima::fastrtps::Duration_t t(static_cast<double>(timeout.count()) / 1000.0);
+    return writer_->wait_for_acknowledgments(t) == ReturnCode::RETCODE_OK;
+  }
+  fdds::DataWriter& raw() { return *writer_; }
+
+ private:
+  Participant& participant_;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+/// Receives messages of one IDL type. With a callback, every valid sample is handed to it on the
+/// middleware's listener thread (keep it short, hand work to your own thread); without, call take().
+template <class PubSubType>
+class Reader : private fdds::DataReaderListener {
+ public:
+  using Message = typename PubSubType::type;
+  using Callback = std::function<void(const Message&, const fdds::SampleInfo&)>;
+  /// alive / not-alive writer counts after a liveliness change, and the writer concerned.
+  using LivelinessCallback = std::function<void(const fdds::LivelinessChangedStatus&)>;
+
+  Reader(Participant& participant, const TopicSpec& spec, Callback on_message = {},
+         LivelinessCallback on_liveliness = {})
+      : participant_(participant), on_message_(std::move(on_message)), on_liveliness_(std::move(on_liveliness)) {
+    const auto profile = std::string(spec.qos) + "_reader";
+    const bool listen = static_cast<bool>(on_message_) || static_cast<bool>(on_liveliness_);
+    fdds::StatusMask mask = fdds::StatusMask::none();
+    if (on_message_) mask |= fdds::StatusMask::data_available();
+    if (on_liveliness_) mask |= fdds::StatusMask::liveliness_changed();
+    reader_ = participant.subscriber().create_datareader_with_profile(
+        &participant.topic<PubSubType>(spec), profile, listen ? this : nullptr, mask);
+    if (!reader_)
+      throw std::runtime_error("cannot create DDS reader for '" + std::string(spec.name) + "' with profile '" +
+                               profile + "'");
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    participant_.subscriber().delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Takes every valid sample waiting (for readers without a callback).
+  std::vector<Message> take() {
+    std::vector<Message> out;
+    Message message;
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK)
+      if (info.valid_data) out.push_back(message);
+    return out;
+  }
+
+  int matchedWriters() const {
+    fdds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+  bool waitForWriters(int n, std::chrono::milliseconds timeout) const {
+    return waitForCount([this] { return matchedWriters(); }, n, timeout);
+  }
+  fdds::DataReader& raw() { return *reader_; }
+
+ private:
+  void on_data_available(fdds::DataReader* reader) override {
+    Message message;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      // A handler that throws on one bad sample must not take the process (or the listener) down.
+      try {
+        on_message_(message, info);
+      } catch (const std::exception& e) {
+        spdlog::error("{}: message handler failed: {}", reader->get_topicdescription()->get_name(), e.what());
+      }
+    }
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    if (on_liveliness_) on_liveliness_(status);
+  }
+
+  Participant& participant_;
+  Callback on_message_;
+  LivelinessCallback on_liveliness_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace swap::dds

@@ -1,0 +1,67 @@
+#pragma once
+// A DDS domain participant created from swap's XML profiles, owning its topics, publisher and
+// subscriber. Transport (shared memory + UDP with localhost peers) and QoS come from
+// config/dds/swap_profiles.xml, never from code.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "dds/topics.hpp"
+
+namespace swap::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct ParticipantOptions {
+  std::string name = "swap";                       ///< participant name, shown by discovery tools
+  std::optional<int> domain;                       ///< default: $SWAP_DOMAIN_ID, else 0
+  std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else config/dds/swap_profiles.xml
+  std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
+};
+
+/// Loads an XML profiles file once per process; throws std::runtime_error naming the file.
+void loadProfiles(const std::filesystem::path& file);
+/// The profiles file that ParticipantOptions{} resolves to.
+std::filesystem::path defaultProfilesFile();
+/// The domain that ParticipantOptions{} resolves to ($SWAP_DOMAIN_ID, validated 0..232).
+int defaultDomain();
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options = {});
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant& get() { return *participant_; }
+  fdds::Publisher& publisher() { return *publisher_; }
+  fdds::Subscriber& subscriber() { return *subscriber_; }
+  int domain() const { return domain_; }
+
+  /// The topic `spec.name` of type PubSubType (registered on first use, shared afterwards).
+  template <class PubSubType>
+  fdds::Topic& topic(const TopicSpec& spec) {
+    return topicFor(std::string(spec.name), fdds::TypeSupport(new PubSubType()));
+  }
+
+ private:
+  fdds::Topic& topicFor(const std::string& name, fdds::TypeSupport type);
+
+  int domain_ = 0;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace swap::dds

@@ -1,0 +1,247 @@
+#include "dds/service.hpp"
+
+#include <signal.h>
+#include <systemd/sd-daemon.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#include "core/log.hpp"
+#include "dds/endpoints.hpp"
+#include "swap_msgs/healthPubSubTypes.h"
+#include "swap_msgs/simPubSubTypes.h"
+
+namespace swap::dds {
+
+namespace {
+
+constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(500);
+
+std::string hostName() {
+  char buffer[256] = {};
+  gethostname(buffer, sizeof(buffer) - 1);
+  return buffer;
+}
+
+}  // namespace
+
+ServiceArgs parseServiceArgs(int argc, char** argv) {
+  ServiceArgs args;
+  if (const char* clock = std::getenv("SWAP_CLOCK"); clock && *clock) args.clock = clock;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument("option " + arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--config") {
+      args.config = value();
+    } else if (arg == "--domain") {
+      const auto text = value();
+      char* end = nullptr;
+      const long domain = std::strtol(text.c_str(), &end, 10);
+      if (end == text.c_str() || *end || domain < 0 || domain > 232)
+        throw std::invalid_argument("--domain must be a whole number in [0, 232] (got '" + text + "')");
+      args.domain = static_cast<int>(domain);
+    } else if (arg == "--clock") {
+      args.clock = value();
+    } else if (arg == "--log-level") {
+      args.log_level = value();
+    } else {
+      args.rest.push_back(arg);
+    }
+  }
+  if (args.clock != "wall" && args.clock != "sim")
+    throw std::invalid_argument("--clock (or SWAP_CLOCK) must be 'wall' or 'sim' (got '" + args.clock + "')");
+  return args;
+}
+
+struct Service::Impl {
+  std::unique_ptr<Writer<swap::health::HeartbeatPubSubType>> heartbeat;
+  std::unique_ptr<Reader<swap::sim::ClockPubSubType>> sim_clock;
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::string status = "starting";
+  swap::health::ServiceState state = swap::health::SERVICE_STARTING;
+  bool degraded = false;
+  uint64_t beat_seq = 0;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_beat{};
+  uint64_t watchdog_usec = 0;
+  std::chrono::steady_clock::time_point last_watchdog{};
+};
+
+Service::Service(std::string name, const ServiceArgs& args)
+    : name_(std::move(name)), args_(args), impl_(std::make_unique<Impl>()) {
+  ParticipantOptions options;
+  options.name = name_;
+  options.domain = args.domain;
+  participant_ = std::make_unique<Participant>(options);
+  impl_->heartbeat = std::make_unique<Writer<swap::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
+  if (args.clock == "sim") {
+    auto manual = std::make_unique<core::ManualClock>();
+    auto* raw = manual.get();
+    clock_ = std::move(manual);
+    simulated_ = true;
+    impl_->sim_clock = std::make_unique<Reader<swap::sim::ClockPubSubType>>(
+        *participant_, topics::kClock,
+        [raw](const swap::sim::Clock& tick, const fdds::SampleInfo&) { raw->set(tick.time_ns()); });
+  } else {
+    clock_ = std::make_unique<core::WallClock>();
+  }
+  if (sd_watchdog_enabled(0, &impl_->watchdog_usec) <= 0) impl_->watchdog_usec = 0;
+  spdlog::info("{} on DDS domain {}, {} clock", name_, participant_->domain(), args.clock);
+}
+
+Service::~Service() {
+  impl_->state = swap::health::SERVICE_STOPPING;
+  beat();
+  impl_->sim_clock.reset();
+  impl_->heartbeat.reset();
+  participant_.reset();
+}
+
+void Service::setStatus(const std::string& status) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (impl_->status == status) return;
+    impl_->status = status;
+  }
+  sd_notifyf(0, "STATUS=%s", status.c_str());
+}
+
+void Service::setDegraded(bool degraded) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->degraded = degraded;
+}
+
+void Service::ready() {
+  impl_->state = swap::health::SERVICE_READY;
+  sd_notify(0, "READY=1");
+  beat();
+  spdlog::info("ready");
+}
+
+void Service::beat() {
+  swap::health::Heartbeat hb;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    hb.header().seq(++impl_->beat_seq);
+    hb.status(impl_->status);
+    hb.state(impl_->degraded && impl_->state == swap::health::SERVICE_READY ? swap::health::SERVICE_DEGRADED
+                                                                            : impl_->state);
+  }
+  hb.header().stamp_ns(clock_->now());
+  hb.header().frame_id("");
+  hb.service(name_);
+  hb.pid(static_cast<uint32_t>(getpid()));
+  hb.host(hostName());
+  hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->started).count());
+  if (impl_->heartbeat) impl_->heartbeat->write(hb);
+  impl_->last_beat = std::chrono::steady_clock::now();
+}
+
+void Service::spin(std::chrono::milliseconds period, const std::function<void()>& step) {
+  auto next = std::chrono::steady_clock::now();
+  while (!stopping()) {
+    step();
+    const auto now = std::chrono::steady_clock::now();
+    if (now - impl_->last_beat >= kHeartbeatPeriod) beat();
+    if (impl_->watchdog_usec > 0 &&
+        now - impl_->last_watchdog >= std::chrono::microseconds(impl_->watchdog_usec / 2)) {
+      sd_notify(0, "WATCHDOG=1");
+      impl_->last_watchdog = now;
+    }
+    next += period;
+    if (next < now) next = now;  // a slow step does not cause a burst of catch-up steps
+    std::unique_lock<std::mutex> lock(impl_->mutex);
+    impl_->wake.wait_until(lock, next, [this] { return stopping(); });
+  }
+}
+
+void Service::requestStop(int exit_code) {
+  if (stop_.exchange(true)) return;
+  exit_code_ = exit_code;
+  sd_notify(0, "STOPPING=1");
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+  }
+  impl_->wake.notify_all();
+  clock_->wakeup();
+}
+
+struct SignalGuard::Impl {
+  sigset_t set{};
+  std::atomic<bool> done{false};
+  std::mutex mutex;
+  Service* service = nullptr;
+  std::thread thread;
+};
+
+SignalGuard::SignalGuard() : impl_(std::make_unique<Impl>()) {
+  sigemptyset(&impl_->set);
+  sigaddset(&impl_->set, SIGINT);
+  sigaddset(&impl_->set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &impl_->set, nullptr);
+  impl_->thread = std::thread([impl = impl_.get()] {
+    const timespec timeout{0, 100'000'000};
+    while (!impl->done) {
+      const int sig = sigtimedwait(&impl->set, nullptr, &timeout);
+      if (sig != SIGINT && sig != SIGTERM) continue;
+      std::lock_guard<std::mutex> lock(impl->mutex);
+      if (impl->service) {
+        spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+        impl->service->requestStop();
+      } else {
+        std::_Exit(128 + sig);  // nothing to stop cleanly yet
+      }
+    }
+  });
+}
+
+SignalGuard::~SignalGuard() {
+  impl_->done = true;
+  impl_->thread.join();
+}
+
+void SignalGuard::attach(Service* service) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->service = service;
+}
+
+int runService(const std::string& name, int argc, char** argv, const NodeFactory& make_node) {
+  SignalGuard signals;  // first, so every thread started later inherits the blocked mask
+  ServiceArgs args;
+  try {
+    args = parseServiceArgs(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return kExitConfig;
+  }
+  core::initLogging(name, args.log_level);
+  try {
+    const auto config = core::Config::fromFile(core::resolveConfigPath(name, args.config));
+    Service service(name, args);
+    std::unique_ptr<Node> node = make_node(service, config);
+    config.rejectUnknownKeys();
+    signals.attach(&service);
+    service.ready();
+    service.spin(node->period(), [&node] { node->step(); });
+    signals.attach(nullptr);
+    node.reset();
+    spdlog::info("stopped");
+    return service.exitCode();
+  } catch (const core::ConfigError& e) {
+    std::fprintf(stderr, "%s: config error: %s\n", name.c_str(), e.what());
+    return kExitConfig;
+  } catch (const std::exception& e) {
+    spdlog::critical("fatal: {}", e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace swap::dds

@@ -1,0 +1,117 @@
+#pragma once
+// The skeleton every swap process runs in: command-line basics, logging, config, a DDS
+// participant, the mission clock, SIGINT/SIGTERM handling, systemd notification
+// (READY / WATCHDOG / STATUS) and a heartbeat on `swap/health` with a liveliness lease.
+//
+//   int main(int argc, char** argv) { return swap::dds::runService<MappingNode>("swap_mapping", argc, argv); }
+//
+// A Node is constructed from (Service&, const core::Config&) - it reads and validates its
+// parameters there, so a bad config ends the process with exit code 2 before anything runs -
+// and overrides `step()`, called every `period()`; its destructor stops its own threads.
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/clock.hpp"
+#include "core/config.hpp"
+#include "dds/participant.hpp"
+
+namespace swap::dds {
+
+/// Options common to every service's command line.
+struct ServiceArgs {
+  std::optional<std::filesystem::path> config;  ///< --config FILE
+  std::optional<int> domain;                    ///< --domain N (else $SWAP_DOMAIN_ID)
+  std::string clock = "wall";                   ///< --clock wall|sim (else $SWAP_CLOCK)
+  std::string log_level = "info";               ///< --log-level trace|debug|info|warn|error
+  std::vector<std::string> rest;                ///< arguments the service parses itself
+};
+
+/// Parses the common options; throws std::invalid_argument on a malformed one.
+ServiceArgs parseServiceArgs(int argc, char** argv);
+
+class Service {
+ public:
+  Service(std::string name, const ServiceArgs& args);
+  ~Service();
+
+  const std::string& name() const { return name_; }
+  Participant& participant() { return *participant_; }
+  /// Mission time: wall clock, or the simulator's clock with --clock sim.
+  core::Clock& clock() { return *clock_; }
+  bool simulatedClock() const { return simulated_; }
+  const ServiceArgs& args() const { return args_; }
+
+  /// One-line state for systemd (STATUS=) and the heartbeat.
+  void setStatus(const std::string& status);
+  /// Marks the service degraded (or healthy again) in its heartbeat.
+  void setDegraded(bool degraded);
+  /// Sends READY=1 and starts heartbeats.
+  void ready();
+  /// Calls `step` every `period` of wall time until a stop is requested; keeps the watchdog fed.
+  void spin(std::chrono::milliseconds period, const std::function<void()>& step);
+  /// Ends spin(); the process then exits with `exit_code` (the first request wins).
+  void requestStop(int exit_code = 0);
+  bool stopping() const { return stop_.load(); }
+  int exitCode() const { return exit_code_.load(); }
+
+ private:
+  struct Impl;
+  void beat();
+
+  std::string name_;
+  ServiceArgs args_;
+  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<core::Clock> clock_;
+  bool simulated_ = false;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> exit_code_{0};
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Blocks SIGINT/SIGTERM in every thread and turns them into Service::requestStop() from one
+/// dedicated thread. Call before any thread is started (runService does).
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  void attach(Service* service);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Exit codes of a service process.
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitConfig = 2 };
+
+/// What a service does, around the skeleton. Parameters are read in the constructor.
+class Node {
+ public:
+  virtual ~Node() = default;
+  /// Called every period() of wall time on the main thread.
+  virtual void step() {}
+  virtual std::chrono::milliseconds period() const { return std::chrono::milliseconds(100); }
+};
+
+using NodeFactory = std::function<std::unique_ptr<Node>(Service&, const core::Config&)>;
+
+/// Runs a service's whole life: arguments, logging, config, participant, the node, the loop,
+/// a clean stop on SIGINT/SIGTERM. Returns the process exit code (2 for a config error).
+int runService(const std::string& name, int argc, char** argv, const NodeFactory& make_node);
+
+/// Convenience for a Node type constructible from (Service&, const core::Config&).
+template <class NodeType>
+int runService(const std::string& name, int argc, char** argv) {
+  return runService(name, argc, argv, [](Service& service, const core::Config& config) -> std::unique_ptr<Node> {
+    return std::make_unique<NodeType>(service, config);
+  });
+}
+
+}  // namespace swap::dds

@@ -1,0 +1,213 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  swap's DDS profiles: the one source of truth for transport and QoS (see README.md here).
+  Code names a QoS class per topic (common/dds/topics.hpp) and creates "<class>_writer" /
+  "<class>_reader" from this file.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+    <profiles>
+        <transport_descriptors>
+            <!-- Same-host traffic. 32 MiB so that 1 MB samples (clouds, map snapshots) do not
+                 wait for buffers: the 512 KiB default costs ~14 ms per 1 MB sample. -->
+            <transport_descriptor>
+                <transport_id>swap_shm</transport_id>
+                <type>SHM</type>
+                <segment_size>33554432</segment_size>
+                <port_queue_capacity>1024</port_queue_capacity>
+            </transport_descriptor>
+            <!-- UDP for discovery without multicast and for other hosts. maxInitialPeersRange
+                 bounds how many participants per host the initial peers reach: the default of
+                 4 misses the 5th and later processes on a host. -->
+            <transport_descriptor>
+                <transport_id>swap_udp</transport_id>
+                <type>UDPv4</type>
+                <maxInitialPeersRange>64</maxInitialPeersRange>
+                <sendBufferSize>4194304</sendBufferSize>
+                <receiveBufferSize>4194304</receiveBufferSize>
+            </transport_descriptor>
+        </transport_descriptors>
+
+        <!-- Default: every process on one host (robot, simulation, tests). Discovers over localhost unicast and, where allowed, multicast. -->
+        <participant profile_name="swap_participant">
+            <rtps>
+                <builtin>
+                    <discovery_config>
+                        <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+                        <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+                    </discovery_config>
+                <initialPeersList>
+                    <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+                    <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+                </initialPeersList>
+                </builtin>
+                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp</transport_id></userTransports>
+                <useBuiltinTransports>false</useBuiltinTransports>
+            </rtps>
+        </participant>
+
+        <!-- Robot + ground station on two hosts: discovery by multicast; where multicast is blocked, add the other host's address as an initialPeersList locator (see README.md). -->
+        <participant profile_name="swap_participant_two_hosts">
+            <rtps>
+                <builtin>
+                    <discovery_config>
+                        <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+                        <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+                    </discovery_config>
+                <initialPeersList>
+                    <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+                </initialPeersList>
+                </builtin>
+                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp</transport_id></userTransports>
+                <useBuiltinTransports>false</useBuiltinTransports>
+            </rtps>
+        </participant>
+
+        <!-- Fast DDS's own defaults (built-in UDP + 512 KiB shared memory), for benchmarks only. -->
+        <participant profile_name="fastdds_builtin_defaults">
+            <rtps>
+                <builtin>
+                    <initialPeersList>
+                        <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+                        <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+                    </initialPeersList>
+                </builtin>
+            </rtps>
+        </participant>
+
+        <data_writer profile_name="best_effort_latest_writer">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+            </topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="best_effort_latest_reader">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+            </topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
+        <data_writer profile_name="reliable_stream_writer">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="reliable_stream_reader">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
+        <data_writer profile_name="reliable_queue_writer">
+            <topic>
+                <historyQos><kind>KEEP_ALL</kind></historyQos>
+                <resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="reliable_queue_reader">
+            <topic>
+                <historyQos><kind>KEEP_ALL</kind></historyQos>
+                <resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
+        <data_writer profile_name="reliable_latched_writer">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+                <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+                <durability><kind>TRANSIENT_LOCAL</kind></durability>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="reliable_latched_reader">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+                <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind></reliability>
+                <durability><kind>TRANSIENT_LOCAL</kind></durability>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
+        <data_writer profile_name="heartbeat_writer">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+                <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
+                <durability><kind>TRANSIENT_LOCAL</kind></durability>
+                <liveliness>
+                    <kind>AUTOMATIC</kind>
+                    <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
+                    <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+                </liveliness>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="heartbeat_reader">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+                <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind></reliability>
+                <durability><kind>TRANSIENT_LOCAL</kind></durability>
+                <liveliness>
+                    <kind>AUTOMATIC</kind>
+                    <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
+                    <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+                </liveliness>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+    </profiles>
+</dds>

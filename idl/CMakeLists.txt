@@ -1,0 +1,29 @@
+# The message library: every IDL file is turned into C++ by fastddsgen at build time.
+# Generated code goes to the build tree only. `-typeobject` is deliberately not used: with
+# Fast DDS 2.9.1 it crashes receivers of types holding sequences of structs.
+set(SWAP_IDL_FILES common sim vehicle sensor map semantic planner mission health eval)
+set(gen_dir ${CMAKE_BINARY_DIR}/generated/swap_msgs)
+
+set(gen_sources)
+foreach(name IN LISTS SWAP_IDL_FILES)
+  set(outputs ${gen_dir}/${name}.cxx ${gen_dir}/${name}.h
+              ${gen_dir}/${name}PubSubTypes.cxx ${gen_dir}/${name}PubSubTypes.h)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+    COMMAND ${FASTDDSGEN} -replace -cs -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl ${FASTDDSGEN}
+            ${CMAKE_CURRENT_SOURCE_DIR}/common.idl ${CMAKE_CURRENT_SOURCE_DIR}/vehicle.idl
+            ${CMAKE_CURRENT_SOURCE_DIR}/planner.idl
+    COMMENT "fastddsgen ${name}.idl"
+    VERBATIM)
+  list(APPEND gen_sources ${gen_dir}/${name}.cxx ${gen_dir}/${name}PubSubTypes.cxx)
+endforeach()
+
+add_library(swap_msgs ${gen_sources})
+add_library(swap::msgs ALIAS swap_msgs)
+target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(swap_msgs PUBLIC fastcdr fastrtps)
+# Generated code is not ours to warn about.
+target_compile_options(swap_msgs PRIVATE -w)

@@ -1,0 +1,1 @@
+# Each service is a pure library (the algorithms) plus a thin DDS node and main.

@@ -1,0 +1,37 @@
+# swap_mapping core: cloud validation, fast OctoMap integration, map deltas/snapshots/persistence.
+# Pure library (no DDS); the DDS node wraps it.
+
+find_package(octomap REQUIRED)
+
+add_library(swap_mapping_core
+  voxel_types.cpp
+  cloud_filter.cpp
+  integrator.cpp
+  map_codec.cpp
+)
+add_library(swap::mapping_core ALIAS swap_mapping_core)
+target_include_directories(swap_mapping_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(swap_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(swap_mapping_core PUBLIC ${OCTOMAP_LIBRARIES} Threads::Threads)
+target_compile_features(swap_mapping_core PUBLIC cxx_std_17)
+
+# Analytic plant-like scene + lidar model: the scan source of tests and the benchmark until the
+# simulator's lidar (services/sim) is plugged in behind the same ScanSource interface.
+add_library(swap_mapping_synthetic synthetic_scene.cpp)
+add_library(swap::mapping_synthetic ALIAS swap_mapping_synthetic)
+target_link_libraries(swap_mapping_synthetic PUBLIC swap::mapping_core)
+
+swap_add_unit_test(NAME mapping_cloud_filter_test SOURCES cloud_filter_test.cpp LIBS swap::mapping_core)
+swap_add_unit_test(NAME mapping_integrator_test SOURCES integrator_test.cpp LIBS swap::mapping_synthetic)
+swap_add_unit_test(NAME mapping_codec_test SOURCES map_codec_test.cpp LIBS swap::mapping_synthetic)
+
+swap_add_bench(NAME mapping SOURCES bench_mapping.cpp LIBS swap::mapping_synthetic)
+
+# libFuzzer target (clang only); run_fuzz.sh builds the same file without CMake.
+if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
+  add_executable(swap_mapping_fuzz mapping_fuzz.cpp voxel_types.cpp cloud_filter.cpp integrator.cpp map_codec.cpp)
+  target_include_directories(swap_mapping_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${OCTOMAP_INCLUDE_DIRS})
+  target_compile_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(swap_mapping_fuzz PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads)
+endif()

@@ -1,0 +1,170 @@
+// Benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scan sequence,
+// each into its own fresh tree in the same order. Prints one JSON object on stdout.
+//
+//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--json]
+//
+// Scans come from a ScanSource; today the analytic plant scene (synthetic_scene.hpp). To use the
+// simulator's lidar, construct its ScanSource in makeSource() instead.
+#include "mapping/cloud_filter.hpp"
+#include "mapping/integrator.hpp"
+#include "mapping/map_codec.hpp"
+#include "mapping/synthetic_scene.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace swap::mapping;
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed) {
+  return SyntheticLidarSource::plantPath(scans, seed);
+}
+
+[[noreturn]] void usage(const char* why) {
+  std::fprintf(stderr, "swap_bench_mapping: %s\nusage: swap_bench_mapping [--scans N] [--threads T] [--seed S] [--json]\n",
+               why);
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  size_t scans = 8;
+  unsigned threads = 2;
+  uint32_t seed = 1;
+  const double resolution = 0.2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> long {
+      if (i + 1 >= argc) usage(("missing value for " + arg).c_str());
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || v <= 0) usage(("bad value for " + arg).c_str());
+      return v;
+    };
+    if (arg == "--json") {
+      continue;
+    } else if (arg == "--scans") {
+      scans = size_t(value());
+    } else if (arg == "--threads") {
+      threads = unsigned(value());
+    } else if (arg == "--seed") {
+      seed = uint32_t(value());
+    } else {
+      usage(("unknown option " + arg).c_str());
+    }
+  }
+
+  std::unique_ptr<ScanSource> source = makeSource(scans, seed);
+  const double max_range = source->maxRangeM();
+  std::fprintf(stderr, "generating %zu scans from %s...\n", scans, source->name().c_str());
+  std::vector<RawCloud> clouds;
+  for (size_t i = 0; i < source->scanCount(); ++i) clouds.push_back(source->scan(i));
+
+  octomap::OcTree stock(resolution);
+  octomap::OcTree bounded(resolution);
+  octomap::OcTree unbounded(resolution);
+
+  FilterParams bounded_params;
+  bounded_params.bounds = source->bounds();
+  bounded_params.max_range_m = max_range;
+  FilterParams unbounded_params = bounded_params;
+  const float extent = float(resolution * 32768.0 * 0.999);
+  unbounded_params.bounds = Bounds{octomap::point3d(-extent, -extent, -extent), octomap::point3d(extent, extent, extent)};
+  const CloudFilter bounded_filter(bounded_params);
+  const CloudFilter unbounded_filter(unbounded_params);
+  IntegratorParams iparams;
+  iparams.num_threads = threads;
+  Integrator bounded_integrator(bounded, bounded_params.bounds, iparams);
+  Integrator unbounded_integrator(unbounded, fullKeyBox(), iparams);
+
+  std::vector<double> stock_ms, swap_ms, swap_unbounded_ms, cast_ms, sort_ms, update_ms, changed, updates;
+  size_t points = 0;
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    const RawCloud& raw = clouds[i];
+    points = raw.points.size();
+
+    octomap::Pointcloud pc;
+    pc.reserve(raw.points.size());
+    for (const auto& p : raw.points) pc.push_back(p);
+    auto t0 = Clock::now();
+    stock.insertPointCloud(pc, raw.origin, max_range, false, false);
+    stock_ms.push_back(msSince(t0));
+    // Stock frees millions of hash-set nodes on return; consolidate the heap now (untimed) so the
+    // next allocation of whoever runs after it does not pay for that.
+    malloc_trim(0);
+
+    t0 = Clock::now();
+    ValidatedCloud cloud;
+    const FilterReport report = bounded_filter.filter(raw, cloud);
+    const IntegrationResult result = bounded_integrator.integrate(cloud);
+    swap_ms.push_back(msSince(t0));
+    malloc_trim(0);
+    if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
+    cast_ms.push_back(result.cast_ms);
+    sort_ms.push_back(result.sort_ms);
+    update_ms.push_back(result.update_ms);
+    changed.push_back(double(result.changed.size()));
+    updates.push_back(double(result.free_updates + result.occupied_updates));
+
+    t0 = Clock::now();
+    ValidatedCloud cloud_u;
+    unbounded_filter.filter(raw, cloud_u);
+    unbounded_integrator.integrate(cloud_u);
+    swap_unbounded_ms.push_back(msSince(t0));
+    std::fprintf(stderr, "scan %zu: stock %.1f ms, swap %.1f ms (cast %.1f sort %.1f update %.1f), unbounded %.1f ms\n",
+                 i, stock_ms.back(), swap_ms.back(), result.cast_ms, result.sort_ms, result.update_ms,
+                 swap_unbounded_ms.back());
+  }
+
+  const KeyBox box = keyBoxOf(bounded, bounded_params.bounds);
+  const MapComparison in_bounds = compareMaps(stock, bounded, box);
+  const MapComparison everywhere = compareMaps(stock, unbounded);
+  const MapStatistics recount = computeStatistics(bounded, box);
+  const bool stats_consistent = recount == bounded_integrator.statistics();
+  const MapComparison stock_all = compareMaps(stock, stock);
+
+  const double stock_med = median(stock_ms);
+  const double swap_med = median(swap_ms);
+  const double swap_u_med = median(swap_unbounded_ms);
+  std::printf(
+      "{\"bench\": \"mapping\", \"scan_source\": \"%s\", \"scans\": %zu, \"points_per_scan\": %zu, "
+      "\"resolution_m\": %.3f, \"max_range_m\": %.1f, \"threads\": %u, "
+      "\"stock_median_ms\": %.2f, \"swap_median_ms\": %.2f, \"speedup\": %.2f, \"agreement\": %.6f, "
+      "\"swap_unbounded_median_ms\": %.2f, \"speedup_unbounded\": %.2f, \"agreement_unbounded\": %.6f, "
+      "\"swap_cast_median_ms\": %.2f, \"swap_sort_median_ms\": %.2f, \"swap_update_median_ms\": %.2f, "
+      "\"updates_per_scan_median\": %.0f, \"changed_voxels_per_scan_median\": %.0f, "
+      "\"known_voxels_in_bounds\": %llu, \"disagreeing_voxels_in_bounds\": %llu, "
+      "\"stock_known_voxels_total\": %llu, \"statistics_consistent\": %s, "
+      "\"free_volume_m3\": %.1f, \"occupied_volume_m3\": %.1f, \"unknown_volume_m3\": %.1f}\n",
+      source->name().c_str(), clouds.size(), points, resolution, max_range, threads, stock_med, swap_med,
+      swap_med > 0 ? stock_med / swap_med : 0.0, in_bounds.agreement(), swap_u_med,
+      swap_u_med > 0 ? stock_med / swap_u_med : 0.0, everywhere.agreement(), median(cast_ms), median(sort_ms),
+      median(update_ms), median(updates), median(changed), (unsigned long long)in_bounds.unionKnown(),
+      (unsigned long long)(in_bounds.unionKnown() - in_bounds.agreeing()), (unsigned long long)stock_all.unionKnown(),
+      stats_consistent ? "true" : "false", bounded_integrator.statistics().freeVolumeM3(),
+      bounded_integrator.statistics().occupiedVolumeM3(), bounded_integrator.statistics().unknownVolumeM3());
+  return 0;
+}

@@ -1,0 +1,418 @@
+#include "mapping/integrator.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+namespace swap::mapping {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr unsigned kTreeDepth = 16;
+constexpr size_t kRayChunk = 512;  // rays per work item; small enough to balance two threads
+
+/// Clip box and dense index of the scratch bitsets (local to one scan).
+struct ScratchBox {
+  int min[3];
+  int max[3];
+  uint64_t nx = 0;
+  uint64_t nxy = 0;
+
+  bool contains(const int k[3]) const {
+    return k[0] >= min[0] && k[0] <= max[0] && k[1] >= min[1] && k[1] <= max[1] && k[2] >= min[2] &&
+           k[2] <= max[2];
+  }
+  uint64_t index(const int k[3]) const {
+    return uint64_t(k[0] - min[0]) + nx * uint64_t(k[1] - min[1]) + nxy * uint64_t(k[2] - min[2]);
+  }
+  uint64_t voxels() const { return nxy * uint64_t(max[2] - min[2] + 1); }
+};
+
+uint64_t codeOf(const int k[3], bool occupied) {
+  const octomap::OcTreeKey key(static_cast<octomap::key_type>(k[0]), static_cast<octomap::key_type>(k[1]),
+                               static_cast<octomap::key_type>(k[2]));
+  return (morton::encode(key) << 1) | (occupied ? 1u : 0u);
+}
+
+/// True if every coordinate maps into the octree without overflowing coordToKey's int cast.
+bool inKeyExtent(const octomap::OcTree& tree, const octomap::point3d& p) {
+  const double half_extent = tree.getResolution() * 32768.0;
+  return std::fabs(p.x()) < half_extent && std::fabs(p.y()) < half_extent && std::fabs(p.z()) < half_extent;
+}
+
+/// OcTreeBaseImpl::computeRayKeys with identical arithmetic (so the voxel sequence is identical),
+/// minus the KeyRay buffer, and stopped where the ray leaves `clip`. Calls visit(int key[3]) for
+/// every free voxel: the origin voxel and each voxel before the end voxel.
+template <class Visit>
+inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
+                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, const ScratchBox& clip,
+                    Visit&& visit) {
+  if (key_origin == key_end) return;  // same cell: stock adds no free voxel
+  int current[3] = {key_origin[0], key_origin[1], key_origin[2]};
+  const int target[3] = {key_end[0], key_end[1], key_end[2]};
+  visit(current);
+
+  octomap::point3d direction = (end - origin);
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  const double resolution = tree.getResolution();
+  for (unsigned i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0) {
+      step[i] = 1;
+    } else if (direction(i) < 0.0) {
+      step[i] = -1;
+    } else {
+      step[i] = 0;
+    }
+    if (step[i] != 0) {
+      double voxel_border = tree.keyToCoord(key_origin[i]);
+      voxel_border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (voxel_border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+
+  while (true) {
+    unsigned dim;
+    if (t_max[0] < t_max[1]) {
+      dim = t_max[0] < t_max[2] ? 0 : 2;
+    } else {
+      dim = t_max[1] < t_max[2] ? 1 : 2;
+    }
+    current[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+    if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return;
+    // Rounding can step past the end voxel; stock stops once the traversed length exceeds the ray.
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
+    // The box is convex and the origin inside it, so once out the ray stays out.
+    if (current[dim] < clip.min[dim] || current[dim] > clip.max[dim]) return;
+    visit(current);
+  }
+}
+
+}  // namespace
+
+void IntegratorParams::validate() const {
+  if (num_threads == 0 || num_threads > 64) throw MappingError("mapping parameter 'num_threads': must be in 1..64");
+  if (max_dense_voxels < 64) throw MappingError("mapping parameter 'max_dense_voxels': must be >= 64");
+}
+
+MapStatistics computeStatistics(const octomap::OcTree& tree, const KeyBox& box) {
+  MapStatistics stats;
+  const double res = tree.getResolution();
+  stats.voxel_volume_m3 = res * res * res;
+  if (tree.getRoot() != nullptr) {
+    for (auto it = tree.begin_leafs_bbx(box.min, box.max), end = tree.end_leafs_bbx(); it != end; ++it) {
+      const octomap::OcTreeKey first = it.getIndexKey();
+      const int size = 1 << (kTreeDepth - it.getDepth());
+      uint64_t overlap = 1;
+      for (int i = 0; i < 3; ++i) {
+        const int lo = std::max<int>(first[i], box.min[i]);
+        const int hi = std::min<int>(int(first[i]) + size - 1, box.max[i]);
+        overlap *= hi >= lo ? uint64_t(hi - lo + 1) : 0;
+      }
+      if (tree.isNodeOccupied(*it)) {
+        stats.occupied_voxels += overlap;
+      } else {
+        stats.free_voxels += overlap;
+      }
+    }
+  }
+  stats.unknown_voxels = box.voxelCount() - stats.free_voxels - stats.occupied_voxels;
+  return stats;
+}
+
+void radixSort(std::vector<uint64_t>& codes, std::vector<uint64_t>& buffer) {
+  const size_t n = codes.size();
+  if (n < 2) return;
+  if (n < 256) {
+    std::sort(codes.begin(), codes.end());
+    return;
+  }
+  uint64_t varying = 0;
+  for (uint64_t c : codes) varying |= c ^ codes[0];
+  buffer.resize(n);
+  for (unsigned shift = 0; shift < 64; shift += 8) {
+    if (((varying >> shift) & 0xFF) == 0) continue;  // digit equal everywhere: pass would be a no-op
+    std::array<size_t, 256> count{};
+    for (uint64_t c : codes) ++count[(c >> shift) & 0xFF];
+    size_t sum = 0;
+    for (size_t& c : count) {
+      const size_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (uint64_t c : codes) buffer[count[(c >> shift) & 0xFF]++] = c;
+    codes.swap(buffer);
+  }
+}
+
+Integrator::Integrator(octomap::OcTree& tree, const Bounds& bounds, IntegratorParams params)
+    : Integrator(tree, keyBoxOf(tree, bounds), params) {}
+
+Integrator::Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParams params)
+    : tree_(tree), box_(box), params_(params) {
+  params_.validate();
+  for (int i = 0; i < 3; ++i) {
+    if (box_.min[i] > box_.max[i]) throw MappingError("mapping key box is inverted");
+  }
+  if (tree_.getTreeDepth() != kTreeDepth) throw MappingError("mapping integrator needs a depth-16 OcTree");
+  hit_log_ = tree_.getProbHitLog();
+  miss_log_ = tree_.getProbMissLog();
+  clamp_min_ = tree_.getClampingThresMinLog();
+  clamp_max_ = tree_.getClampingThresMaxLog();
+  if (!(hit_log_ > 0.0f) || !(miss_log_ < 0.0f)) {
+    throw MappingError("mapping integrator needs prob_hit > 0.5 and prob_miss < 0.5");
+  }
+  thread_lists_.resize(params_.num_threads);
+  recomputeStatistics();
+}
+
+void Integrator::recomputeStatistics() { stats_ = computeStatistics(tree_, box_); }
+
+IntegrationResult Integrator::integrate(const ValidatedCloud& cloud) {
+  IntegrationResult result;
+  octomap::OcTreeKey origin_key;
+  if (!inKeyExtent(tree_, cloud.origin) || !tree_.coordToKeyChecked(cloud.origin, origin_key) ||
+      !box_.contains(origin_key) || cloud.rayCount() == 0) {
+    return result;
+  }
+  const auto t0 = Clock::now();
+  castRays(cloud, origin_key, result);
+  result.cast_ms = msSince(t0);
+  applyUpdates(result);
+  return result;
+}
+
+void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key,
+                          IntegrationResult& result) {
+  const size_t num_hits = cloud.hits.size();
+  const size_t num_rays = cloud.rayCount();
+  const auto ray_end = [&](size_t i) -> const octomap::point3d& {
+    return i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
+  };
+
+  // End keys, and the scratch box: bounding box of origin and ends (+1 voxel for DDA rounding),
+  // clipped to the map's key box.
+  end_keys_.resize(num_rays);
+  std::vector<uint8_t> valid(num_rays, 0);
+  int lo[3] = {origin_key[0], origin_key[1], origin_key[2]};
+  int hi[3] = {origin_key[0], origin_key[1], origin_key[2]};
+  for (size_t i = 0; i < num_rays; ++i) {
+    const octomap::point3d& p = ray_end(i);
+    if (!inKeyExtent(tree_, p) || !tree_.coordToKeyChecked(p, end_keys_[i])) {
+      ++result.rays_out_of_key_range;  // stock computeRayKeys fails and skips these too
+      continue;
+    }
+    valid[i] = 1;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min<int>(lo[a], end_keys_[i][a]);
+      hi[a] = std::max<int>(hi[a], end_keys_[i][a]);
+    }
+  }
+  result.rays = num_rays - result.rays_out_of_key_range;
+  ScratchBox sb;
+  for (int a = 0; a < 3; ++a) {
+    sb.min[a] = std::max<int>(lo[a] - 1, box_.min[a]);
+    sb.max[a] = std::min<int>(hi[a] + 1, box_.max[a]);
+  }
+  sb.nx = uint64_t(sb.max[0] - sb.min[0] + 1);
+  sb.nxy = sb.nx * uint64_t(sb.max[1] - sb.min[1] + 1);
+  const bool dense = sb.voxels() <= params_.max_dense_voxels;
+  if (dense) {
+    const size_t words = size_t((sb.voxels() + 63) / 64);
+    if (free_bits_.size() < words) {
+      free_bits_.assign(words, 0);
+      occupied_bits_.assign(words, 0);
+    }
+  }
+
+  // Occupied end points first: "occupied wins" means free rays must skip them.
+  updates_.clear();
+  for (size_t i = 0; i < num_hits; ++i) {
+    if (!valid[i]) continue;
+    const int k[3] = {end_keys_[i][0], end_keys_[i][1], end_keys_[i][2]};
+    if (!sb.contains(k)) continue;  // outside the bounds: the ray is clipped, no occupied end
+    if (dense) {
+      const uint64_t idx = sb.index(k);
+      uint64_t& word = occupied_bits_[idx >> 6];
+      const uint64_t mask = uint64_t(1) << (idx & 63);
+      if (word & mask) continue;
+      word |= mask;
+    }
+    updates_.push_back(codeOf(k, true));
+  }
+  if (!dense) {
+    radixSort(updates_, sort_buffer_);
+    updates_.erase(std::unique(updates_.begin(), updates_.end()), updates_.end());
+  }
+  const size_t num_occupied = updates_.size();
+
+  // Free space, in parallel: each thread takes chunks of rays and appends newly seen voxels to
+  // its own list; the dense bitset (atomic test-and-set) makes the lists disjoint.
+  std::atomic<size_t> next_chunk{0};
+  const octomap::point3d origin = cloud.origin;
+  const auto worker = [&](unsigned t) {
+    std::vector<uint64_t>& list = thread_lists_[t];
+    list.clear();
+    uint64_t* free_bits = free_bits_.data();
+    const uint64_t* occupied_bits = occupied_bits_.data();
+    const auto visit_dense = [&](const int k[3]) {
+      const uint64_t idx = sb.index(k);
+      const uint64_t mask = uint64_t(1) << (idx & 63);
+      if (occupied_bits[idx >> 6] & mask) return;
+      uint64_t* word = free_bits + (idx >> 6);
+      if (__atomic_load_n(word, __ATOMIC_RELAXED) & mask) return;
+      if (__atomic_fetch_or(word, mask, __ATOMIC_RELAXED) & mask) return;
+      list.push_back(codeOf(k, false));
+    };
+    const auto visit_sparse = [&](const int k[3]) { list.push_back(codeOf(k, false)); };
+    while (true) {
+      const size_t begin = next_chunk.fetch_add(kRayChunk);
+      if (begin >= num_rays) break;
+      const size_t end = std::min(num_rays, begin + kRayChunk);
+      for (size_t i = begin; i < end; ++i) {
+        if (!valid[i]) continue;
+        if (dense) {
+          castRay(tree_, origin, origin_key, ray_end(i), end_keys_[i], sb, visit_dense);
+        } else {
+          castRay(tree_, origin, origin_key, ray_end(i), end_keys_[i], sb, visit_sparse);
+        }
+      }
+    }
+  };
+  const unsigned threads = num_rays >= 4 * kRayChunk ? params_.num_threads : 1;
+  if (threads == 1) {
+    worker(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+    worker(0);
+    for (auto& th : pool) th.join();
+  }
+
+  size_t total = updates_.size();
+  for (unsigned t = 0; t < threads; ++t) total += thread_lists_[t].size();
+  updates_.reserve(total);
+  for (unsigned t = 0; t < threads; ++t) {
+    updates_.insert(updates_.end(), thread_lists_[t].begin(), thread_lists_[t].end());
+  }
+
+  if (dense) {
+    // Clear only what this scan set, so the bitsets are ready for the next scan.
+    for (uint64_t code : updates_) {
+      const octomap::OcTreeKey key = morton::decode(code >> 1);
+      const int k[3] = {key[0], key[1], key[2]};
+      const uint64_t w = sb.index(k) >> 6;
+      free_bits_[w] = 0;
+      occupied_bits_[w] = 0;
+    }
+  } else {
+    // Sort free codes, make them unique and drop those that are occupied ends.
+    std::vector<uint64_t> free_codes(updates_.begin() + std::ptrdiff_t(num_occupied), updates_.end());
+    radixSort(free_codes, sort_buffer_);
+    free_codes.erase(std::unique(free_codes.begin(), free_codes.end()), free_codes.end());
+    updates_.resize(num_occupied);
+    for (uint64_t code : free_codes) {
+      if (!std::binary_search(updates_.begin(), updates_.begin() + std::ptrdiff_t(num_occupied), code | 1)) {
+        updates_.push_back(code);
+      }
+    }
+  }
+  result.occupied_updates = num_occupied;
+  result.free_updates = updates_.size() - num_occupied;
+}
+
+void Integrator::applyUpdates(IntegrationResult& result) {
+  if (updates_.empty()) return;
+  auto t0 = Clock::now();
+  radixSort(updates_, sort_buffer_);
+  result.sort_ms = msSince(t0);
+  t0 = Clock::now();
+
+  if (tree_.getRoot() == nullptr) {
+    // OctoMap creates its root only inside its own update calls: apply the first update that way
+    // (lazily; the pass below fixes the inner nodes) and skip it in the pass.
+    const uint64_t first = updates_.front();
+    const octomap::OcTreeKey key = morton::decode(first >> 1);
+    octomap::OcTreeNode* leaf = tree_.updateNode(key, (first & 1) ? hit_log_ : miss_log_, true);
+    const VoxelClass after = classOf(tree_, leaf);
+    --stats_.unknown_voxels;
+    ++(after == VoxelClass::kOccupied ? stats_.occupied_voxels : stats_.free_voxels);
+    if (params_.record_changes) result.changed.push_back({key, VoxelClass::kUnknown, after, leaf->getLogOdds()});
+    presets_code_ = first;
+  }
+  updateRecurs(tree_.getRoot(), 0, false, updates_.data(), updates_.data() + updates_.size(), result);
+  presets_code_ = ~uint64_t(0);
+  result.update_ms = msSince(t0);
+}
+
+void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
+                              const uint64_t* end, IntegrationResult& result) {
+  if (depth == kTreeDepth) {
+    applyLeaf(node, node_created, *begin, result);
+    return;
+  }
+  if (!node_created && !tree_.nodeHasChildren(node)) {
+    // A pruned node standing for all voxels below it. Stock skips updates towards a bound the
+    // value already sits at; if all updates here are such, nothing changes.
+    const float value = node->getLogOdds();
+    bool unchanged = value <= clamp_min_ || value >= clamp_max_;
+    for (const uint64_t* p = begin; unchanged && p != end; ++p) {
+      unchanged = (*p & 1) ? value >= clamp_max_ : value <= clamp_min_;
+    }
+    if (unchanged) return;
+    tree_.expandNode(node);
+  }
+  const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
+  for (const uint64_t* p = begin; p != end;) {
+    const unsigned pos = unsigned(*p >> shift) & 7u;
+    const uint64_t* q = p + 1;
+    while (q != end && (unsigned(*q >> shift) & 7u) == pos) ++q;
+    bool child_created = false;
+    if (!tree_.nodeChildExists(node, pos)) {
+      tree_.createNodeChild(node, pos);
+      child_created = true;
+    }
+    updateRecurs(tree_.getNodeChild(node, pos), depth + 1, child_created, p, q, result);
+    p = q;
+  }
+  // Same end state as stock's per-update "prune, else update from children" on the way up.
+  if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+}
+
+void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, IntegrationResult& result) {
+  if (code == presets_code_) return;
+  const bool occupied = (code & 1) != 0;
+  const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
+  if (!node_created) {
+    const float value = node->getLogOdds();
+    if (occupied ? value >= clamp_max_ : value <= clamp_min_) return;  // clamped: no change
+  }
+  tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
+  const VoxelClass after = classOf(tree_, node);
+  if (before == after) return;
+  uint64_t* counts[3] = {&stats_.unknown_voxels, &stats_.free_voxels, &stats_.occupied_voxels};
+  --*counts[int(before)];
+  ++*counts[int(after)];
+  if (params_.record_changes) result.changed.push_back({morton::decode(code >> 1), before, after, node->getLogOdds()});
+}
+
+}  // namespace swap::mapping

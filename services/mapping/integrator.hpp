@@ -1,0 +1,113 @@
+// Fast scan integration into an OctoMap OcTree, producing the map of stock
+// OcTree::insertPointCloud(cloud, origin, max_range, lazy_eval=false, discretize=false) restricted
+// to a key box (the exploration volume): rays are cast with stock's own DDA arithmetic, but
+// collected in a dense scratch bitset (2 threads), sorted in Morton order and applied to the tree
+// in one depth-first pass that visits every touched inner node once.
+#pragma once
+
+#include "mapping/cloud_filter.hpp"
+#include "mapping/voxel_types.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace swap::mapping {
+
+/// Integrator tuning; validate() throws MappingError.
+struct IntegratorParams {
+  unsigned num_threads = 2;                   ///< ray-casting threads (1 = no threads started)
+  uint64_t max_dense_voxels = uint64_t(1) << 28;  ///< scratch bitset bound; larger scans use sort+unique
+  bool record_changes = true;                 ///< fill IntegrationResult::changed
+
+  void validate() const;
+};
+
+/// A voxel whose occupancy class changed in one scan.
+struct ChangedVoxel {
+  octomap::OcTreeKey key;
+  VoxelClass before = VoxelClass::kUnknown;
+  VoxelClass after = VoxelClass::kUnknown;
+  float log_odds = 0.0f;  ///< value after the scan
+};
+
+/// Voxel counts inside a key box at the finest resolution.
+struct MapStatistics {
+  uint64_t free_voxels = 0;
+  uint64_t occupied_voxels = 0;
+  uint64_t unknown_voxels = 0;
+  double voxel_volume_m3 = 0.0;
+
+  double freeVolumeM3() const { return double(free_voxels) * voxel_volume_m3; }
+  double occupiedVolumeM3() const { return double(occupied_voxels) * voxel_volume_m3; }
+  double unknownVolumeM3() const { return double(unknown_voxels) * voxel_volume_m3; }
+  bool operator==(const MapStatistics& o) const {
+    return free_voxels == o.free_voxels && occupied_voxels == o.occupied_voxels && unknown_voxels == o.unknown_voxels;
+  }
+};
+
+/// Counts free/occupied/unknown voxels of `tree` inside `box` by iterating its leaves:
+/// O(number of leaves in the box), coarse (pruned) leaves counted by their overlap with the box.
+MapStatistics computeStatistics(const octomap::OcTree& tree, const KeyBox& box);
+
+/// What one integrate() call did.
+struct IntegrationResult {
+  size_t rays = 0;                  ///< rays cast
+  size_t rays_out_of_key_range = 0; ///< rays whose end lies outside the octree (skipped, as stock does)
+  size_t free_updates = 0;          ///< unique voxels updated as free
+  size_t occupied_updates = 0;      ///< unique voxels updated as occupied
+  std::vector<ChangedVoxel> changed;  ///< class changes, in Morton order
+  double cast_ms = 0.0;             ///< ray casting
+  double sort_ms = 0.0;             ///< Morton sort of the updates
+  double update_ms = 0.0;           ///< tree update
+};
+
+/// Integrates validated clouds into one tree, clipped to a key box, and keeps volume statistics of
+/// that box up to date from the class changes it makes (exact as long as nobody else edits the
+/// tree; call recomputeStatistics() after outside edits).
+class Integrator {
+ public:
+  /// The tree must outlive the integrator. Throws MappingError on bad bounds or parameters.
+  Integrator(octomap::OcTree& tree, const Bounds& bounds, IntegratorParams params = {});
+  Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParams params = {});
+
+  /// Integrates one scan. The origin must lie inside the key box (CloudFilter guarantees it for
+  /// the same bounds); otherwise nothing is integrated and the result has rays = 0.
+  IntegrationResult integrate(const ValidatedCloud& cloud);
+
+  const MapStatistics& statistics() const { return stats_; }
+  /// Recounts statistics from the tree's leaves (see computeStatistics for the cost).
+  void recomputeStatistics();
+  const KeyBox& keyBox() const { return box_; }
+  octomap::OcTree& tree() { return tree_; }
+
+ private:
+  void castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, IntegrationResult& result);
+  void applyUpdates(IntegrationResult& result);
+  void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
+                    const uint64_t* end, IntegrationResult& result);
+  void applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, IntegrationResult& result);
+
+  octomap::OcTree& tree_;
+  KeyBox box_;
+  IntegratorParams params_;
+  MapStatistics stats_;
+  float hit_log_;
+  float miss_log_;
+  float clamp_min_;
+  float clamp_max_;
+  uint64_t presets_code_ = ~uint64_t(0);  // leaf already applied while creating the root
+  std::vector<uint64_t> updates_;        // Morton code << 1 | occupied
+  std::vector<uint64_t> sort_buffer_;
+  std::vector<uint64_t> free_bits_;
+  std::vector<uint64_t> occupied_bits_;
+  std::vector<std::vector<uint64_t>> thread_lists_;
+  std::vector<octomap::OcTreeKey> end_keys_;
+};
+
+/// Sorts 49-bit codes ascending (LSD radix sort, skipping digits that are equal in all codes).
+void radixSort(std::vector<uint64_t>& codes, std::vector<uint64_t>& buffer);
+
+}  // namespace swap::mapping

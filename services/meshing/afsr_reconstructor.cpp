@@ -1,0 +1,148 @@
+// The only translation unit that includes CGAL (heavy: ~16 s, ~1 GB to compile).
+//
+// Two clashes with our top-level `namespace swap`, hence the unusual include order:
+//  - gmpxx.h declares a global function template ::swap, which cannot coexist with a global
+//    namespace of that name. The Epick kernel does not need GMPXX (CGAL wraps GMP itself), so
+//    drop CGAL_USE_GMPXX, which CGAL's CMake config adds when libgmpxx is installed.
+//  - boost/core/swap.hpp calls an unqualified swap(); if namespace swap is already declared the
+//    call is ambiguous. Third-party headers therefore come before our own header here.
+#undef CGAL_USE_GMPXX
+#include <CGAL/Advancing_front_surface_reconstruction.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/exceptions.h>
+
+#include "meshing/afsr_reconstructor.hpp"
+
+#include <cmath>
+#include <exception>
+#include <new>
+#include <stdexcept>
+#include <utility>
+
+namespace swap::meshing {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Advancing_front_surface_reconstruction_vertex_base_3<Kernel>;
+using CellBase = CGAL::Advancing_front_surface_reconstruction_cell_base_3<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using Point = Kernel::Point_3;
+
+// AFSR priority: the usual smallest Delaunay-sphere radius, but facets with an edge longer than
+// the bound get infinity, which CGAL treats as "never use this facet" (see the CGAL manual's
+// perimeter example). Without this, AFSR happily closes unobserved sides with huge triangles.
+struct EdgeBoundedPriority {
+  double max_edge_squared = 0.0;  // <= 0: unbounded
+
+  template <typename AdvancingFront, typename CellHandle>
+  double operator()(const AdvancingFront& front, CellHandle& cell, const int& index) const {
+    if (max_edge_squared > 0.0) {
+      const Point& a = cell->vertex((index + 1) % 4)->point();
+      const Point& b = cell->vertex((index + 2) % 4)->point();
+      const Point& c = cell->vertex((index + 3) % 4)->point();
+      if (CGAL::squared_distance(a, b) > max_edge_squared || CGAL::squared_distance(b, c) > max_edge_squared ||
+          CGAL::squared_distance(c, a) > max_edge_squared) {
+        return front.infinity();
+      }
+    }
+    return front.smallest_radius_delaunay_sphere(cell, index);
+  }
+};
+
+using Reconstruction = CGAL::Advancing_front_surface_reconstruction<Delaunay, EdgeBoundedPriority>;
+
+ReconstructionResult failure(ReconstructionStatus status, std::string diagnostic) {
+  ReconstructionResult result;
+  result.status = status;
+  result.diagnostic = std::move(diagnostic);
+  return result;
+}
+
+}  // namespace
+
+const char* toString(ReconstructionStatus status) {
+  switch (status) {
+    case ReconstructionStatus::kOk: return "ok";
+    case ReconstructionStatus::kTooFewPoints: return "too_few_points";
+    case ReconstructionStatus::kNonFinite: return "non_finite_input";
+    case ReconstructionStatus::kCollinear: return "collinear";
+    case ReconstructionStatus::kCoplanar: return "coplanar";
+    case ReconstructionStatus::kNoSurface: return "no_surface";
+    case ReconstructionStatus::kBackendError: return "backend_error";
+  }
+  return "unknown";
+}
+
+void validate(const AfsrParams& params) {
+  if (!(params.radius_ratio_bound > 0.0) || !std::isfinite(params.radius_ratio_bound)) {
+    throw std::invalid_argument("AfsrParams.radius_ratio_bound must be finite and > 0");
+  }
+  if (!(params.beta_rad > 0.0 && params.beta_rad < M_PI / 2)) {
+    throw std::invalid_argument("AfsrParams.beta_rad must be in (0, pi/2)");
+  }
+  if (!std::isfinite(params.max_edge_length_m)) {
+    throw std::invalid_argument("AfsrParams.max_edge_length_m must be finite (<= 0 disables it)");
+  }
+  if (params.min_points < 4) throw std::invalid_argument("AfsrParams.min_points must be >= 4");
+}
+
+ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& points, const AfsrParams& params) {
+  validate(params);
+  if (points.size() < params.min_points) {
+    return failure(ReconstructionStatus::kTooFewPoints,
+                   "need at least " + std::to_string(params.min_points) + " points, got " +
+                       std::to_string(points.size()));
+  }
+  std::vector<std::pair<Point, std::size_t>> indexed;
+  indexed.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
+    if (!p.allFinite()) {
+      return failure(ReconstructionStatus::kNonFinite, "point " + std::to_string(i) + " is not finite");
+    }
+    indexed.emplace_back(Point(p.x(), p.y(), p.z()), i);
+  }
+
+  try {
+    Delaunay delaunay(indexed.begin(), indexed.end());
+    if (delaunay.number_of_vertices() < params.min_points) {
+      return failure(ReconstructionStatus::kTooFewPoints,
+                     "only " + std::to_string(delaunay.number_of_vertices()) + " distinct points");
+    }
+    // Exact predicates make the dimension exact: noisy-but-flat data is 3-D and meshes fine.
+    if (delaunay.dimension() < 2) {
+      return failure(ReconstructionStatus::kCollinear, "all points lie on one line");
+    }
+    if (delaunay.dimension() == 2) {
+      return failure(ReconstructionStatus::kCoplanar, "all points lie exactly on one plane");
+    }
+    EdgeBoundedPriority priority;
+    priority.max_edge_squared = params.max_edge_length_m > 0.0 ? params.max_edge_length_m * params.max_edge_length_m : 0.0;
+    Reconstruction reconstruction(delaunay, priority);
+    reconstruction.run(params.radius_ratio_bound, params.beta_rad);
+
+    ReconstructionResult result;
+    const auto& surface = reconstruction.triangulation_data_structure_2();
+    for (auto face = surface.faces_begin(); face != surface.faces_end(); ++face) {
+      if (!face->is_on_surface()) continue;
+      result.faces.push_back({static_cast<std::uint32_t>(face->vertex(0)->vertex_3()->id()),
+                              static_cast<std::uint32_t>(face->vertex(1)->vertex_3()->id()),
+                              static_cast<std::uint32_t>(face->vertex(2)->vertex_3()->id())});
+    }
+    if (result.faces.empty()) {
+      return failure(ReconstructionStatus::kNoSurface, "AFSR selected no facet");
+    }
+    result.status = ReconstructionStatus::kOk;
+    return result;
+  } catch (const CGAL::Failure_exception& e) {
+    return failure(ReconstructionStatus::kBackendError, std::string("CGAL failure: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    return failure(ReconstructionStatus::kBackendError, "out of memory during reconstruction");
+  } catch (const std::exception& e) {
+    return failure(ReconstructionStatus::kBackendError, std::string("reconstruction error: ") + e.what());
+  }
+}
+
+}  // namespace swap::meshing

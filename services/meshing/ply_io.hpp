@@ -1,0 +1,70 @@
+// PLY reading (generic, ascii and binary) and coloured mesh export readable by MeshLab.
+#pragma once
+
+#include "meshing/coverage.hpp"
+#include "meshing/mesh.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace swap::meshing {
+
+/// One PLY element with its properties decoded column-wise.
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<std::string> scalar_names;
+  std::vector<std::vector<double>> scalars;  ///< [property][row]
+  std::vector<std::string> list_names;
+  std::vector<std::vector<std::vector<std::int64_t>>> lists;  ///< [property][row][item]
+
+  /// Column of a scalar property, or null.
+  const std::vector<double>* scalar(const std::string& property) const;
+  /// Column of a list property, or null.
+  const std::vector<std::vector<std::int64_t>>* list(const std::string& property) const;
+};
+
+/// A parsed PLY file.
+struct PlyData {
+  std::vector<PlyElement> elements;
+  /// Element by name, or null.
+  const PlyElement* element(const std::string& name) const;
+};
+
+/// Parses ascii, binary_little_endian and binary_big_endian PLY. Throws std::runtime_error with
+/// the file name and the problem (missing header, unknown type, truncated data, ...).
+PlyData readPly(const std::string& path);
+
+enum class PlyEncoding { kAscii, kBinaryLittleEndian };
+
+/// 8-bit RGB.
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
+};
+
+/// Colour of an uninspected face.
+constexpr Rgb kUninspectedColour{128, 128, 128};
+
+/// Jet colour map of the viewing distance: blue at 0, through green and yellow, to red at
+/// max_distance_m (values beyond are clamped); kUninspectedColour for a non-finite distance.
+Rgb distanceColour(float distance_m, float max_distance_m);
+
+/// Writes the mesh with per-face red/green/blue (by best viewing distance, grey when never
+/// inspected), plus per-face `inspected` (uchar) and `best_distance` (float, -1 when never inspected).
+/// coverage may be null (all grey). Throws std::runtime_error when the file cannot be written.
+void writeMeshPly(const std::string& path, const Mesh& mesh, const FaceCoverage* coverage, float colour_max_distance_m,
+                  PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian);
+
+/// A mesh read back from PLY with its per-face attributes (empty vectors when absent).
+struct PlyMesh {
+  Mesh mesh;  ///< normals recomputed from the winding
+  std::vector<Rgb> face_colours;
+  FaceCoverage coverage;
+};
+
+/// Reads a triangle mesh (vertex x y z, face vertex_indices / vertex_index). Throws std::runtime_error.
+PlyMesh readMeshPly(const std::string& path);
+
+}  // namespace swap::meshing

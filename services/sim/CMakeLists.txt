@@ -1,0 +1,52 @@
+# swap_sim: simulator core (world, ray casting, lidar, camera, coverage, vehicle, replay) and the
+# swap_sim executable.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+
+add_library(swap_sim_core
+  types.cpp
+  mesh_io.cpp
+  shapes.cpp
+  world.cpp
+  ray_caster.cpp
+  lidar.cpp
+  camera.cpp
+  coverage.cpp
+  collision.cpp
+  vehicle.cpp
+  replay.cpp
+)
+add_library(swap::sim_core ALIAS swap_sim_core)
+target_include_directories(swap_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(swap_sim_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE embree TBB::tbb yaml-cpp)
+target_compile_features(swap_sim_core PUBLIC cxx_std_17)
+
+add_executable(swap_sim main.cpp)
+target_link_libraries(swap_sim PRIVATE swap::sim_core)
+
+# Source tree root, so tests and benchmarks find config/worlds without installing.
+set(SWAP_SIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+
+swap_add_unit_test(NAME sim_mesh_io_test SOURCES mesh_io_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_world_test SOURCES world_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_lidar_test SOURCES lidar_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
+foreach(t sim_world_test sim_replay_test)
+  if(TARGET ${t})
+    target_compile_definitions(${t} PRIVATE SWAP_SOURCE_DIR="${SWAP_SIM_SOURCE_DIR}")
+  endif()
+endforeach()
+if(TARGET sim_replay_test)
+  target_compile_definitions(sim_replay_test PRIVATE SWAP_SIM_EXE="$<TARGET_FILE:swap_sim>")
+  add_dependencies(sim_replay_test swap_sim)
+endif()
+
+swap_add_bench(NAME lidar SOURCES bench_lidar.cpp LIBS swap::sim_core)
+if(TARGET swap_bench_lidar)
+  target_compile_definitions(swap_bench_lidar PRIVATE SWAP_SOURCE_DIR="${SWAP_SIM_SOURCE_DIR}")
+endif()

@@ -1,0 +1,105 @@
+// Lidar benchmark: full 64 x 1024 scans in the default world from several poses, with one thread
+// and with all threads. Prints one JSON object on stdout, progress on stderr.
+#include "sim/lidar.hpp"
+#include "sim/world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef SWAP_SOURCE_DIR
+#define SWAP_SOURCE_DIR "."
+#endif
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace swap::sim;
+  std::string world_path = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  int repeats = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") continue;
+    if (a == "--world" && i + 1 < argc) {
+      world_path = argv[++i];
+    } else if (a == "--repeats" && i + 1 < argc) {
+      repeats = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::cerr << "usage: swap_bench_lidar [--world PATH] [--repeats N] [--json]\n";
+      return 2;
+    }
+  }
+  try {
+    std::cerr << "loading " << world_path << "\n";
+    const auto t_load = std::chrono::steady_clock::now();
+    const World world = loadWorld(world_path);
+    const RayCaster caster(world.soup);
+    const double build_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
+    LidarParams params;
+    params.range_noise_sigma_m = 0.01;
+    const Lidar lidar(caster, params);
+
+    // Poses spread over the free space of the exploration volume, at flying heights.
+    std::vector<Pose4> poses = {world.start};
+    const Eigen::Vector3d lo = world.bounds.min(), hi = world.bounds.max();
+    for (double fx : {0.2, 0.5, 0.8})
+      for (double fy : {0.25, 0.75}) {
+        const Pose4 p{lo.x() + fx * (hi.x() - lo.x()), lo.y() + fy * (hi.y() - lo.y()), lo.z() + 0.15 * (hi.z() - lo.z()),
+                      fx};
+        poses.push_back(p);
+      }
+    const int all_threads = caster.threads();
+    std::vector<double> single_ms, multi_ms;
+    size_t returns = 0, rays = 0;
+    uint64_t seq = 0;
+    for (int threads : {1, all_threads}) {
+      auto& out = threads == 1 ? single_ms : multi_ms;
+      for (int r = 0; r < repeats; ++r)
+        for (const auto& p : poses) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const SegmentedScan s = lidar.scan(p.toIsometry(), seq++, 0.0, threads);
+          out.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          returns += s.returnCount();
+          rays += s.size();
+        }
+      std::cerr << threads << " thread(s): median " << median(out) << " ms per scan\n";
+    }
+    const double n = static_cast<double>(lidar.rayCount());
+    const double single_rays_per_s = n / (median(single_ms) / 1e3);
+    const double multi_rays_per_s = n / (median(multi_ms) / 1e3);
+    std::cout << "{\"benchmark\": \"lidar\", \"world\": \"" << world_path << "\", \"triangles\": " << world.soup.size()
+              << ", \"bvh_build_ms\": " << build_ms << ", \"rays_per_scan\": " << lidar.rayCount()
+              << ", \"poses\": " << poses.size() << ", \"repeats\": " << repeats << ", \"threads\": " << all_threads
+              << ", \"return_share\": " << static_cast<double>(returns) / static_cast<double>(rays)
+              << ", \"single_thread_median_ms\": " << median(single_ms)
+              << ", \"single_thread_p99_ms\": " << percentile(single_ms, 0.99)
+              << ", \"all_threads_median_ms\": " << median(multi_ms)
+              << ", \"all_threads_p99_ms\": " << percentile(multi_ms, 0.99)
+              << ", \"single_thread_rays_per_s\": " << single_rays_per_s
+              << ", \"all_threads_rays_per_s\": " << multi_rays_per_s
+              << ", \"all_threads_rays_per_s_per_thread\": " << multi_rays_per_s / all_threads << "}\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "swap_bench_lidar: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,107 @@
+#include "sim/lidar.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace swap::sim {
+namespace {
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+void require(bool ok, const std::string& field, const std::string& problem) {
+  if (!ok) throw std::invalid_argument("LidarParams: '" + field + "' " + problem);
+}
+
+}  // namespace
+
+double hashedGaussian(uint64_t seed, uint64_t stream, uint64_t index) {
+  const uint64_t h1 = splitmix64(seed ^ splitmix64(stream ^ splitmix64(index)));
+  const uint64_t h2 = splitmix64(h1);
+  // Box-Muller on two uniforms in (0, 1].
+  const double u1 = (static_cast<double>(h1 >> 11) + 1.0) / 9007199254740992.0;
+  const double u2 = static_cast<double>(h2 >> 11) / 9007199254740992.0;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void LidarParams::validate() const {
+  require(std::isfinite(horizontal_fov_deg) && horizontal_fov_deg > 0.0 && horizontal_fov_deg <= 360.0,
+          "horizontal_fov_deg", "must be in (0, 360]");
+  require(std::isfinite(vertical_fov_deg) && vertical_fov_deg >= 0.0 && vertical_fov_deg <= 180.0,
+          "vertical_fov_deg", "must be in [0, 180]");
+  require(channels >= 1 && channels <= 4096, "channels", "must be in [1, 4096]");
+  require(points_per_revolution >= 1 && points_per_revolution <= 65536, "points_per_revolution", "must be in [1, 65536]");
+  require(std::isfinite(max_range_m) && max_range_m > 0.0, "max_range_m", "must be > 0");
+  require(std::isfinite(range_noise_sigma_m) && range_noise_sigma_m >= 0.0, "range_noise_sigma_m", "must be >= 0");
+  require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "must be > 0");
+  require(mount.matrix().allFinite(), "mount", "must be finite");
+}
+
+size_t SegmentedScan::returnCount() const {
+  size_t n = 0;
+  for (uint8_t f : no_return) n += f == 0;
+  return n;
+}
+
+Lidar::Lidar(const RayCaster& caster, LidarParams params) : caster_(caster), params_(std::move(params)) {
+  params_.validate();
+  const double deg = M_PI / 180.0;
+  const int rows = params_.channels;
+  const int cols = params_.points_per_revolution;
+  const bool full_circle = params_.horizontal_fov_deg >= 360.0;
+  const double h = params_.horizontal_fov_deg * deg;
+  const double v = params_.vertical_fov_deg * deg;
+  directions_.reserve(static_cast<size_t>(rows) * cols);
+  for (int c = 0; c < rows; ++c) {
+    const double elevation = rows == 1 ? 0.0 : -v / 2.0 + v * c / (rows - 1);
+    for (int k = 0; k < cols; ++k) {
+      // A full circle must not repeat its first column at +180 deg.
+      const double azimuth = cols == 1 ? 0.0 : (full_circle ? -M_PI + h * k / cols : -h / 2.0 + h * k / (cols - 1));
+      directions_.emplace_back(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
+                               static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+                               static_cast<float>(std::sin(elevation)));
+    }
+  }
+}
+
+SegmentedScan Lidar::scan(const Eigen::Isometry3d& body_pose, uint64_t seq, double stamp, int threads) const {
+  if (!body_pose.matrix().allFinite()) throw std::invalid_argument("Lidar::scan: pose is not finite");
+  SegmentedScan out;
+  out.seq = seq;
+  out.stamp = stamp;
+  out.sensor_pose = body_pose * params_.mount;
+  const Eigen::Matrix3f rot = out.sensor_pose.linear().cast<float>();
+  const Eigen::Vector3f origin = out.sensor_pose.translation().cast<float>();
+  const auto max_range = static_cast<float>(params_.max_range_m);
+
+  std::vector<Ray> rays(directions_.size());
+  for (size_t i = 0; i < rays.size(); ++i) rays[i] = {origin, rot * directions_[i], max_range};
+  std::vector<RayHit> hits;
+  caster_.castBatch(rays, hits, threads);
+
+  out.points.resize(rays.size());
+  out.semantic_ids.resize(rays.size());
+  out.no_return.resize(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (hits[i].hit) {
+      double range = hits[i].distance;
+      if (params_.range_noise_sigma_m > 0.0)
+        range = std::max(0.0, range + params_.range_noise_sigma_m * hashedGaussian(params_.seed, seq, i));
+      out.points[i] = origin + static_cast<float>(range) * rays[i].direction;
+      out.semantic_ids[i] = hits[i].semantic_id;
+      out.no_return[i] = 0;
+    } else {
+      out.points[i] = origin + max_range * rays[i].direction;
+      out.semantic_ids[i] = 0;
+      out.no_return[i] = 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace swap::sim

@@ -1,0 +1,150 @@
+"""Multi-process test harness: real service processes on a DDS domain unique to the test.
+
+    with ProcessGroup("dds_roundtrip") as group:
+        checker = group.start("checker", [probe, "check", "--config", cfg])
+        group.wait_for_output(checker, "ready")
+        publisher = group.start("publisher", [probe, "publish"])
+        group.expect_exit(checker, 0, timeout=60)
+
+Every process gets SWAP_DOMAIN_ID (derived from the test's pid, so parallel tests never see
+each other) and its own log file; `check_alive()` (called by every wait) fails the test as soon
+as a process that should be running has died. On exit all processes are stopped (SIGTERM, then
+SIGKILL) and their logs printed when the test failed.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+
+class TestFailure(Exception):
+    pass
+
+
+def unique_domain():
+    # Domains 1..200; 0 is left for interactive use, 201..232 for manual experiments.
+    return 1 + os.getpid() % 200
+
+
+def clean_shared_memory():
+    """Removes shared-memory files left by killed processes (only unused ones)."""
+    try:
+        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL, timeout=30, check=False)
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+
+
+class Process:
+    def __init__(self, name, popen, log_path):
+        self.name = name
+        self.popen = popen
+        self.log_path = log_path
+        self.expected_exit = False
+
+    def output(self):
+        with open(self.log_path, "r", errors="replace") as f:
+            return f.read()
+
+    def running(self):
+        return self.popen.poll() is None
+
+
+class ProcessGroup:
+    def __init__(self, test_name, domain=None, env=None):
+        self.test_name = test_name
+        self.domain = domain if domain is not None else unique_domain()
+        self.dir = tempfile.mkdtemp(prefix=f"swap-{test_name}-")
+        self.env = dict(os.environ)
+        self.env["SWAP_DOMAIN_ID"] = str(self.domain)
+        self.env.update(env or {})
+        self.processes = []
+        self.failed = False
+
+    def __enter__(self):
+        clean_shared_memory()
+        print(f"[{self.test_name}] domain {self.domain}, logs in {self.dir}", flush=True)
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        self.failed = self.failed or exc_type is not None
+        self.stop_all()
+        if self.failed:
+            for p in self.processes:
+                print(f"----- {p.name} (exit {p.popen.returncode}) -----\n{p.output()[-6000:]}", flush=True)
+        clean_shared_memory()
+        return False
+
+    def start(self, name, argv, env=None, exits_by_itself=False):
+        """Starts a process; one that `exits_by_itself` is not flagged when it ends."""
+        log_path = os.path.join(self.dir, f"{name}.log")
+        log = open(log_path, "w")
+        full_env = dict(self.env)
+        full_env.update(env or {})
+        popen = subprocess.Popen([str(a) for a in argv], stdout=log, stderr=subprocess.STDOUT,
+                                 env=full_env, stdin=subprocess.DEVNULL)
+        proc = Process(name, popen, log_path)
+        proc.expected_exit = exits_by_itself
+        self.processes.append(proc)
+        return proc
+
+    def check_alive(self):
+        for p in self.processes:
+            if not p.expected_exit and not p.running():
+                raise TestFailure(f"{p.name} died unexpectedly with exit code {p.popen.returncode}")
+
+    def wait_until(self, predicate, timeout, what):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if predicate():
+                return
+            self.check_alive()
+            time.sleep(0.05)
+        raise TestFailure(f"timed out after {timeout} s waiting for {what}")
+
+    def wait_for_output(self, proc, text, timeout=30):
+        self.wait_until(lambda: text in proc.output(), timeout, f"'{text}' from {proc.name}")
+
+    def expect_exit(self, proc, code, timeout=60):
+        proc.expected_exit = True
+        deadline = time.monotonic() + timeout
+        while proc.running() and time.monotonic() < deadline:
+            self.check_alive()
+            time.sleep(0.05)
+        if proc.running():
+            raise TestFailure(f"{proc.name} still running after {timeout} s")
+        if proc.popen.returncode != code:
+            raise TestFailure(f"{proc.name} exited with {proc.popen.returncode}, expected {code}")
+
+    def kill(self, proc, sig=signal.SIGKILL):
+        proc.expected_exit = True
+        if proc.running():
+            proc.popen.send_signal(sig)
+            proc.popen.wait(timeout=20)
+
+    def stop_all(self):
+        for p in self.processes:
+            p.expected_exit = True
+            if p.running():
+                p.popen.send_signal(signal.SIGTERM)
+        deadline = time.monotonic() + 10
+        for p in self.processes:
+            try:
+                p.popen.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                p.popen.kill()
+                p.popen.wait()
+
+
+def run(test):
+    """Runs `test()`; prints PASS/FAIL and exits with 0/1 (for CTest)."""
+    try:
+        test()
+    except TestFailure as e:
+        print(f"FAIL: {e}", flush=True)
+        sys.exit(1)
+    print("PASS", flush=True)
+    sys.exit(0)

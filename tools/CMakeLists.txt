@@ -1,0 +1,2 @@
+# Ground tools and benchmarks that are not part of one service.
+add_subdirectory(bench)
