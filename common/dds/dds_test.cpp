@@ -1,0 +1,120 @@
+// In-process tests of the DDS helpers over a real participant (intra-process delivery).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <unistd.h>
+
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "swap_msgs/sensorPubSubTypes.h"
+#include "swap_msgs/simPubSubTypes.h"
+
+namespace swap {
+using namespace std::chrono_literals;
+
+namespace {
+
+dds::ParticipantOptions testOptions() {
+  dds::ParticipantOptions o;
+  o.name = "dds_test";
+  o.domain = 1 + getpid() % 200;
+  return o;
+}
+
+}  // namespace
+
+TEST(Participant, UnknownProfileIsAClearError) {
+  auto options = testOptions();
+  options.profile = "no_such_profile";
+  try {
+    dds::Participant p(options);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("profile 'no_such_profile' not found"));
+  }
+}
+
+TEST(Participant, MissingProfilesFileIsAClearError) {
+  auto options = testOptions();
+  options.profiles = "/nonexistent/profiles.xml";
+  EXPECT_THROW(dds::Participant p(options), std::runtime_error);
+}
+
+TEST(Participant, DomainFromEnvironmentIsValidated) {
+  setenv("SWAP_DOMAIN_ID", "300", 1);
+  EXPECT_THROW(dds::defaultDomain(), std::runtime_error);
+  setenv("SWAP_DOMAIN_ID", "abc", 1);
+  EXPECT_THROW(dds::defaultDomain(), std::runtime_error);
+  setenv("SWAP_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(dds::defaultDomain(), 17);
+  unsetenv("SWAP_DOMAIN_ID");
+  EXPECT_EQ(dds::defaultDomain(), 0);
+}
+
+TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
+  dds::Participant participant(testOptions());
+  std::atomic<int> received{0};
+  sensor::SegmentedCloud sent;
+  sent.xyz().assign(3000, 1.5f);
+  sent.semantic().assign(1000, 3);
+  sent.flags().assign(1000, 0);
+  sent.header().seq(9);
+  dds::Reader<sensor::SegmentedCloudPubSubType> reader(
+      participant, dds::topics::kCloud, [&](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
+        if (c == sent) ++received;
+      });
+  dds::Writer<sensor::SegmentedCloudPubSubType> writer(participant, dds::topics::kCloud);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(writer.write(sent));
+  EXPECT_TRUE(dds::waitForCount([&] { return received.load(); }, 5, 5s));
+}
+
+TEST(Endpoints, PollingReaderTakesSamples) {
+  dds::Participant participant(testOptions());
+  dds::Reader<sim::ClockPubSubType> reader(participant, dds::topics::kClock);
+  dds::Writer<sim::ClockPubSubType> writer(participant, dds::topics::kClock);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  sim::Clock tick;
+  tick.time_ns(123);
+  writer.write(tick);
+  std::vector<sim::Clock> got;
+  dds::waitForCount([&] {
+    for (auto& m : reader.take()) got.push_back(m);
+    return static_cast<int>(got.size());
+  }, 1, 5s);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].time_ns(), 123u);
+}
+
+TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
+  dds::Participant participant(testOptions());
+  std::atomic<int> calls{0};
+  const dds::TopicSpec topic{"swap/test/throwing", "reliable_stream"};
+  dds::Reader<sim::ClockPubSubType> reader(participant, topic,
+                                           [&](const sim::Clock&, const dds::fdds::SampleInfo&) {
+                                             ++calls;
+                                             throw std::runtime_error("bad sample");
+                                           });
+  dds::Writer<sim::ClockPubSubType> writer(participant, topic);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  sim::Clock tick;
+  writer.write(tick);
+  writer.write(tick);
+  EXPECT_TRUE(dds::waitForCount([&] { return calls.load(); }, 2, 5s));
+}
+
+TEST(ServiceArgs, ParsesCommonOptionsAndKeepsTheRest) {
+  const char* argv[] = {"svc", "--config", "a.yaml", "--domain", "5", "--clock", "sim", "--world", "w.yaml"};
+  const auto args = dds::parseServiceArgs(9, const_cast<char**>(argv));
+  EXPECT_EQ(args.config->string(), "a.yaml");
+  EXPECT_EQ(*args.domain, 5);
+  EXPECT_EQ(args.clock, "sim");
+  EXPECT_EQ(args.rest, (std::vector<std::string>{"--world", "w.yaml"}));
+  const char* bad[] = {"svc", "--clock", "gps"};
+  EXPECT_THROW(dds::parseServiceArgs(3, const_cast<char**>(bad)), std::invalid_argument);
+  const char* missing[] = {"svc", "--config"};
+  EXPECT_THROW(dds::parseServiceArgs(2, const_cast<char**>(missing)), std::invalid_argument);
+}
+
+}  // namespace swap
