@@ -19,3 +19,6 @@ endif()
 if(SWAP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# Robotics libraries (Debian 12).
+find_package(octomap REQUIRED)

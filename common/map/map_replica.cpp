@@ -1,0 +1,165 @@
+#include "map/map_replica.hpp"
+
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+namespace swap::map {
+
+std::vector<uint8_t> serializeTree(const octomap::OcTree& tree) {
+  std::ostringstream out(std::ios::binary);
+  tree.write(out);
+  const auto s = out.str();
+  return {s.begin(), s.end()};
+}
+
+std::unique_ptr<octomap::OcTree> deserializeTree(const std::vector<uint8_t>& bytes) {
+  std::istringstream in(std::string(bytes.begin(), bytes.end()), std::ios::binary);
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
+  auto* octree = dynamic_cast<octomap::OcTree*>(tree.get());
+  if (!octree) throw std::runtime_error("map snapshot is not a readable OcTree stream");
+  tree.release();
+  return std::unique_ptr<octomap::OcTree>(octree);
+}
+
+VoxelState voxelState(const octomap::OcTree& tree, const octomap::OcTreeKey& key) {
+  const auto* node = tree.search(key);
+  if (!node) return VoxelState::kUnknown;
+  return tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+namespace {
+
+void setWhy(std::string* why, const std::string& text) {
+  if (why) *why = text;
+}
+
+}  // namespace
+
+MapReplica::Result MapReplica::applySnapshot(const swap::mapping::MapSnapshot& snapshot, std::string* why) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (tree_ && snapshot.seq() <= seq_) return Result::kStale;
+  if (!(snapshot.resolution() > 0)) {
+    setWhy(why, "snapshot resolution must be > 0");
+    return Result::kRejected;
+  }
+  std::unique_ptr<octomap::OcTree> tree;
+  try {
+    tree = deserializeTree(snapshot.octree());
+  } catch (const std::exception& e) {
+    setWhy(why, e.what());
+    return Result::kRejected;
+  }
+  if (std::abs(tree->getResolution() - snapshot.resolution()) > 1e-9) {
+    setWhy(why, "snapshot octree resolution differs from the message's");
+    return Result::kRejected;
+  }
+  tree_ = std::move(tree);
+  seq_ = snapshot.seq();
+  const auto& lo = snapshot.bounds_min();
+  const auto& hi = snapshot.bounds_max();
+  bounds_ = {core::Vec3(lo.x(), lo.y(), lo.z()), core::Vec3(hi.x(), hi.y(), hi.z())};
+  stats_ = snapshot.stats();
+  drainBuffered();
+  return Result::kApplied;
+}
+
+MapReplica::Result MapReplica::applyUpdate(const swap::mapping::MapUpdate& update, std::string* why) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (update.keys().size() != update.log_odds().size()) {
+    setWhy(why, "update has " + std::to_string(update.keys().size()) + " keys but " +
+                    std::to_string(update.log_odds().size()) + " values");
+    return Result::kRejected;
+  }
+  if (tree_ && std::abs(update.resolution() - tree_->getResolution()) > 1e-9) {
+    setWhy(why, "update resolution differs from the map's");
+    return Result::kRejected;
+  }
+  for (const float v : update.log_odds()) {
+    if (!std::isfinite(v)) {
+      setWhy(why, "update carries a non-finite log-odds value");
+      return Result::kRejected;
+    }
+  }
+  if (tree_ && update.seq() <= seq_) return Result::kStale;
+  if (!tree_ || update.seq() != seq_ + 1) {
+    if (buffered_.size() >= kMaxBuffered) buffered_.erase(buffered_.begin());
+    buffered_[update.seq()] = update;
+    return Result::kBuffered;
+  }
+  applyVoxels(update);
+  drainBuffered();
+  return Result::kApplied;
+}
+
+void MapReplica::applyVoxels(const swap::mapping::MapUpdate& update) {
+  const auto& keys = update.keys();
+  const auto& values = update.log_odds();
+  for (size_t i = 0; i < keys.size(); ++i) {
+    // lazy_eval: inner nodes are refreshed once after the batch.
+    tree_->setNodeValue(unpackKey(keys[i]), values[i], true);
+  }
+  tree_->updateInnerOccupancy();
+  seq_ = update.seq();
+  stats_ = update.stats();
+}
+
+void MapReplica::drainBuffered() {
+  while (!buffered_.empty()) {
+    auto it = buffered_.begin();
+    if (it->first <= seq_) {
+      buffered_.erase(it);
+    } else if (it->first == seq_ + 1) {
+      applyVoxels(it->second);
+      buffered_.erase(it);
+    } else {
+      break;
+    }
+  }
+}
+
+bool MapReplica::ready() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return tree_ != nullptr;
+}
+
+uint64_t MapReplica::seq() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return seq_;
+}
+
+double MapReplica::resolution() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return tree_ ? tree_->getResolution() : 0.0;
+}
+
+core::Aabb MapReplica::bounds() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return bounds_;
+}
+
+swap::mapping::MapStats MapReplica::stats() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return stats_;
+}
+
+VoxelState MapReplica::state(const core::Vec3& p) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (!tree_) return VoxelState::kUnknown;
+  octomap::OcTreeKey key;
+  if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return VoxelState::kUnknown;
+  return voxelState(*tree_, key);
+}
+
+void MapReplica::read(const std::function<void(const octomap::OcTree&)>& f) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (!tree_) throw std::logic_error("MapReplica::read before the first snapshot");
+  f(*tree_);
+}
+
+std::shared_ptr<octomap::OcTree> MapReplica::copyTree() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return tree_ ? std::make_shared<octomap::OcTree>(*tree_) : nullptr;
+}
+
+}  // namespace swap::map

@@ -1,0 +1,85 @@
+#pragma once
+// A process-local copy of swap_mapping's OctoMap, kept in sync from `swap/map/snapshot` (full
+// octree, transient local) and `swap/map/update` (changed voxels with a sequence number).
+//
+// Updates are applied only in sequence. A replica that joins late, or misses an update, holds
+// the out-of-order updates back (bounded) and resynchronises at the next snapshot. Queries and
+// updates may come from different threads: reads take a shared lock.
+
+#include <octomap/OcTree.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <shared_mutex>
+#include <string>
+
+#include "core/geometry.hpp"
+#include "swap_msgs/map.h"
+
+namespace swap::map {
+
+enum class VoxelState { kUnknown, kFree, kOccupied };
+
+/// Packs an OcTreeKey as on the wire: k0 | k1 << 16 | k2 << 32.
+inline uint64_t packKey(const octomap::OcTreeKey& k) {
+  return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32);
+}
+inline octomap::OcTreeKey unpackKey(uint64_t packed) {
+  return octomap::OcTreeKey(static_cast<uint16_t>(packed & 0xFFFF), static_cast<uint16_t>((packed >> 16) & 0xFFFF),
+                            static_cast<uint16_t>((packed >> 32) & 0xFFFF));
+}
+
+/// Serialises a tree as MapSnapshot.octree expects (OcTree::write, full log-odds).
+std::vector<uint8_t> serializeTree(const octomap::OcTree& tree);
+/// Parses MapSnapshot.octree; throws std::runtime_error on a corrupt stream.
+std::unique_ptr<octomap::OcTree> deserializeTree(const std::vector<uint8_t>& bytes);
+
+class MapReplica {
+ public:
+  enum class Result {
+    kApplied,   ///< the replica advanced
+    kStale,     ///< older than or equal to what the replica holds: ignored
+    kBuffered,  ///< an update ahead of a gap: held until the gap closes or a snapshot arrives
+    kRejected   ///< malformed (resolution mismatch, sizes differ, corrupt octree)
+  };
+
+  /// Replaces the map when the snapshot is newer; then applies buffered updates that follow it.
+  Result applySnapshot(const swap::mapping::MapSnapshot& snapshot, std::string* why = nullptr);
+  /// Applies an update that directly follows the current sequence number.
+  Result applyUpdate(const swap::mapping::MapUpdate& update, std::string* why = nullptr);
+
+  /// True once a snapshot has been applied.
+  bool ready() const;
+  uint64_t seq() const;
+  double resolution() const;
+  core::Aabb bounds() const;
+  swap::mapping::MapStats stats() const;
+
+  /// State of the finest voxel containing `p` (outside the tree: unknown).
+  VoxelState state(const core::Vec3& p) const;
+  /// Runs `f` with the tree under a shared lock (no map change while it runs). Not before ready().
+  void read(const std::function<void(const octomap::OcTree&)>& f) const;
+  /// A deep copy of the current tree (for FCL, which keeps a shared_ptr), or null before ready().
+  std::shared_ptr<octomap::OcTree> copyTree() const;
+
+  /// Maximum updates held back while waiting for a gap to close.
+  static constexpr size_t kMaxBuffered = 256;
+
+ private:
+  void applyVoxels(const swap::mapping::MapUpdate& update);
+  void drainBuffered();
+
+  mutable std::shared_mutex mutex_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  uint64_t seq_ = 0;
+  core::Aabb bounds_;
+  swap::mapping::MapStats stats_;
+  std::map<uint64_t, swap::mapping::MapUpdate> buffered_;
+};
+
+/// State of one finest-level key in `tree` (occupancy thresholds of the tree).
+VoxelState voxelState(const octomap::OcTree& tree, const octomap::OcTreeKey& key);
+
+}  // namespace swap::map

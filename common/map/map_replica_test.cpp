@@ -1,0 +1,126 @@
+#include "map/map_replica.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swap::map {
+namespace {
+
+swap::mapping::MapSnapshot snapshotOf(const octomap::OcTree& tree, uint64_t seq) {
+  swap::mapping::MapSnapshot s;
+  s.seq(seq);
+  s.resolution(tree.getResolution());
+  s.octree(serializeTree(tree));
+  s.bounds_max().x(10);
+  s.bounds_max().y(10);
+  s.bounds_max().z(5);
+  return s;
+}
+
+swap::mapping::MapUpdate updateOf(uint64_t seq, const std::vector<std::pair<octomap::OcTreeKey, float>>& voxels) {
+  swap::mapping::MapUpdate u;
+  u.seq(seq);
+  u.resolution(0.2);
+  for (const auto& [key, value] : voxels) {
+    u.keys().push_back(packKey(key));
+    u.log_odds().push_back(value);
+  }
+  return u;
+}
+
+class MapReplicaTest : public ::testing::Test {
+ protected:
+  MapReplicaTest() : source(0.2) {
+    source.updateNode(octomap::point3d(1, 1, 1), true);
+    source.updateNode(octomap::point3d(2, 1, 1), false);
+  }
+  octomap::OcTreeKey key(double x, double y, double z) { return source.coordToKey(x, y, z); }
+  octomap::OcTree source;
+  MapReplica replica;
+};
+
+TEST(MapKeys, PackRoundTrip) {
+  const octomap::OcTreeKey k(1, 65535, 32768);
+  const auto back = unpackKey(packKey(k));
+  EXPECT_EQ(back, k);
+}
+
+TEST_F(MapReplicaTest, NotReadyBeforeSnapshot) {
+  EXPECT_FALSE(replica.ready());
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.copyTree(), nullptr);
+}
+
+TEST_F(MapReplicaTest, SnapshotGivesSameStates) {
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, 5)), MapReplica::Result::kApplied);
+  EXPECT_TRUE(replica.ready());
+  EXPECT_EQ(replica.seq(), 5u);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(2, 1, 1)), VoxelState::kFree);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.bounds().max.x(), 10);
+}
+
+TEST_F(MapReplicaTest, UpdatesApplyInSequenceAndStaleOnesAreIgnored) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), 2.0f}})), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), -2.0f}})), MapReplica::Result::kStale);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(3, 3, 3), -2.0f}})), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kFree);
+  EXPECT_EQ(replica.applyUpdate(updateOf(8, {{key(1, 1, 1), NAN}})), MapReplica::Result::kRejected);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
+}
+
+TEST_F(MapReplicaTest, GapIsBufferedAndClosedLater) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(4, 4, 4), 1.0f}})), MapReplica::Result::kBuffered);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), 1.0f}})), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.seq(), 7u);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kOccupied);
+}
+
+TEST_F(MapReplicaTest, LateJoinerResynchronisesAtSnapshot) {
+  // Updates before any snapshot are held; the snapshot at seq 6 makes update 6 stale and 7 apply.
+  EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), 1.0f}})), MapReplica::Result::kBuffered);
+  EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(4, 4, 4), 1.0f}})), MapReplica::Result::kBuffered);
+  source.updateNode(key(3, 3, 3), 1.0f);
+  EXPECT_EQ(replica.applySnapshot(snapshotOf(source, 6)), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.seq(), 7u);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.applySnapshot(snapshotOf(source, 6)), MapReplica::Result::kStale);
+}
+
+TEST_F(MapReplicaTest, MalformedInputIsRejectedWithoutChangingTheMap) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  auto bad = updateOf(6, {{key(3, 3, 3), 1.0f}});
+  bad.log_odds().clear();
+  std::string why;
+  EXPECT_EQ(replica.applyUpdate(bad, &why), MapReplica::Result::kRejected);
+  EXPECT_NE(why.find("keys"), std::string::npos);
+  auto corrupt = snapshotOf(source, 9);
+  corrupt.octree().resize(corrupt.octree().size() / 3);
+  EXPECT_EQ(replica.applySnapshot(corrupt, &why), MapReplica::Result::kRejected);
+  auto garbage = snapshotOf(source, 9);
+  garbage.octree().assign(100, 0x42);
+  EXPECT_EQ(replica.applySnapshot(garbage, &why), MapReplica::Result::kRejected);
+  auto wrong_res = updateOf(6, {{key(3, 3, 3), 1.0f}});
+  wrong_res.resolution(0.3);
+  EXPECT_EQ(replica.applyUpdate(wrong_res, &why), MapReplica::Result::kRejected);
+  EXPECT_EQ(replica.seq(), 5u);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kUnknown);
+}
+
+TEST_F(MapReplicaTest, CopyIsIndependent) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  auto copy = replica.copyTree();
+  ASSERT_NE(copy, nullptr);
+  replica.applyUpdate(updateOf(6, {{key(1, 1, 1), -3.0f}}));
+  EXPECT_TRUE(copy->isNodeOccupied(copy->search(key(1, 1, 1))));
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kFree);
+}
+
+}  // namespace
+}  // namespace swap::map
