@@ -1,1 +1,2 @@
 # Each service is a pure library (the algorithms) plus a thin DDS node and main.
+add_subdirectory(planner)

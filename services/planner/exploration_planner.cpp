@@ -1,0 +1,349 @@
+#include "planner/exploration_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace swap::planner {
+
+namespace {
+
+double headingOf(const core::Vec3& d, double fallback) {
+  return d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : fallback;
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+void ExplorationParams::validate() const {
+  if (!(local_half_extent.array() > 0).all()) throw std::invalid_argument("local_half_extent must be > 0");
+  if (max_vertices < 2 || max_samples < max_vertices) throw std::invalid_argument("need max_samples >= max_vertices >= 2");
+  if (!(edge_min > 0 && edge_max > edge_min)) throw std::invalid_argument("need 0 < edge_min < edge_max");
+  if (!(speed > 0 && homing_speed > 0)) throw std::invalid_argument("speeds must be > 0");
+  if (!(max_local_path > 0)) throw std::invalid_argument("max_local_path must be > 0");
+  if (lambda_length < 0 || lambda_direction < 0 || lambda_global < 0) throw std::invalid_argument("lambdas must be >= 0");
+  if (min_local_gain_m3 < 0 || frontier_gain_m3 < 0 || home_reserve_s < 0 || frontier_spacing < 0)
+    throw std::invalid_argument("gain thresholds, reserve and spacing must be >= 0");
+}
+
+double PlannedPath::length() const {
+  double l = 0;
+  for (size_t i = 0; i + 1 < points.size(); ++i) l += (points[i + 1] - points[i]).norm();
+  return l;
+}
+
+ExplorationPlanner::ExplorationPlanner(const ExplorationParams& params, const CollisionParams& collision,
+                                       const GainParams& gain, GainKind kind)
+    : params_(params), collision_params_(collision), gain_params_(gain), kind_(kind), rng_(params.seed) {
+  params.validate();
+  collision.validate();
+  gain.validate();
+}
+
+ExplorationPlanner::~ExplorationPlanner() = default;
+
+void ExplorationPlanner::ensureEvaluator(const OccupancyGrid& grid) {
+  if (evaluator_grid_ != &grid) {
+    evaluator_ = std::make_unique<GainEvaluator>(grid, gain_params_);
+    evaluator_grid_ = &grid;
+  }
+}
+
+PlannedPath ExplorationPlanner::pathAlong(const Graph& g, const std::vector<int>& vertices) const {
+  PlannedPath path;
+  for (int v : vertices) path.points.push_back(g.position(v));
+  return path;
+}
+
+PlannedPath ExplorationPlanner::shortcut(const PlannedPath& path, const CollisionChecker& checker) const {
+  // Greedy shortcutting: from each kept point jump to the farthest point still visible.
+  if (path.points.size() <= 2) return path;
+  PlannedPath out;
+  size_t i = 0;
+  out.points.push_back(path.points.front());
+  while (i + 1 < path.points.size()) {
+    size_t j = path.points.size() - 1;
+    while (j > i + 1 && !checker.segmentFree(path.points[i], path.points[j])) --j;
+    out.points.push_back(path.points[j]);
+    i = j;
+  }
+  return out;
+}
+
+namespace {
+
+PlannedPath withYaws(PlannedPath path, double start_yaw) {
+  path.yaws.assign(path.points.size(), start_yaw);
+  for (size_t i = 1; i < path.points.size(); ++i)
+    path.yaws[i] = headingOf(path.points[i] - path.points[i - 1], path.yaws[i - 1]);
+  return path;
+}
+
+PlannedPath truncate(const PlannedPath& path, double max_length) {
+  PlannedPath out;
+  if (path.points.empty()) return out;
+  out.points.push_back(path.points.front());
+  double left = max_length;
+  for (size_t i = 1; i < path.points.size() && left > 1e-6; ++i) {
+    const core::Vec3 d = path.points[i] - path.points[i - 1];
+    const double l = d.norm();
+    if (l <= left) {
+      out.points.push_back(path.points[i]);
+      left -= l;
+    } else {
+      out.points.push_back(path.points[i - 1] + d * (left / l));
+      left = 0;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int ExplorationPlanner::connectToGlobal(const core::Vec3& p, const CollisionChecker& checker) {
+  for (int v : global_.near(p, 0.3)) return v;  // already there
+  const int id = global_.addVertex(p);
+  int connected = 0;
+  for (int u : global_.near(p, 2.0 * params_.edge_max)) {
+    if (u == id) continue;
+    if (checker.segmentFree(p, global_.position(u))) {
+      global_.addEdge(id, u);
+      if (++connected >= params_.max_neighbours) break;
+    }
+  }
+  return id;
+}
+
+double ExplorationPlanner::timeToHome(const OccupancyGrid& grid, const core::Vec3& p) {
+  (void)grid;
+  if (home_ < 0) return 0.0;
+  const int nearest = global_.nearest(p);
+  const auto sp = dijkstra(global_, nearest);
+  const double along = sp.reachable(home_) ? sp.distance[home_] + (global_.position(nearest) - p).norm()
+                                           : (global_.position(home_) - p).norm();
+  return along / params_.homing_speed;
+}
+
+ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const ExplorationRequest& request,
+                                           const FclValidator* validator) {
+  const auto start = std::chrono::steady_clock::now();
+  ExplorationResult result;
+  ensureEvaluator(grid);
+  const core::Vec3 root_p = request.position;
+  if (!root_p.allFinite() || !grid.inside(root_p)) {
+    result.outcome = PlanOutcome::kNoPath;
+    result.reason = "robot position is outside the exploration bounds";
+    return result;
+  }
+
+  CollisionChecker checker(grid, collision_params_);
+  const core::Vec3 margin = core::Vec3::Constant(params_.edge_max);
+  checker.prepare({root_p - params_.local_half_extent - margin, root_p + params_.local_half_extent + margin}, root_p);
+
+  if (home_ < 0) home_ = global_.addVertex(root_p);
+  const int global_root = connectToGlobal(root_p, checker);
+
+  // Return home when the budget calls for it.
+  if (request.time_left_s <= timeToHome(grid, root_p) + params_.home_reserve_s) {
+    auto home = planHome(grid, request);
+    home.compute_s = seconds(start);
+    return home;
+  }
+
+  // Local graph: RRG in the local box.
+  Graph local;
+  const int root = local.addVertex(root_p);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto& lo = grid.bounds().min;
+  const auto& hi = grid.bounds().max;
+  for (int attempt = 0; attempt < params_.max_samples && local.size() < params_.max_vertices; ++attempt) {
+    core::Vec3 p = root_p + core::Vec3(unit(rng_), unit(rng_), unit(rng_)).cwiseProduct(params_.local_half_extent);
+    p = p.cwiseMax(lo).cwiseMin(hi);
+    const int n = local.nearest(p);
+    core::Vec3 d = p - local.position(n);
+    const double dist = d.norm();
+    if (dist < params_.edge_min) continue;
+    if (dist > params_.edge_max) p = local.position(n) + d * (params_.edge_max / dist);
+    if (!checker.pointFree(p) || !checker.segmentFree(local.position(n), p)) continue;
+    const int v = local.addVertex(p);
+    local.addEdge(n, v);
+    int extra = 0;
+    for (int u : local.near(p, params_.edge_max)) {
+      if (u == v || u == n) continue;
+      if (checker.segmentFree(local.position(u), p)) {
+        local.addEdge(u, v);
+        if (++extra >= params_.max_neighbours) break;
+      }
+    }
+  }
+  result.local_vertices = local.size();
+  const auto sp = dijkstra(local, root);
+
+  // Gain of every vertex, with the yaw it would be reached with.
+  std::vector<core::Vec3> positions;
+  std::vector<double> yaws;
+  for (int v = 0; v < local.size(); ++v) {
+    positions.push_back(local.position(v));
+    const int parent = sp.parent[v];
+    yaws.push_back(parent < 0 ? request.yaw : headingOf(local.position(v) - local.position(parent), request.yaw));
+  }
+  const auto gains = evaluator_->evaluate(positions, yaws, kind_);
+
+  // Path score: discounted gains along the path, penalised by turning away from the heading.
+  std::vector<double> score(local.size(), 0.0), accumulated(local.size(), 0.0);
+  std::vector<int> order(local.size());
+  for (int v = 0; v < local.size(); ++v) order[v] = v;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return sp.distance[a] < sp.distance[b]; });
+  for (int v : order) {
+    if (!sp.reachable(v)) continue;
+    const int parent = sp.parent[v];
+    accumulated[v] = (parent < 0 ? 0.0 : accumulated[parent]) + gains[v] * std::exp(-params_.lambda_length * sp.distance[v]);
+    const double heading_dev =
+        v == root ? 0.0 : std::abs(core::wrapAngle(headingOf(local.position(v) - root_p, request.yaw) - request.yaw));
+    score[v] = accumulated[v] * std::exp(-params_.lambda_direction * heading_dev);
+  }
+
+  // Remember frontiers: vertices of useful gain, spaced apart, reachable through the global graph.
+  const double cell_volume = grid.cellVolume();
+  std::vector<int> by_gain(order);
+  std::sort(by_gain.begin(), by_gain.end(), [&](int a, int b) { return gains[a] > gains[b]; });
+  for (int v : by_gain) {
+    if (gains[v] * cell_volume < params_.frontier_gain_m3) break;
+    if (!sp.reachable(v) || v == root) continue;
+    bool near_existing = false;
+    for (const auto& f : frontiers_)
+      if ((global_.position(f.vertex) - local.position(v)).norm() < params_.frontier_spacing) near_existing = true;
+    if (near_existing) continue;
+    // Add the local path to the frontier into the global graph.
+    int previous = global_root;
+    for (int u : sp.pathTo(v)) {
+      if (u == root) continue;
+      const int g = global_.addVertex(local.position(u));
+      global_.addEdge(previous, g);
+      previous = g;
+    }
+    frontiers_.push_back({previous, gains[v]});
+  }
+
+  int best = -1;
+  for (int v = 0; v < local.size(); ++v)
+    if (v != root && sp.reachable(v) && (best < 0 || score[v] > score[best])) best = v;
+
+  const bool local_gain_low = best < 0 || accumulated[best] * cell_volume < params_.min_local_gain_m3;
+  if (!local_gain_low) {
+    // Try the best targets until one survives the exact check.
+    std::vector<int> candidates;
+    for (int v = 0; v < local.size(); ++v)
+      if (v != root && sp.reachable(v)) candidates.push_back(v);
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return score[a] > score[b]; });
+    for (size_t c = 0; c < std::min<size_t>(5, candidates.size()); ++c) {
+      const int target = candidates[c];
+      if (accumulated[target] * cell_volume < params_.min_local_gain_m3) break;
+      PlannedPath path = withYaws(truncate(pathAlong(local, sp.pathTo(target)), params_.max_local_path), request.yaw);
+      if (validator && !validator->pathFree(path.points, collision_params_.step)) continue;
+      result.outcome = PlanOutcome::kFound;
+      result.path = path;
+      result.gain = accumulated[target];
+      result.cost_s = path.length() / params_.speed;
+      // The flown path joins the global graph (it is known to be free).
+      int previous = global_root;
+      for (size_t i = 1; i < path.points.size(); ++i) {
+        const int g = global_.addVertex(path.points[i]);
+        global_.addEdge(previous, g);
+        previous = g;
+      }
+      result.frontiers = frontierCount();
+      result.compute_s = seconds(start);
+      return result;
+    }
+  }
+  result = globalStage(grid, request, checker, global_root);
+  result.local_vertices = local.size();
+  result.compute_s = seconds(start);
+  return result;
+}
+
+ExplorationResult ExplorationPlanner::globalStage(const OccupancyGrid& grid, const ExplorationRequest& request,
+                                                  CollisionChecker& checker, int root) {
+  ExplorationResult result;
+  result.global = true;
+  // Refresh frontier gains: the map has grown since they were found.
+  std::vector<core::Vec3> positions;
+  std::vector<double> yaws;
+  for (const auto& f : frontiers_) {
+    positions.push_back(global_.position(f.vertex));
+    yaws.push_back(request.yaw);
+  }
+  const auto gains = evaluator_->evaluate(positions, yaws, kind_);
+  std::vector<Frontier> kept;
+  for (size_t i = 0; i < frontiers_.size(); ++i)
+    if (gains[i] * grid.cellVolume() >= params_.frontier_gain_m3) kept.push_back({frontiers_[i].vertex, gains[i]});
+  frontiers_ = kept;
+  result.frontiers = frontierCount();
+  if (frontiers_.empty()) {
+    result.outcome = PlanOutcome::kNoGain;
+    result.reason = "no local gain and no frontier left: exploration complete";
+    return result;
+  }
+  const auto sp = dijkstra(global_, root);
+  int best = -1;
+  double best_score = -1;
+  for (size_t i = 0; i < frontiers_.size(); ++i) {
+    const int v = frontiers_[i].vertex;
+    if (!sp.reachable(v) || v == root) continue;
+    const double s = frontiers_[i].gain * std::exp(-params_.lambda_global * sp.distance[v]);
+    if (s > best_score) {
+      best_score = s;
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0) {
+    result.outcome = PlanOutcome::kNoPath;
+    result.reason = std::to_string(frontiers_.size()) + " frontiers, none reachable along the global graph";
+    return result;
+  }
+  const int target = frontiers_[best].vertex;
+  PlannedPath path = withYaws(shortcut(pathAlong(global_, sp.pathTo(target)), checker), request.yaw);
+  // The frontier will have been visited: drop it.
+  frontiers_.erase(frontiers_.begin() + best);
+  result.outcome = PlanOutcome::kFound;
+  result.path = path;
+  result.gain = gains.empty() ? 0 : best_score;
+  result.cost_s = path.length() / params_.speed;
+  result.frontiers = frontierCount();
+  return result;
+}
+
+ExplorationResult ExplorationPlanner::planHome(const OccupancyGrid& grid, const ExplorationRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  ExplorationResult result;
+  result.homing = true;
+  CollisionChecker checker(grid, collision_params_);
+  const core::Vec3 margin = core::Vec3::Constant(params_.edge_max);
+  checker.prepare({request.position - params_.local_half_extent - margin,
+                   request.position + params_.local_half_extent + margin},
+                  request.position);
+  if (home_ < 0) {
+    result.outcome = PlanOutcome::kNoGain;
+    result.reason = "already home: no global graph yet";
+    return result;
+  }
+  const int root = connectToGlobal(request.position, checker);
+  const auto sp = dijkstra(global_, root);
+  if (!sp.reachable(home_)) {
+    result.outcome = PlanOutcome::kNoPath;
+    result.reason = "home is not reachable along the global graph";
+    return result;
+  }
+  result.path = withYaws(shortcut(pathAlong(global_, sp.pathTo(home_)), checker), request.yaw);
+  result.outcome = PlanOutcome::kFound;
+  result.cost_s = result.path.length() / params_.homing_speed;
+  result.compute_s = seconds(start);
+  return result;
+}
+
+}  // namespace swap::planner

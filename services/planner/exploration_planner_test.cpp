@@ -1,0 +1,108 @@
+#include "planner/exploration_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "planner/test_maps.hpp"
+
+namespace swap::planner {
+namespace {
+
+using core::Vec3;
+
+ExplorationPlanner makePlanner(GainKind kind = GainKind::kVolumetric) {
+  ExplorationParams params;
+  params.local_half_extent = Vec3(5, 5, 1.5);
+  GainParams gain;
+  gain.depth_sensor.range = 6;
+  return ExplorationPlanner(params, CollisionParams{}, gain, kind);
+}
+
+// A corridor 30 x 4 x 4 m, its first 6 m known free, the rest unknown.
+struct Corridor {
+  Corridor() : tree(0.2) { testmaps::fill(tree, Vec3(0, 0, 0), Vec3(6, 4, 4), false); }
+  octomap::OcTree tree;
+  core::Aabb bounds{Vec3(0, 0, 0), Vec3(30, 4, 4)};
+};
+
+TEST(ExplorationPlanner, HeadsTowardsUnknownSpace) {
+  Corridor c;
+  const auto grid = testmaps::gridOf(c.tree, c.bounds);
+  auto planner = makePlanner();
+  const auto result = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  ASSERT_EQ(result.outcome, PlanOutcome::kFound) << result.reason;
+  EXPECT_GT(result.path.points.back().x(), 3.0);
+  EXPECT_LE(result.path.length(), 6.0 + 1e-9);
+  EXPECT_GT(result.gain, 0);
+  EXPECT_EQ(result.path.points.size(), result.path.yaws.size());
+  // Every point is collision-free in the map.
+  CollisionChecker checker(grid, CollisionParams{});
+  checker.prepare(c.bounds, Vec3(1, 2, 2));
+  EXPECT_TRUE(checker.pathFree(result.path.points));
+  auto shared = std::make_shared<octomap::OcTree>(c.tree);
+  FclValidator fcl(shared, Vec3(0.38, 0.38, 0.24), 0.1);
+  EXPECT_TRUE(fcl.pathFree(result.path.points, 0.1));
+}
+
+TEST(ExplorationPlanner, NothingLeftMeansNoGain) {
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(8, 4, 4), false);
+  const auto grid = testmaps::gridOf(tree, {Vec3(0, 0, 0), Vec3(8, 4, 4)});
+  auto planner = makePlanner();
+  const auto result = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  EXPECT_EQ(result.outcome, PlanOutcome::kNoGain) << result.reason;
+}
+
+TEST(ExplorationPlanner, FrontiersAreKeptAndRevisitedWhenLocalGainRunsOut) {
+  // Known corridor 0..12 m, unknown beyond. The robot is first near the unknown end (frontiers are
+  // recorded there), then travels back; where nothing unknown is in sensor range any more, the
+  // global stage repositions it to a remembered frontier.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 4, 4), false);
+  const auto grid = testmaps::gridOf(tree, {Vec3(0, 0, 0), Vec3(30, 4, 4)});
+  ExplorationParams params;
+  params.local_half_extent = Vec3(1.5, 1.5, 1.0);
+  GainParams gain;
+  gain.depth_sensor.range = 5.0;
+  ExplorationPlanner planner(params, CollisionParams{}, gain, GainKind::kVolumetric);
+  const auto near_end = planner.plan(grid, {Vec3(10, 2, 2), 0.0, 1e6});
+  ASSERT_EQ(near_end.outcome, PlanOutcome::kFound) << near_end.reason;
+  EXPECT_FALSE(near_end.global);
+  ASSERT_GT(planner.frontierCount(), 0);
+  planner.plan(grid, {Vec3(7.5, 2, 2), M_PI, 1e6});
+  const auto far = planner.plan(grid, {Vec3(4, 2, 2), M_PI, 1e6});
+  ASSERT_EQ(far.outcome, PlanOutcome::kFound) << far.reason;
+  EXPECT_TRUE(far.global);
+  EXPECT_GT(far.path.points.back().x(), 8.0);
+}
+
+TEST(ExplorationPlanner, ReturnsHomeWhenTheBudgetRequires) {
+  Corridor c;
+  const auto grid = testmaps::gridOf(c.tree, c.bounds);
+  auto planner = makePlanner();
+  ASSERT_EQ(planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6}).outcome, PlanOutcome::kFound);
+  const auto home = planner.plan(grid, {Vec3(4, 2, 2), 0.0, 10.0});  // 10 s left < reserve
+  EXPECT_TRUE(home.homing);
+  ASSERT_EQ(home.outcome, PlanOutcome::kFound) << home.reason;
+  EXPECT_LT((home.path.points.back() - Vec3(1, 2, 2)).norm(), 1e-6);
+}
+
+TEST(ExplorationPlanner, RobotOutsideBoundsIsReported) {
+  Corridor c;
+  const auto grid = testmaps::gridOf(c.tree, c.bounds);
+  auto planner = makePlanner();
+  const auto r = planner.plan(grid, {Vec3(-5, 2, 2), 0.0, 1e6});
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoPath);
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(ExplorationPlanner, SurfaceGainModeAlsoPlans) {
+  Corridor c;
+  testmaps::fill(c.tree, Vec3(3, 0, 0), Vec3(3.2, 1.0, 4), true);  // a surface to look at
+  const auto grid = testmaps::gridOf(c.tree, c.bounds);
+  auto planner = makePlanner(GainKind::kSurface);
+  const auto r = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  EXPECT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+}
+
+}  // namespace
+}  // namespace swap::planner

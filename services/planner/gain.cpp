@@ -1,0 +1,133 @@
+#include "planner/gain.hpp"
+
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+namespace swap::planner {
+
+void GainParams::validate() const {
+  for (const auto* f : {&depth_sensor, &camera}) {
+    if (!(f->hfov > 0 && f->hfov <= 2 * M_PI)) throw std::invalid_argument("frustum hfov must be in (0, 2 pi]");
+    if (!(f->vfov > 0 && f->vfov <= M_PI)) throw std::invalid_argument("frustum vfov must be in (0, pi]");
+    if (!(f->range > 0)) throw std::invalid_argument("frustum range must be > 0");
+  }
+  if (!(ray_step > 0 && ray_step < 0.5)) throw std::invalid_argument("ray_step must be in (0, 0.5) rad");
+}
+
+GainEvaluator::GainEvaluator(const OccupancyGrid& grid, const GainParams& params, unsigned threads)
+    : grid_(grid), params_(params), threads_(std::max(1u, threads)) {
+  params.validate();
+  depth_rays_ = rayDirections(params.depth_sensor);
+  camera_rays_ = rayDirections(params.camera);
+  const size_t cells = static_cast<size_t>(grid.sizeX()) * grid.sizeY() * grid.sizeZ();
+  stamps_.assign(threads_, std::vector<uint32_t>(cells, 0));
+  next_stamp_.assign(threads_, 0);
+}
+
+std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
+  std::vector<core::Vec3> rays;
+  const double step = params_.ray_step;
+  const int n_el = std::max(1, static_cast<int>(std::round(f.vfov / step)));
+  for (int e = 0; e <= n_el; ++e) {
+    const double el = -0.5 * f.vfov + f.vfov * e / n_el;
+    // Fewer azimuth samples towards the poles keeps the spacing on the sphere even.
+    const double ring = f.hfov * std::max(0.05, std::cos(el));
+    const int n_az = std::max(1, static_cast<int>(std::round(ring / step)));
+    const bool full = f.hfov >= 2 * M_PI - 1e-9;
+    for (int a = 0; a < n_az + (full ? 0 : 1); ++a) {
+      const double az = full ? 2 * M_PI * a / n_az : -0.5 * f.hfov + f.hfov * a / std::max(1, n_az);
+      rays.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    }
+  }
+  return rays;
+}
+
+double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, std::vector<uint32_t>& stamps,
+                             uint32_t stamp) const {
+  const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
+  const double range = kind == GainKind::kVolumetric ? params_.depth_sensor.range : params_.camera.range;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
+  auto nextToFree = [&](const Index& i) {
+    const Index n[6] = {{i.x + 1, i.y, i.z}, {i.x - 1, i.y, i.z}, {i.x, i.y + 1, i.z},
+                        {i.x, i.y - 1, i.z}, {i.x, i.y, i.z + 1}, {i.x, i.y, i.z - 1}};
+    for (const auto& j : n)
+      if (grid_.at(j) == Cell::kFree) return true;
+    return false;
+  };
+  double gain = 0;
+  for (const auto& ray : rays) {
+    castRay(grid_, p, rot * ray, range, [&](const Index& i, Cell c) {
+      auto& s = stamps[grid_.linear(i)];
+      if (kind == GainKind::kVolumetric) {
+        if (c == Cell::kOccupied) return false;
+        if (c == Cell::kUnknown && s != stamp) {
+          s = stamp;
+          gain += 1;
+        }
+        return true;
+      }
+      const bool surface_candidate =
+          c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCamera(i));
+      if (surface_candidate && s != stamp && nextToFree(i)) {
+        s = stamp;
+        gain += 1;
+      }
+      return c != Cell::kOccupied;
+    });
+  }
+  return gain;
+}
+
+std::vector<double> GainEvaluator::evaluate(const std::vector<core::Vec3>& positions, const std::vector<double>& yaws,
+                                            GainKind kind) {
+  std::vector<double> gains(positions.size(), 0);
+  auto work = [&](unsigned t) {
+    for (size_t k = t; k < positions.size(); k += threads_) {
+      if (++next_stamp_[t] == 0) {  // wrapped: reset the stamps
+        std::fill(stamps_[t].begin(), stamps_[t].end(), 0);
+        next_stamp_[t] = 1;
+      }
+      gains[k] = gainAt(positions[k], yaws[k], kind, stamps_[t], next_stamp_[t]);
+    }
+  };
+  if (threads_ == 1 || positions.size() < 4) {
+    work(0);
+    // keep the other threads' stamp counters valid: nothing else to do
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+  return gains;
+}
+
+double GainEvaluator::evaluateOne(const core::Vec3& position, double yaw, GainKind kind) {
+  return evaluate({position}, {yaw}, kind).front();
+}
+
+void GainEvaluator::markCameraView(OccupancyGrid& grid, const core::Pose& camera, const Frustum& frustum,
+                                   double ray_step) {
+  GainParams p;
+  p.camera = frustum;
+  p.ray_step = ray_step;
+  // Directions in the camera frame (x forward), rotated by the full camera orientation.
+  const int n_el = std::max(1, static_cast<int>(std::round(frustum.vfov / ray_step)));
+  const int n_az = std::max(1, static_cast<int>(std::round(frustum.hfov / ray_step)));
+  const Eigen::Matrix3d rot = camera.orientation.toRotationMatrix();
+  for (int e = 0; e <= n_el; ++e) {
+    const double el = -0.5 * frustum.vfov + frustum.vfov * e / n_el;
+    for (int a = 0; a <= n_az; ++a) {
+      const double az = -0.5 * frustum.hfov + frustum.hfov * a / n_az;
+      const core::Vec3 d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      castRay(grid, camera.position, rot * d, frustum.range, [&](const Index& i, Cell c) {
+        if (c != Cell::kOccupied) return true;
+        grid.markSeenByCamera(i);
+        return false;
+      });
+    }
+  }
+}
+
+}  // namespace swap::planner
