@@ -10,3 +10,8 @@ target_link_libraries(swap_planner_core PUBLIC swap::core ${OCTOMAP_LIBRARIES} P
 swap_add_unit_test(NAME planner_test
   SOURCES occupancy_grid_test.cpp collision_test.cpp graph_test.cpp gain_test.cpp exploration_planner_test.cpp
   LIBS swap::planner_core)
+
+add_library(swap_planner_node planner_node.cpp)
+target_link_libraries(swap_planner_node PUBLIC swap::planner_core swap::map swap::dds)
+add_executable(swap_planner main.cpp)
+target_link_libraries(swap_planner PRIVATE swap_planner_node)

@@ -17,3 +17,5 @@ swap_add_integration_test(integration.dds_roundtrip test_dds_roundtrip.py
   ARGS --probe $<TARGET_FILE:swap_msg_probe> --config ${CMAKE_CURRENT_SOURCE_DIR}/probe.yaml)
 swap_add_integration_test(integration.config_errors test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_msg_probe> --service-args check --valid ${CMAKE_CURRENT_SOURCE_DIR}/probe.yaml)
+swap_add_integration_test(integration.config_errors.planner test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_planner> --valid ${PROJECT_SOURCE_DIR}/config/planner.yaml)

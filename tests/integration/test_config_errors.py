@@ -17,8 +17,20 @@ args = parser.parse_args()
 
 with open(args.valid) as f:
     VALID = f.read()
-FIRST_KEY = next(line.split(":")[0] for line in VALID.splitlines()
-                 if line and not line.startswith("#") and ":" in line and not line.startswith(" "))
+TOP_LEVEL = [line for line in VALID.splitlines()
+             if line and not line.startswith("#") and ":" in line and not line.startswith(" ")]
+FIRST_KEY = TOP_LEVEL[0].split(":")[0]
+
+
+def numeric(line):
+    try:
+        float(line.split(":", 1)[1].split("#")[0])
+        return True
+    except ValueError:
+        return False
+
+
+NUMERIC_KEY = next(line.split(":")[0] for line in TOP_LEVEL if numeric(line))
 
 
 def run_with(config_text, extra=()):
@@ -48,9 +60,9 @@ def test():
     expect_refused("unknown key", VALID + "\nvoxel_sise: 0.2\n", "key 'voxel_sise': unknown key")
     missing = "\n".join(l for l in VALID.splitlines() if not l.startswith(FIRST_KEY + ":"))
     expect_refused("missing key", missing, f"key '{FIRST_KEY}': missing")
-    out_of_range = "\n".join((FIRST_KEY + ": -1e12") if l.startswith(FIRST_KEY + ":") else l
+    out_of_range = "\n".join((NUMERIC_KEY + ": -1000000000000") if l.startswith(NUMERIC_KEY + ":") else l
                              for l in VALID.splitlines())
-    expect_refused("out of range", out_of_range, f"key '{FIRST_KEY}': must be in")
+    expect_refused("out of range", out_of_range, f"key '{NUMERIC_KEY}': must be in")
     expect_refused("bad option", VALID, "--domain must be", extra=["--domain", "999"])
 
 

@@ -1,0 +1,40 @@
+# swap_planner. Units: metres, seconds, degrees where the key says so. Defaults follow the paper's
+# simulation column (Table II) where it gives a value.
+mode: swap                      # swap | gbplanner | gbplanner_mod (the paper's baselines)
+seed: 1                         # random graph sampling
+
+robot:
+  size: [0.38, 0.38, 0.24]      # [m] robot box x, y, z
+  margin: 0.15                  # [m] safety margin on every side
+
+collision:
+  step: 0.1                     # [m] sampling step along edges
+  clear_radius: 0.8             # [m] unknown space this close to the robot counts as free
+  validate_with_fcl: true       # exact box-vs-octree check (FCL) of every chosen path
+
+exploration:
+  local_half_extent: [8, 8, 3]  # [m] local graph box around the robot
+  max_vertices: 180
+  max_samples: 3000
+  edge_min: 0.6                 # [m]
+  edge_max: 2.5                 # [m]
+  max_neighbours: 8
+  lambda_length: 0.15           # [1/m] gain discount along the path
+  lambda_direction: 0.4         # [1/rad] penalty on turning away from the heading
+  min_local_gain_m3: 1.0        # [m^3] below: global repositioning
+  frontier_gain_m3: 2.0         # [m^3] a vertex with this gain is kept as a frontier
+  frontier_spacing: 2.0         # [m]
+  lambda_global: 0.05           # [1/m]
+  max_local_path: 6.0           # [m]
+  speed: 1.5                    # [m/s] for path costs
+  homing_speed: 1.5             # [m/s]
+  home_reserve_s: 30            # [s]
+
+gain:
+  depth_hfov_deg: 360           # lidar, paper: 360 x 90 deg
+  depth_vfov_deg: 90
+  depth_range: 8                # [m] gain counted up to here (the lidar's 50 m would be all-seeing)
+  camera_hfov_deg: 120          # camera, paper: 120 x 90 deg, 7 m
+  camera_vfov_deg: 90
+  camera_range: 7
+  ray_step_deg: 4

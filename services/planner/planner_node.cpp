@@ -1,0 +1,248 @@
+#include "planner/planner_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace swap::planner {
+
+namespace {
+
+core::Vec3 vec3(const core::Config& c, const std::string& key, core::Range range) {
+  const auto v = c.getDoubles(key, 3, range);
+  return {v[0], v[1], v[2]};
+}
+
+swap::planner::PlanStatus statusOf(PlanOutcome o) {
+  switch (o) {
+    case PlanOutcome::kFound: return swap::planner::PLAN_FOUND;
+    case PlanOutcome::kNoGain: return swap::planner::PLAN_NO_GAIN;
+    case PlanOutcome::kNoPath: return swap::planner::PLAN_NO_PATH;
+    case PlanOutcome::kMapNotReady: return swap::planner::PLAN_MAP_NOT_READY;
+  }
+  return swap::planner::PLAN_NO_PATH;
+}
+
+}  // namespace
+
+PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
+  PlannerNodeParams p;
+  const auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
+  p.mode = mode == "swap" ? PlannerMode::kSwap : mode == "gbplanner" ? PlannerMode::kGbplanner : PlannerMode::kGbplannerMod;
+  p.collision.robot_size = vec3(c, "robot.size", {0.01, 10});
+  p.collision.margin = c.getDouble("robot.margin", {0, 2});
+  p.collision.step = c.getDouble("collision.step", {0.01, 1});
+  p.collision.clear_radius = c.getDouble("collision.clear_radius", {0, 5});
+  auto& e = p.exploration;
+  e.local_half_extent = vec3(c, "exploration.local_half_extent", {0.5, 100});
+  e.max_vertices = static_cast<int>(c.getInt("exploration.max_vertices", {2, 5000}));
+  e.max_samples = static_cast<int>(c.getInt("exploration.max_samples", {2, 100000}));
+  e.edge_min = c.getDouble("exploration.edge_min", {0.05, 10});
+  e.edge_max = c.getDouble("exploration.edge_max", {0.1, 20});
+  e.max_neighbours = static_cast<int>(c.getInt("exploration.max_neighbours", {0, 100}));
+  e.lambda_length = c.getDouble("exploration.lambda_length", {0, 10});
+  e.lambda_direction = c.getDouble("exploration.lambda_direction", {0, 10});
+  e.min_local_gain_m3 = c.getDouble("exploration.min_local_gain_m3", {0, 1e6});
+  e.frontier_gain_m3 = c.getDouble("exploration.frontier_gain_m3", {0, 1e6});
+  e.frontier_spacing = c.getDouble("exploration.frontier_spacing", {0, 100});
+  e.lambda_global = c.getDouble("exploration.lambda_global", {0, 10});
+  e.max_local_path = c.getDouble("exploration.max_local_path", {0.1, 1000});
+  e.speed = c.getDouble("exploration.speed", {0.05, 20});
+  e.homing_speed = c.getDouble("exploration.homing_speed", {0.05, 20});
+  e.home_reserve_s = c.getDouble("exploration.home_reserve_s", {0, 1e5});
+  e.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
+  p.gain.depth_sensor.hfov = core::degToRad(c.getDouble("gain.depth_hfov_deg", {1, 360}));
+  p.gain.depth_sensor.vfov = core::degToRad(c.getDouble("gain.depth_vfov_deg", {1, 180}));
+  p.gain.depth_sensor.range = c.getDouble("gain.depth_range", {0.1, 200});
+  p.gain.camera.hfov = core::degToRad(c.getDouble("gain.camera_hfov_deg", {1, 360}));
+  p.gain.camera.vfov = core::degToRad(c.getDouble("gain.camera_vfov_deg", {1, 180}));
+  p.gain.camera.range = c.getDouble("gain.camera_range", {0.1, 200});
+  p.gain.ray_step = core::degToRad(c.getDouble("gain.ray_step_deg", {0.1, 20}));
+  p.validate_with_fcl = c.getBool("collision.validate_with_fcl");
+  try {
+    p.collision.validate();
+    p.exploration.validate();
+    p.gain.validate();
+  } catch (const std::invalid_argument& err) {
+    c.fail("exploration", err.what());
+  }
+  return p;
+}
+
+PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
+    : service_(service), params_(PlannerNodeParams::fromConfig(config)) {
+  exploration_ = std::make_unique<ExplorationPlanner>(
+      params_.exploration, params_.collision, params_.gain,
+      params_.mode == PlannerMode::kGbplannerMod ? GainKind::kSurface : GainKind::kVolumetric);
+  auto& dp = service.participant();
+  results_ = std::make_unique<dds::Writer<planner::PlanResultPubSubType>>(dp, dds::topics::kPlanResult);
+  snapshots_ = std::make_unique<dds::Reader<mapping::MapSnapshotPubSubType>>(
+      dp, dds::topics::kMapSnapshot, [this](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { onSnapshot(s); });
+  updates_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
+      dp, dds::topics::kMapUpdate, [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { onUpdate(u); });
+  cameras_ = std::make_unique<dds::Reader<sensor::CameraViewPubSubType>>(
+      dp, dds::topics::kCamera, [this](const sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
+  requests_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
+      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) { onRequest(r); });
+  worker_ = std::thread([this] { work(); });
+  service.setStatus("waiting for the map");
+}
+
+PlannerNode::~PlannerNode() {
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  requests_.reset();
+  cameras_.reset();
+  updates_.reset();
+  snapshots_.reset();
+  worker_.join();
+}
+
+void PlannerNode::onSnapshot(const mapping::MapSnapshot& snapshot) {
+  std::string why;
+  const auto r = replica_.applySnapshot(snapshot, &why);
+  if (r == map::MapReplica::Result::kRejected) {
+    spdlog::warn("map snapshot {} rejected: {}", snapshot.seq(), why);
+    return;
+  }
+  if (r != map::MapReplica::Result::kApplied) return;
+  std::lock_guard<std::mutex> lock(grid_mutex_);
+  const auto bounds = replica_.bounds();
+  if (!grid_ || (grid_->bounds().min - bounds.min).norm() > 1e-9 || (grid_->bounds().max - bounds.max).norm() > 1e-9 ||
+      std::abs(grid_->resolution() - replica_.resolution()) > 1e-12) {
+    grid_ = std::make_unique<OccupancyGrid>(bounds, replica_.resolution());
+  }
+  replica_.read([&](const octomap::OcTree& tree) { grid_->assign(tree); });
+}
+
+void PlannerNode::onUpdate(const mapping::MapUpdate& update) {
+  std::string why;
+  const auto r = replica_.applyUpdate(update, &why);
+  if (r == map::MapReplica::Result::kRejected) {
+    spdlog::warn("map update {} rejected: {}", update.seq(), why);
+    return;
+  }
+  if (r != map::MapReplica::Result::kApplied) return;
+  std::lock_guard<std::mutex> lock(grid_mutex_);
+  if (!grid_) return;
+  if (replica_.seq() != update.seq()) {
+    // Buffered updates were drained as well: rebuild from the tree.
+    replica_.read([&](const octomap::OcTree& tree) { grid_->assign(tree); });
+    return;
+  }
+  float threshold = 0;
+  replica_.read([&](const octomap::OcTree& tree) { threshold = tree.getOccupancyThresLog(); });
+  for (size_t i = 0; i < update.keys().size(); ++i)
+    grid_->setFromLogOdds(map::unpackKey(update.keys()[i]), update.log_odds()[i], threshold);
+}
+
+void PlannerNode::onCamera(const sensor::CameraView& view) {
+  if (params_.mode != PlannerMode::kGbplannerMod) return;
+  const auto& p = view.pose();
+  core::Pose pose{core::Vec3(p.position().x(), p.position().y(), p.position().z()),
+                  core::Quat(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())};
+  if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() || !(view.max_range() > 0) ||
+      !(view.hfov() > 0) || !(view.vfov() > 0))
+    return;
+  pose.orientation.normalize();
+  std::lock_guard<std::mutex> lock(grid_mutex_);
+  if (grid_)
+    GainEvaluator::markCameraView(*grid_, pose, {view.hfov(), view.vfov(), view.max_range()}, params_.gain.ray_step);
+}
+
+void PlannerNode::onRequest(const planner::PlanRequest& request) {
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    queue_.push_back(request);
+  }
+  queue_cv_.notify_one();
+}
+
+void PlannerNode::work() {
+  for (;;) {
+    planner::PlanRequest request;
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      request = queue_.front();
+      queue_.pop_front();
+    }
+    auto result = answer(request);
+    results_->write(result);
+    ++answered_;
+  }
+}
+
+planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
+  planner::PlanResult result;
+  result.header().stamp_ns(service_.clock().now());
+  result.header().frame_id("world");
+  result.header().seq(answered_ + 1);
+  result.request_id(request.request_id());
+  result.behaviour(request.behaviour());
+  result.semantic_id(request.semantic_id());
+  const auto& s = request.start();
+  const core::Vec3 start(s.position().x(), s.position().y(), s.position().z());
+  const core::Quat q(s.orientation().w(), s.orientation().x(), s.orientation().y(), s.orientation().z());
+  auto finish = [&](planner::PlanStatus status, const std::string& reason) {
+    result.status(status);
+    result.reason(reason);
+    result.compute_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    return result;
+  };
+  if (!start.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
+    return finish(planner::PLAN_INVALID_REQUEST, "start pose is not finite");
+  if (!replica_.ready()) return finish(planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
+
+  const double yaw = core::Pose{start, q.normalized()}.yaw();
+  const ExplorationRequest req{start, yaw, request.mission_time_left()};
+  ExplorationResult planned;
+  {
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    if (!grid_) return finish(planner::PLAN_MAP_NOT_READY, "map grid not built yet");
+    std::unique_ptr<FclValidator> validator;
+    if (params_.validate_with_fcl) {
+      if (!fcl_tree_ || fcl_tree_seq_ != replica_.seq()) {
+        fcl_tree_ = replica_.copyTree();
+        fcl_tree_seq_ = replica_.seq();
+      }
+      validator = std::make_unique<FclValidator>(fcl_tree_, params_.collision.robot_size, params_.collision.margin);
+    }
+    switch (request.behaviour()) {
+      case planner::BEHAVIOUR_EXPLORATION:
+        planned = exploration_->plan(*grid_, req, validator.get());
+        break;
+      case planner::BEHAVIOUR_RETURN_HOME:
+        planned = exploration_->planHome(*grid_, req);
+        break;
+      default:
+        return finish(planner::PLAN_INVALID_REQUEST,
+                      "this planner build answers exploration and return-home requests only");
+    }
+  }
+  for (size_t i = 0; i < planned.path.points.size(); ++i) {
+    vehicle::Waypoint w;
+    w.x(planned.path.points[i].x());
+    w.y(planned.path.points[i].y());
+    w.z(planned.path.points[i].z());
+    w.yaw(planned.path.yaws[i]);
+    result.path().push_back(w);
+  }
+  result.cost(planned.cost_s);
+  result.gain(planned.gain);
+  if (planned.homing) result.behaviour(planner::BEHAVIOUR_RETURN_HOME);
+  service_.setStatus("answered " + std::to_string(answered_ + 1) + " requests, " +
+                     std::to_string(planned.frontiers) + " frontiers");
+  return finish(statusOf(planned.outcome), planned.reason);
+}
+
+void PlannerNode::step() {
+  if (replica_.ready()) service_.setDegraded(false);
+}
+
+}  // namespace swap::planner

@@ -1,0 +1,72 @@
+#pragma once
+// The DDS node of swap_planner: keeps a map replica (and its dense grid) in sync, answers
+// PlanRequests on a worker thread so planning never blocks map ingestion, publishes PlanResults.
+
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/config.hpp"
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "map/map_replica.hpp"
+#include "planner/exploration_planner.hpp"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/plannerPubSubTypes.h"
+#include "swap_msgs/sensorPubSubTypes.h"
+
+namespace swap::planner {
+
+/// Which planner answers exploration requests (the paper's comparison).
+enum class PlannerMode { kSwap, kGbplanner, kGbplannerMod };
+
+struct PlannerNodeParams {
+  PlannerMode mode = PlannerMode::kSwap;
+  ExplorationParams exploration;
+  CollisionParams collision;
+  GainParams gain;
+  bool validate_with_fcl = true;
+
+  static PlannerNodeParams fromConfig(const core::Config& config);
+};
+
+class PlannerNode : public dds::Node {
+ public:
+  PlannerNode(dds::Service& service, const core::Config& config);
+  ~PlannerNode() override;
+  void step() override;
+
+ private:
+  void onSnapshot(const mapping::MapSnapshot& snapshot);
+  void onUpdate(const mapping::MapUpdate& update);
+  void onCamera(const sensor::CameraView& view);
+  void onRequest(const planner::PlanRequest& request);
+  void work();
+  planner::PlanResult answer(const planner::PlanRequest& request);
+
+  dds::Service& service_;
+  PlannerNodeParams params_;
+  map::MapReplica replica_;
+  std::mutex grid_mutex_;  // guards grid_ and the planners
+  std::unique_ptr<OccupancyGrid> grid_;
+  std::unique_ptr<ExplorationPlanner> exploration_;
+  std::shared_ptr<octomap::OcTree> fcl_tree_;
+  uint64_t fcl_tree_seq_ = 0;
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<planner::PlanRequest> queue_;
+  bool stopping_ = false;
+  uint64_t answered_ = 0;
+
+  std::unique_ptr<dds::Writer<planner::PlanResultPubSubType>> results_;
+  std::unique_ptr<dds::Reader<mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;
+  std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
+  std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> requests_;
+  std::thread worker_;
+};
+
+}  // namespace swap::planner
