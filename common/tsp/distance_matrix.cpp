@@ -8,9 +8,7 @@
 namespace swap::tsp {
 namespace {
 
-std::string pairName(std::size_t i, std::size_t j) {
-  return "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
-}
+std::string pairName(std::size_t i, std::size_t j) { return "(" + std::to_string(i) + ", " + std::to_string(j) + ")"; }
 
 void checkSize(std::size_t n) {
   if (n > DistanceMatrix::kMaxNodes) {
@@ -42,8 +40,8 @@ DistanceMatrix::DistanceMatrix(std::size_t n, std::vector<double> row_major, dou
   checkSize(n);
   checkTolerance(symmetry_tolerance);
   if (d_.size() != n * n) {
-    throw std::invalid_argument("DistanceMatrix: expected " + std::to_string(n * n) + " values for n = " +
-                                std::to_string(n) + ", got " + std::to_string(d_.size()));
+    throw std::invalid_argument("DistanceMatrix: expected " + std::to_string(n * n) +
+                                " values for n = " + std::to_string(n) + ", got " + std::to_string(d_.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {
     d_[i * n + i] = 0.0;
@@ -102,8 +100,8 @@ DistanceMatrix DistanceMatrix::fromPoints(const std::vector<std::array<double, 3
 
 double DistanceMatrix::at(std::size_t i, std::size_t j) const {
   if (i >= n_ || j >= n_) {
-    throw std::out_of_range("DistanceMatrix::at: index " + pairName(i, j) + " out of range for n = " +
-                            std::to_string(n_));
+    throw std::out_of_range("DistanceMatrix::at: index " + pairName(i, j) +
+                            " out of range for n = " + std::to_string(n_));
   }
   return d_[i * n_ + j];
 }
@@ -122,8 +120,8 @@ namespace {
 double sumEdges(const DistanceMatrix& d, const std::vector<std::size_t>& order, bool closed) {
   for (std::size_t v : order) {
     if (v >= d.size()) {
-      throw std::invalid_argument("tour length: node " + std::to_string(v) + " out of range for n = " +
-                                  std::to_string(d.size()));
+      throw std::invalid_argument("tour length: node " + std::to_string(v) +
+                                  " out of range for n = " + std::to_string(d.size()));
     }
   }
   double total = 0.0;
@@ -133,12 +131,8 @@ double sumEdges(const DistanceMatrix& d, const std::vector<std::size_t>& order, 
 }
 }  // namespace
 
-double tourLength(const DistanceMatrix& d, const std::vector<std::size_t>& order) {
-  return sumEdges(d, order, true);
-}
+double tourLength(const DistanceMatrix& d, const std::vector<std::size_t>& order) { return sumEdges(d, order, true); }
 
-double pathLength(const DistanceMatrix& d, const std::vector<std::size_t>& order) {
-  return sumEdges(d, order, false);
-}
+double pathLength(const DistanceMatrix& d, const std::vector<std::size_t>& order) { return sumEdges(d, order, false); }
 
 }  // namespace swap::tsp

@@ -22,12 +22,10 @@ class DistanceMatrix {
   /// From a row-major n*n array. Throws std::invalid_argument when the array is not n*n or an
   /// off-diagonal entry is non-finite, negative or differs from its mirror by more than
   /// `symmetry_tolerance` (relative, with an absolute floor of the same size).
-  DistanceMatrix(std::size_t n, std::vector<double> row_major,
-                 double symmetry_tolerance = kDefaultSymmetryTolerance);
+  DistanceMatrix(std::size_t n, std::vector<double> row_major, double symmetry_tolerance = kDefaultSymmetryTolerance);
 
   /// Evaluates `distance(i, j)` for every ordered pair i != j and validates as above.
-  static DistanceMatrix fromFunction(std::size_t n,
-                                     const std::function<double(std::size_t, std::size_t)>& distance,
+  static DistanceMatrix fromFunction(std::size_t n, const std::function<double(std::size_t, std::size_t)>& distance,
                                      double symmetry_tolerance = kDefaultSymmetryTolerance);
 
   /// Euclidean distances between 3-D points (use z = 0 for planar points).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -28,9 +29,7 @@ class Rng {
     return z ^ (z >> 31);
   }
   /// Uniform integer in [0, bound), bound > 0.
-  int below(int bound) {
-    return static_cast<int>(((next() >> 32) * static_cast<std::uint64_t>(bound)) >> 32);
-  }
+  int below(int bound) { return static_cast<int>(((next() >> 32) * static_cast<std::uint64_t>(bound)) >> 32); }
 
  private:
   std::uint64_t state_;
@@ -47,15 +46,27 @@ struct Costs {
 /// K nearest neighbours per node, sorted by distance (ties by index, for determinism).
 std::vector<int> nearestNeighbours(const Costs& c, int k) {
   std::vector<int> out(static_cast<std::size_t>(c.n) * k);
-  std::vector<int> others(c.n > 0 ? c.n - 1 : 0);
+  std::vector<int> best(k);
+  std::vector<double> best_d(k);
   for (int i = 0; i < c.n; ++i) {
-    others.clear();
+    const double* row = c.d + static_cast<std::size_t>(i) * c.n;
+    int count = 0;
+    // Insertion into a short sorted list: one comparison for most j once the list is full.
+    // j ascends, so an equal distance never displaces an earlier index.
     for (int j = 0; j < c.n; ++j) {
-      if (j != i) others.push_back(j);
+      if (j == i) continue;
+      const double w = row[j];
+      if (count == k && w >= best_d[k - 1]) continue;
+      int p = count < k ? count++ : k - 1;
+      while (p > 0 && best_d[p - 1] > w) {
+        best_d[p] = best_d[p - 1];
+        best[p] = best[p - 1];
+        --p;
+      }
+      best_d[p] = w;
+      best[p] = j;
     }
-    auto closer = [&](int a, int b) { return std::make_pair(c(i, a), a) < std::make_pair(c(i, b), b); };
-    std::partial_sort(others.begin(), others.begin() + k, others.end(), closer);
-    std::copy(others.begin(), others.begin() + k, out.begin() + static_cast<std::size_t>(i) * k);
+    std::copy(best.begin(), best.end(), out.begin() + static_cast<std::size_t>(i) * k);
   }
   return out;
 }
@@ -261,12 +272,14 @@ class Engine {
         rng_(params.seed),
         k_(std::min(params.neighbour_count, c.n - 1)),
         nbr_(nearestNeighbours(c, k_)),
+        nbr_dist_(nbr_.size()),
         tour_({}),
         queue_(c.n),
         queued_(c.n, 0) {}
 
   SearchOutcome run(int fixed_a, int fixed_b) {
     SearchOutcome out;
+    for (std::size_t q = 0; q < nbr_.size(); ++q) nbr_dist_[q] = c_(static_cast<int>(q / k_), nbr_[q]);
     out.initial_order = greedyTour(c_, nbr_, k_, fixed_a, fixed_b);
     tour_ = Tour(out.initial_order);
     double len = closedLength(c_, tour_.order());
@@ -276,11 +289,11 @@ class Engine {
     double best_len = len;
 
     const int n = c_.n;
-    const std::int64_t max_stall =
-        p_.max_stall_kicks > 0 ? p_.max_stall_kicks
-                               : std::max(SolverParams::kAutoStallMin, SolverParams::kAutoStallPerNode * n);
-    const int max_seg = p_.kick_max_segment > 0 ? std::min(p_.kick_max_segment, (n - 2) / 2)
-                                                : std::max(1, std::min(30, (n - 2) / 4));
+    const std::int64_t max_stall = p_.max_stall_kicks > 0
+                                       ? p_.max_stall_kicks
+                                       : std::max(SolverParams::kAutoStallMin, SolverParams::kAutoStallPerNode * n);
+    const int max_seg =
+        p_.kick_max_segment > 0 ? std::min(p_.kick_max_segment, (n - 2) / 2) : std::max(1, std::min(30, (n - 2) / 4));
     std::int64_t stall = 0;
     out.reason = StopReason::Stalled;
     while (true) {
@@ -326,6 +339,8 @@ class Engine {
  private:
   double d(int a, int b) const { return c_(a, b); }
   const int* neighbours(int city) const { return nbr_.data() + static_cast<std::size_t>(city) * k_; }
+  /// Distances to neighbours(city), cached: the matrix lookups are the cache misses.
+  const double* neighbourDist(int city) const { return nbr_dist_.data() + static_cast<std::size_t>(city) * k_; }
 
   bool timeUp() const { return has_deadline_ && Clock::now() >= deadline_; }
 
@@ -357,7 +372,7 @@ class Engine {
       }
       const int a = pop();
       double gain = 0.0;
-      if (try2opt(a, gain) || tryOrOpt(a, gain)) {
+      if (try2opt(a, gain) || tryOrOpt(a, gain) || tryOr3opt(a, gain)) {
         total += gain;
         push(a);
       }
@@ -375,9 +390,10 @@ class Engine {
       const int b = dir == 0 ? tour_.succ(a) : tour_.pred(a);
       const double dab = d(a, b);
       const int* nb = neighbours(a);
+      const double* nd = neighbourDist(a);
       for (int m = 0; m < k_; ++m) {
         const int c = nb[m];
-        const double dac = d(a, c);
+        const double dac = nd[m];
         if (dac >= dab - eps_) break;
         const int e = dir == 0 ? tour_.succ(c) : tour_.pred(c);
         if (c == b || e == a) continue;
@@ -412,9 +428,10 @@ class Engine {
           return off < len;
         };
         const int* nb = neighbours(a);
+        const double* nd = neighbourDist(a);
         for (int m = 0; m < k_; ++m) {
           const int c = nb[m];
-          const double dac = d(a, c);
+          const double dac = nd[m];
           if (dac >= removal - eps_) break;
           if (inSegment(c)) continue;
           for (int side = 0; side < 2; ++side) {
@@ -424,6 +441,60 @@ class Engine {
             if (g > eps_) {
               moveSegment(a, e, p, nx, c, f);
               pushAll({a, e, p, nx, c, f});
+              gain = g;
+              return true;
+            }
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+  /// Sequential 3-opt of the "or3opt" kind, as in Lin-Kernighan's third level: remove (t1,t2)
+  /// and (t3,t4) with t4 after t3 (so no 2-opt closes), add (t2,t3), then break an edge (t5,t6)
+  /// of the cycle t2..t3 and add (t4,t5), (t6,t1). Reconnects the two pieces of t2..t3 either
+  /// swapped or both reversed. t3 is a candidate of t2, t5 a candidate of t4.
+  bool tryOr3opt(int t1, double& gain) {
+    const int n = c_.n;
+    for (int dir = 0; dir < 2; ++dir) {
+      auto next = [&](int x) { return dir == 0 ? tour_.succ(x) : tour_.pred(x); };
+      auto prev = [&](int x) { return dir == 0 ? tour_.pred(x) : tour_.succ(x); };
+      auto offset = [&](int from, int x) {  // steps from `from` to x along `next`
+        int off = dir == 0 ? tour_.position(x) - tour_.position(from) : tour_.position(from) - tour_.position(x);
+        return off < 0 ? off + n : off;
+      };
+      const int t2 = next(t1);
+      const double d12 = d(t1, t2);
+      const int* nb2 = neighbours(t2);
+      const double* nd2 = neighbourDist(t2);
+      for (int m3 = 0; m3 < k_; ++m3) {
+        const int t3 = nb2[m3];
+        const double g1 = d12 - nd2[m3];
+        if (g1 <= eps_) break;
+        const int t4 = next(t3);
+        if (t3 == t1 || t4 == t1) continue;
+        const int span = offset(t2, t3);  // t3 must follow t2 before t1 comes round again
+        const double g1b = g1 + d(t3, t4);
+        const int* nb4 = neighbours(t4);
+        const double* nd4 = neighbourDist(t4);
+        for (int m5 = 0; m5 < k_; ++m5) {
+          const int t5 = nb4[m5];
+          const double g2 = g1b - nd4[m5];
+          if (g2 <= eps_) break;
+          if (offset(t2, t5) > span) continue;  // t5 must lie on t2..t3
+          for (int side = 0; side < 2; ++side) {
+            if ((side == 0 && t5 == t3) || (side == 1 && t5 == t2)) continue;
+            const int t6 = side == 0 ? next(t5) : prev(t5);
+            const double g = g2 + d(t5, t6) - d(t6, t1);
+            if (g > eps_) {
+              // p, q: the broken edge (t5, t6) in `next` order, q = next(p).
+              const int p = side == 0 ? t5 : t6;
+              const int q = side == 0 ? t6 : t5;
+              tour_.make2opt(t1, t2, p, q);                 // t1 p..t2 q..t3 t4
+              tour_.make2opt(t2, q, t3, t4);                // t1 p..t2 t3..q t4   (both pieces reversed)
+              if (side == 0) tour_.make2opt(t1, p, q, t4);  // t1 q..t3 t2..p t4 (swapped)
+              pushAll({t1, t2, t3, t4, t5, t6});
               gain = g;
               return true;
             }
@@ -448,8 +519,8 @@ class Engine {
     const int c1 = c_first ? c : f;
     const int f1 = c_first ? f : c;
     const int want_next_to_c1 = c_first ? next_to_c : (next_to_c == s1 ? s2 : s1);
-    tour_.make2opt(p, s1, c1, f1);  // p c1 ... nx s2..s1 f1
-    if (c1 != nx) tour_.make2opt(p, c1, nx, s2);  // p nx ... c1 s2..s1 f1
+    tour_.make2opt(p, s1, c1, f1);                                          // p c1 ... nx s2..s1 f1
+    if (c1 != nx) tour_.make2opt(p, c1, nx, s2);                            // p nx ... c1 s2..s1 f1
     if (s1 != s2 && want_next_to_c1 == s1) tour_.make2opt(c1, s2, s1, f1);  // c1 s1..s2 f1
   }
 
@@ -481,6 +552,7 @@ class Engine {
   Rng rng_;
   int k_;
   std::vector<int> nbr_;
+  std::vector<double> nbr_dist_;
   Tour tour_;
   std::vector<int> queue_;
   std::vector<char> queued_;
@@ -490,8 +562,8 @@ class Engine {
 };
 
 /// Solves a closed tour on `c`; returns the best order found (any rotation).
-SearchOutcome solveClosed(const Costs& c, const SolverParams& params, double eps, Clock::time_point start,
-                          int fixed_a, int fixed_b) {
+SearchOutcome solveClosed(const Costs& c, const SolverParams& params, double eps, Clock::time_point start, int fixed_a,
+                          int fixed_b) {
   SearchOutcome out;
   if (c.n <= 3) {
     out.order.resize(c.n);
@@ -502,10 +574,10 @@ SearchOutcome solveClosed(const Costs& c, const SolverParams& params, double eps
     out.order = exactTour(c);
     return out;
   }
-  const bool has_deadline = params.time_budget_ms > 0.0;
-  const auto deadline =
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(
-                  has_deadline ? params.time_budget_ms : 0.0));
+  // Budgets beyond ~30 years (or infinite) mean "no limit"; they would overflow the clock.
+  const bool has_deadline = params.time_budget_ms > 0.0 && params.time_budget_ms < 1e12;
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(
+                                    has_deadline ? params.time_budget_ms : 0.0));
   Engine engine(c, params, eps, deadline, has_deadline);
   return engine.run(fixed_a, fixed_b);
 }
@@ -675,8 +747,8 @@ Result Solver::solveTour(const DistanceMatrix& d) const { return solve(d, -1); }
 
 Result Solver::solvePath(const DistanceMatrix& d, std::size_t start_node) const {
   if (start_node >= d.size()) {
-    throw std::invalid_argument("solvePath: start node " + std::to_string(start_node) + " out of range for n = " +
-                                std::to_string(d.size()));
+    throw std::invalid_argument("solvePath: start node " + std::to_string(start_node) +
+                                " out of range for n = " + std::to_string(d.size()));
   }
   return solve(d, static_cast<long long>(start_node));
 }

@@ -2,7 +2,9 @@
 
 // Symmetric TSP solver: greedy-edge construction, then iterated local search (2-opt, Or-opt and
 // Or-3opt moves over K-nearest candidate lists with don't-look bits, segment-local double-bridge
-// kicks, accept if not worse). Closed tours and open paths from a fixed start node.
+// kicks, accept if not worse). Closed tours and open paths from a fixed start node (solved as a
+// tour with an anchoring dummy node). Interchangeable nodes (distance 0, identical rows) are
+// merged before the search and visited consecutively. Memory O(n^2), time per kick ~O(K^2).
 
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +17,8 @@ namespace swap::tsp {
 
 /// Solver settings. Zero means "automatic" where noted; validate() throws std::invalid_argument.
 struct SolverParams {
-  /// Wall-clock budget for the whole solve [ms]; <= 0 disables the time limit. When the budget
+  /// Wall-clock budget for the whole solve [ms]; <= 0 or infinite disables the time limit. The
+  /// candidate lists and the construction are not interruptible (O(n^2 log K)). When the budget
   /// is hit the result depends on machine speed; otherwise it depends only on the seed.
   double time_budget_ms = 1000.0;
   /// Hard cap on perturbation kicks; 0 = no cap (the stall limit and the time budget stop).
@@ -44,10 +47,10 @@ struct SolverParams {
 
 /// Why the improvement loop ended.
 enum class StopReason {
-  Trivial,     ///< n small enough to need no search (n <= 3) or solved by enumeration
-  Stalled,     ///< max_stall_kicks consecutive kicks without improvement
-  KickLimit,   ///< max_kicks reached
-  TimeLimit,   ///< time_budget_ms reached
+  Trivial,    ///< n small enough to need no search (n <= 3) or solved by enumeration
+  Stalled,    ///< max_stall_kicks consecutive kicks without improvement
+  KickLimit,  ///< max_kicks reached
+  TimeLimit,  ///< time_budget_ms reached
 };
 
 /// Name of a StopReason ("trivial", "stalled", "kick_limit", "time_limit").

@@ -279,13 +279,16 @@ TEST(Solver, KickAndTimeLimits) {
   EXPECT_EQ(r.stop_reason, StopReason::KickLimit);
 
   const auto big = DistanceMatrix::fromPoints(randomPoints(1500, 14));
+  p = deterministic();
+  p.max_kicks = 1;
+  const double setup_ms = solveTour(big, p).elapsed_ms;  // candidate lists, greedy, first descent
   p = SolverParams{};
   p.time_budget_ms = 30.0;
   p.max_stall_kicks = 1'000'000'000;
   r = solveTour(big, p);
   EXPECT_EQ(r.stop_reason, StopReason::TimeLimit);
   EXPECT_TRUE(isPermutation(r.order, 1500));
-  EXPECT_LT(r.elapsed_ms, 500.0);
+  EXPECT_LT(r.elapsed_ms, std::max(setup_ms, 30.0) + 250.0);
 }
 
 TEST(Solver, AcceptsACallbackMetric) {

@@ -82,8 +82,7 @@ int main(int argc, char** argv) {
     const swap::tsp::Result r = swap::tsp::solveTour(inst.distances, params);
     if (!tour_out.empty()) {
       std::ofstream out(tour_out);
-      out << "NAME : " << inst.name << ".tour\nTYPE : TOUR\nDIMENSION : " << inst.dimension
-          << "\nTOUR_SECTION\n";
+      out << "NAME : " << inst.name << ".tour\nTYPE : TOUR\nDIMENSION : " << inst.dimension << "\nTOUR_SECTION\n";
       for (std::size_t v : r.order) out << v + 1 << "\n";
       out << "-1\nEOF\n";
       if (!out) throw std::runtime_error("cannot write " + tour_out);
@@ -96,9 +95,11 @@ int main(int argc, char** argv) {
           static_cast<long long>(r.kicks), swap::tsp::toString(r.stop_reason).c_str(),
           static_cast<unsigned long long>(params.seed));
     } else {
-      std::printf("name      %s\nn         %zu\nlength    %.10g\ninitial   %.10g\ntime_ms   %.3f\nkicks     %lld\nstop      %s\n",
-                  inst.name.c_str(), inst.dimension, r.length, r.initial_length, r.elapsed_ms,
-                  static_cast<long long>(r.kicks), swap::tsp::toString(r.stop_reason).c_str());
+      std::printf(
+          "name      %s\nn         %zu\nlength    %.10g\ninitial   %.10g\ntime_ms   %.3f\nkicks     %lld\nstop      "
+          "%s\n",
+          inst.name.c_str(), inst.dimension, r.length, r.initial_length, r.elapsed_ms, static_cast<long long>(r.kicks),
+          swap::tsp::toString(r.stop_reason).c_str());
     }
   } catch (const std::exception& e) {
     std::cerr << "swap_tsp: " << e.what() << "\n";

@@ -33,9 +33,7 @@ std::vector<std::string> tokens(const std::string& s) {
 
 enum class Section { None, NodeCoords, EdgeWeights, Skipped };
 
-bool isSectionKey(const std::string& key) {
-  return key.size() > 8 && key.compare(key.size() - 8, 8, "_SECTION") == 0;
-}
+bool isSectionKey(const std::string& key) { return key.size() > 8 && key.compare(key.size() - 8, 8, "_SECTION") == 0; }
 
 /// Data lines start with a number; keyword lines start with a letter.
 bool looksLikeData(const std::string& line) {
@@ -137,7 +135,8 @@ class Parser {
       if (expectedWeights(inst_.edge_weight_format, 1) < 0) fail("unsupported edge weight format '" + value + "'");
     } else if (key == "NODE_COORD_TYPE") {
       const std::string t = upper(value);
-      if (t != "TWOD_COORDS" && t != "THREED_COORDS" && t != "NO_COORDS") fail("unknown node coordinate type '" + value + "'");
+      if (t != "TWOD_COORDS" && t != "THREED_COORDS" && t != "NO_COORDS")
+        fail("unknown node coordinate type '" + value + "'");
     } else if (key == "DISPLAY_DATA_TYPE" || key == "CAPACITY") {
       // Irrelevant for distances.
     } else {
