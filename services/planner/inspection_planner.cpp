@@ -1,0 +1,255 @@
+#include "planner/inspection_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "tsp/solver.hpp"
+
+namespace swap::planner {
+
+void InspectionParams::validate() const {
+  if (candidate_tours < 1) throw std::invalid_argument("candidate_tours must be >= 1");
+  if (!(top_share > 0 && top_share <= 1)) throw std::invalid_argument("top_share must be in (0, 1]");
+  if (graph_vertices < 2 || viewpoint_samples < 1 || yaw_samples < 1)
+    throw std::invalid_argument("graph_vertices >= 2, viewpoint_samples >= 1, yaw_samples >= 1");
+  if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0)) throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
+  if (!(camera.l_max > 0 && camera.hfov > 0 && camera.vfov > 0 && camera.theta_max > 0))
+    throw std::invalid_argument("camera l_max, fov and theta_max must be > 0");
+  if (!(min_view_distance >= 0 && min_view_distance < camera.l_max))
+    throw std::invalid_argument("min_view_distance must be in [0, l_max)");
+}
+
+InspectionPlanner::InspectionPlanner(const InspectionParams& params, const CollisionParams& collision)
+    : params_(params), collision_(collision), rng_(params.seed) {
+  params.validate();
+  collision.validate();
+}
+
+namespace {
+
+struct Viewpoint {
+  int vertex;                  ///< in G_I
+  double yaw;
+  std::vector<uint32_t> faces;  ///< L_i
+};
+
+double headingTo(const core::Vec3& from, const core::Vec3& to) { return std::atan2(to.y() - from.y(), to.x() - from.x()); }
+
+}  // namespace
+
+InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const SemanticModel& semantic,
+                                         const core::Vec3& robot, double robot_yaw) {
+  const auto started = std::chrono::steady_clock::now();
+  InspectionResult result;
+  auto done = [&](PlanOutcome o, const std::string& why) {
+    result.outcome = o;
+    result.reason = why;
+    result.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  };
+  if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
+
+  std::vector<uint32_t> todo;
+  for (uint32_t f = 0; f < semantic.faces.size(); ++f)
+    if (!semantic.inspected[f] && semantic.area(f) > 1e-9) todo.push_back(f);
+  result.faces_to_inspect = todo.size();
+  if (todo.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
+
+  // Region: the semantic's box grown by l_max and a margin, plus the robot.
+  core::Aabb region{robot, robot};
+  const double grow = params_.camera.l_max + params_.box_margin;
+  for (int corner = 0; corner < 8; ++corner) {
+    const core::Vec3 local((corner & 1 ? 1 : -1) * (semantic.box_half_extent.x() + grow),
+                           (corner & 2 ? 1 : -1) * (semantic.box_half_extent.y() + grow),
+                           (corner & 4 ? 1 : -1) * (semantic.box_half_extent.z() + grow));
+    const core::Vec3 w = semantic.box_pose.position + semantic.box_pose.orientation * local;
+    region.min = region.min.cwiseMin(w);
+    region.max = region.max.cwiseMax(w);
+  }
+  region.min = region.min.cwiseMax(grid.bounds().min);
+  region.max = region.max.cwiseMin(grid.bounds().max);
+  CollisionChecker checker(grid, collision_);
+  checker.prepare({region.min - core::Vec3::Constant(1.0), region.max + core::Vec3::Constant(1.0)}, robot);
+
+  // G_I: an RRG from the robot through the region, then face-directed viewpoints joined to it.
+  Graph g;
+  const int root = g.addVertex(robot);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto connect = [&](int v, int max_links) {
+    int links = 0;
+    for (int w : g.near(g.position(v), params_.edge_max)) {
+      if (w == v) continue;
+      if (checker.segmentFree(g.position(v), g.position(w))) {
+        g.addEdge(v, w);
+        if (++links >= max_links) break;
+      }
+    }
+    return links;
+  };
+  for (int attempt = 0; attempt < 20 * params_.graph_vertices && g.size() < params_.graph_vertices; ++attempt) {
+    core::Vec3 p = region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng_), u01(rng_), u01(rng_)));
+    const int n = g.nearest(p);
+    const core::Vec3 d = p - g.position(n);
+    if (d.norm() > params_.edge_max) p = g.position(n) + d * (params_.edge_max / d.norm());
+    if ((p - g.position(n)).norm() < 0.3 || !checker.pointFree(p) || !checker.segmentFree(g.position(n), p)) continue;
+    const int v = g.addVertex(p);
+    g.addEdge(n, v);
+    connect(v, 6);
+  }
+  const int uniform_count = g.size();
+
+  // Candidate viewpoints with their visibility sets.
+  std::vector<Viewpoint> viewpoints;
+  auto visibility = [&](const core::Vec3& p, double yaw) {
+    std::vector<uint32_t> seen;
+    for (uint32_t f : todo) {
+      const core::Vec3 c = semantic.centroid(f);
+      if (params_.camera.sees(p, yaw, c, semantic.normal(f)) && !occluded(grid, p, c, params_.occlusion_end_margin))
+        seen.push_back(f);
+    }
+    return seen;
+  };
+  for (int v = 1; v < uniform_count; ++v) {
+    const double toward = headingTo(g.position(v), semantic.box_pose.position);
+    Viewpoint best{v, toward, {}};
+    for (int k = 0; k < params_.yaw_samples; ++k) {
+      const double yaw = core::wrapAngle(toward + 2 * M_PI * k / params_.yaw_samples);
+      auto seen = visibility(g.position(v), yaw);
+      if (seen.size() > best.faces.size()) best = {v, yaw, std::move(seen)};
+    }
+    if (!best.faces.empty()) viewpoints.push_back(std::move(best));
+  }
+  std::uniform_int_distribution<size_t> pick_face(0, todo.size() - 1);
+  for (int s = 0; s < params_.viewpoint_samples; ++s) {
+    const uint32_t f = todo[pick_face(rng_)];
+    const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
+    if (n.isZero()) continue;
+    // A direction within theta_max of the normal, at a distance the camera resolves.
+    core::Vec3 dir;
+    do {
+      dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
+    } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
+    dir = (n + std::tan(params_.camera.theta_max) * 0.8 * dir.normalized()).normalized();
+    if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
+    const double dist = params_.min_view_distance + u01(rng_) * (params_.camera.l_max - params_.min_view_distance);
+    const core::Vec3 p = c + dir * dist;
+    if (!grid.inside(p) || !checker.pointFree(p)) continue;
+    const double yaw = headingTo(p, c);
+    auto seen = visibility(p, yaw);
+    if (seen.empty()) continue;
+    const int v = g.addVertex(p);
+    if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
+    viewpoints.push_back({v, yaw, std::move(seen)});
+  }
+  result.graph_vertices = g.size();
+
+  // Residual surface: faces no viewpoint reachable from the robot inspects.
+  const auto from_root = dijkstra(g, root);
+  std::vector<Viewpoint> reachable;
+  for (auto& vp : viewpoints)
+    if (from_root.reachable(vp.vertex)) reachable.push_back(std::move(vp));
+  std::vector<uint8_t> coverable(semantic.faces.size(), 0);
+  for (const auto& vp : reachable)
+    for (uint32_t f : vp.faces) coverable[f] = 1;
+  const size_t coverable_count = std::count(coverable.begin(), coverable.end(), 1);
+  result.residual_faces = todo.size() - coverable_count;
+  if (reachable.empty()) return done(PlanOutcome::kNoPath, "no collision-free viewpoint inspects any remaining face");
+
+  // Shortest paths between every candidate viewpoint's vertex (computed lazily per cover).
+  std::vector<ShortestPaths> paths_from(g.size());
+  std::vector<uint8_t> have_paths(g.size(), 0);
+  auto pathsFrom = [&](int v) -> const ShortestPaths& {
+    if (!have_paths[v]) {
+      paths_from[v] = dijkstra(g, v);
+      have_paths[v] = 1;
+    }
+    return paths_from[v];
+  };
+  pathsFrom(root);
+
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<int> best_order;
+  std::vector<int> best_cover;
+  size_t best_covered = 0;
+  for (int k = 0; k < params_.candidate_tours; ++k) {
+    // Randomised greedy cover.
+    std::vector<uint8_t> covered(semantic.faces.size(), 0);
+    std::vector<int> cover;
+    std::vector<size_t> gains(reachable.size());
+    size_t covered_count = 0;
+    for (;;) {
+      std::vector<int> order;
+      for (size_t i = 0; i < reachable.size(); ++i) {
+        gains[i] = 0;
+        for (uint32_t f : reachable[i].faces) gains[i] += !covered[f];
+        if (gains[i] > 0) order.push_back(static_cast<int>(i));
+      }
+      if (order.empty()) break;
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return gains[a] > gains[b]; });
+      const size_t top = std::max<size_t>(1, static_cast<size_t>(std::ceil(params_.top_share * order.size())));
+      const int chosen = order[std::uniform_int_distribution<size_t>(0, top - 1)(rng_)];
+      cover.push_back(chosen);
+      for (uint32_t f : reachable[chosen].faces)
+        if (!covered[f]) {
+          covered[f] = 1;
+          ++covered_count;
+        }
+    }
+    // Open tour from the robot over shortest-path distances.
+    const size_t n = cover.size() + 1;
+    std::vector<double> d(n * n, 0.0);
+    std::vector<int> nodes = {root};
+    for (int c : cover) nodes.push_back(reachable[c].vertex);
+    for (size_t a = 0; a < n; ++a) {
+      const auto& sp = pathsFrom(nodes[a]);
+      for (size_t b = 0; b < n; ++b) d[a * n + b] = a == b ? 0.0 : sp.distance[nodes[b]];
+    }
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = a + 1; b < n; ++b) d[a * n + b] = d[b * n + a] = std::min(d[a * n + b], d[b * n + a]);
+    tsp::SolverParams tp;
+    tp.time_budget_ms = params_.tsp_time_ms;
+    tp.seed = params_.seed + static_cast<uint64_t>(k);
+    const auto tour = tsp::solvePath(tsp::DistanceMatrix(n, d), 0, tp);
+    // Execution time: flight plus turning at each viewpoint.
+    double cost = tour.length / params_.speed;
+    double yaw = robot_yaw;
+    for (size_t i = 1; i < tour.order.size(); ++i) {
+      const double vy = reachable[cover[tour.order[i] - 1]].yaw;
+      cost += std::abs(core::wrapAngle(vy - yaw)) / params_.yaw_rate;
+      yaw = vy;
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_order.assign(tour.order.begin(), tour.order.end());
+      best_cover = cover;
+      best_covered = covered_count;
+    }
+  }
+
+  // The path: shortest G_I paths between consecutive viewpoints; yaw along travel, the viewpoint's yaw on arrival.
+  PlannedPath path;
+  path.points.push_back(robot);
+  path.yaws.push_back(robot_yaw);
+  int at = root;
+  for (size_t i = 1; i < best_order.size(); ++i) {
+    const auto& vp = reachable[best_cover[best_order[i] - 1]];
+    const auto leg = pathsFrom(at).pathTo(vp.vertex);
+    for (size_t j = 1; j < leg.size(); ++j) {
+      const core::Vec3& p = g.position(leg[j]);
+      const bool last = j + 1 == leg.size();
+      path.points.push_back(p);
+      path.yaws.push_back(last ? vp.yaw : headingTo(path.points[path.points.size() - 2], p));
+    }
+    result.viewpoint_indices.push_back(static_cast<int>(path.points.size()) - 1);
+    at = vp.vertex;
+  }
+  result.path = std::move(path);
+  result.cost_s = best_cost;
+  result.faces_covered = best_covered;
+  return done(PlanOutcome::kFound, "");
+}
+
+}  // namespace swap::planner

@@ -1,0 +1,65 @@
+#pragma once
+// Semantics inspection (paper III-D, Algorithm 2): a collision-free graph G_I around the semantic,
+// the set L_i of not-yet-inspected faces each viewpoint would inspect, k randomised greedy set
+// covers (pick among the top eta % by |L_i|), each ordered by an open TSP tour from the robot over
+// shortest-path distances on G_I, and the cheapest tour by execution time. Faces no collision-free
+// viewpoint can inspect are residual surface, reported rather than planned for forever.
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "planner/camera_model.hpp"
+#include "planner/collision.hpp"
+#include "planner/exploration_planner.hpp"
+#include "planner/graph.hpp"
+#include "planner/semantic_model.hpp"
+
+namespace swap::planner {
+
+struct InspectionParams {
+  InspectionCamera camera;
+  int candidate_tours = 10;          ///< k (paper: 10 in simulation)
+  double top_share = 0.1;            ///< eta: pick at random among the top 10 % of vertices by |L_i|
+  int graph_vertices = 250;          ///< uniform RRG vertices around the semantic (connectivity)
+  int viewpoint_samples = 600;       ///< face-directed viewpoint samples (visibility)
+  int yaw_samples = 8;               ///< yaws tried per uniform vertex
+  double edge_max = 2.0;             ///< [m]
+  double box_margin = 1.5;           ///< [m] added to the oriented box (beyond l_max)
+  double min_view_distance = 0.45;   ///< [m] face-directed samples start here
+  double occlusion_end_margin = 0.3; ///< [m] cells this close to the face are the face itself
+  double speed = 1.0;                ///< [m/s] for execution time
+  double yaw_rate = 1.0;             ///< [rad/s] for execution time
+  double tsp_time_ms = 30;           ///< per candidate tour
+  uint64_t seed = 1;
+
+  void validate() const;
+};
+
+struct InspectionResult {
+  PlanOutcome outcome = PlanOutcome::kNoGain;
+  std::string reason;
+  PlannedPath path;
+  std::vector<int> viewpoint_indices;  ///< indices into path.points that are viewpoints
+  double cost_s = 0.0;
+  size_t faces_to_inspect = 0;        ///< not yet inspected at planning time
+  size_t faces_covered = 0;           ///< covered by the chosen tour
+  size_t residual_faces = 0;          ///< no collision-free viewpoint inspects them
+  int graph_vertices = 0;
+  double compute_s = 0.0;
+};
+
+class InspectionPlanner {
+ public:
+  InspectionPlanner(const InspectionParams& params, const CollisionParams& collision);
+  InspectionResult plan(const OccupancyGrid& grid, const SemanticModel& semantic, const core::Vec3& robot,
+                        double robot_yaw);
+  const InspectionParams& params() const { return params_; }
+
+ private:
+  InspectionParams params_;
+  CollisionParams collision_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace swap::planner

@@ -1,0 +1,212 @@
+#include <gtest/gtest.h>
+
+#include "planner/hole_coverage_planner.hpp"
+#include "planner/inspection_planner.hpp"
+#include "planner/test_maps.hpp"
+
+namespace swap::planner {
+namespace {
+
+using core::Vec3;
+
+// A box mesh, each side split into n x n quads, counter-clockwise seen from outside;
+// `skip_side` (0..5 = -x,+x,-y,+y,-z,+z, or -1) leaves one side open (a hole).
+SemanticModel boxMesh(const Vec3& lo, const Vec3& hi, int n, int skip_side = -1) {
+  SemanticModel s;
+  s.id = 7;
+  for (int side = 0; side < 6; ++side) {
+    if (side == skip_side) continue;
+    const int axis = side / 2;
+    const bool positive = side % 2;
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const uint32_t base = static_cast<uint32_t>(s.vertices.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        Vec3 p;
+        p[axis] = positive ? hi[axis] : lo[axis];
+        p[u] = lo[u] + (hi[u] - lo[u]) * i / n;
+        p[v] = lo[v] + (hi[v] - lo[v]) * j / n;
+        s.vertices.push_back(p);
+      }
+    auto id = [&](int i, int j) { return base + static_cast<uint32_t>(i * (n + 1) + j); };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+        std::array<uint32_t, 3> t1{id(i, j), id(i + 1, j), id(i + 1, j + 1)};
+        std::array<uint32_t, 3> t2{id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+        if (!positive) {
+          std::swap(t1[1], t1[2]);
+          std::swap(t2[1], t2[2]);
+        }
+        s.faces.push_back(t1);
+        s.faces.push_back(t2);
+      }
+  }
+  s.inspected.assign(s.faces.size(), 0);
+  s.box_pose.position = 0.5 * (lo + hi);
+  s.box_half_extent = 0.5 * (hi - lo);
+  return s;
+}
+
+// Boundary edges: edges used by one face only.
+void findBoundary(SemanticModel& s) {
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> uses;
+  // Vertices of different sides coincide along the box edges: merge them by position first.
+  std::map<std::tuple<long, long, long>, uint32_t> canonical;
+  std::vector<uint32_t> remap(s.vertices.size());
+  for (uint32_t i = 0; i < s.vertices.size(); ++i) {
+    const auto key = std::make_tuple(std::lround(s.vertices[i].x() * 1000), std::lround(s.vertices[i].y() * 1000),
+                                     std::lround(s.vertices[i].z() * 1000));
+    remap[i] = canonical.emplace(key, i).first->second;
+  }
+  for (auto& f : s.faces)
+    for (auto& i : f) i = remap[i];
+  for (uint32_t f = 0; f < s.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = s.faces[f][k], b = s.faces[f][(k + 1) % 3];
+      uses[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  for (uint32_t f = 0; f < s.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = s.faces[f][k], b = s.faces[f][(k + 1) % 3];
+      if (uses[{std::min(a, b), std::max(a, b)}].size() == 1) s.hole_edges.push_back({a, b, f});
+    }
+}
+
+// A 12 x 12 x 6 m free room with a 2 x 2 x 2 m box at its centre, raised 1 m.
+struct Scene {
+  Scene() : tree(0.2) {
+    testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 6), false);
+    testmaps::fill(tree, Vec3(5, 5, 1), Vec3(7, 7, 3), true);
+    grid = std::make_unique<OccupancyGrid>(testmaps::gridOf(tree, bounds));
+  }
+  octomap::OcTree tree;
+  core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 12, 6)};
+  std::unique_ptr<OccupancyGrid> grid;
+};
+
+InspectionParams inspectionParams() {
+  InspectionParams p;
+  p.camera.l_max = 1.5;
+  p.candidate_tours = 4;
+  return p;
+}
+
+TEST(Inspection, CoverCoversEveryCoverableFaceAndStartsAtTheRobot) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const Vec3 robot(2, 2, 2);
+  const auto r = planner.plan(*scene.grid, box, robot, 0.0);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  EXPECT_EQ(r.path.points.front(), robot);
+  EXPECT_EQ(r.faces_covered + r.residual_faces, r.faces_to_inspect);
+  // The four vertical sides are all coverable; only horizontal faces may be residual (a level
+  // camera with a 90 deg vertical field of view cannot see a horizontal face under 45 deg).
+  size_t vertical = 0;
+  for (size_t f = 0; f < box.faces.size(); ++f) vertical += std::abs(box.normal(f).z()) < 0.5;
+  EXPECT_GE(r.faces_covered, vertical);
+  // Every covered vertical face is seen from some viewpoint of the path.
+  InspectionCamera cam = inspectionParams().camera;
+  for (size_t f = 0; f < box.faces.size(); ++f) {
+    if (std::abs(box.normal(f).z()) >= 0.5) continue;
+    bool seen = false;
+    for (int i : r.viewpoint_indices)
+      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], box.centroid(f), box.normal(f));
+    EXPECT_TRUE(seen) << "face " << f;
+  }
+  // The tour is collision-free.
+  CollisionChecker checker(*scene.grid, CollisionParams{});
+  checker.prepare(scene.bounds, robot);
+  EXPECT_TRUE(checker.pathFree(r.path.points));
+}
+
+TEST(Inspection, InspectedFacesAreNotPlannedFor) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  box.inspected.assign(box.faces.size(), 1);
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  EXPECT_EQ(planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0).outcome, PlanOutcome::kNoGain);
+}
+
+TEST(Inspection, UnreachableSemanticIsResidual) {
+  // The robot is sealed in a small free pocket: no viewpoint connects to it.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 6), true);
+  testmaps::fill(tree, Vec3(1, 1, 1), Vec3(3, 3, 3), false);
+  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 12, 6)};
+  const auto grid = testmaps::gridOf(tree, bounds);
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const auto r = planner.plan(grid, box, Vec3(2, 2, 2), 0);
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoPath);
+}
+
+TEST(Inspection, MalformedMeshIsRejected) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  box.faces[0][1] = 99999;
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const auto r = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0);
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoPath);
+  EXPECT_NE(r.reason.find("out of range"), std::string::npos);
+}
+
+TEST(HoleCoverage, ViewpointSeesTheKnownHole) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4, /*skip_side=*/1);  // +x side open
+  findBoundary(box);
+  ASSERT_FALSE(box.hole_edges.empty());
+  HoleCoverageParams params;
+  HoleCoveragePlanner planner(params, CollisionParams{});
+  const auto r = planner.plan(*scene.grid, box, Vec3(10, 6, 2), M_PI);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  EXPECT_GT(r.viewpoint.x(), 7.0);  // in front of the open side
+  EXPECT_GT(r.edges_served, 0u);
+  // The angle rule: the viewpoint serves edges with theta_v below theta_H_max.
+  size_t within = 0;
+  for (const auto& e : box.hole_edges) within += holeViewingAngle(box, e, r.viewpoint) < params.theta_h_max;
+  EXPECT_GE(within, r.edges_served);
+  EXPECT_LE(r.selected_viewpoints, r.edges_with_viewpoint);
+  CollisionChecker checker(*scene.grid, CollisionParams{});
+  checker.prepare(scene.bounds, Vec3(10, 6, 2));
+  EXPECT_TRUE(checker.pathFree(r.path.points));
+}
+
+TEST(HoleCoverage, ViewingAngleIsMeasuredFromTheTangentIntoTheHole) {
+  auto box = boxMesh(Vec3(0, 0, 0), Vec3(2, 2, 2), 1, 1);
+  findBoundary(box);
+  // Every boundary edge lies on x = 2; the tangent of its face points to +x.
+  for (const auto& e : box.hole_edges) {
+    const Vec3 mid = 0.5 * (box.vertices[e.v0] + box.vertices[e.v1]);
+    EXPECT_NEAR(holeViewingAngle(box, e, mid + Vec3(3, 0, 0)), 0.0, 1e-9);
+    EXPECT_NEAR(holeViewingAngle(box, e, mid - Vec3(3, 0, 0)), M_PI, 1e-9);
+  }
+}
+
+TEST(HoleCoverage, ClosedMeshHasNothingToDo) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  findBoundary(box);
+  EXPECT_TRUE(box.hole_edges.empty());
+  HoleCoveragePlanner planner(HoleCoverageParams{}, CollisionParams{});
+  EXPECT_EQ(planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0).outcome, PlanOutcome::kNoGain);
+}
+
+TEST(HoleCoverage, ViewpointsMustConnectToTheGraph) {
+  // The hole faces a wall pocket the robot cannot reach: viewpoints there are discarded.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 6), false);
+  testmaps::fill(tree, Vec3(5, 5, 1), Vec3(7, 7, 3), true);
+  testmaps::fill(tree, Vec3(7.0, 0, 0), Vec3(12, 12, 6), true);  // solid beyond the open side
+  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 12, 6)};
+  const auto grid = testmaps::gridOf(tree, bounds);
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4, 1);
+  findBoundary(box);
+  HoleCoveragePlanner planner(HoleCoverageParams{}, CollisionParams{});
+  const auto r = planner.plan(grid, box, Vec3(2, 2, 2), 0);
+  EXPECT_NE(r.outcome, PlanOutcome::kFound);
+}
+
+}  // namespace
+}  // namespace swap::planner
