@@ -1,2 +1,3 @@
 # Each service is a pure library (the algorithms) plus a thin DDS node and main.
 add_subdirectory(planner)
+add_subdirectory(supervisor)

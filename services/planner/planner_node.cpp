@@ -59,10 +59,42 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   p.gain.camera.range = c.getDouble("gain.camera_range", {0.1, 200});
   p.gain.ray_step = core::degToRad(c.getDouble("gain.ray_step_deg", {0.1, 20}));
   p.validate_with_fcl = c.getBool("collision.validate_with_fcl");
+  auto& in = p.inspection;
+  in.candidate_tours = static_cast<int>(c.getInt("inspection.candidate_tours", {1, 1000}));
+  in.top_share = c.getDouble("inspection.top_share", {0.001, 1});
+  in.graph_vertices = static_cast<int>(c.getInt("inspection.graph_vertices", {2, 100000}));
+  in.viewpoint_samples = static_cast<int>(c.getInt("inspection.viewpoint_samples", {1, 100000}));
+  in.yaw_samples = static_cast<int>(c.getInt("inspection.yaw_samples", {1, 360}));
+  in.edge_max = c.getDouble("inspection.edge_max", {0.1, 20});
+  in.box_margin = c.getDouble("inspection.box_margin", {0, 50});
+  in.min_view_distance = c.getDouble("inspection.min_view_distance", {0, 10});
+  in.speed = p.exploration.speed;
+  in.yaw_rate = core::degToRad(c.getDouble("inspection.yaw_rate_dps", {1, 1000}));
+  in.tsp_time_ms = c.getDouble("inspection.tsp_time_ms", {1, 60000});
+  in.camera.hfov = p.gain.camera.hfov;
+  in.camera.vfov = p.gain.camera.vfov;
+  in.camera.theta_max = core::degToRad(c.getDouble("inspection.theta_i_max_deg", {1, 90}));
+  p.r_min_px_per_cm2 = c.getDouble("inspection.r_min_px_per_cm2", {1e-4, 1e6});
+  // Until the first camera view tells the image size, l_max is the config's.
+  in.camera.l_max = c.getDouble("inspection.l_max", {0.05, 100});
+  in.seed = p.exploration.seed;
+  auto& hc = p.hole_coverage;
+  hc.d_v_max = c.getDouble("hole_coverage.d_v_max", {0.1, 100});
+  hc.d_v_min = c.getDouble("hole_coverage.d_v_min", {0.05, 100});
+  hc.theta_h_max = core::degToRad(c.getDouble("hole_coverage.theta_h_max_deg", {1, 180}));
+  hc.sensor_vfov = p.gain.depth_sensor.vfov;
+  hc.samples_per_edge = static_cast<int>(c.getInt("hole_coverage.samples_per_edge", {1, 10000}));
+  hc.max_edges = static_cast<int>(c.getInt("hole_coverage.max_edges", {1, 100000}));
+  hc.graph_vertices = static_cast<int>(c.getInt("hole_coverage.graph_vertices", {2, 100000}));
+  hc.edge_max = p.exploration.edge_max;
+  hc.speed = p.exploration.speed;
+  hc.seed = p.exploration.seed;
   try {
     p.collision.validate();
     p.exploration.validate();
     p.gain.validate();
+    p.inspection.validate();
+    p.hole_coverage.validate();
   } catch (const std::invalid_argument& err) {
     c.fail("exploration", err.what());
   }
@@ -74,6 +106,8 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
   exploration_ = std::make_unique<ExplorationPlanner>(
       params_.exploration, params_.collision, params_.gain,
       params_.mode == PlannerMode::kGbplannerMod ? GainKind::kSurface : GainKind::kVolumetric);
+  inspection_ = std::make_unique<InspectionPlanner>(params_.inspection, params_.collision);
+  hole_coverage_ = std::make_unique<HoleCoveragePlanner>(params_.hole_coverage, params_.collision);
   auto& dp = service.participant();
   results_ = std::make_unique<dds::Writer<planner::PlanResultPubSubType>>(dp, dds::topics::kPlanResult);
   snapshots_ = std::make_unique<dds::Reader<mapping::MapSnapshotPubSubType>>(
@@ -84,6 +118,8 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
       dp, dds::topics::kCamera, [this](const sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
   requests_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
       dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) { onRequest(r); });
+  meshes_reader_ = std::make_unique<dds::Reader<semantic::SemanticMeshPubSubType>>(
+      dp, dds::topics::kSemanticMesh, [this](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) { onMesh(m); });
   worker_ = std::thread([this] { work(); });
   service.setStatus("waiting for the map");
 }
@@ -95,6 +131,7 @@ PlannerNode::~PlannerNode() {
   }
   queue_cv_.notify_all();
   requests_.reset();
+  meshes_reader_.reset();
   cameras_.reset();
   updates_.reset();
   snapshots_.reset();
@@ -139,7 +176,49 @@ void PlannerNode::onUpdate(const mapping::MapUpdate& update) {
     grid_->setFromLogOdds(map::unpackKey(update.keys()[i]), update.log_odds()[i], threshold);
 }
 
+void PlannerNode::onMesh(const semantic::SemanticMesh& mesh) {
+  SemanticModel model;
+  model.id = mesh.semantic_id();
+  for (const auto& v : mesh.vertices()) model.vertices.emplace_back(v.x(), v.y(), v.z());
+  for (const auto& f : mesh.faces()) model.faces.push_back({f.v0(), f.v1(), f.v2()});
+  model.inspected.assign(mesh.face_inspected().begin(), mesh.face_inspected().end());
+  for (const auto& hole : mesh.holes())
+    for (const auto e : hole.edges())
+      if (e < mesh.boundary_edges().size()) {
+        const auto& be = mesh.boundary_edges()[e];
+        model.hole_edges.push_back({be.v0(), be.v1(), be.face()});
+      }
+  const auto& box = mesh.bounding_box();
+  model.box_pose.position = core::Vec3(box.pose().position().x(), box.pose().position().y(), box.pose().position().z());
+  model.box_pose.orientation = core::Quat(box.pose().orientation().w(), box.pose().orientation().x(),
+                                          box.pose().orientation().y(), box.pose().orientation().z());
+  model.box_half_extent = core::Vec3(box.half_extent().x(), box.half_extent().y(), box.half_extent().z());
+  if (const auto problem = model.validate(); !problem.empty() || !model.box_pose.orientation.coeffs().allFinite() ||
+                                             model.box_pose.orientation.norm() < 1e-6) {
+    spdlog::warn("semantic mesh {} rejected: {}", mesh.semantic_id(), problem.empty() ? "bad bounding box" : problem);
+    return;
+  }
+  model.box_pose.orientation.normalize();
+  std::lock_guard<std::mutex> lock(meshes_mutex_);
+  meshes_[model.id] = std::move(model);
+}
+
 void PlannerNode::onCamera(const sensor::CameraView& view) {
+  if (!have_camera_intrinsics_ && view.width_px() > 0 && view.height_px() > 0 && view.hfov() > 0 && view.hfov() < M_PI &&
+      view.vfov() > 0 && view.vfov() < M_PI) {
+    // The inspection distance follows from r_min and the camera that actually flies.
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    auto p = params_.inspection;
+    p.camera.hfov = view.hfov();
+    p.camera.vfov = view.vfov();
+    p.camera.l_max = std::min(view.max_range(), InspectionCamera::lMaxFor(params_.r_min_px_per_cm2, view.width_px(),
+                                                                          view.height_px(), view.hfov(), view.vfov()));
+    if (p.min_view_distance >= p.camera.l_max) p.min_view_distance = 0.5 * p.camera.l_max;
+    inspection_ = std::make_unique<InspectionPlanner>(p, params_.collision);
+    have_camera_intrinsics_ = true;
+    spdlog::info("inspection camera: {:.0f} x {:.0f} deg, l_max {:.2f} m", core::radToDeg(p.camera.hfov),
+                 core::radToDeg(p.camera.vfov), p.camera.l_max);
+  }
   if (params_.mode != PlannerMode::kGbplannerMod) return;
   const auto& p = view.pose();
   core::Pose pose{core::Vec3(p.position().x(), p.position().y(), p.position().z()),
@@ -220,9 +299,43 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
       case planner::BEHAVIOUR_RETURN_HOME:
         planned = exploration_->planHome(*grid_, req);
         break;
+      case planner::BEHAVIOUR_HOLE_COVERAGE:
+      case planner::BEHAVIOUR_INSPECTION: {
+        SemanticModel model;
+        {
+          std::lock_guard<std::mutex> mesh_lock(meshes_mutex_);
+          const auto it = meshes_.find(request.semantic_id());
+          if (it == meshes_.end())
+            return finish(planner::PLAN_INVALID_REQUEST,
+                          "no mesh of semantic " + std::to_string(request.semantic_id()) + " received");
+          model = it->second;
+        }
+        if (request.behaviour() == planner::BEHAVIOUR_INSPECTION) {
+          const auto r = inspection_->plan(*grid_, model, start, yaw);
+          planned.outcome = r.outcome;
+          planned.reason = r.reason;
+          planned.path = r.path;
+          planned.cost_s = r.cost_s;
+          planned.gain = static_cast<double>(r.faces_covered);
+          result.residual_faces(static_cast<uint32_t>(r.residual_faces));
+        } else {
+          const auto r = hole_coverage_->plan(*grid_, model, start, yaw);
+          planned.outcome = r.outcome;
+          planned.reason = r.reason;
+          planned.path = r.path;
+          planned.cost_s = r.cost_s;
+          planned.gain = static_cast<double>(r.edges_served);
+        }
+        if (validator && planned.outcome == PlanOutcome::kFound &&
+            !validator->pathFree(planned.path.points, params_.collision.step)) {
+          planned.outcome = PlanOutcome::kNoPath;
+          planned.reason = "the planned path failed the exact collision check";
+          planned.path = {};
+        }
+        break;
+      }
       default:
-        return finish(planner::PLAN_INVALID_REQUEST,
-                      "this planner build answers exploration and return-home requests only");
+        return finish(planner::PLAN_INVALID_REQUEST, "unknown behaviour");
     }
   }
   for (size_t i = 0; i < planned.path.points.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -13,8 +14,11 @@
 #include "dds/service.hpp"
 #include "map/map_replica.hpp"
 #include "planner/exploration_planner.hpp"
+#include "planner/hole_coverage_planner.hpp"
+#include "planner/inspection_planner.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
+#include "swap_msgs/semanticPubSubTypes.h"
 #include "swap_msgs/sensorPubSubTypes.h"
 
 namespace swap::planner {
@@ -27,6 +31,9 @@ struct PlannerNodeParams {
   ExplorationParams exploration;
   CollisionParams collision;
   GainParams gain;
+  InspectionParams inspection;
+  HoleCoverageParams hole_coverage;
+  double r_min_px_per_cm2 = 20.67;  ///< with the camera views' intrinsics gives l_max
   bool validate_with_fcl = true;
 
   static PlannerNodeParams fromConfig(const core::Config& config);
@@ -43,6 +50,7 @@ class PlannerNode : public dds::Node {
   void onUpdate(const mapping::MapUpdate& update);
   void onCamera(const sensor::CameraView& view);
   void onRequest(const planner::PlanRequest& request);
+  void onMesh(const semantic::SemanticMesh& mesh);
   void work();
   planner::PlanResult answer(const planner::PlanRequest& request);
 
@@ -52,6 +60,11 @@ class PlannerNode : public dds::Node {
   std::mutex grid_mutex_;  // guards grid_ and the planners
   std::unique_ptr<OccupancyGrid> grid_;
   std::unique_ptr<ExplorationPlanner> exploration_;
+  std::unique_ptr<InspectionPlanner> inspection_;
+  std::unique_ptr<HoleCoveragePlanner> hole_coverage_;
+  std::mutex meshes_mutex_;
+  std::map<uint32_t, SemanticModel> meshes_;
+  bool have_camera_intrinsics_ = false;
   std::shared_ptr<octomap::OcTree> fcl_tree_;
   uint64_t fcl_tree_seq_ = 0;
 
@@ -66,6 +79,7 @@ class PlannerNode : public dds::Node {
   std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;
   std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
   std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> requests_;
+  std::unique_ptr<dds::Reader<semantic::SemanticMeshPubSubType>> meshes_reader_;
   std::thread worker_;
 };
 

@@ -1,0 +1,13 @@
+# swap_supervisor: the mission state machine (behaviour switching, budgets, failsafes) as a pure
+# library; the DDS node and main live beside it and only translate messages to calls.
+
+add_library(swap_supervisor_core
+  mission_state_machine.cpp
+)
+add_library(swap::supervisor_core ALIAS swap_supervisor_core)
+target_include_directories(swap_supervisor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_features(swap_supervisor_core PUBLIC cxx_std_17)
+
+swap_add_unit_test(NAME supervisor_mission_state_machine_test
+  SOURCES mission_state_machine_test.cpp
+  LIBS swap::supervisor_core)

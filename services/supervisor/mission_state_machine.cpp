@@ -1,0 +1,898 @@
+#include "supervisor/mission_state_machine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace swap::supervisor {
+namespace {
+
+constexpr double kNever = std::numeric_limits<double>::lowest();
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+double distance(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out.precision(3);
+  out << s << " s";
+  return out.str();
+}
+
+// The planner behaviour that serves a working mode.
+std::optional<Behaviour> behaviour_of(Mode mode) {
+  switch (mode) {
+    case Mode::kExploration: return Behaviour::kExploration;
+    case Mode::kHoleCoverage: return Behaviour::kHoleCoverage;
+    case Mode::kInspection: return Behaviour::kInspection;
+    case Mode::kReturnHome: return Behaviour::kReturnHome;
+    default: return std::nullopt;
+  }
+}
+
+bool is_semantic_behaviour(Mode mode) { return mode == Mode::kHoleCoverage || mode == Mode::kInspection; }
+
+// Exploration, hole coverage or inspection: the behaviours the failsafes interrupt.
+bool is_working(Mode mode) { return mode == Mode::kExploration || is_semantic_behaviour(mode); }
+
+bool is_terminal(Mode mode) { return mode == Mode::kDone || mode == Mode::kAborted; }
+
+void require(bool ok, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("supervisor params: ") + field + " " + what);
+}
+
+}  // namespace
+
+std::string_view to_string(Mode mode) {
+  switch (mode) {
+    case Mode::kIdle: return "idle";
+    case Mode::kExploration: return "exploration";
+    case Mode::kHoleCoverage: return "hole_coverage";
+    case Mode::kInspection: return "inspection";
+    case Mode::kPaused: return "paused";
+    case Mode::kHold: return "hold";
+    case Mode::kReturnHome: return "return_home";
+    case Mode::kDone: return "done";
+    case Mode::kAborted: return "aborted";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Behaviour behaviour) {
+  switch (behaviour) {
+    case Behaviour::kExploration: return "exploration";
+    case Behaviour::kHoleCoverage: return "hole_coverage";
+    case Behaviour::kInspection: return "inspection";
+    case Behaviour::kReturnHome: return "return_home";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(SemanticPhase phase) {
+  switch (phase) {
+    case SemanticPhase::kDetected: return "detected";
+    case SemanticPhase::kHoleCoverage: return "hole_coverage";
+    case SemanticPhase::kHolesDone: return "holes_done";
+    case SemanticPhase::kInspection: return "inspection";
+    case SemanticPhase::kInspected: return "inspected";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Command command) {
+  switch (command) {
+    case Command::kStart: return "start";
+    case Command::kPause: return "pause";
+    case Command::kResume: return "resume";
+    case Command::kAbort: return "abort";
+    case Command::kReturnHome: return "return_home";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound: return "found";
+    case PlanStatus::kNoGain: return "no_gain";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kTimedOut: return "timed_out";
+    case PlanStatus::kMapNotReady: return "map_not_ready";
+    case PlanStatus::kInvalid: return "invalid";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Service service) {
+  switch (service) {
+    case Service::kPlanner: return "planner";
+    case Service::kMapping: return "mapping";
+    case Service::kVehicle: return "vehicle";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Action::Kind kind) {
+  switch (kind) {
+    case Action::Kind::kRequestPlan: return "request_plan";
+    case Action::Kind::kSendPath: return "send_path";
+    case Action::Kind::kHold: return "hold";
+    case Action::Kind::kRetraceHome: return "retrace_home";
+    case Action::Kind::kMissionDone: return "mission_done";
+    case Action::Kind::kMissionAborted: return "mission_aborted";
+  }
+  return "unknown";
+}
+
+void Params::validate() const {
+  auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  require(nonneg(exploration_time_s), "exploration_time_s", "must be finite and >= 0");
+  require(positive(hole_coverage_time_s), "hole_coverage_time_s", "must be finite and > 0");
+  require(positive(mission_time_budget_s), "mission_time_budget_s", "must be finite and > 0");
+  require(nonneg(return_home_reserve_s), "return_home_reserve_s", "must be finite and >= 0");
+  require(positive(homing_speed_mps), "homing_speed_mps", "must be finite and > 0");
+  require(nonneg(home_radius_m), "home_radius_m", "must be finite and >= 0");
+  require(nonneg(time_to_home_max_age_s), "time_to_home_max_age_s", "must be finite and >= 0");
+  require(positive(hold_timeout_s), "hold_timeout_s", "must be finite and > 0");
+  require(positive(planner_timeout_s), "planner_timeout_s", "must be finite and > 0");
+  require(positive(planning_time_budget_s), "planning_time_budget_s", "must be finite and > 0");
+  require(planning_time_budget_s < planner_timeout_s, "planning_time_budget_s",
+          "must be < planner_timeout_s (the planner needs time to answer)");
+  require(nonneg(plan_retry_delay_s), "plan_retry_delay_s", "must be finite and >= 0");
+  require(nonneg(map_not_ready_timeout_s), "map_not_ready_timeout_s", "must be finite and >= 0");
+  require(max_consecutive_failures >= 1, "max_consecutive_failures", "must be >= 1");
+  require(std::isfinite(path_timeout_factor) && path_timeout_factor >= 1.0, "path_timeout_factor",
+          "must be finite and >= 1");
+  require(nonneg(path_timeout_margin_s), "path_timeout_margin_s", "must be finite and >= 0");
+  require(std::isfinite(inspected_share_complete) && inspected_share_complete > 0.0 &&
+              inspected_share_complete <= 1.0,
+          "inspected_share_complete", "must be in (0, 1]");
+  require(nonneg(reopen_face_growth), "reopen_face_growth", "must be finite and >= 0");
+  require(max_timeline_entries >= 1, "max_timeline_entries", "must be >= 1");
+}
+
+MissionStateMachine::MissionStateMachine(Params params) : params_(params) {
+  params_.validate();
+  retry_not_before_s_ = kNever;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Queries
+
+Mode MissionStateMachine::mode() const {
+  if (behaviour_ == Mode::kIdle || is_terminal(behaviour_)) return behaviour_;
+  if (paused_) return Mode::kPaused;
+  // Return home keeps going without the planner or the map: it can retrace known free space.
+  if (behaviour_ != Mode::kReturnHome && any_service_lost()) return Mode::kHold;
+  return behaviour_;
+}
+
+bool MissionStateMachine::any_service_lost() const {
+  return std::any_of(services_.begin(), services_.end(), [](const ServiceHealth& h) { return h.lost; });
+}
+
+bool MissionStateMachine::wants_hole_coverage(const SemanticRecord& record) const {
+  const SemanticStatus& s = record.status;
+  return s.phase == SemanticPhase::kDetected && s.faces >= params_.min_semantic_faces &&
+         s.holes >= params_.min_holes_for_coverage;
+}
+
+bool MissionStateMachine::wants_inspection(const SemanticRecord& record) const {
+  const SemanticStatus& s = record.status;
+  return (s.phase == SemanticPhase::kDetected || s.phase == SemanticPhase::kHolesDone) &&
+         s.faces >= params_.min_semantic_faces && s.inspected_share < params_.inspected_share_complete;
+}
+
+bool MissionStateMachine::has_pending_semantic_work() const {
+  return std::any_of(semantics_.begin(), semantics_.end(), [this](const auto& entry) {
+    return wants_hole_coverage(entry.second) || wants_inspection(entry.second);
+  });
+}
+
+std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) const {
+  std::optional<SemanticId> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  const Vec3 from = robot_.value_or(home_);
+  for (const auto& [id, record] : semantics_) {
+    const bool wanted = for_hole_coverage ? wants_hole_coverage(record) : wants_inspection(record);
+    if (!wanted) continue;
+    const double d = distance(from, record.status.centroid);
+    if (d < best_distance) {  // strict: ties go to the lower id
+      best_distance = d;
+      best = id;
+    }
+  }
+  return best;
+}
+
+double MissionStateMachine::time_to_home_s() const {
+  if (!started_) return 0.0;
+  // The straight line is a lower bound of any path home; a fresh planner estimate refines it.
+  double estimate = distance(robot_.value_or(home_), home_) / params_.homing_speed_mps;
+  if (planner_time_to_home_ && last_now_s_ - planner_time_to_home_->second <= params_.time_to_home_max_age_s) {
+    estimate = std::max(estimate, planner_time_to_home_->first);
+  }
+  return estimate;
+}
+
+double MissionStateMachine::mission_time_left_s() const {
+  if (!started_) return params_.mission_time_budget_s;
+  return params_.mission_time_budget_s - (last_now_s_ - start_time_s_);
+}
+
+double MissionStateMachine::behaviour_time_left_s() const {
+  switch (behaviour_) {
+    case Mode::kExploration: return std::max(0.0, params_.exploration_time_s - exploration_elapsed_s_);
+    case Mode::kHoleCoverage: {
+      const auto it = semantics_.find(active_semantic_);
+      const double used = it == semantics_.end() ? 0.0 : it->second.hole_time_this_round_s;
+      return std::max(0.0, params_.hole_coverage_time_s - used);
+    }
+    case Mode::kInspection:
+      return std::max(0.0, mission_time_left_s() - time_to_home_s() - params_.return_home_reserve_s);
+    case Mode::kReturnHome: return std::max(0.0, mission_time_left_s());
+    default: return 0.0;
+  }
+}
+
+bool MissionStateMachine::matches_current(Behaviour behaviour, SemanticId semantic) const {
+  const Mode m = mode();
+  if (m == Mode::kPaused || m == Mode::kHold || path_) return false;
+  const auto current = behaviour_of(behaviour_);
+  if (!current || *current != behaviour) return false;
+  return !is_semantic_behaviour(behaviour_) || semantic == active_semantic_;
+}
+
+MissionStatus MissionStateMachine::status() const {
+  MissionStatus s;
+  s.mode = mode();
+  s.resume_mode = behaviour_;
+  s.active_semantic = is_semantic_behaviour(behaviour_) ? active_semantic_ : 0;
+  s.mission_time_s = started_ ? last_now_s_ - start_time_s_ : 0.0;
+  s.mission_time_left_s = mission_time_left_s();
+  s.time_to_home_s = time_to_home_s();
+  s.behaviour_time_left_s = behaviour_time_left_s();
+  s.consecutive_failures = consecutive_failures_;
+  s.plan_outstanding = outstanding_.has_value();
+  s.path_active = path_.has_value();
+  for (std::size_t i = 0; i < kServiceCount; ++i) s.service_alive[i] = !services_[i].lost;
+  s.semantics.reserve(semantics_.size());
+  for (const auto& entry : semantics_) s.semantics.push_back(entry.second.status);
+  s.counters = counters_;
+  s.end_reason = end_reason_;
+  s.last_event = last_event_;
+  std::ostringstream detail;
+  detail << to_string(s.mode);
+  if (s.active_semantic != 0) detail << " semantic " << s.active_semantic;
+  if (started_) {
+    detail << ", " << seconds(s.behaviour_time_left_s) << " left in behaviour, " << seconds(s.mission_time_left_s)
+           << " left in mission";
+  }
+  if (!last_event_.empty()) detail << "; last: " << last_event_;
+  s.detail = detail.str();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Step plumbing
+
+bool MissionStateMachine::begin(double now_s, StepResult& out) {
+  if (!std::isfinite(now_s) || (have_time_ && now_s < last_now_s_)) {
+    ++counters_.rejected_inputs;
+    out.accepted = false;
+    out.rejection = !std::isfinite(now_s) ? "time is not finite" : "time went backwards";
+    return false;
+  }
+  const double dt = have_time_ ? now_s - last_now_s_ : 0.0;
+  // Behaviour timers run only while the behaviour is actually being executed (not paused / hold).
+  switch (mode()) {
+    case Mode::kExploration: exploration_elapsed_s_ += dt; break;
+    case Mode::kHoleCoverage: {
+      auto& record = semantics_.at(active_semantic_);
+      record.status.hole_coverage_time_s += dt;
+      record.hole_time_this_round_s += dt;
+      break;
+    }
+    case Mode::kInspection: semantics_.at(active_semantic_).status.inspection_time_s += dt; break;
+    default: break;
+  }
+  last_now_s_ = now_s;
+  have_time_ = true;
+  return true;
+}
+
+StepResult MissionStateMachine::finish(double now_s, StepResult out) {
+  check_timers(now_s, out);
+  drive(now_s, out);
+  record_mode(now_s, last_event_);  // safety net; transitions record their own reason first
+  return out;
+}
+
+StepResult MissionStateMachine::reject(double now_s, StepResult out, std::string reason) {
+  ++counters_.rejected_inputs;
+  out.accepted = false;
+  out.rejection = std::move(reason);
+  return finish(now_s, std::move(out));
+}
+
+void MissionStateMachine::record_mode(double now_s, const std::string& reason) {
+  const Mode m = mode();
+  const SemanticId semantic = is_semantic_behaviour(behaviour_) && !is_terminal(m) ? active_semantic_ : 0;
+  if (!timeline_.empty() && m == last_recorded_mode_ && semantic == last_recorded_semantic_) return;
+  if (timeline_.empty() && m == Mode::kIdle) return;
+  timeline_.push_back(ModeChange{now_s, m, semantic, reason});
+  last_recorded_mode_ = m;
+  last_recorded_semantic_ = semantic;
+  if (timeline_.size() > params_.max_timeline_entries) {
+    timeline_.erase(timeline_.begin());
+    ++counters_.dropped_timeline_entries;
+  }
+}
+
+void MissionStateMachine::hold(StepResult& out, const std::string& reason) {
+  if (!out.actions.empty() && out.actions.back().kind == Action::Kind::kHold) return;
+  Action a;
+  a.kind = Action::Kind::kHold;
+  a.reason = reason;
+  out.actions.push_back(std::move(a));
+}
+
+void MissionStateMachine::abandon_path(StepResult& out, const std::string& reason) {
+  if (!path_) return;
+  path_.reset();
+  hold(out, reason);
+}
+
+void MissionStateMachine::count_failure(double now_s, const std::string& reason) {
+  ++consecutive_failures_;
+  ++counters_.plan_failures;
+  retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
+  last_event_ = reason + " (failure " + std::to_string(consecutive_failures_) + " of " +
+                std::to_string(params_.max_consecutive_failures) + ")";
+}
+
+void MissionStateMachine::request_plan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out) {
+  Action a;
+  a.kind = Action::Kind::kRequestPlan;
+  a.plan.request_id = next_id_++;
+  a.plan.behaviour = behaviour;
+  a.plan.semantic = semantic;
+  a.plan.planning_time_budget_s = params_.planning_time_budget_s;
+  a.plan.behaviour_time_left_s = behaviour_time_left_s();
+  a.plan.mission_time_left_s = std::max(0.0, mission_time_left_s());
+  outstanding_ = Outstanding{a.plan.request_id, behaviour, semantic, now_s};
+  ++counters_.plan_requests;
+  out.actions.push_back(std::move(a));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Transitions
+
+void MissionStateMachine::set_behaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason) {
+  behaviour_ = behaviour;
+  active_semantic_ = semantic;
+  consecutive_failures_ = 0;
+  retry_not_before_s_ = kNever;
+  map_not_ready_since_s_.reset();
+  record_mode(now_s, reason);
+}
+
+void MissionStateMachine::choose_next(double now_s, const std::string& reason) {
+  // Algorithm 1 first (semantics with holes, closest first), then Algorithm 2 (closest
+  // uninspected), then back to exploration with a fresh T_e.
+  if (const auto id = closest(true)) {
+    auto& record = semantics_.at(*id);
+    record.status.phase = SemanticPhase::kHoleCoverage;
+    record.status.last_reason = "hole coverage started";
+    set_behaviour(now_s, Mode::kHoleCoverage, *id, reason);
+    return;
+  }
+  if (const auto id = closest(false)) {
+    auto& record = semantics_.at(*id);
+    record.status.phase = SemanticPhase::kInspection;
+    record.status.last_reason = "inspection started";
+    set_behaviour(now_s, Mode::kInspection, *id, reason);
+    return;
+  }
+  exploration_elapsed_s_ = 0.0;
+  set_behaviour(now_s, Mode::kExploration, 0, reason);
+}
+
+void MissionStateMachine::finish_exploration(double now_s, StepResult& out, const std::string& reason) {
+  if (has_pending_semantic_work()) {
+    choose_next(now_s, reason);
+  } else {
+    enter_return_home(now_s, out, "nothing left to explore or inspect (" + reason + ")");
+  }
+}
+
+void MissionStateMachine::finish_semantic_phase(double now_s, SemanticPhase phase, const std::string& reason) {
+  auto& record = semantics_.at(active_semantic_);
+  record.status.phase = phase;
+  record.status.last_reason = reason;
+  record.faces_when_finished = record.status.faces;
+  settle(record);
+  last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + reason;
+  choose_next(now_s, last_event_);
+}
+
+void MissionStateMachine::settle(SemanticRecord& record) const {
+  SemanticStatus& s = record.status;
+  if ((s.phase == SemanticPhase::kDetected || s.phase == SemanticPhase::kHolesDone) &&
+      s.inspected_share >= params_.inspected_share_complete && !wants_hole_coverage(record)) {
+    s.phase = SemanticPhase::kInspected;
+    s.last_reason = "inspected share reached without a dedicated tour";
+    record.faces_when_finished = s.faces;
+  }
+}
+
+void MissionStateMachine::enter_return_home(double now_s, StepResult& out, const std::string& reason) {
+  abandon_path(out, "return home: " + reason);
+  if (is_semantic_behaviour(behaviour_)) {
+    semantics_.at(active_semantic_).status.last_reason = "interrupted by return home";
+  }
+  paused_ = false;
+  use_retrace_ = false;
+  fallback_failures_ = 0;
+  end_reason_ = reason;
+  last_event_ = "return home: " + reason;
+  set_behaviour(now_s, Mode::kReturnHome, 0, reason);
+}
+
+void MissionStateMachine::finish_mission(double now_s, StepResult& out, const std::string& reason) {
+  path_.reset();
+  paused_ = false;
+  end_reason_ = end_reason_.empty() ? reason : reason + " (returned because: " + end_reason_ + ")";
+  last_event_ = reason;
+  set_behaviour(now_s, Mode::kDone, 0, reason);
+  Action a;
+  a.kind = Action::Kind::kMissionDone;
+  a.reason = end_reason_;
+  out.actions.push_back(std::move(a));
+}
+
+void MissionStateMachine::abort_mission(double now_s, StepResult& out, const std::string& reason) {
+  path_.reset();
+  hold(out, reason);
+  paused_ = false;
+  end_reason_ = reason;
+  last_event_ = reason;
+  set_behaviour(now_s, Mode::kAborted, 0, reason);
+  Action a;
+  a.kind = Action::Kind::kMissionAborted;
+  a.reason = reason;
+  out.actions.push_back(std::move(a));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time-driven checks and the driver
+
+void MissionStateMachine::check_timers(double now_s, StepResult& out) {
+  if (!started_ || is_terminal(behaviour_)) return;
+
+  if (outstanding_ && now_s - outstanding_->sent_at_s >= params_.planner_timeout_s) {
+    const bool relevant = matches_current(outstanding_->behaviour, outstanding_->semantic);
+    const std::uint64_t id = outstanding_->id;
+    outstanding_.reset();
+    ++counters_.planner_timeouts;
+    if (relevant) {
+      count_failure(now_s, "planner timeout: no result for request " + std::to_string(id) + " within " +
+                               seconds(params_.planner_timeout_s));
+    }
+  }
+
+  if (path_ && now_s >= path_->deadline_s) {
+    ++counters_.path_timeouts;
+    const bool retrace = path_->retrace;
+    const std::string reason = "path " + std::to_string(path_->id) + " not completed in time";
+    abandon_path(out, reason);
+    if (retrace) {
+      ++fallback_failures_;
+      retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
+      last_event_ = reason;
+      if (fallback_failures_ >= params_.max_consecutive_failures) {
+        abort_mission(now_s, out, "return-home fallback failed " + std::to_string(fallback_failures_) + " times");
+        return;
+      }
+    } else {
+      count_failure(now_s, reason);
+    }
+  }
+
+  if (is_working(behaviour_)) {
+    for (std::size_t i = 0; i < kServiceCount; ++i) {
+      const ServiceHealth& h = services_[i];
+      if (h.lost && now_s - h.lost_since_s >= params_.hold_timeout_s) {
+        enter_return_home(now_s, out,
+                          std::string(to_string(static_cast<Service>(i))) + " heartbeat lost for more than " +
+                              seconds(params_.hold_timeout_s));
+        break;
+      }
+    }
+  }
+
+  if (is_working(behaviour_)) {
+    const double left = mission_time_left_s();
+    const double to_home = time_to_home_s();
+    if (left <= to_home + params_.return_home_reserve_s) {
+      enter_return_home(now_s, out,
+                        "time budget: " + seconds(left) + " left <= " + seconds(to_home) + " to home + " +
+                            seconds(params_.return_home_reserve_s) + " reserve");
+    }
+  }
+}
+
+void MissionStateMachine::drive(double now_s, StepResult& out) {
+  // Transitions that need no outside answer chain within one call; the bound only guards bugs.
+  for (int guard = 0; guard < 64; ++guard) {
+    if (!started_ || is_terminal(behaviour_)) return;
+    const Mode m = mode();
+    if (m == Mode::kPaused || m == Mode::kHold) return;
+    if (path_) return;  // budgets are checked between path segments, never mid-segment
+    if (behaviour_ == Mode::kReturnHome) {
+      drive_return_home(now_s, out);
+      return;
+    }
+    if (outstanding_) return;  // only one plan request outstanding
+    if (!step_behaviour(now_s, out)) return;
+  }
+}
+
+bool MissionStateMachine::step_behaviour(double now_s, StepResult& out) {
+  const std::uint32_t max_failures = params_.max_consecutive_failures;
+  const std::string gave_up = "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures";
+  switch (behaviour_) {
+    case Mode::kExploration:
+      if (consecutive_failures_ >= max_failures) {
+        finish_exploration(now_s, out, "exploration " + gave_up);
+        return true;
+      }
+      if (exploration_elapsed_s_ >= params_.exploration_time_s && has_pending_semantic_work()) {
+        choose_next(now_s, "exploration time T_e elapsed");
+        return true;
+      }
+      if (now_s < retry_not_before_s_) return false;  // after a failure
+      request_plan(now_s, Behaviour::kExploration, 0, out);
+      return false;
+    case Mode::kHoleCoverage: {
+      const SemanticRecord& record = semantics_.at(active_semantic_);
+      if (record.status.holes < params_.min_holes_for_coverage) {
+        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no holes left");
+        return true;
+      }
+      if (record.hole_time_this_round_s >= params_.hole_coverage_time_s) {
+        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "hole coverage time T_hc spent");
+        return true;
+      }
+      if (consecutive_failures_ >= max_failures) {
+        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "hole coverage " + gave_up);
+        return true;
+      }
+      if (now_s < retry_not_before_s_) return false;  // after a failure
+      request_plan(now_s, Behaviour::kHoleCoverage, active_semantic_, out);
+      return false;
+    }
+    case Mode::kInspection: {
+      const SemanticRecord& record = semantics_.at(active_semantic_);
+      if (record.status.inspected_share >= params_.inspected_share_complete) {
+        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspected share reached");
+        return true;
+      }
+      if (consecutive_failures_ >= max_failures) {
+        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
+        return true;
+      }
+      if (now_s < retry_not_before_s_) return false;  // after a failure
+      request_plan(now_s, Behaviour::kInspection, active_semantic_, out);
+      return false;
+    }
+    default: return false;
+  }
+}
+
+void MissionStateMachine::drive_return_home(double now_s, StepResult& out) {
+  if (robot_ && distance(*robot_, home_) <= params_.home_radius_m) {
+    finish_mission(now_s, out, "at home");
+    return;
+  }
+  if (!use_retrace_ && consecutive_failures_ >= params_.max_consecutive_failures) {
+    use_retrace_ = true;
+    last_event_ = "return-home planning failed " + std::to_string(consecutive_failures_) +
+                  " times; retracing known free space";
+  }
+  if (use_retrace_ || services_[static_cast<std::size_t>(Service::kPlanner)].lost) {
+    // The first fallback goes at once; only a repeated one waits out the retry delay.
+    if (fallback_failures_ > 0 && now_s < retry_not_before_s_) return;
+    // The fallback does not need the planner, so it does not wait for an outstanding request.
+    Action a;
+    a.kind = Action::Kind::kRetraceHome;
+    a.path_id = next_id_++;
+    a.reason = use_retrace_ ? "return-home planning failed" : "planner heartbeat lost";
+    path_ = ActivePath{a.path_id, Behaviour::kReturnHome, 0,
+                       now_s + time_to_home_s() * params_.path_timeout_factor + params_.path_timeout_margin_s, true};
+    ++counters_.paths_sent;
+    out.actions.push_back(std::move(a));
+    return;
+  }
+  if (outstanding_) return;
+  if (now_s < retry_not_before_s_) return;
+  request_plan(now_s, Behaviour::kReturnHome, 0, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events
+
+StepResult MissionStateMachine::tick(double now_s) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_command(double now_s, Command command) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  const bool running = started_ && !is_terminal(behaviour_);
+  const std::string terminal_note =
+      is_terminal(behaviour_) ? "mission is " + std::string(to_string(behaviour_)) : "mission not started";
+  switch (command) {
+    case Command::kStart: {
+      if (behaviour_ != Mode::kIdle) return reject(now_s, std::move(out), "start: mission already started");
+      for (std::size_t i = 0; i < kServiceCount; ++i) {
+        if (services_[i].lost) {
+          return reject(now_s, std::move(out),
+                        "start: " + std::string(to_string(static_cast<Service>(i))) + " heartbeat not alive");
+        }
+      }
+      if (!robot_) return reject(now_s, std::move(out), "start: no robot position yet (home unknown)");
+      started_ = true;
+      start_time_s_ = now_s;
+      home_ = *robot_;
+      exploration_elapsed_s_ = 0.0;
+      last_event_ = "start command";
+      set_behaviour(now_s, Mode::kExploration, 0, "start command");
+      break;
+    }
+    case Command::kPause:
+      if (!running) return reject(now_s, std::move(out), "pause: " + terminal_note);
+      if (paused_) return reject(now_s, std::move(out), "pause: already paused");
+      paused_ = true;
+      abandon_path(out, "paused");
+      hold(out, "paused");
+      last_event_ = "pause command";
+      record_mode(now_s, "pause command");
+      break;
+    case Command::kResume:
+      if (!running) return reject(now_s, std::move(out), "resume: " + terminal_note);
+      if (!paused_) return reject(now_s, std::move(out), "resume: not paused");
+      paused_ = false;
+      last_event_ = "resume command";
+      record_mode(now_s, any_service_lost() && behaviour_ != Mode::kReturnHome
+                             ? "resume command, but a heartbeat is still lost"
+                             : "resume command");
+      break;
+    case Command::kAbort:
+      if (!running) return reject(now_s, std::move(out), "abort: " + terminal_note);
+      abort_mission(now_s, out, "abort command");
+      break;
+    case Command::kReturnHome:
+      if (!running) return reject(now_s, std::move(out), "return_home: " + terminal_note);
+      if (behaviour_ == Mode::kReturnHome) return reject(now_s, std::move(out), "return_home: already returning home");
+      enter_return_home(now_s, out, "return_home command");
+      break;
+    default: return reject(now_s, std::move(out), "unknown command");
+  }
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_semantic_update(double now_s, const SemanticUpdate& update) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  if (update.id == 0) return reject(now_s, std::move(out), "semantic update: id 0 is reserved for 'none'");
+  if (!finite(update.centroid)) return reject(now_s, std::move(out), "semantic update: centroid is not finite");
+  if (!std::isfinite(update.inspected_share) || update.inspected_share < 0.0 || update.inspected_share > 1.0) {
+    return reject(now_s, std::move(out), "semantic update: inspected share outside [0, 1]");
+  }
+  auto [it, inserted] = semantics_.try_emplace(update.id);
+  SemanticRecord& record = it->second;
+  SemanticStatus& s = record.status;
+  if (inserted) {
+    s.id = update.id;
+    s.phase = SemanticPhase::kDetected;
+    s.last_reason = "detected";
+    last_event_ = "semantic " + std::to_string(update.id) + " detected";
+  }
+  s.centroid = update.centroid;
+  s.holes = update.holes;
+  s.faces = update.faces;
+  s.inspected_share = update.inspected_share;
+  const bool finished = s.phase == SemanticPhase::kHolesDone || s.phase == SemanticPhase::kInspected;
+  const double reopen_at = static_cast<double>(record.faces_when_finished) * (1.0 + params_.reopen_face_growth);
+  if (params_.reopen_face_growth > 0.0 && finished && record.faces_when_finished > 0 &&
+      static_cast<double>(s.faces) >= reopen_at) {
+    s.last_reason = "reopened: mesh grew from " + std::to_string(record.faces_when_finished) + " to " +
+                    std::to_string(s.faces) + " faces";
+    s.phase = SemanticPhase::kDetected;
+    ++s.reopen_count;
+    record.hole_time_this_round_s = 0.0;
+    last_event_ = "semantic " + std::to_string(update.id) + " " + s.last_reason;
+  }
+  settle(record);
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_robot_position(double now_s, const Vec3& position) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  if (!finite(position)) return reject(now_s, std::move(out), "robot position is not finite");
+  robot_ = position;
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_time_to_home_estimate(double now_s, double time_to_home_s) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  if (!std::isfinite(time_to_home_s) || time_to_home_s < 0.0) {
+    return reject(now_s, std::move(out), "time-to-home estimate must be finite and >= 0");
+  }
+  planner_time_to_home_ = std::make_pair(time_to_home_s, now_s);
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_heartbeat(double now_s, Service service, Liveness liveness) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  const auto index = static_cast<std::size_t>(service);
+  if (index >= kServiceCount) return reject(now_s, std::move(out), "heartbeat: unknown service");
+  if (liveness != Liveness::kAlive && liveness != Liveness::kLost) {
+    return reject(now_s, std::move(out), "heartbeat: unknown liveness");
+  }
+  ServiceHealth& h = services_[index];
+  const std::string name(to_string(service));
+  if (liveness == Liveness::kAlive) {
+    h.seen_alive = true;
+    if (h.lost) {
+      h.lost = false;
+      if (started_) last_event_ = name + " heartbeat back";
+      record_mode(now_s, name + " heartbeat back");
+    }
+  } else if (!h.lost) {
+    const bool was_flying = started_ && is_working(mode());
+    h.lost = true;
+    h.lost_since_s = now_s;
+    if (started_) last_event_ = name + " heartbeat lost";
+    if (was_flying) {
+      abandon_path(out, name + " heartbeat lost");
+      hold(out, name + " heartbeat lost");
+    }
+    record_mode(now_s, name + " heartbeat lost");
+  }
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_plan_result(double now_s, const PlanResult& result) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  if (static_cast<std::uint8_t>(result.status) > static_cast<std::uint8_t>(PlanStatus::kInvalid)) {
+    return reject(now_s, std::move(out), "plan result: unknown status");
+  }
+  if (!outstanding_ || outstanding_->id != result.request_id) {
+    ++counters_.stale_results;
+    return reject(now_s, std::move(out),
+                  "plan result: request " + std::to_string(result.request_id) + " is not outstanding");
+  }
+  const Outstanding request = *outstanding_;
+  outstanding_.reset();
+  if (std::isfinite(result.compute_time_s) && result.compute_time_s >= 0.0) {
+    counters_.planner_compute_time_s += result.compute_time_s;
+  }
+  if (!matches_current(request.behaviour, request.semantic)) {
+    // Superseded (pause, hold, behaviour change): its path would start from a stale state.
+    ++counters_.discarded_results;
+    last_event_ = "discarded result of request " + std::to_string(request.id) + " (behaviour no longer active)";
+    return finish(now_s, std::move(out));
+  }
+  const std::string what = std::string(to_string(request.behaviour)) + " plan " + std::string(to_string(result.status));
+  switch (result.status) {
+    case PlanStatus::kFound: {
+      if (!std::isfinite(result.path_cost_s) || result.path_cost_s < 0.0) {
+        count_failure(now_s, "planner returned a path with an invalid cost");
+        break;
+      }
+      ++counters_.plans_found;
+      ++counters_.paths_sent;
+      counters_.planned_path_cost_s += result.path_cost_s;
+      map_not_ready_since_s_.reset();
+      path_ = ActivePath{request.id, request.behaviour, request.semantic,
+                         now_s + result.path_cost_s * params_.path_timeout_factor + params_.path_timeout_margin_s,
+                         false};
+      Action a;
+      a.kind = Action::Kind::kSendPath;
+      a.path_id = request.id;
+      a.reason = what;
+      out.actions.push_back(std::move(a));
+      break;
+    }
+    case PlanStatus::kNoGain:
+      switch (request.behaviour) {
+        case Behaviour::kExploration: finish_exploration(now_s, out, "exploration: no gain left"); break;
+        case Behaviour::kHoleCoverage:
+          finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no admissible hole viewpoint (no_gain)");
+          break;
+        case Behaviour::kInspection:
+          finish_semantic_phase(now_s, SemanticPhase::kInspected, "nothing left to inspect (no_gain)");
+          break;
+        case Behaviour::kReturnHome: finish_mission(now_s, out, "planner reports already home"); break;
+      }
+      break;
+    case PlanStatus::kNoPath:
+      if (request.behaviour == Behaviour::kHoleCoverage) {
+        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no reachable hole viewpoint (no_path)");
+      } else {
+        count_failure(now_s, what);
+      }
+      break;
+    case PlanStatus::kMapNotReady:
+      // Expected right after start: retry without counting until it lasts too long.
+      if (!map_not_ready_since_s_) map_not_ready_since_s_ = now_s;
+      if (now_s - *map_not_ready_since_s_ >= params_.map_not_ready_timeout_s) {
+        count_failure(now_s, "map not ready for " + seconds(now_s - *map_not_ready_since_s_));
+        map_not_ready_since_s_ = now_s;
+      } else {
+        retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
+        last_event_ = what;
+      }
+      break;
+    case PlanStatus::kTimedOut:
+    case PlanStatus::kInvalid: count_failure(now_s, what); break;
+  }
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::on_path_progress(double now_s, std::uint64_t path_id, PathProgress progress) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  if (progress != PathProgress::kArrived && progress != PathProgress::kRejected) {
+    return reject(now_s, std::move(out), "path progress: unknown value");
+  }
+  if (!path_ || path_->id != path_id) {
+    ++counters_.stale_results;
+    return reject(now_s, std::move(out), "path progress: path " + std::to_string(path_id) + " is not active");
+  }
+  const ActivePath path = *path_;
+  path_.reset();
+  if (progress == PathProgress::kArrived) {
+    ++counters_.paths_arrived;
+    if (path.behaviour == Behaviour::kReturnHome) {
+      finish_mission(now_s, out, "arrived home");
+    } else {
+      consecutive_failures_ = 0;
+      map_not_ready_since_s_.reset();
+      if (path.behaviour == Behaviour::kInspection) {
+        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection tour flown");
+      }
+    }
+  } else {
+    ++counters_.paths_rejected;
+    const std::string reason = "vehicle rejected path " + std::to_string(path_id);
+    if (path.retrace) {
+      ++fallback_failures_;
+      retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
+      last_event_ = reason;
+      if (fallback_failures_ >= params_.max_consecutive_failures) {
+        abort_mission(now_s, out, "vehicle rejected the return-home fallback " + std::to_string(fallback_failures_) +
+                                      " times");
+      }
+    } else {
+      count_failure(now_s, reason);
+    }
+  }
+  return finish(now_s, std::move(out));
+}
+
+}  // namespace swap::supervisor

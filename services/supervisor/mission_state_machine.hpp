@@ -1,0 +1,341 @@
+// The mission supervisor's behaviour switching (SWAP paper, section III, Algorithms 1 and 2) and
+// failsafes, as a pure state machine: every call takes the current time `now_s`, mutates the
+// state and returns the actions the DDS node must carry out. No clocks, threads or I/O inside.
+//
+// Behaviours: exploration for T_e, then hole coverage semantic by semantic (closest first, T_hc
+// each), then inspection semantic by semantic (closest uninspected first, one tour each), then
+// exploration again. A semantic with holes detected during inspection is served after the
+// current tour (Algorithm 2's loop condition). Budgets are checked between path segments, never
+// mid-segment; the return-home trigger and the failsafes act immediately. See FAILSAFES.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swap::supervisor {
+
+/// Semantic id as on the wire; 0 means "no semantic".
+using SemanticId = std::uint16_t;
+
+/// A position in the map frame [m].
+struct Vec3 {
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+};
+
+/// Mission mode as reported in the status (mirrors swap::mission::MissionMode).
+enum class Mode : std::uint8_t {
+  kIdle,
+  kExploration,
+  kHoleCoverage,
+  kInspection,
+  kPaused,
+  kHold,
+  kReturnHome,
+  kDone,
+  kAborted
+};
+
+/// Planner behaviour of a plan request (mirrors swap::planner::Behaviour).
+enum class Behaviour : std::uint8_t { kExploration, kHoleCoverage, kInspection, kReturnHome };
+
+/// Where a semantic is in its life (mirrors swap::mission::SemanticPhase).
+enum class SemanticPhase : std::uint8_t { kDetected, kHoleCoverage, kHolesDone, kInspection, kInspected };
+
+/// Commands from the ground (mirrors swap::mission::CommandKind).
+enum class Command : std::uint8_t { kStart, kPause, kResume, kAbort, kReturnHome };
+
+/// Outcome of a plan request (mirrors swap::planner::PlanStatus).
+enum class PlanStatus : std::uint8_t { kFound, kNoGain, kNoPath, kTimedOut, kMapNotReady, kInvalid };
+
+/// What the vehicle reports about a path it was sent.
+enum class PathProgress : std::uint8_t { kArrived, kRejected };
+
+/// Services whose heartbeat the mission depends on.
+enum class Service : std::uint8_t { kPlanner, kMapping, kVehicle };
+inline constexpr std::size_t kServiceCount = 3;
+
+/// Heartbeat liveness of a service.
+enum class Liveness : std::uint8_t { kAlive, kLost };
+
+std::string_view to_string(Mode mode);
+std::string_view to_string(Behaviour behaviour);
+std::string_view to_string(SemanticPhase phase);
+std::string_view to_string(Command command);
+std::string_view to_string(PlanStatus status);
+std::string_view to_string(Service service);
+
+/// Tunables of the mission; defaults follow the paper where it gives a value. All times in [s].
+struct Params {
+  double exploration_time_s = 20.0;         ///< T_e: exploration before semantic behaviours (paper exp.)
+  double hole_coverage_time_s = 60.0;       ///< T_hc: hole coverage allotted to each semantic
+  double mission_time_budget_s = 1850.0;    ///< total mission time (paper sim. run length)
+  double return_home_reserve_s = 90.0;      ///< margin on top of the time-to-home estimate; keep it
+                                            ///< above the worst-case planning delay (FAILSAFES.md)
+  double homing_speed_mps = 1.0;            ///< [m/s] for the straight-line time-to-home bound
+  double home_radius_m = 0.5;               ///< [m] within this of home, return home is done
+  double time_to_home_max_age_s = 30.0;     ///< older planner time-to-home estimates are ignored
+  double hold_timeout_s = 10.0;             ///< lost heartbeat longer than this -> return home
+  double planner_timeout_s = 15.0;          ///< no plan result within this -> failure
+  double planning_time_budget_s = 10.0;     ///< planning time granted in each request (< timeout)
+  double plan_retry_delay_s = 1.0;          ///< wait after a failure before re-requesting
+  double map_not_ready_timeout_s = 30.0;    ///< map_not_ready tolerated this long before failing
+  std::uint32_t max_consecutive_failures = 3;  ///< failures in a row before giving a behaviour up
+  double path_timeout_factor = 3.0;         ///< a path must arrive within cost * factor + margin
+  double path_timeout_margin_s = 30.0;      ///< see path_timeout_factor
+  std::uint32_t min_semantic_faces = 20;    ///< smaller meshes are not worth hole coverage/inspection
+  std::uint32_t min_holes_for_coverage = 1; ///< holes (above the mesher's size threshold) needed
+  double inspected_share_complete = 0.98;   ///< inspected share at which a semantic counts as done
+  double reopen_face_growth = 0.25;         ///< a finished semantic whose face count grows by this
+                                            ///< share is reopened (0 disables)
+  std::size_t max_timeline_entries = 2000;  ///< oldest mode changes are dropped beyond this
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+/// A semantic's mesh summary from the meshing service.
+struct SemanticUpdate {
+  SemanticId id = 0;               ///< 1..65535
+  Vec3 centroid;                   ///< [m] mesh centroid
+  std::uint32_t holes = 0;         ///< holes above the mesher's size threshold
+  double inspected_share = 0.0;    ///< [-] 0..1 share of the mesh area inspected
+  std::uint32_t faces = 0;         ///< mesh face count
+};
+
+/// The planner's answer to a request.
+struct PlanResult {
+  std::uint64_t request_id = 0;    ///< echoed from the request
+  PlanStatus status = PlanStatus::kInvalid;
+  double path_cost_s = 0.0;        ///< [s] estimated execution time of the path (found only)
+  double compute_time_s = 0.0;     ///< [s] planner thinking time
+};
+
+/// A plan request to send to the planner.
+struct PlanRequest {
+  std::uint64_t request_id = 0;
+  Behaviour behaviour = Behaviour::kExploration;
+  SemanticId semantic = 0;              ///< for hole coverage and inspection; 0 otherwise
+  double planning_time_budget_s = 0.0;  ///< planning time allowed
+  double behaviour_time_left_s = 0.0;   ///< left in the behaviour's budget, for the planner's horizon
+  double mission_time_left_s = 0.0;     ///< for the planner's own return-home decisions
+};
+
+/// One thing the node must do.
+struct Action {
+  enum class Kind : std::uint8_t {
+    kRequestPlan,     ///< send `plan` to the planner
+    kSendPath,        ///< send the path of plan result `path_id` to the vehicle
+    kHold,            ///< stop and hover where you are
+    kRetraceHome,     ///< planner unavailable: fly home along known free space (e.g. the flown
+                      ///< trajectory reversed) as path `path_id`
+    kMissionDone,     ///< mission finished (`reason`)
+    kMissionAborted,  ///< mission aborted (`reason`); terminal
+  };
+  Kind kind = Kind::kHold;
+  PlanRequest plan;          ///< kRequestPlan only
+  std::uint64_t path_id = 0; ///< kSendPath, kRetraceHome
+  std::string reason;
+};
+
+std::string_view to_string(Action::Kind kind);
+
+/// What one call produced. A rejected input changes nothing but time-driven checks.
+struct StepResult {
+  std::vector<Action> actions;
+  bool accepted = true;
+  std::string rejection;  ///< why, when !accepted
+};
+
+/// Per-semantic status.
+struct SemanticStatus {
+  SemanticId id = 0;
+  SemanticPhase phase = SemanticPhase::kDetected;
+  Vec3 centroid;
+  std::uint32_t holes = 0;
+  std::uint32_t faces = 0;
+  double inspected_share = 0.0;
+  double hole_coverage_time_s = 0.0;  ///< total time spent in hole coverage of it
+  double inspection_time_s = 0.0;     ///< total time spent in inspection of it
+  std::uint32_t reopen_count = 0;     ///< times it was reopened because its mesh grew
+  std::string last_reason;            ///< why its phase last changed
+};
+
+/// One mode change of the timeline.
+struct ModeChange {
+  double time_s = 0.0;  ///< the `now_s` of the call that caused it
+  Mode mode = Mode::kIdle;
+  SemanticId semantic = 0;
+  std::string reason;
+};
+
+/// Event counters, for the status and the logs.
+struct Counters {
+  std::uint64_t plan_requests = 0;
+  std::uint64_t plans_found = 0;
+  std::uint64_t plan_failures = 0;       ///< counted failures (any behaviour)
+  std::uint64_t planner_timeouts = 0;
+  std::uint64_t paths_sent = 0;
+  std::uint64_t paths_arrived = 0;
+  std::uint64_t paths_rejected = 0;
+  std::uint64_t path_timeouts = 0;
+  std::uint64_t stale_results = 0;       ///< results/progress for ids not outstanding
+  std::uint64_t discarded_results = 0;   ///< results that arrived after their behaviour ended
+  std::uint64_t rejected_inputs = 0;     ///< invalid inputs and commands
+  std::uint64_t dropped_timeline_entries = 0;
+  double planner_compute_time_s = 0.0;   ///< sum of reported planner compute times
+  double planned_path_cost_s = 0.0;      ///< sum of costs of the paths sent
+};
+
+/// Queryable mission status.
+struct MissionStatus {
+  Mode mode = Mode::kIdle;
+  Mode resume_mode = Mode::kIdle;     ///< behaviour to go back to when paused / in hold
+  SemanticId active_semantic = 0;     ///< 0 = none
+  double mission_time_s = 0.0;        ///< since start
+  double mission_time_left_s = 0.0;
+  double time_to_home_s = 0.0;        ///< the estimate used by the return-home trigger
+  double behaviour_time_left_s = 0.0; ///< T_e / T_hc left; inspection and return home have no
+                                      ///< budget of their own and report the mission's margin
+  std::uint32_t consecutive_failures = 0;
+  bool plan_outstanding = false;
+  bool path_active = false;
+  std::array<bool, kServiceCount> service_alive{};
+  std::vector<SemanticStatus> semantics;  ///< by id
+  Counters counters;
+  std::string end_reason;             ///< why the mission is done / aborted / returning home
+  std::string last_event;             ///< the last failure or notable event
+  std::string detail;                 ///< one line for humans
+};
+
+/// The mission supervisor's state machine. Not thread-safe; one caller drives it.
+class MissionStateMachine {
+ public:
+  /// Throws std::invalid_argument if the params are invalid.
+  explicit MissionStateMachine(Params params = {});
+
+  /// A command from the ground; rejected with a reason when it makes no sense in this state.
+  StepResult on_command(double now_s, Command command);
+  /// A semantic mesh summary (new or updated).
+  StepResult on_semantic_update(double now_s, const SemanticUpdate& update);
+  /// The robot's current position; the position at start becomes home.
+  StepResult on_robot_position(double now_s, const Vec3& position);
+  /// The planner's answer; results not matching the outstanding request are rejected as stale.
+  StepResult on_plan_result(double now_s, const PlanResult& result);
+  /// The vehicle's report on a path it was sent.
+  StepResult on_path_progress(double now_s, std::uint64_t path_id, PathProgress progress);
+  /// Heartbeat liveness change of a service.
+  StepResult on_heartbeat(double now_s, Service service, Liveness liveness);
+  /// The planner side's time-to-home estimate [s] (along its graph).
+  StepResult on_time_to_home_estimate(double now_s, double time_to_home_s);
+  /// Time passes: timeouts, retries and the return-home trigger. Call it regularly (e.g. 10 Hz).
+  StepResult tick(double now_s);
+
+  /// The current (effective) mode.
+  Mode mode() const;
+  /// A snapshot of the status at the last call's time.
+  MissionStatus status() const;
+  /// Mode changes, oldest first (at most params.max_timeline_entries).
+  const std::vector<ModeChange>& timeline() const { return timeline_; }
+  const Params& params() const { return params_; }
+
+ private:
+  struct SemanticRecord {
+    SemanticStatus status;
+    double hole_time_this_round_s = 0.0;  // T_hc budget use; reset when reopened
+    std::uint32_t faces_when_finished = 0;
+  };
+  struct Outstanding {
+    std::uint64_t id = 0;
+    Behaviour behaviour = Behaviour::kExploration;
+    SemanticId semantic = 0;
+    double sent_at_s = 0.0;
+  };
+  struct ActivePath {
+    std::uint64_t id = 0;
+    Behaviour behaviour = Behaviour::kExploration;
+    SemanticId semantic = 0;
+    double deadline_s = 0.0;
+    bool retrace = false;
+  };
+  struct ServiceHealth {
+    bool seen_alive = false;
+    bool lost = true;
+    double lost_since_s = 0.0;
+  };
+
+  bool begin(double now_s, StepResult& out);
+  StepResult finish(double now_s, StepResult out);
+  StepResult reject(double now_s, StepResult out, std::string reason);
+
+  void check_timers(double now_s, StepResult& out);
+  void drive(double now_s, StepResult& out);
+  bool step_behaviour(double now_s, StepResult& out);
+  void drive_return_home(double now_s, StepResult& out);
+
+  void request_plan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out);
+  void count_failure(double now_s, const std::string& reason);
+  void abandon_path(StepResult& out, const std::string& reason);
+  static void hold(StepResult& out, const std::string& reason);
+
+  void set_behaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason);
+  void choose_next(double now_s, const std::string& reason);
+  void finish_exploration(double now_s, StepResult& out, const std::string& reason);
+  void finish_semantic_phase(double now_s, SemanticPhase phase, const std::string& reason);
+  void enter_return_home(double now_s, StepResult& out, const std::string& reason);
+  void finish_mission(double now_s, StepResult& out, const std::string& reason);
+  void abort_mission(double now_s, StepResult& out, const std::string& reason);
+  void record_mode(double now_s, const std::string& reason);
+
+  bool is_flying_behaviour() const;
+  bool any_service_lost() const;
+  bool wants_hole_coverage(const SemanticRecord& record) const;
+  bool wants_inspection(const SemanticRecord& record) const;
+  bool has_pending_semantic_work() const;
+  std::optional<SemanticId> closest(bool for_hole_coverage) const;
+  double time_to_home_s() const;
+  double mission_time_left_s() const;
+  double behaviour_time_left_s() const;
+  bool matches_current(Behaviour behaviour, SemanticId semantic) const;
+  void settle(SemanticRecord& record) const;
+
+  Params params_;
+  Mode behaviour_ = Mode::kIdle;  // idle, exploration, hole coverage, inspection, return home, done, aborted
+  bool paused_ = false;
+  SemanticId active_semantic_ = 0;
+  std::array<ServiceHealth, kServiceCount> services_{};
+  std::map<SemanticId, SemanticRecord> semantics_;
+
+  std::optional<Outstanding> outstanding_;
+  std::optional<ActivePath> path_;
+  std::uint32_t consecutive_failures_ = 0;
+  std::uint32_t fallback_failures_ = 0;
+  bool use_retrace_ = false;      // return home gave up on the planner
+  double retry_not_before_s_ = 0.0;
+  std::optional<double> map_not_ready_since_s_;
+  std::uint64_t next_id_ = 1;
+
+  double exploration_elapsed_s_ = 0.0;
+  bool started_ = false;
+  double start_time_s_ = 0.0;
+  double last_now_s_ = 0.0;
+  bool have_time_ = false;
+  std::optional<Vec3> robot_;
+  Vec3 home_;
+  std::optional<std::pair<double, double>> planner_time_to_home_;  // (value, received at)
+
+  std::vector<ModeChange> timeline_;
+  Mode last_recorded_mode_ = Mode::kIdle;
+  SemanticId last_recorded_semantic_ = 0;
+  Counters counters_;
+  std::string end_reason_;
+  std::string last_event_;
+};
+
+}  // namespace swap::supervisor

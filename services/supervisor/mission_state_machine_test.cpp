@@ -1,0 +1,1207 @@
+#include "supervisor/mission_state_machine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace sv = swap::supervisor;
+using Kind = sv::Action::Kind;
+using sv::Behaviour;
+using sv::Command;
+using sv::Liveness;
+using sv::Mode;
+using sv::PathProgress;
+using sv::PlanStatus;
+using sv::SemanticPhase;
+using sv::Service;
+
+namespace {
+
+// Small, round numbers so that every row's timing can be checked by hand.
+sv::Params test_params() {
+  sv::Params p;
+  p.exploration_time_s = 20.0;
+  p.hole_coverage_time_s = 30.0;
+  p.mission_time_budget_s = 1000.0;
+  p.return_home_reserve_s = 30.0;
+  p.homing_speed_mps = 1.0;
+  p.home_radius_m = 0.5;
+  p.time_to_home_max_age_s = 30.0;
+  p.hold_timeout_s = 10.0;
+  p.planner_timeout_s = 5.0;
+  p.planning_time_budget_s = 3.0;
+  p.plan_retry_delay_s = 1.0;
+  p.map_not_ready_timeout_s = 10.0;
+  p.max_consecutive_failures = 3;
+  p.path_timeout_factor = 3.0;
+  p.path_timeout_margin_s = 10.0;
+  p.min_semantic_faces = 10;
+  p.min_holes_for_coverage = 1;
+  p.inspected_share_complete = 0.98;
+  p.reopen_face_growth = 0.25;
+  return p;
+}
+
+// One input event. Plan results and path progress refer to the last request / path the machine
+// emitted unless `id` is set.
+struct Event {
+  enum class Type { kCommand, kSemantic, kPosition, kPlan, kPath, kHeartbeat, kTimeToHome, kTick };
+  Type type = Type::kTick;
+  double at = 0.0;
+  Command command = Command::kStart;
+  sv::SemanticUpdate semantic;
+  sv::Vec3 position;
+  PlanStatus status = PlanStatus::kFound;
+  double cost = 5.0;
+  std::optional<std::uint64_t> id;
+  PathProgress progress = PathProgress::kArrived;
+  Service service = Service::kPlanner;
+  Liveness liveness = Liveness::kAlive;
+  double value = 0.0;
+};
+
+Event cmd(double at, Command c) {
+  Event e;
+  e.type = Event::Type::kCommand;
+  e.at = at;
+  e.command = c;
+  return e;
+}
+Event plan(double at, PlanStatus s, double cost = 5.0) {
+  Event e;
+  e.type = Event::Type::kPlan;
+  e.at = at;
+  e.status = s;
+  e.cost = cost;
+  return e;
+}
+Event plan_id(double at, std::uint64_t id) {
+  Event e = plan(at, PlanStatus::kFound);
+  e.id = id;
+  return e;
+}
+Event path(double at, PathProgress p = PathProgress::kArrived) {
+  Event e;
+  e.type = Event::Type::kPath;
+  e.at = at;
+  e.progress = p;
+  return e;
+}
+Event path_id(double at, std::uint64_t id) {
+  Event e = path(at);
+  e.id = id;
+  return e;
+}
+Event hb(double at, Service s, Liveness l) {
+  Event e;
+  e.type = Event::Type::kHeartbeat;
+  e.at = at;
+  e.service = s;
+  e.liveness = l;
+  return e;
+}
+Event tick(double at) {
+  Event e;
+  e.at = at;
+  return e;
+}
+Event pos(double at, double x, double y = 0.0, double z = 0.0) {
+  Event e;
+  e.type = Event::Type::kPosition;
+  e.at = at;
+  e.position = {x, y, z};
+  return e;
+}
+Event sem(double at, sv::SemanticId id, sv::Vec3 c, std::uint32_t holes, double share = 0.1,
+          std::uint32_t faces = 100) {
+  Event e;
+  e.type = Event::Type::kSemantic;
+  e.at = at;
+  e.semantic = {id, c, holes, share, faces};
+  return e;
+}
+Event tth(double at, double v) {
+  Event e;
+  e.type = Event::Type::kTimeToHome;
+  e.at = at;
+  e.value = v;
+  return e;
+}
+
+// Drives a machine and remembers the ids it handed out.
+struct Harness {
+  explicit Harness(const sv::Params& p = test_params()) : m(p) {}
+
+  sv::StepResult apply(const Event& e) {
+    switch (e.type) {
+      case Event::Type::kCommand: last = m.on_command(e.at, e.command); break;
+      case Event::Type::kSemantic: last = m.on_semantic_update(e.at, e.semantic); break;
+      case Event::Type::kPosition: last = m.on_robot_position(e.at, e.position); break;
+      case Event::Type::kPlan: {
+        sv::PlanResult r;
+        r.request_id = e.id.value_or(last_request);
+        r.status = e.status;
+        r.path_cost_s = e.cost;
+        r.compute_time_s = 0.1;
+        last = m.on_plan_result(e.at, r);
+        break;
+      }
+      case Event::Type::kPath: last = m.on_path_progress(e.at, e.id.value_or(last_path), e.progress); break;
+      case Event::Type::kHeartbeat: last = m.on_heartbeat(e.at, e.service, e.liveness); break;
+      case Event::Type::kTimeToHome: last = m.on_time_to_home_estimate(e.at, e.value); break;
+      case Event::Type::kTick: last = m.tick(e.at); break;
+    }
+    for (const sv::Action& a : last.actions) {
+      if (a.kind == Kind::kRequestPlan) {
+        last_request = a.plan.request_id;
+        last_plan = a.plan;
+      }
+      if (a.kind == Kind::kSendPath || a.kind == Kind::kRetraceHome) last_path = a.path_id;
+    }
+    return last;
+  }
+  void apply_all(const std::vector<Event>& events) {
+    for (const Event& e : events) apply(e);
+  }
+
+  sv::MissionStateMachine m;
+  sv::StepResult last;
+  std::uint64_t last_request = 0;
+  sv::PlanRequest last_plan;
+  std::uint64_t last_path = 0;
+};
+
+std::vector<Kind> kinds(const sv::StepResult& r) {
+  std::vector<Kind> k;
+  for (const auto& a : r.actions) k.push_back(a.kind);
+  return k;
+}
+
+std::string describe(const std::vector<Kind>& k) {
+  std::string s = "[";
+  for (Kind x : k) s += std::string(sv::to_string(x)) + " ";
+  return s + "]";
+}
+
+// A copy: status() returns a snapshot by value.
+std::optional<sv::SemanticStatus> find_semantic(const sv::MissionStatus& s, sv::SemanticId id) {
+  for (const auto& x : s.semantics) {
+    if (x.id == id) return x;
+  }
+  return std::nullopt;
+}
+
+// Named starting states; each is reached by a short, fixed script. The robot starts at home
+// (0,0,0) and then sits at (2,0,0) so that return home has somewhere to go.
+enum class Start {
+  kFresh,
+  kIdle,
+  kExplorePlanning,
+  kExploreFlying,
+  kHolePlanning,
+  kHoleFlying,
+  kInspectionPlanning,
+  kInspectionFlying,
+  kPaused,
+  kHold,
+  kReturnHomePlanning,
+  kReturnHomeFlying,
+  kDone,
+  kAborted,
+};
+
+const sv::Vec3 kS1{10.0, 0.0, 0.0};
+const sv::Vec3 kS2{-20.0, 0.0, 0.0};
+
+std::vector<Event> script(Start s) {
+  std::vector<Event> e;
+  auto add = [&](std::vector<Event> more) { e.insert(e.end(), more.begin(), more.end()); };
+  switch (s) {
+    case Start::kFresh: return e;
+    case Start::kIdle:
+      return {hb(0, Service::kPlanner, Liveness::kAlive), hb(0, Service::kMapping, Liveness::kAlive),
+              hb(0, Service::kVehicle, Liveness::kAlive), pos(0, 0.0)};
+    case Start::kExplorePlanning:
+      add(script(Start::kIdle));
+      add({cmd(0, Command::kStart), pos(0, 2.0)});
+      return e;
+    case Start::kExploreFlying:
+      add(script(Start::kExplorePlanning));
+      add({plan(1, PlanStatus::kFound, 5.0)});  // path deadline 1 + 5*3 + 10 = 26
+      return e;
+    case Start::kHolePlanning:
+      add(script(Start::kExplorePlanning));
+      add({sem(0.5, 1, kS1, 2), plan(1, PlanStatus::kFound, 30.0), path(21)});  // T_e elapsed at 20
+      return e;
+    case Start::kHoleFlying:
+      add(script(Start::kHolePlanning));
+      add({plan(22, PlanStatus::kFound, 5.0)});
+      return e;
+    case Start::kInspectionPlanning:
+      add(script(Start::kExplorePlanning));
+      add({sem(0.5, 1, kS1, 0), plan(1, PlanStatus::kFound, 30.0), path(21)});
+      return e;
+    case Start::kInspectionFlying:
+      add(script(Start::kInspectionPlanning));
+      add({plan(22, PlanStatus::kFound, 10.0)});
+      return e;
+    case Start::kPaused:
+      add(script(Start::kExploreFlying));
+      add({cmd(2, Command::kPause)});
+      return e;
+    case Start::kHold:
+      add(script(Start::kExploreFlying));
+      add({hb(2, Service::kPlanner, Liveness::kLost)});
+      return e;
+    case Start::kReturnHomePlanning:
+      add(script(Start::kExploreFlying));
+      add({cmd(2, Command::kReturnHome)});
+      return e;
+    case Start::kReturnHomeFlying:
+      add(script(Start::kReturnHomePlanning));
+      add({plan(3, PlanStatus::kFound, 2.0)});
+      return e;
+    case Start::kDone:
+      add(script(Start::kReturnHomeFlying));
+      add({path(5)});
+      return e;
+    case Start::kAborted:
+      add(script(Start::kExploreFlying));
+      add({cmd(2, Command::kAbort)});
+      return e;
+  }
+  return e;
+}
+
+struct Row {
+  const char* name;
+  Start from;
+  std::vector<Event> events;
+  Mode expected_mode;
+  std::vector<Kind> expected_actions;  // of the last event
+  bool accepted = true;                // of the last event
+  std::optional<Behaviour> requested = std::nullopt;  // behaviour of the last request, if one was made
+  std::function<void(const Harness&)> check = nullptr;
+  std::function<void(sv::Params&)> tune = nullptr;
+};
+
+auto failures_are(std::uint32_t n) {
+  return [n](const Harness& h) { EXPECT_EQ(h.m.status().consecutive_failures, n); };
+}
+auto phase_of_s1_is(SemanticPhase p) {
+  return [p](const Harness& h) {
+    const auto s = find_semantic(h.m.status(), 1);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_EQ(s->phase, p) << sv::to_string(s->phase) << ": " << s->last_reason;
+  };
+}
+auto active_is(sv::SemanticId id) {
+  return [id](const Harness& h) { EXPECT_EQ(h.m.status().active_semantic, id); };
+}
+
+const std::vector<Row>& rows() {
+  using K = Kind;
+  static const std::vector<Row> table = {
+      // --- idle / start
+      {"start_from_idle_requests_exploration", Start::kIdle, {cmd(0.1, Command::kStart)}, Mode::kExploration,
+       {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"start_rejected_without_heartbeats", Start::kFresh, {pos(0, 0), cmd(0.1, Command::kStart)}, Mode::kIdle, {},
+       false},
+      {"start_rejected_without_position", Start::kFresh,
+       {hb(0, Service::kPlanner, Liveness::kAlive), hb(0, Service::kMapping, Liveness::kAlive),
+        hb(0, Service::kVehicle, Liveness::kAlive), cmd(0.1, Command::kStart)},
+       Mode::kIdle, {}, false},
+      {"start_rejected_with_one_service_lost", Start::kIdle,
+       {hb(0.1, Service::kMapping, Liveness::kLost), cmd(0.2, Command::kStart)}, Mode::kIdle, {}, false},
+      {"pause_rejected_in_idle", Start::kIdle, {cmd(0.1, Command::kPause)}, Mode::kIdle, {}, false},
+      {"resume_rejected_in_idle", Start::kIdle, {cmd(0.1, Command::kResume)}, Mode::kIdle, {}, false},
+      {"abort_rejected_in_idle", Start::kIdle, {cmd(0.1, Command::kAbort)}, Mode::kIdle, {}, false},
+      {"return_home_rejected_in_idle", Start::kIdle, {cmd(0.1, Command::kReturnHome)}, Mode::kIdle, {}, false},
+      {"start_twice_rejected", Start::kExplorePlanning, {cmd(0.5, Command::kStart)}, Mode::kExploration, {}, false},
+
+      // --- exploration, waiting for the planner
+      {"exploration_found_sends_path", Start::kExplorePlanning, {plan(1, PlanStatus::kFound)}, Mode::kExploration,
+       {K::kSendPath}},
+      {"exploration_no_path_is_a_failure", Start::kExplorePlanning, {plan(1, PlanStatus::kNoPath)},
+       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
+      {"exploration_no_path_retries_after_delay", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kNoPath), tick(1.9)}, Mode::kExploration, {}},
+      {"exploration_no_path_retry_request", Start::kExplorePlanning, {plan(1, PlanStatus::kNoPath), tick(2.0)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration, failures_are(1)},
+      {"exploration_planner_timeout_is_a_failure", Start::kExplorePlanning, {tick(4.9), tick(5.0)},
+       Mode::kExploration, {}, true, std::nullopt,
+       [](const Harness& h) {
+         EXPECT_EQ(h.m.status().counters.planner_timeouts, 1u);
+         EXPECT_EQ(h.m.status().consecutive_failures, 1u);
+         EXPECT_FALSE(h.m.status().plan_outstanding);
+       }},
+      {"exploration_replans_after_planner_timeout", Start::kExplorePlanning, {tick(5.0), tick(6.0)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"late_result_after_timeout_is_stale", Start::kExplorePlanning, {tick(5.0), plan(5.5, PlanStatus::kFound)},
+       Mode::kExploration, {}, false},
+      {"exploration_gives_up_after_three_failures_and_returns_home", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kNoPath), tick(2), plan(2.5, PlanStatus::kTimedOut), tick(3.5),
+        plan(4, PlanStatus::kInvalid)},
+       Mode::kReturnHome, {K::kRequestPlan}, true, Behaviour::kReturnHome},
+      {"exploration_gives_up_after_three_timeouts_into_pending_hole_coverage", Start::kExplorePlanning,
+       {sem(0.5, 1, kS1, 2), tick(5), tick(6), tick(11), tick(12), tick(17)}, Mode::kHoleCoverage,
+       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, active_is(1)},
+      {"exploration_no_gain_nothing_pending_returns_home", Start::kExplorePlanning, {plan(1, PlanStatus::kNoGain)},
+       Mode::kReturnHome, {K::kRequestPlan}, true, Behaviour::kReturnHome},
+      {"exploration_no_gain_with_holes_pending_goes_hole_coverage", Start::kExplorePlanning,
+       {sem(0.5, 1, kS1, 2), plan(1, PlanStatus::kNoGain)}, Mode::kHoleCoverage, {K::kRequestPlan}, true,
+       Behaviour::kHoleCoverage, active_is(1)},
+      {"exploration_no_gain_with_inspection_pending_goes_inspection", Start::kExplorePlanning,
+       {sem(0.5, 1, kS1, 0), plan(1, PlanStatus::kNoGain)}, Mode::kInspection, {K::kRequestPlan}, true,
+       Behaviour::kInspection, active_is(1)},
+      {"exploration_no_gain_tiny_semantic_is_not_worth_it", Start::kExplorePlanning,
+       {sem(0.5, 1, kS1, 2, 0.1, 5), plan(1, PlanStatus::kNoGain)}, Mode::kReturnHome, {K::kRequestPlan}, true,
+       Behaviour::kReturnHome},
+      {"exploration_map_not_ready_retries_without_failure", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kMapNotReady)}, Mode::kExploration, {}, true, std::nullopt, failures_are(0)},
+      {"exploration_map_not_ready_retry_request", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kMapNotReady), tick(2)}, Mode::kExploration, {K::kRequestPlan}, true,
+       Behaviour::kExploration},
+      {"exploration_map_not_ready_too_long_is_a_failure", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kMapNotReady), tick(2), plan(2.5, PlanStatus::kMapNotReady), tick(3.5),
+        plan(11, PlanStatus::kMapNotReady)},
+       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
+      {"exploration_result_with_unknown_id_rejected", Start::kExplorePlanning, {plan_id(1, 99)}, Mode::kExploration,
+       {}, false},
+      {"exploration_found_with_nan_cost_is_a_failure", Start::kExplorePlanning,
+       {plan(1, PlanStatus::kFound, std::numeric_limits<double>::quiet_NaN())}, Mode::kExploration, {}, true,
+       std::nullopt, failures_are(1)},
+
+      // --- exploration, flying
+      {"exploration_arrived_before_te_replans_exploration", Start::kExploreFlying, {path(6)}, Mode::kExploration,
+       {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"te_elapsing_mid_path_does_not_switch", Start::kExploreFlying, {sem(3, 1, kS1, 2), tick(21)},
+       Mode::kExploration, {}},
+      {"te_elapsed_switch_happens_when_segment_arrives", Start::kExploreFlying, {sem(3, 1, kS1, 2), path(21)},
+       Mode::kHoleCoverage, {K::kRequestPlan}, true, Behaviour::kHoleCoverage,
+       [](const Harness& h) {
+         EXPECT_EQ(h.last_plan.semantic, 1);
+         EXPECT_DOUBLE_EQ(h.last_plan.behaviour_time_left_s, 30.0);  // full T_hc
+       }},
+      {"te_elapsed_nothing_pending_keeps_exploring", Start::kExploreFlying, {path(21)}, Mode::kExploration,
+       {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"exploration_path_rejected_is_a_failure", Start::kExploreFlying, {path(2, PathProgress::kRejected)},
+       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
+      {"exploration_replans_after_rejection", Start::kExploreFlying, {path(2, PathProgress::kRejected), tick(3)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"exploration_path_watchdog_holds", Start::kExploreFlying, {tick(25.9), tick(26)}, Mode::kExploration,
+       {K::kHold}, true, std::nullopt,
+       [](const Harness& h) {
+         EXPECT_EQ(h.m.status().counters.path_timeouts, 1u);
+         EXPECT_EQ(h.m.status().consecutive_failures, 1u);
+       }},
+      {"arrival_with_unknown_path_id_rejected", Start::kExploreFlying, {path_id(2, 77)}, Mode::kExploration, {},
+       false},
+      {"pause_while_flying_holds", Start::kExploreFlying, {cmd(2, Command::kPause)}, Mode::kPaused, {K::kHold}},
+      {"planner_lost_while_flying_holds", Start::kExploreFlying, {hb(2, Service::kPlanner, Liveness::kLost)},
+       Mode::kHold, {K::kHold}},
+      {"vehicle_lost_while_flying_holds", Start::kExploreFlying, {hb(2, Service::kVehicle, Liveness::kLost)},
+       Mode::kHold, {K::kHold}},
+      {"return_home_command_while_flying", Start::kExploreFlying, {cmd(2, Command::kReturnHome)}, Mode::kReturnHome,
+       {K::kHold, K::kRequestPlan}, true, Behaviour::kReturnHome},
+      {"abort_while_flying", Start::kExploreFlying, {cmd(2, Command::kAbort)}, Mode::kAborted,
+       {K::kHold, K::kMissionAborted}},
+      {"budget_not_yet_reached", Start::kExploreFlying, {tick(27.9)}, Mode::kExploration, {}, true, std::nullopt,
+       nullptr, [](sv::Params& p) {
+         p.mission_time_budget_s = 60.0;  // trigger at left <= 2 m / 1 m/s + 30 s, i.e. t >= 28
+         p.path_timeout_margin_s = 100.0;
+       }},
+      {"budget_reached_returns_home_mid_path", Start::kExploreFlying, {tick(28)}, Mode::kReturnHome,
+       {K::kHold, K::kRequestPlan}, true, Behaviour::kReturnHome,
+       [](const Harness& h) { EXPECT_NE(h.m.status().end_reason.find("time budget"), std::string::npos); },
+       [](sv::Params& p) {
+         p.mission_time_budget_s = 60.0;
+         p.path_timeout_margin_s = 100.0;
+       }},
+      {"planner_time_to_home_estimate_triggers_return_home", Start::kExploreFlying, {tth(2, 980)},
+       Mode::kReturnHome, {K::kHold, K::kRequestPlan}, true, Behaviour::kReturnHome},
+      {"stale_time_to_home_estimate_is_ignored", Start::kExplorePlanning,
+       {plan(0.5, PlanStatus::kFound, 200.0), tth(1, 960), tick(40)}, Mode::kExploration, {}, true, std::nullopt,
+       nullptr, [](sv::Params& p) { p.time_to_home_max_age_s = 30.0; }},
+
+      // --- hole coverage
+      {"hole_no_path_ends_semantic_and_goes_inspection", Start::kHolePlanning, {plan(22, PlanStatus::kNoPath)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, phase_of_s1_is(SemanticPhase::kInspection)},
+      {"hole_no_gain_ends_semantic_and_goes_inspection", Start::kHolePlanning, {plan(22, PlanStatus::kNoGain)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
+      {"hole_timed_out_is_a_failure", Start::kHolePlanning, {plan(22, PlanStatus::kTimedOut)}, Mode::kHoleCoverage,
+       {}, true, std::nullopt, failures_are(1)},
+      {"hole_gives_up_after_three_failures", Start::kHolePlanning,
+       {plan(22, PlanStatus::kTimedOut), tick(23), plan(24, PlanStatus::kTimedOut), tick(25), tick(30)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
+      {"hole_arrived_with_holes_left_continues", Start::kHoleFlying, {path(27)}, Mode::kHoleCoverage,
+       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, phase_of_s1_is(SemanticPhase::kHoleCoverage)},
+      {"hole_arrived_no_holes_left_goes_inspection", Start::kHoleFlying, {sem(25, 1, kS1, 0), path(27)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
+      {"hole_tc_spent_goes_inspection_after_segment", Start::kHolePlanning,
+       {plan(22, PlanStatus::kFound, 20.0), tick(51.5), path(52)}, Mode::kInspection, {K::kRequestPlan}, true,
+       Behaviour::kInspection,
+       [](const Harness& h) {
+         const auto s = find_semantic(h.m.status(), 1);
+         ASSERT_TRUE(s.has_value());
+         EXPECT_NEAR(s->hole_coverage_time_s, 31.0, 1e-9);
+         EXPECT_NE(s->last_reason.find("inspection"), std::string::npos);
+       }},
+      {"hole_path_rejected_is_a_failure", Start::kHoleFlying, {path(23, PathProgress::kRejected)},
+       Mode::kHoleCoverage, {}, true, std::nullopt, failures_are(1)},
+      {"hole_next_semantic_with_holes_before_inspection", Start::kHolePlanning,
+       {sem(21.5, 2, kS2, 3), plan(22, PlanStatus::kNoGain)}, Mode::kHoleCoverage, {K::kRequestPlan}, true,
+       Behaviour::kHoleCoverage, active_is(2)},
+
+      // --- inspection
+      {"inspection_no_gain_marks_inspected_and_explores", Start::kInspectionPlanning,
+       {plan(22, PlanStatus::kNoGain)}, Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration,
+       phase_of_s1_is(SemanticPhase::kInspected)},
+      {"inspection_no_path_is_a_failure", Start::kInspectionPlanning, {plan(22, PlanStatus::kNoPath)},
+       Mode::kInspection, {}, true, std::nullopt, failures_are(1)},
+      {"inspection_gives_up_after_three_failures", Start::kInspectionPlanning,
+       {plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
+        plan(26, PlanStatus::kNoPath)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration,
+       phase_of_s1_is(SemanticPhase::kInspected)},
+      {"inspection_tour_flown_marks_inspected", Start::kInspectionFlying, {path(32)}, Mode::kExploration,
+       {K::kRequestPlan}, true, Behaviour::kExploration, phase_of_s1_is(SemanticPhase::kInspected)},
+      {"new_semantic_with_holes_waits_for_tour", Start::kInspectionFlying, {sem(25, 2, kS2, 3)}, Mode::kInspection,
+       {}},
+      {"new_semantic_with_holes_interrupts_after_tour", Start::kInspectionFlying, {sem(25, 2, kS2, 3), path(32)},
+       Mode::kHoleCoverage, {K::kRequestPlan}, true, Behaviour::kHoleCoverage, active_is(2)},
+      {"new_semantic_without_holes_inspected_next", Start::kInspectionFlying, {sem(25, 2, kS2, 0), path(32)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, active_is(2)},
+      {"inspection_path_rejected_is_a_failure", Start::kInspectionFlying, {path(23, PathProgress::kRejected)},
+       Mode::kInspection, {}, true, std::nullopt, failures_are(1)},
+
+      // --- pause
+      {"resume_replans_current_behaviour", Start::kPaused, {cmd(5, Command::kResume)}, Mode::kExploration,
+       {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"pause_twice_rejected", Start::kPaused, {cmd(3, Command::kPause)}, Mode::kPaused, {}, false},
+      {"abort_while_paused", Start::kPaused, {cmd(3, Command::kAbort)}, Mode::kAborted,
+       {K::kHold, K::kMissionAborted}},
+      {"return_home_while_paused", Start::kPaused, {cmd(3, Command::kReturnHome)}, Mode::kReturnHome,
+       {K::kRequestPlan}, true, Behaviour::kReturnHome},
+      {"heartbeat_timeout_while_paused_returns_home", Start::kPaused,
+       {hb(3, Service::kPlanner, Liveness::kLost), tick(13)}, Mode::kReturnHome, {K::kRetraceHome}},
+      {"budget_overrides_pause", Start::kPaused, {tick(28)}, Mode::kReturnHome, {K::kRequestPlan}, true,
+       Behaviour::kReturnHome, nullptr, [](sv::Params& p) { p.mission_time_budget_s = 60.0; }},
+
+      // --- hold (heartbeats)
+      {"heartbeat_back_within_timeout_resumes", Start::kHold, {hb(5, Service::kPlanner, Liveness::kAlive)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"hold_before_timeout_stays", Start::kHold, {tick(11.9)}, Mode::kHold, {}},
+      {"hold_timeout_with_planner_lost_retraces_home", Start::kHold, {tick(12)}, Mode::kReturnHome,
+       {K::kRetraceHome}},
+      {"hold_timeout_with_vehicle_lost_plans_home", Start::kExploreFlying,
+       {hb(2, Service::kVehicle, Liveness::kLost), tick(12)}, Mode::kReturnHome, {K::kRequestPlan}, true,
+       Behaviour::kReturnHome},
+      {"pause_in_hold_then_resume_is_still_hold", Start::kHold, {cmd(3, Command::kPause), cmd(4, Command::kResume)},
+       Mode::kHold, {}},
+      {"resume_in_hold_rejected", Start::kHold, {cmd(3, Command::kResume)}, Mode::kHold, {}, false},
+      {"second_service_lost_keeps_hold_until_both_back", Start::kHold,
+       {hb(3, Service::kMapping, Liveness::kLost), hb(4, Service::kPlanner, Liveness::kAlive)}, Mode::kHold, {}},
+      {"result_arriving_in_hold_is_discarded", Start::kExplorePlanning,
+       {hb(0.5, Service::kMapping, Liveness::kLost), plan(1, PlanStatus::kFound)}, Mode::kHold, {}, true,
+       std::nullopt, [](const Harness& h) { EXPECT_EQ(h.m.status().counters.discarded_results, 1u); }},
+
+      // --- return home
+      {"return_home_found_sends_path", Start::kReturnHomePlanning, {plan(3, PlanStatus::kFound)},
+       Mode::kReturnHome, {K::kSendPath}},
+      {"return_home_no_gain_is_done", Start::kReturnHomePlanning, {plan(3, PlanStatus::kNoGain)}, Mode::kDone,
+       {K::kMissionDone}},
+      {"return_home_planning_fails_three_times_then_retraces", Start::kReturnHomePlanning,
+       {plan(3, PlanStatus::kNoPath), tick(4), plan(4.5, PlanStatus::kNoPath), tick(5.5),
+        plan(6, PlanStatus::kNoPath)},
+       Mode::kReturnHome, {K::kRetraceHome}},
+      {"return_home_planner_timeout_is_a_failure", Start::kReturnHomePlanning, {tick(7)}, Mode::kReturnHome, {},
+       true, std::nullopt, failures_are(1)},
+      {"return_home_arrived_is_done", Start::kReturnHomeFlying, {path(5)}, Mode::kDone, {K::kMissionDone}},
+      {"return_home_ignores_planner_loss_while_flying", Start::kReturnHomeFlying,
+       {hb(4, Service::kPlanner, Liveness::kLost)}, Mode::kReturnHome, {}},
+      {"return_home_path_rejected_is_a_failure", Start::kReturnHomeFlying, {path(4, PathProgress::kRejected)},
+       Mode::kReturnHome, {}, true, std::nullopt, failures_are(1)},
+      {"return_home_replans_after_rejection", Start::kReturnHomeFlying,
+       {path(4, PathProgress::kRejected), tick(5)}, Mode::kReturnHome, {K::kRequestPlan}, true,
+       Behaviour::kReturnHome},
+      {"return_home_twice_rejected", Start::kReturnHomeFlying, {cmd(4, Command::kReturnHome)}, Mode::kReturnHome,
+       {}, false},
+      {"pause_in_return_home_then_resume_replans", Start::kReturnHomeFlying,
+       {cmd(4, Command::kPause), cmd(5, Command::kResume)}, Mode::kReturnHome, {K::kRequestPlan}, true,
+       Behaviour::kReturnHome},
+      {"reaching_home_while_planning_is_done", Start::kReturnHomePlanning, {pos(3, 0.1)}, Mode::kDone,
+       {K::kMissionDone}},
+      {"retrace_arrived_is_done", Start::kHold, {tick(12), path(20)}, Mode::kDone, {K::kMissionDone}},
+      {"retrace_rejected_three_times_aborts", Start::kHold,
+       {tick(12), path(13, PathProgress::kRejected), tick(14), path(15, PathProgress::kRejected), tick(16),
+        path(17, PathProgress::kRejected)},
+       Mode::kAborted, {K::kHold, K::kMissionAborted}},
+
+      // --- terminal states and bad input
+      {"start_after_done_rejected", Start::kDone, {cmd(6, Command::kStart)}, Mode::kDone, {}, false},
+      {"pause_after_done_rejected", Start::kDone, {cmd(6, Command::kPause)}, Mode::kDone, {}, false},
+      {"resume_after_abort_rejected", Start::kAborted, {cmd(3, Command::kResume)}, Mode::kAborted, {}, false},
+      {"abort_after_abort_rejected", Start::kAborted, {cmd(3, Command::kAbort)}, Mode::kAborted, {}, false},
+      {"events_after_abort_produce_nothing", Start::kAborted, {plan(3, PlanStatus::kFound), tick(100)},
+       Mode::kAborted, {}},
+      {"nan_time_rejected", Start::kExploreFlying, {tick(std::numeric_limits<double>::quiet_NaN())},
+       Mode::kExploration, {}, false},
+      {"time_going_backwards_rejected", Start::kExploreFlying, {tick(0.5)}, Mode::kExploration, {}, false},
+      {"semantic_id_zero_rejected", Start::kExploreFlying, {sem(2, 0, kS1, 1)}, Mode::kExploration, {}, false},
+      {"semantic_share_out_of_range_rejected", Start::kExploreFlying, {sem(2, 1, kS1, 1, 1.5)}, Mode::kExploration,
+       {}, false},
+      {"semantic_nan_centroid_rejected", Start::kExploreFlying,
+       {sem(2, 1, {std::numeric_limits<double>::quiet_NaN(), 0, 0}, 1)}, Mode::kExploration, {}, false},
+      {"position_inf_rejected", Start::kExploreFlying, {pos(2, std::numeric_limits<double>::infinity())},
+       Mode::kExploration, {}, false},
+      {"negative_time_to_home_rejected", Start::kExploreFlying, {tth(2, -1)}, Mode::kExploration, {}, false},
+  };
+  return table;
+}
+
+// Rows print as their names in failure messages.
+void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
+
+class TransitionTable : public ::testing::TestWithParam<Row> {};
+
+TEST_P(TransitionTable, Row) {
+  const Row& row = GetParam();
+  sv::Params params = test_params();
+  if (row.tune) row.tune(params);
+  Harness h(params);
+  h.apply_all(script(row.from));
+  ASSERT_FALSE(row.events.empty());
+  h.apply_all(row.events);
+  EXPECT_EQ(h.m.mode(), row.expected_mode) << "got " << sv::to_string(h.m.mode());
+  EXPECT_EQ(kinds(h.last), row.expected_actions) << "got " << describe(kinds(h.last));
+  EXPECT_EQ(h.last.accepted, row.accepted) << h.last.rejection;
+  if (!row.accepted) {
+    EXPECT_FALSE(h.last.rejection.empty());
+  }
+  if (row.requested) {
+    bool found = false;
+    for (const auto& a : h.last.actions) {
+      if (a.kind == Kind::kRequestPlan) {
+        EXPECT_EQ(a.plan.behaviour, *row.requested) << sv::to_string(a.plan.behaviour);
+        EXPECT_DOUBLE_EQ(a.plan.planning_time_budget_s, params.planning_time_budget_s);
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found);
+  }
+  if (row.check) row.check(h);
+}
+
+INSTANTIATE_TEST_SUITE_P(Supervisor, TransitionTable, ::testing::ValuesIn(rows()),
+                         [](const ::testing::TestParamInfo<Row>& row_info) { return std::string(row_info.param.name); });
+
+// The scripted starting states themselves are what their names say.
+TEST(StartStates, AreWhatTheySay) {
+  const std::vector<std::pair<Start, Mode>> expected = {
+      {Start::kIdle, Mode::kIdle},
+      {Start::kExplorePlanning, Mode::kExploration},
+      {Start::kExploreFlying, Mode::kExploration},
+      {Start::kHolePlanning, Mode::kHoleCoverage},
+      {Start::kHoleFlying, Mode::kHoleCoverage},
+      {Start::kInspectionPlanning, Mode::kInspection},
+      {Start::kInspectionFlying, Mode::kInspection},
+      {Start::kPaused, Mode::kPaused},
+      {Start::kHold, Mode::kHold},
+      {Start::kReturnHomePlanning, Mode::kReturnHome},
+      {Start::kReturnHomeFlying, Mode::kReturnHome},
+      {Start::kDone, Mode::kDone},
+      {Start::kAborted, Mode::kAborted},
+  };
+  for (const auto& [start, mode] : expected) {
+    Harness h;
+    h.apply_all(script(start));
+    EXPECT_EQ(h.m.mode(), mode) << static_cast<int>(start);
+    const auto s = h.m.status();
+    const bool planning = start == Start::kExplorePlanning || start == Start::kHolePlanning ||
+                          start == Start::kInspectionPlanning || start == Start::kReturnHomePlanning;
+    const bool flying = start == Start::kExploreFlying || start == Start::kHoleFlying ||
+                        start == Start::kInspectionFlying || start == Start::kReturnHomeFlying;
+    EXPECT_EQ(s.plan_outstanding, planning) << static_cast<int>(start);
+    EXPECT_EQ(s.path_active, flying) << static_cast<int>(start);
+  }
+}
+
+TEST(Params, DefaultsAreValid) { EXPECT_NO_THROW(sv::Params{}.validate()); }
+
+TEST(Params, BadValuesNameTheField) {
+  struct Bad {
+    const char* field;
+    std::function<void(sv::Params&)> spoil;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Bad> bad = {
+      {"exploration_time_s", [](sv::Params& p) { p.exploration_time_s = -1; }},
+      {"hole_coverage_time_s", [](sv::Params& p) { p.hole_coverage_time_s = 0; }},
+      {"mission_time_budget_s", [nan](sv::Params& p) { p.mission_time_budget_s = nan; }},
+      {"return_home_reserve_s", [](sv::Params& p) { p.return_home_reserve_s = -5; }},
+      {"homing_speed_mps", [](sv::Params& p) { p.homing_speed_mps = 0; }},
+      {"hold_timeout_s", [](sv::Params& p) { p.hold_timeout_s = std::numeric_limits<double>::infinity(); }},
+      {"planner_timeout_s", [](sv::Params& p) { p.planner_timeout_s = 0; }},
+      {"planning_time_budget_s", [](sv::Params& p) { p.planning_time_budget_s = p.planner_timeout_s; }},
+      {"max_consecutive_failures", [](sv::Params& p) { p.max_consecutive_failures = 0; }},
+      {"path_timeout_factor", [](sv::Params& p) { p.path_timeout_factor = 0.5; }},
+      {"inspected_share_complete", [](sv::Params& p) { p.inspected_share_complete = 1.5; }},
+      {"reopen_face_growth", [nan](sv::Params& p) { p.reopen_face_growth = nan; }},
+      {"max_timeline_entries", [](sv::Params& p) { p.max_timeline_entries = 0; }},
+  };
+  for (const Bad& b : bad) {
+    sv::Params p;
+    b.spoil(p);
+    try {
+      p.validate();
+      ADD_FAILURE() << b.field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(b.field), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(sv::MissionStateMachine{p}, std::invalid_argument) << b.field;
+  }
+}
+
+TEST(Timers, PauseFreezesExplorationTimer) {
+  Harness h;
+  h.apply_all(script(Start::kExploreFlying));
+  h.apply(tick(10));
+  EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 10.0);
+  h.apply(cmd(10, Command::kPause));
+  h.apply(tick(400));
+  EXPECT_EQ(h.m.mode(), Mode::kPaused);
+  EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 10.0);
+  EXPECT_DOUBLE_EQ(h.m.status().mission_time_s, 400.0);  // the mission clock keeps running
+  h.apply(cmd(400, Command::kResume));
+  h.apply(tick(405));
+  EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 5.0);
+}
+
+TEST(Timers, PauseFreezesHoleCoverageTimerOfTheSemantic) {
+  Harness h;
+  h.apply_all(script(Start::kHoleFlying));  // hole coverage of S1 since t = 21
+  h.apply(cmd(26, Command::kPause));
+  h.apply(tick(300));
+  h.apply(cmd(300, Command::kResume));
+  h.apply(tick(304));
+  const auto s = find_semantic(h.m.status(), 1);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->hole_coverage_time_s, 9.0, 1e-9);  // 21..26 and 300..304
+  EXPECT_NEAR(h.m.status().behaviour_time_left_s, 21.0, 1e-9);
+}
+
+TEST(Timers, HoldFreezesTimersAndRecoveryResumes) {
+  Harness h;
+  h.apply_all(script(Start::kExploreFlying));
+  h.apply(hb(4, Service::kMapping, Liveness::kLost));
+  EXPECT_EQ(h.m.mode(), Mode::kHold);
+  h.apply(tick(12));
+  EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 16.0);
+  h.apply(hb(13.5, Service::kMapping, Liveness::kAlive));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  EXPECT_EQ(kinds(h.last), (std::vector<Kind>{Kind::kRequestPlan}));
+  const auto& tl = h.m.timeline();
+  ASSERT_GE(tl.size(), 3u);
+  EXPECT_EQ(tl[tl.size() - 2].mode, Mode::kHold);
+  EXPECT_DOUBLE_EQ(tl[tl.size() - 2].time_s, 4.0);
+  EXPECT_NE(tl[tl.size() - 2].reason.find("mapping"), std::string::npos);
+  EXPECT_EQ(tl.back().mode, Mode::kExploration);
+  EXPECT_DOUBLE_EQ(tl.back().time_s, 13.5);
+}
+
+TEST(Timers, HoldTimeoutCountsFromTheLossNotFromTheLastCall) {
+  Harness h;
+  h.apply_all(script(Start::kExploreFlying));
+  h.apply(hb(3, Service::kVehicle, Liveness::kLost));
+  h.apply(tick(100));  // one late tick, long after the timeout
+  EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
+  ASSERT_FALSE(h.m.timeline().empty());
+  EXPECT_NE(h.m.timeline().back().reason.find("vehicle heartbeat lost"), std::string::npos);
+}
+
+TEST(PlanRequests, OnlyOneOutstandingWhenSwitchingToReturnHome) {
+  Harness h;
+  h.apply_all(script(Start::kExplorePlanning));
+  const std::uint64_t exploration_request = h.last_request;
+  h.apply(cmd(1, Command::kReturnHome));
+  EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
+  EXPECT_TRUE(kinds(h.last).empty());  // waits for the outstanding exploration request
+  h.apply(plan(2, PlanStatus::kFound));  // its answer is discarded ...
+  EXPECT_EQ(kinds(h.last), (std::vector<Kind>{Kind::kRequestPlan}));  // ... and return home is planned
+  EXPECT_EQ(h.last_plan.behaviour, Behaviour::kReturnHome);
+  EXPECT_NE(h.last_request, exploration_request);
+  EXPECT_EQ(h.m.status().counters.discarded_results, 1u);
+}
+
+TEST(PlanRequests, ReturnHomeDoesNotWaitLongerThanThePlannerTimeout) {
+  Harness h;
+  h.apply_all(script(Start::kExplorePlanning));  // request sent at t = 0
+  h.apply(cmd(1, Command::kReturnHome));
+  h.apply(tick(4.9));
+  EXPECT_TRUE(kinds(h.last).empty());
+  h.apply(tick(5.0));
+  EXPECT_EQ(kinds(h.last), (std::vector<Kind>{Kind::kRequestPlan}));
+  EXPECT_EQ(h.m.status().consecutive_failures, 0u);  // the superseded timeout is not a failure
+}
+
+TEST(PlanRequests, CarryBudgets) {
+  Harness h;
+  h.apply_all(script(Start::kExploreFlying));
+  h.apply(path(6));
+  EXPECT_DOUBLE_EQ(h.last_plan.behaviour_time_left_s, 14.0);
+  EXPECT_DOUBLE_EQ(h.last_plan.mission_time_left_s, 994.0);
+  EXPECT_EQ(h.last_plan.semantic, 0);
+}
+
+TEST(Semantics, ClosestFirstForHolesThenForInspection) {
+  Harness h;
+  h.apply_all(script(Start::kExplorePlanning));
+  h.apply(sem(0.2, 1, {30, 0, 0}, 1));
+  h.apply(sem(0.2, 2, {5, 0, 0}, 1));
+  h.apply(sem(0.2, 3, {12, 0, 0}, 0));
+  h.apply(sem(0.2, 4, {3, 0, 0}, 0));
+  h.apply(plan(1, PlanStatus::kNoGain));  // robot at (2,0,0)
+  std::vector<std::pair<Mode, sv::SemanticId>> order;
+  for (int i = 0; i < 6 && h.m.mode() != Mode::kExploration; ++i) {
+    order.emplace_back(h.m.mode(), h.m.status().active_semantic);
+    h.apply(plan(2.0 + i, PlanStatus::kNoGain));
+  }
+  const std::vector<std::pair<Mode, sv::SemanticId>> expected = {
+      {Mode::kHoleCoverage, 2}, {Mode::kHoleCoverage, 1}, {Mode::kInspection, 4},
+      {Mode::kInspection, 2},   {Mode::kInspection, 3},   {Mode::kInspection, 1}};
+  EXPECT_EQ(order, expected);
+  for (const auto& s : h.m.status().semantics) EXPECT_EQ(s.phase, SemanticPhase::kInspected) << s.id;
+}
+
+TEST(Semantics, InspectedShareReachedWithoutTourIsSettled) {
+  Harness h;
+  h.apply_all(script(Start::kExploreFlying));
+  h.apply(sem(2, 1, kS1, 0, 0.99));
+  const auto s = find_semantic(h.m.status(), 1);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->phase, SemanticPhase::kInspected);
+  h.apply(path(21));  // T_e elapsed, but nothing is pending
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+}
+
+TEST(Semantics, FinishedSemanticReopensWhenItsMeshGrows) {
+  Harness h;
+  h.apply_all(script(Start::kInspectionFlying));
+  h.apply(path(32));
+  ASSERT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  h.apply(sem(33, 1, kS1, 0, 0.7, 120));  // +20 %: below the 25 % threshold
+  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  h.apply(sem(34, 1, kS1, 2, 0.6, 125));  // +25 %: reopened, with holes
+  const auto s = find_semantic(h.m.status(), 1);
+  EXPECT_EQ(s->phase, SemanticPhase::kDetected);
+  EXPECT_EQ(s->reopen_count, 1u);
+  // Exploration started at 32; after T_e the reopened semantic gets hole coverage again.
+  h.apply(plan(35, PlanStatus::kFound, 20));
+  h.apply(path(53));
+  EXPECT_EQ(h.m.mode(), Mode::kHoleCoverage);
+  EXPECT_EQ(h.m.status().active_semantic, 1);
+  EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 30.0);  // a fresh T_hc
+}
+
+TEST(Semantics, ReopenCanBeDisabled) {
+  sv::Params p = test_params();
+  p.reopen_face_growth = 0.0;
+  Harness h(p);
+  h.apply_all(script(Start::kInspectionFlying));
+  h.apply(path(32));
+  h.apply(sem(33, 1, kS1, 2, 0.5, 1000));
+  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+}
+
+TEST(Timeline, RecordsEveryModeChangeWithReasons) {
+  Harness h;
+  h.apply_all(script(Start::kInspectionFlying));
+  h.apply(path(32));
+  const auto& tl = h.m.timeline();
+  ASSERT_EQ(tl.size(), 3u);
+  EXPECT_EQ(tl[0].mode, Mode::kExploration);
+  EXPECT_DOUBLE_EQ(tl[0].time_s, 0.0);
+  EXPECT_EQ(tl[1].mode, Mode::kInspection);
+  EXPECT_EQ(tl[1].semantic, 1);
+  EXPECT_DOUBLE_EQ(tl[1].time_s, 21.0);
+  EXPECT_NE(tl[1].reason.find("T_e"), std::string::npos);
+  EXPECT_EQ(tl[2].mode, Mode::kExploration);
+  EXPECT_NE(tl[2].reason.find("tour flown"), std::string::npos);
+}
+
+TEST(Timeline, IsBounded) {
+  sv::Params p = test_params();
+  p.max_timeline_entries = 4;
+  Harness h(p);
+  h.apply_all(script(Start::kExploreFlying));
+  double t = 2;
+  for (int i = 0; i < 10; ++i) {
+    h.apply(cmd(t += 1, Command::kPause));
+    h.apply(cmd(t += 1, Command::kResume));
+  }
+  EXPECT_EQ(h.m.timeline().size(), 4u);
+  EXPECT_EQ(h.m.status().counters.dropped_timeline_entries, 17u);  // 1 + 20 changes, 4 kept
+}
+
+// --------------------------------------------------------------------------------------------
+// A fake world: a planner that answers after a compute delay, a vehicle that flies at constant
+// speed and a mesher that reveals semantics as exploration proceeds and fills holes / inspected
+// shares as hole-coverage and inspection paths are flown. Optional faults make it hostile.
+
+struct FakeSemantic {
+  sv::SemanticId id;
+  sv::Vec3 centroid;
+  std::uint32_t holes;
+  int revealed_after_explorations;  // exploration segments flown before it is seen
+  double share = 0.0;
+  std::uint32_t faces = 80;
+  bool visible = false;
+};
+
+struct Faults {
+  double planner_error = 0.0;     // probability of a failure status
+  double planner_silence = 0.0;   // probability of never answering
+  double vehicle_reject = 0.0;    // probability of rejecting a path
+  double heartbeat_drop = 0.0;    // probability per second of a heartbeat drop
+  double drop_duration_max_s = 0.0;
+};
+
+struct WorldResult {
+  Mode final_mode = Mode::kIdle;
+  double end_time_s = 0.0;
+  sv::MissionStatus status;
+  std::vector<sv::ModeChange> timeline;
+  std::vector<std::pair<Behaviour, sv::SemanticId>> requests;
+  int outstanding_violations = 0;
+  sv::Vec3 robot;
+};
+
+class FakeWorld {
+ public:
+  FakeWorld(sv::Params params, std::vector<FakeSemantic> semantics, int explorations, Faults faults,
+            unsigned seed)
+      : params_(params), m_(params), semantics_(std::move(semantics)), explorations_left_(explorations),
+        faults_(faults), rng_(seed) {}
+
+  static double dist(const sv::Vec3& a, const sv::Vec3& b) {
+    return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+  }
+
+  WorldResult run(double max_time_s) {
+    const double dt = 0.1;
+    for (Service s : {Service::kPlanner, Service::kMapping, Service::kVehicle}) handle(m_.on_heartbeat(t_, s, Liveness::kAlive));
+    handle(m_.on_robot_position(t_, robot_));
+    handle(m_.on_command(t_, Command::kStart));
+    while (t_ < max_time_s && m_.mode() != Mode::kDone && m_.mode() != Mode::kAborted) {
+      t_ += dt;
+      step_vehicle(dt);
+      handle(m_.on_robot_position(t_, robot_));
+      if (pending_plan_ && t_ >= pending_plan_->due) answer_plan();
+      if (std::fmod(t_ + 1e-9, 1.0) < dt) once_per_second();
+      handle(m_.tick(t_));
+    }
+    WorldResult r;
+    r.final_mode = m_.mode();
+    r.end_time_s = t_;
+    r.status = m_.status();
+    r.timeline = m_.timeline();
+    r.requests = requests_;
+    r.outstanding_violations = outstanding_violations_;
+    r.robot = robot_;
+    return r;
+  }
+
+ private:
+  struct PendingPlan {
+    sv::PlanRequest request;
+    double due;
+    double sent;
+    bool silent;
+  };
+  struct Flight {
+    std::uint64_t id;
+    sv::Vec3 target;
+    Behaviour behaviour;
+    sv::SemanticId semantic;
+    bool reject;
+  };
+
+  bool chance(double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < p; }
+
+  void handle(const sv::StepResult& r) {
+    for (const sv::Action& a : r.actions) {
+      switch (a.kind) {
+        case Kind::kRequestPlan: {
+          // A second request while one is unanswered and not yet timed out breaks the contract.
+          const std::optional<double> unanswered =
+              pending_plan_ ? std::optional<double>(pending_plan_->sent) : silent_since_;
+          if (unanswered && t_ - *unanswered < params_.planner_timeout_s - 1e-9) ++outstanding_violations_;
+          silent_since_.reset();
+          requests_.emplace_back(a.plan.behaviour, a.plan.semantic);
+          pending_plan_ = PendingPlan{a.plan, t_ + 0.5, t_, chance(faults_.planner_silence)};
+          break;
+        }
+        case Kind::kSendPath: {
+          auto it = planned_.find(a.path_id);
+          ASSERT_NE(it, planned_.end()) << "path of an unknown plan";
+          flight_ = it->second;
+          flight_->reject = chance(faults_.vehicle_reject);
+          break;
+        }
+        case Kind::kRetraceHome: flight_ = Flight{a.path_id, home_, Behaviour::kReturnHome, 0, chance(faults_.vehicle_reject)}; break;
+        case Kind::kHold: flight_.reset(); break;
+        case Kind::kMissionDone:
+        case Kind::kMissionAborted: flight_.reset(); break;
+      }
+    }
+  }
+
+  sv::Vec3 frontier(int k) const {
+    const double a = 0.9 * k;
+    return {15.0 * std::cos(a), 10.0 * std::sin(a), 2.0};
+  }
+
+  FakeSemantic* semantic(sv::SemanticId id) {
+    for (auto& s : semantics_) {
+      if (s.id == id) return &s;
+    }
+    return nullptr;
+  }
+
+  void answer_plan() {
+    PendingPlan p = *pending_plan_;
+    pending_plan_.reset();
+    if (p.silent || !planner_up_) {
+      silent_since_ = p.sent;  // never answered: the supervisor must wait for its timeout
+      return;
+    }
+    sv::PlanResult r;
+    r.request_id = p.request.request_id;
+    r.compute_time_s = 0.5;
+    if (chance(faults_.planner_error)) {
+      const PlanStatus errors[] = {PlanStatus::kNoPath, PlanStatus::kTimedOut, PlanStatus::kMapNotReady,
+                                   PlanStatus::kInvalid};
+      r.status = errors[std::uniform_int_distribution<int>(0, 3)(rng_)];
+      handle(m_.on_plan_result(t_, r));
+      return;
+    }
+    std::optional<sv::Vec3> target;
+    switch (p.request.behaviour) {
+      case Behaviour::kExploration:
+        if (explorations_left_ > 0) target = frontier(explorations_flown_);
+        break;
+      case Behaviour::kHoleCoverage: {
+        FakeSemantic* s = semantic(p.request.semantic);
+        if (s && s->holes > 0) target = sv::Vec3{s->centroid.x + 3, s->centroid.y, s->centroid.z};
+        break;
+      }
+      case Behaviour::kInspection: {
+        FakeSemantic* s = semantic(p.request.semantic);
+        if (s && s->share < 0.98) target = sv::Vec3{s->centroid.x - 3, s->centroid.y, s->centroid.z};
+        break;
+      }
+      case Behaviour::kReturnHome: target = home_; break;
+    }
+    if (!target) {
+      r.status = PlanStatus::kNoGain;
+    } else {
+      r.status = PlanStatus::kFound;
+      r.path_cost_s = dist(robot_, *target) / kSpeed + 1.0;
+      planned_[r.request_id] = Flight{r.request_id, *target, p.request.behaviour, p.request.semantic, false};
+    }
+    handle(m_.on_plan_result(t_, r));
+  }
+
+  void step_vehicle(double dt) {
+    if (!flight_) return;
+    if (flight_->reject) {
+      const std::uint64_t id = flight_->id;
+      flight_.reset();
+      handle(m_.on_path_progress(t_, id, PathProgress::kRejected));
+      return;
+    }
+    const double d = dist(robot_, flight_->target);
+    const double step = kSpeed * dt;
+    if (d > step) {
+      robot_.x += (flight_->target.x - robot_.x) * step / d;
+      robot_.y += (flight_->target.y - robot_.y) * step / d;
+      robot_.z += (flight_->target.z - robot_.z) * step / d;
+      return;
+    }
+    robot_ = flight_->target;
+    const Flight f = *flight_;
+    flight_.reset();
+    on_arrival(f);
+    handle(m_.on_path_progress(t_, f.id, PathProgress::kArrived));
+  }
+
+  void on_arrival(const Flight& f) {
+    switch (f.behaviour) {
+      case Behaviour::kExploration:
+        ++explorations_flown_;
+        --explorations_left_;
+        for (auto& s : semantics_) {
+          if (!s.visible && explorations_flown_ >= s.revealed_after_explorations) {
+            s.visible = true;
+            s.share = 0.2;
+          }
+        }
+        break;
+      case Behaviour::kHoleCoverage:
+        if (FakeSemantic* s = semantic(f.semantic); s && s->holes > 0) {
+          --s->holes;
+          s->faces += 10;
+        }
+        break;
+      case Behaviour::kInspection:
+        if (FakeSemantic* s = semantic(f.semantic)) s->share = 0.99;
+        break;
+      case Behaviour::kReturnHome: break;
+    }
+    publish_semantics();
+  }
+
+  void publish_semantics() {
+    for (const auto& s : semantics_) {
+      if (s.visible) handle(m_.on_semantic_update(t_, {s.id, s.centroid, s.holes, s.share, s.faces}));
+    }
+  }
+
+  void once_per_second() {
+    publish_semantics();
+    handle(m_.on_time_to_home_estimate(t_, dist(robot_, home_) * 1.3 / kSpeed));
+    // Heartbeat faults: one service at a time drops for a random duration.
+    if (drop_until_ && t_ >= *drop_until_) {
+      if (dropped_ == Service::kPlanner) planner_up_ = true;
+      handle(m_.on_heartbeat(t_, dropped_, Liveness::kAlive));
+      drop_until_.reset();
+    } else if (!drop_until_ && chance(faults_.heartbeat_drop)) {
+      dropped_ = static_cast<Service>(std::uniform_int_distribution<int>(0, 2)(rng_));
+      drop_until_ = t_ + std::uniform_real_distribution<double>(0.5, faults_.drop_duration_max_s)(rng_);
+      if (dropped_ == Service::kPlanner) planner_up_ = false;
+      handle(m_.on_heartbeat(t_, dropped_, Liveness::kLost));
+    }
+  }
+
+  static constexpr double kSpeed = 2.0;  // [m/s]
+  sv::Params params_;
+  sv::MissionStateMachine m_;
+  std::vector<FakeSemantic> semantics_;
+  int explorations_left_;
+  int explorations_flown_ = 0;
+  Faults faults_;
+  std::mt19937 rng_;
+  double t_ = 0.0;
+  sv::Vec3 home_{0, 0, 1};
+  sv::Vec3 robot_{0, 0, 1};
+  std::optional<PendingPlan> pending_plan_;
+  std::optional<double> silent_since_;
+  std::map<std::uint64_t, Flight> planned_;
+  std::optional<Flight> flight_;
+  std::vector<std::pair<Behaviour, sv::SemanticId>> requests_;
+  int outstanding_violations_ = 0;
+  bool planner_up_ = true;
+  Service dropped_ = Service::kPlanner;
+  std::optional<double> drop_until_;
+};
+
+std::vector<FakeSemantic> three_semantics() {
+  return {
+      {1, {12, 2, 1}, 2, 1},   // near, seen early, two holes
+      {2, {-14, 6, 3}, 0, 3},  // no holes: straight to inspection
+      {3, {6, -9, 2}, 1, 5},   // seen late, while semantic work has already been done once
+  };
+}
+
+sv::Params world_params() {
+  sv::Params p;
+  p.exploration_time_s = 20.0;
+  p.hole_coverage_time_s = 60.0;
+  p.mission_time_budget_s = 1850.0;
+  return p;
+}
+
+TEST(WholeMission, ThreeSemanticsRunToDone) {
+  FakeWorld world(world_params(), three_semantics(), 8, Faults{}, 1);
+  const WorldResult r = world.run(1850.0);
+  ASSERT_EQ(r.final_mode, Mode::kDone) << r.status.detail;
+  EXPECT_EQ(r.outstanding_violations, 0);
+  EXPECT_LT(r.end_time_s, 1850.0);
+  EXPECT_NE(r.status.end_reason.find("nothing left"), std::string::npos) << r.status.end_reason;
+  EXPECT_LE(FakeWorld::dist(r.robot, {0, 0, 1}), world_params().home_radius_m + 1e-9);
+  ASSERT_EQ(r.status.semantics.size(), 3u);
+  for (const auto& s : r.status.semantics) {
+    EXPECT_EQ(s.phase, SemanticPhase::kInspected) << s.id << ": " << s.last_reason;
+    EXPECT_GT(s.inspection_time_s, 0.0) << s.id;
+  }
+  EXPECT_GT(r.status.semantics[0].hole_coverage_time_s, 0.0);
+  EXPECT_DOUBLE_EQ(r.status.semantics[1].hole_coverage_time_s, 0.0);  // had no holes
+  EXPECT_GT(r.status.semantics[2].hole_coverage_time_s, 0.0);
+
+  // Behaviour order: S1 holes, then inspection, later S3's holes after more exploration.
+  std::vector<std::pair<Mode, sv::SemanticId>> modes;
+  for (const auto& c : r.timeline) modes.emplace_back(c.mode, c.semantic);
+  ASSERT_GE(modes.size(), 6u);
+  EXPECT_EQ(modes.front(), std::make_pair(Mode::kExploration, sv::SemanticId{0}));
+  EXPECT_EQ(modes[1], std::make_pair(Mode::kHoleCoverage, sv::SemanticId{1}));
+  EXPECT_EQ(modes[2], std::make_pair(Mode::kInspection, sv::SemanticId{1}));
+  EXPECT_EQ(modes[modes.size() - 2].first, Mode::kReturnHome);
+  EXPECT_EQ(modes.back().first, Mode::kDone);
+  auto first = [&](Mode m, sv::SemanticId id) {
+    return std::find(modes.begin(), modes.end(), std::make_pair(m, id)) - modes.begin();
+  };
+  EXPECT_LT(first(Mode::kInspection, 1), first(Mode::kHoleCoverage, 3));
+  EXPECT_LT(first(Mode::kHoleCoverage, 3), first(Mode::kInspection, 3));
+  for (const auto& [behaviour, id] : r.requests) {
+    if (behaviour == Behaviour::kHoleCoverage) {
+      EXPECT_NE(id, 2) << "S2 has no holes";
+    }
+  }
+}
+
+TEST(WholeMission, TightBudgetReturnsHomeInTime) {
+  sv::Params p = world_params();
+  p.mission_time_budget_s = 120.0;
+  p.return_home_reserve_s = 15.0;
+  FakeWorld world(p, three_semantics(), 50, Faults{}, 2);
+  const WorldResult r = world.run(400.0);
+  ASSERT_EQ(r.final_mode, Mode::kDone) << r.status.detail;
+  EXPECT_NE(r.status.end_reason.find("time budget"), std::string::npos) << r.status.end_reason;
+  EXPECT_LE(r.end_time_s, p.mission_time_budget_s);
+  EXPECT_EQ(r.outstanding_violations, 0);
+}
+
+// Hostile worlds: random planner errors and silences, rejected paths, heartbeat drops (some longer
+// than the hold timeout). The mission must always end, within budget, never with two requests out.
+TEST(WholeMission, SurvivesRandomFaults) {
+  int done = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    Faults f;
+    f.planner_error = 0.15;
+    f.planner_silence = 0.05;
+    f.vehicle_reject = 0.08;
+    f.heartbeat_drop = 0.01;
+    f.drop_duration_max_s = 14.0;
+    FakeWorld world(world_params(), three_semantics(), 8, f, seed);
+    const WorldResult r = world.run(3000.0);
+    EXPECT_TRUE(r.final_mode == Mode::kDone || r.final_mode == Mode::kAborted)
+        << "seed " << seed << ": " << r.status.detail;
+    EXPECT_LE(r.end_time_s, world_params().mission_time_budget_s) << "seed " << seed;
+    EXPECT_EQ(r.outstanding_violations, 0) << "seed " << seed;
+    EXPECT_EQ(r.status.counters.rejected_inputs, r.status.counters.stale_results) << "seed " << seed;
+    done += r.final_mode == Mode::kDone;
+  }
+  EXPECT_GE(done, 30);  // aborts need three rejected fallbacks in a row: rare
+}
+
+}  // namespace
