@@ -11,3 +11,8 @@ target_compile_features(swap_supervisor_core PUBLIC cxx_std_17)
 swap_add_unit_test(NAME supervisor_mission_state_machine_test
   SOURCES mission_state_machine_test.cpp
   LIBS swap::supervisor_core)
+
+add_library(swap_supervisor_node supervisor_node.cpp)
+target_link_libraries(swap_supervisor_node PUBLIC swap::supervisor_core swap::dds)
+add_executable(swap_supervisor main.cpp)
+target_link_libraries(swap_supervisor PRIVATE swap_supervisor_node)

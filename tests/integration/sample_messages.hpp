@@ -224,6 +224,16 @@ inline SampleSet makeSamples() {
     mc.reason("step " + std::to_string(id));
     s.mission_status.timeline().push_back(mc);
   }
+  s.mission_status.flown_path(s.path_command.waypoints());
+  for (int i = 0; i < 20; ++i) {
+    mission::ProgressSample ps;
+    ps.mission_time(5.0 * i);
+    ps.semantic_coverage(0.01 * i);
+    ps.explored_volume(100.5 * i);
+    s.mission_status.history().push_back(ps);
+  }
+  s.mission_status.distance_flown(321.25);
+  s.mission_status.planner_compute_time(12.5);
   s.mission_status.detail("hole coverage of semantic 3: 4 boundary edges left");
 
   s.heartbeat.header(header(13));

@@ -1,0 +1,25 @@
+# swap_supervisor: the SWAP mission. Times in seconds of mission time unless marked wall.
+exploration_time_s: 120          # T_e: exploration before the semantic behaviours
+hole_coverage_time_s: 60         # T_hc: hole coverage allotted to each semantic
+mission_time_budget_s: 1850      # paper: 1850 s runs (`--duration`)
+return_home_reserve_s: 90        # margin on top of the time to fly home (see FAILSAFES.md)
+homing_speed_mps: 1.0
+hold_timeout_s: 10               # lost heartbeat longer than this: return home
+planner_timeout_s: 15            # no plan result within this: a failure
+planning_time_budget_s: 10
+max_consecutive_failures: 3
+min_semantic_faces: 20           # smaller meshes are not worth the semantic behaviours
+inspected_share_complete: 0.98
+auto_start: false                # start without a ground command (`--auto-start`)
+exit_when_done: false            # end the process at mission end (`--exit-when-done`)
+heartbeat_timeout_s: 2.0         # [s wall] no heartbeat this long: service lost
+services:                        # heartbeat names of the services the mission depends on
+  planner: swap_planner
+  mapping: swap_mapping
+  vehicle: swap_sim              # the simulator stands in for the vehicle
+compute_charge: measured         # measured | fixed (reproducible runs)
+fixed_charge_s:                  # charged per plan in the fixed model
+  exploration: 0.1
+  hole_coverage: 0.05
+  inspection: 0.3
+  return_home: 0.05

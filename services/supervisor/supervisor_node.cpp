@@ -1,0 +1,341 @@
+#include "supervisor/supervisor_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace swap::supervisor {
+
+namespace {
+
+planner::Behaviour behaviourMsg(Behaviour b) {
+  switch (b) {
+    case Behaviour::kExploration: return planner::BEHAVIOUR_EXPLORATION;
+    case Behaviour::kHoleCoverage: return planner::BEHAVIOUR_HOLE_COVERAGE;
+    case Behaviour::kInspection: return planner::BEHAVIOUR_INSPECTION;
+    case Behaviour::kReturnHome: return planner::BEHAVIOUR_RETURN_HOME;
+  }
+  return planner::BEHAVIOUR_EXPLORATION;
+}
+
+PlanStatus statusOf(planner::PlanStatus s) {
+  switch (s) {
+    case planner::PLAN_FOUND: return PlanStatus::kFound;
+    case planner::PLAN_NO_GAIN: return PlanStatus::kNoGain;
+    case planner::PLAN_NO_PATH: return PlanStatus::kNoPath;
+    case planner::PLAN_TIMED_OUT: return PlanStatus::kTimedOut;
+    case planner::PLAN_MAP_NOT_READY: return PlanStatus::kMapNotReady;
+    default: return PlanStatus::kInvalid;
+  }
+}
+
+mission::MissionMode modeMsg(Mode m) { return static_cast<mission::MissionMode>(static_cast<int>(m)); }
+mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<mission::SemanticPhase>(static_cast<int>(p)); }
+
+}  // namespace
+
+SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+  SupervisorNodeParams p;
+  auto& m = p.mission;
+  m.exploration_time_s = c.getDouble("exploration_time_s", {0, 1e6});
+  m.hole_coverage_time_s = c.getDouble("hole_coverage_time_s", {0, 1e6});
+  m.mission_time_budget_s = c.getDouble("mission_time_budget_s", {1, 1e7});
+  m.return_home_reserve_s = c.getDouble("return_home_reserve_s", {0, 1e5});
+  m.homing_speed_mps = c.getDouble("homing_speed_mps", {0.01, 50});
+  m.hold_timeout_s = c.getDouble("hold_timeout_s", {0.1, 3600});
+  m.planner_timeout_s = c.getDouble("planner_timeout_s", {0.1, 3600});
+  m.planning_time_budget_s = c.getDouble("planning_time_budget_s", {0.01, 3600});
+  m.max_consecutive_failures = static_cast<uint32_t>(c.getInt("max_consecutive_failures", {1, 1000}));
+  m.min_semantic_faces = static_cast<uint32_t>(c.getInt("min_semantic_faces", {1, 1e9}));
+  m.inspected_share_complete = c.getDouble("inspected_share_complete", {0.01, 1});
+  p.auto_start = c.getBool("auto_start");
+  p.exit_when_done = c.getBool("exit_when_done");
+  p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});
+  p.planner_service = c.getString("services.planner");
+  p.mapping_service = c.getString("services.mapping");
+  p.vehicle_service = c.getString("services.vehicle");
+  p.fixed_compute_charge = c.getChoice("compute_charge", {"measured", "fixed"}) == "fixed";
+  p.fixed_charge_s[int(Behaviour::kExploration)] = c.getDouble("fixed_charge_s.exploration", {0, 600});
+  p.fixed_charge_s[int(Behaviour::kHoleCoverage)] = c.getDouble("fixed_charge_s.hole_coverage", {0, 600});
+  p.fixed_charge_s[int(Behaviour::kInspection)] = c.getDouble("fixed_charge_s.inspection", {0, 600});
+  p.fixed_charge_s[int(Behaviour::kReturnHome)] = c.getDouble("fixed_charge_s.return_home", {0, 600});
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument("option " + args[i] + " needs a value");
+      return args[++i];
+    };
+    const auto arg = args[i];
+    if (arg == "--auto-start") p.auto_start = true;
+    else if (arg == "--exit-when-done") p.exit_when_done = true;
+    else if (arg == "--duration") m.mission_time_budget_s = std::stod(value());
+    else throw std::invalid_argument("unknown option " + arg);
+  }
+  try {
+    m.validate();
+  } catch (const std::invalid_argument& e) {
+    c.fail("mission", e.what());
+  }
+  return p;
+}
+
+SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config)
+    : service_(service), params_(SupervisorNodeParams::fromConfig(config, service.args().rest)), machine_(params_.mission) {
+  auto& dp = service.participant();
+  requests_ = std::make_unique<dds::Writer<planner::PlanRequestPubSubType>>(dp, dds::topics::kPlanRequest);
+  paths_ = std::make_unique<dds::Writer<vehicle::PathCommandPubSubType>>(dp, dds::topics::kVehicleCommand);
+  status_ = std::make_unique<dds::Writer<mission::MissionStatusPubSubType>>(dp, dds::topics::kMissionStatus);
+  results_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
+      dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        compute_total_ += r.compute_time();
+        // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
+        const auto behaviour = static_cast<int>(r.behaviour());
+        const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
+        deferred_.push_back({now() + charge, r});
+      });
+  vehicle_reader_ = std::make_unique<dds::Reader<vehicle::VehicleStatePubSubType>>(
+      dp, dds::topics::kVehicleState, [this](const vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        vehicle_ = s;
+        const auto& p = s.pose().position();
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return;
+        if (flown_.empty() || std::hypot(std::hypot(p.x() - flown_.back().x(), p.y() - flown_.back().y()),
+                                         p.z() - flown_.back().z()) > 0.5) {
+          vehicle::Waypoint w;
+          w.x(p.x());
+          w.y(p.y());
+          w.z(p.z());
+          w.yaw(s.yaw());
+          flown_.push_back(w);
+        }
+        apply(machine_.on_robot_position(now(), {p.x(), p.y(), p.z()}));
+        if (s.path_status() == vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+          arrived_path_ = s.path_id();
+          apply(machine_.on_path_progress(now(), s.path_id(), PathProgress::kArrived));
+        } else if (s.path_status() == vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+          arrived_path_ = s.path_id();
+          apply(machine_.on_path_progress(now(), s.path_id(), PathProgress::kRejected));
+        }
+      });
+  meshes_reader_ = std::make_unique<dds::Reader<semantic::SemanticMeshPubSubType>>(
+      dp, dds::topics::kSemanticMesh, [this](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
+        if (m.vertices().empty() || m.semantic_id() == 0) return;
+        SemanticUpdate u;
+        u.id = m.semantic_id();
+        double x = 0, y = 0, z = 0;
+        for (const auto& v : m.vertices()) {
+          x += v.x();
+          y += v.y();
+          z += v.z();
+        }
+        const double n = static_cast<double>(m.vertices().size());
+        u.centroid = {x / n, y / n, z / n};
+        u.holes = static_cast<uint32_t>(m.holes().size());
+        u.faces = static_cast<uint32_t>(m.faces().size());
+        u.inspected_share = m.total_area() > 0 ? std::clamp(m.inspected_area() / m.total_area(), 0.0, 1.0) : 0.0;
+        std::lock_guard<std::mutex> lock(mutex_);
+        semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
+        apply(machine_.on_semantic_update(now(), u));
+      });
+  commands_reader_ = std::make_unique<dds::Reader<mission::MissionCommandPubSubType>>(
+      dp, dds::topics::kMissionCommand, [this](const mission::MissionCommand& c, const dds::fdds::SampleInfo&) {
+        if (c.kind() > mission::COMMAND_RETURN_HOME) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        const auto r = machine_.on_command(now(), static_cast<Command>(static_cast<int>(c.kind())));
+        if (!r.accepted) spdlog::warn("command from {} rejected: {}", c.issuer(), r.rejection);
+        else spdlog::info("command {} from {}", to_string(static_cast<Command>(static_cast<int>(c.kind()))), c.issuer());
+        if (c.kind() == mission::COMMAND_START && r.accepted) started_ = true;
+        apply(r);
+      });
+  health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
+      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (hb.state() != health::SERVICE_STOPPING) last_beat_[hb.service()] = std::chrono::steady_clock::now();
+        else last_beat_.erase(hb.service());
+      });
+  metrics_reader_ = std::make_unique<dds::Reader<eval::EvalMetricsPubSubType>>(
+      dp, dds::topics::kEvalMetrics, [this](const eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        explored_ = m.explored_volume();
+      });
+}
+
+SupervisorNode::~SupervisorNode() {
+  metrics_reader_.reset();
+  health_reader_.reset();
+  commands_reader_.reset();
+  meshes_reader_.reset();
+  vehicle_reader_.reset();
+  results_reader_.reset();
+}
+
+double SupervisorNode::now() const { return core::nsToSeconds(service_.clock().now()); }
+
+void SupervisorNode::sendPath(uint64_t path_id, const std::vector<vehicle::Waypoint>& waypoints) {
+  vehicle::PathCommand cmd;
+  cmd.header().stamp_ns(service_.clock().now());
+  cmd.header().frame_id("world");
+  cmd.header().seq(++seq_);
+  cmd.path_id(path_id);
+  cmd.mode(vehicle::PATH_REPLACE);
+  cmd.waypoints(waypoints);
+  paths_->write(cmd);
+}
+
+void SupervisorNode::hold() {
+  vehicle::PathCommand cmd;
+  cmd.header().stamp_ns(service_.clock().now());
+  cmd.header().frame_id("world");
+  cmd.header().seq(++seq_);
+  cmd.mode(vehicle::PATH_HOLD);
+  paths_->write(cmd);
+}
+
+void SupervisorNode::apply(const StepResult& result) {
+  for (const auto& a : result.actions) {
+    switch (a.kind) {
+      case Action::Kind::kRequestPlan: {
+        if (!vehicle_) break;  // the machine times the request out and retries
+        planner::PlanRequest req;
+        req.header().stamp_ns(service_.clock().now());
+        req.header().frame_id("world");
+        req.header().seq(++seq_);
+        req.request_id(a.plan.request_id);
+        req.behaviour(behaviourMsg(a.plan.behaviour));
+        req.semantic_id(a.plan.semantic);
+        req.start(vehicle_->pose());
+        req.time_budget(a.plan.planning_time_budget_s);
+        req.mission_time_left(a.plan.mission_time_left_s);
+        requests_->write(req);
+        break;
+      }
+      case Action::Kind::kSendPath: {
+        const auto it = results_.find(a.path_id);
+        if (it != results_.end()) {
+          sendPath(a.path_id, it->second.path());
+          results_.erase(it);
+        }
+        break;
+      }
+      case Action::Kind::kHold:
+        hold();
+        break;
+      case Action::Kind::kRetraceHome: {
+        // Back along the flown trajectory: space the vehicle has been in is known free.
+        std::vector<vehicle::Waypoint> back(flown_.rbegin(), flown_.rend());
+        sendPath(a.path_id, back);
+        break;
+      }
+      case Action::Kind::kMissionDone:
+      case Action::Kind::kMissionAborted:
+        spdlog::info("mission {}: {}", a.kind == Action::Kind::kMissionDone ? "done" : "aborted", a.reason);
+        finished_ = true;
+        break;
+    }
+  }
+}
+
+void SupervisorNode::publishStatus() {
+  const auto st = machine_.status();
+  mission::MissionStatus msg;
+  msg.header().stamp_ns(service_.clock().now());
+  msg.header().frame_id("world");
+  msg.header().seq(++seq_);
+  msg.mode(modeMsg(st.mode));
+  msg.active_semantic(st.active_semantic);
+  msg.mission_time(st.mission_time_s);
+  msg.time_budget(params_.mission.mission_time_budget_s);
+  msg.behaviour_time_left(st.behaviour_time_left_s);
+  msg.explored_volume(explored_);
+  double inspected = 0, total = 0;
+  for (const auto& [id, area] : semantic_area_) {
+    inspected += area.first;
+    total += area.second;
+  }
+  coverage_ = total > 0 ? inspected / total : 0.0;
+  msg.semantic_coverage(coverage_);
+  for (const auto& s : st.semantics) {
+    mission::SemanticState ss;
+    ss.semantic_id(s.id);
+    ss.phase(phaseMsg(s.phase));
+    ss.coverage(s.inspected_share);
+    ss.holes(s.holes);
+    ss.time_spent(s.hole_coverage_time_s + s.inspection_time_s);
+    msg.semantics().push_back(ss);
+  }
+  for (const auto& mc : machine_.timeline()) {
+    mission::ModeChange m;
+    m.time_ns(core::secondsToNs(std::max(0.0, mc.time_s)));
+    m.mode(modeMsg(mc.mode));
+    m.semantic_id(mc.semantic);
+    m.reason(mc.reason);
+    msg.timeline().push_back(m);
+  }
+  msg.flown_path(flown_);
+  msg.history(history_);
+  msg.distance_flown(vehicle_ ? vehicle_->distance_flown() : 0.0);
+  msg.planner_compute_time(compute_total_);
+  msg.detail(st.detail);
+  status_->write(msg);
+  service_.setStatus(std::string(to_string(st.mode)) + ": " + st.detail);
+}
+
+void SupervisorNode::step() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!service_.clock().valid()) return;  // waiting for the simulated clock
+  const double t = now();
+  // Heartbeats: a service is alive while it beats within the timeout.
+  const auto wall = std::chrono::steady_clock::now();
+  const std::pair<Service, std::string> watched[] = {{Service::kPlanner, params_.planner_service},
+                                                     {Service::kMapping, params_.mapping_service},
+                                                     {Service::kVehicle, params_.vehicle_service}};
+  bool all_alive = true;
+  for (const auto& [svc, name] : watched) {
+    const auto it = last_beat_.find(name);
+    const bool alive = it != last_beat_.end() &&
+                       wall - it->second < std::chrono::duration<double>(params_.heartbeat_timeout_s);
+    all_alive = all_alive && alive;
+    const auto known = alive_.find(svc);
+    if (known == alive_.end() || known->second != alive) {
+      alive_[svc] = alive;
+      if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
+      apply(machine_.on_heartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
+    }
+  }
+  if (params_.auto_start && !started_ && all_alive && vehicle_) {
+    const auto r = machine_.on_command(t, Command::kStart);
+    if (r.accepted) {
+      started_ = true;
+      spdlog::info("mission started");
+    }
+    apply(r);
+  }
+  // Results whose compute time has been hovered out.
+  while (!deferred_.empty() && deferred_.front().due_s <= t) {
+    const auto r = deferred_.front().result;
+    deferred_.pop_front();
+    if (r.status() == planner::PLAN_FOUND) results_[r.request_id()] = r;
+    PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
+    if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
+      spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
+    apply(machine_.on_plan_result(t, pr));
+  }
+  apply(machine_.tick(t));
+  if (started_ && (history_.empty() || t - history_.back().mission_time() >= params_.history_period_s)) {
+    mission::ProgressSample s;
+    s.mission_time(machine_.status().mission_time_s);
+    s.semantic_coverage(coverage_);
+    s.explored_volume(explored_);
+    history_.push_back(s);
+  }
+  if (wall - last_status_ >= std::chrono::duration<double>(params_.status_period_s) || finished_) {
+    publishStatus();
+    last_status_ = wall;
+  }
+  if (finished_ && params_.exit_when_done) {
+    status_->waitForAcknowledgments(std::chrono::milliseconds(2000));
+    service_.requestStop(0);
+  }
+}
+
+}  // namespace swap::supervisor

@@ -1,0 +1,90 @@
+#pragma once
+// The DDS node of swap_supervisor: drives MissionStateMachine from the mission clock and DDS
+// events, sends plan requests and paths, publishes MissionStatus, and applies the failsafes
+// (hold on a lost heartbeat, return home along the flown trajectory when the planner is gone).
+//
+// Planning is charged to mission time: after a result arrives, the vehicle keeps hovering for the
+// planner's reported compute time (or a fixed model, for reproducible runs) before the path is sent.
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "core/config.hpp"
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "supervisor/mission_state_machine.hpp"
+#include "swap_msgs/evalPubSubTypes.h"
+#include "swap_msgs/healthPubSubTypes.h"
+#include "swap_msgs/missionPubSubTypes.h"
+#include "swap_msgs/plannerPubSubTypes.h"
+#include "swap_msgs/semanticPubSubTypes.h"
+#include "swap_msgs/vehiclePubSubTypes.h"
+
+namespace swap::supervisor {
+
+struct SupervisorNodeParams {
+  Params mission;
+  bool auto_start = false;              ///< start by itself once every service is alive
+  bool exit_when_done = false;          ///< end the process when the mission is done/aborted
+  double heartbeat_timeout_s = 2.0;     ///< [s wall] no heartbeat this long = lost
+  std::string planner_service = "swap_planner";
+  std::string mapping_service = "swap_mapping";
+  std::string vehicle_service = "swap_sim";
+  bool fixed_compute_charge = false;    ///< charge a fixed model instead of measured compute time
+  std::map<int, double> fixed_charge_s; ///< per behaviour, for the fixed model
+  double status_period_s = 0.5;         ///< [s wall]
+  double history_period_s = 5.0;        ///< [s mission]
+
+  static SupervisorNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+};
+
+class SupervisorNode : public dds::Node {
+ public:
+  SupervisorNode(dds::Service& service, const core::Config& config);
+  ~SupervisorNode() override;
+  void step() override;
+
+ private:
+  void apply(const StepResult& result);
+  void sendPath(uint64_t path_id, const std::vector<vehicle::Waypoint>& waypoints);
+  void hold();
+  void publishStatus();
+  double now() const;
+
+  dds::Service& service_;
+  SupervisorNodeParams params_;
+  std::mutex mutex_;  // guards everything below (DDS callbacks and the main loop)
+  MissionStateMachine machine_;
+  std::map<uint64_t, planner::PlanResult> results_;        // found paths waiting to be flown
+  struct Deferred {
+    double due_s;
+    planner::PlanResult result;
+  };
+  std::deque<Deferred> deferred_;                           // results hovering out their compute time
+  std::map<std::string, std::chrono::steady_clock::time_point> last_beat_;
+  std::map<Service, bool> alive_;
+  std::optional<vehicle::VehicleState> vehicle_;
+  uint64_t arrived_path_ = 0;
+  std::vector<vehicle::Waypoint> flown_;
+  std::vector<mission::ProgressSample> history_;
+  double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
+  std::map<uint16_t, std::pair<double, double>> semantic_area_;  // inspected, total
+  bool started_ = false, finished_ = false;
+  uint64_t seq_ = 0;
+  std::chrono::steady_clock::time_point last_status_{};
+
+  std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
+  std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;
+  std::unique_ptr<dds::Writer<mission::MissionStatusPubSubType>> status_;
+  std::unique_ptr<dds::Reader<planner::PlanResultPubSubType>> results_reader_;
+  std::unique_ptr<dds::Reader<vehicle::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<semantic::SemanticMeshPubSubType>> meshes_reader_;
+  std::unique_ptr<dds::Reader<mission::MissionCommandPubSubType>> commands_reader_;
+  std::unique_ptr<dds::Reader<health::HeartbeatPubSubType>> health_reader_;
+  std::unique_ptr<dds::Reader<eval::EvalMetricsPubSubType>> metrics_reader_;
+};
+
+}  // namespace swap::supervisor
