@@ -238,6 +238,10 @@ int runService(const std::string& name, int argc, char** argv, const NodeFactory
   } catch (const core::ConfigError& e) {
     std::fprintf(stderr, "%s: config error: %s\n", name.c_str(), e.what());
     return kExitConfig;
+  } catch (const std::invalid_argument& e) {
+    // Bad command-line options or parameters rejected by a node's own validation.
+    std::fprintf(stderr, "%s: invalid argument: %s\n", name.c_str(), e.what());
+    return kExitConfig;
   } catch (const std::exception& e) {
     spdlog::critical("fatal: {}", e.what());
     return kExitFailure;

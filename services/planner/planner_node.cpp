@@ -25,9 +25,18 @@ swap::planner::PlanStatus statusOf(PlanOutcome o) {
 
 }  // namespace
 
-PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
+PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
   PlannerNodeParams p;
-  const auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
+  auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--mode" && i + 1 < args.size()) {
+      mode = args[++i];
+      if (mode != "swap" && mode != "gbplanner" && mode != "gbplanner_mod")
+        throw std::invalid_argument("--mode must be swap, gbplanner or gbplanner_mod (got '" + mode + "')");
+    } else {
+      throw std::invalid_argument("unknown option " + args[i]);
+    }
+  }
   p.mode = mode == "swap" ? PlannerMode::kSwap : mode == "gbplanner" ? PlannerMode::kGbplanner : PlannerMode::kGbplannerMod;
   p.collision.robot_size = vec3(c, "robot.size", {0.01, 10});
   p.collision.margin = c.getDouble("robot.margin", {0, 2});
@@ -102,7 +111,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
 }
 
 PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
-    : service_(service), params_(PlannerNodeParams::fromConfig(config)) {
+    : service_(service), params_(PlannerNodeParams::fromConfig(config, service.args().rest)) {
   exploration_ = std::make_unique<ExplorationPlanner>(
       params_.exploration, params_.collision, params_.gain,
       params_.mode == PlannerMode::kGbplannerMod ? GainKind::kSurface : GainKind::kVolumetric);

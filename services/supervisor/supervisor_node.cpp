@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <limits>
 
 namespace swap::supervisor {
 
@@ -59,6 +60,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
   p.fixed_charge_s[int(Behaviour::kHoleCoverage)] = c.getDouble("fixed_charge_s.hole_coverage", {0, 600});
   p.fixed_charge_s[int(Behaviour::kInspection)] = c.getDouble("fixed_charge_s.inspection", {0, 600});
   p.fixed_charge_s[int(Behaviour::kReturnHome)] = c.getDouble("fixed_charge_s.return_home", {0, 600});
+  bool exploration_only = false;
   for (size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> std::string {
       if (i + 1 >= args.size()) throw std::invalid_argument("option " + args[i] + " needs a value");
@@ -68,7 +70,13 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
     if (arg == "--auto-start") p.auto_start = true;
     else if (arg == "--exit-when-done") p.exit_when_done = true;
     else if (arg == "--duration") m.mission_time_budget_s = std::stod(value());
+    else if (arg == "--exploration-only") exploration_only = true;
     else throw std::invalid_argument("unknown option " + arg);
+  }
+  if (exploration_only) {
+    // The baselines (GBPlanner, GBPlannerMod) explore for the whole mission: no semantic behaviours.
+    m.exploration_time_s = m.mission_time_budget_s;
+    m.min_semantic_faces = std::numeric_limits<uint32_t>::max();
   }
   try {
     m.validate();
@@ -88,6 +96,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
       dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         compute_total_ += r.compute_time();
+        if (r.behaviour() <= planner::BEHAVIOUR_RETURN_HOME) compute_by_behaviour_[r.behaviour()] += r.compute_time();
         // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
         const auto behaviour = static_cast<int>(r.behaviour());
         const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
@@ -275,6 +284,7 @@ void SupervisorNode::publishStatus() {
   msg.history(history_);
   msg.distance_flown(vehicle_ ? vehicle_->distance_flown() : 0.0);
   msg.planner_compute_time(compute_total_);
+  msg.compute_time_by_behaviour(compute_by_behaviour_);
   msg.detail(st.detail);
   status_->write(msg);
   service_.setStatus(std::string(to_string(st.mode)) + ": " + st.detail);

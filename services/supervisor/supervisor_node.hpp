@@ -71,6 +71,7 @@ class SupervisorNode : public dds::Node {
   std::vector<vehicle::Waypoint> flown_;
   std::vector<mission::ProgressSample> history_;
   double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
+  std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);
   std::map<uint16_t, std::pair<double, double>> semantic_area_;  // inspected, total
   bool started_ = false, finished_ = false;
   uint64_t seq_ = 0;

@@ -234,6 +234,7 @@ inline SampleSet makeSamples() {
   }
   s.mission_status.distance_flown(321.25);
   s.mission_status.planner_compute_time(12.5);
+  s.mission_status.compute_time_by_behaviour({4.5, 0.25, 7.5, 0.25});
   s.mission_status.detail("hole coverage of semantic 3: 4 boundary edges left");
 
   s.heartbeat.header(header(13));
