@@ -1,3 +1,5 @@
 # Each service is a pure library (the algorithms) plus a thin DDS node and main.
+add_subdirectory(sim)
 add_subdirectory(planner)
 add_subdirectory(supervisor)
+add_subdirectory(meshing)

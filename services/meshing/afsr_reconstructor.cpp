@@ -14,6 +14,7 @@
 
 #include "meshing/afsr_reconstructor.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <new>
@@ -105,8 +106,11 @@ ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& poin
     indexed.emplace_back(Point(p.x(), p.y(), p.z()), i);
   }
 
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   try {
     Delaunay delaunay(indexed.begin(), indexed.end());
+    const auto delaunay_done = Clock::now();
     if (delaunay.number_of_vertices() < params.min_points) {
       return failure(ReconstructionStatus::kTooFewPoints,
                      "only " + std::to_string(delaunay.number_of_vertices()) + " distinct points");
@@ -124,6 +128,8 @@ ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& poin
     reconstruction.run(params.radius_ratio_bound, params.beta_rad);
 
     ReconstructionResult result;
+    result.delaunay_ms = std::chrono::duration<double, std::milli>(delaunay_done - start).count();
+    result.afsr_ms = std::chrono::duration<double, std::milli>(Clock::now() - delaunay_done).count();
     const auto& surface = reconstruction.triangulation_data_structure_2();
     for (auto face = surface.faces_begin(); face != surface.faces_end(); ++face) {
       if (!face->is_on_surface()) continue;

@@ -44,6 +44,8 @@ struct ReconstructionResult {
   ReconstructionStatus status = ReconstructionStatus::kNoSurface;
   std::string diagnostic;   ///< human-readable reason when status != kOk
   std::vector<Face> faces;  ///< winding as produced by CGAL (orientation is fixed later)
+  double delaunay_ms = 0.0; ///< 3-D Delaunay construction
+  double afsr_ms = 0.0;     ///< advancing front on that triangulation
 };
 
 /// Runs Delaunay + AFSR on points; never throws for bad geometry (returns a status instead).

@@ -1,1 +1,212 @@
-int main(){return 0;}
+// Benchmark: time per semantic mesh update (subsample + AFSR + orientation + boundary/holes) and
+// per camera-coverage view. Prints one JSON object on stdout, progress on stderr.
+//
+//   swap_bench_meshing [--json] [--repeats N] [--leaf M]
+//
+// Paper reference (Table III): 0.024 s per mesh computation in simulation. "Typical" is the
+// slower of the two 10k-raw-point semantics (a 3 m x 5 m vertical tank, a 2 m x 6 m vessel).
+#include "meshing/semantic_mesher.hpp"
+#include "meshing/test_shapes.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace swap::meshing;
+using Clock = std::chrono::steady_clock;
+
+// CPU time of this thread: on a shared, oversubscribed machine wall time mostly measures the
+// neighbours; both are reported.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const double index = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(index));
+  const auto hi = static_cast<std::size_t>(std::ceil(index));
+  return values[lo] + (values[hi] - values[lo]) * (index - static_cast<double>(lo));
+}
+
+// Sensor-like observation: each point carries the direction to the ring sensor most aligned with its normal.
+OrientedCloud observe(const testing::ShapeSample& sample) {
+  std::vector<Eigen::Vector3f> sensors;
+  for (int k = 0; k < 8; ++k) {
+    const float a = static_cast<float>(k) * static_cast<float>(M_PI) / 4.0f;
+    sensors.push_back(sample.centre + Eigen::Vector3f(8.0f * std::cos(a), 8.0f * std::sin(a), 3.0f));
+  }
+  sensors.push_back(sample.centre + Eigen::Vector3f(0, 0, 10));
+  OrientedCloud cloud;
+  cloud.points = sample.points;
+  for (std::size_t i = 0; i < sample.points.size(); ++i) {
+    Eigen::Vector3f best = Eigen::Vector3f::UnitZ();
+    float best_dot = -2.0f;
+    for (const auto& s : sensors) {
+      const Eigen::Vector3f d = (s - sample.points[i]).normalized();
+      const float dot = d.dot(sample.normals[i]);
+      if (dot > best_dot) {
+        best_dot = dot;
+        best = d;
+      }
+    }
+    cloud.view_dirs.push_back(best);
+  }
+  return cloud;
+}
+
+struct Shape {
+  std::string name;
+  double area_m2;
+  testing::ShapeSample (*make)(std::size_t n, unsigned seed);
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 15;
+  float leaf = MeshingParams{}.leaf_m;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--json") continue;
+    if (arg == "--repeats" && i + 1 < argc) {
+      repeats = std::max(1, std::atoi(argv[++i]));
+    } else if (arg == "--leaf" && i + 1 < argc) {
+      leaf = std::strtof(argv[++i], nullptr);
+    } else {
+      std::cerr << "usage: swap_bench_meshing [--json] [--repeats N] [--leaf M]\n";
+      return 2;
+    }
+  }
+  MeshingParams params;
+  params.leaf_m = leaf;
+  try {
+    validate(params);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+
+  const float noise = 0.01f;  // ~1 cm lidar range noise
+  const std::vector<Shape> shapes = {
+      {"vertical_tank_r1.5_h5", 2 * M_PI * 1.5 * 5 + 2 * M_PI * 1.5 * 1.5,
+       [](std::size_t n, unsigned seed) { return testing::sampleCylinder({0, 0, 0}, 1.5f, 5.0f, n, 0.01f, seed); }},
+      {"horizontal_vessel_r1_l4", 2 * M_PI * 1.0 * 4 + 4 * M_PI,
+       [](std::size_t n, unsigned seed) { return testing::sampleHorizontalVessel({0, 0, 2}, 1.0f, 4.0f, n, 0.01f, seed); }},
+  };
+  (void)noise;
+  const std::size_t sizes[] = {2000, 10000, 50000};
+
+  std::ostringstream cases;
+  cases << std::fixed << std::setprecision(3);
+  bool first = true;
+  std::vector<double> typical_medians;
+  std::vector<double> typical_cpu_medians;
+  Mesh coverage_mesh;
+  for (const Shape& shape : shapes) {
+    for (std::size_t n : sizes) {
+      const OrientedCloud cloud = observe(shape.make(n, 7));
+      std::vector<double> total, cpu, subsample, reconstruct, delaunay, topology;
+      MeshBuild build;
+      for (int r = 0; r < repeats; ++r) {
+        const double cpu_start = threadCpuMs();
+        build = buildMesh(cloud, params);
+        cpu.push_back(threadCpuMs() - cpu_start);
+        total.push_back(build.timings.total_ms);
+        subsample.push_back(build.timings.subsample_ms);
+        reconstruct.push_back(build.timings.reconstruct_ms);
+        delaunay.push_back(build.timings.delaunay_ms);
+        topology.push_back(build.timings.topology_ms);
+      }
+      const double median = percentile(total, 0.5);
+      if (n == 10000) {
+        typical_medians.push_back(median);
+        typical_cpu_medians.push_back(percentile(cpu, 0.5));
+      }
+      if (n == 50000 && shape.name.rfind("vertical_tank", 0) == 0) coverage_mesh = build.mesh;
+      std::cerr << shape.name << " " << n << " pts: " << build.subsampled_points << " subsampled, " << build.mesh.faces.size()
+                << " faces, " << build.boundary.holes.size() << " holes, median " << median << " ms\n";
+      cases << (first ? "" : ",") << "\n    {\"shape\": \"" << shape.name << "\", \"surface_area_m2\": " << shape.area_m2
+            << ", \"raw_points\": " << n << ", \"subsampled_points\": " << build.subsampled_points
+            << ", \"faces\": " << build.mesh.faces.size() << ", \"boundary_edges\": " << build.boundary.boundary_edges.size()
+            << ", \"holes\": " << build.boundary.holes.size() << ", \"status\": \"" << toString(build.status) << "\""
+            << ", \"median_ms\": " << median << ", \"p90_ms\": " << percentile(total, 0.9)
+            << ", \"cpu_median_ms\": " << percentile(cpu, 0.5)
+            << ", \"subsample_median_ms\": " << percentile(subsample, 0.5)
+            << ", \"delaunay_afsr_median_ms\": " << percentile(reconstruct, 0.5)
+            << ", \"of_which_delaunay_median_ms\": " << percentile(delaunay, 0.5)
+            << ", \"topology_median_ms\": " << percentile(topology, 0.5) << "}";
+      first = false;
+    }
+  }
+
+  // Camera coverage: views on a ring around the 50k-point tank mesh, 4 m from its axis.
+  std::vector<double> view_ms, view_external_ms, occluder_build_ms;
+  std::size_t inspected_total = 0;
+  CoverageParams coverage_params;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    const MeshOccluder occluder(coverage_mesh);
+    occluder_build_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    FaceCoverage coverage;
+    // External occluder standing in for the map replica: a cheap always-clear callback.
+    const CallbackOccluder external([](const Eigen::Vector3f&, const Eigen::Vector3f&) { return false; });
+    for (int k = 0; k < 8; ++k) {
+      const float a = static_cast<float>(k) * static_cast<float>(M_PI) / 4.0f;
+      const Eigen::Vector3f position(5.5f * std::cos(a), 5.5f * std::sin(a), 2.5f);
+      const CameraView view = CameraView::fromYawPitch(position, a + static_cast<float>(M_PI), 0.0f,
+                                                       120.0f * static_cast<float>(M_PI) / 180.0f,
+                                                       90.0f * static_cast<float>(M_PI) / 180.0f, 7.0f);
+      auto t0 = Clock::now();
+      markView(coverage_mesh, view, coverage_params, &occluder, nullptr, coverage);
+      view_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      t0 = Clock::now();
+      markView(coverage_mesh, view, coverage_params, &occluder, &external, coverage);
+      view_external_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    inspected_total = coverage.inspectedCount();
+  }
+  std::sort(typical_medians.begin(), typical_medians.end());
+  const double typical = typical_medians.empty() ? 0.0 : typical_medians.back();
+  std::sort(typical_cpu_medians.begin(), typical_cpu_medians.end());
+  const double typical_cpu = typical_cpu_medians.empty() ? 0.0 : typical_cpu_medians.back();
+  double load = -1.0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1.0;
+    std::fclose(f);
+  }
+
+  std::cout << std::fixed << std::setprecision(3) << "{\n"
+            << "  \"benchmark\": \"meshing\",\n"
+            << "  \"leaf_m\": " << leaf << ",\n"
+            << "  \"repeats\": " << repeats << ",\n"
+            << "  \"noise_sigma_m\": 0.01,\n"
+            << "  \"paper_mesh_update_ms\": 24.0,\n"
+            << "  \"typical_semantic_raw_points\": 10000,\n"
+            << "  \"typical_mesh_update_median_ms\": " << typical << ",\n"
+            << "  \"typical_mesh_update_cpu_median_ms\": " << typical_cpu << ",\n"
+            << "  \"meets_paper_budget\": " << (typical <= 24.0 ? "true" : "false") << ",\n"
+            << "  \"load_average_1min\": " << load << ",\n"
+            << "  \"mesh_update\": [" << cases.str() << "\n  ],\n"
+            << "  \"coverage\": {\"mesh_faces\": " << coverage_mesh.faces.size()
+            << ", \"views\": " << view_ms.size() << ", \"inspected_faces_after_ring\": " << inspected_total
+            << ", \"per_view_median_ms\": " << percentile(view_ms, 0.5)
+            << ", \"per_view_p90_ms\": " << percentile(view_ms, 0.9)
+            << ", \"per_view_with_external_occluder_median_ms\": " << percentile(view_external_ms, 0.5)
+            << ", \"self_occluder_build_median_ms\": " << percentile(occluder_build_ms, 0.5) << "}\n"
+            << "}\n";
+  return 0;
+}

@@ -334,7 +334,8 @@ FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_cove
   result.reset(new_mesh.faces.size());
   if (old_coverage.size() != old_mesh.faces.size() || old_coverage.inspectedCount() == 0) return result;
 
-  // Hash grid of inspected old face centroids, cell = tolerance, so a 3x3x3 search suffices.
+  // Hash grid of all old face centroids (cell = tolerance, so a 3x3x3 search suffices). Matching
+  // against all old faces, not only inspected ones, keeps the inspected region from dilating.
   const float inv = 1.0f / tolerance_m;
   auto cellKey = [](std::int64_t x, std::int64_t y, std::int64_t z) {
     return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
@@ -343,7 +344,6 @@ FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_cove
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
   std::vector<Eigen::Vector3f> old_centroids(old_mesh.faces.size());
   for (std::uint32_t f = 0; f < old_mesh.faces.size(); ++f) {
-    if (old_coverage.inspected[f] == 0) continue;
     old_centroids[f] = old_mesh.faceCentroid(f);
     const Eigen::Vector3f c = old_centroids[f] * inv;
     grid[cellKey(static_cast<std::int64_t>(std::floor(c.x())), static_cast<std::int64_t>(std::floor(c.y())),
@@ -376,7 +376,7 @@ FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_cove
         }
       }
     }
-    if (match >= 0) {
+    if (match >= 0 && old_coverage.inspected[static_cast<std::size_t>(match)] != 0) {
       result.inspected[f] = 1;
       result.best_distance_m[f] = old_coverage.best_distance_m[static_cast<std::size_t>(match)];
     }

@@ -117,8 +117,9 @@ struct ViewMarkResult {
 ViewMarkResult markView(const Mesh& mesh, const CameraView& view, const CoverageParams& params,
                         const MeshOccluder* self_occluder, const Occluder* external, FaceCoverage& coverage);
 
-/// Carries inspection marks across a re-mesh: each new face takes the marks of the nearest old
-/// face centroid within tolerance_m whose normal is within acos(min_normal_dot) of its own.
+/// Carries inspection marks across a re-mesh: each new face takes the state (inspected or not) of
+/// the nearest old face centroid within tolerance_m whose normal is within acos(min_normal_dot)
+/// of its own; new faces with no such old face start uninspected.
 FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_coverage, const Mesh& new_mesh,
                               float tolerance_m, float min_normal_dot = 0.5f);
 

@@ -1,1 +1,195 @@
+#include "meshing/coverage.hpp"
+
+#include "meshing/semantic_mesher.hpp"
+#include "meshing/test_shapes.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace swap::meshing {
+namespace {
+
+constexpr float kDeg = static_cast<float>(M_PI / 180.0);
+
+// A 0.2 m square in the plane x = 0, normal +x, centred at the origin (two faces).
+Mesh squareFacingPlusX(float x = 0.0f, float half = 0.1f) {
+  Mesh mesh;
+  mesh.vertices = {{x, -half, -half}, {x, half, -half}, {x, half, half}, {x, -half, half}};
+  mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+  computeFaceNormals(mesh);
+  return mesh;
+}
+
+// Camera at `distance` from the origin, `angle` off the +x normal in the xy-plane, looking at the origin.
+CameraView lookingAtOrigin(float distance, float angle_rad, float hfov = 120 * kDeg, float vfov = 90 * kDeg) {
+  const Eigen::Vector3f position = distance * Eigen::Vector3f(std::cos(angle_rad), std::sin(angle_rad), 0.0f);
+  const float yaw = std::atan2(-position.y(), -position.x());
+  return CameraView::fromYawPitch(position, yaw, 0.0f, hfov, vfov, 10.0f);
+}
+
+CoverageParams params7m() {
+  CoverageParams params;
+  params.l_max_m = 7.0f;
+  params.theta_i_max_rad = 45 * kDeg;
+  return params;
+}
+
+TEST(Coverage, HeadOnInsideRangeIsInspected) {
+  const Mesh mesh = squareFacingPlusX();
+  ASSERT_GT(mesh.face_normals[0].x(), 0.99f);
+  const CameraView view = lookingAtOrigin(3.0f, 0.0f);
+  EXPECT_EQ(evaluateFace(mesh, 0, view, params7m(), nullptr, nullptr), FaceVisibility::kInspected);
+  FaceCoverage coverage;
+  const ViewMarkResult r = markView(mesh, view, params7m(), nullptr, nullptr, coverage);
+  EXPECT_EQ(r.newly_inspected, 2u);
+  EXPECT_EQ(coverage.inspectedCount(), 2u);
+  EXPECT_NEAR(coverage.best_distance_m[0], (view.position - mesh.faceCentroid(0)).norm(), 1e-5f);
+  EXPECT_NEAR(coverage.inspectedAreaFraction(mesh), 1.0, 1e-9);
+}
+
+TEST(Coverage, ViewingAngleLimit) {
+  const Mesh mesh = squareFacingPlusX();
+  // Centroids are 0.033 m off the origin, so the angle at the face differs from the camera
+  // bearing by < 1 deg at 3 m: 40 / 50 deg stay clearly on their side of 45 deg.
+  EXPECT_EQ(evaluateFace(mesh, 0, lookingAtOrigin(3.0f, 40 * kDeg), params7m(), nullptr, nullptr),
+            FaceVisibility::kInspected);
+  EXPECT_EQ(evaluateFace(mesh, 0, lookingAtOrigin(3.0f, 50 * kDeg), params7m(), nullptr, nullptr),
+            FaceVisibility::kGrazingAngle);
+  EXPECT_EQ(evaluateFace(mesh, 0, lookingAtOrigin(3.0f, 120 * kDeg), params7m(), nullptr, nullptr),
+            FaceVisibility::kBackFacing);
+}
+
+TEST(Coverage, DistanceLimitIsTheSmallerOfLmaxAndRange) {
+  const Mesh mesh = squareFacingPlusX();
+  EXPECT_EQ(evaluateFace(mesh, 0, lookingAtOrigin(6.9f, 0), params7m(), nullptr, nullptr), FaceVisibility::kInspected);
+  EXPECT_EQ(evaluateFace(mesh, 0, lookingAtOrigin(7.2f, 0), params7m(), nullptr, nullptr), FaceVisibility::kTooFar);
+  CameraView short_range = lookingAtOrigin(5.0f, 0);
+  short_range.max_range_m = 4.0f;
+  EXPECT_EQ(evaluateFace(mesh, 0, short_range, params7m(), nullptr, nullptr), FaceVisibility::kTooFar);
+}
+
+TEST(Coverage, FrustumLimits) {
+  const Mesh mesh = squareFacingPlusX();
+  // Head-on position, but the camera turned 70 deg away: outside the 60 deg half hfov.
+  CameraView turned = lookingAtOrigin(3.0f, 0.0f);
+  turned = CameraView::fromYawPitch(turned.position, static_cast<float>(M_PI) + 70 * kDeg, 0.0f, 120 * kDeg, 90 * kDeg, 10);
+  EXPECT_EQ(evaluateFace(mesh, 0, turned, params7m(), nullptr, nullptr), FaceVisibility::kOutsideFrustum);
+  // Turned 50 deg: still inside the horizontal fov (angle to the face is measured at the face, 0 deg).
+  turned = CameraView::fromYawPitch(turned.position, static_cast<float>(M_PI) + 50 * kDeg, 0.0f, 120 * kDeg, 90 * kDeg, 10);
+  EXPECT_EQ(evaluateFace(mesh, 0, turned, params7m(), nullptr, nullptr), FaceVisibility::kInspected);
+  // Pitched 50 deg down: outside the 45 deg half vfov.
+  turned = CameraView::fromYawPitch(turned.position, static_cast<float>(M_PI), 50 * kDeg, 120 * kDeg, 90 * kDeg, 10);
+  EXPECT_EQ(evaluateFace(mesh, 0, turned, params7m(), nullptr, nullptr), FaceVisibility::kOutsideFrustum);
+  // Looking away entirely.
+  turned = CameraView::fromYawPitch(turned.position, 0.0f, 0.0f, 120 * kDeg, 90 * kDeg, 10);
+  EXPECT_EQ(evaluateFace(mesh, 0, turned, params7m(), nullptr, nullptr), FaceVisibility::kBehindCamera);
+}
+
+TEST(Coverage, OccludedByOwnMeshAndByExternalOccluder) {
+  // The target square at x = 0 plus a blocking square at x = 1.5 between it and the camera.
+  Mesh mesh = squareFacingPlusX(0.0f, 0.1f);
+  const Mesh blocker = squareFacingPlusX(1.5f, 0.5f);
+  for (const Face& f : blocker.faces) mesh.faces.push_back({f[0] + 4, f[1] + 4, f[2] + 4});
+  mesh.vertices.insert(mesh.vertices.end(), blocker.vertices.begin(), blocker.vertices.end());
+  computeFaceNormals(mesh);
+  const MeshOccluder occluder(mesh);
+  const CameraView view = lookingAtOrigin(3.0f, 0.0f);
+  EXPECT_EQ(evaluateFace(mesh, 0, view, params7m(), &occluder, nullptr), FaceVisibility::kOccluded);
+  EXPECT_EQ(evaluateFace(mesh, 4 / 2 + 0, view, params7m(), &occluder, nullptr), FaceVisibility::kInspected);  // blocker itself
+  EXPECT_EQ(evaluateFace(mesh, 0, view, params7m(), nullptr, nullptr), FaceVisibility::kInspected);
+  FaceCoverage coverage;
+  const ViewMarkResult r = markView(mesh, view, params7m(), &occluder, nullptr, coverage);
+  EXPECT_EQ(r.occluded, 2u);
+  EXPECT_EQ(coverage.inspected[0], 0u);
+  EXPECT_EQ(coverage.inspected[2], 1u);
+
+  // External occluder: asked about the segment ending margin short of the centroid.
+  const Mesh target = squareFacingPlusX();
+  Eigen::Vector3f asked_to = Eigen::Vector3f::Zero();
+  CallbackOccluder wall([&](const Eigen::Vector3f&, const Eigen::Vector3f& to) {
+    asked_to = to;
+    return true;
+  });
+  EXPECT_EQ(evaluateFace(target, 0, view, params7m(), nullptr, &wall), FaceVisibility::kOccluded);
+  EXPECT_NEAR((asked_to - target.faceCentroid(0)).norm(), params7m().external_occluder_margin_m, 1e-4f);
+  CallbackOccluder clear([](const Eigen::Vector3f&, const Eigen::Vector3f&) { return false; });
+  EXPECT_EQ(evaluateFace(target, 0, view, params7m(), nullptr, &clear), FaceVisibility::kInspected);
+}
+
+TEST(Coverage, MeshOccluderSegmentQueries) {
+  const Mesh wall = squareFacingPlusX(0.0f, 1.0f);
+  const MeshOccluder occluder(wall);
+  EXPECT_TRUE(occluder.blocked({1, 0.2f, 0.3f}, {-1, 0.2f, 0.3f}));
+  EXPECT_FALSE(occluder.blocked({1, 0.2f, 0.3f}, {0.5f, 0.2f, 0.3f}));   // stops short
+  EXPECT_FALSE(occluder.blocked({1, 3.0f, 0.3f}, {-1, 3.0f, 0.3f}));     // passes beside
+  EXPECT_FALSE(occluder.blocked({1, 0.2f, 0.3f}, {1, 0.5f, 0.3f}));      // parallel
+  EXPECT_EQ(occluder.faceCount(), 2u);
+}
+
+TEST(Coverage, KeepsTheClosestViewingDistance) {
+  const Mesh mesh = squareFacingPlusX();
+  FaceCoverage coverage;
+  markView(mesh, lookingAtOrigin(5.0f, 0), params7m(), nullptr, nullptr, coverage);
+  const ViewMarkResult closer = markView(mesh, lookingAtOrigin(3.0f, 0), params7m(), nullptr, nullptr, coverage);
+  EXPECT_EQ(closer.newly_inspected, 0u);
+  EXPECT_EQ(closer.improved_distance, 2u);
+  markView(mesh, lookingAtOrigin(6.0f, 0), params7m(), nullptr, nullptr, coverage);
+  EXPECT_NEAR(coverage.best_distance_m[0], 3.0f, 0.05f);
+}
+
+TEST(Coverage, RejectsBadViewsAndParams) {
+  const Mesh mesh = squareFacingPlusX();
+  FaceCoverage coverage;
+  CameraView bad = lookingAtOrigin(3.0f, 0);
+  bad.hfov_rad = 0.0f;
+  EXPECT_THROW(markView(mesh, bad, params7m(), nullptr, nullptr, coverage), std::invalid_argument);
+  bad = lookingAtOrigin(3.0f, 0);
+  bad.position.x() = std::nanf("");
+  EXPECT_THROW(markView(mesh, bad, params7m(), nullptr, nullptr, coverage), std::invalid_argument);
+  CoverageParams p = params7m();
+  p.theta_i_max_rad = 2.0f;
+  EXPECT_THROW(markView(mesh, lookingAtOrigin(3.0f, 0), p, nullptr, nullptr, coverage), std::invalid_argument);
+}
+
+TEST(Coverage, MarksSurviveARemesh) {
+  MesherParams params;
+  params.meshing.leaf_m = 0.1f;
+  SemanticMesher mesher(params);
+  const Eigen::Vector3f sensor(6, 0, 0);
+  auto feed = [&](unsigned seed) {
+    const auto s = testing::sampleSphere({0, 0, 0}, 1.0f, 6000, 0.005f, seed);
+    // Each point seen from outside along its normal.
+    for (std::size_t i = 0; i < s.points.size(); i += 500) {
+      const std::size_t end = std::min(s.points.size(), i + 500);
+      for (std::size_t k = i; k < end; ++k) mesher.addPoints(5, {s.points[k]}, s.points[k] + 3.0f * s.normals[k]);
+    }
+  };
+  feed(21);
+  ASSERT_EQ(mesher.remesh(5).status, ReconstructionStatus::kOk);
+  const CameraView view = CameraView::fromYawPitch(sensor, static_cast<float>(M_PI), 0.0f, 120 * kDeg, 90 * kDeg, 10);
+  const ViewMarkResult marked = mesher.markCameraView(5, view);
+  ASSERT_GT(marked.newly_inspected, 50u);
+  const auto before = mesher.snapshot(5);
+  const double fraction_before = before->coverage.inspectedAreaFraction(before->mesh);
+  EXPECT_GT(fraction_before, 0.1);
+  EXPECT_LT(fraction_before, 0.5);  // only the +x cap faces the camera within 45 deg
+
+  feed(22);  // new data: the mesh changes everywhere
+  const RemeshReport report = mesher.remesh(5);
+  ASSERT_TRUE(report.mesh_replaced);
+  EXPECT_GT(report.transferred_inspected, 0u);
+  const auto after = mesher.snapshot(5);
+  EXPECT_GT(after->mesh_version, before->mesh_version);
+  const double fraction_after = after->coverage.inspectedAreaFraction(after->mesh);
+  EXPECT_NEAR(fraction_after, fraction_before, 0.1 * fraction_before);
+  for (std::size_t f = 0; f < after->mesh.faces.size(); ++f) {
+    if (after->coverage.inspected[f] == 0) continue;
+    // Transferred marks stay on the side the camera saw, with a plausible distance.
+    ASSERT_GT(after->mesh.faceCentroid(f).x(), 0.5f);
+    ASSERT_LE(after->coverage.best_distance_m[f], 7.0f);
+  }
+}
+
+}  // namespace
+}  // namespace swap::meshing

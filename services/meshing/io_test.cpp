@@ -1,1 +1,258 @@
+#include "meshing/cloud_io.hpp"
+#include "meshing/offline.hpp"
+#include "meshing/ply_io.hpp"
+#include "meshing/semantic_mesher.hpp"
+
+#include "meshing/test_shapes.hpp"
+
 #include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace swap::meshing {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("swap_meshing_io_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+Mesh tetrahedron() {
+  Mesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1.5f, 0, 0}, {0, 1.25f, 0}, {0, 0, 0.123456789f}};
+  mesh.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  computeFaceNormals(mesh);
+  return mesh;
+}
+
+void expectRoundTrip(PlyEncoding encoding, const std::string& path) {
+  const Mesh mesh = tetrahedron();
+  FaceCoverage coverage;
+  coverage.reset(mesh.faces.size());
+  coverage.inspected[1] = 1;
+  coverage.best_distance_m[1] = 2.5f;
+  coverage.inspected[3] = 1;
+  coverage.best_distance_m[3] = 0.25f;
+  writeMeshPly(path, mesh, &coverage, 7.0f, encoding);
+
+  const PlyMesh back = readMeshPly(path);
+  ASSERT_EQ(back.mesh.vertices.size(), mesh.vertices.size());
+  ASSERT_EQ(back.mesh.faces, mesh.faces);
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) EXPECT_EQ(back.mesh.vertices[v], mesh.vertices[v]);
+  ASSERT_EQ(back.face_colours.size(), 4u);
+  EXPECT_EQ(back.face_colours[0], kUninspectedColour);
+  EXPECT_EQ(back.face_colours[1], distanceColour(2.5f, 7.0f));
+  EXPECT_EQ(back.face_colours[3], distanceColour(0.25f, 7.0f));
+  ASSERT_EQ(back.coverage.size(), 4u);
+  EXPECT_EQ(back.coverage.inspected, coverage.inspected);
+  EXPECT_FLOAT_EQ(back.coverage.best_distance_m[1], 2.5f);
+  EXPECT_FALSE(std::isfinite(back.coverage.best_distance_m[0]));
+}
+
+TEST(PlyIo, BinaryRoundTrip) {
+  TempDir dir;
+  expectRoundTrip(PlyEncoding::kBinaryLittleEndian, dir.file("mesh.ply"));
+  const std::string text = slurp(dir.file("mesh.ply"));
+  EXPECT_NE(text.find("element face 4\nproperty list uchar int vertex_indices\nproperty uchar red"), std::string::npos);
+}
+
+TEST(PlyIo, AsciiRoundTrip) {
+  TempDir dir;
+  expectRoundTrip(PlyEncoding::kAscii, dir.file("mesh.ply"));
+}
+
+TEST(PlyIo, OrientedCloudRoundTripRestoresAMesher) {
+  TempDir dir;
+  MesherParams params;
+  SemanticMesher mesher(params);
+  const auto sphere = testing::sampleSphere({0, 0, 0}, 1.0f, 3000, 0.003f, 8);
+  mesher.addPoints(4, sphere.points, Eigen::Vector3f(0, 0, 5));
+  const OrientedCloud saved = mesher.cloud(4);
+  writeCloudPly(dir.file("cloud.ply"), saved);
+  const OrientedCloud loaded = readCloudPly(dir.file("cloud.ply"));
+  ASSERT_EQ(loaded.size(), saved.size());
+  EXPECT_EQ(loaded.points[17], saved.points[17]);
+  EXPECT_EQ(loaded.view_dirs[17], saved.view_dirs[17]);
+  SemanticMesher restored(params);
+  EXPECT_EQ(restored.addOrientedPoints(4, loaded).accepted, saved.size());
+  EXPECT_EQ(restored.cloud(4).view_dirs[5], saved.view_dirs[5]);
+}
+
+TEST(PlyIo, ColourMapEndsAndGrey) {
+  EXPECT_EQ(distanceColour(0.0f, 7.0f), (Rgb{0, 0, 128}));     // near: dark blue
+  EXPECT_EQ(distanceColour(7.0f, 7.0f), (Rgb{128, 0, 0}));     // at l_max: dark red
+  EXPECT_EQ(distanceColour(70.0f, 7.0f), (Rgb{128, 0, 0}));    // clamped
+  EXPECT_EQ(distanceColour(3.5f, 7.0f).g, 255);                // middle: green
+  EXPECT_EQ(distanceColour(std::numeric_limits<float>::infinity(), 7.0f), kUninspectedColour);
+}
+
+TEST(PlyIo, BadFilesThrowClearErrors) {
+  TempDir dir;
+  EXPECT_THROW(readPly(dir.file("missing.ply")), std::runtime_error);
+  std::ofstream(dir.file("junk.ply")) << "not a ply\n";
+  EXPECT_THROW(readPly(dir.file("junk.ply")), std::runtime_error);
+  std::ofstream(dir.file("trunc.ply"), std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nend_header\n1234";
+  try {
+    readPly(dir.file("trunc.ply"));
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the file size"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir.file("badtype.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n";
+  EXPECT_THROW(readPly(dir.file("badtype.ply")), std::runtime_error);
+}
+
+TEST(CloudIo, ReadsLabelledPlyAsciiAndBinary) {
+  TempDir dir;
+  std::ofstream(dir.file("a.ply")) << "ply\nformat ascii 1.0\ncomment test\nelement vertex 3\n"
+                                      "property float x\nproperty float y\nproperty float z\nproperty int label\n"
+                                      "end_header\n0 0 0 1\n1 2 3 2\nnan 0 0 2\n";
+  const LabelledCloud a = readLabelledCloud(dir.file("a.ply"));
+  ASSERT_EQ(a.points.size(), 3u);
+  ASSERT_TRUE(a.hasLabels());
+  EXPECT_EQ(a.labels[1], 2);
+  std::size_t dropped = 0;
+  const auto two = selectPoints(a, 2, &dropped);
+  ASSERT_EQ(two.size(), 1u);
+  EXPECT_EQ(dropped, 1u);
+  EXPECT_EQ(two[0], Eigen::Vector3f(1, 2, 3));
+
+  {  // big-endian binary with double coordinates and a uchar label
+    std::ofstream out(dir.file("b.ply"), std::ios::binary);
+    out << "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+           "property double z\nproperty uchar label\nend_header\n";
+    auto putBigDouble = [&](double v) {
+      unsigned char bytes[8];
+      std::memcpy(bytes, &v, 8);
+      for (int i = 7; i >= 0; --i) out.put(static_cast<char>(bytes[i]));
+    };
+    for (int i = 0; i < 2; ++i) {
+      putBigDouble(0.5 + i);
+      putBigDouble(-1.0);
+      putBigDouble(2.0 * i);
+      out.put(static_cast<char>(7 + i));
+    }
+  }
+  const LabelledCloud b = readLabelledCloud(dir.file("b.ply"));
+  ASSERT_EQ(b.points.size(), 2u);
+  EXPECT_EQ(b.points[1], Eigen::Vector3f(1.5f, -1.0f, 2.0f));
+  EXPECT_EQ(b.labels[1], 8);
+
+  std::ofstream(dir.file("nolabel.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                            "property float y\nproperty float z\nend_header\n1 1 1\n";
+  const LabelledCloud c = readLabelledCloud(dir.file("nolabel.ply"));
+  EXPECT_FALSE(c.hasLabels());
+  EXPECT_EQ(selectPoints(c, std::nullopt).size(), 1u);
+  EXPECT_THROW(selectPoints(c, 3), std::runtime_error);
+  EXPECT_THROW(readLabelledCloud(dir.file("cloud.xyz")), std::runtime_error);
+}
+
+TEST(CloudIo, ReadsPcdWithAndWithoutLabels) {
+  TempDir dir;
+  std::ofstream(dir.file("l.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                                      "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                                      "0 0 0 4\n1 1 1 5\n2 2 2 4\n";
+  const LabelledCloud l = readLabelledCloud(dir.file("l.pcd"));
+  ASSERT_EQ(l.points.size(), 3u);
+  ASSERT_TRUE(l.hasLabels());
+  EXPECT_EQ(selectPoints(l, 4).size(), 2u);
+  std::ofstream(dir.file("n.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                      "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+                                      "0 0 0\n1 2 3\n";
+  const LabelledCloud n = readLabelledCloud(dir.file("n.pcd"));
+  EXPECT_FALSE(n.hasLabels());
+  EXPECT_EQ(n.points[1], Eigen::Vector3f(1, 2, 3));
+  EXPECT_THROW(readLabelledCloud(dir.file("absent.pcd")), std::runtime_error);
+}
+
+void writeLabelledPly(const std::string& path, const std::vector<std::pair<std::vector<Eigen::Vector3f>, int>>& parts) {
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.first.size();
+  std::ofstream out(path);
+  out << "ply\nformat ascii 1.0\nelement vertex " << total
+      << "\nproperty float x\nproperty float y\nproperty float z\nproperty uint label\nend_header\n";
+  for (const auto& [points, label] : parts)
+    for (const auto& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << label << '\n';
+}
+
+TEST(Offline, ReconstructsOneLabelAndWritesMeshAndHoleReport) {
+  TempDir dir;
+  const auto sphere = testing::sampleSphere({0, 0, 0}, 1.0f, 6000, 0.004f, 3);
+  const auto cut = testing::filterSamples(sphere, [](const Eigen::Vector3f& p) { return p.z() < 0.5f; });
+  const auto box = testing::sampleBox({5, 0, 0}, {0.5f, 0.5f, 0.5f}, 4000, 0.004f, 4);
+  writeLabelledPly(dir.file("scene.ply"), {{cut.points, 3}, {box.points, 5}});
+
+  const OfflineOptions options =
+      parseOfflineArgs({"--cloud", dir.file("scene.ply"), "--label", "3", "--out", dir.file("s3.ply"), "--leaf", "0.1"});
+  EXPECT_EQ(options.reportPath(), dir.file("s3.holes.json"));
+  std::ostringstream log;
+  ASSERT_EQ(runOffline(options, log), kExitOk) << log.str();
+  const PlyMesh mesh = readMeshPly(dir.file("s3.ply"));
+  ASSERT_GT(mesh.mesh.faces.size(), 100u);
+  for (const auto& v : mesh.mesh.vertices) ASSERT_LT(v.norm(), 1.2f);  // only the sphere (label 3)
+  const std::string report = slurp(dir.file("s3.holes.json"));
+  EXPECT_NE(report.find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(report.find("\"perimeter_m\""), std::string::npos);  // the cut at z = 0.5 is a hole
+  EXPECT_NE(report.find("\"closed\": false"), std::string::npos);
+  EXPECT_NE(report.find("\"faces\": " + std::to_string(mesh.mesh.faces.size())), std::string::npos);
+}
+
+TEST(Offline, DegenerateCloudWritesReportAndExitsOne) {
+  TempDir dir;
+  std::vector<Eigen::Vector3f> line;
+  for (int i = 0; i < 50; ++i) line.emplace_back(0.1f * i, 0, 0);
+  writeLabelledPly(dir.file("line.ply"), {{line, 1}});
+  std::ostringstream log;
+  EXPECT_EQ(runOffline(parseOfflineArgs({"--cloud", dir.file("line.ply"), "--out", dir.file("m.ply")}), log), kExitNoMesh);
+  EXPECT_NE(slurp(dir.file("m.holes.json")).find("\"status\": \"collinear\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.file("m.ply")));
+}
+
+TEST(Offline, BadArgumentsAndInputsAreUsageErrors) {
+  TempDir dir;
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply"}), UsageError);                       // no --out
+  EXPECT_THROW(parseOfflineArgs({"--out", "m.ply"}), UsageError);                         // no --cloud
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply", "--out", "m.ply", "--leaf"}), UsageError);
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply", "--out", "m.ply", "--leaf", "abc"}), UsageError);
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply", "--out", "m.ply", "--leaf", "-1"}), UsageError);
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply", "--out", "m.ply", "--label", "1.5"}), UsageError);
+  EXPECT_THROW(parseOfflineArgs({"--cloud", "x.ply", "--out", "m.ply", "--bogus"}), UsageError);
+  std::ostringstream log;
+  EXPECT_THROW(runOffline(parseOfflineArgs({"--cloud", dir.file("none.ply"), "--out", dir.file("m.ply")}), log),
+               UsageError);
+  std::ofstream(dir.file("nolabel.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                            "property float y\nproperty float z\nend_header\n1 1 1\n";
+  EXPECT_THROW(
+      runOffline(parseOfflineArgs({"--cloud", dir.file("nolabel.ply"), "--label", "2", "--out", dir.file("m.ply")}), log),
+      UsageError);
+  EXPECT_TRUE(isOfflineInvocation({"--out", "a", "--cloud", "b"}));
+  EXPECT_FALSE(isOfflineInvocation({"--dds"}));
+}
+
+}  // namespace
+}  // namespace swap::meshing

@@ -44,8 +44,10 @@ struct Hole {
 
 /// Which gaps count as holes to plan for; smaller ones are ignored (paper III-C, "small gaps").
 struct HoleParams {
-  double min_perimeter_m = 0.6;  ///< gaps with a shorter perimeter are ignored
-  std::size_t min_edges = 4;     ///< gaps with fewer boundary edges are ignored
+  /// Gaps with a shorter perimeter are ignored: 1 m is a gap of ~0.3 m across, i.e. a missing
+  /// face or two at the default 0.2 m leaf, which the next scans fill anyway.
+  double min_perimeter_m = 1.0;
+  std::size_t min_edges = 4;  ///< gaps with fewer boundary edges are ignored
 };
 
 /// Boundary edges of a mesh grouped into holes.

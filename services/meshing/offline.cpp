@@ -80,7 +80,7 @@ std::string offlineUsage() {
          "                    [--min-hole-perimeter M] [--min-hole-edges N] [--ascii]\n"
          "  Reconstructs the points with label L (all points without --label) with Advancing Front\n"
          "  Surface Reconstruction and writes MESH.ply plus the hole report MESH.holes.json.\n"
-         "  --leaf M   subsampling voxel in metres (default 0.1)\n"
+         "  --leaf M   subsampling voxel in metres (default 0.2)\n  --min-hole-perimeter M  gaps with a shorter boundary are not reported as holes (default 1.0)\n"
          "  --ascii    write an ascii PLY instead of binary\n"
          "exit codes: 0 mesh written, 1 no mesh (degenerate cloud; report written), 2 bad arguments or input\n";
 }

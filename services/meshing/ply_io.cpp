@@ -331,6 +331,47 @@ void writeMeshPly(const std::string& path, const Mesh& mesh, const FaceCoverage*
   if (!out) throw std::runtime_error("error while writing PLY file '" + path + "'");
 }
 
+void writeCloudPly(const std::string& path, const OrientedCloud& cloud) {
+  const bool with_dirs = !cloud.view_dirs.empty();
+  if (with_dirs && cloud.view_dirs.size() != cloud.points.size()) {
+    throw std::invalid_argument("writeCloudPly: view_dirs must be empty or match points");
+  }
+  if (!hostIsLittleEndian()) throw std::runtime_error("writeCloudPly: needs a little-endian host");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write PLY file '" + path + "'");
+  out << "ply\nformat binary_little_endian 1.0\ncomment swap_meshing semantic cloud; n = unit direction toward the sensor\n"
+      << "element vertex " << cloud.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (with_dirs) out << "property float nx\nproperty float ny\nproperty float nz\n";
+  out << "end_header\n";
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    out.write(reinterpret_cast<const char*>(cloud.points[i].data()), 3 * sizeof(float));
+    if (with_dirs) out.write(reinterpret_cast<const char*>(cloud.view_dirs[i].data()), 3 * sizeof(float));
+  }
+  if (!out) throw std::runtime_error("error while writing PLY file '" + path + "'");
+}
+
+OrientedCloud readCloudPly(const std::string& path) {
+  const PlyData data = readPly(path);
+  const PlyElement* vertex = data.element("vertex");
+  if (vertex == nullptr) throw std::runtime_error("PLY '" + path + "' has no vertex element");
+  const auto* x = vertex->scalar("x");
+  const auto* y = vertex->scalar("y");
+  const auto* z = vertex->scalar("z");
+  if (x == nullptr || y == nullptr || z == nullptr) throw std::runtime_error("PLY '" + path + "': vertex lacks x y z");
+  const auto* nx = vertex->scalar("nx");
+  const auto* ny = vertex->scalar("ny");
+  const auto* nz = vertex->scalar("nz");
+  const bool with_dirs = nx != nullptr && ny != nullptr && nz != nullptr;
+  OrientedCloud cloud;
+  for (std::size_t i = 0; i < vertex->count; ++i) {
+    cloud.points.emplace_back(static_cast<float>((*x)[i]), static_cast<float>((*y)[i]), static_cast<float>((*z)[i]));
+    if (with_dirs) {
+      cloud.view_dirs.emplace_back(static_cast<float>((*nx)[i]), static_cast<float>((*ny)[i]), static_cast<float>((*nz)[i]));
+    }
+  }
+  return cloud;
+}
+
 PlyMesh readMeshPly(const std::string& path) {
   const PlyData data = readPly(path);
   const PlyElement* vertex = data.element("vertex");

@@ -3,6 +3,7 @@
 
 #include "meshing/coverage.hpp"
 #include "meshing/mesh.hpp"
+#include "meshing/subsampler.hpp"
 
 #include <cstdint>
 #include <string>
@@ -66,5 +67,12 @@ struct PlyMesh {
 
 /// Reads a triangle mesh (vertex x y z, face vertex_indices / vertex_index). Throws std::runtime_error.
 PlyMesh readMeshPly(const std::string& path);
+
+/// Saves a semantic's stored cloud (x y z, view direction as nx ny nz) as binary PLY, for
+/// persistence. Throws std::runtime_error when the file cannot be written.
+void writeCloudPly(const std::string& path, const OrientedCloud& cloud);
+
+/// Reads a cloud written by writeCloudPly (nx ny nz optional). Throws std::runtime_error.
+OrientedCloud readCloudPly(const std::string& path);
 
 }  // namespace swap::meshing

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -52,8 +53,10 @@ MesherParams defaultParams() {
 }
 
 // Closed shape, fully observed: closed mesh, vertices near the surface, normals outward.
-void expectClosedAccurateOutward(const ShapeSample& sample, const char* name) {
-  SemanticMesher mesher(defaultParams());
+void expectClosedAccurateOutward(const ShapeSample& sample, const char* name, float leaf) {
+  MesherParams params = defaultParams();
+  params.meshing.leaf_m = leaf;
+  SemanticMesher mesher(params);
   feedAsScans(mesher, 1, sample, sensorsAround(sample.centre, 6.0f));
   const RemeshReport report = mesher.remesh(1);
   ASSERT_EQ(report.status, ReconstructionStatus::kOk) << name << ": " << report.diagnostic;
@@ -61,9 +64,10 @@ void expectClosedAccurateOutward(const ShapeSample& sample, const char* name) {
   ASSERT_TRUE(snap.has_value());
   const Mesh& mesh = snap->mesh;
   ASSERT_GT(mesh.faces.size(), 100u) << name;
+  ::testing::Test::RecordProperty(std::string(name) + "_leaf_" + std::to_string(leaf) + "_boundary_edges",
+                 static_cast<int>(snap->boundary.boundary_edges.size()));
   EXPECT_TRUE(snap->boundary.closed()) << name << ": " << snap->boundary.holes.size() << " holes, largest perimeter "
                                        << (snap->boundary.holes.empty() ? 0.0 : snap->boundary.holes[0].perimeter_m);
-  const float leaf = mesher.params().meshing.leaf_m;
   for (const Eigen::Vector3f& v : mesh.vertices) {
     ASSERT_LE(std::abs(sample.signed_distance(v)), leaf) << name << ": vertex off the surface";
   }
@@ -81,15 +85,21 @@ void expectClosedAccurateOutward(const ShapeSample& sample, const char* name) {
 }
 
 TEST(Reconstruction, SphereIsClosedAccurateAndOutward) {
-  expectClosedAccurateOutward(testing::sampleSphere({1, 2, 3}, 1.0f, 8000, 0.005f, 1), "sphere");
+  const auto sample = testing::sampleSphere({1, 2, 3}, 1.0f, 8000, 0.005f, 1);
+  expectClosedAccurateOutward(sample, "sphere", 0.1f);
+  expectClosedAccurateOutward(sample, "sphere", 0.2f);
 }
 
 TEST(Reconstruction, BoxIsClosedAccurateAndOutward) {
-  expectClosedAccurateOutward(testing::sampleBox({0, 0, 1}, {1.0f, 0.75f, 0.5f}, 12000, 0.005f, 2), "box");
+  const auto sample = testing::sampleBox({0, 0, 1}, {1.0f, 0.75f, 0.5f}, 12000, 0.005f, 2);
+  expectClosedAccurateOutward(sample, "box", 0.1f);
+  expectClosedAccurateOutward(sample, "box", 0.2f);
 }
 
 TEST(Reconstruction, CappedCylinderIsClosedAccurateAndOutward) {
-  expectClosedAccurateOutward(testing::sampleCylinder({-2, 0, 0}, 0.8f, 2.0f, 12000, 0.005f, 3), "cylinder");
+  const auto sample = testing::sampleCylinder({-2, 0, 0}, 0.8f, 2.0f, 12000, 0.005f, 3);
+  expectClosedAccurateOutward(sample, "cylinder", 0.1f);
+  expectClosedAccurateOutward(sample, "cylinder", 0.2f);
 }
 
 TEST(Reconstruction, MissingSideGivesHoleOnThatSide) {
@@ -185,8 +195,8 @@ TEST(Reconstruction, NoisyPlaneStillMeshes) {
   const auto snap = mesher.snapshot(1);
   // Toward the sensor above; AFSR may leave a few near-vertical slivers in 1 cm noise.
   std::size_t up = 0;
-  for (const auto& n : snap->mesh.face_normals) up += n.z() > 0.5f;
-  EXPECT_GE(static_cast<double>(up), 0.99 * snap->mesh.faces.size()) << up << " of " << snap->mesh.faces.size();
+  for (const auto& n : snap->mesh.face_normals) up += n.z() > 0.9f;  // within ~25 deg
+  EXPECT_GE(static_cast<double>(up), 0.95 * snap->mesh.faces.size()) << up << " of " << snap->mesh.faces.size();
   EXPECT_NEAR(snap->mesh.surfaceArea(), 4.0, 0.6);
 }
 
@@ -236,7 +246,21 @@ TEST(Accumulation, RejectsNonFiniteAndOutOfBoundsWithCounts) {
   EXPECT_EQ(stats->stored_points, 2u);
   EXPECT_EQ(stats->rejected_non_finite, 3u);
   EXPECT_TRUE(stats->bounds.contains(Eigen::Vector3f(0.5f, 0.5f, 0.5f)));
-  EXPECT_THROW(SemanticMesher(MesherParams{.meshing = {.leaf_m = -1.0f}}), std::invalid_argument);
+  MesherParams bad = defaultParams();
+  bad.meshing.leaf_m = -1.0f;
+  EXPECT_THROW(SemanticMesher{bad}, std::invalid_argument);
+  bad = defaultParams();
+  bad.coverage.theta_i_max_rad = 0.0f;
+  EXPECT_THROW(SemanticMesher{bad}, std::invalid_argument);
+
+  // Running-box crop: a far, mislabelled return does not stretch the semantic.
+  MesherParams cropped = defaultParams();
+  cropped.max_semantic_extent_m = 30.0f;
+  SemanticMesher crop_mesher(cropped);
+  const AddResult c = crop_mesher.addPoints(1, {{0, 0, 0}, {5, 5, 5}, {400, 0, 0}, {-20, 0, 0}}, Eigen::Vector3f(0, 0, 10));
+  EXPECT_EQ(c.accepted, 3u);
+  EXPECT_EQ(c.rejected_out_of_bounds, 1u);
+  EXPECT_LE(crop_mesher.cloudStats(1)->bounds.sizes().maxCoeff(), 30.0f);
 }
 
 TEST(Accumulation, StoreStaysBoundedAndStillMeshes) {
@@ -275,10 +299,48 @@ TEST(Accumulation, ConcurrentIngestionAndRemeshAreSafe) {
   std::uint64_t total = 0;
   for (std::uint32_t id : mesher.semanticIds()) {
     total += mesher.cloudStats(id)->accepted_total;
-    mesher.remesh(id);
-    EXPECT_TRUE(mesher.dirtySemantics().empty() || mesher.dirtySemantics().front() != id);
+    EXPECT_EQ(mesher.remesh(id).status, ReconstructionStatus::kOk);
+    const auto dirty = mesher.dirtySemantics();
+    EXPECT_EQ(std::count(dirty.begin(), dirty.end(), id), 0);
   }
   EXPECT_EQ(total, added);
+}
+
+TEST(Reconstruction, RandomDegenerateInputsNeverCrash) {
+  // Near-degenerate, tiny, clustered and far-from-origin clouds: a status, never a crash.
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> count(0, 60);
+  std::size_t ok = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int kind = trial % 6;
+    const float eps = std::pow(10.0f, -static_cast<float>(trial % 7));
+    const Eigen::Vector3f offset = (kind == 5) ? Eigen::Vector3f(1e5f, -2e5f, 3e4f) : Eigen::Vector3f::Zero();
+    OrientedCloud cloud;
+    const int n = count(rng);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3f p(unit(rng), unit(rng), unit(rng));
+      if (kind == 0) p.z() *= eps;                         // nearly flat
+      if (kind == 1) p.y() *= eps, p.z() *= eps;           // nearly a line
+      if (kind == 2) p = Eigen::Vector3f(i % 3, 0, 0) + eps * p;  // three tight clusters
+      if (kind == 3) p *= 3.0f;                            // sparse blob
+      if (kind == 4 && i % 2 == 0 && i > 0) p = cloud.points.back();  // duplicates
+      cloud.points.push_back(offset + p);
+    }
+    MeshingParams params;
+    params.leaf_m = 0.05f;
+    const MeshBuild build = buildMesh(cloud, params);
+    if (build.status == ReconstructionStatus::kOk) {
+      ++ok;
+      ASSERT_EQ(build.mesh.face_normals.size(), build.mesh.faces.size());
+      for (const Face& f : build.mesh.faces)
+        for (std::uint32_t v : f) ASSERT_LT(v, build.mesh.vertices.size());
+    } else {
+      ASSERT_FALSE(build.diagnostic.empty()) << toString(build.status);
+      ASSERT_TRUE(build.mesh.empty());
+    }
+  }
+  EXPECT_GT(ok, 0u);
 }
 
 TEST(Topology, BoundaryOfASquareIsOneClosedLoop) {
@@ -288,14 +350,14 @@ TEST(Topology, BoundaryOfASquareIsOneClosedLoop) {
   const OrientationStats o = orientFaces(mesh, {});
   EXPECT_EQ(o.components, 1u);
   EXPECT_NEAR(mesh.face_normals[0].dot(mesh.face_normals[1]), 1.0f, 1e-6f);
-  const BoundaryAnalysis b = analyseBoundary(mesh, HoleParams{.min_perimeter_m = 0.0, .min_edges = 3});
+  const BoundaryAnalysis b = analyseBoundary(mesh, HoleParams{0.0, 3});
   EXPECT_EQ(b.boundary_edges.size(), 4u);
   ASSERT_EQ(b.holes.size(), 1u);
   EXPECT_NEAR(b.holes[0].perimeter_m, 4.0, 1e-6);
   EXPECT_TRUE(b.holes[0].closed_loop);
   EXPECT_TRUE(b.holes[0].centroid.isApprox(Eigen::Vector3f(0.5f, 0.5f, 0.0f), 1e-5f));
   EXPECT_EQ(b.holes[0].faces.size(), 2u);
-  const BoundaryAnalysis ignored = analyseBoundary(mesh, HoleParams{.min_perimeter_m = 5.0, .min_edges = 3});
+  const BoundaryAnalysis ignored = analyseBoundary(mesh, HoleParams{5.0, 3});
   EXPECT_TRUE(ignored.closed());
   EXPECT_EQ(ignored.ignored_gaps, 1u);
   EXPECT_EQ(ignored.boundary_edges.size(), 4u);

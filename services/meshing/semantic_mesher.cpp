@@ -1,5 +1,6 @@
 #include "meshing/semantic_mesher.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -47,6 +48,9 @@ void validate(const MesherParams& params) {
       (params.bounds->isEmpty() || !params.bounds->min().allFinite() || !params.bounds->max().allFinite())) {
     throw std::invalid_argument("MesherParams.bounds must be a finite, non-empty box");
   }
+  if (!std::isfinite(params.max_semantic_extent_m)) {
+    throw std::invalid_argument("MesherParams.max_semantic_extent_m must be finite (<= 0 disables it)");
+  }
   if (!std::isfinite(params.max_point_range_m)) {
     throw std::invalid_argument("MesherParams.max_point_range_m must be finite (<= 0 disables it)");
   }
@@ -80,6 +84,7 @@ MeshBuild buildMesh(const OrientedCloud& cloud, const MeshingParams& params) {
   afsr.max_edge_length_m = static_cast<double>(params.max_edge_length_factor) * params.leaf_m;
   ReconstructionResult surface = reconstructSurface(sub.points, afsr);
   build.timings.reconstruct_ms = msSince(reconstruct_start);
+  build.timings.delaunay_ms = surface.delaunay_ms;
   build.status = surface.status;
   build.diagnostic = std::move(surface.diagnostic);
 
@@ -117,6 +122,7 @@ struct SemanticMesher::Semantic {
   BoundaryAnalysis boundary;
   FaceCoverage coverage;
   std::shared_ptr<const MeshOccluder> occluder;
+  Eigen::AlignedBox3f mesh_bounds;
 };
 
 SemanticMesher::SemanticMesher(MesherParams params) : params_(std::move(params)) { validate(params_); }
@@ -141,12 +147,25 @@ std::shared_ptr<SemanticMesher::Semantic> SemanticMesher::findOrCreate(std::uint
   return slot;
 }
 
-void SemanticMesher::appendLocked(Semantic& semantic, OrientedCloud&& batch) {
+std::size_t SemanticMesher::appendLocked(Semantic& semantic, OrientedCloud&& batch) {
   OrientedCloud& cloud = semantic.cloud;
-  for (const Eigen::Vector3f& p : batch.points) semantic.stats.bounds.extend(p);
-  cloud.points.insert(cloud.points.end(), batch.points.begin(), batch.points.end());
-  cloud.view_dirs.insert(cloud.view_dirs.end(), batch.view_dirs.begin(), batch.view_dirs.end());
-  semantic.stats.accepted_total += batch.size();
+  std::size_t cropped = 0;
+  Eigen::AlignedBox3f& box = semantic.stats.bounds;
+  const float max_extent = params_.max_semantic_extent_m;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const Eigen::Vector3f& p = batch.points[i];
+    if (max_extent > 0.0f && !box.isEmpty() && (box.max().cwiseMax(p) - box.min().cwiseMin(p)).maxCoeff() > max_extent) {
+      ++cropped;
+      continue;
+    }
+    box.extend(p);
+    cloud.points.push_back(p);
+    cloud.view_dirs.push_back(batch.view_dirs[i]);
+  }
+  const std::size_t appended = batch.size() - cropped;
+  semantic.stats.rejected_out_of_bounds += cropped;
+  if (appended == 0) return cropped;
+  semantic.stats.accepted_total += appended;
   ++semantic.stats.version;
 
   // Bounded memory: compact into store-leaf voxels; amortised O(1) per point because the store
@@ -161,6 +180,7 @@ void SemanticMesher::appendLocked(Semantic& semantic, OrientedCloud&& batch) {
     ++semantic.stats.compactions;
   }
   semantic.stats.stored_points = cloud.size();
+  return cropped;
 }
 
 AddResult SemanticMesher::addPoints(std::uint32_t semantic_id, const std::vector<Eigen::Vector3f>& points,
@@ -199,7 +219,11 @@ AddResult SemanticMesher::addPoints(std::uint32_t semantic_id, const std::vector
   semantic->stats.rejected_non_finite += result.rejected_non_finite;
   semantic->stats.rejected_out_of_bounds += result.rejected_out_of_bounds;
   semantic->stats.rejected_out_of_range += result.rejected_out_of_range;
-  if (!batch.empty()) appendLocked(*semantic, std::move(batch));
+  if (!batch.empty()) {
+    const std::size_t cropped = appendLocked(*semantic, std::move(batch));
+    result.accepted -= cropped;
+    result.rejected_out_of_bounds += cropped;
+  }
   return result;
 }
 
@@ -229,7 +253,11 @@ AddResult SemanticMesher::addOrientedPoints(std::uint32_t semantic_id, const Ori
   std::lock_guard lock(semantic->cloud_mutex);
   semantic->stats.rejected_non_finite += result.rejected_non_finite;
   semantic->stats.rejected_out_of_bounds += result.rejected_out_of_bounds;
-  if (!batch.empty()) appendLocked(*semantic, std::move(batch));
+  if (!batch.empty()) {
+    const std::size_t cropped = appendLocked(*semantic, std::move(batch));
+    result.accepted -= cropped;
+    result.rejected_out_of_bounds += cropped;
+  }
   return result;
 }
 
@@ -278,6 +306,7 @@ RemeshReport SemanticMesher::remesh(std::uint32_t semantic_id) {
   semantic->boundary = std::move(build.boundary);
   semantic->coverage = std::move(coverage);
   semantic->occluder = std::move(occluder);
+  semantic->mesh_bounds = boundingBox(semantic->mesh.vertices);
   semantic->mesh_cloud_version = cloud_version;
   ++semantic->mesh_version;
   report.mesh_replaced = true;
@@ -293,6 +322,9 @@ ViewMarkResult SemanticMesher::markCameraView(std::uint32_t semantic_id, const C
   if (!semantic) return {};
   std::lock_guard lock(semantic->mesh_mutex);
   if (semantic->mesh.empty()) return {};
+  // Cheap reject: the whole mesh is out of reach of this view.
+  const float reach = std::min(params_.coverage.l_max_m, view.max_range_m);
+  if (semantic->mesh_bounds.exteriorDistance(view.position) > reach) return {};
   return markView(semantic->mesh, view, params_.coverage, semantic->occluder.get(), external, semantic->coverage);
 }
 

@@ -27,9 +27,12 @@ namespace swap::meshing {
 
 /// How one cloud becomes a mesh: voxel subsampling, AFSR, orientation, holes.
 struct MeshingParams {
-  /// Subsampling voxel (m) before AFSR; sets mesh resolution and cost. 0.1 m keeps a typical
-  /// plant semantic (~30-60 m^2 of surface) near 3-6k vertices, inside the 24 ms budget.
-  float leaf_m = 0.1f;
+  /// Subsampling voxel (m) before AFSR; sets mesh resolution and cost. AFSR costs ~5-15 us per
+  /// subsampled point (Delaunay about a third), and a surface of area A gives ~A / leaf^2 points,
+  /// so cost grows with 1/leaf^2. 0.2 m (the paper's simulation voxel size) keeps a typical plant
+  /// semantic (a 3 m x 5 m tank, ~60 m^2, ~1.7k vertices) near the paper's 24 ms per mesh;
+  /// 0.1 m gives 4x the faces for ~3x the time (see bench_meshing.cpp).
+  float leaf_m = 0.2f;
   /// AFSR never creates an edge longer than factor * leaf_m, so unobserved areas stay holes.
   /// Neighbouring voxel centroids are up to ~2 leaves apart (more on sparse, noisy scans).
   float max_edge_length_factor = 4.0f;
@@ -49,6 +52,7 @@ void validate(const MeshingParams& params);
 struct MeshTimings {
   double subsample_ms = 0.0;
   double reconstruct_ms = 0.0;  ///< Delaunay + AFSR
+  double delaunay_ms = 0.0;     ///< of which the 3-D Delaunay triangulation
   double topology_ms = 0.0;     ///< orientation + boundary edges + holes
   double total_ms = 0.0;
 };
@@ -76,6 +80,10 @@ struct MesherParams {
   std::optional<Eigen::AlignedBox3f> bounds;
   /// Points farther than this from their sensor origin are rejected (counted); <= 0: no limit.
   float max_point_range_m = 0.0f;
+  /// Crop on the semantic's running bounding box: a point that would stretch the box beyond this
+  /// size on any axis is rejected as out of bounds (mislabelled far returns would otherwise blow
+  /// up the voxel extent and the mesh). <= 0: no limit.
+  float max_semantic_extent_m = 0.0f;
   /// Stored points per semantic before the store is voxel-compacted (memory bound, ~24 B/point).
   std::size_t max_points_per_semantic = 300000;
   /// First compaction voxel (m); grows by 1.5x whenever compaction cannot reach 3/4 of the cap.
@@ -152,7 +160,8 @@ class SemanticMesher {
   /// Rebuilds the semantic's mesh from its cloud; marks survive. Thread-safe; heavy.
   RemeshReport remesh(std::uint32_t semantic_id);
 
-  /// Marks the faces of one semantic inspected by a view. external may be null.
+  /// Marks the faces of one semantic inspected by a view. external may be null. Throws
+  /// std::invalid_argument for an invalid view.
   ViewMarkResult markCameraView(std::uint32_t semantic_id, const CameraView& view, const Occluder* external = nullptr);
   /// Marks every semantic's faces for one view.
   std::vector<std::pair<std::uint32_t, ViewMarkResult>> markCameraViewAll(const CameraView& view,
@@ -176,7 +185,7 @@ class SemanticMesher {
   struct Semantic;
   std::shared_ptr<Semantic> find(std::uint32_t semantic_id) const;
   std::shared_ptr<Semantic> findOrCreate(std::uint32_t semantic_id);
-  void appendLocked(Semantic& semantic, OrientedCloud&& batch);
+  std::size_t appendLocked(Semantic& semantic, OrientedCloud&& batch);
 
   MesherParams params_;
   mutable std::shared_mutex map_mutex_;

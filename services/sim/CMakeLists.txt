@@ -14,6 +14,9 @@ add_library(swap_sim_core
   coverage.cpp
   collision.cpp
   vehicle.cpp
+  metrics.cpp
+  simulator.cpp
+  world_check.cpp
   replay.cpp
 )
 add_library(swap::sim_core ALIAS swap_sim_core)
@@ -23,8 +26,12 @@ target_link_libraries(swap_sim_core
   PRIVATE embree TBB::tbb yaml-cpp)
 target_compile_features(swap_sim_core PUBLIC cxx_std_17)
 
+# The DDS node: clock, vehicle state, clouds, camera views, metrics; flies path commands.
+add_library(swap_sim_node sim_node.cpp)
+target_link_libraries(swap_sim_node PUBLIC swap::sim_core swap::dds)
+
 add_executable(swap_sim main.cpp)
-target_link_libraries(swap_sim PRIVATE swap::sim_core)
+target_link_libraries(swap_sim PRIVATE swap_sim_node)
 
 # Source tree root, so tests and benchmarks find config/worlds without installing.
 set(SWAP_SIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../..)
@@ -36,7 +43,8 @@ swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::s
 swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
-foreach(t sim_world_test sim_replay_test)
+swap_add_unit_test(NAME sim_simulator_test SOURCES simulator_test.cpp LIBS swap::sim_core)
+foreach(t sim_world_test sim_replay_test sim_simulator_test)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE SWAP_SOURCE_DIR="${SWAP_SIM_SOURCE_DIR}")
   endif()

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -16,6 +17,12 @@
 #endif
 
 namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -68,7 +75,7 @@ int main(int argc, char** argv) {
         poses.push_back(p);
       }
     const int all_threads = caster.threads();
-    std::vector<double> single_ms, multi_ms;
+    std::vector<double> single_ms, multi_ms, single_cpu_ms;
     size_t returns = 0, rays = 0;
     uint64_t seq = 0;
     for (int threads : {1, all_threads}) {
@@ -76,7 +83,10 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r)
         for (const auto& p : poses) {
           const auto t0 = std::chrono::steady_clock::now();
+          const double cpu0 = threadCpuMs();
           const SegmentedScan s = lidar.scan(p.toIsometry(), seq++, 0.0, threads);
+          // With one thread the scan runs on this thread, so its CPU time is immune to other load.
+          if (threads == 1) single_cpu_ms.push_back(threadCpuMs() - cpu0);
           out.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
           returns += s.returnCount();
           rays += s.size();
@@ -92,6 +102,7 @@ int main(int argc, char** argv) {
               << ", \"return_share\": " << static_cast<double>(returns) / static_cast<double>(rays)
               << ", \"single_thread_median_ms\": " << median(single_ms)
               << ", \"single_thread_p99_ms\": " << percentile(single_ms, 0.99)
+              << ", \"single_thread_cpu_median_ms\": " << median(single_cpu_ms)
               << ", \"all_threads_median_ms\": " << median(multi_ms)
               << ", \"all_threads_p99_ms\": " << percentile(multi_ms, 0.99)
               << ", \"single_thread_rays_per_s\": " << single_rays_per_s

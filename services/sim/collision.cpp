@@ -1,6 +1,7 @@
 #include "sim/collision.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace swap::sim {
@@ -55,7 +56,12 @@ int64_t CollisionChecker::firstCollidingTriangle(const Pose4& pose) const {
     }
     return true;
   });
-  return found;
+  if (found >= 0) return found;
+  // A box wholly inside a solid touches no triangle: look up from the centre; the first surface
+  // hit from its back side means the centre is enclosed.
+  const RayHit up = caster_.cast({centre.cast<float>(), Eigen::Vector3f::UnitZ(), std::numeric_limits<float>::infinity()});
+  if (up.hit && up.normal.z() > 0.0f) return up.triangle;
+  return -1;
 }
 
 bool CollisionChecker::collides(const Pose4& pose) const { return firstCollidingTriangle(pose) >= 0; }

@@ -16,7 +16,8 @@ class CollisionChecker {
   /// `box_size` in metres (x along the body's forward axis); the caster must outlive the checker.
   CollisionChecker(const RayCaster& caster, const Eigen::Vector3d& box_size);
 
-  /// True if the box centred at the pose (rotated by its yaw) touches any triangle.
+  /// True if the box centred at the pose (rotated by its yaw) touches any triangle or lies inside
+  /// a closed object (its centre sees the back of a surface straight above it).
   bool collides(const Pose4& pose) const;
   /// Index of one colliding triangle, or -1.
   int64_t firstCollidingTriangle(const Pose4& pose) const;

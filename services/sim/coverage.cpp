@@ -92,6 +92,11 @@ bool CoverageTracker::visible(const SurfaceElement& e, const Eigen::Isometry3d& 
   return !caster_.occluded({eye.cast<float>(), dir.cast<float>(), static_cast<float>(free_length)});
 }
 
+bool CoverageTracker::isVisible(size_t i, const Eigen::Isometry3d& camera_pose) const {
+  if (i >= elements_.size() || !camera_pose.matrix().allFinite()) return false;
+  return visible(elements_[i], camera_pose, camera_pose.inverse());
+}
+
 std::vector<uint32_t> CoverageTracker::visibleElements(const Eigen::Isometry3d& camera_pose) const {
   std::vector<uint32_t> out;
   if (!camera_pose.matrix().allFinite()) return out;

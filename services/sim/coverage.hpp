@@ -42,6 +42,8 @@ class CoverageTracker {
 
   /// Indices of elements visible from a camera pose (world frame, camera looks along +x).
   std::vector<uint32_t> visibleElements(const Eigen::Isometry3d& camera_pose) const;
+  /// True if element `i` is visible from the camera pose.
+  bool isVisible(size_t i, const Eigen::Isometry3d& camera_pose) const;
   /// Marks the elements visible from the camera pose as seen; returns how many were newly seen.
   size_t observe(const Eigen::Isometry3d& camera_pose);
   /// Forgets everything seen.

@@ -1,5 +1,6 @@
 #include "sim/lidar.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -67,6 +68,13 @@ Lidar::Lidar(const RayCaster& caster, LidarParams params) : caster_(caster), par
                                static_cast<float>(std::sin(elevation)));
     }
   }
+  constexpr int kTile = 4;
+  trace_order_.reserve(directions_.size());
+  for (int c0 = 0; c0 < rows; c0 += kTile)
+    for (int k0 = 0; k0 < cols; k0 += kTile)
+      for (int c = c0; c < std::min(rows, c0 + kTile); ++c)
+        for (int k = k0; k < std::min(cols, k0 + kTile); ++k)
+          trace_order_.push_back(static_cast<uint32_t>(c) * cols + k);
 }
 
 SegmentedScan Lidar::scan(const Eigen::Isometry3d& body_pose, uint64_t seq, double stamp, int threads) const {
@@ -79,24 +87,30 @@ SegmentedScan Lidar::scan(const Eigen::Isometry3d& body_pose, uint64_t seq, doub
   const Eigen::Vector3f origin = out.sensor_pose.translation().cast<float>();
   const auto max_range = static_cast<float>(params_.max_range_m);
 
-  std::vector<Ray> rays(directions_.size());
-  for (size_t i = 0; i < rays.size(); ++i) rays[i] = {origin, rot * directions_[i], max_range};
-  std::vector<RayHit> hits;
+  // Rays are cast in trace order (4 x 4 tiles of neighbouring rays, coherent packets of 16) and
+  // results stored back at their channel-major index.
+  // Scratch buffers are reused per thread: fresh multi-megabyte allocations per scan cost more in
+  // page faults than the casting itself.
+  thread_local std::vector<Ray> rays;
+  thread_local std::vector<RayHit> hits;
+  rays.resize(directions_.size());
+  for (size_t j = 0; j < rays.size(); ++j) rays[j] = {origin, rot * directions_[trace_order_[j]], max_range};
   caster_.castBatch(rays, hits, threads);
 
   out.points.resize(rays.size());
   out.semantic_ids.resize(rays.size());
   out.no_return.resize(rays.size());
-  for (size_t i = 0; i < rays.size(); ++i) {
-    if (hits[i].hit) {
-      double range = hits[i].distance;
+  for (size_t j = 0; j < rays.size(); ++j) {
+    const size_t i = trace_order_[j];
+    if (hits[j].hit) {
+      double range = hits[j].distance;
       if (params_.range_noise_sigma_m > 0.0)
         range = std::max(0.0, range + params_.range_noise_sigma_m * hashedGaussian(params_.seed, seq, i));
-      out.points[i] = origin + static_cast<float>(range) * rays[i].direction;
-      out.semantic_ids[i] = hits[i].semantic_id;
+      out.points[i] = origin + static_cast<float>(range) * rays[j].direction;
+      out.semantic_ids[i] = hits[j].semantic_id;
       out.no_return[i] = 0;
     } else {
-      out.points[i] = origin + max_range * rays[i].direction;
+      out.points[i] = origin + max_range * rays[j].direction;
       out.semantic_ids[i] = 0;
       out.no_return[i] = 1;
     }

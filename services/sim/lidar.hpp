@@ -55,6 +55,7 @@ class Lidar {
   const RayCaster& caster_;
   LidarParams params_;
   std::vector<Eigen::Vector3f> directions_;
+  std::vector<uint32_t> trace_order_;  ///< channel-major indices in the order rays are cast
 };
 
 /// Deterministic standard normal sample for (seed, stream, index), independent of thread count.

@@ -110,7 +110,7 @@ struct PlyElement {
 class PlyReader {
  public:
   PlyReader(const std::string& data, size_t pos, int format, const std::string& name)
-      : data_(data), pos_(pos), format_(format), name_(name), ascii_(data.substr(pos)) {}
+      : data_(data), pos_(pos), format_(format), name_(name), ascii_(format == 0 ? data.substr(pos) : std::string()) {}
 
   double read(PlyType t, const std::string& where) {
     if (format_ == 0) {
@@ -293,7 +293,7 @@ IndexedMesh parsePly(const std::string& contents, const std::string& name) {
         if (e.properties[k].name == "z") iz = static_cast<int>(k);
       }
       if (ix < 0 || iy < 0 || iz < 0) fail(name, "vertex element lacks x, y or z");
-      mesh.vertices.reserve(e.count);
+      mesh.vertices.reserve(std::min(e.count, contents.size()));  // a lying header cannot make us allocate
       for (size_t v = 0; v < e.count; ++v) {
         const std::string where = "vertex " + std::to_string(v);
         Eigen::Vector3d p = Eigen::Vector3d::Zero();

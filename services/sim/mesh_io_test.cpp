@@ -126,6 +126,9 @@ TEST(MeshIo, ErrorsNameTheFileAndProblem) {
   expectError(dir.write("trunc.ply", truncated), "unexpected end of file");
   expectError(dir.write("noheader.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "end_header");
   expectError(dir.write("x.stl", "solid"), "unsupported mesh extension");
+  expectError(dir.write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
+                                    "property float y\nproperty float z\nend_header\n0 0 0\n"),
+              "unexpected end of file");
   expectError((fs::temp_directory_path() / "swap_sim_does_not_exist.obj").string(), "cannot open");
 }
 

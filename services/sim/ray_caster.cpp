@@ -109,27 +109,61 @@ RayCaster::~RayCaster() {
 
 RayHit RayCaster::cast(const Ray& ray) const {
   RayHit out;
-  castRange(&ray, &out, 1);
+  if (!validRay(ray)) return out;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  fillRay(ray, rh);
+  rtcIntersect1(embree_->scene, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
+  out.hit = true;
+  out.distance = rh.ray.tfar;
+  out.triangle = rh.hit.primID;
+  out.semantic_id = soup_.triangle_semantic[rh.hit.primID];
+  out.normal = normals_[rh.hit.primID];
   return out;
 }
 
 void RayCaster::castRange(const Ray* rays, RayHit* hits, size_t count) const {
+  // Packets of 16: neighbouring lidar rays are coherent, and Embree traces a packet with SIMD.
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  RTCRayHit rh;
-  for (size_t i = 0; i < count; ++i) {
-    RayHit& out = hits[i];
-    out = RayHit{};
-    if (!validRay(rays[i])) continue;
-    fillRay(rays[i], rh);
-    rtcIntersect1(embree_->scene, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-    out.hit = true;
-    out.distance = rh.ray.tfar;
-    out.triangle = rh.hit.primID;
-    out.semantic_id = soup_.triangle_semantic[rh.hit.primID];
-    out.normal = normals_[rh.hit.primID];
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (size_t first = 0; first < count; first += 16) {
+    const size_t n = std::min<size_t>(16, count - first);
+    for (size_t j = 0; j < 16; ++j) {
+      const bool ok = j < n && validRay(rays[first + j]);
+      valid[j] = ok ? -1 : 0;
+      const Ray& r = rays[first + (j < n ? j : 0)];
+      packet.ray.org_x[j] = r.origin.x();
+      packet.ray.org_y[j] = r.origin.y();
+      packet.ray.org_z[j] = r.origin.z();
+      packet.ray.dir_x[j] = ok ? r.direction.x() : 1.0f;
+      packet.ray.dir_y[j] = ok ? r.direction.y() : 0.0f;
+      packet.ray.dir_z[j] = ok ? r.direction.z() : 0.0f;
+      packet.ray.tnear[j] = 0.0f;
+      packet.ray.tfar[j] = ok ? r.max_range : 0.0f;
+      packet.ray.mask[j] = 0xFFFFFFFFu;
+      packet.ray.time[j] = 0.0f;
+      packet.ray.flags[j] = 0;
+      packet.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, embree_->scene, &ctx, &packet);
+    for (size_t j = 0; j < n; ++j) {
+      RayHit& out = hits[first + j];
+      out = RayHit{};
+      if (!valid[j] || packet.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+      const uint32_t prim = packet.hit.primID[j];
+      out.hit = true;
+      out.distance = packet.ray.tfar[j];
+      out.triangle = prim;
+      out.semantic_id = soup_.triangle_semantic[prim];
+      out.normal = normals_[prim];
+    }
   }
 }
 

@@ -1,16 +1,16 @@
 #include "sim/replay.hpp"
 
 #include "sim/mesh_io.hpp"
-#include "sim/ray_caster.hpp"
+#include "sim/simulator.hpp"
+#include "sim/world_check.hpp"
 #include "sim/world.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -32,27 +32,6 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 double parseNumberArg(const std::string& flag, const std::string& value) {
   try {
     size_t used = 0;
@@ -62,6 +41,12 @@ double parseNumberArg(const std::string& flag, const std::string& value) {
   } catch (const std::exception&) {
     throw UsageError(flag + ": '" + value + "' is not a finite number");
   }
+}
+
+int pixelsArg(const std::string& flag, const std::string& value) {
+  const double v = parseNumberArg(flag, value);
+  if (v != std::floor(v) || v < 1 || v > 100000) throw UsageError(flag + ": must be an integer in [1, 100000]");
+  return static_cast<int>(v);
 }
 
 double positiveArg(const std::string& flag, const std::string& value) {
@@ -154,6 +139,7 @@ PathFile loadPathCsv(const std::string& path) {
 
 std::string replayUsage() {
   return "usage: swap_sim --world W.yaml --path P.csv --out DIR [options]\n"
+         "       swap_sim --world W.yaml --describe\n"
          "  --world PATH         world file (services/sim/WORLD_FORMAT.md)\n"
          "  --path PATH          CSV of waypoints x,y,z,yaw or a timed trajectory t,x,y,z,yaw (yaw in rad)\n"
          "  --out DIR            output directory for metrics.csv and summary.json (created)\n"
@@ -164,6 +150,7 @@ std::string replayUsage() {
          "  --max-speed MPS      vehicle speed limit (default 1.0)\n"
          "  --image-width PX     camera image width (default 1280)\n"
          "  --image-height PX    camera image height (default 960)\n"
+         "  --describe           print the world's semantics, areas and reachable coverage as JSON\n"
          "  --help               this text\n";
 }
 
@@ -178,23 +165,32 @@ ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) 
       {"--camera-rate", [&](const std::string& f, const std::string& v) { o.camera.rate_hz = positiveArg(f, v); }},
       {"--seed",
        [&](const std::string& f, const std::string& v) {
-         const double s = parseNumberArg(f, v);
-         if (s < 0 || s != std::floor(s) || s > 1.8e19) throw UsageError(f + ": must be a non-negative integer");
-         o.seed = static_cast<uint64_t>(s);
+         size_t used = 0;
+         try {
+           if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+           o.seed = std::stoull(v, &used);
+         } catch (const std::exception&) {
+           used = 0;
+         }
+         if (used == 0 || used != v.size()) throw UsageError(f + ": must be a non-negative integer (got '" + v + "')");
        }},
       {"--dt", [&](const std::string& f, const std::string& v) { o.dt_s = positiveArg(f, v); }},
       {"--max-time", [&](const std::string& f, const std::string& v) { o.max_time_s = positiveArg(f, v); }},
       {"--max-speed", [&](const std::string& f, const std::string& v) { o.vehicle.max_speed_mps = positiveArg(f, v); }},
       {"--image-width",
-       [&](const std::string& f, const std::string& v) { o.camera.image_width_px = static_cast<int>(positiveArg(f, v)); }},
+       [&](const std::string& f, const std::string& v) { o.camera.image_width_px = pixelsArg(f, v); }},
       {"--image-height",
-       [&](const std::string& f, const std::string& v) { o.camera.image_height_px = static_cast<int>(positiveArg(f, v)); }},
+       [&](const std::string& f, const std::string& v) { o.camera.image_height_px = pixelsArg(f, v); }},
   };
   for (size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i];
     if (flag == "--help" || flag == "-h") {
       if (help) *help = true;
       return o;
+    }
+    if (flag == "--describe") {
+      o.describe = true;
+      continue;
     }
     std::string value;
     bool has_value = false;
@@ -212,6 +208,7 @@ ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) 
     it->second(flag, value);
   }
   if (o.world_path.empty()) throw UsageError("--world is required");
+  if (o.describe) return o;
   if (o.path_csv.empty()) throw UsageError("--path is required");
   if (o.out_dir.empty()) throw UsageError("--out is required");
   if (o.dt_s > 1.0) throw UsageError("--dt: must be <= 1 s");
@@ -219,89 +216,64 @@ ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) 
 }
 
 ReplayResult runReplay(const ReplayOptions& options) {
-  const World world = loadWorld(options.world_path);
   const PathFile path = loadPathCsv(options.path_csv);
-  const CameraModel camera(options.camera);
-  const RayCaster caster(world.soup);
-  const CollisionChecker checker(caster, options.vehicle.box_size);
-  CoverageTracker coverage(world, caster, camera, options.coverage);
-
-  const Pose4 start = path.timed ? path.poses.front() : world.start;
-  VehicleModel vehicle(options.vehicle, start, &checker);
-
-  std::filesystem::create_directories(options.out_dir);
-  const std::string metrics_path = (std::filesystem::path(options.out_dir) / "metrics.csv").string();
-  std::ofstream metrics(metrics_path);
-  if (!metrics) throw std::runtime_error(metrics_path + ": cannot write");
-  metrics << "t,coverage_percent,distance_m,collisions\n" << std::fixed;
-
-  ReplayResult result;
-  result.start_in_collision = vehicle.state().in_collision;
-  result.l_max_m = camera.lMax();
+  SimulatorParams params;
+  params.camera = options.camera;
+  params.coverage = options.coverage;
+  params.vehicle = options.vehicle;
+  params.lidar.seed = options.seed;
+  Simulator sim(loadWorld(options.world_path), params);
   const double t0 = path.timed ? path.times_s.front() : 0.0;
-  const double frame_period = 1.0 / options.camera.rate_hz;
-  double last_frame_t = -1.0;
-  auto frame = [&](double t) {
-    coverage.observe(camera.cameraPose(vehicle.state().pose.toIsometry()));
-    ++result.camera_frames;
-    last_frame_t = t;
-    metrics << std::setprecision(3) << t << ',' << std::setprecision(4) << 100.0 * coverage.coveredFraction() << ','
-            << std::setprecision(3) << vehicle.state().distance_flown_m << ',' << vehicle.state().collisions << '\n';
-  };
+  if (path.timed) sim.resetVehicle(path.poses.front(), t0);
+  else sim.vehicle().setPath(path.poses, 1);
 
-  if (!path.timed) vehicle.setPath(path.poses, 1);
-  frame(t0);
+  // Output directory first, so a bad --out fails before the flight rather than after.
+  std::filesystem::create_directories(options.out_dir);
+  const double frame_period = 1.0 / options.camera.rate_hz;
+  sim.takeCameraFrame();
   uint64_t frames_taken = 1;
+  double last_frame_t = t0;
+  bool completed = false;
   const auto max_steps = static_cast<uint64_t>(std::ceil(options.max_time_s / options.dt_s));
   double t = t0;
   for (uint64_t k = 1; k <= max_steps; ++k) {
+    // Time from the step count, not a running sum, so long runs do not drift.
     t = t0 + static_cast<double>(k) * options.dt_s;
     if (path.timed) {
-      vehicle.teleport(interpolate(path, std::min(t, path.times_s.back())), t);
+      sim.vehicle().teleport(interpolate(path, std::min(t, path.times_s.back())), t);
     } else {
-      vehicle.step(options.dt_s);
+      sim.step(options.dt_s);
     }
     if (t - t0 >= static_cast<double>(frames_taken) * frame_period - 1e-9) {
-      frame(t);
+      sim.takeCameraFrame();
       ++frames_taken;
+      last_frame_t = t;
     }
-    const bool done = path.timed ? t >= path.times_s.back() : vehicle.state().arrived;
-    if (done) {
-      result.completed = true;
-      break;
-    }
+    completed = path.timed ? t >= path.times_s.back() : sim.vehicle().state().arrived;
+    if (completed) break;
   }
-  if (last_frame_t != t) frame(t);  // the final pose always gets a frame
+  if (last_frame_t != t) sim.takeCameraFrame();  // the final pose always gets a frame
 
-  result.duration_s = t - t0;
-  result.distance_m = vehicle.state().distance_flown_m;
-  result.collisions = vehicle.state().collisions;
-  result.coverage_fraction = coverage.coveredFraction();
-  result.semantics = world.semantics();
-  result.per_semantic = coverage.perSemantic();
-
-  const std::string summary_path = (std::filesystem::path(options.out_dir) / "summary.json").string();
-  std::ofstream js(summary_path);
-  if (!js) throw std::runtime_error(summary_path + ": cannot write");
-  js << std::setprecision(6);
-  js << "{\n  \"world\": " << jsonString(options.world_path) << ",\n  \"path\": " << jsonString(options.path_csv)
-     << ",\n  \"mode\": " << jsonString(path.timed ? "trajectory" : "waypoints")
-     << ",\n  \"completed\": " << (result.completed ? "true" : "false") << ",\n  \"duration_s\": " << result.duration_s
-     << ",\n  \"distance_m\": " << result.distance_m << ",\n  \"collisions\": " << result.collisions
-     << ",\n  \"start_in_collision\": " << (result.start_in_collision ? "true" : "false")
-     << ",\n  \"coverage_percent\": " << 100.0 * result.coverage_fraction
-     << ",\n  \"camera_frames\": " << result.camera_frames << ",\n  \"camera_rate_hz\": " << options.camera.rate_hz
-     << ",\n  \"l_max_m\": " << result.l_max_m << ",\n  \"seed\": " << options.seed << ",\n  \"semantics\": [";
-  for (size_t i = 0; i < result.semantics.size(); ++i) {
-    const auto& s = result.semantics[i];
-    const auto it = result.per_semantic.find(s.id);
-    const double frac = it == result.per_semantic.end() ? 0.0 : it->second.fraction();
-    js << (i ? "," : "") << "\n    {\"id\": " << s.id << ", \"class\": " << jsonString(s.semantic_class)
-       << ", \"object\": " << jsonString(s.object_name) << ", \"area_m2\": " << s.area_m2
-       << ", \"coverage_percent\": " << 100.0 * frac << "}";
-  }
-  js << "\n  ]\n}\n";
-  return result;
+  RunSummary r;
+  r.world = options.world_path;
+  r.path = options.path_csv;
+  r.mode = path.timed ? "trajectory" : "waypoints";
+  r.completed = completed;
+  r.duration_s = t - t0;
+  r.distance_m = sim.vehicle().state().distance_flown_m;
+  r.collisions = sim.vehicle().state().collisions;
+  r.start_in_collision = sim.startInCollision();
+  r.coverage_fraction = sim.coverage().coveredFraction();
+  r.camera_frames = sim.cameraFrames();
+  r.camera_rate_hz = options.camera.rate_hz;
+  r.l_max_m = sim.camera().lMax();
+  r.seed = options.seed;
+  r.semantics = sim.world().semantics();
+  r.per_semantic = sim.coverage().perSemantic();
+  const std::filesystem::path out(options.out_dir);
+  sim.metrics().writeCsv((out / "metrics.csv").string());
+  writeSummaryJson(r, (out / "summary.json").string());
+  return r;
 }
 
 int replayMain(const std::vector<std::string>& args) {
@@ -318,6 +290,17 @@ int replayMain(const std::vector<std::string>& args) {
     return 2;
   }
   try {
+    if (options.describe) {
+      SimulatorParams params;
+      params.camera = options.camera;
+      params.vehicle = options.vehicle;
+      params.coverage = options.coverage;
+      const Simulator sim(loadWorld(options.world_path), params);
+      ReachabilityParams reach;
+      reach.standoff_m = std::min(reach.standoff_m, 0.7 * sim.camera().lMax());
+      std::cout << worldReportJson(checkWorld(sim, reach));
+      return 0;
+    }
     const ReplayResult r = runReplay(options);
     std::cerr << "swap_sim: " << (r.completed ? "completed" : "stopped at --max-time") << " in " << r.duration_s
               << " s, coverage " << 100.0 * r.coverage_fraction << " %, distance " << r.distance_m << " m, "

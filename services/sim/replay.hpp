@@ -4,6 +4,7 @@
 
 #include "sim/camera.hpp"
 #include "sim/coverage.hpp"
+#include "sim/metrics.hpp"
 #include "sim/vehicle.hpp"
 
 #include <map>
@@ -44,6 +45,7 @@ struct ReplayOptions {
   std::string world_path;
   std::string path_csv;
   std::string out_dir;
+  bool describe = false;  ///< only print the world report (world_check.hpp) as JSON
   uint64_t seed = 1;
   double dt_s = 0.02;
   double max_time_s = 7200.0;
@@ -54,23 +56,13 @@ struct ReplayOptions {
 
 /// Usage text of the replay command line.
 std::string replayUsage();
-/// Parses `--world W --path P --out DIR [--camera-rate HZ] [--seed S] ...`; throws UsageError.
+/// Parses `--world W --path P --out DIR [--camera-rate HZ] [--seed S] ...` or `--world W --describe`;
+/// throws UsageError.
 /// Sets `help` instead when --help is given.
 ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help = nullptr);
 
-/// Outcome of a replay.
-struct ReplayResult {
-  bool completed = false;        ///< the path was flown to its end within max_time
-  double duration_s = 0.0;
-  double distance_m = 0.0;
-  uint32_t collisions = 0;
-  bool start_in_collision = false;
-  double coverage_fraction = 0.0;
-  size_t camera_frames = 0;
-  double l_max_m = 0.0;
-  std::vector<SemanticInfo> semantics;
-  std::map<int32_t, SemanticCoverage> per_semantic;
-};
+/// Outcome of a replay (also written to summary.json).
+using ReplayResult = RunSummary;
 
 /// Runs the replay and writes out_dir/metrics.csv and out_dir/summary.json.
 /// Throws WorldError, MeshFileError, PathFileError, std::invalid_argument on bad inputs.

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace swap::sim {
@@ -112,6 +114,10 @@ TEST(ReplayArgs, BadArgumentsAreUsageErrors) {
   EXPECT_THROW(parseReplayArgs({"--world", "w", "--path", "p", "--out", "o", "--camera-rate", "fast"}), UsageError);
   EXPECT_THROW(parseReplayArgs({"--world", "w", "--path", "p", "--out", "o", "--bogus", "1"}), UsageError);
   EXPECT_THROW(parseReplayArgs({"--world"}), UsageError);
+  EXPECT_THROW(parseReplayArgs({"--world", "w", "--path", "p", "--out", "o", "--image-width", "1e12"}), UsageError);
+  EXPECT_THROW(parseReplayArgs({"--world", "w", "--path", "p", "--out", "o", "--seed", "-3"}), UsageError);
+  EXPECT_EQ(parseReplayArgs({"--world", "w", "--path", "p", "--out", "o", "--seed", "18446744073709551615"}).seed,
+            18446744073709551615ull);
   bool help = false;
   parseReplayArgs({"--help"}, &help);
   EXPECT_TRUE(help);

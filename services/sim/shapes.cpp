@@ -29,11 +29,12 @@ Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& t) {
 
 int segmentCount(double angle_rad, double radius, const TessellationParams& tess) {
   const double step = std::max(tess.angle_step_deg, 0.5) * M_PI / 180.0;
-  const int by_angle = static_cast<int>(std::ceil(angle_rad / step - 1e-9));
-  const int by_edge = tess.min_edge_m > 0.0 ? static_cast<int>(std::ceil(angle_rad * radius / tess.min_edge_m)) : by_angle;
-  const int min_for_arc =
-      std::max(2, static_cast<int>(std::ceil(tess.min_segments * angle_rad / (2.0 * M_PI) - 1e-9)));
-  return std::clamp(std::min(by_angle, by_edge), min_for_arc, 4096);
+  // In double until clamped, so huge radii cannot overflow the int.
+  const double by_angle = std::ceil(angle_rad / step - 1e-9);
+  const double by_edge = tess.min_edge_m > 0.0 ? std::ceil(angle_rad * radius / tess.min_edge_m) : by_angle;
+  const double min_for_arc = std::max(2.0, std::ceil(tess.min_segments * angle_rad / (2.0 * M_PI) - 1e-9));
+  const double n = std::clamp(std::min(by_angle, by_edge), min_for_arc, 4096.0);
+  return std::isfinite(n) ? static_cast<int>(n) : 4096;
 }
 
 IndexedMesh makeBox(const Eigen::Vector3d& size) {

@@ -21,11 +21,13 @@ void VehicleParams::validate() const {
   require(std::isfinite(collision_check_step_m) && collision_check_step_m > 0.0, "collision_check_step_m", "must be > 0");
 }
 
-VehicleModel::VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker)
+VehicleModel::VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker,
+                           double start_time_s)
     : params_(std::move(params)), checker_(checker) {
   params_.validate();
-  if (!start.position().allFinite() || !std::isfinite(start.yaw))
-    throw std::invalid_argument("VehicleModel: start pose is not finite");
+  if (!start.position().allFinite() || !std::isfinite(start.yaw) || !std::isfinite(start_time_s))
+    throw std::invalid_argument("VehicleModel: start pose or time is not finite");
+  state_.time_s = start_time_s;
   state_.pose = start;
   state_.pose.yaw = wrapAngle(start.yaw);
   updateCollision(state_.pose);
@@ -100,8 +102,12 @@ void VehicleModel::hold() {
   state_.next_waypoint = 0;
 }
 
-double VehicleModel::speedLimitAt(double s) const {
+double VehicleModel::speedLimitAt(double s, double dt) const {
   const double a = params_.max_acceleration_mps2;
+  // Highest speed from which stepping at dt while braking at a reaches v_end within dist:
+  // dist ~ (v^2 - v_end^2) / 2a + v dt / 2 (the discrete profile, which keeps braking within a).
+  const double half = 0.5 * a * dt;
+  auto brake = [&](double v_end, double dist) { return -half + std::sqrt(half * half + v_end * v_end + 2.0 * a * dist); };
   double limit = params_.max_speed_mps;
   // Current segment.
   size_t seg = 0;
@@ -110,11 +116,9 @@ double VehicleModel::speedLimitAt(double s) const {
   // Upcoming corners and segment caps, reachable by braking at a.
   for (size_t i = seg + 1; i < cumulative_.size(); ++i) {
     const double dist = std::max(0.0, cumulative_[i] - s);
-    const double braking = std::sqrt(2.0 * a * dist);
-    if (braking >= params_.max_speed_mps) break;  // farther points cannot constrain us
-    limit = std::min(limit, std::sqrt(corner_speed_[i] * corner_speed_[i] + 2.0 * a * dist));
-    if (i < segment_speed_.size())
-      limit = std::min(limit, std::sqrt(segment_speed_[i] * segment_speed_[i] + 2.0 * a * dist));
+    if (brake(0.0, dist) >= params_.max_speed_mps) break;  // farther points cannot constrain us
+    limit = std::min(limit, brake(corner_speed_[i], dist));
+    if (i < segment_speed_.size()) limit = std::min(limit, brake(segment_speed_[i], dist));
   }
   return limit;
 }
@@ -165,11 +169,11 @@ void VehicleModel::step(double dt) {
   }
   const double total = pathLength();
   // Speed: accelerate towards the limit, never above it.
-  const double limit = speedLimitAt(s_);
+  const double limit = speedLimitAt(s_, dt);
   speed_ = std::min(speed_ + params_.max_acceleration_mps2 * dt, limit);
   double ds = speed_ * dt;
-  // Close enough to finish this step: snap to the end rather than creep.
-  if (total - s_ <= std::max(ds, 2.0 * params_.max_acceleration_mps2 * dt * dt)) ds = total - s_;
+  // The discrete braking profile ends with a step that would overshoot: finish exactly.
+  if (total - s_ <= ds) ds = total - s_;
   s_ = std::min(total, s_ + ds);
   // The waypoint being approached (path_[0] is where the vehicle was when the path came).
   size_t target = 1;

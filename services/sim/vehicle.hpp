@@ -43,7 +43,8 @@ struct VehicleState {
 class VehicleModel {
  public:
   /// `checker` may be null (no collision counting); it must outlive the model.
-  VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker = nullptr);
+  VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker = nullptr,
+               double start_time_s = 0.0);
 
   /// Replaces the active path; the vehicle starts from where it is. The current speed is kept
   /// only if the new first segment continues in about the same direction (within 30 deg);
@@ -62,7 +63,7 @@ class VehicleModel {
   double pathLength() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
 
  private:
-  double speedLimitAt(double s) const;
+  double speedLimitAt(double s, double dt) const;
   Eigen::Vector3d positionAt(double s) const;
   void moveTo(const Eigen::Vector3d& p, double yaw);
   void updateCollision(const Pose4& pose);

@@ -72,31 +72,27 @@ double numberOr(const YAML::Node& parent, const std::string& key, double fallbac
   return n ? toNumber(n, key, ctx) : fallback;
 }
 
+// Lengths and coordinates beyond this are typos, and would overflow facet counts or float precision.
+constexpr double kMaxLength = 1e5;
+
 double positive(const YAML::Node& parent, const std::string& key, const Context& ctx) {
   const double v = number(parent, key, ctx);
   if (!(v > 0.0)) ctx.fail(key, "must be > 0");
+  if (v > kMaxLength) ctx.fail(key, "must be <= 100000");
   return v;
 }
 
 Eigen::Vector3d toVec3(const YAML::Node& n, const std::string& key, const Context& ctx) {
   if (!n.IsSequence() || n.size() != 3) ctx.fail(key, "must be a list of 3 numbers");
-  return {toNumber(n[0], key, ctx), toNumber(n[1], key, ctx), toNumber(n[2], key, ctx)};
+  const Eigen::Vector3d v(toNumber(n[0], key, ctx), toNumber(n[1], key, ctx), toNumber(n[2], key, ctx));
+  if (v.cwiseAbs().maxCoeff() > kMaxLength) ctx.fail(key, "values must be within +-100000");
+  return v;
 }
 
 Eigen::Vector3d vec3(const YAML::Node& parent, const std::string& key, const Context& ctx) {
   const YAML::Node n = parent[key];
   if (!n) ctx.fail(key, "is missing");
   return toVec3(n, key, ctx);
-}
-
-bool boolOr(const YAML::Node& parent, const std::string& key, bool fallback, const Context& ctx) {
-  const YAML::Node n = parent[key];
-  if (!n) return fallback;
-  try {
-    return n.as<bool>();
-  } catch (const YAML::Exception&) {
-    ctx.fail(key, "must be true or false");
-  }
 }
 
 std::string stringOf(const YAML::Node& n, const std::string& key, const Context& ctx) {
@@ -214,6 +210,7 @@ IndexedMesh buildShape(const std::string& shape, const YAML::Node& s, const std:
   if (const YAML::Node sc = s["scale"]) {
     scale = sc.IsSequence() ? toVec3(sc, "scale", ctx) : Eigen::Vector3d::Constant(toNumber(sc, "scale", ctx));
     if (!(scale.minCoeff() > 0.0)) ctx.fail("scale", "must be > 0 (mirroring would flip the normals)");
+    if (scale.maxCoeff() > kMaxLength) ctx.fail("scale", "must be <= 100000");
   }
   IndexedMesh m;
   try {

@@ -2,6 +2,7 @@
 
 #include "sim/collision.hpp"
 #include "sim/ray_caster.hpp"
+#include "sim/world_check.hpp"
 #include "test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -97,6 +98,8 @@ TEST(WorldParse, ErrorsNameFileObjectAndKey) {
   expectRefused("  - {name: z, semantic: 0, sphere: {radius: 1}}\n", {"object 'z'", "key 'semantic'", "integer > 0"});
   expectRefused("  - {name: f, semantic: 1.5, sphere: {radius: 1}}\n", {"key 'semantic'"});
   expectRefused("  - {name: n, sphere: {radius: .nan}}\n", {"object 'n'", "key 'radius'", "finite"});
+  expectRefused("  - {name: h, sphere: {radius: 1e300}}\n", {"object 'h'", "key 'radius'", "100000"});
+  expectRefused("  - {name: h, transform: {translation: [0, 1e9, 0]}, sphere: {radius: 1}}\n", {"key 'translation'"});
   expectRefused("  - {name: two, sphere: {radius: 1}, box: {size: [1, 1, 1]}}\n", {"object 'two'", "second shape"});
   expectRefused("  - {name: none}\n", {"object 'none'", "needs one shape"});
   expectRefused("  - {name: d, sphere: {radius: 1}}\n  - {name: d, sphere: {radius: 1}}\n", {"object 'd'", "key 'name'"});
@@ -148,6 +151,18 @@ void checkShippedWorld(const std::string& file, size_t semantics, const Eigen::V
 }
 
 TEST(ShippedWorlds, ChemicalPlant) { checkShippedWorld("chemical_plant.yaml", 6, {44, 28, 20}); }
+
+TEST(ShippedWorlds, ChemicalPlantSemanticsCanBeInspected) {
+  // Upper bound of the coverage metric with free, level viewpoints 0.6 m out and 0.1 m clearance:
+  // most of every semantic must be reachable, but not all (occlusion and tight gaps are intended).
+  const Simulator sim(loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml"), {});
+  const WorldReport r = checkWorld(sim);
+  EXPECT_FALSE(r.start_in_collision);
+  EXPECT_GT(r.reachable_fraction, 0.9);
+  EXPECT_LT(r.reachable_fraction, 1.0);
+  for (const auto& s : r.semantics) EXPECT_GT(s.reachable_fraction, 0.5) << s.info.object_name;
+  EXPECT_NE(worldReportJson(r).find("\"pipe_rack_section\""), std::string::npos);
+}
 TEST(ShippedWorlds, SmallTest) { checkShippedWorld("small_test.yaml", 2, {12, 10, 6}); }
 
 }  // namespace

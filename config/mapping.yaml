@@ -1,0 +1,17 @@
+# swap_mapping: the volumetric map. Units: metres, seconds.
+resolution: 0.2               # [m] voxel edge lambda_V (paper, simulation)
+bounds:                       # exploration volume; `--world FILE` takes it from a world file
+  min: [-22, -14, 0]
+  max: [22, 14, 20]
+max_range: 50                 # [m] longer returns only clear free space
+min_range: 0.3                # [m] shorter returns are dropped (hits on the robot itself)
+max_points: 262144            # clouds with more points are rejected whole
+threads: 2                    # ray casting threads
+stamps:
+  max_age_s: 5.0              # older clouds are dropped as stale
+  reorder_tolerance_s: 0.0    # out-of-order clouds are dropped
+  max_future_s: 1.0           # clouds stamped further in the future are dropped
+snapshot_period_s: 5          # [s wall] full snapshot for late joiners
+persist_period_s: 10          # [s wall] map file written this often (and on stop)
+state_dir: ""                 # where map.swapmap lives; "" = no persistence (`--state-dir`)
+export_bt: ""                 # .bt file for octovis written on stop (`--export-bt`)

@@ -1,0 +1,17 @@
+# swap_meshing: per-semantic clouds, Advancing Front meshes, holes, camera coverage.
+leaf: 0.2                     # [m] subsampling voxel before AFSR (sets the mesh resolution)
+max_edge_length_factor: 4.0   # AFSR never makes an edge longer than factor * leaf: gaps stay holes
+min_points: 10                # fewer subsampled points: no mesh (a diagnostic instead)
+holes:
+  min_perimeter: 1.0          # [m] smaller gaps are ignored
+  min_edges: 4
+coverage:
+  r_min_px_per_cm2: 20.67     # minimum resolution; l_max follows per view from its image size and FOV
+  theta_i_max_deg: 45
+max_point_range: 50           # [m] semantic points farther from their sensor are dropped
+max_semantic_extent: 60       # [m] a point stretching a semantic's box beyond this is dropped
+max_points_per_semantic: 300000
+remesh_period_s: 1.0          # [s wall]
+checkpoint_period_s: 30       # [s wall]
+state_dir: ""                 # journal + checkpoint of the clouds; "" = none (`--state-dir`)
+occlusion_by_map: true        # occupied map voxels block camera views

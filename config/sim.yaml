@@ -1,0 +1,35 @@
+# swap_sim: the simulated robot. Defaults: the paper's simulation column (Table II).
+world: config/worlds/chemical_plant.yaml   # relative paths: to the working directory, else the source tree
+seed: 1
+real_time_factor: 4.0        # simulated seconds per wall second; 0 = as fast as possible
+step_s: 0.02                 # [s] simulation step
+state_rate_hz: 20            # vehicle state publication rate
+duration_s: 0                # [s] stop after this simulated time; 0 = run until stopped
+threads: 0                   # ray casting threads, 0 = all cores
+
+lidar:
+  horizontal_fov_deg: 360
+  vertical_fov_deg: 90
+  channels: 64
+  points_per_revolution: 1024
+  max_range_m: 50
+  range_noise_sigma_m: 0.0
+  rate_hz: 10
+
+camera:
+  horizontal_fov_deg: 120
+  vertical_fov_deg: 90
+  image_width_px: 1280
+  image_height_px: 960
+  max_range_m: 7
+  r_min_px_per_cm2: 20.67    # minimum resolution; with the image size and FOV it gives l_max
+  rate_hz: 5
+
+vehicle:
+  max_speed_mps: 1.5
+  max_acceleration_mps2: 1.0
+  max_yaw_rate_dps: 60
+
+coverage:
+  theta_i_max_deg: 45
+  max_element_area_m2: 0.05

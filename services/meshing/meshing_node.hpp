@@ -1,0 +1,73 @@
+#pragma once
+// The DDS node of swap_meshing: accumulates each semantic's points from the segmented clouds,
+// re-meshes changed semantics at a fixed rate on a worker (ingestion never waits for CGAL),
+// marks the faces each camera view inspects (occlusion by the volumetric map replica and the
+// meshes), publishes one SemanticMesh per semantic, and journals the clouds to disk.
+
+#include <atomic>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/config.hpp"
+#include "core/log.hpp"
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "map/map_replica.hpp"
+#include "meshing/cloud_journal.hpp"
+#include "meshing/semantic_mesher.hpp"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/semanticPubSubTypes.h"
+#include "swap_msgs/sensorPubSubTypes.h"
+
+namespace swap::meshing {
+
+struct MeshingNodeParams {
+  MesherParams mesher;
+  double r_min_px_per_cm2 = 20.67;    ///< inspection resolution; with each view's intrinsics it gives l_max
+  double remesh_period_s = 1.0;       ///< [s wall] changed semantics are re-meshed this often
+  double checkpoint_period_s = 30.0;  ///< [s wall] cloud checkpoint interval
+  std::string state_dir;              ///< journal + checkpoint; "" = no persistence
+  bool occlusion_by_map = true;       ///< views are also blocked by occupied map voxels
+
+  static MeshingNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+};
+
+class MeshingNode : public dds::Node {
+ public:
+  MeshingNode(dds::Service& service, const core::Config& config);
+  ~MeshingNode() override;
+  void step() override;
+
+ private:
+  void onCloud(const sensor::SegmentedCloud& cloud);
+  void onCamera(const sensor::CameraView& view);
+  void work();
+  void publish(uint32_t semantic_id);
+  void checkpoint();
+
+  dds::Service& service_;
+  MeshingNodeParams params_;
+  SemanticMesher mesher_;
+  map::MapReplica replica_;
+  std::unique_ptr<CloudJournal> journal_;
+  std::mutex journal_mutex_;  // a checkpoint must not interleave with appends
+  std::map<uint32_t, uint64_t> revisions_;
+  std::mutex publish_mutex_;
+  std::atomic<bool> stopping_{false};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  core::RateLimitedWarning rejected_{"meshing input rejected"};
+
+  std::unique_ptr<dds::Writer<semantic::SemanticMeshPubSubType>> meshes_;
+  std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
+  std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
+  std::unique_ptr<dds::Reader<mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;
+  std::thread worker_;
+};
+
+}  // namespace swap::meshing

@@ -1,0 +1,303 @@
+#include "sim/sim_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+namespace swap::sim {
+
+namespace {
+
+constexpr double kEps = 1e-9;
+
+common::Pose poseMsg(const Eigen::Isometry3d& t) {
+  common::Pose p;
+  p.position().x(t.translation().x());
+  p.position().y(t.translation().y());
+  p.position().z(t.translation().z());
+  const Eigen::Quaterniond q(t.rotation());
+  p.orientation().w(q.w());
+  p.orientation().x(q.x());
+  p.orientation().y(q.y());
+  p.orientation().z(q.z());
+  return p;
+}
+
+}  // namespace
+
+SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+  SimNodeParams p;
+  p.world = c.getString("world");
+  p.real_time_factor = c.getDouble("real_time_factor", {0, 1000});
+  p.step_s = c.getDouble("step_s", {0.001, 0.5});
+  p.state_rate_hz = c.getDouble("state_rate_hz", {0.1, 1000});
+  p.duration_s = c.getDouble("duration_s", {0, 1e7});
+  p.output_dir = c.getString("output_dir", "");
+  auto& l = p.sim.lidar;
+  l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg", {1, 360});
+  l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg", {1, 180});
+  l.channels = static_cast<int>(c.getInt("lidar.channels", {1, 1024}));
+  l.points_per_revolution = static_cast<int>(c.getInt("lidar.points_per_revolution", {1, 16384}));
+  l.max_range_m = c.getDouble("lidar.max_range_m", {0.5, 1000});
+  l.range_noise_sigma_m = c.getDouble("lidar.range_noise_sigma_m", {0, 1});
+  l.rate_hz = c.getDouble("lidar.rate_hz", {0.1, 100});
+  l.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
+  auto& cam = p.sim.camera;
+  cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg", {1, 179});
+  cam.vertical_fov_deg = c.getDouble("camera.vertical_fov_deg", {1, 179});
+  cam.image_width_px = static_cast<int>(c.getInt("camera.image_width_px", {1, 100000}));
+  cam.image_height_px = static_cast<int>(c.getInt("camera.image_height_px", {1, 100000}));
+  cam.max_range_m = c.getDouble("camera.max_range_m", {0.1, 1000});
+  cam.r_min_px_per_cm2 = c.getDouble("camera.r_min_px_per_cm2", {0.001, 1e6});
+  cam.rate_hz = c.getDouble("camera.rate_hz", {0.1, 100});
+  auto& v = p.sim.vehicle;
+  v.max_speed_mps = c.getDouble("vehicle.max_speed_mps", {0.01, 50});
+  v.max_acceleration_mps2 = c.getDouble("vehicle.max_acceleration_mps2", {0.01, 50});
+  v.max_yaw_rate_dps = c.getDouble("vehicle.max_yaw_rate_dps", {1, 1000});
+  p.sim.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg", {1, 90});
+  p.sim.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2", {1e-4, 10});
+  p.sim.threads = static_cast<int>(c.getInt("threads", {0, 256}));
+  // Command line overrides (the demo and tests use them).
+  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+    if (args[i] == "--world") p.world = args[i + 1];
+    else if (args[i] == "--duration") p.duration_s = std::stod(args[i + 1]);
+    else if (args[i] == "--out") p.output_dir = args[i + 1];
+    else if (args[i] == "--seed") p.sim.lidar.seed = std::stoull(args[i + 1]);
+    else if (args[i] == "--real-time-factor") p.real_time_factor = std::stod(args[i + 1]);
+    else throw std::invalid_argument("unknown option " + args[i]);
+  }
+  if (args.size() % 2) throw std::invalid_argument("option " + args.back() + " needs a value");
+  if (std::filesystem::path(p.world).is_relative() && !std::filesystem::exists(p.world))
+    p.world = (core::sourceConfigDir().parent_path() / p.world).string();
+  try {
+    p.sim.lidar.validate();
+    p.sim.camera.validate();
+    p.sim.vehicle.validate();
+    p.sim.coverage.validate();
+  } catch (const std::invalid_argument& e) {
+    c.fail("lidar/camera/vehicle/coverage", e.what());
+  }
+  return p;
+}
+
+SimNode::SimNode(dds::Service& service, const core::Config& config)
+    : service_(service), params_(SimNodeParams::fromConfig(config, service.args().rest)) {
+  World world;
+  try {
+    world = loadWorld(params_.world);
+  } catch (const WorldError& e) {
+    throw core::ConfigError(config.origin(), "world", e.what());
+  }
+  sim_ = std::make_unique<Simulator>(std::move(world), params_.sim);
+  if (sim_->startInCollision()) spdlog::warn("the start pose of {} is in collision", params_.world);
+  auto& dp = service.participant();
+  clock_ = std::make_unique<dds::Writer<swap::sim::ClockPubSubType>>(dp, dds::topics::kClock);
+  state_ = std::make_unique<dds::Writer<vehicle::VehicleStatePubSubType>>(dp, dds::topics::kVehicleState);
+  cloud_ = std::make_unique<dds::Writer<sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kCloud);
+  camera_ = std::make_unique<dds::Writer<sensor::CameraViewPubSubType>>(dp, dds::topics::kCamera);
+  metrics_ = std::make_unique<dds::Writer<eval::EvalMetricsPubSubType>>(dp, dds::topics::kEvalMetrics);
+  commands_reader_ = std::make_unique<dds::Reader<vehicle::PathCommandPubSubType>>(
+      dp, dds::topics::kVehicleCommand, [this](const vehicle::PathCommand& c, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(command_mutex_);
+        commands_.push_back(c);
+      });
+  map_reader_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
+      dp, dds::topics::kMapUpdate, [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
+        explored_volume_ = u.stats().free_m3() + u.stats().occupied_m3();
+      });
+  wall_start_ = std::chrono::steady_clock::now();
+  spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
+               sim_->world().semantics().size(), sim_->coverage().lMax());
+}
+
+SimNode::~SimNode() { writeOutputs(); }
+
+bool SimNode::publishBlocking(const std::function<bool()>& write) {
+  // A full consumer queue makes write() block and fail; wait (clock paused) rather than drop.
+  bool warned = false;
+  while (!write()) {
+    if (service_.stopping()) return false;
+    publishClock(true);
+    if (!warned) spdlog::info("a consumer lags behind: simulation paused until it catches up");
+    warned = true;
+  }
+  return true;
+}
+
+void SimNode::publishClock(bool paused) {
+  swap::sim::Clock tick;
+  tick.time_ns(core::secondsToNs(sim_->time()));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  tick.real_time_factor(wall > 0 ? (sim_->time() - sim_start_) / wall : 0.0);
+  tick.paused(paused);
+  clock_->write(tick);
+}
+
+void SimNode::publishState() {
+  const auto& s = sim_->vehicle().state();
+  vehicle::VehicleState msg;
+  msg.header().stamp_ns(core::secondsToNs(s.time_s));
+  msg.header().frame_id("world");
+  msg.header().seq(++seq_);
+  msg.pose(poseMsg(s.pose.toIsometry()));
+  msg.velocity().x(s.velocity.x());
+  msg.velocity().y(s.velocity.y());
+  msg.velocity().z(s.velocity.z());
+  msg.yaw(s.pose.yaw);
+  msg.path_id(s.path_id);
+  msg.path_status(s.path_id == 0 ? vehicle::PATH_IDLE : s.arrived ? vehicle::PATH_ARRIVED : vehicle::PATH_ACTIVE);
+  msg.waypoint_index(static_cast<uint32_t>(s.next_waypoint));
+  msg.path_progress(s.progress);
+  msg.distance_flown(s.distance_flown_m);
+  msg.collisions(s.collisions);
+  state_->write(msg);
+}
+
+void SimNode::publishScan() {
+  const auto scan = sim_->scanLidar();
+  sensor::SegmentedCloud msg;
+  msg.header().stamp_ns(core::secondsToNs(scan.stamp));
+  msg.header().frame_id("world");
+  msg.header().seq(scan.seq);
+  msg.sensor_pose(poseMsg(scan.sensor_pose));
+  msg.max_range(static_cast<float>(params_.sim.lidar.max_range_m));
+  auto& xyz = msg.xyz();
+  xyz.resize(3 * scan.size());
+  msg.semantic().resize(scan.size());
+  msg.flags().resize(scan.size());
+  for (size_t i = 0; i < scan.size(); ++i) {
+    xyz[3 * i] = scan.points[i].x();
+    xyz[3 * i + 1] = scan.points[i].y();
+    xyz[3 * i + 2] = scan.points[i].z();
+    msg.semantic()[i] = static_cast<uint16_t>(std::clamp<int32_t>(scan.semantic_ids[i], 0, 65535));
+    msg.flags()[i] = scan.no_return[i] ? sensor::POINT_NO_RETURN : 0;
+  }
+  publishBlocking([&] { return cloud_->write(msg); });
+}
+
+void SimNode::publishCamera() {
+  sim_->takeCameraFrame();
+  const auto& cam = params_.sim.camera;
+  sensor::CameraView view;
+  view.header().stamp_ns(core::secondsToNs(sim_->time()));
+  view.header().frame_id("world");
+  view.header().seq(sim_->cameraFrames());
+  view.pose(poseMsg(sim_->cameraPose()));
+  view.hfov(core::degToRad(cam.horizontal_fov_deg));
+  view.vfov(core::degToRad(cam.vertical_fov_deg));
+  view.width_px(static_cast<uint32_t>(cam.image_width_px));
+  view.height_px(static_cast<uint32_t>(cam.image_height_px));
+  view.max_range(cam.max_range_m);
+  publishBlocking([&] { return camera_->write(view); });
+
+  eval::EvalMetrics m;
+  m.header().stamp_ns(view.header().stamp_ns());
+  m.header().frame_id("world");
+  m.header().seq(view.header().seq());
+  m.mission_time(sim_->time());
+  m.coverage(sim_->coverage().coveredFraction());
+  for (const auto& [id, c] : sim_->coverage().perSemantic()) {
+    eval::SemanticCoverage sc;
+    sc.semantic_id(static_cast<uint16_t>(id));
+    sc.total_area(c.total_area_m2);
+    sc.seen_area(c.seen_area_m2);
+    m.semantics().push_back(sc);
+  }
+  m.explored_volume(explored_volume_);
+  m.distance_flown(sim_->vehicle().state().distance_flown_m);
+  m.collisions(sim_->vehicle().state().collisions);
+  metrics_->write(m);
+}
+
+void SimNode::stepOnce() {
+  {
+    std::lock_guard<std::mutex> lock(command_mutex_);
+    for (const auto& c : commands_) {
+      if (c.mode() == vehicle::PATH_HOLD) {
+        sim_->vehicle().hold();
+        continue;
+      }
+      std::vector<Pose4> waypoints;
+      bool finite = true;
+      for (const auto& w : c.waypoints()) {
+        finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) && std::isfinite(w.yaw());
+        waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+      }
+      if (!finite || waypoints.empty() || c.path_id() == 0) {
+        spdlog::warn("path command {} rejected: {}", c.path_id(),
+                     !finite ? "non-finite waypoint" : waypoints.empty() ? "no waypoints" : "path id 0");
+        continue;
+      }
+      sim_->vehicle().setPath(waypoints, c.path_id());
+    }
+    commands_.clear();
+  }
+  sim_->step(params_.step_s);
+  const double t = sim_->time();
+  if (t + kEps >= next_scan_) {
+    publishScan();
+    next_scan_ += 1.0 / params_.sim.lidar.rate_hz;
+  }
+  if (t + kEps >= next_frame_) {
+    publishCamera();
+    next_frame_ += 1.0 / params_.sim.camera.rate_hz;
+  }
+  if (t + kEps >= next_state_) {
+    publishState();
+    next_state_ += 1.0 / params_.state_rate_hz;
+  }
+  publishClock(false);
+}
+
+void SimNode::step() {
+  if (finished_) return;
+  const auto wall_begin = std::chrono::steady_clock::now();
+  // Run as many steps as the pacing allows, but hand control back at least every 50 ms.
+  while (!service_.stopping()) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    if (params_.real_time_factor > 0 && sim_->time() - sim_start_ >= wall * params_.real_time_factor) break;
+    if (params_.duration_s > 0 && sim_->time() >= params_.duration_s) {
+      finished_ = true;
+      spdlog::info("simulated {:.1f} s: done", sim_->time());
+      service_.requestStop(0);
+      break;
+    }
+    stepOnce();
+    if (std::chrono::steady_clock::now() - wall_begin > std::chrono::milliseconds(50)) break;
+  }
+  const auto& s = sim_->vehicle().state();
+  char status[160];
+  std::snprintf(status, sizeof(status), "t=%.1f s coverage %.1f%% collisions %u", sim_->time(),
+                100.0 * sim_->coverage().coveredFraction(), s.collisions);
+  service_.setStatus(status);
+}
+
+void SimNode::writeOutputs() {
+  if (params_.output_dir.empty()) return;
+  try {
+    std::filesystem::create_directories(params_.output_dir);
+    sim_->metrics().writeCsv(params_.output_dir + "/metrics.csv");
+    RunSummary summary;
+    summary.world = params_.world;
+    summary.mode = "dds";
+    summary.completed = finished_;
+    summary.duration_s = sim_->time();
+    summary.distance_m = sim_->vehicle().state().distance_flown_m;
+    summary.collisions = sim_->vehicle().state().collisions;
+    summary.start_in_collision = sim_->startInCollision();
+    summary.coverage_fraction = sim_->coverage().coveredFraction();
+    summary.camera_frames = sim_->cameraFrames();
+    summary.camera_rate_hz = params_.sim.camera.rate_hz;
+    summary.l_max_m = sim_->coverage().lMax();
+    summary.seed = params_.sim.lidar.seed;
+    summary.semantics = sim_->world().semantics();
+    summary.per_semantic = sim_->coverage().perSemantic();
+    writeSummaryJson(summary, params_.output_dir + "/summary.json");
+  } catch (const std::exception& e) {
+    spdlog::error("cannot write outputs to {}: {}", params_.output_dir, e.what());
+  }
+}
+
+}  // namespace swap::sim

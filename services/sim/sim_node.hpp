@@ -1,0 +1,78 @@
+#pragma once
+// The DDS node of swap_sim: the simulated robot on the same topics a real robot's drivers use.
+// Publishes the clock, vehicle state, segmented lidar clouds, camera views and ground-truth
+// metrics; flies the paths of `swap/vehicle/command`.
+//
+// Time: the simulation advances in fixed steps, paced to `real_time_factor` times wall time
+// (0 = as fast as the machine allows). It never outruns its consumers: clouds go out on a
+// reliable keep-all topic, and when a consumer's queue is full the write blocks and the
+// simulation waits (the clock is published as paused) instead of dropping the scan.
+
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "core/config.hpp"
+#include "core/geometry.hpp"
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "sim/simulator.hpp"
+#include "swap_msgs/evalPubSubTypes.h"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/sensorPubSubTypes.h"
+#include "swap_msgs/simPubSubTypes.h"
+#include "swap_msgs/vehiclePubSubTypes.h"
+
+namespace swap::sim {
+
+struct SimNodeParams {
+  std::string world;               ///< world file
+  double real_time_factor = 1.0;   ///< simulated seconds per wall second; 0 = unpaced
+  double step_s = 0.02;            ///< [s] simulation step
+  double state_rate_hz = 20.0;     ///< vehicle state publication rate (simulated time)
+  double duration_s = 0.0;         ///< stop after this much simulated time; 0 = run until stopped
+  std::string output_dir;          ///< metrics.csv + summary.json written here on stop; "" = none
+  SimulatorParams sim;
+
+  static SimNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+};
+
+class SimNode : public dds::Node {
+ public:
+  SimNode(dds::Service& service, const core::Config& config);
+  ~SimNode() override;
+  void step() override;
+  std::chrono::milliseconds period() const override { return std::chrono::milliseconds(5); }
+
+ private:
+  void stepOnce();
+  bool publishBlocking(const std::function<bool()>& write);
+  void publishClock(bool paused);
+  void publishState();
+  void publishScan();
+  void publishCamera();
+  void writeOutputs();
+
+  dds::Service& service_;
+  SimNodeParams params_;
+  std::unique_ptr<Simulator> sim_;
+  std::mutex command_mutex_;
+  std::deque<vehicle::PathCommand> commands_;
+  double explored_volume_ = 0.0;
+  double next_scan_ = 0.0, next_frame_ = 0.0, next_state_ = 0.0;
+  uint64_t seq_ = 0;
+  std::chrono::steady_clock::time_point wall_start_;
+  double sim_start_ = 0.0;
+  bool finished_ = false;
+
+  std::unique_ptr<dds::Writer<swap::sim::ClockPubSubType>> clock_;
+  std::unique_ptr<dds::Writer<vehicle::VehicleStatePubSubType>> state_;
+  std::unique_ptr<dds::Writer<sensor::SegmentedCloudPubSubType>> cloud_;
+  std::unique_ptr<dds::Writer<sensor::CameraViewPubSubType>> camera_;
+  std::unique_ptr<dds::Writer<eval::EvalMetricsPubSubType>> metrics_;
+  std::unique_ptr<dds::Reader<vehicle::PathCommandPubSubType>> commands_reader_;
+  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> map_reader_;
+};
+
+}  // namespace swap::sim

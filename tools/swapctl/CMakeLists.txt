@@ -1,0 +1,2 @@
+add_executable(swapctl swapctl.cpp)
+target_link_libraries(swapctl PRIVATE swap::dds swap::map swap::meshing_core)

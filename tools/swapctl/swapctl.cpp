@@ -1,0 +1,286 @@
+// swapctl: the DDS-speaking ground tool.
+//
+//   swapctl status [--timeout S]              mission mode, semantics, services
+//   swapctl watch [--until-done] [--plain]    live view with a progress bar
+//   swapctl start|pause|resume|abort|home     mission commands
+//   swapctl export DIR [--timeout S]          meshes (PLY by viewing distance), map (.bt),
+//                                             flown path, coverage and timeline CSV
+//
+// Domain and DDS profile as for the services: $SWAP_DOMAIN_ID, --domain N.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "dds/endpoints.hpp"
+#include "map/map_replica.hpp"
+#include "meshing/ply_io.hpp"
+#include "swap_msgs/evalPubSubTypes.h"
+#include "swap_msgs/healthPubSubTypes.h"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/missionPubSubTypes.h"
+#include "swap_msgs/semanticPubSubTypes.h"
+
+namespace swap {
+namespace {
+
+using namespace std::chrono_literals;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+const char* modeName(mission::MissionMode m) {
+  static const char* names[] = {"idle",  "exploration", "hole_coverage", "inspection", "paused",
+                                "hold",  "return_home", "done",          "aborted"};
+  const int i = static_cast<int>(m);
+  return i >= 0 && i < 9 ? names[i] : "?";
+}
+
+const char* phaseName(mission::SemanticPhase p) {
+  static const char* names[] = {"detected", "hole_coverage", "holes_done", "inspection", "inspected"};
+  const int i = static_cast<int>(p);
+  return i >= 0 && i < 5 ? names[i] : "?";
+}
+
+/// Everything the tool listens to, collected from the latched and live topics.
+struct Listener {
+  explicit Listener(dds::Participant& p)
+      : status(p, dds::topics::kMissionStatus,
+               [this](const mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
+                 std::lock_guard<std::mutex> l(mutex);
+                 last_status = s;
+               }),
+        metrics(p, dds::topics::kEvalMetrics,
+                [this](const eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
+                  std::lock_guard<std::mutex> l(mutex);
+                  last_metrics = m;
+                }),
+        health(p, dds::topics::kHealth, [this](const health::Heartbeat& h, const dds::fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> l(mutex);
+          heartbeats[h.service()] = {h, std::chrono::steady_clock::now()};
+        }) {}
+
+  std::mutex mutex;
+  std::optional<mission::MissionStatus> last_status;
+  std::optional<eval::EvalMetrics> last_metrics;
+  std::map<std::string, std::pair<health::Heartbeat, std::chrono::steady_clock::time_point>> heartbeats;
+  dds::Reader<mission::MissionStatusPubSubType> status;
+  dds::Reader<eval::EvalMetricsPubSubType> metrics;
+  dds::Reader<health::HeartbeatPubSubType> health;
+};
+
+std::string bar(double fraction, int width) {
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  const int full = static_cast<int>(std::round(fraction * width));
+  return "[" + std::string(full, '#') + std::string(width - full, '.') + "]";
+}
+
+int status(dds::Participant& p, double timeout_s) {
+  Listener l(p);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline && !g_interrupted) {
+    {
+      std::lock_guard<std::mutex> lock(l.mutex);
+      if (l.last_status && std::chrono::steady_clock::now() > deadline - std::chrono::duration<double>(timeout_s) + 1500ms)
+        break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  std::lock_guard<std::mutex> lock(l.mutex);
+  if (!l.last_status) {
+    std::fprintf(stderr, "swapctl: no mission status on domain %d within %.0f s (is swap_supervisor running?)\n",
+                 p.domain(), timeout_s);
+    return 1;
+  }
+  const auto& s = *l.last_status;
+  std::printf("mode        %s%s\n", modeName(s.mode()),
+              s.active_semantic() ? (" (semantic " + std::to_string(s.active_semantic()) + ")").c_str() : "");
+  std::printf("time        %.0f / %.0f s  %s\n", s.mission_time(), s.time_budget(),
+              bar(s.mission_time() / std::max(1.0, s.time_budget()), 30).c_str());
+  std::printf("coverage    %.1f %% of the meshed semantic surface\n", 100 * s.semantic_coverage());
+  if (l.last_metrics) std::printf("ground truth %.1f %% of all semantic surface\n", 100 * l.last_metrics->coverage());
+  std::printf("explored    %.0f m3, flown %.0f m, planner %.1f s\n", s.explored_volume(), s.distance_flown(),
+              s.planner_compute_time());
+  for (const auto& sem : s.semantics())
+    std::printf("semantic %-3u %-13s %5.1f %%  holes %u  %.0f s\n", sem.semantic_id(), phaseName(sem.phase()),
+                100 * sem.coverage(), sem.holes(), sem.time_spent());
+  for (const auto& [name, hb] : l.heartbeats)
+    std::printf("service %-16s pid %-7u %s\n", name.c_str(), hb.first.pid(), hb.first.status().c_str());
+  std::printf("%s\n", s.detail().c_str());
+  return 0;
+}
+
+int watch(dds::Participant& p, bool until_done, bool plain) {
+  Listener l(p);
+  double last_print = -1;
+  while (!g_interrupted) {
+    std::this_thread::sleep_for(plain ? 2000ms : 500ms);
+    std::lock_guard<std::mutex> lock(l.mutex);
+    if (!l.last_status) continue;
+    const auto& s = *l.last_status;
+    const double gt = l.last_metrics ? l.last_metrics->coverage() : -1;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s %6.0f/%.0f s  %-13s sem %-3u coverage %5.1f%%%s  explored %7.0f m3",
+                  bar(s.mission_time() / std::max(1.0, s.time_budget()), 24).c_str(), s.mission_time(),
+                  s.time_budget(), modeName(s.mode()), s.active_semantic(), 100 * s.semantic_coverage(),
+                  gt >= 0 ? (" (truth " + std::to_string(static_cast<int>(std::round(100 * gt))) + "%)").c_str() : "",
+                  s.explored_volume());
+    if (plain) {
+      if (s.mission_time() != last_print) std::printf("%s\n", line);
+    } else {
+      std::printf("\r%s", line);
+    }
+    std::fflush(stdout);
+    last_print = s.mission_time();
+    if (until_done && (s.mode() == mission::MODE_DONE || s.mode() == mission::MODE_ABORTED)) break;
+  }
+  if (!plain) std::printf("\n");
+  return 0;
+}
+
+int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
+  dds::Writer<mission::MissionCommandPubSubType> writer(p, dds::topics::kMissionCommand);
+  if (!writer.waitForReaders(1, std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)))) {
+    std::fprintf(stderr, "swapctl: no supervisor listening on domain %d\n", p.domain());
+    return 1;
+  }
+  mission::MissionCommand c;
+  c.header().stamp_ns(0);
+  c.header().frame_id("world");
+  c.header().seq(1);
+  c.command_id(static_cast<uint64_t>(getpid()));
+  c.kind(kind);
+  char host[128] = {};
+  gethostname(host, sizeof(host) - 1);
+  c.issuer(std::string("swapctl@") + host);
+  writer.write(c);
+  if (!writer.waitForAcknowledgments(std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)))) {
+    std::fprintf(stderr, "swapctl: the supervisor did not acknowledge the command\n");
+    return 1;
+  }
+  std::printf("sent\n");
+  return 0;
+}
+
+int exportAll(dds::Participant& p, const std::filesystem::path& dir, double timeout_s) {
+  namespace fs = std::filesystem;
+  std::mutex mutex;
+  std::map<uint16_t, semantic::SemanticMesh> meshes;
+  std::optional<mapping::MapSnapshot> snapshot;
+  Listener l(p);
+  dds::Reader<semantic::SemanticMeshPubSubType> mesh_reader(
+      p, dds::topics::kSemanticMesh, [&](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        meshes[m.semantic_id()] = m;
+      });
+  dds::Reader<mapping::MapSnapshotPubSubType> map_reader(
+      p, dds::topics::kMapSnapshot, [&](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!snapshot || s.seq() > snapshot->seq()) snapshot = s;
+      });
+  // Latched topics arrive right after discovery; give them the timeout.
+  std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+  fs::create_directories(dir / "meshes");
+  std::lock_guard<std::mutex> lock(mutex);
+  std::lock_guard<std::mutex> lock2(l.mutex);
+  for (const auto& [id, m] : meshes) {
+    meshing::Mesh mesh;
+    for (const auto& v : m.vertices()) mesh.vertices.emplace_back(v.x(), v.y(), v.z());
+    for (const auto& f : m.faces()) mesh.faces.push_back({f.v0(), f.v1(), f.v2()});
+    meshing::computeFaceNormals(mesh);
+    meshing::FaceCoverage coverage;
+    coverage.reset(mesh.faces.size());
+    for (size_t f = 0; f < mesh.faces.size() && f < m.face_inspected().size(); ++f) {
+      coverage.inspected[f] = m.face_inspected()[f];
+      if (f < m.face_best_distance().size()) coverage.best_distance_m[f] = m.face_best_distance()[f];
+    }
+    const auto file = dir / "meshes" / ("semantic_" + std::to_string(id) + ".ply");
+    meshing::writeMeshPly(file.string(), mesh, &coverage, 7.0f);
+    std::printf("mesh %u: %zu faces -> %s\n", id, mesh.faces.size(), file.c_str());
+  }
+  if (snapshot) {
+    const auto tree = map::deserializeTree(snapshot->octree());
+    const auto file = dir / "map.bt";
+    tree->writeBinary(file.string());
+    std::printf("map: %zu nodes -> %s\n", tree->size(), file.c_str());
+  } else {
+    std::fprintf(stderr, "swapctl: no map snapshot received\n");
+  }
+  if (l.last_status) {
+    const auto& s = *l.last_status;
+    std::ofstream path(dir / "path.csv");
+    path << "x,y,z,yaw\n";
+    for (const auto& w : s.flown_path()) path << w.x() << "," << w.y() << "," << w.z() << "," << w.yaw() << "\n";
+    std::ofstream cov(dir / "coverage.csv");
+    cov << "mission_time_s,semantic_coverage_percent,explored_volume_m3\n";
+    for (const auto& h : s.history())
+      cov << h.mission_time() << "," << 100 * h.semantic_coverage() << "," << h.explored_volume() << "\n";
+    std::ofstream timeline(dir / "timeline.csv");
+    timeline << "mission_time_s,mode,semantic,reason\n";
+    for (const auto& m : s.timeline())
+      timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ",\"" << m.reason()
+               << "\"\n";
+    std::printf("path (%zu points), coverage (%zu samples), timeline (%zu changes) -> %s\n", s.flown_path().size(),
+                s.history().size(), s.timeline().size(), dir.c_str());
+  } else {
+    std::fprintf(stderr, "swapctl: no mission status received (path, coverage and timeline not written)\n");
+  }
+  return meshes.empty() && !snapshot && !l.last_status ? 1 : 0;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: swapctl [--domain N] COMMAND\n"
+               "  status [--timeout S]            mission mode, semantics, services\n"
+               "  watch [--until-done] [--plain]  live view with a progress bar\n"
+               "  start | pause | resume | abort | home\n"
+               "  export DIR [--timeout S]        meshes (PLY), map (.bt), path, coverage, timeline\n");
+  return 2;
+}
+
+}  // namespace
+}  // namespace swap
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, [](int) { swap::g_interrupted = 1; });
+  std::vector<std::string> args(argv + 1, argv + argc);
+  swap::dds::ParticipantOptions options;
+  options.name = "swapctl";
+  double timeout_s = 5;
+  bool until_done = false, plain = false;
+  std::vector<std::string> positional;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--domain" && i + 1 < args.size()) options.domain = std::atoi(args[++i].c_str());
+    else if (args[i] == "--timeout" && i + 1 < args.size()) timeout_s = std::atof(args[++i].c_str());
+    else if (args[i] == "--until-done") until_done = true;
+    else if (args[i] == "--plain") plain = true;
+    else if (args[i].rfind("--", 0) == 0) return swap::usage();
+    else positional.push_back(args[i]);
+  }
+  if (positional.empty()) return swap::usage();
+  try {
+    swap::dds::Participant participant(options);
+    const auto& cmd = positional[0];
+    using swap::mission::CommandKind;
+    if (cmd == "status") return swap::status(participant, timeout_s);
+    if (cmd == "watch") return swap::watch(participant, until_done, plain);
+    if (cmd == "start") return swap::command(participant, swap::mission::COMMAND_START, timeout_s);
+    if (cmd == "pause") return swap::command(participant, swap::mission::COMMAND_PAUSE, timeout_s);
+    if (cmd == "resume") return swap::command(participant, swap::mission::COMMAND_RESUME, timeout_s);
+    if (cmd == "abort") return swap::command(participant, swap::mission::COMMAND_ABORT, timeout_s);
+    if (cmd == "home") return swap::command(participant, swap::mission::COMMAND_RETURN_HOME, timeout_s);
+    if (cmd == "export" && positional.size() == 2) return swap::exportAll(participant, positional[1], timeout_s);
+    return swap::usage();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swapctl: %s\n", e.what());
+    return 1;
+  }
+}
