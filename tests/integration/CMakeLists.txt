@@ -19,3 +19,15 @@ swap_add_integration_test(integration.config_errors test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_msg_probe> --service-args check --valid ${CMAKE_CURRENT_SOURCE_DIR}/probe.yaml)
 swap_add_integration_test(integration.config_errors.planner test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_planner> --valid ${PROJECT_SOURCE_DIR}/config/planner.yaml)
+
+add_executable(swap_sim_driver sim_driver.cpp)
+target_link_libraries(swap_sim_driver PRIVATE swap::dds)
+swap_add_integration_test(integration.sim_dds test_sim_dds.py
+  ARGS --sim $<TARGET_FILE:swap_sim> --driver $<TARGET_FILE:swap_sim_driver>
+       --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+swap_add_integration_test(integration.config_errors.sim test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_sim> --valid ${PROJECT_SOURCE_DIR}/config/sim.yaml)
+swap_add_integration_test(integration.config_errors.supervisor test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_supervisor> --valid ${PROJECT_SOURCE_DIR}/config/supervisor.yaml)
+swap_add_integration_test(integration.config_errors.meshing test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_meshing> --valid ${PROJECT_SOURCE_DIR}/config/meshing.yaml)
