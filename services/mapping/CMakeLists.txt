@@ -21,6 +21,12 @@ add_library(swap_mapping_synthetic synthetic_scene.cpp)
 add_library(swap::mapping_synthetic ALIAS swap_mapping_synthetic)
 target_link_libraries(swap_mapping_synthetic PUBLIC swap::mapping_core)
 
+# The DDS node and the swap_mapping executable.
+add_library(swap_mapping_node mapping_node.cpp)
+target_link_libraries(swap_mapping_node PUBLIC swap::mapping_core swap::dds swap::map)
+add_executable(swap_mapping main.cpp)
+target_link_libraries(swap_mapping PRIVATE swap_mapping_node)
+
 swap_add_unit_test(NAME mapping_cloud_filter_test SOURCES cloud_filter_test.cpp LIBS swap::mapping_core)
 swap_add_unit_test(NAME mapping_integrator_test SOURCES integrator_test.cpp LIBS swap::mapping_synthetic)
 swap_add_unit_test(NAME mapping_codec_test SOURCES map_codec_test.cpp LIBS swap::mapping_synthetic)

@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
   Integrator bounded_integrator(bounded, bounded_params.bounds, iparams);
   Integrator unbounded_integrator(unbounded, fullKeyBox(), iparams);
 
+  octomap::OcTree replica(resolution);
+  std::vector<double> delta_bytes, delta_encode_ms, delta_apply_ms;
   std::vector<double> stock_ms, swap_ms, swap_unbounded_ms, cast_ms, sort_ms, update_ms, changed, updates;
   size_t points = 0;
   for (size_t i = 0; i < clouds.size(); ++i) {
@@ -129,14 +131,27 @@ int main(int argc, char** argv) {
     changed.push_back(double(result.changed.size()));
     updates.push_back(double(result.free_updates + result.occupied_updates));
 
+    // What the DDS node publishes per scan, and what a subscriber pays to apply it.
+    t0 = Clock::now();
+    const std::vector<uint8_t> wire = encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
+    delta_encode_ms.push_back(msSince(t0));
+    delta_bytes.push_back(double(wire.size()));
+    t0 = Clock::now();
+    applyDelta(replica, decodeDelta(wire));
+    delta_apply_ms.push_back(msSince(t0));
+
     t0 = Clock::now();
     ValidatedCloud cloud_u;
     unbounded_filter.filter(raw, cloud_u);
-    unbounded_integrator.integrate(cloud_u);
+    const IntegrationResult result_u = unbounded_integrator.integrate(cloud_u);
     swap_unbounded_ms.push_back(msSince(t0));
-    std::fprintf(stderr, "scan %zu: stock %.1f ms, swap %.1f ms (cast %.1f sort %.1f update %.1f), unbounded %.1f ms\n",
+    malloc_trim(0);
+    std::fprintf(stderr,
+                 "scan %zu: stock %.1f ms, swap %.1f ms (cast %.1f sort %.1f update %.1f), unbounded %.1f ms (cast "
+                 "%.1f sort %.1f update %.1f, %zu updates)\n",
                  i, stock_ms.back(), swap_ms.back(), result.cast_ms, result.sort_ms, result.update_ms,
-                 swap_unbounded_ms.back());
+                 swap_unbounded_ms.back(), result_u.cast_ms, result_u.sort_ms, result_u.update_ms,
+                 result_u.free_updates + result_u.occupied_updates);
   }
 
   const KeyBox box = keyBoxOf(bounded, bounded_params.bounds);
@@ -145,6 +160,7 @@ int main(int argc, char** argv) {
   const MapStatistics recount = computeStatistics(bounded, box);
   const bool stats_consistent = recount == bounded_integrator.statistics();
   const MapComparison stock_all = compareMaps(stock, stock);
+  const MapComparison replica_cmp = compareMaps(bounded, replica);
 
   const double stock_med = median(stock_ms);
   const double swap_med = median(swap_ms);
@@ -158,13 +174,16 @@ int main(int argc, char** argv) {
       "\"updates_per_scan_median\": %.0f, \"changed_voxels_per_scan_median\": %.0f, "
       "\"known_voxels_in_bounds\": %llu, \"disagreeing_voxels_in_bounds\": %llu, "
       "\"stock_known_voxels_total\": %llu, \"statistics_consistent\": %s, "
-      "\"free_volume_m3\": %.1f, \"occupied_volume_m3\": %.1f, \"unknown_volume_m3\": %.1f}\n",
+      "\"free_volume_m3\": %.1f, \"occupied_volume_m3\": %.1f, \"unknown_volume_m3\": %.1f, "
+      "\"delta_size_bytes_median\": %.0f, \"delta_encode_median_ms\": %.2f, \"delta_decode_apply_median_ms\": %.2f, "
+      "\"replica_agreement\": %.6f}\n",
       source->name().c_str(), clouds.size(), points, resolution, max_range, threads, stock_med, swap_med,
       swap_med > 0 ? stock_med / swap_med : 0.0, in_bounds.agreement(), swap_u_med,
       swap_u_med > 0 ? stock_med / swap_u_med : 0.0, everywhere.agreement(), median(cast_ms), median(sort_ms),
       median(update_ms), median(updates), median(changed), (unsigned long long)in_bounds.unionKnown(),
       (unsigned long long)(in_bounds.unionKnown() - in_bounds.agreeing()), (unsigned long long)stock_all.unionKnown(),
       stats_consistent ? "true" : "false", bounded_integrator.statistics().freeVolumeM3(),
-      bounded_integrator.statistics().occupiedVolumeM3(), bounded_integrator.statistics().unknownVolumeM3());
+      bounded_integrator.statistics().occupiedVolumeM3(), bounded_integrator.statistics().unknownVolumeM3(),
+      median(delta_bytes), median(delta_encode_ms), median(delta_apply_ms), replica_cmp.agreement());
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "mapping/integrator.hpp"
 
+#include "mapping/octree_access.hpp"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -142,24 +144,27 @@ MapStatistics computeStatistics(const octomap::OcTree& tree, const KeyBox& box) 
 void radixSort(std::vector<uint64_t>& codes, std::vector<uint64_t>& buffer) {
   const size_t n = codes.size();
   if (n < 2) return;
-  if (n < 256) {
+  if (n < 512) {
     std::sort(codes.begin(), codes.end());
     return;
   }
+  constexpr unsigned kBits = 11;  // 2048 buckets: histogram stays in L1
+  constexpr uint64_t kMask = (uint64_t(1) << kBits) - 1;
   uint64_t varying = 0;
   for (uint64_t c : codes) varying |= c ^ codes[0];
   buffer.resize(n);
-  for (unsigned shift = 0; shift < 64; shift += 8) {
-    if (((varying >> shift) & 0xFF) == 0) continue;  // digit equal everywhere: pass would be a no-op
-    std::array<size_t, 256> count{};
-    for (uint64_t c : codes) ++count[(c >> shift) & 0xFF];
+  std::vector<size_t> count(size_t(1) << kBits);
+  for (unsigned shift = 0; shift < 64; shift += kBits) {
+    if (((varying >> shift) & kMask) == 0) continue;  // digit equal everywhere: pass would be a no-op
+    std::fill(count.begin(), count.end(), 0);
+    for (uint64_t c : codes) ++count[(c >> shift) & kMask];
     size_t sum = 0;
     for (size_t& c : count) {
       const size_t here = c;
       c = sum;
       sum += here;
     }
-    for (uint64_t c : codes) buffer[count[(c >> shift) & 0xFF]++] = c;
+    for (uint64_t c : codes) buffer[count[(c >> shift) & kMask]++] = c;
     codes.swap(buffer);
   }
 }
@@ -182,6 +187,7 @@ Integrator::Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParam
     throw MappingError("mapping integrator needs prob_hit > 0.5 and prob_miss < 0.5");
   }
   thread_lists_.resize(params_.num_threads);
+  thread_buffers_.resize(params_.num_threads);
   recomputeStatistics();
 }
 
@@ -194,15 +200,14 @@ IntegrationResult Integrator::integrate(const ValidatedCloud& cloud) {
       !box_.contains(origin_key) || cloud.rayCount() == 0) {
     return result;
   }
-  const auto t0 = Clock::now();
   castRays(cloud, origin_key, result);
-  result.cast_ms = msSince(t0);
   applyUpdates(result);
   return result;
 }
 
 void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key,
                           IntegrationResult& result) {
+  const auto cast_start = Clock::now();
   const size_t num_hits = cloud.hits.size();
   const size_t num_rays = cloud.rayCount();
   const auto ray_end = [&](size_t i) -> const octomap::point3d& {
@@ -212,7 +217,8 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
   // End keys, and the scratch box: bounding box of origin and ends (+1 voxel for DDA rounding),
   // clipped to the map's key box.
   end_keys_.resize(num_rays);
-  std::vector<uint8_t> valid(num_rays, 0);
+  std::vector<uint8_t>& valid = valid_;
+  valid.assign(num_rays, 0);
   int lo[3] = {origin_key[0], origin_key[1], origin_key[2]};
   int hi[3] = {origin_key[0], origin_key[1], origin_key[2]};
   for (size_t i = 0; i < num_rays; ++i) {
@@ -238,10 +244,12 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
   const bool dense = sb.voxels() <= params_.max_dense_voxels;
   if (dense) {
     const size_t words = size_t((sb.voxels() + 63) / 64);
-    if (free_bits_.size() < words) {
-      free_bits_.assign(words, 0);
-      occupied_bits_.assign(words, 0);
+    if (free_bits_.size() < words || bits_dirty_) {
+      // Grow, or recover from a scan that threw before clearing its bits.
+      free_bits_.assign(std::max(words, free_bits_.size()), 0);
+      occupied_bits_.assign(free_bits_.size(), 0);
     }
+    bits_dirty_ = true;
   }
 
   // Occupied end points first: "occupied wins" means free rays must skip them.
@@ -259,11 +267,10 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
     }
     updates_.push_back(codeOf(k, true));
   }
-  if (!dense) {
-    radixSort(updates_, sort_buffer_);
-    updates_.erase(std::unique(updates_.begin(), updates_.end()), updates_.end());
-  }
+  radixSort(updates_, sort_buffer_);
+  if (!dense) updates_.erase(std::unique(updates_.begin(), updates_.end()), updates_.end());
   const size_t num_occupied = updates_.size();
+  occupied_codes_.swap(updates_);
 
   // Free space, in parallel: each thread takes chunks of rays and appends newly seen voxels to
   // its own list; the dense bitset (atomic test-and-set) makes the lists disjoint.
@@ -272,6 +279,8 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
   const auto worker = [&](unsigned t) {
     std::vector<uint64_t>& list = thread_lists_[t];
     list.clear();
+    // Dense scans near the sensor revisit the same voxels; reserve for the typical unique count.
+    list.reserve(num_rays * 8 / params_.num_threads);
     uint64_t* free_bits = free_bits_.data();
     const uint64_t* occupied_bits = occupied_bits_.data();
     const auto visit_dense = [&](const int k[3]) {
@@ -297,6 +306,9 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
         }
       }
     }
+    // Each thread sorts its own list; the lists are merged below.
+    radixSort(list, thread_buffers_[t]);
+    if (!dense) list.erase(std::unique(list.begin(), list.end()), list.end());
   };
   const unsigned threads = num_rays >= 4 * kRayChunk ? params_.num_threads : 1;
   if (threads == 1) {
@@ -307,45 +319,77 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
     worker(0);
     for (auto& th : pool) th.join();
   }
+  result.cast_ms = msSince(cast_start);
 
-  size_t total = updates_.size();
-  for (unsigned t = 0; t < threads; ++t) total += thread_lists_[t].size();
-  updates_.reserve(total);
+  // Merge the sorted lists (occupied + one per thread) into one Morton-ordered update list.
+  const auto merge_start = Clock::now();
+  std::vector<uint64_t>& merged = updates_;
+  merged = occupied_codes_;
   for (unsigned t = 0; t < threads; ++t) {
-    updates_.insert(updates_.end(), thread_lists_[t].begin(), thread_lists_[t].end());
+    sort_buffer_.resize(merged.size() + thread_lists_[t].size());
+    std::merge(merged.begin(), merged.end(), thread_lists_[t].begin(), thread_lists_[t].end(), sort_buffer_.begin());
+    merged.swap(sort_buffer_);
   }
-
   if (dense) {
     // Clear only what this scan set, so the bitsets are ready for the next scan.
-    for (uint64_t code : updates_) {
+    for (uint64_t code : merged) {
       const octomap::OcTreeKey key = morton::decode(code >> 1);
       const int k[3] = {key[0], key[1], key[2]};
       const uint64_t w = sb.index(k) >> 6;
       free_bits_[w] = 0;
       occupied_bits_[w] = 0;
     }
+    bits_dirty_ = false;
   } else {
-    // Sort free codes, make them unique and drop those that are occupied ends.
-    std::vector<uint64_t> free_codes(updates_.begin() + std::ptrdiff_t(num_occupied), updates_.end());
-    radixSort(free_codes, sort_buffer_);
-    free_codes.erase(std::unique(free_codes.begin(), free_codes.end()), free_codes.end());
-    updates_.resize(num_occupied);
-    for (uint64_t code : free_codes) {
-      if (!std::binary_search(updates_.begin(), updates_.begin() + std::ptrdiff_t(num_occupied), code | 1)) {
-        updates_.push_back(code);
-      }
+    // Sparse lists may repeat voxels across threads and contain occupied ends as free: a free
+    // code (m << 1) sorts right before its occupied twin (m << 1 | 1).
+    merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+    size_t out = 0;
+    for (size_t i = 0; i < merged.size(); ++i) {
+      const bool shadowed = (merged[i] & 1) == 0 && i + 1 < merged.size() && merged[i + 1] == (merged[i] | 1);
+      if (!shadowed) merged[out++] = merged[i];
     }
+    merged.resize(out);
   }
+  result.sort_ms = msSince(merge_start);
   result.occupied_updates = num_occupied;
   result.free_updates = updates_.size() - num_occupied;
 }
 
+/// Per-thread results of the tree pass, merged on the calling thread.
+struct Integrator::UpdateContext {
+  long node_delta = 0;                  // nodes created minus deleted (for tree_size)
+  int64_t class_delta[3] = {0, 0, 0};   // per VoxelClass, finest voxels
+  std::vector<ChangedVoxel>* changed = nullptr;
+};
+
+namespace {
+
+/// Smallest depth (1..12) at which the sorted codes fall into at least `min_groups` subtrees,
+/// from one pass over adjacent pairs (the depth at which two neighbours part ways).
+unsigned splitDepth(const std::vector<uint64_t>& codes, size_t min_groups) {
+  constexpr unsigned kMaxSplit = 12;
+  size_t parting[kTreeDepth] = {};
+  for (size_t i = 1; i < codes.size(); ++i) {
+    const uint64_t diff = (codes[i] ^ codes[i - 1]) >> 1;
+    if (diff == 0) continue;
+    const unsigned high_bit = 63u - unsigned(__builtin_clzll(diff));
+    ++parting[kTreeDepth - 1 - high_bit / 3];
+  }
+  size_t groups = 1;
+  for (unsigned depth = 1; depth <= kMaxSplit; ++depth) {
+    groups += parting[depth - 1];
+    if (groups >= min_groups) return depth;
+  }
+  return kMaxSplit;
+}
+
+}  // namespace
+
 void Integrator::applyUpdates(IntegrationResult& result) {
   if (updates_.empty()) return;
-  auto t0 = Clock::now();
-  radixSort(updates_, sort_buffer_);
-  result.sort_ms = msSince(t0);
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
+  std::vector<ChangedVoxel>* changed = params_.record_changes ? &result.changed : nullptr;
 
   if (tree_.getRoot() == nullptr) {
     // OctoMap creates its root only inside its own update calls: apply the first update that way
@@ -356,18 +400,108 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     const VoxelClass after = classOf(tree_, leaf);
     --stats_.unknown_voxels;
     ++(after == VoxelClass::kOccupied ? stats_.occupied_voxels : stats_.free_voxels);
-    if (params_.record_changes) result.changed.push_back({key, VoxelClass::kUnknown, after, leaf->getLogOdds()});
+    if (changed) changed->push_back({key, VoxelClass::kUnknown, after, leaf->getLogOdds()});
     presets_code_ = first;
   }
-  updateRecurs(tree_.getRoot(), 0, false, updates_.data(), updates_.data() + updates_.size(), result);
+
+  UpdateContext main_ctx;
+  main_ctx.changed = changed;
+  const size_t n = updates_.size();
+  const unsigned threads = n >= params_.min_parallel_updates ? params_.num_threads : 1;
+  if (threads == 1) {
+    updateRecurs(tree_.getRoot(), 0, false, updates_.data(), updates_.data() + n, main_ctx);
+  } else {
+    // Parallel pass: cut the tree at a depth with enough subtrees, build the paths down to the
+    // cut on this thread, let the threads update whole subtrees (dynamic scheduling), then
+    // prune / refresh the levels above the cut here.
+    const unsigned cut = splitDepth(updates_, size_t(threads) * 32);
+    struct Task {
+      const uint64_t* begin;
+      const uint64_t* end;
+      octomap::OcTreeNode* node;
+      bool created;
+      std::vector<ChangedVoxel> changed;
+    };
+    std::vector<Task> tasks;
+    const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
+    for (const uint64_t* p = updates_.data(), *end = p + n; p != end;) {
+      const uint64_t* q = p + 1;
+      while (q != end && (*q >> cut_shift) == (*p >> cut_shift)) ++q;
+      octomap::OcTreeNode* node = tree_.getRoot();
+      bool created = false;
+      for (unsigned depth = 0; depth < cut; ++depth) {
+        const unsigned pos = unsigned(*p >> (3 * (kTreeDepth - 1 - depth) + 1)) & 7u;
+        if (!tree_.nodeChildExists(node, pos)) {
+          if (!created && !tree_.nodeHasChildren(node)) {
+            // Pruned: expand (re-pruned below if nothing changes, so the end state is stock's).
+            detail::expand(node, main_ctx.node_delta);
+          } else {
+            detail::createChild(node, pos, main_ctx.node_delta);
+            node = tree_.getNodeChild(node, pos);
+            created = true;
+            continue;
+          }
+        }
+        node = tree_.getNodeChild(node, pos);
+        created = false;
+      }
+      tasks.push_back({p, q, node, created, {}});
+      p = q;
+    }
+    std::atomic<size_t> next_task{0};
+    std::vector<UpdateContext> contexts(threads);
+    const auto worker = [&](unsigned t) {
+      UpdateContext& ctx = contexts[t];
+      for (size_t i = next_task.fetch_add(1); i < tasks.size(); i = next_task.fetch_add(1)) {
+        Task& task = tasks[i];
+        ctx.changed = changed ? &task.changed : nullptr;
+        updateRecurs(task.node, cut, task.created, task.begin, task.end, ctx);
+      }
+    };
+    {
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+      worker(0);
+      for (auto& th : pool) th.join();
+    }
+    refreshAbove(tree_.getRoot(), 0, cut, updates_.data(), updates_.data() + n, main_ctx);
+    for (const UpdateContext& ctx : contexts) {
+      main_ctx.node_delta += ctx.node_delta;
+      for (int c = 0; c < 3; ++c) main_ctx.class_delta[c] += ctx.class_delta[c];
+    }
+    if (changed) {
+      size_t total = changed->size();
+      for (const Task& task : tasks) total += task.changed.size();
+      changed->reserve(total);
+      for (const Task& task : tasks) changed->insert(changed->end(), task.changed.begin(), task.changed.end());
+    }
+  }
+  detail::commitNodeDelta(tree_, main_ctx.node_delta);
+  stats_.unknown_voxels = uint64_t(int64_t(stats_.unknown_voxels) + main_ctx.class_delta[0]);
+  stats_.free_voxels = uint64_t(int64_t(stats_.free_voxels) + main_ctx.class_delta[1]);
+  stats_.occupied_voxels = uint64_t(int64_t(stats_.occupied_voxels) + main_ctx.class_delta[2]);
   presets_code_ = ~uint64_t(0);
   result.update_ms = msSince(t0);
 }
 
+void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,
+                              const uint64_t* end, UpdateContext& ctx) {
+  if (depth == cut) return;  // done by a worker
+  const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
+  for (const uint64_t* p = begin; p != end;) {
+    const unsigned pos = unsigned(*p >> shift) & 7u;
+    const uint64_t* q = p + 1;
+    while (q != end && (unsigned(*q >> shift) & 7u) == pos) ++q;
+    refreshAbove(tree_.getNodeChild(node, pos), depth + 1, cut, p, q, ctx);
+    p = q;
+  }
+  if (!detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
+}
+
 void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
-                              const uint64_t* end, IntegrationResult& result) {
+                              const uint64_t* end, UpdateContext& ctx) {
   if (depth == kTreeDepth) {
-    applyLeaf(node, node_created, *begin, result);
+    applyLeaf(node, node_created, *begin, ctx);
     return;
   }
   if (!node_created && !tree_.nodeHasChildren(node)) {
@@ -379,26 +513,29 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
       unchanged = (*p & 1) ? value >= clamp_max_ : value <= clamp_min_;
     }
     if (unchanged) return;
-    tree_.expandNode(node);
+    detail::expand(node, ctx.node_delta);
   }
   const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
   for (const uint64_t* p = begin; p != end;) {
     const unsigned pos = unsigned(*p >> shift) & 7u;
     const uint64_t* q = p + 1;
     while (q != end && (unsigned(*q >> shift) & 7u) == pos) ++q;
+    octomap::OcTreeNode* child;
     bool child_created = false;
-    if (!tree_.nodeChildExists(node, pos)) {
-      tree_.createNodeChild(node, pos);
+    if (tree_.nodeChildExists(node, pos)) {
+      child = tree_.getNodeChild(node, pos);
+    } else {
+      child = detail::createChild(node, pos, ctx.node_delta);
       child_created = true;
     }
-    updateRecurs(tree_.getNodeChild(node, pos), depth + 1, child_created, p, q, result);
+    updateRecurs(child, depth + 1, child_created, p, q, ctx);
     p = q;
   }
   // Same end state as stock's per-update "prune, else update from children" on the way up.
-  if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+  if (!detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
 }
 
-void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, IntegrationResult& result) {
+void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx) {
   if (code == presets_code_) return;
   const bool occupied = (code & 1) != 0;
   const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
@@ -409,10 +546,9 @@ void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_
   tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
   const VoxelClass after = classOf(tree_, node);
   if (before == after) return;
-  uint64_t* counts[3] = {&stats_.unknown_voxels, &stats_.free_voxels, &stats_.occupied_voxels};
-  --*counts[int(before)];
-  ++*counts[int(after)];
-  if (params_.record_changes) result.changed.push_back({morton::decode(code >> 1), before, after, node->getLogOdds()});
+  --ctx.class_delta[int(before)];
+  ++ctx.class_delta[int(after)];
+  if (ctx.changed) ctx.changed->push_back({morton::decode(code >> 1), before, after, node->getLogOdds()});
 }
 
 }  // namespace swap::mapping

@@ -2,7 +2,8 @@
 // OcTree::insertPointCloud(cloud, origin, max_range, lazy_eval=false, discretize=false) restricted
 // to a key box (the exploration volume): rays are cast with stock's own DDA arithmetic, but
 // collected in a dense scratch bitset (2 threads), sorted in Morton order and applied to the tree
-// in one depth-first pass that visits every touched inner node once.
+// in one depth-first pass that visits every touched inner node once (split over threads by
+// subtree for large scans).
 #pragma once
 
 #include "mapping/cloud_filter.hpp"
@@ -18,9 +19,10 @@ namespace swap::mapping {
 
 /// Integrator tuning; validate() throws MappingError.
 struct IntegratorParams {
-  unsigned num_threads = 2;                   ///< ray-casting threads (1 = no threads started)
+  unsigned num_threads = 2;                   ///< ray-casting and tree-update threads (1 = none started)
   uint64_t max_dense_voxels = uint64_t(1) << 28;  ///< scratch bitset bound; larger scans use sort+unique
   bool record_changes = true;                 ///< fill IntegrationResult::changed
+  size_t min_parallel_updates = 65536;        ///< smaller scans update the tree on one thread
 
   void validate() const;
 };
@@ -59,8 +61,8 @@ struct IntegrationResult {
   size_t free_updates = 0;          ///< unique voxels updated as free
   size_t occupied_updates = 0;      ///< unique voxels updated as occupied
   std::vector<ChangedVoxel> changed;  ///< class changes, in Morton order
-  double cast_ms = 0.0;             ///< ray casting
-  double sort_ms = 0.0;             ///< Morton sort of the updates
+  double cast_ms = 0.0;             ///< ray casting and per-thread Morton sort
+  double sort_ms = 0.0;             ///< merge of the sorted per-thread lists
   double update_ms = 0.0;           ///< tree update
 };
 
@@ -84,11 +86,14 @@ class Integrator {
   octomap::OcTree& tree() { return tree_; }
 
  private:
+  struct UpdateContext;
   void castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, IntegrationResult& result);
   void applyUpdates(IntegrationResult& result);
   void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
-                    const uint64_t* end, IntegrationResult& result);
-  void applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, IntegrationResult& result);
+                    const uint64_t* end, UpdateContext& ctx);
+  void refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,
+                    const uint64_t* end, UpdateContext& ctx);
+  void applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx);
 
   octomap::OcTree& tree_;
   KeyBox box_;
@@ -103,8 +108,12 @@ class Integrator {
   std::vector<uint64_t> sort_buffer_;
   std::vector<uint64_t> free_bits_;
   std::vector<uint64_t> occupied_bits_;
+  bool bits_dirty_ = false;  // set while a scan's bits are in the bitsets
+  std::vector<uint64_t> occupied_codes_;
   std::vector<std::vector<uint64_t>> thread_lists_;
+  std::vector<std::vector<uint64_t>> thread_buffers_;
   std::vector<octomap::OcTreeKey> end_keys_;
+  std::vector<uint8_t> valid_;
 };
 
 /// Sorts 49-bit codes ascending (LSD radix sort, skipping digits that are equal in all codes).

@@ -1,5 +1,7 @@
 #include "mapping/map_codec.hpp"
 
+#include "mapping/octree_access.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -412,25 +414,109 @@ MapDelta decodeDelta(const uint8_t* data, size_t size) {
   return delta;
 }
 
+void deleteVoxel(octomap::OcTree& tree, const octomap::OcTreeKey& key) {
+  octomap::OcTreeNode* path[kTreeDepth + 1];
+  unsigned pos[kTreeDepth];
+  octomap::OcTreeNode* node = tree.getRoot();
+  if (node == nullptr) return;
+  for (unsigned depth = 0; depth < kTreeDepth; ++depth) {
+    path[depth] = node;
+    pos[depth] = octomap::computeChildIdx(key, int(kTreeDepth - 1 - depth));
+    if (!tree.nodeChildExists(node, pos[depth])) {
+      if (tree.nodeHasChildren(node)) return;  // already unknown
+      tree.expandNode(node);  // pruned: keep the other voxels, drop only this one
+    }
+    node = tree.getNodeChild(node, pos[depth]);
+  }
+  // Remove the leaf, then every ancestor left without children; refresh the rest on the way up.
+  bool remove_child = true;
+  for (int depth = int(kTreeDepth) - 1; depth >= 0; --depth) {
+    octomap::OcTreeNode* parent = path[depth];
+    if (remove_child) {
+      tree.deleteNodeChild(parent, pos[depth]);
+      remove_child = !tree.nodeHasChildren(parent);
+      if (remove_child) detail::freeEmptyChildArray(parent);
+    }
+    if (!remove_child) parent->updateOccupancyChildren();
+  }
+  if (remove_child) tree.clear();  // the root lost its last child
+}
+
+namespace {
+
+struct SetValue {
+  uint64_t code;  // Morton code of the key
+  float value;    // clamped log-odds
+};
+
+/// Sets leaf values of a Morton-sorted batch in one depth-first pass (each touched inner node is
+/// visited once, pruned nodes expanded, and on the way up pruned again or refreshed).
+void setRecurs(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned depth, bool node_created,
+               const SetValue* begin, const SetValue* end) {
+  if (depth == kTreeDepth) {
+    node->setLogOdds(begin->value);
+    return;
+  }
+  if (!node_created && !tree.nodeHasChildren(node)) tree.expandNode(node);
+  const unsigned shift = 3 * (kTreeDepth - 1 - depth);
+  for (const SetValue* p = begin; p != end;) {
+    const unsigned pos = unsigned(p->code >> shift) & 7u;
+    const SetValue* q = p + 1;
+    while (q != end && (unsigned(q->code >> shift) & 7u) == pos) ++q;
+    bool child_created = false;
+    if (!tree.nodeChildExists(node, pos)) {
+      tree.createNodeChild(node, pos);
+      child_created = true;
+    }
+    setRecurs(tree, tree.getNodeChild(node, pos), depth + 1, child_created, p, q);
+    p = q;
+  }
+  if (!tree.pruneNode(node)) node->updateOccupancyChildren();
+}
+
+}  // namespace
+
 void applyDelta(octomap::OcTree& tree, const MapDelta& delta) {
   if (std::fabs(delta.resolution - tree.getResolution()) > 1e-9 * tree.getResolution()) {
     throw MapCodecError("map delta: resolution " + std::to_string(delta.resolution) + " does not match the tree's " +
                         std::to_string(tree.getResolution()));
   }
+  const float lo = tree.getClampingThresMinLog();
+  const float hi = tree.getClampingThresMaxLog();
+  std::vector<SetValue> sets;
+  std::vector<octomap::OcTreeKey> deletes;
+  sets.reserve(delta.voxels.size());
   for (const VoxelState& v : delta.voxels) {
-    switch (v.cls) {
-      case VoxelClass::kUnknown: tree.deleteNode(v.key); break;
-      case VoxelClass::kFree:
-      case VoxelClass::kOccupied: {
-        float value = v.log_odds;
-        if (delta.values == DeltaEncoding::kClass) {
-          value = v.cls == VoxelClass::kOccupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog();
-        }
-        tree.setNodeValue(v.key, value, false);
-        break;
-      }
+    if (v.cls == VoxelClass::kUnknown) {
+      deletes.push_back(v.key);
+      continue;
+    }
+    float value = v.log_odds;
+    if (delta.values == DeltaEncoding::kClass) value = v.cls == VoxelClass::kOccupied ? hi : lo;
+    if (!std::isfinite(value)) throw MapCodecError("map delta: non-finite log-odds");
+    sets.push_back({morton::encode(v.key), std::min(std::max(value, lo), hi)});  // as OcTree::setNodeValue
+  }
+  if (!std::is_sorted(sets.begin(), sets.end(), [](const SetValue& a, const SetValue& b) { return a.code < b.code; })) {
+    std::stable_sort(sets.begin(), sets.end(), [](const SetValue& a, const SetValue& b) { return a.code < b.code; });
+  }
+  // A key given twice: the last one wins, as with sequential setNodeValue calls.
+  size_t out = 0;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    if (out > 0 && sets[out - 1].code == sets[i].code) {
+      sets[out - 1] = sets[i];
+    } else {
+      sets[out++] = sets[i];
     }
   }
+  sets.resize(out);
+  if (!sets.empty()) {
+    if (tree.getRoot() == nullptr) {
+      // OctoMap creates its root only inside its own calls; setting the first value twice is harmless.
+      tree.setNodeValue(morton::decode(sets.front().code), sets.front().value, true);
+    }
+    setRecurs(tree, tree.getRoot(), 0, false, sets.data(), sets.data() + sets.size());
+  }
+  for (const octomap::OcTreeKey& key : deletes) deleteVoxel(tree, key);
 }
 
 std::vector<uint8_t> writeSnapshot(const octomap::OcTree& tree, SnapshotFormat format) {

@@ -54,6 +54,10 @@ inline MapDelta decodeDelta(const std::vector<uint8_t>& bytes) { return decodeDe
 /// tree's clamping bounds (free -> min, occupied -> max).
 void applyDelta(octomap::OcTree& tree, const MapDelta& delta);
 
+/// Makes one finest-level voxel unknown (expanding a pruned parent so its other voxels stay).
+/// Used instead of OcTree::deleteNode, which trips an assertion in OctoMap 1.9.7.
+void deleteVoxel(octomap::OcTree& tree, const octomap::OcTreeKey& key);
+
 /// Snapshot formats: OctoMap's binary (.bt, free/occupied only, compact) or full (.ot, log-odds).
 enum class SnapshotFormat : uint8_t { kBinary = 0, kFull = 1 };
 

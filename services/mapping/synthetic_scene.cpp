@@ -78,7 +78,10 @@ bool AnalyticScene::raycast(const octomap::point3d& origin, const octomap::point
   bool hit = false;
   if (dir.z() < 0) {
     const double tg = (ground_z - origin.z()) / dir.z();
-    if (tg > 0 && tg <= best) {
+    const double gx = origin.x() + tg * dir.x();
+    const double gy = origin.y() + tg * dir.y();
+    const bool on_ground = gx >= volume.min.x() && gx <= volume.max.x() && gy >= volume.min.y() && gy <= volume.max.y();
+    if (tg > 0 && tg <= best && on_ground) {
       best = tg;
       semantic = 0;
       hit = true;

@@ -53,7 +53,7 @@ struct SceneCylinder {  ///< vertical
   int32_t semantic = 0;
 };
 
-/// Ground plane z = ground_z plus boxes and vertical cylinders.
+/// Ground z = ground_z over the volume's footprint, plus boxes and vertical cylinders.
 struct AnalyticScene {
   Bounds volume;
   float ground_z = 0.0f;

@@ -31,3 +31,5 @@ swap_add_integration_test(integration.config_errors.supervisor test_config_error
   ARGS --service $<TARGET_FILE:swap_supervisor> --valid ${PROJECT_SOURCE_DIR}/config/supervisor.yaml)
 swap_add_integration_test(integration.config_errors.meshing test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_meshing> --valid ${PROJECT_SOURCE_DIR}/config/meshing.yaml)
+swap_add_integration_test(integration.config_errors.mapping test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_mapping> --valid ${PROJECT_SOURCE_DIR}/config/mapping.yaml)

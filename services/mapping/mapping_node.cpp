@@ -1,0 +1,264 @@
+#include "mapping/mapping_node.hpp"
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "map/map_replica.hpp"
+#include "mapping/map_codec.hpp"
+
+namespace swap::mapping {
+
+namespace {
+
+uint64_t readEpoch(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  uint64_t e = 0;
+  if (in >> e) return e;
+  return 0;
+}
+
+void writeEpoch(const std::filesystem::path& file, uint64_t epoch) {
+  const auto tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << epoch << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+octomap::point3d point(const std::vector<double>& v) {
+  return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+}
+
+}  // namespace
+
+MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+  MappingNodeParams p;
+  p.resolution = c.getDouble("resolution", {0.01, 5});
+  auto lo = c.getDoubles("bounds.min", 3, {-1e5, 1e5});
+  auto hi = c.getDoubles("bounds.max", 3, {-1e5, 1e5});
+  p.filter.max_range_m = c.getDouble("max_range", {0.1, 1000});
+  p.filter.min_range_m = c.getDouble("min_range", {0, 100});
+  p.filter.max_points = static_cast<size_t>(c.getInt("max_points", {1, 1 << 24}));
+  p.stamps.max_age_ns = static_cast<int64_t>(c.getDouble("stamps.max_age_s", {0.001, 1e6}) * 1e9);
+  p.stamps.reorder_tolerance_ns = static_cast<int64_t>(c.getDouble("stamps.reorder_tolerance_s", {0, 1e3}) * 1e9);
+  p.stamps.max_future_ns = static_cast<int64_t>(c.getDouble("stamps.max_future_s", {0, 1e3}) * 1e9);
+  p.integrator.num_threads = static_cast<unsigned>(c.getInt("threads", {1, 64}));
+  p.snapshot_period_s = c.getDouble("snapshot_period_s", {0.1, 3600});
+  p.persist_period_s = c.getDouble("persist_period_s", {0.1, 3600});
+  p.state_dir = c.getString("state_dir", "");
+  p.export_bt = c.getString("export_bt", "");
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument("option " + args[i] + " needs a value");
+      return args[++i];
+    };
+    const auto arg = args[i];
+    if (arg == "--world") {
+      // The exploration bounds of a simulated world file (its `bounds` key).
+      const auto file = value();
+      try {
+        const auto world = YAML::LoadFile(file);
+        lo = world["bounds"]["min"].as<std::vector<double>>();
+        hi = world["bounds"]["max"].as<std::vector<double>>();
+      } catch (const std::exception& e) {
+        throw core::ConfigError(file, "bounds", std::string("cannot read bounds.min/max: ") + e.what());
+      }
+    } else if (arg == "--state-dir") {
+      p.state_dir = value();
+    } else if (arg == "--export-bt") {
+      p.export_bt = value();
+    } else {
+      throw std::invalid_argument("unknown option " + arg);
+    }
+  }
+  if (lo.size() != 3 || hi.size() != 3 || !(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2]))
+    c.fail("bounds", "bounds.max must exceed bounds.min on every axis");
+  p.filter.bounds = {point(lo), point(hi)};
+  try {
+    p.filter.validate();
+    p.stamps.validate();
+    p.integrator.validate();
+  } catch (const std::exception& e) {
+    c.fail("max_range", e.what());
+  }
+  return p;
+}
+
+MappingNode::MappingNode(dds::Service& service, const core::Config& config)
+    : service_(service),
+      params_(MappingNodeParams::fromConfig(config, service.args().rest)),
+      filter_(params_.filter),
+      gate_(params_.stamps) {
+  namespace fs = std::filesystem;
+  if (!params_.state_dir.empty()) {
+    fs::create_directories(params_.state_dir);
+    const auto map_file = fs::path(params_.state_dir) / "map.swapmap";
+    if (fs::exists(map_file)) {
+      try {
+        tree_ = load(map_file.string());
+        if (std::abs(tree_->getResolution() - params_.resolution) > 1e-9) {
+          spdlog::warn("persisted map has resolution {} (config {}): starting empty", tree_->getResolution(),
+                       params_.resolution);
+          tree_.reset();
+        } else {
+          spdlog::info("restored map from {} ({} nodes)", map_file.string(), tree_->size());
+        }
+      } catch (const std::exception& e) {
+        spdlog::error("cannot restore {}: {}; starting with an empty map", map_file.string(), e.what());
+      }
+    }
+    epoch_ = readEpoch(fs::path(params_.state_dir) / "epoch") + 1;
+    writeEpoch(fs::path(params_.state_dir) / "epoch", epoch_);
+  } else {
+    // Without a state directory, the wall time in seconds keeps epochs increasing across restarts.
+    epoch_ = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::seconds>(
+                                       std::chrono::system_clock::now().time_since_epoch())
+                                       .count()) &
+             0xFFFFFF;
+  }
+  if (!tree_) tree_ = std::make_unique<octomap::OcTree>(params_.resolution);
+  integrator_ = std::make_unique<Integrator>(*tree_, params_.filter.bounds, params_.integrator);
+  auto& dp = service.participant();
+  updates_ = std::make_unique<dds::Writer<mapping::MapUpdatePubSubType>>(dp, dds::topics::kMapUpdate);
+  snapshots_ = std::make_unique<dds::Writer<mapping::MapSnapshotPubSubType>>(dp, dds::topics::kMapSnapshot);
+  publishSnapshot();
+  clouds_ = std::make_unique<dds::Reader<sensor::SegmentedCloudPubSubType>>(
+      dp, dds::topics::kCloud, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
+}
+
+MappingNode::~MappingNode() {
+  clouds_.reset();
+  persist();
+  if (!params_.export_bt.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      exportBt(*tree_, params_.export_bt);
+      spdlog::info("map exported to {}", params_.export_bt);
+    } catch (const std::exception& e) {
+      spdlog::error("cannot export {}: {}", params_.export_bt, e.what());
+    }
+  }
+}
+
+mapping::MapStats MappingNode::statsMsg() const {
+  const auto& s = integrator_->statistics();
+  mapping::MapStats m;
+  m.free_m3(s.freeVolumeM3());
+  m.occupied_m3(s.occupiedVolumeM3());
+  m.unknown_m3(s.unknownVolumeM3());
+  m.integrated_scans(scans_);
+  m.rejected_points(rejected_points_);
+  return m;
+}
+
+void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
+  // Message-level checks: a malformed cloud is dropped whole and the map stays as it was.
+  const size_t n = cloud.xyz().size() / 3;
+  if (cloud.header().frame_id() != "world") {
+    rejected_cloud_.record("frame '" + cloud.header().frame_id() + "' is not 'world'");
+    return;
+  }
+  if (cloud.xyz().size() % 3 != 0 || cloud.flags().size() != n || cloud.semantic().size() != n) {
+    rejected_cloud_.record("xyz/flags/semantic sizes do not match");
+    return;
+  }
+  const auto now = service_.clock().valid() ? service_.clock().now() : cloud.header().stamp_ns();
+  const auto stamp_verdict = gate_.check(static_cast<int64_t>(cloud.header().stamp_ns()), static_cast<int64_t>(now));
+  if (stamp_verdict != StampVerdict::kAccepted) {
+    rejected_cloud_.record(std::string("stamp ") + toString(stamp_verdict));
+    return;
+  }
+  RawCloud raw;
+  const auto& o = cloud.sensor_pose().position();
+  raw.origin = octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
+  raw.points.resize(n);
+  raw.flags.resize(n);
+  raw.semantic_ids.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    raw.points[i] = octomap::point3d(cloud.xyz()[3 * i], cloud.xyz()[3 * i + 1], cloud.xyz()[3 * i + 2]);
+    raw.flags[i] = (cloud.flags()[i] & sensor::POINT_NO_RETURN) ? kPointNoReturn : kPointHit;
+    raw.semantic_ids[i] = cloud.semantic()[i];
+  }
+  ValidatedCloud valid;
+  const auto report = filter_.filter(raw, valid);
+  std::lock_guard<std::mutex> lock(mutex_);
+  rejected_points_ += report.dropped() + (report.accepted() ? 0 : report.input_points);
+  if (report.dropped() > 0) dropped_points_.record("non-finite, zero-length or invalid points", report.dropped());
+  if (!report.accepted()) {
+    rejected_cloud_.record(toString(report.verdict));
+    return;
+  }
+  const auto result = integrator_->integrate(valid);
+  ++scans_;
+  ++revision_;
+  mapping::MapUpdate update;
+  update.header().stamp_ns(cloud.header().stamp_ns());
+  update.header().frame_id("world");
+  update.header().seq(revision_);
+  update.seq((epoch_ << kEpochShift) | revision_);
+  update.resolution(params_.resolution);
+  update.keys().reserve(result.changed.size());
+  update.log_odds().reserve(result.changed.size());
+  for (const auto& c : result.changed) {
+    update.keys().push_back(map::packKey(c.key));
+    update.log_odds().push_back(c.log_odds);
+  }
+  update.stats(statsMsg());
+  updates_->write(update);
+}
+
+void MappingNode::publishSnapshot() {
+  mapping::MapSnapshot s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.header().stamp_ns(service_.clock().valid() ? service_.clock().now() : 0);
+    s.header().frame_id("world");
+    s.header().seq(revision_);
+    s.seq((epoch_ << kEpochShift) | revision_);
+    s.resolution(params_.resolution);
+    const auto& b = params_.filter.bounds;
+    s.bounds_min().x(b.min.x());
+    s.bounds_min().y(b.min.y());
+    s.bounds_min().z(b.min.z());
+    s.bounds_max().x(b.max.x());
+    s.bounds_max().y(b.max.y());
+    s.bounds_max().z(b.max.z());
+    s.octree(map::serializeTree(*tree_));
+    s.stats(statsMsg());
+  }
+  snapshots_->write(s);
+  last_snapshot_ = std::chrono::steady_clock::now();
+}
+
+void MappingNode::persist() {
+  if (params_.state_dir.empty()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (revision_ == persisted_revision_ && persisted_revision_ != 0) return;
+  try {
+    saveAtomically(*tree_, (std::filesystem::path(params_.state_dir) / "map.swapmap").string());
+    persisted_revision_ = revision_;
+  } catch (const std::exception& e) {
+    spdlog::error("cannot persist the map: {}", e.what());
+  }
+  last_persist_ = std::chrono::steady_clock::now();
+}
+
+void MappingNode::step() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_snapshot_ >= std::chrono::duration<double>(params_.snapshot_period_s)) publishSnapshot();
+  if (now - last_persist_ >= std::chrono::duration<double>(params_.persist_period_s)) persist();
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto& s = integrator_->statistics();
+  char status[160];
+  std::snprintf(status, sizeof(status), "%llu scans, %.0f m3 free, %.0f m3 occupied, %llu points rejected",
+                static_cast<unsigned long long>(scans_), s.freeVolumeM3(), s.occupiedVolumeM3(),
+                static_cast<unsigned long long>(rejected_points_));
+  service_.setStatus(status);
+}
+
+}  // namespace swap::mapping

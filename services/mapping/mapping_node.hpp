@@ -1,0 +1,76 @@
+#pragma once
+// The DDS node of swap_mapping: validates and integrates segmented clouds into the OctoMap,
+// publishes the changed voxels of every scan (`swap/map/update`) and a periodic full snapshot
+// (`swap/map/snapshot`, transient local), and persists the map so a restart loses at most one
+// persistence interval.
+//
+// Sequence numbers carry a restart epoch in their top bits (epoch << 40 | revision), so the
+// revisions of a restarted service are newer than anything a replica holds and the replica
+// resynchronises at its first snapshot.
+
+#include <octomap/OcTree.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "core/config.hpp"
+#include "core/log.hpp"
+#include "dds/endpoints.hpp"
+#include "dds/service.hpp"
+#include "mapping/cloud_filter.hpp"
+#include "mapping/integrator.hpp"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/sensorPubSubTypes.h"
+
+namespace swap::mapping {
+
+struct MappingNodeParams {
+  double resolution = 0.2;
+  FilterParams filter;
+  StampGateParams stamps;
+  IntegratorParams integrator;
+  double snapshot_period_s = 5.0;    ///< [s wall] full snapshot interval
+  double persist_period_s = 10.0;    ///< [s wall] map file interval
+  std::string state_dir;             ///< map.swapmap + epoch file; "" = no persistence
+  std::string export_bt;             ///< .bt written on stop; "" = none
+
+  static MappingNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+};
+
+class MappingNode : public dds::Node {
+ public:
+  MappingNode(dds::Service& service, const core::Config& config);
+  ~MappingNode() override;
+  void step() override;
+
+  static constexpr int kEpochShift = 40;
+
+ private:
+  void onCloud(const sensor::SegmentedCloud& cloud);
+  void publishSnapshot();
+  void persist();
+  mapping::MapStats statsMsg() const;
+
+  dds::Service& service_;
+  MappingNodeParams params_;
+  CloudFilter filter_;
+  StampGate gate_;
+  std::mutex mutex_;  // guards the tree, the integrator and the counters
+  std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<Integrator> integrator_;
+  uint64_t epoch_ = 0;
+  uint64_t revision_ = 0;
+  uint64_t scans_ = 0;
+  uint64_t rejected_points_ = 0;
+  uint64_t persisted_revision_ = 0;
+  std::chrono::steady_clock::time_point last_snapshot_{}, last_persist_{};
+  core::RateLimitedWarning rejected_cloud_{"cloud rejected"};
+  core::RateLimitedWarning dropped_points_{"points dropped"};
+
+  std::unique_ptr<dds::Writer<mapping::MapUpdatePubSubType>> updates_;
+  std::unique_ptr<dds::Writer<mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
+};
+
+}  // namespace swap::mapping

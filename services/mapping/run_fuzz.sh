@@ -1,0 +1,25 @@
+#!/bin/sh
+# Builds the mapping fuzz target with clang++ directly (needs only OctoMap) and runs it for a
+# bounded time. Exit status is non-zero if the build fails or the fuzzer finds a crash.
+#
+#   services/mapping/run_fuzz.sh SECONDS [WORKDIR]
+set -eu
+seconds=${1:?usage: run_fuzz.sh SECONDS [WORKDIR]}
+here=$(cd "$(dirname "$0")" && pwd)
+work=${2:-${TMPDIR:-/tmp}/swap_mapping_fuzz}
+mkdir -p "$work/corpus"
+cxx=${CXX_FUZZ:-clang++}
+
+"$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+  -I"$here/.." \
+  "$here/mapping_fuzz.cpp" "$here/voxel_types.cpp" "$here/cloud_filter.cpp" "$here/integrator.cpp" \
+  "$here/map_codec.cpp" -loctomap -loctomath -lpthread -o "$work/mapping_fuzz"
+
+cd "$work"
+# Random seeds of a few kilobytes give the cloud path hundreds of points from the first run on.
+if [ -z "$(ls corpus)" ]; then
+  for i in 1 2 3 4 5 6 7 8; do head -c $((i * 1024)) /dev/urandom > "corpus/seed$i"; done
+fi
+# -max_total_time bounds the run; a crash leaves crash-* files and a non-zero exit status.
+./mapping_fuzz -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=20 -rss_limit_mb=2048 \
+  -print_final_stats=1 corpus
