@@ -33,3 +33,9 @@ vehicle:
 coverage:
   theta_i_max_deg: 45
   max_element_area_m2: 0.05
+
+sync:                        # never outrun the services
+  map_updates: true          # wait until swap_mapping integrated the previous scan
+  pause_while_planning: true # simulated time stands still while a plan request is open
+  timeout_s: 2.0             # [s wall] stop waiting for a consumer after this long
+  planning_timeout_s: 30     # [s wall]

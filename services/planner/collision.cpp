@@ -19,8 +19,10 @@ void CollisionParams::validate() const {
 CollisionChecker::CollisionChecker(const OccupancyGrid& grid, const CollisionParams& params)
     : grid_(grid), params_(params) {
   params.validate();
-  // Yaw-independent footprint: the box's half diagonal in xy.
-  const double half_xy = 0.5 * std::hypot(params.robot_size.x(), params.robot_size.y()) + params.margin;
+  // Yaw-independent footprint: the half diagonal in xy of the box grown by the margin, so it
+  // contains the grown box at every yaw (the exact FCL check uses that box, yawed).
+  const double half_xy = 0.5 * std::hypot(params.robot_size.x() + 2 * params.margin,
+                                          params.robot_size.y() + 2 * params.margin);
   half_ = core::Vec3(half_xy, half_xy, 0.5 * params.robot_size.z() + params.margin);
   const double r = grid.resolution();
   // A cell is hit when the box reaches into it: |cell centre - p| < half + r/2 per axis; with p

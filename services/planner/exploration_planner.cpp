@@ -108,7 +108,7 @@ int ExplorationPlanner::connectToGlobal(const core::Vec3& p, const CollisionChec
   for (int v : global_.near(p, 0.3)) return v;  // already there
   const int id = global_.addVertex(p);
   int connected = 0;
-  for (int u : global_.near(p, 2.0 * params_.edge_max)) {
+  for (int u : global_.near(p, 3.0 * params_.edge_max)) {
     if (u == id) continue;
     if (checker.segmentFree(p, global_.position(u))) {
       global_.addEdge(id, u);
@@ -116,6 +116,26 @@ int ExplorationPlanner::connectToGlobal(const core::Vec3& p, const CollisionChec
     }
   }
   return id;
+}
+
+void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::vector<core::Vec3>& points) {
+  if (points.empty()) return;
+  CollisionChecker checker(grid, collision_params_);
+  core::Aabb region{points.front(), points.front()};
+  for (const auto& p : points) {
+    region.min = region.min.cwiseMin(p);
+    region.max = region.max.cwiseMax(p);
+  }
+  const core::Vec3 margin = core::Vec3::Constant(3.0 * params_.edge_max);
+  checker.prepare({region.min - margin, region.max + margin}, points.front());
+  if (home_ < 0) home_ = global_.addVertex(points.front());
+  int previous = connectToGlobal(points.front(), checker);
+  for (size_t i = 1; i < points.size(); ++i) {
+    const int v = global_.addVertex(points[i]);
+    global_.addEdge(previous, v);  // the planner checked this segment
+    previous = v;
+  }
+  connectToGlobal(points.back(), checker);
 }
 
 double ExplorationPlanner::timeToHome(const OccupancyGrid& grid, const core::Vec3& p) {
@@ -138,6 +158,22 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
     result.outcome = PlanOutcome::kNoPath;
     result.reason = "robot position is outside the exploration bounds";
     return result;
+  }
+
+  // An empty map (the mapper has only just started) says nothing about what is left to explore.
+  {
+    const Index c = grid.indexOf(root_p);
+    const int r = std::max(1, static_cast<int>(std::ceil(2.0 / grid.resolution())));
+    bool any_free = false;
+    for (int z = c.z - r; z <= c.z + r && !any_free; ++z)
+      for (int y = c.y - r; y <= c.y + r && !any_free; ++y)
+        for (int x = c.x - r; x <= c.x + r && !any_free; ++x) any_free = grid.at(Index{x, y, z}) == Cell::kFree;
+    if (!any_free) {
+      result.outcome = PlanOutcome::kMapNotReady;
+      result.reason = "no free space mapped around the robot yet";
+      result.compute_s = seconds(start);
+      return result;
+    }
   }
 
   CollisionChecker checker(grid, collision_params_);
@@ -181,6 +217,12 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
     }
   }
   result.local_vertices = local.size();
+  if (local.size() < 2 && frontiers_.empty()) {
+    result.outcome = PlanOutcome::kNoPath;
+    result.reason = "no collision-free vertex could be sampled around the robot";
+    result.compute_s = seconds(start);
+    return result;
+  }
   const auto sp = dijkstra(local, root);
 
   // Gain of every vertex, with the yaw it would be reached with.

@@ -78,6 +78,10 @@ class ExplorationPlanner {
   /// A path home along the global graph (or straight if free).
   ExplorationResult planHome(const OccupancyGrid& grid, const ExplorationRequest& request);
 
+  /// Adds a path another behaviour planned (and checked) to the global graph, so that return
+  /// home and repositioning know the space the robot flew through.
+  void addTraversedPath(const OccupancyGrid& grid, const std::vector<core::Vec3>& points);
+
   const Graph& globalGraph() const { return global_; }
   int frontierCount() const { return static_cast<int>(frontiers_.size()); }
   /// [s] time to fly home from `p` at homing speed along the global graph (straight-line if unknown).

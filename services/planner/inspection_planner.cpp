@@ -229,7 +229,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
   }
 
-  // The path: shortest G_I paths between consecutive viewpoints; yaw along travel, the viewpoint's yaw on arrival.
+  // The path: shortest G_I paths between consecutive viewpoints, shortcut where the straight line
+  // is free. A multirotor need not face where it flies: the yaw turns towards the next viewpoint's
+  // yaw on the way, so the camera is ready on arrival and the vehicle never slows to swing it.
   PlannedPath path;
   path.points.push_back(robot);
   path.yaws.push_back(robot_yaw);
@@ -237,11 +239,15 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   for (size_t i = 1; i < best_order.size(); ++i) {
     const auto& vp = reachable[best_cover[best_order[i] - 1]];
     const auto leg = pathsFrom(at).pathTo(vp.vertex);
-    for (size_t j = 1; j < leg.size(); ++j) {
-      const core::Vec3& p = g.position(leg[j]);
-      const bool last = j + 1 == leg.size();
-      path.points.push_back(p);
-      path.yaws.push_back(last ? vp.yaw : headingTo(path.points[path.points.size() - 2], p));
+    std::vector<core::Vec3> points;
+    for (int v : leg) points.push_back(g.position(v));
+    size_t from = 0;
+    while (from + 1 < points.size()) {
+      size_t to = points.size() - 1;
+      while (to > from + 1 && !checker.segmentFree(points[from], points[to])) --to;
+      path.points.push_back(points[to]);
+      path.yaws.push_back(vp.yaw);
+      from = to;
     }
     result.viewpoint_indices.push_back(static_cast<int>(path.points.size()) - 1);
     at = vp.vertex;

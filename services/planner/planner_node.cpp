@@ -341,6 +341,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
           planned.reason = "the planned path failed the exact collision check";
           planned.path = {};
         }
+        if (planned.outcome == PlanOutcome::kFound) exploration_->addTraversedPath(*grid_, planned.path.points);
         break;
       }
       default:

@@ -35,6 +35,10 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
   p.state_rate_hz = c.getDouble("state_rate_hz", {0.1, 1000});
   p.duration_s = c.getDouble("duration_s", {0, 1e7});
   p.output_dir = c.getString("output_dir", "");
+  p.sync_map = c.getBool("sync.map_updates");
+  p.pause_while_planning = c.getBool("sync.pause_while_planning");
+  p.sync_timeout_s = c.getDouble("sync.timeout_s", {0.01, 600});
+  p.planning_timeout_s = c.getDouble("sync.planning_timeout_s", {0.01, 3600});
   auto& l = p.sim.lidar;
   l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg", {1, 360});
   l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg", {1, 180});
@@ -106,13 +110,32 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   map_reader_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
       dp, dds::topics::kMapUpdate, [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
         explored_volume_ = u.stats().free_m3() + u.stats().occupied_m3();
+        uint64_t seen = last_map_stamp_.load();
+        while (u.header().stamp_ns() > seen && !last_map_stamp_.compare_exchange_weak(seen, u.header().stamp_ns())) {
+        }
+      });
+  request_reader_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
+      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(planning_mutex_);
+        open_requests_.insert(r.request_id());
+      });
+  result_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
+      dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(planning_mutex_);
+        open_requests_.erase(r.request_id());
       });
   wall_start_ = std::chrono::steady_clock::now();
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
                sim_->world().semantics().size(), sim_->coverage().lMax());
 }
 
-SimNode::~SimNode() { writeOutputs(); }
+SimNode::~SimNode() {
+  result_reader_.reset();
+  request_reader_.reset();
+  map_reader_.reset();
+  commands_reader_.reset();
+  writeOutputs();
+}
 
 bool SimNode::publishBlocking(const std::function<bool()>& write) {
   // A full consumer queue makes write() block and fail; wait (clock paused) rather than drop.
@@ -155,8 +178,34 @@ void SimNode::publishState() {
   state_->write(msg);
 }
 
+bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, const char* what) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  auto last_tick = std::chrono::steady_clock::time_point{};
+  while (!ready()) {
+    if (service_.stopping()) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) {
+      spdlog::warn("waited {:.1f} s for {}: going on", timeout_s, what);
+      return false;
+    }
+    if (now - last_tick > std::chrono::milliseconds(100)) {
+      publishClock(true);
+      last_tick = now;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
 void SimNode::publishScan() {
+  // Never outrun the map: the previous scan must be integrated first (once the mapper is up).
+  if (params_.sync_map && last_scan_stamp_ >= 0 && (map_seen_ || last_map_stamp_.load() > 0)) {
+    map_seen_ = true;
+    const uint64_t previous = core::secondsToNs(last_scan_stamp_);
+    waitFor([&] { return last_map_stamp_.load() >= previous; }, params_.sync_timeout_s, "swap_mapping");
+  }
   const auto scan = sim_->scanLidar();
+  last_scan_stamp_ = scan.stamp;
   sensor::SegmentedCloud msg;
   msg.header().stamp_ns(core::secondsToNs(scan.stamp));
   msg.header().frame_id("world");
@@ -212,6 +261,18 @@ void SimNode::publishCamera() {
 }
 
 void SimNode::stepOnce() {
+  if (params_.pause_while_planning) {
+    // Planning is charged by the supervisor from the planner's reported compute time, so
+    // simulated time must not also run on while the planner thinks.
+    waitFor(
+        [&] {
+          std::lock_guard<std::mutex> lock(planning_mutex_);
+          return open_requests_.empty();
+        },
+        params_.planning_timeout_s, "the planner");
+    std::lock_guard<std::mutex> lock(planning_mutex_);
+    open_requests_.clear();  // a request that timed out is not waited for again
+  }
   {
     std::lock_guard<std::mutex> lock(command_mutex_);
     for (const auto& c : commands_) {

@@ -8,7 +8,10 @@
 // reliable keep-all topic, and when a consumer's queue is full the write blocks and the
 // simulation waits (the clock is published as paused) instead of dropping the scan.
 
+#include <atomic>
 #include <deque>
+#include <functional>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -20,6 +23,7 @@
 #include "sim/simulator.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/plannerPubSubTypes.h"
 #include "swap_msgs/sensorPubSubTypes.h"
 #include "swap_msgs/simPubSubTypes.h"
 #include "swap_msgs/vehiclePubSubTypes.h"
@@ -33,6 +37,10 @@ struct SimNodeParams {
   double state_rate_hz = 20.0;     ///< vehicle state publication rate (simulated time)
   double duration_s = 0.0;         ///< stop after this much simulated time; 0 = run until stopped
   std::string output_dir;          ///< metrics.csv + summary.json written here on stop; "" = none
+  bool sync_map = true;            ///< wait until swap_mapping integrated the previous scan
+  bool pause_while_planning = true;///< simulated time stands still while a plan request is open
+  double sync_timeout_s = 2.0;     ///< [s wall] give up waiting for a consumer after this long
+  double planning_timeout_s = 30.0;///< [s wall] an open plan request stops pausing after this long
   SimulatorParams sim;
 
   static SimNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
@@ -53,6 +61,8 @@ class SimNode : public dds::Node {
   void publishScan();
   void publishCamera();
   void writeOutputs();
+  /// Waits (clock paused) until `ready()` or the wall timeout; false if it timed out.
+  bool waitFor(const std::function<bool()>& ready, double timeout_s, const char* what);
 
   dds::Service& service_;
   SimNodeParams params_;
@@ -60,6 +70,11 @@ class SimNode : public dds::Node {
   std::mutex command_mutex_;
   std::deque<vehicle::PathCommand> commands_;
   double explored_volume_ = 0.0;
+  std::atomic<uint64_t> last_map_stamp_{0};
+  std::mutex planning_mutex_;
+  std::set<uint64_t> open_requests_;
+  double last_scan_stamp_ = -1.0;
+  bool map_seen_ = false;
   double next_scan_ = 0.0, next_frame_ = 0.0, next_state_ = 0.0;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
@@ -73,6 +88,8 @@ class SimNode : public dds::Node {
   std::unique_ptr<dds::Writer<eval::EvalMetricsPubSubType>> metrics_;
   std::unique_ptr<dds::Reader<vehicle::PathCommandPubSubType>> commands_reader_;
   std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> map_reader_;
+  std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> request_reader_;
+  std::unique_ptr<dds::Reader<planner::PlanResultPubSubType>> result_reader_;
 };
 
 }  // namespace swap::sim

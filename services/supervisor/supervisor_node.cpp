@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -116,6 +117,14 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           w.z(p.z());
           w.yaw(s.yaw());
           flown_.push_back(w);
+          // The way home without a planner: the flown trajectory with its loops cut out (where the
+          // robot came back within half a metre of an earlier point, both points were free).
+          auto near = [&](const vehicle::Waypoint& a) {
+            return std::hypot(std::hypot(a.x() - w.x(), a.y() - w.y()), a.z() - w.z()) < 0.5;
+          };
+          const auto loop = std::find_if(retrace_.begin(), retrace_.end(), near);
+          if (loop != retrace_.end()) retrace_.erase(loop + 1, retrace_.end());
+          else retrace_.push_back(w);
         }
         apply(machine_.on_robot_position(now(), {p.x(), p.y(), p.z()}));
         if (s.path_status() == vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
@@ -231,7 +240,7 @@ void SupervisorNode::apply(const StepResult& result) {
         break;
       case Action::Kind::kRetraceHome: {
         // Back along the flown trajectory: space the vehicle has been in is known free.
-        std::vector<vehicle::Waypoint> back(flown_.rbegin(), flown_.rend());
+        std::vector<vehicle::Waypoint> back(retrace_.rbegin(), retrace_.rend());
         sendPath(a.path_id, back);
         break;
       }
@@ -329,6 +338,15 @@ void SupervisorNode::step() {
     if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
     apply(machine_.on_plan_result(t, pr));
+  }
+  // The retrace route home bounds how long returning home can take without a planner.
+  if (retrace_.size() > 1 && wall - last_home_estimate_ > std::chrono::seconds(1)) {
+    double length = 0;
+    for (size_t i = 1; i < retrace_.size(); ++i)
+      length += std::hypot(std::hypot(retrace_[i].x() - retrace_[i - 1].x(), retrace_[i].y() - retrace_[i - 1].y()),
+                           retrace_[i].z() - retrace_[i - 1].z());
+    apply(machine_.on_time_to_home_estimate(t, length / params_.mission.homing_speed_mps));
+    last_home_estimate_ = wall;
   }
   apply(machine_.tick(t));
   if (started_ && (history_.empty() || t - history_.back().mission_time() >= params_.history_period_s)) {

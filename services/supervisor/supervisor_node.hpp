@@ -68,7 +68,9 @@ class SupervisorNode : public dds::Node {
   std::map<Service, bool> alive_;
   std::optional<vehicle::VehicleState> vehicle_;
   uint64_t arrived_path_ = 0;
-  std::vector<vehicle::Waypoint> flown_;
+  std::vector<vehicle::Waypoint> flown_;    // decimated trajectory, for the status
+  std::vector<vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
+  std::chrono::steady_clock::time_point last_home_estimate_{};
   std::vector<mission::ProgressSample> history_;
   double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
   std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);

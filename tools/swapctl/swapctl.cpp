@@ -228,6 +228,22 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     for (const auto& m : s.timeline())
       timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ",\"" << m.reason()
                << "\"\n";
+    std::ofstream mission(dir / "mission.json");
+    const char* behaviours[] = {"exploration", "hole_coverage", "inspection", "return_home"};
+    mission << "{\"mode\": \"" << modeName(s.mode()) << "\", \"mission_time_s\": " << s.mission_time()
+            << ", \"distance_flown_m\": " << s.distance_flown() << ", \"explored_volume_m3\": " << s.explored_volume()
+            << ", \"mesh_coverage\": " << s.semantic_coverage() << ", \"planner_compute_time_s\": "
+            << s.planner_compute_time() << ", \"compute_time_s_by_behaviour\": {";
+    for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
+      mission << (i ? ", " : "") << "\"" << behaviours[i] << "\": " << s.compute_time_by_behaviour()[i];
+    mission << "}, \"semantics\": [";
+    for (size_t i = 0; i < s.semantics().size(); ++i) {
+      const auto& sem = s.semantics()[i];
+      mission << (i ? ", " : "") << "{\"id\": " << sem.semantic_id() << ", \"phase\": \"" << phaseName(sem.phase())
+              << "\", \"mesh_coverage\": " << sem.coverage() << ", \"holes\": " << sem.holes()
+              << ", \"time_spent_s\": " << sem.time_spent() << "}";
+    }
+    mission << "]}\n";
     std::printf("path (%zu points), coverage (%zu samples), timeline (%zu changes) -> %s\n", s.flown_path().size(),
                 s.history().size(), s.timeline().size(), dir.c_str());
   } else {

@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""Runs a full simulated SWAP mission: every service as its own process over DDS, the simulator
+as the robot, and writes a report directory.
+
+    tools/swap demo [--world W] [--planner swap|gbplanner|gbplanner_mod] [--duration S]
+                    [--seed N] [--out DIR] [--real-time-factor F]
+
+Report (in --out): summary.json, metrics.csv (ground-truth coverage over mission time),
+coverage.csv (explored volume and mesh coverage), coverage.svg, meshes/*.ply (faces coloured by
+best viewing distance), map.bt, path.csv, timeline.csv, logs/.
+"""
+import argparse
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--world", default=os.path.join(ROOT, "config/worlds/chemical_plant.yaml"))
+    p.add_argument("--planner", default="swap", choices=["swap", "gbplanner", "gbplanner_mod"])
+    p.add_argument("--duration", type=float, default=1850.0, help="mission seconds (default 1850)")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--out", default=None, help="report directory (default out/<planner>-<world>)")
+    p.add_argument("--real-time-factor", type=float, default=0.0,
+                   help="simulated seconds per wall second; 0 = as fast as the services keep up")
+    p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
+    p.add_argument("--quiet", action="store_true", help="no live progress line")
+    p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
+    return p.parse_args()
+
+
+class Services:
+    def __init__(self, out, env):
+        self.out = out
+        self.env = env
+        self.procs = {}
+        os.makedirs(os.path.join(out, "logs"), exist_ok=True)
+
+    def start(self, name, argv):
+        log = open(os.path.join(self.out, "logs", f"{name}.log"), "w")
+        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, env=self.env,
+                                            stdin=subprocess.DEVNULL)
+
+    def wait_ready(self, name, timeout=120):
+        path = os.path.join(self.out, "logs", f"{name}.log")
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.procs[name].poll() is not None:
+                raise RuntimeError(f"{name} exited with {self.procs[name].returncode} (see {path})")
+            with open(path, errors="replace") as f:
+                if "] ready" in f.read():
+                    return
+            time.sleep(0.1)
+        raise RuntimeError(f"{name} not ready after {timeout} s (see {path})")
+
+    def dead(self):
+        return [n for n, p in self.procs.items() if p.poll() is not None]
+
+    def stop(self, names=None):
+        names = names or list(self.procs)
+        for n in names:
+            if self.procs[n].poll() is None:
+                self.procs[n].send_signal(signal.SIGTERM)
+        for n in names:
+            try:
+                self.procs[n].wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.procs[n].kill()
+
+
+def threshold_times(rows, key):
+    out = {}
+    for target in (50, 90, 95):
+        hit = next((float(r["t"]) for r in rows if float(r[key]) >= target), None)
+        out[f"time_to_{target}_percent_s"] = hit
+    return out
+
+
+def svg_plot(path, series, duration):
+    """Coverage [%] and explored volume [m^3] over mission time, one SVG, no dependencies."""
+    w, h, m = 720, 360, 50
+    def poly(points, ymax, colour):
+        if not points:
+            return ""
+        pts = " ".join(f"{m + (w - 2 * m) * t / max(duration, 1):.1f},{h - m - (h - 2 * m) * min(v / ymax, 1):.1f}"
+                       for t, v in points)
+        return f'<polyline fill="none" stroke="{colour}" stroke-width="2" points="{pts}"/>'
+    vol = series.get("explored_volume_m3", [])
+    vmax = max([v for _, v in vol] + [1])
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
+             f'<rect width="{w}" height="{h}" fill="white"/>',
+             f'<line x1="{m}" y1="{h - m}" x2="{w - m}" y2="{h - m}" stroke="black"/>',
+             f'<line x1="{m}" y1="{m}" x2="{m}" y2="{h - m}" stroke="black"/>',
+             f'<text x="{w / 2}" y="{h - 15}" text-anchor="middle">mission time [s] (0 - {duration:.0f})</text>',
+             f'<text x="15" y="{m - 10}">coverage [%] (0 - 100)</text>',
+             f'<text x="{w - m}" y="{m - 10}" text-anchor="end" fill="#d62728">explored volume [m3] (0 - {vmax:.0f})</text>',
+             poly(series.get("coverage_percent", []), 100, "#1f77b4"),
+             poly(vol, vmax, "#d62728")]
+    for y in (25, 50, 75, 100):
+        yy = h - m - (h - 2 * m) * y / 100
+        parts.append(f'<line x1="{m}" y1="{yy:.1f}" x2="{w - m}" y2="{yy:.1f}" stroke="#ddd"/>'
+                     f'<text x="{m - 5}" y="{yy + 4:.1f}" text-anchor="end">{y}</text>')
+    parts.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(parts))
+
+
+def main():
+    a = parse_args()
+    world_name = os.path.splitext(os.path.basename(a.world))[0]
+    out = os.path.abspath(a.out or os.path.join(ROOT, "out", f"{a.planner}-{world_name}"))
+    os.makedirs(out, exist_ok=True)
+    for sub in ("state", "sim"):
+        subprocess.run(["rm", "-rf", os.path.join(out, sub)], check=False)
+    env = dict(os.environ, SWAP_CLOCK="sim", SWAP_DOMAIN_ID=os.environ.get("SWAP_DOMAIN_ID", str(201 + os.getpid() % 30)))
+    subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    b = lambda name: os.path.join(a.bin, name)
+    s = Services(out, env)
+    started = time.monotonic()
+    print(f"[demo] {a.planner} in {a.world} for {a.duration:.0f} mission seconds, report in {out}", flush=True)
+    try:
+        s.start("mapping", [b("swap_mapping"), "--world", a.world, "--state-dir", f"{out}/state/mapping",
+                            "--export-bt", f"{out}/map.bt"])
+        s.start("meshing", [b("swap_meshing"), "--state-dir", f"{out}/state/meshing"])
+        s.start("planner", [b("swap_planner"), "--mode", a.planner])
+        supervisor = [b("swap_supervisor"), "--auto-start", "--duration", str(a.duration)]
+        if a.planner != "swap":
+            supervisor.append("--exploration-only")
+        s.start("supervisor", supervisor)
+        for n in ("mapping", "meshing", "planner", "supervisor"):
+            s.wait_ready(n)
+        s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
+                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor)])
+        s.wait_ready("sim")
+        # swapctl watch ends when the mission status says done or aborted.
+        watch_out = open(os.path.join(out, "logs", "watch.log"), "w") if a.quiet else None
+        watch = subprocess.Popen([b("swapctl"), "watch", "--until-done"] + (["--plain"] if a.quiet else []),
+                                 env=env, stdout=watch_out)
+        deadline = time.monotonic() + a.wall_timeout
+        while watch.poll() is None:
+            dead = s.dead()
+            if dead:
+                watch.kill()
+                raise RuntimeError(f"{', '.join(dead)} died during the mission (see {out}/logs)")
+            if time.monotonic() > deadline:
+                watch.kill()
+                raise RuntimeError(f"mission not done after {a.wall_timeout:.0f} s wall (see {out}/logs)")
+            time.sleep(0.5)
+        subprocess.run([b("swapctl"), "export", out, "--timeout", "4"], env=env, check=False,
+                       stdout=open(os.path.join(out, "logs", "export.log"), "w"), stderr=subprocess.STDOUT)
+    finally:
+        s.stop()
+    wall = time.monotonic() - started
+    report(a, out, wall)
+
+
+def report(a, out, wall):
+    sim_summary = json.load(open(os.path.join(out, "sim", "summary.json")))
+    rows = list(csv.DictReader(open(os.path.join(out, "sim", "metrics.csv"))))
+    os.replace(os.path.join(out, "sim", "metrics.csv"), os.path.join(out, "metrics.csv"))
+    cov_rows = list(csv.DictReader(open(os.path.join(out, "coverage.csv")))) if os.path.exists(
+        os.path.join(out, "coverage.csv")) else []
+    timeline = list(csv.DictReader(open(os.path.join(out, "timeline.csv")))) if os.path.exists(
+        os.path.join(out, "timeline.csv")) else []
+    status = {}
+    if os.path.exists(os.path.join(out, "logs", "supervisor.log")):
+        status["supervisor_log"] = "logs/supervisor.log"
+    summary = {
+        "planner": a.planner,
+        "world": a.world,
+        "seed": a.seed,
+        "duration_s": a.duration,
+        "wall_time_s": round(wall, 1),
+        "final_coverage_percent": round(sim_summary.get("coverage_percent", 0), 2),
+        **threshold_times(rows, "coverage_percent"),
+        "explored_volume_m3": float(cov_rows[-1]["explored_volume_m3"]) if cov_rows else None,
+        "distance_m": sim_summary.get("distance_m"),
+        "collisions": sim_summary.get("collisions"),
+        "per_semantic": sim_summary.get("per_semantic"),
+        "mode_changes": len(timeline),
+        **status,
+    }
+    mission = os.path.join(out, "mission.json")
+    if os.path.exists(mission):
+        m = json.load(open(mission))
+        summary["compute_time_s_by_behaviour"] = m.get("compute_time_s_by_behaviour")
+        summary["planner_compute_time_s"] = m.get("planner_compute_time_s")
+        summary["final_mode"] = m.get("mode")
+        summary["semantics"] = m.get("semantics")
+    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=2)
+    series = {"coverage_percent": [(float(r["t"]), float(r["coverage_percent"])) for r in rows],
+              "explored_volume_m3": [(float(r["mission_time_s"]), float(r["explored_volume_m3"])) for r in cov_rows]}
+    svg_plot(os.path.join(out, "coverage.svg"), series, a.duration)
+    print(f"[demo] done in {wall:.0f} s wall: coverage {summary['final_coverage_percent']:.1f} %, "
+          f"explored {summary['explored_volume_m3'] or 0:.0f} m3, distance {summary['distance_m'] or 0:.0f} m, "
+          f"collisions {summary['collisions']}; report: {out}/summary.json", flush=True)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except (RuntimeError, FileNotFoundError) as e:
+        print(f"[demo] error: {e}", file=sys.stderr)
+        sys.exit(1)
