@@ -30,6 +30,9 @@ def parse_args():
     p.add_argument("--out", default=None, help="report directory (default out/<planner>-<world>)")
     p.add_argument("--real-time-factor", type=float, default=0.0,
                    help="simulated seconds per wall second; 0 = as fast as the services keep up")
+    p.add_argument("--lidar-rate", type=float, default=2.0,
+                   help="lidar scans per second (default 2: a 1850 s mission then fits in 10 min on 2 cores; "
+                        "the mapping benchmark shows the 10 Hz capability on its own)")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
@@ -137,7 +140,8 @@ def main():
         for n in ("mapping", "meshing", "planner", "supervisor"):
             s.wait_ready(n)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
-                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor)])
+                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
+                        "--lidar-rate", str(a.lidar_rate)])
         s.wait_ready("sim")
         # swapctl watch ends when the mission status says done or aborted.
         watch_out = open(os.path.join(out, "logs", "watch.log"), "w") if a.quiet else None

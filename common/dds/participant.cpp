@@ -2,6 +2,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <set>
 #include <stdexcept>
@@ -53,7 +55,20 @@ Participant::Participant(const ParticipantOptions& options) {
   if (factory->get_participant_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("DDS participant profile '" + profile + "' not found in the profiles file");
   qos.name(options.name);
-  participant_ = factory->create_participant(domain_, qos);
+  // Participant ids pick the shared-memory port. A process killed with SIGKILL leaves its port
+  // behind, and a restarted process that reuses the lowest free id (the library default) may then
+  // never receive (Fast DDS 2.9.1). Starting from an id derived from the process id makes a
+  // restarted process take a fresh port; ids stay below maxInitialPeersRange (64) so unicast
+  // discovery finds them.
+  if (qos.wire_protocol().participant_id < 0) {
+    const int first = static_cast<int>(getpid() % 60);
+    for (int attempt = 0; attempt < 60 && !participant_; ++attempt) {
+      qos.wire_protocol().participant_id = (first + attempt) % 60;
+      participant_ = factory->create_participant(domain_, qos);
+    }
+    qos.wire_protocol().participant_id = -1;
+  }
+  if (!participant_) participant_ = factory->create_participant(domain_, qos);
   if (!participant_)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain_) +
                              " with profile '" + profile + "'");

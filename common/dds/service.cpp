@@ -73,6 +73,8 @@ struct Service::Impl {
   std::chrono::steady_clock::time_point last_beat{};
   uint64_t watchdog_usec = 0;
   std::chrono::steady_clock::time_point last_watchdog{};
+  std::thread heartbeat_thread;  // beats on its own: a long step (or a wait) must not look like a death
+  std::condition_variable heartbeat_wake;
 };
 
 Service::Service(std::string name, const ServiceArgs& args)
@@ -98,6 +100,9 @@ Service::Service(std::string name, const ServiceArgs& args)
 }
 
 Service::~Service() {
+  requestStop(exitCode());
+  impl_->heartbeat_wake.notify_all();
+  if (impl_->heartbeat_thread.joinable()) impl_->heartbeat_thread.join();
   impl_->state = swap::health::SERVICE_STOPPING;
   beat();
   impl_->sim_clock.reset();
@@ -123,6 +128,16 @@ void Service::ready() {
   impl_->state = swap::health::SERVICE_READY;
   sd_notify(0, "READY=1");
   beat();
+  impl_->heartbeat_thread = std::thread([this] {
+    std::unique_lock<std::mutex> lock(impl_->mutex);
+    while (!stopping()) {
+      impl_->heartbeat_wake.wait_for(lock, kHeartbeatPeriod, [this] { return stopping(); });
+      if (stopping()) break;
+      lock.unlock();
+      beat();
+      lock.lock();
+    }
+  });
   spdlog::info("ready");
 }
 
@@ -150,7 +165,6 @@ void Service::spin(std::chrono::milliseconds period, const std::function<void()>
   while (!stopping()) {
     step();
     const auto now = std::chrono::steady_clock::now();
-    if (now - impl_->last_beat >= kHeartbeatPeriod) beat();
     if (impl_->watchdog_usec > 0 &&
         now - impl_->last_watchdog >= std::chrono::microseconds(impl_->watchdog_usec / 2)) {
       sd_notify(0, "WATCHDOG=1");
@@ -171,6 +185,7 @@ void Service::requestStop(int exit_code) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
   }
   impl_->wake.notify_all();
+  impl_->heartbeat_wake.notify_all();
   clock_->wakeup();
 }
 

@@ -1,14 +1,18 @@
 // Benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scan sequence,
 // each into its own fresh tree in the same order. Prints one JSON object on stdout.
 //
-//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--json]
+//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic] [--json]
 //
-// Scans come from a ScanSource; today the analytic plant scene (synthetic_scene.hpp). To use the
-// simulator's lidar, construct its ScanSource in makeSource() instead.
+// Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world
+// along a path through it; --synthetic uses the analytic scene of synthetic_scene.hpp instead.
+// Besides the exact integrator, the discretized variant the service runs by default is timed.
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "mapping/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
+#include "sim/lidar.hpp"
+#include "sim/ray_caster.hpp"
+#include "sim/world.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -38,12 +42,63 @@ double median(std::vector<double> v) {
 
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed) {
-  return SyntheticLidarSource::plantPath(scans, seed);
+/// The simulator's lidar in a world, from poses spread along a loop through its free space.
+class SimLidarSource : public ScanSource {
+ public:
+  SimLidarSource(const std::string& world_file, size_t scans)
+      : world_(swap::sim::loadWorld(world_file)), caster_(world_.soup), lidar_(caster_, swap::sim::LidarParams{}),
+        name_("swap_sim lidar in " + world_file) {
+    // Poses on an ellipse around the world centre at flight heights, skipping ones in collision.
+    const Eigen::Vector3d c = world_.bounds.center(), e = 0.5 * world_.bounds.sizes();
+    poses_.push_back(world_.start.toIsometry());
+    for (size_t i = 1; poses_.size() < scans && i < 50 * scans; ++i) {
+      const double a = 2 * M_PI * double(i) / double(scans);
+      const Eigen::Vector3d p(c.x() + 0.6 * e.x() * std::cos(a), c.y() + 0.6 * e.y() * std::sin(a),
+                              world_.bounds.min().z() + 1.5 + 2.0 * double(i % 3));
+      const Eigen::Vector3f from = world_.start.position().cast<float>(), to = p.cast<float>();
+      if (caster_.occluded({from, (to - from).normalized(), (to - from).norm()})) continue;  // in view of the start
+      poses_.push_back(swap::sim::Pose4::fromPositionYaw(p, a).toIsometry());
+    }
+  }
+  std::string name() const override { return name_; }
+  size_t scanCount() const override { return poses_.size(); }
+  RawCloud scan(size_t i) const override {
+    const auto s = lidar_.scan(poses_[i], i);
+    RawCloud raw;
+    const auto o = s.sensor_pose.translation();
+    raw.origin = octomap::point3d(float(o.x()), float(o.y()), float(o.z()));
+    const float max_range = float(maxRangeM());
+    for (size_t k = 0; k < s.size(); ++k) {
+      octomap::point3d p(s.points[k].x(), s.points[k].y(), s.points[k].z());
+      if (s.no_return[k]) p = raw.origin + (p - raw.origin) * (1.001f * max_range / float((p - raw.origin).norm()));
+      raw.points.push_back(p);  // no-return points just beyond max range, as stock expects
+      raw.flags.push_back(s.no_return[k] ? kPointNoReturn : kPointHit);
+      raw.semantic_ids.push_back(s.semantic_ids[k]);
+    }
+    return raw;
+  }
+  Bounds bounds() const override {
+    const auto& b = world_.bounds;
+    return {octomap::point3d(float(b.min().x()), float(b.min().y()), float(b.min().z())),
+            octomap::point3d(float(b.max().x()), float(b.max().y()), float(b.max().z()))};
+  }
+  double maxRangeM() const override { return lidar_.params().max_range_m; }
+
+ private:
+  swap::sim::World world_;
+  swap::sim::RayCaster caster_;
+  swap::sim::Lidar lidar_;
+  std::string name_;
+  std::vector<Eigen::Isometry3d> poses_;
+};
+
+std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world) {
+  if (world.empty()) return SyntheticLidarSource::plantPath(scans, seed);
+  return std::make_unique<SimLidarSource>(world, scans);
 }
 
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr, "swap_bench_mapping: %s\nusage: swap_bench_mapping [--scans N] [--threads T] [--seed S] [--json]\n",
+  std::fprintf(stderr, "swap_bench_mapping: %s\nusage: swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic] [--json]\n",
                why);
   std::exit(2);
 }
@@ -55,6 +110,7 @@ int main(int argc, char** argv) {
   unsigned threads = 2;
   uint32_t seed = 1;
   const double resolution = 0.2;
+  std::string world = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto value = [&]() -> long {
@@ -72,12 +128,16 @@ int main(int argc, char** argv) {
       threads = unsigned(value());
     } else if (arg == "--seed") {
       seed = uint32_t(value());
+    } else if (arg == "--world" && i + 1 < argc) {
+      world = argv[++i];
+    } else if (arg == "--synthetic") {
+      world.clear();
     } else {
       usage(("unknown option " + arg).c_str());
     }
   }
 
-  std::unique_ptr<ScanSource> source = makeSource(scans, seed);
+  std::unique_ptr<ScanSource> source = makeSource(scans, seed, world);
   const double max_range = source->maxRangeM();
   std::fprintf(stderr, "generating %zu scans from %s...\n", scans, source->name().c_str());
   std::vector<RawCloud> clouds;
@@ -86,6 +146,7 @@ int main(int argc, char** argv) {
   octomap::OcTree stock(resolution);
   octomap::OcTree bounded(resolution);
   octomap::OcTree unbounded(resolution);
+  octomap::OcTree discretized(resolution);
 
   FilterParams bounded_params;
   bounded_params.bounds = source->bounds();
@@ -99,6 +160,8 @@ int main(int argc, char** argv) {
   iparams.num_threads = threads;
   Integrator bounded_integrator(bounded, bounded_params.bounds, iparams);
   Integrator unbounded_integrator(unbounded, fullKeyBox(), iparams);
+  Integrator discretized_integrator(discretized, bounded_params.bounds, iparams);
+  std::vector<double> discretized_ms;
 
   octomap::OcTree replica(resolution);
   std::vector<double> delta_bytes, delta_encode_ms, delta_apply_ms;
@@ -141,6 +204,14 @@ int main(int argc, char** argv) {
     delta_apply_ms.push_back(msSince(t0));
 
     t0 = Clock::now();
+    ValidatedCloud cloud_d;
+    bounded_filter.filter(raw, cloud_d);
+    discretizeEndpoints(cloud_d, discretized);
+    discretized_integrator.integrate(cloud_d);
+    discretized_ms.push_back(msSince(t0));
+    malloc_trim(0);
+
+    t0 = Clock::now();
     ValidatedCloud cloud_u;
     unbounded_filter.filter(raw, cloud_u);
     const IntegrationResult result_u = unbounded_integrator.integrate(cloud_u);
@@ -157,6 +228,7 @@ int main(int argc, char** argv) {
   const KeyBox box = keyBoxOf(bounded, bounded_params.bounds);
   const MapComparison in_bounds = compareMaps(stock, bounded, box);
   const MapComparison everywhere = compareMaps(stock, unbounded);
+  const MapComparison discretized_cmp = compareMaps(stock, discretized, box);
   const MapStatistics recount = computeStatistics(bounded, box);
   const bool stats_consistent = recount == bounded_integrator.statistics();
   const MapComparison stock_all = compareMaps(stock, stock);
@@ -176,7 +248,8 @@ int main(int argc, char** argv) {
       "\"stock_known_voxels_total\": %llu, \"statistics_consistent\": %s, "
       "\"free_volume_m3\": %.1f, \"occupied_volume_m3\": %.1f, \"unknown_volume_m3\": %.1f, "
       "\"delta_size_bytes_median\": %.0f, \"delta_encode_median_ms\": %.2f, \"delta_decode_apply_median_ms\": %.2f, "
-      "\"replica_agreement\": %.6f}\n",
+      "\"replica_agreement\": %.6f, \"swap_discretized_median_ms\": %.2f, \"speedup_discretized\": %.2f, "
+      "\"agreement_discretized\": %.6f, \"target_speedup\": 10, \"target_agreement\": 0.995}\n",
       source->name().c_str(), clouds.size(), points, resolution, max_range, threads, stock_med, swap_med,
       swap_med > 0 ? stock_med / swap_med : 0.0, in_bounds.agreement(), swap_u_med,
       swap_u_med > 0 ? stock_med / swap_u_med : 0.0, everywhere.agreement(), median(cast_ms), median(sort_ms),
@@ -184,6 +257,8 @@ int main(int argc, char** argv) {
       (unsigned long long)(in_bounds.unionKnown() - in_bounds.agreeing()), (unsigned long long)stock_all.unionKnown(),
       stats_consistent ? "true" : "false", bounded_integrator.statistics().freeVolumeM3(),
       bounded_integrator.statistics().occupiedVolumeM3(), bounded_integrator.statistics().unknownVolumeM3(),
-      median(delta_bytes), median(delta_encode_ms), median(delta_apply_ms), replica_cmp.agreement());
+      median(delta_bytes), median(delta_encode_ms), median(delta_apply_ms), replica_cmp.agreement(),
+      median(discretized_ms), median(discretized_ms) > 0 ? stock_med / median(discretized_ms) : 0.0,
+      discretized_cmp.agreement());
   return 0;
 }

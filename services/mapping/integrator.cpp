@@ -551,4 +551,27 @@ void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_
   if (ctx.changed) ctx.changed->push_back({morton::decode(code >> 1), before, after, node->getLogOdds()});
 }
 
+void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree) {
+  auto dedupe = [&](std::vector<octomap::point3d>& points, std::vector<int32_t>* ids) {
+    std::vector<std::pair<uint64_t, uint32_t>> keyed;
+    keyed.reserve(points.size());
+    for (uint32_t i = 0; i < points.size(); ++i) {
+      octomap::OcTreeKey k;
+      if (tree.coordToKeyChecked(points[i], k)) keyed.emplace_back(morton::encode(k), i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<octomap::point3d> kept;
+    std::vector<int32_t> kept_ids;
+    for (size_t i = 0; i < keyed.size(); ++i) {
+      if (i > 0 && keyed[i].first == keyed[i - 1].first) continue;
+      kept.push_back(points[keyed[i].second]);
+      if (ids) kept_ids.push_back((*ids)[keyed[i].second]);
+    }
+    points.swap(kept);
+    if (ids) ids->swap(kept_ids);
+  };
+  dedupe(cloud.hits, cloud.hit_semantic_ids.size() == cloud.hits.size() ? &cloud.hit_semantic_ids : nullptr);
+  dedupe(cloud.max_range_ends, nullptr);
+}
+
 }  // namespace swap::mapping

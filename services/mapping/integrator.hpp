@@ -116,6 +116,11 @@ class Integrator {
   std::vector<uint8_t> valid_;
 };
 
+/// Keeps one ray per end voxel (the first of each), as octomap's `discretize` option does: near
+/// the sensor many returns end in the same voxel and their rays share almost every voxel, so this
+/// is several times faster at a small cost in agreement with the full cloud (see bench_mapping).
+void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree);
+
 /// Sorts 49-bit codes ascending (LSD radix sort, skipping digits that are equal in all codes).
 void radixSort(std::vector<uint64_t>& codes, std::vector<uint64_t>& buffer);
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -48,6 +49,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
   p.stamps.reorder_tolerance_ns = static_cast<int64_t>(c.getDouble("stamps.reorder_tolerance_s", {0, 1e3}) * 1e9);
   p.stamps.max_future_ns = static_cast<int64_t>(c.getDouble("stamps.max_future_s", {0, 1e3}) * 1e9);
   p.integrator.num_threads = static_cast<unsigned>(c.getInt("threads", {1, 64}));
+  p.discretize_endpoints = c.getBool("discretize_endpoints");
   p.snapshot_period_s = c.getDouble("snapshot_period_s", {0.1, 3600});
   p.persist_period_s = c.getDouble("persist_period_s", {0.1, 3600});
   p.state_dir = c.getString("state_dir", "");
@@ -193,6 +195,7 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
     rejected_cloud_.record(toString(report.verdict));
     return;
   }
+  if (params_.discretize_endpoints) discretizeEndpoints(valid, *tree_);
   const auto result = integrator_->integrate(valid);
   ++scans_;
   ++revision_;

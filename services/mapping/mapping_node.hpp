@@ -30,6 +30,7 @@ struct MappingNodeParams {
   FilterParams filter;
   StampGateParams stamps;
   IntegratorParams integrator;
+  bool discretize_endpoints = true;  ///< one ray per end voxel (as octomap's discretize option)
   double snapshot_period_s = 5.0;    ///< [s wall] full snapshot interval
   double persist_period_s = 10.0;    ///< [s wall] map file interval
   std::string state_dir;             ///< map.swapmap + epoch file; "" = no persistence

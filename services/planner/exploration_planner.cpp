@@ -180,7 +180,7 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   const core::Vec3 margin = core::Vec3::Constant(params_.edge_max);
   checker.prepare({root_p - params_.local_half_extent - margin, root_p + params_.local_half_extent + margin}, root_p);
 
-  if (home_ < 0) home_ = global_.addVertex(root_p);
+  if (home_ < 0) home_ = request.home ? connectToGlobal(*request.home, checker) : global_.addVertex(root_p);
   const int global_root = connectToGlobal(root_p, checker);
 
   // Return home when the budget calls for it.
@@ -369,6 +369,7 @@ ExplorationResult ExplorationPlanner::planHome(const OccupancyGrid& grid, const 
   checker.prepare({request.position - params_.local_half_extent - margin,
                    request.position + params_.local_half_extent + margin},
                   request.position);
+  if (home_ < 0 && request.home) home_ = connectToGlobal(*request.home, checker);
   if (home_ < 0) {
     result.outcome = PlanOutcome::kNoGain;
     result.reason = "already home: no global graph yet";

@@ -5,6 +5,7 @@
 // GainKind::kSurface turns the same planner into the GBPlannerMod baseline.
 
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -43,6 +44,7 @@ struct ExplorationRequest {
   core::Vec3 position = core::Vec3::Zero();
   double yaw = 0.0;
   double time_left_s = 1e9;  ///< [s] mission time left; triggers return home
+  std::optional<core::Vec3> home;  ///< the mission's home (else the first position planned from)
 };
 
 struct PlannedPath {

@@ -288,7 +288,9 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
   if (!replica_.ready()) return finish(planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
 
   const double yaw = core::Pose{start, q.normalized()}.yaw();
-  const ExplorationRequest req{start, yaw, request.mission_time_left()};
+  ExplorationRequest req{start, yaw, request.mission_time_left(), std::nullopt};
+  const core::Vec3 home(request.home_position().x(), request.home_position().y(), request.home_position().z());
+  if (home.allFinite() && !home.isZero()) req.home = home;
   ExplorationResult planned;
   {
     std::lock_guard<std::mutex> lock(grid_mutex_);

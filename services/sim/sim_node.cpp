@@ -70,6 +70,7 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
     else if (args[i] == "--out") p.output_dir = args[i + 1];
     else if (args[i] == "--seed") p.sim.lidar.seed = std::stoull(args[i + 1]);
     else if (args[i] == "--real-time-factor") p.real_time_factor = std::stod(args[i + 1]);
+    else if (args[i] == "--lidar-rate") p.sim.lidar.rate_hz = std::stod(args[i + 1]);
     else throw std::invalid_argument("unknown option " + args[i]);
   }
   if (args.size() % 2) throw std::invalid_argument("option " + args.back() + " needs a value");
@@ -295,8 +296,18 @@ void SimNode::stepOnce() {
     }
     commands_.clear();
   }
+  const auto collisions_before = sim_->vehicle().state().collisions;
   sim_->step(params_.step_s);
   const double t = sim_->time();
+  if (sim_->vehicle().state().collisions != collisions_before) {
+    const auto& pose = sim_->vehicle().state().pose;
+    const auto tri = sim_->collisionChecker().firstCollidingTriangle(pose);
+    const auto& world = sim_->world();
+    const std::string object =
+        tri >= 0 ? world.objects[world.soup.triangle_object[static_cast<size_t>(tri)]].name : std::string("?");
+    spdlog::warn("collision at t={:.1f} s, ({:.2f}, {:.2f}, {:.2f}) yaw {:.2f}: robot box touches '{}'", t, pose.x, pose.y,
+                 pose.z, pose.yaw, object);
+  }
   if (t + kEps >= next_scan_) {
     publishScan();
     next_scan_ += 1.0 / params_.sim.lidar.rate_hz;

@@ -126,6 +126,13 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           if (loop != retrace_.end()) retrace_.erase(loop + 1, retrace_.end());
           else retrace_.push_back(w);
         }
+        if (!home_ && started_) {
+          common::Vec3 h;
+          h.x(p.x());
+          h.y(p.y());
+          h.z(p.z());
+          home_ = h;
+        }
         apply(machine_.on_robot_position(now(), {p.x(), p.y(), p.z()}));
         if (s.path_status() == vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
@@ -224,6 +231,7 @@ void SupervisorNode::apply(const StepResult& result) {
         req.start(vehicle_->pose());
         req.time_budget(a.plan.planning_time_budget_s);
         req.mission_time_left(a.plan.mission_time_left_s);
+        if (home_) req.home_position(*home_);
         requests_->write(req);
         break;
       }
@@ -355,6 +363,11 @@ void SupervisorNode::step() {
     s.semantic_coverage(coverage_);
     s.explored_volume(explored_);
     history_.push_back(s);
+  }
+  if (machine_.mode() != last_mode_) {
+    last_mode_ = machine_.mode();
+    const auto& timeline = machine_.timeline();
+    spdlog::info("mode {}{}", to_string(last_mode_), timeline.empty() ? "" : ": " + timeline.back().reason);
   }
   if (wall - last_status_ >= std::chrono::duration<double>(params_.status_period_s) || finished_) {
     publishStatus();

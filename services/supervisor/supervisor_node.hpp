@@ -67,6 +67,7 @@ class SupervisorNode : public dds::Node {
   std::map<std::string, std::chrono::steady_clock::time_point> last_beat_;
   std::map<Service, bool> alive_;
   std::optional<vehicle::VehicleState> vehicle_;
+  std::optional<common::Vec3> home_;  // position at mission start
   uint64_t arrived_path_ = 0;
   std::vector<vehicle::Waypoint> flown_;    // decimated trajectory, for the status
   std::vector<vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
@@ -76,6 +77,7 @@ class SupervisorNode : public dds::Node {
   std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);
   std::map<uint16_t, std::pair<double, double>> semantic_area_;  // inspected, total
   bool started_ = false, finished_ = false;
+  Mode last_mode_ = Mode::kIdle;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
 

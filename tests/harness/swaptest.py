@@ -124,6 +124,10 @@ class ProcessGroup:
         if proc.running():
             proc.popen.send_signal(sig)
             proc.popen.wait(timeout=20)
+        if sig == signal.SIGKILL:
+            # A killed process leaves its shared-memory ports behind; a restarted process that
+            # reuses them may not receive (Fast DDS 2.9.1). Clean them as the systemd units do.
+            clean_shared_memory()
 
     def stop_all(self):
         for p in self.processes:

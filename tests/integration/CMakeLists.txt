@@ -33,3 +33,27 @@ swap_add_integration_test(integration.config_errors.meshing test_config_errors.p
   ARGS --service $<TARGET_FILE:swap_meshing> --valid ${PROJECT_SOURCE_DIR}/config/meshing.yaml)
 swap_add_integration_test(integration.config_errors.mapping test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_mapping> --valid ${PROJECT_SOURCE_DIR}/config/mapping.yaml)
+
+add_executable(swap_map_probe map_probe.cpp)
+target_link_libraries(swap_map_probe PRIVATE swap::dds swap::map swap::mapping_core)
+swap_add_integration_test(integration.mapping_faults test_mapping_faults.py TIMEOUT 240
+  ARGS --bin $<TARGET_FILE_DIR:swap_map_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --config ${PROJECT_SOURCE_DIR}/config/mapping.yaml)
+
+add_executable(swap_mesh_probe mesh_probe.cpp)
+target_link_libraries(swap_mesh_probe PRIVATE swap::dds)
+swap_add_integration_test(integration.meshing_restart test_meshing_restart.py TIMEOUT 180
+  ARGS --bin $<TARGET_FILE_DIR:swap_mesh_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+
+# Full missions in the small world (about 1.5 min each on 2 cores).
+swap_add_integration_test(integration.mission test_mission.py TIMEOUT 900 LABELS mission
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --min-coverage 75)
+swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEOUT 900 LABELS mission
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --min-coverage 60 --kill-planner)
+
+# Slow tier: libFuzzer over cloud validation and integration (clang from Debian), bounded time.
+add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60
+         ${CMAKE_BINARY_DIR}/fuzz/mapping)
+set_tests_properties(slow.mapping_fuzz PROPERTIES LABELS "slow;fuzz" TIMEOUT 400)

@@ -183,6 +183,7 @@ inline SampleSet makeSamples() {
   s.plan_request.start(pose(0.9));
   s.plan_request.time_budget(2.5);
   s.plan_request.mission_time_left(900.5);
+  s.plan_request.home_position(vec(-3.5));
 
   s.plan_result.header(header(10));
   s.plan_result.request_id(1001);

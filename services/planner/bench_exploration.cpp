@@ -1,0 +1,390 @@
+// Benchmark: one exploration planning iteration (ExplorationPlanner::plan with FCL validation) on
+// maps of the default world at several stages of exploration. Prints one JSON object on stdout.
+//
+//   swap_bench_exploration [--world W] [--stages 1,5,20] [--iterations N] [--positions P] [--json]
+//
+// Maps: the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) from the world's start pose and
+// poses on a loop in view of it (as bench_mapping's SimLidarSource), integrated into an OcTree
+// (0.2 m) by the mapping core and mirrored into the planner's OccupancyGrid. Per stage a fresh
+// planner is asked from several robot positions in turn (its global graph grows as in a mission).
+// Phases are timed from outside: the collision mask, the gain of a full local graph (180
+// viewpoints), the FCL check of the returned path.
+#include "mapping/cloud_filter.hpp"
+#include "mapping/integrator.hpp"
+#include "planner/collision.hpp"
+#include "planner/exploration_planner.hpp"
+#include "planner/gain.hpp"
+#include "planner/graph.hpp"
+#include "planner/occupancy_grid.hpp"
+#include "sim/lidar.hpp"
+#include "sim/ray_caster.hpp"
+#include "sim/world.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace swap;
+using Clock = std::chrono::steady_clock;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+/// Process CPU time [ms] (all threads): robust to other load on the machine, unlike wall time.
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
+const char* outcomeName(planner::PlanOutcome o) {
+  switch (o) {
+    case planner::PlanOutcome::kFound: return "found";
+    case planner::PlanOutcome::kNoGain: return "no_gain";
+    case planner::PlanOutcome::kNoPath: return "no_path";
+    case planner::PlanOutcome::kMapNotReady: return "map_not_ready";
+  }
+  return "?";
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o;
+}
+
+/// Lidar poses: the start pose, then poses on an ellipse around the world centre at flight
+/// heights, kept if in view of the start (bench_mapping's SimLidarSource).
+std::vector<Eigen::Isometry3d> lidarPoses(const sim::World& world, const sim::RayCaster& caster, size_t scans) {
+  std::vector<Eigen::Isometry3d> poses{world.start.toIsometry()};
+  const Eigen::Vector3d c = world.bounds.center(), e = 0.5 * world.bounds.sizes();
+  for (size_t i = 1; poses.size() < scans && i < 50 * scans; ++i) {
+    const double a = 2 * M_PI * double(i) / double(scans);
+    const Eigen::Vector3d p(c.x() + 0.6 * e.x() * std::cos(a), c.y() + 0.6 * e.y() * std::sin(a),
+                            world.bounds.min().z() + 1.5 + 2.0 * double(i % 3));
+    const Eigen::Vector3f from = world.start.position().cast<float>(), to = p.cast<float>();
+    if (caster.occluded({from, (to - from).normalized(), (to - from).norm()})) continue;
+    poses.push_back(sim::Pose4::fromPositionYaw(p, a).toIsometry());
+  }
+  return poses;
+}
+
+/// A SegmentedScan as the mapping core's RawCloud: no-return points just beyond max range.
+mapping::RawCloud toRawCloud(const sim::SegmentedScan& s, double max_range_m) {
+  mapping::RawCloud raw;
+  const auto o = s.sensor_pose.translation();
+  raw.origin = octomap::point3d(float(o.x()), float(o.y()), float(o.z()));
+  const float max_range = float(max_range_m);
+  raw.points.reserve(s.size());
+  for (size_t k = 0; k < s.size(); ++k) {
+    octomap::point3d p(s.points[k].x(), s.points[k].y(), s.points[k].z());
+    if (s.no_return[k]) p = raw.origin + (p - raw.origin) * (1.001f * max_range / float((p - raw.origin).norm()));
+    raw.points.push_back(p);
+    raw.flags.push_back(s.no_return[k] ? mapping::kPointNoReturn : mapping::kPointHit);
+    raw.semantic_ids.push_back(s.semantic_ids[k]);
+  }
+  return raw;
+}
+
+std::vector<int> parseList(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const int v = std::atoi(item.c_str());
+    if (v > 0) out.push_back(v);
+  }
+  return out;
+}
+
+[[noreturn]] void usage(const char* why) {
+  std::fprintf(stderr,
+               "swap_bench_exploration: %s\nusage: swap_bench_exploration [--world W] [--stages 1,5,20] "
+               "[--iterations N] [--positions P] [--json]\n",
+               why);
+  std::exit(2);
+}
+
+struct StageReport {
+  int scans = 0;
+  std::vector<double> ms, cpu_ms, vertices, frontiers, compute_ms;
+  std::map<std::string, int> outcomes;
+  std::map<std::string, int> reasons;
+  int global = 0, homing = 0, fcl_failed_after = 0;
+  double first_call_ms = 0;
+  std::vector<double> prepare_ms, graph_ms, gain_ms, gain_cpu_ms, fcl_path_ms, phase_vertices;
+  uint64_t free_cells = 0, occupied_cells = 0, unknown_cells = 0;
+  int positions = 0;
+  int origins_in_collision = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string world_file = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  std::vector<int> stages{1, 5, 20};
+  int iterations = 15;
+  int positions_per_stage = 5;
+  const double resolution = 0.2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) usage(("missing value for " + arg).c_str());
+      return argv[++i];
+    };
+    if (arg == "--json") continue;
+    if (arg == "--world") world_file = next();
+    else if (arg == "--stages") stages = parseList(next());
+    else if (arg == "--iterations") iterations = std::max(1, std::atoi(next().c_str()));
+    else if (arg == "--positions") positions_per_stage = std::max(1, std::atoi(next().c_str()));
+    else usage(("unknown option " + arg).c_str());
+  }
+  if (stages.empty()) usage("no stages");
+  std::sort(stages.begin(), stages.end());
+
+  std::fprintf(stderr, "loading %s...\n", world_file.c_str());
+  const sim::World world = sim::loadWorld(world_file);
+  const sim::RayCaster caster(world.soup, 2);
+  const sim::Lidar lidar(caster, sim::LidarParams{});
+  const auto poses = lidarPoses(world, caster, size_t(stages.back()));
+  std::fprintf(stderr, "%zu lidar poses\n", poses.size());
+
+  mapping::FilterParams fp;
+  fp.bounds = {octomap::point3d(float(world.bounds.min().x()), float(world.bounds.min().y()), float(world.bounds.min().z())),
+               octomap::point3d(float(world.bounds.max().x()), float(world.bounds.max().y()), float(world.bounds.max().z()))};
+  fp.max_range_m = lidar.params().max_range_m;
+  const mapping::CloudFilter filter(fp);
+  octomap::OcTree tree(resolution);
+  mapping::Integrator integrator(tree, fp.bounds);
+
+  const core::Aabb bounds{world.bounds.min(), world.bounds.max()};
+  planner::OccupancyGrid grid(bounds, resolution);
+
+  planner::ExplorationParams ep;
+  planner::CollisionParams cp;
+  planner::GainParams gp;
+  gp.depth_sensor.range = 8.0;  // config/planner.yaml gain.depth_range
+
+  std::vector<StageReport> reports;
+  std::vector<double> all_ms, all_cpu_ms;
+  double load_start[3] = {0, 0, 0}, load_end[3] = {0, 0, 0};
+  getloadavg(load_start, 3);
+  size_t integrated = 0;
+  for (int stage : stages) {
+    const size_t want = std::min(size_t(stage), poses.size());
+    for (; integrated < want; ++integrated) {
+      const auto scan = lidar.scan(poses[integrated], integrated, 0.0, 2);
+      mapping::ValidatedCloud cloud;
+      const auto report = filter.filter(toRawCloud(scan, fp.max_range_m), cloud);
+      if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", integrated, mapping::toString(report.verdict));
+      integrator.integrate(cloud);
+    }
+    grid.assign(tree);
+    auto fcl_tree = std::make_shared<const octomap::OcTree>(tree);
+    const planner::FclValidator validator(fcl_tree, cp.robot_size, cp.margin);
+
+    StageReport rep;
+    rep.scans = int(integrated);
+    rep.free_cells = grid.count(planner::Cell::kFree);
+    rep.occupied_cells = grid.count(planner::Cell::kOccupied);
+    rep.unknown_cells = grid.count(planner::Cell::kUnknown);
+
+    // Robot positions: the scan origins, then free positions sampled around them (checked with
+    // unknown space blocked, i.e. no clear radius).
+    std::vector<core::Vec3> robots;
+    std::vector<double> robot_yaws;
+    {
+      planner::CollisionChecker strict(grid, cp);
+      strict.prepare(bounds, core::Vec3::Constant(1e6));
+      for (size_t k = 0; k < integrated && int(robots.size()) < positions_per_stage; ++k) {
+        if (!strict.pointFree(poses[k].translation())) {
+          rep.origins_in_collision++;
+          continue;
+        }
+        robots.push_back(poses[k].translation());
+        robot_yaws.push_back(std::atan2(poses[k].linear()(1, 0), poses[k].linear()(0, 0)));
+      }
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      for (int attempt = 0; attempt < 20000 && int(robots.size()) < positions_per_stage; ++attempt) {
+        const core::Vec3 base = poses[size_t(attempt) % integrated].translation();
+        const core::Vec3 p = base + core::Vec3(6 * u(rng), 6 * u(rng), 2 * u(rng));
+        if (!bounds.contains(p) || p.z() < 0.8 || !strict.pointFree(p)) continue;
+        robots.push_back(p);
+        robot_yaws.push_back(M_PI * u(rng));
+      }
+    }
+    rep.positions = int(robots.size());
+    std::fprintf(stderr, "stage %d scans: free %llu occupied %llu unknown %llu cells, %zu robot positions\n", rep.scans,
+                 (unsigned long long)rep.free_cells, (unsigned long long)rep.occupied_cells,
+                 (unsigned long long)rep.unknown_cells, robots.size());
+
+    planner::ExplorationPlanner planner(ep, cp, gp, planner::GainKind::kVolumetric);
+    for (int it = 0; it < iterations + 1; ++it) {
+      const size_t r = size_t(it) % robots.size();
+      planner::ExplorationRequest req;
+      req.position = robots[r];
+      req.yaw = robot_yaws[r];
+      const double c0 = cpuMs();
+      const auto t0 = Clock::now();
+      const auto res = planner.plan(grid, req, &validator);
+      const double ms = msSince(t0);
+      const double cpu = cpuMs() - c0;
+      if (it == 0) {  // builds the gain evaluator (per-grid buffers): reported apart, not in the stats
+        rep.first_call_ms = ms;
+        continue;
+      }
+      rep.ms.push_back(ms);
+      rep.cpu_ms.push_back(cpu);
+      all_ms.push_back(ms);
+      all_cpu_ms.push_back(cpu);
+      rep.compute_ms.push_back(res.compute_s * 1e3);
+      rep.vertices.push_back(res.local_vertices);
+      rep.frontiers.push_back(res.frontiers);
+      rep.outcomes[outcomeName(res.outcome)]++;
+      if (!res.reason.empty()) rep.reasons[res.reason]++;
+      rep.global += res.global;
+      rep.homing += res.homing;
+      std::fprintf(stderr, "  it %2d pos %zu: %.1f ms, %s%s, %d vertices, %d frontiers%s%s\n", it, r, ms,
+                   outcomeName(res.outcome), res.global ? " (global)" : "", res.local_vertices, res.frontiers,
+                   res.reason.empty() ? "" : ": ", res.reason.c_str());
+      if (res.outcome == planner::PlanOutcome::kFound && !res.path.points.empty()) {
+        const auto t1 = Clock::now();
+        const bool ok = validator.pathFree(res.path.points, cp.step);
+        rep.fcl_path_ms.push_back(msSince(t1));
+        if (!ok) rep.fcl_failed_after++;
+      }
+    }
+
+    // Phases from outside, per robot position, as plan() runs them: the collision mask of the
+    // local box, the local RRG (same sampling loop), the gain of its vertices.
+    planner::GainEvaluator evaluator(grid, gp);
+    for (size_t r = 0; r < robots.size(); ++r) {
+      for (int rep_i = 0; rep_i < 3; ++rep_i) {
+        planner::CollisionChecker checker(grid, cp);
+        const core::Vec3 margin = core::Vec3::Constant(ep.edge_max);
+        auto t0 = Clock::now();
+        checker.prepare({robots[r] - ep.local_half_extent - margin, robots[r] + ep.local_half_extent + margin}, robots[r]);
+        rep.prepare_ms.push_back(msSince(t0));
+        std::mt19937_64 rng(11 + r * 7 + rep_i);
+        std::uniform_real_distribution<double> unit(-1.0, 1.0);
+        t0 = Clock::now();
+        planner::Graph local;
+        local.addVertex(robots[r]);
+        for (int attempt = 0; attempt < ep.max_samples && local.size() < ep.max_vertices; ++attempt) {
+          core::Vec3 p = robots[r] + core::Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(ep.local_half_extent);
+          p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
+          const int n = local.nearest(p);
+          const core::Vec3 d = p - local.position(n);
+          const double dist = d.norm();
+          if (dist < ep.edge_min) continue;
+          if (dist > ep.edge_max) p = local.position(n) + d * (ep.edge_max / dist);
+          if (!checker.pointFree(p) || !checker.segmentFree(local.position(n), p)) continue;
+          const int v = local.addVertex(p);
+          local.addEdge(n, v);
+          int extra = 0;
+          for (int w : local.near(p, ep.edge_max)) {
+            if (w == v || w == n) continue;
+            if (checker.segmentFree(local.position(w), p)) {
+              local.addEdge(w, v);
+              if (++extra >= ep.max_neighbours) break;
+            }
+          }
+        }
+        const auto sp = planner::dijkstra(local, 0);
+        rep.graph_ms.push_back(msSince(t0));
+        rep.phase_vertices.push_back(local.size());
+        std::vector<core::Vec3> ps;
+        std::vector<double> ys;
+        for (int v = 0; v < local.size(); ++v) {
+          ps.push_back(local.position(v));
+          const int parent = sp.parent[v];
+          const core::Vec3 dv = parent < 0 ? core::Vec3::Zero() : core::Vec3(local.position(v) - local.position(parent));
+          ys.push_back(dv.head<2>().norm() > 1e-6 ? std::atan2(dv.y(), dv.x()) : robot_yaws[r]);
+        }
+        const double c0 = cpuMs();
+        t0 = Clock::now();
+        const auto gains = evaluator.evaluate(ps, ys, planner::GainKind::kVolumetric);
+        rep.gain_ms.push_back(msSince(t0));
+        rep.gain_cpu_ms.push_back(cpuMs() - c0);
+        (void)gains;
+      }
+    }
+    std::fprintf(stderr, "stage %d: median %.1f ms (cpu %.1f), p90 %.1f ms; phases: mask %.1f, graph %.1f, gain %.1f ms\n",
+                 rep.scans, median(rep.ms), median(rep.cpu_ms), quantile(rep.ms, 0.9), median(rep.prepare_ms),
+                 median(rep.graph_ms), median(rep.gain_ms));
+    reports.push_back(std::move(rep));
+  }
+
+  std::ostringstream js;
+  js.setf(std::ios::fixed);
+  js.precision(2);
+  js << "{\"bench\": \"exploration\", \"world\": \"" << jsonEscape(world_file) << "\", \"resolution_m\": " << resolution
+     << ", \"lidar_poses\": " << poses.size() << ", \"iterations_per_stage\": " << iterations
+     << ", \"gain_threads\": 2, \"depth_range_m\": " << gp.depth_sensor.range << ", \"collision_margin_m\": " << cp.margin
+     << ", \"fcl_validation\": true, \"stages\": [";
+  for (size_t s = 0; s < reports.size(); ++s) {
+    const auto& r = reports[s];
+    js << (s ? ", " : "") << "{\"scans\": " << r.scans << ", \"robot_positions\": " << r.positions
+       << ", \"free_cells\": " << r.free_cells << ", \"occupied_cells\": " << r.occupied_cells
+       << ", \"unknown_cells\": " << r.unknown_cells << ", \"iterations\": " << r.ms.size()
+       << ", \"robot_scan_origins_in_collision_skipped\": " << r.origins_in_collision
+       << ", \"median_ms\": " << median(r.ms) << ", \"p90_ms\": " << quantile(r.ms, 0.9)
+       << ", \"cpu_median_ms\": " << median(r.cpu_ms)
+       << ", \"max_ms\": " << quantile(r.ms, 1.0) << ", \"first_call_ms\": " << r.first_call_ms
+       << ", \"vertices_median\": " << median(r.vertices) << ", \"frontiers_median\": " << median(r.frontiers)
+       << ", \"global_iterations\": " << r.global << ", \"homing_iterations\": " << r.homing << ", \"outcomes\": {";
+    bool first = true;
+    for (const auto& [k, v] : r.outcomes) {
+      js << (first ? "" : ", ") << "\"" << k << "\": " << v;
+      first = false;
+    }
+    js << "}, \"reasons\": {";
+    first = true;
+    for (const auto& [k, v] : r.reasons) {
+      js << (first ? "" : ", ") << "\"" << jsonEscape(k) << "\": " << v;
+      first = false;
+    }
+    js << "}, \"phase_collision_mask_median_ms\": " << median(r.prepare_ms)
+       << ", \"phase_local_graph_median_ms\": " << median(r.graph_ms)
+       << ", \"phase_local_graph_vertices_median\": " << median(r.phase_vertices)
+       << ", \"phase_gain_median_ms\": " << median(r.gain_ms)
+       << ", \"phase_gain_cpu_median_ms\": " << median(r.gain_cpu_ms)
+       << ", \"phase_fcl_path_check_median_ms\": " << median(r.fcl_path_ms)
+       << ", \"fcl_rejected_returned_paths\": " << r.fcl_failed_after << "}";
+  }
+  const double overall = median(all_ms);
+  getloadavg(load_end, 3);
+  js << "], \"median_ms\": " << overall << ", \"p90_ms\": " << quantile(all_ms, 0.9)
+     << ", \"cpu_median_ms\": " << median(all_cpu_ms) << ", \"load_average_1min_start\": " << load_start[0]
+     << ", \"load_average_1min_end\": " << load_end[0] << ", \"cores\": " << std::thread::hardware_concurrency()
+     << ", \"paper_median_ms\": 648, \"paper_cpu\": \"i9-10885H\", \"target_median_ms\": 65, \"meets_target\": "
+     << (overall <= 65 ? "true" : "false") << "}";
+  std::printf("%s\n", js.str().c_str());
+  return 0;
+}

@@ -1,0 +1,66 @@
+"""A full SWAP mission in the small world, every service a separate process over DDS: it ends
+with the vehicle home, no collision and the semantic surface inspected. With --kill-planner the
+planner is killed (SIGKILL) mid-mission: the vehicle holds, the planner is restarted, and the
+mission still completes."""
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
+from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--bin", required=True)
+parser.add_argument("--world", required=True)
+parser.add_argument("--duration", type=float, default=600)
+parser.add_argument("--min-coverage", type=float, required=True, help="[%] ground truth")
+parser.add_argument("--kill-planner", action="store_true")
+args = parser.parse_args()
+b = lambda name: os.path.join(args.bin, name)
+
+
+def test():
+    with ProcessGroup("mission" + ("_planner_kill" if args.kill_planner else ""), env={"SWAP_CLOCK": "sim"}) as group:
+        out = group.dir
+        services = {
+            "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
+            "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
+            "planner": [b("swap_planner")],
+            "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
+        }
+        procs = {n: group.start(n, argv) for n, argv in services.items()}
+        for p in procs.values():
+            group.wait_for_output(p, "ready", timeout=60)
+        sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
+                                  "--out", f"{out}/sim", "--real-time-factor", "0", "--lidar-rate", "2"],
+                          exits_by_itself=True)
+        group.wait_for_output(sim, "ready", timeout=60)
+        supervisor = procs["supervisor"]
+        if args.kill_planner:
+            group.wait_for_output(supervisor, "mission started", timeout=60)
+            time.sleep(3)  # well into exploration
+            group.kill(procs["planner"])
+            group.wait_for_output(supervisor, "swap_planner heartbeat lost", timeout=30)
+            time.sleep(2)
+            planner = group.start("planner-2", services["planner"])
+            group.wait_for_output(planner, "ready", timeout=60)
+            group.wait_for_output(supervisor, "swap_planner heartbeat back", timeout=30)
+        group.wait_for_output(supervisor, "mission done", timeout=900)
+        group.kill(sim, signal.SIGTERM)
+        summary = json.load(open(f"{out}/sim/summary.json"))
+        print(f"coverage {summary['coverage_percent']:.1f} %, distance {summary['distance_m']:.0f} m, "
+              f"collisions {summary['collisions']}, per semantic "
+              f"{[(s['id'], round(s['coverage_percent'], 1)) for s in summary['semantics']]}")
+        print(supervisor.output().split("mission done")[1].splitlines()[0])
+        if summary["collisions"] != 0:
+            raise TestFailure(f"{summary['collisions']} collisions")
+        if summary["coverage_percent"] < args.min_coverage:
+            raise TestFailure(f"coverage {summary['coverage_percent']:.1f} % < {args.min_coverage} %")
+        if args.kill_planner and "hold" not in supervisor.output():
+            raise TestFailure("the supervisor did not hold while the planner was gone")
+
+
+run(test)
