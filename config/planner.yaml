@@ -43,16 +43,17 @@ inspection:                     # semantics inspection (paper III-D)
   candidate_tours: 10           # k (paper: 10)
   top_share: 0.1                # eta: random pick among the top 10 % of viewpoints by new faces
   graph_vertices: 250           # G_I vertices for connectivity
-  viewpoint_samples: 600        # face-directed viewpoint samples
+  viewpoint_samples: 4000       # face-directed viewpoint samples at most
+  tries_per_face: 3             # samples aimed at one not yet covered face
   yaw_samples: 8
   edge_max: 2.0                 # [m]
   box_margin: 1.5               # [m] beyond l_max around the oriented box
-  min_view_distance: 0.45       # [m]
+  min_view_distance: 0.7        # [m] closer views put the inflated robot box into the surface voxels
   yaw_rate_dps: 60              # for execution time
   tsp_time_ms: 30               # per candidate tour
   theta_i_max_deg: 45           # paper: 45
   r_min_px_per_cm2: 20.67       # paper: 20.67; l_max follows from the camera views' image size
-  l_max: 0.93                   # [m] used until the first camera view arrives
+  l_max: 1.65                   # [m] used until the first camera view arrives
 
 hole_coverage:                  # semantics hole coverage (paper III-C)
   d_v_max: 4.0                  # [m]

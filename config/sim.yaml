@@ -19,10 +19,10 @@ lidar:
 camera:
   horizontal_fov_deg: 120
   vertical_fov_deg: 90
-  image_width_px: 1280
-  image_height_px: 960
+  image_width_px: 2592       # 3.9 MP with square pixels over 120 x 90 deg
+  image_height_px: 1496
   max_range_m: 7
-  r_min_px_per_cm2: 20.67    # minimum resolution; with the image size and FOV it gives l_max
+  r_min_px_per_cm2: 20.67    # minimum resolution; with the image size and FOV: l_max = 1.65 m
   rate_hz: 5
 
 vehicle:

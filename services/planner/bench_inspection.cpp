@@ -416,7 +416,8 @@ int main(int argc, char** argv) {
   planner::CollisionParams cp;
   planner::InspectionParams ip;
   ip.candidate_tours = 10;
-  ip.camera.l_max = planner::InspectionCamera::lMaxFor(20.67, 1280, 960, ip.camera.hfov, ip.camera.vfov);
+  // The camera of config/sim.yaml: 2592 x 1496 px over 120 x 90 deg, r_min 20.67 px/cm^2.
+  ip.camera.l_max = planner::InspectionCamera::lMaxFor(20.67, 2592, 1496, ip.camera.hfov, ip.camera.vfov);
   planner::InspectionParams ip1 = ip;
   ip1.candidate_tours = 1;
   planner::HoleCoverageParams hp;

@@ -1,6 +1,8 @@
 #include "planner/inspection_planner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <chrono>
 #include <limits>
 #include <numeric>
@@ -103,13 +105,29 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
 
   // Candidate viewpoints with their visibility sets.
   std::vector<Viewpoint> viewpoints;
+  // Faces to inspect, bucketed by centroid in cells of l_max: a viewpoint only looks at the
+  // 27 cells around it instead of every face of the mesh.
+  const double cell = params_.camera.l_max;
+  auto cellOf = [&](const core::Vec3& p) {
+    return std::array<long, 3>{static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
+                               static_cast<long>(std::floor(p.z() / cell))};
+  };
+  std::map<std::array<long, 3>, std::vector<uint32_t>> buckets;
+  for (uint32_t f : todo) buckets[cellOf(semantic.centroid(f))].push_back(f);
   auto visibility = [&](const core::Vec3& p, double yaw) {
     std::vector<uint32_t> seen;
-    for (uint32_t f : todo) {
-      const core::Vec3 c = semantic.centroid(f);
-      if (params_.camera.sees(p, yaw, c, semantic.normal(f)) && !occluded(grid, p, c, params_.occlusion_end_margin))
-        seen.push_back(f);
-    }
+    const auto c0 = cellOf(p);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = buckets.find({c0[0] + dx, c0[1] + dy, c0[2] + dz});
+          if (it == buckets.end()) continue;
+          for (uint32_t f : it->second) {
+            const core::Vec3 c = semantic.centroid(f);
+            if (params_.camera.sees(p, yaw, c, semantic.normal(f)) && !occluded(grid, p, c, params_.occlusion_end_margin))
+              seen.push_back(f);
+          }
+        }
     return seen;
   };
   for (int v = 1; v < uniform_count; ++v) {
@@ -122,27 +140,39 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
     if (!best.faces.empty()) viewpoints.push_back(std::move(best));
   }
-  std::uniform_int_distribution<size_t> pick_face(0, todo.size() - 1);
-  for (int s = 0; s < params_.viewpoint_samples; ++s) {
-    const uint32_t f = todo[pick_face(rng_)];
-    const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
-    if (n.isZero()) continue;
-    // A direction within theta_max of the normal, at a distance the camera resolves.
-    core::Vec3 dir;
-    do {
-      dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
-    } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
-    dir = (n + std::tan(params_.camera.theta_max) * 0.8 * dir.normalized()).normalized();
-    if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
-    const double dist = params_.min_view_distance + u01(rng_) * (params_.camera.l_max - params_.min_view_distance);
-    const core::Vec3 p = c + dir * dist;
-    if (!grid.inside(p) || !checker.pointFree(p)) continue;
-    const double yaw = headingTo(p, c);
-    auto seen = visibility(p, yaw);
-    if (seen.empty()) continue;
-    const int v = g.addVertex(p);
-    if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
-    viewpoints.push_back({v, yaw, std::move(seen)});
+  // Face-directed viewpoints, aimed at faces no candidate sees yet (a few tries each), until every
+  // face has a candidate or the sample budget is spent: large meshes get as many as they need.
+  std::vector<uint8_t> has_candidate(semantic.faces.size(), 0);
+  for (const auto& vp : viewpoints)
+    for (uint32_t f : vp.faces) has_candidate[f] = 1;
+  std::vector<uint32_t> order_faces = todo;
+  std::shuffle(order_faces.begin(), order_faces.end(), rng_);
+  int samples = 0;
+  for (uint32_t f : order_faces) {
+    if (samples >= params_.viewpoint_samples) break;
+    for (int attempt = 0; attempt < params_.tries_per_face && !has_candidate[f] && samples < params_.viewpoint_samples;
+         ++attempt) {
+      ++samples;
+      const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
+      if (n.isZero()) break;
+      // A direction within theta_max of the normal, at a distance the camera resolves.
+      core::Vec3 dir;
+      do {
+        dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
+      } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
+      dir = (n + std::tan(params_.camera.theta_max) * 0.8 * u01(rng_) * dir.normalized()).normalized();
+      if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
+      const double dist = params_.min_view_distance + u01(rng_) * (params_.camera.l_max - params_.min_view_distance);
+      const core::Vec3 p = c + dir * dist;
+      if (!grid.inside(p) || !checker.pointFree(p)) continue;
+      const double yaw = headingTo(p, c);
+      auto seen = visibility(p, yaw);
+      if (seen.empty()) continue;
+      const int v = g.addVertex(p);
+      if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
+      for (uint32_t s2 : seen) has_candidate[s2] = 1;
+      viewpoints.push_back({v, yaw, std::move(seen)});
+    }
   }
   result.graph_vertices = g.size();
 

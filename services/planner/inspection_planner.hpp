@@ -22,11 +22,12 @@ struct InspectionParams {
   int candidate_tours = 10;          ///< k (paper: 10 in simulation)
   double top_share = 0.1;            ///< eta: pick at random among the top 10 % of vertices by |L_i|
   int graph_vertices = 250;          ///< uniform RRG vertices around the semantic (connectivity)
-  int viewpoint_samples = 600;       ///< face-directed viewpoint samples (visibility)
+  int viewpoint_samples = 4000;      ///< face-directed viewpoint samples at most (visibility)
+  int tries_per_face = 3;            ///< samples aimed at one uncovered face before moving on
   int yaw_samples = 8;               ///< yaws tried per uniform vertex
   double edge_max = 2.0;             ///< [m]
   double box_margin = 1.5;           ///< [m] added to the oriented box (beyond l_max)
-  double min_view_distance = 0.45;   ///< [m] face-directed samples start here
+  double min_view_distance = 0.7;    ///< [m] face-directed samples start here (clear of the surface voxels)
   double occlusion_end_margin = 0.3; ///< [m] cells this close to the face are the face itself
   double speed = 1.0;                ///< [m/s] for execution time
   double yaw_rate = 1.0;             ///< [rad/s] for execution time
