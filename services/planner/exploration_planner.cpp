@@ -1,5 +1,7 @@
 #include "planner/exploration_planner.hpp"
 
+#include "planner/point_to_point.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -344,8 +346,29 @@ ExplorationResult ExplorationPlanner::globalStage(const OccupancyGrid& grid, con
     }
   }
   if (best < 0) {
+    // The graph does not connect: try OMPL point-to-point to the highest-gain frontiers.
+    std::vector<size_t> by_gain(frontiers_.size());
+    for (size_t i = 0; i < by_gain.size(); ++i) by_gain[i] = i;
+    std::sort(by_gain.begin(), by_gain.end(), [&](size_t a, size_t b) { return frontiers_[a].gain > frontiers_[b].gain; });
+    for (size_t k = 0; k < std::min<size_t>(3, by_gain.size()); ++k) {
+      const core::Vec3 goal = global_.position(frontiers_[by_gain[k]].vertex);
+      PointToPointParams pp;
+      pp.seed = params_.seed + frontiers_.size();
+      const auto found = planPointToPoint(checker, grid.bounds(), global_.position(root), goal, pp);
+      if (!found) continue;
+      PlannedPath path;
+      path.points = *found;
+      path = withYaws(path, request.yaw);
+      addTraversedPath(grid, path.points);
+      frontiers_.erase(frontiers_.begin() + static_cast<long>(by_gain[k]));
+      result.outcome = PlanOutcome::kFound;
+      result.path = path;
+      result.cost_s = path.length() / params_.speed;
+      result.frontiers = frontierCount();
+      return result;
+    }
     result.outcome = PlanOutcome::kNoPath;
-    result.reason = std::to_string(frontiers_.size()) + " frontiers, none reachable along the global graph";
+    result.reason = std::to_string(frontiers_.size()) + " frontiers, none reachable along the global graph or by OMPL";
     return result;
   }
   const int target = frontiers_[best].vertex;
@@ -378,8 +401,18 @@ ExplorationResult ExplorationPlanner::planHome(const OccupancyGrid& grid, const 
   const int root = connectToGlobal(request.position, checker);
   const auto sp = dijkstra(global_, root);
   if (!sp.reachable(home_)) {
+    PointToPointParams pp;
+    pp.time_budget_s = 0.5;
+    if (const auto found = planPointToPoint(checker, grid.bounds(), request.position, global_.position(home_), pp)) {
+      result.path.points = *found;
+      result.path = withYaws(result.path, request.yaw);
+      result.outcome = PlanOutcome::kFound;
+      result.cost_s = result.path.length() / params_.homing_speed;
+      result.compute_s = seconds(start);
+      return result;
+    }
     result.outcome = PlanOutcome::kNoPath;
-    result.reason = "home is not reachable along the global graph";
+    result.reason = "home is not reachable along the global graph or by OMPL";
     return result;
   }
   result.path = withYaws(shortcut(pathAlong(global_, sp.pathTo(home_)), checker), request.yaw);
