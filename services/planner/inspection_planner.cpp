@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "planner/point_to_point.hpp"
 #include "tsp/solver.hpp"
 
 namespace swap::planner {
@@ -60,8 +61,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   result.faces_to_inspect = todo.size();
   if (todo.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
 
-  // Region: the semantic's box grown by l_max and a margin, plus the robot.
-  core::Aabb region{robot, robot};
+  // Region: the semantic's box grown by l_max and a margin. The robot may be far from it.
+  const core::Vec3 inf = core::Vec3::Constant(std::numeric_limits<double>::infinity());
+  core::Aabb region{inf, -inf};
   const double grow = params_.camera.l_max + params_.box_margin;
   for (int corner = 0; corner < 8; ++corner) {
     const core::Vec3 local((corner & 1 ? 1 : -1) * (semantic.box_half_extent.x() + grow),
@@ -74,9 +76,12 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   region.min = region.min.cwiseMax(grid.bounds().min);
   region.max = region.max.cwiseMin(grid.bounds().max);
   CollisionChecker checker(grid, collision_);
-  checker.prepare({region.min - core::Vec3::Constant(1.0), region.max + core::Vec3::Constant(1.0)}, robot);
+  checker.prepare({region.min.cwiseMin(robot) - core::Vec3::Constant(1.0),
+                   region.max.cwiseMax(robot) + core::Vec3::Constant(1.0)},
+                  robot);
 
-  // G_I: an RRG from the robot through the region, then face-directed viewpoints joined to it.
+  // G_I: a roadmap sampled over the region (PRM style: every free sample joins its free
+  // neighbours), the robot joined to it directly or by an OMPL path, then face-directed viewpoints.
   Graph g;
   const int root = g.addVertex(robot);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -92,14 +97,32 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     return links;
   };
   for (int attempt = 0; attempt < 20 * params_.graph_vertices && g.size() < params_.graph_vertices; ++attempt) {
-    core::Vec3 p = region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng_), u01(rng_), u01(rng_)));
-    const int n = g.nearest(p);
-    const core::Vec3 d = p - g.position(n);
-    if (d.norm() > params_.edge_max) p = g.position(n) + d * (params_.edge_max / d.norm());
-    if ((p - g.position(n)).norm() < 0.3 || !checker.pointFree(p) || !checker.segmentFree(g.position(n), p)) continue;
-    const int v = g.addVertex(p);
-    g.addEdge(n, v);
-    connect(v, 6);
+    const core::Vec3 p =
+        region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng_), u01(rng_), u01(rng_)));
+    if (!checker.pointFree(p)) continue;
+    const int nearest = g.nearest(p);
+    if ((g.position(nearest) - p).norm() < 0.3) continue;
+    connect(g.addVertex(p), 6);
+  }
+  // The robot joins the roadmap: directly, else by an OMPL path to the nearest roadmap vertex.
+  if (g.edges(root).empty() && g.size() > 1) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (int v = 1; v < g.size(); ++v) by_distance.emplace_back((g.position(v) - robot).norm(), v);
+    std::sort(by_distance.begin(), by_distance.end());
+    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()) && g.edges(root).empty(); ++k) {
+      PointToPointParams pp;
+      pp.seed = params_.seed;
+      const core::Aabb search{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
+      const auto way = planPointToPoint(checker, search, robot, g.position(by_distance[k].second), pp);
+      if (!way) continue;
+      int previous = root;
+      for (size_t i = 1; i + 1 < way->size(); ++i) {
+        const int v = g.addVertex((*way)[i]);
+        g.addEdge(previous, v);
+        previous = v;
+      }
+      g.addEdge(previous, by_distance[k].second);
+    }
   }
   const int uniform_count = g.size();
 

@@ -18,6 +18,7 @@ parser.add_argument("--world", required=True)
 parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, required=True, help="[%] ground truth")
 parser.add_argument("--kill-planner", action="store_true")
+parser.add_argument("--min-explored", type=float, default=0, help="[m^3] explored volume at the end")
 args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
 
@@ -49,12 +50,21 @@ def test():
             group.wait_for_output(planner, "ready", timeout=60)
             group.wait_for_output(supervisor, "swap_planner heartbeat back", timeout=30)
         group.wait_for_output(supervisor, "mission done", timeout=900)
+        export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "3"],
+                             exits_by_itself=True)
+        group.expect_exit(export, 0, timeout=60)
+        mission = json.load(open(f"{out}/report/mission.json"))
         group.kill(sim, signal.SIGTERM)
         summary = json.load(open(f"{out}/sim/summary.json"))
         print(f"coverage {summary['coverage_percent']:.1f} %, distance {summary['distance_m']:.0f} m, "
               f"collisions {summary['collisions']}, per semantic "
               f"{[(s['id'], round(s['coverage_percent'], 1)) for s in summary['semantics']]}")
         print(supervisor.output().split("mission done")[1].splitlines()[0])
+        print(f"explored {mission['explored_volume_m3']:.0f} m3, final mode {mission['mode']}")
+        if mission["explored_volume_m3"] < args.min_explored:
+            raise TestFailure(f"explored volume {mission['explored_volume_m3']:.0f} m3 < {args.min_explored} m3")
+        if not os.listdir(f"{out}/report/meshes") or not os.path.exists(f"{out}/report/map.bt"):
+            raise TestFailure("swapctl export wrote no meshes or no map")
         if summary["collisions"] != 0:
             raise TestFailure(f"{summary['collisions']} collisions")
         if summary["coverage_percent"] < args.min_coverage:
