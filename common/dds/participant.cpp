@@ -60,7 +60,7 @@ Participant::Participant(const ParticipantOptions& options) {
   // never receive (Fast DDS 2.9.1). Starting from an id derived from the process id makes a
   // restarted process take a fresh port; ids stay below maxInitialPeersRange (64) so unicast
   // discovery finds them.
-  if (qos.wire_protocol().participant_id < 0) {
+  if (options.pid_participant_id && qos.wire_protocol().participant_id < 0) {
     const int first = static_cast<int>(getpid() % 60);
     for (int attempt = 0; attempt < 60 && !participant_; ++attempt) {
       qos.wire_protocol().participant_id = (first + attempt) % 60;

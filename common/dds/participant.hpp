@@ -26,6 +26,9 @@ struct ParticipantOptions {
   std::optional<int> domain;                       ///< default: $SWAP_DOMAIN_ID, else 0
   std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else config/dds/swap_profiles.xml
   std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
+  /// Take a participant id derived from the process id (a fresh shared-memory port after a
+  /// restart). Needs the profile's maxInitialPeersRange >= 60; off for Fast DDS's own defaults.
+  bool pid_participant_id = true;
 };
 
 /// Loads an XML profiles file once per process; throws std::runtime_error naming the file.

@@ -55,7 +55,10 @@ struct Options {
 dds::ParticipantOptions participantOptions(const std::string& name, bool library_defaults) {
   dds::ParticipantOptions o;
   o.name = name;
-  if (library_defaults) o.profile = "fastdds_builtin_defaults";
+  if (library_defaults) {
+    o.profile = "fastdds_builtin_defaults";
+    o.pid_participant_id = false;  // the library's ids: its 4 initial-peer ports must reach them
+  }
   return o;
 }
 
