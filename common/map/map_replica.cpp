@@ -151,6 +151,41 @@ VoxelState MapReplica::state(const core::Vec3& p) const {
   return voxelState(*tree_, key);
 }
 
+std::optional<core::Vec3> MapReplica::castRay(const core::Vec3& origin, const core::Vec3& direction, double range,
+                                              bool* stopped_at_unknown) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (stopped_at_unknown) *stopped_at_unknown = false;
+  if (!tree_ || !origin.allFinite() || !direction.allFinite() || direction.norm() < 1e-9 || !(range > 0))
+    return std::nullopt;
+  // Bounded: OctoMap's castRay is undefined on non-finite input and unbounded on range <= 0.
+  const core::Vec3 d = direction.normalized();
+  octomap::point3d end;
+  const bool hit = tree_->castRay(octomap::point3d(origin.x(), origin.y(), origin.z()),
+                                  octomap::point3d(d.x(), d.y(), d.z()), end, /*ignoreUnknownCells=*/false, range);
+  if (hit) return core::Vec3(end.x(), end.y(), end.z());
+  if (stopped_at_unknown) {
+    octomap::OcTreeKey key;
+    *stopped_at_unknown = tree_->coordToKeyChecked(end, key) && !tree_->search(key) &&
+                          (core::Vec3(end.x(), end.y(), end.z()) - origin).norm() < range - tree_->getResolution();
+  }
+  return std::nullopt;
+}
+
+MapReplica::BoxCounts MapReplica::countInBox(const core::Aabb& box) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  BoxCounts counts;
+  if (!tree_ || !box.valid()) return counts;
+  const double r = tree_->getResolution();
+  for (double z = box.min.z() + r / 2; z < box.max.z(); z += r)
+    for (double y = box.min.y() + r / 2; y < box.max.y(); y += r)
+      for (double x = box.min.x() + r / 2; x < box.max.x(); x += r) {
+        octomap::OcTreeKey key;
+        const auto state = tree_->coordToKeyChecked(x, y, z, key) ? voxelState(*tree_, key) : VoxelState::kUnknown;
+        ++(state == VoxelState::kFree ? counts.free : state == VoxelState::kOccupied ? counts.occupied : counts.unknown);
+      }
+  return counts;
+}
+
 void MapReplica::read(const std::function<void(const octomap::OcTree&)>& f) const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
   if (!tree_) throw std::logic_error("MapReplica::read before the first snapshot");

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <memory>
 #include <shared_mutex>
 #include <string>
@@ -59,6 +60,16 @@ class MapReplica {
 
   /// State of the finest voxel containing `p` (outside the tree: unknown).
   VoxelState state(const core::Vec3& p) const;
+  /// Casts a ray through known free space: the first occupied voxel within `range` (its centre),
+  /// or nothing if the ray meets only free voxels, leaves the map, or enters unknown space
+  /// (`stopped_at_unknown` tells which).
+  std::optional<core::Vec3> castRay(const core::Vec3& origin, const core::Vec3& direction, double range,
+                                    bool* stopped_at_unknown = nullptr) const;
+  /// Voxel counts in an axis-aligned box at the finest resolution (unknown = neither).
+  struct BoxCounts {
+    uint64_t free = 0, occupied = 0, unknown = 0;
+  };
+  BoxCounts countInBox(const core::Aabb& box) const;
   /// Runs `f` with the tree under a shared lock (no map change while it runs). Not before ready().
   void read(const std::function<void(const octomap::OcTree&)>& f) const;
   /// A deep copy of the current tree (for FCL, which keeps a shared_ptr), or null before ready().

@@ -113,6 +113,24 @@ TEST_F(MapReplicaTest, MalformedInputIsRejectedWithoutChangingTheMap) {
   EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kUnknown);
 }
 
+TEST_F(MapReplicaTest, RayCastsAndBoxCounts) {
+  octomap::OcTree room(0.2);
+  for (double x = 0.1; x < 4; x += 0.2) room.updateNode(octomap::point3d(x, 1.1, 1.1), false);
+  room.updateNode(octomap::point3d(4.1, 1.1, 1.1), true);
+  replica.applySnapshot(snapshotOf(room, 1));
+  const auto hit = replica.castRay(core::Vec3(0.1, 1.1, 1.1), core::Vec3(1, 0, 0), 10);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->x(), 4.1, 0.11);
+  bool unknown = false;
+  EXPECT_FALSE(replica.castRay(core::Vec3(0.1, 1.1, 1.1), core::Vec3(-1, 0, 0), 10, &unknown).has_value());
+  EXPECT_TRUE(unknown);
+  EXPECT_FALSE(replica.castRay(core::Vec3(NAN, 0, 0), core::Vec3(1, 0, 0), 10).has_value());
+  const auto counts = replica.countInBox({core::Vec3(0, 1.0, 1.0), core::Vec3(4.2, 1.2, 1.2)});
+  EXPECT_EQ(counts.free, 20u);
+  EXPECT_EQ(counts.occupied, 1u);
+  EXPECT_EQ(counts.unknown, 0u);
+}
+
 TEST_F(MapReplicaTest, CopyIsIndependent) {
   replica.applySnapshot(snapshotOf(source, 5));
   auto copy = replica.copyTree();
