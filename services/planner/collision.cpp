@@ -79,12 +79,15 @@ void CollisionChecker::prepare(const core::Aabb& region, const core::Vec3& robot
   dilate(a, b, 0, radius_.x);
   dilate(b, a, 1, radius_.y);
   dilate(a, b, 2, radius_.z);
+  robot_blocked_ = false;
   mask_.assign(nx * ny * nz, 0);
   for (size_t z = 0; z < nz; ++z)
     for (size_t y = 0; y < ny; ++y)
       for (size_t x = 0; x < nx; ++x)
         mask_[(z * ny + y) * nx + x] = at(b, static_cast<int>(x) + radius_.x, static_cast<int>(y) + radius_.y,
                                           static_cast<int>(z) + radius_.z);
+  escape_radius_ = params_.margin + grid_.resolution();
+  robot_blocked_ = !pointFree(robot);
 }
 
 bool CollisionChecker::pointFreeDirect(const core::Vec3& p) const {
@@ -112,8 +115,12 @@ bool CollisionChecker::pointFree(const core::Vec3& p) const {
 bool CollisionChecker::segmentFree(const core::Vec3& a, const core::Vec3& b) const {
   const double length = (b - a).norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.step)));
-  for (int s = 0; s <= steps; ++s)
-    if (!pointFree(a + (b - a) * (static_cast<double>(s) / steps))) return false;
+  const bool escaping = robot_blocked_ && (a - robot_).norm() < 1e-9;
+  for (int s = 0; s <= steps; ++s) {
+    const core::Vec3 p = a + (b - a) * (static_cast<double>(s) / steps);
+    if (escaping && (p - a).norm() <= escape_radius_) continue;
+    if (!pointFree(p)) return false;
+  }
   return true;
 }
 

@@ -55,6 +55,11 @@ class CollisionChecker {
   core::Vec3 half_;
   Index radius_;  // inflation in cells
   core::Vec3 robot_{core::Vec3::Constant(1e300)};
+  // The map can grow around a hovering robot until its own inflated box looks blocked (a scan
+  // from close by adds surface voxels); then segments leaving the robot may pass the first
+  // `escape_radius` metres so the robot can back away instead of being stuck for good.
+  bool robot_blocked_ = false;
+  double escape_radius_ = 0.0;
   // Dilated mask over the prepared region: 1 = the robot centred in this cell would collide.
   Index region_lo_{}, region_size_{};
   std::vector<uint8_t> mask_;

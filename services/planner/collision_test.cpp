@@ -59,6 +59,17 @@ TEST_F(CollisionTest, UnknownIsNotFreeExceptAroundTheRobot) {
   EXPECT_TRUE(checker.segmentFree(Vec3(4.3, 3, 2), Vec3(3, 3, 2)));
 }
 
+TEST_F(CollisionTest, ABlockedRobotMayBackAwayButNotGoDeeper) {
+  const auto grid = testmaps::gridOf(tree, bounds);
+  CollisionChecker checker(grid, CollisionParams{});
+  const Vec3 robot(4.75, 2.0, 2.0);  // its inflated box reaches the wall at x = 5
+  checker.prepare(bounds, robot);
+  ASSERT_FALSE(checker.pointFree(robot));
+  EXPECT_TRUE(checker.segmentFree(robot, Vec3(3.5, 2.0, 2.0)));    // away from the wall
+  EXPECT_FALSE(checker.segmentFree(robot, Vec3(5.5, 2.0, 2.0)));   // through it
+  EXPECT_FALSE(checker.segmentFree(Vec3(4.74, 2.0, 2.0), Vec3(3.5, 2.0, 2.0)));  // only from the robot
+}
+
 TEST_F(CollisionTest, MaskAndDirectCheckAgreeEverywhere) {
   const auto grid = testmaps::gridOf(tree, bounds);
   CollisionChecker prepared(grid, CollisionParams{}), direct(grid, CollisionParams{});

@@ -342,6 +342,7 @@ void SupervisorNode::step() {
     const auto r = deferred_.front().result;
     deferred_.pop_front();
     if (r.status() == planner::PLAN_FOUND) results_[r.request_id()] = r;
+    if (r.time_to_home() >= 0) planner_home_estimate_ = {t, r.time_to_home()};
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
     if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
@@ -353,7 +354,11 @@ void SupervisorNode::step() {
     for (size_t i = 1; i < retrace_.size(); ++i)
       length += std::hypot(std::hypot(retrace_[i].x() - retrace_[i - 1].x(), retrace_[i].y() - retrace_[i - 1].y()),
                            retrace_[i].z() - retrace_[i - 1].z());
-    apply(machine_.on_time_to_home_estimate(t, length / params_.mission.homing_speed_mps));
+    // The planner's graph usually knows a much shorter way home than the flown trajectory.
+    double estimate = length / params_.mission.homing_speed_mps;
+    if (planner_home_estimate_ && t - planner_home_estimate_->first < 30.0)
+      estimate = std::min(estimate, planner_home_estimate_->second);
+    apply(machine_.on_time_to_home_estimate(t, estimate));
     last_home_estimate_ = wall;
   }
   apply(machine_.tick(t));

@@ -196,6 +196,7 @@ inline SampleSet makeSamples() {
   s.plan_result.gain(120.0);
   s.plan_result.compute_time(0.125);
   s.plan_result.residual_faces(14);
+  s.plan_result.time_to_home(42.5);
 
   s.mission_command.header(header(11));
   s.mission_command.command_id(7);
