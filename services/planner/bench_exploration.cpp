@@ -9,6 +9,7 @@
 // planner is asked from several robot positions in turn (its global graph grows as in a mission).
 // Phases are timed from outside: the collision mask, the gain of a full local graph (180
 // viewpoints), the FCL check of the returned path.
+#include "planner/bench_common.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "planner/collision.hpp"
@@ -39,77 +40,7 @@
 namespace {
 
 using namespace swap;
-using Clock = std::chrono::steady_clock;
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * double(v.size() - 1);
-  const size_t i = size_t(pos);
-  const double f = pos - double(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-double median(const std::vector<double>& v) { return quantile(v, 0.5); }
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-/// Process CPU time [ms] (all threads): robust to other load on the machine, unlike wall time.
-double cpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
-const char* outcomeName(planner::PlanOutcome o) {
-  switch (o) {
-    case planner::PlanOutcome::kFound: return "found";
-    case planner::PlanOutcome::kNoGain: return "no_gain";
-    case planner::PlanOutcome::kNoPath: return "no_path";
-    case planner::PlanOutcome::kMapNotReady: return "map_not_ready";
-  }
-  return "?";
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o;
-}
-
-/// Lidar poses: the start pose, then poses on an ellipse around the world centre at flight
-/// heights, kept if in view of the start (bench_mapping's SimLidarSource).
-std::vector<Eigen::Isometry3d> lidarPoses(const sim::World& world, const sim::RayCaster& caster, size_t scans) {
-  std::vector<Eigen::Isometry3d> poses{world.start.toIsometry()};
-  const Eigen::Vector3d c = world.bounds.center(), e = 0.5 * world.bounds.sizes();
-  for (size_t i = 1; poses.size() < scans && i < 50 * scans; ++i) {
-    const double a = 2 * M_PI * double(i) / double(scans);
-    const Eigen::Vector3d p(c.x() + 0.6 * e.x() * std::cos(a), c.y() + 0.6 * e.y() * std::sin(a),
-                            world.bounds.min().z() + 1.5 + 2.0 * double(i % 3));
-    const Eigen::Vector3f from = world.start.position().cast<float>(), to = p.cast<float>();
-    if (caster.occluded({from, (to - from).normalized(), (to - from).norm()})) continue;
-    poses.push_back(sim::Pose4::fromPositionYaw(p, a).toIsometry());
-  }
-  return poses;
-}
-
-/// A SegmentedScan as the mapping core's RawCloud: no-return points just beyond max range.
-mapping::RawCloud toRawCloud(const sim::SegmentedScan& s, double max_range_m) {
-  mapping::RawCloud raw;
-  const auto o = s.sensor_pose.translation();
-  raw.origin = octomap::point3d(float(o.x()), float(o.y()), float(o.z()));
-  const float max_range = float(max_range_m);
-  raw.points.reserve(s.size());
-  for (size_t k = 0; k < s.size(); ++k) {
-    octomap::point3d p(s.points[k].x(), s.points[k].y(), s.points[k].z());
-    if (s.no_return[k]) p = raw.origin + (p - raw.origin) * (1.001f * max_range / float((p - raw.origin).norm()));
-    raw.points.push_back(p);
-    raw.flags.push_back(s.no_return[k] ? mapping::kPointNoReturn : mapping::kPointHit);
-    raw.semantic_ids.push_back(s.semantic_ids[k]);
-  }
-  return raw;
-}
+using namespace swap::bench;
 
 std::vector<int> parseList(const std::string& s) {
   std::vector<int> out;
