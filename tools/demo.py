@@ -19,6 +19,9 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Services that keep their state on disk (or need none) and are restarted when they die, as the
+# systemd units do; the supervisor holds the vehicle while one is gone.
+RESTARTABLE = ("mapping", "meshing", "planner")
 
 
 def parse_args():
@@ -44,12 +47,21 @@ class Services:
         self.out = out
         self.env = env
         self.procs = {}
+        self.argv = {}
+        self.restarts = {}
         os.makedirs(os.path.join(out, "logs"), exist_ok=True)
 
     def start(self, name, argv):
-        log = open(os.path.join(self.out, "logs", f"{name}.log"), "w")
+        log = open(os.path.join(self.out, "logs", f"{name}.log"), "a")
+        self.argv[name] = argv
         self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, env=self.env,
                                             stdin=subprocess.DEVNULL)
+
+    def restart(self, name):
+        """As systemd's Restart=on-failure: the service restores its state from its state dir."""
+        self.restarts[name] = self.restarts.get(name, 0) + 1
+        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+        self.start(name, self.argv[name])
 
     def wait_ready(self, name, timeout=120):
         path = os.path.join(self.out, "logs", f"{name}.log")
@@ -149,10 +161,14 @@ def main():
                                  env=env, stdout=watch_out)
         deadline = time.monotonic() + a.wall_timeout
         while watch.poll() is None:
-            dead = s.dead()
-            if dead:
+            for name in s.dead():
+                code = s.procs[name].returncode
+                if name in RESTARTABLE and s.restarts.get(name, 0) < 3:
+                    print(f"[demo] {name} died (exit {code}): restarting it", flush=True)
+                    s.restart(name)
+                    continue
                 watch.kill()
-                raise RuntimeError(f"{', '.join(dead)} died during the mission (see {out}/logs)")
+                raise RuntimeError(f"{name} died during the mission (exit {code}, see {out}/logs)")
             if time.monotonic() > deadline:
                 watch.kill()
                 raise RuntimeError(f"mission not done after {a.wall_timeout:.0f} s wall (see {out}/logs)")
@@ -162,10 +178,10 @@ def main():
     finally:
         s.stop()
     wall = time.monotonic() - started
-    report(a, out, wall)
+    report(a, out, wall, s.restarts)
 
 
-def report(a, out, wall):
+def report(a, out, wall, restarts):
     sim_summary = json.load(open(os.path.join(out, "sim", "summary.json")))
     rows = list(csv.DictReader(open(os.path.join(out, "sim", "metrics.csv"))))
     os.replace(os.path.join(out, "sim", "metrics.csv"), os.path.join(out, "metrics.csv"))
@@ -189,6 +205,7 @@ def report(a, out, wall):
         "collisions": sim_summary.get("collisions"),
         "per_semantic": sim_summary.get("per_semantic"),
         "mode_changes": len(timeline),
+        "service_restarts": restarts,
         **status,
     }
     mission = os.path.join(out, "mission.json")
