@@ -403,7 +403,7 @@ int main(int argc, char** argv) {
 
     // Inspection, k = 10.
     planner::InspectionPlanner insp(ip, cp);
-    std::vector<double> ms, cpu, covered, residual, todo, vertices, cost;
+    std::vector<double> ms, cpu, covered, residual, pending, vertices, cost;
     Counts counts;
     for (int i = 0; i < inspection_runs; ++i) {
       const double c0 = cpuMs();
@@ -414,7 +414,7 @@ int main(int argc, char** argv) {
       counts.add(res.outcome, res.reason);
       covered.push_back(double(res.faces_covered));
       residual.push_back(double(res.residual_faces));
-      todo.push_back(double(res.faces_to_inspect));
+      pending.push_back(double(res.faces_to_inspect));
       vertices.push_back(res.graph_vertices);
       cost.push_back(res.cost_s);
       std::fprintf(stderr, "semantic %d (%zu faces) inspection run %d: %.1f ms, %s, covered %zu residual %zu\n", info.id,
@@ -432,7 +432,7 @@ int main(int argc, char** argv) {
     }
     const double per_tour = (median(ms) - median(ms1)) / double(ip.candidate_tours - 1);
     e += ", \"inspection\": {\"runs\": " + std::to_string(ms.size()) + ", \"median_ms\": " + num(median(ms)) +
-         ", \"p90_ms\": " + num(quantile(ms, 0.9)) + ", \"cpu_median_ms\": " + num(median(cpu)) + ", \"faces_to_inspect\": " + num(median(todo), 0) +
+         ", \"p90_ms\": " + num(quantile(ms, 0.9)) + ", \"cpu_median_ms\": " + num(median(cpu)) + ", \"faces_to_inspect\": " + num(median(pending), 0) +
          ", \"faces_covered_median\": " + num(median(covered), 0) + ", \"residual_faces_median\": " +
          num(median(residual), 0) + ", \"graph_vertices_median\": " + num(median(vertices), 0) +
          ", \"tour_cost_s_median\": " + num(median(cost), 1) + ", " + counts.json() +

@@ -55,11 +55,11 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   };
   if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
 
-  std::vector<uint32_t> todo;
+  std::vector<uint32_t> pending;
   for (uint32_t f = 0; f < semantic.faces.size(); ++f)
-    if (!semantic.inspected[f] && semantic.area(f) > 1e-9) todo.push_back(f);
-  result.faces_to_inspect = todo.size();
-  if (todo.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
+    if (!semantic.inspected[f] && semantic.area(f) > 1e-9) pending.push_back(f);
+  result.faces_to_inspect = pending.size();
+  if (pending.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
 
   // Region: the semantic's box grown by l_max and a margin. The robot may be far from it.
   const core::Vec3 inf = core::Vec3::Constant(std::numeric_limits<double>::infinity());
@@ -136,7 +136,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
                                static_cast<long>(std::floor(p.z() / cell))};
   };
   std::map<std::array<long, 3>, std::vector<uint32_t>> buckets;
-  for (uint32_t f : todo) buckets[cellOf(semantic.centroid(f))].push_back(f);
+  for (uint32_t f : pending) buckets[cellOf(semantic.centroid(f))].push_back(f);
   auto visibility = [&](const core::Vec3& p, double yaw) {
     std::vector<uint32_t> seen;
     const auto c0 = cellOf(p);
@@ -168,7 +168,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   std::vector<uint8_t> has_candidate(semantic.faces.size(), 0);
   for (const auto& vp : viewpoints)
     for (uint32_t f : vp.faces) has_candidate[f] = 1;
-  std::vector<uint32_t> order_faces = todo;
+  std::vector<uint32_t> order_faces = pending;
   std::shuffle(order_faces.begin(), order_faces.end(), rng_);
   int samples = 0;
   for (uint32_t f : order_faces) {
@@ -208,7 +208,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   for (const auto& vp : reachable)
     for (uint32_t f : vp.faces) coverable[f] = 1;
   const size_t coverable_count = std::count(coverable.begin(), coverable.end(), 1);
-  result.residual_faces = todo.size() - coverable_count;
+  result.residual_faces = pending.size() - coverable_count;
   if (reachable.empty()) return done(PlanOutcome::kNoPath, "no collision-free viewpoint inspects any remaining face");
 
   // Shortest paths between every candidate viewpoint's vertex (computed lazily per cover).
