@@ -70,7 +70,6 @@ struct Service::Impl {
   bool degraded = false;
   uint64_t beat_seq = 0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_beat{};
   uint64_t watchdog_usec = 0;
   std::chrono::steady_clock::time_point last_watchdog{};
   std::thread heartbeat_thread;  // beats on its own: a long step (or a wait) must not look like a death
@@ -157,7 +156,6 @@ void Service::beat() {
   hb.host(hostName());
   hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->started).count());
   if (impl_->heartbeat) impl_->heartbeat->write(hb);
-  impl_->last_beat = std::chrono::steady_clock::now();
 }
 
 void Service::spin(std::chrono::milliseconds period, const std::function<void()>& step) {

@@ -140,8 +140,7 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
   connectToGlobal(points.back(), checker);
 }
 
-double ExplorationPlanner::timeToHome(const OccupancyGrid& grid, const core::Vec3& p) {
-  (void)grid;
+double ExplorationPlanner::timeToHome(const core::Vec3& p) const {
   if (home_ < 0) return 0.0;
   const int nearest = global_.nearest(p);
   const auto sp = dijkstra(global_, nearest);
@@ -186,7 +185,7 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   const int global_root = connectToGlobal(root_p, checker);
 
   // Return home when the budget calls for it.
-  if (request.time_left_s <= timeToHome(grid, root_p) + params_.home_reserve_s) {
+  if (request.time_left_s <= timeToHome(root_p) + params_.home_reserve_s) {
     auto home = planHome(grid, request);
     home.compute_s = seconds(start);
     return home;

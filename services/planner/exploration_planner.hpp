@@ -87,7 +87,7 @@ class ExplorationPlanner {
   const Graph& globalGraph() const { return global_; }
   int frontierCount() const { return static_cast<int>(frontiers_.size()); }
   /// [s] time to fly home from `p` at homing speed along the global graph (straight-line if unknown).
-  double timeToHome(const OccupancyGrid& grid, const core::Vec3& p);
+  double timeToHome(const core::Vec3& p) const;
 
  private:
   struct Frontier {

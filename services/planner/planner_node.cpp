@@ -351,7 +351,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
         return finish(planner::PLAN_INVALID_REQUEST, "unknown behaviour");
     }
   }
-  result.time_to_home(exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(*grid_, start) : -1.0);
+  result.time_to_home(exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(start) : -1.0);
   for (size_t i = 0; i < planned.path.points.size(); ++i) {
     vehicle::Waypoint w;
     w.x(planned.path.points[i].x());

@@ -200,8 +200,7 @@ bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, cons
 
 void SimNode::publishScan() {
   // Never outrun the map: the previous scan must be integrated first (once the mapper is up).
-  if (params_.sync_map && last_scan_stamp_ >= 0 && (map_seen_ || last_map_stamp_.load() > 0)) {
-    map_seen_ = true;
+  if (params_.sync_map && last_scan_stamp_ >= 0 && last_map_stamp_.load() > 0) {
     const uint64_t previous = core::secondsToNs(last_scan_stamp_);
     waitFor([&] { return last_map_stamp_.load() >= previous; }, params_.sync_timeout_s, "swap_mapping");
   }

@@ -74,7 +74,6 @@ class SimNode : public dds::Node {
   std::mutex planning_mutex_;
   std::set<uint64_t> open_requests_;
   double last_scan_stamp_ = -1.0;
-  bool map_seen_ = false;
   double next_scan_ = 0.0, next_frame_ = 0.0, next_state_ = 0.0;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
