@@ -29,6 +29,8 @@ vehicle:
   max_speed_mps: 1.5
   max_acceleration_mps2: 1.0
   max_yaw_rate_dps: 60
+  gimbal_pitch_range_deg: [-90, 30]  # camera elevation range (> 0 up), a typical inspection gimbal; [0, 0] = fixed level camera
+  gimbal_rate_dps: 120
 
 coverage:
   theta_i_max_deg: 45

@@ -10,6 +10,8 @@ planning_time_budget_s: 10
 max_consecutive_failures: 3
 min_semantic_faces: 20           # smaller meshes are not worth the semantic behaviours
 inspected_share_complete: 0.98
+max_inspection_passes: 3         # tours per semantic: later ones serve faces the first missed
+min_inspection_pass_gain: 0.02   # a tour that raised the inspected share less ends the passes
 auto_start: false                # start without a ground command (`--auto-start`)
 exit_when_done: false            # end the process at mission end (`--exit-when-done`)
 heartbeat_timeout_s: 2.0         # [s wall] no heartbeat this long: service lost

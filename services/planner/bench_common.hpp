@@ -36,15 +36,7 @@ inline double cpuMs() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
-inline const char* outcomeName(planner::PlanOutcome o) {
-  switch (o) {
-    case planner::PlanOutcome::kFound: return "found";
-    case planner::PlanOutcome::kNoGain: return "no_gain";
-    case planner::PlanOutcome::kNoPath: return "no_path";
-    case planner::PlanOutcome::kMapNotReady: return "map_not_ready";
-  }
-  return "?";
-}
+using planner::outcomeName;
 
 inline std::string jsonEscape(const std::string& s) {
   std::string o;

@@ -3,7 +3,7 @@
 // Prints one JSON object on stdout.
 //
 //   swap_bench_inspection [--world W] [--scans N] [--inspection-runs N] [--hole-runs N]
-//                         [--edge M | --no-subdivide] [--json]
+//                         [--edge M | --no-subdivide] [--gimbal MIN_DEG MAX_DEG] [--json]
 //
 // Map: the simulator's lidar from the start pose and poses on a loop in view of it, integrated
 // into an OcTree (0.2 m) by the mapping core and mirrored into the planner's OccupancyGrid.
@@ -228,7 +228,7 @@ double meanEdge(const Mesh& m) {
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr,
                "swap_bench_inspection: %s\nusage: swap_bench_inspection [--world W] [--scans N] [--inspection-runs N] "
-               "[--hole-runs N] [--edge M | --no-subdivide] [--json]\n",
+               "[--hole-runs N] [--edge M | --no-subdivide] [--gimbal MIN_DEG MAX_DEG] [--json]\n",
                why);
   std::exit(2);
 }
@@ -303,6 +303,7 @@ int main(int argc, char** argv) {
   int inspection_runs = 5, hole_runs = 10;
   double max_edge = 0.2 * std::sqrt(2.0);
   bool subdivide = true;
+  double pitch_min_deg = 0, pitch_max_deg = 0;
   const double resolution = 0.2;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -317,6 +318,10 @@ int main(int argc, char** argv) {
     else if (arg == "--hole-runs") hole_runs = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--edge") max_edge = std::atof(next().c_str());
     else if (arg == "--no-subdivide") subdivide = false;
+    else if (arg == "--gimbal") {
+      pitch_min_deg = std::atof(next().c_str());
+      pitch_max_deg = std::atof(next().c_str());
+    }
     else usage(("unknown option " + arg).c_str());
   }
   if (!(max_edge > 0.01)) usage("bad --edge");
@@ -352,6 +357,8 @@ int main(int argc, char** argv) {
   ip.candidate_tours = 10;
   // The camera of config/sim.yaml: 2592 x 1496 px over 120 x 90 deg, r_min 20.67 px/cm^2.
   ip.camera.l_max = planner::InspectionCamera::lMaxFor(20.67, 2592, 1496, ip.camera.hfov, ip.camera.vfov);
+  ip.camera.min_pitch = pitch_min_deg * M_PI / 180;
+  ip.camera.max_pitch = pitch_max_deg * M_PI / 180;
   planner::InspectionParams ip1 = ip;
   ip1.candidate_tours = 1;
   planner::HoleCoverageParams hp;
@@ -417,8 +424,13 @@ int main(int argc, char** argv) {
       pending.push_back(double(res.faces_to_inspect));
       vertices.push_back(res.graph_vertices);
       cost.push_back(res.cost_s);
-      std::fprintf(stderr, "semantic %d (%zu faces) inspection run %d: %.1f ms, %s, covered %zu residual %zu\n", info.id,
-                   model.faces.size(), i, ms.back(), outcomeName(res.outcome), res.faces_covered, res.residual_faces);
+      double turn = 0;
+      for (size_t k = 1; k < res.path.yaws.size(); ++k) turn += std::abs(core::wrapAngle(res.path.yaws[k] - res.path.yaws[k - 1]));
+      std::fprintf(stderr,
+                   "semantic %d (%zu faces) inspection run %d: %.1f ms, %s, covered %zu residual %zu, %zu viewpoints, "
+                   "%.1f m, turn %.0f deg, cost %.1f s\n",
+                   info.id, model.faces.size(), i, ms.back(), outcomeName(res.outcome), res.faces_covered,
+                   res.residual_faces, res.viewpoint_indices.size(), res.path.length(), core::radToDeg(turn), res.cost_s);
     }
     insp_all.insert(insp_all.end(), ms.begin(), ms.end());
     insp_cpu_all.insert(insp_cpu_all.end(), cpu.begin(), cpu.end());
@@ -457,7 +469,7 @@ int main(int argc, char** argv) {
       for (const auto& [p, y] : vp)
         for (uint32_t f = 0; f < model.faces.size(); ++f) {
           const core::Vec3 c = model.centroid(f);
-          if (ip.camera.sees(p, y, c, model.normal(f)) && !planner::occluded(grid, p, c, ip.occlusion_end_margin)) ++seen;
+          if (ip.camera.sees(p, y, 0.0, c, model.normal(f)) && !planner::occluded(grid, p, c, ip.occlusion_end_margin)) ++seen;
         }
       const double per_pose = vp.empty() ? 0.0 : msSince(t0) / double(vp.size());
       visibility_ms = per_pose * double(ip.graph_vertices * ip.yaw_samples + ip.viewpoint_samples);

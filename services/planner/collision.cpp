@@ -133,6 +133,7 @@ bool CollisionChecker::pathFree(const std::vector<core::Vec3>& path) const {
 struct FclValidator::Impl {
   std::shared_ptr<fcl::OcTree<double>> octree;
   std::shared_ptr<fcl::Box<double>> box;
+  double escape_radius = 0.0;
 };
 
 FclValidator::FclValidator(std::shared_ptr<const octomap::OcTree> tree, const core::Vec3& robot_size, double margin)
@@ -141,6 +142,7 @@ FclValidator::FclValidator(std::shared_ptr<const octomap::OcTree> tree, const co
   impl_->octree = std::make_shared<fcl::OcTree<double>>(tree);
   impl_->box = std::make_shared<fcl::Box<double>>(robot_size.x() + 2 * margin, robot_size.y() + 2 * margin,
                                                    robot_size.z() + 2 * margin);
+  impl_->escape_radius = margin + tree->getResolution();  // as CollisionChecker's
 }
 
 FclValidator::~FclValidator() = default;
@@ -158,14 +160,26 @@ bool FclValidator::boxFree(const core::Vec3& p, double yaw) const {
 }
 
 bool FclValidator::pathFree(const std::vector<core::Vec3>& path, double step) const {
+  return !firstCollision(path, step).has_value();
+}
+
+std::optional<core::Vec3> FclValidator::firstCollision(const std::vector<core::Vec3>& path, double step) const {
+  if (path.size() < 2) return std::nullopt;
+  // A robot whose box already touches the map (voxels added around it while it hovered close to
+  // a surface) may leave: poses within the escape radius of the start are not checked then.
+  const core::Vec3 first = path[1] - path[0];
+  const bool escaping = !boxFree(path[0], std::atan2(first.y(), first.x()));
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const core::Vec3 d = path[i + 1] - path[i];
     const double yaw = std::atan2(d.y(), d.x());
     const int steps = std::max(1, static_cast<int>(std::ceil(d.norm() / step)));
-    for (int s = 0; s <= steps; ++s)
-      if (!boxFree(path[i] + d * (static_cast<double>(s) / steps), yaw)) return false;
+    for (int s = 0; s <= steps; ++s) {
+      const core::Vec3 p = path[i] + d * (static_cast<double>(s) / steps);
+      if (escaping && (p - path[0]).norm() <= impl_->escape_radius) continue;
+      if (!boxFree(p, yaw)) return p;
+    }
   }
-  return true;
+  return std::nullopt;
 }
 
 }  // namespace swap::planner

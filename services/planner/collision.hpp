@@ -9,6 +9,7 @@
 #include <octomap/OcTree.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -72,8 +73,11 @@ class FclValidator {
   FclValidator(std::shared_ptr<const octomap::OcTree> tree, const core::Vec3& robot_size, double margin);
   ~FclValidator();
   bool boxFree(const core::Vec3& p, double yaw) const;
-  /// Samples every `step` along the path (yaw along each segment); true if all free.
+  /// Samples every `step` along the path (yaw along each segment); true if all free. A start in
+  /// collision may escape: samples within margin + one voxel of it are then skipped.
   bool pathFree(const std::vector<core::Vec3>& path, double step) const;
+  /// The first sample of the path in collision, if any (same rules as pathFree).
+  std::optional<core::Vec3> firstCollision(const std::vector<core::Vec3>& path, double step) const;
 
  private:
   struct Impl;

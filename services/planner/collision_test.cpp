@@ -89,6 +89,9 @@ TEST_F(CollisionTest, FclAgreesOnOccupiedSpace) {
   EXPECT_FALSE(fcl.boxFree(Vec3(4.9, 2.0, 2.0), 0.0));
   EXPECT_TRUE(fcl.pathFree({Vec3(3, 3.7, 2), Vec3(7, 3.7, 2)}, 0.1));
   EXPECT_FALSE(fcl.pathFree({Vec3(3, 1.2, 2), Vec3(7, 1.2, 2)}, 0.1));
+  // A start touching the obstacle may back away from it, never go on into it.
+  EXPECT_TRUE(fcl.pathFree({Vec3(4.9, 2.0, 2.0), Vec3(3.0, 2.0, 2.0)}, 0.1));
+  EXPECT_FALSE(fcl.pathFree({Vec3(4.9, 2.0, 2.0), Vec3(7.0, 2.0, 2.0)}, 0.1));
 }
 
 TEST(CollisionParams, Validation) {

@@ -50,10 +50,21 @@ struct ExplorationRequest {
 struct PlannedPath {
   std::vector<core::Vec3> points;
   std::vector<double> yaws;
+  std::vector<double> pitches;  ///< camera elevation per point [rad]; empty = level
   double length() const;
 };
 
 enum class PlanOutcome { kFound, kNoGain, kNoPath, kMapNotReady };
+
+inline const char* outcomeName(PlanOutcome o) {
+  switch (o) {
+    case PlanOutcome::kFound: return "found";
+    case PlanOutcome::kNoGain: return "no_gain";
+    case PlanOutcome::kNoPath: return "no_path";
+    case PlanOutcome::kMapNotReady: return "map_not_ready";
+  }
+  return "?";
+}
 
 struct ExplorationResult {
   PlanOutcome outcome = PlanOutcome::kNoPath;

@@ -36,10 +36,15 @@ namespace {
 struct Viewpoint {
   int vertex;                  ///< in G_I
   double yaw;
+  double pitch;                ///< camera elevation (0 without a gimbal)
   std::vector<uint32_t> faces;  ///< L_i
 };
 
 double headingTo(const core::Vec3& from, const core::Vec3& to) { return std::atan2(to.y() - from.y(), to.x() - from.x()); }
+double elevationTo(const core::Vec3& from, const core::Vec3& to) {
+  const core::Vec3 d = to - from;
+  return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+}
 
 }  // namespace
 
@@ -104,16 +109,28 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     if ((g.position(nearest) - p).norm() < 0.3) continue;
     connect(g.addVertex(p), 6);
   }
-  // The robot joins the roadmap: directly, else by an OMPL path to the nearest roadmap vertex.
+  // The robot joins the roadmap: directly, else by an OMPL path to one of the nearest roadmap
+  // vertices, searched in the box spanned by the region and the robot, and at last (a far robot
+  // may have to fly around the structures in between) across the whole map with more time.
   if (g.edges(root).empty() && g.size() > 1) {
     std::vector<std::pair<double, int>> by_distance;
     for (int v = 1; v < g.size(); ++v) by_distance.emplace_back((g.position(v) - robot).norm(), v);
     std::sort(by_distance.begin(), by_distance.end());
-    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()) && g.edges(root).empty(); ++k) {
+    struct Attempt {
+      int target;
+      core::Aabb search;
+      double budget_s;
+    };
+    const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
+    std::vector<Attempt> attempts;
+    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
+      attempts.push_back({by_distance[k].second, spanned, 0.2});
+    attempts.push_back({by_distance[0].second, grid.bounds(), 1.0});
+    for (const auto& attempt : attempts) {
       PointToPointParams pp;
       pp.seed = params_.seed;
-      const core::Aabb search{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
-      const auto way = planPointToPoint(checker, search, robot, g.position(by_distance[k].second), pp);
+      pp.time_budget_s = attempt.budget_s;
+      const auto way = planPointToPoint(checker, attempt.search, robot, g.position(attempt.target), pp);
       if (!way) continue;
       int previous = root;
       for (size_t i = 1; i + 1 < way->size(); ++i) {
@@ -121,7 +138,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
         g.addEdge(previous, v);
         previous = v;
       }
-      g.addEdge(previous, by_distance[k].second);
+      g.addEdge(previous, attempt.target);
+      break;
     }
   }
   const int uniform_count = g.size();
@@ -137,7 +155,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   };
   std::map<std::array<long, 3>, std::vector<uint32_t>> buckets;
   for (uint32_t f : pending) buckets[cellOf(semantic.centroid(f))].push_back(f);
-  auto visibility = [&](const core::Vec3& p, double yaw) {
+  auto visibility = [&](const core::Vec3& p, double yaw, double pitch) {
     std::vector<uint32_t> seen;
     const auto c0 = cellOf(p);
     for (long dx = -1; dx <= 1; ++dx)
@@ -147,19 +165,27 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
           if (it == buckets.end()) continue;
           for (uint32_t f : it->second) {
             const core::Vec3 c = semantic.centroid(f);
-            if (params_.camera.sees(p, yaw, c, semantic.normal(f)) && !occluded(grid, p, c, params_.occlusion_end_margin))
+            if (params_.camera.sees(p, yaw, pitch, c, semantic.normal(f)) &&
+                !occluded(grid, p, c, params_.occlusion_end_margin))
               seen.push_back(f);
           }
         }
     return seen;
   };
+  // Camera elevations tried from the uniform vertices: level, and half the FOV up and down
+  // where a gimbal allows it.
+  std::vector<double> pitches = {0.0};
+  for (double pitch : {-params_.camera.vfov / 2, params_.camera.vfov / 2})
+    if (const double clamped = params_.camera.clampPitch(pitch); std::abs(clamped) > 1e-3) pitches.push_back(clamped);
   for (int v = 1; v < uniform_count; ++v) {
     const double toward = headingTo(g.position(v), semantic.box_pose.position);
-    Viewpoint best{v, toward, {}};
+    Viewpoint best{v, toward, 0.0, {}};
     for (int k = 0; k < params_.yaw_samples; ++k) {
       const double yaw = core::wrapAngle(toward + 2 * M_PI * k / params_.yaw_samples);
-      auto seen = visibility(g.position(v), yaw);
-      if (seen.size() > best.faces.size()) best = {v, yaw, std::move(seen)};
+      for (double pitch : pitches) {
+        auto seen = visibility(g.position(v), yaw, pitch);
+        if (seen.size() > best.faces.size()) best = {v, yaw, pitch, std::move(seen)};
+      }
     }
     if (!best.faces.empty()) viewpoints.push_back(std::move(best));
   }
@@ -188,13 +214,13 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       const double dist = params_.min_view_distance + u01(rng_) * (params_.camera.l_max - params_.min_view_distance);
       const core::Vec3 p = c + dir * dist;
       if (!grid.inside(p) || !checker.pointFree(p)) continue;
-      const double yaw = headingTo(p, c);
-      auto seen = visibility(p, yaw);
+      const double yaw = headingTo(p, c), pitch = params_.camera.clampPitch(elevationTo(p, c));
+      auto seen = visibility(p, yaw, pitch);
       if (seen.empty()) continue;
       const int v = g.addVertex(p);
       if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
       for (uint32_t s2 : seen) has_candidate[s2] = 1;
-      viewpoints.push_back({v, yaw, std::move(seen)});
+      viewpoints.push_back({v, yaw, pitch, std::move(seen)});
     }
   }
   result.graph_vertices = g.size();
@@ -209,7 +235,14 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     for (uint32_t f : vp.faces) coverable[f] = 1;
   const size_t coverable_count = std::count(coverable.begin(), coverable.end(), 1);
   result.residual_faces = pending.size() - coverable_count;
-  if (reachable.empty()) return done(PlanOutcome::kNoPath, "no collision-free viewpoint inspects any remaining face");
+  if (reachable.empty()) {
+    // Viewpoints that exist but cannot be reached mean the robot is cut off (try again from
+    // elsewhere); none at all with the robot on the roadmap means what is left is residual.
+    if (g.edges(root).empty()) return done(PlanOutcome::kNoPath, "the robot cannot reach the inspection roadmap");
+    if (!viewpoints.empty()) return done(PlanOutcome::kNoPath, "no viewpoint is reachable from the robot");
+    return done(PlanOutcome::kNoGain, std::to_string(pending.size()) +
+                                          " faces left are residual: no collision-free viewpoint inspects them");
+  }
 
   // Shortest paths between every candidate viewpoint's vertex (computed lazily per cover).
   std::vector<ShortestPaths> paths_from(g.size());
@@ -251,29 +284,41 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
           ++covered_count;
         }
     }
-    // Open tour from the robot over shortest-path distances.
+    // Drop picks made redundant by later ones (the usual set-cover clean-up): the latest, smallest
+    // picks go first.
+    std::vector<int> multiplicity(semantic.faces.size(), 0);
+    for (int c : cover)
+      for (uint32_t f : reachable[c].faces) ++multiplicity[f];
+    for (size_t i = cover.size(); i-- > 0;) {
+      const auto& faces = reachable[cover[i]].faces;
+      if (std::all_of(faces.begin(), faces.end(), [&](uint32_t f) { return multiplicity[f] > 1; })) {
+        for (uint32_t f : faces) --multiplicity[f];
+        cover.erase(cover.begin() + static_cast<long>(i));
+      }
+    }
+    // Open tour from the robot over execution times: a leg takes as long as the longer of its
+    // flight and its turn (the yaw turns on the way).
     const size_t n = cover.size() + 1;
     std::vector<double> d(n * n, 0.0);
     std::vector<int> nodes = {root};
-    for (int c : cover) nodes.push_back(reachable[c].vertex);
+    std::vector<double> yaws = {robot_yaw};
+    for (int c : cover) {
+      nodes.push_back(reachable[c].vertex);
+      yaws.push_back(reachable[c].yaw);
+    }
     for (size_t a = 0; a < n; ++a) {
       const auto& sp = pathsFrom(nodes[a]);
       for (size_t b = 0; b < n; ++b) d[a * n + b] = a == b ? 0.0 : sp.distance[nodes[b]];
     }
     for (size_t a = 0; a < n; ++a)
-      for (size_t b = a + 1; b < n; ++b) d[a * n + b] = d[b * n + a] = std::min(d[a * n + b], d[b * n + a]);
+      for (size_t b = a + 1; b < n; ++b)
+        d[a * n + b] = d[b * n + a] = std::max(std::min(d[a * n + b], d[b * n + a]) / params_.speed,
+                                               std::abs(core::wrapAngle(yaws[a] - yaws[b])) / params_.yaw_rate);
     tsp::SolverParams tp;
     tp.time_budget_ms = params_.tsp_time_ms;
     tp.seed = params_.seed + static_cast<uint64_t>(k);
     const auto tour = tsp::solvePath(tsp::DistanceMatrix(n, d), 0, tp);
-    // Execution time: flight plus turning at each viewpoint.
-    double cost = tour.length / params_.speed;
-    double yaw = robot_yaw;
-    for (size_t i = 1; i < tour.order.size(); ++i) {
-      const double vy = reachable[cover[tour.order[i] - 1]].yaw;
-      cost += std::abs(core::wrapAngle(vy - yaw)) / params_.yaw_rate;
-      yaw = vy;
-    }
+    const double cost = tour.length;
     if (cost < best_cost) {
       best_cost = cost;
       best_order.assign(tour.order.begin(), tour.order.end());
@@ -288,6 +333,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   PlannedPath path;
   path.points.push_back(robot);
   path.yaws.push_back(robot_yaw);
+  path.pitches.push_back(0.0);
   int at = root;
   for (size_t i = 1; i < best_order.size(); ++i) {
     const auto& vp = reachable[best_cover[best_order[i] - 1]];
@@ -300,6 +346,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       while (to > from + 1 && !checker.segmentFree(points[from], points[to])) --to;
       path.points.push_back(points[to]);
       path.yaws.push_back(vp.yaw);
+      path.pitches.push_back(vp.pitch);
       from = to;
     }
     result.viewpoint_indices.push_back(static_cast<int>(path.points.size()) - 1);

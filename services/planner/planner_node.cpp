@@ -215,19 +215,23 @@ void PlannerNode::onMesh(const semantic::SemanticMesh& mesh) {
 
 void PlannerNode::onCamera(const sensor::CameraView& view) {
   if (!have_camera_intrinsics_ && view.width_px() > 0 && view.height_px() > 0 && view.hfov() > 0 && view.hfov() < M_PI &&
-      view.vfov() > 0 && view.vfov() < M_PI) {
+      view.vfov() > 0 && view.vfov() < M_PI && std::isfinite(view.min_pitch()) && std::isfinite(view.max_pitch()) &&
+      -M_PI / 2 - 1e-9 <= view.min_pitch() && view.min_pitch() <= view.max_pitch() && view.max_pitch() <= M_PI / 2 + 1e-9) {
     // The inspection distance follows from r_min and the camera that actually flies.
     std::lock_guard<std::mutex> lock(grid_mutex_);
     auto p = params_.inspection;
     p.camera.hfov = view.hfov();
     p.camera.vfov = view.vfov();
+    p.camera.min_pitch = view.min_pitch();
+    p.camera.max_pitch = view.max_pitch();
     p.camera.l_max = std::min(view.max_range(), InspectionCamera::lMaxFor(params_.r_min_px_per_cm2, view.width_px(),
                                                                           view.height_px(), view.hfov(), view.vfov()));
     if (p.min_view_distance >= p.camera.l_max) p.min_view_distance = 0.5 * p.camera.l_max;
     inspection_ = std::make_unique<InspectionPlanner>(p, params_.collision);
     have_camera_intrinsics_ = true;
-    spdlog::info("inspection camera: {:.0f} x {:.0f} deg, l_max {:.2f} m", core::radToDeg(p.camera.hfov),
-                 core::radToDeg(p.camera.vfov), p.camera.l_max);
+    spdlog::info("inspection camera: {:.0f} x {:.0f} deg, l_max {:.2f} m, gimbal pitch {:.0f}..{:.0f} deg",
+                 core::radToDeg(p.camera.hfov), core::radToDeg(p.camera.vfov), p.camera.l_max,
+                 core::radToDeg(p.camera.min_pitch), core::radToDeg(p.camera.max_pitch));
   }
   if (params_.mode != PlannerMode::kGbplannerMod) return;
   const auto& p = view.pose();
@@ -330,6 +334,11 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
           planned.cost_s = r.cost_s;
           planned.gain = static_cast<double>(r.faces_covered);
           result.residual_faces(static_cast<uint32_t>(r.residual_faces));
+          spdlog::info("inspection of semantic {}: {} ({}), {} viewpoints, {:.0f} m, {:.0f} s; covers {} of {} pending "
+                       "faces, {} residual; {:.0f} ms",
+                       request.semantic_id(), outcomeName(r.outcome), r.reason.empty() ? "-" : r.reason,
+                       r.viewpoint_indices.size(), r.path.length(), r.cost_s, r.faces_covered, r.faces_to_inspect,
+                       r.residual_faces, 1e3 * r.compute_s);
         } else {
           const auto r = hole_coverage_->plan(*grid_, model, start, yaw);
           planned.outcome = r.outcome;
@@ -338,11 +347,14 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
           planned.cost_s = r.cost_s;
           planned.gain = static_cast<double>(r.edges_served);
         }
-        if (validator && planned.outcome == PlanOutcome::kFound &&
-            !validator->pathFree(planned.path.points, params_.collision.step)) {
-          planned.outcome = PlanOutcome::kNoPath;
-          planned.reason = "the planned path failed the exact collision check";
-          planned.path = {};
+        if (validator && planned.outcome == PlanOutcome::kFound) {
+          if (const auto hit = validator->firstCollision(planned.path.points, params_.collision.step)) {
+            planned.outcome = PlanOutcome::kNoPath;
+            planned.reason = fmt::format("the planned path failed the exact collision check at ({:.2f}, {:.2f}, {:.2f}), "
+                                         "{:.2f} m from the start",
+                                         hit->x(), hit->y(), hit->z(), (*hit - start).norm());
+            planned.path = {};
+          }
         }
         if (planned.outcome == PlanOutcome::kFound) exploration_->addTraversedPath(*grid_, planned.path.points);
         break;
@@ -358,6 +370,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
     w.y(planned.path.points[i].y());
     w.z(planned.path.points[i].z());
     w.yaw(planned.path.yaws[i]);
+    if (i < planned.path.pitches.size()) w.camera_pitch(planned.path.pitches[i]);
     result.path().push_back(w);
   }
   result.cost(planned.cost_s);

@@ -112,13 +112,45 @@ TEST(Inspection, CoverCoversEveryCoverableFaceAndStartsAtTheRobot) {
     if (std::abs(box.normal(f).z()) >= 0.5) continue;
     bool seen = false;
     for (int i : r.viewpoint_indices)
-      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], box.centroid(f), box.normal(f));
+      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], r.path.pitches.empty() ? 0.0 : r.path.pitches[i], box.centroid(f), box.normal(f));
     EXPECT_TRUE(seen) << "face " << f;
   }
   // The tour is collision-free.
   CollisionChecker checker(*scene.grid, CollisionParams{});
   checker.prepare(scene.bounds, robot);
   EXPECT_TRUE(checker.pathFree(r.path.points));
+}
+
+TEST(Inspection, AGimbalLetsTheCameraInspectTopFaces) {
+  InspectionCamera cam;
+  cam.l_max = 1.5;
+  const Vec3 top_centre(0, 0, 0), up(0, 0, 1), eye(0.3, 0, 1.0);
+  EXPECT_FALSE(cam.sees(eye, M_PI, 0.0, top_centre, up));          // level: outside the frustum
+  EXPECT_FALSE(cam.sees(eye, M_PI, cam.clampPitch(-1.2), top_centre, up));  // no gimbal: clamped to 0
+  cam.min_pitch = -M_PI / 2;
+  cam.max_pitch = M_PI / 6;
+  EXPECT_TRUE(cam.sees(eye, M_PI, cam.clampPitch(-1.2), top_centre, up));
+  // A box whose top is only inspectable looking down: with the gimbal the planner covers it.
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  auto params = inspectionParams();
+  params.camera.min_pitch = -M_PI / 2;
+  params.camera.max_pitch = M_PI / 6;
+  InspectionPlanner planner(params, CollisionParams{});
+  const auto r = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  size_t top = 0, top_seen = 0;
+  for (size_t f = 0; f < box.faces.size(); ++f) {
+    if (box.normal(f).z() < 0.9) continue;
+    ++top;
+    bool seen = false;
+    for (int i : r.viewpoint_indices)
+      seen = seen || params.camera.sees(r.path.points[i], r.path.yaws[i], r.path.pitches[i], box.centroid(f), box.normal(f));
+    top_seen += seen;
+  }
+  ASSERT_GT(top, 0u);
+  EXPECT_EQ(top_seen, top);
+  ASSERT_EQ(r.path.pitches.size(), r.path.points.size());
 }
 
 TEST(Inspection, InspectedFacesAreNotPlannedFor) {
@@ -129,8 +161,8 @@ TEST(Inspection, InspectedFacesAreNotPlannedFor) {
   EXPECT_EQ(planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0).outcome, PlanOutcome::kNoGain);
 }
 
-TEST(Inspection, UnreachableSemanticIsResidual) {
-  // The robot is sealed in a small free pocket: no viewpoint connects to it.
+TEST(Inspection, SealedOffSemanticIsResidual) {
+  // Only a small pocket around the robot is free: no collision-free viewpoint sees the box.
   octomap::OcTree tree(0.2);
   testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 6), true);
   testmaps::fill(tree, Vec3(1, 1, 1), Vec3(3, 3, 3), false);
@@ -139,7 +171,23 @@ TEST(Inspection, UnreachableSemanticIsResidual) {
   auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
   InspectionPlanner planner(inspectionParams(), CollisionParams{});
   const auto r = planner.plan(grid, box, Vec3(2, 2, 2), 0);
-  EXPECT_EQ(r.outcome, PlanOutcome::kNoPath);
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoGain) << r.reason;
+  EXPECT_EQ(r.residual_faces, r.faces_to_inspect);
+}
+
+TEST(Inspection, CutOffRobotIsNoPath) {
+  // The box stands in free space, but the robot is walled in far from it: try again later.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 6), false);
+  testmaps::fill(tree, Vec3(5, 5, 1), Vec3(7, 7, 3), true);
+  testmaps::fill(tree, Vec3(10, 10, 3), Vec3(12, 12, 6), true);
+  testmaps::fill(tree, Vec3(10.6, 10.6, 4.2), Vec3(11.4, 11.4, 5.0), false);
+  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 12, 6)};
+  const auto grid = testmaps::gridOf(tree, bounds);
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const auto r = planner.plan(grid, box, Vec3(11, 11, 4.6), 0);
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoPath) << r.reason;
 }
 
 TEST(Inspection, MalformedMeshIsRejected) {

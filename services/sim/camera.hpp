@@ -32,8 +32,10 @@ class CameraModel {
   double resolutionAt(double distance_m) const;
   /// Largest distance at which the resolution is still >= r_min, capped by max_range.
   double lMax() const { return l_max_; }
-  /// Camera pose in the world for a body pose.
-  Eigen::Isometry3d cameraPose(const Eigen::Isometry3d& body_pose) const { return body_pose * params_.mount; }
+  /// Camera pose in the world for a body pose and a gimbal elevation (> 0 looks up).
+  Eigen::Isometry3d cameraPose(const Eigen::Isometry3d& body_pose, double pitch = 0.0) const {
+    return body_pose * params_.mount * Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitY());
+  }
   /// True if the world point lies inside the (infinite) pyramid of view in front of the camera.
   bool inFrustum(const Eigen::Isometry3d& camera_pose, const Eigen::Vector3d& point_world) const;
   const CameraParams& params() const { return params_; }

@@ -63,6 +63,17 @@ TEST(Camera, LmaxFromRminMatchesTheFootprintFormula) {
   EXPECT_THROW(CameraModel{bad}, std::invalid_argument);
 }
 
+TEST(Camera, GimbalPitchTiltsTheOpticalAxis) {
+  const CameraModel cam{CameraParams{}};
+  const Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d down = cam.cameraPose(body, -M_PI / 2).linear() * Eigen::Vector3d::UnitX();
+  EXPECT_TRUE(down.isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  const Eigen::Vector3d up30 = cam.cameraPose(body, M_PI / 6).linear() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(up30.z(), 0.5, 1e-12);
+  EXPECT_TRUE(cam.inFrustum(cam.cameraPose(body, -M_PI / 2), {0.1, 0, -2}));
+  EXPECT_FALSE(cam.inFrustum(cam.cameraPose(body, 0), {0.1, 0, -2}));
+}
+
 TEST(Coverage, PlaneSeenHeadOnIsFullyCovered) {
   World w;
   addSquareFacingX(w, 0.0, 0.5, 0.0, 3);

@@ -60,6 +60,10 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
   v.max_speed_mps = c.getDouble("vehicle.max_speed_mps", {0.01, 50});
   v.max_acceleration_mps2 = c.getDouble("vehicle.max_acceleration_mps2", {0.01, 50});
   v.max_yaw_rate_dps = c.getDouble("vehicle.max_yaw_rate_dps", {1, 1000});
+  const auto gimbal = c.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90});
+  v.gimbal_min_pitch_deg = gimbal[0];
+  v.gimbal_max_pitch_deg = gimbal[1];
+  v.gimbal_rate_dps = c.getDouble("vehicle.gimbal_rate_dps", {1, 1000});
   p.sim.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg", {1, 90});
   p.sim.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2", {1e-4, 10});
   p.sim.threads = static_cast<int>(c.getInt("threads", {0, 256}));
@@ -176,6 +180,7 @@ void SimNode::publishState() {
   msg.path_progress(s.progress);
   msg.distance_flown(s.distance_flown_m);
   msg.collisions(s.collisions);
+  msg.camera_pitch(s.camera_pitch);
   state_->write(msg);
 }
 
@@ -239,6 +244,8 @@ void SimNode::publishCamera() {
   view.width_px(static_cast<uint32_t>(cam.image_width_px));
   view.height_px(static_cast<uint32_t>(cam.image_height_px));
   view.max_range(cam.max_range_m);
+  view.min_pitch(core::degToRad(params_.sim.vehicle.gimbal_min_pitch_deg));
+  view.max_pitch(core::degToRad(params_.sim.vehicle.gimbal_max_pitch_deg));
   publishBlocking([&] { return camera_->write(view); });
 
   eval::EvalMetrics m;
@@ -281,17 +288,20 @@ void SimNode::stepOnce() {
         continue;
       }
       std::vector<Pose4> waypoints;
+      std::vector<double> pitches;
       bool finite = true;
       for (const auto& w : c.waypoints()) {
-        finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) && std::isfinite(w.yaw());
+        finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) &&
+                 std::isfinite(w.yaw()) && std::isfinite(w.camera_pitch());
         waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+        pitches.push_back(w.camera_pitch());
       }
       if (!finite || waypoints.empty() || c.path_id() == 0) {
         spdlog::warn("path command {} rejected: {}", c.path_id(),
                      !finite ? "non-finite waypoint" : waypoints.empty() ? "no waypoints" : "path id 0");
         continue;
       }
-      sim_->vehicle().setPath(waypoints, c.path_id());
+      sim_->vehicle().setPath(waypoints, c.path_id(), pitches);
     }
     commands_.clear();
   }

@@ -53,7 +53,9 @@ class Simulator {
   const MetricsLog& metrics() const { return metrics_; }
   size_t cameraFrames() const { return metrics_.samples().size(); }
   /// Camera pose in the world for the current vehicle pose.
-  Eigen::Isometry3d cameraPose() const { return camera_->cameraPose(vehicle_->state().pose.toIsometry()); }
+  Eigen::Isometry3d cameraPose() const {
+    return camera_->cameraPose(vehicle_->state().pose.toIsometry(), vehicle_->state().camera_pitch);
+  }
   /// The vehicle was in collision at its start pose.
   bool startInCollision() const { return start_in_collision_; }
 

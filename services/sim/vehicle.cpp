@@ -19,6 +19,11 @@ void VehicleParams::validate() const {
   require(std::isfinite(yaw_tolerance_deg) && yaw_tolerance_deg > 0.0, "yaw_tolerance_deg", "must be > 0");
   require(box_size.allFinite() && box_size.minCoeff() > 0.0, "box_size", "must be > 0");
   require(std::isfinite(collision_check_step_m) && collision_check_step_m > 0.0, "collision_check_step_m", "must be > 0");
+  require(std::isfinite(gimbal_min_pitch_deg) && gimbal_min_pitch_deg >= -90.0 && gimbal_min_pitch_deg <= 0.0,
+          "gimbal_min_pitch_deg", "must be in [-90, 0]");
+  require(std::isfinite(gimbal_max_pitch_deg) && gimbal_max_pitch_deg >= 0.0 && gimbal_max_pitch_deg <= 90.0,
+          "gimbal_max_pitch_deg", "must be in [0, 90]");
+  require(std::isfinite(gimbal_rate_dps) && gimbal_rate_dps > 0.0, "gimbal_rate_dps", "must be > 0");
 }
 
 VehicleModel::VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker,
@@ -34,21 +39,33 @@ VehicleModel::VehicleModel(VehicleParams params, const Pose4& start, const Colli
   // Starting inside geometry is an event too, so a bad start shows in the metrics.
 }
 
-void VehicleModel::setPath(const std::vector<Pose4>& waypoints, uint64_t path_id) {
+void VehicleModel::setPath(const std::vector<Pose4>& waypoints, uint64_t path_id,
+                           const std::vector<double>& camera_pitches) {
   for (const auto& w : waypoints)
     if (!w.position().allFinite() || !std::isfinite(w.yaw))
       throw std::invalid_argument("VehicleModel::setPath: waypoint is not finite");
+  if (!camera_pitches.empty() && camera_pitches.size() != waypoints.size())
+    throw std::invalid_argument("VehicleModel::setPath: one camera pitch per waypoint (or none)");
+  for (double p : camera_pitches)
+    if (!std::isfinite(p)) throw std::invalid_argument("VehicleModel::setPath: camera pitch is not finite");
+  const double lo = params_.gimbal_min_pitch_deg * M_PI / 180.0, hi = params_.gimbal_max_pitch_deg * M_PI / 180.0;
   const Eigen::Vector3d old_dir = state_.velocity.norm() > 1e-9 ? Eigen::Vector3d(state_.velocity.normalized())
                                                                 : Eigen::Vector3d::Zero();
   path_.clear();
+  pitch_.clear();
   path_.push_back(state_.pose);
-  for (const auto& w : waypoints) {
-    // Consecutive duplicates only add zero-length segments; keep the later yaw.
+  pitch_.push_back(state_.camera_pitch);
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const auto& w = waypoints[i];
+    const double pitch = camera_pitches.empty() ? 0.0 : std::clamp(camera_pitches[i], lo, hi);
+    // Consecutive duplicates only add zero-length segments; keep the later yaw and pitch.
     if ((w.position() - path_.back().position()).norm() < 1e-9 && path_.size() > 1) {
       path_.back().yaw = w.yaw;
+      pitch_.back() = pitch;
       continue;
     }
     path_.push_back(w);
+    pitch_.push_back(pitch);
   }
   state_.path_id = path_id;
   state_.next_waypoint = 0;
@@ -90,6 +107,7 @@ void VehicleModel::setPath(const std::vector<Pose4>& waypoints, uint64_t path_id
 
 void VehicleModel::hold() {
   path_.clear();
+  pitch_.clear();
   cumulative_.clear();
   corner_speed_.clear();
   segment_speed_.clear();
@@ -184,6 +202,8 @@ void VehicleModel::step(double dt) {
   const double err = wrapAngle(path_[target].yaw - yaw_before);
   const double turn = std::clamp(err, -yaw_rate * dt, yaw_rate * dt);
   moveTo(positionAt(s_), yaw_before + turn);
+  const double gimbal_step = params_.gimbal_rate_dps * M_PI / 180.0 * dt;
+  state_.camera_pitch += std::clamp(pitch_[target] - state_.camera_pitch, -gimbal_step, gimbal_step);
 
   state_.velocity = (state_.pose.position() - before) / dt;
   state_.yaw_rate = wrapAngle(state_.pose.yaw - yaw_before) / dt;
@@ -192,7 +212,8 @@ void VehicleModel::step(double dt) {
   const bool at_end = s_ >= total;
   if (at_end) speed_ = 0.0;
   const double final_err = std::abs(wrapAngle(path_.back().yaw - state_.pose.yaw));
-  if (at_end && final_err <= params_.yaw_tolerance_deg * M_PI / 180.0) {
+  const double pitch_err = std::abs(pitch_.back() - state_.camera_pitch);
+  if (at_end && final_err <= params_.yaw_tolerance_deg * M_PI / 180.0 && pitch_err <= params_.yaw_tolerance_deg * M_PI / 180.0) {
     state_.arrived = true;
     state_.next_waypoint = path_.size() - 1;
   }

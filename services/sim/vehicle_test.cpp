@@ -85,6 +85,35 @@ TEST(Vehicle, YawRateIsLimitedAndFinalYawReached) {
   EXPECT_NEAR(v.state().pose.x, 1.0, 1e-12);
 }
 
+TEST(Vehicle, GimbalSlewsToTheWaypointPitchWithinItsRange) {
+  VehicleParams p;
+  p.gimbal_min_pitch_deg = -90;
+  p.gimbal_max_pitch_deg = 30;
+  p.gimbal_rate_dps = 90;
+  VehicleModel v(p, {0, 0, 1, 0});
+  v.setPath({{0.5, 0, 1, 0}, {1, 0, 1, 0}}, 1, {-0.5, -M_PI / 2});
+  double max_rate = 0, previous = 0;
+  while (!v.state().arrived) {
+    v.step(0.01);
+    max_rate = std::max(max_rate, std::abs(v.state().camera_pitch - previous) / 0.01);
+    previous = v.state().camera_pitch;
+  }
+  EXPECT_NEAR(v.state().camera_pitch, -M_PI / 2, 2.0 * M_PI / 180.0);
+  EXPECT_LE(max_rate, M_PI / 2 + 1e-9);
+  // Beyond the range: clamped to +30 deg. A level path brings it back to 0.
+  v.setPath({{1, 0, 1, 0}}, 2, {1.2});
+  while (!v.state().arrived) v.step(0.01);
+  EXPECT_NEAR(v.state().camera_pitch, M_PI / 6, 2.0 * M_PI / 180.0);
+  v.setPath({{2, 0, 1, 0}}, 3);
+  while (!v.state().arrived) v.step(0.01);
+  EXPECT_NEAR(v.state().camera_pitch, 0.0, 2.0 * M_PI / 180.0);
+  EXPECT_THROW(v.setPath({{2, 0, 1, 0}}, 4, {0.1, 0.2}), std::invalid_argument);
+  EXPECT_THROW(v.setPath({{2, 0, 1, 0}}, 4, {NAN}), std::invalid_argument);
+  VehicleParams bad = p;
+  bad.gimbal_min_pitch_deg = 10;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(Vehicle, CollisionsAreCountedAsEvents) {
   const World w = test::worldFromYaml(R"(
 bounds: {min: [-5, -5, 0], max: [15, 5, 5]}

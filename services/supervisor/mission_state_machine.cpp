@@ -153,6 +153,9 @@ void Params::validate() const {
   require(std::isfinite(inspected_share_complete) && inspected_share_complete > 0.0 &&
               inspected_share_complete <= 1.0,
           "inspected_share_complete", "must be in (0, 1]");
+  require(max_inspection_passes >= 1, "max_inspection_passes", "must be >= 1");
+  require(nonneg(min_inspection_pass_gain) && min_inspection_pass_gain <= 1.0, "min_inspection_pass_gain",
+          "must be in [0, 1]");
   require(nonneg(reopen_face_growth), "reopen_face_growth", "must be finite and >= 0");
   require(max_timeline_entries >= 1, "max_timeline_entries", "must be >= 1");
 }
@@ -397,6 +400,8 @@ void MissionStateMachine::choose_next(double now_s, const std::string& reason) {
     auto& record = semantics_.at(*id);
     record.status.phase = SemanticPhase::kInspection;
     record.status.last_reason = "inspection started";
+    record.status.inspection_passes = 0;
+    record.share_before_tour = record.status.inspected_share;
     set_behaviour(now_s, Mode::kInspection, *id, reason);
     return;
   }
@@ -420,6 +425,26 @@ void MissionStateMachine::finish_semantic_phase(double now_s, SemanticPhase phas
   settle(record);
   last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + reason;
   choose_next(now_s, last_event_);
+}
+
+void MissionStateMachine::finish_inspection_tour(double now_s) {
+  auto& record = semantics_.at(active_semantic_);
+  SemanticStatus& s = record.status;
+  const double gain = s.inspected_share - record.share_before_tour;
+  record.share_before_tour = s.inspected_share;
+  ++s.inspection_passes;
+  const bool holes_waiting = closest(true).has_value();  // Algorithm 2: new holes come first
+  if (s.inspected_share < params_.inspected_share_complete && s.inspection_passes < params_.max_inspection_passes &&
+      gain >= params_.min_inspection_pass_gain && !holes_waiting) {
+    s.last_reason = "inspection tour " + std::to_string(s.inspection_passes) + " flown, another for the faces left";
+    last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + s.last_reason;
+    return;  // the next drive requests the next tour
+  }
+  std::string why = "inspection tour flown";
+  if (s.inspection_passes > 1) why = std::to_string(s.inspection_passes) + " inspection tours flown";
+  if (gain < params_.min_inspection_pass_gain && s.inspected_share < params_.inspected_share_complete)
+    why += " (the last gained " + std::to_string(static_cast<int>(std::lround(100 * gain))) + " %)";
+  finish_semantic_phase(now_s, SemanticPhase::kInspected, why);
 }
 
 void MissionStateMachine::settle(SemanticRecord& record) const {
@@ -873,9 +898,7 @@ StepResult MissionStateMachine::on_path_progress(double now_s, std::uint64_t pat
     } else {
       consecutive_failures_ = 0;
       map_not_ready_since_s_.reset();
-      if (path.behaviour == Behaviour::kInspection) {
-        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection tour flown");
-      }
+      if (path.behaviour == Behaviour::kInspection) finish_inspection_tour(now_s);
     }
   } else {
     ++counters_.paths_rejected;

@@ -92,6 +92,9 @@ struct Params {
   std::uint32_t min_semantic_faces = 20;    ///< smaller meshes are not worth hole coverage/inspection
   std::uint32_t min_holes_for_coverage = 1; ///< holes (above the mesher's size threshold) needed
   double inspected_share_complete = 0.98;   ///< inspected share at which a semantic counts as done
+  std::uint32_t max_inspection_passes = 3;  ///< tours per semantic and round: a tour planned on a
+                                            ///< mesh that grew or on views that missed leaves faces
+  double min_inspection_pass_gain = 0.02;   ///< a tour that raised the share less ends the passes
   double reopen_face_growth = 0.25;         ///< a finished semantic whose face count grows by this
                                             ///< share is reopened (0 disables)
   std::size_t max_timeline_entries = 2000;  ///< oldest mode changes are dropped beyond this
@@ -163,6 +166,7 @@ struct SemanticStatus {
   double inspected_share = 0.0;
   double hole_coverage_time_s = 0.0;  ///< total time spent in hole coverage of it
   double inspection_time_s = 0.0;     ///< total time spent in inspection of it
+  std::uint32_t inspection_passes = 0; ///< tours flown in the current round
   std::uint32_t reopen_count = 0;     ///< times it was reopened because its mesh grew
   std::string last_reason;            ///< why its phase last changed
 };
@@ -250,6 +254,7 @@ class MissionStateMachine {
     SemanticStatus status;
     double hole_time_this_round_s = 0.0;  // T_hc budget use; reset when reopened
     std::uint32_t faces_when_finished = 0;
+    double share_before_tour = 0.0;       // inspected share when the current tour was started
   };
   struct Outstanding {
     std::uint64_t id = 0;
@@ -288,6 +293,7 @@ class MissionStateMachine {
   void choose_next(double now_s, const std::string& reason);
   void finish_exploration(double now_s, StepResult& out, const std::string& reason);
   void finish_semantic_phase(double now_s, SemanticPhase phase, const std::string& reason);
+  void finish_inspection_tour(double now_s);
   void enter_return_home(double now_s, StepResult& out, const std::string& reason);
   void finish_mission(double now_s, StepResult& out, const std::string& reason);
   void abort_mission(double now_s, StepResult& out, const std::string& reason);

@@ -823,6 +823,52 @@ TEST(Semantics, ReopenCanBeDisabled) {
   EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
 }
 
+TEST(Inspection, AnotherTourWhileToursGainUpToTheLimit) {
+  sv::Params p = test_params();
+  p.max_inspection_passes = 3;
+  Harness h(p);
+  h.apply_all(script(Start::kInspectionFlying));  // share 0.1, tour 1 planned at 22
+  h.apply(sem(30, 1, kS1, 0, 0.6));
+  auto r = h.apply(path(32));                       // +50 %: a second tour
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(find_semantic(h.m.status(), 1)->inspection_passes, 1u);
+  ASSERT_EQ(kinds(r), std::vector<Kind>{Kind::kRequestPlan});
+  EXPECT_EQ(r.actions[0].plan.behaviour, Behaviour::kInspection);
+  EXPECT_EQ(r.actions[0].plan.semantic, 1);
+  h.apply(plan(33, PlanStatus::kFound, 10.0));
+  h.apply(sem(40, 1, kS1, 0, 0.9));
+  h.apply(path(44));                                // +30 %: a third
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  h.apply(plan(45, PlanStatus::kFound, 10.0));
+  h.apply(sem(50, 1, kS1, 0, 0.95));
+  h.apply(path(56));                                // the limit: done
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  const auto s = find_semantic(h.m.status(), 1);
+  EXPECT_EQ(s->phase, SemanticPhase::kInspected);
+  EXPECT_EQ(s->inspection_passes, 3u);
+  EXPECT_NE(s->last_reason.find("3 inspection tours"), std::string::npos);
+}
+
+TEST(Inspection, ATourThatGainsTooLittleEndsThePasses) {
+  Harness h;
+  h.apply_all(script(Start::kInspectionFlying));
+  h.apply(sem(30, 1, kS1, 0, 0.11));  // +1 %, below min_inspection_pass_gain
+  h.apply(path(32));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  EXPECT_NE(find_semantic(h.m.status(), 1)->last_reason.find("gained 1 %"), std::string::npos);
+}
+
+TEST(Inspection, NewHolesComeBeforeAnotherTour) {
+  Harness h;
+  h.apply_all(script(Start::kInspectionFlying));
+  h.apply(sem(30, 1, kS1, 0, 0.6));
+  h.apply(sem(31, 2, {5, 0, 0}, 3));  // a new semantic with holes
+  h.apply(path(32));
+  EXPECT_EQ(h.m.mode(), Mode::kHoleCoverage);
+  EXPECT_EQ(h.m.status().active_semantic, 2);
+}
+
 TEST(Timeline, RecordsEveryModeChangeWithReasons) {
   Harness h;
   h.apply_all(script(Start::kInspectionFlying));

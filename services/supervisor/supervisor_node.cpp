@@ -50,6 +50,8 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
   m.max_consecutive_failures = static_cast<uint32_t>(c.getInt("max_consecutive_failures", {1, 1000}));
   m.min_semantic_faces = static_cast<uint32_t>(c.getInt("min_semantic_faces", {1, 1e9}));
   m.inspected_share_complete = c.getDouble("inspected_share_complete", {0.01, 1});
+  m.max_inspection_passes = static_cast<uint32_t>(c.getInt("max_inspection_passes", {1, 100}));
+  m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain", {0, 1});
   p.auto_start = c.getBool("auto_start");
   p.exit_when_done = c.getBool("exit_when_done");
   p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});

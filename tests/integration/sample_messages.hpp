@@ -88,6 +88,7 @@ inline SampleSet makeSamples() {
   s.vehicle_state.path_progress(0.375);
   s.vehicle_state.distance_flown(512.5);
   s.vehicle_state.collisions(2);
+  s.vehicle_state.camera_pitch(-0.7);
 
   s.path_command.header(header(3));
   s.path_command.path_id(43);
@@ -98,6 +99,7 @@ inline SampleSet makeSamples() {
     w.y(-0.25 * i + 3);
     w.z(1.5 + 0.01 * i);
     w.yaw(0.03 * i - 1);
+    w.camera_pitch(-0.02 * i);
     s.path_command.waypoints().push_back(w);
   }
   s.path_command.max_speed(2.5);
@@ -123,6 +125,8 @@ inline SampleSet makeSamples() {
   s.camera.width_px(1280);
   s.camera.height_px(960);
   s.camera.max_range(7.0);
+  s.camera.min_pitch(-1.5707963);
+  s.camera.max_pitch(0.5235988);
 
   s.map_update.header(header(6));
   s.map_update.seq(77);
