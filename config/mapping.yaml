@@ -8,6 +8,7 @@ min_range: 0.3                # [m] shorter returns are dropped (hits on the rob
 max_points: 262144            # clouds with more points are rejected whole
 threads: 2                    # ray casting threads
 discretize_endpoints: true    # one ray per end voxel (octomap discretize); bench_mapping compares it with exact
+keep_occupied: true           # rays never clear an occupied voxel: thin plates survive grazing rays (static sites; false = stock OctoMap)
 stamps:
   max_age_s: 5.0              # older clouds are dropped as stale
   reorder_tolerance_s: 0.0    # out-of-order clouds are dropped

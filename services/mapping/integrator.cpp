@@ -542,6 +542,7 @@ void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_
   if (!node_created) {
     const float value = node->getLogOdds();
     if (occupied ? value >= clamp_max_ : value <= clamp_min_) return;  // clamped: no change
+    if (!occupied && params_.keep_occupied && before == VoxelClass::kOccupied) return;
   }
   tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
   const VoxelClass after = classOf(tree_, node);

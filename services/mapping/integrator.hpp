@@ -23,6 +23,9 @@ struct IntegratorParams {
   uint64_t max_dense_voxels = uint64_t(1) << 28;  ///< scratch bitset bound; larger scans use sort+unique
   bool record_changes = true;                 ///< fill IntegrationResult::changed
   size_t min_parallel_updates = 65536;        ///< smaller scans update the tree on one thread
+  /// Misses never clear an occupied voxel. A plate thinner than a voxel is otherwise carved away
+  /// by rays grazing past it inside its voxels; keep it for static sites (stock OctoMap: false).
+  bool keep_occupied = false;
 
   void validate() const;
 };

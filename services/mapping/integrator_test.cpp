@@ -112,6 +112,22 @@ TEST(Integrator, UpdatesIntoPrunedRegionsLikeStock) {
   }
 }
 
+TEST(Integrator, KeepOccupiedSurvivesRaysThatPassThrough) {
+  // A wall at 6.3 m, then three scans of a wall behind it whose rays pass through its voxels.
+  auto run = [](bool keep) {
+    octomap::OcTree tree(kRes);
+    IntegratorParams params;
+    params.keep_occupied = keep;
+    Integrator integrator(tree, wideBounds(), params);
+    const point3d origin(0.05f, 0.13f, 1.02f);
+    insertSwap(integrator, wallScan(origin, 6.3f), filterParams(wideBounds(), 50.0));
+    for (int i = 0; i < 3; ++i) insertSwap(integrator, wallScan(origin, 8.3f), filterParams(wideBounds(), 50.0));
+    return classAt(tree, tree.coordToKey(point3d(6.3f, 0.13f, 1.0f)));
+  };
+  EXPECT_EQ(run(false), VoxelClass::kFree);  // stock behaviour: cleared
+  EXPECT_EQ(run(true), VoxelClass::kOccupied);
+}
+
 TEST(Integrator, MaxRangeRaysClearButDoNotOccupy) {
   RawCloud scan;
   scan.origin = point3d(0, 0, 1);

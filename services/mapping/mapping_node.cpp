@@ -50,6 +50,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
   p.stamps.max_future_ns = static_cast<int64_t>(c.getDouble("stamps.max_future_s", {0, 1e3}) * 1e9);
   p.integrator.num_threads = static_cast<unsigned>(c.getInt("threads", {1, 64}));
   p.discretize_endpoints = c.getBool("discretize_endpoints");
+  p.integrator.keep_occupied = c.getBool("keep_occupied");
   p.snapshot_period_s = c.getDouble("snapshot_period_s", {0.1, 3600});
   p.persist_period_s = c.getDouble("persist_period_s", {0.1, 3600});
   p.state_dir = c.getString("state_dir", "");

@@ -150,6 +150,7 @@ std::string replayUsage() {
          "  --max-speed MPS      vehicle speed limit (default 1.0)\n"
          "  --image-width PX     camera image width (default 1280)\n"
          "  --image-height PX    camera image height (default 960)\n"
+         "  --gimbal MIN:MAX     camera pitch range in degrees for --describe (default 0:0, a level camera)\n"
          "  --describe           print the world's semantics, areas and reachable coverage as JSON\n"
          "  --help               this text\n";
 }
@@ -181,6 +182,16 @@ ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) 
        [&](const std::string& f, const std::string& v) { o.camera.image_width_px = pixelsArg(f, v); }},
       {"--image-height",
        [&](const std::string& f, const std::string& v) { o.camera.image_height_px = pixelsArg(f, v); }},
+      {"--gimbal",
+       [&](const std::string& f, const std::string& v) {
+         double lo = 0, hi = 0;
+         char colon = 0;
+         std::istringstream in(v);
+         if (!(in >> lo >> colon >> hi) || colon != ':' || !in.eof() || lo < -90 || lo > 0 || hi < 0 || hi > 90)
+           throw UsageError(f + ": must be MIN:MAX in degrees with -90 <= MIN <= 0 <= MAX <= 90 (got '" + v + "')");
+         o.vehicle.gimbal_min_pitch_deg = lo;
+         o.vehicle.gimbal_max_pitch_deg = hi;
+       }},
   };
   for (size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i];

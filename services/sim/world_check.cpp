@@ -1,5 +1,6 @@
 #include "sim/world_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -16,6 +17,7 @@ WorldReport checkWorld(const Simulator& sim, const ReachabilityParams& params) {
   const CollisionChecker inflated(sim.caster(), box);
   const World& world = sim.world();
   const double deg = M_PI / 180.0;
+  const VehicleParams& gimbal = sim.vehicle().params();  // the camera looks at the element within its range
 
   std::map<int32_t, double> reach;
   const auto& elements = cov.elements();
@@ -33,7 +35,8 @@ WorldReport checkWorld(const Simulator& sim, const ReachabilityParams& params) {
         if (!world.bounds.contains(eye)) continue;
         const Pose4 pose = Pose4::fromPositionYaw(eye, std::atan2(-dir.y(), -dir.x()));
         if (inflated.collides(pose)) continue;
-        if (cov.isVisible(i, sim.camera().cameraPose(pose.toIsometry()))) {
+        const double pitch = std::clamp(-el, gimbal.gimbal_min_pitch_deg * deg, gimbal.gimbal_max_pitch_deg * deg);
+        if (cov.isVisible(i, sim.camera().cameraPose(pose.toIsometry(), pitch))) {
           seen = true;
           break;
         }

@@ -163,6 +163,17 @@ TEST(ShippedWorlds, ChemicalPlantSemanticsCanBeInspected) {
   for (const auto& s : r.semantics) EXPECT_GT(s.reachable_fraction, 0.5) << s.info.object_name;
   EXPECT_NE(worldReportJson(r).find("\"pipe_rack_section\""), std::string::npos);
 }
+
+TEST(ShippedWorlds, AGimbalReachesTheFlatTopsALevelCameraCannot) {
+  const World world = loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/worlds/small_test.yaml");
+  SimulatorParams level, gimbal;
+  gimbal.vehicle.gimbal_min_pitch_deg = -90;
+  gimbal.vehicle.gimbal_max_pitch_deg = 30;
+  const double fixed = checkWorld(Simulator(world, level)).reachable_fraction;
+  const double tilted = checkWorld(Simulator(world, gimbal)).reachable_fraction;
+  // The cabinet's and the tank's tops (4.1 of 50.3 m^2) need a downward look.
+  EXPECT_GT(tilted, fixed + 0.06);
+}
 TEST(ShippedWorlds, SmallTest) { checkShippedWorld("small_test.yaml", 2, {12, 10, 6}); }
 
 }  // namespace
