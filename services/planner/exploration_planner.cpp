@@ -133,8 +133,24 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
   if (home_ < 0) home_ = global_.addVertex(points.front());
   int previous = connectToGlobal(points.front(), checker);
   for (size_t i = 1; i < points.size(); ++i) {
-    const int v = global_.addVertex(points[i]);
-    global_.addEdge(previous, v);  // the planner checked this segment
+    // Each point also joins the graph around it: a long tour kept as a bare chain would make the
+    // way home from its far end run back along the whole tour.
+    const auto close = global_.near(points[i], 0.3);
+    int v = -1;
+    for (int u : close)
+      if (checker.segmentFree(global_.position(previous), global_.position(u))) v = u;
+    if (v < 0) {
+      v = global_.addVertex(points[i]);
+      int links = 0;
+      for (int u : global_.near(points[i], params_.edge_max)) {
+        if (u == v || u == previous || links >= 3) continue;
+        if (checker.segmentFree(points[i], global_.position(u))) {
+          global_.addEdge(v, u);
+          ++links;
+        }
+      }
+    }
+    if (v != previous) global_.addEdge(previous, v);  // the planner checked this segment (or it was just checked)
     previous = v;
   }
   connectToGlobal(points.back(), checker);

@@ -43,6 +43,24 @@ TEST(ExplorationPlanner, HeadsTowardsUnknownSpace) {
   EXPECT_TRUE(fcl.pathFree(result.path.points, 0.1));
 }
 
+TEST(ExplorationPlanner, ATraversedTourJoinsTheGraphAroundIt) {
+  // A lawnmower tour over a free 12 x 12 m room, added as traversed: from its end the way home
+  // must run through the room, not back along the whole tour.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 12, 4), false);
+  const auto grid = testmaps::gridOf(tree, {Vec3(0, 0, 0), Vec3(12, 12, 4)});
+  auto planner = makePlanner();
+  std::vector<Vec3> tour;
+  for (int row = 0; row < 6; ++row)
+    for (int k = 0; k <= 10; ++k) tour.emplace_back(row % 2 ? 11 - k : 1 + k, 1 + 2 * row, 2);
+  double length = 0;
+  for (size_t i = 1; i < tour.size(); ++i) length += (tour[i] - tour[i - 1]).norm();
+  planner.addTraversedPath(grid, tour);
+  const double straight = (tour.back() - tour.front()).norm();
+  const double home = planner.timeToHome(tour.back()) * 1.5;  // homing speed 1.5 m/s
+  EXPECT_LT(home, 1.5 * straight) << "tour " << length << " m, straight " << straight << " m";
+}
+
 TEST(ExplorationPlanner, NothingLeftMeansNoGain) {
   octomap::OcTree tree(0.2);
   testmaps::fill(tree, Vec3(0, 0, 0), Vec3(8, 4, 4), false);

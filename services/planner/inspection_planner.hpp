@@ -1,9 +1,11 @@
 #pragma once
 // Semantics inspection (paper III-D, Algorithm 2): a collision-free graph G_I around the semantic,
 // the set L_i of not-yet-inspected faces each viewpoint would inspect, k randomised greedy set
-// covers (pick among the top eta % by |L_i|), each ordered by an open TSP tour from the robot over
-// shortest-path distances on G_I, and the cheapest tour by execution time. Faces no collision-free
-// viewpoint can inspect are residual surface, reported rather than planned for forever.
+// covers (pick among the top eta % by |L_i|, redundant picks dropped), each ordered by an open TSP
+// tour from the robot over execution times (shortest G_I path vs yaw turn), and the cheapest tour.
+// Where the camera has a gimbal, each viewpoint also aims the camera's pitch (paper: a level
+// camera, for which flat tops are out of reach). Faces no collision-free viewpoint can inspect are
+// residual surface, reported rather than planned for forever.
 
 #include <random>
 #include <string>
