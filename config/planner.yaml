@@ -42,7 +42,9 @@ gain:
 inspection:                     # semantics inspection (paper III-D)
   candidate_tours: 10           # k (paper: 10)
   top_share: 0.1                # eta: random pick among the top 10 % of viewpoints by new faces
-  graph_vertices: 250           # G_I vertices for connectivity
+  graph_vertices: 250           # G_I uniform vertices also evaluated as viewpoints
+  roadmap_density: 0.25         # [1/m^3] G_I uniform vertices per m^3 of the region (connectivity)
+  max_roadmap_vertices: 2000
   viewpoint_samples: 4000       # face-directed viewpoint samples at most
   tries_per_face: 3             # samples aimed at one not yet covered face
   yaw_samples: 8

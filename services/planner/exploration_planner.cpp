@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
@@ -158,10 +159,16 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
 
 double ExplorationPlanner::timeToHome(const core::Vec3& p) const {
   if (home_ < 0) return 0.0;
-  const int nearest = global_.nearest(p);
-  const auto sp = dijkstra(global_, nearest);
-  const double along = sp.reachable(home_) ? sp.distance[home_] + (global_.position(nearest) - p).norm()
-                                           : (global_.position(home_) - p).norm();
+  // From home over the graph, entered at the best of the vertices around p: the nearest one alone
+  // may sit on a branch that reaches home only the long way round.
+  const auto sp = dijkstra(global_, home_);
+  double along = std::numeric_limits<double>::infinity();
+  auto consider = [&](int v) {
+    if (sp.reachable(v)) along = std::min(along, sp.distance[v] + (global_.position(v) - p).norm());
+  };
+  for (int v : global_.near(p, params_.edge_max)) consider(v);
+  if (!std::isfinite(along)) consider(global_.nearest(p));
+  if (!std::isfinite(along)) along = (global_.position(home_) - p).norm();
   return along / params_.homing_speed;
 }
 

@@ -18,6 +18,8 @@ void InspectionParams::validate() const {
   if (!(top_share > 0 && top_share <= 1)) throw std::invalid_argument("top_share must be in (0, 1]");
   if (graph_vertices < 2 || viewpoint_samples < 1 || yaw_samples < 1)
     throw std::invalid_argument("graph_vertices >= 2, viewpoint_samples >= 1, yaw_samples >= 1");
+  if (!(roadmap_density >= 0) || max_roadmap_vertices < graph_vertices)
+    throw std::invalid_argument("roadmap_density must be >= 0 and max_roadmap_vertices >= graph_vertices");
   if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0)) throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
   if (!(camera.l_max > 0 && camera.hfov > 0 && camera.vfov > 0 && camera.theta_max > 0))
     throw std::invalid_argument("camera l_max, fov and theta_max must be > 0");
@@ -101,7 +103,10 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
     return links;
   };
-  for (int attempt = 0; attempt < 20 * params_.graph_vertices && g.size() < params_.graph_vertices; ++attempt) {
+  const core::Vec3 extent = region.max - region.min;
+  const int roadmap_size = std::clamp(static_cast<int>(params_.roadmap_density * extent.prod()), params_.graph_vertices,
+                                      params_.max_roadmap_vertices);
+  for (int attempt = 0; attempt < 20 * roadmap_size && g.size() < roadmap_size; ++attempt) {
     const core::Vec3 p =
         region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng_), u01(rng_), u01(rng_)));
     if (!checker.pointFree(p)) continue;
@@ -142,7 +147,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       break;
     }
   }
-  const int uniform_count = g.size();
+  // The first graph_vertices uniform vertices are also evaluated as viewpoints (the rest only
+  // connect; face-directed samples below supply the viewpoints that matter most).
+  const int uniform_count = std::min(g.size(), params_.graph_vertices + 1);
 
   // Candidate viewpoints with their visibility sets.
   std::vector<Viewpoint> viewpoints;

@@ -23,7 +23,10 @@ struct InspectionParams {
   InspectionCamera camera;
   int candidate_tours = 10;          ///< k (paper: 10 in simulation)
   double top_share = 0.1;            ///< eta: pick at random among the top 10 % of vertices by |L_i|
-  int graph_vertices = 250;          ///< uniform RRG vertices around the semantic (connectivity)
+  int graph_vertices = 250;          ///< uniform roadmap vertices evaluated as viewpoints (at least this many)
+  double roadmap_density = 0.25;     ///< [1/m^3] uniform vertices per m^3 of the region: a large
+                                     ///< semantic's roadmap stays connected (capped by max_roadmap_vertices)
+  int max_roadmap_vertices = 2000;
   int viewpoint_samples = 4000;      ///< face-directed viewpoint samples at most (visibility)
   int tries_per_face = 3;            ///< samples aimed at one uncovered face before moving on
   int yaw_samples = 8;               ///< yaws tried per uniform vertex

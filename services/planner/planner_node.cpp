@@ -72,6 +72,8 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std
   in.candidate_tours = static_cast<int>(c.getInt("inspection.candidate_tours", {1, 1000}));
   in.top_share = c.getDouble("inspection.top_share", {0.001, 1});
   in.graph_vertices = static_cast<int>(c.getInt("inspection.graph_vertices", {2, 100000}));
+  in.roadmap_density = c.getDouble("inspection.roadmap_density", {0, 100});
+  in.max_roadmap_vertices = static_cast<int>(c.getInt("inspection.max_roadmap_vertices", {2, 1000000}));
   in.viewpoint_samples = static_cast<int>(c.getInt("inspection.viewpoint_samples", {1, 100000}));
   in.yaw_samples = static_cast<int>(c.getInt("inspection.yaw_samples", {1, 360}));
   in.tries_per_face = static_cast<int>(c.getInt("inspection.tries_per_face", {1, 1000}));

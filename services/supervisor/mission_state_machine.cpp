@@ -205,7 +205,8 @@ std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) c
   for (const auto& [id, record] : semantics_) {
     const bool wanted = for_hole_coverage ? wants_hole_coverage(record) : wants_inspection(record);
     if (!wanted) continue;
-    const double d = distance(from, record.status.centroid);
+    // Deferred semantics come after all others.
+    const double d = distance(from, record.status.centroid) + (record.deferred ? 1e9 : 0.0);
     if (d < best_distance) {  // strict: ties go to the lower id
       best_distance = d;
       best = id;
@@ -610,7 +611,15 @@ bool MissionStateMachine::step_behaviour(double now_s, StepResult& out) {
         return true;
       }
       if (consecutive_failures_ >= max_failures) {
-        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
+        // Once, the semantic waits for a retry after every other one (from elsewhere the planner
+        // may well reach it); the second time it is given up.
+        auto& r = semantics_.at(active_semantic_);
+        if (!r.deferred) {
+          r.deferred = true;
+          finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "inspection " + gave_up + ", retried last");
+        } else {
+          finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
+        }
         return true;
       }
       if (now_s < retry_not_before_s_) return false;  // after a failure

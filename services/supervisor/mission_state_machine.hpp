@@ -255,6 +255,7 @@ class MissionStateMachine {
     double hole_time_this_round_s = 0.0;  // T_hc budget use; reset when reopened
     std::uint32_t faces_when_finished = 0;
     double share_before_tour = 0.0;       // inspected share when the current tour was started
+    bool deferred = false;                // inspection failed from where the robot was: retry last
   };
   struct Outstanding {
     std::uint64_t id = 0;

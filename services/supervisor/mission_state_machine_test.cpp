@@ -468,9 +468,15 @@ const std::vector<Row>& rows() {
        phase_of_s1_is(SemanticPhase::kInspected)},
       {"inspection_no_path_is_a_failure", Start::kInspectionPlanning, {plan(22, PlanStatus::kNoPath)},
        Mode::kInspection, {}, true, std::nullopt, failures_are(1)},
-      {"inspection_gives_up_after_three_failures", Start::kInspectionPlanning,
+      {"inspection_defers_after_three_failures", Start::kInspectionPlanning,
        {plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
         plan(26, PlanStatus::kNoPath)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection,
+       phase_of_s1_is(SemanticPhase::kInspection)},  // the only semantic: retried at once
+      {"inspection_gives_up_after_three_more_failures", Start::kInspectionPlanning,
+       {plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
+        plan(26, PlanStatus::kNoPath), plan(27, PlanStatus::kNoPath), tick(28), plan(29, PlanStatus::kNoPath),
+        tick(30), plan(31, PlanStatus::kNoPath)},
        Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration,
        phase_of_s1_is(SemanticPhase::kInspected)},
       {"inspection_tour_flown_marks_inspected", Start::kInspectionFlying, {path(32)}, Mode::kExploration,
@@ -867,6 +873,20 @@ TEST(Inspection, NewHolesComeBeforeAnotherTour) {
   h.apply(path(32));
   EXPECT_EQ(h.m.mode(), Mode::kHoleCoverage);
   EXPECT_EQ(h.m.status().active_semantic, 2);
+}
+
+TEST(Inspection, AFailedSemanticIsRetriedAfterTheOthers) {
+  Harness h;
+  h.apply_all(script(Start::kInspectionPlanning));  // semantic 1 at kS1, inspection requested at 21
+  h.apply(sem(21.5, 2, {kS1.x + 30, kS1.y, kS1.z}, 0));  // a second one, farther away
+  h.apply_all({plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
+               plan(26, PlanStatus::kNoPath)});
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 2);  // the nearer one waits
+  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kHolesDone);
+  h.apply(plan(27, PlanStatus::kFound, 10.0));
+  h.apply(path(40));
+  EXPECT_EQ(h.m.status().active_semantic, 1);  // retried last
 }
 
 TEST(Timeline, RecordsEveryModeChangeWithReasons) {

@@ -48,7 +48,7 @@ swap_add_integration_test(integration.meshing_restart test_meshing_restart.py TI
 # Full missions in the small world (about 1.5 min each on 2 cores).
 swap_add_integration_test(integration.mission test_mission.py TIMEOUT 900 LABELS mission
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
-       --min-coverage 75 --min-explored 500)
+       --min-coverage 90 --min-explored 500)
 swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEOUT 900 LABELS mission
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --min-coverage 60 --kill-planner)
