@@ -53,6 +53,9 @@ inspection:                     # semantics inspection (paper III-D)
   min_view_distance: 0.7        # [m] closer views put the inflated robot box into the surface voxels
   yaw_rate_dps: 60              # for execution time
   tsp_time_ms: 30               # per candidate tour
+  min_tour_share: 0.01          # a tour must inspect at least this share of the mesh area
+  cover_share: 0.97             # a tour stops at this share of the inspectable area (the rest: a later pass)
+  acceleration_mps2: 1.0        # [m/s^2] vehicle acceleration, for execution time
   theta_i_max_deg: 45           # paper: 45
   r_min_px_per_cm2: 20.67       # paper: 20.67; l_max follows from the camera views' image size
   l_max: 1.65                   # [m] used until the first camera view arrives

@@ -21,6 +21,9 @@ void InspectionParams::validate() const {
   if (!(roadmap_density >= 0) || max_roadmap_vertices < graph_vertices)
     throw std::invalid_argument("roadmap_density must be >= 0 and max_roadmap_vertices >= graph_vertices");
   if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0)) throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
+  if (!(min_tour_share >= 0 && min_tour_share < 1)) throw std::invalid_argument("min_tour_share must be in [0, 1)");
+  if (!(cover_share > 0 && cover_share <= 1)) throw std::invalid_argument("cover_share must be in (0, 1]");
+  if (!(acceleration > 0)) throw std::invalid_argument("acceleration must be > 0");
   if (!(camera.l_max > 0 && camera.hfov > 0 && camera.vfov > 0 && camera.theta_max > 0))
     throw std::invalid_argument("camera l_max, fov and theta_max must be > 0");
   if (!(min_view_distance >= 0 && min_view_distance < camera.l_max))
@@ -251,6 +254,17 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
                                           " faces left are residual: no collision-free viewpoint inspects them");
   }
 
+  // A few faces left over are not worth a tour of the whole semantic.
+  double coverable_area = 0, mesh_area = 0;
+  for (uint32_t f = 0; f < semantic.faces.size(); ++f) {
+    mesh_area += semantic.area(f);
+    if (coverable[f]) coverable_area += semantic.area(f);
+  }
+  if (coverable_area < params_.min_tour_share * mesh_area)
+    return done(PlanOutcome::kNoGain, "the faces a viewpoint still inspects are " +
+                                          std::to_string(100.0 * coverable_area / mesh_area).substr(0, 4) +
+                                          " % of the mesh: not worth a tour");
+
   // Shortest paths between every candidate viewpoint's vertex (computed lazily per cover).
   std::vector<ShortestPaths> paths_from(g.size());
   std::vector<uint8_t> have_paths(g.size(), 0);
@@ -263,6 +277,11 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   };
   pathsFrom(root);
 
+  // Rest to rest under the speed and acceleration limits.
+  auto flightTime = [&](double distance) {
+    const double v = params_.speed, a = params_.acceleration;
+    return distance < v * v / a ? 2.0 * std::sqrt(distance / a) : distance / v + v / a;
+  };
   double best_cost = std::numeric_limits<double>::infinity();
   std::vector<int> best_order;
   std::vector<int> best_cover;
@@ -273,7 +292,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     std::vector<int> cover;
     std::vector<size_t> gains(reachable.size());
     size_t covered_count = 0;
-    for (;;) {
+    double covered_area = 0;
+    while (covered_area < params_.cover_share * coverable_area) {
       std::vector<int> order;
       for (size_t i = 0; i < reachable.size(); ++i) {
         gains[i] = 0;
@@ -289,6 +309,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
         if (!covered[f]) {
           covered[f] = 1;
           ++covered_count;
+          covered_area += semantic.area(f);
         }
     }
     // Drop picks made redundant by later ones (the usual set-cover clean-up): the latest, smallest
@@ -304,7 +325,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       }
     }
     // Open tour from the robot over execution times: a leg takes as long as the longer of its
-    // flight and its turn (the yaw turns on the way).
+    // flight (from rest to rest) and its turn (the yaw turns on the way).
     const size_t n = cover.size() + 1;
     std::vector<double> d(n * n, 0.0);
     std::vector<int> nodes = {root};
@@ -319,7 +340,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
     for (size_t a = 0; a < n; ++a)
       for (size_t b = a + 1; b < n; ++b)
-        d[a * n + b] = d[b * n + a] = std::max(std::min(d[a * n + b], d[b * n + a]) / params_.speed,
+        d[a * n + b] = d[b * n + a] = std::max(flightTime(std::min(d[a * n + b], d[b * n + a])),
                                                std::abs(core::wrapAngle(yaws[a] - yaws[b])) / params_.yaw_rate);
     tsp::SolverParams tp;
     tp.time_budget_ms = params_.tsp_time_ms;

@@ -35,8 +35,12 @@ struct InspectionParams {
   double min_view_distance = 0.7;    ///< [m] face-directed samples start here (clear of the surface voxels)
   double occlusion_end_margin = 0.3; ///< [m] cells this close to the face are the face itself
   double speed = 1.0;                ///< [m/s] for execution time
+  double acceleration = 1.0;         ///< [m/s^2] for execution time: short hops never reach speed
   double yaw_rate = 1.0;             ///< [rad/s] for execution time
   double tsp_time_ms = 30;           ///< per candidate tour
+  double min_tour_share = 0.01;      ///< a tour must inspect at least this share of the mesh area
+  double cover_share = 0.97;         ///< a cover stops at this share of the inspectable area: the
+                                     ///< last few percent cost a third of the viewpoints (next pass)
   uint64_t seed = 1;
 
   void validate() const;

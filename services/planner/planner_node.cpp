@@ -83,6 +83,9 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std
   in.speed = p.exploration.speed;
   in.yaw_rate = core::degToRad(c.getDouble("inspection.yaw_rate_dps", {1, 1000}));
   in.tsp_time_ms = c.getDouble("inspection.tsp_time_ms", {1, 60000});
+  in.min_tour_share = c.getDouble("inspection.min_tour_share", {0, 0.99});
+  in.cover_share = c.getDouble("inspection.cover_share", {0.01, 1});
+  in.acceleration = c.getDouble("inspection.acceleration_mps2", {0.01, 100});
   in.camera.hfov = p.gain.camera.hfov;
   in.camera.vfov = p.gain.camera.vfov;
   in.camera.theta_max = core::degToRad(c.getDouble("inspection.theta_i_max_deg", {1, 90}));
@@ -365,7 +368,16 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
         return finish(planner::PLAN_INVALID_REQUEST, "unknown behaviour");
     }
   }
-  result.time_to_home(exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(start) : -1.0);
+  double time_to_home = exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(start) : -1.0;
+  if (time_to_home > 0 && request.mission_time_left() < 3 * time_to_home + params_.exploration.home_reserve_s) {
+    // Near the return decision the graph's estimate (which can run along long detours of the
+    // graph) is refined by the path the return would fly: graph path, shortcut where free.
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    const auto home = exploration_->planHome(*grid_, req);
+    if (home.outcome == PlanOutcome::kFound)
+      time_to_home = std::min(time_to_home, home.path.length() / params_.exploration.homing_speed);
+  }
+  result.time_to_home(time_to_home);
   for (size_t i = 0; i < planned.path.points.size(); ++i) {
     vehicle::Waypoint w;
     w.x(planned.path.points[i].x());

@@ -89,6 +89,7 @@ InspectionParams inspectionParams() {
   InspectionParams p;
   p.camera.l_max = 1.5;
   p.candidate_tours = 4;
+  p.cover_share = 1.0;  // every coverable face
   return p;
 }
 
@@ -151,6 +152,28 @@ TEST(Inspection, AGimbalLetsTheCameraInspectTopFaces) {
   ASSERT_GT(top, 0u);
   EXPECT_EQ(top_seen, top);
   ASSERT_EQ(r.path.pitches.size(), r.path.points.size());
+}
+
+TEST(Inspection, APartialCoverNeedsFewerViewpoints) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  auto full = inspectionParams(), partial = inspectionParams();
+  partial.cover_share = 0.7;
+  const auto a = InspectionPlanner(full, CollisionParams{}).plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  const auto b = InspectionPlanner(partial, CollisionParams{}).plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  ASSERT_EQ(a.outcome, PlanOutcome::kFound);
+  ASSERT_EQ(b.outcome, PlanOutcome::kFound);
+  EXPECT_LT(b.viewpoint_indices.size(), a.viewpoint_indices.size());
+  EXPECT_GE(double(b.faces_covered), 0.6 * double(a.faces_covered));
+}
+
+TEST(Inspection, AFewFacesLeftAreNotWorthATour) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  for (size_t f = 0; f < box.faces.size(); ++f) box.inspected[f] = f % 200 != 0;  // 0.5 % left
+  const auto r = InspectionPlanner(inspectionParams(), CollisionParams{}).plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  EXPECT_EQ(r.outcome, PlanOutcome::kNoGain) << r.reason;
+  EXPECT_NE(r.reason.find("not worth a tour"), std::string::npos);
 }
 
 TEST(Inspection, InspectedFacesAreNotPlannedFor) {

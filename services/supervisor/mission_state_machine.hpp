@@ -3,8 +3,10 @@
 // state and returns the actions the DDS node must carry out. No clocks, threads or I/O inside.
 //
 // Behaviours: exploration for T_e, then hole coverage semantic by semantic (closest first, T_hc
-// each), then inspection semantic by semantic (closest uninspected first, one tour each), then
-// exploration again. A semantic with holes detected during inspection is served after the
+// each), then inspection semantic by semantic (closest uninspected first; another tour while the
+// last one raised the inspected share by min_inspection_pass_gain, up to max_inspection_passes;
+// a semantic whose planning fails max_consecutive_failures times is retried once after all the
+// others), then exploration again. A semantic with holes detected during inspection is served after the
 // current tour (Algorithm 2's loop condition). Budgets are checked between path segments, never
 // mid-segment; the return-home trigger and the failsafes act immediately. See FAILSAFES.md.
 #pragma once
