@@ -157,19 +157,25 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
   connectToGlobal(points.back(), checker);
 }
 
-double ExplorationPlanner::timeToHome(const core::Vec3& p) const {
+double ExplorationPlanner::timeToHome(const core::Vec3& p) const { return timeToHome(std::vector<core::Vec3>{p}); }
+
+double ExplorationPlanner::timeToHome(const std::vector<core::Vec3>& points) const {
   if (home_ < 0) return 0.0;
-  // From home over the graph, entered at the best of the vertices around p: the nearest one alone
-  // may sit on a branch that reaches home only the long way round.
+  // From home over the graph, entered at the best of the vertices around each point: the nearest
+  // one alone may sit on a branch that reaches home only the long way round.
   const auto sp = dijkstra(global_, home_);
-  double along = std::numeric_limits<double>::infinity();
-  auto consider = [&](int v) {
-    if (sp.reachable(v)) along = std::min(along, sp.distance[v] + (global_.position(v) - p).norm());
-  };
-  for (int v : global_.near(p, params_.edge_max)) consider(v);
-  if (!std::isfinite(along)) consider(global_.nearest(p));
-  if (!std::isfinite(along)) along = (global_.position(home_) - p).norm();
-  return along / params_.homing_speed;
+  double worst = 0.0;
+  for (const auto& p : points) {
+    double along = std::numeric_limits<double>::infinity();
+    auto consider = [&](int v) {
+      if (sp.reachable(v)) along = std::min(along, sp.distance[v] + (global_.position(v) - p).norm());
+    };
+    for (int v : global_.near(p, params_.edge_max)) consider(v);
+    if (!std::isfinite(along)) consider(global_.nearest(p));
+    if (!std::isfinite(along)) along = (global_.position(home_) - p).norm();
+    worst = std::max(worst, along);
+  }
+  return worst / params_.homing_speed;
 }
 
 ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const ExplorationRequest& request,

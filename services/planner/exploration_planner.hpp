@@ -99,6 +99,8 @@ class ExplorationPlanner {
   int frontierCount() const { return static_cast<int>(frontiers_.size()); }
   /// [s] time to fly home from `p` at homing speed along the global graph (straight-line if unknown).
   double timeToHome(const core::Vec3& p) const;
+  /// The largest of timeToHome over `points` (e.g. samples of a path about to be flown).
+  double timeToHome(const std::vector<core::Vec3>& points) const;
 
  private:
   struct Frontier {

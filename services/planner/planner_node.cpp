@@ -368,15 +368,12 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
         return finish(planner::PLAN_INVALID_REQUEST, "unknown behaviour");
     }
   }
-  double time_to_home = exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(start) : -1.0;
-  if (time_to_home > 0 && request.mission_time_left() < 3 * time_to_home + params_.exploration.home_reserve_s) {
-    // Near the return decision the graph's estimate (which can run along long detours of the
-    // graph) is refined by the path the return would fly: graph path, shortcut where free.
-    std::lock_guard<std::mutex> lock(grid_mutex_);
-    const auto home = exploration_->planHome(*grid_, req);
-    if (home.outcome == PlanOutcome::kFound)
-      time_to_home = std::min(time_to_home, home.path.length() / params_.exploration.homing_speed);
-  }
+  // Valid from anywhere on the path (the supervisor keeps it while the path is flown): the
+  // largest estimate over the start and samples of the path.
+  std::vector<core::Vec3> along = {start};
+  for (size_t i = 0; i < planned.path.points.size(); i += 5) along.push_back(planned.path.points[i]);
+  if (!planned.path.points.empty()) along.push_back(planned.path.points.back());
+  const double time_to_home = exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(along) : -1.0;
   result.time_to_home(time_to_home);
   for (size_t i = 0; i < planned.path.points.size(); ++i) {
     vehicle::Waypoint w;

@@ -344,7 +344,10 @@ void SupervisorNode::step() {
     const auto r = deferred_.front().result;
     deferred_.pop_front();
     if (r.status() == planner::PLAN_FOUND) results_[r.request_id()] = r;
-    if (r.time_to_home() >= 0) planner_home_estimate_ = {t, r.time_to_home()};
+    // The estimate holds along the planned path, i.e. while it is flown (with slack), else briefly.
+    if (r.time_to_home() >= 0)
+      planner_home_estimate_ = {t + std::max(30.0, r.status() == planner::PLAN_FOUND ? 2.0 * r.cost() : 0.0),
+                                r.time_to_home()};
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
     if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
@@ -358,7 +361,7 @@ void SupervisorNode::step() {
                            retrace_[i].z() - retrace_[i - 1].z());
     // The planner's graph usually knows a much shorter way home than the flown trajectory.
     double estimate = length / params_.mission.homing_speed_mps;
-    if (planner_home_estimate_ && t - planner_home_estimate_->first < 30.0)
+    if (planner_home_estimate_ && t < planner_home_estimate_->first)
       estimate = std::min(estimate, planner_home_estimate_->second);
     apply(machine_.on_time_to_home_estimate(t, estimate));
     last_home_estimate_ = wall;

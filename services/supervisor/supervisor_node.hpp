@@ -72,7 +72,8 @@ class SupervisorNode : public dds::Node {
   std::vector<vehicle::Waypoint> flown_;    // decimated trajectory, for the status
   std::vector<vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
   std::chrono::steady_clock::time_point last_home_estimate_{};
-  std::optional<std::pair<double, double>> planner_home_estimate_;  // (mission time, seconds home)
+  // The planner's time home from anywhere on the path it planned, valid until (mission time).
+  std::optional<std::pair<double, double>> planner_home_estimate_;  // (valid until, seconds home)
   std::vector<mission::ProgressSample> history_;
   double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
   std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);
