@@ -29,13 +29,10 @@ def unique_domain():
     return 1 + os.getpid() % 200
 
 
-def clean_shared_memory():
-    """Removes shared-memory files left by killed processes (only unused ones)."""
-    try:
-        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL, timeout=30, check=False)
-    except (OSError, subprocess.TimeoutExpired):
-        pass
+# No `fastdds shm clean` here: with tests running in parallel it removes segments other live
+# participants still write to, and Fast DDS 2.9.1 then crashes them (SIGSEGV in libfastrtps; the
+# upstream fix of zombie-port cleanup came later). A killed process's files stay in /dev/shm; a
+# restarted one does not reuse them because participant ids derive from the process id.
 
 
 class Process:
@@ -65,7 +62,6 @@ class ProcessGroup:
         self.failed = False
 
     def __enter__(self):
-        clean_shared_memory()
         print(f"[{self.test_name}] domain {self.domain}, logs in {self.dir}", flush=True)
         return self
 
@@ -75,7 +71,6 @@ class ProcessGroup:
         if self.failed:
             for p in self.processes:
                 print(f"----- {p.name} (exit {p.popen.returncode}) -----\n{p.output()[-6000:]}", flush=True)
-        clean_shared_memory()
         return False
 
     def start(self, name, argv, env=None, exits_by_itself=False):
@@ -124,10 +119,6 @@ class ProcessGroup:
         if proc.running():
             proc.popen.send_signal(sig)
             proc.popen.wait(timeout=20)
-        if sig == signal.SIGKILL:
-            # A killed process leaves its shared-memory ports behind; a restarted process that
-            # reuses them may not receive (Fast DDS 2.9.1). Clean them as the systemd units do.
-            clean_shared_memory()
 
     def stop_all(self):
         for p in self.processes:
