@@ -23,6 +23,8 @@ exploration:
   lambda_direction: 0.4         # [1/rad] penalty on turning away from the heading
   min_local_gain_m3: 1.0        # [m^3] below: global repositioning
   frontier_gain_m3: 2.0         # [m^3] a vertex with this gain is kept as a frontier
+  min_local_gain_m2: 1.0        # [m^2] the same two for surface gain (gbplanner_mod): unseen surface
+  frontier_gain_m2: 2.0
   frontier_spacing: 2.0         # [m]
   lambda_global: 0.05           # [1/m]
   max_local_path: 6.0           # [m]

@@ -29,7 +29,8 @@ void ExplorationParams::validate() const {
   if (!(speed > 0 && homing_speed > 0)) throw std::invalid_argument("speeds must be > 0");
   if (!(max_local_path > 0)) throw std::invalid_argument("max_local_path must be > 0");
   if (lambda_length < 0 || lambda_direction < 0 || lambda_global < 0) throw std::invalid_argument("lambdas must be >= 0");
-  if (min_local_gain_m3 < 0 || frontier_gain_m3 < 0 || home_reserve_s < 0 || frontier_spacing < 0)
+  if (min_local_gain_m3 < 0 || frontier_gain_m3 < 0 || min_local_gain_m2 < 0 || frontier_gain_m2 < 0 ||
+      home_reserve_s < 0 || frontier_spacing < 0)
     throw std::invalid_argument("gain thresholds, reserve and spacing must be >= 0");
 }
 
@@ -157,6 +158,17 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
   connectToGlobal(points.back(), checker);
 }
 
+double ExplorationPlanner::gainMeasure(double cells, const OccupancyGrid& grid) const {
+  const double r = grid.resolution();
+  return cells * (kind_ == GainKind::kSurface ? r * r : r * r * r);
+}
+double ExplorationPlanner::minLocalGain() const {
+  return kind_ == GainKind::kSurface ? params_.min_local_gain_m2 : params_.min_local_gain_m3;
+}
+double ExplorationPlanner::frontierGain() const {
+  return kind_ == GainKind::kSurface ? params_.frontier_gain_m2 : params_.frontier_gain_m3;
+}
+
 double ExplorationPlanner::timeToHome(const core::Vec3& p) const { return timeToHome(std::vector<core::Vec3>{p}); }
 
 double ExplorationPlanner::timeToHome(const std::vector<core::Vec3>& points) const {
@@ -280,11 +292,10 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   }
 
   // Remember frontiers: vertices of useful gain, spaced apart, reachable through the global graph.
-  const double cell_volume = grid.cellVolume();
   std::vector<int> by_gain(order);
   std::sort(by_gain.begin(), by_gain.end(), [&](int a, int b) { return gains[a] > gains[b]; });
   for (int v : by_gain) {
-    if (gains[v] * cell_volume < params_.frontier_gain_m3) break;
+    if (gainMeasure(gains[v], grid) < frontierGain()) break;
     if (!sp.reachable(v) || v == root) continue;
     bool near_existing = false;
     for (const auto& f : frontiers_)
@@ -305,7 +316,7 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   for (int v = 0; v < local.size(); ++v)
     if (v != root && sp.reachable(v) && (best < 0 || score[v] > score[best])) best = v;
 
-  const bool local_gain_low = best < 0 || accumulated[best] * cell_volume < params_.min_local_gain_m3;
+  const bool local_gain_low = best < 0 || gainMeasure(accumulated[best], grid) < minLocalGain();
   if (!local_gain_low) {
     // Try the best targets until one survives the exact check.
     std::vector<int> candidates;
@@ -314,7 +325,7 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
     std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return score[a] > score[b]; });
     for (size_t c = 0; c < std::min<size_t>(5, candidates.size()); ++c) {
       const int target = candidates[c];
-      if (accumulated[target] * cell_volume < params_.min_local_gain_m3) break;
+      if (gainMeasure(accumulated[target], grid) < minLocalGain()) break;
       PlannedPath path = withYaws(truncate(pathAlong(local, sp.pathTo(target)), params_.max_local_path), request.yaw);
       if (validator && !validator->pathFree(path.points, collision_params_.step)) continue;
       result.outcome = PlanOutcome::kFound;
@@ -353,7 +364,7 @@ ExplorationResult ExplorationPlanner::globalStage(const OccupancyGrid& grid, con
   const auto gains = evaluator_->evaluate(positions, yaws, kind_);
   std::vector<Frontier> kept;
   for (size_t i = 0; i < frontiers_.size(); ++i)
-    if (gains[i] * grid.cellVolume() >= params_.frontier_gain_m3) kept.push_back({frontiers_[i].vertex, gains[i]});
+    if (gainMeasure(gains[i], grid) >= frontierGain()) kept.push_back({frontiers_[i].vertex, gains[i]});
   frontiers_ = kept;
   result.frontiers = frontierCount();
   if (frontiers_.empty()) {

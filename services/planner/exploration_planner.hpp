@@ -29,6 +29,8 @@ struct ExplorationParams {
   double lambda_direction = 0.4;                 ///< [1/rad] penalty on turning away from the heading
   double min_local_gain_m3 = 1.0;                ///< [m^3] below this the global stage takes over
   double frontier_gain_m3 = 2.0;                 ///< [m^3] a vertex with this much gain is a frontier
+  double min_local_gain_m2 = 1.0;                ///< [m^2] the same two for surface gain (GBPlannerMod):
+  double frontier_gain_m2 = 2.0;                 ///< unseen surface cells count by their face area
   double frontier_spacing = 2.0;                 ///< [m] frontiers closer than this to another are merged
   double lambda_global = 0.05;                   ///< [1/m] frontier choice: gain * exp(-lambda * distance)
   double max_local_path = 6.0;                   ///< [m] local paths are cut here (replanning is frequent)
@@ -108,6 +110,10 @@ class ExplorationPlanner {
     double gain;
   };
   void ensureEvaluator(const OccupancyGrid& grid);
+  /// Gain in cells as m^3 of unknown space (volumetric) or m^2 of unseen surface (surface gain).
+  double gainMeasure(double cells, const OccupancyGrid& grid) const;
+  double minLocalGain() const;
+  double frontierGain() const;
   int connectToGlobal(const core::Vec3& p, const CollisionChecker& checker);
   PlannedPath pathAlong(const Graph& g, const std::vector<int>& vertices) const;
   PlannedPath shortcut(const PlannedPath& path, const CollisionChecker& checker) const;

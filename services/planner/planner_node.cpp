@@ -53,6 +53,8 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std
   e.lambda_direction = c.getDouble("exploration.lambda_direction", {0, 10});
   e.min_local_gain_m3 = c.getDouble("exploration.min_local_gain_m3", {0, 1e6});
   e.frontier_gain_m3 = c.getDouble("exploration.frontier_gain_m3", {0, 1e6});
+  e.min_local_gain_m2 = c.getDouble("exploration.min_local_gain_m2", {0, 1e6});
+  e.frontier_gain_m2 = c.getDouble("exploration.frontier_gain_m2", {0, 1e6});
   e.frontier_spacing = c.getDouble("exploration.frontier_spacing", {0, 100});
   e.lambda_global = c.getDouble("exploration.lambda_global", {0, 10});
   e.max_local_path = c.getDouble("exploration.max_local_path", {0.1, 1000});
