@@ -345,9 +345,10 @@ void SupervisorNode::step() {
     deferred_.pop_front();
     if (r.status() == planner::PLAN_FOUND) results_[r.request_id()] = r;
     // The estimate holds along the planned path, i.e. while it is flown (with slack), else briefly.
-    if (r.time_to_home() >= 0)
-      planner_home_estimate_ = {t + std::max(30.0, r.status() == planner::PLAN_FOUND ? 2.0 * r.cost() : 0.0),
-                                r.time_to_home()};
+    if (std::isfinite(r.time_to_home()) && r.time_to_home() >= 0) {
+      const bool flown = r.status() == planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
+      planner_home_estimate_ = {t + std::max(30.0, flown ? 2.0 * r.cost() : 0.0), r.time_to_home()};
+    }
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
     if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
