@@ -54,7 +54,8 @@ double elevationTo(const core::Vec3& from, const core::Vec3& to) {
 }  // namespace
 
 InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const SemanticModel& semantic,
-                                         const core::Vec3& robot, double robot_yaw) {
+                                         const core::Vec3& robot, double robot_yaw,
+                                         std::chrono::steady_clock::time_point deadline) {
   const auto started = std::chrono::steady_clock::now();
   InspectionResult result;
   auto done = [&](PlanOutcome o, const std::string& why) {
@@ -286,7 +287,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   std::vector<int> best_order;
   std::vector<int> best_cover;
   size_t best_covered = 0;
-  for (int k = 0; k < params_.candidate_tours; ++k) {
+  for (int k = 0; k < params_.candidate_tours && (k == 0 || std::chrono::steady_clock::now() < deadline); ++k) {
+    ++result.candidate_tours;
     // Randomised greedy cover.
     std::vector<uint8_t> covered(semantic.faces.size(), 0);
     std::vector<int> cover;

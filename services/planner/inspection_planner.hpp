@@ -7,6 +7,7 @@
 // camera, for which flat tops are out of reach). Faces no collision-free viewpoint can inspect are
 // residual surface, reported rather than planned for forever.
 
+#include <chrono>
 #include <random>
 #include <string>
 #include <vector>
@@ -56,14 +57,17 @@ struct InspectionResult {
   size_t faces_covered = 0;           ///< covered by the chosen tour
   size_t residual_faces = 0;          ///< no collision-free viewpoint inspects them
   int graph_vertices = 0;
+  int candidate_tours = 0;            ///< covers and tours evaluated (fewer than k past the deadline)
   double compute_s = 0.0;
 };
 
 class InspectionPlanner {
  public:
   InspectionPlanner(const InspectionParams& params, const CollisionParams& collision);
+  /// Past `deadline` no further candidate tours are started (the first one always is).
   InspectionResult plan(const OccupancyGrid& grid, const SemanticModel& semantic, const core::Vec3& robot,
-                        double robot_yaw);
+                        double robot_yaw,
+                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
   const InspectionParams& params() const { return params_; }
 
  private:

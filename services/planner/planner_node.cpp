@@ -334,7 +334,12 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
           model = it->second;
         }
         if (request.behaviour() == planner::BEHAVIOUR_INSPECTION) {
-          const auto r = inspection_->plan(*grid_, model, start, yaw);
+          // The request's planning time bounds the candidate tours (the first is always planned).
+          auto deadline = std::chrono::steady_clock::time_point::max();
+          if (std::isfinite(request.time_budget()) && request.time_budget() > 0 && request.time_budget() < 3600)
+            deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(request.time_budget()));
+          const auto r = inspection_->plan(*grid_, model, start, yaw, deadline);
           planned.outcome = r.outcome;
           planned.reason = r.reason;
           planned.path = r.path;

@@ -167,6 +167,17 @@ TEST(Inspection, APartialCoverNeedsFewerViewpoints) {
   EXPECT_GE(double(b.faces_covered), 0.6 * double(a.faces_covered));
 }
 
+TEST(Inspection, ADeadlineBoundsTheCandidateTours) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const auto all = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  EXPECT_EQ(all.candidate_tours, inspectionParams().candidate_tours);
+  const auto rushed = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0.0, std::chrono::steady_clock::now());
+  ASSERT_EQ(rushed.outcome, PlanOutcome::kFound) << rushed.reason;
+  EXPECT_EQ(rushed.candidate_tours, 1);
+}
+
 TEST(Inspection, AFewFacesLeftAreNotWorthATour) {
   Scene scene;
   auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
