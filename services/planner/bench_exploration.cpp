@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
     }
 
     // Phases from outside, per robot position, as plan() runs them: the collision mask of the
-    // local box, the local RRG (same sampling loop), the gain of its vertices.
+    // local box, the local RRG (the planner's own sampling), the gain of its vertices.
     planner::GainEvaluator evaluator(grid, gp);
     for (size_t r = 0; r < robots.size(); ++r) {
       for (int rep_i = 0; rep_i < 3; ++rep_i) {
@@ -223,30 +223,8 @@ int main(int argc, char** argv) {
         checker.prepare({robots[r] - ep.local_half_extent - margin, robots[r] + ep.local_half_extent + margin}, robots[r]);
         rep.prepare_ms.push_back(msSince(t0));
         std::mt19937_64 rng(11 + r * 7 + rep_i);
-        std::uniform_real_distribution<double> unit(-1.0, 1.0);
         t0 = Clock::now();
-        planner::Graph local;
-        local.addVertex(robots[r]);
-        for (int attempt = 0; attempt < ep.max_samples && local.size() < ep.max_vertices; ++attempt) {
-          core::Vec3 p = robots[r] + core::Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(ep.local_half_extent);
-          p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
-          const int n = local.nearest(p);
-          const core::Vec3 d = p - local.position(n);
-          const double dist = d.norm();
-          if (dist < ep.edge_min) continue;
-          if (dist > ep.edge_max) p = local.position(n) + d * (ep.edge_max / dist);
-          if (!checker.pointFree(p) || !checker.segmentFree(local.position(n), p)) continue;
-          const int v = local.addVertex(p);
-          local.addEdge(n, v);
-          int extra = 0;
-          for (int w : local.near(p, ep.edge_max)) {
-            if (w == v || w == n) continue;
-            if (checker.segmentFree(local.position(w), p)) {
-              local.addEdge(w, v);
-              if (++extra >= ep.max_neighbours) break;
-            }
-          }
-        }
+        const planner::Graph local = planner::sampleLocalGraph(checker, robots[r], bounds, ep, rng);
         const auto sp = planner::dijkstra(local, 0);
         rep.graph_ms.push_back(msSince(t0));
         rep.phase_vertices.push_back(local.size());

@@ -24,7 +24,6 @@ struct InspectionCamera {
   }
 
   double clampPitch(double pitch) const { return std::clamp(pitch, min_pitch, max_pitch); }
-  bool hasGimbal() const { return max_pitch > min_pitch; }
 
   /// True if a face with centroid c and outward normal n is inspected from (p, yaw, pitch),
   /// ignoring occlusion. Returns the distance via `d`.

@@ -108,6 +108,34 @@ PlannedPath truncate(const PlannedPath& path, double max_length) {
 
 }  // namespace
 
+Graph sampleLocalGraph(const CollisionChecker& checker, const core::Vec3& root, const core::Aabb& bounds,
+                       const ExplorationParams& params, std::mt19937_64& rng) {
+  Graph local;
+  local.addVertex(root);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int attempt = 0; attempt < params.max_samples && local.size() < params.max_vertices; ++attempt) {
+    core::Vec3 p = root + core::Vec3(unit(rng), unit(rng), unit(rng)).cwiseProduct(params.local_half_extent);
+    p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
+    const int n = local.nearest(p);
+    core::Vec3 d = p - local.position(n);
+    const double dist = d.norm();
+    if (dist < params.edge_min) continue;
+    if (dist > params.edge_max) p = local.position(n) + d * (params.edge_max / dist);
+    if (!checker.pointFree(p) || !checker.segmentFree(local.position(n), p)) continue;
+    const int v = local.addVertex(p);
+    local.addEdge(n, v);
+    int extra = 0;
+    for (int u : local.near(p, params.edge_max)) {
+      if (u == v || u == n) continue;
+      if (checker.segmentFree(local.position(u), p)) {
+        local.addEdge(u, v);
+        if (++extra >= params.max_neighbours) break;
+      }
+    }
+  }
+  return local;
+}
+
 int ExplorationPlanner::connectToGlobal(const core::Vec3& p, const CollisionChecker& checker) {
   for (int v : global_.near(p, 0.3)) return v;  // already there
   const int id = global_.addVertex(p);
@@ -160,7 +188,7 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
 
 double ExplorationPlanner::gainMeasure(double cells, const OccupancyGrid& grid) const {
   const double r = grid.resolution();
-  return cells * (kind_ == GainKind::kSurface ? r * r : r * r * r);
+  return cells * (kind_ == GainKind::kSurface ? r * r : grid.cellVolume());
 }
 double ExplorationPlanner::minLocalGain() const {
   return kind_ == GainKind::kSurface ? params_.min_local_gain_m2 : params_.min_local_gain_m3;
@@ -233,31 +261,8 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   }
 
   // Local graph: RRG in the local box.
-  Graph local;
-  const int root = local.addVertex(root_p);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const auto& lo = grid.bounds().min;
-  const auto& hi = grid.bounds().max;
-  for (int attempt = 0; attempt < params_.max_samples && local.size() < params_.max_vertices; ++attempt) {
-    core::Vec3 p = root_p + core::Vec3(unit(rng_), unit(rng_), unit(rng_)).cwiseProduct(params_.local_half_extent);
-    p = p.cwiseMax(lo).cwiseMin(hi);
-    const int n = local.nearest(p);
-    core::Vec3 d = p - local.position(n);
-    const double dist = d.norm();
-    if (dist < params_.edge_min) continue;
-    if (dist > params_.edge_max) p = local.position(n) + d * (params_.edge_max / dist);
-    if (!checker.pointFree(p) || !checker.segmentFree(local.position(n), p)) continue;
-    const int v = local.addVertex(p);
-    local.addEdge(n, v);
-    int extra = 0;
-    for (int u : local.near(p, params_.edge_max)) {
-      if (u == v || u == n) continue;
-      if (checker.segmentFree(local.position(u), p)) {
-        local.addEdge(u, v);
-        if (++extra >= params_.max_neighbours) break;
-      }
-    }
-  }
+  const Graph local = sampleLocalGraph(checker, root_p, grid.bounds(), params_, rng_);
+  const int root = 0;
   result.local_vertices = local.size();
   if (local.size() < 2 && frontiers_.empty()) {
     result.outcome = PlanOutcome::kNoPath;

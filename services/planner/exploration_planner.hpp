@@ -81,6 +81,11 @@ struct ExplorationResult {
   int frontiers = 0;
 };
 
+/// The local random graph (RRG) the exploration plans over: vertex 0 is `root`, samples in the
+/// local box around it clipped to `bounds`, edges collision-checked by `checker` (prepared).
+Graph sampleLocalGraph(const CollisionChecker& checker, const core::Vec3& root, const core::Aabb& bounds,
+                       const ExplorationParams& params, std::mt19937_64& rng);
+
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const ExplorationParams& params, const CollisionParams& collision, const GainParams& gain,
