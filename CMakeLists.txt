@@ -24,6 +24,16 @@ if(SWAP_SANITIZE)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# No build-machine path may end up in an installed binary (__FILE__ in asserts and logs, debug
+# info): source and build trees are mapped to relative names.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=
+                    -ffile-prefix-map=${CMAKE_BINARY_DIR}/=)
+
+# Run-time data (configs, DDS profiles, worlds) is found relative to the executable, at
+# <bin>/../share/swap. In a build tree that is a link to the source tree's config/, so built and
+# installed binaries resolve it the same way and no path is compiled in.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/config ${CMAKE_BINARY_DIR}/share/swap SYMBOLIC)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(SwapDependencies)
@@ -40,3 +50,4 @@ add_subdirectory(tools)
 if(SWAP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+include(SwapInstall)

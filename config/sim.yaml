@@ -1,5 +1,5 @@
 # swap_sim: the simulated robot. Defaults: the paper's simulation column (Table II).
-world: config/worlds/chemical_plant.yaml   # relative paths: to the working directory, else the source tree
+world: worlds/chemical_plant.yaml   # relative: to the working directory, else /etc/swap/, else the data dir (share/swap)
 seed: 1
 real_time_factor: 4.0        # simulated seconds per wall second; 0 = as fast as possible
 step_s: 0.02                 # [s] simulation step

@@ -3,6 +3,6 @@ add_library(swap_core config.cpp log.cpp clock.cpp)
 add_library(swap::core ALIAS swap_core)
 target_include_directories(swap_core PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(swap_core PUBLIC Eigen3::Eigen spdlog::spdlog yaml-cpp Threads::Threads)
-target_compile_definitions(swap_core PRIVATE SWAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 
 swap_add_unit_test(NAME core_test SOURCES config_test.cpp clock_test.cpp geometry_test.cpp LIBS swap::core)

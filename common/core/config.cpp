@@ -195,7 +195,19 @@ void Config::rejectUnknownKeys() const {
   }
 }
 
-std::filesystem::path sourceConfigDir() { return std::filesystem::path(SWAP_SOURCE_DIR) / "config"; }
+std::filesystem::path dataDir() {
+  if (const char* env = std::getenv("SWAP_DATA_DIR"); env && *env) return env;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "/usr/share/swap";
+  return (exe.parent_path() / ".." / "share" / "swap").lexically_normal();
+}
+
+std::filesystem::path dataFile(const std::filesystem::path& relative) {
+  const auto etc = std::filesystem::path("/etc/swap") / relative;
+  if (std::filesystem::exists(etc)) return etc;
+  return dataDir() / relative;
+}
 
 std::filesystem::path resolveConfigPath(const std::string& service_name,
                                         const std::optional<std::filesystem::path>& explicit_path) {
@@ -208,7 +220,7 @@ std::filesystem::path resolveConfigPath(const std::string& service_name,
   const auto short_name = service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name;
   const std::filesystem::path etc = std::filesystem::path("/etc/swap") / (short_name + ".yaml");
   if (std::filesystem::exists(etc)) return etc;
-  return sourceConfigDir() / (short_name + ".yaml");
+  return dataDir() / (short_name + ".yaml");
 }
 
 }  // namespace swap::core

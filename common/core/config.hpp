@@ -84,11 +84,16 @@ class Config {
 };
 
 /// Where a service's config file is looked for, first hit wins: the explicit path (command
-/// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml, <source>/config/<name>.yaml.
+/// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml, dataDir()/<name>.yaml.
 std::filesystem::path resolveConfigPath(const std::string& service_name,
                                         const std::optional<std::filesystem::path>& explicit_path);
 
-/// The repository's config/ directory (compiled in), used for built-in defaults.
-std::filesystem::path sourceConfigDir();
+/// swap's read-only data (default configs, DDS profiles, worlds): $SWAP_DATA_DIR, else
+/// <directory of the executable>/../share/swap, resolved at run time. Installed that is
+/// /usr/share/swap; in a build tree, a link to the source tree's config/.
+std::filesystem::path dataDir();
+
+/// A data file: `relative` under /etc/swap if present there (a site override), else under dataDir().
+std::filesystem::path dataFile(const std::filesystem::path& relative);
 
 }  // namespace swap::core

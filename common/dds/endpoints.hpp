@@ -22,6 +22,11 @@ namespace swap::dds {
 
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
+/// Under DDS-Security a refused endpoint means the identity's permissions do not grant the topic.
+inline std::string permissionHint() {
+  return " (DDS-Security: the permissions of this identity do not allow it; see config/security/access.yaml)";
+}
+
 /// Polls `count()` until it reaches `n` or the timeout passes.
 template <class CountFn>
 bool waitForCount(CountFn count, int n, std::chrono::milliseconds timeout) {
@@ -44,7 +49,7 @@ class Writer {
     writer_ = participant.publisher().create_datawriter_with_profile(&participant.topic<PubSubType>(spec), profile);
     if (!writer_)
       throw std::runtime_error("cannot create DDS writer for '" + std::string(spec.name) + "' with profile '" +
-                               profile + "'");
+                               profile + "'" + (participant.secure() ? permissionHint() : ""));
   }
   ~Writer() { participant_.publisher().delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
@@ -95,7 +100,7 @@ class Reader : private fdds::DataReaderListener {
         &participant.topic<PubSubType>(spec), profile, listen ? this : nullptr, mask);
     if (!reader_)
       throw std::runtime_error("cannot create DDS reader for '" + std::string(spec.name) + "' with profile '" +
-                               profile + "'");
+                               profile + "'" + (participant.secure() ? permissionHint() : ""));
   }
   ~Reader() override {
     reader_->set_listener(nullptr);

@@ -1,11 +1,19 @@
 #include "dds/participant.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include "core/config.hpp"
+#include "dds/security.hpp"
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/common/Token.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace swap::dds {
@@ -19,8 +27,69 @@ std::string envOr(const char* name, const std::string& fallback) {
 
 }  // namespace
 
+class Participant::Discovery : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto& prefix = info.info.m_guid.guidPrefix;
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      identities_.erase(prefix);
+      return;
+    }
+    // With security on, a participant is only reported once authenticated; its identity token
+    // carries the certificate's subject name.
+    const auto* subject =
+        eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
+    identities_[prefix] = subject && !subject->empty() ? *subject
+                                                       : "unauthenticated:" + std::string(info.info.m_participantName);
+  }
+
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    // Fast DDS logs the reason (certificate chain, expiry, signature) at error level just before.
+    if (info.status == Status::UNAUTHORIZED_PARTICIPANT) {
+      std::ostringstream guid;
+      guid << info.guid.guidPrefix;
+      spdlog::warn("DDS-Security: participant {} failed authentication and is ignored", guid.str());
+    }
+  }
+
+  std::string identity(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = identities_.find(prefix);
+    return it == identities_.end() ? "unknown" : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> identities_;
+};
+
+std::string defaultIdentity(const std::string& participant_name) {
+  if (participant_name == "swapctl") return "operator";
+  if (participant_name.rfind("swap_", 0) == 0) return participant_name.substr(5);
+  return participant_name;
+}
+
+void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos) {
+  std::stringstream list(peers);
+  for (std::string address; std::getline(list, address, ',');) {
+    address.erase(0, address.find_first_not_of(" \t"));
+    address.erase(address.find_last_not_of(" \t") + 1);
+    if (address.empty()) continue;
+    eprosima::fastrtps::rtps::Locator_t locator;
+    if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address) ||
+        eprosima::fastrtps::rtps::IPLocator::isAny(locator))
+      throw core::ConfigError("environment", "SWAP_DDS_PEERS", "'" + address + "' is not an IPv4 address");
+    qos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+}
+
 std::filesystem::path defaultProfilesFile() {
-  return envOr("SWAP_DDS_PROFILES", std::string(SWAP_SOURCE_DIR) + "/config/dds/swap_profiles.xml");
+  if (const char* env = std::getenv("SWAP_DDS_PROFILES"); env && *env) return env;
+  return core::dataFile("dds/swap_profiles.xml");
 }
 
 int defaultDomain() {
@@ -29,7 +98,7 @@ int defaultDomain() {
   const long domain = std::strtol(text.c_str(), &end, 10);
   // 232 is the highest domain whose UDP ports (7400 + 250 * domain + ...) stay below 65536.
   if (end == text.c_str() || *end != '\0' || domain < 0 || domain > 232)
-    throw std::runtime_error("SWAP_DOMAIN_ID must be a whole number in [0, 232] (got '" + text + "')");
+    throw core::ConfigError("environment", "SWAP_DOMAIN_ID", "must be a whole number in [0, 232] (got '" + text + "')");
   return static_cast<int>(domain);
 }
 
@@ -51,10 +120,19 @@ Participant::Participant(const ParticipantOptions& options) {
   const auto profile = options.profile.value_or(envOr("SWAP_DDS_PARTICIPANT", "swap_participant"));
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  discovery_ = std::make_unique<Discovery>();
+  const fdds::StatusMask discovery_only = fdds::StatusMask::none();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("DDS participant profile '" + profile + "' not found in the profiles file");
   qos.name(options.name);
+  addInitialPeers(envOr("SWAP_DDS_PEERS", ""), qos);
+  // DDS-Security from the environment (SWAP_SECURITY, SWAP_PKI_DIR, SWAP_IDENTITY). A missing,
+  // expired or foreign identity is a configuration error naming the file (exit code 2).
+  const auto security = securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)));
+  if (security.enabled) logFastddsSecurityEvents();
+  applySecurity(security, qos);
+  secure_ = security.enabled;
   // Participant ids pick the shared-memory port. A process killed with SIGKILL leaves its port
   // behind, and a restarted process that reuses the lowest free id (the library default) may then
   // never receive (Fast DDS 2.9.1). Starting from an id derived from the process id makes a
@@ -62,13 +140,18 @@ Participant::Participant(const ParticipantOptions& options) {
   // discovery finds them.
   if (options.pid_participant_id && qos.wire_protocol().participant_id < 0) {
     const int first = static_cast<int>(getpid() % 60);
-    for (int attempt = 0; attempt < 60 && !participant_; ++attempt) {
+    // Under DDS-Security a failure is most likely the identity, not a taken port: few retries.
+    for (int attempt = 0; attempt < (secure_ ? 3 : 60) && !participant_; ++attempt) {
       qos.wire_protocol().participant_id = (first + attempt) % 60;
-      participant_ = factory->create_participant(domain_, qos);
+      participant_ = factory->create_participant(domain_, qos, discovery_.get(), discovery_only);
     }
     qos.wire_protocol().participant_id = -1;
   }
-  if (!participant_) participant_ = factory->create_participant(domain_, qos);
+  if (!participant_) participant_ = factory->create_participant(domain_, qos, discovery_.get(), discovery_only);
+  if (!participant_ && secure_)
+    throw core::ConfigError((security.pki_dir / "identities" / security.identity).string(), "SWAP_IDENTITY",
+                            "DDS-Security rejected identity '" + security.identity +
+                                "' (see the Fast DDS messages above)");
   if (!participant_)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain_) +
                              " with profile '" + profile + "'");
@@ -81,6 +164,10 @@ Participant::~Participant() {
   if (!participant_) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::string Participant::senderIdentity(const fdds::SampleInfo& info) const {
+  return discovery_->identity(info.sample_identity.writer_guid().guidPrefix);
 }
 
 fdds::Topic& Participant::topicFor(const std::string& name, fdds::TypeSupport type) {

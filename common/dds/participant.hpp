@@ -4,6 +4,7 @@
 // config/dds/swap_profiles.xml, never from code.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -11,6 +12,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -24,13 +26,21 @@ namespace fdds = eprosima::fastdds::dds;
 struct ParticipantOptions {
   std::string name = "swap";                       ///< participant name, shown by discovery tools
   std::optional<int> domain;                       ///< default: $SWAP_DOMAIN_ID, else 0
-  std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else config/dds/swap_profiles.xml
+  std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else dds/swap_profiles.xml under /etc/swap or the data dir
   std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
+  std::optional<std::string> identity;             ///< DDS-Security identity unless $SWAP_IDENTITY is set; default defaultIdentity(name)
   /// Take a participant id derived from the process id (a fresh shared-memory port after a
   /// restart). Needs the profile's maxInitialPeersRange >= 60; off for Fast DDS's own defaults.
   bool pid_participant_id = true;
 };
 
+/// Adds the comma-separated IPv4 addresses `peers` (e.g. $SWAP_DDS_PEERS, the other host of a
+/// robot + ground station pair) to the participant's initial peers: unicast discovery.
+/// Throws core::ConfigError naming a malformed address (a service exits with code 2).
+void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos);
+/// The DDS-Security identity a participant of this name uses by default: "swap_mapping" ->
+/// "mapping", "swapctl" -> "operator" (see config/security/access.yaml).
+std::string defaultIdentity(const std::string& participant_name);
 /// Loads an XML profiles file once per process; throws std::runtime_error naming the file.
 void loadProfiles(const std::filesystem::path& file);
 /// The profiles file that ParticipantOptions{} resolves to.
@@ -50,6 +60,13 @@ class Participant {
   fdds::Subscriber& subscriber() { return *subscriber_; }
   int domain() const { return domain_; }
 
+  /// Who wrote a sample: the authenticated identity of the sending participant (its certificate's
+  /// subject, e.g. "CN=operator,OU=operator,O=swap") when DDS-Security is on, else
+  /// "unauthenticated:<participant name>"; "unknown" for a participant not (yet) discovered.
+  std::string senderIdentity(const fdds::SampleInfo& info) const;
+  /// True when this participant runs with DDS-Security (authentication, access control, crypto).
+  bool secure() const { return secure_; }
+
   /// The topic `spec.name` of type PubSubType (registered on first use, shared afterwards).
   template <class PubSubType>
   fdds::Topic& topic(const TopicSpec& spec) {
@@ -59,7 +76,11 @@ class Participant {
  private:
   fdds::Topic& topicFor(const std::string& name, fdds::TypeSupport type);
 
+  class Discovery;  // records the identities of discovered participants
+
   int domain_ = 0;
+  bool secure_ = false;
+  std::unique_ptr<Discovery> discovery_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -18,6 +18,16 @@
             <!-- UDP for discovery without multicast and for other hosts. maxInitialPeersRange
                  bounds how many participants per host the initial peers reach: the default of
                  4 misses the 5th and later processes on a host. -->
+            <!-- UDP between hosts: sends never block, so an unreachable host cannot stall a writer
+                 (a dropped datagram is repaired by the reliable protocol). -->
+            <transport_descriptor>
+                <transport_id>swap_udp_link</transport_id>
+                <type>UDPv4</type>
+                <maxInitialPeersRange>64</maxInitialPeersRange>
+                <sendBufferSize>4194304</sendBufferSize>
+                <receiveBufferSize>4194304</receiveBufferSize>
+                <non_blocking_send>true</non_blocking_send>
+            </transport_descriptor>
             <transport_descriptor>
                 <transport_id>swap_udp</transport_id>
                 <type>UDPv4</type>
@@ -45,19 +55,59 @@
             </rtps>
         </participant>
 
-        <!-- Robot + ground station on two hosts: discovery by multicast; where multicast is blocked, add the other host's address as an initialPeersList locator (see README.md). -->
+        <!-- Robot and ground station on two hosts. Discovery by unicast: the other host's addresses
+             come from $SWAP_DDS_PEERS (comma-separated, set in /etc/swap/swap.env) and are added to
+             the initial peers by swap's participant code; multicast works too where the network
+             carries it, but nothing depends on it. The 30 s participant lease rides out a link
+             outage without unmatching, so reliable link topics (reliable_link) repair it. -->
+        <!-- The robot: sensors (or the simulator), mapping, planner, supervisor. -->
+        <participant profile_name="swap_robot">
+            <rtps>
+                <builtin>
+                    <discovery_config>
+                        <leaseDuration><sec>30</sec><nanosec>0</nanosec></leaseDuration>
+                        <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+                    </discovery_config>
+                <initialPeersList>
+                    <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+                </initialPeersList>
+                </builtin>
+                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp_link</transport_id></userTransports>
+                <useBuiltinTransports>false</useBuiltinTransports>
+            </rtps>
+        </participant>
+
+        <!-- The ground station: meshing and the ground tools. -->
+        <participant profile_name="swap_ground">
+            <rtps>
+                <builtin>
+                    <discovery_config>
+                        <leaseDuration><sec>30</sec><nanosec>0</nanosec></leaseDuration>
+                        <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
+                    </discovery_config>
+                <initialPeersList>
+                    <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+                </initialPeersList>
+                </builtin>
+                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp_link</transport_id></userTransports>
+                <useBuiltinTransports>false</useBuiltinTransports>
+            </rtps>
+        </participant>
+
+        <!-- Earlier name of the two-host profile, kept for existing swap.env files. -->
+        <!-- Same as swap_robot. -->
         <participant profile_name="swap_participant_two_hosts">
             <rtps>
                 <builtin>
                     <discovery_config>
-                        <leaseDuration><sec>10</sec><nanosec>0</nanosec></leaseDuration>
+                        <leaseDuration><sec>30</sec><nanosec>0</nanosec></leaseDuration>
                         <leaseAnnouncement><sec>2</sec><nanosec>0</nanosec></leaseAnnouncement>
                     </discovery_config>
                 <initialPeersList>
-                    <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+                    <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
                 </initialPeersList>
                 </builtin>
-                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp</transport_id></userTransports>
+                <userTransports><transport_id>swap_shm</transport_id><transport_id>swap_udp_link</transport_id></userTransports>
                 <useBuiltinTransports>false</useBuiltinTransports>
             </rtps>
         </participant>
@@ -140,6 +190,35 @@
             <topic>
                 <historyQos><kind>KEEP_ALL</kind></historyQos>
                 <resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
+        <!-- Crosses the robot -> ground station link: reliable, but the writer never blocks. It keeps
+             the last 300 samples (30 s of a 10 Hz lidar) for retransmission, so a link outage shorter
+             than that and the participant lease loses nothing; a longer one drops the oldest. -->
+        <data_writer profile_name="reliable_link_writer">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>300</depth></historyQos>
+                <resourceLimitsQos><max_samples>300</max_samples><max_instances>1</max_instances><max_samples_per_instance>300</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos>
+            </topic>
+            <qos>
+                <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+            </qos>
+            <times>
+                <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+            </times>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="reliable_link_reader">
+            <topic>
+                <historyQos><kind>KEEP_LAST</kind><depth>300</depth></historyQos>
+                <resourceLimitsQos><max_samples>300</max_samples><max_instances>1</max_instances><max_samples_per_instance>300</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos>
             </topic>
             <qos>
                 <reliability><kind>RELIABLE</kind></reliability>

@@ -15,8 +15,8 @@ target_include_directories(swap_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIR
 target_link_libraries(swap_mapping_core PUBLIC ${OCTOMAP_LIBRARIES} Threads::Threads)
 target_compile_features(swap_mapping_core PUBLIC cxx_std_17)
 
-# Analytic plant-like scene + lidar model: the scan source of tests and the benchmark until the
-# simulator's lidar (services/sim) is plugged in behind the same ScanSource interface.
+# Analytic plant-like scene + lidar model: the scan source of the unit tests (the benchmark also
+# scans the default world with the simulator's lidar).
 add_library(swap_mapping_synthetic synthetic_scene.cpp)
 add_library(swap::mapping_synthetic ALIAS swap_mapping_synthetic)
 target_link_libraries(swap_mapping_synthetic PUBLIC swap::mapping_core)

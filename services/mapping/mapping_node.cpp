@@ -62,8 +62,10 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
     };
     const auto arg = args[i];
     if (arg == "--world") {
-      // The exploration bounds of a simulated world file (its `bounds` key).
-      const auto file = value();
+      // The exploration bounds of a simulated world file (its `bounds` key); a relative path
+      // resolves as the simulator's does: the working directory, else /etc/swap/, else the data dir.
+      std::string file = value();
+      if (std::filesystem::path(file).is_relative() && !std::filesystem::exists(file)) file = core::dataFile(file).string();
       try {
         const auto world = YAML::LoadFile(file);
         lo = world["bounds"]["min"].as<std::vector<double>>();
@@ -129,6 +131,7 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
   auto& dp = service.participant();
   updates_ = std::make_unique<dds::Writer<mapping::MapUpdatePubSubType>>(dp, dds::topics::kMapUpdate);
   snapshots_ = std::make_unique<dds::Writer<mapping::MapSnapshotPubSubType>>(dp, dds::topics::kMapSnapshot);
+  semantic_out_ = std::make_unique<dds::Writer<sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kSemanticPoints);
   publishSnapshot();
   clouds_ = std::make_unique<dds::Reader<sensor::SegmentedCloudPubSubType>>(
       dp, dds::topics::kCloud, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
@@ -136,6 +139,8 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
 
 MappingNode::~MappingNode() {
   clouds_.reset();
+  spdlog::info("published {} semantic points in {} samples, of {} points in {} accepted clouds", semantic_points_,
+               semantic_samples_, cloud_points_, scans_);
   persist();
   if (!params_.export_bt.empty()) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -196,6 +201,8 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
     rejected_cloud_.record(toString(report.verdict));
     return;
   }
+  cloud_points_ += n;
+  publishSemanticPoints(cloud, valid);  // before discretizing: meshing wants every point
   if (params_.discretize_endpoints) discretizeEndpoints(valid, *tree_);
   const auto result = integrator_->integrate(valid);
   ++scans_;
@@ -214,6 +221,25 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   }
   update.stats(statsMsg());
   updates_->write(update);
+}
+
+void MappingNode::publishSemanticPoints(const sensor::SegmentedCloud& scan, const ValidatedCloud& valid) {
+  sensor::SegmentedCloud out;
+  for (size_t i = 0; i < valid.hits.size(); ++i) {
+    const int32_t id = valid.hit_semantic_ids[i];
+    if (id <= 0) continue;
+    out.xyz().insert(out.xyz().end(), {valid.hits[i].x(), valid.hits[i].y(), valid.hits[i].z()});
+    out.semantic().push_back(static_cast<uint16_t>(id));
+  }
+  if (out.semantic().empty()) return;
+  out.flags().assign(out.semantic().size(), 0);
+  out.header().stamp_ns(scan.header().stamp_ns());
+  out.header().frame_id("world");
+  out.header().seq(++semantic_samples_);
+  out.sensor_pose(scan.sensor_pose());
+  out.max_range(scan.max_range());
+  semantic_points_ += out.semantic().size();
+  semantic_out_->write(out);
 }
 
 void MappingNode::publishSnapshot() {
@@ -259,9 +285,10 @@ void MappingNode::step() {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& s = integrator_->statistics();
   char status[160];
-  std::snprintf(status, sizeof(status), "%llu scans, %.0f m3 free, %.0f m3 occupied, %llu points rejected",
+  std::snprintf(status, sizeof(status),
+                "%llu scans, %.0f m3 free, %.0f m3 occupied, %llu points rejected, %llu semantic points sent",
                 static_cast<unsigned long long>(scans_), s.freeVolumeM3(), s.occupiedVolumeM3(),
-                static_cast<unsigned long long>(rejected_points_));
+                static_cast<unsigned long long>(rejected_points_), static_cast<unsigned long long>(semantic_points_));
   service_.setStatus(status);
 }
 

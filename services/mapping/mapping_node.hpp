@@ -1,7 +1,9 @@
 #pragma once
 // The DDS node of swap_mapping: validates and integrates segmented clouds into the OctoMap,
 // publishes the changed voxels of every scan (`swap/map/update`) and a periodic full snapshot
-// (`swap/map/snapshot`, transient local), and persists the map so a restart loses at most one
+// (`swap/map/snapshot`, transient local), forwards the semantic points of every validated scan
+// to meshing (`swap/semantic/points`: what crosses the link to a ground station instead of the
+// full cloud), and persists the map so a restart loses at most one
 // persistence interval.
 //
 // Sequence numbers carry a restart epoch in their top bits (epoch << 40 | revision), so the
@@ -49,6 +51,7 @@ class MappingNode : public dds::Node {
 
  private:
   void onCloud(const sensor::SegmentedCloud& cloud);
+  void publishSemanticPoints(const sensor::SegmentedCloud& scan, const ValidatedCloud& valid);
   void publishSnapshot();
   void persist();
   mapping::MapStats statsMsg() const;
@@ -65,12 +68,16 @@ class MappingNode : public dds::Node {
   uint64_t scans_ = 0;
   uint64_t rejected_points_ = 0;
   uint64_t persisted_revision_ = 0;
+  uint64_t semantic_samples_ = 0;  // published on swap/semantic/points (its header seq)
+  uint64_t semantic_points_ = 0;
+  uint64_t cloud_points_ = 0;      // of the accepted clouds, for the link's share of the sensor stream
   std::chrono::steady_clock::time_point last_snapshot_{}, last_persist_{};
   core::RateLimitedWarning rejected_cloud_{"cloud rejected"};
   core::RateLimitedWarning dropped_points_{"points dropped"};
 
   std::unique_ptr<dds::Writer<mapping::MapUpdatePubSubType>> updates_;
   std::unique_ptr<dds::Writer<mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Writer<sensor::SegmentedCloudPubSubType>> semantic_out_;
   std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
 };
 

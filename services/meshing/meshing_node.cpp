@@ -74,7 +74,7 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
       dp, dds::topics::kMapUpdate,
       [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { replica_.applyUpdate(u); });
   clouds_ = std::make_unique<dds::Reader<sensor::SegmentedCloudPubSubType>>(
-      dp, dds::topics::kCloud, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
+      dp, dds::topics::kSemanticPoints, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
   cameras_ = std::make_unique<dds::Reader<sensor::CameraViewPubSubType>>(
       dp, dds::topics::kCamera, [this](const sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
   worker_ = std::thread([this] { work(); });
@@ -82,6 +82,7 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
 
 MeshingNode::~MeshingNode() {
   clouds_.reset();
+  spdlog::info("received {} semantic points in {} samples", received_points_.load(), received_samples_.load());
   cameras_.reset();
   stopping_ = true;
   wake_.notify_all();
@@ -93,6 +94,8 @@ MeshingNode::~MeshingNode() {
 
 void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   const size_t n = cloud.xyz().size() / 3;
+  received_points_ += n;
+  ++received_samples_;
   if (cloud.header().frame_id() != "world" || cloud.xyz().size() % 3 || cloud.semantic().size() != n ||
       cloud.flags().size() != n) {
     rejected_.record("cloud with a wrong frame or mismatched sizes");
@@ -288,7 +291,8 @@ void MeshingNode::step() {
                       std::chrono::duration<double>(params_.checkpoint_period_s))
     checkpoint();
   const auto ids = mesher_.semanticIds();
-  service_.setStatus(std::to_string(ids.size()) + " semantics");
+  service_.setStatus(std::to_string(ids.size()) + " semantics, " + std::to_string(received_points_.load()) +
+                     " semantic points received");
 }
 
 }  // namespace swap::meshing

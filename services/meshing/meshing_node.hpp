@@ -1,5 +1,6 @@
 #pragma once
-// The DDS node of swap_meshing: accumulates each semantic's points from the segmented clouds,
+// The DDS node of swap_meshing: accumulates each semantic's points from `swap/semantic/points`
+// (the semantic part of every scan, forwarded by swap_mapping),
 // re-meshes changed semantics at a fixed rate on a worker (ingestion never waits for CGAL),
 // marks the faces each camera view inspects (occlusion by the volumetric map replica and the
 // meshes), publishes one SemanticMesh per semantic, and journals the clouds to disk.
@@ -64,6 +65,8 @@ class MeshingNode : public dds::Node {
 
   std::unique_ptr<dds::Writer<semantic::SemanticMeshPubSubType>> meshes_;
   std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
+  std::atomic<uint64_t> received_points_{0};   // on swap/semantic/points, before validation
+  std::atomic<uint64_t> received_samples_{0};
   std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
   std::unique_ptr<dds::Reader<mapping::MapSnapshotPubSubType>> snapshots_;
   std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;

@@ -1,4 +1,4 @@
-# swap_planner: the three SWAP behaviours (exploration here; hole coverage and inspection later)
+# swap_planner: the three SWAP behaviours (exploration, hole coverage, inspection)
 # as a pure library over an occupancy grid mirrored from the map replica, plus the DDS node.
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)  # no CMake target: ${OMPL_INCLUDE_DIRS} / ${OMPL_LIBRARIES}

@@ -79,7 +79,7 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
   }
   if (args.size() % 2) throw std::invalid_argument("option " + args.back() + " needs a value");
   if (std::filesystem::path(p.world).is_relative() && !std::filesystem::exists(p.world))
-    p.world = (core::sourceConfigDir().parent_path() / p.world).string();
+    p.world = core::dataFile(p.world).string();
   try {
     p.sim.lidar.validate();
     p.sim.camera.validate();

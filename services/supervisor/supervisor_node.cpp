@@ -165,14 +165,30 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         apply(machine_.on_semantic_update(now(), u));
       });
   commands_reader_ = std::make_unique<dds::Reader<mission::MissionCommandPubSubType>>(
-      dp, dds::topics::kMissionCommand, [this](const mission::MissionCommand& c, const dds::fdds::SampleInfo&) {
-        if (c.kind() > mission::COMMAND_RETURN_HOME) return;
+      dp, dds::topics::kMissionCommand, [this](const mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
+        // Who may send commands is decided by DDS-Security's permissions (only operator identities
+        // may write this topic); the issuer recorded is the sender's authenticated identity, never
+        // the message's own words.
+        const auto issuer = service_.participant().senderIdentity(info);
         std::lock_guard<std::mutex> lock(mutex_);
-        const auto r = machine_.on_command(now(), static_cast<Command>(static_cast<int>(c.kind())));
-        if (!r.accepted) spdlog::warn("command from {} rejected: {}", c.issuer(), r.rejection);
-        else spdlog::info("command {} from {}", to_string(static_cast<Command>(static_cast<int>(c.kind()))), c.issuer());
+        last_command_.command_id(c.command_id());
+        last_command_.issuer(issuer);
+        if (c.kind() > mission::COMMAND_RETURN_HOME) {
+          last_command_.accepted(false);
+          last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
+          spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
+          publishStatus();
+          return;
+        }
+        const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
+        const auto r = machine_.on_command(now(), kind);
+        last_command_.accepted(r.accepted);
+        last_command_.reason(r.accepted ? "" : r.rejection);
+        if (!r.accepted) spdlog::warn("command {} from {} rejected: {}", to_string(kind), issuer, r.rejection);
+        else spdlog::info("command {} from {} ({})", to_string(kind), issuer, c.issuer());
         if (c.kind() == mission::COMMAND_START && r.accepted) started_ = true;
         apply(r);
+        publishStatus();
       });
   health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
       dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
@@ -305,6 +321,7 @@ void SupervisorNode::publishStatus() {
   msg.planner_compute_time(compute_total_);
   msg.compute_time_by_behaviour(compute_by_behaviour_);
   msg.detail(st.detail);
+  msg.last_command(last_command_);
   status_->write(msg);
   service_.setStatus(std::string(to_string(st.mode)) + ": " + st.detail);
 }

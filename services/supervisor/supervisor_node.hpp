@@ -82,6 +82,7 @@ class SupervisorNode : public dds::Node {
   Mode last_mode_ = Mode::kIdle;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
+  mission::CommandReply last_command_;  // answer to the last mission command, in the status
 
   std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
   std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;

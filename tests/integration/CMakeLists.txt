@@ -53,6 +53,10 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --min-coverage 60 --kill-planner)
 
+# Robot and ground station in two network namespaces over a veth link that is cut mid-mission.
+swap_add_integration_test(integration.two_hosts test_two_hosts.py TIMEOUT 900 LABELS "mission;netns"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+
 # Slow tier: libFuzzer over cloud validation and integration (clang from Debian), bounded time.
 add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60
          ${CMAKE_BINARY_DIR}/fuzz/mapping)

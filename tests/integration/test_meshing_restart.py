@@ -1,5 +1,6 @@
 """swap_meshing killed with SIGKILL and restarted loses no accumulated semantic point: its
-restored clouds hold exactly as many points as before the kill."""
+restored clouds hold exactly as many points as before the kill. The points reach it as in a
+mission: the simulator's clouds go to swap_mapping, which forwards their semantic part."""
 import argparse
 import os
 import re
@@ -28,7 +29,9 @@ def counts(group, name):
 def test():
     with ProcessGroup("meshing_restart") as group:
         state = os.path.join(group.dir, "state")
+        mapping = group.start("mapping", [b("swap_mapping"), "--world", args.world], env={"SWAP_CLOCK": "sim"})
         meshing = group.start("meshing", [b("swap_meshing"), "--state-dir", state], env={"SWAP_CLOCK": "sim"})
+        group.wait_for_output(mapping, "ready", timeout=30)
         group.wait_for_output(meshing, "ready", timeout=30)
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--real-time-factor", "2",
                                   "--lidar-rate", "5"])

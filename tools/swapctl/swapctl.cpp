@@ -11,11 +11,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -146,27 +148,56 @@ int watch(dds::Participant& p, bool until_done, bool plain) {
   return 0;
 }
 
+// Sends one command and waits for the supervisor's answer in its status (last_command). Exit 0
+// only when the command was accepted; a rejected, undeliverable or unanswered command is an error.
 int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
-  dds::Writer<mission::MissionCommandPubSubType> writer(p, dds::topics::kMissionCommand);
-  if (!writer.waitForReaders(1, std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)))) {
-    std::fprintf(stderr, "swapctl: no supervisor listening on domain %d\n", p.domain());
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+  std::unique_ptr<dds::Writer<mission::MissionCommandPubSubType>> writer;
+  try {
+    writer = std::make_unique<dds::Writer<mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
+  } catch (const std::exception& e) {
+    // With DDS-Security, only identities whose permissions grant it may write mission commands.
+    std::fprintf(stderr, "swapctl: this identity may not send mission commands (%s)\n", e.what());
+    return 1;
+  }
+  std::mutex mutex;
+  std::condition_variable answered;
+  std::optional<mission::CommandReply> reply;
+  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
+                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  dds::Reader<mission::MissionStatusPubSubType> status(
+      p, dds::topics::kMissionStatus, [&](const mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (s.last_command().command_id() == id) {
+          reply = s.last_command();
+          answered.notify_all();
+        }
+      });
+  if (!writer->waitForReaders(1, timeout) || !status.waitForWriters(1, timeout)) {
+    std::fprintf(stderr, "swapctl: no supervisor accepts mission commands on domain %d within %.0f s "
+                 "(none running, or this identity is not authorised)\n", p.domain(), timeout_s);
     return 1;
   }
   mission::MissionCommand c;
   c.header().stamp_ns(0);
   c.header().frame_id("world");
   c.header().seq(1);
-  c.command_id(static_cast<uint64_t>(getpid()));
+  c.command_id(id);
   c.kind(kind);
   char host[128] = {};
   gethostname(host, sizeof(host) - 1);
   c.issuer(std::string("swapctl@") + host);
-  writer.write(c);
-  if (!writer.waitForAcknowledgments(std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)))) {
-    std::fprintf(stderr, "swapctl: the supervisor did not acknowledge the command\n");
+  writer->write(c);
+  std::unique_lock<std::mutex> lock(mutex);
+  if (!answered.wait_for(lock, timeout, [&] { return reply.has_value(); })) {
+    std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", timeout_s);
     return 1;
   }
-  std::printf("sent\n");
+  if (!reply->accepted()) {
+    std::fprintf(stderr, "swapctl: command rejected: %s\n", reply->reason().c_str());
+    return 1;
+  }
+  std::printf("accepted (as %s)\n", reply->issuer().c_str());
   return 0;
 }
 
@@ -273,13 +304,35 @@ int main(int argc, char** argv) {
   double timeout_s = 5;
   bool until_done = false, plain = false;
   std::vector<std::string> positional;
+  // A malformed number is an error, never a silent 0 (domain 0 is somebody else's robot).
+  auto number = [&](size_t i, double lo, double hi) -> std::optional<double> {
+    char* end = nullptr;
+    const double v = std::strtod(args[i].c_str(), &end);
+    if (end == args[i].c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
+      std::fprintf(stderr, "swapctl: %s must be a number in [%g, %g] (got '%s')\n", args[i - 1].c_str(), lo, hi,
+                   args[i].c_str());
+      return std::nullopt;
+    }
+    return v;
+  };
   for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--domain" && i + 1 < args.size()) options.domain = std::atoi(args[++i].c_str());
-    else if (args[i] == "--timeout" && i + 1 < args.size()) timeout_s = std::atof(args[++i].c_str());
-    else if (args[i] == "--until-done") until_done = true;
-    else if (args[i] == "--plain") plain = true;
-    else if (args[i].rfind("--", 0) == 0) return swap::usage();
-    else positional.push_back(args[i]);
+    if (args[i] == "--domain" && i + 1 < args.size()) {
+      const auto d = number(++i, 0, 232);
+      if (!d || *d != std::floor(*d)) return 2;
+      options.domain = static_cast<int>(*d);
+    } else if (args[i] == "--timeout" && i + 1 < args.size()) {
+      const auto t = number(++i, 0.1, 3600);
+      if (!t) return 2;
+      timeout_s = *t;
+    } else if (args[i] == "--until-done") {
+      until_done = true;
+    } else if (args[i] == "--plain") {
+      plain = true;
+    } else if (args[i].rfind("--", 0) == 0) {
+      return swap::usage();
+    } else {
+      positional.push_back(args[i]);
+    }
   }
   if (positional.empty()) return swap::usage();
   try {

@@ -1,0 +1,65 @@
+# swap DDS-Security access table: the one place that says who may publish and who may
+# subscribe each topic. tools/pki/swap_pki.py turns it into one signed permissions document per
+# identity (allow rules for exactly the topics listed here, everything else denied) and into
+# the governance document (every topic access-controlled and encrypted). See tools/pki/README.md.
+#
+# Who:  NAME        one identity (its certificate says CN=NAME, OU=ROLE, O=swap)
+#       ROLE/*      every identity of that role, named below or not
+#       everyone    every identity of every role
+#
+# After changing this file, re-issue the identities whose rights change (swap_pki.py issue --force).
+
+# The names an identity of each role may take. A name listed under one role is reserved for it;
+# `any` admits every other name (for ground: a read-only observer; for operator: a person).
+roles:
+  robot: [sim, mapping, planner, supervisor]
+  ground: [meshing, ground, any]
+  operator: [any]
+
+topics:
+  swap/sim/clock:
+    publish: [sim]
+    # every process of a simulation follows the mission clock (the simulator reads its own too)
+    subscribe: [everyone]
+  swap/vehicle/state:
+    publish: [sim]
+    subscribe: [supervisor, ground/*]
+  swap/vehicle/command:
+    publish: [supervisor]
+    subscribe: [sim]
+  swap/sensor/cloud:             # the full lidar clouds stay on the robot
+    publish: [sim]
+    subscribe: [mapping]
+  swap/sensor/camera:
+    publish: [sim]
+    subscribe: [meshing, planner]
+  swap/semantic/points:          # what crosses the link instead: the semantic points only
+    publish: [mapping]
+    subscribe: [meshing]
+  swap/map/update:
+    publish: [mapping]
+    subscribe: [meshing, planner, sim, ground/*]
+  swap/map/snapshot:
+    publish: [mapping]
+    subscribe: [meshing, planner, ground/*, operator/*]
+  swap/semantic/mesh:
+    publish: [meshing]
+    subscribe: [planner, supervisor, ground/*, operator/*]
+  swap/planner/request:
+    publish: [supervisor]
+    subscribe: [planner, sim]
+  swap/planner/result:
+    publish: [planner]
+    subscribe: [supervisor, sim]
+  swap/mission/command:
+    publish: [operator/*]
+    subscribe: [supervisor]
+  swap/mission/status:
+    publish: [supervisor]
+    subscribe: [ground/*, operator/*]
+  swap/health:
+    publish: [everyone]
+    subscribe: [supervisor, ground/*, operator/*]
+  swap/eval/metrics:
+    publish: [sim]
+    subscribe: [supervisor, ground/*, operator/*]

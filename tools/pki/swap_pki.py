@@ -1,0 +1,663 @@
+#!/usr/bin/env python3
+"""swap_pki: the DDS-Security PKI of swap (Fast DDS builtin PKI-DH, Access-Control-Permissions).
+
+  swap_pki.py init DIR [--days N] [--table FILE]      identity CA, permissions CA, signed governance
+  swap_pki.py issue NAME --role ROLE [--dir DIR] [--days N] [--not-before ISO] [--not-after ISO] [--force]
+                                                      certificate, key and signed permissions of NAME
+  swap_pki.py verify [DIR] NAME                       checks an identity, prints what it may publish/subscribe
+  swap_pki.py export DIR OUT NAME... [--group G]      what one host needs (no CA key) into OUT
+  swap_pki.py table [--table FILE]                    prints the access table as the tool reads it
+
+DIR defaults to $SWAP_PKI_DIR, else /etc/swap/pki (for issue and verify). Python 3 standard
+library plus the openssl command. Usage errors exit 2 with one line on stderr; see README.md.
+"""
+
+import argparse
+import datetime as dt
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from xml.sax.saxutils import escape
+
+ROLES = ("robot", "ground", "operator")
+ANY = "any"          # in roles: every name not reserved by another role
+EVERYONE = "everyone"  # in topics: every identity
+DOMAIN_MIN, DOMAIN_MAX = 0, 232  # swap's domains (UDP ports stay below 65536)
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+TOPIC_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_/.-]*$")
+DEFAULT_TABLE = Path(__file__).resolve().parent.parent.parent / "config" / "security" / "access.yaml"
+CA_DAYS = 3650
+# What Fast DDS 2.9 accepts as a validity time (std::get_time "%Y-%m-%dT%T", read as local time).
+GRANT_TIME = "%Y-%m-%dT%H:%M:%S"
+
+
+class Error(Exception):
+    """A problem reported as one line, exit code 2."""
+
+
+# --------------------------------------------------------------------------------------------
+# The access table: a small, strict YAML subset (block mappings, flow lists, comments) read
+# with the standard library only. Anything else is an error naming the line.
+
+def _scalar(text, where):
+    text = text.strip()
+    if len(text) >= 2 and text[0] == text[-1] and text[0] in "\"'":
+        return text[1:-1]
+    if not text or text[0] in "&*!|>@`{[]}%," or text.startswith("- "):
+        raise Error(f"{where}: unsupported value '{text}'")
+    return text
+
+
+def _strip_comment(line):
+    out, quote = [], None
+    for i, c in enumerate(line):
+        if quote:
+            if c == quote:
+                quote = None
+        elif c in "\"'":
+            quote = c
+        elif c == "#" and (i == 0 or line[i - 1] in " \t"):
+            break
+        out.append(c)
+    return "".join(out).rstrip()
+
+
+def parse_yaml_subset(text, origin):
+    """Nested mappings whose leaves are scalars or one-line flow lists [a, b]."""
+    root = {}
+    stack = [(0, root)]  # (indent, mapping)
+    pending = None  # (indent, parent mapping, key) of a "key:" awaiting a nested mapping
+    for number, raw in enumerate(text.splitlines(), 1):
+        where = f"{origin}:{number}"
+        if "\t" in raw[: len(raw) - len(raw.lstrip())]:
+            raise Error(f"{where}: tab in indentation")
+        line = _strip_comment(raw)
+        if not line.strip():
+            continue
+        indent = len(line) - len(line.lstrip(" "))
+        body = line.strip()
+        if body.startswith("- "):
+            raise Error(f"{where}: block lists are not supported, write [a, b]")
+        m = re.match(r"^((?:\"[^\"]*\")|(?:'[^']*')|[^:\"']+):(?:\s+(.*))?$", body)
+        if not m:
+            raise Error(f"{where}: expected 'key: value' or 'key:'")
+        key = _scalar(m.group(1), where)
+        value = m.group(2)
+        if pending is not None:
+            p_indent, p_parent, p_key = pending
+            if indent > p_indent:
+                child = {}
+                p_parent[p_key] = child
+                stack.append((indent, child))
+            pending = None
+        while len(stack) > 1 and indent < stack[-1][0]:
+            stack.pop()
+        if indent != stack[-1][0]:
+            raise Error(f"{where}: inconsistent indentation")
+        mapping = stack[-1][1]
+        if key in mapping:
+            raise Error(f"{where}: duplicate key '{key}'")
+        if value is None or value == "":
+            mapping[key] = None
+            pending = (indent, mapping, key)
+        elif value.startswith("["):
+            if not value.endswith("]"):
+                raise Error(f"{where}: a list must be on one line: [a, b]")
+            inner = value[1:-1].strip()
+            mapping[key] = [_scalar(x, where) for x in inner.split(",")] if inner else []
+        else:
+            mapping[key] = _scalar(value, where)
+    return root
+
+
+class AccessTable:
+    """roles: role -> names (ANY = any other name); topics: topic -> {publish, subscribe}."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        try:
+            text = self.path.read_text(encoding="utf-8")
+        except OSError as e:
+            raise Error(f"cannot read the access table {path}: {e.strerror}")
+        data = parse_yaml_subset(text, self.path.name)
+        unknown = set(data) - {"roles", "topics"}
+        if unknown:
+            raise Error(f"{self.path.name}: unknown key '{sorted(unknown)[0]}' (expected roles, topics)")
+        roles = data.get("roles")
+        if not isinstance(roles, dict):
+            raise Error(f"{self.path.name}: key 'roles': expected a mapping role -> [names]")
+        self.roles = {}
+        for role, names in roles.items():
+            if role not in ROLES:
+                raise Error(f"{self.path.name}: roles: unknown role '{role}' (one of {', '.join(ROLES)})")
+            if not isinstance(names, list) or not names:
+                raise Error(f"{self.path.name}: roles.{role}: expected a list of names")
+            for n in names:
+                if n != ANY and not NAME_RE.match(n):
+                    raise Error(f"{self.path.name}: roles.{role}: invalid name '{n}'")
+            self.roles[role] = list(names)
+        owner = {}
+        for role, names in self.roles.items():
+            for n in names:
+                if n != ANY and n in owner:
+                    raise Error(f"{self.path.name}: name '{n}' is listed for both {owner[n]} and {role}")
+                owner[n] = role
+        self.owner = {n: r for n, r in owner.items() if n != ANY}
+        topics = data.get("topics")
+        if not isinstance(topics, dict) or not topics:
+            raise Error(f"{self.path.name}: key 'topics': expected a mapping topic -> publish/subscribe")
+        self.topics = {}
+        for topic, rule in topics.items():
+            if not TOPIC_RE.match(topic):
+                raise Error(f"{self.path.name}: topics: invalid topic name '{topic}'")
+            if not isinstance(rule, dict):
+                raise Error(f"{self.path.name}: topics.{topic}: expected publish: [...] and subscribe: [...]")
+            extra = set(rule) - {"publish", "subscribe"}
+            if extra:
+                raise Error(f"{self.path.name}: topics.{topic}: unknown key '{sorted(extra)[0]}'")
+            entry = {}
+            for kind in ("publish", "subscribe"):
+                who = rule.get(kind, [])
+                if who is None:
+                    who = []
+                if not isinstance(who, list):
+                    raise Error(f"{self.path.name}: topics.{topic}.{kind}: expected a list")
+                for w in who:
+                    self._check_principal(w, f"topics.{topic}.{kind}")
+                entry[kind] = list(who)
+            self.topics[topic] = entry
+
+    def _check_principal(self, who, where):
+        if who == EVERYONE:
+            return
+        if who.endswith("/*"):
+            if who[:-2] not in self.roles:
+                raise Error(f"{self.path.name}: {where}: unknown role in '{who}'")
+            return
+        if who not in self.owner:
+            raise Error(f"{self.path.name}: {where}: '{who}' is no name listed under roles")
+
+    def check_identity(self, name, role):
+        """Raises Error unless NAME may be issued for ROLE."""
+        if role not in ROLES:
+            raise Error(f"unknown role '{role}' (one of {', '.join(ROLES)})")
+        if not NAME_RE.match(name):
+            raise Error(f"invalid identity name '{name}' (letters, digits, '_', '.', '-'; at most 64)")
+        if role not in self.roles:
+            raise Error(f"role '{role}' has no names in {self.path.name}")
+        owner = self.owner.get(name)
+        if owner is not None and owner != role:
+            raise Error(f"name '{name}' is reserved for role {owner} in {self.path.name}")
+        if owner is None and ANY not in self.roles[role]:
+            allowed = ", ".join(self.roles[role])
+            raise Error(f"name '{name}' is not allowed for role {role} (allowed: {allowed})")
+
+    def _applies(self, who, name, role):
+        return who == EVERYONE or who == name or who == f"{role}/*"
+
+    def rights(self, name, role):
+        """(publish topics, subscribe topics) of NAME in ROLE, in table order."""
+        pub = [t for t, r in self.topics.items() if any(self._applies(w, name, role) for w in r["publish"])]
+        sub = [t for t, r in self.topics.items() if any(self._applies(w, name, role) for w in r["subscribe"])]
+        return pub, sub
+
+
+# --------------------------------------------------------------------------------------------
+# openssl
+
+def openssl(*args, stdin=None):
+    try:
+        r = subprocess.run(["openssl", *args], input=stdin, capture_output=True, text=True)
+    except FileNotFoundError:
+        raise Error("the openssl command is not installed (apt-get install openssl)")
+    if r.returncode != 0:
+        raise Error(f"openssl {args[0]} failed: {openssl_reason(r.stderr or r.stdout, r.returncode)}")
+    return r.stdout
+
+
+def openssl_reason(text, code):
+    """The reason of the last OpenSSL error line ("<hex>:error:<code>:<lib>:<func>:<reason>:...")."""
+    lines = [l for l in text.strip().splitlines() if l.strip()]
+    for l in reversed(lines):
+        m = re.match(r"^[0-9A-F]+:error:[0-9A-F]+:[^:]*:[^:]*:([^:]+)", l)
+        if m:
+            return m.group(1)
+    return lines[-1] if lines else f"exit {code}"
+
+
+def new_key(path):
+    """An ECDSA P-256 private key (PKCS#8 PEM), mode 0600 from the start."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    os.close(fd)
+    os.chmod(path, 0o600)
+    openssl("genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+            "-pkeyopt", "ec_param_enc:named_curve", "-out", str(path))
+    os.chmod(path, 0o600)
+
+
+def subject_rfc2253(name, role):
+    """The subject as Fast DDS compares it: X509_NAME_print_ex(XN_FLAG_RFC2253), most specific first."""
+    return f"CN={name},OU={role},O=swap"
+
+
+def subject_openssl(name, role):
+    """The same subject for openssl -subj (least specific first)."""
+    return f"/O=swap/OU={role}/CN={name}"
+
+
+def asn1_time(t):
+    return t.astimezone(dt.timezone.utc).strftime("%Y%m%d%H%M%SZ")
+
+
+def parse_time(text, option):
+    try:
+        t = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise Error(f"{option}: not an ISO date/time: '{text}' (e.g. 2024-01-31 or 2024-01-31T12:00:00Z)")
+    if t.tzinfo is None:
+        t = t.replace(tzinfo=dt.timezone.utc)
+    return t
+
+
+def make_ca(dir_, stem, cn, days, key_usage):
+    key, cert = dir_ / f"{stem}.key", dir_ / f"{stem}.pem"
+    new_key(key)
+    openssl("req", "-x509", "-new", "-key", str(key), "-sha256", "-days", str(days),
+            "-subj", f"/O=swap/CN={cn}", "-set_serial", "0x" + os.urandom(8).hex(),
+            "-addext", "basicConstraints=critical,CA:TRUE",
+            "-addext", f"keyUsage=critical,{key_usage}",
+            "-addext", "subjectKeyIdentifier=hash",
+            "-out", str(cert))
+    os.chmod(cert, 0o644)
+
+
+def smime_sign(dir_, src, dst):
+    """S/MIME clear-signed (multipart/signed, text/plain content), what Fast DDS reads with
+    SMIME_read_PKCS7 + PKCS7_verify(PKCS7_TEXT)."""
+    openssl("smime", "-sign", "-text", "-md", "sha256", "-in", str(src), "-out", str(dst),
+            "-signer", str(dir_ / "permissions_ca.pem"), "-inkey", str(dir_ / "permissions_ca.key"))
+    os.chmod(dst, 0o644)
+
+
+def sign_certificate(dir_, csr, cert, not_before, not_after):
+    """Signs CSR with the identity CA; `openssl ca` because it takes explicit start/end dates."""
+    with tempfile.TemporaryDirectory(prefix="swap_pki_") as tmp:
+        tmp = Path(tmp)
+        (tmp / "index.txt").write_text("")
+        (tmp / "serial").write_text("01\n")
+        cnf = tmp / "ca.cnf"
+        cnf.write_text(f"""[ca]
+default_ca = swap_ca
+[swap_ca]
+dir = {tmp}
+database = $dir/index.txt
+serial = $dir/serial
+new_certs_dir = $dir
+certificate = {dir_ / 'identity_ca.pem'}
+private_key = {dir_ / 'identity_ca.key'}
+default_md = sha256
+policy = swap_policy
+preserve = yes
+unique_subject = no
+copy_extensions = none
+x509_extensions = swap_identity
+[swap_policy]
+organizationName = supplied
+organizationalUnitName = supplied
+commonName = supplied
+[swap_identity]
+basicConstraints = critical,CA:FALSE
+keyUsage = critical,digitalSignature,keyAgreement
+subjectKeyIdentifier = hash
+authorityKeyIdentifier = keyid
+""")
+        openssl("ca", "-batch", "-notext", "-config", str(cnf), "-rand_serial",
+                "-startdate", asn1_time(not_before), "-enddate", asn1_time(not_after),
+                "-in", str(csr), "-out", str(cert))
+    os.chmod(cert, 0o644)
+
+
+# --------------------------------------------------------------------------------------------
+# Documents
+
+def governance_xml():
+    return f"""<?xml version="1.0" encoding="utf-8"?>
+<!-- swap DDS-Security governance (generated by tools/pki/swap_pki.py; signed as governance.p7s).
+     Only authenticated participants of the swap PKI may join; discovery, liveliness, every
+     topic's metadata and data are encrypted; every topic is access-controlled (permissions). -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains>
+        <id_range><min>{DOMAIN_MIN}</min><max>{DOMAIN_MAX}</max></id_range>
+      </domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+"""
+
+
+def _topics_block(tag, topics):
+    if not topics:
+        return ""
+    items = "\n".join(f"            <topic>{escape(t)}</topic>" for t in topics)
+    return f"""        <{tag}>
+          <topics>
+{items}
+          </topics>
+        </{tag}>
+"""
+
+
+def permissions_xml(name, role, pub, sub, not_before, not_after):
+    # Fast DDS reads the validity with mktime (local time); swap hosts run in UTC.
+    nb = not_before.astimezone(dt.timezone.utc).strftime(GRANT_TIME)
+    na = not_after.astimezone(dt.timezone.utc).strftime(GRANT_TIME)
+    return f"""<?xml version="1.0" encoding="utf-8"?>
+<!-- Permissions of the swap identity {escape(name)} (role {role}), generated by tools/pki/swap_pki.py
+     from access.yaml; signed as permissions.p7s. Everything not allowed here is denied. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="{escape(name)}">
+      <subject_name>{escape(subject_rfc2253(name, role))}</subject_name>
+      <validity>
+        <not_before>{nb}</not_before>
+        <not_after>{na}</not_after>
+      </validity>
+      <allow_rule>
+        <domains>
+          <id_range><min>{DOMAIN_MIN}</min><max>{DOMAIN_MAX}</max></id_range>
+        </domains>
+{_topics_block("publish", pub)}{_topics_block("subscribe", sub)}      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
+"""
+
+
+# --------------------------------------------------------------------------------------------
+# Commands
+
+def pki_dir(arg):
+    return Path(arg or os.environ.get("SWAP_PKI_DIR") or "/etc/swap/pki")
+
+
+def require_pki(dir_, ca_keys=True):
+    if not dir_.is_dir():
+        raise Error(f"PKI directory {dir_} does not exist (run: swap_pki.py init {dir_})")
+    needed = ["identity_ca.pem", "permissions_ca.pem", "governance.p7s", "access.yaml"]
+    if ca_keys:
+        needed += ["identity_ca.key", "permissions_ca.key"]
+    for f in needed:
+        if not (dir_ / f).is_file():
+            raise Error(f"{dir_ / f} is missing: {dir_} is not a swap PKI directory (swap_pki.py init)")
+
+
+def cmd_init(a):
+    dir_ = Path(a.dir)
+    table = AccessTable(a.table)  # validate before writing anything
+    if a.days < 1:
+        raise Error(f"--days must be at least 1 (got {a.days})")
+    if (dir_ / "identity_ca.key").exists() or (dir_ / "permissions_ca.key").exists():
+        raise Error(f"{dir_} already holds a PKI; refusing to replace its CA keys")
+    dir_.mkdir(mode=0o700, parents=True, exist_ok=True)
+    os.chmod(dir_, 0o700)
+    (dir_ / "identities").mkdir(mode=0o700, exist_ok=True)
+    make_ca(dir_, "identity_ca", "swap identity CA", a.days, "keyCertSign,cRLSign")
+    # The permissions CA signs the S/MIME documents itself: S/MIME verification wants
+    # digitalSignature in its key usage.
+    make_ca(dir_, "permissions_ca", "swap permissions CA", a.days, "keyCertSign,cRLSign,digitalSignature")
+    shutil.copyfile(table.path, dir_ / "access.yaml")
+    os.chmod(dir_ / "access.yaml", 0o644)
+    (dir_ / "governance.xml").write_text(governance_xml())
+    smime_sign(dir_, dir_ / "governance.xml", dir_ / "governance.p7s")
+    print(f"initialized {dir_}: identity CA, permissions CA, governance (domains {DOMAIN_MIN}-{DOMAIN_MAX}), "
+          f"table {table.path}")
+
+
+def cmd_issue(a):
+    dir_ = pki_dir(a.dir)
+    if a.role not in ROLES:
+        raise Error(f"unknown role '{a.role}' (one of {', '.join(ROLES)})")
+    require_pki(dir_)
+    table = AccessTable(dir_ / "access.yaml")
+    table.check_identity(a.name, a.role)
+    now = dt.datetime.now(dt.timezone.utc).replace(microsecond=0)
+    not_before = parse_time(a.not_before, "--not-before") if a.not_before else now - dt.timedelta(minutes=5)
+    if a.not_after:
+        not_after = parse_time(a.not_after, "--not-after")
+    else:
+        if a.days < 1:
+            raise Error(f"--days must be at least 1 (got {a.days})")
+        not_after = not_before + dt.timedelta(days=a.days)
+    if not_after <= not_before:
+        raise Error("--not-after must be later than --not-before")
+    out = dir_ / "identities" / a.name
+    if out.exists() and not a.force:
+        raise Error(f"identity '{a.name}' already exists in {out} (--force replaces it)")
+    pub, sub = table.rights(a.name, a.role)
+    (dir_ / "identities").mkdir(mode=0o700, exist_ok=True)
+    # Built in a scratch directory beside the final one, then renamed: a failure leaves nothing.
+    new = Path(tempfile.mkdtemp(prefix=f".{a.name}.", dir=dir_ / "identities"))
+    try:
+        os.chmod(new, 0o700)
+        new_key(new / "key.pem")
+        csr = new / "req.pem"
+        openssl("req", "-new", "-key", str(new / "key.pem"), "-subj", subject_openssl(a.name, a.role),
+                "-out", str(csr))
+        sign_certificate(dir_, csr, new / "cert.pem", not_before, not_after)
+        csr.unlink()
+        (new / "permissions.xml").write_text(permissions_xml(a.name, a.role, pub, sub, not_before, not_after))
+        os.chmod(new / "permissions.xml", 0o644)
+        smime_sign(dir_, new / "permissions.xml", new / "permissions.p7s")
+        if out.exists():
+            shutil.rmtree(out)
+        new.rename(out)
+    finally:
+        if new.exists():
+            shutil.rmtree(new)
+    print(f"issued {a.name} ({subject_rfc2253(a.name, a.role)}) valid {not_before.isoformat()} .. "
+          f"{not_after.isoformat()}: publishes {len(pub)}, subscribes {len(sub)} topics; in {out}")
+
+
+def read_grant(xml_text):
+    import xml.etree.ElementTree as ET
+    root = ET.fromstring(xml_text)
+    grant = root.find("permissions/grant")
+    if grant is None:
+        raise Error("permissions document without a grant")
+    rule = grant.find("allow_rule")
+    pub = [t.text for t in rule.findall("publish/topics/topic")] if rule is not None else []
+    sub = [t.text for t in rule.findall("subscribe/topics/topic")] if rule is not None else []
+    return {
+        "subject": (grant.findtext("subject_name") or "").strip(),
+        "not_before": grant.findtext("validity/not_before"),
+        "not_after": grant.findtext("validity/not_after"),
+        "default": grant.findtext("default"),
+        "publish": pub,
+        "subscribe": sub,
+    }
+
+
+def cmd_verify(a):
+    if len(a.args) == 1:
+        dir_, name = pki_dir(None), a.args[0]
+    elif len(a.args) == 2:
+        dir_, name = Path(a.args[0]), a.args[1]
+    else:
+        raise Error("usage: swap_pki.py verify [DIR] NAME")
+    require_pki(dir_, ca_keys=False)
+    out = dir_ / "identities" / name
+    for f in ("cert.pem", "key.pem", "permissions.xml", "permissions.p7s"):
+        if not (out / f).is_file():
+            raise Error(f"identity '{name}' is incomplete or unknown: {out / f} is missing")
+    problems = []
+    r = subprocess.run(["openssl", "verify", "-CAfile", str(dir_ / "identity_ca.pem"), str(out / "cert.pem")],
+                       capture_output=True, text=True)
+    chain = "ok"
+    if r.returncode != 0:
+        text = (r.stdout + r.stderr).strip().splitlines()
+        reasons = [m.group(1) for m in (re.search(r"error \d+ at \d+ depth lookup: (.*)", l) for l in text) if m]
+        chain = reasons[0] if reasons else (text[-1] if text else "does not verify")
+    if r.returncode != 0:
+        problems.append(f"certificate: {chain}")
+    subject = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-subject", "-nameopt", "RFC2253").strip()
+    subject = subject.split("=", 1)[1].strip() if subject.startswith("subject") else subject
+    dates = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-startdate", "-enddate").split("\n")
+    pub_key = openssl("pkey", "-in", str(out / "key.pem"), "-pubout")
+    cert_key = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-pubkey")
+    if pub_key.strip() != cert_key.strip():
+        problems.append("key.pem does not belong to cert.pem")
+    r = subprocess.run(["openssl", "smime", "-verify", "-text", "-in", str(out / "permissions.p7s"),
+                        "-CAfile", str(dir_ / "permissions_ca.pem")], capture_output=True, text=True)
+    if r.returncode != 0:
+        problems.append("permissions.p7s: signature does not verify against permissions_ca.pem "
+                        "(rights below are from the unsigned permissions.xml)")
+        grant = read_grant((out / "permissions.xml").read_text())
+    else:
+        grant = read_grant(r.stdout)
+    now = dt.datetime.now(dt.timezone.utc).strftime(GRANT_TIME)
+    if not (grant["not_before"] or "") <= now <= (grant["not_after"] or ""):
+        problems.append(f"the grant is not valid now ({now} UTC)")
+    if grant["subject"] != subject:
+        problems.append(f"permissions subject '{grant['subject']}' does not match the certificate's '{subject}'")
+    r = subprocess.run(["openssl", "smime", "-verify", "-text", "-in", str(dir_ / "governance.p7s"),
+                        "-CAfile", str(dir_ / "permissions_ca.pem")], capture_output=True, text=True)
+    if r.returncode != 0:
+        problems.append("governance.p7s: signature does not verify against permissions_ca.pem")
+    print(f"identity:    {name}")
+    print(f"subject:     {subject}")
+    print(f"certificate: {chain}; " + "; ".join(d.strip() for d in dates if d.strip()))
+    print(f"grant:       {grant['not_before']} .. {grant['not_after']} (UTC), default {grant['default']}")
+    print("publish:     " + (", ".join(grant["publish"]) or "-"))
+    print("subscribe:   " + (", ".join(grant["subscribe"]) or "-"))
+    for p in problems:
+        print(f"PROBLEM: {p}")
+    return 1 if problems else 0
+
+
+PUBLIC_FILES = ("identity_ca.pem", "permissions_ca.pem", "governance.p7s", "governance.xml", "access.yaml")
+IDENTITY_FILES = ("cert.pem", "key.pem", "permissions.p7s", "permissions.xml")
+
+
+def cmd_export(a):
+    """Copies what the hosts running NAME... need, never a CA key, to OUT (e.g. a staging
+    directory that becomes /etc/swap/pki on the robot). With --group, OUT is readable by that
+    group (the services' user, `swap`), keys included (0640); otherwise owner-only."""
+    dir_ = Path(a.dir)
+    require_pki(dir_)
+    out = Path(a.out)
+    if out.resolve() == dir_.resolve():
+        raise Error("OUT must differ from DIR")
+    for name in a.names:
+        for f in IDENTITY_FILES:
+            if not (dir_ / "identities" / name / f).is_file():
+                raise Error(f"identity '{name}' is incomplete or unknown: {dir_ / 'identities' / name / f} is missing")
+    gid = None
+    if a.group:
+        import grp
+        try:
+            gid = grp.getgrnam(a.group).gr_gid
+        except KeyError:
+            raise Error(f"no such group '{a.group}'")
+    dmode, kmode = (0o750, 0o640) if gid is not None else (0o700, 0o600)
+
+    def place(src, dst, mode):
+        shutil.copyfile(src, dst)
+        os.chmod(dst, mode)
+        if gid is not None:
+            os.chown(dst, -1, gid)
+
+    def mkdir(d):
+        d.mkdir(mode=dmode, parents=True, exist_ok=True)
+        os.chmod(d, dmode)
+        if gid is not None:
+            os.chown(d, -1, gid)
+
+    mkdir(out)
+    mkdir(out / "identities")
+    for f in PUBLIC_FILES:
+        place(dir_ / f, out / f, 0o644)
+    for name in a.names:
+        mkdir(out / "identities" / name)
+        for f in IDENTITY_FILES:
+            place(dir_ / "identities" / name / f, out / "identities" / name / f, kmode if f == "key.pem" else 0o644)
+    print(f"exported {', '.join(a.names)} to {out} (no CA keys)")
+
+
+def cmd_table(a):
+    table = AccessTable(a.table)
+    for role, names in table.roles.items():
+        print(f"role {role}: {', '.join(names)}")
+    width = max(len(t) for t in table.topics)
+    for topic, rule in table.topics.items():
+        print(f"{topic:<{width}}  publish: {', '.join(rule['publish']) or '-'}; "
+              f"subscribe: {', '.join(rule['subscribe']) or '-'}")
+    return 0
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise Error(message)
+
+
+def main(argv=None):
+    p = Parser(prog="swap_pki.py", description="swap's DDS-Security PKI (see tools/pki/README.md)")
+    sub = p.add_subparsers(dest="command", parser_class=Parser)
+    s = sub.add_parser("init", help="create the CAs and the signed governance in DIR")
+    s.add_argument("dir", metavar="DIR")
+    s.add_argument("--days", type=int, default=CA_DAYS, help=f"CA validity (default {CA_DAYS})")
+    s.add_argument("--table", default=str(DEFAULT_TABLE), help="access table (default config/security/access.yaml)")
+    s = sub.add_parser("issue", help="issue an identity: certificate, key, signed permissions")
+    s.add_argument("name", metavar="NAME")
+    s.add_argument("--role", required=True, help="robot, ground or operator")
+    s.add_argument("--dir", help="PKI directory (default $SWAP_PKI_DIR, else /etc/swap/pki)")
+    s.add_argument("--days", type=int, default=365, help="certificate validity (default 365)")
+    s.add_argument("--not-before", help="ISO start of validity (default now - 5 min)")
+    s.add_argument("--not-after", help="ISO end of validity (default not-before + days)")
+    s.add_argument("--force", action="store_true", help="replace an existing identity")
+    s = sub.add_parser("verify", help="check an identity and print what it may publish/subscribe")
+    s.add_argument("args", nargs="+", metavar="[DIR] NAME")
+    s = sub.add_parser("export", help="copy what one host needs (no CA key) to OUT")
+    s.add_argument("dir", metavar="DIR")
+    s.add_argument("out", metavar="OUT")
+    s.add_argument("names", metavar="NAME", nargs="+")
+    s.add_argument("--group", help="make OUT readable by this group (the services' user, e.g. swap)")
+    s = sub.add_parser("table", help="print the access table")
+    s.add_argument("--table", default=str(DEFAULT_TABLE))
+    try:
+        a = p.parse_args(argv)
+        if a.command is None:
+            raise Error("a command is needed: init, issue, verify, export or table (--help)")
+        commands = {"init": cmd_init, "issue": cmd_issue, "verify": cmd_verify, "export": cmd_export, "table": cmd_table}
+        return commands[a.command](a) or 0
+    except Error as e:
+        print(f"swap_pki: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
