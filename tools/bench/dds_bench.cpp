@@ -1,12 +1,15 @@
 // swap_bench_dds: one-way latency between two processes over swap's DDS setup, and loss of a
 // 10 Hz stream of 1 MB samples on a reliable topic. Prints one JSON object on stdout.
 //
-//   swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare]
+//   swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--secure]
 //
 // The parent process is the receiver; it starts a copy of itself as the publisher. Both stamp
 // with CLOCK_MONOTONIC (std::chrono::steady_clock), which is shared by processes on one host.
 // The same measurement is repeated with Fast DDS's built-in default transports (512 KiB
-// shared-memory segment) for comparison, unless --no-compare.
+// shared-memory segment) for comparison, unless --no-compare. With --secure the comparison is
+// swap's profile with DDS-Security off vs on (authentication, access control, AES-GCM payloads),
+// with the identities `mapping` (publisher) and `planner` (receiver) of the PKI in $SWAP_PKI_DIR
+// (`tools/swap bench dds --secure` makes a throwaway one).
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -36,6 +39,9 @@ using Snapshot = mapping::MapSnapshot;
 using SnapshotType = mapping::MapSnapshotPubSubType;
 
 constexpr dds::TopicSpec kBenchTopic{"swap/bench/latency", "reliable_queue"};
+// Under DDS-Security only topics of the access table exist: the map snapshot topic, whose type
+// the benchmark uses, between identities allowed to write and read it.
+constexpr dds::TopicSpec kSecureBenchTopic{"swap/map/snapshot", "reliable_queue"};
 constexpr uint64_t kEndPhase = 99;
 const std::vector<size_t> kSizes = {1024, 64 * 1024, 1024 * 1024};
 
@@ -50,11 +56,16 @@ struct Options {
   double stream_seconds = 60;
   bool compare = true;
   bool library_defaults = false;  // publisher/receiver participant: Fast DDS built-in transports
+  bool secure = false;            // DDS-Security on (identities mapping -> planner)
 };
 
-dds::ParticipantOptions participantOptions(const std::string& name, bool library_defaults) {
+const dds::TopicSpec& benchTopic(const Options& o) { return o.secure ? kSecureBenchTopic : kBenchTopic; }
+
+dds::ParticipantOptions participantOptions(const std::string& name, bool library_defaults,
+                                          const std::string& identity) {
   dds::ParticipantOptions o;
   o.name = name;
+  o.identity = identity;
   if (library_defaults) {
     o.profile = "fastdds_builtin_defaults";
     o.pid_participant_id = false;  // the library's ids: its 4 initial-peer ports must reach them
@@ -63,8 +74,8 @@ dds::ParticipantOptions participantOptions(const std::string& name, bool library
 }
 
 int runPublisher(const Options& options) {
-  dds::Participant participant(participantOptions("bench_publisher", options.library_defaults));
-  dds::Writer<SnapshotType> writer(participant, kBenchTopic);
+  dds::Participant participant(participantOptions("bench_publisher", options.library_defaults, "mapping"));
+  dds::Writer<SnapshotType> writer(participant, benchTopic(options));
   if (!writer.waitForReaders(1, 30s)) {
     std::fprintf(stderr, "publisher: no reader\n");
     return 1;
@@ -116,8 +127,8 @@ std::string runReceiver(const char* self, const Options& options) {
   std::map<uint64_t, PhaseStats> phases;
   std::atomic<bool> done{false};
   uint64_t stream_sent = 0;
-  dds::Participant participant(participantOptions("bench_receiver", options.library_defaults));
-  dds::Reader<SnapshotType> reader(participant, kBenchTopic, [&](const Snapshot& s, const dds::fdds::SampleInfo&) {
+  dds::Participant participant(participantOptions("bench_receiver", options.library_defaults, "planner"));
+  dds::Reader<SnapshotType> reader(participant, benchTopic(options), [&](const Snapshot& s, const dds::fdds::SampleInfo&) {
     const double ms = static_cast<double>(monotonicNs() - s.header().stamp_ns()) * 1e-6;
     std::lock_guard<std::mutex> lock(mutex);
     if (s.seq() == kEndPhase) {
@@ -131,6 +142,7 @@ std::string runReceiver(const char* self, const Options& options) {
   std::vector<std::string> args = {self, "--role", "publisher", "--samples", std::to_string(options.samples),
                                    "--stream-seconds", std::to_string(options.stream_seconds)};
   if (options.library_defaults) args.push_back("--library-defaults");
+  if (options.secure) args.push_back("--secure");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -187,20 +199,37 @@ int main(int argc, char** argv) {
     else if (arg == "--stream-seconds") options.stream_seconds = std::max(0.0, std::atof(next().c_str()));
     else if (arg == "--no-compare") options.compare = false;
     else if (arg == "--library-defaults") options.library_defaults = true;
+    else if (arg == "--secure") options.secure = true;
     else if (arg == "--json") continue;
     else {
-      std::fprintf(stderr, "usage: swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--json]\n");
+      std::fprintf(stderr, "usage: swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--secure] [--json]\n");
       return 2;
     }
   }
+  // The publisher child inherits SWAP_SECURITY from the receiver, which sets it per run.
   if (publisher) return swap::runPublisher(options);
   if (!std::getenv("SWAP_DOMAIN_ID")) setenv("SWAP_DOMAIN_ID", std::to_string(201 + getpid() % 30).c_str(), 1);
+  unsetenv("SWAP_IDENTITY");  // each side takes its own identity
+  const bool secure = options.secure;
+  options.secure = false;
+  setenv("SWAP_SECURITY", "off", 1);
 
   std::fprintf(stderr, "swap profile: %d samples per size, then %.0f s of 1 MB at 10 Hz\n", options.samples,
                options.stream_seconds);
   const auto swap_json = swap::runReceiver(argv[0], options);
   std::string out = "{\"bench\": \"dds\", \"transport\": \"swap_participant (shm 32 MiB + udp)\", \"swap\": " + swap_json;
-  if (options.compare) {
+  if (secure) {
+    if (!std::getenv("SWAP_PKI_DIR")) {
+      std::fprintf(stderr, "swap_bench_dds: --secure needs SWAP_PKI_DIR (a PKI with the identities mapping and planner)\n");
+      return 2;
+    }
+    std::fprintf(stderr, "swap profile with DDS-Security, same samples and stream\n");
+    setenv("SWAP_SECURITY", "on", 1);
+    swap::Options with_security = options;
+    with_security.secure = true;
+    out += ", \"swap_secure\": " + swap::runReceiver(argv[0], with_security);
+    setenv("SWAP_SECURITY", "off", 1);
+  } else if (options.compare) {
     std::fprintf(stderr, "Fast DDS built-in defaults, same samples (stream skipped)\n");
     swap::Options stock = options;
     stock.library_defaults = true;
