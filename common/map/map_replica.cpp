@@ -1,32 +1,16 @@
 #include "map/map_replica.hpp"
 
+#include "map/map_codec.hpp"
+
 #include <cmath>
 #include <mutex>
 #include <sstream>
 
 namespace swap::map {
 
-std::vector<uint8_t> serializeTree(const octomap::OcTree& tree) {
-  std::ostringstream out(std::ios::binary);
-  tree.write(out);
-  const auto s = out.str();
-  return {s.begin(), s.end()};
-}
+std::vector<uint8_t> serializeTree(const octomap::OcTree& tree) { return writeSnapshot(tree, SnapshotFormat::kFull); }
 
-std::unique_ptr<octomap::OcTree> deserializeTree(const std::vector<uint8_t>& bytes) {
-  std::istringstream in(std::string(bytes.begin(), bytes.end()), std::ios::binary);
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-  auto* octree = dynamic_cast<octomap::OcTree*>(tree.get());
-  if (!octree) throw std::runtime_error("map snapshot is not a readable OcTree stream");
-  tree.release();
-  return std::unique_ptr<octomap::OcTree>(octree);
-}
-
-VoxelState voxelState(const octomap::OcTree& tree, const octomap::OcTreeKey& key) {
-  const auto* node = tree.search(key);
-  if (!node) return VoxelState::kUnknown;
-  return tree.isNodeOccupied(node) ? VoxelState::kOccupied : VoxelState::kFree;
-}
+std::unique_ptr<octomap::OcTree> deserializeTree(const std::vector<uint8_t>& bytes) { return readSnapshot(bytes); }
 
 namespace {
 
@@ -143,12 +127,12 @@ swap::mapping::MapStats MapReplica::stats() const {
   return stats_;
 }
 
-VoxelState MapReplica::state(const core::Vec3& p) const {
+VoxelClass MapReplica::state(const core::Vec3& p) const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
-  if (!tree_) return VoxelState::kUnknown;
+  if (!tree_) return VoxelClass::kUnknown;
   octomap::OcTreeKey key;
-  if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return VoxelState::kUnknown;
-  return voxelState(*tree_, key);
+  if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return VoxelClass::kUnknown;
+  return classAt(*tree_, key);
 }
 
 std::optional<core::Vec3> MapReplica::castRay(const core::Vec3& origin, const core::Vec3& direction, double range,
@@ -180,8 +164,8 @@ MapReplica::BoxCounts MapReplica::countInBox(const core::Aabb& box) const {
     for (double y = box.min.y() + r / 2; y < box.max.y(); y += r)
       for (double x = box.min.x() + r / 2; x < box.max.x(); x += r) {
         octomap::OcTreeKey key;
-        const auto state = tree_->coordToKeyChecked(x, y, z, key) ? voxelState(*tree_, key) : VoxelState::kUnknown;
-        ++(state == VoxelState::kFree ? counts.free : state == VoxelState::kOccupied ? counts.occupied : counts.unknown);
+        const auto state = tree_->coordToKeyChecked(x, y, z, key) ? classAt(*tree_, key) : VoxelClass::kUnknown;
+        ++(state == VoxelClass::kFree ? counts.free : state == VoxelClass::kOccupied ? counts.occupied : counts.unknown);
       }
   return counts;
 }

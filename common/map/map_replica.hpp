@@ -17,11 +17,10 @@
 #include <string>
 
 #include "core/geometry.hpp"
+#include "map/voxel_types.hpp"
 #include "swap_msgs/map.h"
 
 namespace swap::map {
-
-enum class VoxelState { kUnknown, kFree, kOccupied };
 
 /// Packs an OcTreeKey as on the wire: k0 | k1 << 16 | k2 << 32.
 inline uint64_t packKey(const octomap::OcTreeKey& k) {
@@ -32,9 +31,11 @@ inline octomap::OcTreeKey unpackKey(uint64_t packed) {
                             static_cast<uint16_t>((packed >> 32) & 0xFFFF));
 }
 
-/// Serialises a tree as MapSnapshot.octree expects (OcTree::write, full log-odds).
+/// Serialises a tree as MapSnapshot.octree expects (map codec, full format with log-odds).
 std::vector<uint8_t> serializeTree(const octomap::OcTree& tree);
-/// Parses MapSnapshot.octree; throws std::runtime_error on a corrupt stream.
+/// Parses MapSnapshot.octree with the map codec's validated reader (structure, depth, sizes and
+/// values checked before OctoMap reads it: a crafted snapshot cannot crash a replica); throws
+/// MapCodecError on a malformed stream.
 std::unique_ptr<octomap::OcTree> deserializeTree(const std::vector<uint8_t>& bytes);
 
 class MapReplica {
@@ -59,7 +60,7 @@ class MapReplica {
   swap::mapping::MapStats stats() const;
 
   /// State of the finest voxel containing `p` (outside the tree: unknown).
-  VoxelState state(const core::Vec3& p) const;
+  VoxelClass state(const core::Vec3& p) const;
   /// Casts a ray through known free space: the first occupied voxel within `range` (its centre),
   /// or nothing if the ray meets only free voxels, leaves the map, or enters unknown space
   /// (`stopped_at_unknown` tells which).
@@ -89,8 +90,5 @@ class MapReplica {
   swap::mapping::MapStats stats_;
   std::map<uint64_t, swap::mapping::MapUpdate> buffered_;
 };
-
-/// State of one finest-level key in `tree` (occupancy thresholds of the tree).
-VoxelState voxelState(const octomap::OcTree& tree, const octomap::OcTreeKey& key);
 
 }  // namespace swap::map

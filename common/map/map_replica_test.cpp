@@ -46,7 +46,7 @@ TEST(MapKeys, PackRoundTrip) {
 
 TEST_F(MapReplicaTest, NotReadyBeforeSnapshot) {
   EXPECT_FALSE(replica.ready());
-  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kUnknown);
   EXPECT_EQ(replica.copyTree(), nullptr);
 }
 
@@ -54,31 +54,31 @@ TEST_F(MapReplicaTest, SnapshotGivesSameStates) {
   ASSERT_EQ(replica.applySnapshot(snapshotOf(source, 5)), MapReplica::Result::kApplied);
   EXPECT_TRUE(replica.ready());
   EXPECT_EQ(replica.seq(), 5u);
-  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
-  EXPECT_EQ(replica.state(core::Vec3(2, 1, 1)), VoxelState::kFree);
-  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(2, 1, 1)), VoxelClass::kFree);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kUnknown);
   EXPECT_EQ(replica.bounds().max.x(), 10);
 }
 
 TEST_F(MapReplicaTest, UpdatesApplyInSequenceAndStaleOnesAreIgnored) {
   replica.applySnapshot(snapshotOf(source, 5));
   EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), 2.0f}})), MapReplica::Result::kApplied);
-  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kOccupied);
   EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), -2.0f}})), MapReplica::Result::kStale);
-  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kOccupied);
   EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(3, 3, 3), -2.0f}})), MapReplica::Result::kApplied);
-  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kFree);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kFree);
   EXPECT_EQ(replica.applyUpdate(updateOf(8, {{key(1, 1, 1), NAN}})), MapReplica::Result::kRejected);
-  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kOccupied);
 }
 
 TEST_F(MapReplicaTest, GapIsBufferedAndClosedLater) {
   replica.applySnapshot(snapshotOf(source, 5));
   EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(4, 4, 4), 1.0f}})), MapReplica::Result::kBuffered);
-  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelClass::kUnknown);
   EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(3, 3, 3), 1.0f}})), MapReplica::Result::kApplied);
   EXPECT_EQ(replica.seq(), 7u);
-  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelClass::kOccupied);
 }
 
 TEST_F(MapReplicaTest, LateJoinerResynchronisesAtSnapshot) {
@@ -88,7 +88,7 @@ TEST_F(MapReplicaTest, LateJoinerResynchronisesAtSnapshot) {
   source.updateNode(key(3, 3, 3), 1.0f);
   EXPECT_EQ(replica.applySnapshot(snapshotOf(source, 6)), MapReplica::Result::kApplied);
   EXPECT_EQ(replica.seq(), 7u);
-  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelState::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelClass::kOccupied);
   EXPECT_EQ(replica.applySnapshot(snapshotOf(source, 6)), MapReplica::Result::kStale);
 }
 
@@ -109,8 +109,28 @@ TEST_F(MapReplicaTest, MalformedInputIsRejectedWithoutChangingTheMap) {
   wrong_res.resolution(0.3);
   EXPECT_EQ(replica.applyUpdate(wrong_res, &why), MapReplica::Result::kRejected);
   EXPECT_EQ(replica.seq(), 5u);
-  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kOccupied);
-  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelState::kUnknown);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kOccupied);
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kUnknown);
+}
+
+// A crafted snapshot that OctoMap's own reader would follow 200,000 levels deep (stack overflow):
+// the map codec checks the node stream first, so a remote sample cannot crash a replica.
+TEST_F(MapReplicaTest, CraftedDeepSnapshotIsRejected) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  auto deep = snapshotOf(source, 9);
+  const std::string header = "# Octomap OcTree file\nid OcTree\nsize 200000\nres 0.2\ndata\n";
+  deep.octree().assign(header.begin(), header.end());
+  for (int level = 0; level < 200000; ++level) {
+    const float log_odds = 0.0f;
+    const auto* bytes = reinterpret_cast<const uint8_t*>(&log_odds);
+    deep.octree().insert(deep.octree().end(), bytes, bytes + sizeof(log_odds));
+    deep.octree().push_back(0x01);  // one child, again and again
+  }
+  std::string why;
+  EXPECT_EQ(replica.applySnapshot(deep, &why), MapReplica::Result::kRejected);
+  EXPECT_NE(why.find("below the finest level"), std::string::npos) << "rejected for: " << why;
+  EXPECT_EQ(replica.seq(), 5u);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kOccupied);
 }
 
 TEST_F(MapReplicaTest, RayCastsAndBoxCounts) {
@@ -137,7 +157,7 @@ TEST_F(MapReplicaTest, CopyIsIndependent) {
   ASSERT_NE(copy, nullptr);
   replica.applyUpdate(updateOf(6, {{key(1, 1, 1), -3.0f}}));
   EXPECT_TRUE(copy->isNodeOccupied(copy->search(key(1, 1, 1))));
-  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelState::kFree);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kFree);
 }
 
 }  // namespace

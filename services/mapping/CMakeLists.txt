@@ -4,15 +4,13 @@
 find_package(octomap REQUIRED)
 
 add_library(swap_mapping_core
-  voxel_types.cpp
   cloud_filter.cpp
   integrator.cpp
-  map_codec.cpp
 )
 add_library(swap::mapping_core ALIAS swap_mapping_core)
 target_include_directories(swap_mapping_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(swap_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(swap_mapping_core PUBLIC ${OCTOMAP_LIBRARIES} Threads::Threads)
+target_link_libraries(swap_mapping_core PUBLIC swap::map_codec Threads::Threads)
 target_compile_features(swap_mapping_core PUBLIC cxx_std_17)
 
 # Analytic plant-like scene + lidar model: the scan source of the unit tests (the benchmark also
@@ -38,8 +36,9 @@ endif()
 
 # libFuzzer target (clang only); run_fuzz.sh builds the same file without CMake.
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  add_executable(swap_mapping_fuzz mapping_fuzz.cpp voxel_types.cpp cloud_filter.cpp integrator.cpp map_codec.cpp)
-  target_include_directories(swap_mapping_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${OCTOMAP_INCLUDE_DIRS})
+  add_executable(swap_mapping_fuzz mapping_fuzz.cpp cloud_filter.cpp integrator.cpp
+    ${PROJECT_SOURCE_DIR}/common/map/voxel_types.cpp ${PROJECT_SOURCE_DIR}/common/map/map_codec.cpp)
+  target_include_directories(swap_mapping_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/common ${OCTOMAP_INCLUDE_DIRS})
   target_compile_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(swap_mapping_fuzz PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads)

@@ -8,7 +8,7 @@
 // Besides the exact integrator, the discretized variant the service runs by default is timed.
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
 #include "sim/ray_caster.hpp"
@@ -31,6 +31,7 @@
 namespace {
 
 using namespace swap::mapping;
+using namespace swap::map;
 using Clock = std::chrono::steady_clock;
 
 double median(std::vector<double> v) {

@@ -2,7 +2,7 @@
 // integrated (as a hit or as a max-range ray) or counted under the reason it was dropped.
 #pragma once
 
-#include "mapping/voxel_types.hpp"
+#include "map/voxel_types.hpp"
 
 #include <octomap/octomap_types.h>
 
@@ -12,6 +12,18 @@
 #include <vector>
 
 namespace swap::mapping {
+
+// The mapping core speaks the map's vocabulary (common/map/voxel_types.hpp).
+using map::Bounds;
+using map::classAt;
+using map::classOf;
+using map::fullKeyBox;
+using map::KeyBox;
+using map::keyBoxOf;
+using map::MappingError;
+using map::toString;
+using map::VoxelClass;
+namespace morton = map::morton;
 
 /// Per-point return flag as it arrives on the wire.
 enum PointFlag : uint8_t {

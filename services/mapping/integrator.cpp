@@ -1,6 +1,6 @@
 #include "mapping/integrator.hpp"
 
-#include "mapping/octree_access.hpp"
+#include "map/octree_access.hpp"
 
 #include <algorithm>
 #include <array>
@@ -434,9 +434,9 @@ void Integrator::applyUpdates(IntegrationResult& result) {
         if (!tree_.nodeChildExists(node, pos)) {
           if (!created && !tree_.nodeHasChildren(node)) {
             // Pruned: expand (re-pruned below if nothing changes, so the end state is stock's).
-            detail::expand(node, main_ctx.node_delta);
+            map::detail::expand(node, main_ctx.node_delta);
           } else {
-            detail::createChild(node, pos, main_ctx.node_delta);
+            map::detail::createChild(node, pos, main_ctx.node_delta);
             node = tree_.getNodeChild(node, pos);
             created = true;
             continue;
@@ -476,7 +476,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
       for (const Task& task : tasks) changed->insert(changed->end(), task.changed.begin(), task.changed.end());
     }
   }
-  detail::commitNodeDelta(tree_, main_ctx.node_delta);
+  map::detail::commitNodeDelta(tree_, main_ctx.node_delta);
   stats_.unknown_voxels = uint64_t(int64_t(stats_.unknown_voxels) + main_ctx.class_delta[0]);
   stats_.free_voxels = uint64_t(int64_t(stats_.free_voxels) + main_ctx.class_delta[1]);
   stats_.occupied_voxels = uint64_t(int64_t(stats_.occupied_voxels) + main_ctx.class_delta[2]);
@@ -495,7 +495,7 @@ void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigne
     refreshAbove(tree_.getNodeChild(node, pos), depth + 1, cut, p, q, ctx);
     p = q;
   }
-  if (!detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
+  if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
 }
 
 void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
@@ -513,7 +513,7 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
       unchanged = (*p & 1) ? value >= clamp_max_ : value <= clamp_min_;
     }
     if (unchanged) return;
-    detail::expand(node, ctx.node_delta);
+    map::detail::expand(node, ctx.node_delta);
   }
   const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
   for (const uint64_t* p = begin; p != end;) {
@@ -525,14 +525,14 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
     if (tree_.nodeChildExists(node, pos)) {
       child = tree_.getNodeChild(node, pos);
     } else {
-      child = detail::createChild(node, pos, ctx.node_delta);
+      child = map::detail::createChild(node, pos, ctx.node_delta);
       child_created = true;
     }
     updateRecurs(child, depth + 1, child_created, p, q, ctx);
     p = q;
   }
   // Same end state as stock's per-update "prune, else update from children" on the way up.
-  if (!detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
+  if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
 }
 
 void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx) {
@@ -573,6 +573,14 @@ void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree) {
   };
   dedupe(cloud.hits, cloud.hit_semantic_ids.size() == cloud.hits.size() ? &cloud.hit_semantic_ids : nullptr);
   dedupe(cloud.max_range_ends, nullptr);
+}
+
+map::MapDelta deltaFromChanges(const std::vector<ChangedVoxel>& changes, double resolution) {
+  map::MapDelta delta;
+  delta.resolution = resolution;
+  delta.voxels.reserve(changes.size());
+  for (const ChangedVoxel& c : changes) delta.voxels.push_back({c.key, c.after, c.log_odds});
+  return delta;
 }
 
 }  // namespace swap::mapping

@@ -7,7 +7,8 @@
 #pragma once
 
 #include "mapping/cloud_filter.hpp"
-#include "mapping/voxel_types.hpp"
+#include "map/map_codec.hpp"
+#include "map/voxel_types.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -126,5 +127,8 @@ void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree);
 
 /// Sorts 49-bit codes ascending (LSD radix sort, skipping digits that are equal in all codes).
 void radixSort(std::vector<uint64_t>& codes, std::vector<uint64_t>& buffer);
+
+/// Delta of one scan's class changes (IntegrationResult::changed), for map::encodeDelta.
+map::MapDelta deltaFromChanges(const std::vector<ChangedVoxel>& changes, double resolution);
 
 }  // namespace swap::mapping

@@ -1,6 +1,6 @@
 #include "mapping/integrator.hpp"
 
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@ namespace swap::mapping {
 namespace {
 
 using octomap::point3d;
+using namespace swap::map;
 
 constexpr double kRes = 0.2;
 

@@ -1,5 +1,6 @@
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 
+#include "mapping/integrator.hpp"
 #include "mapping/synthetic_scene.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@ namespace swap::mapping {
 namespace {
 
 using octomap::point3d;
+using namespace swap::map;
 
 constexpr double kRes = 0.2;
 
@@ -92,7 +94,7 @@ TEST(MapDelta, BatchedApplyEqualsSequentialSetNodeValue) {
   for (const auto& scan_changes : changes) {
     const MapDelta delta = deltaFromChanges(scan_changes, kRes);
     applyDelta(batched, delta);
-    for (const VoxelState& v : delta.voxels) sequential.setNodeValue(v.key, v.log_odds, false);
+    for (const VoxelChange& v : delta.voxels) sequential.setNodeValue(v.key, v.log_odds, false);
   }
   EXPECT_TRUE(batched == sequential);
   EXPECT_EQ(batched.size(), sequential.size());
@@ -103,7 +105,7 @@ TEST(MapDelta, BatchedApplyEqualsSequentialSetNodeValue) {
     all.voxels.push_back({it.getKey(), VoxelClass::kFree, -2.0f});
   }
   applyDelta(batched, all);
-  for (const VoxelState& v : all.voxels) sequential.setNodeValue(v.key, v.log_odds, false);
+  for (const VoxelChange& v : all.voxels) sequential.setNodeValue(v.key, v.log_odds, false);
   EXPECT_TRUE(batched == sequential);
 }
 

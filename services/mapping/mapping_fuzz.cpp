@@ -5,7 +5,7 @@
 //   clang++ -fsanitize=fuzzer,address,undefined ... (see run_fuzz.sh)
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +15,7 @@
 namespace {
 
 using namespace swap::mapping;
+using namespace swap::map;
 
 [[noreturn]] void invariantBroken(const char* what) {
   std::fprintf(stderr, "mapping fuzz: invariant broken: %s\n", what);

@@ -8,9 +8,10 @@
 #include <fstream>
 
 #include "map/map_replica.hpp"
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 
 namespace swap::mapping {
+using namespace swap::map;  // the map codec
 
 namespace {
 

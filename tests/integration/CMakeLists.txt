@@ -57,6 +57,18 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
 swap_add_integration_test(integration.two_hosts test_two_hosts.py TIMEOUT 900 LABELS "mission;netns"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
 
+# DDS-Security with real participants and certificates (tools/pki/swap_pki.py, config/security/access.yaml):
+# the negative matrix on one host, a passive capture between two network namespaces, a secure mission.
+swap_add_integration_test(integration.security test_security.py TIMEOUT 240 LABELS security
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py --part matrix)
+swap_add_integration_test(integration.security_capture test_security.py TIMEOUT 180 LABELS "security;netns"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py --part capture)
+swap_add_integration_test(integration.mission_secure test_mission.py TIMEOUT 900 LABELS "security;mission"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py)
+
 # Slow tier: libFuzzer over cloud validation and integration (clang from Debian), bounded time.
 add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60
          ${CMAKE_BINARY_DIR}/fuzz/mapping)

@@ -13,7 +13,7 @@
 
 #include "dds/endpoints.hpp"
 #include "map/map_replica.hpp"
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 
 namespace swap {
@@ -44,7 +44,7 @@ int replica(const std::string& out) {
     std::printf("no snapshot received\n");
     return 1;
   }
-  replica.read([&](const octomap::OcTree& tree) { mapping::saveAtomically(tree, out); });
+  replica.read([&](const octomap::OcTree& tree) { map::saveAtomically(tree, out); });
   std::printf("replica at seq %llu after %llu applied messages written to %s\n",
               static_cast<unsigned long long>(replica.seq()), static_cast<unsigned long long>(applied.load()),
               out.c_str());
@@ -52,9 +52,9 @@ int replica(const std::string& out) {
 }
 
 int compare(const std::string& a, const std::string& b) {
-  const auto ta = mapping::load(a);
-  const auto tb = mapping::load(b);
-  const auto cmp = mapping::compareMaps(*ta, *tb);
+  const auto ta = map::load(a);
+  const auto tb = map::load(b);
+  const auto cmp = map::compareMaps(*ta, *tb);
   std::printf("%llu known voxels, %llu agree (%.6f)\n", static_cast<unsigned long long>(cmp.unionKnown()),
               static_cast<unsigned long long>(cmp.agreeing()), cmp.agreement());
   return cmp.sameClasses() && cmp.unionKnown() > 0 ? 0 : 1;

@@ -1,11 +1,13 @@
 """A full SWAP mission in the small world, every service a separate process over DDS: it ends
 with the vehicle home, no collision and the semantic surface inspected. With --kill-planner the
 planner is killed (SIGKILL) mid-mission: the vehicle holds, the planner is restarted, and the
-mission still completes."""
+mission still completes. With --secure every process (swapctl export too, as the operator) runs
+with DDS-Security on, from a PKI the test makes with tools/pki/swap_pki.py in its own directory."""
 import argparse
 import json
 import os
 import signal
+import subprocess
 import sys
 import time
 
@@ -19,13 +21,36 @@ parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, required=True, help="[%] ground truth")
 parser.add_argument("--kill-planner", action="store_true")
 parser.add_argument("--min-explored", type=float, default=0, help="[m^3] explored volume at the end")
+parser.add_argument("--secure", action="store_true", help="DDS-Security on for every process (SWAP_SECURITY=on)")
+parser.add_argument("--pki-tool", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                                       "tools", "pki", "swap_pki.py"))
 args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
 
 
+def make_pki(directory):
+    """The identities of every process of the mission: robot services, meshing, the operator."""
+    table = os.path.join(os.path.dirname(os.path.abspath(args.pki_tool)), "..", "..", "config", "security",
+                         "access.yaml")
+    steps = [["init", directory] + (["--table", table] if os.path.exists(table) else [])]
+    steps += [["issue", n, "--role", "robot", "--dir", directory] for n in ["sim", "mapping", "planner", "supervisor"]]
+    steps += [["issue", "meshing", "--role", "ground", "--dir", directory],
+              ["issue", "operator", "--role", "operator", "--dir", directory]]
+    for step in steps:
+        r = subprocess.run([sys.executable, args.pki_tool] + step, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
+
+
 def test():
-    with ProcessGroup("mission" + ("_planner_kill" if args.kill_planner else ""), env={"SWAP_CLOCK": "sim"}) as group:
+    name = "mission" + ("_planner_kill" if args.kill_planner else "") + ("_secure" if args.secure else "")
+    with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
+        if args.secure:
+            make_pki(f"{out}/pki")
+            group.env.update({"SWAP_SECURITY": "on", "SWAP_PKI_DIR": f"{out}/pki"})
+            group.env.pop("SWAP_IDENTITY", None)  # every process its own default identity
+            print(f"DDS-Security on, PKI {out}/pki", flush=True)
         services = {
             "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
             "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
@@ -38,6 +63,7 @@ def test():
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
                                   "--out", f"{out}/sim", "--real-time-factor", "0", "--lidar-rate", "2"],
                           exits_by_itself=True)
+        t_start = time.monotonic()
         group.wait_for_output(sim, "ready", timeout=60)
         supervisor = procs["supervisor"]
         if args.kill_planner:
@@ -50,9 +76,15 @@ def test():
             group.wait_for_output(planner, "ready", timeout=60)
             group.wait_for_output(supervisor, "swap_planner heartbeat back", timeout=30)
         group.wait_for_output(supervisor, "mission done", timeout=900)
+        wall = time.monotonic() - t_start
         export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "3"],
                              exits_by_itself=True)
         group.expect_exit(export, 0, timeout=60)
+        if args.secure:
+            # Security really was on: a participant without it sees none of the mission.
+            insecure = group.start("insecure-status", [b("swapctl"), "status", "--timeout", "2"],
+                                   env={"SWAP_SECURITY": "off"}, exits_by_itself=True)
+            group.expect_exit(insecure, 1, timeout=30)
         mission = json.load(open(f"{out}/report/mission.json"))
         group.kill(sim, signal.SIGTERM)
         summary = json.load(open(f"{out}/sim/summary.json"))
@@ -60,7 +92,9 @@ def test():
               f"collisions {summary['collisions']}, per semantic "
               f"{[(s['id'], round(s['coverage_percent'], 1)) for s in summary['semantics']]}")
         print(supervisor.output().split("mission done")[1].splitlines()[0])
-        print(f"explored {mission['explored_volume_m3']:.0f} m3, final mode {mission['mode']}")
+        print(f"explored {mission['explored_volume_m3']:.0f} m3, final mode {mission['mode']}; "
+              f"wall time {wall:.1f} s from the simulator's start to mission done"
+              + (" (DDS-Security on)" if args.secure else ""))
         if mission["explored_volume_m3"] < args.min_explored:
             raise TestFailure(f"explored volume {mission['explored_volume_m3']:.0f} m3 < {args.min_explored} m3")
         if not os.listdir(f"{out}/report/meshes") or not os.path.exists(f"{out}/report/map.bt"):

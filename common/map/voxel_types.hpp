@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace swap::mapping {
+namespace swap::map {
 
 /// Setup error: bad parameters, a resolution mismatch, an impossible bounds box.
 class MappingError : public std::runtime_error {
@@ -103,4 +103,4 @@ inline octomap::OcTreeKey decode(uint64_t m) {
 }
 
 }  // namespace morton
-}  // namespace swap::mapping
+}  // namespace swap::map

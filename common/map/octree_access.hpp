@@ -12,7 +12,7 @@
 
 #include <cstddef>
 
-namespace swap::mapping::detail {
+namespace swap::map::detail {
 
 using TreeBase = octomap::OcTreeBaseImpl<octomap::OcTreeNode, octomap::AbstractOccupancyOcTree>;
 
@@ -76,4 +76,4 @@ inline void commitNodeDelta(octomap::OcTree& tree, long node_delta) {
   base.*TreeAccess::sizeChanged() = true;
 }
 
-}  // namespace swap::mapping::detail
+}  // namespace swap::map::detail

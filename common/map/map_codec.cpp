@@ -1,6 +1,6 @@
-#include "mapping/map_codec.hpp"
+#include "map/map_codec.hpp"
 
-#include "mapping/octree_access.hpp"
+#include "map/octree_access.hpp"
 
 #include <algorithm>
 #include <array>
@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace swap::mapping {
+namespace swap::map {
 namespace {
 
 constexpr unsigned kTreeDepth = 16;
@@ -309,22 +309,14 @@ uint32_t crc32(const uint8_t* data, size_t size) {
   return c ^ 0xFFFFFFFFu;
 }
 
-MapDelta deltaFromChanges(const std::vector<ChangedVoxel>& changes, double resolution) {
-  MapDelta delta;
-  delta.resolution = resolution;
-  delta.voxels.reserve(changes.size());
-  for (const ChangedVoxel& c : changes) delta.voxels.push_back({c.key, c.after, c.log_odds});
-  return delta;
-}
-
 std::vector<uint8_t> encodeDelta(const MapDelta& delta, DeltaEncoding encoding) {
   if (!std::isfinite(delta.resolution) || delta.resolution <= 0.0) {
     throw MapCodecError("map delta: resolution must be finite and > 0");
   }
   if (delta.voxels.size() > 0xFFFFFFFFu) throw MapCodecError("map delta: too many voxels");
-  std::vector<std::pair<uint64_t, const VoxelState*>> sorted;
+  std::vector<std::pair<uint64_t, const VoxelChange*>> sorted;
   sorted.reserve(delta.voxels.size());
-  for (const VoxelState& v : delta.voxels) sorted.emplace_back(morton::encode(v.key), &v);
+  for (const VoxelChange& v : delta.voxels) sorted.emplace_back(morton::encode(v.key), &v);
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (size_t i = 1; i < sorted.size(); ++i) {
     if (sorted[i].first == sorted[i - 1].first) throw MapCodecError("map delta: duplicate voxel key");
@@ -389,7 +381,7 @@ MapDelta decodeDelta(const uint8_t* data, size_t size) {
     if (i > 0 && step == 0) r.fail("keys not strictly increasing");
     if (step >= (uint64_t(1) << 48) || code + step >= (uint64_t(1) << 48)) r.fail("key out of range");
     code += step;
-    VoxelState v;
+    VoxelChange v;
     v.key = morton::decode(code);
     if (encoding == DeltaEncoding::kClass) {
       const uint8_t cls = r.u8("class");
@@ -486,7 +478,7 @@ void applyDelta(octomap::OcTree& tree, const MapDelta& delta) {
   std::vector<SetValue> sets;
   std::vector<octomap::OcTreeKey> deletes;
   sets.reserve(delta.voxels.size());
-  for (const VoxelState& v : delta.voxels) {
+  for (const VoxelChange& v : delta.voxels) {
     if (v.cls == VoxelClass::kUnknown) {
       deletes.push_back(v.key);
       continue;
@@ -653,4 +645,4 @@ void exportBt(const octomap::OcTree& tree, const std::string& path) {
   writeFileAtomically(path, writeSnapshot(tree, SnapshotFormat::kBinary));
 }
 
-}  // namespace swap::mapping
+}  // namespace swap::map

@@ -2,8 +2,7 @@
 // format) as byte vectors, voxel-for-voxel comparison, and crash-safe persistence.
 #pragma once
 
-#include "mapping/integrator.hpp"
-#include "mapping/voxel_types.hpp"
+#include "map/voxel_types.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -14,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace swap::mapping {
+namespace swap::map {
 
 /// Bytes or a file could not be decoded; the message says where and why.
 class MapCodecError : public std::runtime_error {
@@ -23,7 +22,7 @@ class MapCodecError : public std::runtime_error {
 };
 
 /// One voxel's new state in a delta; class kUnknown deletes the voxel.
-struct VoxelState {
+struct VoxelChange {
   octomap::OcTreeKey key;
   VoxelClass cls = VoxelClass::kUnknown;
   float log_odds = 0.0f;  ///< used by the log-odds encoding
@@ -38,11 +37,8 @@ struct MapDelta {
   /// Which field applyDelta trusts: log_odds, or cls (mapped to the tree's clamping bounds).
   /// Decoded log-odds entries get cls by the default threshold (log-odds >= 0 = occupied).
   DeltaEncoding values = DeltaEncoding::kLogOdds;
-  std::vector<VoxelState> voxels;
+  std::vector<VoxelChange> voxels;
 };
-
-/// Delta of one scan's class changes (IntegrationResult::changed).
-MapDelta deltaFromChanges(const std::vector<ChangedVoxel>& changes, double resolution);
 
 /// Serialises a delta: header, keys sorted in Morton order and delta-varint coded, values, CRC-32.
 std::vector<uint8_t> encodeDelta(const MapDelta& delta, DeltaEncoding encoding);
@@ -99,4 +95,4 @@ void exportBt(const octomap::OcTree& tree, const std::string& path);
 /// CRC-32 (IEEE 802.3) of a byte range.
 uint32_t crc32(const uint8_t* data, size_t size);
 
-}  // namespace swap::mapping
+}  // namespace swap::map

@@ -1,9 +1,9 @@
-#include "mapping/voxel_types.hpp"
+#include "map/voxel_types.hpp"
 
 #include <cmath>
 #include <sstream>
 
-namespace swap::mapping {
+namespace swap::map {
 
 const char* toString(VoxelClass c) {
   switch (c) {
@@ -47,4 +47,4 @@ KeyBox fullKeyBox() {
   return KeyBox{octomap::OcTreeKey(0, 0, 0), octomap::OcTreeKey(65535, 65535, 65535)};
 }
 
-}  // namespace swap::mapping
+}  // namespace swap::map
