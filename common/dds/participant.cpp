@@ -1,6 +1,7 @@
 #include "dds/participant.hpp"
 
 #include "core/config.hpp"
+#include "core/log.hpp"
 #include "dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -15,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace swap::dds {
 
@@ -41,7 +43,7 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     // carries the certificate's subject name.
     const auto* subject =
         eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
-    identities_[prefix] = subject && !subject->empty() ? *subject
+    identities_[prefix] = subject && !subject->empty() ? rfc2253(*subject)
                                                        : "unauthenticated:" + std::string(info.info.m_participantName);
   }
 
@@ -52,8 +54,20 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     if (info.status == Status::UNAUTHORIZED_PARTICIPANT) {
       std::ostringstream guid;
       guid << info.guid.guidPrefix;
-      spdlog::warn("DDS-Security: participant {} failed authentication and is ignored", guid.str());
+      rejected_.record("participant " + guid.str() + " is ignored");
     }
+  }
+
+  /// Fast DDS reports subjects in OpenSSL's "/O=swap/OU=operator/CN=operator" form; swap names
+  /// identities as the permissions do, "CN=operator,OU=operator,O=swap".
+  static std::string rfc2253(const std::string& subject) {
+    if (subject.empty() || subject[0] != '/') return subject;
+    std::vector<std::string> parts;
+    std::stringstream in(subject.substr(1));
+    for (std::string part; std::getline(in, part, '/');) parts.push_back(part);
+    std::string out;
+    for (auto it = parts.rbegin(); it != parts.rend(); ++it) out += (out.empty() ? "" : ",") + *it;
+    return out;
   }
 
   std::string identity(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const {
@@ -65,6 +79,7 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
  private:
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> identities_;
+  core::RateLimitedWarning rejected_{"DDS-Security: a participant failed authentication", std::chrono::seconds(30)};
 };
 
 std::string defaultIdentity(const std::string& participant_name) {

@@ -1,7 +1,10 @@
 #include "meshing/cloud_journal.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -43,11 +46,18 @@ std::vector<uint8_t> encode(uint32_t id, const OrientedCloud& cloud) {
 size_t readRecords(std::istream& in, const std::function<void(uint32_t, const OrientedCloud&)>& restore,
                    size_t& points) {
   size_t good = 0;
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<size_t>(std::max<std::streamoff>(0, in.tellg()));
+  in.seekg(0, std::ios::beg);
   for (;;) {
     uint32_t header[4];
     if (!in.read(reinterpret_cast<char*>(header), sizeof(header))) break;
     if (header[0] != kRecordMagic || header[2] > (1u << 26)) break;
-    std::vector<uint8_t> payload(size_t(header[2]) * 6 * sizeof(float));
+    // A record cannot be longer than what is left of the file: a corrupt count (a 16-byte file
+    // claiming 2^26 points) ends the replay instead of allocating for it.
+    const size_t payload_size = size_t(header[2]) * 6 * sizeof(float);
+    if (payload_size > size - static_cast<size_t>(in.tellg())) break;
+    std::vector<uint8_t> payload(payload_size);
     if (!in.read(reinterpret_cast<char*>(payload.data()), static_cast<std::streamsize>(payload.size()))) break;
     if (crc32(payload.data(), payload.size()) != header[3]) break;
     OrientedCloud cloud;
@@ -116,18 +126,29 @@ void CloudJournal::append(uint32_t semantic_id, const OrientedCloud& batch) {
 
 void CloudJournal::checkpoint(const std::map<uint32_t, OrientedCloud>& clouds) {
   const auto tmp = dir_ / "clouds.checkpoint.tmp";
-  {
-    std::FILE* out = std::fopen(tmp.c_str(), "wb");
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    for (const auto& [id, cloud] : clouds) {
-      const auto bytes = encode(id, cloud);
-      std::fwrite(bytes.data(), 1, bytes.size(), out);
-    }
-    std::fflush(out);
-    fsync(fileno(out));
-    std::fclose(out);
+  // Every write is checked: on a full disk (or any I/O error) the temporary file is removed, the
+  // previous checkpoint and the journal stay as they were, and the caller is told.
+  std::FILE* out = std::fopen(tmp.c_str(), "wb");
+  if (!out) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+  bool ok = true;
+  for (const auto& [id, cloud] : clouds) {
+    const auto bytes = encode(id, cloud);
+    ok = ok && std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size();
+  }
+  ok = ok && std::fflush(out) == 0 && fsync(fileno(out)) == 0;
+  const int error = ok ? 0 : errno;
+  ok = std::fclose(out) == 0 && ok;
+  if (!ok) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error("cannot write the cloud checkpoint " + tmp.string() + ": " +
+                             std::strerror(error ? error : errno) + " (the previous checkpoint is kept)");
   }
   std::filesystem::rename(tmp, dir_ / "clouds.checkpoint");
+  if (const int dir = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY); dir >= 0) {
+    fsync(dir);  // the rename itself survives a power loss
+    ::close(dir);
+  }
   openJournal(true);  // everything in the journal is now in the checkpoint
 }
 

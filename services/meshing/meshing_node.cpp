@@ -127,7 +127,13 @@ void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
         batch.points.push_back(p);
         batch.view_dirs.push_back(d.normalized());
       }
-      journal_->append(id, batch);
+      try {
+        journal_->append(id, batch);
+      } catch (const std::exception& e) {
+        persist_error_ = e.what();
+        service_.setDegraded(true);
+        rejected_.record(std::string("journal append failed: ") + e.what());
+      }
     }
   }
 }
@@ -280,9 +286,13 @@ void MeshingNode::checkpoint() {
   for (const auto id : mesher_.semanticIds()) clouds[id] = mesher_.cloud(id);
   try {
     journal_->checkpoint(clouds);
+    persist_error_.clear();
   } catch (const std::exception& e) {
+    // The previous checkpoint and the journal are intact; keep serving and say so.
+    persist_error_ = e.what();
     spdlog::error("cloud checkpoint failed: {}", e.what());
   }
+  service_.setDegraded(!persist_error_.empty());
   last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
@@ -291,8 +301,13 @@ void MeshingNode::step() {
                       std::chrono::duration<double>(params_.checkpoint_period_s))
     checkpoint();
   const auto ids = mesher_.semanticIds();
+  std::string persist_error;
+  {
+    std::lock_guard<std::mutex> lock(journal_mutex_);
+    persist_error = persist_error_;
+  }
   service_.setStatus(std::to_string(ids.size()) + " semantics, " + std::to_string(received_points_.load()) +
-                     " semantic points received");
+                     " semantic points received" + (persist_error.empty() ? "" : "; PERSISTENCE FAILING: " + persist_error));
 }
 
 }  // namespace swap::meshing

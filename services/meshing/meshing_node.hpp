@@ -54,7 +54,8 @@ class MeshingNode : public dds::Node {
   SemanticMesher mesher_;
   map::MapReplica replica_;
   std::unique_ptr<CloudJournal> journal_;
-  std::mutex journal_mutex_;  // a checkpoint must not interleave with appends
+  std::mutex journal_mutex_;  // a checkpoint must not interleave with appends; guards persist_error_
+  std::string persist_error_;  // last failed journal write or checkpoint; "" = persisting fine
   std::map<uint32_t, uint64_t> revisions_;
   std::mutex publish_mutex_;
   std::atomic<bool> stopping_{false};

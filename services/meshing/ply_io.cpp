@@ -222,8 +222,14 @@ PlyData readPly(const std::string& path) {
         return std::numeric_limits<double>::quiet_NaN();
       }
     };
+    const std::size_t body_bytes = data.size() - std::min(pos, data.size());
     for (std::size_t e = 0; e < result.elements.size(); ++e) {
       PlyElement& element = result.elements[e];
+      // An element without properties holds no data, however many rows it declares (a count of
+      // 10^18 must not become a loop); otherwise every value takes at least 2 bytes ("0 ").
+      if (specs[e].properties.empty()) continue;
+      if (element.count > (body_bytes + 1) / (2 * specs[e].properties.size()))
+        throw std::runtime_error("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
       for (std::size_t row = 0; row < element.count; ++row) {
         for (const PropertySpec& spec : specs[e].properties) {
           if (spec.is_list) {
@@ -247,8 +253,9 @@ PlyData readPly(const std::string& path) {
       for (const PropertySpec& spec : specs[e].properties) {
         min_row_bytes += spec.is_list ? typeSize(spec.count_type) : typeSize(spec.type);
       }
+      if (min_row_bytes == 0) continue;  // no properties: no data, whatever the count says
       // Reject absurd counts before allocating for them.
-      if (min_row_bytes > 0 && element.count > cursor.remaining() / min_row_bytes) {
+      if (element.count > cursor.remaining() / min_row_bytes) {
         throw std::runtime_error("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
       }
       for (auto& column : element.scalars) column.reserve(element.count);

@@ -5,6 +5,8 @@
 #include <pcl/conversions.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
+
+#include <filesystem>
 #include <pcl/point_types.h>
 
 #include "meshing/subsampler.hpp"
@@ -200,6 +202,29 @@ OrientedCloud mergeClosePoints(const OrientedCloud& cloud, float radius_m) {
 LabelledCloud readPcdCloud(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
+  // Check the header's point count against the file size before PCL allocates for it: a
+  // 100-byte file declaring 10^8 points must fail at once, not after a gigabyte.
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_index = 0;
+  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) < 0) {
+    throw std::runtime_error("cannot read the header of PCD file '" + path + "'");
+  }
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  const double body = ec || file_size < data_index ? 0.0 : static_cast<double>(file_size - data_index);
+  const double points = static_cast<double>(blob.width) * static_cast<double>(blob.height);
+  // Bytes a point needs at least: binary its record; ascii 2 per field ("0 "); compressed
+  // (LZF) data expands at most about 100-fold.
+  const double per_point = data_type == 0 ? 2.0 * static_cast<double>(std::max<size_t>(1, blob.fields.size()))
+                           : data_type == 1 ? static_cast<double>(blob.point_step)
+                                            : static_cast<double>(blob.point_step) / 100.0;
+  if (points * per_point > body + 1) {
+    throw std::runtime_error("PCD file '" + path + "' declares " + std::to_string(static_cast<uint64_t>(points)) +
+                             " points, more than its " + std::to_string(static_cast<uint64_t>(body)) +
+                             " bytes of data can hold");
+  }
   if (reader.read(path, blob) < 0) {
     throw std::runtime_error("cannot read PCD file '" + path + "'");
   }

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
@@ -23,6 +24,7 @@
 #include <string>
 #include <thread>
 
+#include "core/config.hpp"
 #include "dds/endpoints.hpp"
 #include "map/map_replica.hpp"
 #include "meshing/ply_io.hpp"
@@ -222,7 +224,23 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   fs::create_directories(dir / "meshes");
   std::lock_guard<std::mutex> lock(mutex);
   std::lock_guard<std::mutex> lock2(l.mutex);
+  int failures = 0;
   for (const auto& [id, m] : meshes) {
+    // A received mesh is outside input: a face naming a vertex the mesh does not have, or a
+    // non-finite vertex, makes the whole mesh unexportable rather than crashing the tool.
+    const size_t n = m.vertices().size();
+    const bool faces_ok = std::all_of(m.faces().begin(), m.faces().end(), [n](const auto& f) {
+      return f.v0() < n && f.v1() < n && f.v2() < n;
+    });
+    const bool vertices_ok = std::all_of(m.vertices().begin(), m.vertices().end(), [](const auto& v) {
+      return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+    });
+    if (!faces_ok || !vertices_ok) {
+      std::fprintf(stderr, "swapctl: mesh %u skipped: %s\n", id,
+                   !faces_ok ? "a face refers to a vertex it does not have" : "a vertex is not finite");
+      ++failures;
+      continue;
+    }
     meshing::Mesh mesh;
     for (const auto& v : m.vertices()) mesh.vertices.emplace_back(v.x(), v.y(), v.z());
     for (const auto& f : m.faces()) mesh.faces.push_back({f.v0(), f.v1(), f.v2()});
@@ -238,10 +256,15 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     std::printf("mesh %u: %zu faces -> %s\n", id, mesh.faces.size(), file.c_str());
   }
   if (snapshot) {
-    const auto tree = map::deserializeTree(snapshot->octree());
-    const auto file = dir / "map.bt";
-    tree->writeBinary(file.string());
-    std::printf("map: %zu nodes -> %s\n", tree->size(), file.c_str());
+    try {
+      const auto tree = map::deserializeTree(snapshot->octree());
+      const auto file = dir / "map.bt";
+      tree->writeBinary(file.string());
+      std::printf("map: %zu nodes -> %s\n", tree->size(), file.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "swapctl: map snapshot rejected: %s\n", e.what());
+      ++failures;
+    }
   } else {
     std::fprintf(stderr, "swapctl: no map snapshot received\n");
   }
@@ -280,7 +303,8 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   } else {
     std::fprintf(stderr, "swapctl: no mission status received (path, coverage and timeline not written)\n");
   }
-  return meshes.empty() && !snapshot && !l.last_status ? 1 : 0;
+  // Partial exports are written, but a skipped mesh or map is an error the caller sees.
+  return failures > 0 || (meshes.empty() && !snapshot && !l.last_status) ? 1 : 0;
 }
 
 int usage() {
@@ -348,6 +372,10 @@ int main(int argc, char** argv) {
     if (cmd == "home") return swap::command(participant, swap::mission::COMMAND_RETURN_HOME, timeout_s);
     if (cmd == "export" && positional.size() == 2) return swap::exportAll(participant, positional[1], timeout_s);
     return swap::usage();
+  } catch (const swap::core::ConfigError& e) {
+    // A bad environment or identity (SWAP_DOMAIN_ID, SWAP_DDS_PEERS, DDS-Security files).
+    std::fprintf(stderr, "swapctl: config error: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swapctl: %s\n", e.what());
     return 1;
