@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <fstream>
 
 namespace swap::meshing {
@@ -35,6 +39,45 @@ TEST(CloudJournal, ReplaysWhatWasAppended) {
   EXPECT_EQ(again.replay([&](uint32_t id, const OrientedCloud& c) { got[id] += c.size(); }), 14u);
   EXPECT_EQ(got[3], 10u);
   EXPECT_EQ(got[5], 4u);
+}
+
+// A 16-byte journal with a valid magic and a count of 2^26 points took start-up to 1.66 GB.
+TEST(CloudJournal, CorruptCountLongerThanTheFileEndsTheReplay) {
+  const auto dir = freshDir("count");
+  std::filesystem::create_directories(dir);
+  {
+    const uint32_t header[4] = {0x53574A31, 7, 1u << 26, 0};
+    std::ofstream(dir / "clouds.journal", std::ios::binary).write(reinterpret_cast<const char*>(header), sizeof(header));
+  }
+  CloudJournal j(dir);
+  EXPECT_EQ(j.replay([](uint32_t, const OrientedCloud&) { FAIL() << "replayed a corrupt record"; }), 0u);
+  EXPECT_EQ(std::filesystem::file_size(dir / "clouds.journal"), 0u);  // the bad tail is cut
+}
+
+// A checkpoint that cannot be written completely (here: the file size limit, as a full disk)
+// throws and leaves the previous checkpoint and the journal as they were.
+TEST(CloudJournal, FailedCheckpointKeepsThePreviousState) {
+  const auto dir = freshDir("full");
+  {
+    CloudJournal j(dir);
+    j.replay([](uint32_t, const OrientedCloud&) {});
+    j.checkpoint({{1, cloudOf(10, 0)}});
+    j.append(2, cloudOf(5, 50));
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit old{};
+    getrlimit(RLIMIT_FSIZE, &old);
+    rlimit small = old;
+    small.rlim_cur = 4096;
+    setrlimit(RLIMIT_FSIZE, &small);
+    EXPECT_THROW(j.checkpoint({{1, cloudOf(10000, 0)}}), std::runtime_error);
+    setrlimit(RLIMIT_FSIZE, &old);
+    EXPECT_FALSE(std::filesystem::exists(dir / "clouds.checkpoint.tmp"));
+  }
+  std::map<uint32_t, size_t> got;
+  CloudJournal again(dir);
+  EXPECT_EQ(again.replay([&](uint32_t id, const OrientedCloud& c) { got[id] += c.size(); }), 15u);
+  EXPECT_EQ(got[1], 10u);
+  EXPECT_EQ(got[2], 5u);
 }
 
 TEST(CloudJournal, CheckpointReplacesTheJournal) {

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -125,6 +126,42 @@ TEST(PlyIo, BadFilesThrowClearErrors) {
   }
   std::ofstream(dir.file("badtype.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n";
   EXPECT_THROW(readPly(dir.file("badtype.ply")), std::runtime_error);
+}
+
+// Crafted headers (issue: a PLY element of 10^18 rows without properties looped forever, a PCD
+// declaring 10^8 points allocated ~1.2 GB before failing) fail fast or read what is there.
+TEST(PlyIo, CraftedCountsFailFastWithoutAllocating) {
+  TempDir dir;
+  std::ofstream(dir.file("empty_element.ply"))
+      << "ply\nformat ascii 1.0\nelement junk 1000000000000000000\nelement vertex 1\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n1 2 3\n";
+  const auto start = std::chrono::steady_clock::now();
+  const PlyData data = readPly(dir.file("empty_element.ply"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  ASSERT_NE(data.element("vertex"), nullptr);
+  EXPECT_EQ(data.element("vertex")->count, 1u);
+  std::ofstream(dir.file("huge_ascii.ply"))
+      << "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nend_header\n1\n";
+  try {
+    readPly(dir.file("huge_ascii.ply"));
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the file size"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CloudIo, PcdDeclaringMorePointsThanItHoldsFailsBeforeAllocating) {
+  TempDir dir;
+  std::ofstream(dir.file("huge.pcd"), std::ios::binary)
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000000\n"
+         "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100000000\nDATA binary\n"
+      << std::string(12, '\0');
+  try {
+    readLabelledCloud(dir.file("huge.pcd"));
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 100000000 points"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CloudIo, ReadsLabelledPlyAsciiAndBinary) {
