@@ -9,7 +9,6 @@
 #include <fastdds/rtps/common/Token.h>
 #include <fastrtps/utils/IPLocator.h>
 
-#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -50,7 +49,7 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
   void onParticipantAuthentication(fdds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
-    // Fast DDS logs the reason (certificate chain, expiry, signature) at error level just before.
+    // Fast DDS logs the reason (certificate chain, expiry, signature) just before (see security.cpp).
     if (info.status == Status::UNAUTHORIZED_PARTICIPANT) {
       std::ostringstream guid;
       guid << info.guid.guidPrefix;

@@ -336,25 +336,34 @@ void SupervisorNode::step() {
                                                      {Service::kMapping, params_.mapping_service},
                                                      {Service::kVehicle, params_.vehicle_service}};
   bool all_alive = true;
+  std::string missing;  // what keeps an automatic start waiting
   for (const auto& [svc, name] : watched) {
     const auto it = last_beat_.find(name);
     const bool alive = it != last_beat_.end() &&
                        wall - it->second < std::chrono::duration<double>(params_.heartbeat_timeout_s);
     all_alive = all_alive && alive;
+    if (!alive) missing += (missing.empty() ? "no heartbeat from " : ", ") + name;
     const auto known = alive_.find(svc);
     if (known == alive_.end() || known->second != alive) {
       alive_[svc] = alive;
       if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
+      else if (alive) spdlog::info("{} heartbeat seen", name);
       apply(machine_.on_heartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
     }
   }
-  if (params_.auto_start && !started_ && all_alive && vehicle_) {
-    const auto r = machine_.on_command(t, Command::kStart);
-    if (r.accepted) {
-      started_ = true;
-      spdlog::info("mission started");
+  if (params_.auto_start && !started_) {
+    if (!vehicle_) missing += std::string(missing.empty() ? "" : "; ") + "no vehicle state";
+    if (all_alive && vehicle_) {
+      const auto r = machine_.on_command(t, Command::kStart);
+      if (r.accepted) {
+        started_ = true;
+        spdlog::info("mission started");
+      } else {
+        missing = r.rejection;
+      }
+      apply(r);
     }
-    apply(r);
+    if (!started_) waiting_to_start_.record(missing);
   }
   // Results whose compute time has been hovered out.
   while (!deferred_.empty() && deferred_.front().due_s <= t) {

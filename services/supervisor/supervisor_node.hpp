@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "core/config.hpp"
+#include "core/log.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
 #include "supervisor/mission_state_machine.hpp"
@@ -83,6 +84,7 @@ class SupervisorNode : public dds::Node {
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
   mission::CommandReply last_command_;  // answer to the last mission command, in the status
+  core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
 
   std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
   std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;

@@ -57,7 +57,15 @@ def test():
             "planner": [b("swap_planner")],
             "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
         }
-        procs = {n: group.start(n, argv) for n, argv in services.items()}
+        procs = {}
+        for n, argv in services.items():
+            procs[n] = group.start(n, argv)
+            if args.secure:
+                # One at a time, as systemd starts units: Fast DDS 2.9.1's secure discovery has a
+                # data race (fixed upstream later) that can leave a pair of participants that
+                # authenticate at the same moment without data.
+                group.wait_for_output(procs[n], "ready", timeout=60)
+                time.sleep(0.5)
         for p in procs.values():
             group.wait_for_output(p, "ready", timeout=60)
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
@@ -66,8 +74,9 @@ def test():
         t_start = time.monotonic()
         group.wait_for_output(sim, "ready", timeout=60)
         supervisor = procs["supervisor"]
+        # Fail fast (the supervisor says what it waits for) rather than at the mission timeout.
+        group.wait_for_output(supervisor, "mission started", timeout=60)
         if args.kill_planner:
-            group.wait_for_output(supervisor, "mission started", timeout=60)
             time.sleep(3)  # well into exploration
             group.kill(procs["planner"])
             group.wait_for_output(supervisor, "swap_planner heartbeat lost", timeout=30)
