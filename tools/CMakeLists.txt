@@ -1,5 +1,7 @@
-# Ground tools and benchmarks that are not part of one service.
-add_subdirectory(bench)
+# Ground tools, the benchmarks (tools/bench) and the DDS-Security PKI (tools/pki).
+if(SWAP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 add_subdirectory(swapctl)
 
 # The PKI tool of DDS-Security (tools/pki): CAs, identities, signed governance and permissions.

@@ -19,4 +19,4 @@ if(TARGET tsp_solver_test)
   # Lets the berlin52 test find ../shared/data/tsplib next to the repository (CI layout).
   target_compile_definitions(tsp_solver_test PRIVATE SWAP_TSP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
-swap_add_bench(NAME tsp SOURCES bench_tsp.cpp LIBS swap::tsp)
+

@@ -29,11 +29,6 @@ swap_add_unit_test(NAME mapping_cloud_filter_test SOURCES cloud_filter_test.cpp 
 swap_add_unit_test(NAME mapping_integrator_test SOURCES integrator_test.cpp LIBS swap::mapping_synthetic)
 swap_add_unit_test(NAME mapping_codec_test SOURCES map_codec_test.cpp LIBS swap::mapping_synthetic)
 
-swap_add_bench(NAME mapping SOURCES bench_mapping.cpp LIBS swap::mapping_synthetic swap::sim_core)
-if(TARGET swap_bench_mapping)
-  target_compile_definitions(swap_bench_mapping PRIVATE SWAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
-
 # libFuzzer target (clang only); run_fuzz.sh builds the same file without CMake.
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   add_executable(swap_mapping_fuzz mapping_fuzz.cpp cloud_filter.cpp integrator.cpp

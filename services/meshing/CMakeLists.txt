@@ -47,4 +47,3 @@ swap_add_unit_test(NAME meshing_coverage_test SOURCES coverage_test.cpp LIBS swa
 swap_add_unit_test(NAME meshing_io_test SOURCES io_test.cpp LIBS swap::meshing_core)
 swap_add_unit_test(NAME meshing_journal_test SOURCES cloud_journal_test.cpp LIBS swap_meshing_node)
 
-swap_add_bench(NAME meshing SOURCES bench_meshing.cpp LIBS swap::meshing_core)

@@ -33,7 +33,7 @@ target_link_libraries(swap_sim_node PUBLIC swap::sim_core swap::dds)
 add_executable(swap_sim main.cpp)
 target_link_libraries(swap_sim PRIVATE swap_sim_node)
 
-# Source tree root, so tests and benchmarks find config/worlds without installing.
+# Source tree root, so tests find config/worlds without installing.
 set(SWAP_SIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 
 swap_add_unit_test(NAME sim_mesh_io_test SOURCES mesh_io_test.cpp LIBS swap::sim_core)
@@ -54,7 +54,3 @@ if(TARGET sim_replay_test)
   add_dependencies(sim_replay_test swap_sim)
 endif()
 
-swap_add_bench(NAME lidar SOURCES bench_lidar.cpp LIBS swap::sim_core)
-if(TARGET swap_bench_lidar)
-  target_compile_definitions(swap_bench_lidar PRIVATE SWAP_SOURCE_DIR="${SWAP_SIM_SOURCE_DIR}")
-endif()

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_support.hpp"
 #include "dds/endpoints.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 
@@ -115,12 +116,7 @@ struct PhaseStats {
   std::vector<double> latency_ms;
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  const auto index = static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(index, v.size() - 1)];
-}
+double percentile(const std::vector<double>& v, double p) { return v.empty() ? -1 : bench::quantile(v, p); }
 
 std::string runReceiver(const char* self, const Options& options) {
   std::mutex mutex;

@@ -4,6 +4,7 @@
 // DIR defaults to $SWAP_SHARED_DIR/data/tsplib, then /work/shared/data/tsplib, then
 // ../shared/data/tsplib (the CI layout, relative to the repository root).
 
+#include "bench/bench_support.hpp"
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -22,11 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+using swap::bench::median;
 
 std::string findDataDir(const std::string& given) {
   if (!given.empty()) return given;

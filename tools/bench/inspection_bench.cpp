@@ -12,7 +12,7 @@
 // splits), nothing inspected, box from the vertices' principal axes, hole edges = boundary edges.
 // Hole coverage also runs on a copy with the faces on the +x side of the mesh centre removed.
 // Phases from outside: inspection with k = 1 (graph + visibility + one cover and tour).
-#include "planner/bench_common.hpp"
+#include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "planner/camera_model.hpp"
@@ -46,6 +46,7 @@ namespace {
 
 using namespace swap;
 using namespace swap::bench;
+using swap::planner::outcomeName;
 
 // ------------------------------------------------------------------------- semantic meshes
 
@@ -298,7 +299,7 @@ std::string holeJson(const HoleRun& r, size_t faces) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string world_file = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  std::string world_file = defaultWorldFile();
   size_t scans = 30;
   int inspection_runs = 5, hole_runs = 10;
   double max_edge = 0.2 * std::sqrt(2.0);

@@ -5,6 +5,7 @@
 //
 // Paper reference (Table III): 0.024 s per mesh computation in simulation. "Typical" is the
 // slower of the two 10k-raw-point semantics (a 3 m x 5 m vertical tank, a 2 m x 6 m vessel).
+#include "bench/bench_support.hpp"
 #include "meshing/semantic_mesher.hpp"
 #include "meshing/test_shapes.hpp"
 
@@ -26,21 +27,10 @@ namespace {
 using namespace swap::meshing;
 using Clock = std::chrono::steady_clock;
 
-// CPU time of this thread: on a shared, oversubscribed machine wall time mostly measures the
-// neighbours; both are reported.
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-double percentile(std::vector<double> values, double q) {
-  std::sort(values.begin(), values.end());
-  const double index = q * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(index));
-  const auto hi = static_cast<std::size_t>(std::ceil(index));
-  return values[lo] + (values[hi] - values[lo]) * (index - static_cast<double>(lo));
-}
+// CPU time of this thread as well as wall time: on a shared, oversubscribed machine wall time
+// mostly measures the neighbours; both are reported.
+using swap::bench::threadCpuMs;
+double percentile(const std::vector<double>& values, double q) { return swap::bench::quantile(values, q); }
 
 // Sensor-like observation: each point carries the direction to the ring sensor most aligned with its normal.
 OrientedCloud observe(const testing::ShapeSample& sample) {

@@ -6,6 +6,7 @@
 // Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world
 // along a path through it; --synthetic uses the analytic scene of synthetic_scene.hpp instead.
 // Besides the exact integrator, the discretized variant the service runs by default is timed.
+#include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "map/map_codec.hpp"
@@ -32,70 +33,13 @@ namespace {
 
 using namespace swap::mapping;
 using namespace swap::map;
-using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-/// The simulator's lidar in a world, from poses spread along a loop through its free space.
-class SimLidarSource : public ScanSource {
- public:
-  SimLidarSource(const std::string& world_file, size_t scans)
-      : world_(swap::sim::loadWorld(world_file)), caster_(world_.soup), lidar_(caster_, swap::sim::LidarParams{}),
-        name_("swap_sim lidar in " + world_file) {
-    // Poses on an ellipse around the world centre at flight heights, skipping ones in collision.
-    const Eigen::Vector3d c = world_.bounds.center(), e = 0.5 * world_.bounds.sizes();
-    poses_.push_back(world_.start.toIsometry());
-    for (size_t i = 1; poses_.size() < scans && i < 50 * scans; ++i) {
-      const double a = 2 * M_PI * double(i) / double(scans);
-      const Eigen::Vector3d p(c.x() + 0.6 * e.x() * std::cos(a), c.y() + 0.6 * e.y() * std::sin(a),
-                              world_.bounds.min().z() + 1.5 + 2.0 * double(i % 3));
-      const Eigen::Vector3f from = world_.start.position().cast<float>(), to = p.cast<float>();
-      if (caster_.occluded({from, (to - from).normalized(), (to - from).norm()})) continue;  // in view of the start
-      poses_.push_back(swap::sim::Pose4::fromPositionYaw(p, a).toIsometry());
-    }
-  }
-  std::string name() const override { return name_; }
-  size_t scanCount() const override { return poses_.size(); }
-  RawCloud scan(size_t i) const override {
-    const auto s = lidar_.scan(poses_[i], i);
-    RawCloud raw;
-    const auto o = s.sensor_pose.translation();
-    raw.origin = octomap::point3d(float(o.x()), float(o.y()), float(o.z()));
-    const float max_range = float(maxRangeM());
-    for (size_t k = 0; k < s.size(); ++k) {
-      octomap::point3d p(s.points[k].x(), s.points[k].y(), s.points[k].z());
-      if (s.no_return[k]) p = raw.origin + (p - raw.origin) * (1.001f * max_range / float((p - raw.origin).norm()));
-      raw.points.push_back(p);  // no-return points just beyond max range, as stock expects
-      raw.flags.push_back(s.no_return[k] ? kPointNoReturn : kPointHit);
-      raw.semantic_ids.push_back(s.semantic_ids[k]);
-    }
-    return raw;
-  }
-  Bounds bounds() const override {
-    const auto& b = world_.bounds;
-    return {octomap::point3d(float(b.min().x()), float(b.min().y()), float(b.min().z())),
-            octomap::point3d(float(b.max().x()), float(b.max().y()), float(b.max().z()))};
-  }
-  double maxRangeM() const override { return lidar_.params().max_range_m; }
-
- private:
-  swap::sim::World world_;
-  swap::sim::RayCaster caster_;
-  swap::sim::Lidar lidar_;
-  std::string name_;
-  std::vector<Eigen::Isometry3d> poses_;
-};
+using swap::bench::Clock;
+using swap::bench::median;
+using swap::bench::msSince;
 
 std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world) {
   if (world.empty()) return SyntheticLidarSource::plantPath(scans, seed);
-  return std::make_unique<SimLidarSource>(world, scans);
+  return std::make_unique<swap::bench::SimLidarSource>(world, scans);
 }
 
 [[noreturn]] void usage(const char* why) {
@@ -111,7 +55,7 @@ int main(int argc, char** argv) {
   unsigned threads = 2;
   uint32_t seed = 1;
   const double resolution = 0.2;
-  std::string world = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  std::string world = swap::bench::defaultWorldFile();
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto value = [&]() -> long {

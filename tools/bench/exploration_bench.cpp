@@ -9,7 +9,7 @@
 // planner is asked from several robot positions in turn (its global graph grows as in a mission).
 // Phases are timed from outside: the collision mask, the gain of a full local graph (180
 // viewpoints), the FCL check of the returned path.
-#include "planner/bench_common.hpp"
+#include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "planner/collision.hpp"
@@ -41,6 +41,7 @@ namespace {
 
 using namespace swap;
 using namespace swap::bench;
+using swap::planner::outcomeName;
 
 std::vector<int> parseList(const std::string& s) {
   std::vector<int> out;
@@ -77,7 +78,7 @@ struct StageReport {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string world_file = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  std::string world_file = defaultWorldFile();
   std::vector<int> stages{1, 5, 20};
   int iterations = 15;
   int positions_per_stage = 5;

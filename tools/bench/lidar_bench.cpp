@@ -1,5 +1,6 @@
 // Lidar benchmark: full 64 x 1024 scans in the default world from several poses, with one thread
 // and with all threads. Prints one JSON object on stdout, progress on stderr.
+#include "bench/bench_support.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 
@@ -12,35 +13,17 @@
 #include <thread>
 #include <vector>
 
-#ifndef SWAP_SOURCE_DIR
-#define SWAP_SOURCE_DIR "."
-#endif
-
 namespace {
 
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
-}
+using swap::bench::median;
+using swap::bench::threadCpuMs;
+double percentile(const std::vector<double>& v, double p) { return swap::bench::quantile(v, p); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace swap::sim;
-  std::string world_path = std::string(SWAP_SOURCE_DIR) + "/config/worlds/chemical_plant.yaml";
+  std::string world_path = swap::bench::defaultWorldFile();
   int repeats = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

@@ -1,6 +1,7 @@
 #pragma once
-// Shared pieces of the planner benchmarks: statistics, timing, JSON, and default-world maps from
-// the simulator's lidar (as bench_mapping's SimLidarSource builds them).
+// The support library every swap_bench_* builds from (tools/bench): statistics, timing, JSON
+// text, the default world's file, and the simulator's lidar as a scan source for the mapping
+// core. Benchmarks print one JSON object on stdout and are never CTest tests.
 
 #include <time.h>
 
@@ -10,7 +11,7 @@
 #include <vector>
 
 #include "mapping/cloud_filter.hpp"
-#include "planner/exploration_planner.hpp"
+#include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
 #include "sim/ray_caster.hpp"
 #include "sim/world.hpp"
@@ -29,6 +30,12 @@ inline double quantile(std::vector<double> v, double q) {
 }
 inline double median(const std::vector<double>& v) { return quantile(v, 0.5); }
 inline double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+/// CPU time [ms] of the calling thread.
+inline double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 /// Process CPU time [ms] (all threads): robust to other load on the machine, unlike wall time.
 inline double cpuMs() {
   timespec ts{};
@@ -36,7 +43,8 @@ inline double cpuMs() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
-using planner::outcomeName;
+/// The default world (the paper's plant), from the data directory as the services find it.
+std::string defaultWorldFile();
 
 inline std::string jsonEscape(const std::string& s) {
   std::string o;
@@ -49,7 +57,7 @@ inline std::string jsonEscape(const std::string& s) {
 }
 
 /// Lidar poses: the start pose, then poses on an ellipse around the world centre at flight
-/// heights, kept if in view of the start (bench_mapping's SimLidarSource).
+/// heights, kept if in view of the start.
 inline std::vector<Eigen::Isometry3d> lidarPoses(const sim::World& world, const sim::RayCaster& caster, size_t scans) {
   std::vector<Eigen::Isometry3d> poses{world.start.toIsometry()};
   const Eigen::Vector3d c = world.bounds.center(), e = 0.5 * world.bounds.sizes();
@@ -80,5 +88,24 @@ inline mapping::RawCloud toRawCloud(const sim::SegmentedScan& s, double max_rang
   }
   return raw;
 }
+
+/// The simulator's lidar in a world, from lidarPoses(): the mapping core's scan source for
+/// benchmarks on real scene geometry.
+class SimLidarSource : public mapping::ScanSource {
+ public:
+  SimLidarSource(const std::string& world_file, size_t scans);
+  std::string name() const override { return name_; }
+  size_t scanCount() const override { return poses_.size(); }
+  mapping::RawCloud scan(size_t i) const override;
+  mapping::Bounds bounds() const override;
+  double maxRangeM() const override { return lidar_.params().max_range_m; }
+
+ private:
+  sim::World world_;
+  sim::RayCaster caster_;
+  sim::Lidar lidar_;
+  std::string name_;
+  std::vector<Eigen::Isometry3d> poses_;
+};
 
 }  // namespace swap::bench
