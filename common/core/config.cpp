@@ -203,9 +203,17 @@ std::filesystem::path dataDir() {
   return (exe.parent_path() / ".." / "share" / "swap").lexically_normal();
 }
 
+bool siteConfigApplies() {
+  // A build tree's data dir is a link to the source tree's config/, and $SWAP_DATA_DIR is an
+  // explicit choice: neither should pick up an installed package's /etc/swap.
+  if (const char* env = std::getenv("SWAP_DATA_DIR"); env && *env) return false;
+  std::error_code ec;
+  return !std::filesystem::is_symlink(dataDir(), ec);
+}
+
 std::filesystem::path dataFile(const std::filesystem::path& relative) {
   const auto etc = std::filesystem::path("/etc/swap") / relative;
-  if (std::filesystem::exists(etc)) return etc;
+  if (siteConfigApplies() && std::filesystem::exists(etc)) return etc;
   return dataDir() / relative;
 }
 
@@ -219,7 +227,7 @@ std::filesystem::path resolveConfigPath(const std::string& service_name,
   if (const char* env = std::getenv(env_name.c_str()); env && *env) return env;
   const auto short_name = service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name;
   const std::filesystem::path etc = std::filesystem::path("/etc/swap") / (short_name + ".yaml");
-  if (std::filesystem::exists(etc)) return etc;
+  if (siteConfigApplies() && std::filesystem::exists(etc)) return etc;
   return dataDir() / (short_name + ".yaml");
 }
 

@@ -84,7 +84,7 @@ class Config {
 };
 
 /// Where a service's config file is looked for, first hit wins: the explicit path (command
-/// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml, dataDir()/<name>.yaml.
+/// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml (installed binaries), dataDir()/<name>.yaml.
 std::filesystem::path resolveConfigPath(const std::string& service_name,
                                         const std::optional<std::filesystem::path>& explicit_path);
 
@@ -95,5 +95,9 @@ std::filesystem::path dataDir();
 
 /// A data file: `relative` under /etc/swap if present there (a site override), else under dataDir().
 std::filesystem::path dataFile(const std::filesystem::path& relative);
+
+/// Whether /etc/swap counts (installed binaries): not for a build tree (its data dir is a link to
+/// the source's config/) nor with $SWAP_DATA_DIR set, so tests never read a package's conffiles.
+bool siteConfigApplies();
 
 }  // namespace swap::core

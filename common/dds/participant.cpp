@@ -140,7 +140,13 @@ Participant::Participant(const ParticipantOptions& options) {
   if (factory->get_participant_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("DDS participant profile '" + profile + "' not found in the profiles file");
   qos.name(options.name);
-  addInitialPeers(envOr("SWAP_DDS_PEERS", ""), qos);
+  const auto peers = envOr("SWAP_DDS_PEERS", "");
+  // The two-host profiles discover the other host by unicast only: without its address a
+  // process would run alone, silently.
+  if (peers.empty() && (profile == "swap_robot" || profile == "swap_ground" || profile == "swap_participant_two_hosts"))
+    throw core::ConfigError("environment", "SWAP_DDS_PEERS",
+                            "profile '" + profile + "' needs the other host's address (e.g. SWAP_DDS_PEERS=192.0.2.20)");
+  addInitialPeers(peers, qos);
   // DDS-Security from the environment (SWAP_SECURITY, SWAP_PKI_DIR, SWAP_IDENTITY). A missing,
   // expired or foreign identity is a configuration error naming the file (exit code 2).
   const auto security = securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)));
@@ -162,10 +168,11 @@ Participant::Participant(const ParticipantOptions& options) {
     qos.wire_protocol().participant_id = -1;
   }
   if (!participant_) participant_ = factory->create_participant(domain_, qos, discovery_.get(), discovery_only);
+  // The identity's files were checked above (a bad one is a ConfigError, exit 2); a failure here
+  // may be transient (ports, transports), so it is a setup error that a restart may fix.
   if (!participant_ && secure_)
-    throw core::ConfigError((security.pki_dir / "identities" / security.identity).string(), "SWAP_IDENTITY",
-                            "DDS-Security rejected identity '" + security.identity +
-                                "' (see the Fast DDS messages above)");
+    throw std::runtime_error("cannot create the secure DDS participant for identity '" + security.identity +
+                             "' on domain " + std::to_string(domain_) + " (see the Fast DDS messages above)");
   if (!participant_)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain_) +
                              " with profile '" + profile + "'");

@@ -57,8 +57,8 @@
 
         <!-- Robot and ground station on two hosts. Discovery by unicast: the other host's addresses
              come from $SWAP_DDS_PEERS (comma-separated, set in /etc/swap/swap.env) and are added to
-             the initial peers by swap's participant code; multicast works too where the network
-             carries it, but nothing depends on it. The 30 s participant lease rides out a link
+             the initial peers by swap's participant code. No multicast peer: discovery between
+             the hosts needs no multicast (SWAP_DDS_PEERS is required). The 30 s participant lease rides out a link
              outage without unmatching, so reliable link topics (reliable_link) repair it. -->
         <!-- The robot: sensors (or the simulator), mapping, planner, supervisor. -->
         <participant profile_name="swap_robot">

@@ -58,7 +58,9 @@ topics:
     publish: [supervisor]
     subscribe: [ground/*, operator/*]
   swap/health:
-    publish: [everyone]
+    # only swap's services beat (the supervisor also checks that a heartbeat's service name is
+    # its sender's own identity): an observer or operator cannot fake or erase one
+    publish: [sim, mapping, planner, supervisor, meshing, ground]
     subscribe: [supervisor, ground/*, operator/*]
   swap/eval/metrics:
     publish: [sim]

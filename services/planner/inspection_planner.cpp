@@ -236,8 +236,35 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   }
   result.graph_vertices = g.size();
 
+  // The robot may have joined a part of the roadmap that no viewpoint is on (a random roadmap
+  // around structures can fall apart): then it is joined by OMPL to the nearest viewpoints too.
+  auto from_root = dijkstra(g, root);
+  const bool none_reachable = std::none_of(viewpoints.begin(), viewpoints.end(),
+                                           [&](const Viewpoint& vp) { return from_root.reachable(vp.vertex); });
+  if (none_reachable && !viewpoints.empty()) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (const auto& vp : viewpoints) by_distance.emplace_back((g.position(vp.vertex) - robot).norm(), vp.vertex);
+    std::sort(by_distance.begin(), by_distance.end());
+    const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
+    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k) {
+      PointToPointParams pp;
+      pp.seed = params_.seed + static_cast<uint32_t>(k);
+      pp.time_budget_s = k == 0 ? 1.0 : 0.3;
+      const auto way = planPointToPoint(checker, k == 0 ? grid.bounds() : spanned, robot,
+                                        g.position(by_distance[k].second), pp);
+      if (!way) continue;
+      int previous = root;
+      for (size_t i = 1; i + 1 < way->size(); ++i) {
+        const int v = g.addVertex((*way)[i]);
+        g.addEdge(previous, v);
+        previous = v;
+      }
+      g.addEdge(previous, by_distance[k].second);
+      break;
+    }
+    from_root = dijkstra(g, root);
+  }
   // Residual surface: faces no viewpoint reachable from the robot inspects.
-  const auto from_root = dijkstra(g, root);
   std::vector<Viewpoint> reachable;
   for (auto& vp : viewpoints)
     if (from_root.reachable(vp.vertex)) reachable.push_back(std::move(vp));

@@ -119,15 +119,19 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
         while (u.header().stamp_ns() > seen && !last_map_stamp_.compare_exchange_weak(seen, u.header().stamp_ns())) {
         }
       });
-  request_reader_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
-      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(planning_mutex_);
-        open_requests_.insert(r.request_id());
-      });
   result_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
       dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(planning_mutex_);
         open_requests_.erase(r.request_id());
+      });
+  request_reader_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
+      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
+        // Wait for a request only if its result can reach us: a result reader not yet matched with
+        // the planner (discovery still under way) would miss it and stall the clock. The result
+        // reader is created before, and destroyed after, this one.
+        if (!result_reader_ || result_reader_->matchedWriters() == 0) return;
+        std::lock_guard<std::mutex> lock(planning_mutex_);
+        open_requests_.insert(r.request_id());
       });
   wall_start_ = std::chrono::steady_clock::now();
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
@@ -135,8 +139,8 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
 }
 
 SimNode::~SimNode() {
+  request_reader_.reset();  // its callback reads result_reader_
   result_reader_.reset();
-  request_reader_.reset();
   map_reader_.reset();
   commands_reader_.reset();
   writeOutputs();

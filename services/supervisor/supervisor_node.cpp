@@ -177,7 +177,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           last_command_.accepted(false);
           last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
           spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
-          publishStatus();
+          status_due_ = true;
           return;
         }
         const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
@@ -188,10 +188,20 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         else spdlog::info("command {} from {} ({})", to_string(kind), issuer, c.issuer());
         if (c.kind() == mission::COMMAND_START && r.accepted) started_ = true;
         apply(r);
-        publishStatus();
+        status_due_ = true;  // the answer goes out with the next step, not from this callback
       });
   health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
-      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo& info) {
+        // Under DDS-Security a heartbeat counts only from the service it names: swap_planner's
+        // from the identity CN=planner, so no other participant can keep a dead service "alive"
+        // or send a live one's SERVICE_STOPPING.
+        if (service_.participant().secure()) {
+          const auto identity = service_.participant().senderIdentity(info);
+          if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {
+            forged_beats_.record(hb.service() + " from " + identity);
+            return;
+          }
+        }
         std::lock_guard<std::mutex> lock(mutex_);
         if (hb.state() != health::SERVICE_STOPPING) last_beat_[hb.service()] = std::chrono::steady_clock::now();
         else last_beat_.erase(hb.service());
@@ -328,6 +338,10 @@ void SupervisorNode::publishStatus() {
 
 void SupervisorNode::step() {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (status_due_) {  // a command's answer
+    publishStatus();
+    status_due_ = false;
+  }
   if (!service_.clock().valid()) return;  // waiting for the simulated clock
   const double t = now();
   // Heartbeats: a service is alive while it beats within the timeout.
@@ -346,8 +360,8 @@ void SupervisorNode::step() {
     const auto known = alive_.find(svc);
     if (known == alive_.end() || known->second != alive) {
       alive_[svc] = alive;
-      if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
-      else if (alive) spdlog::info("{} heartbeat seen", name);
+      if (alive && seen_.insert(svc).second) spdlog::info("{} heartbeat seen", name);
+      else if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
       apply(machine_.on_heartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
     }
   }

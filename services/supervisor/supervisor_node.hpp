@@ -8,6 +8,7 @@
 
 #include <deque>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -67,6 +68,7 @@ class SupervisorNode : public dds::Node {
   std::deque<Deferred> deferred_;                           // results hovering out their compute time
   std::map<std::string, std::chrono::steady_clock::time_point> last_beat_;
   std::map<Service, bool> alive_;
+  std::set<Service> seen_;  // heartbeats seen at least once (the first is "seen", not "back")
   std::optional<vehicle::VehicleState> vehicle_;
   std::optional<common::Vec3> home_;  // position at mission start
   uint64_t arrived_path_ = 0;
@@ -84,7 +86,9 @@ class SupervisorNode : public dds::Node {
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
   mission::CommandReply last_command_;  // answer to the last mission command, in the status
+  bool status_due_ = false;             // publish the status (with that answer) at the next step
   core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
+  core::RateLimitedWarning forged_beats_{"heartbeat rejected: its service is not its sender"};
 
   std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
   std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;

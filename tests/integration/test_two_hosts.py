@@ -2,9 +2,9 @@
 each with an address this test assigns, unicast discovery only (SWAP_DDS_PEERS, the swap_robot and
 swap_ground profiles). The robot runs the simulator, mapping, planner and supervisor; the ground
 station runs meshing and swapctl. Mid-mission the link goes down for --outage seconds: onboard
-mapping, planning and supervision keep running (the mission clock and the flown distance advance;
-meshing is not needed to fly), and once the link is back meshing catches up and the mission
-completes. Every semantic point that mapping published reaches meshing (counted at both ends).
+mapping, planning and supervision keep running (the mission clock and the flown distance advance
+and the mission does not hold: meshing is not needed to fly), and once the link is back meshing
+catches up and the mission completes. Every semantic point that mapping published reaches meshing (counted at both ends).
 
 Needs root (ip netns, veth)."""
 import argparse
@@ -72,16 +72,18 @@ def ground(argv):
 
 
 def mission_time(group):
-    """Mission time and mode, read by swapctl on the robot."""
+    """(mission time, summary line, swapctl output, distance flown), read by swapctl on the robot."""
     p = group.start(f"status-{time.monotonic():.0f}", robot([b("swapctl"), "status", "--timeout", "5"]),
                     exits_by_itself=True)
     group.expect_exit(p, 0, timeout=30)
     out = p.output()
     t = re.search(r"^time\s+([\d.]+) /", out, re.M)
     mode = re.search(r"^mode\s+(.*)$", out, re.M)
-    if not t or not mode:
+    flown = re.search(r"flown (\d+) m", out)
+    if not t or not mode or not flown:
         raise TestFailure(f"unexpected swapctl status output:\n{out}")
-    return float(t.group(1)), f"mission time {t.group(1)} s, {mode.group(1)}", out
+    return float(t.group(1)), f"mission time {t.group(1)} s, {mode.group(1)}, flown {flown.group(1)} m", out, \
+        float(flown.group(1))
 
 
 def count(proc, pattern):
@@ -120,6 +122,7 @@ def test():
             group.expect_exit(status, 0, timeout=30)
             time.sleep(4)  # into exploration, with meshes on the ground
             before = mission_time(group)
+            supervisor_log_at_cut = supervisor.output()
             sh("ip", "-n", ROBOT_NS, "link", "set", ROBOT_IF, "down")
             print(f"link down at {before[1]}", flush=True)
             t_down = time.monotonic()
@@ -134,11 +137,24 @@ def test():
             print(f"link up after {args.outage:.0f} s at {during[1]}", flush=True)
             if "swap_meshing" in during[2]:
                 raise TestFailure("the robot still heard the ground station's meshing with the link down")
-            if during[0] <= before[0]:
-                raise TestFailure(f"the onboard mission stopped while the link was down ({before[0]} -> {during[0]} s)")
+            if during[0] <= before[0] or during[3] <= before[3]:
+                raise TestFailure(f"the onboard mission stopped while the link was down ({before[1]} -> {during[1]})")
+            if "heartbeat lost" in supervisor.output()[len(supervisor_log_at_cut):]:
+                raise TestFailure("a failsafe fired while the link was down (meshing is not needed to fly)")
             group.wait_for_output(supervisor, "mission done", timeout=900)
             group.kill(sim, signal.SIGTERM)
-            time.sleep(3)  # the last semantic points cross the link
+            # Wait until meshing has every semantic point mapping sent (both report it in their
+            # heartbeat status) before stopping them: no fixed sleep.
+            deadline = time.monotonic() + 60
+            while True:
+                status = mission_time(group)[2]
+                sent_now = re.search(r"(\d+) semantic points sent", status)
+                got_now = re.search(r"(\d+) semantic points received", status)
+                if sent_now and got_now and sent_now.group(1) == got_now.group(1):
+                    break
+                if time.monotonic() > deadline:
+                    raise TestFailure(f"meshing did not catch up within 60 s:\n{status}")
+                time.sleep(1)
             group.kill(procs["mapping"], signal.SIGTERM)
             group.kill(meshing, signal.SIGTERM)
             sent = count(procs["mapping"], r"published (\d+) semantic points in (\d+) samples")
