@@ -195,6 +195,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         // Under DDS-Security a heartbeat counts only from the service it names: swap_planner's
         // from the identity CN=planner, so no other participant can keep a dead service "alive"
         // or send a live one's SERVICE_STOPPING.
+        if (hb.service() == service_.name()) return;  // our own beat
         if (service_.participant().secure()) {
           const auto identity = service_.participant().senderIdentity(info);
           if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {

@@ -53,6 +53,16 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --min-coverage 60 --kill-planner)
 
+# Fault matrix: one service killed (and restarted, as systemd would) or frozen past its lease
+# (SIGSTOP, then SIGCONT) mid-mission; the supervisor holds, the mission completes.
+foreach(row "kill;mapping" "kill;meshing" "kill;planner" "stop;mapping" "stop;meshing" "stop;planner" "stop;sim")
+  list(GET row 0 fault)
+  list(GET row 1 service)
+  swap_add_integration_test(integration.faults.${fault}_${service} test_faults.py TIMEOUT 900 LABELS "mission;faults"
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+         --fault ${fault} --service ${service})
+endforeach()
+
 # Robot and ground station in two network namespaces over a veth link that is cut mid-mission.
 swap_add_integration_test(integration.two_hosts test_two_hosts.py TIMEOUT 900 LABELS "mission;netns"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
@@ -67,7 +77,10 @@ swap_add_integration_test(integration.security_capture test_security.py TIMEOUT 
        --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py --part capture)
 swap_add_integration_test(integration.mission_secure test_mission.py TIMEOUT 900 LABELS "security;mission"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
-       --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py)
+       --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py
+       # Not as fast as possible: secure endpoint matching takes seconds of wall time, which at
+       # 10-30x would be minutes of mission time before the planner has its map.
+       --real-time-factor 4)
 
 # Slow tier: libFuzzer over cloud validation and integration (clang from Debian), bounded time.
 add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60

@@ -20,6 +20,7 @@ parser.add_argument("--world", required=True)
 parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, required=True, help="[%] ground truth")
 parser.add_argument("--kill-planner", action="store_true")
+parser.add_argument("--real-time-factor", type=float, default=0, help="simulated s per wall s; 0 = as fast as possible")
 parser.add_argument("--min-explored", type=float, default=0, help="[m^3] explored volume at the end")
 parser.add_argument("--secure", action="store_true", help="DDS-Security on for every process (SWAP_SECURITY=on)")
 parser.add_argument("--pki-tool", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
@@ -69,7 +70,7 @@ def test():
         for p in procs.values():
             group.wait_for_output(p, "ready", timeout=60)
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
-                                  "--out", f"{out}/sim", "--real-time-factor", "0", "--lidar-rate", "2"],
+                                  "--out", f"{out}/sim", "--real-time-factor", str(args.real_time_factor), "--lidar-rate", "2"],
                           exits_by_itself=True)
         t_start = time.monotonic()
         group.wait_for_output(sim, "ready", timeout=60)

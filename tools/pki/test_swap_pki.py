@@ -210,11 +210,12 @@ class SwapPkiTest(unittest.TestCase):
         writers = {t: {n for n in IDENTITIES if t in self.grant(n)["publish"]} for t in self.table.topics}
         self.assertEqual(writers["swap/vehicle/command"], {"supervisor"})
         self.assertEqual(writers["swap/mission/command"], {"operator", "alice"})
-        self.assertEqual(writers["swap/health"], set(IDENTITIES))
+        # only swap's services beat: an observer or an operator cannot fake a heartbeat
+        self.assertEqual(writers["swap/health"], {"sim", "mapping", "planner", "supervisor", "meshing", "ground"})
         self.assertEqual(writers["swap/sim/clock"], {"sim"})
         self.assertEqual(writers["swap/semantic/points"], {"mapping"})
         self.assertEqual(self.grant("ground")["publish"], {"swap/health"})
-        self.assertEqual(self.grant("viewer")["publish"], {"swap/health"})
+        self.assertEqual(self.grant("viewer")["publish"], set())  # an observer publishes nothing
         self.assertEqual(self.grant("viewer")["subscribe"], self.grant("ground")["subscribe"])
         self.assertIn("swap/semantic/points", self.grant("meshing")["subscribe"])
         readers = {n for n in IDENTITIES if "swap/sensor/cloud" in self.grant(n)["subscribe"]}
