@@ -122,7 +122,7 @@ class Integrator {
 
 /// Keeps one ray per end voxel (the first of each), as octomap's `discretize` option does: near
 /// the sensor many returns end in the same voxel and their rays share almost every voxel, so this
-/// is several times faster at a small cost in agreement with the full cloud (see bench_mapping).
+/// is several times faster at a small cost in agreement with the full cloud (see tools/bench/mapping_bench.cpp).
 void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree);
 
 /// Sorts 49-bit codes ascending (LSD radix sort, skipping digits that are equal in all codes).

@@ -31,7 +31,7 @@ struct MeshingParams {
   /// subsampled point (Delaunay about a third), and a surface of area A gives ~A / leaf^2 points,
   /// so cost grows with 1/leaf^2. 0.2 m (the paper's simulation voxel size) keeps a typical plant
   /// semantic (a 3 m x 5 m tank, ~60 m^2, ~1.7k vertices) near the paper's 24 ms per mesh;
-  /// 0.1 m gives 4x the faces for ~3x the time (see bench_meshing.cpp).
+  /// 0.1 m gives 4x the faces for ~3x the time (see tools/bench/meshing_bench.cpp).
   float leaf_m = 0.2f;
   /// AFSR never creates an edge longer than factor * leaf_m, so unobserved areas stay holes.
   /// Neighbouring voxel centroids are up to ~2 leaves apart (more on sparse, noisy scans).

@@ -26,6 +26,7 @@ parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, default=90, help="[%] ground truth")
 parser.add_argument("--outage", type=float, default=15, help="[s wall] link down")
 parser.add_argument("--real-time-factor", type=float, default=4, help="so that the outage falls mid-mission")
+parser.add_argument("--lidar-rate", type=float, default=2, help="[Hz] (the config's 10 Hz for a bandwidth figure)")
 args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
 
@@ -111,7 +112,8 @@ def test():
                 group.wait_for_output(p, "ready", timeout=60)
             sim = group.start("sim", robot([b("swap_sim"), "--world", args.world, "--duration",
                                             str(args.duration + 60), "--out", f"{out}/sim",
-                                            "--real-time-factor", str(args.real_time_factor), "--lidar-rate", "2"]),
+                                            "--real-time-factor", str(args.real_time_factor), "--lidar-rate",
+                                            str(args.lidar_rate)]),
                         exits_by_itself=True)
             group.wait_for_output(sim, "ready", timeout=60)
             supervisor = procs["supervisor"]
@@ -166,9 +168,10 @@ def test():
             print(supervisor.output().split("mission done")[1].splitlines()[0])
             # On the wire a point is 12 B of xyz + 2 B of semantic id + 1 B of flags.
             per_scan = 15 * sent[0] / max(1, clouds[1])
-            print(f"link: {per_scan / 1e3:.1f} kB of semantic points per scan ({100 * sent[0] / max(1, clouds[0]):.1f} % "
-                  f"of the cloud's points): {10 * per_scan / 1e6:.2f} MB/s at a 10 Hz lidar instead of "
-                  f"{10 * 15 * clouds[0] / max(1, clouds[1]) / 1e6:.2f} MB/s for the full clouds")
+            rate = args.lidar_rate
+            print(f"link at a {rate:g} Hz lidar: {per_scan / 1e3:.1f} kB of semantic points per scan "
+                  f"({100 * sent[0] / max(1, clouds[0]):.1f} % of the cloud's points), {rate * per_scan / 1e6:.2f} MB "
+                  f"per mission second instead of {rate * 15 * clouds[0] / max(1, clouds[1]) / 1e6:.2f} MB for the full clouds")
             if sent[0] == 0 or sent != got:
                 raise TestFailure(f"semantic points published {sent} != received by meshing {got}")
             if summary["collisions"] != 0:

@@ -4,7 +4,7 @@
 //   swap_bench_exploration [--world W] [--stages 1,5,20] [--iterations N] [--positions P] [--json]
 //
 // Maps: the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) from the world's start pose and
-// poses on a loop in view of it (as bench_mapping's SimLidarSource), integrated into an OcTree
+// poses on a loop in view of it (bench::lidarPoses, as bench::SimLidarSource), integrated into an OcTree
 // (0.2 m) by the mapping core and mirrored into the planner's OccupancyGrid. Per stage a fresh
 // planner is asked from several robot positions in turn (its global graph grows as in a mission).
 // Phases are timed from outside: the collision mask, the gain of a full local graph (180
