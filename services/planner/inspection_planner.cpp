@@ -107,6 +107,22 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
     return links;
   };
+  // Joins the robot to vertex `target` along an OMPL path searched in `search`.
+  auto joinRobot = [&](int target, const core::Aabb& search, double budget_s, uint64_t seed) {
+    PointToPointParams pp;
+    pp.seed = seed;
+    pp.time_budget_s = budget_s;
+    const auto way = planPointToPoint(checker, search, robot, g.position(target), pp);
+    if (!way) return false;
+    int previous = root;
+    for (size_t i = 1; i + 1 < way->size(); ++i) {
+      const int v = g.addVertex((*way)[i]);
+      g.addEdge(previous, v);
+      previous = v;
+    }
+    g.addEdge(previous, target);
+    return true;
+  };
   const core::Vec3 extent = region.max - region.min;
   const int roadmap_size = std::clamp(static_cast<int>(params_.roadmap_density * extent.prod()), params_.graph_vertices,
                                       params_.max_roadmap_vertices);
@@ -135,21 +151,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
       attempts.push_back({by_distance[k].second, spanned, 0.2});
     attempts.push_back({by_distance[0].second, grid.bounds(), 1.0});
-    for (const auto& attempt : attempts) {
-      PointToPointParams pp;
-      pp.seed = params_.seed;
-      pp.time_budget_s = attempt.budget_s;
-      const auto way = planPointToPoint(checker, attempt.search, robot, g.position(attempt.target), pp);
-      if (!way) continue;
-      int previous = root;
-      for (size_t i = 1; i + 1 < way->size(); ++i) {
-        const int v = g.addVertex((*way)[i]);
-        g.addEdge(previous, v);
-        previous = v;
-      }
-      g.addEdge(previous, attempt.target);
-      break;
-    }
+    for (const auto& attempt : attempts)
+      if (joinRobot(attempt.target, attempt.search, attempt.budget_s, params_.seed)) break;
   }
   // The first graph_vertices uniform vertices are also evaluated as viewpoints (the rest only
   // connect; face-directed samples below supply the viewpoints that matter most).
@@ -246,22 +249,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     for (const auto& vp : viewpoints) by_distance.emplace_back((g.position(vp.vertex) - robot).norm(), vp.vertex);
     std::sort(by_distance.begin(), by_distance.end());
     const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
-    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k) {
-      PointToPointParams pp;
-      pp.seed = params_.seed + static_cast<uint32_t>(k);
-      pp.time_budget_s = k == 0 ? 1.0 : 0.3;
-      const auto way = planPointToPoint(checker, k == 0 ? grid.bounds() : spanned, robot,
-                                        g.position(by_distance[k].second), pp);
-      if (!way) continue;
-      int previous = root;
-      for (size_t i = 1; i + 1 < way->size(); ++i) {
-        const int v = g.addVertex((*way)[i]);
-        g.addEdge(previous, v);
-        previous = v;
-      }
-      g.addEdge(previous, by_distance[k].second);
-      break;
-    }
+    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
+      if (joinRobot(by_distance[k].second, k == 0 ? grid.bounds() : spanned, k == 0 ? 1.0 : 0.3, params_.seed + k))
+        break;
     from_root = dijkstra(g, root);
   }
   // Residual surface: faces no viewpoint reachable from the robot inspects.

@@ -32,6 +32,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
+from twohosts import TwoHosts  # noqa: E402
 from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -429,40 +430,10 @@ print(f"captured {frames} frames, {size} bytes", flush=True)
 
 
 def capture():
-    tag = os.getpid() % 200
-    robot_ns, ground_ns = f"swap-secr-{os.getpid()}", f"swap-secg-{os.getpid()}"
-    robot_if, ground_if = f"ssr{tag}", f"ssg{tag}"
-    # Addresses of this test's own namespaces only: nothing outside them is ever addressed.
-    robot_ip, ground_ip = f"10.214.{tag}.1", f"10.214.{tag}.2"
-
-    def sh(*argv):
-        r = subprocess.run(list(argv), capture_output=True, text=True)
-        if r.returncode != 0:
-            raise TestFailure(f"{' '.join(argv)}: {r.stderr.strip()}")
-
-    def remove_link():
-        for ns in [robot_ns, ground_ns]:
-            subprocess.run(["ip", "netns", "del", ns], capture_output=True)
-
-    def on(ns, profile, peer, argv):
-        return ["ip", "netns", "exec", ns, "env", f"SWAP_DDS_PARTICIPANT={profile}", f"SWAP_DDS_PEERS={peer}"] + argv
-
-    robot = lambda argv: on(robot_ns, "swap_robot", ground_ip, argv)
-    ground = lambda argv: on(ground_ns, "swap_ground", robot_ip, argv)
-
-    if os.geteuid() != 0:
-        raise TestFailure("row 7 needs root (ip netns, veth, AF_PACKET)")
-    remove_link()
-    try:
-        sh("ip", "netns", "add", robot_ns)
-        sh("ip", "netns", "add", ground_ns)
-        sh("ip", "link", "add", robot_if, "type", "veth", "peer", "name", ground_if)
-        sh("ip", "link", "set", robot_if, "netns", robot_ns)
-        sh("ip", "link", "set", ground_if, "netns", ground_ns)
-        for ns, ifname, ip in [(robot_ns, robot_if, robot_ip), (ground_ns, ground_if, ground_ip)]:
-            sh("ip", "-n", ns, "addr", "add", f"{ip}/24", "dev", ifname)
-            sh("ip", "-n", ns, "link", "set", ifname, "up")
-            sh("ip", "-n", ns, "link", "set", "lo", "up")
+    hosts = TwoHosts("swapc", net=214)
+    robot, ground = hosts.robot, hosts.ground
+    ground_ns, ground_if = hosts.ground_ns, hosts.ground_if
+    with hosts:
         results = {}
         pki_dir = None
         for security in ["off", "on"]:
@@ -482,8 +453,6 @@ def capture():
         return (f"veth {ground_if} in {ground_ns}: security off {off['frames']} frames / {off['bytes']} B, "
                 f"found {off['found']}; security on {on_['frames']} frames / {on_['bytes']} B with the same "
                 f"payloads delivered, found none of them (clear as documented: {on_['clear']})")
-    finally:
-        remove_link()
 
 
 def capture_once(group, robot, ground, ground_ns, ground_if, security):
