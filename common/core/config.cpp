@@ -195,8 +195,17 @@ void Config::rejectUnknownKeys() const {
   }
 }
 
+std::string envOr(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::string(v) : fallback;
+}
+
+std::string serviceShortName(const std::string& service_name) {
+  return service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name;
+}
+
 std::filesystem::path dataDir() {
-  if (const char* env = std::getenv("SWAP_DATA_DIR"); env && *env) return env;
+  if (const auto env = envOr("SWAP_DATA_DIR", ""); !env.empty()) return env;
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return "/usr/share/swap";
@@ -206,7 +215,7 @@ std::filesystem::path dataDir() {
 bool siteConfigApplies() {
   // A build tree's data dir is a link to the source tree's config/, and $SWAP_DATA_DIR is an
   // explicit choice: neither should pick up an installed package's /etc/swap.
-  if (const char* env = std::getenv("SWAP_DATA_DIR"); env && *env) return false;
+  if (!envOr("SWAP_DATA_DIR", "").empty()) return false;
   std::error_code ec;
   return !std::filesystem::is_symlink(dataDir(), ec);
 }
@@ -217,18 +226,19 @@ std::filesystem::path dataFile(const std::filesystem::path& relative) {
   return dataDir() / relative;
 }
 
+std::filesystem::path resolveDataPath(const std::filesystem::path& path) {
+  if (path.is_absolute() || std::filesystem::exists(path)) return path;
+  return dataFile(path);
+}
+
 std::filesystem::path resolveConfigPath(const std::string& service_name,
                                         const std::optional<std::filesystem::path>& explicit_path) {
   if (explicit_path) return *explicit_path;
+  const auto short_name = serviceShortName(service_name);
   std::string env_name = "SWAP_";
-  for (char c : service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name)
-    env_name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  env_name += "_CONFIG";
-  if (const char* env = std::getenv(env_name.c_str()); env && *env) return env;
-  const auto short_name = service_name.rfind("swap_", 0) == 0 ? service_name.substr(5) : service_name;
-  const std::filesystem::path etc = std::filesystem::path("/etc/swap") / (short_name + ".yaml");
-  if (siteConfigApplies() && std::filesystem::exists(etc)) return etc;
-  return dataDir() / (short_name + ".yaml");
+  for (char c : short_name) env_name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (const auto env = envOr((env_name + "_CONFIG").c_str(), ""); !env.empty()) return env;
+  return dataFile(short_name + ".yaml");
 }
 
 }  // namespace swap::core

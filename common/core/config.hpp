@@ -83,6 +83,12 @@ class Config {
   mutable std::set<std::string> used_;
 };
 
+/// The environment variable `name`, or `fallback` when it is unset or empty.
+std::string envOr(const char* name, const std::string& fallback);
+
+/// A service's short name: "swap_mapping" -> "mapping" (its config file, its default identity).
+std::string serviceShortName(const std::string& service_name);
+
 /// Where a service's config file is looked for, first hit wins: the explicit path (command
 /// line), $SWAP_<NAME>_CONFIG, /etc/swap/<name>.yaml (installed binaries), dataDir()/<name>.yaml.
 std::filesystem::path resolveConfigPath(const std::string& service_name,
@@ -95,6 +101,10 @@ std::filesystem::path dataDir();
 
 /// A data file: `relative` under /etc/swap if present there (a site override), else under dataDir().
 std::filesystem::path dataFile(const std::filesystem::path& relative);
+
+/// A data path given by the user (a world file): as given if absolute or present relative to the
+/// working directory, else dataFile(path).
+std::filesystem::path resolveDataPath(const std::filesystem::path& path);
 
 /// Whether /etc/swap counts (installed binaries): not for a build tree (its data dir is a link to
 /// the source's config/) nor with $SWAP_DATA_DIR set, so tests never read a package's conffiles.

@@ -19,14 +19,7 @@
 
 namespace swap::dds {
 
-namespace {
-
-std::string envOr(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return v && *v ? std::string(v) : fallback;
-}
-
-}  // namespace
+using core::envOr;
 
 class Participant::Discovery : public fdds::DomainParticipantListener {
  public:
@@ -82,9 +75,7 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
 };
 
 std::string defaultIdentity(const std::string& participant_name) {
-  if (participant_name == "swapctl") return "operator";
-  if (participant_name.rfind("swap_", 0) == 0) return participant_name.substr(5);
-  return participant_name;
+  return participant_name == "swapctl" ? "operator" : core::serviceShortName(participant_name);
 }
 
 void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos) {
@@ -102,7 +93,7 @@ void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos) 
 }
 
 std::filesystem::path defaultProfilesFile() {
-  if (const char* env = std::getenv("SWAP_DDS_PROFILES"); env && *env) return env;
+  if (const auto env = envOr("SWAP_DDS_PROFILES", ""); !env.empty()) return env;
   return core::dataFile("dds/swap_profiles.xml");
 }
 

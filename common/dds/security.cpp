@@ -31,11 +31,7 @@ namespace swap::dds {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
-
-std::string envOr(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return v && *v ? std::string(v) : fallback;
-}
+using core::envOr;
 
 // The names swap_pki.py issues: no '/', never starting with '.', so never a path outside PKI_DIR.
 bool validIdentity(const std::string& name) {
@@ -276,16 +272,13 @@ SecurityOptions securityFromEnvironment(const std::string& default_identity) {
                             "must be on, off, 1, 0, true or false (got '" + envOr("SWAP_SECURITY", "") + "')");
   o.pki_dir = envOr("SWAP_PKI_DIR", "/etc/swap/pki");
   o.identity = envOr("SWAP_IDENTITY", default_identity);
-  if (o.enabled && !validIdentity(o.identity))
-    throw core::ConfigError("environment", "SWAP_IDENTITY",
-                            "not a swap identity name (letters, digits, '_', '.', '-'; got '" + o.identity + "')");
-  return o;
+  return o;  // the identity's name is checked where it becomes a path (applySecurity)
 }
 
 void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   if (!o.enabled) return;
   if (!validIdentity(o.identity))
-    throw core::ConfigError("DDS security", "identity",
+    throw core::ConfigError("environment", "SWAP_IDENTITY",
                             "not a swap identity name (letters, digits, '_', '.', '-'; got '" + o.identity + "')");
   const auto& dir = o.pki_dir;
   const auto id = dir / "identities" / o.identity;

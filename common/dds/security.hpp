@@ -24,7 +24,8 @@ struct SecurityOptions {
 
 /// From the environment: SWAP_SECURITY (on|off|1|0|true|false, default off), SWAP_PKI_DIR
 /// (default /etc/swap/pki), SWAP_IDENTITY (default: `default_identity`, the service's short name
-/// e.g. "mapping"). Throws swap::core::ConfigError for a malformed SWAP_SECURITY or SWAP_IDENTITY.
+/// e.g. "mapping"). Throws swap::core::ConfigError for a malformed SWAP_SECURITY; the identity's
+/// name is checked by applySecurity.
 SecurityOptions securityFromEnvironment(const std::string& default_identity);
 
 /// Fills the participant's property policy with the builtin plugins' properties (file:// URIs,

@@ -65,8 +65,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
     if (arg == "--world") {
       // The exploration bounds of a simulated world file (its `bounds` key); a relative path
       // resolves as the simulator's does: the working directory, else /etc/swap/, else the data dir.
-      std::string file = value();
-      if (std::filesystem::path(file).is_relative() && !std::filesystem::exists(file)) file = core::dataFile(file).string();
+      const std::string file = core::resolveDataPath(value()).string();
       try {
         const auto world = YAML::LoadFile(file);
         lo = world["bounds"]["min"].as<std::vector<double>>();

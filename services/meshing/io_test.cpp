@@ -111,6 +111,17 @@ TEST(PlyIo, ColourMapEndsAndGrey) {
   EXPECT_EQ(distanceColour(std::numeric_limits<float>::infinity(), 7.0f), kUninspectedColour);
 }
 
+// `read` must throw a std::runtime_error whose message contains `text`.
+template <class Read>
+void expectRuntimeError(Read read, const std::string& text) {
+  try {
+    read();
+    FAIL() << "expected an exception containing '" << text << "'";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
 TEST(PlyIo, BadFilesThrowClearErrors) {
   TempDir dir;
   EXPECT_THROW(readPly(dir.file("missing.ply")), std::runtime_error);
@@ -118,12 +129,7 @@ TEST(PlyIo, BadFilesThrowClearErrors) {
   EXPECT_THROW(readPly(dir.file("junk.ply")), std::runtime_error);
   std::ofstream(dir.file("trunc.ply"), std::ios::binary)
       << "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nend_header\n1234";
-  try {
-    readPly(dir.file("trunc.ply"));
-    FAIL() << "expected an exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("exceeds the file size"), std::string::npos) << e.what();
-  }
+  expectRuntimeError([&] { readPly(dir.file("trunc.ply")); }, "exceeds the file size");
   std::ofstream(dir.file("badtype.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n";
   EXPECT_THROW(readPly(dir.file("badtype.ply")), std::runtime_error);
 }
@@ -142,12 +148,7 @@ TEST(PlyIo, CraftedCountsFailFastWithoutAllocating) {
   EXPECT_EQ(data.element("vertex")->count, 1u);
   std::ofstream(dir.file("huge_ascii.ply"))
       << "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nend_header\n1\n";
-  try {
-    readPly(dir.file("huge_ascii.ply"));
-    FAIL() << "expected an exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("exceeds the file size"), std::string::npos) << e.what();
-  }
+  expectRuntimeError([&] { readPly(dir.file("huge_ascii.ply")); }, "exceeds the file size");
 }
 
 TEST(CloudIo, PcdDeclaringMorePointsThanItHoldsFailsBeforeAllocating) {
@@ -156,12 +157,7 @@ TEST(CloudIo, PcdDeclaringMorePointsThanItHoldsFailsBeforeAllocating) {
       << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000000\n"
          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100000000\nDATA binary\n"
       << std::string(12, '\0');
-  try {
-    readLabelledCloud(dir.file("huge.pcd"));
-    FAIL() << "expected an exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("declares 100000000 points"), std::string::npos) << e.what();
-  }
+  expectRuntimeError([&] { readLabelledCloud(dir.file("huge.pcd")); }, "declares 100000000 points");
 }
 
 TEST(CloudIo, ReadsLabelledPlyAsciiAndBinary) {

@@ -78,8 +78,7 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
     else throw std::invalid_argument("unknown option " + args[i]);
   }
   if (args.size() % 2) throw std::invalid_argument("option " + args.back() + " needs a value");
-  if (std::filesystem::path(p.world).is_relative() && !std::filesystem::exists(p.world))
-    p.world = core::dataFile(p.world).string();
+  p.world = core::resolveDataPath(p.world).string();
   try {
     p.sim.lidar.validate();
     p.sim.camera.validate();

@@ -7,7 +7,7 @@ service 4.0 or lower, "OK"), and consistent with what swap needs from them.
 --units  the unit files (default: deploy/systemd of this source tree).
 --root   an install tree holding usr/bin/swap_* (`cmake --install BUILD --prefix /usr` into a
          DESTDIR, or `dpkg-deb -x swap_*.deb DIR`); default `/`, the package installed on this
-         host. No stubs: the ExecStart= binaries must be the real ones, executable.
+         host. The ExecStart= binaries are checked as they are: the real, executable programs.
 
 How verify is run offline: `systemd-analyze verify` checks that every ExecStart= binary exists
 and is executable, under --root=DIR if given. An install tree holds no sysinit.target, which
