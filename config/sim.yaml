@@ -40,4 +40,5 @@ sync:                        # never outrun the services
   map_updates: true          # wait until swap_mapping integrated the previous scan
   pause_while_planning: true # simulated time stands still while a plan request is open
   timeout_s: 2.0             # [s wall] stop waiting for a consumer after this long
-  planning_timeout_s: 30     # [s wall]
+  planning_timeout_s: 30     # [s wall] an open plan request stops pausing after this long
+  planner_lost_s: 2.0        # [s wall] no swap_planner heartbeat this long: its open requests are not waited for

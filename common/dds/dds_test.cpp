@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "dds/endpoints.hpp"
@@ -15,10 +20,30 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// A domain no other running test holds: the flock protocol of tests/harness/swaptest.py
+// (unique_domain), so these participants never meet a parallel integration test's services.
+int heldTestDomain() {
+  static const int domain = [] {
+    const auto dir = std::filesystem::temp_directory_path() / "swap-test-domains";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    for (int i = 0; i < 200; ++i) {
+      const int d = 1 + static_cast<int>((getpid() + i) % 200);
+      const int fd = ::open((dir / (std::to_string(d) + ".lock")).c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // the fd stays open: held until exit
+      ::close(fd);
+    }
+    ADD_FAILURE() << "all 200 test DDS domains are held (locks in " << dir << ")";
+    return 0;
+  }();
+  return domain;
+}
+
 dds::ParticipantOptions testOptions() {
   dds::ParticipantOptions o;
   o.name = "dds_test";
-  o.domain = 1 + getpid() % 200;
+  o.domain = heldTestDomain();
   return o;
 }
 

@@ -39,6 +39,7 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
   p.pause_while_planning = c.getBool("sync.pause_while_planning");
   p.sync_timeout_s = c.getDouble("sync.timeout_s", {0.01, 600});
   p.planning_timeout_s = c.getDouble("sync.planning_timeout_s", {0.01, 3600});
+  p.planner_lost_s = c.getDouble("sync.planner_lost_s", {0.1, 600});
   auto& l = p.sim.lidar;
   l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg", {1, 360});
   l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg", {1, 180});
@@ -118,6 +119,13 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
         while (u.header().stamp_ns() > seen && !last_map_stamp_.compare_exchange_weak(seen, u.header().stamp_ns())) {
         }
       });
+  // Heartbeats tell whether a planner is there to answer; a killed or stopped one answers nothing
+  // and the clock must not wait out the planning timeout for it.
+  health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
+      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+        if (hb.service() == "swap_planner")
+          planner_beat_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
+      });
   result_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
       dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(planning_mutex_);
@@ -125,10 +133,10 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
       });
   request_reader_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
       dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
-        // Wait for a request only if its result can reach us: a result reader not yet matched with
-        // the planner (discovery still under way) would miss it and stall the clock. The result
-        // reader is created before, and destroyed after, this one.
-        if (!result_reader_ || result_reader_->matchedWriters() == 0) return;
+        // Wait for a request only if its result can reach us: with no result reader matched yet
+        // (discovery under way) or no live planner, the clock would stall for nothing. The
+        // result reader is created before, and destroyed after, this one.
+        if (!result_reader_ || result_reader_->matchedWriters() == 0 || !plannerAlive()) return;
         std::lock_guard<std::mutex> lock(planning_mutex_);
         open_requests_.insert(r.request_id());
       });
@@ -138,8 +146,9 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
 }
 
 SimNode::~SimNode() {
-  request_reader_.reset();  // its callback reads result_reader_
+  request_reader_.reset();  // its callback reads result_reader_ and the heartbeat time
   result_reader_.reset();
+  health_reader_.reset();
   map_reader_.reset();
   commands_reader_.reset();
   writeOutputs();
@@ -206,14 +215,22 @@ bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, cons
   return true;
 }
 
+bool SimNode::plannerAlive() const {
+  const auto since = std::chrono::steady_clock::now() -
+                     std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(planner_beat_ns_.load()));
+  return planner_beat_ns_.load() != 0 && since < std::chrono::duration<double>(params_.planner_lost_s);
+}
+
 void SimNode::publishScan() {
-  // Never outrun the map: the previous scan must be integrated first (once the mapper is up).
-  if (params_.sync_map && last_scan_stamp_ >= 0 && last_map_stamp_.load() > 0) {
+  // Never outrun the map: the previous scan, if a reader took it, must be integrated first
+  // whenever a mapper is matched (not only once its first update arrived: until then the lidar
+  // queue would fill and the mapper fall seconds behind).
+  if (params_.sync_map && last_scan_stamp_ >= 0 && map_reader_->matchedWriters() > 0) {
     const uint64_t previous = core::secondsToNs(last_scan_stamp_);
     waitFor([&] { return last_map_stamp_.load() >= previous; }, params_.sync_timeout_s, "swap_mapping");
   }
   const auto scan = sim_->scanLidar();
-  last_scan_stamp_ = scan.stamp;
+  last_scan_stamp_ = cloud_->matchedReaders() > 0 ? scan.stamp : -1.0;
   sensor::SegmentedCloud msg;
   msg.header().stamp_ns(core::secondsToNs(scan.stamp));
   msg.header().frame_id("world");
@@ -277,7 +294,10 @@ void SimNode::stepOnce() {
     waitFor(
         [&] {
           std::lock_guard<std::mutex> lock(planning_mutex_);
-          return open_requests_.empty();
+          if (open_requests_.empty()) return true;
+          if (plannerAlive()) return false;
+          spdlog::warn("swap_planner heartbeat lost: not waiting for {} open plan request(s)", open_requests_.size());
+          return true;
         },
         params_.planning_timeout_s, "the planner");
     std::lock_guard<std::mutex> lock(planning_mutex_);

@@ -6,7 +6,9 @@
 // Time: the simulation advances in fixed steps, paced to `real_time_factor` times wall time
 // (0 = as fast as the machine allows). It never outruns its consumers: clouds go out on a
 // reliable keep-all topic, and when a consumer's queue is full the write blocks and the
-// simulation waits (the clock is published as paused) instead of dropping the scan.
+// simulation waits (the clock is published as paused) instead of dropping the scan. It also
+// waits for each scan to be mapped and for open plan requests, but not for a planner whose
+// heartbeat is gone.
 
 #include <atomic>
 #include <deque>
@@ -22,6 +24,7 @@
 #include "dds/service.hpp"
 #include "sim/simulator.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
+#include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
 #include "swap_msgs/sensorPubSubTypes.h"
@@ -41,6 +44,7 @@ struct SimNodeParams {
   bool pause_while_planning = true;///< simulated time stands still while a plan request is open
   double sync_timeout_s = 2.0;     ///< [s wall] give up waiting for a consumer after this long
   double planning_timeout_s = 30.0;///< [s wall] an open plan request stops pausing after this long
+  double planner_lost_s = 2.0;     ///< [s wall] no swap_planner heartbeat this long: its requests are not waited for
   SimulatorParams sim;
 
   static SimNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
@@ -63,6 +67,8 @@ class SimNode : public dds::Node {
   void writeOutputs();
   /// Waits (clock paused) until `ready()` or the wall timeout; false if it timed out.
   bool waitFor(const std::function<bool()>& ready, double timeout_s, const char* what);
+  /// A planner is there to answer: its heartbeat is fresh.
+  bool plannerAlive() const;
 
   dds::Service& service_;
   SimNodeParams params_;
@@ -72,7 +78,8 @@ class SimNode : public dds::Node {
   double explored_volume_ = 0.0;
   std::atomic<uint64_t> last_map_stamp_{0};
   std::mutex planning_mutex_;
-  std::set<uint64_t> open_requests_;
+  std::set<uint64_t> open_requests_;  // plan requests whose result the clock waits for
+  std::atomic<int64_t> planner_beat_ns_{0};  // steady-clock time of swap_planner's last heartbeat
   double last_scan_stamp_ = -1.0;
   double next_scan_ = 0.0, next_frame_ = 0.0, next_state_ = 0.0;
   uint64_t seq_ = 0;
@@ -89,6 +96,7 @@ class SimNode : public dds::Node {
   std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> map_reader_;
   std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> request_reader_;
   std::unique_ptr<dds::Reader<planner::PlanResultPubSubType>> result_reader_;
+  std::unique_ptr<dds::Reader<health::HeartbeatPubSubType>> health_reader_;
 };
 
 }  // namespace swap::sim

@@ -6,13 +6,15 @@
         publisher = group.start("publisher", [probe, "publish"])
         group.expect_exit(checker, 0, timeout=60)
 
-Every process gets SWAP_DOMAIN_ID (derived from the test's pid, so parallel tests never see
-each other) and its own log file; `check_alive()` (called by every wait) fails the test as soon
+Every process gets SWAP_DOMAIN_ID (a domain this test holds a lock on, so parallel tests never
+see each other) and its own log file; `check_alive()` (called by every wait) fails the test as soon
 as a process that should be running has died. On exit all processes are stopped (SIGTERM, then
 SIGKILL) and their logs printed when the test failed.
 """
 
+import fcntl
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -24,9 +26,50 @@ class TestFailure(Exception):
     pass
 
 
+DOMAIN_LOCKS = os.path.join(tempfile.gettempdir(), "swap-test-domains")
+_held_domain = None
+
+
 def unique_domain():
-    # Domains 1..200; 0 is left for interactive use, 201..232 for manual experiments.
-    return 1 + os.getpid() % 200
+    """A DDS domain no other running test holds, the same one for every call in this process.
+
+    Domains 1..200 (0 is left for interactive use, 201..232 for manual experiments). A domain is
+    held by an flock on DOMAIN_LOCKS/<id>.lock until the test process exits (the kernel drops the
+    lock even on SIGKILL); the C++ tests take the same locks. A pid-derived domain alone is not
+    enough: two tests whose pids differ by a multiple of 200 met on one domain and saw each
+    other's robots.
+    """
+    global _held_domain
+    if _held_domain is None:
+        os.makedirs(DOMAIN_LOCKS, exist_ok=True)
+        for i in range(200):
+            domain = 1 + (os.getpid() + i) % 200
+            f = open(os.path.join(DOMAIN_LOCKS, f"{domain}.lock"), "w")
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                f.close()
+                continue
+            _held_domain = (domain, f)  # the open file keeps the lock
+            break
+        else:
+            raise TestFailure(f"all 200 test DDS domains are held (locks in {DOMAIN_LOCKS})")
+    return _held_domain[0]
+
+
+def config_copy(bin_dir, name, out_dir, **overrides):
+    """A copy of the shipped config `name` (e.g. "supervisor") with top-level keys replaced, written
+    to out_dir; returns its path, for the service's --config."""
+    with open(os.path.join(bin_dir, "..", "share", "swap", f"{name}.yaml")) as f:
+        text = f.read()
+    for key, value in overrides.items():
+        text, n = re.subn(rf"^{re.escape(key)}:.*$", f"{key}: {value}", text, flags=re.M)
+        if n != 1:
+            raise TestFailure(f"{name}.yaml has no top-level key {key}")
+    path = os.path.join(out_dir, f"{name}.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
 
 
 # No `fastdds shm clean` here: with tests running in parallel it removes segments other live

@@ -22,7 +22,7 @@ import time
 from datetime import datetime
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -60,7 +60,11 @@ def test():
             "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
             "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
             "planner": [b("swap_planner")],
-            "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
+            # The hold timeout (simulated time, at twice the wall clock here) is longer than any
+            # restart below takes on a loaded machine: this test is about noticing, holding and
+            # resuming; the timeout itself has its unit test.
+            "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration),
+                           "--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=120)],
             "sim": [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60), "--out",
                     f"{out}/sim", "--real-time-factor", "2", "--lidar-rate", "2"],
         }

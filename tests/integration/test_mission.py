@@ -12,7 +12,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -58,6 +58,11 @@ def test():
             "planner": [b("swap_planner")],
             "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
         }
+        if args.kill_planner:
+            # While the planner restarts, the unpaced simulation runs on at several times the wall
+            # clock (time does not stop for a dead planner), and the hold timeout is simulated time:
+            # this test is about holding and resuming, the timeout has its unit test.
+            services["supervisor"] += ["--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=300)]
         procs = {}
         for n, argv in services.items():
             procs[n] = group.start(n, argv)
