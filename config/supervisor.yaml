@@ -25,3 +25,5 @@ fixed_charge_s:                  # charged per plan in the fixed model
   hole_coverage: 0.05
   inspection: 0.3
   return_home: 0.05
+state_dir: ""                    # mission state saved here (`--state-dir`); "" = none. A restarted supervisor resumes from it
+checkpoint_period_s: 1.0         # [s wall] state saved this often, and at every mode change

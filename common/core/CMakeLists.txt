@@ -1,5 +1,5 @@
-# swap::core - middleware-free basics every process shares: config, logging, clock, geometry.
-add_library(swap_core config.cpp log.cpp clock.cpp)
+# swap::core - middleware-free basics every process shares: config, logging, clock, geometry, crash-safe files.
+add_library(swap_core config.cpp log.cpp clock.cpp file.cpp)
 add_library(swap::core ALIAS swap_core)
 target_include_directories(swap_core PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(swap_core PUBLIC Eigen3::Eigen spdlog::spdlog yaml-cpp Threads::Threads)

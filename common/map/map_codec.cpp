@@ -1,5 +1,6 @@
 #include "map/map_codec.hpp"
 
+#include "core/file.hpp"
 #include "map/octree_access.hpp"
 
 #include <algorithm>
@@ -237,46 +238,10 @@ std::vector<Interval> leafIntervals(const octomap::OcTree& tree, const KeyBox* b
 std::string errnoText() { return std::strerror(errno); }
 
 void writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  std::string tmp = path + ".tmp.XXXXXX";
-  std::vector<char> tmpl(tmp.begin(), tmp.end());
-  tmpl.push_back('\0');
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw MapCodecError("save " + path + ": cannot create temp file: " + errnoText());
-  tmp = tmpl.data();
-  const auto cleanup_fail = [&](const std::string& why) {
-    const std::string err = errnoText();
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw MapCodecError("save " + path + ": " + why + ": " + err);
-  };
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      cleanup_fail("write failed");
-    }
-    done += size_t(n);
-  }
-  if (::fchmod(fd, 0644) != 0) cleanup_fail("chmod failed");
-  if (::fsync(fd) != 0) cleanup_fail("fsync failed");
-  if (::close(fd) != 0) {
-    const std::string err = errnoText();
-    ::unlink(tmp.c_str());
-    throw MapCodecError("save " + path + ": close failed: " + err);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = errnoText();
-    ::unlink(tmp.c_str());
-    throw MapCodecError("save " + path + ": rename failed: " + err);
-  }
-  // Make the rename itself durable.
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+  try {
+    core::writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const core::FileError& e) {
+    throw MapCodecError(e.what());
   }
 }
 

@@ -61,7 +61,7 @@ topics:
     # only swap's services beat (the supervisor also checks that a heartbeat's service name is
     # its sender's own identity): an observer or operator cannot fake or erase one
     publish: [sim, mapping, planner, supervisor, meshing, ground]
-    subscribe: [supervisor, ground/*, operator/*]
+    subscribe: [supervisor, sim, ground/*, operator/*]   # the simulator waits only for a live planner
   swap/eval/metrics:
     publish: [sim]
     subscribe: [supervisor, ground/*, operator/*]

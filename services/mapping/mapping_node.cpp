@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/file.hpp"
 #include "map/map_replica.hpp"
 #include "map/map_codec.hpp"
 
@@ -23,13 +24,7 @@ uint64_t readEpoch(const std::filesystem::path& file) {
 }
 
 void writeEpoch(const std::filesystem::path& file, uint64_t epoch) {
-  const auto tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << epoch << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, file);
+  core::writeFileAtomically(file.string(), std::to_string(epoch) + "\n");
 }
 
 octomap::point3d point(const std::vector<double>& v) {
@@ -118,7 +113,13 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
       }
     }
     epoch_ = readEpoch(fs::path(params_.state_dir) / "epoch") + 1;
-    writeEpoch(fs::path(params_.state_dir) / "epoch", epoch_);
+    try {
+      writeEpoch(fs::path(params_.state_dir) / "epoch", epoch_);
+    } catch (const core::FileError& e) {
+      // Serving goes on; a later restart may reuse this epoch (replicas then resync by snapshot).
+      spdlog::error("{}", e.what());
+      service.setDegraded(true);
+    }
   } else {
     // Without a state directory, the wall time in seconds keeps epochs increasing across restarts.
     epoch_ = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::seconds>(

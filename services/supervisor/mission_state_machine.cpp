@@ -166,6 +166,97 @@ MissionStateMachine::MissionStateMachine(Params params) : params_(params) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Persistence
+
+MissionCheckpoint MissionStateMachine::checkpoint() const {
+  MissionCheckpoint c;
+  c.taken_at_s = last_now_s_;
+  c.start_time_s = start_time_s_;
+  c.home = home_;
+  c.behaviour = behaviour_;
+  c.paused = paused_;
+  c.active_semantic = active_semantic_;
+  c.exploration_elapsed_s = exploration_elapsed_s_;
+  c.next_id = next_id_;
+  c.use_retrace = use_retrace_;
+  for (const auto& [id, r] : semantics_)
+    c.semantics.push_back({r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred});
+  c.timeline = timeline_;
+  c.counters = counters_;
+  c.end_reason = end_reason_;
+  return c;
+}
+
+void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
+  const auto check = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("mission checkpoint: " + what);
+  };
+  const auto finite = [](double v) { return std::isfinite(v); };
+  check(!started_, "the mission has already started here");
+  check(finite(now_s), "time is not finite");
+  check(finite(c.start_time_s) && finite(c.taken_at_s) && c.taken_at_s >= c.start_time_s,
+        "taken_at_s must be finite and not before start_time_s");
+  // Mission time is the clock's: a checkpoint from the future belongs to another run (a restarted
+  // simulation) whose times mean nothing here.
+  check(now_s >= c.taken_at_s, "taken at " + std::to_string(c.taken_at_s) + " s, after now (" + std::to_string(now_s) +
+                                   " s): another clock or run");
+  check(finite(c.home.x) && finite(c.home.y) && finite(c.home.z), "home is not finite");
+  check(c.behaviour != Mode::kIdle && c.behaviour != Mode::kPaused && c.behaviour != Mode::kHold &&
+            static_cast<int>(c.behaviour) <= static_cast<int>(Mode::kAborted),
+        "behaviour must be a mission behaviour");
+  check(finite(c.exploration_elapsed_s) && c.exploration_elapsed_s >= 0, "exploration_elapsed_s must be >= 0");
+  check(c.next_id >= 1, "next_id must be >= 1");
+  std::map<SemanticId, SemanticRecord> semantics;
+  for (const auto& s : c.semantics) {
+    const std::string which = "semantic " + std::to_string(s.status.id) + ": ";
+    check(s.status.id != 0 && semantics.count(s.status.id) == 0, which + "id must be unique and non-zero");
+    check(static_cast<int>(s.status.phase) <= static_cast<int>(SemanticPhase::kInspected), which + "unknown phase");
+    check(finite(s.status.centroid.x) && finite(s.status.centroid.y) && finite(s.status.centroid.z),
+          which + "centroid is not finite");
+    check(finite(s.status.inspected_share) && s.status.inspected_share >= 0 && s.status.inspected_share <= 1,
+          which + "inspected_share must be in [0, 1]");
+    for (double t : {s.status.hole_coverage_time_s, s.status.inspection_time_s, s.hole_time_this_round_s})
+      check(finite(t) && t >= 0, which + "times must be >= 0");
+    check(finite(s.share_before_tour), which + "share_before_tour is not finite");
+    semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
+                                            s.share_before_tour, s.deferred};
+  }
+  check(!is_semantic_behaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
+        "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
+  for (const auto& m : c.timeline) check(finite(m.time_s) && m.time_s <= c.taken_at_s, "timeline entry after taken_at_s");
+
+  started_ = true;
+  start_time_s_ = c.start_time_s;
+  home_ = c.home;
+  behaviour_ = c.behaviour;
+  paused_ = c.paused;
+  active_semantic_ = c.active_semantic;
+  exploration_elapsed_s_ = c.exploration_elapsed_s;
+  next_id_ = c.next_id;
+  use_retrace_ = c.use_retrace;
+  semantics_ = std::move(semantics);
+  timeline_ = c.timeline;
+  counters_ = c.counters;
+  end_reason_ = c.end_reason;
+  if (!timeline_.empty()) {
+    last_recorded_mode_ = timeline_.back().mode;
+    last_recorded_semantic_ = timeline_.back().semantic;
+  }
+  // What was in flight died with the old instance; the services prove themselves again.
+  outstanding_.reset();
+  path_.reset();
+  consecutive_failures_ = 0;
+  fallback_failures_ = 0;
+  map_not_ready_since_s_.reset();
+  retry_not_before_s_ = now_s;
+  for (auto& h : services_) h = ServiceHealth{true, true, now_s};
+  last_now_s_ = now_s;
+  have_time_ = true;
+  last_event_ = "supervisor restarted";
+  record_mode(now_s, "supervisor restarted: resuming " + std::string(to_string(behaviour_)));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Queries
 
 Mode MissionStateMachine::mode() const {

@@ -220,6 +220,32 @@ struct MissionStatus {
   std::string detail;                 ///< one line for humans
 };
 
+/// The durable part of a mission: what a supervisor restarted mid-mission needs to go on with it
+/// (MissionStateMachine::checkpoint / restore). What was in flight (the outstanding request, the
+/// path being flown) is not kept: the restored mission holds and then asks again.
+struct MissionCheckpoint {
+  struct Semantic {
+    SemanticStatus status;
+    double hole_time_this_round_s = 0.0;
+    std::uint32_t faces_when_finished = 0;
+    double share_before_tour = 0.0;
+    bool deferred = false;
+  };
+  double taken_at_s = 0.0;         ///< time of the machine's last call
+  double start_time_s = 0.0;       ///< mission start
+  Vec3 home;
+  Mode behaviour = Mode::kIdle;    ///< the behaviour (never kPaused or kHold)
+  bool paused = false;
+  SemanticId active_semantic = 0;
+  double exploration_elapsed_s = 0.0;
+  std::uint64_t next_id = 1;       ///< request and path ids go on from here
+  bool use_retrace = false;
+  std::vector<Semantic> semantics;
+  std::vector<ModeChange> timeline;
+  Counters counters;
+  std::string end_reason;
+};
+
 /// The mission supervisor's state machine. Not thread-safe; one caller drives it.
 class MissionStateMachine {
  public:
@@ -242,6 +268,14 @@ class MissionStateMachine {
   StepResult on_time_to_home_estimate(double now_s, double time_to_home_s);
   /// Time passes: timeouts, retries and the return-home trigger. Call it regularly (e.g. 10 Hz).
   StepResult tick(double now_s);
+
+  /// The mission so far, for persistence; only meaningful once started.
+  MissionCheckpoint checkpoint() const;
+  /// Takes up a mission of a previous instance at `now_s` (same clock): it resumes in hold, every
+  /// service counted lost until its heartbeat is seen (the hold timeout runs from now). Only on a
+  /// machine that has not started. Throws std::invalid_argument naming the first inconsistent
+  /// field (the machine is then unchanged).
+  void restore(double now_s, const MissionCheckpoint& checkpoint);
 
   /// The current (effective) mode.
   Mode mode() const;

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 namespace swap::supervisor {
 
 namespace {
+
+std::string checkpointPath(const std::string& dir) { return (std::filesystem::path(dir) / "mission.json").string(); }
 
 planner::Behaviour behaviourMsg(Behaviour b) {
   switch (b) {
@@ -63,6 +66,8 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
   p.fixed_charge_s[int(Behaviour::kHoleCoverage)] = c.getDouble("fixed_charge_s.hole_coverage", {0, 600});
   p.fixed_charge_s[int(Behaviour::kInspection)] = c.getDouble("fixed_charge_s.inspection", {0, 600});
   p.fixed_charge_s[int(Behaviour::kReturnHome)] = c.getDouble("fixed_charge_s.return_home", {0, 600});
+  p.state_dir = c.getString("state_dir", "");
+  p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {0.01, 3600});
   bool exploration_only = false;
   for (size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> std::string {
@@ -74,6 +79,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
     else if (arg == "--exit-when-done") p.exit_when_done = true;
     else if (arg == "--duration") m.mission_time_budget_s = std::stod(value());
     else if (arg == "--exploration-only") exploration_only = true;
+    else if (arg == "--state-dir") p.state_dir = value();
     else throw std::invalid_argument("unknown option " + arg);
   }
   if (exploration_only) {
@@ -337,6 +343,84 @@ void SupervisorNode::publishStatus() {
   service_.setStatus(std::string(to_string(st.mode)) + ": " + st.detail);
 }
 
+void SupervisorNode::resumeSavedMission(double now_s) {
+  if (params_.state_dir.empty()) return;
+  const auto path = checkpointPath(params_.state_dir);
+  std::optional<SupervisorCheckpoint> saved;
+  try {
+    std::filesystem::create_directories(params_.state_dir);
+    saved = loadCheckpoint(path);
+    if (!saved) return;
+    const Mode behaviour = saved->mission.behaviour;
+    if (behaviour == Mode::kIdle || behaviour == Mode::kDone || behaviour == Mode::kAborted) {
+      // A mission that ended (or never began) is over: the next start begins a new one.
+      spdlog::info("state {}: the previous mission is {}; not resumed", path, to_string(behaviour));
+      return;
+    }
+    machine_.restore(now_s, saved->mission);
+  } catch (const std::exception& e) {
+    // Kept aside for a post-mortem; the supervisor starts as if new.
+    std::error_code ec;
+    std::filesystem::rename(path, path + ".rejected", ec);
+    spdlog::error("state {} not resumed ({}); kept as {}.rejected", path, e.what(), path);
+    return;
+  }
+  const auto& cp = *saved;
+  auto waypoint = [](const SupervisorCheckpoint::Pose& p) {
+    vehicle::Waypoint w;
+    w.x(p.x);
+    w.y(p.y);
+    w.z(p.z);
+    w.yaw(p.yaw);
+    return w;
+  };
+  for (const auto& p : cp.flown) flown_.push_back(waypoint(p));
+  for (const auto& p : cp.retrace) retrace_.push_back(waypoint(p));
+  for (const auto& h : cp.history) {
+    mission::ProgressSample s;
+    s.mission_time(h.mission_time_s);
+    s.semantic_coverage(h.semantic_coverage);
+    s.explored_volume(h.explored_volume_m3);
+    history_.push_back(s);
+  }
+  compute_total_ = cp.compute_total_s;
+  compute_by_behaviour_.assign(cp.compute_by_behaviour_s.begin(), cp.compute_by_behaviour_s.end());
+  semantic_area_ = cp.semantic_area;
+  common::Vec3 h;
+  h.x(cp.mission.home.x);
+  h.y(cp.mission.home.y);
+  h.z(cp.mission.home.z);
+  home_ = h;
+  started_ = true;
+  hold();  // the old instance's path is not ours to trust; the machine asks for a new one
+  spdlog::info("resumed mission from {}: {} at {:.1f} s of mission time, {} semantics; holding until the services are seen",
+               path, to_string(cp.mission.behaviour), now_s - cp.mission.start_time_s, cp.mission.semantics.size());
+}
+
+void SupervisorNode::saveMission() {
+  SupervisorCheckpoint cp;
+  cp.mission = machine_.checkpoint();
+  auto pose = [](const vehicle::Waypoint& w) { return SupervisorCheckpoint::Pose{w.x(), w.y(), w.z(), w.yaw()}; };
+  for (const auto& w : flown_) cp.flown.push_back(pose(w));
+  for (const auto& w : retrace_) cp.retrace.push_back(pose(w));
+  for (const auto& s : history_) cp.history.push_back({s.mission_time(), s.semantic_coverage(), s.explored_volume()});
+  cp.compute_total_s = compute_total_;
+  for (size_t i = 0; i < cp.compute_by_behaviour_s.size() && i < compute_by_behaviour_.size(); ++i)
+    cp.compute_by_behaviour_s[i] = compute_by_behaviour_[i];
+  cp.semantic_area = semantic_area_;
+  try {
+    saveCheckpoint(checkpointPath(params_.state_dir), cp);
+    if (save_failing_) spdlog::info("mission state saved again");
+    save_failing_ = false;
+    service_.setDegraded(false);
+  } catch (const std::exception& e) {
+    // The previous state file stays; the mission goes on, reported degraded until a save succeeds.
+    if (!save_failing_) spdlog::error("cannot save the mission state: {}", e.what());
+    save_failing_ = true;
+    service_.setDegraded(true);
+  }
+}
+
 void SupervisorNode::step() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (status_due_) {  // a command's answer
@@ -345,6 +429,10 @@ void SupervisorNode::step() {
   }
   if (!service_.clock().valid()) return;  // waiting for the simulated clock
   const double t = now();
+  if (!resume_checked_) {
+    resume_checked_ = true;
+    resumeSavedMission(t);
+  }
   // Heartbeats: a service is alive while it beats within the timeout.
   const auto wall = std::chrono::steady_clock::now();
   const std::pair<Service, std::string> watched[] = {{Service::kPlanner, params_.planner_service},
@@ -416,10 +504,17 @@ void SupervisorNode::step() {
     s.explored_volume(explored_);
     history_.push_back(s);
   }
+  bool save_now = false;
   if (machine_.mode() != last_mode_) {
     last_mode_ = machine_.mode();
     const auto& timeline = machine_.timeline();
     spdlog::info("mode {}{}", to_string(last_mode_), timeline.empty() ? "" : ": " + timeline.back().reason);
+    save_now = true;
+  }
+  if (!params_.state_dir.empty() && started_ &&
+      (save_now || wall - last_save_ >= std::chrono::duration<double>(params_.checkpoint_period_s))) {
+    saveMission();
+    last_save_ = wall;
   }
   if (wall - last_status_ >= std::chrono::duration<double>(params_.status_period_s) || finished_) {
     publishStatus();

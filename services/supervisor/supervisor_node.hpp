@@ -17,6 +17,7 @@
 #include "core/log.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
+#include "supervisor/mission_checkpoint.hpp"
 #include "supervisor/mission_state_machine.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
@@ -39,6 +40,8 @@ struct SupervisorNodeParams {
   std::map<int, double> fixed_charge_s; ///< per behaviour, for the fixed model
   double status_period_s = 0.5;         ///< [s wall]
   double history_period_s = 5.0;        ///< [s mission]
+  std::string state_dir;                ///< mission state saved here ("" = none)
+  double checkpoint_period_s = 1.0;     ///< [s wall] and at every mode change
 
   static SupervisorNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
 };
@@ -55,6 +58,9 @@ class SupervisorNode : public dds::Node {
   void hold();
   void publishStatus();
   double now() const;
+  /// Takes up the mission saved in the state directory, if there is one worth resuming.
+  void resumeSavedMission(double now_s);
+  void saveMission();
 
   dds::Service& service_;
   SupervisorNodeParams params_;
@@ -89,6 +95,9 @@ class SupervisorNode : public dds::Node {
   bool status_due_ = false;             // publish the status (with that answer) at the next step
   core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
   core::RateLimitedWarning forged_beats_{"heartbeat rejected: its service is not its sender"};
+  bool resume_checked_ = false;  // the state directory was looked at
+  std::chrono::steady_clock::time_point last_save_{};
+  bool save_failing_ = false;
 
   std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
   std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;

@@ -55,7 +55,8 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
 
 # Fault matrix: one service killed (and restarted, as systemd would) or frozen past its lease
 # (SIGSTOP, then SIGCONT) mid-mission; the supervisor holds, the mission completes.
-foreach(row "kill;mapping" "kill;meshing" "kill;planner" "stop;mapping" "stop;meshing" "stop;planner" "stop;sim")
+foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;supervisor"
+            "stop;mapping" "stop;meshing" "stop;planner" "stop;sim" "stop;supervisor")
   list(GET row 0 fault)
   list(GET row 1 service)
   swap_add_integration_test(integration.faults.${fault}_${service} test_faults.py TIMEOUT 900 LABELS "mission;faults"

@@ -27,7 +27,7 @@ from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
 parser.add_argument("--world", required=True)
-parser.add_argument("--service", required=True, choices=["mapping", "meshing", "planner", "sim"])
+parser.add_argument("--service", required=True, choices=["mapping", "meshing", "planner", "sim", "supervisor"])
 parser.add_argument("--fault", required=True, choices=["kill", "stop"])
 parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, default=85, help="[%] ground truth")
@@ -64,6 +64,7 @@ def test():
             # restart below takes on a loaded machine: this test is about noticing, holding and
             # resuming; the timeout itself has its unit test.
             "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration),
+                           "--state-dir", f"{out}/supervisor",
                            "--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=120)],
             "sim": [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60), "--out",
                     f"{out}/sim", "--real-time-factor", "2", "--lidar-rate", "2"],
@@ -103,6 +104,17 @@ def test():
             raise TestFailure("the restarted mapping did not restore its map")
         if args.fault == "kill" and args.service == "meshing" and "restored" not in victim.output():
             raise TestFailure("the restarted meshing did not restore its semantic points")
+        if args.service == "supervisor":
+            # Nobody commands a hold while the supervisor is gone: the vehicle ends its path and
+            # hovers. A restarted supervisor takes up the saved mission (no new start, same home)
+            # and holds until it has seen every service.
+            supervisor = procs["supervisor"]
+            if args.fault == "kill":
+                group.wait_for_output(supervisor, "resumed mission", timeout=60)
+                if "mission started" in supervisor.output():
+                    raise TestFailure("the restarted supervisor started a new mission")
+                if not first_line_after(supervisor, "mode hold", t_fault):
+                    raise TestFailure("the restarted supervisor did not hold")
         group.wait_for_output(supervisor, "mission done", timeout=900)
         group.kill(procs["sim"], signal.SIGTERM)
         summary = json.load(open(f"{out}/sim/summary.json"))

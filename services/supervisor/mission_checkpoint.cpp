@@ -1,0 +1,282 @@
+#include "supervisor/mission_checkpoint.hpp"
+
+#include "core/file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace swap::supervisor {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormat = "swap-supervisor-checkpoint";
+constexpr std::size_t kMaxFileBytes = std::size_t(256) << 20;
+constexpr std::size_t kMaxEntries = 1'000'000;  // any one array
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw CheckpointError(where + ": " + what);
+}
+
+// Reading with the path of the field in every error.
+class Field {
+ public:
+  Field(const json& j, std::string path) : j_(j), path_(std::move(path)) {}
+  Field operator[](const char* key) const {
+    if (!j_.is_object()) fail(path_, "must be an object");
+    const auto it = j_.find(key);
+    if (it == j_.end()) fail(path_ + "." + key, "missing");
+    return Field(*it, path_ + "." + key);
+  }
+  Field at(std::size_t i) const { return Field(j_[i], path_ + "[" + std::to_string(i) + "]"); }
+  std::size_t size(std::size_t expected = 0) const {
+    if (!j_.is_array()) fail(path_, "must be an array");
+    if (j_.size() > kMaxEntries) fail(path_, "more than " + std::to_string(kMaxEntries) + " entries");
+    if (expected && j_.size() != expected) fail(path_, "must have " + std::to_string(expected) + " entries");
+    return j_.size();
+  }
+  double number() const {
+    if (!j_.is_number()) fail(path_, "must be a number");
+    const double v = j_.get<double>();
+    if (!std::isfinite(v)) fail(path_, "must be finite");
+    return v;
+  }
+  uint64_t count(uint64_t max = UINT64_MAX) const {
+    if (!j_.is_number_unsigned() && !(j_.is_number_integer() && j_.get<int64_t>() >= 0))
+      fail(path_, "must be a whole number >= 0");
+    const auto v = j_.get<uint64_t>();
+    if (v > max) fail(path_, "must be <= " + std::to_string(max));
+    return v;
+  }
+  bool boolean() const {
+    if (!j_.is_boolean()) fail(path_, "must be true or false");
+    return j_.get<bool>();
+  }
+  std::string text() const {
+    if (!j_.is_string()) fail(path_, "must be a string");
+    return j_.get<std::string>();
+  }
+  template <class E>
+  E choice(int values) const {
+    const auto t = text();
+    for (int i = 0; i < values; ++i)
+      if (to_string(static_cast<E>(i)) == t) return static_cast<E>(i);
+    fail(path_, "unknown value '" + t + "'");
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+};
+
+json vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+Vec3 vec(const Field& f) {
+  f.size(3);
+  return {f.at(0).number(), f.at(1).number(), f.at(2).number()};
+}
+
+json poses(const std::vector<SupervisorCheckpoint::Pose>& ps) {
+  json a = json::array();
+  for (const auto& p : ps) a.push_back({p.x, p.y, p.z, p.yaw});
+  return a;
+}
+std::vector<SupervisorCheckpoint::Pose> poses(const Field& f) {
+  std::vector<SupervisorCheckpoint::Pose> out(f.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Field p = f.at(i);
+    p.size(4);
+    out[i] = {p.at(0).number(), p.at(1).number(), p.at(2).number(), p.at(3).number()};
+  }
+  return out;
+}
+
+json counters(const Counters& c) {
+  return {{"plan_requests", c.plan_requests},     {"plans_found", c.plans_found},
+          {"plan_failures", c.plan_failures},     {"planner_timeouts", c.planner_timeouts},
+          {"paths_sent", c.paths_sent},           {"paths_arrived", c.paths_arrived},
+          {"paths_rejected", c.paths_rejected},   {"path_timeouts", c.path_timeouts},
+          {"stale_results", c.stale_results},     {"discarded_results", c.discarded_results},
+          {"rejected_inputs", c.rejected_inputs}, {"dropped_timeline_entries", c.dropped_timeline_entries},
+          {"planner_compute_time_s", c.planner_compute_time_s}, {"planned_path_cost_s", c.planned_path_cost_s}};
+}
+Counters counters(const Field& f) {
+  Counters c;
+  c.plan_requests = f["plan_requests"].count();
+  c.plans_found = f["plans_found"].count();
+  c.plan_failures = f["plan_failures"].count();
+  c.planner_timeouts = f["planner_timeouts"].count();
+  c.paths_sent = f["paths_sent"].count();
+  c.paths_arrived = f["paths_arrived"].count();
+  c.paths_rejected = f["paths_rejected"].count();
+  c.path_timeouts = f["path_timeouts"].count();
+  c.stale_results = f["stale_results"].count();
+  c.discarded_results = f["discarded_results"].count();
+  c.rejected_inputs = f["rejected_inputs"].count();
+  c.dropped_timeline_entries = f["dropped_timeline_entries"].count();
+  c.planner_compute_time_s = f["planner_compute_time_s"].number();
+  c.planned_path_cost_s = f["planned_path_cost_s"].number();
+  return c;
+}
+
+constexpr int kModes = static_cast<int>(Mode::kAborted) + 1;
+constexpr int kPhases = static_cast<int>(SemanticPhase::kInspected) + 1;
+
+}  // namespace
+
+std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
+  const MissionCheckpoint& m = cp.mission;
+  json semantics = json::array();
+  for (const auto& s : m.semantics) {
+    const SemanticStatus& st = s.status;
+    semantics.push_back({{"id", st.id},
+                         {"phase", std::string(to_string(st.phase))},
+                         {"centroid", vec(st.centroid)},
+                         {"holes", st.holes},
+                         {"faces", st.faces},
+                         {"inspected_share", st.inspected_share},
+                         {"hole_coverage_time_s", st.hole_coverage_time_s},
+                         {"inspection_time_s", st.inspection_time_s},
+                         {"inspection_passes", st.inspection_passes},
+                         {"reopen_count", st.reopen_count},
+                         {"last_reason", st.last_reason},
+                         {"hole_time_this_round_s", s.hole_time_this_round_s},
+                         {"faces_when_finished", s.faces_when_finished},
+                         {"share_before_tour", s.share_before_tour},
+                         {"deferred", s.deferred}});
+  }
+  json timeline = json::array();
+  for (const auto& t : m.timeline)
+    timeline.push_back({{"time_s", t.time_s}, {"mode", std::string(to_string(t.mode))}, {"semantic", t.semantic},
+                        {"reason", t.reason}});
+  json history = json::array();
+  for (const auto& h : cp.history) history.push_back({h.mission_time_s, h.semantic_coverage, h.explored_volume_m3});
+  json area = json::array();
+  for (const auto& [id, a] : cp.semantic_area) area.push_back({id, a.first, a.second});
+  const json doc = {
+      {"format", kFormat},
+      {"version", kCheckpointVersion},
+      {"mission",
+       {{"taken_at_s", m.taken_at_s},
+        {"start_time_s", m.start_time_s},
+        {"home", vec(m.home)},
+        {"behaviour", std::string(to_string(m.behaviour))},
+        {"paused", m.paused},
+        {"active_semantic", m.active_semantic},
+        {"exploration_elapsed_s", m.exploration_elapsed_s},
+        {"next_id", m.next_id},
+        {"use_retrace", m.use_retrace},
+        {"semantics", semantics},
+        {"timeline", timeline},
+        {"counters", counters(m.counters)},
+        {"end_reason", m.end_reason}}},
+      {"flown", poses(cp.flown)},
+      {"retrace", poses(cp.retrace)},
+      {"history", history},
+      {"compute_total_s", cp.compute_total_s},
+      {"compute_by_behaviour_s", cp.compute_by_behaviour_s},
+      {"semantic_area", area}};
+  return doc.dump(1) + "\n";
+}
+
+SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw CheckpointError(std::string("not JSON: ") + e.what());
+  }
+  const Field root(doc, "checkpoint");
+  if (root["format"].text() != kFormat) fail("checkpoint.format", std::string("must be '") + kFormat + "'");
+  const auto version = root["version"].count();
+  if (version != kCheckpointVersion)
+    fail("checkpoint.version", std::to_string(version) + " is not the supported " + std::to_string(kCheckpointVersion));
+  SupervisorCheckpoint cp;
+  MissionCheckpoint& m = cp.mission;
+  const Field mf = root["mission"];
+  m.taken_at_s = mf["taken_at_s"].number();
+  m.start_time_s = mf["start_time_s"].number();
+  m.home = vec(mf["home"]);
+  m.behaviour = mf["behaviour"].choice<Mode>(kModes);
+  m.paused = mf["paused"].boolean();
+  m.active_semantic = static_cast<SemanticId>(mf["active_semantic"].count(65535));
+  m.exploration_elapsed_s = mf["exploration_elapsed_s"].number();
+  m.next_id = mf["next_id"].count();
+  m.use_retrace = mf["use_retrace"].boolean();
+  const Field sems = mf["semantics"];
+  for (std::size_t i = 0, n = sems.size(); i < n; ++i) {
+    const Field s = sems.at(i);
+    MissionCheckpoint::Semantic out;
+    SemanticStatus& st = out.status;
+    st.id = static_cast<SemanticId>(s["id"].count(65535));
+    st.phase = s["phase"].choice<SemanticPhase>(kPhases);
+    st.centroid = vec(s["centroid"]);
+    st.holes = static_cast<uint32_t>(s["holes"].count(UINT32_MAX));
+    st.faces = static_cast<uint32_t>(s["faces"].count(UINT32_MAX));
+    st.inspected_share = s["inspected_share"].number();
+    st.hole_coverage_time_s = s["hole_coverage_time_s"].number();
+    st.inspection_time_s = s["inspection_time_s"].number();
+    st.inspection_passes = static_cast<uint32_t>(s["inspection_passes"].count(UINT32_MAX));
+    st.reopen_count = static_cast<uint32_t>(s["reopen_count"].count(UINT32_MAX));
+    st.last_reason = s["last_reason"].text();
+    out.hole_time_this_round_s = s["hole_time_this_round_s"].number();
+    out.faces_when_finished = static_cast<uint32_t>(s["faces_when_finished"].count(UINT32_MAX));
+    out.share_before_tour = s["share_before_tour"].number();
+    out.deferred = s["deferred"].boolean();
+    m.semantics.push_back(std::move(out));
+  }
+  const Field tl = mf["timeline"];
+  for (std::size_t i = 0, n = tl.size(); i < n; ++i) {
+    const Field t = tl.at(i);
+    m.timeline.push_back({t["time_s"].number(), t["mode"].choice<Mode>(kModes),
+                          static_cast<SemanticId>(t["semantic"].count(65535)), t["reason"].text()});
+  }
+  m.counters = counters(mf["counters"]);
+  m.end_reason = mf["end_reason"].text();
+  cp.flown = poses(root["flown"]);
+  cp.retrace = poses(root["retrace"]);
+  const Field hist = root["history"];
+  for (std::size_t i = 0, n = hist.size(); i < n; ++i) {
+    const Field h = hist.at(i);
+    h.size(3);
+    cp.history.push_back({h.at(0).number(), h.at(1).number(), h.at(2).number()});
+  }
+  cp.compute_total_s = root["compute_total_s"].number();
+  const Field by = root["compute_by_behaviour_s"];
+  by.size(cp.compute_by_behaviour_s.size());
+  for (std::size_t i = 0; i < cp.compute_by_behaviour_s.size(); ++i) cp.compute_by_behaviour_s[i] = by.at(i).number();
+  const Field area = root["semantic_area"];
+  for (std::size_t i = 0, n = area.size(); i < n; ++i) {
+    const Field a = area.at(i);
+    a.size(3);
+    cp.semantic_area[static_cast<SemanticId>(a.at(0).count(65535))] = {a.at(1).number(), a.at(2).number()};
+  }
+  return cp;
+}
+
+void saveCheckpoint(const std::string& path, const SupervisorCheckpoint& checkpoint) {
+  core::writeFileAtomically(path, encodeCheckpoint(checkpoint));
+}
+
+std::optional<SupervisorCheckpoint> loadCheckpoint(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw CheckpointError(path + ": " + ec.message());
+  if (size > kMaxFileBytes) throw CheckpointError(path + ": " + std::to_string(size) + " bytes is more than a checkpoint can be");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw CheckpointError(path + ": cannot read");
+  try {
+    return decodeCheckpoint(text.str());
+  } catch (const CheckpointError& e) {
+    throw CheckpointError(path + ": " + e.what());
+  }
+}
+
+}  // namespace swap::supervisor
