@@ -12,8 +12,13 @@
 
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
+#include "swap_msgs/healthPubSubTypes.h"
+#include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/missionPubSubTypes.h"
+#include "swap_msgs/semanticPubSubTypes.h"
 #include "swap_msgs/sensorPubSubTypes.h"
 #include "swap_msgs/simPubSubTypes.h"
+#include "swap_msgs/vehiclePubSubTypes.h"
 
 namespace swap {
 using namespace std::chrono_literals;
@@ -95,6 +100,48 @@ TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
   EXPECT_TRUE(dds::waitForCount([&] { return received.load(); }, 5, 5s));
 }
 
+TEST(Endpoints, SamplesBeyondTheBoundsNeverReachTheHandler) {
+  dds::Participant participant(testOptions());
+  std::atomic<int> received{0};
+  dds::Reader<vehicle::PathCommandPubSubType> reader(
+      participant, dds::topics::kVehicleCommand,
+      [&](const vehicle::PathCommand&, const dds::fdds::SampleInfo&) { ++received; });
+  dds::Writer<vehicle::PathCommandPubSubType> writer(participant, dds::topics::kVehicleCommand);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  vehicle::PathCommand huge;
+  huge.waypoints().resize(dds::bounds::kWaypoints + 1);
+  EXPECT_THAT(dds::outOfBounds(huge), testing::HasSubstr("waypoints: 100001 > 100000"));
+  ASSERT_TRUE(writer.write(huge));
+  vehicle::PathCommand fine;
+  fine.waypoints().resize(3);
+  ASSERT_TRUE(writer.write(fine));
+  ASSERT_TRUE(dds::waitForCount([&] { return received.load(); }, 1, 5s));
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(received.load(), 1);  // only the path within the bounds
+  EXPECT_EQ(reader.droppedOutOfBounds(), 1u);
+}
+
+TEST(Bounds, EveryMessageWithSequencesIsChecked) {
+  sensor::SegmentedCloud cloud;
+  cloud.semantic().resize(dds::bounds::kCloudPoints + 1);
+  EXPECT_THAT(dds::outOfBounds(cloud), testing::HasSubstr("semantic"));
+  mapping::MapSnapshot snapshot;
+  snapshot.header().frame_id(std::string(dds::bounds::kText + 1, 'w'));
+  EXPECT_THAT(dds::outOfBounds(snapshot), testing::HasSubstr("header.frame_id"));
+  mission::MissionStatus status;
+  status.timeline().resize(dds::bounds::kTimeline + 1);
+  EXPECT_THAT(dds::outOfBounds(status), testing::HasSubstr("timeline"));
+  semantic::SemanticMesh mesh;
+  mesh.holes().resize(2);
+  mesh.holes()[0].edges().resize(dds::bounds::kMeshFaces);
+  mesh.holes()[1].edges().resize(1);
+  EXPECT_THAT(dds::outOfBounds(mesh), testing::HasSubstr("holes[].edges"));
+  health::Heartbeat beat;
+  beat.status(std::string(dds::bounds::kText + 1, 's'));
+  EXPECT_THAT(dds::outOfBounds(beat), testing::HasSubstr("status"));
+  EXPECT_EQ(dds::outOfBounds(sensor::SegmentedCloud{}), "");
+}
+
 TEST(Endpoints, PollingReaderTakesSamples) {
   dds::Participant participant(testOptions());
   dds::Reader<sim::ClockPubSubType> reader(participant, dds::topics::kClock);
@@ -140,6 +187,35 @@ TEST(ServiceArgs, ParsesCommonOptionsAndKeepsTheRest) {
   EXPECT_THROW(dds::parseServiceArgs(3, const_cast<char**>(bad)), std::invalid_argument);
   const char* missing[] = {"svc", "--config"};
   EXPECT_THROW(dds::parseServiceArgs(2, const_cast<char**>(missing)), std::invalid_argument);
+}
+
+}  // namespace swap
+
+namespace swap {
+
+TEST(Service, AnOverduePledgeWithholdsTheHeartbeat) {
+  dds::ServiceArgs args;
+  args.domain = heldTestDomain();
+  dds::Service service("swap_pledge_test", args);
+  std::atomic<int> beats{0};
+  dds::Reader<health::HeartbeatPubSubType> health(
+      service.participant(), dds::topics::kHealth, [&](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+        if (hb.service() == "swap_pledge_test") ++beats;
+      });
+  service.ready();
+  ASSERT_TRUE(dds::waitForCount([&] { return beats.load(); }, 2, 5s)) << "beats every 0.5 s";
+  {
+    const auto pledge = service.pledge("a plan", 200ms);
+    EXPECT_EQ(service.overdueWork(), "");
+    std::this_thread::sleep_for(400ms);  // the work hangs past its limit
+    EXPECT_THAT(service.overdueWork(), testing::HasSubstr("a plan overdue by"));
+    const int before = beats.load();
+    std::this_thread::sleep_for(1200ms);
+    EXPECT_LE(beats.load(), before + 1) << "at most a beat already on its way";
+  }
+  EXPECT_EQ(service.overdueWork(), "");
+  const int after = beats.load();
+  EXPECT_TRUE(dds::waitForCount([&] { return beats.load(); }, after + 2, 5s)) << "beats again once the work ended";
 }
 
 }  // namespace swap

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/log.hpp"
+#include "dds/bounds.hpp"
 #include "dds/participant.hpp"
 
 namespace swap::dds {
@@ -90,7 +92,10 @@ class Reader : private fdds::DataReaderListener {
 
   Reader(Participant& participant, const TopicSpec& spec, Callback on_message = {},
          LivelinessCallback on_liveliness = {})
-      : participant_(participant), on_message_(std::move(on_message)), on_liveliness_(std::move(on_liveliness)) {
+      : participant_(participant),
+        on_message_(std::move(on_message)),
+        on_liveliness_(std::move(on_liveliness)),
+        out_of_bounds_("sample dropped on " + std::string(spec.name) + ", beyond swap's bounds") {
     const auto profile = std::string(spec.qos) + "_reader";
     const bool listen = static_cast<bool>(on_message_) || static_cast<bool>(on_liveliness_);
     fdds::StatusMask mask = fdds::StatusMask::none();
@@ -109,13 +114,16 @@ class Reader : private fdds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes every valid sample waiting (for readers without a callback).
+  /// Takes every valid sample waiting within the bounds (for readers without a callback).
   std::vector<Message> take() {
     std::vector<Message> out;
     Message message;
     fdds::SampleInfo info;
-    while (reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK)
-      if (info.valid_data) out.push_back(message);
+    while (reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (const auto why = outOfBounds(message); !why.empty()) out_of_bounds_.record(why);
+      else out.push_back(message);
+    }
     return out;
   }
 
@@ -128,6 +136,8 @@ class Reader : private fdds::DataReaderListener {
     return waitForCount([this] { return matchedWriters(); }, n, timeout);
   }
   fdds::DataReader& raw() { return *reader_; }
+  /// Samples dropped for exceeding the bounds.
+  uint64_t droppedOutOfBounds() const { return out_of_bounds_.total(); }
 
  private:
   void on_data_available(fdds::DataReader* reader) override {
@@ -135,6 +145,11 @@ class Reader : private fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
+      // Sequences beyond swap's bounds (dds/bounds.hpp) never reach a handler.
+      if (const auto why = outOfBounds(message); !why.empty()) {
+        out_of_bounds_.record(why);
+        continue;
+      }
       // A handler that throws on one bad sample must not take the process (or the listener) down.
       try {
         on_message_(message, info);
@@ -150,6 +165,7 @@ class Reader : private fdds::DataReaderListener {
   Participant& participant_;
   Callback on_message_;
   LivelinessCallback on_liveliness_;
+  core::RateLimitedWarning out_of_bounds_;
   fdds::DataReader* reader_ = nullptr;
 };
 

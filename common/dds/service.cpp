@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -74,7 +75,32 @@ struct Service::Impl {
   std::chrono::steady_clock::time_point last_watchdog{};
   std::thread heartbeat_thread;  // beats on its own: a long step (or a wait) must not look like a death
   std::condition_variable heartbeat_wake;
+  std::map<uint64_t, std::pair<std::string, std::chrono::steady_clock::time_point>> pledges;  // what, deadline
+  uint64_t next_pledge = 1;
+  bool withholding = false;  // heartbeats withheld for an overdue pledge (logged once per episode)
 };
+
+Service::WorkPledge::~WorkPledge() {
+  if (!service_) return;
+  std::lock_guard<std::mutex> lock(service_->impl_->mutex);
+  service_->impl_->pledges.erase(id_);
+}
+
+Service::WorkPledge Service::pledge(std::string what, std::chrono::milliseconds limit) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const uint64_t id = impl_->next_pledge++;
+  impl_->pledges[id] = {std::move(what), std::chrono::steady_clock::now() + limit};
+  return WorkPledge(this, id);
+}
+
+std::string Service::overdueWork() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto now = std::chrono::steady_clock::now();
+  for (const auto& [id, p] : impl_->pledges)
+    if (now > p.second)
+      return p.first + " overdue by " + std::to_string(std::chrono::duration<double>(now - p.second).count()) + " s";
+  return "";
+}
 
 Service::Service(std::string name, const ServiceArgs& args)
     : name_(std::move(name)), args_(args), impl_(std::make_unique<Impl>()) {
@@ -141,6 +167,17 @@ void Service::ready() {
 }
 
 void Service::beat() {
+  if (!stopping()) {
+    const auto overdue = overdueWork();
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!overdue.empty()) {
+      if (!impl_->withholding) spdlog::error("heartbeat withheld: {}", overdue);
+      impl_->withholding = true;
+      return;
+    }
+    if (impl_->withholding) spdlog::info("heartbeat resumed: the overdue work ended");
+    impl_->withholding = false;
+  }
   swap::health::Heartbeat hb;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -163,8 +200,8 @@ void Service::spin(std::chrono::milliseconds period, const std::function<void()>
   while (!stopping()) {
     step();
     const auto now = std::chrono::steady_clock::now();
-    if (impl_->watchdog_usec > 0 &&
-        now - impl_->last_watchdog >= std::chrono::microseconds(impl_->watchdog_usec / 2)) {
+    if (impl_->watchdog_usec > 0 && now - impl_->last_watchdog >= std::chrono::microseconds(impl_->watchdog_usec / 2) &&
+        overdueWork().empty()) {
       sd_notify(0, "WATCHDOG=1");
       impl_->last_watchdog = now;
     }

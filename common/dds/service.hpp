@@ -52,6 +52,28 @@ class Service {
   void setStatus(const std::string& status);
   /// Marks the service degraded (or healthy again) in its heartbeat.
   void setDegraded(bool degraded);
+  /// A worker thread's pledge that the work it starts now ends within `limit` (wall time). While
+  /// any pledge is overdue the service withholds its heartbeat and its systemd watchdog pings, so
+  /// a hung worker looks like what it is, a dead service: the supervisor holds, systemd restarts
+  /// it. The pledge lasts as long as the returned object.
+  class WorkPledge {
+   public:
+    WorkPledge(WorkPledge&& other) noexcept : service_(other.service_), id_(other.id_) { other.service_ = nullptr; }
+    WorkPledge(const WorkPledge&) = delete;
+    WorkPledge& operator=(const WorkPledge&) = delete;
+    WorkPledge& operator=(WorkPledge&&) = delete;
+    ~WorkPledge();
+
+   private:
+    friend class Service;
+    WorkPledge(Service* service, uint64_t id) : service_(service), id_(id) {}
+    Service* service_;
+    uint64_t id_;
+  };
+  [[nodiscard]] WorkPledge pledge(std::string what, std::chrono::milliseconds limit);
+  /// The first overdue pledge ("" if none): what it was and how late.
+  std::string overdueWork() const;
+
   /// Sends READY=1 and starts heartbeats.
   void ready();
   /// Calls `step` every `period` of wall time until a stop is requested; keeps the watchdog fed.

@@ -273,9 +273,14 @@ void MappingNode::persist() {
   try {
     saveAtomically(*tree_, (std::filesystem::path(params_.state_dir) / "map.swapmap").string());
     persisted_revision_ = revision_;
+    if (persist_failing_) spdlog::info("map persisted again (revision {})", revision_);
+    persist_failing_ = false;
   } catch (const std::exception& e) {
-    spdlog::error("cannot persist the map: {}", e.what());
+    // The previous map file stays; mapping goes on, reported degraded until a save succeeds.
+    if (!persist_failing_) spdlog::error("cannot persist the map: {}", e.what());
+    persist_failing_ = true;
   }
+  service_.setDegraded(persist_failing_);
   last_persist_ = std::chrono::steady_clock::now();
 }
 

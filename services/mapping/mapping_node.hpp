@@ -68,6 +68,7 @@ class MappingNode : public dds::Node {
   uint64_t scans_ = 0;
   uint64_t rejected_points_ = 0;
   uint64_t persisted_revision_ = 0;
+  bool persist_failing_ = false;  // the last save failed (logged once, heartbeat degraded)
   uint64_t semantic_samples_ = 0;  // published on swap/semantic/points (its header seq)
   uint64_t semantic_points_ = 0;
   uint64_t cloud_points_ = 0;      // of the accepted clouds, for the link's share of the sensor stream

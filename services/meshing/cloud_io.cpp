@@ -5,7 +5,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace swap::meshing {
 
@@ -29,6 +34,67 @@ LabelledCloud readPlyCloud(const std::string& path) {
     }
   }
   return cloud;
+}
+
+void checkPcdHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open PCD file '" + path + "'");
+  const auto fail = [&](int line, const std::string& what) {
+    throw std::runtime_error("PCD file '" + path + "', header line " + std::to_string(line) + ": " + what);
+  };
+  // Keys in the order the format defines; VERSION, COUNT and VIEWPOINT may be absent.
+  const std::vector<std::pair<std::string, bool>> keys = {{"VERSION", false}, {"FIELDS", true}, {"SIZE", true},
+                                                          {"TYPE", true},     {"COUNT", false}, {"WIDTH", true},
+                                                          {"HEIGHT", true},   {"VIEWPOINT", false}, {"POINTS", true},
+                                                          {"DATA", true}};
+  std::size_t next = 0, fields = 0;
+  std::uint64_t width = 0, height = 0;
+  std::string line;
+  for (int number = 1; number <= 64 && std::getline(in, line); ++number) {
+    if (line.size() > 4096) fail(number, "longer than 4096 bytes");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    std::vector<std::string> values;
+    for (std::string v; words >> v;) values.push_back(v);
+    while (next < keys.size() && keys[next].first != key && !keys[next].second) ++next;
+    if (next == keys.size() || keys[next].first != key)
+      fail(number, "'" + key.substr(0, 32) + "' where " + (next < keys.size() ? keys[next].first : "the data") + " belongs");
+    ++next;
+    const auto whole = [&](const std::string& v, std::uint64_t max) {
+      if (v.empty() || v.size() > 12 || !std::all_of(v.begin(), v.end(), [](unsigned char c) { return std::isdigit(c); }))
+        fail(number, key + ": '" + v.substr(0, 32) + "' is not a whole number");
+      const auto n = std::stoull(v);
+      if (n > max) fail(number, key + ": " + v + " is more than " + std::to_string(max));
+      return n;
+    };
+    if (key == "FIELDS") {
+      fields = values.size();
+      if (fields == 0 || fields > 256) fail(number, "FIELDS needs 1 to 256 names");
+    } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
+      if (values.size() != fields) fail(number, key + " has " + std::to_string(values.size()) + " entries for " + std::to_string(fields) + " fields");
+      for (const auto& v : values) {
+        if (key == "SIZE" && v != "1" && v != "2" && v != "4" && v != "8") fail(number, "SIZE must be 1, 2, 4 or 8");
+        if (key == "TYPE" && v != "I" && v != "U" && v != "F") fail(number, "TYPE must be I, U or F");
+        if (key == "COUNT" && whole(v, 1u << 16) == 0) fail(number, "COUNT must be >= 1");
+      }
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (values.size() != 1) fail(number, key + " needs one value");
+      const auto n = whole(values[0], std::uint64_t(1) << 32);
+      if (key == "WIDTH") width = n;
+      if (key == "HEIGHT") height = n;
+      if (key == "POINTS" && n != width * height) fail(number, "POINTS is not WIDTH x HEIGHT");
+    } else if (key == "VIEWPOINT") {
+      if (values.size() != 7) fail(number, "VIEWPOINT needs 7 values");
+    } else if (key == "DATA") {
+      if (values.size() != 1 || (values[0] != "ascii" && values[0] != "binary" && values[0] != "binary_compressed"))
+        fail(number, "DATA must be ascii, binary or binary_compressed");
+      return;
+    }
+  }
+  throw std::runtime_error("PCD file '" + path + "': no complete header (FIELDS ... DATA) in its first 64 lines");
 }
 
 LabelledCloud readLabelledCloud(const std::string& path) {

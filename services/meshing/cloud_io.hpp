@@ -19,8 +19,13 @@ struct LabelledCloud {
 
 /// Reads x y z [label] from an ascii or binary PLY file. Throws std::runtime_error on bad files.
 LabelledCloud readPlyCloud(const std::string& path);
-/// Reads x y z [label] from a PCD file via PCL io. Throws std::runtime_error on bad files.
+/// Reads x y z [label] from a PCD file via PCL io, once checkPcdHeader accepted it. Throws
+/// std::runtime_error on bad files.
 LabelledCloud readPcdCloud(const std::string& path);
+/// Checks a PCD header line by line as the format defines it (VERSION, FIELDS, SIZE, TYPE, COUNT,
+/// WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA in this order, consistent counts) before PCL reads the
+/// file: PCL's reader crashes on some malformed headers. Throws std::runtime_error naming the line.
+void checkPcdHeader(const std::string& path);
 /// Dispatches on the extension (.ply / .pcd, case-insensitive). Throws std::runtime_error.
 LabelledCloud readLabelledCloud(const std::string& path);
 

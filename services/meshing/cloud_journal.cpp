@@ -114,9 +114,19 @@ size_t CloudJournal::replay(const std::function<void(uint32_t, const OrientedClo
 void CloudJournal::append(uint32_t semantic_id, const OrientedCloud& batch) {
   if (!journal_) openJournal(false);
   const auto bytes = encode(semantic_id, batch);
-  if (std::fwrite(bytes.data(), 1, bytes.size(), journal_) != bytes.size())
-    throw std::runtime_error("cannot append to the cloud journal");
-  std::fflush(journal_);
+  if (std::fwrite(bytes.data(), 1, bytes.size(), journal_) != bytes.size() || std::fflush(journal_) != 0) {
+    // A full disk leaves part of the record in the file: cut it off, or every record appended
+    // after space returns would sit behind it, where the replay (which stops at the first bad
+    // record) never reaches. The next append reopens the file.
+    const std::string err = std::strerror(errno);
+    std::fclose(journal_);
+    journal_ = nullptr;
+    const auto path = dir_ / "clouds.journal";
+    if (::truncate(path.c_str(), static_cast<off_t>(journal_bytes_)) != 0)
+      throw std::runtime_error("cannot append to " + path.string() + ": " + err + "; cannot cut the torn record: " +
+                               std::strerror(errno));
+    throw std::runtime_error("cannot append to " + path.string() + ": " + err);
+  }
   journal_bytes_ += bytes.size();
   if (++unsynced_ >= kSyncEvery) {
     fsync(fileno(journal_));

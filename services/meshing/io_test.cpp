@@ -205,6 +205,23 @@ TEST(CloudIo, ReadsLabelledPlyAsciiAndBinary) {
   EXPECT_THROW(readLabelledCloud(dir.file("cloud.xyz")), std::runtime_error);
 }
 
+// Found by tests/fuzz (corpus/parsers/pcd_*): PCL's reader crashes (SEGV) on some files that are
+// no PCD at all, and a mangled COUNT line gave it a blob of no points whose conversion took the
+// address of element 0 of an empty vector. The header is now checked line by line first.
+TEST(CloudIo, MalformedPcdHeadersAreRefusedBeforePclReadsThem) {
+  TempDir dir;
+  std::ofstream(dir.file("off.pcd")) << "=OFF2\n3 0 1 3\n3 0 2 3\n4 1 2 3 0\n";
+  expectRuntimeError([&] { readLabelledCloud(dir.file("off.pcd")); }, "header line 1: '=OFF2' where FIELDS belongs");
+  std::ofstream(dir.file("count.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                                          "CO\xd5NT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n"
+                                          "DATA ascii\n0 0 0 1\n1 2 3 4\n";
+  expectRuntimeError([&] { readLabelledCloud(dir.file("count.pcd")); }, "header line 6");
+  std::ofstream(dir.file("points.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n";
+  expectRuntimeError([&] { readLabelledCloud(dir.file("points.pcd")); }, "POINTS is not WIDTH x HEIGHT");
+  std::ofstream(dir.file("size.pcd")) << "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n";
+  expectRuntimeError([&] { readLabelledCloud(dir.file("size.pcd")); }, "SIZE has 2 entries for 3 fields");
+}
+
 TEST(CloudIo, ReadsPcdWithAndWithoutLabels) {
   TempDir dir;
   std::ofstream(dir.file("l.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"

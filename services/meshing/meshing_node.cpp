@@ -132,7 +132,7 @@ void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
       } catch (const std::exception& e) {
         persist_error_ = e.what();
         service_.setDegraded(true);
-        rejected_.record(std::string("journal append failed: ") + e.what());
+        unjournaled_.record(e.what(), batch.points.size());
       }
     }
   }
@@ -265,6 +265,9 @@ void MeshingNode::work() {
   while (!stopping_) {
     for (const auto id : mesher_.dirtySemantics()) {
       if (stopping_) return;
+      // One remesh takes milliseconds to seconds (the paper: 24 ms for a typical semantic); two
+      // minutes means the reconstruction hangs, and the service stops beating (Service::pledge).
+      const auto pledge = service_.pledge("remesh of semantic " + std::to_string(id), std::chrono::minutes(2));
       const auto report = mesher_.remesh(id);
       if (report.mesh_replaced) {
         publish(id);

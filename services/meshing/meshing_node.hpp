@@ -63,6 +63,7 @@ class MeshingNode : public dds::Node {
   std::condition_variable wake_;
   std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
   core::RateLimitedWarning rejected_{"meshing input rejected"};
+  core::RateLimitedWarning unjournaled_{"points meshed but not journaled"};
 
   std::unique_ptr<dds::Writer<semantic::SemanticMeshPubSubType>> meshes_;
   std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;

@@ -200,6 +200,7 @@ OrientedCloud mergeClosePoints(const OrientedCloud& cloud, float radius_m) {
 }
 
 LabelledCloud readPcdCloud(const std::string& path) {
+  checkPcdHeader(path);  // PCL's reader crashes on some malformed headers
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   // Check the header's point count against the file size before PCL allocates for it: a
@@ -227,6 +228,22 @@ LabelledCloud readPcdCloud(const std::string& path) {
   }
   if (reader.read(path, blob) < 0) {
     throw std::runtime_error("cannot read PCD file '" + path + "'");
+  }
+  // No points (a malformed COUNT line, say): PCL's conversion would take the address of element 0
+  // of an empty vector.
+  if (static_cast<uint64_t>(blob.width) * blob.height == 0) return {};
+  // PCL can return fewer data bytes than the header's points need; its conversion would then
+  // read past them.
+  const double needed = static_cast<double>(blob.width) * blob.height * blob.point_step;
+  if (blob.point_step == 0 || static_cast<double>(blob.data.size()) < needed) {
+    throw std::runtime_error("PCD file '" + path + "' holds " + std::to_string(blob.data.size()) +
+                             " bytes of point data, fewer than its header's " +
+                             std::to_string(static_cast<uint64_t>(needed)));
+  }
+  for (const pcl::PCLPointField& field : blob.fields) {
+    if (static_cast<uint64_t>(field.offset) + pcl::getFieldSize(field.datatype) * std::max<uint32_t>(1, field.count) >
+        blob.point_step)
+      throw std::runtime_error("PCD file '" + path + "': field '" + field.name + "' lies outside its point record");
   }
   bool has_x = false, has_y = false, has_z = false, has_label = false;
   for (const pcl::PCLPointField& field : blob.fields) {

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace swap::planner {
 
@@ -271,6 +273,11 @@ void PlannerNode::work() {
       request = queue_.front();
       queue_.pop_front();
     }
+    // A plan is bounded by its request's budget: twice that and 10 s more means the planner hangs,
+    // and the service stops beating until the plan ends (Service::pledge).
+    const double budget = std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
+    const auto pledge = service_.pledge("plan " + std::to_string(request.request_id()),
+                                        std::chrono::milliseconds(static_cast<int64_t>(1000 * (2 * budget + 10))));
     auto result = answer(request);
     results_->write(result);
     ++answered_;

@@ -187,7 +187,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond a double
     throw CheckpointError(std::string("not JSON: ") + e.what());
   }
   const Field root(doc, "checkpoint");

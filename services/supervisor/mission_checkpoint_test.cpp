@@ -123,6 +123,7 @@ TEST(MissionCheckpoint, BadFilesNameTheField) {
     }
   };
   refused("{\"format\": ", "not JSON");
+  refused("[-0.79280877270E2282]", "not JSON");  // found by tests/fuzz: a number beyond a double
   refused("[]", "must be an object");
   auto edit = [&](const std::string& from, const std::string& to) {
     std::string t = good;

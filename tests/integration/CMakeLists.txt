@@ -64,6 +64,10 @@ foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;supervisor"
          --fault ${fault} --service ${service})
 endforeach()
 
+# Disk-full row: the state directories on a small tmpfs that fills up mid-mission.
+swap_add_integration_test(integration.faults.disk_full test_disk_full.py TIMEOUT 900 LABELS "mission;faults"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+
 # Robot and ground station in two network namespaces over a veth link that is cut mid-mission.
 swap_add_integration_test(integration.two_hosts test_two_hosts.py TIMEOUT 900 LABELS "mission;netns"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)

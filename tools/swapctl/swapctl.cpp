@@ -116,8 +116,15 @@ int status(dds::Participant& p, double timeout_s) {
   for (const auto& sem : s.semantics())
     std::printf("semantic %-3u %-13s %5.1f %%  holes %u  %.0f s\n", sem.semantic_id(), phaseName(sem.phase()),
                 100 * sem.coverage(), sem.holes(), sem.time_spent());
-  for (const auto& [name, hb] : l.heartbeats)
-    std::printf("service %-16s pid %-7u %s\n", name.c_str(), hb.first.pid(), hb.first.status().c_str());
+  for (const auto& [name, hb] : l.heartbeats) {
+    const auto state = hb.first.state();
+    const char* state_name = state == health::SERVICE_STARTING   ? "starting"
+                             : state == health::SERVICE_READY    ? "ready"
+                             : state == health::SERVICE_DEGRADED ? "DEGRADED"
+                             : state == health::SERVICE_STOPPING ? "stopping"
+                                                                 : "?";
+    std::printf("service %-16s pid %-7u %-9s %s\n", name.c_str(), hb.first.pid(), state_name, hb.first.status().c_str());
+  }
   std::printf("%s\n", s.detail().c_str());
   return 0;
 }

@@ -1,0 +1,78 @@
+// libFuzzer target over every file parser that takes outside input: the first byte picks one,
+// the rest is the file. Mesh files (OFF, PLY, OBJ: the simulator's world meshes), PLY and PCD
+// clouds (the offline mesher, meshing's persistence), the meshing journal, the supervisor's state
+// file. A parser may refuse its input with its documented exception (std::runtime_error or a
+// subclass); anything else (a crash, a sanitizer report, another exception, a hang, memory beyond
+// the -rss_limit_mb) is a finding.
+//
+//   tests/fuzz/run_parsers_fuzz.sh SECONDS
+#include "meshing/cloud_io.hpp"
+#include "meshing/cloud_journal.hpp"
+#include "meshing/ply_io.hpp"
+#include "sim/mesh_io.hpp"
+#include "supervisor/mission_checkpoint.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+const std::filesystem::path& scratch() {
+  static const std::filesystem::path dir = [] {
+    auto d = std::filesystem::temp_directory_path() / ("swap_parsers_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string file(const std::string& name, const std::string& contents) {
+  const auto path = (scratch() / name).string();
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << contents;
+  return path;
+}
+
+void parse(uint8_t which, const std::string& text) {
+  using namespace swap;
+  switch (which % 8) {
+    case 0: sim::parseOff(text, "fuzz.off"); break;
+    case 1: sim::parsePly(text, "fuzz.ply"); break;
+    case 2: sim::parseObj(text, "fuzz.obj"); break;
+    case 3: meshing::readMeshPly(file("mesh.ply", text)); break;
+    case 4: meshing::readLabelledCloud(file("cloud.ply", text)); break;
+    case 5: meshing::readLabelledCloud(file("cloud.pcd", text)); break;
+    case 6: {
+      const auto dir = scratch() / "journal";
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+      // The journal's two files, a checkpoint and the journal, split where the first byte says.
+      const size_t cut = text.empty() ? 0 : static_cast<uint8_t>(text[0]) * text.size() / 256;
+      std::ofstream(dir / "clouds.checkpoint", std::ios::binary) << text.substr(0, cut);
+      std::ofstream(dir / "clouds.journal", std::ios::binary) << text.substr(cut);
+      meshing::CloudJournal journal(dir);
+      journal.replay([](uint32_t, const meshing::OrientedCloud& c) {
+        if (c.points.size() != c.view_dirs.size()) std::abort();
+      });
+      break;
+    }
+    default: supervisor::decodeCheckpoint(text); break;
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
+  try {
+    parse(data[0], text);
+  } catch (const std::runtime_error&) {
+    // a refusal, as documented
+  }
+  return 0;
+}

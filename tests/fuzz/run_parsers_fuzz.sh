@@ -1,0 +1,26 @@
+#!/bin/sh
+# Builds the file-parser fuzz target (tests/fuzz/parsers_fuzz.cpp) with clang++ directly (Eigen,
+# nlohmann-json and, for PCD, PCL's reader) and runs it for a bounded time from the corpus kept in
+# tests/fuzz/corpus/parsers. Non-zero exit if the build fails or the fuzzer finds a crash, a hang
+# (> 1 s per input) or more than 256 MB of memory.
+#
+#   tests/fuzz/run_parsers_fuzz.sh SECONDS [WORKDIR]
+set -eu
+seconds=${1:?usage: run_parsers_fuzz.sh SECONDS [WORKDIR]}
+here=$(cd "$(dirname "$0")" && pwd)
+src=$here/../../services
+work=${2:-${TMPDIR:-/tmp}/swap_parsers_fuzz}
+mkdir -p "$work/corpus"
+cxx=${CXX_FUZZ:-clang++}
+
+"$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+  -I"$src" -I"$here/../../common" -I/usr/include/eigen3 -I/usr/include/pcl-1.13 \
+  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
+  "$src/meshing/cloud_journal.cpp" "$src/meshing/mesh.cpp" "$src/meshing/coverage.cpp" "$src/meshing/subsampler.cpp" \
+  "$src/supervisor/mission_checkpoint.cpp" "$src/supervisor/mission_state_machine.cpp" \
+  "$here/../../common/core/file.cpp" -lpcl_io -lpcl_filters -lpcl_common -o "$work/parsers_fuzz"
+
+cd "$work"
+# The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.
+./parsers_fuzz -max_total_time="$seconds" -max_len=65536 -timeout=1 -rss_limit_mb=256 \
+  -print_final_stats=1 corpus "$here/corpus/parsers"
