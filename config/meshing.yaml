@@ -13,5 +13,6 @@ max_semantic_extent: 60       # [m] a point stretching a semantic's box beyond t
 max_points_per_semantic: 300000
 remesh_period_s: 1.0          # [s wall]
 checkpoint_period_s: 30       # [s wall]
-state_dir: ""                 # journal + checkpoint of the clouds; "" = none (`--state-dir`)
+marks_period_s: 5             # [s wall] camera marks (each mesh with its coverage) saved this often
+state_dir: ""                 # journal + checkpoint of the clouds, camera marks; "" = none (`--state-dir`)
 occlusion_by_map: true        # occupied map voxels block camera views

@@ -191,5 +191,33 @@ TEST(Coverage, MarksSurviveARemesh) {
   }
 }
 
+TEST(Coverage, RestoredMarksGoOntoTheNextMesh) {
+  MesherParams params;
+  params.meshing.leaf_m = 0.1f;
+  const auto s = testing::sampleSphere({0, 0, 0}, 1.0f, 6000, 0.005f, 21);
+  OrientedCloud cloud;
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    cloud.points.push_back(s.points[k]);
+    cloud.view_dirs.push_back(s.normals[k]);
+  }
+  SemanticMesher first(params);
+  first.addOrientedPoints(5, cloud);
+  ASSERT_EQ(first.remesh(5).status, ReconstructionStatus::kOk);
+  const CameraView view = CameraView::fromYawPitch({6, 0, 0}, static_cast<float>(M_PI), 0.0f, 120 * kDeg, 90 * kDeg, 10);
+  ASSERT_GT(first.markCameraView(5, view).newly_inspected, 50u);
+  const auto saved = first.snapshot(5);
+
+  // A restarted service: the same cloud (from its journal), the marks from the saved mesh.
+  SemanticMesher second(params);
+  second.addOrientedPoints(5, cloud);
+  EXPECT_THROW(second.restoreMarks(5, saved->mesh, FaceCoverage{}), std::invalid_argument);
+  second.restoreMarks(5, saved->mesh, saved->coverage);
+  const RemeshReport report = second.remesh(5);
+  ASSERT_TRUE(report.mesh_replaced);
+  const auto restored = second.snapshot(5);
+  EXPECT_NEAR(restored->coverage.inspectedAreaFraction(restored->mesh),
+              saved->coverage.inspectedAreaFraction(saved->mesh), 0.02);
+}
+
 }  // namespace
 }  // namespace swap::meshing

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace swap::meshing {
@@ -41,6 +42,7 @@ MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c, const std
   p.mesher.max_points_per_semantic = static_cast<size_t>(c.getInt("max_points_per_semantic", {1000, 1e8}));
   p.remesh_period_s = c.getDouble("remesh_period_s", {0.05, 3600});
   p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {1, 86400});
+  p.marks_period_s = c.getDouble("marks_period_s", {0.1, 86400});
   p.state_dir = c.getString("state_dir", "");
   p.occlusion_by_map = c.getBool("occlusion_by_map");
   for (size_t i = 0; i < args.size(); ++i) {
@@ -64,6 +66,7 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
     const size_t restored = journal_->replay(
         [this](uint32_t id, const OrientedCloud& cloud) { mesher_.addOrientedPoints(id, cloud); });
     if (restored) spdlog::info("restored {} semantic points from {}", restored, params_.state_dir);
+    restoreMarks();
   }
   auto& dp = service.participant();
   meshes_ = std::make_unique<dds::Writer<semantic::SemanticMeshPubSubType>>(dp, dds::topics::kSemanticMesh);
@@ -90,6 +93,7 @@ MeshingNode::~MeshingNode() {
   updates_.reset();
   snapshots_.reset();
   checkpoint();
+  if (journal_) saveMarks();
 }
 
 void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
@@ -299,18 +303,69 @@ void MeshingNode::checkpoint() {
   last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
+namespace {
+std::filesystem::path marksDir(const std::string& state_dir) { return std::filesystem::path(state_dir) / "marks"; }
+}  // namespace
+
+void MeshingNode::saveMarks() {
+  // Camera marks live on the meshes, which the clouds rebuild: save each mesh with its coverage,
+  // and a restarted service carries the marks onto its first new mesh.
+  try {
+    const auto dir = marksDir(params_.state_dir);
+    std::filesystem::create_directories(dir);
+    for (const auto id : mesher_.semanticIds()) {
+      const auto snap = mesher_.snapshot(id);
+      if (!snap || snap->mesh.empty() || snap->coverage.inspectedCount() == 0) continue;
+      const auto path = dir / ("semantic_" + std::to_string(id) + ".ply");
+      writeMeshPly(path.string() + ".tmp", snap->mesh, &snap->coverage, 7.0f);
+      std::filesystem::rename(path.string() + ".tmp", path);
+    }
+    if (!marks_error_.empty()) spdlog::info("camera marks saved again");
+    marks_error_.clear();
+  } catch (const std::exception& e) {
+    if (marks_error_.empty()) spdlog::error("camera marks not saved: {}", e.what());
+    marks_error_ = e.what();
+  }
+  last_marks_ = std::chrono::steady_clock::now();
+}
+
+void MeshingNode::restoreMarks() {
+  std::error_code ec;
+  size_t semantics = 0, inspected = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(marksDir(params_.state_dir), ec)) {
+    const auto name = entry.path().filename().string();
+    unsigned id = 0;
+    char tail = 0;
+    if (std::sscanf(name.c_str(), "semantic_%u.pl%c", &id, &tail) != 2 || tail != 'y' || id == 0 || id > 65535) continue;
+    try {
+      PlyMesh saved = readMeshPly(entry.path().string());
+      const size_t faces = saved.coverage.inspectedCount();
+      mesher_.restoreMarks(id, std::move(saved.mesh), std::move(saved.coverage));
+      ++semantics;
+      inspected += faces;
+    } catch (const std::exception& e) {
+      spdlog::error("camera marks {} not restored: {}", entry.path().string(), e.what());
+    }
+  }
+  if (semantics) spdlog::info("restored the camera marks of {} semantics ({} faces inspected)", semantics, inspected);
+}
+
 void MeshingNode::step() {
   if (journal_ && std::chrono::steady_clock::now() - last_checkpoint_ >
                       std::chrono::duration<double>(params_.checkpoint_period_s))
     checkpoint();
+  if (journal_ && std::chrono::steady_clock::now() - last_marks_ > std::chrono::duration<double>(params_.marks_period_s))
+    saveMarks();
   const auto ids = mesher_.semanticIds();
   std::string persist_error;
   {
     std::lock_guard<std::mutex> lock(journal_mutex_);
     persist_error = persist_error_;
   }
+  service_.setDegraded(!persist_error.empty() || !marks_error_.empty());
   service_.setStatus(std::to_string(ids.size()) + " semantics, " + std::to_string(received_points_.load()) +
-                     " semantic points received" + (persist_error.empty() ? "" : "; PERSISTENCE FAILING: " + persist_error));
+                     " semantic points received" + (persist_error.empty() ? "" : "; PERSISTENCE FAILING: " + persist_error) +
+                     (marks_error_.empty() ? "" : "; CAMERA MARKS NOT SAVED: " + marks_error_));
 }
 
 }  // namespace swap::meshing

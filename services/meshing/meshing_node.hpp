@@ -18,6 +18,7 @@
 #include "dds/service.hpp"
 #include "map/map_replica.hpp"
 #include "meshing/cloud_journal.hpp"
+#include "meshing/ply_io.hpp"
 #include "meshing/semantic_mesher.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/semanticPubSubTypes.h"
@@ -30,6 +31,7 @@ struct MeshingNodeParams {
   double r_min_px_per_cm2 = 20.67;    ///< inspection resolution; with each view's intrinsics it gives l_max
   double remesh_period_s = 1.0;       ///< [s wall] changed semantics are re-meshed this often
   double checkpoint_period_s = 30.0;  ///< [s wall] cloud checkpoint interval
+  double marks_period_s = 5.0;        ///< [s wall] camera marks saved this often
   std::string state_dir;              ///< journal + checkpoint; "" = no persistence
   bool occlusion_by_map = true;       ///< views are also blocked by occupied map voxels
 
@@ -48,6 +50,9 @@ class MeshingNode : public dds::Node {
   void work();
   void publish(uint32_t semantic_id);
   void checkpoint();
+  /// Saves each semantic's mesh with its camera marks (marks/semantic_ID.ply in the state dir).
+  void saveMarks();
+  void restoreMarks();
 
   dds::Service& service_;
   MeshingNodeParams params_;
@@ -62,6 +67,8 @@ class MeshingNode : public dds::Node {
   std::mutex wake_mutex_;
   std::condition_variable wake_;
   std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_marks_ = std::chrono::steady_clock::now();
+  std::string marks_error_;  // last failed save of the marks; "" = fine (main loop only)
   core::RateLimitedWarning rejected_{"meshing input rejected"};
   core::RateLimitedWarning unjournaled_{"points meshed but not journaled"};
 

@@ -1,6 +1,7 @@
 #include "meshing/semantic_mesher.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -123,6 +124,7 @@ struct SemanticMesher::Semantic {
   FaceCoverage coverage;
   std::shared_ptr<const MeshOccluder> occluder;
   Eigen::AlignedBox3f mesh_bounds;
+  std::optional<std::pair<Mesh, FaceCoverage>> restored_marks;  // of an earlier run, for the next mesh
 };
 
 SemanticMesher::SemanticMesher(MesherParams params) : params_(std::move(params)) { validate(params_); }
@@ -301,6 +303,15 @@ RemeshReport SemanticMesher::remesh(std::uint32_t semantic_id) {
   }
   // Transfer under the lock so marks made while we were meshing are not lost.
   FaceCoverage coverage = transferCoverage(semantic->mesh, semantic->coverage, build.mesh, tolerance);
+  if (semantic->restored_marks) {
+    const auto& [saved_mesh, saved_coverage] = *semantic->restored_marks;
+    const FaceCoverage saved = transferCoverage(saved_mesh, saved_coverage, build.mesh, tolerance);
+    for (std::size_t f = 0; f < coverage.size(); ++f) {
+      coverage.inspected[f] = coverage.inspected[f] || saved.inspected[f];
+      coverage.best_distance_m[f] = std::min(coverage.best_distance_m[f], saved.best_distance_m[f]);
+    }
+    semantic->restored_marks.reset();
+  }
   report.transferred_inspected = coverage.inspectedCount();
   semantic->mesh = std::move(build.mesh);
   semantic->boundary = std::move(build.boundary);
@@ -313,6 +324,15 @@ RemeshReport SemanticMesher::remesh(std::uint32_t semantic_id) {
   report.faces = semantic->mesh.faces.size();
   report.holes = semantic->boundary.holes.size();
   return report;
+}
+
+void SemanticMesher::restoreMarks(std::uint32_t semantic_id, Mesh mesh, FaceCoverage coverage) {
+  if (coverage.size() != mesh.faces.size() || coverage.best_distance_m.size() != coverage.size())
+    throw std::invalid_argument("restoreMarks: coverage has " + std::to_string(coverage.size()) + " faces, the mesh " +
+                                std::to_string(mesh.faces.size()));
+  const auto semantic = findOrCreate(semantic_id);
+  std::lock_guard lock(semantic->mesh_mutex);
+  semantic->restored_marks.emplace(std::move(mesh), std::move(coverage));
 }
 
 ViewMarkResult SemanticMesher::markCameraView(std::uint32_t semantic_id, const CameraView& view,

@@ -157,6 +157,11 @@ class SemanticMesher {
   /// Appends points with their own unit toward-sensor directions (e.g. restoring a saved cloud).
   AddResult addOrientedPoints(std::uint32_t semantic_id, const OrientedCloud& cloud);
 
+  /// Camera marks saved by an earlier run (a mesh with its coverage): carried onto the semantic's
+  /// next mesh as a remesh carries its own marks. Throws std::invalid_argument when the coverage
+  /// does not match the mesh.
+  void restoreMarks(std::uint32_t semantic_id, Mesh mesh, FaceCoverage coverage);
+
   /// Rebuilds the semantic's mesh from its cloud; marks survive. Thread-safe; heavy.
   RemeshReport remesh(std::uint32_t semantic_id);
 

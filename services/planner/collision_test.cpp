@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "planner/test_maps.hpp"
 
 namespace swap::planner {
@@ -32,6 +34,23 @@ TEST_F(CollisionTest, BoxNextToWall) {
   EXPECT_FALSE(checker.pointFree(Vec3(4.85, 2.0, 2.0)));  // 0.15 m from it
   EXPECT_FALSE(checker.pointFree(Vec3(5.1, 2.0, 2.0)));   // inside it
   EXPECT_FALSE(checker.pointFree(Vec3(2, 2, 0.1)));       // box below the floor of the bounds
+}
+
+// Found by integration.hostile_samples: a plan request from a far-away (finite) start made
+// prepare() index past its arrays (casting a huge double to int is undefined).
+TEST_F(CollisionTest, FarAwayRobotAndRegionAreHarmless) {
+  const auto grid = testmaps::gridOf(tree, bounds);
+  for (const double far : {1e12, -1e12, 1e30, -1e300}) {
+    const Vec3 robot(far, 2, -far);
+    const Vec3 lo = robot.cwiseMin(Vec3(1, 1, 1)), hi = robot.cwiseMax(Vec3(9, 5, 3));
+    CollisionChecker checker(grid, CollisionParams{});
+    checker.prepare({lo, hi}, robot);
+    EXPECT_FALSE(checker.pointFree(robot));
+    EXPECT_TRUE(checker.pointFree(Vec3(2, 2, 2)));
+    EXPECT_FALSE(checker.segmentFree(Vec3(2, 2, 2), robot));
+  }
+  const auto i = grid.indexOf(Vec3(std::nan(""), 1e300, -1e300));
+  EXPECT_FALSE(grid.inside(i));
 }
 
 TEST_F(CollisionTest, GapsSmallerAndLargerThanTheRobot) {

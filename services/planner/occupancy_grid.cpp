@@ -35,9 +35,13 @@ OccupancyGrid::OccupancyGrid(const core::Aabb& bounds, double resolution) : boun
 }
 
 Index OccupancyGrid::indexOf(const core::Vec3& p) const {
-  return {static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_)),
-          static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_)),
-          static_cast<int>(std::floor((p.z() - origin_.z()) / resolution_))};
+  // Clamped before the cast: a far-away or non-finite point (a hostile request, say) gives an
+  // index far outside the grid, never the undefined result of casting a huge double to int.
+  const auto cell = [this](double v, double o) {
+    const double i = std::floor((v - o) / resolution_);
+    return std::isfinite(i) ? static_cast<int>(std::clamp(i, -1e8, 1e8)) : -100'000'000;
+  };
+  return {cell(p.x(), origin_.x()), cell(p.y(), origin_.y()), cell(p.z(), origin_.z())};
 }
 
 core::Vec3 OccupancyGrid::centre(const Index& i) const {

@@ -1,7 +1,6 @@
 // libFuzzer target over every file parser that takes outside input: the first byte picks one,
-// the rest is the file. Mesh files (OFF, PLY, OBJ: the simulator's world meshes), PLY and PCD
-// clouds (the offline mesher, meshing's persistence), the meshing journal, the supervisor's state
-// file. A parser may refuse its input with its documented exception (std::runtime_error or a
+// the rest is the file. World files and their meshes (OFF, PLY, OBJ), PLY and PCD clouds (the
+// offline mesher, meshing's persistence), the meshing journal, the supervisor's state file. A parser may refuse its input with its documented exception (std::runtime_error or a
 // subclass); anything else (a crash, a sanitizer report, another exception, a hang, memory beyond
 // the -rss_limit_mb) is a finding.
 //
@@ -10,6 +9,7 @@
 #include "meshing/cloud_journal.hpp"
 #include "meshing/ply_io.hpp"
 #include "sim/mesh_io.hpp"
+#include "sim/world.hpp"
 #include "supervisor/mission_checkpoint.hpp"
 
 #include <cstdint>
@@ -39,7 +39,7 @@ std::string file(const std::string& name, const std::string& contents) {
 
 void parse(uint8_t which, const std::string& text) {
   using namespace swap;
-  switch (which % 8) {
+  switch (which % 9) {
     case 0: sim::parseOff(text, "fuzz.off"); break;
     case 1: sim::parsePly(text, "fuzz.ply"); break;
     case 2: sim::parseObj(text, "fuzz.obj"); break;
@@ -60,7 +60,8 @@ void parse(uint8_t which, const std::string& text) {
       });
       break;
     }
-    default: supervisor::decodeCheckpoint(text); break;
+    case 7: supervisor::decodeCheckpoint(text); break;
+    default: sim::parseWorld(text, "fuzz.yaml", scratch().string()); break;  // meshes: the files above
   }
 }
 

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Builds the file-parser fuzz target (tests/fuzz/parsers_fuzz.cpp) with clang++ directly (Eigen,
-# nlohmann-json and, for PCD, PCL's reader) and runs it for a bounded time from the corpus kept in
+# nlohmann-json, yaml-cpp and, for PCD, PCL's reader) and runs it for a bounded time from the corpus kept in
 # tests/fuzz/corpus/parsers. Non-zero exit if the build fails or the fuzzer finds a crash, a hang
 # (> 1 s per input) or more than 256 MB of memory.
 #
@@ -15,10 +15,10 @@ cxx=${CXX_FUZZ:-clang++}
 
 "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I"$src" -I"$here/../../common" -I/usr/include/eigen3 -I/usr/include/pcl-1.13 \
-  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
+  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
   "$src/meshing/cloud_journal.cpp" "$src/meshing/mesh.cpp" "$src/meshing/coverage.cpp" "$src/meshing/subsampler.cpp" \
   "$src/supervisor/mission_checkpoint.cpp" "$src/supervisor/mission_state_machine.cpp" \
-  "$here/../../common/core/file.cpp" -lpcl_io -lpcl_filters -lpcl_common -o "$work/parsers_fuzz"
+  "$here/../../common/core/file.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
 
 cd "$work"
 # The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.

@@ -1,5 +1,6 @@
 // swap_mesh_probe: prints, after listening for a while, the latest accumulated point count and
-// face count of every semantic mesh on `swap/semantic/mesh` as `semantic ID points N faces F`.
+// face count of every semantic mesh on `swap/semantic/mesh` as
+// `semantic ID points N faces F inspected I` (I: faces the camera inspected).
 //
 //   swap_mesh_probe [--seconds S]
 
@@ -22,15 +23,24 @@ int main(int argc, char** argv) {
   options.name = "swap_mesh_probe";
   sd::Participant participant(options);
   std::mutex mutex;
-  std::map<uint16_t, std::pair<uint64_t, std::pair<uint32_t, size_t>>> latest;  // revision, (points, faces)
+  struct Latest {
+    uint64_t revision = 0;
+    uint32_t points = 0;
+    size_t faces = 0, inspected = 0;
+  };
+  std::map<uint16_t, Latest> latest;
   sd::Reader<swap::semantic::SemanticMeshPubSubType> reader(
       participant, sd::topics::kSemanticMesh, [&](const swap::semantic::SemanticMesh& m, const sd::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         auto& slot = latest[m.semantic_id()];
-        if (m.revision() >= slot.first) slot = {m.revision(), {m.point_count(), m.faces().size()}};
+        if (m.revision() < slot.revision) return;
+        size_t inspected = 0;
+        for (const bool f : m.face_inspected()) inspected += f;
+        slot = {m.revision(), m.point_count(), m.faces().size(), inspected};
       });
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   std::lock_guard<std::mutex> lock(mutex);
-  for (const auto& [id, v] : latest) std::printf("semantic %u points %u faces %zu\n", id, v.second.first, v.second.second);
+  for (const auto& [id, v] : latest)
+    std::printf("semantic %u points %u faces %zu inspected %zu\n", id, v.points, v.faces, v.inspected);
   return latest.empty() ? 1 : 0;
 }

@@ -1,5 +1,6 @@
-"""swap_meshing killed with SIGKILL and restarted loses no accumulated semantic point: its
-restored clouds hold exactly as many points as before the kill. The points reach it as in a
+"""swap_meshing killed with SIGKILL and restarted loses no accumulated semantic point (its
+restored clouds hold exactly as many points as before the kill) and no camera mark saved before
+it (the restored meshes have as many faces inspected). The points reach it as in a
 mission: the simulator's clouds go to swap_mapping, which forwards their semantic part."""
 import argparse
 import os
@@ -21,8 +22,9 @@ b = lambda name: os.path.join(args.bin, name)
 def counts(group, name):
     probe = group.start(name, [b("swap_mesh_probe"), "--seconds", "4"], exits_by_itself=True)
     group.expect_exit(probe, 0, timeout=30)
-    found = {int(m.group(1)): int(m.group(2)) for m in re.finditer(r"semantic (\d+) points (\d+)", probe.output())}
-    print(f"{name}: {found}")
+    found = {int(m.group(1)): (int(m.group(2)), int(m.group(3)))
+             for m in re.finditer(r"semantic (\d+) points (\d+) faces \d+ inspected (\d+)", probe.output())}
+    print(f"{name}: {{semantic: (points, faces inspected)}} {found}")
     return found
 
 
@@ -36,11 +38,12 @@ def test():
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--real-time-factor", "2",
                                   "--lidar-rate", "5"])
         group.wait_for_output(sim, "ready", timeout=60)
-        driver = group.start("driver", [b("swap_sim_driver"), "--goal", "-4.5,2.5,2.0", "--timeout", "60"],
+        # To 1.2 m in front of cabinet_1 (its -x face), within the camera's 1.65 m: faces get inspected.
+        driver = group.start("driver", [b("swap_sim_driver"), "--goal", "-3.6,-0.5,1.5", "--timeout", "60"],
                              exits_by_itself=True)
         group.expect_exit(driver, 0, timeout=90)
         group.kill(sim, signal.SIGTERM)  # no more clouds
-        time.sleep(3)  # the last clouds are ingested and re-meshed
+        time.sleep(6)  # the last clouds are ingested and re-meshed, and the marks saved (every 5 s)
         before = counts(group, "probe-before")
         if not before:
             raise TestFailure("no semantic mesh before the kill")
@@ -50,8 +53,15 @@ def test():
         if "restored" not in meshing.output():
             raise TestFailure("the restarted service did not restore its clouds")
         after = counts(group, "probe-after")
-        if before != after:
-            raise TestFailure(f"points before the kill {before} != after the restart {after}")
+        points = lambda c: {k: v[0] for k, v in c.items()}
+        if points(before) != points(after):
+            raise TestFailure(f"points before the kill {points(before)} != after the restart {points(after)}")
+        # Camera marks are saved every 5 s (marks_period_s): the sim stopped 10 s before the kill.
+        if sum(v[1] for v in before.values()) == 0:
+            raise TestFailure("no face inspected before the kill: the test shows nothing about marks")
+        for k, (_, inspected) in before.items():
+            if after[k][1] < 0.9 * inspected:
+                raise TestFailure(f"semantic {k}: {inspected} faces inspected before the kill, {after[k][1]} after")
 
 
 run(test)

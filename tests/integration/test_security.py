@@ -252,8 +252,11 @@ def matrix():
         print(f"robot side ready after {time.monotonic() - t0:.1f} s", flush=True)
 
         def status(label):
-            """Mode and output of an authorised status read (the operator)."""
-            rc, text = ctl(f"status-{label}", [swapctl, "status", "--timeout", "10"], as_("operator"))
+            """Mode and output of an authorised status read (the operator). A new secure participant
+            authenticates with every service first; on a loaded 2-core machine, and right after a
+            participant failed authentication (row 2), Fast DDS 2.9.1 took more than 10 s for that
+            (CI), so the read may take 30."""
+            rc, text = ctl(f"status-{label}", [swapctl, "status", "--timeout", "30"], as_("operator"))
             m = re.search(r"^mode\s+(\S+)", text, re.M)
             if rc != 0 or not m:
                 raise TestFailure(f"authorised swapctl status failed (exit {rc}): {first_line(text)}")
@@ -356,7 +359,7 @@ def matrix():
 
         def row5():
             log_before = log_of()
-            s_rc, s_text = ctl("viewer-status", [swapctl, "status", "--timeout", "10"], as_("viewer"))
+            s_rc, s_text = ctl("viewer-status", [swapctl, "status", "--timeout", "30"], as_("viewer"))
             expect(s_rc == 0 and re.search(r"^mode\s+paused", s_text, re.M),
                    f"viewer's status read (it may subscribe) exited {s_rc}: {first_line(s_text)}")
             rc, text = command("abort", as_("viewer"), args.deny_timeout)
@@ -473,7 +476,7 @@ def capture_once(group, robot, ground, ground_ns, ground_if, security):
     # command to the robot (rejected: no simulator, but answered, so it arrived).
     deadline = time.monotonic() + 30
     while True:
-        rc, status = ctl("status", ground([b("swapctl"), "status", "--timeout", "10"]), env)
+        rc, status = ctl("status", ground([b("swapctl"), "status", "--timeout", "30"]), env)
         mapping_line = first_line(status, r"^service swap_mapping .*semantic points")
         if (rc == 0 and mapping_line) or time.monotonic() > deadline:
             break
