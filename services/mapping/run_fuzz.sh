@@ -1,6 +1,7 @@
 #!/bin/sh
 # Builds the mapping fuzz target with clang++ directly (needs only OctoMap) and runs it for a
-# bounded time. Exit status is non-zero if the build fails or the fuzzer finds a crash.
+# bounded time. Exit status is non-zero if the build fails or the fuzzer finds a crash, a hang
+# (> 1 s per input) or more than 256 MB of memory.
 #
 #   services/mapping/run_fuzz.sh SECONDS [WORKDIR]
 set -eu
@@ -21,5 +22,8 @@ if [ -z "$(ls corpus)" ]; then
   for i in 1 2 3 4 5 6 7 8; do head -c $((i * 1024)) /dev/urandom > "corpus/seed$i"; done
 fi
 # -max_total_time bounds the run; a crash leaves crash-* files and a non-zero exit status.
-./mapping_fuzz -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=20 -rss_limit_mb=2048 \
+# Every input within 1 s and 256 MB (ASan's quarantine of freed memory kept small so that it
+# does not count against that).
+ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} \
+./mapping_fuzz -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=1 -rss_limit_mb=256 \
   -print_final_stats=1 corpus

@@ -123,8 +123,7 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   // and the clock must not wait out the planning timeout for it.
   health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
       dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
-        if (hb.service() == "swap_planner")
-          planner_beat_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
+        if (hb.service() == "swap_planner") planner_beat_ns_ = steadyNs();
       });
   result_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
       dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
@@ -215,10 +214,13 @@ bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, cons
   return true;
 }
 
+int64_t SimNode::steadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 bool SimNode::plannerAlive() const {
-  const auto since = std::chrono::steady_clock::now() -
-                     std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(planner_beat_ns_.load()));
-  return planner_beat_ns_.load() != 0 && since < std::chrono::duration<double>(params_.planner_lost_s);
+  const int64_t beat = planner_beat_ns_.load();
+  return beat != 0 && steadyNs() - beat < static_cast<int64_t>(params_.planner_lost_s * 1e9);
 }
 
 void SimNode::publishScan() {

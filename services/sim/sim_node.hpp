@@ -69,6 +69,7 @@ class SimNode : public dds::Node {
   bool waitFor(const std::function<bool()>& ready, double timeout_s, const char* what);
   /// A planner is there to answer: its heartbeat is fresh.
   bool plannerAlive() const;
+  static int64_t steadyNs();
 
   dds::Service& service_;
   SimNodeParams params_;

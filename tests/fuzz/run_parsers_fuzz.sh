@@ -15,12 +15,13 @@ cxx=${CXX_FUZZ:-clang++}
 
 "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I"$src" -I"$here/../../common" -I/usr/include/eigen3 -I/usr/include/pcl-1.13 \
-  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
+  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/sim/types.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
   "$src/meshing/cloud_journal.cpp" "$src/meshing/mesh.cpp" "$src/meshing/coverage.cpp" "$src/meshing/subsampler.cpp" \
   "$src/supervisor/mission_checkpoint.cpp" "$src/supervisor/mission_state_machine.cpp" \
   "$here/../../common/core/file.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
 
 cd "$work"
 # The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.
-./parsers_fuzz -max_total_time="$seconds" -max_len=65536 -timeout=1 -rss_limit_mb=256 \
+# ASan's quarantine of freed memory (256 MB by default) would count against the 256 MB limit.
+ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} ./parsers_fuzz -max_total_time="$seconds" -max_len=65536 -timeout=1 -rss_limit_mb=256 \
   -print_final_stats=1 corpus "$here/corpus/parsers"

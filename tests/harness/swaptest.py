@@ -13,6 +13,7 @@ SIGKILL) and their logs printed when the test failed.
 """
 
 import fcntl
+import json
 import os
 import re
 import signal
@@ -70,6 +71,52 @@ def config_copy(bin_dir, name, out_dir, **overrides):
     with open(path, "w") as f:
         f.write(text)
     return path
+
+
+def mission_argv(bin_dir, world, out, state=None, duration=600, hold_timeout_s=120):
+    """Command lines of a fault-test mission in `world`: every service persisting under `state`
+    (default `out`), the simulator at twice the wall clock with a 2 Hz lidar writing to out/sim,
+    and a supervisor whose hold timeout (simulated time) outlasts any restart on a loaded machine:
+    the fault tests are about noticing, holding and resuming; the timeout has its unit test."""
+    b = lambda name: os.path.join(bin_dir, name)
+    state = state or out
+    return {
+        "mapping": [b("swap_mapping"), "--world", world, "--state-dir", f"{state}/mapping"],
+        "meshing": [b("swap_meshing"), "--state-dir", f"{state}/meshing"],
+        "planner": [b("swap_planner")],
+        "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(duration), "--state-dir",
+                       f"{state}/supervisor", "--config",
+                       config_copy(bin_dir, "supervisor", out, hold_timeout_s=hold_timeout_s)],
+        "sim": [b("swap_sim"), "--world", world, "--duration", str(duration + 60), "--out", f"{out}/sim",
+                "--real-time-factor", "2", "--lidar-rate", "2"],
+    }
+
+
+def start_mission(group, argv):
+    """Starts mission_argv's services one by one (each ready before the next, the simulator last)
+    and waits until the supervisor has started the mission; returns the processes by name."""
+    procs = {}
+    for n in ["mapping", "meshing", "planner", "supervisor", "sim"]:
+        procs[n] = group.start(n, argv[n], exits_by_itself=(n == "sim"))
+        group.wait_for_output(procs[n], "ready", timeout=60)
+    group.wait_for_output(procs["supervisor"], "mission started", timeout=60)
+    return procs
+
+
+def finish_mission(group, supervisor, sim, out, min_coverage, label):
+    """Waits for the end of a mission_argv mission, stops the simulator, prints `label: coverage
+    ..., collisions ...; how it ended` and fails on a collision or less than min_coverage %."""
+    group.wait_for_output(supervisor, "mission done", timeout=900)
+    group.kill(sim, signal.SIGTERM)
+    with open(f"{out}/sim/summary.json") as f:
+        summary = json.load(f)
+    ended = supervisor.output().split("mission done")[1].splitlines()[0].strip(": ")
+    print(f"{label}: coverage {summary['coverage_percent']:.1f} %, collisions {summary['collisions']}; {ended}")
+    if summary["collisions"] != 0:
+        raise TestFailure(f"{summary['collisions']} collisions")
+    if summary["coverage_percent"] < min_coverage:
+        raise TestFailure(f"coverage {summary['coverage_percent']:.1f} % < {min_coverage} %")
+    return summary
 
 
 # No `fastdds shm clean` here: with tests running in parallel it removes segments other live

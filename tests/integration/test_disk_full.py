@@ -21,7 +21,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, finish_mission, mission_argv, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -61,22 +61,9 @@ def test():
 
 
 def run_mission(group, out, state):
-    argv = {
-        "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{state}/mapping"],
-        "meshing": [b("swap_meshing"), "--state-dir", f"{state}/meshing"],
-        "planner": [b("swap_planner")],
-        "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration),
-                       "--state-dir", f"{state}/supervisor",
-                       "--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=120)],
-        "sim": [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60), "--out",
-                f"{out}/sim", "--real-time-factor", "2", "--lidar-rate", "2"],
-    }
-    procs = {}
-    for n in ["mapping", "meshing", "planner", "supervisor", "sim"]:
-        procs[n] = group.start(n, argv[n], exits_by_itself=(n == "sim"))
-        group.wait_for_output(procs[n], "ready", timeout=60)
+    argv = mission_argv(args.bin, args.world, out, state=state, duration=args.duration)
+    procs = start_mission(group, argv)
     supervisor = procs["supervisor"]
-    group.wait_for_output(supervisor, "mission started", timeout=60)
     time.sleep(12)  # every service has saved its state at least once (mapping: every 10 s)
     for path in [f"{state}/mapping/map.swapmap", f"{state}/supervisor/mission.json"]:
         if not os.path.exists(path):
@@ -107,15 +94,6 @@ def run_mission(group, out, state):
     print("space back", flush=True)
     group.wait_for_output(supervisor, "mission state saved again", timeout=20)
     group.wait_for_output(procs["mapping"], "map persisted again", timeout=30)
-    group.wait_for_output(supervisor, "mission done", timeout=900)
-    group.kill(procs["sim"], signal.SIGTERM)
-    summary = json.load(open(f"{out}/sim/summary.json"))
-    print(f"disk full: coverage {summary['coverage_percent']:.1f} %, collisions {summary['collisions']}; " +
-          supervisor.output().split("mission done")[1].splitlines()[0].strip(": "))
-    if summary["collisions"] != 0:
-        raise TestFailure(f"{summary['collisions']} collisions")
-    if summary["coverage_percent"] < args.min_coverage:
-        raise TestFailure(f"coverage {summary['coverage_percent']:.1f} % < {args.min_coverage} %")
-
+    finish_mission(group, supervisor, procs["sim"], out, args.min_coverage, "disk full")
 
 run(test)

@@ -13,7 +13,6 @@ FAILSAFES.md.
     test_faults.py --bin DIR --world W --service mapping|meshing|planner|sim --fault kill|stop
 """
 import argparse
-import json
 import os
 import re
 import signal
@@ -22,7 +21,7 @@ import time
 from datetime import datetime
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, finish_mission, mission_argv, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -34,7 +33,6 @@ parser.add_argument("--min-coverage", type=float, default=85, help="[%] ground t
 parser.add_argument("--stop-seconds", type=float, default=4, help="[s wall] frozen (lease: 1.5 s)")
 parser.add_argument("--max-reaction", type=float, default=3, help="[s wall] fault -> supervisor notices")
 args = parser.parse_args()
-b = lambda name: os.path.join(args.bin, name)
 WATCHED = {"mapping", "planner", "sim"}  # the supervisor's heartbeats (FAILSAFES.md)
 
 
@@ -56,25 +54,9 @@ def test():
     name = f"faults_{args.fault}_{args.service}"
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
-        argv = {
-            "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
-            "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
-            "planner": [b("swap_planner")],
-            # The hold timeout (simulated time, at twice the wall clock here) is longer than any
-            # restart below takes on a loaded machine: this test is about noticing, holding and
-            # resuming; the timeout itself has its unit test.
-            "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration),
-                           "--state-dir", f"{out}/supervisor",
-                           "--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=120)],
-            "sim": [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60), "--out",
-                    f"{out}/sim", "--real-time-factor", "2", "--lidar-rate", "2"],
-        }
-        procs = {}
-        for n in ["mapping", "meshing", "planner", "supervisor", "sim"]:
-            procs[n] = group.start(n, argv[n], exits_by_itself=(n == "sim"))
-            group.wait_for_output(procs[n], "ready", timeout=60)
+        argv = mission_argv(args.bin, args.world, out, duration=args.duration)
+        procs = start_mission(group, argv)
         supervisor = procs["supervisor"]
-        group.wait_for_output(supervisor, "mission started", timeout=60)
         time.sleep(6)  # into the mission: map, meshes and (for meshing) a journal exist
         victim = procs[args.service]
         t_fault = time.time()
@@ -113,19 +95,8 @@ def test():
                 group.wait_for_output(supervisor, "resumed mission", timeout=60)
                 if "mission started" in supervisor.output():
                     raise TestFailure("the restarted supervisor started a new mission")
-                if not first_line_after(supervisor, "mode hold", t_fault):
-                    raise TestFailure("the restarted supervisor did not hold")
-        group.wait_for_output(supervisor, "mission done", timeout=900)
-        group.kill(procs["sim"], signal.SIGTERM)
-        summary = json.load(open(f"{out}/sim/summary.json"))
-        print(f"{args.fault} {args.service}: " +
-              (f"noticed after {reaction:.2f} s wall (hold), " if reaction is not None else "not watched, ") +
-              f"coverage {summary['coverage_percent']:.1f} %, collisions {summary['collisions']}; " +
-              supervisor.output().split("mission done")[1].splitlines()[0].strip(": "))
-        if summary["collisions"] != 0:
-            raise TestFailure(f"{summary['collisions']} collisions")
-        if summary["coverage_percent"] < args.min_coverage:
-            raise TestFailure(f"coverage {summary['coverage_percent']:.1f} % < {args.min_coverage} %")
-
+                group.wait_for_output(supervisor, "mode hold", timeout=10)  # logged by the step after
+        watched = f"noticed after {reaction:.2f} s wall (hold)" if reaction is not None else "not watched"
+        finish_mission(group, supervisor, procs["sim"], out, args.min_coverage, f"{args.fault} {args.service}: {watched}")
 
 run(test)

@@ -19,7 +19,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, mission_argv, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -40,17 +40,8 @@ def status(group):
 def test():
     with ProcessGroup("hostile_samples", env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
-        argv = {
-            "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
-            "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
-            "planner": [b("swap_planner")],
-            "supervisor": [b("swap_supervisor"), "--auto-start", "--state-dir", f"{out}/supervisor"],
-            "sim": [b("swap_sim"), "--world", args.world, "--real-time-factor", "2", "--lidar-rate", "2"],
-        }
-        procs = {n: group.start(n, a) for n, a in argv.items()}
-        for p in procs.values():
-            group.wait_for_output(p, "ready", timeout=60)
-        group.wait_for_output(procs["supervisor"], "mission started", timeout=60)
+        argv = mission_argv(args.bin, args.world, out)
+        start_mission(group, argv)
         print(f"hostile samples for {args.seconds:.0f} s, seed {args.seed}", flush=True)
         hostile = group.start("hostile", [b("swap_msg_probe"), "hostile", "--seconds", str(args.seconds),
                                           "--seed", str(args.seed)], exits_by_itself=True)

@@ -43,6 +43,22 @@ def make_pki(directory):
             raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
 
 
+class SecureDiscoveryRace(Exception):
+    """Fast DDS 2.9.1's secure discovery left a pair of participants matched but without data
+    (the race fixed upstream later; seen in CI about once in three secure missions, always as a
+    mission with nothing mapped)."""
+
+
+def test_once_more_on_the_race():
+    for attempt in (1, 2):
+        try:
+            return test()
+        except SecureDiscoveryRace as e:
+            if attempt == 2:
+                raise TestFailure(f"{e}, twice: not Fast DDS's secure discovery race alone")
+            print(f"{e}: Fast DDS 2.9.1's secure discovery race (SecureDiscoveryRace); once more", flush=True)
+
+
 def test():
     name = "mission" + ("_planner_kill" if args.kill_planner else "") + ("_secure" if args.secure else "")
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
@@ -110,6 +126,8 @@ def test():
         print(f"explored {mission['explored_volume_m3']:.0f} m3, final mode {mission['mode']}; "
               f"wall time {wall:.1f} s from the simulator's start to mission done"
               + (" (DDS-Security on)" if args.secure else ""))
+        if args.secure and mission["explored_volume_m3"] == 0:
+            raise SecureDiscoveryRace("no map data reached the planner (explored 0 m3)")
         if mission["explored_volume_m3"] < args.min_explored:
             raise TestFailure(f"explored volume {mission['explored_volume_m3']:.0f} m3 < {args.min_explored} m3")
         if not os.listdir(f"{out}/report/meshes") or not os.path.exists(f"{out}/report/map.bt"):
@@ -122,4 +140,4 @@ def test():
             raise TestFailure("the supervisor did not hold while the planner was gone")
 
 
-run(test)
+run(test_once_more_on_the_race)

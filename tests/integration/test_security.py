@@ -262,7 +262,7 @@ def matrix():
                 raise TestFailure(f"authorised swapctl status failed (exit {rc}): {first_line(text)}")
             return m.group(1), text
 
-        def command(kind, env, timeout=10):
+        def command(kind, env, timeout=30):  # 30: see status()
             return ctl(f"{kind}-{env.get('SWAP_IDENTITY', 'none')}-{env['SWAP_SECURITY']}",
                        [swapctl, kind, "--timeout", str(timeout)], env)
 
