@@ -17,13 +17,11 @@ cxx=${CXX_FUZZ:-clang++}
   "$here/../../common/map/voxel_types.cpp" "$here/../../common/map/map_codec.cpp" "$here/../../common/core/file.cpp" -loctomap -loctomath -lpthread -o "$work/mapping_fuzz"
 
 cd "$work"
-# Random seeds of a few kilobytes give the cloud path hundreds of points from the first run on.
-if [ -z "$(ls corpus)" ]; then
-  for i in 1 2 3 4 5 6 7 8; do head -c $((i * 1024)) /dev/urandom > "corpus/seed$i"; done
-fi
+# The kept seeds (fuzz_corpus/: random bytes of 1-8 KiB, from a fixed seed) give the cloud path
+# hundreds of points from the first run on; libFuzzer adds what it finds to $work/corpus.
 # -max_total_time bounds the run; a crash leaves crash-* files and a non-zero exit status.
 # Every input within 1 s and 256 MB (ASan's quarantine of freed memory kept small so that it
 # does not count against that).
 ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} \
 ./mapping_fuzz -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=1 -rss_limit_mb=256 \
-  -print_final_stats=1 corpus
+  -print_final_stats=1 corpus "$here/fuzz_corpus"

@@ -201,7 +201,8 @@ class ProcessGroup:
             time.sleep(0.05)
         if proc.running():
             raise TestFailure(f"{proc.name} still running after {timeout} s")
-        if proc.popen.returncode != code:
+        codes = tuple(code) if isinstance(code, (tuple, list, set)) else (code,)  # one exit code, or any of several
+        if proc.popen.returncode not in codes:
             raise TestFailure(f"{proc.name} exited with {proc.popen.returncode}, expected {code}")
 
     def kill(self, proc, sig=signal.SIGKILL):

@@ -88,14 +88,14 @@ def test():
             raise TestFailure("the restarted meshing did not restore its semantic points")
         if args.service == "supervisor":
             # Nobody commands a hold while the supervisor is gone: the vehicle ends its path and
-            # hovers. A restarted supervisor takes up the saved mission (no new start, same home)
-            # and holds until it has seen every service.
+            # hovers. A restarted supervisor takes up the saved mission (no new start, same home),
+            # commands a hold and goes on once it has seen every service (at once, when their
+            # heartbeats are already in: then no "mode hold" line is logged).
             supervisor = procs["supervisor"]
             if args.fault == "kill":
                 group.wait_for_output(supervisor, "resumed mission", timeout=60)
                 if "mission started" in supervisor.output():
                     raise TestFailure("the restarted supervisor started a new mission")
-                group.wait_for_output(supervisor, "mode hold", timeout=10)  # logged by the step after
         watched = f"noticed after {reaction:.2f} s wall (hold)" if reaction is not None else "not watched"
         finish_mission(group, supervisor, procs["sim"], out, args.min_coverage, f"{args.fault} {args.service}: {watched}")
 

@@ -19,9 +19,9 @@ args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
 
 
-def counts(group, name):
+def counts(group, name, meshes_required=True):
     probe = group.start(name, [b("swap_mesh_probe"), "--seconds", "4"], exits_by_itself=True)
-    group.expect_exit(probe, 0, timeout=30)
+    group.expect_exit(probe, 0 if meshes_required else (0, 1), timeout=30)  # 1: no mesh seen
     found = {int(m.group(1)): (int(m.group(2)), int(m.group(3)))
              for m in re.finditer(r"semantic (\d+) points (\d+) faces \d+ inspected (\d+)", probe.output())}
     print(f"{name}: {{semantic: (points, faces inspected)}} {found}")
@@ -42,6 +42,11 @@ def test():
         driver = group.start("driver", [b("swap_sim_driver"), "--goal", "-3.6,-0.5,1.5", "--timeout", "60"],
                              exits_by_itself=True)
         group.expect_exit(driver, 0, timeout=90)
+        # Hover at the goal until the camera has marked faces of the cabinet's mesh (the mesh can
+        # come after the arrival on a loaded machine).
+        for attempt in range(6):
+            if sum(v[1] for v in counts(group, f"probe-marks-{attempt}", meshes_required=False).values()) > 0:
+                break
         group.kill(sim, signal.SIGTERM)  # no more clouds
         time.sleep(6)  # the last clouds are ingested and re-meshed, and the marks saved (every 5 s)
         before = counts(group, "probe-before")

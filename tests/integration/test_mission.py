@@ -44,19 +44,22 @@ def make_pki(directory):
 
 
 class SecureDiscoveryRace(Exception):
-    """Fast DDS 2.9.1's secure discovery left a pair of participants matched but without data
-    (the race fixed upstream later; seen in CI about once in three secure missions, always as a
-    mission with nothing mapped)."""
+    """Fast DDS 2.9.1's secure discovery left a pair of participants without data (a race fixed
+    upstream later). Seen in CI in about one secure mission in three, in two forms only: a
+    heartbeat that never reaches the supervisor, or a mission with nothing mapped."""
 
 
-def test_once_more_on_the_race():
-    for attempt in (1, 2):
+ATTEMPTS = 3
+
+
+def test_again_on_the_race():
+    for attempt in range(1, ATTEMPTS + 1):
         try:
             return test()
         except SecureDiscoveryRace as e:
-            if attempt == 2:
-                raise TestFailure(f"{e}, twice: not Fast DDS's secure discovery race alone")
-            print(f"{e}: Fast DDS 2.9.1's secure discovery race (SecureDiscoveryRace); once more", flush=True)
+            if attempt == ATTEMPTS:
+                raise TestFailure(f"{e}, in {ATTEMPTS} runs: more than Fast DDS's secure discovery race")
+            print(f"{e}: Fast DDS 2.9.1's secure discovery race; run {attempt + 1} of {ATTEMPTS}", flush=True)
 
 
 def test():
@@ -97,7 +100,12 @@ def test():
         group.wait_for_output(sim, "ready", timeout=60)
         supervisor = procs["supervisor"]
         # Fail fast (the supervisor says what it waits for) rather than at the mission timeout.
-        group.wait_for_output(supervisor, "mission started", timeout=60)
+        try:
+            group.wait_for_output(supervisor, "mission started", timeout=60)
+        except TestFailure:
+            if args.secure and "automatic start waiting: no heartbeat from" in supervisor.output():
+                raise SecureDiscoveryRace("the supervisor never heard a service's heartbeat")
+            raise
         if args.kill_planner:
             time.sleep(3)  # well into exploration
             group.kill(procs["planner"])
@@ -140,4 +148,4 @@ def test():
             raise TestFailure("the supervisor did not hold while the planner was gone")
 
 
-run(test_once_more_on_the_race)
+run(test_again_on_the_race)
