@@ -23,5 +23,5 @@ cd "$work"
 # Every input within 1 s and 256 MB (ASan's quarantine of freed memory kept small so that it
 # does not count against that).
 ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} \
-./mapping_fuzz -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=1 -rss_limit_mb=256 \
+./mapping_fuzz -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -max_len=16384 -len_control=0 -timeout=1 -rss_limit_mb=256 \
   -print_final_stats=1 corpus "$here/fuzz_corpus"

@@ -228,6 +228,15 @@ IndexedMesh parseObj(const std::string& contents, const std::string& name) {
   return mesh;
 }
 
+namespace {
+// A list's length as read (any PLY number type): a whole number up to a million, or an error
+// (a huge or negative double must not reach an integer cast).
+int64_t listLength(double n, const std::string& name, const std::string& where) {
+  if (!(n >= 0 && n <= 1000000) || n != std::floor(n)) fail(name, where + ": invalid list length");
+  return static_cast<int64_t>(n);
+}
+}  // namespace
+
 IndexedMesh parsePly(const std::string& contents, const std::string& name) {
   if (contents.compare(0, 3, "ply") != 0) fail(name, "not a PLY file (missing 'ply' magic)");
   size_t pos = 0;
@@ -281,10 +290,19 @@ IndexedMesh parsePly(const std::string& contents, const std::string& name) {
   }
   if (format < 0) fail(name, "header has no 'format' line");
 
+  // A row with properties takes at least one byte: a count beyond the data is a lie. Rows without
+  // properties are nothing to read, however many are declared (found by tests/fuzz: 8.9e18 of
+  // them kept the parser busy forever).
+  const size_t data_bytes = contents.size() - std::min(pos, contents.size());
+  for (const auto& e : elements)
+    if (!e.properties.empty() && e.count > data_bytes)
+      fail(name, "element '" + e.name + "' declares " + std::to_string(e.count) + " rows, more than its " +
+                     std::to_string(data_bytes) + " bytes of data hold");
   PlyReader reader(contents, pos, format, name);
   IndexedMesh mesh;
   bool have_vertices = false;
   for (const auto& e : elements) {
+    if (e.properties.empty()) continue;
     if (e.name == "vertex") {
       int ix = -1, iy = -1, iz = -1;
       for (size_t k = 0; k < e.properties.size(); ++k) {
@@ -300,7 +318,7 @@ IndexedMesh parsePly(const std::string& contents, const std::string& name) {
         for (size_t k = 0; k < e.properties.size(); ++k) {
           const auto& prop = e.properties[k];
           if (prop.is_list) {
-            const auto n = static_cast<int64_t>(reader.read(prop.count_type, where));
+            const auto n = listLength(reader.read(prop.count_type, where), name, where);
             for (int64_t j = 0; j < n; ++j) reader.read(prop.value_type, where);
             continue;
           }
@@ -322,9 +340,7 @@ IndexedMesh parsePly(const std::string& contents, const std::string& name) {
             reader.read(prop.value_type, where);
             continue;
           }
-          const double nd = reader.read(prop.count_type, where);
-          if (nd < 0 || nd > 1000000) fail(name, where + ": invalid list length");
-          const auto n = static_cast<int64_t>(nd);
+          const auto n = listLength(reader.read(prop.count_type, where), name, where);
           std::vector<int64_t> poly;
           for (int64_t j = 0; j < n; ++j) poly.push_back(static_cast<int64_t>(reader.read(prop.value_type, where)));
           if (prop.name == "vertex_indices" || prop.name == "vertex_index") addPolygon(mesh, poly, name, where);
@@ -336,7 +352,7 @@ IndexedMesh parsePly(const std::string& contents, const std::string& name) {
         for (const auto& prop : e.properties) {
           const std::string where = e.name + " " + std::to_string(i);
           if (prop.is_list) {
-            const auto n = static_cast<int64_t>(reader.read(prop.count_type, where));
+            const auto n = listLength(reader.read(prop.count_type, where), name, where);
             for (int64_t j = 0; j < n; ++j) reader.read(prop.value_type, where);
           } else {
             reader.read(prop.value_type, where);

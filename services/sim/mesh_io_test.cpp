@@ -128,8 +128,18 @@ TEST(MeshIo, ErrorsNameTheFileAndProblem) {
   expectError(dir.write("x.stl", "solid"), "unsupported mesh extension");
   expectError(dir.write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
                                     "property float y\nproperty float z\nend_header\n0 0 0\n"),
-              "unexpected end of file");
+              "declares 1000000000000000 rows");
   expectError((fs::temp_directory_path() / "swap_sim_does_not_exist.obj").string(), "cannot open");
+}
+
+// Found by tests/fuzz: an element of 8.9e18 rows without properties kept the parser busy forever.
+TEST(MeshIo, PlyElementsWithoutPropertiesAreSkippedAtOnce) {
+  TempDir dir;
+  const IndexedMesh m = loadMeshFile(dir.write(
+      "empty_rows.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                        "property float z\nelement junk 8888888888888888888\nelement face 1\n"
+                        "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  EXPECT_EQ(m.triangles.size(), 1u);
 }
 
 }  // namespace

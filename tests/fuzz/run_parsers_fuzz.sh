@@ -22,6 +22,7 @@ cxx=${CXX_FUZZ:-clang++}
 
 cd "$work"
 # The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.
+# A fixed random seed (FUZZ_SEED) makes the CI run the one explored here first.
 # ASan's quarantine of freed memory (256 MB by default) would count against the 256 MB limit.
-ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} ./parsers_fuzz -max_total_time="$seconds" -max_len=65536 -timeout=1 -rss_limit_mb=256 \
+ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16} ./parsers_fuzz -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -max_len=65536 -timeout=1 -rss_limit_mb=256 \
   -print_final_stats=1 corpus "$here/corpus/parsers"
