@@ -135,7 +135,6 @@ void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
         journal_->append(id, batch);
       } catch (const std::exception& e) {
         persist_error_ = e.what();
-        service_.setDegraded(true);
         unjournaled_.record(e.what(), batch.points.size());
       }
     }
@@ -299,7 +298,6 @@ void MeshingNode::checkpoint() {
     persist_error_ = e.what();
     spdlog::error("cloud checkpoint failed: {}", e.what());
   }
-  service_.setDegraded(!persist_error_.empty());
   last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
@@ -362,6 +360,7 @@ void MeshingNode::step() {
     std::lock_guard<std::mutex> lock(journal_mutex_);
     persist_error = persist_error_;
   }
+  // The one place the health state is derived: journal, checkpoint and marks errors alike.
   service_.setDegraded(!persist_error.empty() || !marks_error_.empty());
   service_.setStatus(std::to_string(ids.size()) + " semantics, " + std::to_string(received_points_.load()) +
                      " semantic points received" + (persist_error.empty() ? "" : "; PERSISTENCE FAILING: " + persist_error) +
