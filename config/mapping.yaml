@@ -1,6 +1,6 @@
 # swap_mapping: the volumetric map. Units: metres, seconds.
 resolution: 0.2               # [m] voxel edge lambda_V (paper, simulation)
-bounds:                       # exploration volume; `--world FILE` takes it from a world file
+bounds:                       # exploration volume, unless bounds_world names a world file
   min: [-22, -14, 0]
   max: [22, 14, 20]
 max_range: 50                 # [m] longer returns only clear free space
@@ -15,5 +15,6 @@ stamps:
   max_future_s: 1.0           # clouds stamped further in the future are dropped
 snapshot_period_s: 5          # [s wall] full snapshot for late joiners
 persist_period_s: 10          # [s wall] map file written this often (and on stop)
+bounds_world: ""              # a simulated world file whose `bounds` are the exploration volume (`--world`)
 state_dir: ""                 # where map.swapmap lives; "" = no persistence (`--state-dir`)
 export_bt: ""                 # .bt file for octovis written on stop (`--export-bt`)

@@ -1,6 +1,6 @@
 # swap_planner. Units: metres, seconds, degrees where the key says so. Defaults follow the paper's
 # simulation column (Table II) where it gives a value.
-mode: swap                      # swap | gbplanner | gbplanner_mod (the paper's baselines)
+mode: swap                      # swap | gbplanner | gbplanner_mod (the paper's baselines) (`--mode`)
 seed: 1                         # random graph sampling
 
 robot:

@@ -14,6 +14,7 @@ max_inspection_passes: 3         # tours per semantic: later ones serve faces th
 min_inspection_pass_gain: 0.02   # a tour that raised the inspected share less ends the passes
 auto_start: false                # start without a ground command (`--auto-start`)
 exit_when_done: false            # end the process at mission end (`--exit-when-done`)
+exploration_only: false          # the baselines: explore for the whole mission, no semantic behaviours (`--exploration-only`)
 heartbeat_timeout_s: 2.0         # [s wall] no heartbeat this long: service lost
 services:                        # heartbeat names of the services the mission depends on
   planner: swap_planner

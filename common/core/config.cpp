@@ -43,12 +43,16 @@ ConfigError::ConfigError(const std::string& file, const std::string& key, const 
 Config::Config(std::unique_ptr<YAML::Node> root, std::string origin)
     : root_(std::move(root)), origin_(std::move(origin)) {}
 Config::Config(const Config& o)
-    : root_(std::make_unique<YAML::Node>(YAML::Clone(*o.root_))), origin_(o.origin_), used_(o.used_) {}
+    : root_(std::make_unique<YAML::Node>(YAML::Clone(*o.root_))),
+      origin_(o.origin_),
+      used_(o.used_),
+      overridden_(o.overridden_) {}
 Config& Config::operator=(const Config& o) {
   if (this != &o) {
     root_ = std::make_unique<YAML::Node>(YAML::Clone(*o.root_));
     origin_ = o.origin_;
     used_ = o.used_;
+    overridden_ = o.overridden_;
   }
   return *this;
 }
@@ -92,7 +96,25 @@ std::optional<YAML::Node> Config::find(const std::string& key) const {
 bool Config::has(const std::string& key) const { return find(key).has_value(); }
 
 void Config::fail(const std::string& key, const std::string& problem) const {
-  throw ConfigError(origin_, key, problem);
+  const auto it = overridden_.find(key);
+  throw ConfigError(it == overridden_.end() ? origin_ : "command line " + it->second, key, problem);
+}
+
+void Config::override(const std::string& key, const std::string& value, const std::string& source) {
+  // yaml-cpp handles alias each other and `a = b` rebinds, so only ever assign through operator[].
+  std::function<void(YAML::Node, size_t)> set = [&](YAML::Node node, size_t pos) {
+    const auto dot = key.find('.', pos);
+    const auto part = key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    if (dot == std::string::npos) {
+      node[part] = value;
+      return;
+    }
+    if (!node[part].IsMap()) node[part] = YAML::Node(YAML::NodeType::Map);
+    set(node[part], dot + 1);
+  };
+  if (!root_->IsMap()) *root_ = YAML::Node(YAML::NodeType::Map);
+  set(*root_, 0);
+  overridden_[key] = source;
 }
 
 template <typename T>

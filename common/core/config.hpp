@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -68,6 +69,10 @@ class Config {
 
   /// Throws for the first key present in the file that no accessor asked for (typos).
   void rejectUnknownKeys() const;
+  /// Sets `key` to the YAML scalar `value` as if the file said so (a command-line option such
+  /// as `--duration 60` for `duration_s`): the accessors check it as any other value, and an
+  /// error about it names `source` instead of the file.
+  void override(const std::string& key, const std::string& value, const std::string& source);
 
   /// Throws a ConfigError for `key` with this file's name (for cross-key checks).
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
@@ -81,6 +86,7 @@ class Config {
   std::unique_ptr<YAML::Node> root_;
   std::string origin_;
   mutable std::set<std::string> used_;
+  std::map<std::string, std::string> overridden_;  // key -> the option that set it
 };
 
 /// The environment variable `name`, or `fallback` when it is unset or empty.

@@ -4,6 +4,6 @@ find_package(OpenSSL REQUIRED)  # DDS-Security: identity and permissions checks 
 add_library(swap_dds bounds.cpp participant.cpp security.cpp service.cpp)
 add_library(swap::dds ALIAS swap_dds)
 target_include_directories(swap_dds PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(swap_dds PUBLIC swap::core swap::msgs fastrtps PRIVATE PkgConfig::SYSTEMD OpenSSL::Crypto)
+target_link_libraries(swap_dds PUBLIC swap::core swap::msgs fastrtps PRIVATE PkgConfig::SYSTEMD OpenSSL::Crypto CLI11::CLI11)
 
 swap_add_unit_test(NAME dds_test SOURCES dds_test.cpp LIBS swap::dds)

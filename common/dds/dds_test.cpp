@@ -176,17 +176,45 @@ TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
   EXPECT_TRUE(dds::waitForCount([&] { return calls.load(); }, 2, 5s));
 }
 
-TEST(ServiceArgs, ParsesCommonOptionsAndKeepsTheRest) {
-  const char* argv[] = {"svc", "--config", "a.yaml", "--domain", "5", "--clock", "sim", "--world", "w.yaml"};
-  const auto args = dds::parseServiceArgs(9, const_cast<char**>(argv));
-  EXPECT_EQ(args.config->string(), "a.yaml");
-  EXPECT_EQ(*args.domain, 5);
-  EXPECT_EQ(args.clock, "sim");
-  EXPECT_EQ(args.rest, (std::vector<std::string>{"--world", "w.yaml"}));
-  const char* bad[] = {"svc", "--clock", "gps"};
-  EXPECT_THROW(dds::parseServiceArgs(3, const_cast<char**>(bad)), std::invalid_argument);
-  const char* missing[] = {"svc", "--config"};
-  EXPECT_THROW(dds::parseServiceArgs(2, const_cast<char**>(missing)), std::invalid_argument);
+TEST(ServiceArgs, ParsesCommonOptionsAndTheServicesOwn) {
+  const dds::ServiceCommandLine cli{"test", {{"--world", "world", "world file"}, {"--go", "auto_start", "go", true}}};
+  int code = -1;
+  const char* argv[] = {"svc", "--config", "a.yaml", "--domain", "5", "--clock", "sim", "--world", "w.yaml", "--go"};
+  const auto args = dds::parseServiceArgs("svc", 10, const_cast<char**>(argv), cli, code);
+  ASSERT_TRUE(args);
+  EXPECT_EQ(args->config->string(), "a.yaml");
+  EXPECT_EQ(*args->domain, 5);
+  EXPECT_EQ(args->clock, "sim");
+  ASSERT_EQ(args->overrides.size(), 2u);
+  EXPECT_EQ(args->overrides[0].key, "world");
+  EXPECT_EQ(args->overrides[0].value, "w.yaml");
+  EXPECT_EQ(args->overrides[1].key, "auto_start");
+  EXPECT_EQ(args->overrides[1].value, "true");
+  // Malformed: an unknown clock, a missing value, a domain out of range or not a number, an
+  // option nobody declared. Each is exit code 2 (a config error: systemd does not restart).
+  for (std::vector<const char*> bad : {std::vector<const char*>{"svc", "--clock", "gps"}, {"svc", "--config"},
+                                       {"svc", "--domain", "abc"}, {"svc", "--domain", "300"}, {"svc", "--wrld", "x"}}) {
+    code = -1;
+    EXPECT_FALSE(dds::parseServiceArgs("svc", static_cast<int>(bad.size()), const_cast<char**>(bad.data()), cli, code))
+        << bad[1];
+    EXPECT_EQ(code, dds::kExitConfig) << bad[1];
+  }
+  const char* help[] = {"svc", "--help"};
+  EXPECT_FALSE(dds::parseServiceArgs("svc", 2, const_cast<char**>(help), cli, code));
+  EXPECT_EQ(code, 0);
+}
+
+TEST(ServiceArgs, AnOverriddenKeyIsCheckedAndNamesTheOption) {
+  auto config = core::Config::fromString("duration_s: 10\n", "sim.yaml");
+  config.override("duration_s", "-1", "--duration");
+  config.override("lidar.rate_hz", "5", "--lidar-rate");
+  EXPECT_EQ(config.getDouble("lidar.rate_hz", {0.1, 100}), 5.0);
+  try {
+    config.getDouble("duration_s", {0, 1e7});
+    FAIL() << "accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "command line --duration: key 'duration_s': must be in [0, 1e+07] (got -1)");
+  }
 }
 
 }  // namespace swap

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/cli.hpp"
 #include "core/log.hpp"
 #include "dds/endpoints.hpp"
 #include "swap_msgs/healthPubSubTypes.h"
@@ -30,34 +31,40 @@ std::string hostName() {
 
 }  // namespace
 
-ServiceArgs parseServiceArgs(int argc, char** argv) {
+std::optional<ServiceArgs> parseServiceArgs(const std::string& name, int argc, char** argv,
+                                            const ServiceCommandLine& command_line, int& exit_code) {
   ServiceArgs args;
-  if (const char* clock = std::getenv("SWAP_CLOCK"); clock && *clock) args.clock = clock;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--config") {
-      args.config = value();
-    } else if (arg == "--domain") {
-      const auto text = value();
-      char* end = nullptr;
-      const long domain = std::strtol(text.c_str(), &end, 10);
-      if (end == text.c_str() || *end || domain < 0 || domain > 232)
-        throw std::invalid_argument("--domain must be a whole number in [0, 232] (got '" + text + "')");
-      args.domain = static_cast<int>(domain);
-    } else if (arg == "--clock") {
-      args.clock = value();
-    } else if (arg == "--log-level") {
-      args.log_level = value();
-    } else {
-      args.rest.push_back(arg);
-    }
+  CLI::App app(command_line.description, name);
+  app.get_formatter()->column_width(34);
+  std::string config;
+  int domain = -1;
+  app.add_option("--config", config, "config file (default: $SWAP_" + core::serviceShortName(name) +
+                                         "_CONFIG, /etc/swap/, the data dir)");
+  app.add_option("--domain", domain, "DDS domain (default: $SWAP_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  app.add_option("--clock", args.clock, "time source")
+      ->envname("SWAP_CLOCK")
+      ->check(CLI::IsMember({"wall", "sim"}))
+      ->capture_default_str();
+  app.add_option("--log-level", args.log_level, "log level")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  std::vector<std::string> values(command_line.options.size());
+  std::vector<CLI::Option*> given(command_line.options.size());
+  for (size_t i = 0; i < command_line.options.size(); ++i) {
+    const auto& o = command_line.options[i];
+    const std::string help = o.help + " (config: " + o.key + ")";
+    given[i] = o.is_flag ? app.add_flag(o.flag, help) : app.add_option(o.flag, values[i], help);
   }
-  if (args.clock != "wall" && args.clock != "sim")
-    throw std::invalid_argument("--clock (or SWAP_CLOCK) must be 'wall' or 'sim' (got '" + args.clock + "')");
+  if (const auto code = core::parseCommandLine(app, argc, argv)) {
+    exit_code = *code;
+    return std::nullopt;
+  }
+  if (!config.empty()) args.config = config;
+  if (domain >= 0) args.domain = domain;
+  for (size_t i = 0; i < command_line.options.size(); ++i) {
+    const auto& o = command_line.options[i];
+    if (given[i]->count() > 0) args.overrides.push_back({o.flag, o.key, o.is_flag ? "true" : values[i]});
+  }
   return args;
 }
 
@@ -263,18 +270,17 @@ void SignalGuard::attach(Service* service) {
   impl_->service = service;
 }
 
-int runService(const std::string& name, int argc, char** argv, const NodeFactory& make_node) {
+int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
+               const NodeFactory& make_node) {
   SignalGuard signals;  // first, so every thread started later inherits the blocked mask
-  ServiceArgs args;
-  try {
-    args = parseServiceArgs(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return kExitConfig;
-  }
+  int exit_code = 0;
+  const auto parsed = parseServiceArgs(name, argc, argv, command_line, exit_code);
+  if (!parsed) return exit_code;
+  const ServiceArgs& args = *parsed;
   core::initLogging(name, args.log_level);
   try {
-    const auto config = core::Config::fromFile(core::resolveConfigPath(name, args.config));
+    auto config = core::Config::fromFile(core::resolveConfigPath(name, args.config));
+    for (const auto& o : args.overrides) config.override(o.key, o.value, o.flag);
     Service service(name, args);
     std::unique_ptr<Node> node = make_node(service, config);
     config.rejectUnknownKeys();

@@ -24,17 +24,37 @@
 
 namespace swap::dds {
 
-/// Options common to every service's command line.
+/// A service's own command-line option: it sets one config key, as if the file said so
+/// (`--duration 60` sets `duration_s`), so the key's type and range checks apply to it too.
+struct ConfigOption {
+  std::string flag;      ///< "--duration"
+  std::string key;       ///< "duration_s"
+  std::string help;
+  bool is_flag = false;  ///< takes no value and sets the key to true
+};
+
+/// What a service's command line said: the options every service has and the config overrides.
 struct ServiceArgs {
   std::optional<std::filesystem::path> config;  ///< --config FILE
   std::optional<int> domain;                    ///< --domain N (else $SWAP_DOMAIN_ID)
   std::string clock = "wall";                   ///< --clock wall|sim (else $SWAP_CLOCK)
   std::string log_level = "info";               ///< --log-level trace|debug|info|warn|error
-  std::vector<std::string> rest;                ///< arguments the service parses itself
+  struct Override {
+    std::string flag, key, value;
+  };
+  std::vector<Override> overrides;              ///< from the service's ConfigOptions, in order
 };
 
-/// Parses the common options; throws std::invalid_argument on a malformed one.
-ServiceArgs parseServiceArgs(int argc, char** argv);
+/// The command line of a service: its description and its own options.
+struct ServiceCommandLine {
+  std::string description;
+  std::vector<ConfigOption> options;
+};
+
+/// Parses a service's command line (CLI11). Returns nullopt when it printed what was asked
+/// (--help) or an error; `exit_code` is then 0 or 2.
+std::optional<ServiceArgs> parseServiceArgs(const std::string& name, int argc, char** argv,
+                                            const ServiceCommandLine& command_line, int& exit_code);
 
 class Service {
  public:
@@ -126,14 +146,16 @@ using NodeFactory = std::function<std::unique_ptr<Node>(Service&, const core::Co
 
 /// Runs a service's whole life: arguments, logging, config, participant, the node, the loop,
 /// a clean stop on SIGINT/SIGTERM. Returns the process exit code (2 for a config error).
-int runService(const std::string& name, int argc, char** argv, const NodeFactory& make_node);
+int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
+               const NodeFactory& make_node);
 
 /// Convenience for a Node type constructible from (Service&, const core::Config&).
 template <class NodeType>
-int runService(const std::string& name, int argc, char** argv) {
-  return runService(name, argc, argv, [](Service& service, const core::Config& config) -> std::unique_ptr<Node> {
-    return std::make_unique<NodeType>(service, config);
-  });
+int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line) {
+  return runService(name, argc, argv, command_line,
+                    [](Service& service, const core::Config& config) -> std::unique_ptr<Node> {
+                      return std::make_unique<NodeType>(service, config);
+                    });
 }
 
 }  // namespace swap::dds

@@ -1,81 +1,31 @@
 // swap_tsp FILE.tsp [--time-ms N] [--seed S] [--json] [--tour-out FILE]
 // Solves a TSPLIB instance with swap::tsp and prints name, n, tour length and time.
 
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "core/cli.hpp"
 #include "tsp/solver.hpp"
 #include "tsp/tsplib.hpp"
-
-namespace {
-
-void usage(std::ostream& out) {
-  out << "usage: swap_tsp FILE.tsp [--time-ms N] [--seed S] [--json] [--tour-out FILE]\n"
-         "  --time-ms N     time budget in milliseconds (default 1000; 0 = no limit)\n"
-         "  --seed S        random seed (default 1)\n"
-         "  --json          print one JSON object instead of text\n"
-         "  --tour-out FILE write the tour as a TSPLIB .tour file (1-based)\n";
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string file, tour_out;
   bool json = false;
   swap::tsp::SolverParams params;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-        return argv[++i];
-      };
-      if (arg == "--time-ms") {
-        params.time_budget_ms = std::stod(value());
-      } else if (arg == "--seed") {
-        params.seed = std::stoull(value());
-      } else if (arg == "--json") {
-        json = true;
-      } else if (arg == "--tour-out") {
-        tour_out = value();
-      } else if (arg == "-h" || arg == "--help") {
-        usage(std::cout);
-        return 0;
-      } else if (!arg.empty() && arg[0] == '-') {
-        throw std::invalid_argument("unknown option " + arg);
-      } else if (file.empty()) {
-        file = arg;
-      } else {
-        throw std::invalid_argument("more than one instance file given");
-      }
-    }
-    if (file.empty()) throw std::invalid_argument("no instance file given");
-  } catch (const std::exception& e) {
-    std::cerr << "swap_tsp: " << e.what() << "\n";
-    usage(std::cerr);
-    return 2;
-  }
+  CLI::App app{"Solves a TSPLIB instance with swap's TSP solver and prints name, n, tour length and time."};
+  app.option_defaults()->always_capture_default();
+  app.add_option("FILE.tsp", file, "TSPLIB instance")->required()->check(CLI::ExistingFile);
+  app.add_option("--time-ms", params.time_budget_ms, "time budget in milliseconds; <= 0: no limit")->type_name("N");
+  app.add_option("--seed", params.seed, "random seed")->type_name("S");
+  app.add_flag("--json", json, "print one JSON object instead of text");
+  app.add_option("--tour-out", tour_out, "write the tour as a TSPLIB .tour file (1-based)")->type_name("FILE");
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
 
   try {
     const swap::tsp::TsplibInstance inst = swap::tsp::readTsplib(file);
@@ -88,12 +38,16 @@ int main(int argc, char** argv) {
       if (!out) throw std::runtime_error("cannot write " + tour_out);
     }
     if (json) {
-      std::printf(
-          "{\"name\": \"%s\", \"n\": %zu, \"length\": %.10g, \"initial_length\": %.10g, \"time_ms\": %.3f, "
-          "\"kicks\": %lld, \"stop_reason\": \"%s\", \"seed\": %llu}\n",
-          jsonEscape(inst.name).c_str(), inst.dimension, r.length, r.initial_length, r.elapsed_ms,
-          static_cast<long long>(r.kicks), swap::tsp::toString(r.stop_reason).c_str(),
-          static_cast<unsigned long long>(params.seed));
+      nlohmann::ordered_json j;
+      j["name"] = inst.name;
+      j["n"] = inst.dimension;
+      j["length"] = r.length;
+      j["initial_length"] = r.initial_length;
+      j["time_ms"] = std::round(r.elapsed_ms * 1e3) / 1e3;  // 3 decimals, as before
+      j["kicks"] = static_cast<long long>(r.kicks);
+      j["stop_reason"] = swap::tsp::toString(r.stop_reason);
+      j["seed"] = static_cast<unsigned long long>(params.seed);
+      std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
     } else {
       std::printf(
           "name      %s\nn         %zu\nlength    %.10g\ninitial   %.10g\ntime_ms   %.3f\nkicks     %lld\nstop      "

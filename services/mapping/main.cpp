@@ -1,6 +1,13 @@
-// swap_mapping: the volumetric map over DDS.
-//   swap_mapping [--config F] [--domain N] [--clock wall|sim] [--world W] [--state-dir D] [--export-bt F]
+// swap_mapping: the volumetric map over DDS (`swap_mapping --help`).
 #include "dds/service.hpp"
 #include "mapping/mapping_node.hpp"
 
-int main(int argc, char** argv) { return swap::dds::runService<swap::mapping::MappingNode>("swap_mapping", argc, argv); }
+int main(int argc, char** argv) {
+  return swap::dds::runService<swap::mapping::MappingNode>(
+      "swap_mapping", argc, argv,
+      {"swap_mapping: the volumetric map (OctoMap) from the segmented lidar clouds, published as "
+       "deltas and snapshots",
+       {{"--world", "bounds_world", "exploration bounds from this simulated world file"},
+        {"--state-dir", "state_dir", "the map is persisted here and restored at start"},
+        {"--export-bt", "export_bt", "write the map as an OctoMap .bt file on stop"}}});
+}

@@ -33,7 +33,7 @@ octomap::point3d point(const std::vector<double>& v) {
 
 }  // namespace
 
-MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   MappingNodeParams p;
   p.resolution = c.getDouble("resolution", {0.01, 5});
   auto lo = c.getDoubles("bounds.min", 3, {-1e5, 1e5});
@@ -51,29 +51,16 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
   p.persist_period_s = c.getDouble("persist_period_s", {0.1, 3600});
   p.state_dir = c.getString("state_dir", "");
   p.export_bt = c.getString("export_bt", "");
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument("option " + args[i] + " needs a value");
-      return args[++i];
-    };
-    const auto arg = args[i];
-    if (arg == "--world") {
-      // The exploration bounds of a simulated world file (its `bounds` key); a relative path
-      // resolves as the simulator's does: the working directory, else /etc/swap/, else the data dir.
-      const std::string file = core::resolveDataPath(value()).string();
-      try {
-        const auto world = YAML::LoadFile(file);
-        lo = world["bounds"]["min"].as<std::vector<double>>();
-        hi = world["bounds"]["max"].as<std::vector<double>>();
-      } catch (const std::exception& e) {
-        throw core::ConfigError(file, "bounds", std::string("cannot read bounds.min/max: ") + e.what());
-      }
-    } else if (arg == "--state-dir") {
-      p.state_dir = value();
-    } else if (arg == "--export-bt") {
-      p.export_bt = value();
-    } else {
-      throw std::invalid_argument("unknown option " + arg);
+  if (const auto world = c.getString("bounds_world", ""); !world.empty()) {
+    // The exploration bounds of a simulated world file (its `bounds` key); a relative path
+    // resolves as the simulator's does: the working directory, else /etc/swap/, else the data dir.
+    const std::string file = core::resolveDataPath(world).string();
+    try {
+      const auto doc = YAML::LoadFile(file);
+      lo = doc["bounds"]["min"].as<std::vector<double>>();
+      hi = doc["bounds"]["max"].as<std::vector<double>>();
+    } catch (const std::exception& e) {
+      throw core::ConfigError(file, "bounds", std::string("cannot read bounds.min/max: ") + e.what());
     }
   }
   if (lo.size() != 3 || hi.size() != 3 || !(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2]))
@@ -91,7 +78,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c, const std
 
 MappingNode::MappingNode(dds::Service& service, const core::Config& config)
     : service_(service),
-      params_(MappingNodeParams::fromConfig(config, service.args().rest)),
+      params_(MappingNodeParams::fromConfig(config)),
       filter_(params_.filter),
       gate_(params_.stamps) {
   namespace fs = std::filesystem;

@@ -38,7 +38,7 @@ struct MappingNodeParams {
   std::string state_dir;             ///< map.swapmap + epoch file; "" = no persistence
   std::string export_bt;             ///< .bt written on stop; "" = none
 
-  static MappingNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+  static MappingNodeParams fromConfig(const core::Config& config);
 };
 
 class MappingNode : public dds::Node {

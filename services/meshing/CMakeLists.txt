@@ -4,7 +4,7 @@
 # library so their compile flags (CGAL's -frounding-math, PCL's definitions and include dirs) stay
 # on that one TU. Every header exposes only Eigen / std types.
 
-find_package(PCL REQUIRED COMPONENTS common filters io)
+find_package(PCL REQUIRED COMPONENTS common filters)
 find_package(CGAL REQUIRED)
 
 set(SWAP_MESHING_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -24,7 +24,6 @@ add_library(swap_meshing_core
   mesh_topology.cpp
   coverage.cpp
   ply_io.cpp
-  cloud_io.cpp
   semantic_mesher.cpp
   offline.cpp
 )
@@ -32,8 +31,8 @@ add_library(swap::meshing_core ALIAS swap_meshing_core)
 target_include_directories(swap_meshing_core PUBLIC ${SWAP_MESHING_INCLUDE_ROOT})
 # Object libraries linked PRIVATE contribute their objects; their own dependencies are link-only.
 target_link_libraries(swap_meshing_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE swap_meshing_cgal swap_meshing_pcl)
+  PUBLIC Eigen3::Eigen swap::io
+  PRIVATE swap_meshing_cgal swap_meshing_pcl CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The DDS node (ingestion, worker re-meshing, camera marks, publishing, cloud journal).
 add_library(swap_meshing_node meshing_node.cpp cloud_journal.cpp)

@@ -26,7 +26,7 @@ common::Vec3 vecMsg(const Eigen::Vector3f& v) {
 
 }  // namespace
 
-MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c) {
   MeshingNodeParams p;
   auto& m = p.mesher.meshing;
   m.leaf_m = static_cast<float>(c.getDouble("leaf", {0.01, 2}));
@@ -45,10 +45,6 @@ MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c, const std
   p.marks_period_s = c.getDouble("marks_period_s", {0.1, 86400});
   p.state_dir = c.getString("state_dir", "");
   p.occlusion_by_map = c.getBool("occlusion_by_map");
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--state-dir" && i + 1 < args.size()) p.state_dir = args[++i];
-    else throw std::invalid_argument("unknown option " + args[i]);
-  }
   try {
     validate(p.mesher);
   } catch (const std::invalid_argument& e) {
@@ -59,7 +55,7 @@ MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c, const std
 
 MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
     : service_(service),
-      params_(MeshingNodeParams::fromConfig(config, service.args().rest)),
+      params_(MeshingNodeParams::fromConfig(config)),
       mesher_(params_.mesher) {
   if (!params_.state_dir.empty()) {
     journal_ = std::make_unique<CloudJournal>(params_.state_dir);

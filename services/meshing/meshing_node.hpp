@@ -35,7 +35,7 @@ struct MeshingNodeParams {
   std::string state_dir;              ///< journal + checkpoint; "" = no persistence
   bool occlusion_by_map = true;       ///< views are also blocked by occupied map voxels
 
-  static MeshingNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+  static MeshingNodeParams fromConfig(const core::Config& config);
 };
 
 class MeshingNode : public dds::Node {

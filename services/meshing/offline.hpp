@@ -22,18 +22,19 @@ constexpr int kExitOk = 0;
 constexpr int kExitNoMesh = 1;  ///< input fine, but no mesh (degenerate cloud); report still written
 constexpr int kExitUsage = 2;
 
-/// Options of `swap_meshing --cloud IN --out MESH.ply [--label L] [--leaf M] [--min-hole-perimeter M] [--ascii]`.
+/// Options of `swap_meshing --cloud IN --out MESH.ply [--label L] [--label-field NAME] [--leaf M] ...`.
 struct OfflineOptions {
   std::string cloud_path;
   std::string out_path;
   std::optional<std::int64_t> label;
+  std::string label_field = "label";
   MeshingParams meshing;
   bool ascii = false;
   /// The hole report path: out_path with ".ply" replaced by ".holes.json".
   std::string reportPath() const;
 };
 
-/// Usage text for the offline mode.
+/// Help text of the offline mode.
 std::string offlineUsage();
 
 /// True when args (without argv[0]) select the offline mode (contain --cloud).

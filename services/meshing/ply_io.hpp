@@ -1,4 +1,5 @@
-// PLY reading (generic, ascii and binary) and coloured mesh export readable by MeshLab.
+// meshing's PLY files: the coloured mesh export (readable by MeshLab) and the persisted clouds,
+// written here and read back through io/ply.hpp.
 #pragma once
 
 #include "meshing/coverage.hpp"
@@ -10,32 +11,6 @@
 #include <vector>
 
 namespace swap::meshing {
-
-/// One PLY element with its properties decoded column-wise.
-struct PlyElement {
-  std::string name;
-  std::size_t count = 0;
-  std::vector<std::string> scalar_names;
-  std::vector<std::vector<double>> scalars;  ///< [property][row]
-  std::vector<std::string> list_names;
-  std::vector<std::vector<std::vector<std::int64_t>>> lists;  ///< [property][row][item]
-
-  /// Column of a scalar property, or null.
-  const std::vector<double>* scalar(const std::string& property) const;
-  /// Column of a list property, or null.
-  const std::vector<std::vector<std::int64_t>>* list(const std::string& property) const;
-};
-
-/// A parsed PLY file.
-struct PlyData {
-  std::vector<PlyElement> elements;
-  /// Element by name, or null.
-  const PlyElement* element(const std::string& name) const;
-};
-
-/// Parses ascii, binary_little_endian and binary_big_endian PLY. Throws std::runtime_error with
-/// the file name and the problem (missing header, unknown type, truncated data, ...).
-PlyData readPly(const std::string& path);
 
 enum class PlyEncoding { kAscii, kBinaryLittleEndian };
 

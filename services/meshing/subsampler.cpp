@@ -1,16 +1,14 @@
-// The only translation unit that includes PCL: voxel filtering and PCD reading.
+// The only translation unit of meshing that includes PCL: voxel filtering.
 // PCL (via boost/core/swap.hpp) before our headers: an unqualified swap() in boost becomes
 // ambiguous once our top-level namespace swap is declared.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/io/pcd_io.h>
 
 #include <filesystem>
 #include <pcl/point_types.h>
 
 #include "meshing/subsampler.hpp"
-#include "meshing/cloud_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -197,81 +195,6 @@ OrientedCloud mergeClosePoints(const OrientedCloud& cloud, float radius_m) {
     }
   }
   return out;
-}
-
-LabelledCloud readPcdCloud(const std::string& path) {
-  checkPcdHeader(path);  // PCL's reader crashes on some malformed headers
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  // Check the header's point count against the file size before PCL allocates for it: a
-  // 100-byte file declaring 10^8 points must fail at once, not after a gigabyte.
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, data_type = 0;
-  unsigned int data_index = 0;
-  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) < 0) {
-    throw std::runtime_error("cannot read the header of PCD file '" + path + "'");
-  }
-  std::error_code ec;
-  const auto file_size = std::filesystem::file_size(path, ec);
-  const double body = ec || file_size < data_index ? 0.0 : static_cast<double>(file_size - data_index);
-  const double points = static_cast<double>(blob.width) * static_cast<double>(blob.height);
-  // Bytes a point needs at least: binary its record; ascii 2 per field ("0 "); compressed
-  // (LZF) data expands at most about 100-fold.
-  const double per_point = data_type == 0 ? 2.0 * static_cast<double>(std::max<size_t>(1, blob.fields.size()))
-                           : data_type == 1 ? static_cast<double>(blob.point_step)
-                                            : static_cast<double>(blob.point_step) / 100.0;
-  if (points * per_point > body + 1) {
-    throw std::runtime_error("PCD file '" + path + "' declares " + std::to_string(static_cast<uint64_t>(points)) +
-                             " points, more than its " + std::to_string(static_cast<uint64_t>(body)) +
-                             " bytes of data can hold");
-  }
-  if (reader.read(path, blob) < 0) {
-    throw std::runtime_error("cannot read PCD file '" + path + "'");
-  }
-  // No points (a malformed COUNT line, say): PCL's conversion would take the address of element 0
-  // of an empty vector.
-  if (static_cast<uint64_t>(blob.width) * blob.height == 0) return {};
-  // PCL can return fewer data bytes than the header's points need; its conversion would then
-  // read past them.
-  const double needed = static_cast<double>(blob.width) * blob.height * blob.point_step;
-  if (blob.point_step == 0 || static_cast<double>(blob.data.size()) < needed) {
-    throw std::runtime_error("PCD file '" + path + "' holds " + std::to_string(blob.data.size()) +
-                             " bytes of point data, fewer than its header's " +
-                             std::to_string(static_cast<uint64_t>(needed)));
-  }
-  for (const pcl::PCLPointField& field : blob.fields) {
-    if (static_cast<uint64_t>(field.offset) + pcl::getFieldSize(field.datatype) * std::max<uint32_t>(1, field.count) >
-        blob.point_step)
-      throw std::runtime_error("PCD file '" + path + "': field '" + field.name + "' lies outside its point record");
-  }
-  bool has_x = false, has_y = false, has_z = false, has_label = false;
-  for (const pcl::PCLPointField& field : blob.fields) {
-    has_x |= field.name == "x";
-    has_y |= field.name == "y";
-    has_z |= field.name == "z";
-    has_label |= field.name == "label";
-  }
-  if (!(has_x && has_y && has_z)) {
-    throw std::runtime_error("PCD file '" + path + "' has no x y z fields");
-  }
-  LabelledCloud result;
-  if (has_label) {
-    pcl::PointCloud<pcl::PointXYZL> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    result.points.reserve(cloud.size());
-    result.labels.reserve(cloud.size());
-    for (const auto& p : cloud) {
-      result.points.emplace_back(p.x, p.y, p.z);
-      result.labels.push_back(static_cast<std::int64_t>(p.label));
-    }
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    result.points.reserve(cloud.size());
-    for (const auto& p : cloud) result.points.emplace_back(p.x, p.y, p.z);
-  }
-  return result;
 }
 
 }  // namespace swap::meshing

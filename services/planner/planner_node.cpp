@@ -27,18 +27,9 @@ swap::planner::PlanStatus statusOf(PlanOutcome o) {
 
 }  // namespace
 
-PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   PlannerNodeParams p;
-  auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--mode" && i + 1 < args.size()) {
-      mode = args[++i];
-      if (mode != "swap" && mode != "gbplanner" && mode != "gbplanner_mod")
-        throw std::invalid_argument("--mode must be swap, gbplanner or gbplanner_mod (got '" + mode + "')");
-    } else {
-      throw std::invalid_argument("unknown option " + args[i]);
-    }
-  }
+  const auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
   p.mode = mode == "swap" ? PlannerMode::kSwap : mode == "gbplanner" ? PlannerMode::kGbplanner : PlannerMode::kGbplannerMod;
   p.collision.robot_size = vec3(c, "robot.size", {0.01, 10});
   p.collision.margin = c.getDouble("robot.margin", {0, 2});
@@ -121,7 +112,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c, const std
 }
 
 PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
-    : service_(service), params_(PlannerNodeParams::fromConfig(config, service.args().rest)) {
+    : service_(service), params_(PlannerNodeParams::fromConfig(config)) {
   exploration_ = std::make_unique<ExplorationPlanner>(
       params_.exploration, params_.collision, params_.gain,
       params_.mode == PlannerMode::kGbplannerMod ? GainKind::kSurface : GainKind::kVolumetric);

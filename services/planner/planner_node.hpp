@@ -36,7 +36,7 @@ struct PlannerNodeParams {
   double r_min_px_per_cm2 = 20.67;  ///< with the camera views' intrinsics gives l_max
   bool validate_with_fcl = true;
 
-  static PlannerNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+  static PlannerNodeParams fromConfig(const core::Config& config);
 };
 
 class PlannerNode : public dds::Node {

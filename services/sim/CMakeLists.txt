@@ -5,7 +5,6 @@ find_package(TBB REQUIRED)
 
 add_library(swap_sim_core
   types.cpp
-  mesh_io.cpp
   shapes.cpp
   world.cpp
   ray_caster.cpp
@@ -16,14 +15,15 @@ add_library(swap_sim_core
   vehicle.cpp
   metrics.cpp
   simulator.cpp
+  sim_checkpoint.cpp
   world_check.cpp
   replay.cpp
 )
 add_library(swap::sim_core ALIAS swap_sim_core)
 target_include_directories(swap_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(swap_sim_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE embree TBB::tbb yaml-cpp)
+  PUBLIC Eigen3::Eigen swap::core swap::io
+  PRIVATE embree TBB::tbb yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_features(swap_sim_core PUBLIC cxx_std_17)
 
 # The DDS node: clock, vehicle state, clouds, camera views, metrics; flies path commands.
@@ -36,14 +36,13 @@ target_link_libraries(swap_sim PRIVATE swap_sim_node)
 # Source tree root, so tests find config/worlds without installing.
 set(SWAP_SIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 
-swap_add_unit_test(NAME sim_mesh_io_test SOURCES mesh_io_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_world_test SOURCES world_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_lidar_test SOURCES lidar_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
-swap_add_unit_test(NAME sim_simulator_test SOURCES simulator_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_simulator_test SOURCES simulator_test.cpp sim_checkpoint_test.cpp LIBS swap::sim_core)
 foreach(t sim_world_test sim_replay_test sim_simulator_test)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE SWAP_SOURCE_DIR="${SWAP_SIM_SOURCE_DIR}")

@@ -124,6 +124,27 @@ void CoverageTracker::reset() {
   for (auto& [id, c] : per_semantic_) c.seen_area_m2 = 0.0;
 }
 
+std::vector<uint32_t> CoverageTracker::seenElements() const {
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i < seen_.size(); ++i)
+    if (seen_[i]) out.push_back(static_cast<uint32_t>(i));
+  return out;
+}
+
+void CoverageTracker::restoreSeen(const std::vector<uint32_t>& seen) {
+  for (uint32_t i : seen)
+    if (i >= elements_.size())
+      throw std::invalid_argument("surface element " + std::to_string(i) + " does not exist (the world has " +
+                                  std::to_string(elements_.size()) + ")");
+  reset();
+  for (uint32_t i : seen) {
+    if (seen_[i]) continue;
+    seen_[i] = 1;
+    seen_area_ += elements_[i].area_m2;
+    per_semantic_[elements_[i].semantic_id].seen_area_m2 += elements_[i].area_m2;
+  }
+}
+
 double CoverageTracker::coveredFraction() const { return total_area_ > 0.0 ? seen_area_ / total_area_ : 0.0; }
 
 std::map<int32_t, SemanticCoverage> CoverageTracker::perSemantic() const { return per_semantic_; }

@@ -48,6 +48,10 @@ class CoverageTracker {
   size_t observe(const Eigen::Isometry3d& camera_pose);
   /// Forgets everything seen.
   void reset();
+  /// Indices of the elements seen so far, ascending.
+  std::vector<uint32_t> seenElements() const;
+  /// Replaces what was seen (a restored checkpoint); std::invalid_argument on an index out of range.
+  void restoreSeen(const std::vector<uint32_t>& seen);
 
   /// Seen share of all semantic area, in [0, 1].
   double coveredFraction() const;

@@ -2,7 +2,8 @@
 //   swap_sim --world W --path P.csv --out DIR   offline replay of a path (see replay.hpp)
 //   swap_sim --world W --describe               the world's semantics and reachability as JSON
 //   swap_sim [--config F] [--domain N] [--world W] [--duration S] [--out DIR] [--seed N]
-//            [--real-time-factor F]             the simulated robot over DDS
+//            [--real-time-factor F] [--lidar-rate HZ] [--state-dir DIR]
+//                                               the simulated robot over DDS
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -14,8 +15,19 @@
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   const bool offline = std::any_of(args.begin(), args.end(), [](const std::string& a) {
-    return a == "--path" || a == "--describe" || a == "--help" || a == "-h";
+    return a == "--path" || a == "--describe";
   });
   if (offline) return swap::sim::replayMain(args);
-  return swap::dds::runService<swap::sim::SimNode>("swap_sim", argc, argv);
+  return swap::dds::runService<swap::sim::SimNode>(
+      "swap_sim", argc, argv,
+      {"swap_sim: the simulated robot - clock, vehicle state, segmented lidar clouds, camera views, "
+       "ground-truth metrics; flies the path commands. Offline modes: swap_sim --path P.csv ... and "
+       "swap_sim --describe ... (swap_sim --describe --help)",
+       {{"--world", "world", "world file"},
+        {"--duration", "duration_s", "[s] stop after this simulated time; 0 = run until stopped"},
+        {"--out", "output_dir", "metrics.csv and summary.json written here on stop"},
+        {"--seed", "seed", "lidar noise seed"},
+        {"--real-time-factor", "real_time_factor", "simulated seconds per wall second; 0 = unpaced"},
+        {"--lidar-rate", "lidar.rate_hz", "[Hz] lidar scan rate"},
+        {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"}}});
 }

@@ -1,5 +1,9 @@
 #include "sim/metrics.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include "core/file.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -7,27 +11,6 @@
 #include <stdexcept>
 
 namespace swap::sim {
-std::string jsonQuote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 void MetricsLog::writeCsv(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
@@ -39,33 +22,38 @@ void MetricsLog::writeCsv(const std::string& path) const {
 }
 
 std::string summaryJson(const RunSummary& s) {
-  std::ostringstream js;
-  js << std::setprecision(6);
-  js << "{\n  \"world\": " << jsonQuote(s.world) << ",\n  \"path\": " << jsonQuote(s.path)
-     << ",\n  \"mode\": " << jsonQuote(s.mode) << ",\n  \"completed\": " << (s.completed ? "true" : "false")
-     << ",\n  \"duration_s\": " << s.duration_s << ",\n  \"distance_m\": " << s.distance_m
-     << ",\n  \"collisions\": " << s.collisions
-     << ",\n  \"start_in_collision\": " << (s.start_in_collision ? "true" : "false")
-     << ",\n  \"coverage_percent\": " << 100.0 * s.coverage_fraction << ",\n  \"camera_frames\": " << s.camera_frames
-     << ",\n  \"camera_rate_hz\": " << s.camera_rate_hz << ",\n  \"l_max_m\": " << s.l_max_m
-     << ",\n  \"seed\": " << s.seed << ",\n  \"semantics\": [";
-  for (size_t i = 0; i < s.semantics.size(); ++i) {
-    const auto& sem = s.semantics[i];
+  nlohmann::ordered_json semantics = nlohmann::ordered_json::array();
+  for (const auto& sem : s.semantics) {
     const auto it = s.per_semantic.find(sem.id);
-    const double frac = it == s.per_semantic.end() ? 0.0 : it->second.fraction();
-    js << (i ? "," : "") << "\n    {\"id\": " << sem.id << ", \"class\": " << jsonQuote(sem.semantic_class)
-       << ", \"object\": " << jsonQuote(sem.object_name) << ", \"area_m2\": " << sem.area_m2
-       << ", \"coverage_percent\": " << 100.0 * frac << "}";
+    semantics.push_back({{"id", sem.id},
+                         {"class", sem.semantic_class},
+                         {"object", sem.object_name},
+                         {"area_m2", sem.area_m2},
+                         {"coverage_percent", 100.0 * (it == s.per_semantic.end() ? 0.0 : it->second.fraction())}});
   }
-  js << "\n  ]\n}\n";
-  return js.str();
+  const nlohmann::ordered_json doc = {{"world", s.world},
+                                      {"path", s.path},
+                                      {"mode", s.mode},
+                                      {"completed", s.completed},
+                                      {"duration_s", s.duration_s},
+                                      {"distance_m", s.distance_m},
+                                      {"collisions", s.collisions},
+                                      {"start_in_collision", s.start_in_collision},
+                                      {"coverage_percent", 100.0 * s.coverage_fraction},
+                                      {"camera_frames", s.camera_frames},
+                                      {"camera_rate_hz", s.camera_rate_hz},
+                                      {"l_max_m", s.l_max_m},
+                                      {"seed", s.seed},
+                                      {"semantics", semantics}};
+  return doc.dump(2) + "\n";
 }
 
 void writeSummaryJson(const RunSummary& s, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
-  out << summaryJson(s);
-  if (!out) throw std::runtime_error(path + ": write failed");
+  try {
+    core::writeFileAtomically(path, summaryJson(s));
+  } catch (const core::FileError& e) {
+    throw std::runtime_error(e.what());
+  }
 }
 
 }  // namespace swap::sim

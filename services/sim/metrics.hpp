@@ -41,6 +41,8 @@ struct RunSummary {
 class MetricsLog {
  public:
   void add(const MetricsSample& s) { samples_.push_back(s); }
+  /// Replaces the series (a restored checkpoint).
+  void restore(std::vector<MetricsSample> samples) { samples_ = std::move(samples); }
   const std::vector<MetricsSample>& samples() const { return samples_; }
   /// Writes `t,coverage_percent,distance_m,collisions`; throws std::runtime_error if it cannot.
   void writeCsv(const std::string& path) const;
@@ -49,8 +51,6 @@ class MetricsLog {
   std::vector<MetricsSample> samples_;
 };
 
-/// `s` as a quoted, escaped JSON string.
-std::string jsonQuote(const std::string& s);
 
 /// JSON text of a summary (one object, per-semantic list sorted by id).
 std::string summaryJson(const RunSummary& s);

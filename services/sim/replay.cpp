@@ -1,6 +1,9 @@
 #include "sim/replay.hpp"
 
-#include "sim/mesh_io.hpp"
+#include "core/cli.hpp"
+
+#include "core/config.hpp"
+
 #include "sim/simulator.hpp"
 #include "sim/world_check.hpp"
 #include "sim/world.hpp"
@@ -30,29 +33,6 @@ std::vector<std::string> splitCsv(const std::string& line) {
   while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
-}
-
-double parseNumberArg(const std::string& flag, const std::string& value) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(value, &used);
-    if (used != value.size() || !std::isfinite(v)) throw std::invalid_argument(value);
-    return v;
-  } catch (const std::exception&) {
-    throw UsageError(flag + ": '" + value + "' is not a finite number");
-  }
-}
-
-int pixelsArg(const std::string& flag, const std::string& value) {
-  const double v = parseNumberArg(flag, value);
-  if (v != std::floor(v) || v < 1 || v > 100000) throw UsageError(flag + ": must be an integer in [1, 100000]");
-  return static_cast<int>(v);
-}
-
-double positiveArg(const std::string& flag, const std::string& value) {
-  const double v = parseNumberArg(flag, value);
-  if (!(v > 0.0)) throw UsageError(flag + ": must be > 0 (got " + value + ")");
-  return v;
 }
 
 // Pose on a timed trajectory at time t (linear position, shortest-arc yaw).
@@ -137,92 +117,79 @@ PathFile loadPathCsv(const std::string& path) {
   return parsePathCsv(buf.str(), path);
 }
 
-std::string replayUsage() {
-  return "usage: swap_sim --world W.yaml --path P.csv --out DIR [options]\n"
-         "       swap_sim --world W.yaml --describe\n"
-         "  --world PATH         world file (services/sim/WORLD_FORMAT.md)\n"
-         "  --path PATH          CSV of waypoints x,y,z,yaw or a timed trajectory t,x,y,z,yaw (yaw in rad)\n"
-         "  --out DIR            output directory for metrics.csv and summary.json (created)\n"
-         "  --camera-rate HZ     camera frames per second (default 5)\n"
-         "  --seed S             random seed (default 1; replay itself has no noise)\n"
-         "  --dt S               simulation step in seconds (default 0.02)\n"
-         "  --max-time S         stop after this much simulated time (default 7200)\n"
-         "  --max-speed MPS      vehicle speed limit (default 1.0)\n"
-         "  --image-width PX     camera image width (default 1280)\n"
-         "  --image-height PX    camera image height (default 960)\n"
-         "  --gimbal MIN:MAX     camera pitch range in degrees for --describe (default 0:0, a level camera)\n"
-         "  --describe           print the world's semantics, areas and reachable coverage as JSON\n"
-         "  --help               this text\n";
-}
+namespace {
+
+// The replay command line; its defaults come from the simulator's config (the mission's camera,
+// vehicle and coverage metric), so a path is scored as a mission would be.
+struct ReplayCommandLine {
+  CLI::App app{"swap_sim offline modes: fly a path file through a world and score its coverage, or describe a "
+               "world (camera, vehicle and coverage parameters from the swap_sim config; options override them)",
+               "swap_sim"};
+  std::string config;
+  ReplayOptions o;
+  double camera_rate_hz = 0, max_speed_mps = 0;
+  int image_width_px = 0, image_height_px = 0;
+  std::string gimbal;
+
+  ReplayCommandLine() {
+    app.add_option("--config", config, "swap_sim config (default: $SWAP_SIM_CONFIG, /etc/swap/sim.yaml, the data dir)");
+    app.add_option("--world", o.world_path, "world file (services/sim/WORLD_FORMAT.md)")->required();
+    app.add_option("--path", o.path_csv, "CSV of waypoints x,y,z,yaw or a timed trajectory t,x,y,z,yaw (yaw in rad)");
+    app.add_option("--out", o.out_dir, "output directory for metrics.csv and summary.json (created)");
+    app.add_flag("--describe", o.describe, "print the world's semantics, areas and reachable coverage as JSON");
+    app.add_option("--camera-rate", camera_rate_hz, "[Hz] camera frames per second")->check(swap::core::positiveNumber());
+    app.add_option("--seed", o.seed, "random seed (replay itself has no noise)")->check(swap::core::nonNegativeNumber());
+    app.add_option("--dt", o.dt_s, "[s] simulation step")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+    app.add_option("--max-time", o.max_time_s, "[s] stop after this much simulated time")
+        ->check(swap::core::positiveNumber())
+        ->capture_default_str();
+    app.add_option("--max-speed", max_speed_mps, "[m/s] vehicle speed limit")->check(swap::core::positiveNumber());
+    app.add_option("--image-width", image_width_px, "[px] camera image width")->check(CLI::Range(1, 100000));
+    app.add_option("--image-height", image_height_px, "[px] camera image height")->check(CLI::Range(1, 100000));
+    app.add_option("--gimbal", gimbal, "MIN:MAX camera pitch range in degrees (0:0 = a level camera)");
+  }
+};
+
+}  // namespace
+
+std::string replayUsage() { return ReplayCommandLine().app.help(); }
 
 ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) {
-  ReplayOptions o;
+  ReplayCommandLine cli;
   if (help) *help = false;
-  // One table of flags keeps adding options (a DDS mode, say) a one-line change.
-  const std::map<std::string, std::function<void(const std::string&, const std::string&)>> flags = {
-      {"--world", [&](const std::string&, const std::string& v) { o.world_path = v; }},
-      {"--path", [&](const std::string&, const std::string& v) { o.path_csv = v; }},
-      {"--out", [&](const std::string&, const std::string& v) { o.out_dir = v; }},
-      {"--camera-rate", [&](const std::string& f, const std::string& v) { o.camera.rate_hz = positiveArg(f, v); }},
-      {"--seed",
-       [&](const std::string& f, const std::string& v) {
-         size_t used = 0;
-         try {
-           if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
-           o.seed = std::stoull(v, &used);
-         } catch (const std::exception&) {
-           used = 0;
-         }
-         if (used == 0 || used != v.size()) throw UsageError(f + ": must be a non-negative integer (got '" + v + "')");
-       }},
-      {"--dt", [&](const std::string& f, const std::string& v) { o.dt_s = positiveArg(f, v); }},
-      {"--max-time", [&](const std::string& f, const std::string& v) { o.max_time_s = positiveArg(f, v); }},
-      {"--max-speed", [&](const std::string& f, const std::string& v) { o.vehicle.max_speed_mps = positiveArg(f, v); }},
-      {"--image-width",
-       [&](const std::string& f, const std::string& v) { o.camera.image_width_px = pixelsArg(f, v); }},
-      {"--image-height",
-       [&](const std::string& f, const std::string& v) { o.camera.image_height_px = pixelsArg(f, v); }},
-      {"--gimbal",
-       [&](const std::string& f, const std::string& v) {
-         double lo = 0, hi = 0;
-         char colon = 0;
-         std::istringstream in(v);
-         if (!(in >> lo >> colon >> hi) || colon != ':' || !in.eof() || lo < -90 || lo > 0 || hi < 0 || hi > 90)
-           throw UsageError(f + ": must be MIN:MAX in degrees with -90 <= MIN <= 0 <= MAX <= 90 (got '" + v + "')");
-         o.vehicle.gimbal_min_pitch_deg = lo;
-         o.vehicle.gimbal_max_pitch_deg = hi;
-       }},
-  };
-  for (size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    if (flag == "--help" || flag == "-h") {
-      if (help) *help = true;
-      return o;
-    }
-    if (flag == "--describe") {
-      o.describe = true;
-      continue;
-    }
-    std::string value;
-    bool has_value = false;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-      has_value = true;
-    }
-    const auto it = flags.find(flag);
-    if (it == flags.end()) throw UsageError("unknown argument '" + args[i] + "'");
-    if (!has_value) {
-      if (i + 1 >= args.size()) throw UsageError(flag + ": missing value");
-      value = args[++i];
-    }
-    it->second(flag, value);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  try {
+    cli.app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    if (help) *help = true;
+    return cli.o;
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
   }
-  if (o.world_path.empty()) throw UsageError("--world is required");
+  ReplayOptions o = cli.o;
+  const auto config = core::Config::fromFile(core::resolveConfigPath(
+      "swap_sim", cli.config.empty() ? std::nullopt : std::optional<std::filesystem::path>(cli.config)));
+  const auto params = SimulatorParams::fromConfig(config);
+  o.camera = params.camera;
+  o.vehicle = params.vehicle;
+  o.coverage = params.coverage;
+  if (!cli.app.count("--seed")) o.seed = params.lidar.seed;
+  if (cli.camera_rate_hz > 0) o.camera.rate_hz = cli.camera_rate_hz;
+  if (cli.max_speed_mps > 0) o.vehicle.max_speed_mps = cli.max_speed_mps;
+  if (cli.image_width_px > 0) o.camera.image_width_px = cli.image_width_px;
+  if (cli.image_height_px > 0) o.camera.image_height_px = cli.image_height_px;
+  if (!cli.gimbal.empty()) {
+    double lo = 0, hi = 0;
+    char colon = 0;
+    std::istringstream in(cli.gimbal);
+    if (!(in >> lo >> colon >> hi) || colon != ':' || !in.eof() || lo < -90 || lo > 0 || hi < 0 || hi > 90)
+      throw UsageError("--gimbal: must be MIN:MAX in degrees with -90 <= MIN <= 0 <= MAX <= 90 (got '" + cli.gimbal + "')");
+    o.vehicle.gimbal_min_pitch_deg = lo;
+    o.vehicle.gimbal_max_pitch_deg = hi;
+  }
   if (o.describe) return o;
   if (o.path_csv.empty()) throw UsageError("--path is required");
   if (o.out_dir.empty()) throw UsageError("--out is required");
-  if (o.dt_s > 1.0) throw UsageError("--dt: must be <= 1 s");
   return o;
 }
 
@@ -297,7 +264,10 @@ int replayMain(const std::vector<std::string>& args) {
       return 0;
     }
   } catch (const UsageError& e) {
-    std::cerr << "swap_sim: " << e.what() << "\n" << replayUsage();
+    std::cerr << "swap_sim: " << e.what() << "\n(run 'swap_sim --help' for usage)\n";
+    return 2;
+  } catch (const core::ConfigError& e) {
+    std::cerr << "swap_sim: config error: " << e.what() << "\n";
     return 2;
   }
   try {

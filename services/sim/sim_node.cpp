@@ -1,5 +1,9 @@
 #include "sim/sim_node.hpp"
 
+#include "core/file.hpp"
+#include "core/json_state.hpp"
+#include "sim/sim_checkpoint.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -27,7 +31,7 @@ common::Pose poseMsg(const Eigen::Isometry3d& t) {
 
 }  // namespace
 
-SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+SimNodeParams SimNodeParams::fromConfig(const core::Config& c) {
   SimNodeParams p;
   p.world = c.getString("world");
   p.real_time_factor = c.getDouble("real_time_factor", {0, 1000});
@@ -40,59 +44,15 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c, const std::vector
   p.sync_timeout_s = c.getDouble("sync.timeout_s", {0.01, 600});
   p.planning_timeout_s = c.getDouble("sync.planning_timeout_s", {0.01, 3600});
   p.planner_lost_s = c.getDouble("sync.planner_lost_s", {0.1, 600});
-  auto& l = p.sim.lidar;
-  l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg", {1, 360});
-  l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg", {1, 180});
-  l.channels = static_cast<int>(c.getInt("lidar.channels", {1, 1024}));
-  l.points_per_revolution = static_cast<int>(c.getInt("lidar.points_per_revolution", {1, 16384}));
-  l.max_range_m = c.getDouble("lidar.max_range_m", {0.5, 1000});
-  l.range_noise_sigma_m = c.getDouble("lidar.range_noise_sigma_m", {0, 1});
-  l.rate_hz = c.getDouble("lidar.rate_hz", {0.1, 100});
-  l.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
-  auto& cam = p.sim.camera;
-  cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg", {1, 179});
-  cam.vertical_fov_deg = c.getDouble("camera.vertical_fov_deg", {1, 179});
-  cam.image_width_px = static_cast<int>(c.getInt("camera.image_width_px", {1, 100000}));
-  cam.image_height_px = static_cast<int>(c.getInt("camera.image_height_px", {1, 100000}));
-  cam.max_range_m = c.getDouble("camera.max_range_m", {0.1, 1000});
-  cam.r_min_px_per_cm2 = c.getDouble("camera.r_min_px_per_cm2", {0.001, 1e6});
-  cam.rate_hz = c.getDouble("camera.rate_hz", {0.1, 100});
-  auto& v = p.sim.vehicle;
-  v.max_speed_mps = c.getDouble("vehicle.max_speed_mps", {0.01, 50});
-  v.max_acceleration_mps2 = c.getDouble("vehicle.max_acceleration_mps2", {0.01, 50});
-  v.max_yaw_rate_dps = c.getDouble("vehicle.max_yaw_rate_dps", {1, 1000});
-  const auto gimbal = c.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90});
-  v.gimbal_min_pitch_deg = gimbal[0];
-  v.gimbal_max_pitch_deg = gimbal[1];
-  v.gimbal_rate_dps = c.getDouble("vehicle.gimbal_rate_dps", {1, 1000});
-  p.sim.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg", {1, 90});
-  p.sim.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2", {1e-4, 10});
-  p.sim.threads = static_cast<int>(c.getInt("threads", {0, 256}));
-  // Command line overrides (the demo and tests use them).
-  for (size_t i = 0; i + 1 < args.size(); i += 2) {
-    if (args[i] == "--world") p.world = args[i + 1];
-    else if (args[i] == "--duration") p.duration_s = std::stod(args[i + 1]);
-    else if (args[i] == "--out") p.output_dir = args[i + 1];
-    else if (args[i] == "--seed") p.sim.lidar.seed = std::stoull(args[i + 1]);
-    else if (args[i] == "--real-time-factor") p.real_time_factor = std::stod(args[i + 1]);
-    else if (args[i] == "--lidar-rate") p.sim.lidar.rate_hz = std::stod(args[i + 1]);
-    else throw std::invalid_argument("unknown option " + args[i]);
-  }
-  if (args.size() % 2) throw std::invalid_argument("option " + args.back() + " needs a value");
+  p.state_dir = c.getString("state_dir", "");
+  p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {0.02, 3600});
+  p.sim = SimulatorParams::fromConfig(c);
   p.world = core::resolveDataPath(p.world).string();
-  try {
-    p.sim.lidar.validate();
-    p.sim.camera.validate();
-    p.sim.vehicle.validate();
-    p.sim.coverage.validate();
-  } catch (const std::invalid_argument& e) {
-    c.fail("lidar/camera/vehicle/coverage", e.what());
-  }
   return p;
 }
 
 SimNode::SimNode(dds::Service& service, const core::Config& config)
-    : service_(service), params_(SimNodeParams::fromConfig(config, service.args().rest)) {
+    : service_(service), params_(SimNodeParams::fromConfig(config)) {
   World world;
   try {
     world = loadWorld(params_.world);
@@ -139,7 +99,9 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
         std::lock_guard<std::mutex> lock(planning_mutex_);
         open_requests_.insert(r.request_id());
       });
+  resume();
   wall_start_ = std::chrono::steady_clock::now();
+  sim_start_ = sim_->time();
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
                sim_->world().semantics().size(), sim_->coverage().lMax());
 }
@@ -333,6 +295,8 @@ void SimNode::stepOnce() {
   const auto collisions_before = sim_->vehicle().state().collisions;
   sim_->step(params_.step_s);
   const double t = sim_->time();
+  // Before anything stamped t goes out, so that a restart never turns the clock back.
+  if (!params_.state_dir.empty() && t + kEps >= next_checkpoint_) saveCheckpoint();
   if (sim_->vehicle().state().collisions != collisions_before) {
     const auto& pose = sim_->vehicle().state().pose;
     const auto tri = sim_->collisionChecker().firstCollidingTriangle(pose);
@@ -378,6 +342,66 @@ void SimNode::step() {
   std::snprintf(status, sizeof(status), "t=%.1f s coverage %.1f%% collisions %u", sim_->time(),
                 100.0 * sim_->coverage().coveredFraction(), s.collisions);
   service_.setStatus(status);
+}
+
+void SimNode::resume() {
+  if (params_.state_dir.empty()) return;
+  const std::string path = params_.state_dir + "/checkpoint.json";
+  try {
+    std::filesystem::create_directories(params_.state_dir);
+    const auto cp = loadSimCheckpoint(path);
+    if (!cp) {
+      spdlog::info("no checkpoint in {}: a fresh start", params_.state_dir);
+      return;
+    }
+    if (cp->world != params_.world || cp->surface_elements != sim_->coverage().elements().size())
+      throw core::StateFileError(path + ": belongs to world " + cp->world + " (" + std::to_string(cp->surface_elements) +
+                                 " surface elements), not to this one");
+    sim_->restore(cp->vehicle, cp->scan_seq, cp->seen, cp->samples);
+    seq_ = cp->state_seq;
+    next_scan_ = std::max(cp->next_scan_s, cp->resume_at_s);
+    next_frame_ = std::max(cp->next_frame_s, cp->resume_at_s);
+    next_state_ = std::max(cp->next_state_s, cp->resume_at_s);
+    explored_volume_ = cp->explored_volume_m3;
+    const auto& p = cp->vehicle.pose;
+    spdlog::info("resumed from {}: t={:.2f} s (state of t={:.2f} s), vehicle hovering at ({:.2f}, {:.2f}, {:.2f}), "
+                 "coverage {:.1f}%, {} camera frames",
+                 path, sim_->time(), cp->taken_at_s, p.x, p.y, p.z, 100.0 * sim_->coverage().coveredFraction(),
+                 sim_->cameraFrames());
+  } catch (const std::exception& e) {  // StateFileError, or a state that does not fit the simulator
+    spdlog::error("checkpoint not resumed: {}; set aside as {}.rejected, starting fresh", e.what(), path);
+    std::error_code ec;
+    std::filesystem::rename(path, path + ".rejected", ec);
+    sim_ = std::make_unique<Simulator>(sim_->world(), params_.sim);  // nothing half restored
+  }
+  next_checkpoint_ = sim_->time();
+}
+
+void SimNode::saveCheckpoint() {
+  SimCheckpoint cp;
+  cp.world = params_.world;
+  cp.surface_elements = sim_->coverage().elements().size();
+  cp.taken_at_s = sim_->time();
+  cp.resume_at_s = cp.taken_at_s + params_.checkpoint_period_s;
+  cp.vehicle = sim_->vehicle().state();
+  cp.scan_seq = sim_->scanSeq();
+  cp.state_seq = seq_;
+  cp.next_scan_s = next_scan_;
+  cp.next_frame_s = next_frame_;
+  cp.next_state_s = next_state_;
+  cp.explored_volume_m3 = explored_volume_;
+  cp.seen = sim_->coverage().seenElements();
+  cp.samples = sim_->metrics().samples();
+  next_checkpoint_ = cp.resume_at_s;
+  try {
+    saveSimCheckpoint(params_.state_dir + "/checkpoint.json", cp);
+    if (checkpoint_failing_) spdlog::info("checkpoint saved again");
+    checkpoint_failing_ = false;
+  } catch (const core::FileError& e) {
+    if (!checkpoint_failing_) spdlog::error("cannot save the checkpoint (the previous one stays): {}", e.what());
+    checkpoint_failing_ = true;
+  }
+  service_.setDegraded(checkpoint_failing_);
 }
 
 void SimNode::writeOutputs() {

@@ -9,6 +9,11 @@
 // simulation waits (the clock is published as paused) instead of dropping the scan. It also
 // waits for each scan to be mapped and for open plan requests, but not for a planner whose
 // heartbeat is gone.
+//
+// Restart: with a state directory, the vehicle, sensor schedules and ground-truth metric are
+// saved every `checkpoint_period_s` of simulated time; a restarted swap_sim resumes from there,
+// the vehicle hovering (as an autopilot holds when its driver node dies) and its clock going on
+// from the latest time it can have published.
 
 #include <atomic>
 #include <deque>
@@ -45,9 +50,11 @@ struct SimNodeParams {
   double sync_timeout_s = 2.0;     ///< [s wall] give up waiting for a consumer after this long
   double planning_timeout_s = 30.0;///< [s wall] an open plan request stops pausing after this long
   double planner_lost_s = 2.0;     ///< [s wall] no swap_planner heartbeat this long: its requests are not waited for
+  std::string state_dir;           ///< checkpoint.json kept here, resumed from at start; "" = none
+  double checkpoint_period_s = 0.5;///< [s sim] between checkpoints: a restart rolls back at most this
   SimulatorParams sim;
 
-  static SimNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+  static SimNodeParams fromConfig(const core::Config& config);
 };
 
 class SimNode : public dds::Node {
@@ -65,6 +72,9 @@ class SimNode : public dds::Node {
   void publishScan();
   void publishCamera();
   void writeOutputs();
+  /// Resumes from state_dir/checkpoint.json if there is one; a bad one is set aside (.rejected).
+  void resume();
+  void saveCheckpoint();
   /// Waits (clock paused) until `ready()` or the wall timeout; false if it timed out.
   bool waitFor(const std::function<bool()>& ready, double timeout_s, const char* what);
   /// A planner is there to answer: its heartbeat is fresh.
@@ -87,6 +97,8 @@ class SimNode : public dds::Node {
   std::chrono::steady_clock::time_point wall_start_;
   double sim_start_ = 0.0;
   bool finished_ = false;
+  double next_checkpoint_ = 0.0;
+  bool checkpoint_failing_ = false;
 
   std::unique_ptr<dds::Writer<swap::sim::ClockPubSubType>> clock_;
   std::unique_ptr<dds::Writer<vehicle::VehicleStatePubSubType>> state_;

@@ -14,6 +14,10 @@
 
 #include <memory>
 
+namespace swap::core {
+class Config;
+}
+
 namespace swap::sim {
 
 /// Sensor, vehicle and metric parameters of a simulator.
@@ -23,6 +27,10 @@ struct SimulatorParams {
   CoverageParams coverage;
   VehicleParams vehicle;
   int threads = 0;  ///< ray casting threads, 0 = all cores
+
+  /// From a swap_sim config (lidar, camera, vehicle, coverage, seed, threads); core::ConfigError
+  /// naming the key when a value is missing, out of range or inconsistent.
+  static SimulatorParams fromConfig(const core::Config& config);
 };
 
 /// Simulated robot in a world. Time advances only through step().
@@ -41,7 +49,13 @@ class Simulator {
   /// returns the number of newly seen elements.
   size_t takeCameraFrame();
 
+  /// Puts the vehicle (hovering), the scan counter and the ground-truth metric back into a saved
+  /// state; std::invalid_argument if it does not fit this world.
+  void restore(const VehicleState& vehicle, uint64_t scan_seq, const std::vector<uint32_t>& seen,
+               std::vector<MetricsSample> samples);
+
   double time() const { return vehicle_->state().time_s; }
+  uint64_t scanSeq() const { return scan_seq_; }
   const World& world() const { return world_; }
   const RayCaster& caster() const { return *caster_; }
   const Lidar& lidar() const { return *lidar_; }

@@ -1,6 +1,7 @@
 #include "sim/simulator.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <set>
 
@@ -50,11 +51,14 @@ TEST(Simulator, SummaryJsonHasEverySemantic) {
   s.world = "w \"quoted\".yaml";
   s.semantics = {{1, "tank", "tank_1", 10.0}, {2, "pump", "pump_1", 5.0}};
   s.per_semantic[1] = {10.0, 5.0};
-  const std::string js = summaryJson(s);
-  EXPECT_NE(js.find("\\\"quoted\\\""), std::string::npos);
-  EXPECT_NE(js.find("\"id\": 1, \"class\": \"tank\""), std::string::npos);
-  EXPECT_NE(js.find("\"coverage_percent\": 50"), std::string::npos);
-  EXPECT_NE(js.find("\"id\": 2"), std::string::npos);
+  const auto js = nlohmann::json::parse(summaryJson(s));
+  EXPECT_EQ(js["world"], "w \"quoted\".yaml");
+  ASSERT_EQ(js["semantics"].size(), 2u);
+  EXPECT_EQ(js["semantics"][0]["id"], 1);
+  EXPECT_EQ(js["semantics"][0]["class"], "tank");
+  EXPECT_DOUBLE_EQ(js["semantics"][0]["coverage_percent"].get<double>(), 50.0);
+  EXPECT_EQ(js["semantics"][1]["id"], 2);
+  EXPECT_DOUBLE_EQ(js["semantics"][1]["coverage_percent"].get<double>(), 0.0);
 }
 
 }  // namespace

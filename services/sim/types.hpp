@@ -1,6 +1,7 @@
 // Basic types shared by the simulator core: poses, the triangle soup, errors.
 #pragma once
 
+#include "io/mesh_file.hpp"
 #include <Eigen/Geometry>
 
 #include <array>
@@ -59,10 +60,7 @@ class WorldError : public std::runtime_error {
 };
 
 /// A mesh file could not be read; the message names the file and line or element.
-class MeshFileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using MeshFileError = io::MeshFileError;
 
 /// Wraps an angle to (-pi, pi].
 double wrapAngle(double a);

@@ -105,6 +105,17 @@ void VehicleModel::setPath(const std::vector<Pose4>& waypoints, uint64_t path_id
   state_.progress = pathLength() > 0.0 ? 0.0 : 1.0;
 }
 
+void VehicleModel::restore(const VehicleState& saved) {
+  if (!saved.pose.position().allFinite() || !std::isfinite(saved.pose.yaw) || !std::isfinite(saved.time_s) ||
+      !std::isfinite(saved.camera_pitch) || !std::isfinite(saved.distance_flown_m))
+    throw std::invalid_argument("VehicleModel: saved state is not finite");
+  state_ = saved;
+  state_.pose.yaw = wrapAngle(saved.pose.yaw);
+  state_.path_id = 0;
+  hold();
+  updateCollision(state_.pose);
+}
+
 void VehicleModel::hold() {
   path_.clear();
   pitch_.clear();

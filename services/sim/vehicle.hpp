@@ -58,6 +58,9 @@ class VehicleModel {
   void setPath(const std::vector<Pose4>& waypoints, uint64_t path_id = 0, const std::vector<double>& camera_pitches = {});
   /// Stops and hovers where it is.
   void hold();
+  /// Puts the vehicle back into a saved state (a restored checkpoint), hovering with no path: as
+  /// an autopilot holds when its commands stop. std::invalid_argument if the state is not finite.
+  void restore(const VehicleState& saved);
   /// Advances by dt seconds.
   void step(double dt);
   /// Moves the vehicle to a pose without dynamics (trajectory replay); counts distance and collisions.

@@ -1,6 +1,5 @@
 #include "sim/world.hpp"
 
-#include "sim/mesh_io.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -214,8 +213,10 @@ IndexedMesh buildShape(const std::string& shape, const YAML::Node& s, const std:
   }
   IndexedMesh m;
   try {
-    m = loadMeshFile(path.string());
-  } catch (const MeshFileError& e) {
+    auto file_mesh = io::readMeshFile(path.string());
+    m.vertices = std::move(file_mesh.vertices);
+    m.triangles = std::move(file_mesh.triangles);
+  } catch (const io::MeshFileError& e) {
     ctx.fail("file", std::string("could not be loaded: ") + e.what());
   }
   for (auto& v : m.vertices) v = v.cwiseProduct(scale);

@@ -1,5 +1,7 @@
 #include "sim/world_check.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -70,20 +72,23 @@ WorldReport checkWorld(const Simulator& sim, const ReachabilityParams& params) {
 }
 
 std::string worldReportJson(const WorldReport& r) {
-  std::ostringstream js;
-  js.precision(6);
-  js << "{\"world\": " << jsonQuote(r.name) << ", \"triangles\": " << r.triangles << ", \"objects\": " << r.objects
-     << ", \"surface_elements\": " << r.surface_elements << ", \"semantic_area_m2\": " << r.semantic_area_m2
-     << ", \"reachable_percent\": " << 100.0 * r.reachable_fraction << ", \"l_max_m\": " << r.l_max_m
-     << ", \"start_in_collision\": " << (r.start_in_collision ? "true" : "false") << ", \"semantics\": [";
-  for (size_t i = 0; i < r.semantics.size(); ++i) {
-    const auto& s = r.semantics[i];
-    js << (i ? ", " : "") << "{\"id\": " << s.info.id << ", \"class\": " << jsonQuote(s.info.semantic_class)
-       << ", \"object\": " << jsonQuote(s.info.object_name) << ", \"area_m2\": " << s.info.area_m2
-       << ", \"reachable_percent\": " << 100.0 * s.reachable_fraction << "}";
-  }
-  js << "]}\n";
-  return js.str();
+  nlohmann::ordered_json semantics = nlohmann::ordered_json::array();
+  for (const auto& s : r.semantics)
+    semantics.push_back({{"id", s.info.id},
+                         {"class", s.info.semantic_class},
+                         {"object", s.info.object_name},
+                         {"area_m2", s.info.area_m2},
+                         {"reachable_percent", 100.0 * s.reachable_fraction}});
+  const nlohmann::ordered_json doc = {{"world", r.name},
+                                      {"triangles", r.triangles},
+                                      {"objects", r.objects},
+                                      {"surface_elements", r.surface_elements},
+                                      {"semantic_area_m2", r.semantic_area_m2},
+                                      {"reachable_percent", 100.0 * r.reachable_fraction},
+                                      {"l_max_m", r.l_max_m},
+                                      {"start_in_collision", r.start_in_collision},
+                                      {"semantics", semantics}};
+  return doc.dump() + "\n";
 }
 
 }  // namespace swap::sim

@@ -1,13 +1,11 @@
 #include "supervisor/mission_checkpoint.hpp"
 
 #include "core/file.hpp"
+#include "core/json_state.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace swap::supervisor {
 
@@ -17,62 +15,8 @@ using nlohmann::json;
 
 constexpr const char* kFormat = "swap-supervisor-checkpoint";
 constexpr std::size_t kMaxFileBytes = std::size_t(256) << 20;
-constexpr std::size_t kMaxEntries = 1'000'000;  // any one array
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw CheckpointError(where + ": " + what);
-}
-
-// Reading with the path of the field in every error.
-class Field {
- public:
-  Field(const json& j, std::string path) : j_(j), path_(std::move(path)) {}
-  Field operator[](const char* key) const {
-    if (!j_.is_object()) fail(path_, "must be an object");
-    const auto it = j_.find(key);
-    if (it == j_.end()) fail(path_ + "." + key, "missing");
-    return Field(*it, path_ + "." + key);
-  }
-  Field at(std::size_t i) const { return Field(j_[i], path_ + "[" + std::to_string(i) + "]"); }
-  std::size_t size(std::size_t expected = 0) const {
-    if (!j_.is_array()) fail(path_, "must be an array");
-    if (j_.size() > kMaxEntries) fail(path_, "more than " + std::to_string(kMaxEntries) + " entries");
-    if (expected && j_.size() != expected) fail(path_, "must have " + std::to_string(expected) + " entries");
-    return j_.size();
-  }
-  double number() const {
-    if (!j_.is_number()) fail(path_, "must be a number");
-    const double v = j_.get<double>();
-    if (!std::isfinite(v)) fail(path_, "must be finite");
-    return v;
-  }
-  uint64_t count(uint64_t max = UINT64_MAX) const {
-    if (!j_.is_number_unsigned() && !(j_.is_number_integer() && j_.get<int64_t>() >= 0))
-      fail(path_, "must be a whole number >= 0");
-    const auto v = j_.get<uint64_t>();
-    if (v > max) fail(path_, "must be <= " + std::to_string(max));
-    return v;
-  }
-  bool boolean() const {
-    if (!j_.is_boolean()) fail(path_, "must be true or false");
-    return j_.get<bool>();
-  }
-  std::string text() const {
-    if (!j_.is_string()) fail(path_, "must be a string");
-    return j_.get<std::string>();
-  }
-  template <class E>
-  E choice(int values) const {
-    const auto t = text();
-    for (int i = 0; i < values; ++i)
-      if (to_string(static_cast<E>(i)) == t) return static_cast<E>(i);
-    fail(path_, "unknown value '" + t + "'");
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-};
+using Field = core::JsonField;
 
 json vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
 Vec3 vec(const Field& f) {
@@ -125,6 +69,10 @@ Counters counters(const Field& f) {
 
 constexpr int kModes = static_cast<int>(Mode::kAborted) + 1;
 constexpr int kPhases = static_cast<int>(SemanticPhase::kInspected) + 1;
+template <class E>
+std::string_view nameOf(E e) {
+  return to_string(e);
+}
 
 }  // namespace
 
@@ -184,24 +132,16 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
 }
 
 SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond a double
-    throw CheckpointError(std::string("not JSON: ") + e.what());
-  }
+  const json doc = core::parseJson(text);
   const Field root(doc, "checkpoint");
-  if (root["format"].text() != kFormat) fail("checkpoint.format", std::string("must be '") + kFormat + "'");
-  const auto version = root["version"].count();
-  if (version != kCheckpointVersion)
-    fail("checkpoint.version", std::to_string(version) + " is not the supported " + std::to_string(kCheckpointVersion));
+  core::checkFormat(root, kFormat, kCheckpointVersion);
   SupervisorCheckpoint cp;
   MissionCheckpoint& m = cp.mission;
   const Field mf = root["mission"];
   m.taken_at_s = mf["taken_at_s"].number();
   m.start_time_s = mf["start_time_s"].number();
   m.home = vec(mf["home"]);
-  m.behaviour = mf["behaviour"].choice<Mode>(kModes);
+  m.behaviour = mf["behaviour"].choice<Mode>(kModes, nameOf<Mode>);
   m.paused = mf["paused"].boolean();
   m.active_semantic = static_cast<SemanticId>(mf["active_semantic"].count(65535));
   m.exploration_elapsed_s = mf["exploration_elapsed_s"].number();
@@ -213,7 +153,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     MissionCheckpoint::Semantic out;
     SemanticStatus& st = out.status;
     st.id = static_cast<SemanticId>(s["id"].count(65535));
-    st.phase = s["phase"].choice<SemanticPhase>(kPhases);
+    st.phase = s["phase"].choice<SemanticPhase>(kPhases, nameOf<SemanticPhase>);
     st.centroid = vec(s["centroid"]);
     st.holes = static_cast<uint32_t>(s["holes"].count(UINT32_MAX));
     st.faces = static_cast<uint32_t>(s["faces"].count(UINT32_MAX));
@@ -232,7 +172,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
   const Field tl = mf["timeline"];
   for (std::size_t i = 0, n = tl.size(); i < n; ++i) {
     const Field t = tl.at(i);
-    m.timeline.push_back({t["time_s"].number(), t["mode"].choice<Mode>(kModes),
+    m.timeline.push_back({t["time_s"].number(), t["mode"].choice<Mode>(kModes, nameOf<Mode>),
                           static_cast<SemanticId>(t["semantic"].count(65535)), t["reason"].text()});
   }
   m.counters = counters(mf["counters"]);
@@ -263,17 +203,10 @@ void saveCheckpoint(const std::string& path, const SupervisorCheckpoint& checkpo
 }
 
 std::optional<SupervisorCheckpoint> loadCheckpoint(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return std::nullopt;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw CheckpointError(path + ": " + ec.message());
-  if (size > kMaxFileBytes) throw CheckpointError(path + ": " + std::to_string(size) + " bytes is more than a checkpoint can be");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw CheckpointError(path + ": cannot read");
+  const auto text = core::readStateFile(path, kMaxFileBytes);
+  if (!text) return std::nullopt;
   try {
-    return decodeCheckpoint(text.str());
+    return decodeCheckpoint(*text);
   } catch (const CheckpointError& e) {
     throw CheckpointError(path + ": " + e.what());
   }

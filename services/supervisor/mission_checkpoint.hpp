@@ -2,6 +2,7 @@
 // (flown path, way home, progress history, compute time), as versioned JSON written atomically.
 #pragma once
 
+#include "core/json_state.hpp"
 #include "supervisor/mission_state_machine.hpp"
 
 #include <array>
@@ -15,9 +16,7 @@
 namespace swap::supervisor {
 
 /// A state file that cannot be read; the message names the file and the first bad field.
-struct CheckpointError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using CheckpointError = core::StateFileError;
 
 struct SupervisorCheckpoint {
   struct Pose {

@@ -39,7 +39,7 @@ mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<mission::S
 
 }  // namespace
 
-SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, const std::vector<std::string>& args) {
+SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   SupervisorNodeParams p;
   auto& m = p.mission;
   m.exploration_time_s = c.getDouble("exploration_time_s", {0, 1e6});
@@ -68,20 +68,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
   p.fixed_charge_s[int(Behaviour::kReturnHome)] = c.getDouble("fixed_charge_s.return_home", {0, 600});
   p.state_dir = c.getString("state_dir", "");
   p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {0.01, 3600});
-  bool exploration_only = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument("option " + args[i] + " needs a value");
-      return args[++i];
-    };
-    const auto arg = args[i];
-    if (arg == "--auto-start") p.auto_start = true;
-    else if (arg == "--exit-when-done") p.exit_when_done = true;
-    else if (arg == "--duration") m.mission_time_budget_s = std::stod(value());
-    else if (arg == "--exploration-only") exploration_only = true;
-    else if (arg == "--state-dir") p.state_dir = value();
-    else throw std::invalid_argument("unknown option " + arg);
-  }
+  const bool exploration_only = c.getBool("exploration_only", false);
   if (exploration_only) {
     // The baselines (GBPlanner, GBPlannerMod) explore for the whole mission: no semantic behaviours.
     m.exploration_time_s = m.mission_time_budget_s;
@@ -96,7 +83,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c, con
 }
 
 SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config)
-    : service_(service), params_(SupervisorNodeParams::fromConfig(config, service.args().rest)), machine_(params_.mission) {
+    : service_(service), params_(SupervisorNodeParams::fromConfig(config)), machine_(params_.mission) {
   auto& dp = service.participant();
   requests_ = std::make_unique<dds::Writer<planner::PlanRequestPubSubType>>(dp, dds::topics::kPlanRequest);
   paths_ = std::make_unique<dds::Writer<vehicle::PathCommandPubSubType>>(dp, dds::topics::kVehicleCommand);

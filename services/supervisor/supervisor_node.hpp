@@ -43,7 +43,7 @@ struct SupervisorNodeParams {
   std::string state_dir;                ///< mission state saved here ("" = none)
   double checkpoint_period_s = 1.0;     ///< [s wall] and at every mode change
 
-  static SupervisorNodeParams fromConfig(const core::Config& config, const std::vector<std::string>& args);
+  static SupervisorNodeParams fromConfig(const core::Config& config);
 };
 
 class SupervisorNode : public dds::Node {

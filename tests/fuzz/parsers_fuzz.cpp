@@ -1,14 +1,15 @@
 // libFuzzer target over every file parser that takes outside input: the first byte picks one,
-// the rest is the file. World files and their meshes (OFF, PLY, OBJ), PLY and PCD clouds (the
-// offline mesher, meshing's persistence), the meshing journal, the supervisor's state file. A parser may refuse its input with its documented exception (std::runtime_error or a
+// the rest is the file. World files and their meshes (OFF, PLY, OBJ), PLY, PCD and XYZ clouds (the
+// offline mesher, meshing's persistence), the meshing journal, the supervisor's and the simulator's state files. A parser may refuse its input with its documented exception (std::runtime_error or a
 // subclass); anything else (a crash, a sanitizer report, another exception, a hang, memory beyond
 // the -rss_limit_mb) is a finding.
 //
 //   tests/fuzz/run_parsers_fuzz.sh SECONDS
-#include "meshing/cloud_io.hpp"
+#include "io/cloud_file.hpp"
+#include "io/mesh_file.hpp"
 #include "meshing/cloud_journal.hpp"
 #include "meshing/ply_io.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/sim_checkpoint.hpp"
 #include "sim/world.hpp"
 #include "supervisor/mission_checkpoint.hpp"
 
@@ -39,13 +40,13 @@ std::string file(const std::string& name, const std::string& contents) {
 
 void parse(uint8_t which, const std::string& text) {
   using namespace swap;
-  switch (which % 9) {
-    case 0: sim::parseOff(text, "fuzz.off"); break;
-    case 1: sim::parsePly(text, "fuzz.ply"); break;
-    case 2: sim::parseObj(text, "fuzz.obj"); break;
+  switch (which % 11) {
+    case 0: io::parseOff(text, "fuzz.off"); break;
+    case 1: io::parsePlyMesh(text, "fuzz.ply"); break;
+    case 2: io::parseObj(text, "fuzz.obj"); break;
     case 3: meshing::readMeshPly(file("mesh.ply", text)); break;
-    case 4: meshing::readLabelledCloud(file("cloud.ply", text)); break;
-    case 5: meshing::readLabelledCloud(file("cloud.pcd", text)); break;
+    case 4: io::readCloudFile(file("cloud.ply", text)); break;
+    case 5: io::readCloudFile(file("cloud.pcd", text)); break;
     case 6: {
       const auto dir = scratch() / "journal";
       std::filesystem::remove_all(dir);
@@ -61,6 +62,8 @@ void parse(uint8_t which, const std::string& text) {
       break;
     }
     case 7: supervisor::decodeCheckpoint(text); break;
+    case 8: sim::decodeSimCheckpoint(text); break;
+    case 9: io::parseXyzCloud(text, "fuzz.xyz"); break;
     default: sim::parseWorld(text, "fuzz.yaml", scratch().string()); break;  // meshes: the files above
   }
 }

@@ -9,16 +9,17 @@ set -eu
 seconds=${1:?usage: run_parsers_fuzz.sh SECONDS [WORKDIR]}
 here=$(cd "$(dirname "$0")" && pwd)
 src=$here/../../services
+common=$here/../../common
 work=${2:-${TMPDIR:-/tmp}/swap_parsers_fuzz}
 mkdir -p "$work/corpus"
 cxx=${CXX_FUZZ:-clang++}
 
 "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$src" -I"$here/../../common" -I/usr/include/eigen3 -I/usr/include/pcl-1.13 \
-  "$here/parsers_fuzz.cpp" "$src/sim/mesh_io.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/sim/types.cpp" "$src/meshing/ply_io.cpp" "$src/meshing/cloud_io.cpp" \
+  -I"$src" -I"$common" -I/usr/include/eigen3 -I/usr/include/pcl-1.13 \
+  "$here/parsers_fuzz.cpp" "$common/io/ply.cpp" "$common/io/mesh_file.cpp" "$common/io/cloud_file.cpp" "$common/io/cloud_pcd.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/sim/types.cpp" "$src/meshing/ply_io.cpp" \
   "$src/meshing/cloud_journal.cpp" "$src/meshing/mesh.cpp" "$src/meshing/coverage.cpp" "$src/meshing/subsampler.cpp" \
   "$src/supervisor/mission_checkpoint.cpp" "$src/supervisor/mission_state_machine.cpp" \
-  "$here/../../common/core/file.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
+  "$src/sim/sim_checkpoint.cpp" "$common/core/file.cpp" "$common/core/json_state.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
 
 cd "$work"
 # The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.

@@ -88,7 +88,7 @@ def mission_argv(bin_dir, world, out, state=None, duration=600, hold_timeout_s=1
                        f"{state}/supervisor", "--config",
                        config_copy(bin_dir, "supervisor", out, hold_timeout_s=hold_timeout_s)],
         "sim": [b("swap_sim"), "--world", world, "--duration", str(duration + 60), "--out", f"{out}/sim",
-                "--real-time-factor", "2", "--lidar-rate", "2"],
+                "--real-time-factor", "2", "--lidar-rate", "2", "--state-dir", f"{state}/sim"],
     }
 
 

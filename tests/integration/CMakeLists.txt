@@ -1,6 +1,6 @@
 # Multi-process integration tests: real processes over real Fast DDS, driven by tests/harness.
 add_executable(swap_msg_probe msg_probe.cpp)
-target_link_libraries(swap_msg_probe PRIVATE swap::dds)
+target_link_libraries(swap_msg_probe PRIVATE swap::dds CLI11::CLI11)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -21,7 +21,7 @@ swap_add_integration_test(integration.config_errors.planner test_config_errors.p
   ARGS --service $<TARGET_FILE:swap_planner> --valid ${PROJECT_SOURCE_DIR}/config/planner.yaml)
 
 add_executable(swap_sim_driver sim_driver.cpp)
-target_link_libraries(swap_sim_driver PRIVATE swap::dds)
+target_link_libraries(swap_sim_driver PRIVATE swap::dds CLI11::CLI11)
 swap_add_integration_test(integration.sim_dds test_sim_dds.py
   ARGS --sim $<TARGET_FILE:swap_sim> --driver $<TARGET_FILE:swap_sim_driver>
        --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
@@ -35,13 +35,13 @@ swap_add_integration_test(integration.config_errors.mapping test_config_errors.p
   ARGS --service $<TARGET_FILE:swap_mapping> --valid ${PROJECT_SOURCE_DIR}/config/mapping.yaml)
 
 add_executable(swap_map_probe map_probe.cpp)
-target_link_libraries(swap_map_probe PRIVATE swap::dds swap::map swap::mapping_core)
+target_link_libraries(swap_map_probe PRIVATE swap::dds swap::map swap::mapping_core CLI11::CLI11)
 swap_add_integration_test(integration.mapping_faults test_mapping_faults.py TIMEOUT 240
   ARGS --bin $<TARGET_FILE_DIR:swap_map_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --config ${PROJECT_SOURCE_DIR}/config/mapping.yaml)
 
 add_executable(swap_mesh_probe mesh_probe.cpp)
-target_link_libraries(swap_mesh_probe PRIVATE swap::dds)
+target_link_libraries(swap_mesh_probe PRIVATE swap::dds CLI11::CLI11)
 swap_add_integration_test(integration.meshing_restart test_meshing_restart.py TIMEOUT 180
   ARGS --bin $<TARGET_FILE_DIR:swap_mesh_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
 
@@ -55,7 +55,7 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
 
 # Fault matrix: one service killed (and restarted, as systemd would) or frozen past its lease
 # (SIGSTOP, then SIGCONT) mid-mission; the supervisor holds, the mission completes.
-foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;supervisor"
+foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;sim" "kill;supervisor"
             "stop;mapping" "stop;meshing" "stop;planner" "stop;sim" "stop;supervisor")
   list(GET row 0 fault)
   list(GET row 1 service)

@@ -4,6 +4,8 @@
 //                                         its tree to FILE (.bt) and exits 0
 //   swap_map_probe compare A B            exit 0 if the two map files (.bt or swap container) agree
 //                                         voxel for voxel (occupancy class), 1 otherwise
+//   swap_map_probe contains A B           exit 0 if every voxel known in A is known in B (nothing
+//                                         of A lost), 1 otherwise
 
 #include <atomic>
 #include <csignal>
@@ -11,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "core/cli.hpp"
 #include "dds/endpoints.hpp"
 #include "map/map_replica.hpp"
 #include "map/map_codec.hpp"
@@ -60,18 +63,40 @@ int compare(const std::string& a, const std::string& b) {
   return cmp.sameClasses() && cmp.unionKnown() > 0 ? 0 : 1;
 }
 
+int contains(const std::string& a, const std::string& b) {
+  const auto ta = map::load(a);
+  const auto tb = map::load(b);
+  const auto cmp = map::compareMaps(*ta, *tb);
+  const uint64_t known_a = cmp.counts[1][0] + cmp.counts[1][1] + cmp.counts[1][2] + cmp.counts[2][0] +
+                           cmp.counts[2][1] + cmp.counts[2][2];
+  const uint64_t lost = cmp.counts[1][0] + cmp.counts[2][0];
+  std::printf("%llu voxels known in %s, %llu of them unknown in %s\n", static_cast<unsigned long long>(known_a),
+              a.c_str(), static_cast<unsigned long long>(lost), b.c_str());
+  return lost == 0 && known_a > 0 ? 0 : 1;
+}
+
 }  // namespace
 }  // namespace swap
 
 int main(int argc, char** argv) {
-  const std::string mode = argc > 1 ? argv[1] : "";
+  CLI::App app("swap_map_probe: a map replica in its own process, and map file comparisons", "swap_map_probe");
+  app.require_subcommand(1);
+  std::string out, a, b;
+  auto* replica = app.add_subcommand("replica", "keep a replica in sync; on SIGTERM write it to --out and exit 0");
+  replica->add_option("--out", out, "map file to write (.bt)")->required();
+  auto* compare = app.add_subcommand("compare", "exit 0 if A and B agree voxel for voxel (occupancy class)");
+  auto* contains = app.add_subcommand("contains", "exit 0 if every voxel known in A is known in B");
+  for (auto* sub : {compare, contains}) {
+    sub->add_option("A", a, "map file (.bt or swap container)")->required()->check(CLI::ExistingFile);
+    sub->add_option("B", b, "map file (.bt or swap container)")->required()->check(CLI::ExistingFile);
+  }
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   try {
-    if (mode == "replica" && argc == 4 && std::string(argv[2]) == "--out") return swap::replica(argv[3]);
-    if (mode == "compare" && argc == 4) return swap::compare(argv[2], argv[3]);
+    if (replica->parsed()) return swap::replica(out);
+    if (compare->parsed()) return swap::compare(a, b);
+    return swap::contains(a, b);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swap_map_probe: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "usage: swap_map_probe replica --out FILE | compare A B\n");
-  return 2;
 }

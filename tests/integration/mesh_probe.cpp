@@ -11,13 +11,16 @@
 #include <string>
 #include <thread>
 
+#include "core/cli.hpp"
 #include "dds/endpoints.hpp"
 #include "swap_msgs/semanticPubSubTypes.h"
 
 int main(int argc, char** argv) {
+  CLI::App app("swap_mesh_probe: the latest point, face and inspected-face counts of every semantic mesh",
+               "swap_mesh_probe");
   double seconds = 5;
-  for (int i = 1; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--seconds") seconds = std::atof(argv[i + 1]);
+  app.add_option("--seconds", seconds, "[s] listen this long")->check(swap::core::positiveNumber())->capture_default_str();
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   namespace sd = swap::dds;
   sd::ParticipantOptions options;
   options.name = "swap_mesh_probe";

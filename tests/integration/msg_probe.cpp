@@ -15,11 +15,13 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
 #include <thread>
 
+#include "core/cli.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
 #include "sample_messages.hpp"
@@ -51,19 +53,10 @@ void forEachType(F&& f) {
 
 constexpr int kTypeCount = 14;
 
-int publish(int argc, char** argv) {
+int publish(std::optional<int> domain, double timeout_s) {
   dds::ParticipantOptions options;
   options.name = "swap_msg_probe_publisher";
-  double timeout_s = 30;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (arg == "--domain") options.domain = std::atoi(argv[i + 1]);
-    else if (arg == "--timeout") timeout_s = std::atof(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "unknown option %s\n", arg.c_str());
-      return 2;
-    }
-  }
+  options.domain = domain;
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   dds::Participant participant(options);
   const auto samples = testing::makeSamples();
@@ -103,20 +96,9 @@ int publish(int argc, char** argv) {
   return 1;
 }
 
-int hostile(int argc, char** argv) {
+int hostile(double seconds, uint64_t seed) {
   dds::ParticipantOptions options;
   options.name = "swap_msg_probe_hostile";
-  double seconds = 20;
-  uint64_t seed = 1;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (arg == "--seconds") seconds = std::atof(argv[i + 1]);
-    else if (arg == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
-    else {
-      std::fprintf(stderr, "unknown option %s\n", arg.c_str());
-      return 2;
-    }
-  }
   dds::Participant participant(options);
   const auto samples = testing::makeSamples();
   std::mt19937_64 rng(seed);
@@ -229,10 +211,23 @@ class Checker : public dds::Node {
 }  // namespace swap
 
 int main(int argc, char** argv) {
-  const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "publish") return swap::publish(argc, argv);
-  if (mode == "check") return swap::dds::runService<swap::Checker>("swap_msg_probe", argc - 1, argv + 1);
-  if (mode == "hostile") return swap::hostile(argc, argv);
-  std::fprintf(stderr, "usage: swap_msg_probe publish|check|hostile [options]\n");
-  return 2;
+  // `check` is a swap service with the service command line of every swap process.
+  if (argc > 1 && std::string(argv[1]) == "check")
+    return swap::dds::runService<swap::Checker>("swap_msg_probe", argc - 1, argv + 1,
+                                                {"swap_msg_probe check: receives one sample of every type", {}});
+  CLI::App app("swap_msg_probe: one sample of every message type across a process boundary", "swap_msg_probe");
+  app.require_subcommand(1);
+  std::optional<int> domain;
+  double timeout_s = 30, seconds = 20;
+  uint64_t seed = 1;
+  auto* publish = app.add_subcommand("publish", "send one sample of every type (then: check)");
+  publish->add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  publish->add_option("--timeout", timeout_s, "[s] wait this long for the checker")->check(swap::core::positiveNumber());
+  auto* hostile = app.add_subcommand("hostile", "send mutated samples of every type (not clock, heartbeat)");
+  hostile->add_option("--seconds", seconds, "[s] for this long")->check(swap::core::positiveNumber());
+  hostile->add_option("--seed", seed, "mutation seed");
+  app.add_subcommand("check", "a swap service that checks what arrives (service options: check --help)");
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
+  if (publish->parsed()) return swap::publish(domain, timeout_s);
+  return swap::hostile(seconds, seed);
 }

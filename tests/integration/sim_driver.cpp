@@ -12,7 +12,9 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "core/cli.hpp"
 #include "dds/endpoints.hpp"
 #include "swap_msgs/sensorPubSubTypes.h"
 #include "swap_msgs/simPubSubTypes.h"
@@ -99,19 +101,11 @@ int run(double gx, double gy, double gz, double timeout_s) {
 }  // namespace swap
 
 int main(int argc, char** argv) {
-  double goal[3] = {0, 0, 0}, timeout_s = 60;
-  bool have_goal = false;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string arg = argv[i];
-    if (arg == "--goal") {
-      have_goal = std::sscanf(argv[i + 1], "%lf,%lf,%lf", &goal[0], &goal[1], &goal[2]) == 3;
-    } else if (arg == "--timeout") {
-      timeout_s = std::atof(argv[i + 1]);
-    }
-  }
-  if (!have_goal) {
-    std::fprintf(stderr, "usage: swap_sim_driver --goal X,Y,Z [--timeout S]\n");
-    return 2;
-  }
+  CLI::App app("swap_sim_driver: commands one path to swap_sim and checks clock, clouds and arrival", "swap_sim_driver");
+  std::vector<double> goal;
+  double timeout_s = 60;
+  app.add_option("--goal", goal, "X,Y,Z of the path's end")->required()->delimiter(',')->expected(3);
+  app.add_option("--timeout", timeout_s, "[s] give up after this long")->check(swap::core::positiveNumber());
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   return swap::run(goal[0], goal[1], goal[2], timeout_s);
 }

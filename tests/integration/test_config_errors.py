@@ -63,7 +63,7 @@ def test():
     out_of_range = "\n".join((NUMERIC_KEY + ": -1000000000000") if l.startswith(NUMERIC_KEY + ":") else l
                              for l in VALID.splitlines())
     expect_refused("out of range", out_of_range, f"key '{NUMERIC_KEY}': must be in")
-    expect_refused("bad option", VALID, "--domain must be", extra=["--domain", "999"])
+    expect_refused("bad option", VALID, "--domain: Value 999 not in range", extra=["--domain", "999"])
 
 
 run(test)

@@ -5,8 +5,11 @@ SIGCONT). Each row asserts:
     the supervisor notices within --max-reaction seconds of wall time and holds, and that the
     mission resumes when the service is back;
   - that the mission completes with at least --min-coverage and no collision;
-  - for a killed mapping or meshing, that its persisted state comes back (map restored, semantic
-    points restored).
+  - for a killed service, that nothing persisted before the kill is lost, counted: every voxel of
+    the map file as it was at the kill (written at most one persistence period earlier) is known
+    in the final map; every semantic's accumulated point count after the restart is at least
+    what it was before; the simulator's vehicle, clock and ground-truth coverage resume from its
+    checkpoint (at most checkpoint_period_s of flight is replayed).
 The reaction time measured (fault -> "heartbeat lost" in the supervisor log) is printed for
 FAILSAFES.md.
 
@@ -15,6 +18,7 @@ FAILSAFES.md.
 import argparse
 import os
 import re
+import shutil
 import signal
 import sys
 import time
@@ -33,6 +37,10 @@ parser.add_argument("--min-coverage", type=float, default=85, help="[%] ground t
 parser.add_argument("--stop-seconds", type=float, default=4, help="[s wall] frozen (lease: 1.5 s)")
 parser.add_argument("--max-reaction", type=float, default=3, help="[s wall] fault -> supervisor notices")
 args = parser.parse_args()
+# The mapping runs with the shipped config (beside the worlds): its persistence period bounds the age of the map file.
+with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(args.world))), "mapping.yaml")) as f:
+    MAP_PERSIST_PERIOD = float(re.search(r"^persist_period_s:\s*([\d.]+)", f.read(), re.M).group(1))
+b = lambda name: os.path.join(args.bin, name)
 WATCHED = {"mapping", "planner", "sim"}  # the supervisor's heartbeats (FAILSAFES.md)
 
 
@@ -50,6 +58,26 @@ def first_line_after(proc, text, after):
     return None
 
 
+def mesh_counts(group, name):
+    """{semantic: accumulated points} of the meshes on the bus now (swap_mesh_probe, 4 s)."""
+    probe = group.start(name, [b("swap_mesh_probe"), "--seconds", "4"], exits_by_itself=True)
+    group.expect_exit(probe, 0, timeout=30)
+    return {int(m.group(1)): int(m.group(2))
+            for m in re.finditer(r"semantic (\d+) points (\d+)", probe.output())}
+
+
+def check_map_kept(group, procs, out, map_at_kill):
+    """Every voxel of the map file as it was at the kill is known in the final map."""
+    group.kill(procs["mapping"], signal.SIGTERM)  # writes its final map
+    group.expect_exit(procs["mapping"], 0, timeout=60)
+    probe = group.start("map-contains", [b("swap_map_probe"), "contains", map_at_kill, f"{out}/mapping/map.swapmap"],
+                        exits_by_itself=True)
+    group.expect_exit(probe, (0, 1), timeout=120)
+    print(f"map persisted before the kill: {probe.output().strip()}")
+    if probe.popen.returncode != 0:
+        raise TestFailure("voxels persisted before the kill are missing from the final map")
+
+
 def test():
     name = f"faults_{args.fault}_{args.service}"
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
@@ -59,7 +87,20 @@ def test():
         supervisor = procs["supervisor"]
         time.sleep(6)  # into the mission: map, meshes and (for meshing) a journal exist
         victim = procs[args.service]
+        points_before = mesh_counts(group, "mesh-before") if args.service == "meshing" else None
+        map_at_kill = None
+        if args.fault == "kill" and args.service == "mapping":
+            # Mid-way between two saves of a map with content: half a period after the next save.
+            map_file = f"{out}/mapping/map.swapmap"
+            saved = os.path.getmtime(map_file)
+            group.wait_until(lambda: os.path.getmtime(map_file) > saved, MAP_PERSIST_PERIOD + 30, "a map save")
+            time.sleep(MAP_PERSIST_PERIOD / 2)
         t_fault = time.time()
+        if args.fault == "kill" and args.service == "mapping":
+            age = t_fault - os.path.getmtime(map_file)
+            map_at_kill = shutil.copy(map_file, f"{out}/map-at-kill.swapmap")
+            if age > MAP_PERSIST_PERIOD + 5:
+                raise TestFailure(f"the map file was {age:.1f} s old at the kill (period {MAP_PERSIST_PERIOD} s)")
         if args.fault == "kill":
             group.kill(victim)  # SIGKILL
             time.sleep(2)
@@ -84,8 +125,20 @@ def test():
                 raise TestFailure("the supervisor did not hold")
         if args.fault == "kill" and args.service == "mapping" and "restored map" not in victim.output():
             raise TestFailure("the restarted mapping did not restore its map")
-        if args.fault == "kill" and args.service == "meshing" and "restored" not in victim.output():
-            raise TestFailure("the restarted meshing did not restore its semantic points")
+        if args.fault == "kill" and args.service == "meshing":
+            if "restored" not in victim.output():
+                raise TestFailure("the restarted meshing did not restore its semantic points")
+            points_after = mesh_counts(group, "mesh-after")
+            print(f"semantic points before the kill {points_before}, after the restart {points_after}")
+            lost = {i: n - points_after.get(i, 0) for i, n in points_before.items() if points_after.get(i, 0) < n}
+            if not points_before or lost:
+                raise TestFailure(f"semantic points lost over the restart: {lost or 'no mesh before the kill'}")
+        if args.fault == "kill" and args.service == "sim":
+            resumed = re.search(r"resumed from \S+: t=([\d.]+) s \(state of t=([\d.]+) s\).*coverage ([\d.]+)%",
+                                victim.output())
+            if not resumed:
+                raise TestFailure("the restarted simulator did not resume from its checkpoint")
+            print(f"simulator resumed: {resumed.group(0)}")
         if args.service == "supervisor":
             # Nobody commands a hold while the supervisor is gone: the vehicle ends its path and
             # hovers. A restarted supervisor takes up the saved mission (no new start, same home),
@@ -98,5 +151,7 @@ def test():
                     raise TestFailure("the restarted supervisor started a new mission")
         watched = f"noticed after {reaction:.2f} s wall (hold)" if reaction is not None else "not watched"
         finish_mission(group, supervisor, procs["sim"], out, args.min_coverage, f"{args.fault} {args.service}: {watched}")
+        if map_at_kill:
+            check_map_kept(group, procs, out, map_at_kill)
 
 run(test)

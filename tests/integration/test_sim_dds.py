@@ -18,7 +18,7 @@ def test():
     with ProcessGroup("sim_dds") as group:
         sim = group.start("sim", [args.sim, "--world", args.world, "--real-time-factor", "4"])
         group.wait_for_output(sim, "ready", timeout=60)
-        driver = group.start("driver", [args.driver, "--goal", "-4.5,-1.0,2.0", "--timeout", "60"])
+        driver = group.start("driver", [args.driver, "--goal=-4.5,-1.0,2.0", "--timeout", "60"])
         group.expect_exit(driver, 0, timeout=90)
         print(driver.output().strip().splitlines()[-2])
 

@@ -1,7 +1,8 @@
 #pragma once
 // The support library every swap_bench_* builds from (tools/bench): statistics, timing, JSON
-// text, the default world's file, and the simulator's lidar as a scan source for the mapping
-// core. Benchmarks print one JSON object on stdout and are never CTest tests.
+// output (nlohmann::ordered_json), the default world's file, and the simulator's lidar as a scan
+// source for the mapping core. Benchmarks print one JSON object on stdout and are never CTest
+// tests; their command lines are CLI11 (core/cli.hpp).
 
 #include <time.h>
 
@@ -10,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "core/cli.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
@@ -46,15 +50,29 @@ inline double cpuMs() {
 /// The default world (the paper's plant), from the data directory as the services find it.
 std::string defaultWorldFile();
 
-inline std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o;
-}
+/// Command lines (CLI11): shows the defaults in --help and accepts --json (JSON is the only
+/// output; `tools/swap bench NAME --json`). Call first, before adding the options.
+void addCommonOptions(CLI::App& app);
+/// --world PATH: an existing world file; `world_file` holds the default (defaultWorldFile()).
+CLI::Option* addWorldOption(CLI::App& app, std::string& world_file);
+/// Checks for a number >= min, with a readable message (the old clamps as usage errors).
+CLI::Validator atLeast(int min);
+CLI::Validator atLeast(double min);
+/// Checks for a number > min (strictly), with a readable message.
+CLI::Validator greaterThan(double min);
+
+/// A benchmark's JSON object: keys stay in the order they are set.
+using Json = nlohmann::ordered_json;
+
+/// v rounded to `decimals` places, as printf("%.<decimals>f") printed it, as a JSON number: an
+/// integer for decimals <= 0; null if not finite.
+Json rounded(double v, int decimals);
+/// v rounded to `digits` significant digits, as printf("%.<digits>g") and the default ostream
+/// format (6) printed it, as a JSON number; null if not finite.
+Json significant(double v, int digits);
+/// Prints j and a newline on stdout: one line, or with `indent` spaces per level (>= 0). Bytes
+/// that are not UTF-8 (say in a file name) are replaced, not thrown on.
+void printJson(const Json& j, int indent = -1);
 
 /// Lidar poses: the start pose, then poses on an ellipse around the world centre at flight
 /// heights, kept if in view of the start.

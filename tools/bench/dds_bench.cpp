@@ -1,7 +1,7 @@
 // swap_bench_dds: one-way latency between two processes over swap's DDS setup, and loss of a
 // 10 Hz stream of 1 MB samples on a reliable topic. Prints one JSON object on stdout.
 //
-//   swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--secure]
+//   swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--secure] [--json]
 //
 // The parent process is the receiver; it starts a copy of itself as the publisher. Both stamp
 // with CLOCK_MONOTONIC (std::chrono::steady_clock), which is shared by processes on one host.
@@ -118,7 +118,7 @@ struct PhaseStats {
 
 double percentile(const std::vector<double>& v, double p) { return v.empty() ? -1 : bench::quantile(v, p); }
 
-std::string runReceiver(const char* self, const Options& options) {
+bench::Json runReceiver(const char* self, const Options& options) {
   std::mutex mutex;
   std::map<uint64_t, PhaseStats> phases;
   std::atomic<bool> done{false};
@@ -154,24 +154,29 @@ std::string runReceiver(const char* self, const Options& options) {
   waitpid(child, &status, 0);
 
   std::lock_guard<std::mutex> lock(mutex);
-  std::string json = "{\"sizes\": [";
+  // Numbers as printed before: latencies to 4 decimals, the stream's duration in whole seconds.
+  using bench::rounded;
+  bench::Json json;
+  bench::Json sizes = bench::Json::array();
   for (size_t phase = 0; phase < kSizes.size(); ++phase) {
     const auto& v = phases[phase].latency_ms;
-    char buf[256];
-    std::snprintf(buf, sizeof(buf),
-                  "%s{\"size_bytes\": %zu, \"samples\": %zu, \"median_ms\": %.4f, \"p99_ms\": %.4f}",
-                  phase ? ", " : "", kSizes[phase], v.size(), percentile(v, 0.5), percentile(v, 0.99));
-    json += buf;
+    bench::Json row;
+    row["size_bytes"] = kSizes[phase];
+    row["samples"] = v.size();
+    row["median_ms"] = rounded(percentile(v, 0.5), 4);
+    row["p99_ms"] = rounded(percentile(v, 0.99), 4);
+    sizes.push_back(std::move(row));
   }
+  json["sizes"] = std::move(sizes);
   const auto& stream = phases[kSizes.size()].latency_ms;
-  char buf[512];
-  std::snprintf(buf, sizeof(buf),
-                "], \"stream_1mb_10hz\": {\"duration_s\": %.0f, \"sent\": %llu, \"received\": %zu, \"lost\": %lld, "
-                "\"median_ms\": %.4f, \"p99_ms\": %.4f}, \"completed\": %s}",
-                options.stream_seconds, static_cast<unsigned long long>(stream_sent), stream.size(),
-                static_cast<long long>(stream_sent) - static_cast<long long>(stream.size()), percentile(stream, 0.5),
-                percentile(stream, 0.99), done ? "true" : "false");
-  json += buf;
+  bench::Json& s = json["stream_1mb_10hz"];
+  s["duration_s"] = rounded(options.stream_seconds, 0);
+  s["sent"] = static_cast<unsigned long long>(stream_sent);
+  s["received"] = stream.size();
+  s["lost"] = static_cast<long long>(stream_sent) - static_cast<long long>(stream.size());
+  s["median_ms"] = rounded(percentile(stream, 0.5), 4);
+  s["p99_ms"] = rounded(percentile(stream, 0.99), 4);
+  json["completed"] = done.load();
   return json;
 }
 
@@ -180,28 +185,24 @@ std::string runReceiver(const char* self, const Options& options) {
 
 int main(int argc, char** argv) {
   swap::Options options;
-  bool publisher = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&] {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", arg.c_str());
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if (arg == "--role") publisher = next() == "publisher";
-    else if (arg == "--samples") options.samples = std::max(10, std::atoi(next().c_str()));
-    else if (arg == "--stream-seconds") options.stream_seconds = std::max(0.0, std::atof(next().c_str()));
-    else if (arg == "--no-compare") options.compare = false;
-    else if (arg == "--library-defaults") options.library_defaults = true;
-    else if (arg == "--secure") options.secure = true;
-    else if (arg == "--json") continue;
-    else {
-      std::fprintf(stderr, "usage: swap_bench_dds [--samples N] [--stream-seconds S] [--no-compare] [--secure] [--json]\n");
-      return 2;
-    }
-  }
+  std::string role = "receiver";
+  bool no_compare = false;
+  CLI::App app{"DDS benchmark: one-way latency between two processes and loss of a 10 Hz stream of 1 MB samples."};
+  swap::bench::addCommonOptions(app);
+  app.add_option("--samples", options.samples, "samples per size (1 KB, 64 KB, 1 MB)")->check(swap::bench::atLeast(10));
+  app.add_option("--stream-seconds", options.stream_seconds, "duration of the 1 MB 10 Hz stream [s]")
+      ->check(swap::bench::atLeast(0.0));
+  app.add_flag("--no-compare", no_compare, "skip the run with Fast DDS's built-in default transports");
+  app.add_flag("--secure", options.secure,
+               "compare swap's profile with DDS-Security off and on (needs SWAP_PKI_DIR with the identities "
+               "mapping and planner)");
+  app.add_flag("--library-defaults", options.library_defaults,
+               "participants with Fast DDS's built-in transports (set by the receiver for its publisher)");
+  app.add_option("--role", role, "receiver, or publisher (the copy the receiver starts)")
+      ->check(CLI::IsMember({"receiver", "publisher"}));
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
+  options.compare = !no_compare;
+  const bool publisher = role == "publisher";
   // The publisher child inherits SWAP_SECURITY from the receiver, which sets it per run.
   if (publisher) return swap::runPublisher(options);
   if (!std::getenv("SWAP_DOMAIN_ID")) setenv("SWAP_DOMAIN_ID", std::to_string(201 + getpid() % 30).c_str(), 1);
@@ -212,8 +213,10 @@ int main(int argc, char** argv) {
 
   std::fprintf(stderr, "swap profile: %d samples per size, then %.0f s of 1 MB at 10 Hz\n", options.samples,
                options.stream_seconds);
-  const auto swap_json = swap::runReceiver(argv[0], options);
-  std::string out = "{\"bench\": \"dds\", \"transport\": \"swap_participant (shm 32 MiB + udp)\", \"swap\": " + swap_json;
+  swap::bench::Json out;
+  out["bench"] = "dds";
+  out["transport"] = "swap_participant (shm 32 MiB + udp)";
+  out["swap"] = swap::runReceiver(argv[0], options);
   if (secure) {
     if (!std::getenv("SWAP_PKI_DIR")) {
       std::fprintf(stderr, "swap_bench_dds: --secure needs SWAP_PKI_DIR (a PKI with the identities mapping and planner)\n");
@@ -223,16 +226,16 @@ int main(int argc, char** argv) {
     setenv("SWAP_SECURITY", "on", 1);
     swap::Options with_security = options;
     with_security.secure = true;
-    out += ", \"swap_secure\": " + swap::runReceiver(argv[0], with_security);
+    out["swap_secure"] = swap::runReceiver(argv[0], with_security);
     setenv("SWAP_SECURITY", "off", 1);
   } else if (options.compare) {
     std::fprintf(stderr, "Fast DDS built-in defaults, same samples (stream skipped)\n");
     swap::Options stock = options;
     stock.library_defaults = true;
     stock.stream_seconds = 0;
-    out += ", \"fastdds_builtin_defaults\": " + swap::runReceiver(argv[0], stock);
+    out["fastdds_builtin_defaults"] = swap::runReceiver(argv[0], stock);
   }
-  out += ", \"target_1mb_median_ms\": 1.0}";
-  std::printf("%s\n", out.c_str());
+  out["target_1mb_median_ms"] = 1.0;
+  swap::bench::printJson(out);
   return 0;
 }

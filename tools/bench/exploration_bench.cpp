@@ -32,7 +32,6 @@
 #include <map>
 #include <memory>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,25 +41,6 @@ namespace {
 using namespace swap;
 using namespace swap::bench;
 using swap::planner::outcomeName;
-
-std::vector<int> parseList(const std::string& s) {
-  std::vector<int> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const int v = std::atoi(item.c_str());
-    if (v > 0) out.push_back(v);
-  }
-  return out;
-}
-
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "swap_bench_exploration: %s\nusage: swap_bench_exploration [--world W] [--stages 1,5,20] "
-               "[--iterations N] [--positions P] [--json]\n",
-               why);
-  std::exit(2);
-}
 
 struct StageReport {
   int scans = 0;
@@ -83,20 +63,15 @@ int main(int argc, char** argv) {
   int iterations = 15;
   int positions_per_stage = 5;
   const double resolution = 0.2;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usage(("missing value for " + arg).c_str());
-      return argv[++i];
-    };
-    if (arg == "--json") continue;
-    if (arg == "--world") world_file = next();
-    else if (arg == "--stages") stages = parseList(next());
-    else if (arg == "--iterations") iterations = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--positions") positions_per_stage = std::max(1, std::atoi(next().c_str()));
-    else usage(("unknown option " + arg).c_str());
-  }
-  if (stages.empty()) usage("no stages");
+  CLI::App app{"Exploration benchmark: one exploration planning iteration on maps at several stages of exploration."};
+  addCommonOptions(app);
+  addWorldOption(app, world_file);
+  app.add_option("--stages", stages, "scans integrated into the map of each stage, comma-separated")
+      ->delimiter(',')
+      ->check(atLeast(1));
+  app.add_option("--iterations", iterations, "planning iterations per stage")->check(atLeast(1));
+  app.add_option("--positions", positions_per_stage, "robot positions per stage")->check(atLeast(1));
+  if (const auto code = core::parseCommandLine(app, argc, argv)) return *code;
   std::sort(stages.begin(), stages.end());
 
   std::fprintf(stderr, "loading %s...\n", world_file.c_str());
@@ -251,50 +226,63 @@ int main(int argc, char** argv) {
     reports.push_back(std::move(rep));
   }
 
-  std::ostringstream js;
-  js.setf(std::ios::fixed);
-  js.precision(2);
-  js << "{\"bench\": \"exploration\", \"world\": \"" << jsonEscape(world_file) << "\", \"resolution_m\": " << resolution
-     << ", \"lidar_poses\": " << poses.size() << ", \"iterations_per_stage\": " << iterations
-     << ", \"gain_threads\": 2, \"depth_range_m\": " << gp.depth_sensor.range << ", \"collision_margin_m\": " << cp.margin
-     << ", \"fcl_validation\": true, \"stages\": [";
-  for (size_t s = 0; s < reports.size(); ++s) {
-    const auto& r = reports[s];
-    js << (s ? ", " : "") << "{\"scans\": " << r.scans << ", \"robot_positions\": " << r.positions
-       << ", \"free_cells\": " << r.free_cells << ", \"occupied_cells\": " << r.occupied_cells
-       << ", \"unknown_cells\": " << r.unknown_cells << ", \"iterations\": " << r.ms.size()
-       << ", \"robot_scan_origins_in_collision_skipped\": " << r.origins_in_collision
-       << ", \"median_ms\": " << median(r.ms) << ", \"p90_ms\": " << quantile(r.ms, 0.9)
-       << ", \"cpu_median_ms\": " << median(r.cpu_ms)
-       << ", \"max_ms\": " << quantile(r.ms, 1.0) << ", \"first_call_ms\": " << r.first_call_ms
-       << ", \"vertices_median\": " << median(r.vertices) << ", \"frontiers_median\": " << median(r.frontiers)
-       << ", \"global_iterations\": " << r.global << ", \"homing_iterations\": " << r.homing << ", \"outcomes\": {";
-    bool first = true;
-    for (const auto& [k, v] : r.outcomes) {
-      js << (first ? "" : ", ") << "\"" << k << "\": " << v;
-      first = false;
-    }
-    js << "}, \"reasons\": {";
-    first = true;
-    for (const auto& [k, v] : r.reasons) {
-      js << (first ? "" : ", ") << "\"" << jsonEscape(k) << "\": " << v;
-      first = false;
-    }
-    js << "}, \"phase_collision_mask_median_ms\": " << median(r.prepare_ms)
-       << ", \"phase_local_graph_median_ms\": " << median(r.graph_ms)
-       << ", \"phase_local_graph_vertices_median\": " << median(r.phase_vertices)
-       << ", \"phase_gain_median_ms\": " << median(r.gain_ms)
-       << ", \"phase_gain_cpu_median_ms\": " << median(r.gain_cpu_ms)
-       << ", \"phase_fcl_path_check_median_ms\": " << median(r.fcl_path_ms)
-       << ", \"fcl_rejected_returned_paths\": " << r.fcl_failed_after << "}";
+  // Numbers to the 2 decimals the old fixed-point output printed.
+  const auto ms2 = [](double v) { return rounded(v, 2); };
+  Json js;
+  js["bench"] = "exploration";
+  js["world"] = world_file;
+  js["resolution_m"] = ms2(resolution);
+  js["lidar_poses"] = poses.size();
+  js["iterations_per_stage"] = iterations;
+  js["gain_threads"] = 2;
+  js["depth_range_m"] = ms2(gp.depth_sensor.range);
+  js["collision_margin_m"] = ms2(cp.margin);
+  js["fcl_validation"] = true;
+  Json stage_rows = Json::array();
+  for (const auto& r : reports) {
+    Json row;
+    row["scans"] = r.scans;
+    row["robot_positions"] = r.positions;
+    row["free_cells"] = r.free_cells;
+    row["occupied_cells"] = r.occupied_cells;
+    row["unknown_cells"] = r.unknown_cells;
+    row["iterations"] = r.ms.size();
+    row["robot_scan_origins_in_collision_skipped"] = r.origins_in_collision;
+    row["median_ms"] = ms2(median(r.ms));
+    row["p90_ms"] = ms2(quantile(r.ms, 0.9));
+    row["cpu_median_ms"] = ms2(median(r.cpu_ms));
+    row["max_ms"] = ms2(quantile(r.ms, 1.0));
+    row["first_call_ms"] = ms2(r.first_call_ms);
+    row["vertices_median"] = ms2(median(r.vertices));
+    row["frontiers_median"] = ms2(median(r.frontiers));
+    row["global_iterations"] = r.global;
+    row["homing_iterations"] = r.homing;
+    row["outcomes"] = Json::object();
+    for (const auto& [k, v] : r.outcomes) row["outcomes"][k] = v;
+    row["reasons"] = Json::object();
+    for (const auto& [k, v] : r.reasons) row["reasons"][k] = v;
+    row["phase_collision_mask_median_ms"] = ms2(median(r.prepare_ms));
+    row["phase_local_graph_median_ms"] = ms2(median(r.graph_ms));
+    row["phase_local_graph_vertices_median"] = ms2(median(r.phase_vertices));
+    row["phase_gain_median_ms"] = ms2(median(r.gain_ms));
+    row["phase_gain_cpu_median_ms"] = ms2(median(r.gain_cpu_ms));
+    row["phase_fcl_path_check_median_ms"] = ms2(median(r.fcl_path_ms));
+    row["fcl_rejected_returned_paths"] = r.fcl_failed_after;
+    stage_rows.push_back(std::move(row));
   }
+  js["stages"] = std::move(stage_rows);
   const double overall = median(all_ms);
   getloadavg(load_end, 3);
-  js << "], \"median_ms\": " << overall << ", \"p90_ms\": " << quantile(all_ms, 0.9)
-     << ", \"cpu_median_ms\": " << median(all_cpu_ms) << ", \"load_average_1min_start\": " << load_start[0]
-     << ", \"load_average_1min_end\": " << load_end[0] << ", \"cores\": " << std::thread::hardware_concurrency()
-     << ", \"paper_median_ms\": 648, \"paper_cpu\": \"i9-10885H\", \"target_median_ms\": 65, \"meets_target\": "
-     << (overall <= 65 ? "true" : "false") << "}";
-  std::printf("%s\n", js.str().c_str());
+  js["median_ms"] = ms2(overall);
+  js["p90_ms"] = ms2(quantile(all_ms, 0.9));
+  js["cpu_median_ms"] = ms2(median(all_cpu_ms));
+  js["load_average_1min_start"] = ms2(load_start[0]);
+  js["load_average_1min_end"] = ms2(load_end[0]);
+  js["cores"] = std::thread::hardware_concurrency();
+  js["paper_median_ms"] = 648;
+  js["paper_cpu"] = "i9-10885H";
+  js["target_median_ms"] = 65;
+  js["meets_target"] = overall <= 65;
+  printJson(js);
   return 0;
 }

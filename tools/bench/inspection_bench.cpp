@@ -37,7 +37,6 @@
 #include <ctime>
 #include <map>
 #include <random>
-#include <sstream>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -226,42 +225,23 @@ double meanEdge(const Mesh& m) {
   return m.faces.empty() ? 0.0 : sum / double(3 * m.faces.size());
 }
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "swap_bench_inspection: %s\nusage: swap_bench_inspection [--world W] [--scans N] [--inspection-runs N] "
-               "[--hole-runs N] [--edge M | --no-subdivide] [--gimbal MIN_DEG MAX_DEG] [--json]\n",
-               why);
-  std::exit(2);
-}
-
 struct Counts {
   std::map<std::string, int> outcomes, reasons;
   void add(planner::PlanOutcome o, const std::string& reason) {
     outcomes[outcomeName(o)]++;
     if (!reason.empty()) reasons[reason]++;
   }
-  std::string json() const {
-    std::string s = "\"outcomes\": {";
-    bool first = true;
-    for (const auto& [k, v] : outcomes) {
-      s += (first ? "\"" : ", \"") + k + "\": " + std::to_string(v);
-      first = false;
-    }
-    s += "}, \"reasons\": {";
-    first = true;
-    for (const auto& [k, v] : reasons) {
-      s += (first ? "\"" : ", \"") + jsonEscape(k) + "\": " + std::to_string(v);
-      first = false;
-    }
-    return s + "}";
+  /// Adds "outcomes" and "reasons" (by name, sorted) to j.
+  void addTo(Json& j) const {
+    j["outcomes"] = Json::object();
+    for (const auto& [k, v] : outcomes) j["outcomes"][k] = v;
+    j["reasons"] = Json::object();
+    for (const auto& [k, v] : reasons) j["reasons"][k] = v;
   }
 };
 
-std::string num(double v, int prec = 2) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+/// A number to `prec` decimals, as the old "%.*f" text printed it.
+Json num(double v, int prec = 2) { return rounded(v, prec); }
 
 struct HoleRun {
   std::vector<double> ms;
@@ -288,12 +268,17 @@ HoleRun runHole(const planner::OccupancyGrid& grid, const planner::SemanticModel
   return r;
 }
 
-std::string holeJson(const HoleRun& r, size_t faces) {
-  return "{\"faces\": " + std::to_string(faces) + ", \"runs\": " + std::to_string(r.ms.size()) +
-         ", \"median_ms\": " + num(median(r.ms)) + ", \"p90_ms\": " + num(quantile(r.ms, 0.9)) +
-         ", \"boundary_edges\": " + num(r.boundary_edges, 0) + ", \"edges_with_viewpoint_median\": " +
-         num(r.edges_with_viewpoint, 1) + ", \"selected_viewpoints_median\": " + num(r.selected_viewpoints, 1) + ", " +
-         r.counts.json() + "}";
+Json holeJson(const HoleRun& r, size_t faces) {
+  Json j;
+  j["faces"] = faces;
+  j["runs"] = r.ms.size();
+  j["median_ms"] = num(median(r.ms));
+  j["p90_ms"] = num(quantile(r.ms, 0.9));
+  j["boundary_edges"] = num(r.boundary_edges, 0);
+  j["edges_with_viewpoint_median"] = num(r.edges_with_viewpoint, 1);
+  j["selected_viewpoints_median"] = num(r.selected_viewpoints, 1);
+  r.counts.addTo(j);
+  return j;
 }
 
 }  // namespace
@@ -304,28 +289,24 @@ int main(int argc, char** argv) {
   int inspection_runs = 5, hole_runs = 10;
   double max_edge = 0.2 * std::sqrt(2.0);
   bool subdivide = true;
-  double pitch_min_deg = 0, pitch_max_deg = 0;
+  std::pair<double, double> gimbal_deg{0, 0};  // min, max pitch
   const double resolution = 0.2;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usage(("missing value for " + arg).c_str());
-      return argv[++i];
-    };
-    if (arg == "--json") continue;
-    if (arg == "--world") world_file = next();
-    else if (arg == "--scans") scans = size_t(std::max(1, std::atoi(next().c_str())));
-    else if (arg == "--inspection-runs") inspection_runs = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--hole-runs") hole_runs = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--edge") max_edge = std::atof(next().c_str());
-    else if (arg == "--no-subdivide") subdivide = false;
-    else if (arg == "--gimbal") {
-      pitch_min_deg = std::atof(next().c_str());
-      pitch_max_deg = std::atof(next().c_str());
-    }
-    else usage(("unknown option " + arg).c_str());
-  }
-  if (!(max_edge > 0.01)) usage("bad --edge");
+  CLI::App app{"Inspection benchmark: semantics inspection planning and one hole coverage step per semantic of a world."};
+  addCommonOptions(app);
+  addWorldOption(app, world_file);
+  app.add_option("--scans", scans, "lidar scans integrated into the map")->check(atLeast(1));
+  app.add_option("--inspection-runs", inspection_runs, "inspection plans (k = 10) per semantic")->check(atLeast(1));
+  app.add_option("--hole-runs", hole_runs, "hole coverage steps per semantic and mesh")->check(atLeast(1));
+  CLI::Option* edge = app.add_option("--edge", max_edge, "refine the semantic meshes to edges <= M [m]")
+                          ->type_name("M")
+                          ->check(greaterThan(0.01));
+  bool no_subdivide = false;
+  app.add_flag("--no-subdivide", no_subdivide, "the ground-truth triangles as they are")->excludes(edge);
+  app.add_option("--gimbal", gimbal_deg, "camera pitch range [deg] (default 0 0: fixed camera)")
+      ->type_name("MIN_DEG MAX_DEG");
+  if (const auto code = core::parseCommandLine(app, argc, argv)) return *code;
+  subdivide = !no_subdivide;
+  const double pitch_min_deg = gimbal_deg.first, pitch_max_deg = gimbal_deg.second;
 
   std::fprintf(stderr, "loading %s...\n", world_file.c_str());
   const sim::World world = sim::loadWorld(world_file);
@@ -370,7 +351,7 @@ int main(int argc, char** argv) {
   std::vector<double> insp_all, insp_cpu_all, hole_all, hole_cut_all;
   double load_start[3] = {0, 0, 0}, load_end[3] = {0, 0, 0};
   getloadavg(load_start, 3);
-  std::vector<std::string> entries;
+  Json entries = Json::array();
   for (const auto& info : world.semantics()) {
     Mesh mesh = extractSemantic(world.soup, info.id);
     const size_t raw_faces = mesh.faces.size();
@@ -394,20 +375,23 @@ int main(int argc, char** argv) {
         break;
       }
     }
-    std::string e = "{\"id\": " + std::to_string(info.id) + ", \"class\": \"" + jsonEscape(info.semantic_class) +
-                    "\", \"raw_faces\": " + std::to_string(raw_faces) + ", \"faces\": " +
-                    std::to_string(model.faces.size()) + ", \"mean_edge_m\": " + num(meanEdge(mesh), 3) +
-                    ", \"area_m2\": " + num(info.area_m2, 1) + ", \"box_half_extent_m\": [" +
-                    num(model.box_half_extent.x()) + ", " + num(model.box_half_extent.y()) + ", " +
-                    num(model.box_half_extent.z()) + "]";
+    Json e;
+    e["id"] = info.id;
+    e["class"] = info.semantic_class;
+    e["raw_faces"] = raw_faces;
+    e["faces"] = model.faces.size();
+    e["mean_edge_m"] = num(meanEdge(mesh), 3);
+    e["area_m2"] = num(info.area_m2, 1);
+    e["box_half_extent_m"] = {num(model.box_half_extent.x()), num(model.box_half_extent.y()), num(model.box_half_extent.z())};
     if (!robot.allFinite()) {
       std::fprintf(stderr, "semantic %d: no free robot position found near it\n", info.id);
-      entries.push_back(e + ", \"robot_position_found\": false}");
+      e["robot_position_found"] = false;
+      entries.push_back(std::move(e));
       continue;
     }
     const double yaw = std::atan2(model.box_pose.position.y() - robot.y(), model.box_pose.position.x() - robot.x());
-    e += ", \"robot\": [" + num(robot.x()) + ", " + num(robot.y()) + ", " + num(robot.z()) +
-         "], \"robot_distance_to_box_centre_m\": " + num((robot - model.box_pose.position).norm());
+    e["robot"] = {num(robot.x()), num(robot.y()), num(robot.z())};
+    e["robot_distance_to_box_centre_m"] = num((robot - model.box_pose.position).norm());
 
     // Inspection, k = 10.
     planner::InspectionPlanner insp(ip, cp);
@@ -444,13 +428,20 @@ int main(int argc, char** argv) {
       ms1.push_back(msSince(t0));
     }
     const double per_tour = (median(ms) - median(ms1)) / double(ip.candidate_tours - 1);
-    e += ", \"inspection\": {\"runs\": " + std::to_string(ms.size()) + ", \"median_ms\": " + num(median(ms)) +
-         ", \"p90_ms\": " + num(quantile(ms, 0.9)) + ", \"cpu_median_ms\": " + num(median(cpu)) + ", \"faces_to_inspect\": " + num(median(pending), 0) +
-         ", \"faces_covered_median\": " + num(median(covered), 0) + ", \"residual_faces_median\": " +
-         num(median(residual), 0) + ", \"graph_vertices_median\": " + num(median(vertices), 0) +
-         ", \"tour_cost_s_median\": " + num(median(cost), 1) + ", " + counts.json() +
-         ", \"k1_median_ms\": " + num(median(ms1)) + ", \"per_extra_tour_ms\": " + num(per_tour) +
-         ", \"graph_visibility_share\": " + num(median(ms) > 0 ? (median(ms1) - per_tour) / median(ms) : 0, 3) + "}";
+    Json inspection;
+    inspection["runs"] = ms.size();
+    inspection["median_ms"] = num(median(ms));
+    inspection["p90_ms"] = num(quantile(ms, 0.9));
+    inspection["cpu_median_ms"] = num(median(cpu));
+    inspection["faces_to_inspect"] = num(median(pending), 0);
+    inspection["faces_covered_median"] = num(median(covered), 0);
+    inspection["residual_faces_median"] = num(median(residual), 0);
+    inspection["graph_vertices_median"] = num(median(vertices), 0);
+    inspection["tour_cost_s_median"] = num(median(cost), 1);
+    counts.addTo(inspection);
+    inspection["k1_median_ms"] = num(median(ms1));
+    inspection["per_extra_tour_ms"] = num(per_tour);
+    inspection["graph_visibility_share"] = num(median(ms) > 0 ? (median(ms1) - per_tour) / median(ms) : 0, 3);
 
     // Phase estimate from outside: the visibility sets L_i (camera model + occlusion ray cast
     // against every face), the planner's inner loop, for 200 free poses in the inspection
@@ -476,7 +467,8 @@ int main(int argc, char** argv) {
       visibility_ms = per_pose * double(ip.graph_vertices * ip.yaw_samples + ip.viewpoint_samples);
       (void)seen;
     }
-    e.insert(e.size() - 1, ", \"phase_visibility_estimate_ms\": " + num(visibility_ms));
+    inspection["phase_visibility_estimate_ms"] = num(visibility_ms);
+    e["inspection"] = std::move(inspection);
 
     // Hole coverage: the mesh as is, and with the +x side removed.
     const auto intact = runHole(grid, model, robot, yaw, cp, hp, hole_runs);
@@ -485,28 +477,38 @@ int main(int argc, char** argv) {
     hole_cut_all.insert(hole_cut_all.end(), holed.ms.begin(), holed.ms.end());
     std::fprintf(stderr, "semantic %d hole coverage: intact %.2f ms (%zu edges), cut %.2f ms (%.0f edges)\n", info.id,
                  median(intact.ms), model.hole_edges.size(), median(holed.ms), holed.boundary_edges);
-    e += ", \"hole_coverage\": " + holeJson(intact, model.faces.size()) +
-         ", \"hole_coverage_cut\": " + holeJson(holed, cut.faces.size()) + "}";
-    entries.push_back(e);
+    e["hole_coverage"] = holeJson(intact, model.faces.size());
+    e["hole_coverage_cut"] = holeJson(holed, cut.faces.size());
+    entries.push_back(std::move(e));
   }
 
-  std::string js = "{\"bench\": \"inspection\", \"world\": \"" + jsonEscape(world_file) +
-                   "\", \"resolution_m\": " + num(resolution, 2) + ", \"scans\": " + std::to_string(poses.size()) +
-                   ", \"subdivided\": " + (subdivide ? "true" : "false") + ", \"max_edge_m\": " + num(max_edge, 3) +
-                   ", \"candidate_tours\": " + std::to_string(ip.candidate_tours) + ", \"l_max_m\": " +
-                   num(ip.camera.l_max, 3) + ", \"tsp_time_ms\": " + num(ip.tsp_time_ms, 0) + ", \"semantics\": [";
-  for (size_t i = 0; i < entries.size(); ++i) js += (i ? ", " : "") + entries[i];
+  Json js;
+  js["bench"] = "inspection";
+  js["world"] = world_file;
+  js["resolution_m"] = num(resolution, 2);
+  js["scans"] = poses.size();
+  js["subdivided"] = subdivide;
+  js["max_edge_m"] = num(max_edge, 3);
+  js["candidate_tours"] = ip.candidate_tours;
+  js["l_max_m"] = num(ip.camera.l_max, 3);
+  js["tsp_time_ms"] = num(ip.tsp_time_ms, 0);
+  js["semantics"] = std::move(entries);
   const double im = median(insp_all), hm = median(hole_cut_all);
   getloadavg(load_end, 3);
-  js += "], \"inspection_median_ms\": " + num(im) + ", \"inspection_p90_ms\": " + num(quantile(insp_all, 0.9)) +
-        ", \"inspection_cpu_median_ms\": " + num(median(insp_cpu_all)) + ", \"load_average_1min_start\": " +
-        num(load_start[0]) + ", \"load_average_1min_end\": " + num(load_end[0]) +
-        ", \"hole_coverage_median_ms\": " + num(hm) + ", \"hole_coverage_p90_ms\": " + num(quantile(hole_cut_all, 0.9)) +
-        ", \"hole_coverage_intact_median_ms\": " + num(median(hole_all)) +
-        ", \"paper_inspection_median_ms\": 2689, \"paper_hole_coverage_median_ms\": 27, "
-        "\"target_inspection_median_ms\": 270, \"target_hole_coverage_median_ms\": 27, \"meets_inspection_target\": " +
-        std::string(im <= 270 ? "true" : "false") + ", \"meets_hole_coverage_target\": " + (hm <= 27 ? "true" : "false") +
-        "}";
-  std::printf("%s\n", js.c_str());
+  js["inspection_median_ms"] = num(im);
+  js["inspection_p90_ms"] = num(quantile(insp_all, 0.9));
+  js["inspection_cpu_median_ms"] = num(median(insp_cpu_all));
+  js["load_average_1min_start"] = num(load_start[0]);
+  js["load_average_1min_end"] = num(load_end[0]);
+  js["hole_coverage_median_ms"] = num(hm);
+  js["hole_coverage_p90_ms"] = num(quantile(hole_cut_all, 0.9));
+  js["hole_coverage_intact_median_ms"] = num(median(hole_all));
+  js["paper_inspection_median_ms"] = 2689;
+  js["paper_hole_coverage_median_ms"] = 27;
+  js["target_inspection_median_ms"] = 270;
+  js["target_hole_coverage_median_ms"] = 27;
+  js["meets_inspection_target"] = im <= 270;
+  js["meets_hole_coverage_target"] = hm <= 27;
+  printJson(js);
   return 0;
 }

@@ -1,12 +1,13 @@
 // Lidar benchmark: full 64 x 1024 scans in the default world from several poses, with one thread
 // and with all threads. Prints one JSON object on stdout, progress on stderr.
+//
+//   swap_bench_lidar [--world PATH] [--repeats N] [--json]
 #include "bench/bench_support.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <string>
@@ -25,18 +26,11 @@ int main(int argc, char** argv) {
   using namespace swap::sim;
   std::string world_path = swap::bench::defaultWorldFile();
   int repeats = 20;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--json") continue;
-    if (a == "--world" && i + 1 < argc) {
-      world_path = argv[++i];
-    } else if (a == "--repeats" && i + 1 < argc) {
-      repeats = std::max(1, std::atoi(argv[++i]));
-    } else {
-      std::cerr << "usage: swap_bench_lidar [--world PATH] [--repeats N] [--json]\n";
-      return 2;
-    }
-  }
+  CLI::App app{"Lidar benchmark: full 64 x 1024 scans in a world from several poses, one thread and all threads."};
+  swap::bench::addCommonOptions(app);
+  swap::bench::addWorldOption(app, world_path);
+  app.add_option("--repeats", repeats, "scans per pose and thread count")->check(swap::bench::atLeast(1));
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   try {
     std::cerr << "loading " << world_path << "\n";
     const auto t_load = std::chrono::steady_clock::now();
@@ -79,18 +73,27 @@ int main(int argc, char** argv) {
     const double n = static_cast<double>(lidar.rayCount());
     const double single_rays_per_s = n / (median(single_ms) / 1e3);
     const double multi_rays_per_s = n / (median(multi_ms) / 1e3);
-    std::cout << "{\"benchmark\": \"lidar\", \"world\": \"" << world_path << "\", \"triangles\": " << world.soup.size()
-              << ", \"bvh_build_ms\": " << build_ms << ", \"rays_per_scan\": " << lidar.rayCount()
-              << ", \"poses\": " << poses.size() << ", \"repeats\": " << repeats << ", \"threads\": " << all_threads
-              << ", \"return_share\": " << static_cast<double>(returns) / static_cast<double>(rays)
-              << ", \"single_thread_median_ms\": " << median(single_ms)
-              << ", \"single_thread_p99_ms\": " << percentile(single_ms, 0.99)
-              << ", \"single_thread_cpu_median_ms\": " << median(single_cpu_ms)
-              << ", \"all_threads_median_ms\": " << median(multi_ms)
-              << ", \"all_threads_p99_ms\": " << percentile(multi_ms, 0.99)
-              << ", \"single_thread_rays_per_s\": " << single_rays_per_s
-              << ", \"all_threads_rays_per_s\": " << multi_rays_per_s
-              << ", \"all_threads_rays_per_s_per_thread\": " << multi_rays_per_s / all_threads << "}\n";
+    // Numbers to the 6 significant digits the default ostream format printed.
+    using swap::bench::significant;
+    swap::bench::Json out;
+    out["benchmark"] = "lidar";
+    out["world"] = world_path;
+    out["triangles"] = world.soup.size();
+    out["bvh_build_ms"] = significant(build_ms, 6);
+    out["rays_per_scan"] = lidar.rayCount();
+    out["poses"] = poses.size();
+    out["repeats"] = repeats;
+    out["threads"] = all_threads;
+    out["return_share"] = significant(static_cast<double>(returns) / static_cast<double>(rays), 6);
+    out["single_thread_median_ms"] = significant(median(single_ms), 6);
+    out["single_thread_p99_ms"] = significant(percentile(single_ms, 0.99), 6);
+    out["single_thread_cpu_median_ms"] = significant(median(single_cpu_ms), 6);
+    out["all_threads_median_ms"] = significant(median(multi_ms), 6);
+    out["all_threads_p99_ms"] = significant(percentile(multi_ms, 0.99), 6);
+    out["single_thread_rays_per_s"] = significant(single_rays_per_s, 6);
+    out["all_threads_rays_per_s"] = significant(multi_rays_per_s, 6);
+    out["all_threads_rays_per_s_per_thread"] = significant(multi_rays_per_s / all_threads, 6);
+    swap::bench::printJson(out);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "swap_bench_lidar: " << e.what() << "\n";

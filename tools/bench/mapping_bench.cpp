@@ -22,9 +22,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,12 +41,6 @@ std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::s
   return std::make_unique<swap::bench::SimLidarSource>(world, scans);
 }
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr, "swap_bench_mapping: %s\nusage: swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic] [--json]\n",
-               why);
-  std::exit(2);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,31 +49,18 @@ int main(int argc, char** argv) {
   uint32_t seed = 1;
   const double resolution = 0.2;
   std::string world = swap::bench::defaultWorldFile();
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> long {
-      if (i + 1 >= argc) usage(("missing value for " + arg).c_str());
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (*end != '\0' || v <= 0) usage(("bad value for " + arg).c_str());
-      return v;
-    };
-    if (arg == "--json") {
-      continue;
-    } else if (arg == "--scans") {
-      scans = size_t(value());
-    } else if (arg == "--threads") {
-      threads = unsigned(value());
-    } else if (arg == "--seed") {
-      seed = uint32_t(value());
-    } else if (arg == "--world" && i + 1 < argc) {
-      world = argv[++i];
-    } else if (arg == "--synthetic") {
-      world.clear();
-    } else {
-      usage(("unknown option " + arg).c_str());
-    }
-  }
+  bool synthetic = false;
+  CLI::App app{"Mapping benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scans."};
+  swap::bench::addCommonOptions(app);
+  app.add_option("--scans", scans, "scans in the sequence")->check(swap::bench::atLeast(1));
+  app.add_option("--threads", threads, "integrator threads")->check(swap::bench::atLeast(1));
+  app.add_option("--seed", seed, "seed of the synthetic scene")
+      ->check(CLI::Range(uint32_t{1}, std::numeric_limits<uint32_t>::max(), ">= 1"));
+  CLI::Option* world_option = swap::bench::addWorldOption(app, world);
+  app.add_flag("--synthetic", synthetic, "scans of the analytic scene of synthetic_scene.hpp instead of a world")
+      ->excludes(world_option);
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
+  if (synthetic) world.clear();
 
   std::unique_ptr<ScanSource> source = makeSource(scans, seed, world);
   const double max_range = source->maxRangeM();
@@ -182,28 +162,44 @@ int main(int argc, char** argv) {
   const double stock_med = median(stock_ms);
   const double swap_med = median(swap_ms);
   const double swap_u_med = median(swap_unbounded_ms);
-  std::printf(
-      "{\"bench\": \"mapping\", \"scan_source\": \"%s\", \"scans\": %zu, \"points_per_scan\": %zu, "
-      "\"resolution_m\": %.3f, \"max_range_m\": %.1f, \"threads\": %u, "
-      "\"stock_median_ms\": %.2f, \"swap_median_ms\": %.2f, \"speedup\": %.2f, \"agreement\": %.6f, "
-      "\"swap_unbounded_median_ms\": %.2f, \"speedup_unbounded\": %.2f, \"agreement_unbounded\": %.6f, "
-      "\"swap_cast_median_ms\": %.2f, \"swap_sort_median_ms\": %.2f, \"swap_update_median_ms\": %.2f, "
-      "\"updates_per_scan_median\": %.0f, \"changed_voxels_per_scan_median\": %.0f, "
-      "\"known_voxels_in_bounds\": %llu, \"disagreeing_voxels_in_bounds\": %llu, "
-      "\"stock_known_voxels_total\": %llu, \"statistics_consistent\": %s, "
-      "\"free_volume_m3\": %.1f, \"occupied_volume_m3\": %.1f, \"unknown_volume_m3\": %.1f, "
-      "\"delta_size_bytes_median\": %.0f, \"delta_encode_median_ms\": %.2f, \"delta_decode_apply_median_ms\": %.2f, "
-      "\"replica_agreement\": %.6f, \"swap_discretized_median_ms\": %.2f, \"speedup_discretized\": %.2f, "
-      "\"agreement_discretized\": %.6f, \"target_speedup\": 10, \"target_agreement\": 0.995}\n",
-      source->name().c_str(), clouds.size(), points, resolution, max_range, threads, stock_med, swap_med,
-      swap_med > 0 ? stock_med / swap_med : 0.0, in_bounds.agreement(), swap_u_med,
-      swap_u_med > 0 ? stock_med / swap_u_med : 0.0, everywhere.agreement(), median(cast_ms), median(sort_ms),
-      median(update_ms), median(updates), median(changed), (unsigned long long)in_bounds.unionKnown(),
-      (unsigned long long)(in_bounds.unionKnown() - in_bounds.agreeing()), (unsigned long long)stock_all.unionKnown(),
-      stats_consistent ? "true" : "false", bounded_integrator.statistics().freeVolumeM3(),
-      bounded_integrator.statistics().occupiedVolumeM3(), bounded_integrator.statistics().unknownVolumeM3(),
-      median(delta_bytes), median(delta_encode_ms), median(delta_apply_ms), replica_cmp.agreement(),
-      median(discretized_ms), median(discretized_ms) > 0 ? stock_med / median(discretized_ms) : 0.0,
-      discretized_cmp.agreement());
+  using swap::bench::rounded;
+  const MapStatistics& stats = bounded_integrator.statistics();
+  swap::bench::Json out;
+  out["bench"] = "mapping";
+  out["scan_source"] = source->name();
+  out["scans"] = clouds.size();
+  out["points_per_scan"] = points;
+  out["resolution_m"] = rounded(resolution, 3);
+  out["max_range_m"] = rounded(max_range, 1);
+  out["threads"] = threads;
+  out["stock_median_ms"] = rounded(stock_med, 2);
+  out["swap_median_ms"] = rounded(swap_med, 2);
+  out["speedup"] = rounded(swap_med > 0 ? stock_med / swap_med : 0.0, 2);
+  out["agreement"] = rounded(in_bounds.agreement(), 6);
+  out["swap_unbounded_median_ms"] = rounded(swap_u_med, 2);
+  out["speedup_unbounded"] = rounded(swap_u_med > 0 ? stock_med / swap_u_med : 0.0, 2);
+  out["agreement_unbounded"] = rounded(everywhere.agreement(), 6);
+  out["swap_cast_median_ms"] = rounded(median(cast_ms), 2);
+  out["swap_sort_median_ms"] = rounded(median(sort_ms), 2);
+  out["swap_update_median_ms"] = rounded(median(update_ms), 2);
+  out["updates_per_scan_median"] = rounded(median(updates), 0);
+  out["changed_voxels_per_scan_median"] = rounded(median(changed), 0);
+  out["known_voxels_in_bounds"] = static_cast<unsigned long long>(in_bounds.unionKnown());
+  out["disagreeing_voxels_in_bounds"] = static_cast<unsigned long long>(in_bounds.unionKnown() - in_bounds.agreeing());
+  out["stock_known_voxels_total"] = static_cast<unsigned long long>(stock_all.unionKnown());
+  out["statistics_consistent"] = stats_consistent;
+  out["free_volume_m3"] = rounded(stats.freeVolumeM3(), 1);
+  out["occupied_volume_m3"] = rounded(stats.occupiedVolumeM3(), 1);
+  out["unknown_volume_m3"] = rounded(stats.unknownVolumeM3(), 1);
+  out["delta_size_bytes_median"] = rounded(median(delta_bytes), 0);
+  out["delta_encode_median_ms"] = rounded(median(delta_encode_ms), 2);
+  out["delta_decode_apply_median_ms"] = rounded(median(delta_apply_ms), 2);
+  out["replica_agreement"] = rounded(replica_cmp.agreement(), 6);
+  out["swap_discretized_median_ms"] = rounded(median(discretized_ms), 2);
+  out["speedup_discretized"] = rounded(median(discretized_ms) > 0 ? stock_med / median(discretized_ms) : 0.0, 2);
+  out["agreement_discretized"] = rounded(discretized_cmp.agreement(), 6);
+  out["target_speedup"] = 10;
+  out["target_agreement"] = 0.995;
+  swap::bench::printJson(out);
   return 0;
 }

@@ -15,10 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -69,18 +66,11 @@ struct Shape {
 int main(int argc, char** argv) {
   int repeats = 15;
   float leaf = MeshingParams{}.leaf_m;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--json") continue;
-    if (arg == "--repeats" && i + 1 < argc) {
-      repeats = std::max(1, std::atoi(argv[++i]));
-    } else if (arg == "--leaf" && i + 1 < argc) {
-      leaf = std::strtof(argv[++i], nullptr);
-    } else {
-      std::cerr << "usage: swap_bench_meshing [--json] [--repeats N] [--leaf M]\n";
-      return 2;
-    }
-  }
+  CLI::App app{"Meshing benchmark: time per semantic mesh update and per camera-coverage view."};
+  swap::bench::addCommonOptions(app);
+  app.add_option("--repeats", repeats, "mesh builds per shape and size, coverage rings")->check(swap::bench::atLeast(1));
+  app.add_option("--leaf", leaf, "voxel-grid leaf size [m] (MeshingParams.leaf_m)")->check(swap::bench::greaterThan(0));
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   MeshingParams params;
   params.leaf_m = leaf;
   try {
@@ -100,9 +90,10 @@ int main(int argc, char** argv) {
   (void)noise;
   const std::size_t sizes[] = {2000, 10000, 50000};
 
-  std::ostringstream cases;
-  cases << std::fixed << std::setprecision(3);
-  bool first = true;
+  using swap::bench::Json;
+  // Numbers to the 3 decimals the old std::fixed output printed.
+  const auto ms3 = [](double v) { return swap::bench::rounded(v, 3); };
+  Json cases = Json::array();
   std::vector<double> typical_medians;
   std::vector<double> typical_cpu_medians;
   Mesh coverage_mesh;
@@ -129,17 +120,23 @@ int main(int argc, char** argv) {
       if (n == 50000 && shape.name.rfind("vertical_tank", 0) == 0) coverage_mesh = build.mesh;
       std::cerr << shape.name << " " << n << " pts: " << build.subsampled_points << " subsampled, " << build.mesh.faces.size()
                 << " faces, " << build.boundary.holes.size() << " holes, median " << median << " ms\n";
-      cases << (first ? "" : ",") << "\n    {\"shape\": \"" << shape.name << "\", \"surface_area_m2\": " << shape.area_m2
-            << ", \"raw_points\": " << n << ", \"subsampled_points\": " << build.subsampled_points
-            << ", \"faces\": " << build.mesh.faces.size() << ", \"boundary_edges\": " << build.boundary.boundary_edges.size()
-            << ", \"holes\": " << build.boundary.holes.size() << ", \"status\": \"" << toString(build.status) << "\""
-            << ", \"median_ms\": " << median << ", \"p90_ms\": " << percentile(total, 0.9)
-            << ", \"cpu_median_ms\": " << percentile(cpu, 0.5)
-            << ", \"subsample_median_ms\": " << percentile(subsample, 0.5)
-            << ", \"delaunay_afsr_median_ms\": " << percentile(reconstruct, 0.5)
-            << ", \"of_which_delaunay_median_ms\": " << percentile(delaunay, 0.5)
-            << ", \"topology_median_ms\": " << percentile(topology, 0.5) << "}";
-      first = false;
+      Json row;
+      row["shape"] = shape.name;
+      row["surface_area_m2"] = ms3(shape.area_m2);
+      row["raw_points"] = n;
+      row["subsampled_points"] = build.subsampled_points;
+      row["faces"] = build.mesh.faces.size();
+      row["boundary_edges"] = build.boundary.boundary_edges.size();
+      row["holes"] = build.boundary.holes.size();
+      row["status"] = toString(build.status);
+      row["median_ms"] = ms3(median);
+      row["p90_ms"] = ms3(percentile(total, 0.9));
+      row["cpu_median_ms"] = ms3(percentile(cpu, 0.5));
+      row["subsample_median_ms"] = ms3(percentile(subsample, 0.5));
+      row["delaunay_afsr_median_ms"] = ms3(percentile(reconstruct, 0.5));
+      row["of_which_delaunay_median_ms"] = ms3(percentile(delaunay, 0.5));
+      row["topology_median_ms"] = ms3(percentile(topology, 0.5));
+      cases.push_back(std::move(row));
     }
   }
 
@@ -179,24 +176,27 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
 
-  std::cout << std::fixed << std::setprecision(3) << "{\n"
-            << "  \"benchmark\": \"meshing\",\n"
-            << "  \"leaf_m\": " << leaf << ",\n"
-            << "  \"repeats\": " << repeats << ",\n"
-            << "  \"noise_sigma_m\": 0.01,\n"
-            << "  \"paper_mesh_update_ms\": 24.0,\n"
-            << "  \"typical_semantic_raw_points\": 10000,\n"
-            << "  \"typical_mesh_update_median_ms\": " << typical << ",\n"
-            << "  \"typical_mesh_update_cpu_median_ms\": " << typical_cpu << ",\n"
-            << "  \"meets_paper_budget\": " << (typical <= 24.0 ? "true" : "false") << ",\n"
-            << "  \"load_average_1min\": " << load << ",\n"
-            << "  \"mesh_update\": [" << cases.str() << "\n  ],\n"
-            << "  \"coverage\": {\"mesh_faces\": " << coverage_mesh.faces.size()
-            << ", \"views\": " << view_ms.size() << ", \"inspected_faces_after_ring\": " << inspected_total
-            << ", \"per_view_median_ms\": " << percentile(view_ms, 0.5)
-            << ", \"per_view_p90_ms\": " << percentile(view_ms, 0.9)
-            << ", \"per_view_with_external_occluder_median_ms\": " << percentile(view_external_ms, 0.5)
-            << ", \"self_occluder_build_median_ms\": " << percentile(occluder_build_ms, 0.5) << "}\n"
-            << "}\n";
+  Json out;
+  out["benchmark"] = "meshing";
+  out["leaf_m"] = ms3(leaf);
+  out["repeats"] = repeats;
+  out["noise_sigma_m"] = 0.01;
+  out["paper_mesh_update_ms"] = 24.0;
+  out["typical_semantic_raw_points"] = 10000;
+  out["typical_mesh_update_median_ms"] = ms3(typical);
+  out["typical_mesh_update_cpu_median_ms"] = ms3(typical_cpu);
+  out["meets_paper_budget"] = typical <= 24.0;
+  out["load_average_1min"] = ms3(load);
+  out["mesh_update"] = std::move(cases);
+  Json coverage;
+  coverage["mesh_faces"] = coverage_mesh.faces.size();
+  coverage["views"] = view_ms.size();
+  coverage["inspected_faces_after_ring"] = inspected_total;
+  coverage["per_view_median_ms"] = ms3(percentile(view_ms, 0.5));
+  coverage["per_view_p90_ms"] = ms3(percentile(view_ms, 0.9));
+  coverage["per_view_with_external_occluder_median_ms"] = ms3(percentile(view_external_ms, 0.5));
+  coverage["self_occluder_build_median_ms"] = ms3(percentile(occluder_build_ms, 0.5));
+  out["coverage"] = std::move(coverage);
+  swap::bench::printJson(out, 2);
   return 0;
 }

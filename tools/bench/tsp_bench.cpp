@@ -6,7 +6,6 @@
 
 #include "bench/bench_support.hpp"
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -62,19 +61,15 @@ int main(int argc, char** argv) {
   std::string data_arg;
   int seeds = 5;
   swap::tsp::SolverParams params;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--json") continue;  // JSON is the only output format
-    if ((arg == "--data" || arg == "--seeds" || arg == "--time-ms") && i + 1 < argc) {
-      const std::string v = argv[++i];
-      if (arg == "--data") data_arg = v;
-      if (arg == "--seeds") seeds = std::max(1, std::atoi(v.c_str()));
-      if (arg == "--time-ms") params.time_budget_ms = std::atof(v.c_str());
-      continue;
-    }
-    std::cerr << "usage: swap_bench_tsp [--data DIR] [--seeds N] [--time-ms N] [--json]\n";
-    return 2;
-  }
+  CLI::App app{"TSP benchmark: every TSPLIB instance of a directory with several seeds, time and gap to the optimum."};
+  swap::bench::addCommonOptions(app);
+  app.add_option("--data", data_arg,
+                 "TSPLIB directory (default: $SWAP_SHARED_DIR/data/tsplib, /work/shared/data/tsplib, "
+                 "../shared/data/tsplib)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--seeds", seeds, "seeds 1..N per instance")->check(swap::bench::atLeast(1));
+  app.add_option("--time-ms", params.time_budget_ms, "solver time budget [ms]; <= 0: no limit");
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   const std::string dir = findDataDir(data_arg);
   if (dir.empty() || !fs::is_directory(dir)) {
     std::cerr << "swap_bench_tsp: TSPLIB directory not found (use --data DIR or SWAP_SHARED_DIR)\n";
@@ -87,7 +82,10 @@ int main(int argc, char** argv) {
   std::sort(files.begin(), files.end());
   const auto optima = readOptima(fs::path(dir) / "optimal.tsv");
 
-  std::ostringstream rows;
+  using swap::bench::Json;
+  using swap::bench::rounded;
+  using swap::bench::significant;
+  Json rows = Json::array();
   std::vector<double> all_gaps;
   double max_ms = 0.0;
   bool valid = true;
@@ -114,27 +112,33 @@ int main(int argc, char** argv) {
         all_gaps.push_back(gaps.back());
       }
     }
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "%s    {\"name\": \"%s\", \"n\": %zu, \"optimal\": %s, \"median_length\": %.10g, "
-                  "\"best_length\": %.10g, \"median_gap_pct\": %s, \"max_gap_pct\": %s, \"median_ms\": %.3f, "
-                  "\"max_ms\": %.3f}",
-                  rows.tellp() > 0 ? ",\n" : "", name.c_str(), inst.dimension,
-                  opt_it != optima.end() ? std::to_string(opt_it->second).c_str() : "null", median(lengths),
-                  *std::min_element(lengths.begin(), lengths.end()),
-                  gaps.empty() ? "null" : std::to_string(median(gaps)).c_str(),
-                  gaps.empty() ? "null" : std::to_string(*std::max_element(gaps.begin(), gaps.end())).c_str(),
-                  median(times), *std::max_element(times.begin(), times.end()));
-    rows << buf;
+    // Numbers as printed before: lengths %.10g, optimum and gaps std::to_string (6 decimals), times %.3f.
+    Json row;
+    row["name"] = name;
+    row["n"] = inst.dimension;
+    row["optimal"] = opt_it != optima.end() ? rounded(opt_it->second, 6) : Json(nullptr);
+    row["median_length"] = significant(median(lengths), 10);
+    row["best_length"] = significant(*std::min_element(lengths.begin(), lengths.end()), 10);
+    row["median_gap_pct"] = gaps.empty() ? Json(nullptr) : rounded(median(gaps), 6);
+    row["max_gap_pct"] = gaps.empty() ? Json(nullptr) : rounded(*std::max_element(gaps.begin(), gaps.end()), 6);
+    row["median_ms"] = rounded(median(times), 3);
+    row["max_ms"] = rounded(*std::max_element(times.begin(), times.end()), 3);
+    rows.push_back(std::move(row));
     std::cerr << name << ": n=" << inst.dimension << " median length " << median(lengths) << ", median "
               << median(times) << " ms\n";
   }
   double mean_gap = 0.0;
   for (double g : all_gaps) mean_gap += g;
   if (!all_gaps.empty()) mean_gap /= static_cast<double>(all_gaps.size());
-  std::printf(
-      "{\n  \"benchmark\": \"tsp\",\n  \"data_dir\": \"%s\",\n  \"seeds\": %d,\n  \"time_budget_ms\": %.1f,\n"
-      "  \"instances\": [\n%s\n  ],\n  \"mean_gap_pct\": %.4f,\n  \"max_ms\": %.3f,\n  \"valid_tours\": %s\n}\n",
-      dir.c_str(), seeds, params.time_budget_ms, rows.str().c_str(), mean_gap, max_ms, valid ? "true" : "false");
+  Json out;
+  out["benchmark"] = "tsp";
+  out["data_dir"] = dir;
+  out["seeds"] = seeds;
+  out["time_budget_ms"] = rounded(params.time_budget_ms, 1);
+  out["instances"] = std::move(rows);
+  out["mean_gap_pct"] = rounded(mean_gap, 4);
+  out["max_ms"] = rounded(max_ms, 3);
+  out["valid_tours"] = valid;
+  swap::bench::printJson(out, 2);
   return valid ? 0 : 1;
 }

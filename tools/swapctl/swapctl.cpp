@@ -1,5 +1,6 @@
 // swapctl: the DDS-speaking ground tool.
 //
+// (`swapctl --help`, `swapctl SUBCOMMAND --help`)
 //   swapctl status [--timeout S]              mission mode, semantics, services
 //   swapctl watch [--until-done] [--plain]    live view with a progress bar
 //   swapctl start|pause|resume|abort|home     mission commands
@@ -9,6 +10,8 @@
 // Domain and DDS profile as for the services: $SWAP_DOMAIN_ID, --domain N.
 
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +27,7 @@
 #include <string>
 #include <thread>
 
+#include "core/cli.hpp"
 #include "core/config.hpp"
 #include "dds/endpoints.hpp"
 #include "map/map_replica.hpp"
@@ -40,6 +44,13 @@ namespace {
 using namespace std::chrono_literals;
 
 volatile std::sig_atomic_t g_interrupted = 0;
+
+// A CSV field in quotes, inner quotes doubled (RFC 4180).
+std::string csvQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 
 const char* modeName(mission::MissionMode m) {
   static const char* names[] = {"idle",  "exploration", "hole_coverage", "inspection", "paused",
@@ -287,24 +298,28 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     std::ofstream timeline(dir / "timeline.csv");
     timeline << "mission_time_s,mode,semantic,reason\n";
     for (const auto& m : s.timeline())
-      timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ",\"" << m.reason()
-               << "\"\n";
-    std::ofstream mission(dir / "mission.json");
+      timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ","
+               << csvQuoted(m.reason()) << "\n";
     const char* behaviours[] = {"exploration", "hole_coverage", "inspection", "return_home"};
-    mission << "{\"mode\": \"" << modeName(s.mode()) << "\", \"mission_time_s\": " << s.mission_time()
-            << ", \"distance_flown_m\": " << s.distance_flown() << ", \"explored_volume_m3\": " << s.explored_volume()
-            << ", \"mesh_coverage\": " << s.semantic_coverage() << ", \"planner_compute_time_s\": "
-            << s.planner_compute_time() << ", \"compute_time_s_by_behaviour\": {";
+    nlohmann::json by_behaviour = nlohmann::json::object();
     for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
-      mission << (i ? ", " : "") << "\"" << behaviours[i] << "\": " << s.compute_time_by_behaviour()[i];
-    mission << "}, \"semantics\": [";
-    for (size_t i = 0; i < s.semantics().size(); ++i) {
-      const auto& sem = s.semantics()[i];
-      mission << (i ? ", " : "") << "{\"id\": " << sem.semantic_id() << ", \"phase\": \"" << phaseName(sem.phase())
-              << "\", \"mesh_coverage\": " << sem.coverage() << ", \"holes\": " << sem.holes()
-              << ", \"time_spent_s\": " << sem.time_spent() << "}";
-    }
-    mission << "]}\n";
+      by_behaviour[behaviours[i]] = s.compute_time_by_behaviour()[i];
+    nlohmann::json semantics = nlohmann::json::array();
+    for (const auto& sem : s.semantics())
+      semantics.push_back({{"id", sem.semantic_id()},
+                           {"phase", phaseName(sem.phase())},
+                           {"mesh_coverage", sem.coverage()},
+                           {"holes", sem.holes()},
+                           {"time_spent_s", sem.time_spent()}});
+    const nlohmann::json mission = {{"mode", modeName(s.mode())},
+                                    {"mission_time_s", s.mission_time()},
+                                    {"distance_flown_m", s.distance_flown()},
+                                    {"explored_volume_m3", s.explored_volume()},
+                                    {"mesh_coverage", s.semantic_coverage()},
+                                    {"planner_compute_time_s", s.planner_compute_time()},
+                                    {"compute_time_s_by_behaviour", by_behaviour},
+                                    {"semantics", semantics}};
+    std::ofstream(dir / "mission.json") << mission.dump(1) << "\n";
     std::printf("path (%zu points), coverage (%zu samples), timeline (%zu changes) -> %s\n", s.flown_path().size(),
                 s.history().size(), s.timeline().size(), dir.c_str());
   } else {
@@ -314,71 +329,55 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   return failures > 0 || (meshes.empty() && !snapshot && !l.last_status) ? 1 : 0;
 }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: swapctl [--domain N] COMMAND\n"
-               "  status [--timeout S]            mission mode, semantics, services\n"
-               "  watch [--until-done] [--plain]  live view with a progress bar\n"
-               "  start | pause | resume | abort | home\n"
-               "  export DIR [--timeout S]        meshes (PLY), map (.bt), path, coverage, timeline\n");
-  return 2;
-}
-
 }  // namespace
 }  // namespace swap
 
 int main(int argc, char** argv) {
   std::signal(SIGINT, [](int) { swap::g_interrupted = 1; });
-  std::vector<std::string> args(argv + 1, argv + argc);
-  swap::dds::ParticipantOptions options;
-  options.name = "swapctl";
+  CLI::App app("swapctl: the DDS-speaking ground tool of swap (domain and DDS profile as for the services)", "swapctl");
+  app.require_subcommand(1);
+  app.fallthrough();  // `swapctl status --domain 5` as well as `swapctl --domain 5 status`
+  std::optional<int> domain;
   double timeout_s = 5;
   bool until_done = false, plain = false;
-  std::vector<std::string> positional;
-  // A malformed number is an error, never a silent 0 (domain 0 is somebody else's robot).
-  auto number = [&](size_t i, double lo, double hi) -> std::optional<double> {
-    char* end = nullptr;
-    const double v = std::strtod(args[i].c_str(), &end);
-    if (end == args[i].c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
-      std::fprintf(stderr, "swapctl: %s must be a number in [%g, %g] (got '%s')\n", args[i - 1].c_str(), lo, hi,
-                   args[i].c_str());
-      return std::nullopt;
-    }
-    return v;
+  std::string export_dir;
+  // A malformed domain is an error, never a silent 0 (domain 0 is somebody else's robot).
+  app.add_option("--domain", domain, "DDS domain (default: $SWAP_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+  const auto timeout = [&](CLI::App* sub) {
+    sub->add_option("--timeout", timeout_s, "[s] wait this long for the mission")->check(CLI::Range(0.1, 3600.0));
   };
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--domain" && i + 1 < args.size()) {
-      const auto d = number(++i, 0, 232);
-      if (!d || *d != std::floor(*d)) return 2;
-      options.domain = static_cast<int>(*d);
-    } else if (args[i] == "--timeout" && i + 1 < args.size()) {
-      const auto t = number(++i, 0.1, 3600);
-      if (!t) return 2;
-      timeout_s = *t;
-    } else if (args[i] == "--until-done") {
-      until_done = true;
-    } else if (args[i] == "--plain") {
-      plain = true;
-    } else if (args[i].rfind("--", 0) == 0) {
-      return swap::usage();
-    } else {
-      positional.push_back(args[i]);
-    }
+  auto* status = app.add_subcommand("status", "mission mode, semantics, services");
+  timeout(status);
+  auto* watch = app.add_subcommand("watch", "live view with a progress bar");
+  watch->add_flag("--until-done", until_done, "exit when the mission ends");
+  watch->add_flag("--plain", plain, "one line per update (no terminal control)");
+  auto* exporter = app.add_subcommand("export", "meshes (PLY by viewing distance), map (.bt), path, coverage, timeline");
+  exporter->add_option("DIR", export_dir, "output directory (created)")->required();
+  timeout(exporter);
+  using swap::mission::CommandKind;
+  const std::pair<const char*, CommandKind> commands[] = {{"start", swap::mission::COMMAND_START},
+                                                          {"pause", swap::mission::COMMAND_PAUSE},
+                                                          {"resume", swap::mission::COMMAND_RESUME},
+                                                          {"abort", swap::mission::COMMAND_ABORT},
+                                                          {"home", swap::mission::COMMAND_RETURN_HOME}};
+  std::map<CLI::App*, CommandKind> command_of;
+  for (const auto& [name, kind] : commands) {
+    auto* sub = app.add_subcommand(name, std::string("mission command: ") + name + " (acknowledged by the supervisor)");
+    timeout(sub);
+    command_of[sub] = kind;
   }
-  if (positional.empty()) return swap::usage();
+  if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
+  swap::dds::ParticipantOptions options;
+  options.name = "swapctl";
+  options.domain = domain;
   try {
     swap::dds::Participant participant(options);
-    const auto& cmd = positional[0];
-    using swap::mission::CommandKind;
-    if (cmd == "status") return swap::status(participant, timeout_s);
-    if (cmd == "watch") return swap::watch(participant, until_done, plain);
-    if (cmd == "start") return swap::command(participant, swap::mission::COMMAND_START, timeout_s);
-    if (cmd == "pause") return swap::command(participant, swap::mission::COMMAND_PAUSE, timeout_s);
-    if (cmd == "resume") return swap::command(participant, swap::mission::COMMAND_RESUME, timeout_s);
-    if (cmd == "abort") return swap::command(participant, swap::mission::COMMAND_ABORT, timeout_s);
-    if (cmd == "home") return swap::command(participant, swap::mission::COMMAND_RETURN_HOME, timeout_s);
-    if (cmd == "export" && positional.size() == 2) return swap::exportAll(participant, positional[1], timeout_s);
-    return swap::usage();
+    if (status->parsed()) return swap::status(participant, timeout_s);
+    if (watch->parsed()) return swap::watch(participant, until_done, plain);
+    if (exporter->parsed()) return swap::exportAll(participant, export_dir, timeout_s);
+    for (const auto& [sub, kind] : command_of)
+      if (sub->parsed()) return swap::command(participant, kind, timeout_s);
+    return 2;
   } catch (const swap::core::ConfigError& e) {
     // A bad environment or identity (SWAP_DOMAIN_ID, SWAP_DDS_PEERS, DDS-Security files).
     std::fprintf(stderr, "swapctl: config error: %s\n", e.what());

@@ -1,6 +1,8 @@
-#include "sim/mesh_io.hpp"
+#include "io/mesh_file.hpp"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cstring>
@@ -9,14 +11,28 @@
 #include <fstream>
 #include <unistd.h>
 
-namespace swap::sim {
+namespace swap::io {
 namespace {
 
 namespace fs = std::filesystem;
 
+double area(const TriangleMesh& m) {
+  double a = 0.0;
+  for (const auto& t : m.triangles)
+    a += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+  return a;
+}
+
+// Positive for a closed mesh whose triangles wind counter-clockwise seen from outside.
+double signedVolume(const TriangleMesh& m) {
+  double v = 0.0;
+  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
+  return v;
+}
+
 class TempDir {
  public:
-  TempDir() : path_(fs::temp_directory_path() / ("swap_sim_mesh_" + std::to_string(::getpid()))) {
+  TempDir() : path_(fs::temp_directory_path() / ("swap_io_mesh_" + std::to_string(::getpid()))) {
     fs::create_directories(path_);
   }
   ~TempDir() { fs::remove_all(path_); }
@@ -35,30 +51,30 @@ const char* kCubeVertices =
     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n";
 const char* kCubeQuads[] = {"0 3 2 1", "4 5 6 7", "0 1 5 4", "2 3 7 6", "0 4 7 3", "1 2 6 5"};
 
-TEST(MeshIo, OffCubeWithCommentsAndColours) {
+TEST(MeshFile, OffCubeWithCommentsAndColours) {
   TempDir dir;
   std::string off = "OFF\n# a comment\n8 6 0\n";
   off += kCubeVertices;
   for (const char* q : kCubeQuads) off += std::string("4 ") + q + " 255 0 0\n";  // trailing face colour
-  const IndexedMesh m = loadMeshFile(dir.write("cube.off", off));
+  const TriangleMesh m = readMeshFile(dir.write("cube.off", off));
   EXPECT_EQ(m.vertices.size(), 8u);
   EXPECT_EQ(m.triangles.size(), 12u);
-  EXPECT_NEAR(m.area(), 6.0, 1e-12);
-  EXPECT_NEAR(m.signedVolume(), 1.0, 1e-12);  // outward orientation kept
+  EXPECT_NEAR(area(m), 6.0, 1e-12);
+  EXPECT_NEAR(signedVolume(m), 1.0, 1e-12);  // outward orientation kept
 }
 
-TEST(MeshIo, ObjSlashFormsAndNegativeIndices) {
+TEST(MeshFile, ObjSlashFormsAndNegativeIndices) {
   TempDir dir;
   const std::string obj =
       "# triangle and a quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\n"
       "f 1/1/1 2/1/1 3/1/1\nf -4//1 -2//1 -1//1\no quad\nf 1 2 3 4\n";
-  const IndexedMesh m = loadMeshFile(dir.write("a.OBJ", obj));
+  const TriangleMesh m = readMeshFile(dir.write("a.OBJ", obj));
   ASSERT_EQ(m.triangles.size(), 4u);
   EXPECT_EQ(m.triangles[1], (std::array<uint32_t, 3>{0, 2, 3}));
-  EXPECT_NEAR(m.area(), 0.5 + 0.5 + 1.0, 1e-12);
+  EXPECT_NEAR(area(m), 0.5 + 0.5 + 1.0, 1e-12);
 }
 
-TEST(MeshIo, PlyAscii) {
+TEST(MeshFile, PlyAscii) {
   TempDir dir;
   std::string ply =
       "ply\nformat ascii 1.0\ncomment cube\nelement vertex 8\nproperty float x\nproperty float y\n"
@@ -67,9 +83,9 @@ TEST(MeshIo, PlyAscii) {
   std::string line;
   while (std::getline(vs, line)) ply += line + " 7\n";
   for (const char* q : kCubeQuads) ply += std::string("4 ") + q + "\n";
-  const IndexedMesh m = loadMeshFile(dir.write("cube.ply", ply));
+  const TriangleMesh m = readMeshFile(dir.write("cube.ply", ply));
   EXPECT_EQ(m.triangles.size(), 12u);
-  EXPECT_NEAR(m.signedVolume(), 1.0, 1e-6);
+  EXPECT_NEAR(signedVolume(m), 1.0, 1e-6);
 }
 
 template <typename T>
@@ -96,21 +112,21 @@ std::string binaryTrianglePly(bool big_endian) {
   return ply;
 }
 
-TEST(MeshIo, PlyBinaryBothEndiannesses) {
+TEST(MeshFile, PlyBinaryBothEndiannesses) {
   TempDir dir;
   for (bool be : {false, true}) {
-    const IndexedMesh m = loadMeshFile(dir.write(be ? "be.ply" : "le.ply", binaryTrianglePly(be)));
+    const TriangleMesh m = readMeshFile(dir.write(be ? "be.ply" : "le.ply", binaryTrianglePly(be)));
     ASSERT_EQ(m.triangles.size(), 1u);
-    EXPECT_NEAR(m.area(), 2.0, 1e-12);
+    EXPECT_NEAR(area(m), 2.0, 1e-12);
     EXPECT_DOUBLE_EQ(m.vertices[1].x(), 2.0);
   }
 }
 
-TEST(MeshIo, ErrorsNameTheFileAndProblem) {
+TEST(MeshFile, ErrorsNameTheFileAndProblem) {
   TempDir dir;
   auto expectError = [](const std::string& path, const std::string& fragment) {
     try {
-      loadMeshFile(path);
+      readMeshFile(path);
       FAIL() << "no error for " << path;
     } catch (const MeshFileError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -123,19 +139,19 @@ TEST(MeshIo, ErrorsNameTheFileAndProblem) {
   expectError(dir.write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "index 0");
   std::string truncated = binaryTrianglePly(false);
   truncated.resize(truncated.size() - 6);
-  expectError(dir.write("trunc.ply", truncated), "unexpected end of file");
+  expectError(dir.write("trunc.ply", truncated), "truncated");
   expectError(dir.write("noheader.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "end_header");
   expectError(dir.write("x.stl", "solid"), "unsupported mesh extension");
   expectError(dir.write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
                                     "property float y\nproperty float z\nend_header\n0 0 0\n"),
-              "declares 1000000000000000 rows");
-  expectError((fs::temp_directory_path() / "swap_sim_does_not_exist.obj").string(), "cannot open");
+              "count exceeds the file size");
+  expectError((fs::temp_directory_path() / "swap_io_does_not_exist.obj").string(), "cannot open");
 }
 
 // Found by tests/fuzz: an element of 8.9e18 rows without properties kept the parser busy forever.
-TEST(MeshIo, PlyElementsWithoutPropertiesAreSkippedAtOnce) {
+TEST(MeshFile, PlyElementsWithoutPropertiesAreSkippedAtOnce) {
   TempDir dir;
-  const IndexedMesh m = loadMeshFile(dir.write(
+  const TriangleMesh m = readMeshFile(dir.write(
       "empty_rows.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                         "property float z\nelement junk 8888888888888888888\nelement face 1\n"
                         "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
@@ -143,4 +159,4 @@ TEST(MeshIo, PlyElementsWithoutPropertiesAreSkippedAtOnce) {
 }
 
 }  // namespace
-}  // namespace swap::sim
+}  // namespace swap::io

@@ -1,46 +1,73 @@
-#include "meshing/cloud_io.hpp"
-
-#include "meshing/ply_io.hpp"
+#include "io/cloud_file.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdint>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <utility>
-#include <vector>
 
-namespace swap::meshing {
+namespace swap::io {
 
-LabelledCloud readPlyCloud(const std::string& path) {
+LabelledCloud readPlyCloud(const std::string& path, const std::string& label_field) {
   const PlyData data = readPly(path);
   const PlyElement* vertex = data.element("vertex");
-  if (vertex == nullptr) throw std::runtime_error("PLY '" + path + "' has no vertex element");
+  if (vertex == nullptr) throw FormatError("PLY '" + path + "' has no vertex element");
   const auto* x = vertex->scalar("x");
   const auto* y = vertex->scalar("y");
   const auto* z = vertex->scalar("z");
-  if (x == nullptr || y == nullptr || z == nullptr) throw std::runtime_error("PLY '" + path + "': vertex lacks x y z");
+  if (x == nullptr || y == nullptr || z == nullptr) throw FormatError("PLY '" + path + "': vertex lacks x y z");
   LabelledCloud cloud;
   cloud.points.reserve(vertex->count);
-  for (std::size_t i = 0; i < vertex->count; ++i) {
+  for (std::size_t i = 0; i < vertex->count; ++i)
     cloud.points.emplace_back(static_cast<float>((*x)[i]), static_cast<float>((*y)[i]), static_cast<float>((*z)[i]));
-  }
-  if (const auto* label = vertex->scalar("label")) {
+  if (const auto* label = vertex->scalar(label_field)) {
     cloud.labels.reserve(vertex->count);
-    for (double value : *label) {
-      cloud.labels.push_back(std::isfinite(value) ? static_cast<std::int64_t>(value) : -1);
-    }
+    for (double value : *label) cloud.labels.push_back(toLabel(value));
   }
   return cloud;
 }
 
+LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name) {
+  LabelledCloud cloud;
+  std::istringstream in(contents);
+  std::string line;
+  std::size_t line_no = 0, columns = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream words(line);
+    std::vector<double> values;
+    for (std::string word; words >> word;) {
+      char* end = nullptr;
+      const double v = std::strtod(word.c_str(), &end);
+      if (end == word.c_str() || *end != '\0')
+        throw FormatError("XYZ '" + name + "', line " + std::to_string(line_no) + ": '" + word.substr(0, 32) +
+                          "' is not a number");
+      values.push_back(v);
+    }
+    if (values.empty()) continue;
+    if (columns == 0) columns = values.size();
+    if ((columns != 3 && columns != 4) || values.size() != columns)
+      throw FormatError("XYZ '" + name + "', line " + std::to_string(line_no) + ": expected " +
+                        (columns == 3 || columns == 4 ? std::to_string(columns) : std::string("3 or 4")) +
+                        " columns (x y z [label]), got " + std::to_string(values.size()));
+    cloud.points.emplace_back(static_cast<float>(values[0]), static_cast<float>(values[1]), static_cast<float>(values[2]));
+    if (columns == 4) cloud.labels.push_back(toLabel(values[3]));
+  }
+  return cloud;
+}
+
+std::int64_t toLabel(double value) {
+  return std::isfinite(value) && std::abs(value) < 9.0e15 ? static_cast<std::int64_t>(value) : -1;
+}
+
 void checkPcdHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open PCD file '" + path + "'");
+  if (!in) throw FormatError("cannot open PCD file '" + path + "'");
   const auto fail = [&](int line, const std::string& what) {
-    throw std::runtime_error("PCD file '" + path + "', header line " + std::to_string(line) + ": " + what);
+    throw FormatError("PCD file '" + path + "', header line " + std::to_string(line) + ": " + what);
   };
   // Keys in the order the format defines; VERSION, COUNT and VIEWPOINT may be absent.
   const std::vector<std::pair<std::string, bool>> keys = {{"VERSION", false}, {"FIELDS", true}, {"SIZE", true},
@@ -94,23 +121,21 @@ void checkPcdHeader(const std::string& path) {
       return;
     }
   }
-  throw std::runtime_error("PCD file '" + path + "': no complete header (FIELDS ... DATA) in its first 64 lines");
+  throw FormatError("PCD file '" + path + "': no complete header (FIELDS ... DATA) in its first 64 lines");
 }
 
-LabelledCloud readLabelledCloud(const std::string& path) {
-  const std::size_t dot = path.find_last_of('.');
-  std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == "ply") return readPlyCloud(path);
-  if (extension == "pcd") return readPcdCloud(path);
-  throw std::runtime_error("unsupported cloud file '" + path + "' (expected .ply or .pcd)");
+LabelledCloud readCloudFile(const std::string& path, const std::string& label_field) {
+  const std::string ext = lowerExtension(path);
+  if (ext == "ply") return readPlyCloud(path, label_field);
+  if (ext == "pcd") return readPcdCloud(path, label_field);
+  if (ext == "xyz" || ext == "txt") return parseXyzCloud(readFile(path, "XYZ"), path);
+  throw FormatError("unsupported cloud file '" + path + "' (expected .ply, .pcd or .xyz)");
 }
 
 std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optional<std::int64_t> label,
                                           std::size_t* dropped_non_finite) {
   if (label.has_value() && !cloud.hasLabels()) {
-    throw std::runtime_error("a label was requested but the cloud has no 'label' field");
+    throw FormatError("a label was requested but the cloud has no label field");
   }
   std::vector<Eigen::Vector3f> selected;
   std::size_t dropped = 0;
@@ -126,4 +151,4 @@ std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optio
   return selected;
 }
 
-}  // namespace swap::meshing
+}  // namespace swap::io

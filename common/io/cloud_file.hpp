@@ -1,0 +1,47 @@
+// Labelled point clouds from files: PLY (io/ply.hpp), PCD (PCL's reader, in cloud_pcd.cpp only,
+// after checkPcdHeader) and XYZ text. The label is an integer field named by the caller
+// ("label" by default; scanners and segmenters also write "segment_index", "class", ...).
+#pragma once
+
+#include "io/ply.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swap::io {
+
+/// Points with an optional per-point integer label (semantic id).
+struct LabelledCloud {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::int64_t> labels;  ///< empty when the file has no label field
+  bool hasLabels() const { return !labels.empty(); }
+};
+
+/// By extension: .ply, .pcd, .xyz (or .txt); `label_field` names the label property of PLY and
+/// PCD files (XYZ: the 4th column). Throws FormatError naming the file and the problem.
+LabelledCloud readCloudFile(const std::string& path, const std::string& label_field = "label");
+/// x y z [label_field] of a PLY file's vertex element.
+LabelledCloud readPlyCloud(const std::string& path, const std::string& label_field = "label");
+/// x y z [label_field] of a PCD file (ascii, binary or binary_compressed; any numeric field type).
+LabelledCloud readPcdCloud(const std::string& path, const std::string& label_field = "label");
+/// Lines of `x y z` or `x y z label` (whitespace or commas; '#' comments); `name` for errors.
+LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name);
+/// Checks a PCD header line by line as the format defines it (VERSION, FIELDS, SIZE, TYPE, COUNT,
+/// WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA in this order, consistent counts) before PCL reads the
+/// file: PCL's reader crashes on some malformed headers. Throws FormatError naming the line.
+void checkPcdHeader(const std::string& path);
+/// A label value as an integer; -1 for a value that is not finite or beyond 2^53.
+std::int64_t toLabel(double value);
+
+/// Points with the given label (all points when label is empty); FormatError when a label is
+/// requested but the cloud has no label field. Non-finite points are dropped and counted in
+/// *dropped_non_finite.
+std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optional<std::int64_t> label,
+                                          std::size_t* dropped_non_finite = nullptr);
+
+}  // namespace swap::io

@@ -1,0 +1,206 @@
+#include "io/cloud_file.hpp"
+#include "io/ply.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace swap::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("swap_io_cloud_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+// `read` must throw a std::runtime_error whose message contains `text`.
+template <class Read>
+void expectRuntimeError(Read read, const std::string& text) {
+  try {
+    read();
+    FAIL() << "expected an exception containing '" << text << "'";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+TEST(Ply, BadFilesThrowClearErrors) {
+  TempDir dir;
+  EXPECT_THROW(readPly(dir.file("missing.ply")), std::runtime_error);
+  std::ofstream(dir.file("junk.ply")) << "not a ply\n";
+  EXPECT_THROW(readPly(dir.file("junk.ply")), std::runtime_error);
+  std::ofstream(dir.file("trunc.ply"), std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nend_header\n1234";
+  expectRuntimeError([&] { readPly(dir.file("trunc.ply")); }, "exceeds the file size");
+  std::ofstream(dir.file("badtype.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n";
+  EXPECT_THROW(readPly(dir.file("badtype.ply")), std::runtime_error);
+}
+
+// Crafted headers (issue: a PLY element of 10^18 rows without properties looped forever, a PCD
+// declaring 10^8 points allocated ~1.2 GB before failing) fail fast or read what is there.
+TEST(Ply, CraftedCountsFailFastWithoutAllocating) {
+  TempDir dir;
+  std::ofstream(dir.file("empty_element.ply"))
+      << "ply\nformat ascii 1.0\nelement junk 1000000000000000000\nelement vertex 1\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n1 2 3\n";
+  const auto start = std::chrono::steady_clock::now();
+  const PlyData data = readPly(dir.file("empty_element.ply"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  ASSERT_NE(data.element("vertex"), nullptr);
+  EXPECT_EQ(data.element("vertex")->count, 1u);
+  std::ofstream(dir.file("huge_ascii.ply"))
+      << "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nend_header\n1\n";
+  expectRuntimeError([&] { readPly(dir.file("huge_ascii.ply")); }, "exceeds the file size");
+}
+
+TEST(CloudFile, PcdDeclaringMorePointsThanItHoldsFailsBeforeAllocating) {
+  TempDir dir;
+  std::ofstream(dir.file("huge.pcd"), std::ios::binary)
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000000\n"
+         "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100000000\nDATA binary\n"
+      << std::string(12, '\0');
+  expectRuntimeError([&] { readCloudFile(dir.file("huge.pcd")); }, "declares 100000000 points");
+}
+
+TEST(CloudFile, ReadsLabelledPlyAsciiAndBinary) {
+  TempDir dir;
+  std::ofstream(dir.file("a.ply")) << "ply\nformat ascii 1.0\ncomment test\nelement vertex 3\n"
+                                      "property float x\nproperty float y\nproperty float z\nproperty int label\n"
+                                      "end_header\n0 0 0 1\n1 2 3 2\nnan 0 0 2\n";
+  const LabelledCloud a = readCloudFile(dir.file("a.ply"));
+  ASSERT_EQ(a.points.size(), 3u);
+  ASSERT_TRUE(a.hasLabels());
+  EXPECT_EQ(a.labels[1], 2);
+  std::size_t dropped = 0;
+  const auto two = selectPoints(a, 2, &dropped);
+  ASSERT_EQ(two.size(), 1u);
+  EXPECT_EQ(dropped, 1u);
+  EXPECT_EQ(two[0], Eigen::Vector3f(1, 2, 3));
+
+  {  // big-endian binary with double coordinates and a uchar label
+    std::ofstream out(dir.file("b.ply"), std::ios::binary);
+    out << "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+           "property double z\nproperty uchar label\nend_header\n";
+    auto putBigDouble = [&](double v) {
+      unsigned char bytes[8];
+      std::memcpy(bytes, &v, 8);
+      for (int i = 7; i >= 0; --i) out.put(static_cast<char>(bytes[i]));
+    };
+    for (int i = 0; i < 2; ++i) {
+      putBigDouble(0.5 + i);
+      putBigDouble(-1.0);
+      putBigDouble(2.0 * i);
+      out.put(static_cast<char>(7 + i));
+    }
+  }
+  const LabelledCloud b = readCloudFile(dir.file("b.ply"));
+  ASSERT_EQ(b.points.size(), 2u);
+  EXPECT_EQ(b.points[1], Eigen::Vector3f(1.5f, -1.0f, 2.0f));
+  EXPECT_EQ(b.labels[1], 8);
+
+  std::ofstream(dir.file("nolabel.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                            "property float y\nproperty float z\nend_header\n1 1 1\n";
+  const LabelledCloud c = readCloudFile(dir.file("nolabel.ply"));
+  EXPECT_FALSE(c.hasLabels());
+  EXPECT_EQ(selectPoints(c, std::nullopt).size(), 1u);
+  EXPECT_THROW(selectPoints(c, 3), std::runtime_error);
+  EXPECT_THROW(readCloudFile(dir.file("cloud.xyz")), std::runtime_error);
+}
+
+// Found by tests/fuzz (corpus/parsers/pcd_*): PCL's reader crashes (SEGV) on some files that are
+// no PCD at all, and a mangled COUNT line gave it a blob of no points whose conversion took the
+// address of element 0 of an empty vector. The header is now checked line by line first.
+TEST(CloudFile, MalformedPcdHeadersAreRefusedBeforePclReadsThem) {
+  TempDir dir;
+  std::ofstream(dir.file("off.pcd")) << "=OFF2\n3 0 1 3\n3 0 2 3\n4 1 2 3 0\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("off.pcd")); }, "header line 1: '=OFF2' where FIELDS belongs");
+  std::ofstream(dir.file("count.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                                          "CO\xd5NT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n"
+                                          "DATA ascii\n0 0 0 1\n1 2 3 4\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("count.pcd")); }, "header line 6");
+  std::ofstream(dir.file("points.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("points.pcd")); }, "POINTS is not WIDTH x HEIGHT");
+  std::ofstream(dir.file("size.pcd")) << "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("size.pcd")); }, "SIZE has 2 entries for 3 fields");
+}
+
+TEST(CloudFile, ReadsPcdWithAndWithoutLabels) {
+  TempDir dir;
+  std::ofstream(dir.file("l.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                                      "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                                      "0 0 0 4\n1 1 1 5\n2 2 2 4\n";
+  const LabelledCloud l = readCloudFile(dir.file("l.pcd"));
+  ASSERT_EQ(l.points.size(), 3u);
+  ASSERT_TRUE(l.hasLabels());
+  EXPECT_EQ(selectPoints(l, 4).size(), 2u);
+  std::ofstream(dir.file("n.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                      "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+                                      "0 0 0\n1 2 3\n";
+  const LabelledCloud n = readCloudFile(dir.file("n.pcd"));
+  EXPECT_FALSE(n.hasLabels());
+  EXPECT_EQ(n.points[1], Eigen::Vector3f(1, 2, 3));
+  EXPECT_THROW(readCloudFile(dir.file("absent.pcd")), std::runtime_error);
+}
+
+// Scanners and segmenters name the label field as they like; the caller says which.
+TEST(CloudFile, TheLabelFieldIsNamedByTheCaller) {
+  TempDir dir;
+  std::ofstream(dir.file("s.ply")) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nproperty int segment_index\nend_header\n0 0 0 3\n1 0 0 3\n0 1 0 4\n";
+  EXPECT_FALSE(readCloudFile(dir.file("s.ply")).hasLabels());  // no field "label"
+  const LabelledCloud ply = readCloudFile(dir.file("s.ply"), "segment_index");
+  ASSERT_TRUE(ply.hasLabels());
+  EXPECT_EQ(selectPoints(ply, 3).size(), 2u);
+  {  // binary PCD with a ushort "class" field after an unused float
+    std::ofstream out(dir.file("c.pcd"), std::ios::binary);
+    out << "VERSION 0.7\nFIELDS x y z intensity class\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\nWIDTH 2\n"
+           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+    for (int i = 0; i < 2; ++i) {
+      const float xyzi[4] = {1.0f * i, 2.0f, 3.0f, 0.5f};
+      const std::uint16_t label = static_cast<std::uint16_t>(40000 + i);
+      out.write(reinterpret_cast<const char*>(xyzi), sizeof(xyzi));
+      out.write(reinterpret_cast<const char*>(&label), sizeof(label));
+    }
+  }
+  const LabelledCloud pcd = readCloudFile(dir.file("c.pcd"), "class");
+  ASSERT_EQ(pcd.points.size(), 2u);
+  ASSERT_TRUE(pcd.hasLabels());
+  EXPECT_EQ(pcd.points[1], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(pcd.labels[1], 40001);
+}
+
+TEST(CloudFile, ReadsXyzText) {
+  TempDir dir;
+  std::ofstream(dir.file("a.xyz")) << "# x y z label\n0 0 0 1\n1.5,2,3,2\n\n 4 5 6 2 # trailing comment\n";
+  const LabelledCloud a = readCloudFile(dir.file("a.xyz"));
+  ASSERT_EQ(a.points.size(), 3u);
+  EXPECT_EQ(a.points[1], Eigen::Vector3f(1.5f, 2, 3));
+  EXPECT_EQ(selectPoints(a, 2).size(), 2u);
+  std::ofstream(dir.file("b.XYZ")) << "0 0 0\n1 1 1\n";
+  EXPECT_FALSE(readCloudFile(dir.file("b.XYZ")).hasLabels());
+  std::ofstream(dir.file("c.xyz")) << "0 0 0\n1 1 1 5\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("c.xyz")); }, "line 2: expected 3 columns");
+  std::ofstream(dir.file("d.xyz")) << "0 0 zero\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("d.xyz")); }, "'zero' is not a number");
+  std::ofstream(dir.file("e.stl")) << "solid\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("e.stl")); }, "unsupported cloud file");
+}
+
+}  // namespace
+}  // namespace swap::io

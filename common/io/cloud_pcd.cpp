@@ -1,0 +1,101 @@
+// The one translation unit of swap::io that includes PCL (its PCD reader).
+#include "io/cloud_file.hpp"
+
+#include <pcl/io/pcd_io.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+
+namespace swap::io {
+namespace {
+
+// One value of a PCD field at a point record, whatever its type.
+double fieldValue(const std::uint8_t* record, const pcl::PCLPointField& field) {
+  const std::uint8_t* p = record + field.offset;
+  auto load = [p](auto value) {
+    std::memcpy(&value, p, sizeof(value));
+    return static_cast<double>(value);
+  };
+  switch (field.datatype) {
+    case pcl::PCLPointField::INT8: return load(std::int8_t{});
+    case pcl::PCLPointField::UINT8: return load(std::uint8_t{});
+    case pcl::PCLPointField::INT16: return load(std::int16_t{});
+    case pcl::PCLPointField::UINT16: return load(std::uint16_t{});
+    case pcl::PCLPointField::INT32: return load(std::int32_t{});
+    case pcl::PCLPointField::UINT32: return load(std::uint32_t{});
+    case pcl::PCLPointField::FLOAT32: return load(float{});
+    case pcl::PCLPointField::FLOAT64: return load(double{});
+    default: return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
+LabelledCloud readPcdCloud(const std::string& path, const std::string& label_field) {
+  checkPcdHeader(path);  // PCL's reader crashes on some malformed headers
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  // Check the header's point count against the file size before PCL allocates for it: a
+  // 100-byte file declaring 10^8 points must fail at once, not after a gigabyte.
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_index = 0;
+  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) < 0) {
+    throw FormatError("cannot read the header of PCD file '" + path + "'");
+  }
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  const double body = ec || file_size < data_index ? 0.0 : static_cast<double>(file_size - data_index);
+  const double points = static_cast<double>(blob.width) * static_cast<double>(blob.height);
+  // Bytes a point needs at least: binary its record; ascii 2 per field ("0 "); compressed
+  // (LZF) data expands at most about 100-fold.
+  const double per_point = data_type == 0 ? 2.0 * static_cast<double>(std::max<size_t>(1, blob.fields.size()))
+                           : data_type == 1 ? static_cast<double>(blob.point_step)
+                                            : static_cast<double>(blob.point_step) / 100.0;
+  if (points * per_point > body + 1) {
+    throw FormatError("PCD file '" + path + "' declares " + std::to_string(static_cast<uint64_t>(points)) +
+                             " points, more than its " + std::to_string(static_cast<uint64_t>(body)) +
+                             " bytes of data can hold");
+  }
+  if (reader.read(path, blob) < 0) {
+    throw FormatError("cannot read PCD file '" + path + "'");
+  }
+  // No points (a malformed COUNT line, say): PCL's conversion would take the address of element 0
+  // of an empty vector.
+  if (static_cast<uint64_t>(blob.width) * blob.height == 0) return {};
+  // PCL can return fewer data bytes than the header's points need; its conversion would then
+  // read past them.
+  const double needed = static_cast<double>(blob.width) * blob.height * blob.point_step;
+  if (blob.point_step == 0 || static_cast<double>(blob.data.size()) < needed) {
+    throw FormatError("PCD file '" + path + "' holds " + std::to_string(blob.data.size()) +
+                             " bytes of point data, fewer than its header's " +
+                             std::to_string(static_cast<uint64_t>(needed)));
+  }
+  for (const pcl::PCLPointField& field : blob.fields) {
+    if (static_cast<uint64_t>(field.offset) + pcl::getFieldSize(field.datatype) * std::max<uint32_t>(1, field.count) >
+        blob.point_step)
+      throw FormatError("PCD file '" + path + "': field '" + field.name + "' lies outside its point record");
+  }
+  const auto find = [&](const std::string& name) -> const pcl::PCLPointField* {
+    for (const auto& field : blob.fields)
+      if (field.name == name) return &field;
+    return nullptr;
+  };
+  const auto *x = find("x"), *y = find("y"), *z = find("z"), *label = find(label_field);
+  if (x == nullptr || y == nullptr || z == nullptr) throw FormatError("PCD file '" + path + "' has no x y z fields");
+  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
+  LabelledCloud result;
+  result.points.reserve(n);
+  if (label != nullptr) result.labels.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* record = blob.data.data() + i * blob.point_step;
+    result.points.emplace_back(static_cast<float>(fieldValue(record, *x)), static_cast<float>(fieldValue(record, *y)),
+                               static_cast<float>(fieldValue(record, *z)));
+    if (label != nullptr) result.labels.push_back(toLabel(fieldValue(record, *label)));
+  }
+  return result;
+}
+
+}  // namespace swap::io
