@@ -1,6 +1,6 @@
 # swap_meshing: per-semantic clouds, Advancing Front meshes, holes, camera coverage.
 leaf: 0.2                     # [m] subsampling voxel before AFSR (sets the mesh resolution)
-max_edge_length_factor: 4.0   # AFSR never makes an edge longer than factor * leaf: gaps stay holes
+max_edge_length_factor: 4.0   # AFSR never makes an edge longer than factor * max(leaf, point spacing): gaps stay holes
 min_points: 10                # fewer subsampled points: no mesh (a diagnostic instead)
 holes:
   min_perimeter: 1.0          # [m] smaller gaps are ignored

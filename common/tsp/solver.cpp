@@ -257,7 +257,7 @@ struct SearchOutcome {
   std::vector<int> initial_order;  // construction; empty when solved without search
   std::int64_t kicks = 0;
   std::int64_t improvements = 0;
-  StopReason reason = StopReason::Trivial;
+  StopReason reason = StopReason::kTrivial;
 };
 
 /// Iterated local search over a closed tour of `c`.
@@ -295,18 +295,18 @@ class Engine {
     const int max_seg =
         p_.kick_max_segment > 0 ? std::min(p_.kick_max_segment, (n - 2) / 2) : std::max(1, std::min(30, (n - 2) / 4));
     std::int64_t stall = 0;
-    out.reason = StopReason::Stalled;
+    out.reason = StopReason::kStalled;
     while (true) {
       if (p_.max_kicks > 0 && out.kicks >= p_.max_kicks) {
-        out.reason = StopReason::KickLimit;
+        out.reason = StopReason::kKickLimit;
         break;
       }
       if (stall >= max_stall) {
-        out.reason = StopReason::Stalled;
+        out.reason = StopReason::kStalled;
         break;
       }
       if (timeUp()) {
-        out.reason = StopReason::TimeLimit;
+        out.reason = StopReason::kTimeLimit;
         break;
       }
       len += doubleBridge(max_seg);
@@ -605,13 +605,13 @@ void SolverParams::validate() const {
 
 std::string toString(StopReason reason) {
   switch (reason) {
-    case StopReason::Trivial:
+    case StopReason::kTrivial:
       return "trivial";
-    case StopReason::Stalled:
+    case StopReason::kStalled:
       return "stalled";
-    case StopReason::KickLimit:
+    case StopReason::kKickLimit:
       return "kick_limit";
-    case StopReason::TimeLimit:
+    case StopReason::kTimeLimit:
       return "time_limit";
   }
   return "unknown";

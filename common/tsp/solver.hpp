@@ -47,10 +47,10 @@ struct SolverParams {
 
 /// Why the improvement loop ended.
 enum class StopReason {
-  Trivial,    ///< n small enough to need no search (n <= 3) or solved by enumeration
-  Stalled,    ///< max_stall_kicks consecutive kicks without improvement
-  KickLimit,  ///< max_kicks reached
-  TimeLimit,  ///< time_budget_ms reached
+  kTrivial,    ///< n small enough to need no search (n <= 3) or solved by enumeration
+  kStalled,    ///< max_stall_kicks consecutive kicks without improvement
+  kKickLimit,  ///< max_kicks reached
+  kTimeLimit,  ///< time_budget_ms reached
 };
 
 /// Name of a StopReason ("trivial", "stalled", "kick_limit", "time_limit").
@@ -72,7 +72,7 @@ struct Result {
   /// Wall-clock time of the solve [ms].
   double elapsed_ms = 0.0;
   /// Why the search stopped.
-  StopReason stop_reason = StopReason::Trivial;
+  StopReason stop_reason = StopReason::kTrivial;
 };
 
 /// Reusable solver; const and thread-compatible (each call has its own state).

@@ -254,7 +254,7 @@ TEST(Solver, NeverWorseThanConstructionAndImproves) {
   EXPECT_NEAR(r.length, tourLength(d, r.order), 1e-6);
   EXPECT_LT(r.length, r.initial_length);  // greedy is ~15% above a local optimum here
   EXPECT_GT(r.kicks, 0);
-  EXPECT_EQ(r.stop_reason, StopReason::Stalled);
+  EXPECT_EQ(r.stop_reason, StopReason::kStalled);
 }
 
 TEST(Solver, DeterministicForASeed) {
@@ -276,7 +276,7 @@ TEST(Solver, KickAndTimeLimits) {
   p.max_kicks = 5;
   auto r = solveTour(d, p);
   EXPECT_EQ(r.kicks, 5);
-  EXPECT_EQ(r.stop_reason, StopReason::KickLimit);
+  EXPECT_EQ(r.stop_reason, StopReason::kKickLimit);
 
   const auto big = DistanceMatrix::fromPoints(randomPoints(1500, 14));
   p = deterministic();
@@ -286,7 +286,7 @@ TEST(Solver, KickAndTimeLimits) {
   p.time_budget_ms = 30.0;
   p.max_stall_kicks = 1'000'000'000;
   r = solveTour(big, p);
-  EXPECT_EQ(r.stop_reason, StopReason::TimeLimit);
+  EXPECT_EQ(r.stop_reason, StopReason::kTimeLimit);
   EXPECT_TRUE(isPermutation(r.order, 1500));
   EXPECT_LT(r.elapsed_ms, std::max(setup_ms, 30.0) + 250.0);
 }

@@ -31,7 +31,7 @@ std::vector<std::string> tokens(const std::string& s) {
   return out;
 }
 
-enum class Section { None, NodeCoords, EdgeWeights, Skipped };
+enum class Section { kNone, kNodeCoords, kEdgeWeights, kSkipped };
 
 bool isSectionKey(const std::string& key) { return key.size() > 8 && key.compare(key.size() - 8, 8, "_SECTION") == 0; }
 
@@ -48,7 +48,7 @@ class Parser {
   TsplibInstance parse() {
     std::istringstream in(text_);
     std::string raw;
-    Section section = Section::None;
+    Section section = Section::kNone;
     bool saw_eof = false;
     while (std::getline(in, raw)) {
       ++line_no_;
@@ -60,15 +60,15 @@ class Parser {
       }
       if (looksLikeData(line)) {
         switch (section) {
-          case Section::NodeCoords:
+          case Section::kNodeCoords:
             nodeLine(line);
             break;
-          case Section::EdgeWeights:
+          case Section::kEdgeWeights:
             weightLine(line);
             break;
-          case Section::Skipped:
+          case Section::kSkipped:
             break;
-          case Section::None:
+          case Section::kNone:
             fail("number outside a data section: '" + line + "'");
         }
         continue;
@@ -79,7 +79,7 @@ class Parser {
       if (isSectionKey(key_)) {
         section = beginSection(key_);
       } else {
-        section = Section::None;
+        section = Section::kNone;
         specification(key_, value);
       }
     }
@@ -151,7 +151,7 @@ class Parser {
       inst_.coords.assign(inst_.dimension, {0.0, 0.0, 0.0});
       coord_seen_.assign(inst_.dimension, 0);
       coords_read_ = 0;
-      return Section::NodeCoords;
+      return Section::kNodeCoords;
     }
     if (key == "EDGE_WEIGHT_SECTION") {
       requireDimension();
@@ -160,10 +160,10 @@ class Parser {
       if (weights_started_) fail("section appears twice");
       weights_started_ = true;
       expected_weights_ = expectedWeights(inst_.edge_weight_format, inst_.dimension);
-      return Section::EdgeWeights;
+      return Section::kEdgeWeights;
     }
     if (key == "DISPLAY_DATA_SECTION" || key == "FIXED_EDGES_SECTION" || key == "TOUR_SECTION") {
-      return Section::Skipped;
+      return Section::kSkipped;
     }
     fail("unsupported section");
   }

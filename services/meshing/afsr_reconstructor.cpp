@@ -14,9 +14,12 @@
 
 #include "meshing/afsr_reconstructor.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iterator>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <utility>
@@ -53,6 +56,26 @@ struct EdgeBoundedPriority {
 };
 
 using Reconstruction = CGAL::Advancing_front_surface_reconstruction<Delaunay, EdgeBoundedPriority>;
+
+// The point spacing of a cloud: the 90th percentile over the points of the distance to the
+// nearest neighbour (always joined to it by a Delaunay edge). A high quantile, because real scans
+// are sampled unevenly and their sparser regions are surface too.
+double pointSpacing(const Delaunay& delaunay) {
+  std::vector<double> nearest;
+  nearest.reserve(delaunay.number_of_vertices());
+  std::vector<Delaunay::Vertex_handle> neighbours;
+  for (auto v = delaunay.finite_vertices_begin(); v != delaunay.finite_vertices_end(); ++v) {
+    neighbours.clear();
+    delaunay.finite_adjacent_vertices(v, std::back_inserter(neighbours));
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& n : neighbours) best = std::min(best, CGAL::to_double(CGAL::squared_distance(v->point(), n->point())));
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  if (nearest.empty()) return 0.0;
+  auto at = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() * 9 / 10);
+  std::nth_element(nearest.begin(), at, nearest.end());
+  return std::sqrt(*at);
+}
 
 ReconstructionResult failure(ReconstructionStatus status, std::string diagnostic) {
   ReconstructionResult result;
@@ -122,12 +145,14 @@ ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& poin
     if (delaunay.dimension() == 2) {
       return failure(ReconstructionStatus::kCoplanar, "all points lie exactly on one plane");
     }
+    ReconstructionResult result;
+    result.point_spacing_m = pointSpacing(delaunay);
+    result.edge_bound_m = std::max(params.max_edge_length_m, params.max_edge_spacing_factor * result.point_spacing_m);
     EdgeBoundedPriority priority;
-    priority.max_edge_squared = params.max_edge_length_m > 0.0 ? params.max_edge_length_m * params.max_edge_length_m : 0.0;
+    priority.max_edge_squared = result.edge_bound_m > 0.0 ? result.edge_bound_m * result.edge_bound_m : 0.0;
     Reconstruction reconstruction(delaunay, priority);
     reconstruction.run(params.radius_ratio_bound, params.beta_rad);
 
-    ReconstructionResult result;
     result.delaunay_ms = std::chrono::duration<double, std::milli>(delaunay_done - start).count();
     result.afsr_ms = std::chrono::duration<double, std::milli>(Clock::now() - delaunay_done).count();
     const auto& surface = reconstruction.triangulation_data_structure_2();
@@ -138,7 +163,9 @@ ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& poin
                               static_cast<std::uint32_t>(face->vertex(2)->vertex_3()->id())});
     }
     if (result.faces.empty()) {
-      return failure(ReconstructionStatus::kNoSurface, "AFSR selected no facet");
+      return failure(ReconstructionStatus::kNoSurface,
+                     "AFSR selected no facet (point spacing " + std::to_string(result.point_spacing_m) +
+                         " m, edge bound " + std::to_string(result.edge_bound_m) + " m)");
     }
     result.status = ReconstructionStatus::kOk;
     return result;

@@ -32,9 +32,13 @@ struct AfsrParams {
   /// Half-angle (rad) of the wedge in which only the radius decides plausibility. CGAL default
   /// 0.52 (~30 deg): dihedral angles within 180 +- 30 deg between neighbours are "flat enough".
   double beta_rad = 0.52;
-  /// Facets with any edge longer than this (m) are never created, so AFSR leaves real gaps in the
-  /// data open as holes instead of bridging them. <= 0 disables the bound.
+  /// Facets with any edge longer than the bound are never created, so AFSR leaves real gaps in the
+  /// data open as holes instead of bridging them. The bound is the larger of max_edge_length_m
+  /// and max_edge_spacing_factor times the cloud's own point spacing (the 90th percentile of the
+  /// distance of a point to its nearest neighbour, from the Delaunay triangulation): a cloud sampled more
+  /// sparsely than the caller assumed still meshes. Both <= 0: unbounded.
   double max_edge_length_m = 0.0;
+  double max_edge_spacing_factor = 0.0;
   /// Minimum number of distinct points to attempt a reconstruction.
   std::size_t min_points = 10;
 };
@@ -44,6 +48,8 @@ struct ReconstructionResult {
   ReconstructionStatus status = ReconstructionStatus::kNoSurface;
   std::string diagnostic;   ///< human-readable reason when status != kOk
   std::vector<Face> faces;  ///< winding as produced by CGAL (orientation is fixed later)
+  double point_spacing_m = 0.0;  ///< 90th percentile nearest-neighbour distance of the input
+  double edge_bound_m = 0.0;     ///< the edge length bound used (0: unbounded)
   double delaunay_ms = 0.0; ///< 3-D Delaunay construction
   double afsr_ms = 0.0;     ///< advancing front on that triangulation
 };

@@ -109,6 +109,8 @@ void writeHoleReport(std::ostream& out, const MeshBuild& build, const std::strin
                                          {"diagnostic", build.diagnostic},
                                          {"input_points", build.input_points},
                                          {"subsampled_points", build.subsampled_points},
+                                         {"point_spacing_m", build.point_spacing_m},
+                                         {"edge_bound_m", build.edge_bound_m},
                                          {"vertices", build.mesh.vertices.size()},
                                          {"faces", build.mesh.faces.size()},
                                          {"surface_area_m2", build.mesh.surfaceArea()},

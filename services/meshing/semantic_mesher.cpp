@@ -83,11 +83,14 @@ MeshBuild buildMesh(const OrientedCloud& cloud, const MeshingParams& params) {
   afsr.beta_rad = params.beta_rad;
   afsr.min_points = params.min_points;
   afsr.max_edge_length_m = static_cast<double>(params.max_edge_length_factor) * params.leaf_m;
+  afsr.max_edge_spacing_factor = static_cast<double>(params.max_edge_length_factor);
   ReconstructionResult surface = reconstructSurface(sub.points, afsr);
   build.timings.reconstruct_ms = msSince(reconstruct_start);
   build.timings.delaunay_ms = surface.delaunay_ms;
   build.status = surface.status;
   build.diagnostic = std::move(surface.diagnostic);
+  build.point_spacing_m = surface.point_spacing_m;
+  build.edge_bound_m = surface.edge_bound_m;
 
   if (build.status == ReconstructionStatus::kOk) {
     const auto topology_start = Clock::now();

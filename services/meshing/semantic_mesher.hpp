@@ -33,8 +33,10 @@ struct MeshingParams {
   /// semantic (a 3 m x 5 m tank, ~60 m^2, ~1.7k vertices) near the paper's 24 ms per mesh;
   /// 0.1 m gives 4x the faces for ~3x the time (see tools/bench/meshing_bench.cpp).
   float leaf_m = 0.2f;
-  /// AFSR never creates an edge longer than factor * leaf_m, so unobserved areas stay holes.
-  /// Neighbouring voxel centroids are up to ~2 leaves apart (more on sparse, noisy scans).
+  /// AFSR never creates an edge longer than this factor times the larger of leaf_m and the
+  /// subsampled cloud's own point spacing, so unobserved areas stay holes: neighbouring voxel
+  /// centroids are up to ~2 leaves apart, and a cloud sampled more sparsely than the leaf (a real
+  /// scan at a fine leaf) must still mesh.
   float max_edge_length_factor = 4.0f;
   /// After the voxel grid, centroids closer than factor * leaf_m are merged (see
   /// mergeClosePoints: surfaces along voxel planes otherwise mesh as a zig-zag). 0 disables.
@@ -63,6 +65,8 @@ struct MeshBuild {
   std::string diagnostic;
   std::size_t input_points = 0;
   std::size_t subsampled_points = 0;
+  double point_spacing_m = 0.0;  ///< 90th percentile nearest-neighbour distance of the subsampled points
+  double edge_bound_m = 0.0;     ///< longest edge AFSR was allowed
   Mesh mesh;  ///< empty unless status == kOk
   BoundaryAnalysis boundary;
   OrientationStats orientation;

@@ -66,12 +66,12 @@ IndexedMesh makeCylinder(double radius, double height, CapMode caps, const Tesse
     const auto b0 = static_cast<uint32_t>(2 * i), t0 = b0 + 1, b1 = 2 * j, t1 = b1 + 1;
     addQuad(m, b0, b1, t1, t0);
   }
-  if (caps == CapMode::Both || caps == CapMode::Top) {
+  if (caps == CapMode::kBoth || caps == CapMode::kTop) {
     const uint32_t c = addVertex(m, {0, 0, hz});
     for (int i = 0; i < n; ++i)
       m.triangles.push_back({c, static_cast<uint32_t>(2 * i + 1), static_cast<uint32_t>(2 * ((i + 1) % n) + 1)});
   }
-  if (caps == CapMode::Both || caps == CapMode::Bottom) {
+  if (caps == CapMode::kBoth || caps == CapMode::kBottom) {
     const uint32_t c = addVertex(m, {0, 0, -hz});
     for (int i = 0; i < n; ++i)
       m.triangles.push_back({c, static_cast<uint32_t>(2 * ((i + 1) % n)), static_cast<uint32_t>(2 * i)});
@@ -145,11 +145,11 @@ IndexedMesh makePipe(double radius, const std::vector<Eigen::Vector3d>& points, 
       const uint32_t b0 = rings[r + 1] + k, b1 = rings[r + 1] + (k + 1) % n;
       addQuad(m, a0, a1, b1, b0);
     }
-  if (caps == CapMode::Both || caps == CapMode::Bottom) {
+  if (caps == CapMode::kBoth || caps == CapMode::kBottom) {
     const uint32_t c = addVertex(m, points.front());
     for (int k = 0; k < n; ++k) m.triangles.push_back({c, rings.front() + (k + 1) % n, rings.front() + k});
   }
-  if (caps == CapMode::Both || caps == CapMode::Top) {
+  if (caps == CapMode::kBoth || caps == CapMode::kTop) {
     const uint32_t c = addVertex(m, points.back());
     for (int k = 0; k < n; ++k) m.triangles.push_back({c, rings.back() + k, rings.back() + (k + 1) % n});
   }
@@ -175,11 +175,11 @@ IndexedMesh makeTorus(double major_radius, double minor_radius, double sweep_rad
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) addQuad(m, idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
   if (!full) {
-    if (caps == CapMode::Both || caps == CapMode::Bottom) {
+    if (caps == CapMode::kBoth || caps == CapMode::kBottom) {
       const uint32_t c = addVertex(m, {major_radius, 0.0, 0.0});
       for (int j = 0; j < nv; ++j) m.triangles.push_back({c, idx(0, j), idx(0, j + 1)});
     }
-    if (caps == CapMode::Both || caps == CapMode::Top) {
+    if (caps == CapMode::kBoth || caps == CapMode::kTop) {
       const uint32_t c = addVertex(m, major_radius * Eigen::Vector3d(std::cos(sweep_rad), std::sin(sweep_rad), 0.0));
       for (int j = 0; j < nv; ++j) m.triangles.push_back({c, idx(nu, j + 1), idx(nu, j)});
     }

@@ -16,7 +16,7 @@ struct TessellationParams {
 };
 
 /// Which ends of a cylinder (or pipe, partial torus) are closed.
-enum class CapMode { None, Both, Top, Bottom };
+enum class CapMode { kNone, kBoth, kTop, kBottom };
 
 /// Axis-aligned box of the given edge lengths, centred at the origin.
 IndexedMesh makeBox(const Eigen::Vector3d& size);

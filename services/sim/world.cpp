@@ -103,10 +103,10 @@ CapMode caps(const YAML::Node& parent, CapMode fallback, const Context& ctx) {
   const YAML::Node n = parent["caps"];
   if (!n) return fallback;
   const std::string s = stringOf(n, "caps", ctx);
-  if (s == "true" || s == "both") return CapMode::Both;
-  if (s == "false" || s == "none") return CapMode::None;
-  if (s == "top" || s == "end") return CapMode::Top;
-  if (s == "bottom" || s == "start") return CapMode::Bottom;
+  if (s == "true" || s == "both") return CapMode::kBoth;
+  if (s == "false" || s == "none") return CapMode::kNone;
+  if (s == "top" || s == "end") return CapMode::kTop;
+  if (s == "bottom" || s == "start") return CapMode::kBottom;
   ctx.fail("caps", "must be true, false, top or bottom (got '" + s + "')");
 }
 
@@ -167,7 +167,7 @@ IndexedMesh buildShape(const std::string& shape, const YAML::Node& s, const std:
     checkKeys(s, {"radius", "height", "caps", "axis"}, ctx);
     const double r = positive(s, "radius", ctx);
     const double h = positive(s, "height", ctx);
-    IndexedMesh m = makeCylinder(r, h, caps(s, CapMode::Both, ctx), tess);
+    IndexedMesh m = makeCylinder(r, h, caps(s, CapMode::kBoth, ctx), tess);
     const Eigen::Matrix3d rot = axisRotation(s, ctx);
     for (auto& v : m.vertices) v = rot * v;
     return m;
@@ -184,7 +184,7 @@ IndexedMesh buildShape(const std::string& shape, const YAML::Node& s, const std:
     std::vector<Eigen::Vector3d> points;
     for (const auto& p : pts) points.push_back(toVec3(p, "points", ctx));
     try {
-      return makePipe(r, points, caps(s, CapMode::Both, ctx), tess);
+      return makePipe(r, points, caps(s, CapMode::kBoth, ctx), tess);
     } catch (const std::invalid_argument& e) {
       ctx.fail("points", e.what());
     }
@@ -196,7 +196,7 @@ IndexedMesh buildShape(const std::string& shape, const YAML::Node& s, const std:
     if (minor >= major) ctx.fail("minor_radius", "must be smaller than 'major_radius'");
     const double sweep = numberOr(s, "sweep_deg", shape == "torus" ? 360.0 : 90.0, ctx);
     if (!(sweep > 0.0 && sweep <= 360.0)) ctx.fail("sweep_deg", "must be in (0, 360]");
-    return makeTorus(major, minor, sweep * M_PI / 180.0, caps(s, CapMode::Both, ctx), tess);
+    return makeTorus(major, minor, sweep * M_PI / 180.0, caps(s, CapMode::kBoth, ctx), tess);
   }
   // mesh
   checkKeys(s, {"file", "scale"}, ctx);

@@ -71,7 +71,7 @@ constexpr int kModes = static_cast<int>(Mode::kAborted) + 1;
 constexpr int kPhases = static_cast<int>(SemanticPhase::kInspected) + 1;
 template <class E>
 std::string_view nameOf(E e) {
-  return to_string(e);
+  return toString(e);
 }
 
 }  // namespace
@@ -82,7 +82,7 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
   for (const auto& s : m.semantics) {
     const SemanticStatus& st = s.status;
     semantics.push_back({{"id", st.id},
-                         {"phase", std::string(to_string(st.phase))},
+                         {"phase", std::string(toString(st.phase))},
                          {"centroid", vec(st.centroid)},
                          {"holes", st.holes},
                          {"faces", st.faces},
@@ -99,7 +99,7 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
   }
   json timeline = json::array();
   for (const auto& t : m.timeline)
-    timeline.push_back({{"time_s", t.time_s}, {"mode", std::string(to_string(t.mode))}, {"semantic", t.semantic},
+    timeline.push_back({{"time_s", t.time_s}, {"mode", std::string(toString(t.mode))}, {"semantic", t.semantic},
                         {"reason", t.reason}});
   json history = json::array();
   for (const auto& h : cp.history) history.push_back({h.mission_time_s, h.semantic_coverage, h.explored_volume_m3});
@@ -112,7 +112,7 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
        {{"taken_at_s", m.taken_at_s},
         {"start_time_s", m.start_time_s},
         {"home", vec(m.home)},
-        {"behaviour", std::string(to_string(m.behaviour))},
+        {"behaviour", std::string(toString(m.behaviour))},
         {"paused", m.paused},
         {"active_semantic", m.active_semantic},
         {"exploration_elapsed_s", m.exploration_elapsed_s},

@@ -28,13 +28,13 @@ std::optional<std::uint64_t> requestIn(const sv::StepResult& r) {
 // A mission 40 s in: started at t = 10 from (1, 2, 3), one semantic seen, one exploration path flown.
 sv::MissionStateMachine missionUnderWay() {
   sv::MissionStateMachine m;
-  for (auto s : kAll) m.on_heartbeat(10, s, sv::Liveness::kAlive);
-  m.on_robot_position(10, {1, 2, 3});
-  const auto id = requestIn(m.on_command(10, sv::Command::kStart));
+  for (auto s : kAll) m.onHeartbeat(10, s, sv::Liveness::kAlive);
+  m.onRobotPosition(10, {1, 2, 3});
+  const auto id = requestIn(m.onCommand(10, sv::Command::kStart));
   EXPECT_TRUE(id);
-  m.on_plan_result(11, {*id, sv::PlanStatus::kFound, 5.0, 0.2});
-  m.on_path_progress(16, *id, sv::PathProgress::kArrived);
-  m.on_semantic_update(20, {7, {4, 0, 2}, 2, 0.25, 120});
+  m.onPlanResult(11, {*id, sv::PlanStatus::kFound, 5.0, 0.2});
+  m.onPathProgress(16, *id, sv::PathProgress::kArrived);
+  m.onSemanticUpdate(20, {7, {4, 0, 2}, 2, 0.25, 120});
   m.tick(50);
   return m;
 }
@@ -79,7 +79,7 @@ TEST(MissionCheckpoint, RestoredMissionHoldsThenGoesOnWhereItWas) {
 
   std::optional<std::uint64_t> request;
   for (auto s : kAll) {
-    const auto r = after.on_heartbeat(61, s, sv::Liveness::kAlive);
+    const auto r = after.onHeartbeat(61, s, sv::Liveness::kAlive);
     if (!request) request = requestIn(r);
   }
   EXPECT_EQ(after.mode(), before.mode());

@@ -26,7 +26,7 @@ std::string seconds(double s) {
 }
 
 // The planner behaviour that serves a working mode.
-std::optional<Behaviour> behaviour_of(Mode mode) {
+std::optional<Behaviour> behaviourOf(Mode mode) {
   switch (mode) {
     case Mode::kExploration: return Behaviour::kExploration;
     case Mode::kHoleCoverage: return Behaviour::kHoleCoverage;
@@ -36,12 +36,12 @@ std::optional<Behaviour> behaviour_of(Mode mode) {
   }
 }
 
-bool is_semantic_behaviour(Mode mode) { return mode == Mode::kHoleCoverage || mode == Mode::kInspection; }
+bool isSemanticBehaviour(Mode mode) { return mode == Mode::kHoleCoverage || mode == Mode::kInspection; }
 
 // Exploration, hole coverage or inspection: the behaviours the failsafes interrupt.
-bool is_working(Mode mode) { return mode == Mode::kExploration || is_semantic_behaviour(mode); }
+bool isWorking(Mode mode) { return mode == Mode::kExploration || isSemanticBehaviour(mode); }
 
-bool is_terminal(Mode mode) { return mode == Mode::kDone || mode == Mode::kAborted; }
+bool isTerminal(Mode mode) { return mode == Mode::kDone || mode == Mode::kAborted; }
 
 void require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("supervisor params: ") + field + " " + what);
@@ -49,7 +49,7 @@ void require(bool ok, const char* field, const char* what) {
 
 }  // namespace
 
-std::string_view to_string(Mode mode) {
+std::string_view toString(Mode mode) {
   switch (mode) {
     case Mode::kIdle: return "idle";
     case Mode::kExploration: return "exploration";
@@ -64,7 +64,7 @@ std::string_view to_string(Mode mode) {
   return "unknown";
 }
 
-std::string_view to_string(Behaviour behaviour) {
+std::string_view toString(Behaviour behaviour) {
   switch (behaviour) {
     case Behaviour::kExploration: return "exploration";
     case Behaviour::kHoleCoverage: return "hole_coverage";
@@ -74,7 +74,7 @@ std::string_view to_string(Behaviour behaviour) {
   return "unknown";
 }
 
-std::string_view to_string(SemanticPhase phase) {
+std::string_view toString(SemanticPhase phase) {
   switch (phase) {
     case SemanticPhase::kDetected: return "detected";
     case SemanticPhase::kHoleCoverage: return "hole_coverage";
@@ -85,7 +85,7 @@ std::string_view to_string(SemanticPhase phase) {
   return "unknown";
 }
 
-std::string_view to_string(Command command) {
+std::string_view toString(Command command) {
   switch (command) {
     case Command::kStart: return "start";
     case Command::kPause: return "pause";
@@ -96,7 +96,7 @@ std::string_view to_string(Command command) {
   return "unknown";
 }
 
-std::string_view to_string(PlanStatus status) {
+std::string_view toString(PlanStatus status) {
   switch (status) {
     case PlanStatus::kFound: return "found";
     case PlanStatus::kNoGain: return "no_gain";
@@ -108,7 +108,7 @@ std::string_view to_string(PlanStatus status) {
   return "unknown";
 }
 
-std::string_view to_string(Service service) {
+std::string_view toString(Service service) {
   switch (service) {
     case Service::kPlanner: return "planner";
     case Service::kMapping: return "mapping";
@@ -117,7 +117,7 @@ std::string_view to_string(Service service) {
   return "unknown";
 }
 
-std::string_view to_string(Action::Kind kind) {
+std::string_view toString(Action::Kind kind) {
   switch (kind) {
     case Action::Kind::kRequestPlan: return "request_plan";
     case Action::Kind::kSendPath: return "send_path";
@@ -221,7 +221,7 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
     semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
                                             s.share_before_tour, s.deferred};
   }
-  check(!is_semantic_behaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
+  check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
   for (const auto& m : c.timeline) check(finite(m.time_s) && m.time_s <= c.taken_at_s, "timeline entry after taken_at_s");
 
@@ -253,39 +253,39 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
   last_now_s_ = now_s;
   have_time_ = true;
   last_event_ = "supervisor restarted";
-  record_mode(now_s, "supervisor restarted: resuming " + std::string(to_string(behaviour_)));
+  recordMode(now_s, "supervisor restarted: resuming " + std::string(toString(behaviour_)));
 }
 
 // ---------------------------------------------------------------------------------------------
 // Queries
 
 Mode MissionStateMachine::mode() const {
-  if (behaviour_ == Mode::kIdle || is_terminal(behaviour_)) return behaviour_;
+  if (behaviour_ == Mode::kIdle || isTerminal(behaviour_)) return behaviour_;
   if (paused_) return Mode::kPaused;
   // Return home keeps going without the planner or the map: it can retrace known free space.
-  if (behaviour_ != Mode::kReturnHome && any_service_lost()) return Mode::kHold;
+  if (behaviour_ != Mode::kReturnHome && anyServiceLost()) return Mode::kHold;
   return behaviour_;
 }
 
-bool MissionStateMachine::any_service_lost() const {
+bool MissionStateMachine::anyServiceLost() const {
   return std::any_of(services_.begin(), services_.end(), [](const ServiceHealth& h) { return h.lost; });
 }
 
-bool MissionStateMachine::wants_hole_coverage(const SemanticRecord& record) const {
+bool MissionStateMachine::wantsHoleCoverage(const SemanticRecord& record) const {
   const SemanticStatus& s = record.status;
   return s.phase == SemanticPhase::kDetected && s.faces >= params_.min_semantic_faces &&
          s.holes >= params_.min_holes_for_coverage;
 }
 
-bool MissionStateMachine::wants_inspection(const SemanticRecord& record) const {
+bool MissionStateMachine::wantsInspection(const SemanticRecord& record) const {
   const SemanticStatus& s = record.status;
   return (s.phase == SemanticPhase::kDetected || s.phase == SemanticPhase::kHolesDone) &&
          s.faces >= params_.min_semantic_faces && s.inspected_share < params_.inspected_share_complete;
 }
 
-bool MissionStateMachine::has_pending_semantic_work() const {
+bool MissionStateMachine::hasPendingSemanticWork() const {
   return std::any_of(semantics_.begin(), semantics_.end(), [this](const auto& entry) {
-    return wants_hole_coverage(entry.second) || wants_inspection(entry.second);
+    return wantsHoleCoverage(entry.second) || wantsInspection(entry.second);
   });
 }
 
@@ -294,7 +294,7 @@ std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) c
   double best_distance = std::numeric_limits<double>::infinity();
   const Vec3 from = robot_.value_or(home_);
   for (const auto& [id, record] : semantics_) {
-    const bool wanted = for_hole_coverage ? wants_hole_coverage(record) : wants_inspection(record);
+    const bool wanted = for_hole_coverage ? wantsHoleCoverage(record) : wantsInspection(record);
     if (!wanted) continue;
     // Deferred semantics come after all others.
     const double d = distance(from, record.status.centroid) + (record.deferred ? 1e9 : 0.0);
@@ -306,7 +306,7 @@ std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) c
   return best;
 }
 
-double MissionStateMachine::time_to_home_s() const {
+double MissionStateMachine::timeToHomeS() const {
   if (!started_) return 0.0;
   // The straight line is a lower bound of any path home; a fresh planner estimate refines it.
   double estimate = distance(robot_.value_or(home_), home_) / params_.homing_speed_mps;
@@ -316,12 +316,12 @@ double MissionStateMachine::time_to_home_s() const {
   return estimate;
 }
 
-double MissionStateMachine::mission_time_left_s() const {
+double MissionStateMachine::missionTimeLeftS() const {
   if (!started_) return params_.mission_time_budget_s;
   return params_.mission_time_budget_s - (last_now_s_ - start_time_s_);
 }
 
-double MissionStateMachine::behaviour_time_left_s() const {
+double MissionStateMachine::behaviourTimeLeftS() const {
   switch (behaviour_) {
     case Mode::kExploration: return std::max(0.0, params_.exploration_time_s - exploration_elapsed_s_);
     case Mode::kHoleCoverage: {
@@ -330,29 +330,29 @@ double MissionStateMachine::behaviour_time_left_s() const {
       return std::max(0.0, params_.hole_coverage_time_s - used);
     }
     case Mode::kInspection:
-      return std::max(0.0, mission_time_left_s() - time_to_home_s() - params_.return_home_reserve_s);
-    case Mode::kReturnHome: return std::max(0.0, mission_time_left_s());
+      return std::max(0.0, missionTimeLeftS() - timeToHomeS() - params_.return_home_reserve_s);
+    case Mode::kReturnHome: return std::max(0.0, missionTimeLeftS());
     default: return 0.0;
   }
 }
 
-bool MissionStateMachine::matches_current(Behaviour behaviour, SemanticId semantic) const {
+bool MissionStateMachine::matchesCurrent(Behaviour behaviour, SemanticId semantic) const {
   const Mode m = mode();
   if (m == Mode::kPaused || m == Mode::kHold || path_) return false;
-  const auto current = behaviour_of(behaviour_);
+  const auto current = behaviourOf(behaviour_);
   if (!current || *current != behaviour) return false;
-  return !is_semantic_behaviour(behaviour_) || semantic == active_semantic_;
+  return !isSemanticBehaviour(behaviour_) || semantic == active_semantic_;
 }
 
 MissionStatus MissionStateMachine::status() const {
   MissionStatus s;
   s.mode = mode();
   s.resume_mode = behaviour_;
-  s.active_semantic = is_semantic_behaviour(behaviour_) ? active_semantic_ : 0;
+  s.active_semantic = isSemanticBehaviour(behaviour_) ? active_semantic_ : 0;
   s.mission_time_s = started_ ? last_now_s_ - start_time_s_ : 0.0;
-  s.mission_time_left_s = mission_time_left_s();
-  s.time_to_home_s = time_to_home_s();
-  s.behaviour_time_left_s = behaviour_time_left_s();
+  s.mission_time_left_s = missionTimeLeftS();
+  s.time_to_home_s = timeToHomeS();
+  s.behaviour_time_left_s = behaviourTimeLeftS();
   s.consecutive_failures = consecutive_failures_;
   s.plan_outstanding = outstanding_.has_value();
   s.path_active = path_.has_value();
@@ -363,7 +363,7 @@ MissionStatus MissionStateMachine::status() const {
   s.end_reason = end_reason_;
   s.last_event = last_event_;
   std::ostringstream detail;
-  detail << to_string(s.mode);
+  detail << toString(s.mode);
   if (s.active_semantic != 0) detail << " semantic " << s.active_semantic;
   if (started_) {
     detail << ", " << seconds(s.behaviour_time_left_s) << " left in behaviour, " << seconds(s.mission_time_left_s)
@@ -403,9 +403,9 @@ bool MissionStateMachine::begin(double now_s, StepResult& out) {
 }
 
 StepResult MissionStateMachine::finish(double now_s, StepResult out) {
-  check_timers(now_s, out);
+  checkTimers(now_s, out);
   drive(now_s, out);
-  record_mode(now_s, last_event_);  // safety net; transitions record their own reason first
+  recordMode(now_s, last_event_);  // safety net; transitions record their own reason first
   return out;
 }
 
@@ -416,9 +416,9 @@ StepResult MissionStateMachine::reject(double now_s, StepResult out, std::string
   return finish(now_s, std::move(out));
 }
 
-void MissionStateMachine::record_mode(double now_s, const std::string& reason) {
+void MissionStateMachine::recordMode(double now_s, const std::string& reason) {
   const Mode m = mode();
-  const SemanticId semantic = is_semantic_behaviour(behaviour_) && !is_terminal(m) ? active_semantic_ : 0;
+  const SemanticId semantic = isSemanticBehaviour(behaviour_) && !isTerminal(m) ? active_semantic_ : 0;
   if (!timeline_.empty() && m == last_recorded_mode_ && semantic == last_recorded_semantic_) return;
   if (timeline_.empty() && m == Mode::kIdle) return;
   timeline_.push_back(ModeChange{now_s, m, semantic, reason});
@@ -438,13 +438,13 @@ void MissionStateMachine::hold(StepResult& out, const std::string& reason) {
   out.actions.push_back(std::move(a));
 }
 
-void MissionStateMachine::abandon_path(StepResult& out, const std::string& reason) {
+void MissionStateMachine::abandonPath(StepResult& out, const std::string& reason) {
   if (!path_) return;
   path_.reset();
   hold(out, reason);
 }
 
-void MissionStateMachine::count_failure(double now_s, const std::string& reason) {
+void MissionStateMachine::countFailure(double now_s, const std::string& reason) {
   ++consecutive_failures_;
   ++counters_.plan_failures;
   retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
@@ -452,15 +452,15 @@ void MissionStateMachine::count_failure(double now_s, const std::string& reason)
                 std::to_string(params_.max_consecutive_failures) + ")";
 }
 
-void MissionStateMachine::request_plan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out) {
+void MissionStateMachine::requestPlan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out) {
   Action a;
   a.kind = Action::Kind::kRequestPlan;
   a.plan.request_id = next_id_++;
   a.plan.behaviour = behaviour;
   a.plan.semantic = semantic;
   a.plan.planning_time_budget_s = params_.planning_time_budget_s;
-  a.plan.behaviour_time_left_s = behaviour_time_left_s();
-  a.plan.mission_time_left_s = std::max(0.0, mission_time_left_s());
+  a.plan.behaviour_time_left_s = behaviourTimeLeftS();
+  a.plan.mission_time_left_s = std::max(0.0, missionTimeLeftS());
   outstanding_ = Outstanding{a.plan.request_id, behaviour, semantic, now_s};
   ++counters_.plan_requests;
   out.actions.push_back(std::move(a));
@@ -469,23 +469,23 @@ void MissionStateMachine::request_plan(double now_s, Behaviour behaviour, Semant
 // ---------------------------------------------------------------------------------------------
 // Transitions
 
-void MissionStateMachine::set_behaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason) {
+void MissionStateMachine::setBehaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason) {
   behaviour_ = behaviour;
   active_semantic_ = semantic;
   consecutive_failures_ = 0;
   retry_not_before_s_ = kNever;
   map_not_ready_since_s_.reset();
-  record_mode(now_s, reason);
+  recordMode(now_s, reason);
 }
 
-void MissionStateMachine::choose_next(double now_s, const std::string& reason) {
+void MissionStateMachine::chooseNext(double now_s, const std::string& reason) {
   // Algorithm 1 first (semantics with holes, closest first), then Algorithm 2 (closest
   // uninspected), then back to exploration with a fresh T_e.
   if (const auto id = closest(true)) {
     auto& record = semantics_.at(*id);
     record.status.phase = SemanticPhase::kHoleCoverage;
     record.status.last_reason = "hole coverage started";
-    set_behaviour(now_s, Mode::kHoleCoverage, *id, reason);
+    setBehaviour(now_s, Mode::kHoleCoverage, *id, reason);
     return;
   }
   if (const auto id = closest(false)) {
@@ -494,32 +494,32 @@ void MissionStateMachine::choose_next(double now_s, const std::string& reason) {
     record.status.last_reason = "inspection started";
     record.status.inspection_passes = 0;
     record.share_before_tour = record.status.inspected_share;
-    set_behaviour(now_s, Mode::kInspection, *id, reason);
+    setBehaviour(now_s, Mode::kInspection, *id, reason);
     return;
   }
   exploration_elapsed_s_ = 0.0;
-  set_behaviour(now_s, Mode::kExploration, 0, reason);
+  setBehaviour(now_s, Mode::kExploration, 0, reason);
 }
 
-void MissionStateMachine::finish_exploration(double now_s, StepResult& out, const std::string& reason) {
-  if (has_pending_semantic_work()) {
-    choose_next(now_s, reason);
+void MissionStateMachine::finishExploration(double now_s, StepResult& out, const std::string& reason) {
+  if (hasPendingSemanticWork()) {
+    chooseNext(now_s, reason);
   } else {
-    enter_return_home(now_s, out, "nothing left to explore or inspect (" + reason + ")");
+    enterReturnHome(now_s, out, "nothing left to explore or inspect (" + reason + ")");
   }
 }
 
-void MissionStateMachine::finish_semantic_phase(double now_s, SemanticPhase phase, const std::string& reason) {
+void MissionStateMachine::finishSemanticPhase(double now_s, SemanticPhase phase, const std::string& reason) {
   auto& record = semantics_.at(active_semantic_);
   record.status.phase = phase;
   record.status.last_reason = reason;
   record.faces_when_finished = record.status.faces;
   settle(record);
   last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + reason;
-  choose_next(now_s, last_event_);
+  chooseNext(now_s, last_event_);
 }
 
-void MissionStateMachine::finish_inspection_tour(double now_s) {
+void MissionStateMachine::finishInspectionTour(double now_s) {
   auto& record = semantics_.at(active_semantic_);
   SemanticStatus& s = record.status;
   const double gain = s.inspected_share - record.share_before_tour;
@@ -536,22 +536,22 @@ void MissionStateMachine::finish_inspection_tour(double now_s) {
   if (s.inspection_passes > 1) why = std::to_string(s.inspection_passes) + " inspection tours flown";
   if (gain < params_.min_inspection_pass_gain && s.inspected_share < params_.inspected_share_complete)
     why += " (the last gained " + std::to_string(static_cast<int>(std::lround(100 * gain))) + " %)";
-  finish_semantic_phase(now_s, SemanticPhase::kInspected, why);
+  finishSemanticPhase(now_s, SemanticPhase::kInspected, why);
 }
 
 void MissionStateMachine::settle(SemanticRecord& record) const {
   SemanticStatus& s = record.status;
   if ((s.phase == SemanticPhase::kDetected || s.phase == SemanticPhase::kHolesDone) &&
-      s.inspected_share >= params_.inspected_share_complete && !wants_hole_coverage(record)) {
+      s.inspected_share >= params_.inspected_share_complete && !wantsHoleCoverage(record)) {
     s.phase = SemanticPhase::kInspected;
     s.last_reason = "inspected share reached without a dedicated tour";
     record.faces_when_finished = s.faces;
   }
 }
 
-void MissionStateMachine::enter_return_home(double now_s, StepResult& out, const std::string& reason) {
-  abandon_path(out, "return home: " + reason);
-  if (is_semantic_behaviour(behaviour_)) {
+void MissionStateMachine::enterReturnHome(double now_s, StepResult& out, const std::string& reason) {
+  abandonPath(out, "return home: " + reason);
+  if (isSemanticBehaviour(behaviour_)) {
     semantics_.at(active_semantic_).status.last_reason = "interrupted by return home";
   }
   paused_ = false;
@@ -559,28 +559,28 @@ void MissionStateMachine::enter_return_home(double now_s, StepResult& out, const
   fallback_failures_ = 0;
   end_reason_ = reason;
   last_event_ = "return home: " + reason;
-  set_behaviour(now_s, Mode::kReturnHome, 0, reason);
+  setBehaviour(now_s, Mode::kReturnHome, 0, reason);
 }
 
-void MissionStateMachine::finish_mission(double now_s, StepResult& out, const std::string& reason) {
+void MissionStateMachine::finishMission(double now_s, StepResult& out, const std::string& reason) {
   path_.reset();
   paused_ = false;
   end_reason_ = end_reason_.empty() ? reason : reason + " (returned because: " + end_reason_ + ")";
   last_event_ = reason;
-  set_behaviour(now_s, Mode::kDone, 0, reason);
+  setBehaviour(now_s, Mode::kDone, 0, reason);
   Action a;
   a.kind = Action::Kind::kMissionDone;
   a.reason = end_reason_;
   out.actions.push_back(std::move(a));
 }
 
-void MissionStateMachine::abort_mission(double now_s, StepResult& out, const std::string& reason) {
+void MissionStateMachine::abortMission(double now_s, StepResult& out, const std::string& reason) {
   path_.reset();
   hold(out, reason);
   paused_ = false;
   end_reason_ = reason;
   last_event_ = reason;
-  set_behaviour(now_s, Mode::kAborted, 0, reason);
+  setBehaviour(now_s, Mode::kAborted, 0, reason);
   Action a;
   a.kind = Action::Kind::kMissionAborted;
   a.reason = reason;
@@ -590,16 +590,16 @@ void MissionStateMachine::abort_mission(double now_s, StepResult& out, const std
 // ---------------------------------------------------------------------------------------------
 // Time-driven checks and the driver
 
-void MissionStateMachine::check_timers(double now_s, StepResult& out) {
-  if (!started_ || is_terminal(behaviour_)) return;
+void MissionStateMachine::checkTimers(double now_s, StepResult& out) {
+  if (!started_ || isTerminal(behaviour_)) return;
 
   if (outstanding_ && now_s - outstanding_->sent_at_s >= params_.planner_timeout_s) {
-    const bool relevant = matches_current(outstanding_->behaviour, outstanding_->semantic);
+    const bool relevant = matchesCurrent(outstanding_->behaviour, outstanding_->semantic);
     const std::uint64_t id = outstanding_->id;
     outstanding_.reset();
     ++counters_.planner_timeouts;
     if (relevant) {
-      count_failure(now_s, "planner timeout: no result for request " + std::to_string(id) + " within " +
+      countFailure(now_s, "planner timeout: no result for request " + std::to_string(id) + " within " +
                                seconds(params_.planner_timeout_s));
     }
   }
@@ -608,37 +608,37 @@ void MissionStateMachine::check_timers(double now_s, StepResult& out) {
     ++counters_.path_timeouts;
     const bool retrace = path_->retrace;
     const std::string reason = "path " + std::to_string(path_->id) + " not completed in time";
-    abandon_path(out, reason);
+    abandonPath(out, reason);
     if (retrace) {
       ++fallback_failures_;
       retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
       last_event_ = reason;
       if (fallback_failures_ >= params_.max_consecutive_failures) {
-        abort_mission(now_s, out, "return-home fallback failed " + std::to_string(fallback_failures_) + " times");
+        abortMission(now_s, out, "return-home fallback failed " + std::to_string(fallback_failures_) + " times");
         return;
       }
     } else {
-      count_failure(now_s, reason);
+      countFailure(now_s, reason);
     }
   }
 
-  if (is_working(behaviour_)) {
+  if (isWorking(behaviour_)) {
     for (std::size_t i = 0; i < kServiceCount; ++i) {
       const ServiceHealth& h = services_[i];
       if (h.lost && now_s - h.lost_since_s >= params_.hold_timeout_s) {
-        enter_return_home(now_s, out,
-                          std::string(to_string(static_cast<Service>(i))) + " heartbeat lost for more than " +
+        enterReturnHome(now_s, out,
+                          std::string(toString(static_cast<Service>(i))) + " heartbeat lost for more than " +
                               seconds(params_.hold_timeout_s));
         break;
       }
     }
   }
 
-  if (is_working(behaviour_)) {
-    const double left = mission_time_left_s();
-    const double to_home = time_to_home_s();
+  if (isWorking(behaviour_)) {
+    const double left = missionTimeLeftS();
+    const double to_home = timeToHomeS();
     if (left <= to_home + params_.return_home_reserve_s) {
-      enter_return_home(now_s, out,
+      enterReturnHome(now_s, out,
                         "time budget: " + seconds(left) + " left <= " + seconds(to_home) + " to home + " +
                             seconds(params_.return_home_reserve_s) + " reserve");
     }
@@ -648,57 +648,57 @@ void MissionStateMachine::check_timers(double now_s, StepResult& out) {
 void MissionStateMachine::drive(double now_s, StepResult& out) {
   // Transitions that need no outside answer chain within one call; the bound only guards bugs.
   for (int guard = 0; guard < 64; ++guard) {
-    if (!started_ || is_terminal(behaviour_)) return;
+    if (!started_ || isTerminal(behaviour_)) return;
     const Mode m = mode();
     if (m == Mode::kPaused || m == Mode::kHold) return;
     if (path_) return;  // budgets are checked between path segments, never mid-segment
     if (behaviour_ == Mode::kReturnHome) {
-      drive_return_home(now_s, out);
+      driveReturnHome(now_s, out);
       return;
     }
     if (outstanding_) return;  // only one plan request outstanding
-    if (!step_behaviour(now_s, out)) return;
+    if (!stepBehaviour(now_s, out)) return;
   }
 }
 
-bool MissionStateMachine::step_behaviour(double now_s, StepResult& out) {
+bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
   const std::uint32_t max_failures = params_.max_consecutive_failures;
   const std::string gave_up = "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures";
   switch (behaviour_) {
     case Mode::kExploration:
       if (consecutive_failures_ >= max_failures) {
-        finish_exploration(now_s, out, "exploration " + gave_up);
+        finishExploration(now_s, out, "exploration " + gave_up);
         return true;
       }
-      if (exploration_elapsed_s_ >= params_.exploration_time_s && has_pending_semantic_work()) {
-        choose_next(now_s, "exploration time T_e elapsed");
+      if (exploration_elapsed_s_ >= params_.exploration_time_s && hasPendingSemanticWork()) {
+        chooseNext(now_s, "exploration time T_e elapsed");
         return true;
       }
       if (now_s < retry_not_before_s_) return false;  // after a failure
-      request_plan(now_s, Behaviour::kExploration, 0, out);
+      requestPlan(now_s, Behaviour::kExploration, 0, out);
       return false;
     case Mode::kHoleCoverage: {
       const SemanticRecord& record = semantics_.at(active_semantic_);
       if (record.status.holes < params_.min_holes_for_coverage) {
-        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no holes left");
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "no holes left");
         return true;
       }
       if (record.hole_time_this_round_s >= params_.hole_coverage_time_s) {
-        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "hole coverage time T_hc spent");
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "hole coverage time T_hc spent");
         return true;
       }
       if (consecutive_failures_ >= max_failures) {
-        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "hole coverage " + gave_up);
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "hole coverage " + gave_up);
         return true;
       }
       if (now_s < retry_not_before_s_) return false;  // after a failure
-      request_plan(now_s, Behaviour::kHoleCoverage, active_semantic_, out);
+      requestPlan(now_s, Behaviour::kHoleCoverage, active_semantic_, out);
       return false;
     }
     case Mode::kInspection: {
       const SemanticRecord& record = semantics_.at(active_semantic_);
       if (record.status.inspected_share >= params_.inspected_share_complete) {
-        finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspected share reached");
+        finishSemanticPhase(now_s, SemanticPhase::kInspected, "inspected share reached");
         return true;
       }
       if (consecutive_failures_ >= max_failures) {
@@ -707,23 +707,23 @@ bool MissionStateMachine::step_behaviour(double now_s, StepResult& out) {
         auto& r = semantics_.at(active_semantic_);
         if (!r.deferred) {
           r.deferred = true;
-          finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "inspection " + gave_up + ", retried last");
+          finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "inspection " + gave_up + ", retried last");
         } else {
-          finish_semantic_phase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
+          finishSemanticPhase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
         }
         return true;
       }
       if (now_s < retry_not_before_s_) return false;  // after a failure
-      request_plan(now_s, Behaviour::kInspection, active_semantic_, out);
+      requestPlan(now_s, Behaviour::kInspection, active_semantic_, out);
       return false;
     }
     default: return false;
   }
 }
 
-void MissionStateMachine::drive_return_home(double now_s, StepResult& out) {
+void MissionStateMachine::driveReturnHome(double now_s, StepResult& out) {
   if (robot_ && distance(*robot_, home_) <= params_.home_radius_m) {
-    finish_mission(now_s, out, "at home");
+    finishMission(now_s, out, "at home");
     return;
   }
   if (!use_retrace_ && consecutive_failures_ >= params_.max_consecutive_failures) {
@@ -740,14 +740,14 @@ void MissionStateMachine::drive_return_home(double now_s, StepResult& out) {
     a.path_id = next_id_++;
     a.reason = use_retrace_ ? "return-home planning failed" : "planner heartbeat lost";
     path_ = ActivePath{a.path_id, Behaviour::kReturnHome, 0,
-                       now_s + time_to_home_s() * params_.path_timeout_factor + params_.path_timeout_margin_s, true};
+                       now_s + timeToHomeS() * params_.path_timeout_factor + params_.path_timeout_margin_s, true};
     ++counters_.paths_sent;
     out.actions.push_back(std::move(a));
     return;
   }
   if (outstanding_) return;
   if (now_s < retry_not_before_s_) return;
-  request_plan(now_s, Behaviour::kReturnHome, 0, out);
+  requestPlan(now_s, Behaviour::kReturnHome, 0, out);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -759,19 +759,19 @@ StepResult MissionStateMachine::tick(double now_s) {
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_command(double now_s, Command command) {
+StepResult MissionStateMachine::onCommand(double now_s, Command command) {
   StepResult out;
   if (!begin(now_s, out)) return out;
-  const bool running = started_ && !is_terminal(behaviour_);
+  const bool running = started_ && !isTerminal(behaviour_);
   const std::string terminal_note =
-      is_terminal(behaviour_) ? "mission is " + std::string(to_string(behaviour_)) : "mission not started";
+      isTerminal(behaviour_) ? "mission is " + std::string(toString(behaviour_)) : "mission not started";
   switch (command) {
     case Command::kStart: {
       if (behaviour_ != Mode::kIdle) return reject(now_s, std::move(out), "start: mission already started");
       for (std::size_t i = 0; i < kServiceCount; ++i) {
         if (services_[i].lost) {
           return reject(now_s, std::move(out),
-                        "start: " + std::string(to_string(static_cast<Service>(i))) + " heartbeat not alive");
+                        "start: " + std::string(toString(static_cast<Service>(i))) + " heartbeat not alive");
         }
       }
       if (!robot_) return reject(now_s, std::move(out), "start: no robot position yet (home unknown)");
@@ -780,42 +780,42 @@ StepResult MissionStateMachine::on_command(double now_s, Command command) {
       home_ = *robot_;
       exploration_elapsed_s_ = 0.0;
       last_event_ = "start command";
-      set_behaviour(now_s, Mode::kExploration, 0, "start command");
+      setBehaviour(now_s, Mode::kExploration, 0, "start command");
       break;
     }
     case Command::kPause:
       if (!running) return reject(now_s, std::move(out), "pause: " + terminal_note);
       if (paused_) return reject(now_s, std::move(out), "pause: already paused");
       paused_ = true;
-      abandon_path(out, "paused");
+      abandonPath(out, "paused");
       hold(out, "paused");
       last_event_ = "pause command";
-      record_mode(now_s, "pause command");
+      recordMode(now_s, "pause command");
       break;
     case Command::kResume:
       if (!running) return reject(now_s, std::move(out), "resume: " + terminal_note);
       if (!paused_) return reject(now_s, std::move(out), "resume: not paused");
       paused_ = false;
       last_event_ = "resume command";
-      record_mode(now_s, any_service_lost() && behaviour_ != Mode::kReturnHome
+      recordMode(now_s, anyServiceLost() && behaviour_ != Mode::kReturnHome
                              ? "resume command, but a heartbeat is still lost"
                              : "resume command");
       break;
     case Command::kAbort:
       if (!running) return reject(now_s, std::move(out), "abort: " + terminal_note);
-      abort_mission(now_s, out, "abort command");
+      abortMission(now_s, out, "abort command");
       break;
     case Command::kReturnHome:
       if (!running) return reject(now_s, std::move(out), "return_home: " + terminal_note);
       if (behaviour_ == Mode::kReturnHome) return reject(now_s, std::move(out), "return_home: already returning home");
-      enter_return_home(now_s, out, "return_home command");
+      enterReturnHome(now_s, out, "return_home command");
       break;
     default: return reject(now_s, std::move(out), "unknown command");
   }
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_semantic_update(double now_s, const SemanticUpdate& update) {
+StepResult MissionStateMachine::onSemanticUpdate(double now_s, const SemanticUpdate& update) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   if (update.id == 0) return reject(now_s, std::move(out), "semantic update: id 0 is reserved for 'none'");
@@ -851,7 +851,7 @@ StepResult MissionStateMachine::on_semantic_update(double now_s, const SemanticU
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_robot_position(double now_s, const Vec3& position) {
+StepResult MissionStateMachine::onRobotPosition(double now_s, const Vec3& position) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   if (!finite(position)) return reject(now_s, std::move(out), "robot position is not finite");
@@ -859,7 +859,7 @@ StepResult MissionStateMachine::on_robot_position(double now_s, const Vec3& posi
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_time_to_home_estimate(double now_s, double time_to_home_s) {
+StepResult MissionStateMachine::onTimeToHomeEstimate(double now_s, double time_to_home_s) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   if (!std::isfinite(time_to_home_s) || time_to_home_s < 0.0) {
@@ -869,7 +869,7 @@ StepResult MissionStateMachine::on_time_to_home_estimate(double now_s, double ti
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_heartbeat(double now_s, Service service, Liveness liveness) {
+StepResult MissionStateMachine::onHeartbeat(double now_s, Service service, Liveness liveness) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   const auto index = static_cast<std::size_t>(service);
@@ -878,29 +878,29 @@ StepResult MissionStateMachine::on_heartbeat(double now_s, Service service, Live
     return reject(now_s, std::move(out), "heartbeat: unknown liveness");
   }
   ServiceHealth& h = services_[index];
-  const std::string name(to_string(service));
+  const std::string name(toString(service));
   if (liveness == Liveness::kAlive) {
     h.seen_alive = true;
     if (h.lost) {
       h.lost = false;
       if (started_) last_event_ = name + " heartbeat back";
-      record_mode(now_s, name + " heartbeat back");
+      recordMode(now_s, name + " heartbeat back");
     }
   } else if (!h.lost) {
-    const bool was_flying = started_ && is_working(mode());
+    const bool was_flying = started_ && isWorking(mode());
     h.lost = true;
     h.lost_since_s = now_s;
     if (started_) last_event_ = name + " heartbeat lost";
     if (was_flying) {
-      abandon_path(out, name + " heartbeat lost");
+      abandonPath(out, name + " heartbeat lost");
       hold(out, name + " heartbeat lost");
     }
-    record_mode(now_s, name + " heartbeat lost");
+    recordMode(now_s, name + " heartbeat lost");
   }
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_plan_result(double now_s, const PlanResult& result) {
+StepResult MissionStateMachine::onPlanResult(double now_s, const PlanResult& result) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   if (static_cast<std::uint8_t>(result.status) > static_cast<std::uint8_t>(PlanStatus::kInvalid)) {
@@ -916,17 +916,17 @@ StepResult MissionStateMachine::on_plan_result(double now_s, const PlanResult& r
   if (std::isfinite(result.compute_time_s) && result.compute_time_s >= 0.0) {
     counters_.planner_compute_time_s += result.compute_time_s;
   }
-  if (!matches_current(request.behaviour, request.semantic)) {
+  if (!matchesCurrent(request.behaviour, request.semantic)) {
     // Superseded (pause, hold, behaviour change): its path would start from a stale state.
     ++counters_.discarded_results;
     last_event_ = "discarded result of request " + std::to_string(request.id) + " (behaviour no longer active)";
     return finish(now_s, std::move(out));
   }
-  const std::string what = std::string(to_string(request.behaviour)) + " plan " + std::string(to_string(result.status));
+  const std::string what = std::string(toString(request.behaviour)) + " plan " + std::string(toString(result.status));
   switch (result.status) {
     case PlanStatus::kFound: {
       if (!std::isfinite(result.path_cost_s) || result.path_cost_s < 0.0) {
-        count_failure(now_s, "planner returned a path with an invalid cost");
+        countFailure(now_s, "planner returned a path with an invalid cost");
         break;
       }
       ++counters_.plans_found;
@@ -945,28 +945,28 @@ StepResult MissionStateMachine::on_plan_result(double now_s, const PlanResult& r
     }
     case PlanStatus::kNoGain:
       switch (request.behaviour) {
-        case Behaviour::kExploration: finish_exploration(now_s, out, "exploration: no gain left"); break;
+        case Behaviour::kExploration: finishExploration(now_s, out, "exploration: no gain left"); break;
         case Behaviour::kHoleCoverage:
-          finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no admissible hole viewpoint (no_gain)");
+          finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "no admissible hole viewpoint (no_gain)");
           break;
         case Behaviour::kInspection:
-          finish_semantic_phase(now_s, SemanticPhase::kInspected, "nothing left to inspect (no_gain)");
+          finishSemanticPhase(now_s, SemanticPhase::kInspected, "nothing left to inspect (no_gain)");
           break;
-        case Behaviour::kReturnHome: finish_mission(now_s, out, "planner reports already home"); break;
+        case Behaviour::kReturnHome: finishMission(now_s, out, "planner reports already home"); break;
       }
       break;
     case PlanStatus::kNoPath:
       if (request.behaviour == Behaviour::kHoleCoverage) {
-        finish_semantic_phase(now_s, SemanticPhase::kHolesDone, "no reachable hole viewpoint (no_path)");
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "no reachable hole viewpoint (no_path)");
       } else {
-        count_failure(now_s, what);
+        countFailure(now_s, what);
       }
       break;
     case PlanStatus::kMapNotReady:
       // Expected right after start: retry without counting until it lasts too long.
       if (!map_not_ready_since_s_) map_not_ready_since_s_ = now_s;
       if (now_s - *map_not_ready_since_s_ >= params_.map_not_ready_timeout_s) {
-        count_failure(now_s, "map not ready for " + seconds(now_s - *map_not_ready_since_s_));
+        countFailure(now_s, "map not ready for " + seconds(now_s - *map_not_ready_since_s_));
         map_not_ready_since_s_ = now_s;
       } else {
         retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
@@ -974,12 +974,12 @@ StepResult MissionStateMachine::on_plan_result(double now_s, const PlanResult& r
       }
       break;
     case PlanStatus::kTimedOut:
-    case PlanStatus::kInvalid: count_failure(now_s, what); break;
+    case PlanStatus::kInvalid: countFailure(now_s, what); break;
   }
   return finish(now_s, std::move(out));
 }
 
-StepResult MissionStateMachine::on_path_progress(double now_s, std::uint64_t path_id, PathProgress progress) {
+StepResult MissionStateMachine::onPathProgress(double now_s, std::uint64_t path_id, PathProgress progress) {
   StepResult out;
   if (!begin(now_s, out)) return out;
   if (progress != PathProgress::kArrived && progress != PathProgress::kRejected) {
@@ -994,11 +994,11 @@ StepResult MissionStateMachine::on_path_progress(double now_s, std::uint64_t pat
   if (progress == PathProgress::kArrived) {
     ++counters_.paths_arrived;
     if (path.behaviour == Behaviour::kReturnHome) {
-      finish_mission(now_s, out, "arrived home");
+      finishMission(now_s, out, "arrived home");
     } else {
       consecutive_failures_ = 0;
       map_not_ready_since_s_.reset();
-      if (path.behaviour == Behaviour::kInspection) finish_inspection_tour(now_s);
+      if (path.behaviour == Behaviour::kInspection) finishInspectionTour(now_s);
     }
   } else {
     ++counters_.paths_rejected;
@@ -1008,11 +1008,11 @@ StepResult MissionStateMachine::on_path_progress(double now_s, std::uint64_t pat
       retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
       last_event_ = reason;
       if (fallback_failures_ >= params_.max_consecutive_failures) {
-        abort_mission(now_s, out, "vehicle rejected the return-home fallback " + std::to_string(fallback_failures_) +
+        abortMission(now_s, out, "vehicle rejected the return-home fallback " + std::to_string(fallback_failures_) +
                                       " times");
       }
     } else {
-      count_failure(now_s, reason);
+      countFailure(now_s, reason);
     }
   }
   return finish(now_s, std::move(out));

@@ -66,12 +66,12 @@ inline constexpr std::size_t kServiceCount = 3;
 /// Heartbeat liveness of a service.
 enum class Liveness : std::uint8_t { kAlive, kLost };
 
-std::string_view to_string(Mode mode);
-std::string_view to_string(Behaviour behaviour);
-std::string_view to_string(SemanticPhase phase);
-std::string_view to_string(Command command);
-std::string_view to_string(PlanStatus status);
-std::string_view to_string(Service service);
+std::string_view toString(Mode mode);
+std::string_view toString(Behaviour behaviour);
+std::string_view toString(SemanticPhase phase);
+std::string_view toString(Command command);
+std::string_view toString(PlanStatus status);
+std::string_view toString(Service service);
 
 /// Tunables of the mission; defaults follow the paper where it gives a value. All times in [s].
 struct Params {
@@ -149,7 +149,7 @@ struct Action {
   std::string reason;
 };
 
-std::string_view to_string(Action::Kind kind);
+std::string_view toString(Action::Kind kind);
 
 /// What one call produced. A rejected input changes nothing but time-driven checks.
 struct StepResult {
@@ -253,19 +253,19 @@ class MissionStateMachine {
   explicit MissionStateMachine(Params params = {});
 
   /// A command from the ground; rejected with a reason when it makes no sense in this state.
-  StepResult on_command(double now_s, Command command);
+  StepResult onCommand(double now_s, Command command);
   /// A semantic mesh summary (new or updated).
-  StepResult on_semantic_update(double now_s, const SemanticUpdate& update);
+  StepResult onSemanticUpdate(double now_s, const SemanticUpdate& update);
   /// The robot's current position; the position at start becomes home.
-  StepResult on_robot_position(double now_s, const Vec3& position);
+  StepResult onRobotPosition(double now_s, const Vec3& position);
   /// The planner's answer; results not matching the outstanding request are rejected as stale.
-  StepResult on_plan_result(double now_s, const PlanResult& result);
+  StepResult onPlanResult(double now_s, const PlanResult& result);
   /// The vehicle's report on a path it was sent.
-  StepResult on_path_progress(double now_s, std::uint64_t path_id, PathProgress progress);
+  StepResult onPathProgress(double now_s, std::uint64_t path_id, PathProgress progress);
   /// Heartbeat liveness change of a service.
-  StepResult on_heartbeat(double now_s, Service service, Liveness liveness);
+  StepResult onHeartbeat(double now_s, Service service, Liveness liveness);
   /// The planner side's time-to-home estimate [s] (along its graph).
-  StepResult on_time_to_home_estimate(double now_s, double time_to_home_s);
+  StepResult onTimeToHomeEstimate(double now_s, double time_to_home_s);
   /// Time passes: timeouts, retries and the return-home trigger. Call it regularly (e.g. 10 Hz).
   StepResult tick(double now_s);
 
@@ -316,36 +316,36 @@ class MissionStateMachine {
   StepResult finish(double now_s, StepResult out);
   StepResult reject(double now_s, StepResult out, std::string reason);
 
-  void check_timers(double now_s, StepResult& out);
+  void checkTimers(double now_s, StepResult& out);
   void drive(double now_s, StepResult& out);
-  bool step_behaviour(double now_s, StepResult& out);
-  void drive_return_home(double now_s, StepResult& out);
+  bool stepBehaviour(double now_s, StepResult& out);
+  void driveReturnHome(double now_s, StepResult& out);
 
-  void request_plan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out);
-  void count_failure(double now_s, const std::string& reason);
-  void abandon_path(StepResult& out, const std::string& reason);
+  void requestPlan(double now_s, Behaviour behaviour, SemanticId semantic, StepResult& out);
+  void countFailure(double now_s, const std::string& reason);
+  void abandonPath(StepResult& out, const std::string& reason);
   static void hold(StepResult& out, const std::string& reason);
 
-  void set_behaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason);
-  void choose_next(double now_s, const std::string& reason);
-  void finish_exploration(double now_s, StepResult& out, const std::string& reason);
-  void finish_semantic_phase(double now_s, SemanticPhase phase, const std::string& reason);
-  void finish_inspection_tour(double now_s);
-  void enter_return_home(double now_s, StepResult& out, const std::string& reason);
-  void finish_mission(double now_s, StepResult& out, const std::string& reason);
-  void abort_mission(double now_s, StepResult& out, const std::string& reason);
-  void record_mode(double now_s, const std::string& reason);
+  void setBehaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason);
+  void chooseNext(double now_s, const std::string& reason);
+  void finishExploration(double now_s, StepResult& out, const std::string& reason);
+  void finishSemanticPhase(double now_s, SemanticPhase phase, const std::string& reason);
+  void finishInspectionTour(double now_s);
+  void enterReturnHome(double now_s, StepResult& out, const std::string& reason);
+  void finishMission(double now_s, StepResult& out, const std::string& reason);
+  void abortMission(double now_s, StepResult& out, const std::string& reason);
+  void recordMode(double now_s, const std::string& reason);
 
-  bool is_flying_behaviour() const;
-  bool any_service_lost() const;
-  bool wants_hole_coverage(const SemanticRecord& record) const;
-  bool wants_inspection(const SemanticRecord& record) const;
-  bool has_pending_semantic_work() const;
+  bool isFlyingBehaviour() const;
+  bool anyServiceLost() const;
+  bool wantsHoleCoverage(const SemanticRecord& record) const;
+  bool wantsInspection(const SemanticRecord& record) const;
+  bool hasPendingSemanticWork() const;
   std::optional<SemanticId> closest(bool for_hole_coverage) const;
-  double time_to_home_s() const;
-  double mission_time_left_s() const;
-  double behaviour_time_left_s() const;
-  bool matches_current(Behaviour behaviour, SemanticId semantic) const;
+  double timeToHomeS() const;
+  double missionTimeLeftS() const;
+  double behaviourTimeLeftS() const;
+  bool matchesCurrent(Behaviour behaviour, SemanticId semantic) const;
   void settle(SemanticRecord& record) const;
 
   Params params_;

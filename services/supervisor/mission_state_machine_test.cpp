@@ -27,7 +27,7 @@ using sv::Service;
 namespace {
 
 // Small, round numbers so that every row's timing can be checked by hand.
-sv::Params test_params() {
+sv::Params testParams() {
   sv::Params p;
   p.exploration_time_s = 20.0;
   p.hole_coverage_time_s = 30.0;
@@ -84,7 +84,7 @@ Event plan(double at, PlanStatus s, double cost = 5.0) {
   e.cost = cost;
   return e;
 }
-Event plan_id(double at, std::uint64_t id) {
+Event planId(double at, std::uint64_t id) {
   Event e = plan(at, PlanStatus::kFound);
   e.id = id;
   return e;
@@ -96,7 +96,7 @@ Event path(double at, PathProgress p = PathProgress::kArrived) {
   e.progress = p;
   return e;
 }
-Event path_id(double at, std::uint64_t id) {
+Event pathId(double at, std::uint64_t id) {
   Event e = path(at);
   e.id = id;
   return e;
@@ -139,25 +139,25 @@ Event tth(double at, double v) {
 
 // Drives a machine and remembers the ids it handed out.
 struct Harness {
-  explicit Harness(const sv::Params& p = test_params()) : m(p) {}
+  explicit Harness(const sv::Params& p = testParams()) : m(p) {}
 
   sv::StepResult apply(const Event& e) {
     switch (e.type) {
-      case Event::Type::kCommand: last = m.on_command(e.at, e.command); break;
-      case Event::Type::kSemantic: last = m.on_semantic_update(e.at, e.semantic); break;
-      case Event::Type::kPosition: last = m.on_robot_position(e.at, e.position); break;
+      case Event::Type::kCommand: last = m.onCommand(e.at, e.command); break;
+      case Event::Type::kSemantic: last = m.onSemanticUpdate(e.at, e.semantic); break;
+      case Event::Type::kPosition: last = m.onRobotPosition(e.at, e.position); break;
       case Event::Type::kPlan: {
         sv::PlanResult r;
         r.request_id = e.id.value_or(last_request);
         r.status = e.status;
         r.path_cost_s = e.cost;
         r.compute_time_s = 0.1;
-        last = m.on_plan_result(e.at, r);
+        last = m.onPlanResult(e.at, r);
         break;
       }
-      case Event::Type::kPath: last = m.on_path_progress(e.at, e.id.value_or(last_path), e.progress); break;
-      case Event::Type::kHeartbeat: last = m.on_heartbeat(e.at, e.service, e.liveness); break;
-      case Event::Type::kTimeToHome: last = m.on_time_to_home_estimate(e.at, e.value); break;
+      case Event::Type::kPath: last = m.onPathProgress(e.at, e.id.value_or(last_path), e.progress); break;
+      case Event::Type::kHeartbeat: last = m.onHeartbeat(e.at, e.service, e.liveness); break;
+      case Event::Type::kTimeToHome: last = m.onTimeToHomeEstimate(e.at, e.value); break;
       case Event::Type::kTick: last = m.tick(e.at); break;
     }
     for (const sv::Action& a : last.actions) {
@@ -169,7 +169,7 @@ struct Harness {
     }
     return last;
   }
-  void apply_all(const std::vector<Event>& events) {
+  void applyAll(const std::vector<Event>& events) {
     for (const Event& e : events) apply(e);
   }
 
@@ -188,12 +188,12 @@ std::vector<Kind> kinds(const sv::StepResult& r) {
 
 std::string describe(const std::vector<Kind>& k) {
   std::string s = "[";
-  for (Kind x : k) s += std::string(sv::to_string(x)) + " ";
+  for (Kind x : k) s += std::string(sv::toString(x)) + " ";
   return s + "]";
 }
 
 // A copy: status() returns a snapshot by value.
-std::optional<sv::SemanticStatus> find_semantic(const sv::MissionStatus& s, sv::SemanticId id) {
+std::optional<sv::SemanticStatus> findSemantic(const sv::MissionStatus& s, sv::SemanticId id) {
   for (const auto& x : s.semantics) {
     if (x.id == id) return x;
   }
@@ -294,17 +294,17 @@ struct Row {
   std::function<void(sv::Params&)> tune = nullptr;
 };
 
-auto failures_are(std::uint32_t n) {
+auto failuresAre(std::uint32_t n) {
   return [n](const Harness& h) { EXPECT_EQ(h.m.status().consecutive_failures, n); };
 }
-auto phase_of_s1_is(SemanticPhase p) {
+auto phaseOfS1Is(SemanticPhase p) {
   return [p](const Harness& h) {
-    const auto s = find_semantic(h.m.status(), 1);
+    const auto s = findSemantic(h.m.status(), 1);
     ASSERT_TRUE(s.has_value());
-    EXPECT_EQ(s->phase, p) << sv::to_string(s->phase) << ": " << s->last_reason;
+    EXPECT_EQ(s->phase, p) << sv::toString(s->phase) << ": " << s->last_reason;
   };
 }
-auto active_is(sv::SemanticId id) {
+auto activeIs(sv::SemanticId id) {
   return [id](const Harness& h) { EXPECT_EQ(h.m.status().active_semantic, id); };
 }
 
@@ -332,11 +332,11 @@ const std::vector<Row>& rows() {
       {"exploration_found_sends_path", Start::kExplorePlanning, {plan(1, PlanStatus::kFound)}, Mode::kExploration,
        {K::kSendPath}},
       {"exploration_no_path_is_a_failure", Start::kExplorePlanning, {plan(1, PlanStatus::kNoPath)},
-       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
+       Mode::kExploration, {}, true, std::nullopt, failuresAre(1)},
       {"exploration_no_path_retries_after_delay", Start::kExplorePlanning,
        {plan(1, PlanStatus::kNoPath), tick(1.9)}, Mode::kExploration, {}},
       {"exploration_no_path_retry_request", Start::kExplorePlanning, {plan(1, PlanStatus::kNoPath), tick(2.0)},
-       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration, failures_are(1)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration, failuresAre(1)},
       {"exploration_planner_timeout_is_a_failure", Start::kExplorePlanning, {tick(4.9), tick(5.0)},
        Mode::kExploration, {}, true, std::nullopt,
        [](const Harness& h) {
@@ -354,32 +354,32 @@ const std::vector<Row>& rows() {
        Mode::kReturnHome, {K::kRequestPlan}, true, Behaviour::kReturnHome},
       {"exploration_gives_up_after_three_timeouts_into_pending_hole_coverage", Start::kExplorePlanning,
        {sem(0.5, 1, kS1, 2), tick(5), tick(6), tick(11), tick(12), tick(17)}, Mode::kHoleCoverage,
-       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, active_is(1)},
+       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, activeIs(1)},
       {"exploration_no_gain_nothing_pending_returns_home", Start::kExplorePlanning, {plan(1, PlanStatus::kNoGain)},
        Mode::kReturnHome, {K::kRequestPlan}, true, Behaviour::kReturnHome},
       {"exploration_no_gain_with_holes_pending_goes_hole_coverage", Start::kExplorePlanning,
        {sem(0.5, 1, kS1, 2), plan(1, PlanStatus::kNoGain)}, Mode::kHoleCoverage, {K::kRequestPlan}, true,
-       Behaviour::kHoleCoverage, active_is(1)},
+       Behaviour::kHoleCoverage, activeIs(1)},
       {"exploration_no_gain_with_inspection_pending_goes_inspection", Start::kExplorePlanning,
        {sem(0.5, 1, kS1, 0), plan(1, PlanStatus::kNoGain)}, Mode::kInspection, {K::kRequestPlan}, true,
-       Behaviour::kInspection, active_is(1)},
+       Behaviour::kInspection, activeIs(1)},
       {"exploration_no_gain_tiny_semantic_is_not_worth_it", Start::kExplorePlanning,
        {sem(0.5, 1, kS1, 2, 0.1, 5), plan(1, PlanStatus::kNoGain)}, Mode::kReturnHome, {K::kRequestPlan}, true,
        Behaviour::kReturnHome},
       {"exploration_map_not_ready_retries_without_failure", Start::kExplorePlanning,
-       {plan(1, PlanStatus::kMapNotReady)}, Mode::kExploration, {}, true, std::nullopt, failures_are(0)},
+       {plan(1, PlanStatus::kMapNotReady)}, Mode::kExploration, {}, true, std::nullopt, failuresAre(0)},
       {"exploration_map_not_ready_retry_request", Start::kExplorePlanning,
        {plan(1, PlanStatus::kMapNotReady), tick(2)}, Mode::kExploration, {K::kRequestPlan}, true,
        Behaviour::kExploration},
       {"exploration_map_not_ready_too_long_is_a_failure", Start::kExplorePlanning,
        {plan(1, PlanStatus::kMapNotReady), tick(2), plan(2.5, PlanStatus::kMapNotReady), tick(3.5),
         plan(11, PlanStatus::kMapNotReady)},
-       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
-      {"exploration_result_with_unknown_id_rejected", Start::kExplorePlanning, {plan_id(1, 99)}, Mode::kExploration,
+       Mode::kExploration, {}, true, std::nullopt, failuresAre(1)},
+      {"exploration_result_with_unknown_id_rejected", Start::kExplorePlanning, {planId(1, 99)}, Mode::kExploration,
        {}, false},
       {"exploration_found_with_nan_cost_is_a_failure", Start::kExplorePlanning,
        {plan(1, PlanStatus::kFound, std::numeric_limits<double>::quiet_NaN())}, Mode::kExploration, {}, true,
-       std::nullopt, failures_are(1)},
+       std::nullopt, failuresAre(1)},
 
       // --- exploration, flying
       {"exploration_arrived_before_te_replans_exploration", Start::kExploreFlying, {path(6)}, Mode::kExploration,
@@ -395,7 +395,7 @@ const std::vector<Row>& rows() {
       {"te_elapsed_nothing_pending_keeps_exploring", Start::kExploreFlying, {path(21)}, Mode::kExploration,
        {K::kRequestPlan}, true, Behaviour::kExploration},
       {"exploration_path_rejected_is_a_failure", Start::kExploreFlying, {path(2, PathProgress::kRejected)},
-       Mode::kExploration, {}, true, std::nullopt, failures_are(1)},
+       Mode::kExploration, {}, true, std::nullopt, failuresAre(1)},
       {"exploration_replans_after_rejection", Start::kExploreFlying, {path(2, PathProgress::kRejected), tick(3)},
        Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration},
       {"exploration_path_watchdog_holds", Start::kExploreFlying, {tick(25.9), tick(26)}, Mode::kExploration,
@@ -404,7 +404,7 @@ const std::vector<Row>& rows() {
          EXPECT_EQ(h.m.status().counters.path_timeouts, 1u);
          EXPECT_EQ(h.m.status().consecutive_failures, 1u);
        }},
-      {"arrival_with_unknown_path_id_rejected", Start::kExploreFlying, {path_id(2, 77)}, Mode::kExploration, {},
+      {"arrival_with_unknown_path_id_rejected", Start::kExploreFlying, {pathId(2, 77)}, Mode::kExploration, {},
        false},
       {"pause_while_flying_holds", Start::kExploreFlying, {cmd(2, Command::kPause)}, Mode::kPaused, {K::kHold}},
       {"planner_lost_while_flying_holds", Start::kExploreFlying, {hb(2, Service::kPlanner, Liveness::kLost)},
@@ -435,60 +435,60 @@ const std::vector<Row>& rows() {
 
       // --- hole coverage
       {"hole_no_path_ends_semantic_and_goes_inspection", Start::kHolePlanning, {plan(22, PlanStatus::kNoPath)},
-       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, phase_of_s1_is(SemanticPhase::kInspection)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, phaseOfS1Is(SemanticPhase::kInspection)},
       {"hole_no_gain_ends_semantic_and_goes_inspection", Start::kHolePlanning, {plan(22, PlanStatus::kNoGain)},
        Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
       {"hole_timed_out_is_a_failure", Start::kHolePlanning, {plan(22, PlanStatus::kTimedOut)}, Mode::kHoleCoverage,
-       {}, true, std::nullopt, failures_are(1)},
+       {}, true, std::nullopt, failuresAre(1)},
       {"hole_gives_up_after_three_failures", Start::kHolePlanning,
        {plan(22, PlanStatus::kTimedOut), tick(23), plan(24, PlanStatus::kTimedOut), tick(25), tick(30)},
        Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
       {"hole_arrived_with_holes_left_continues", Start::kHoleFlying, {path(27)}, Mode::kHoleCoverage,
-       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, phase_of_s1_is(SemanticPhase::kHoleCoverage)},
+       {K::kRequestPlan}, true, Behaviour::kHoleCoverage, phaseOfS1Is(SemanticPhase::kHoleCoverage)},
       {"hole_arrived_no_holes_left_goes_inspection", Start::kHoleFlying, {sem(25, 1, kS1, 0), path(27)},
        Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection},
       {"hole_tc_spent_goes_inspection_after_segment", Start::kHolePlanning,
        {plan(22, PlanStatus::kFound, 20.0), tick(51.5), path(52)}, Mode::kInspection, {K::kRequestPlan}, true,
        Behaviour::kInspection,
        [](const Harness& h) {
-         const auto s = find_semantic(h.m.status(), 1);
+         const auto s = findSemantic(h.m.status(), 1);
          ASSERT_TRUE(s.has_value());
          EXPECT_NEAR(s->hole_coverage_time_s, 31.0, 1e-9);
          EXPECT_NE(s->last_reason.find("inspection"), std::string::npos);
        }},
       {"hole_path_rejected_is_a_failure", Start::kHoleFlying, {path(23, PathProgress::kRejected)},
-       Mode::kHoleCoverage, {}, true, std::nullopt, failures_are(1)},
+       Mode::kHoleCoverage, {}, true, std::nullopt, failuresAre(1)},
       {"hole_next_semantic_with_holes_before_inspection", Start::kHolePlanning,
        {sem(21.5, 2, kS2, 3), plan(22, PlanStatus::kNoGain)}, Mode::kHoleCoverage, {K::kRequestPlan}, true,
-       Behaviour::kHoleCoverage, active_is(2)},
+       Behaviour::kHoleCoverage, activeIs(2)},
 
       // --- inspection
       {"inspection_no_gain_marks_inspected_and_explores", Start::kInspectionPlanning,
        {plan(22, PlanStatus::kNoGain)}, Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration,
-       phase_of_s1_is(SemanticPhase::kInspected)},
+       phaseOfS1Is(SemanticPhase::kInspected)},
       {"inspection_no_path_is_a_failure", Start::kInspectionPlanning, {plan(22, PlanStatus::kNoPath)},
-       Mode::kInspection, {}, true, std::nullopt, failures_are(1)},
+       Mode::kInspection, {}, true, std::nullopt, failuresAre(1)},
       {"inspection_defers_after_three_failures", Start::kInspectionPlanning,
        {plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
         plan(26, PlanStatus::kNoPath)},
        Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection,
-       phase_of_s1_is(SemanticPhase::kInspection)},  // the only semantic: retried at once
+       phaseOfS1Is(SemanticPhase::kInspection)},  // the only semantic: retried at once
       {"inspection_gives_up_after_three_more_failures", Start::kInspectionPlanning,
        {plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
         plan(26, PlanStatus::kNoPath), plan(27, PlanStatus::kNoPath), tick(28), plan(29, PlanStatus::kNoPath),
         tick(30), plan(31, PlanStatus::kNoPath)},
        Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration,
-       phase_of_s1_is(SemanticPhase::kInspected)},
+       phaseOfS1Is(SemanticPhase::kInspected)},
       {"inspection_tour_flown_marks_inspected", Start::kInspectionFlying, {path(32)}, Mode::kExploration,
-       {K::kRequestPlan}, true, Behaviour::kExploration, phase_of_s1_is(SemanticPhase::kInspected)},
+       {K::kRequestPlan}, true, Behaviour::kExploration, phaseOfS1Is(SemanticPhase::kInspected)},
       {"new_semantic_with_holes_waits_for_tour", Start::kInspectionFlying, {sem(25, 2, kS2, 3)}, Mode::kInspection,
        {}},
       {"new_semantic_with_holes_interrupts_after_tour", Start::kInspectionFlying, {sem(25, 2, kS2, 3), path(32)},
-       Mode::kHoleCoverage, {K::kRequestPlan}, true, Behaviour::kHoleCoverage, active_is(2)},
+       Mode::kHoleCoverage, {K::kRequestPlan}, true, Behaviour::kHoleCoverage, activeIs(2)},
       {"new_semantic_without_holes_inspected_next", Start::kInspectionFlying, {sem(25, 2, kS2, 0), path(32)},
-       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, active_is(2)},
+       Mode::kInspection, {K::kRequestPlan}, true, Behaviour::kInspection, activeIs(2)},
       {"inspection_path_rejected_is_a_failure", Start::kInspectionFlying, {path(23, PathProgress::kRejected)},
-       Mode::kInspection, {}, true, std::nullopt, failures_are(1)},
+       Mode::kInspection, {}, true, std::nullopt, failuresAre(1)},
 
       // --- pause
       {"resume_replans_current_behaviour", Start::kPaused, {cmd(5, Command::kResume)}, Mode::kExploration,
@@ -531,12 +531,12 @@ const std::vector<Row>& rows() {
         plan(6, PlanStatus::kNoPath)},
        Mode::kReturnHome, {K::kRetraceHome}},
       {"return_home_planner_timeout_is_a_failure", Start::kReturnHomePlanning, {tick(7)}, Mode::kReturnHome, {},
-       true, std::nullopt, failures_are(1)},
+       true, std::nullopt, failuresAre(1)},
       {"return_home_arrived_is_done", Start::kReturnHomeFlying, {path(5)}, Mode::kDone, {K::kMissionDone}},
       {"return_home_ignores_planner_loss_while_flying", Start::kReturnHomeFlying,
        {hb(4, Service::kPlanner, Liveness::kLost)}, Mode::kReturnHome, {}},
       {"return_home_path_rejected_is_a_failure", Start::kReturnHomeFlying, {path(4, PathProgress::kRejected)},
-       Mode::kReturnHome, {}, true, std::nullopt, failures_are(1)},
+       Mode::kReturnHome, {}, true, std::nullopt, failuresAre(1)},
       {"return_home_replans_after_rejection", Start::kReturnHomeFlying,
        {path(4, PathProgress::kRejected), tick(5)}, Mode::kReturnHome, {K::kRequestPlan}, true,
        Behaviour::kReturnHome},
@@ -582,13 +582,13 @@ class TransitionTable : public ::testing::TestWithParam<Row> {};
 
 TEST_P(TransitionTable, Row) {
   const Row& row = GetParam();
-  sv::Params params = test_params();
+  sv::Params params = testParams();
   if (row.tune) row.tune(params);
   Harness h(params);
-  h.apply_all(script(row.from));
+  h.applyAll(script(row.from));
   ASSERT_FALSE(row.events.empty());
-  h.apply_all(row.events);
-  EXPECT_EQ(h.m.mode(), row.expected_mode) << "got " << sv::to_string(h.m.mode());
+  h.applyAll(row.events);
+  EXPECT_EQ(h.m.mode(), row.expected_mode) << "got " << sv::toString(h.m.mode());
   EXPECT_EQ(kinds(h.last), row.expected_actions) << "got " << describe(kinds(h.last));
   EXPECT_EQ(h.last.accepted, row.accepted) << h.last.rejection;
   if (!row.accepted) {
@@ -598,7 +598,7 @@ TEST_P(TransitionTable, Row) {
     bool found = false;
     for (const auto& a : h.last.actions) {
       if (a.kind == Kind::kRequestPlan) {
-        EXPECT_EQ(a.plan.behaviour, *row.requested) << sv::to_string(a.plan.behaviour);
+        EXPECT_EQ(a.plan.behaviour, *row.requested) << sv::toString(a.plan.behaviour);
         EXPECT_DOUBLE_EQ(a.plan.planning_time_budget_s, params.planning_time_budget_s);
         found = true;
       }
@@ -630,7 +630,7 @@ TEST(StartStates, AreWhatTheySay) {
   };
   for (const auto& [start, mode] : expected) {
     Harness h;
-    h.apply_all(script(start));
+    h.applyAll(script(start));
     EXPECT_EQ(h.m.mode(), mode) << static_cast<int>(start);
     const auto s = h.m.status();
     const bool planning = start == Start::kExplorePlanning || start == Start::kHolePlanning ||
@@ -680,7 +680,7 @@ TEST(Params, BadValuesNameTheField) {
 
 TEST(Timers, PauseFreezesExplorationTimer) {
   Harness h;
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   h.apply(tick(10));
   EXPECT_DOUBLE_EQ(h.m.status().behaviour_time_left_s, 10.0);
   h.apply(cmd(10, Command::kPause));
@@ -695,12 +695,12 @@ TEST(Timers, PauseFreezesExplorationTimer) {
 
 TEST(Timers, PauseFreezesHoleCoverageTimerOfTheSemantic) {
   Harness h;
-  h.apply_all(script(Start::kHoleFlying));  // hole coverage of S1 since t = 21
+  h.applyAll(script(Start::kHoleFlying));  // hole coverage of S1 since t = 21
   h.apply(cmd(26, Command::kPause));
   h.apply(tick(300));
   h.apply(cmd(300, Command::kResume));
   h.apply(tick(304));
-  const auto s = find_semantic(h.m.status(), 1);
+  const auto s = findSemantic(h.m.status(), 1);
   ASSERT_TRUE(s.has_value());
   EXPECT_NEAR(s->hole_coverage_time_s, 9.0, 1e-9);  // 21..26 and 300..304
   EXPECT_NEAR(h.m.status().behaviour_time_left_s, 21.0, 1e-9);
@@ -708,7 +708,7 @@ TEST(Timers, PauseFreezesHoleCoverageTimerOfTheSemantic) {
 
 TEST(Timers, HoldFreezesTimersAndRecoveryResumes) {
   Harness h;
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   h.apply(hb(4, Service::kMapping, Liveness::kLost));
   EXPECT_EQ(h.m.mode(), Mode::kHold);
   h.apply(tick(12));
@@ -727,7 +727,7 @@ TEST(Timers, HoldFreezesTimersAndRecoveryResumes) {
 
 TEST(Timers, HoldTimeoutCountsFromTheLossNotFromTheLastCall) {
   Harness h;
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   h.apply(hb(3, Service::kVehicle, Liveness::kLost));
   h.apply(tick(100));  // one late tick, long after the timeout
   EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
@@ -737,7 +737,7 @@ TEST(Timers, HoldTimeoutCountsFromTheLossNotFromTheLastCall) {
 
 TEST(PlanRequests, OnlyOneOutstandingWhenSwitchingToReturnHome) {
   Harness h;
-  h.apply_all(script(Start::kExplorePlanning));
+  h.applyAll(script(Start::kExplorePlanning));
   const std::uint64_t exploration_request = h.last_request;
   h.apply(cmd(1, Command::kReturnHome));
   EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
@@ -751,7 +751,7 @@ TEST(PlanRequests, OnlyOneOutstandingWhenSwitchingToReturnHome) {
 
 TEST(PlanRequests, ReturnHomeDoesNotWaitLongerThanThePlannerTimeout) {
   Harness h;
-  h.apply_all(script(Start::kExplorePlanning));  // request sent at t = 0
+  h.applyAll(script(Start::kExplorePlanning));  // request sent at t = 0
   h.apply(cmd(1, Command::kReturnHome));
   h.apply(tick(4.9));
   EXPECT_TRUE(kinds(h.last).empty());
@@ -762,7 +762,7 @@ TEST(PlanRequests, ReturnHomeDoesNotWaitLongerThanThePlannerTimeout) {
 
 TEST(PlanRequests, CarryBudgets) {
   Harness h;
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   h.apply(path(6));
   EXPECT_DOUBLE_EQ(h.last_plan.behaviour_time_left_s, 14.0);
   EXPECT_DOUBLE_EQ(h.last_plan.mission_time_left_s, 994.0);
@@ -771,7 +771,7 @@ TEST(PlanRequests, CarryBudgets) {
 
 TEST(Semantics, ClosestFirstForHolesThenForInspection) {
   Harness h;
-  h.apply_all(script(Start::kExplorePlanning));
+  h.applyAll(script(Start::kExplorePlanning));
   h.apply(sem(0.2, 1, {30, 0, 0}, 1));
   h.apply(sem(0.2, 2, {5, 0, 0}, 1));
   h.apply(sem(0.2, 3, {12, 0, 0}, 0));
@@ -791,9 +791,9 @@ TEST(Semantics, ClosestFirstForHolesThenForInspection) {
 
 TEST(Semantics, InspectedShareReachedWithoutTourIsSettled) {
   Harness h;
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   h.apply(sem(2, 1, kS1, 0, 0.99));
-  const auto s = find_semantic(h.m.status(), 1);
+  const auto s = findSemantic(h.m.status(), 1);
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->phase, SemanticPhase::kInspected);
   h.apply(path(21));  // T_e elapsed, but nothing is pending
@@ -802,13 +802,13 @@ TEST(Semantics, InspectedShareReachedWithoutTourIsSettled) {
 
 TEST(Semantics, FinishedSemanticReopensWhenItsMeshGrows) {
   Harness h;
-  h.apply_all(script(Start::kInspectionFlying));
+  h.applyAll(script(Start::kInspectionFlying));
   h.apply(path(32));
-  ASSERT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  ASSERT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
   h.apply(sem(33, 1, kS1, 0, 0.7, 120));  // +20 %: below the 25 % threshold
-  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
   h.apply(sem(34, 1, kS1, 2, 0.6, 125));  // +25 %: reopened, with holes
-  const auto s = find_semantic(h.m.status(), 1);
+  const auto s = findSemantic(h.m.status(), 1);
   EXPECT_EQ(s->phase, SemanticPhase::kDetected);
   EXPECT_EQ(s->reopen_count, 1u);
   // Exploration started at 32; after T_e the reopened semantic gets hole coverage again.
@@ -820,24 +820,24 @@ TEST(Semantics, FinishedSemanticReopensWhenItsMeshGrows) {
 }
 
 TEST(Semantics, ReopenCanBeDisabled) {
-  sv::Params p = test_params();
+  sv::Params p = testParams();
   p.reopen_face_growth = 0.0;
   Harness h(p);
-  h.apply_all(script(Start::kInspectionFlying));
+  h.applyAll(script(Start::kInspectionFlying));
   h.apply(path(32));
   h.apply(sem(33, 1, kS1, 2, 0.5, 1000));
-  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
 }
 
 TEST(Inspection, AnotherTourWhileToursGainUpToTheLimit) {
-  sv::Params p = test_params();
+  sv::Params p = testParams();
   p.max_inspection_passes = 3;
   Harness h(p);
-  h.apply_all(script(Start::kInspectionFlying));  // share 0.1, tour 1 planned at 22
+  h.applyAll(script(Start::kInspectionFlying));  // share 0.1, tour 1 planned at 22
   h.apply(sem(30, 1, kS1, 0, 0.6));
   auto r = h.apply(path(32));                       // +50 %: a second tour
   EXPECT_EQ(h.m.mode(), Mode::kInspection);
-  EXPECT_EQ(find_semantic(h.m.status(), 1)->inspection_passes, 1u);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->inspection_passes, 1u);
   ASSERT_EQ(kinds(r), std::vector<Kind>{Kind::kRequestPlan});
   EXPECT_EQ(r.actions[0].plan.behaviour, Behaviour::kInspection);
   EXPECT_EQ(r.actions[0].plan.semantic, 1);
@@ -849,7 +849,7 @@ TEST(Inspection, AnotherTourWhileToursGainUpToTheLimit) {
   h.apply(sem(50, 1, kS1, 0, 0.95));
   h.apply(path(56));                                // the limit: done
   EXPECT_EQ(h.m.mode(), Mode::kExploration);
-  const auto s = find_semantic(h.m.status(), 1);
+  const auto s = findSemantic(h.m.status(), 1);
   EXPECT_EQ(s->phase, SemanticPhase::kInspected);
   EXPECT_EQ(s->inspection_passes, 3u);
   EXPECT_NE(s->last_reason.find("3 inspection tours"), std::string::npos);
@@ -857,17 +857,17 @@ TEST(Inspection, AnotherTourWhileToursGainUpToTheLimit) {
 
 TEST(Inspection, ATourThatGainsTooLittleEndsThePasses) {
   Harness h;
-  h.apply_all(script(Start::kInspectionFlying));
+  h.applyAll(script(Start::kInspectionFlying));
   h.apply(sem(30, 1, kS1, 0, 0.11));  // +1 %, below min_inspection_pass_gain
   h.apply(path(32));
   EXPECT_EQ(h.m.mode(), Mode::kExploration);
-  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
-  EXPECT_NE(find_semantic(h.m.status(), 1)->last_reason.find("gained 1 %"), std::string::npos);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  EXPECT_NE(findSemantic(h.m.status(), 1)->last_reason.find("gained 1 %"), std::string::npos);
 }
 
 TEST(Inspection, NewHolesComeBeforeAnotherTour) {
   Harness h;
-  h.apply_all(script(Start::kInspectionFlying));
+  h.applyAll(script(Start::kInspectionFlying));
   h.apply(sem(30, 1, kS1, 0, 0.6));
   h.apply(sem(31, 2, {5, 0, 0}, 3));  // a new semantic with holes
   h.apply(path(32));
@@ -877,13 +877,13 @@ TEST(Inspection, NewHolesComeBeforeAnotherTour) {
 
 TEST(Inspection, AFailedSemanticIsRetriedAfterTheOthers) {
   Harness h;
-  h.apply_all(script(Start::kInspectionPlanning));  // semantic 1 at kS1, inspection requested at 21
+  h.applyAll(script(Start::kInspectionPlanning));  // semantic 1 at kS1, inspection requested at 21
   h.apply(sem(21.5, 2, {kS1.x + 30, kS1.y, kS1.z}, 0));  // a second one, farther away
-  h.apply_all({plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
+  h.applyAll({plan(22, PlanStatus::kNoPath), tick(23), plan(24, PlanStatus::kNoPath), tick(25),
                plan(26, PlanStatus::kNoPath)});
   EXPECT_EQ(h.m.mode(), Mode::kInspection);
   EXPECT_EQ(h.m.status().active_semantic, 2);  // the nearer one waits
-  EXPECT_EQ(find_semantic(h.m.status(), 1)->phase, SemanticPhase::kHolesDone);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kHolesDone);
   h.apply(plan(27, PlanStatus::kFound, 10.0));
   h.apply(path(40));
   EXPECT_EQ(h.m.status().active_semantic, 1);  // retried last
@@ -891,7 +891,7 @@ TEST(Inspection, AFailedSemanticIsRetriedAfterTheOthers) {
 
 TEST(Timeline, RecordsEveryModeChangeWithReasons) {
   Harness h;
-  h.apply_all(script(Start::kInspectionFlying));
+  h.applyAll(script(Start::kInspectionFlying));
   h.apply(path(32));
   const auto& tl = h.m.timeline();
   ASSERT_EQ(tl.size(), 3u);
@@ -906,10 +906,10 @@ TEST(Timeline, RecordsEveryModeChangeWithReasons) {
 }
 
 TEST(Timeline, IsBounded) {
-  sv::Params p = test_params();
+  sv::Params p = testParams();
   p.max_timeline_entries = 4;
   Harness h(p);
-  h.apply_all(script(Start::kExploreFlying));
+  h.applyAll(script(Start::kExploreFlying));
   double t = 2;
   for (int i = 0; i < 10; ++i) {
     h.apply(cmd(t += 1, Command::kPause));
@@ -965,15 +965,15 @@ class FakeWorld {
 
   WorldResult run(double max_time_s) {
     const double dt = 0.1;
-    for (Service s : {Service::kPlanner, Service::kMapping, Service::kVehicle}) handle(m_.on_heartbeat(t_, s, Liveness::kAlive));
-    handle(m_.on_robot_position(t_, robot_));
-    handle(m_.on_command(t_, Command::kStart));
+    for (Service s : {Service::kPlanner, Service::kMapping, Service::kVehicle}) handle(m_.onHeartbeat(t_, s, Liveness::kAlive));
+    handle(m_.onRobotPosition(t_, robot_));
+    handle(m_.onCommand(t_, Command::kStart));
     while (t_ < max_time_s && m_.mode() != Mode::kDone && m_.mode() != Mode::kAborted) {
       t_ += dt;
-      step_vehicle(dt);
-      handle(m_.on_robot_position(t_, robot_));
-      if (pending_plan_ && t_ >= pending_plan_->due) answer_plan();
-      if (std::fmod(t_ + 1e-9, 1.0) < dt) once_per_second();
+      stepVehicle(dt);
+      handle(m_.onRobotPosition(t_, robot_));
+      if (pending_plan_ && t_ >= pending_plan_->due) answerPlan();
+      if (std::fmod(t_ + 1e-9, 1.0) < dt) oncePerSecond();
       handle(m_.tick(t_));
     }
     WorldResult r;
@@ -1044,7 +1044,7 @@ class FakeWorld {
     return nullptr;
   }
 
-  void answer_plan() {
+  void answerPlan() {
     PendingPlan p = *pending_plan_;
     pending_plan_.reset();
     if (p.silent || !planner_up_) {
@@ -1058,7 +1058,7 @@ class FakeWorld {
       const PlanStatus errors[] = {PlanStatus::kNoPath, PlanStatus::kTimedOut, PlanStatus::kMapNotReady,
                                    PlanStatus::kInvalid};
       r.status = errors[std::uniform_int_distribution<int>(0, 3)(rng_)];
-      handle(m_.on_plan_result(t_, r));
+      handle(m_.onPlanResult(t_, r));
       return;
     }
     std::optional<sv::Vec3> target;
@@ -1085,15 +1085,15 @@ class FakeWorld {
       r.path_cost_s = dist(robot_, *target) / kSpeed + 1.0;
       planned_[r.request_id] = Flight{r.request_id, *target, p.request.behaviour, p.request.semantic, false};
     }
-    handle(m_.on_plan_result(t_, r));
+    handle(m_.onPlanResult(t_, r));
   }
 
-  void step_vehicle(double dt) {
+  void stepVehicle(double dt) {
     if (!flight_) return;
     if (flight_->reject) {
       const std::uint64_t id = flight_->id;
       flight_.reset();
-      handle(m_.on_path_progress(t_, id, PathProgress::kRejected));
+      handle(m_.onPathProgress(t_, id, PathProgress::kRejected));
       return;
     }
     const double d = dist(robot_, flight_->target);
@@ -1107,11 +1107,11 @@ class FakeWorld {
     robot_ = flight_->target;
     const Flight f = *flight_;
     flight_.reset();
-    on_arrival(f);
-    handle(m_.on_path_progress(t_, f.id, PathProgress::kArrived));
+    onArrival(f);
+    handle(m_.onPathProgress(t_, f.id, PathProgress::kArrived));
   }
 
-  void on_arrival(const Flight& f) {
+  void onArrival(const Flight& f) {
     switch (f.behaviour) {
       case Behaviour::kExploration:
         ++explorations_flown_;
@@ -1134,28 +1134,28 @@ class FakeWorld {
         break;
       case Behaviour::kReturnHome: break;
     }
-    publish_semantics();
+    publishSemantics();
   }
 
-  void publish_semantics() {
+  void publishSemantics() {
     for (const auto& s : semantics_) {
-      if (s.visible) handle(m_.on_semantic_update(t_, {s.id, s.centroid, s.holes, s.share, s.faces}));
+      if (s.visible) handle(m_.onSemanticUpdate(t_, {s.id, s.centroid, s.holes, s.share, s.faces}));
     }
   }
 
-  void once_per_second() {
-    publish_semantics();
-    handle(m_.on_time_to_home_estimate(t_, dist(robot_, home_) * 1.3 / kSpeed));
+  void oncePerSecond() {
+    publishSemantics();
+    handle(m_.onTimeToHomeEstimate(t_, dist(robot_, home_) * 1.3 / kSpeed));
     // Heartbeat faults: one service at a time drops for a random duration.
     if (drop_until_ && t_ >= *drop_until_) {
       if (dropped_ == Service::kPlanner) planner_up_ = true;
-      handle(m_.on_heartbeat(t_, dropped_, Liveness::kAlive));
+      handle(m_.onHeartbeat(t_, dropped_, Liveness::kAlive));
       drop_until_.reset();
     } else if (!drop_until_ && chance(faults_.heartbeat_drop)) {
       dropped_ = static_cast<Service>(std::uniform_int_distribution<int>(0, 2)(rng_));
       drop_until_ = t_ + std::uniform_real_distribution<double>(0.5, faults_.drop_duration_max_s)(rng_);
       if (dropped_ == Service::kPlanner) planner_up_ = false;
-      handle(m_.on_heartbeat(t_, dropped_, Liveness::kLost));
+      handle(m_.onHeartbeat(t_, dropped_, Liveness::kLost));
     }
   }
 
@@ -1181,7 +1181,7 @@ class FakeWorld {
   std::optional<double> drop_until_;
 };
 
-std::vector<FakeSemantic> three_semantics() {
+std::vector<FakeSemantic> threeSemantics() {
   return {
       {1, {12, 2, 1}, 2, 1},   // near, seen early, two holes
       {2, {-14, 6, 3}, 0, 3},  // no holes: straight to inspection
@@ -1189,7 +1189,7 @@ std::vector<FakeSemantic> three_semantics() {
   };
 }
 
-sv::Params world_params() {
+sv::Params worldParams() {
   sv::Params p;
   p.exploration_time_s = 20.0;
   p.hole_coverage_time_s = 60.0;
@@ -1198,13 +1198,13 @@ sv::Params world_params() {
 }
 
 TEST(WholeMission, ThreeSemanticsRunToDone) {
-  FakeWorld world(world_params(), three_semantics(), 8, Faults{}, 1);
+  FakeWorld world(worldParams(), threeSemantics(), 8, Faults{}, 1);
   const WorldResult r = world.run(1850.0);
   ASSERT_EQ(r.final_mode, Mode::kDone) << r.status.detail;
   EXPECT_EQ(r.outstanding_violations, 0);
   EXPECT_LT(r.end_time_s, 1850.0);
   EXPECT_NE(r.status.end_reason.find("nothing left"), std::string::npos) << r.status.end_reason;
-  EXPECT_LE(FakeWorld::dist(r.robot, {0, 0, 1}), world_params().home_radius_m + 1e-9);
+  EXPECT_LE(FakeWorld::dist(r.robot, {0, 0, 1}), worldParams().home_radius_m + 1e-9);
   ASSERT_EQ(r.status.semantics.size(), 3u);
   for (const auto& s : r.status.semantics) {
     EXPECT_EQ(s.phase, SemanticPhase::kInspected) << s.id << ": " << s.last_reason;
@@ -1236,10 +1236,10 @@ TEST(WholeMission, ThreeSemanticsRunToDone) {
 }
 
 TEST(WholeMission, TightBudgetReturnsHomeInTime) {
-  sv::Params p = world_params();
+  sv::Params p = worldParams();
   p.mission_time_budget_s = 120.0;
   p.return_home_reserve_s = 15.0;
-  FakeWorld world(p, three_semantics(), 50, Faults{}, 2);
+  FakeWorld world(p, threeSemantics(), 50, Faults{}, 2);
   const WorldResult r = world.run(400.0);
   ASSERT_EQ(r.final_mode, Mode::kDone) << r.status.detail;
   EXPECT_NE(r.status.end_reason.find("time budget"), std::string::npos) << r.status.end_reason;
@@ -1258,11 +1258,11 @@ TEST(WholeMission, SurvivesRandomFaults) {
     f.vehicle_reject = 0.08;
     f.heartbeat_drop = 0.01;
     f.drop_duration_max_s = 14.0;
-    FakeWorld world(world_params(), three_semantics(), 8, f, seed);
+    FakeWorld world(worldParams(), threeSemantics(), 8, f, seed);
     const WorldResult r = world.run(3000.0);
     EXPECT_TRUE(r.final_mode == Mode::kDone || r.final_mode == Mode::kAborted)
         << "seed " << seed << ": " << r.status.detail;
-    EXPECT_LE(r.end_time_s, world_params().mission_time_budget_s) << "seed " << seed;
+    EXPECT_LE(r.end_time_s, worldParams().mission_time_budget_s) << "seed " << seed;
     EXPECT_EQ(r.outstanding_violations, 0) << "seed " << seed;
     EXPECT_EQ(r.status.counters.rejected_inputs, r.status.counters.stale_results) << "seed " << seed;
     done += r.final_mode == Mode::kDone;

@@ -128,13 +128,13 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           h.z(p.z());
           home_ = h;
         }
-        apply(machine_.on_robot_position(now(), {p.x(), p.y(), p.z()}));
+        apply(machine_.onRobotPosition(now(), {p.x(), p.y(), p.z()}));
         if (s.path_status() == vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
-          apply(machine_.on_path_progress(now(), s.path_id(), PathProgress::kArrived));
+          apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
         } else if (s.path_status() == vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
-          apply(machine_.on_path_progress(now(), s.path_id(), PathProgress::kRejected));
+          apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
         }
       });
   meshes_reader_ = std::make_unique<dds::Reader<semantic::SemanticMeshPubSubType>>(
@@ -155,7 +155,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         u.inspected_share = m.total_area() > 0 ? std::clamp(m.inspected_area() / m.total_area(), 0.0, 1.0) : 0.0;
         std::lock_guard<std::mutex> lock(mutex_);
         semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
-        apply(machine_.on_semantic_update(now(), u));
+        apply(machine_.onSemanticUpdate(now(), u));
       });
   commands_reader_ = std::make_unique<dds::Reader<mission::MissionCommandPubSubType>>(
       dp, dds::topics::kMissionCommand, [this](const mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
@@ -174,11 +174,11 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           return;
         }
         const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
-        const auto r = machine_.on_command(now(), kind);
+        const auto r = machine_.onCommand(now(), kind);
         last_command_.accepted(r.accepted);
         last_command_.reason(r.accepted ? "" : r.rejection);
-        if (!r.accepted) spdlog::warn("command {} from {} rejected: {}", to_string(kind), issuer, r.rejection);
-        else spdlog::info("command {} from {} ({})", to_string(kind), issuer, c.issuer());
+        if (!r.accepted) spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
+        else spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
         if (c.kind() == mission::COMMAND_START && r.accepted) started_ = true;
         apply(r);
         status_due_ = true;  // the answer goes out with the next step, not from this callback
@@ -327,7 +327,7 @@ void SupervisorNode::publishStatus() {
   msg.detail(st.detail);
   msg.last_command(last_command_);
   status_->write(msg);
-  service_.setStatus(std::string(to_string(st.mode)) + ": " + st.detail);
+  service_.setStatus(std::string(toString(st.mode)) + ": " + st.detail);
 }
 
 void SupervisorNode::resumeSavedMission(double now_s) {
@@ -341,7 +341,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
     const Mode behaviour = saved->mission.behaviour;
     if (behaviour == Mode::kIdle || behaviour == Mode::kDone || behaviour == Mode::kAborted) {
       // A mission that ended (or never began) is over: the next start begins a new one.
-      spdlog::info("state {}: the previous mission is {}; not resumed", path, to_string(behaviour));
+      spdlog::info("state {}: the previous mission is {}; not resumed", path, toString(behaviour));
       return;
     }
     machine_.restore(now_s, saved->mission);
@@ -381,7 +381,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
   started_ = true;
   hold();  // the old instance's path is not ours to trust; the machine asks for a new one
   spdlog::info("resumed mission from {}: {} at {:.1f} s of mission time, {} semantics; holding until the services are seen",
-               path, to_string(cp.mission.behaviour), now_s - cp.mission.start_time_s, cp.mission.semantics.size());
+               path, toString(cp.mission.behaviour), now_s - cp.mission.start_time_s, cp.mission.semantics.size());
 }
 
 void SupervisorNode::saveMission() {
@@ -438,13 +438,13 @@ void SupervisorNode::step() {
       alive_[svc] = alive;
       if (alive && seen_.insert(svc).second) spdlog::info("{} heartbeat seen", name);
       else if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
-      apply(machine_.on_heartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
+      apply(machine_.onHeartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
     }
   }
   if (params_.auto_start && !started_) {
     if (!vehicle_) missing += std::string(missing.empty() ? "" : "; ") + "no vehicle state";
     if (all_alive && vehicle_) {
-      const auto r = machine_.on_command(t, Command::kStart);
+      const auto r = machine_.onCommand(t, Command::kStart);
       if (r.accepted) {
         started_ = true;
         spdlog::info("mission started");
@@ -467,8 +467,8 @@ void SupervisorNode::step() {
     }
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
     if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
-      spdlog::info("plan {} ({}): {}", r.request_id(), to_string(pr.status), r.reason());
-    apply(machine_.on_plan_result(t, pr));
+      spdlog::info("plan {} ({}): {}", r.request_id(), toString(pr.status), r.reason());
+    apply(machine_.onPlanResult(t, pr));
   }
   // The retrace route home bounds how long returning home can take without a planner.
   if (retrace_.size() > 1 && wall - last_home_estimate_ > std::chrono::seconds(1)) {
@@ -480,7 +480,7 @@ void SupervisorNode::step() {
     double estimate = length / params_.mission.homing_speed_mps;
     if (planner_home_estimate_ && t < planner_home_estimate_->first)
       estimate = std::min(estimate, planner_home_estimate_->second);
-    apply(machine_.on_time_to_home_estimate(t, estimate));
+    apply(machine_.onTimeToHomeEstimate(t, estimate));
     last_home_estimate_ = wall;
   }
   apply(machine_.tick(t));
@@ -495,7 +495,7 @@ void SupervisorNode::step() {
   if (machine_.mode() != last_mode_) {
     last_mode_ = machine_.mode();
     const auto& timeline = machine_.timeline();
-    spdlog::info("mode {}{}", to_string(last_mode_), timeline.empty() ? "" : ": " + timeline.back().reason);
+    spdlog::info("mode {}{}", toString(last_mode_), timeline.empty() ? "" : ": " + timeline.back().reason);
     save_now = true;
   }
   if (!params_.state_dir.empty() && started_ &&

@@ -45,6 +45,10 @@ target_link_libraries(swap_mesh_probe PRIVATE swap::dds CLI11::CLI11)
 swap_add_integration_test(integration.meshing_restart test_meshing_restart.py TIMEOUT 180
   ARGS --bin $<TARGET_FILE_DIR:swap_mesh_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
 
+# Real scanned clouds (CGAL's, from libcgal-demo) through the offline mesher at fine and coarse leaves.
+swap_add_integration_test(integration.real_scan test_real_scan.py TIMEOUT 300
+  ARGS --bin $<TARGET_FILE_DIR:swap_mesh_probe>)
+
 # Full missions in the small world (about 1.5 min each on 2 cores).
 swap_add_integration_test(integration.mission test_mission.py TIMEOUT 900 LABELS mission
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
