@@ -34,7 +34,7 @@ class Check {
 
 }  // namespace
 
-std::string outOfBounds(const sensor::SegmentedCloud& m) {
+std::string outOfBounds(const msgs::sensor::SegmentedCloud& m) {
   return Check()
       .header(m.header())
       .size("xyz", m.xyz().size(), 3 * bounds::kCloudPoints)
@@ -42,18 +42,18 @@ std::string outOfBounds(const sensor::SegmentedCloud& m) {
       .size("flags", m.flags().size(), bounds::kCloudPoints)
       .why();
 }
-std::string outOfBounds(const sensor::CameraView& m) { return Check().header(m.header()).why(); }
-std::string outOfBounds(const mapping::MapUpdate& m) {
+std::string outOfBounds(const msgs::sensor::CameraView& m) { return Check().header(m.header()).why(); }
+std::string outOfBounds(const msgs::mapping::MapUpdate& m) {
   return Check()
       .header(m.header())
       .size("keys", m.keys().size(), bounds::kMapKeys)
       .size("log_odds", m.log_odds().size(), bounds::kMapKeys)
       .why();
 }
-std::string outOfBounds(const mapping::MapSnapshot& m) {
+std::string outOfBounds(const msgs::mapping::MapSnapshot& m) {
   return Check().header(m.header()).size("octree", m.octree().size(), bounds::kOctreeBytes).why();
 }
-std::string outOfBounds(const semantic::SemanticMesh& m) {
+std::string outOfBounds(const msgs::semantic::SemanticMesh& m) {
   Check c;
   c.header(m.header())
       .text("semantic_class", m.semantic_class())
@@ -67,18 +67,18 @@ std::string outOfBounds(const semantic::SemanticMesh& m) {
   for (const auto& h : m.holes()) hole_edges += h.edges().size();
   return c.size("holes[].edges (all)", hole_edges, bounds::kMeshFaces).why();
 }
-std::string outOfBounds(const planner::PlanRequest& m) { return Check().header(m.header()).why(); }
-std::string outOfBounds(const planner::PlanResult& m) {
+std::string outOfBounds(const msgs::planner::PlanRequest& m) { return Check().header(m.header()).why(); }
+std::string outOfBounds(const msgs::planner::PlanResult& m) {
   return Check().header(m.header()).text("reason", m.reason()).size("path", m.path().size(), bounds::kWaypoints).why();
 }
-std::string outOfBounds(const vehicle::PathCommand& m) {
+std::string outOfBounds(const msgs::vehicle::PathCommand& m) {
   return Check().header(m.header()).size("waypoints", m.waypoints().size(), bounds::kWaypoints).why();
 }
-std::string outOfBounds(const vehicle::VehicleState& m) { return Check().header(m.header()).why(); }
-std::string outOfBounds(const mission::MissionCommand& m) {
+std::string outOfBounds(const msgs::vehicle::VehicleState& m) { return Check().header(m.header()).why(); }
+std::string outOfBounds(const msgs::mission::MissionCommand& m) {
   return Check().header(m.header()).text("issuer", m.issuer()).why();
 }
-std::string outOfBounds(const mission::MissionStatus& m) {
+std::string outOfBounds(const msgs::mission::MissionStatus& m) {
   Check c;
   c.header(m.header())
       .text("detail", m.detail())
@@ -92,12 +92,12 @@ std::string outOfBounds(const mission::MissionStatus& m) {
   for (const auto& t : m.timeline()) c.text("timeline[].reason", t.reason());
   return c.why();
 }
-std::string outOfBounds(const health::Heartbeat& m) {
+std::string outOfBounds(const msgs::health::Heartbeat& m) {
   return Check().header(m.header()).text("service", m.service()).text("host", m.host()).text("status", m.status()).why();
 }
-std::string outOfBounds(const eval::EvalMetrics& m) {
+std::string outOfBounds(const msgs::eval::EvalMetrics& m) {
   return Check().header(m.header()).size("semantics", m.semantics().size(), bounds::kSemantics).why();
 }
-std::string outOfBounds(const sim::Clock&) { return ""; }
+std::string outOfBounds(const msgs::sim::Clock&) { return ""; }
 
 }  // namespace swap::dds

@@ -8,6 +8,7 @@
 #include <string>
 
 namespace swap {
+namespace msgs {
 namespace sensor { class SegmentedCloud; class CameraView; }
 namespace mapping { class MapUpdate; class MapSnapshot; }
 namespace semantic { class SemanticMesh; }
@@ -17,6 +18,7 @@ namespace mission { class MissionCommand; class MissionStatus; }
 namespace health { class Heartbeat; }
 namespace eval { class EvalMetrics; }
 namespace sim { class Clock; }
+}  // namespace msgs
 
 namespace dds {
 
@@ -40,20 +42,20 @@ template <class Message>
 std::string outOfBounds(const Message&) {
   return "";
 }
-std::string outOfBounds(const sensor::SegmentedCloud& m);
-std::string outOfBounds(const sensor::CameraView& m);
-std::string outOfBounds(const mapping::MapUpdate& m);
-std::string outOfBounds(const mapping::MapSnapshot& m);
-std::string outOfBounds(const semantic::SemanticMesh& m);
-std::string outOfBounds(const planner::PlanRequest& m);
-std::string outOfBounds(const planner::PlanResult& m);
-std::string outOfBounds(const vehicle::PathCommand& m);
-std::string outOfBounds(const vehicle::VehicleState& m);
-std::string outOfBounds(const mission::MissionCommand& m);
-std::string outOfBounds(const mission::MissionStatus& m);
-std::string outOfBounds(const health::Heartbeat& m);
-std::string outOfBounds(const eval::EvalMetrics& m);
-std::string outOfBounds(const sim::Clock& m);
+std::string outOfBounds(const msgs::sensor::SegmentedCloud& m);
+std::string outOfBounds(const msgs::sensor::CameraView& m);
+std::string outOfBounds(const msgs::mapping::MapUpdate& m);
+std::string outOfBounds(const msgs::mapping::MapSnapshot& m);
+std::string outOfBounds(const msgs::semantic::SemanticMesh& m);
+std::string outOfBounds(const msgs::planner::PlanRequest& m);
+std::string outOfBounds(const msgs::planner::PlanResult& m);
+std::string outOfBounds(const msgs::vehicle::PathCommand& m);
+std::string outOfBounds(const msgs::vehicle::VehicleState& m);
+std::string outOfBounds(const msgs::mission::MissionCommand& m);
+std::string outOfBounds(const msgs::mission::MissionStatus& m);
+std::string outOfBounds(const msgs::health::Heartbeat& m);
+std::string outOfBounds(const msgs::eval::EvalMetrics& m);
+std::string outOfBounds(const msgs::sim::Clock& m);
 
 }  // namespace dds
 }  // namespace swap

@@ -85,16 +85,16 @@ TEST(Participant, DomainFromEnvironmentIsValidated) {
 TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
   dds::Participant participant(testOptions());
   std::atomic<int> received{0};
-  sensor::SegmentedCloud sent;
+  msgs::sensor::SegmentedCloud sent;
   sent.xyz().assign(3000, 1.5f);
   sent.semantic().assign(1000, 3);
   sent.flags().assign(1000, 0);
   sent.header().seq(9);
-  dds::Reader<sensor::SegmentedCloudPubSubType> reader(
-      participant, dds::topics::kCloud, [&](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::sensor::SegmentedCloudPubSubType> reader(
+      participant, dds::topics::kCloud, [&](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
         if (c == sent) ++received;
       });
-  dds::Writer<sensor::SegmentedCloudPubSubType> writer(participant, dds::topics::kCloud);
+  dds::Writer<msgs::sensor::SegmentedCloudPubSubType> writer(participant, dds::topics::kCloud);
   ASSERT_TRUE(writer.waitForReaders(1, 5s));
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(writer.write(sent));
   EXPECT_TRUE(dds::waitForCount([&] { return received.load(); }, 5, 5s));
@@ -103,16 +103,16 @@ TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
 TEST(Endpoints, SamplesBeyondTheBoundsNeverReachTheHandler) {
   dds::Participant participant(testOptions());
   std::atomic<int> received{0};
-  dds::Reader<vehicle::PathCommandPubSubType> reader(
+  dds::Reader<msgs::vehicle::PathCommandPubSubType> reader(
       participant, dds::topics::kVehicleCommand,
-      [&](const vehicle::PathCommand&, const dds::fdds::SampleInfo&) { ++received; });
-  dds::Writer<vehicle::PathCommandPubSubType> writer(participant, dds::topics::kVehicleCommand);
+      [&](const msgs::vehicle::PathCommand&, const dds::fdds::SampleInfo&) { ++received; });
+  dds::Writer<msgs::vehicle::PathCommandPubSubType> writer(participant, dds::topics::kVehicleCommand);
   ASSERT_TRUE(writer.waitForReaders(1, 5s));
-  vehicle::PathCommand huge;
+  msgs::vehicle::PathCommand huge;
   huge.waypoints().resize(dds::bounds::kWaypoints + 1);
   EXPECT_THAT(dds::outOfBounds(huge), testing::HasSubstr("waypoints: 100001 > 100000"));
   ASSERT_TRUE(writer.write(huge));
-  vehicle::PathCommand fine;
+  msgs::vehicle::PathCommand fine;
   fine.waypoints().resize(3);
   ASSERT_TRUE(writer.write(fine));
   ASSERT_TRUE(dds::waitForCount([&] { return received.load(); }, 1, 5s));
@@ -122,35 +122,35 @@ TEST(Endpoints, SamplesBeyondTheBoundsNeverReachTheHandler) {
 }
 
 TEST(Bounds, EveryMessageWithSequencesIsChecked) {
-  sensor::SegmentedCloud cloud;
+  msgs::sensor::SegmentedCloud cloud;
   cloud.semantic().resize(dds::bounds::kCloudPoints + 1);
   EXPECT_THAT(dds::outOfBounds(cloud), testing::HasSubstr("semantic"));
-  mapping::MapSnapshot snapshot;
+  msgs::mapping::MapSnapshot snapshot;
   snapshot.header().frame_id(std::string(dds::bounds::kText + 1, 'w'));
   EXPECT_THAT(dds::outOfBounds(snapshot), testing::HasSubstr("header.frame_id"));
-  mission::MissionStatus status;
+  msgs::mission::MissionStatus status;
   status.timeline().resize(dds::bounds::kTimeline + 1);
   EXPECT_THAT(dds::outOfBounds(status), testing::HasSubstr("timeline"));
-  semantic::SemanticMesh mesh;
+  msgs::semantic::SemanticMesh mesh;
   mesh.holes().resize(2);
   mesh.holes()[0].edges().resize(dds::bounds::kMeshFaces);
   mesh.holes()[1].edges().resize(1);
   EXPECT_THAT(dds::outOfBounds(mesh), testing::HasSubstr("holes[].edges"));
-  health::Heartbeat beat;
+  msgs::health::Heartbeat beat;
   beat.status(std::string(dds::bounds::kText + 1, 's'));
   EXPECT_THAT(dds::outOfBounds(beat), testing::HasSubstr("status"));
-  EXPECT_EQ(dds::outOfBounds(sensor::SegmentedCloud{}), "");
+  EXPECT_EQ(dds::outOfBounds(msgs::sensor::SegmentedCloud{}), "");
 }
 
 TEST(Endpoints, PollingReaderTakesSamples) {
   dds::Participant participant(testOptions());
-  dds::Reader<sim::ClockPubSubType> reader(participant, dds::topics::kClock);
-  dds::Writer<sim::ClockPubSubType> writer(participant, dds::topics::kClock);
+  dds::Reader<msgs::sim::ClockPubSubType> reader(participant, dds::topics::kClock);
+  dds::Writer<msgs::sim::ClockPubSubType> writer(participant, dds::topics::kClock);
   ASSERT_TRUE(writer.waitForReaders(1, 5s));
-  sim::Clock tick;
+  msgs::sim::Clock tick;
   tick.time_ns(123);
   writer.write(tick);
-  std::vector<sim::Clock> got;
+  std::vector<msgs::sim::Clock> got;
   dds::waitForCount([&] {
     for (auto& m : reader.take()) got.push_back(m);
     return static_cast<int>(got.size());
@@ -163,14 +163,14 @@ TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
   dds::Participant participant(testOptions());
   std::atomic<int> calls{0};
   const dds::TopicSpec topic{"swap/test/throwing", "reliable_stream"};
-  dds::Reader<sim::ClockPubSubType> reader(participant, topic,
-                                           [&](const sim::Clock&, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::sim::ClockPubSubType> reader(participant, topic,
+                                           [&](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) {
                                              ++calls;
                                              throw std::runtime_error("bad sample");
                                            });
-  dds::Writer<sim::ClockPubSubType> writer(participant, topic);
+  dds::Writer<msgs::sim::ClockPubSubType> writer(participant, topic);
   ASSERT_TRUE(writer.waitForReaders(1, 5s));
-  sim::Clock tick;
+  msgs::sim::Clock tick;
   writer.write(tick);
   writer.write(tick);
   EXPECT_TRUE(dds::waitForCount([&] { return calls.load(); }, 2, 5s));
@@ -226,8 +226,8 @@ TEST(Service, AnOverduePledgeWithholdsTheHeartbeat) {
   args.domain = heldTestDomain();
   dds::Service service("swap_pledge_test", args);
   std::atomic<int> beats{0};
-  dds::Reader<health::HeartbeatPubSubType> health(
-      service.participant(), dds::topics::kHealth, [&](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::health::HeartbeatPubSubType> health(
+      service.participant(), dds::topics::kHealth, [&](const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
         if (hb.service() == "swap_pledge_test") ++beats;
       });
   service.ready();

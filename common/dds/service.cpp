@@ -69,12 +69,12 @@ std::optional<ServiceArgs> parseServiceArgs(const std::string& name, int argc, c
 }
 
 struct Service::Impl {
-  std::unique_ptr<Writer<swap::health::HeartbeatPubSubType>> heartbeat;
-  std::unique_ptr<Reader<swap::sim::ClockPubSubType>> sim_clock;
+  std::unique_ptr<Writer<swap::msgs::health::HeartbeatPubSubType>> heartbeat;
+  std::unique_ptr<Reader<swap::msgs::sim::ClockPubSubType>> sim_clock;
   std::mutex mutex;
   std::condition_variable wake;
   std::string status = "starting";
-  swap::health::ServiceState state = swap::health::SERVICE_STARTING;
+  swap::msgs::health::ServiceState state = swap::msgs::health::SERVICE_STARTING;
   bool degraded = false;
   uint64_t beat_seq = 0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
@@ -115,15 +115,15 @@ Service::Service(std::string name, const ServiceArgs& args)
   options.name = name_;
   options.domain = args.domain;
   participant_ = std::make_unique<Participant>(options);
-  impl_->heartbeat = std::make_unique<Writer<swap::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
+  impl_->heartbeat = std::make_unique<Writer<swap::msgs::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
   if (args.clock == "sim") {
     auto manual = std::make_unique<core::ManualClock>();
     auto* raw = manual.get();
     clock_ = std::move(manual);
     simulated_ = true;
-    impl_->sim_clock = std::make_unique<Reader<swap::sim::ClockPubSubType>>(
+    impl_->sim_clock = std::make_unique<Reader<swap::msgs::sim::ClockPubSubType>>(
         *participant_, topics::kClock,
-        [raw](const swap::sim::Clock& tick, const fdds::SampleInfo&) { raw->set(tick.time_ns()); });
+        [raw](const swap::msgs::sim::Clock& tick, const fdds::SampleInfo&) { raw->set(tick.time_ns()); });
   } else {
     clock_ = std::make_unique<core::WallClock>();
   }
@@ -135,7 +135,7 @@ Service::~Service() {
   requestStop(exitCode());
   impl_->heartbeat_wake.notify_all();
   if (impl_->heartbeat_thread.joinable()) impl_->heartbeat_thread.join();
-  impl_->state = swap::health::SERVICE_STOPPING;
+  impl_->state = swap::msgs::health::SERVICE_STOPPING;
   beat();
   impl_->sim_clock.reset();
   impl_->heartbeat.reset();
@@ -157,7 +157,7 @@ void Service::setDegraded(bool degraded) {
 }
 
 void Service::ready() {
-  impl_->state = swap::health::SERVICE_READY;
+  impl_->state = swap::msgs::health::SERVICE_READY;
   sd_notify(0, "READY=1");
   beat();
   impl_->heartbeat_thread = std::thread([this] {
@@ -185,12 +185,12 @@ void Service::beat() {
     if (impl_->withholding) spdlog::info("heartbeat resumed: the overdue work ended");
     impl_->withholding = false;
   }
-  swap::health::Heartbeat hb;
+  swap::msgs::health::Heartbeat hb;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     hb.header().seq(++impl_->beat_seq);
     hb.status(impl_->status);
-    hb.state(impl_->degraded && impl_->state == swap::health::SERVICE_READY ? swap::health::SERVICE_DEGRADED
+    hb.state(impl_->degraded && impl_->state == swap::msgs::health::SERVICE_READY ? swap::msgs::health::SERVICE_DEGRADED
                                                                             : impl_->state);
   }
   hb.header().stamp_ns(clock_->now());

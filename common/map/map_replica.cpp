@@ -20,7 +20,7 @@ void setWhy(std::string* why, const std::string& text) {
 
 }  // namespace
 
-MapReplica::Result MapReplica::applySnapshot(const swap::mapping::MapSnapshot& snapshot, std::string* why) {
+MapReplica::Result MapReplica::applySnapshot(const swap::msgs::mapping::MapSnapshot& snapshot, std::string* why) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   if (tree_ && snapshot.seq() <= seq_) return Result::kStale;
   if (!(snapshot.resolution() > 0)) {
@@ -48,7 +48,7 @@ MapReplica::Result MapReplica::applySnapshot(const swap::mapping::MapSnapshot& s
   return Result::kApplied;
 }
 
-MapReplica::Result MapReplica::applyUpdate(const swap::mapping::MapUpdate& update, std::string* why) {
+MapReplica::Result MapReplica::applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   if (update.keys().size() != update.log_odds().size()) {
     setWhy(why, "update has " + std::to_string(update.keys().size()) + " keys but " +
@@ -76,7 +76,7 @@ MapReplica::Result MapReplica::applyUpdate(const swap::mapping::MapUpdate& updat
   return Result::kApplied;
 }
 
-void MapReplica::applyVoxels(const swap::mapping::MapUpdate& update) {
+void MapReplica::applyVoxels(const swap::msgs::mapping::MapUpdate& update) {
   const auto& keys = update.keys();
   const auto& values = update.log_odds();
   for (size_t i = 0; i < keys.size(); ++i) {
@@ -122,7 +122,7 @@ core::Aabb MapReplica::bounds() const {
   return bounds_;
 }
 
-swap::mapping::MapStats MapReplica::stats() const {
+swap::msgs::mapping::MapStats MapReplica::stats() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return stats_;
 }

@@ -48,16 +48,16 @@ class MapReplica {
   };
 
   /// Replaces the map when the snapshot is newer; then applies buffered updates that follow it.
-  Result applySnapshot(const swap::mapping::MapSnapshot& snapshot, std::string* why = nullptr);
+  Result applySnapshot(const swap::msgs::mapping::MapSnapshot& snapshot, std::string* why = nullptr);
   /// Applies an update that directly follows the current sequence number.
-  Result applyUpdate(const swap::mapping::MapUpdate& update, std::string* why = nullptr);
+  Result applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why = nullptr);
 
   /// True once a snapshot has been applied.
   bool ready() const;
   uint64_t seq() const;
   double resolution() const;
   core::Aabb bounds() const;
-  swap::mapping::MapStats stats() const;
+  swap::msgs::mapping::MapStats stats() const;
 
   /// State of the finest voxel containing `p` (outside the tree: unknown).
   VoxelClass state(const core::Vec3& p) const;
@@ -80,15 +80,15 @@ class MapReplica {
   static constexpr size_t kMaxBuffered = 256;
 
  private:
-  void applyVoxels(const swap::mapping::MapUpdate& update);
+  void applyVoxels(const swap::msgs::mapping::MapUpdate& update);
   void drainBuffered();
 
   mutable std::shared_mutex mutex_;
   std::unique_ptr<octomap::OcTree> tree_;
   uint64_t seq_ = 0;
   core::Aabb bounds_;
-  swap::mapping::MapStats stats_;
-  std::map<uint64_t, swap::mapping::MapUpdate> buffered_;
+  swap::msgs::mapping::MapStats stats_;
+  std::map<uint64_t, swap::msgs::mapping::MapUpdate> buffered_;
 };
 
 }  // namespace swap::map

@@ -5,8 +5,8 @@
 namespace swap::map {
 namespace {
 
-swap::mapping::MapSnapshot snapshotOf(const octomap::OcTree& tree, uint64_t seq) {
-  swap::mapping::MapSnapshot s;
+swap::msgs::mapping::MapSnapshot snapshotOf(const octomap::OcTree& tree, uint64_t seq) {
+  swap::msgs::mapping::MapSnapshot s;
   s.seq(seq);
   s.resolution(tree.getResolution());
   s.octree(serializeTree(tree));
@@ -16,8 +16,8 @@ swap::mapping::MapSnapshot snapshotOf(const octomap::OcTree& tree, uint64_t seq)
   return s;
 }
 
-swap::mapping::MapUpdate updateOf(uint64_t seq, const std::vector<std::pair<octomap::OcTreeKey, float>>& voxels) {
-  swap::mapping::MapUpdate u;
+swap::msgs::mapping::MapUpdate updateOf(uint64_t seq, const std::vector<std::pair<octomap::OcTreeKey, float>>& voxels) {
+  swap::msgs::mapping::MapUpdate u;
   u.seq(seq);
   u.resolution(0.2);
   for (const auto& [key, value] : voxels) {

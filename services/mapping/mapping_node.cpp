@@ -117,12 +117,12 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
   if (!tree_) tree_ = std::make_unique<octomap::OcTree>(params_.resolution);
   integrator_ = std::make_unique<Integrator>(*tree_, params_.filter.bounds, params_.integrator);
   auto& dp = service.participant();
-  updates_ = std::make_unique<dds::Writer<mapping::MapUpdatePubSubType>>(dp, dds::topics::kMapUpdate);
-  snapshots_ = std::make_unique<dds::Writer<mapping::MapSnapshotPubSubType>>(dp, dds::topics::kMapSnapshot);
-  semantic_out_ = std::make_unique<dds::Writer<sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kSemanticPoints);
+  updates_ = std::make_unique<dds::Writer<msgs::mapping::MapUpdatePubSubType>>(dp, dds::topics::kMapUpdate);
+  snapshots_ = std::make_unique<dds::Writer<msgs::mapping::MapSnapshotPubSubType>>(dp, dds::topics::kMapSnapshot);
+  semantic_out_ = std::make_unique<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kSemanticPoints);
   publishSnapshot();
-  clouds_ = std::make_unique<dds::Reader<sensor::SegmentedCloudPubSubType>>(
-      dp, dds::topics::kCloud, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
+  clouds_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
+      dp, dds::topics::kCloud, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
 }
 
 MappingNode::~MappingNode() {
@@ -141,9 +141,9 @@ MappingNode::~MappingNode() {
   }
 }
 
-mapping::MapStats MappingNode::statsMsg() const {
+msgs::mapping::MapStats MappingNode::statsMsg() const {
   const auto& s = integrator_->statistics();
-  mapping::MapStats m;
+  msgs::mapping::MapStats m;
   m.free_m3(s.freeVolumeM3());
   m.occupied_m3(s.occupiedVolumeM3());
   m.unknown_m3(s.unknownVolumeM3());
@@ -152,7 +152,7 @@ mapping::MapStats MappingNode::statsMsg() const {
   return m;
 }
 
-void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
+void MappingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {
   // Message-level checks: a malformed cloud is dropped whole and the map stays as it was.
   const size_t n = cloud.xyz().size() / 3;
   if (cloud.header().frame_id() != "world") {
@@ -177,7 +177,7 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   raw.semantic_ids.resize(n);
   for (size_t i = 0; i < n; ++i) {
     raw.points[i] = octomap::point3d(cloud.xyz()[3 * i], cloud.xyz()[3 * i + 1], cloud.xyz()[3 * i + 2]);
-    raw.flags[i] = (cloud.flags()[i] & sensor::POINT_NO_RETURN) ? kPointNoReturn : kPointHit;
+    raw.flags[i] = (cloud.flags()[i] & msgs::sensor::POINT_NO_RETURN) ? kPointNoReturn : kPointHit;
     raw.semantic_ids[i] = cloud.semantic()[i];
   }
   ValidatedCloud valid;
@@ -195,7 +195,7 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   const auto result = integrator_->integrate(valid);
   ++scans_;
   ++revision_;
-  mapping::MapUpdate update;
+  msgs::mapping::MapUpdate update;
   update.header().stamp_ns(cloud.header().stamp_ns());
   update.header().frame_id("world");
   update.header().seq(revision_);
@@ -211,8 +211,8 @@ void MappingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   updates_->write(update);
 }
 
-void MappingNode::publishSemanticPoints(const sensor::SegmentedCloud& scan, const ValidatedCloud& valid) {
-  sensor::SegmentedCloud out;
+void MappingNode::publishSemanticPoints(const msgs::sensor::SegmentedCloud& scan, const ValidatedCloud& valid) {
+  msgs::sensor::SegmentedCloud out;
   for (size_t i = 0; i < valid.hits.size(); ++i) {
     const int32_t id = valid.hit_semantic_ids[i];
     if (id <= 0) continue;
@@ -231,7 +231,7 @@ void MappingNode::publishSemanticPoints(const sensor::SegmentedCloud& scan, cons
 }
 
 void MappingNode::publishSnapshot() {
-  mapping::MapSnapshot s;
+  msgs::mapping::MapSnapshot s;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     s.header().stamp_ns(service_.clock().valid() ? service_.clock().now() : 0);

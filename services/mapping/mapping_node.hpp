@@ -50,11 +50,11 @@ class MappingNode : public dds::Node {
   static constexpr int kEpochShift = 40;
 
  private:
-  void onCloud(const sensor::SegmentedCloud& cloud);
-  void publishSemanticPoints(const sensor::SegmentedCloud& scan, const ValidatedCloud& valid);
+  void onCloud(const msgs::sensor::SegmentedCloud& cloud);
+  void publishSemanticPoints(const msgs::sensor::SegmentedCloud& scan, const ValidatedCloud& valid);
   void publishSnapshot();
   void persist();
-  mapping::MapStats statsMsg() const;
+  msgs::mapping::MapStats statsMsg() const;
 
   dds::Service& service_;
   MappingNodeParams params_;
@@ -76,10 +76,10 @@ class MappingNode : public dds::Node {
   core::RateLimitedWarning rejected_cloud_{"cloud rejected"};
   core::RateLimitedWarning dropped_points_{"points dropped"};
 
-  std::unique_ptr<dds::Writer<mapping::MapUpdatePubSubType>> updates_;
-  std::unique_ptr<dds::Writer<mapping::MapSnapshotPubSubType>> snapshots_;
-  std::unique_ptr<dds::Writer<sensor::SegmentedCloudPubSubType>> semantic_out_;
-  std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
+  std::unique_ptr<dds::Writer<msgs::mapping::MapUpdatePubSubType>> updates_;
+  std::unique_ptr<dds::Writer<msgs::mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>> semantic_out_;
+  std::unique_ptr<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>> clouds_;
 };
 
 }  // namespace swap::mapping

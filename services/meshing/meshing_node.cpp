@@ -12,12 +12,12 @@ namespace swap::meshing {
 
 namespace {
 
-Eigen::Vector3f vec3f(const common::Vec3& v) {
+Eigen::Vector3f vec3f(const msgs::common::Vec3& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-common::Vec3 vecMsg(const Eigen::Vector3f& v) {
-  common::Vec3 m;
+msgs::common::Vec3 vecMsg(const Eigen::Vector3f& v) {
+  msgs::common::Vec3 m;
   m.x(v.x());
   m.y(v.y());
   m.z(v.z());
@@ -65,17 +65,17 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
     restoreMarks();
   }
   auto& dp = service.participant();
-  meshes_ = std::make_unique<dds::Writer<semantic::SemanticMeshPubSubType>>(dp, dds::topics::kSemanticMesh);
-  snapshots_ = std::make_unique<dds::Reader<mapping::MapSnapshotPubSubType>>(
+  meshes_ = std::make_unique<dds::Writer<msgs::semantic::SemanticMeshPubSubType>>(dp, dds::topics::kSemanticMesh);
+  snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
       dp, dds::topics::kMapSnapshot,
-      [this](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { replica_.applySnapshot(s); });
-  updates_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
+      [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { replica_.applySnapshot(s); });
+  updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
       dp, dds::topics::kMapUpdate,
-      [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { replica_.applyUpdate(u); });
-  clouds_ = std::make_unique<dds::Reader<sensor::SegmentedCloudPubSubType>>(
-      dp, dds::topics::kSemanticPoints, [this](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
-  cameras_ = std::make_unique<dds::Reader<sensor::CameraViewPubSubType>>(
-      dp, dds::topics::kCamera, [this](const sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
+      [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { replica_.applyUpdate(u); });
+  clouds_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
+      dp, dds::topics::kSemanticPoints, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
+  cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
+      dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
   worker_ = std::thread([this] { work(); });
 }
 
@@ -92,7 +92,7 @@ MeshingNode::~MeshingNode() {
   if (journal_) saveMarks();
 }
 
-void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
+void MeshingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {
   const size_t n = cloud.xyz().size() / 3;
   received_points_ += n;
   ++received_samples_;
@@ -109,7 +109,7 @@ void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   std::map<uint32_t, std::vector<Eigen::Vector3f>> by_semantic;
   for (size_t i = 0; i < n; ++i) {
     const uint16_t id = cloud.semantic()[i];
-    if (id == 0 || (cloud.flags()[i] & sensor::POINT_NO_RETURN)) continue;
+    if (id == 0 || (cloud.flags()[i] & msgs::sensor::POINT_NO_RETURN)) continue;
     by_semantic[id].emplace_back(cloud.xyz()[3 * i], cloud.xyz()[3 * i + 1], cloud.xyz()[3 * i + 2]);
   }
   std::lock_guard<std::mutex> lock(journal_mutex_);
@@ -137,7 +137,7 @@ void MeshingNode::onCloud(const sensor::SegmentedCloud& cloud) {
   }
 }
 
-void MeshingNode::onCamera(const sensor::CameraView& view) {
+void MeshingNode::onCamera(const msgs::sensor::CameraView& view) {
   CameraView v;
   v.position = vec3f(view.pose().position());
   const auto& q = view.pose().orientation();
@@ -189,7 +189,7 @@ void MeshingNode::publish(uint32_t semantic_id) {
   const auto snap = mesher_.snapshot(semantic_id);
   if (!snap || snap->mesh.empty()) return;
   std::lock_guard<std::mutex> lock(publish_mutex_);
-  semantic::SemanticMesh msg;
+  msgs::semantic::SemanticMesh msg;
   msg.header().stamp_ns(service_.clock().valid() ? service_.clock().now() : 0);
   msg.header().frame_id("world");
   const auto revision = ++revisions_[semantic_id];
@@ -199,7 +199,7 @@ void MeshingNode::publish(uint32_t semantic_id) {
   msg.point_count(static_cast<uint32_t>(snap->cloud.stored_points));
   const auto& mesh = snap->mesh;
   for (const auto& p : mesh.vertices) msg.vertices().push_back([&] {
-      common::Vec3 v;
+      msgs::common::Vec3 v;
       v.x(p.x());
       v.y(p.y());
       v.z(p.z());
@@ -207,7 +207,7 @@ void MeshingNode::publish(uint32_t semantic_id) {
     }());
   double inspected_area = 0;
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    semantic::Face face;
+    msgs::semantic::Face face;
     face.v0(mesh.faces[f][0]);
     face.v1(mesh.faces[f][1]);
     face.v2(mesh.faces[f][2]);
@@ -218,14 +218,14 @@ void MeshingNode::publish(uint32_t semantic_id) {
     if (inspected) inspected_area += mesh.faceArea(f);
   }
   for (const auto& e : snap->boundary.boundary_edges) {
-    semantic::Edge edge;
+    msgs::semantic::Edge edge;
     edge.v0(e.v0);
     edge.v1(e.v1);
     edge.face(e.face);
     msg.boundary_edges().push_back(edge);
   }
   for (const auto& h : snap->boundary.holes) {
-    semantic::Hole hole;
+    msgs::semantic::Hole hole;
     hole.edge_count(static_cast<uint32_t>(h.edgeCount()));
     hole.perimeter(h.perimeter_m);
     hole.centroid(vecMsg(h.centroid));

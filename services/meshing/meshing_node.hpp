@@ -45,8 +45,8 @@ class MeshingNode : public dds::Node {
   void step() override;
 
  private:
-  void onCloud(const sensor::SegmentedCloud& cloud);
-  void onCamera(const sensor::CameraView& view);
+  void onCloud(const msgs::sensor::SegmentedCloud& cloud);
+  void onCamera(const msgs::sensor::CameraView& view);
   void work();
   void publish(uint32_t semantic_id);
   void checkpoint();
@@ -72,13 +72,13 @@ class MeshingNode : public dds::Node {
   core::RateLimitedWarning rejected_{"meshing input rejected"};
   core::RateLimitedWarning unjournaled_{"points meshed but not journaled"};
 
-  std::unique_ptr<dds::Writer<semantic::SemanticMeshPubSubType>> meshes_;
-  std::unique_ptr<dds::Reader<sensor::SegmentedCloudPubSubType>> clouds_;
+  std::unique_ptr<dds::Writer<msgs::semantic::SemanticMeshPubSubType>> meshes_;
+  std::unique_ptr<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>> clouds_;
   std::atomic<uint64_t> received_points_{0};   // on swap/semantic/points, before validation
   std::atomic<uint64_t> received_samples_{0};
-  std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
-  std::unique_ptr<dds::Reader<mapping::MapSnapshotPubSubType>> snapshots_;
-  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;
+  std::unique_ptr<dds::Reader<msgs::sensor::CameraViewPubSubType>> cameras_;
+  std::unique_ptr<dds::Reader<msgs::mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Reader<msgs::mapping::MapUpdatePubSubType>> updates_;
   std::thread worker_;
 };
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,16 @@ struct PlannedPath {
 };
 
 enum class PlanOutcome { kFound, kNoGain, kNoPath, kMapNotReady };
+
+/// Ends a plan: `result` gets the outcome, the reason and its compute time since `started`.
+template <class Result>
+Result finishPlan(Result& result, PlanOutcome outcome, const std::string& reason,
+                  std::chrono::steady_clock::time_point started) {
+  result.outcome = outcome;
+  result.reason = reason;
+  result.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
 
 inline const char* outcomeName(PlanOutcome o) {
   switch (o) {

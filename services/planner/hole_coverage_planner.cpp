@@ -40,12 +40,7 @@ HoleCoverageResult HoleCoveragePlanner::plan(const OccupancyGrid& grid, const Se
                                              const core::Vec3& robot, double robot_yaw) {
   const auto started = std::chrono::steady_clock::now();
   HoleCoverageResult result;
-  auto done = [&](PlanOutcome o, const std::string& why) {
-    result.outcome = o;
-    result.reason = why;
-    result.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return result;
-  };
+  auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
   if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
   if (semantic.hole_edges.empty()) return done(PlanOutcome::kNoGain, "no boundary edges above the hole threshold");
 

@@ -58,12 +58,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
                                          std::chrono::steady_clock::time_point deadline) {
   const auto started = std::chrono::steady_clock::now();
   InspectionResult result;
-  auto done = [&](PlanOutcome o, const std::string& why) {
-    result.outcome = o;
-    result.reason = why;
-    result.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return result;
-  };
+  auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
   if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
 
   std::vector<uint32_t> pending;

@@ -15,14 +15,14 @@ core::Vec3 vec3(const core::Config& c, const std::string& key, core::Range range
   return {v[0], v[1], v[2]};
 }
 
-swap::planner::PlanStatus statusOf(PlanOutcome o) {
+swap::msgs::planner::PlanStatus statusOf(PlanOutcome o) {
   switch (o) {
-    case PlanOutcome::kFound: return swap::planner::PLAN_FOUND;
-    case PlanOutcome::kNoGain: return swap::planner::PLAN_NO_GAIN;
-    case PlanOutcome::kNoPath: return swap::planner::PLAN_NO_PATH;
-    case PlanOutcome::kMapNotReady: return swap::planner::PLAN_MAP_NOT_READY;
+    case PlanOutcome::kFound: return swap::msgs::planner::PLAN_FOUND;
+    case PlanOutcome::kNoGain: return swap::msgs::planner::PLAN_NO_GAIN;
+    case PlanOutcome::kNoPath: return swap::msgs::planner::PLAN_NO_PATH;
+    case PlanOutcome::kMapNotReady: return swap::msgs::planner::PLAN_MAP_NOT_READY;
   }
-  return swap::planner::PLAN_NO_PATH;
+  return swap::msgs::planner::PLAN_NO_PATH;
 }
 
 }  // namespace
@@ -119,17 +119,17 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
   inspection_ = std::make_unique<InspectionPlanner>(params_.inspection, params_.collision);
   hole_coverage_ = std::make_unique<HoleCoveragePlanner>(params_.hole_coverage, params_.collision);
   auto& dp = service.participant();
-  results_ = std::make_unique<dds::Writer<planner::PlanResultPubSubType>>(dp, dds::topics::kPlanResult);
-  snapshots_ = std::make_unique<dds::Reader<mapping::MapSnapshotPubSubType>>(
-      dp, dds::topics::kMapSnapshot, [this](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { onSnapshot(s); });
-  updates_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
-      dp, dds::topics::kMapUpdate, [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { onUpdate(u); });
-  cameras_ = std::make_unique<dds::Reader<sensor::CameraViewPubSubType>>(
-      dp, dds::topics::kCamera, [this](const sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
-  requests_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
-      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) { onRequest(r); });
-  meshes_reader_ = std::make_unique<dds::Reader<semantic::SemanticMeshPubSubType>>(
-      dp, dds::topics::kSemanticMesh, [this](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) { onMesh(m); });
+  results_ = std::make_unique<dds::Writer<msgs::planner::PlanResultPubSubType>>(dp, dds::topics::kPlanResult);
+  snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
+      dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { onSnapshot(s); });
+  updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
+      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { onUpdate(u); });
+  cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
+      dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
+  requests_ = std::make_unique<dds::Reader<msgs::planner::PlanRequestPubSubType>>(
+      dp, dds::topics::kPlanRequest, [this](const msgs::planner::PlanRequest& r, const dds::fdds::SampleInfo&) { onRequest(r); });
+  meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
+      dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) { onMesh(m); });
   worker_ = std::thread([this] { work(); });
   service.setStatus("waiting for the map");
 }
@@ -148,7 +148,7 @@ PlannerNode::~PlannerNode() {
   worker_.join();
 }
 
-void PlannerNode::onSnapshot(const mapping::MapSnapshot& snapshot) {
+void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
   std::string why;
   const auto r = replica_.applySnapshot(snapshot, &why);
   if (r == map::MapReplica::Result::kRejected) {
@@ -165,7 +165,7 @@ void PlannerNode::onSnapshot(const mapping::MapSnapshot& snapshot) {
   replica_.read([&](const octomap::OcTree& tree) { grid_->assign(tree); });
 }
 
-void PlannerNode::onUpdate(const mapping::MapUpdate& update) {
+void PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
   std::string why;
   const auto r = replica_.applyUpdate(update, &why);
   if (r == map::MapReplica::Result::kRejected) {
@@ -186,7 +186,7 @@ void PlannerNode::onUpdate(const mapping::MapUpdate& update) {
     grid_->setFromLogOdds(map::unpackKey(update.keys()[i]), update.log_odds()[i], threshold);
 }
 
-void PlannerNode::onMesh(const semantic::SemanticMesh& mesh) {
+void PlannerNode::onMesh(const msgs::semantic::SemanticMesh& mesh) {
   SemanticModel model;
   model.id = mesh.semantic_id();
   for (const auto& v : mesh.vertices()) model.vertices.emplace_back(v.x(), v.y(), v.z());
@@ -213,7 +213,7 @@ void PlannerNode::onMesh(const semantic::SemanticMesh& mesh) {
   meshes_[model.id] = std::move(model);
 }
 
-void PlannerNode::onCamera(const sensor::CameraView& view) {
+void PlannerNode::onCamera(const msgs::sensor::CameraView& view) {
   if (!have_camera_intrinsics_ && view.width_px() > 0 && view.height_px() > 0 && view.hfov() > 0 && view.hfov() < M_PI &&
       view.vfov() > 0 && view.vfov() < M_PI && std::isfinite(view.min_pitch()) && std::isfinite(view.max_pitch()) &&
       -M_PI / 2 - 1e-9 <= view.min_pitch() && view.min_pitch() <= view.max_pitch() && view.max_pitch() <= M_PI / 2 + 1e-9) {
@@ -246,7 +246,7 @@ void PlannerNode::onCamera(const sensor::CameraView& view) {
     GainEvaluator::markCameraView(*grid_, pose, {view.hfov(), view.vfov(), view.max_range()}, params_.gain.ray_step);
 }
 
-void PlannerNode::onRequest(const planner::PlanRequest& request) {
+void PlannerNode::onRequest(const msgs::planner::PlanRequest& request) {
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
     queue_.push_back(request);
@@ -256,7 +256,7 @@ void PlannerNode::onRequest(const planner::PlanRequest& request) {
 
 void PlannerNode::work() {
   for (;;) {
-    planner::PlanRequest request;
+    msgs::planner::PlanRequest request;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
@@ -275,9 +275,9 @@ void PlannerNode::work() {
   }
 }
 
-planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
+msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& request) {
   const auto started = std::chrono::steady_clock::now();
-  planner::PlanResult result;
+  msgs::planner::PlanResult result;
   result.header().stamp_ns(service_.clock().now());
   result.header().frame_id("world");
   result.header().seq(answered_ + 1);
@@ -287,15 +287,15 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
   const auto& s = request.start();
   const core::Vec3 start(s.position().x(), s.position().y(), s.position().z());
   const core::Quat q(s.orientation().w(), s.orientation().x(), s.orientation().y(), s.orientation().z());
-  auto finish = [&](planner::PlanStatus status, const std::string& reason) {
+  auto finish = [&](msgs::planner::PlanStatus status, const std::string& reason) {
     result.status(status);
     result.reason(reason);
     result.compute_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     return result;
   };
   if (!start.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
-    return finish(planner::PLAN_INVALID_REQUEST, "start pose is not finite");
-  if (!replica_.ready()) return finish(planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
+    return finish(msgs::planner::PLAN_INVALID_REQUEST, "start pose is not finite");
+  if (!replica_.ready()) return finish(msgs::planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
 
   const double yaw = core::Pose{start, q.normalized()}.yaw();
   ExplorationRequest req{start, yaw, request.mission_time_left(), std::nullopt};
@@ -304,7 +304,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
   ExplorationResult planned;
   {
     std::lock_guard<std::mutex> lock(grid_mutex_);
-    if (!grid_) return finish(planner::PLAN_MAP_NOT_READY, "map grid not built yet");
+    if (!grid_) return finish(msgs::planner::PLAN_MAP_NOT_READY, "map grid not built yet");
     std::unique_ptr<FclValidator> validator;
     if (params_.validate_with_fcl) {
       if (!fcl_tree_ || fcl_tree_seq_ != replica_.seq()) {
@@ -314,24 +314,24 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
       validator = std::make_unique<FclValidator>(fcl_tree_, params_.collision.robot_size, params_.collision.margin);
     }
     switch (request.behaviour()) {
-      case planner::BEHAVIOUR_EXPLORATION:
+      case msgs::planner::BEHAVIOUR_EXPLORATION:
         planned = exploration_->plan(*grid_, req, validator.get());
         break;
-      case planner::BEHAVIOUR_RETURN_HOME:
+      case msgs::planner::BEHAVIOUR_RETURN_HOME:
         planned = exploration_->planHome(*grid_, req);
         break;
-      case planner::BEHAVIOUR_HOLE_COVERAGE:
-      case planner::BEHAVIOUR_INSPECTION: {
+      case msgs::planner::BEHAVIOUR_HOLE_COVERAGE:
+      case msgs::planner::BEHAVIOUR_INSPECTION: {
         SemanticModel model;
         {
           std::lock_guard<std::mutex> mesh_lock(meshes_mutex_);
           const auto it = meshes_.find(request.semantic_id());
           if (it == meshes_.end())
-            return finish(planner::PLAN_INVALID_REQUEST,
+            return finish(msgs::planner::PLAN_INVALID_REQUEST,
                           "no mesh of semantic " + std::to_string(request.semantic_id()) + " received");
           model = it->second;
         }
-        if (request.behaviour() == planner::BEHAVIOUR_INSPECTION) {
+        if (request.behaviour() == msgs::planner::BEHAVIOUR_INSPECTION) {
           // The request's planning time bounds the candidate tours (the first is always planned).
           auto deadline = std::chrono::steady_clock::time_point::max();
           if (std::isfinite(request.time_budget()) && request.time_budget() > 0 && request.time_budget() < 3600)
@@ -370,7 +370,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
         break;
       }
       default:
-        return finish(planner::PLAN_INVALID_REQUEST, "unknown behaviour");
+        return finish(msgs::planner::PLAN_INVALID_REQUEST, "unknown behaviour");
     }
   }
   // Valid from anywhere on the path (the supervisor keeps it while the path is flown): the
@@ -381,7 +381,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
   const double time_to_home = exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(along) : -1.0;
   result.time_to_home(time_to_home);
   for (size_t i = 0; i < planned.path.points.size(); ++i) {
-    vehicle::Waypoint w;
+    msgs::vehicle::Waypoint w;
     w.x(planned.path.points[i].x());
     w.y(planned.path.points[i].y());
     w.z(planned.path.points[i].z());
@@ -391,7 +391,7 @@ planner::PlanResult PlannerNode::answer(const planner::PlanRequest& request) {
   }
   result.cost(planned.cost_s);
   result.gain(planned.gain);
-  if (planned.homing) result.behaviour(planner::BEHAVIOUR_RETURN_HOME);
+  if (planned.homing) result.behaviour(msgs::planner::BEHAVIOUR_RETURN_HOME);
   service_.setStatus("answered " + std::to_string(answered_ + 1) + " requests, " +
                      std::to_string(planned.frontiers) + " frontiers");
   return finish(statusOf(planned.outcome), planned.reason);

@@ -46,13 +46,13 @@ class PlannerNode : public dds::Node {
   void step() override;
 
  private:
-  void onSnapshot(const mapping::MapSnapshot& snapshot);
-  void onUpdate(const mapping::MapUpdate& update);
-  void onCamera(const sensor::CameraView& view);
-  void onRequest(const planner::PlanRequest& request);
-  void onMesh(const semantic::SemanticMesh& mesh);
+  void onSnapshot(const msgs::mapping::MapSnapshot& snapshot);
+  void onUpdate(const msgs::mapping::MapUpdate& update);
+  void onCamera(const msgs::sensor::CameraView& view);
+  void onRequest(const msgs::planner::PlanRequest& request);
+  void onMesh(const msgs::semantic::SemanticMesh& mesh);
   void work();
-  planner::PlanResult answer(const planner::PlanRequest& request);
+  msgs::planner::PlanResult answer(const msgs::planner::PlanRequest& request);
 
   dds::Service& service_;
   PlannerNodeParams params_;
@@ -70,16 +70,16 @@ class PlannerNode : public dds::Node {
 
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
-  std::deque<planner::PlanRequest> queue_;
+  std::deque<msgs::planner::PlanRequest> queue_;
   bool stopping_ = false;
   uint64_t answered_ = 0;
 
-  std::unique_ptr<dds::Writer<planner::PlanResultPubSubType>> results_;
-  std::unique_ptr<dds::Reader<mapping::MapSnapshotPubSubType>> snapshots_;
-  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> updates_;
-  std::unique_ptr<dds::Reader<sensor::CameraViewPubSubType>> cameras_;
-  std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> requests_;
-  std::unique_ptr<dds::Reader<semantic::SemanticMeshPubSubType>> meshes_reader_;
+  std::unique_ptr<dds::Writer<msgs::planner::PlanResultPubSubType>> results_;
+  std::unique_ptr<dds::Reader<msgs::mapping::MapSnapshotPubSubType>> snapshots_;
+  std::unique_ptr<dds::Reader<msgs::mapping::MapUpdatePubSubType>> updates_;
+  std::unique_ptr<dds::Reader<msgs::sensor::CameraViewPubSubType>> cameras_;
+  std::unique_ptr<dds::Reader<msgs::planner::PlanRequestPubSubType>> requests_;
+  std::unique_ptr<dds::Reader<msgs::semantic::SemanticMeshPubSubType>> meshes_reader_;
   std::thread worker_;
 };
 

@@ -16,8 +16,8 @@ namespace {
 
 constexpr double kEps = 1e-9;
 
-common::Pose poseMsg(const Eigen::Isometry3d& t) {
-  common::Pose p;
+msgs::common::Pose poseMsg(const Eigen::Isometry3d& t) {
+  msgs::common::Pose p;
   p.position().x(t.translation().x());
   p.position().y(t.translation().y());
   p.position().z(t.translation().z());
@@ -62,18 +62,18 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   sim_ = std::make_unique<Simulator>(std::move(world), params_.sim);
   if (sim_->startInCollision()) spdlog::warn("the start pose of {} is in collision", params_.world);
   auto& dp = service.participant();
-  clock_ = std::make_unique<dds::Writer<swap::sim::ClockPubSubType>>(dp, dds::topics::kClock);
-  state_ = std::make_unique<dds::Writer<vehicle::VehicleStatePubSubType>>(dp, dds::topics::kVehicleState);
-  cloud_ = std::make_unique<dds::Writer<sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kCloud);
-  camera_ = std::make_unique<dds::Writer<sensor::CameraViewPubSubType>>(dp, dds::topics::kCamera);
-  metrics_ = std::make_unique<dds::Writer<eval::EvalMetricsPubSubType>>(dp, dds::topics::kEvalMetrics);
-  commands_reader_ = std::make_unique<dds::Reader<vehicle::PathCommandPubSubType>>(
-      dp, dds::topics::kVehicleCommand, [this](const vehicle::PathCommand& c, const dds::fdds::SampleInfo&) {
+  clock_ = std::make_unique<dds::Writer<swap::msgs::sim::ClockPubSubType>>(dp, dds::topics::kClock);
+  state_ = std::make_unique<dds::Writer<msgs::vehicle::VehicleStatePubSubType>>(dp, dds::topics::kVehicleState);
+  cloud_ = std::make_unique<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kCloud);
+  camera_ = std::make_unique<dds::Writer<msgs::sensor::CameraViewPubSubType>>(dp, dds::topics::kCamera);
+  metrics_ = std::make_unique<dds::Writer<msgs::eval::EvalMetricsPubSubType>>(dp, dds::topics::kEvalMetrics);
+  commands_reader_ = std::make_unique<dds::Reader<msgs::vehicle::PathCommandPubSubType>>(
+      dp, dds::topics::kVehicleCommand, [this](const msgs::vehicle::PathCommand& c, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(command_mutex_);
         commands_.push_back(c);
       });
-  map_reader_ = std::make_unique<dds::Reader<mapping::MapUpdatePubSubType>>(
-      dp, dds::topics::kMapUpdate, [this](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
+  map_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
+      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
         explored_volume_ = u.stats().free_m3() + u.stats().occupied_m3();
         uint64_t seen = last_map_stamp_.load();
         while (u.header().stamp_ns() > seen && !last_map_stamp_.compare_exchange_weak(seen, u.header().stamp_ns())) {
@@ -81,17 +81,17 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
       });
   // Heartbeats tell whether a planner is there to answer; a killed or stopped one answers nothing
   // and the clock must not wait out the planning timeout for it.
-  health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
-      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
+  health_reader_ = std::make_unique<dds::Reader<msgs::health::HeartbeatPubSubType>>(
+      dp, dds::topics::kHealth, [this](const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo&) {
         if (hb.service() == "swap_planner") planner_beat_ns_ = steadyNs();
       });
-  result_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
-      dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
+  result_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
+      dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(planning_mutex_);
         open_requests_.erase(r.request_id());
       });
-  request_reader_ = std::make_unique<dds::Reader<planner::PlanRequestPubSubType>>(
-      dp, dds::topics::kPlanRequest, [this](const planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
+  request_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanRequestPubSubType>>(
+      dp, dds::topics::kPlanRequest, [this](const msgs::planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
         // Wait for a request only if its result can reach us: with no result reader matched yet
         // (discovery under way) or no live planner, the clock would stall for nothing. The
         // result reader is created before, and destroyed after, this one.
@@ -128,7 +128,7 @@ bool SimNode::publishBlocking(const std::function<bool()>& write) {
 }
 
 void SimNode::publishClock(bool paused) {
-  swap::sim::Clock tick;
+  swap::msgs::sim::Clock tick;
   tick.time_ns(core::secondsToNs(sim_->time()));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   tick.real_time_factor(wall > 0 ? (sim_->time() - sim_start_) / wall : 0.0);
@@ -138,7 +138,7 @@ void SimNode::publishClock(bool paused) {
 
 void SimNode::publishState() {
   const auto& s = sim_->vehicle().state();
-  vehicle::VehicleState msg;
+  msgs::vehicle::VehicleState msg;
   msg.header().stamp_ns(core::secondsToNs(s.time_s));
   msg.header().frame_id("world");
   msg.header().seq(++seq_);
@@ -148,7 +148,7 @@ void SimNode::publishState() {
   msg.velocity().z(s.velocity.z());
   msg.yaw(s.pose.yaw);
   msg.path_id(s.path_id);
-  msg.path_status(s.path_id == 0 ? vehicle::PATH_IDLE : s.arrived ? vehicle::PATH_ARRIVED : vehicle::PATH_ACTIVE);
+  msg.path_status(s.path_id == 0 ? msgs::vehicle::PATH_IDLE : s.arrived ? msgs::vehicle::PATH_ARRIVED : msgs::vehicle::PATH_ACTIVE);
   msg.waypoint_index(static_cast<uint32_t>(s.next_waypoint));
   msg.path_progress(s.progress);
   msg.distance_flown(s.distance_flown_m);
@@ -195,7 +195,7 @@ void SimNode::publishScan() {
   }
   const auto scan = sim_->scanLidar();
   last_scan_stamp_ = cloud_->matchedReaders() > 0 ? scan.stamp : -1.0;
-  sensor::SegmentedCloud msg;
+  msgs::sensor::SegmentedCloud msg;
   msg.header().stamp_ns(core::secondsToNs(scan.stamp));
   msg.header().frame_id("world");
   msg.header().seq(scan.seq);
@@ -210,7 +210,7 @@ void SimNode::publishScan() {
     xyz[3 * i + 1] = scan.points[i].y();
     xyz[3 * i + 2] = scan.points[i].z();
     msg.semantic()[i] = static_cast<uint16_t>(std::clamp<int32_t>(scan.semantic_ids[i], 0, 65535));
-    msg.flags()[i] = scan.no_return[i] ? sensor::POINT_NO_RETURN : 0;
+    msg.flags()[i] = scan.no_return[i] ? msgs::sensor::POINT_NO_RETURN : 0;
   }
   publishBlocking([&] { return cloud_->write(msg); });
 }
@@ -218,7 +218,7 @@ void SimNode::publishScan() {
 void SimNode::publishCamera() {
   sim_->takeCameraFrame();
   const auto& cam = params_.sim.camera;
-  sensor::CameraView view;
+  msgs::sensor::CameraView view;
   view.header().stamp_ns(core::secondsToNs(sim_->time()));
   view.header().frame_id("world");
   view.header().seq(sim_->cameraFrames());
@@ -232,14 +232,14 @@ void SimNode::publishCamera() {
   view.max_pitch(core::degToRad(params_.sim.vehicle.gimbal_max_pitch_deg));
   publishBlocking([&] { return camera_->write(view); });
 
-  eval::EvalMetrics m;
+  msgs::eval::EvalMetrics m;
   m.header().stamp_ns(view.header().stamp_ns());
   m.header().frame_id("world");
   m.header().seq(view.header().seq());
   m.mission_time(sim_->time());
   m.coverage(sim_->coverage().coveredFraction());
   for (const auto& [id, c] : sim_->coverage().perSemantic()) {
-    eval::SemanticCoverage sc;
+    msgs::eval::SemanticCoverage sc;
     sc.semantic_id(static_cast<uint16_t>(id));
     sc.total_area(c.total_area_m2);
     sc.seen_area(c.seen_area_m2);
@@ -270,7 +270,7 @@ void SimNode::stepOnce() {
   {
     std::lock_guard<std::mutex> lock(command_mutex_);
     for (const auto& c : commands_) {
-      if (c.mode() == vehicle::PATH_HOLD) {
+      if (c.mode() == msgs::vehicle::PATH_HOLD) {
         sim_->vehicle().hold();
         continue;
       }

@@ -85,7 +85,7 @@ class SimNode : public dds::Node {
   SimNodeParams params_;
   std::unique_ptr<Simulator> sim_;
   std::mutex command_mutex_;
-  std::deque<vehicle::PathCommand> commands_;
+  std::deque<msgs::vehicle::PathCommand> commands_;
   double explored_volume_ = 0.0;
   std::atomic<uint64_t> last_map_stamp_{0};
   std::mutex planning_mutex_;
@@ -100,16 +100,16 @@ class SimNode : public dds::Node {
   double next_checkpoint_ = 0.0;
   bool checkpoint_failing_ = false;
 
-  std::unique_ptr<dds::Writer<swap::sim::ClockPubSubType>> clock_;
-  std::unique_ptr<dds::Writer<vehicle::VehicleStatePubSubType>> state_;
-  std::unique_ptr<dds::Writer<sensor::SegmentedCloudPubSubType>> cloud_;
-  std::unique_ptr<dds::Writer<sensor::CameraViewPubSubType>> camera_;
-  std::unique_ptr<dds::Writer<eval::EvalMetricsPubSubType>> metrics_;
-  std::unique_ptr<dds::Reader<vehicle::PathCommandPubSubType>> commands_reader_;
-  std::unique_ptr<dds::Reader<mapping::MapUpdatePubSubType>> map_reader_;
-  std::unique_ptr<dds::Reader<planner::PlanRequestPubSubType>> request_reader_;
-  std::unique_ptr<dds::Reader<planner::PlanResultPubSubType>> result_reader_;
-  std::unique_ptr<dds::Reader<health::HeartbeatPubSubType>> health_reader_;
+  std::unique_ptr<dds::Writer<swap::msgs::sim::ClockPubSubType>> clock_;
+  std::unique_ptr<dds::Writer<msgs::vehicle::VehicleStatePubSubType>> state_;
+  std::unique_ptr<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>> cloud_;
+  std::unique_ptr<dds::Writer<msgs::sensor::CameraViewPubSubType>> camera_;
+  std::unique_ptr<dds::Writer<msgs::eval::EvalMetricsPubSubType>> metrics_;
+  std::unique_ptr<dds::Reader<msgs::vehicle::PathCommandPubSubType>> commands_reader_;
+  std::unique_ptr<dds::Reader<msgs::mapping::MapUpdatePubSubType>> map_reader_;
+  std::unique_ptr<dds::Reader<msgs::planner::PlanRequestPubSubType>> request_reader_;
+  std::unique_ptr<dds::Reader<msgs::planner::PlanResultPubSubType>> result_reader_;
+  std::unique_ptr<dds::Reader<msgs::health::HeartbeatPubSubType>> health_reader_;
 };
 
 }  // namespace swap::sim

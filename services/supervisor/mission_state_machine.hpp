@@ -31,7 +31,7 @@ struct Vec3 {
   double z = 0.0;
 };
 
-/// Mission mode as reported in the status (mirrors swap::mission::MissionMode).
+/// Mission mode as reported in the status (mirrors swap::msgs::mission::MissionMode).
 enum class Mode : std::uint8_t {
   kIdle,
   kExploration,
@@ -44,16 +44,16 @@ enum class Mode : std::uint8_t {
   kAborted
 };
 
-/// Planner behaviour of a plan request (mirrors swap::planner::Behaviour).
+/// Planner behaviour of a plan request (mirrors swap::msgs::planner::Behaviour).
 enum class Behaviour : std::uint8_t { kExploration, kHoleCoverage, kInspection, kReturnHome };
 
-/// Where a semantic is in its life (mirrors swap::mission::SemanticPhase).
+/// Where a semantic is in its life (mirrors swap::msgs::mission::SemanticPhase).
 enum class SemanticPhase : std::uint8_t { kDetected, kHoleCoverage, kHolesDone, kInspection, kInspected };
 
-/// Commands from the ground (mirrors swap::mission::CommandKind).
+/// Commands from the ground (mirrors swap::msgs::mission::CommandKind).
 enum class Command : std::uint8_t { kStart, kPause, kResume, kAbort, kReturnHome };
 
-/// Outcome of a plan request (mirrors swap::planner::PlanStatus).
+/// Outcome of a plan request (mirrors swap::msgs::planner::PlanStatus).
 enum class PlanStatus : std::uint8_t { kFound, kNoGain, kNoPath, kTimedOut, kMapNotReady, kInvalid };
 
 /// What the vehicle reports about a path it was sent.

@@ -13,29 +13,29 @@ namespace {
 
 std::string checkpointPath(const std::string& dir) { return (std::filesystem::path(dir) / "mission.json").string(); }
 
-planner::Behaviour behaviourMsg(Behaviour b) {
+msgs::planner::Behaviour behaviourMsg(Behaviour b) {
   switch (b) {
-    case Behaviour::kExploration: return planner::BEHAVIOUR_EXPLORATION;
-    case Behaviour::kHoleCoverage: return planner::BEHAVIOUR_HOLE_COVERAGE;
-    case Behaviour::kInspection: return planner::BEHAVIOUR_INSPECTION;
-    case Behaviour::kReturnHome: return planner::BEHAVIOUR_RETURN_HOME;
+    case Behaviour::kExploration: return msgs::planner::BEHAVIOUR_EXPLORATION;
+    case Behaviour::kHoleCoverage: return msgs::planner::BEHAVIOUR_HOLE_COVERAGE;
+    case Behaviour::kInspection: return msgs::planner::BEHAVIOUR_INSPECTION;
+    case Behaviour::kReturnHome: return msgs::planner::BEHAVIOUR_RETURN_HOME;
   }
-  return planner::BEHAVIOUR_EXPLORATION;
+  return msgs::planner::BEHAVIOUR_EXPLORATION;
 }
 
-PlanStatus statusOf(planner::PlanStatus s) {
+PlanStatus statusOf(msgs::planner::PlanStatus s) {
   switch (s) {
-    case planner::PLAN_FOUND: return PlanStatus::kFound;
-    case planner::PLAN_NO_GAIN: return PlanStatus::kNoGain;
-    case planner::PLAN_NO_PATH: return PlanStatus::kNoPath;
-    case planner::PLAN_TIMED_OUT: return PlanStatus::kTimedOut;
-    case planner::PLAN_MAP_NOT_READY: return PlanStatus::kMapNotReady;
+    case msgs::planner::PLAN_FOUND: return PlanStatus::kFound;
+    case msgs::planner::PLAN_NO_GAIN: return PlanStatus::kNoGain;
+    case msgs::planner::PLAN_NO_PATH: return PlanStatus::kNoPath;
+    case msgs::planner::PLAN_TIMED_OUT: return PlanStatus::kTimedOut;
+    case msgs::planner::PLAN_MAP_NOT_READY: return PlanStatus::kMapNotReady;
     default: return PlanStatus::kInvalid;
   }
 }
 
-mission::MissionMode modeMsg(Mode m) { return static_cast<mission::MissionMode>(static_cast<int>(m)); }
-mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<mission::SemanticPhase>(static_cast<int>(p)); }
+msgs::mission::MissionMode modeMsg(Mode m) { return static_cast<msgs::mission::MissionMode>(static_cast<int>(m)); }
+msgs::mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<msgs::mission::SemanticPhase>(static_cast<int>(p)); }
 
 }  // namespace
 
@@ -85,28 +85,28 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
 SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config)
     : service_(service), params_(SupervisorNodeParams::fromConfig(config)), machine_(params_.mission) {
   auto& dp = service.participant();
-  requests_ = std::make_unique<dds::Writer<planner::PlanRequestPubSubType>>(dp, dds::topics::kPlanRequest);
-  paths_ = std::make_unique<dds::Writer<vehicle::PathCommandPubSubType>>(dp, dds::topics::kVehicleCommand);
-  status_ = std::make_unique<dds::Writer<mission::MissionStatusPubSubType>>(dp, dds::topics::kMissionStatus);
-  results_reader_ = std::make_unique<dds::Reader<planner::PlanResultPubSubType>>(
-      dp, dds::topics::kPlanResult, [this](const planner::PlanResult& r, const dds::fdds::SampleInfo&) {
+  requests_ = std::make_unique<dds::Writer<msgs::planner::PlanRequestPubSubType>>(dp, dds::topics::kPlanRequest);
+  paths_ = std::make_unique<dds::Writer<msgs::vehicle::PathCommandPubSubType>>(dp, dds::topics::kVehicleCommand);
+  status_ = std::make_unique<dds::Writer<msgs::mission::MissionStatusPubSubType>>(dp, dds::topics::kMissionStatus);
+  results_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
+      dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         compute_total_ += r.compute_time();
-        if (r.behaviour() <= planner::BEHAVIOUR_RETURN_HOME) compute_by_behaviour_[r.behaviour()] += r.compute_time();
+        if (r.behaviour() <= msgs::planner::BEHAVIOUR_RETURN_HOME) compute_by_behaviour_[r.behaviour()] += r.compute_time();
         // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
         const auto behaviour = static_cast<int>(r.behaviour());
         const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
         deferred_.push_back({now() + charge, r});
       });
-  vehicle_reader_ = std::make_unique<dds::Reader<vehicle::VehicleStatePubSubType>>(
-      dp, dds::topics::kVehicleState, [this](const vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
+  vehicle_reader_ = std::make_unique<dds::Reader<msgs::vehicle::VehicleStatePubSubType>>(
+      dp, dds::topics::kVehicleState, [this](const msgs::vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         vehicle_ = s;
         const auto& p = s.pose().position();
         if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return;
         if (flown_.empty() || std::hypot(std::hypot(p.x() - flown_.back().x(), p.y() - flown_.back().y()),
                                          p.z() - flown_.back().z()) > 0.5) {
-          vehicle::Waypoint w;
+          msgs::vehicle::Waypoint w;
           w.x(p.x());
           w.y(p.y());
           w.z(p.z());
@@ -114,7 +114,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           flown_.push_back(w);
           // The way home without a planner: the flown trajectory with its loops cut out (where the
           // robot came back within half a metre of an earlier point, both points were free).
-          auto near = [&](const vehicle::Waypoint& a) {
+          auto near = [&](const msgs::vehicle::Waypoint& a) {
             return std::hypot(std::hypot(a.x() - w.x(), a.y() - w.y()), a.z() - w.z()) < 0.5;
           };
           const auto loop = std::find_if(retrace_.begin(), retrace_.end(), near);
@@ -122,23 +122,23 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           else retrace_.push_back(w);
         }
         if (!home_ && started_) {
-          common::Vec3 h;
+          msgs::common::Vec3 h;
           h.x(p.x());
           h.y(p.y());
           h.z(p.z());
           home_ = h;
         }
         apply(machine_.onRobotPosition(now(), {p.x(), p.y(), p.z()}));
-        if (s.path_status() == vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+        if (s.path_status() == msgs::vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
           apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
-        } else if (s.path_status() == vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+        } else if (s.path_status() == msgs::vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
           apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
         }
       });
-  meshes_reader_ = std::make_unique<dds::Reader<semantic::SemanticMeshPubSubType>>(
-      dp, dds::topics::kSemanticMesh, [this](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
+  meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
+      dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
         if (m.vertices().empty() || m.semantic_id() == 0) return;
         SemanticUpdate u;
         u.id = m.semantic_id();
@@ -157,8 +157,8 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
         apply(machine_.onSemanticUpdate(now(), u));
       });
-  commands_reader_ = std::make_unique<dds::Reader<mission::MissionCommandPubSubType>>(
-      dp, dds::topics::kMissionCommand, [this](const mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
+  commands_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionCommandPubSubType>>(
+      dp, dds::topics::kMissionCommand, [this](const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
         // Who may send commands is decided by DDS-Security's permissions (only operator identities
         // may write this topic); the issuer recorded is the sender's authenticated identity, never
         // the message's own words.
@@ -166,7 +166,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         std::lock_guard<std::mutex> lock(mutex_);
         last_command_.command_id(c.command_id());
         last_command_.issuer(issuer);
-        if (c.kind() > mission::COMMAND_RETURN_HOME) {
+        if (c.kind() > msgs::mission::COMMAND_RETURN_HOME) {
           last_command_.accepted(false);
           last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
           spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
@@ -179,12 +179,12 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         last_command_.reason(r.accepted ? "" : r.rejection);
         if (!r.accepted) spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
         else spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
-        if (c.kind() == mission::COMMAND_START && r.accepted) started_ = true;
+        if (c.kind() == msgs::mission::COMMAND_START && r.accepted) started_ = true;
         apply(r);
         status_due_ = true;  // the answer goes out with the next step, not from this callback
       });
-  health_reader_ = std::make_unique<dds::Reader<health::HeartbeatPubSubType>>(
-      dp, dds::topics::kHealth, [this](const health::Heartbeat& hb, const dds::fdds::SampleInfo& info) {
+  health_reader_ = std::make_unique<dds::Reader<msgs::health::HeartbeatPubSubType>>(
+      dp, dds::topics::kHealth, [this](const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo& info) {
         // Under DDS-Security a heartbeat counts only from the service it names: swap_planner's
         // from the identity CN=planner, so no other participant can keep a dead service "alive"
         // or send a live one's SERVICE_STOPPING.
@@ -197,11 +197,11 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           }
         }
         std::lock_guard<std::mutex> lock(mutex_);
-        if (hb.state() != health::SERVICE_STOPPING) last_beat_[hb.service()] = std::chrono::steady_clock::now();
+        if (hb.state() != msgs::health::SERVICE_STOPPING) last_beat_[hb.service()] = std::chrono::steady_clock::now();
         else last_beat_.erase(hb.service());
       });
-  metrics_reader_ = std::make_unique<dds::Reader<eval::EvalMetricsPubSubType>>(
-      dp, dds::topics::kEvalMetrics, [this](const eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
+  metrics_reader_ = std::make_unique<dds::Reader<msgs::eval::EvalMetricsPubSubType>>(
+      dp, dds::topics::kEvalMetrics, [this](const msgs::eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         explored_ = m.explored_volume();
       });
@@ -218,23 +218,23 @@ SupervisorNode::~SupervisorNode() {
 
 double SupervisorNode::now() const { return core::nsToSeconds(service_.clock().now()); }
 
-void SupervisorNode::sendPath(uint64_t path_id, const std::vector<vehicle::Waypoint>& waypoints) {
-  vehicle::PathCommand cmd;
+void SupervisorNode::sendPath(uint64_t path_id, const std::vector<msgs::vehicle::Waypoint>& waypoints) {
+  msgs::vehicle::PathCommand cmd;
   cmd.header().stamp_ns(service_.clock().now());
   cmd.header().frame_id("world");
   cmd.header().seq(++seq_);
   cmd.path_id(path_id);
-  cmd.mode(vehicle::PATH_REPLACE);
+  cmd.mode(msgs::vehicle::PATH_REPLACE);
   cmd.waypoints(waypoints);
   paths_->write(cmd);
 }
 
 void SupervisorNode::hold() {
-  vehicle::PathCommand cmd;
+  msgs::vehicle::PathCommand cmd;
   cmd.header().stamp_ns(service_.clock().now());
   cmd.header().frame_id("world");
   cmd.header().seq(++seq_);
-  cmd.mode(vehicle::PATH_HOLD);
+  cmd.mode(msgs::vehicle::PATH_HOLD);
   paths_->write(cmd);
 }
 
@@ -243,7 +243,7 @@ void SupervisorNode::apply(const StepResult& result) {
     switch (a.kind) {
       case Action::Kind::kRequestPlan: {
         if (!vehicle_) break;  // the machine times the request out and retries
-        planner::PlanRequest req;
+        msgs::planner::PlanRequest req;
         req.header().stamp_ns(service_.clock().now());
         req.header().frame_id("world");
         req.header().seq(++seq_);
@@ -270,7 +270,7 @@ void SupervisorNode::apply(const StepResult& result) {
         break;
       case Action::Kind::kRetraceHome: {
         // Back along the flown trajectory: space the vehicle has been in is known free.
-        std::vector<vehicle::Waypoint> back(retrace_.rbegin(), retrace_.rend());
+        std::vector<msgs::vehicle::Waypoint> back(retrace_.rbegin(), retrace_.rend());
         sendPath(a.path_id, back);
         break;
       }
@@ -285,7 +285,7 @@ void SupervisorNode::apply(const StepResult& result) {
 
 void SupervisorNode::publishStatus() {
   const auto st = machine_.status();
-  mission::MissionStatus msg;
+  msgs::mission::MissionStatus msg;
   msg.header().stamp_ns(service_.clock().now());
   msg.header().frame_id("world");
   msg.header().seq(++seq_);
@@ -303,7 +303,7 @@ void SupervisorNode::publishStatus() {
   coverage_ = total > 0 ? inspected / total : 0.0;
   msg.semantic_coverage(coverage_);
   for (const auto& s : st.semantics) {
-    mission::SemanticState ss;
+    msgs::mission::SemanticState ss;
     ss.semantic_id(s.id);
     ss.phase(phaseMsg(s.phase));
     ss.coverage(s.inspected_share);
@@ -312,7 +312,7 @@ void SupervisorNode::publishStatus() {
     msg.semantics().push_back(ss);
   }
   for (const auto& mc : machine_.timeline()) {
-    mission::ModeChange m;
+    msgs::mission::ModeChange m;
     m.time_ns(core::secondsToNs(std::max(0.0, mc.time_s)));
     m.mode(modeMsg(mc.mode));
     m.semantic_id(mc.semantic);
@@ -354,7 +354,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
   }
   const auto& cp = *saved;
   auto waypoint = [](const SupervisorCheckpoint::Pose& p) {
-    vehicle::Waypoint w;
+    msgs::vehicle::Waypoint w;
     w.x(p.x);
     w.y(p.y);
     w.z(p.z);
@@ -364,7 +364,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
   for (const auto& p : cp.flown) flown_.push_back(waypoint(p));
   for (const auto& p : cp.retrace) retrace_.push_back(waypoint(p));
   for (const auto& h : cp.history) {
-    mission::ProgressSample s;
+    msgs::mission::ProgressSample s;
     s.mission_time(h.mission_time_s);
     s.semantic_coverage(h.semantic_coverage);
     s.explored_volume(h.explored_volume_m3);
@@ -373,7 +373,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
   compute_total_ = cp.compute_total_s;
   compute_by_behaviour_.assign(cp.compute_by_behaviour_s.begin(), cp.compute_by_behaviour_s.end());
   semantic_area_ = cp.semantic_area;
-  common::Vec3 h;
+  msgs::common::Vec3 h;
   h.x(cp.mission.home.x);
   h.y(cp.mission.home.y);
   h.z(cp.mission.home.z);
@@ -387,7 +387,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
 void SupervisorNode::saveMission() {
   SupervisorCheckpoint cp;
   cp.mission = machine_.checkpoint();
-  auto pose = [](const vehicle::Waypoint& w) { return SupervisorCheckpoint::Pose{w.x(), w.y(), w.z(), w.yaw()}; };
+  auto pose = [](const msgs::vehicle::Waypoint& w) { return SupervisorCheckpoint::Pose{w.x(), w.y(), w.z(), w.yaw()}; };
   for (const auto& w : flown_) cp.flown.push_back(pose(w));
   for (const auto& w : retrace_) cp.retrace.push_back(pose(w));
   for (const auto& s : history_) cp.history.push_back({s.mission_time(), s.semantic_coverage(), s.explored_volume()});
@@ -459,14 +459,14 @@ void SupervisorNode::step() {
   while (!deferred_.empty() && deferred_.front().due_s <= t) {
     const auto r = deferred_.front().result;
     deferred_.pop_front();
-    if (r.status() == planner::PLAN_FOUND) results_[r.request_id()] = r;
+    if (r.status() == msgs::planner::PLAN_FOUND) results_[r.request_id()] = r;
     // The estimate holds along the planned path, i.e. while it is flown (with slack), else briefly.
     if (std::isfinite(r.time_to_home()) && r.time_to_home() >= 0) {
-      const bool flown = r.status() == planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
+      const bool flown = r.status() == msgs::planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
       planner_home_estimate_ = {t + std::max(30.0, flown ? 2.0 * r.cost() : 0.0), r.time_to_home()};
     }
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
-    if (r.status() != planner::PLAN_FOUND && !r.reason().empty())
+    if (r.status() != msgs::planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), toString(pr.status), r.reason());
     apply(machine_.onPlanResult(t, pr));
   }
@@ -485,7 +485,7 @@ void SupervisorNode::step() {
   }
   apply(machine_.tick(t));
   if (started_ && (history_.empty() || t - history_.back().mission_time() >= params_.history_period_s)) {
-    mission::ProgressSample s;
+    msgs::mission::ProgressSample s;
     s.mission_time(machine_.status().mission_time_s);
     s.semantic_coverage(coverage_);
     s.explored_volume(explored_);

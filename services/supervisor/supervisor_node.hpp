@@ -54,7 +54,7 @@ class SupervisorNode : public dds::Node {
 
  private:
   void apply(const StepResult& result);
-  void sendPath(uint64_t path_id, const std::vector<vehicle::Waypoint>& waypoints);
+  void sendPath(uint64_t path_id, const std::vector<msgs::vehicle::Waypoint>& waypoints);
   void hold();
   void publishStatus();
   double now() const;
@@ -66,24 +66,24 @@ class SupervisorNode : public dds::Node {
   SupervisorNodeParams params_;
   std::mutex mutex_;  // guards everything below (DDS callbacks and the main loop)
   MissionStateMachine machine_;
-  std::map<uint64_t, planner::PlanResult> results_;        // found paths waiting to be flown
+  std::map<uint64_t, msgs::planner::PlanResult> results_;        // found paths waiting to be flown
   struct Deferred {
     double due_s;
-    planner::PlanResult result;
+    msgs::planner::PlanResult result;
   };
   std::deque<Deferred> deferred_;                           // results hovering out their compute time
   std::map<std::string, std::chrono::steady_clock::time_point> last_beat_;
   std::map<Service, bool> alive_;
   std::set<Service> seen_;  // heartbeats seen at least once (the first is "seen", not "back")
-  std::optional<vehicle::VehicleState> vehicle_;
-  std::optional<common::Vec3> home_;  // position at mission start
+  std::optional<msgs::vehicle::VehicleState> vehicle_;
+  std::optional<msgs::common::Vec3> home_;  // position at mission start
   uint64_t arrived_path_ = 0;
-  std::vector<vehicle::Waypoint> flown_;    // decimated trajectory, for the status
-  std::vector<vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
+  std::vector<msgs::vehicle::Waypoint> flown_;    // decimated trajectory, for the status
+  std::vector<msgs::vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
   std::chrono::steady_clock::time_point last_home_estimate_{};
   // The planner's time home from anywhere on the path it planned, valid until (mission time).
   std::optional<std::pair<double, double>> planner_home_estimate_;  // (valid until, seconds home)
-  std::vector<mission::ProgressSample> history_;
+  std::vector<msgs::mission::ProgressSample> history_;
   double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
   std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);
   std::map<uint16_t, std::pair<double, double>> semantic_area_;  // inspected, total
@@ -91,7 +91,7 @@ class SupervisorNode : public dds::Node {
   Mode last_mode_ = Mode::kIdle;
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
-  mission::CommandReply last_command_;  // answer to the last mission command, in the status
+  msgs::mission::CommandReply last_command_;  // answer to the last mission command, in the status
   bool status_due_ = false;             // publish the status (with that answer) at the next step
   core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
   core::RateLimitedWarning forged_beats_{"heartbeat rejected: its service is not its sender"};
@@ -99,15 +99,15 @@ class SupervisorNode : public dds::Node {
   std::chrono::steady_clock::time_point last_save_{};
   bool save_failing_ = false;
 
-  std::unique_ptr<dds::Writer<planner::PlanRequestPubSubType>> requests_;
-  std::unique_ptr<dds::Writer<vehicle::PathCommandPubSubType>> paths_;
-  std::unique_ptr<dds::Writer<mission::MissionStatusPubSubType>> status_;
-  std::unique_ptr<dds::Reader<planner::PlanResultPubSubType>> results_reader_;
-  std::unique_ptr<dds::Reader<vehicle::VehicleStatePubSubType>> vehicle_reader_;
-  std::unique_ptr<dds::Reader<semantic::SemanticMeshPubSubType>> meshes_reader_;
-  std::unique_ptr<dds::Reader<mission::MissionCommandPubSubType>> commands_reader_;
-  std::unique_ptr<dds::Reader<health::HeartbeatPubSubType>> health_reader_;
-  std::unique_ptr<dds::Reader<eval::EvalMetricsPubSubType>> metrics_reader_;
+  std::unique_ptr<dds::Writer<msgs::planner::PlanRequestPubSubType>> requests_;
+  std::unique_ptr<dds::Writer<msgs::vehicle::PathCommandPubSubType>> paths_;
+  std::unique_ptr<dds::Writer<msgs::mission::MissionStatusPubSubType>> status_;
+  std::unique_ptr<dds::Reader<msgs::planner::PlanResultPubSubType>> results_reader_;
+  std::unique_ptr<dds::Reader<msgs::vehicle::VehicleStatePubSubType>> vehicle_reader_;
+  std::unique_ptr<dds::Reader<msgs::semantic::SemanticMeshPubSubType>> meshes_reader_;
+  std::unique_ptr<dds::Reader<msgs::mission::MissionCommandPubSubType>> commands_reader_;
+  std::unique_ptr<dds::Reader<msgs::health::HeartbeatPubSubType>> health_reader_;
+  std::unique_ptr<dds::Reader<msgs::eval::EvalMetricsPubSubType>> metrics_reader_;
 };
 
 }  // namespace swap::supervisor

@@ -32,12 +32,12 @@ int replica(const std::string& out) {
   dds::Participant participant(options);
   map::MapReplica replica;
   std::atomic<uint64_t> applied{0};
-  dds::Reader<mapping::MapSnapshotPubSubType> snapshots(
-      participant, dds::topics::kMapSnapshot, [&](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::mapping::MapSnapshotPubSubType> snapshots(
+      participant, dds::topics::kMapSnapshot, [&](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
         if (replica.applySnapshot(s) == map::MapReplica::Result::kApplied) ++applied;
       });
-  dds::Reader<mapping::MapUpdatePubSubType> updates(
-      participant, dds::topics::kMapUpdate, [&](const mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::mapping::MapUpdatePubSubType> updates(
+      participant, dds::topics::kMapUpdate, [&](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
         if (replica.applyUpdate(u) == map::MapReplica::Result::kApplied) ++applied;
       });
   std::printf("replica ready\n");

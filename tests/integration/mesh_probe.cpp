@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
     size_t faces = 0, inspected = 0;
   };
   std::map<uint16_t, Latest> latest;
-  sd::Reader<swap::semantic::SemanticMeshPubSubType> reader(
-      participant, sd::topics::kSemanticMesh, [&](const swap::semantic::SemanticMesh& m, const sd::fdds::SampleInfo&) {
+  sd::Reader<swap::msgs::semantic::SemanticMeshPubSubType> reader(
+      participant, sd::topics::kSemanticMesh, [&](const swap::msgs::semantic::SemanticMesh& m, const sd::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         auto& slot = latest[m.semantic_id()];
         if (m.revision() < slot.revision) return;

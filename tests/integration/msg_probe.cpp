@@ -35,20 +35,20 @@ namespace {
 template <class F>
 void forEachType(F&& f) {
   namespace t = dds::topics;
-  f(t::kClock, &testing::SampleSet::clock, sim::ClockPubSubType{});
-  f(t::kVehicleState, &testing::SampleSet::vehicle_state, vehicle::VehicleStatePubSubType{});
-  f(t::kVehicleCommand, &testing::SampleSet::path_command, vehicle::PathCommandPubSubType{});
-  f(t::kCloud, &testing::SampleSet::cloud, sensor::SegmentedCloudPubSubType{});
-  f(t::kCamera, &testing::SampleSet::camera, sensor::CameraViewPubSubType{});
-  f(t::kMapUpdate, &testing::SampleSet::map_update, mapping::MapUpdatePubSubType{});
-  f(t::kMapSnapshot, &testing::SampleSet::map_snapshot, mapping::MapSnapshotPubSubType{});
-  f(t::kSemanticMesh, &testing::SampleSet::mesh, semantic::SemanticMeshPubSubType{});
-  f(t::kPlanRequest, &testing::SampleSet::plan_request, planner::PlanRequestPubSubType{});
-  f(t::kPlanResult, &testing::SampleSet::plan_result, planner::PlanResultPubSubType{});
-  f(t::kMissionCommand, &testing::SampleSet::mission_command, mission::MissionCommandPubSubType{});
-  f(t::kMissionStatus, &testing::SampleSet::mission_status, mission::MissionStatusPubSubType{});
-  f(t::kHealth, &testing::SampleSet::heartbeat, health::HeartbeatPubSubType{});
-  f(t::kEvalMetrics, &testing::SampleSet::metrics, eval::EvalMetricsPubSubType{});
+  f(t::kClock, &testing::SampleSet::clock, msgs::sim::ClockPubSubType{});
+  f(t::kVehicleState, &testing::SampleSet::vehicle_state, msgs::vehicle::VehicleStatePubSubType{});
+  f(t::kVehicleCommand, &testing::SampleSet::path_command, msgs::vehicle::PathCommandPubSubType{});
+  f(t::kCloud, &testing::SampleSet::cloud, msgs::sensor::SegmentedCloudPubSubType{});
+  f(t::kCamera, &testing::SampleSet::camera, msgs::sensor::CameraViewPubSubType{});
+  f(t::kMapUpdate, &testing::SampleSet::map_update, msgs::mapping::MapUpdatePubSubType{});
+  f(t::kMapSnapshot, &testing::SampleSet::map_snapshot, msgs::mapping::MapSnapshotPubSubType{});
+  f(t::kSemanticMesh, &testing::SampleSet::mesh, msgs::semantic::SemanticMeshPubSubType{});
+  f(t::kPlanRequest, &testing::SampleSet::plan_request, msgs::planner::PlanRequestPubSubType{});
+  f(t::kPlanResult, &testing::SampleSet::plan_result, msgs::planner::PlanResultPubSubType{});
+  f(t::kMissionCommand, &testing::SampleSet::mission_command, msgs::mission::MissionCommandPubSubType{});
+  f(t::kMissionStatus, &testing::SampleSet::mission_status, msgs::mission::MissionStatusPubSubType{});
+  f(t::kHealth, &testing::SampleSet::heartbeat, msgs::health::HeartbeatPubSubType{});
+  f(t::kEvalMetrics, &testing::SampleSet::metrics, msgs::eval::EvalMetricsPubSubType{});
 }
 
 constexpr int kTypeCount = 14;
@@ -88,7 +88,7 @@ int publish(std::optional<int> domain, double timeout_s) {
     for (size_t i = 0; i < senders.size(); ++i)
       if (!acknowledged.count(i) && senders[i]()) acknowledged.insert(i);
     // Done when the checker has gone away (it stops once everything arrived).
-    auto* any = static_cast<dds::Writer<sim::ClockPubSubType>*>(keep.front().get());
+    auto* any = static_cast<dds::Writer<msgs::sim::ClockPubSubType>*>(keep.front().get());
     if (any->matchedReaders() == 0) return 0;
     std::this_thread::sleep_for(50ms);
   }
@@ -169,7 +169,7 @@ class Checker : public dds::Node {
       readers_.push_back(std::make_shared<dds::Reader<PubSub>>(
           service.participant(), spec,
           [this, name, &expected](const typename PubSub::type& got, const dds::fdds::SampleInfo&) {
-            if constexpr (std::is_same_v<PubSub, health::HeartbeatPubSubType>)
+            if constexpr (std::is_same_v<PubSub, msgs::health::HeartbeatPubSubType>)
               if (got.service() != expected.service()) return;  // a service's own heartbeat
             std::lock_guard<std::mutex> lock(mutex_);
             if (got == expected) {

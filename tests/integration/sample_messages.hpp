@@ -20,24 +20,24 @@ namespace swap::testing {
 
 inline constexpr uint32_t kCloudPoints = 65536;
 
-inline common::Header header(uint64_t seq) {
-  common::Header h;
+inline msgs::common::Header header(uint64_t seq) {
+  msgs::common::Header h;
   h.stamp_ns(1'700'000'000'123'456'789ull + seq);
   h.frame_id("world");
   h.seq(seq);
   return h;
 }
 
-inline common::Vec3 vec(double a) {
-  common::Vec3 v;
+inline msgs::common::Vec3 vec(double a) {
+  msgs::common::Vec3 v;
   v.x(a);
   v.y(-2.5 * a + 0.125);
   v.z(a * a + 0.5);
   return v;
 }
 
-inline common::Pose pose(double a) {
-  common::Pose p;
+inline msgs::common::Pose pose(double a) {
+  msgs::common::Pose p;
   p.position(vec(a));
   const double half = 0.5 * a;
   p.orientation().w(std::cos(half));
@@ -46,24 +46,24 @@ inline common::Pose pose(double a) {
 }
 
 struct SampleSet {
-  sim::Clock clock;
-  vehicle::VehicleState vehicle_state;
-  vehicle::PathCommand path_command;
-  sensor::SegmentedCloud cloud;
-  sensor::CameraView camera;
-  mapping::MapUpdate map_update;
-  mapping::MapSnapshot map_snapshot;
-  semantic::SemanticMesh mesh;
-  planner::PlanRequest plan_request;
-  planner::PlanResult plan_result;
-  mission::MissionCommand mission_command;
-  mission::MissionStatus mission_status;
-  health::Heartbeat heartbeat;
-  eval::EvalMetrics metrics;
+  msgs::sim::Clock clock;
+  msgs::vehicle::VehicleState vehicle_state;
+  msgs::vehicle::PathCommand path_command;
+  msgs::sensor::SegmentedCloud cloud;
+  msgs::sensor::CameraView camera;
+  msgs::mapping::MapUpdate map_update;
+  msgs::mapping::MapSnapshot map_snapshot;
+  msgs::semantic::SemanticMesh mesh;
+  msgs::planner::PlanRequest plan_request;
+  msgs::planner::PlanResult plan_result;
+  msgs::mission::MissionCommand mission_command;
+  msgs::mission::MissionStatus mission_status;
+  msgs::health::Heartbeat heartbeat;
+  msgs::eval::EvalMetrics metrics;
 };
 
-inline mapping::MapStats mapStats() {
-  mapping::MapStats s;
+inline msgs::mapping::MapStats mapStats() {
+  msgs::mapping::MapStats s;
   s.free_m3(1234.5);
   s.occupied_m3(67.25);
   s.unknown_m3(20000.125);
@@ -83,7 +83,7 @@ inline SampleSet makeSamples() {
   s.vehicle_state.velocity(vec(1.25));
   s.vehicle_state.yaw(0.7);
   s.vehicle_state.path_id(42);
-  s.vehicle_state.path_status(vehicle::PATH_ACTIVE);
+  s.vehicle_state.path_status(msgs::vehicle::PATH_ACTIVE);
   s.vehicle_state.waypoint_index(3);
   s.vehicle_state.path_progress(0.375);
   s.vehicle_state.distance_flown(512.5);
@@ -92,9 +92,9 @@ inline SampleSet makeSamples() {
 
   s.path_command.header(header(3));
   s.path_command.path_id(43);
-  s.path_command.mode(vehicle::PATH_REPLACE);
+  s.path_command.mode(msgs::vehicle::PATH_REPLACE);
   for (int i = 0; i < 50; ++i) {
-    vehicle::Waypoint w;
+    msgs::vehicle::Waypoint w;
     w.x(0.5 * i);
     w.y(-0.25 * i + 3);
     w.z(1.5 + 0.01 * i);
@@ -115,7 +115,7 @@ inline SampleSet makeSamples() {
     s.cloud.xyz()[3 * i + 1] = -0.002f * static_cast<float>(i % 977);
     s.cloud.xyz()[3 * i + 2] = 0.5f + static_cast<float>(i % 31);
     s.cloud.semantic()[i] = static_cast<uint16_t>(i % 7);
-    s.cloud.flags()[i] = static_cast<uint8_t>(i % 13 == 0 ? sensor::POINT_NO_RETURN : 0);
+    s.cloud.flags()[i] = static_cast<uint8_t>(i % 13 == 0 ? msgs::sensor::POINT_NO_RETURN : 0);
   }
 
   s.camera.header(header(5));
@@ -154,7 +154,7 @@ inline SampleSet makeSamples() {
   s.mesh.point_count(25000);
   for (int i = 0; i < 2000; ++i) s.mesh.vertices().push_back(vec(0.01 * i));
   for (uint32_t i = 0; i + 2 < 2000; ++i) {
-    semantic::Face f;
+    msgs::semantic::Face f;
     f.v0(i);
     f.v1(i + 1);
     f.v2(i + 2);
@@ -163,13 +163,13 @@ inline SampleSet makeSamples() {
     s.mesh.face_best_distance().push_back(i % 3 == 0 ? 1.5f + 0.001f * static_cast<float>(i) : INFINITY);
   }
   for (uint32_t i = 0; i < 40; ++i) {
-    semantic::Edge e;
+    msgs::semantic::Edge e;
     e.v0(i);
     e.v1(i + 1);
     e.face(i);
     s.mesh.boundary_edges().push_back(e);
   }
-  semantic::Hole hole;
+  msgs::semantic::Hole hole;
   hole.edge_count(40);
   hole.perimeter(3.25);
   hole.centroid(vec(2.5));
@@ -182,7 +182,7 @@ inline SampleSet makeSamples() {
 
   s.plan_request.header(header(9));
   s.plan_request.request_id(1001);
-  s.plan_request.behaviour(planner::BEHAVIOUR_INSPECTION);
+  s.plan_request.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
   s.plan_request.semantic_id(5);
   s.plan_request.start(pose(0.9));
   s.plan_request.time_budget(2.5);
@@ -191,9 +191,9 @@ inline SampleSet makeSamples() {
 
   s.plan_result.header(header(10));
   s.plan_result.request_id(1001);
-  s.plan_result.behaviour(planner::BEHAVIOUR_INSPECTION);
+  s.plan_result.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
   s.plan_result.semantic_id(5);
-  s.plan_result.status(planner::PLAN_NO_PATH);
+  s.plan_result.status(msgs::planner::PLAN_NO_PATH);
   s.plan_result.reason("3 goals unreachable: unknown space around the vessel");
   s.plan_result.path(s.path_command.waypoints());
   s.plan_result.cost(33.5);
@@ -204,11 +204,11 @@ inline SampleSet makeSamples() {
 
   s.mission_command.header(header(11));
   s.mission_command.command_id(7);
-  s.mission_command.kind(mission::COMMAND_RETURN_HOME);
+  s.mission_command.kind(msgs::mission::COMMAND_RETURN_HOME);
   s.mission_command.issuer("swapctl@ground");
 
   s.mission_status.header(header(12));
-  s.mission_status.mode(mission::MODE_HOLE_COVERAGE);
+  s.mission_status.mode(msgs::mission::MODE_HOLE_COVERAGE);
   s.mission_status.active_semantic(3);
   s.mission_status.mission_time(456.5);
   s.mission_status.time_budget(1850);
@@ -216,23 +216,23 @@ inline SampleSet makeSamples() {
   s.mission_status.explored_volume(15000.5);
   s.mission_status.semantic_coverage(0.625);
   for (uint16_t id = 1; id <= 6; ++id) {
-    mission::SemanticState st;
+    msgs::mission::SemanticState st;
     st.semantic_id(id);
-    st.phase(static_cast<mission::SemanticPhase>(id % 5));
+    st.phase(static_cast<msgs::mission::SemanticPhase>(id % 5));
     st.coverage(0.1 * id);
     st.holes(id * 2);
     st.time_spent(11.5 * id);
     s.mission_status.semantics().push_back(st);
-    mission::ModeChange mc;
+    msgs::mission::ModeChange mc;
     mc.time_ns(1'000'000'000ull * id);
-    mc.mode(static_cast<mission::MissionMode>(id));
+    mc.mode(static_cast<msgs::mission::MissionMode>(id));
     mc.semantic_id(id);
     mc.reason("step " + std::to_string(id));
     s.mission_status.timeline().push_back(mc);
   }
   s.mission_status.flown_path(s.path_command.waypoints());
   for (int i = 0; i < 20; ++i) {
-    mission::ProgressSample ps;
+    msgs::mission::ProgressSample ps;
     ps.mission_time(5.0 * i);
     ps.semantic_coverage(0.01 * i);
     ps.explored_volume(100.5 * i);
@@ -247,7 +247,7 @@ inline SampleSet makeSamples() {
   s.heartbeat.service("swap_sample_service");
   s.heartbeat.pid(4242);
   s.heartbeat.host("robot-1");
-  s.heartbeat.state(health::SERVICE_DEGRADED);
+  s.heartbeat.state(msgs::health::SERVICE_DEGRADED);
   s.heartbeat.status("integrating 10 Hz, 2 rejected clouds");
   s.heartbeat.uptime(3600.5);
 
@@ -255,7 +255,7 @@ inline SampleSet makeSamples() {
   s.metrics.mission_time(1200.5);
   s.metrics.coverage(0.875);
   for (uint16_t id = 1; id <= 6; ++id) {
-    eval::SemanticCoverage c;
+    msgs::eval::SemanticCoverage c;
     c.semantic_id(id);
     c.total_area(100.0 + id);
     c.seen_area(80.0 + id);

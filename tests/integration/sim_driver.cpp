@@ -32,15 +32,15 @@ int run(double gx, double gy, double gz, double timeout_s) {
   std::mutex mutex;
   uint64_t first_clock = 0, last_clock = 0, clouds = 0, semantic_points = 0, points = 0;
   std::set<uint16_t> semantics;
-  std::optional<vehicle::VehicleState> state;
-  dds::Reader<sim::ClockPubSubType> clock(participant, dds::topics::kClock,
-                                          [&](const sim::Clock& c, const dds::fdds::SampleInfo&) {
+  std::optional<msgs::vehicle::VehicleState> state;
+  dds::Reader<msgs::sim::ClockPubSubType> clock(participant, dds::topics::kClock,
+                                          [&](const msgs::sim::Clock& c, const dds::fdds::SampleInfo&) {
                                             std::lock_guard<std::mutex> l(mutex);
                                             if (!first_clock) first_clock = c.time_ns();
                                             last_clock = std::max(last_clock, c.time_ns());
                                           });
-  dds::Reader<sensor::SegmentedCloudPubSubType> cloud(
-      participant, dds::topics::kCloud, [&](const sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::sensor::SegmentedCloudPubSubType> cloud(
+      participant, dds::topics::kCloud, [&](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> l(mutex);
         ++clouds;
         points = c.xyz().size() / 3;
@@ -50,12 +50,12 @@ int run(double gx, double gy, double gz, double timeout_s) {
             semantics.insert(id);
           }
       });
-  dds::Reader<vehicle::VehicleStatePubSubType> vehicle_state(
-      participant, dds::topics::kVehicleState, [&](const vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::vehicle::VehicleStatePubSubType> vehicle_state(
+      participant, dds::topics::kVehicleState, [&](const msgs::vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> l(mutex);
         state = s;
       });
-  dds::Writer<vehicle::PathCommandPubSubType> command(participant, dds::topics::kVehicleCommand);
+  dds::Writer<msgs::vehicle::PathCommandPubSubType> command(participant, dds::topics::kVehicleCommand);
   if (!command.waitForReaders(1, std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)))) {
     std::printf("no simulator subscribed to path commands\n");
     return 1;
@@ -64,12 +64,12 @@ int run(double gx, double gy, double gz, double timeout_s) {
     std::lock_guard<std::mutex> l(mutex);
     if (state) break;
   }
-  vehicle::PathCommand cmd;
+  msgs::vehicle::PathCommand cmd;
   cmd.header().frame_id("world");
   cmd.header().seq(1);
   cmd.path_id(42);
-  cmd.mode(vehicle::PATH_REPLACE);
-  vehicle::Waypoint goal;
+  cmd.mode(msgs::vehicle::PATH_REPLACE);
+  msgs::vehicle::Waypoint goal;
   goal.x(gx);
   goal.y(gy);
   goal.z(gz);
@@ -81,7 +81,7 @@ int run(double gx, double gy, double gz, double timeout_s) {
   while (std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(50ms);
     std::lock_guard<std::mutex> l(mutex);
-    if (!state || state->path_id() != 42 || state->path_status() != vehicle::PATH_ARRIVED) continue;
+    if (!state || state->path_id() != 42 || state->path_status() != msgs::vehicle::PATH_ARRIVED) continue;
     const auto& p = state->pose().position();
     const double error = std::hypot(std::hypot(p.x() - gx, p.y() - gy), p.z() - gz);
     std::printf("arrived: position error %.3f m, sim time %.2f s, %llu clouds of %llu points, %zu semantics seen, "

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 
 #include "core/cli.hpp"
 #include "mapping/cloud_filter.hpp"
+#include "mapping/integrator.hpp"
 #include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
 #include "sim/ray_caster.hpp"
@@ -106,6 +108,36 @@ inline mapping::RawCloud toRawCloud(const sim::SegmentedScan& s, double max_rang
   }
   return raw;
 }
+
+/// A map of a world built from simulated scans as swap_mapping builds it (its filter and
+/// integrator), for the planners' benchmarks.
+class WorldMap {
+ public:
+  WorldMap(const sim::World& world, double max_range_m, double resolution)
+      : params_(filterParams(world, max_range_m)), filter_(params_), tree_(resolution), integrator_(tree_, params_.bounds) {}
+  /// Integrates one scan; a rejected scan is reported on stderr.
+  void integrate(const sim::SegmentedScan& scan) {
+    mapping::ValidatedCloud cloud;
+    const auto report = filter_.filter(toRawCloud(scan, params_.max_range_m), cloud);
+    if (!report.accepted()) std::fprintf(stderr, "scan %llu rejected: %s\n", static_cast<unsigned long long>(scan.seq),
+                                         mapping::toString(report.verdict));
+    integrator_.integrate(cloud);
+  }
+  const octomap::OcTree& tree() const { return tree_; }
+
+ private:
+  static mapping::FilterParams filterParams(const sim::World& world, double max_range_m) {
+    mapping::FilterParams fp;
+    const auto lo = world.bounds.min().cast<float>(), hi = world.bounds.max().cast<float>();
+    fp.bounds = {octomap::point3d(lo.x(), lo.y(), lo.z()), octomap::point3d(hi.x(), hi.y(), hi.z())};
+    fp.max_range_m = max_range_m;
+    return fp;
+  }
+  mapping::FilterParams params_;
+  mapping::CloudFilter filter_;
+  octomap::OcTree tree_;
+  mapping::Integrator integrator_;
+};
 
 /// The simulator's lidar in a world, from lidarPoses(): the mapping core's scan source for
 /// benchmarks on real scene geometry.

@@ -36,8 +36,8 @@ using namespace std::chrono_literals;
 namespace swap {
 namespace {
 
-using Snapshot = mapping::MapSnapshot;
-using SnapshotType = mapping::MapSnapshotPubSubType;
+using Snapshot = msgs::mapping::MapSnapshot;
+using SnapshotType = msgs::mapping::MapSnapshotPubSubType;
 
 constexpr dds::TopicSpec kBenchTopic{"swap/bench/latency", "reliable_queue"};
 // Under DDS-Security only topics of the access table exist: the map snapshot topic, whose type

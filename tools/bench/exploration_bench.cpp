@@ -81,13 +81,7 @@ int main(int argc, char** argv) {
   const auto poses = lidarPoses(world, caster, size_t(stages.back()));
   std::fprintf(stderr, "%zu lidar poses\n", poses.size());
 
-  mapping::FilterParams fp;
-  fp.bounds = {octomap::point3d(float(world.bounds.min().x()), float(world.bounds.min().y()), float(world.bounds.min().z())),
-               octomap::point3d(float(world.bounds.max().x()), float(world.bounds.max().y()), float(world.bounds.max().z()))};
-  fp.max_range_m = lidar.params().max_range_m;
-  const mapping::CloudFilter filter(fp);
-  octomap::OcTree tree(resolution);
-  mapping::Integrator integrator(tree, fp.bounds);
+  WorldMap map(world, lidar.params().max_range_m, resolution);
 
   const core::Aabb bounds{world.bounds.min(), world.bounds.max()};
   planner::OccupancyGrid grid(bounds, resolution);
@@ -104,15 +98,9 @@ int main(int argc, char** argv) {
   size_t integrated = 0;
   for (int stage : stages) {
     const size_t want = std::min(size_t(stage), poses.size());
-    for (; integrated < want; ++integrated) {
-      const auto scan = lidar.scan(poses[integrated], integrated, 0.0, 2);
-      mapping::ValidatedCloud cloud;
-      const auto report = filter.filter(toRawCloud(scan, fp.max_range_m), cloud);
-      if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", integrated, mapping::toString(report.verdict));
-      integrator.integrate(cloud);
-    }
-    grid.assign(tree);
-    auto fcl_tree = std::make_shared<const octomap::OcTree>(tree);
+    for (; integrated < want; ++integrated) map.integrate(lidar.scan(poses[integrated], integrated, 0.0, 2));
+    grid.assign(map.tree());
+    auto fcl_tree = std::make_shared<const octomap::OcTree>(map.tree());
     const planner::FclValidator validator(fcl_tree, cp.robot_size, cp.margin);
 
     StageReport rep;

@@ -314,23 +314,11 @@ int main(int argc, char** argv) {
   const sim::Lidar lidar(caster, sim::LidarParams{});
   const auto poses = lidarPoses(world, caster, scans);
 
-  mapping::FilterParams fp;
-  fp.bounds = {octomap::point3d(float(world.bounds.min().x()), float(world.bounds.min().y()), float(world.bounds.min().z())),
-               octomap::point3d(float(world.bounds.max().x()), float(world.bounds.max().y()), float(world.bounds.max().z()))};
-  fp.max_range_m = lidar.params().max_range_m;
-  const mapping::CloudFilter filter(fp);
-  octomap::OcTree tree(resolution);
-  mapping::Integrator integrator(tree, fp.bounds);
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const auto scan = lidar.scan(poses[i], i, 0.0, 2);
-    mapping::ValidatedCloud cloud;
-    const auto report = filter.filter(toRawCloud(scan, fp.max_range_m), cloud);
-    if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, mapping::toString(report.verdict));
-    integrator.integrate(cloud);
-  }
+  WorldMap map(world, lidar.params().max_range_m, resolution);
+  for (size_t i = 0; i < poses.size(); ++i) map.integrate(lidar.scan(poses[i], i, 0.0, 2));
   const core::Aabb bounds{world.bounds.min(), world.bounds.max()};
   planner::OccupancyGrid grid(bounds, resolution);
-  grid.assign(tree);
+  grid.assign(map.tree());
   std::fprintf(stderr, "map from %zu scans: free %llu occupied %llu cells\n", poses.size(),
                (unsigned long long)grid.count(planner::Cell::kFree), (unsigned long long)grid.count(planner::Cell::kOccupied));
 

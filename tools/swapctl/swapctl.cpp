@@ -52,14 +52,14 @@ std::string csvQuoted(const std::string& text) {
   return out + "\"";
 }
 
-const char* modeName(mission::MissionMode m) {
+const char* modeName(msgs::mission::MissionMode m) {
   static const char* names[] = {"idle",  "exploration", "hole_coverage", "inspection", "paused",
                                 "hold",  "return_home", "done",          "aborted"};
   const int i = static_cast<int>(m);
   return i >= 0 && i < 9 ? names[i] : "?";
 }
 
-const char* phaseName(mission::SemanticPhase p) {
+const char* phaseName(msgs::mission::SemanticPhase p) {
   static const char* names[] = {"detected", "hole_coverage", "holes_done", "inspection", "inspected"};
   const int i = static_cast<int>(p);
   return i >= 0 && i < 5 ? names[i] : "?";
@@ -69,27 +69,27 @@ const char* phaseName(mission::SemanticPhase p) {
 struct Listener {
   explicit Listener(dds::Participant& p)
       : status(p, dds::topics::kMissionStatus,
-               [this](const mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
+               [this](const msgs::mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
                  std::lock_guard<std::mutex> l(mutex);
                  last_status = s;
                }),
         metrics(p, dds::topics::kEvalMetrics,
-                [this](const eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
+                [this](const msgs::eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
                   std::lock_guard<std::mutex> l(mutex);
                   last_metrics = m;
                 }),
-        health(p, dds::topics::kHealth, [this](const health::Heartbeat& h, const dds::fdds::SampleInfo&) {
+        health(p, dds::topics::kHealth, [this](const msgs::health::Heartbeat& h, const dds::fdds::SampleInfo&) {
           std::lock_guard<std::mutex> l(mutex);
           heartbeats[h.service()] = {h, std::chrono::steady_clock::now()};
         }) {}
 
   std::mutex mutex;
-  std::optional<mission::MissionStatus> last_status;
-  std::optional<eval::EvalMetrics> last_metrics;
-  std::map<std::string, std::pair<health::Heartbeat, std::chrono::steady_clock::time_point>> heartbeats;
-  dds::Reader<mission::MissionStatusPubSubType> status;
-  dds::Reader<eval::EvalMetricsPubSubType> metrics;
-  dds::Reader<health::HeartbeatPubSubType> health;
+  std::optional<msgs::mission::MissionStatus> last_status;
+  std::optional<msgs::eval::EvalMetrics> last_metrics;
+  std::map<std::string, std::pair<msgs::health::Heartbeat, std::chrono::steady_clock::time_point>> heartbeats;
+  dds::Reader<msgs::mission::MissionStatusPubSubType> status;
+  dds::Reader<msgs::eval::EvalMetricsPubSubType> metrics;
+  dds::Reader<msgs::health::HeartbeatPubSubType> health;
 };
 
 std::string bar(double fraction, int width) {
@@ -129,10 +129,10 @@ int status(dds::Participant& p, double timeout_s) {
                 100 * sem.coverage(), sem.holes(), sem.time_spent());
   for (const auto& [name, hb] : l.heartbeats) {
     const auto state = hb.first.state();
-    const char* state_name = state == health::SERVICE_STARTING   ? "starting"
-                             : state == health::SERVICE_READY    ? "ready"
-                             : state == health::SERVICE_DEGRADED ? "DEGRADED"
-                             : state == health::SERVICE_STOPPING ? "stopping"
+    const char* state_name = state == msgs::health::SERVICE_STARTING   ? "starting"
+                             : state == msgs::health::SERVICE_READY    ? "ready"
+                             : state == msgs::health::SERVICE_DEGRADED ? "DEGRADED"
+                             : state == msgs::health::SERVICE_STOPPING ? "stopping"
                                                                  : "?";
     std::printf("service %-16s pid %-7u %-9s %s\n", name.c_str(), hb.first.pid(), state_name, hb.first.status().c_str());
   }
@@ -162,7 +162,7 @@ int watch(dds::Participant& p, bool until_done, bool plain) {
     }
     std::fflush(stdout);
     last_print = s.mission_time();
-    if (until_done && (s.mode() == mission::MODE_DONE || s.mode() == mission::MODE_ABORTED)) break;
+    if (until_done && (s.mode() == msgs::mission::MODE_DONE || s.mode() == msgs::mission::MODE_ABORTED)) break;
   }
   if (!plain) std::printf("\n");
   return 0;
@@ -170,11 +170,11 @@ int watch(dds::Participant& p, bool until_done, bool plain) {
 
 // Sends one command and waits for the supervisor's answer in its status (last_command). Exit 0
 // only when the command was accepted; a rejected, undeliverable or unanswered command is an error.
-int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
+int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout_s) {
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
-  std::unique_ptr<dds::Writer<mission::MissionCommandPubSubType>> writer;
+  std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> writer;
   try {
-    writer = std::make_unique<dds::Writer<mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
+    writer = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
   } catch (const std::exception& e) {
     // With DDS-Security, only identities whose permissions grant it may write mission commands.
     std::fprintf(stderr, "swapctl: this identity may not send mission commands (%s)\n", e.what());
@@ -182,11 +182,11 @@ int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
   }
   std::mutex mutex;
   std::condition_variable answered;
-  std::optional<mission::CommandReply> reply;
+  std::optional<msgs::mission::CommandReply> reply;
   const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
                       static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  dds::Reader<mission::MissionStatusPubSubType> status(
-      p, dds::topics::kMissionStatus, [&](const mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::mission::MissionStatusPubSubType> status(
+      p, dds::topics::kMissionStatus, [&](const msgs::mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         if (s.last_command().command_id() == id) {
           reply = s.last_command();
@@ -198,7 +198,7 @@ int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
                  "(none running, or this identity is not authorised)\n", p.domain(), timeout_s);
     return 1;
   }
-  mission::MissionCommand c;
+  msgs::mission::MissionCommand c;
   c.header().stamp_ns(0);
   c.header().frame_id("world");
   c.header().seq(1);
@@ -224,16 +224,16 @@ int command(dds::Participant& p, mission::CommandKind kind, double timeout_s) {
 int exportAll(dds::Participant& p, const std::filesystem::path& dir, double timeout_s) {
   namespace fs = std::filesystem;
   std::mutex mutex;
-  std::map<uint16_t, semantic::SemanticMesh> meshes;
-  std::optional<mapping::MapSnapshot> snapshot;
+  std::map<uint16_t, msgs::semantic::SemanticMesh> meshes;
+  std::optional<msgs::mapping::MapSnapshot> snapshot;
   Listener l(p);
-  dds::Reader<semantic::SemanticMeshPubSubType> mesh_reader(
-      p, dds::topics::kSemanticMesh, [&](const semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::semantic::SemanticMeshPubSubType> mesh_reader(
+      p, dds::topics::kSemanticMesh, [&](const msgs::semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         meshes[m.semantic_id()] = m;
       });
-  dds::Reader<mapping::MapSnapshotPubSubType> map_reader(
-      p, dds::topics::kMapSnapshot, [&](const mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
+  dds::Reader<msgs::mapping::MapSnapshotPubSubType> map_reader(
+      p, dds::topics::kMapSnapshot, [&](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!snapshot || s.seq() > snapshot->seq()) snapshot = s;
       });
@@ -354,12 +354,12 @@ int main(int argc, char** argv) {
   auto* exporter = app.add_subcommand("export", "meshes (PLY by viewing distance), map (.bt), path, coverage, timeline");
   exporter->add_option("DIR", export_dir, "output directory (created)")->required();
   timeout(exporter);
-  using swap::mission::CommandKind;
-  const std::pair<const char*, CommandKind> commands[] = {{"start", swap::mission::COMMAND_START},
-                                                          {"pause", swap::mission::COMMAND_PAUSE},
-                                                          {"resume", swap::mission::COMMAND_RESUME},
-                                                          {"abort", swap::mission::COMMAND_ABORT},
-                                                          {"home", swap::mission::COMMAND_RETURN_HOME}};
+  using swap::msgs::mission::CommandKind;
+  const std::pair<const char*, CommandKind> commands[] = {{"start", swap::msgs::mission::COMMAND_START},
+                                                          {"pause", swap::msgs::mission::COMMAND_PAUSE},
+                                                          {"resume", swap::msgs::mission::COMMAND_RESUME},
+                                                          {"abort", swap::msgs::mission::COMMAND_ABORT},
+                                                          {"home", swap::msgs::mission::COMMAND_RETURN_HOME}};
   std::map<CLI::App*, CommandKind> command_of;
   for (const auto& [name, kind] : commands) {
     auto* sub = app.add_subcommand(name, std::string("mission command: ") + name + " (acknowledged by the supervisor)");
