@@ -275,6 +275,89 @@ void PlannerNode::work() {
   }
 }
 
+namespace {
+
+// A plan request's time budget as a deadline: it bounds the inspection planner's candidate tours
+// (the first is always planned).
+std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request,
+                                                 std::chrono::steady_clock::time_point started) {
+  if (!(std::isfinite(request.time_budget()) && request.time_budget() > 0 && request.time_budget() < 3600))
+    return std::chrono::steady_clock::time_point::max();
+  return started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(request.time_budget()));
+}
+
+void writePath(const PlannedPath& path, msgs::planner::PlanResult& result) {
+  for (size_t i = 0; i < path.points.size(); ++i) {
+    msgs::vehicle::Waypoint w;
+    w.x(path.points[i].x());
+    w.y(path.points[i].y());
+    w.z(path.points[i].z());
+    w.yaw(path.yaws[i]);
+    if (i < path.pitches.size()) w.camera_pitch(path.pitches[i]);
+    result.path().push_back(w);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<FclValidator> PlannerNode::exactValidator() {
+  if (!params_.validate_with_fcl) return nullptr;
+  if (!fcl_tree_ || fcl_tree_seq_ != replica_.seq()) {
+    fcl_tree_ = replica_.copyTree();
+    fcl_tree_seq_ = replica_.seq();
+  }
+  return std::make_unique<FclValidator>(fcl_tree_, params_.collision.robot_size, params_.collision.margin);
+}
+
+std::optional<SemanticModel> PlannerNode::meshOf(uint32_t semantic_id) {
+  std::lock_guard<std::mutex> lock(meshes_mutex_);
+  const auto it = meshes_.find(semantic_id);
+  if (it == meshes_.end()) return std::nullopt;
+  return it->second;
+}
+
+ExplorationResult PlannerNode::planSemantic(const msgs::planner::PlanRequest& request, const SemanticModel& model,
+                                            const core::Vec3& start, double yaw,
+                                            std::chrono::steady_clock::time_point started,
+                                            msgs::planner::PlanResult& result) {
+  ExplorationResult planned;
+  if (request.behaviour() == msgs::planner::BEHAVIOUR_INSPECTION) {
+    const auto r = inspection_->plan(*grid_, model, start, yaw, deadlineOf(request, started));
+    planned.outcome = r.outcome;
+    planned.reason = r.reason;
+    planned.path = r.path;
+    planned.cost_s = r.cost_s;
+    planned.gain = static_cast<double>(r.faces_covered);
+    result.residual_faces(static_cast<uint32_t>(r.residual_faces));
+    spdlog::info("inspection of semantic {}: {} ({}), {} viewpoints, {:.0f} m, {:.0f} s; covers {} of {} pending "
+                 "faces, {} residual; {:.0f} ms",
+                 request.semantic_id(), outcomeName(r.outcome), r.reason.empty() ? "-" : r.reason,
+                 r.viewpoint_indices.size(), r.path.length(), r.cost_s, r.faces_covered, r.faces_to_inspect,
+                 r.residual_faces, 1e3 * r.compute_s);
+  } else {
+    const auto r = hole_coverage_->plan(*grid_, model, start, yaw);
+    planned.outcome = r.outcome;
+    planned.reason = r.reason;
+    planned.path = r.path;
+    planned.cost_s = r.cost_s;
+    planned.gain = static_cast<double>(r.edges_served);
+  }
+  return planned;
+}
+
+void PlannerNode::rejectIfColliding(ExplorationResult& planned, const FclValidator* validator,
+                                    const core::Vec3& start) const {
+  if (!validator || planned.outcome != PlanOutcome::kFound) return;
+  if (const auto hit = validator->firstCollision(planned.path.points, params_.collision.step)) {
+    planned.outcome = PlanOutcome::kNoPath;
+    planned.reason = fmt::format("the planned path failed the exact collision check at ({:.2f}, {:.2f}, {:.2f}), "
+                                 "{:.2f} m from the start",
+                                 hit->x(), hit->y(), hit->z(), (*hit - start).norm());
+    planned.path = {};
+  }
+}
+
 msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   msgs::planner::PlanResult result;
@@ -284,15 +367,15 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
   result.request_id(request.request_id());
   result.behaviour(request.behaviour());
   result.semantic_id(request.semantic_id());
-  const auto& s = request.start();
-  const core::Vec3 start(s.position().x(), s.position().y(), s.position().z());
-  const core::Quat q(s.orientation().w(), s.orientation().x(), s.orientation().y(), s.orientation().z());
   auto finish = [&](msgs::planner::PlanStatus status, const std::string& reason) {
     result.status(status);
     result.reason(reason);
     result.compute_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     return result;
   };
+  const auto& s = request.start();
+  const core::Vec3 start(s.position().x(), s.position().y(), s.position().z());
+  const core::Quat q(s.orientation().w(), s.orientation().x(), s.orientation().y(), s.orientation().z());
   if (!start.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
     return finish(msgs::planner::PLAN_INVALID_REQUEST, "start pose is not finite");
   if (!replica_.ready()) return finish(msgs::planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
@@ -305,14 +388,7 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
   {
     std::lock_guard<std::mutex> lock(grid_mutex_);
     if (!grid_) return finish(msgs::planner::PLAN_MAP_NOT_READY, "map grid not built yet");
-    std::unique_ptr<FclValidator> validator;
-    if (params_.validate_with_fcl) {
-      if (!fcl_tree_ || fcl_tree_seq_ != replica_.seq()) {
-        fcl_tree_ = replica_.copyTree();
-        fcl_tree_seq_ = replica_.seq();
-      }
-      validator = std::make_unique<FclValidator>(fcl_tree_, params_.collision.robot_size, params_.collision.margin);
-    }
+    const auto validator = exactValidator();
     switch (request.behaviour()) {
       case msgs::planner::BEHAVIOUR_EXPLORATION:
         planned = exploration_->plan(*grid_, req, validator.get());
@@ -322,50 +398,12 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
         break;
       case msgs::planner::BEHAVIOUR_HOLE_COVERAGE:
       case msgs::planner::BEHAVIOUR_INSPECTION: {
-        SemanticModel model;
-        {
-          std::lock_guard<std::mutex> mesh_lock(meshes_mutex_);
-          const auto it = meshes_.find(request.semantic_id());
-          if (it == meshes_.end())
-            return finish(msgs::planner::PLAN_INVALID_REQUEST,
-                          "no mesh of semantic " + std::to_string(request.semantic_id()) + " received");
-          model = it->second;
-        }
-        if (request.behaviour() == msgs::planner::BEHAVIOUR_INSPECTION) {
-          // The request's planning time bounds the candidate tours (the first is always planned).
-          auto deadline = std::chrono::steady_clock::time_point::max();
-          if (std::isfinite(request.time_budget()) && request.time_budget() > 0 && request.time_budget() < 3600)
-            deadline = started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                     std::chrono::duration<double>(request.time_budget()));
-          const auto r = inspection_->plan(*grid_, model, start, yaw, deadline);
-          planned.outcome = r.outcome;
-          planned.reason = r.reason;
-          planned.path = r.path;
-          planned.cost_s = r.cost_s;
-          planned.gain = static_cast<double>(r.faces_covered);
-          result.residual_faces(static_cast<uint32_t>(r.residual_faces));
-          spdlog::info("inspection of semantic {}: {} ({}), {} viewpoints, {:.0f} m, {:.0f} s; covers {} of {} pending "
-                       "faces, {} residual; {:.0f} ms",
-                       request.semantic_id(), outcomeName(r.outcome), r.reason.empty() ? "-" : r.reason,
-                       r.viewpoint_indices.size(), r.path.length(), r.cost_s, r.faces_covered, r.faces_to_inspect,
-                       r.residual_faces, 1e3 * r.compute_s);
-        } else {
-          const auto r = hole_coverage_->plan(*grid_, model, start, yaw);
-          planned.outcome = r.outcome;
-          planned.reason = r.reason;
-          planned.path = r.path;
-          planned.cost_s = r.cost_s;
-          planned.gain = static_cast<double>(r.edges_served);
-        }
-        if (validator && planned.outcome == PlanOutcome::kFound) {
-          if (const auto hit = validator->firstCollision(planned.path.points, params_.collision.step)) {
-            planned.outcome = PlanOutcome::kNoPath;
-            planned.reason = fmt::format("the planned path failed the exact collision check at ({:.2f}, {:.2f}, {:.2f}), "
-                                         "{:.2f} m from the start",
-                                         hit->x(), hit->y(), hit->z(), (*hit - start).norm());
-            planned.path = {};
-          }
-        }
+        const auto model = meshOf(request.semantic_id());
+        if (!model)
+          return finish(msgs::planner::PLAN_INVALID_REQUEST,
+                        "no mesh of semantic " + std::to_string(request.semantic_id()) + " received");
+        planned = planSemantic(request, *model, start, yaw, started, result);
+        rejectIfColliding(planned, validator.get(), start);
         if (planned.outcome == PlanOutcome::kFound) exploration_->addTraversedPath(*grid_, planned.path.points);
         break;
       }
@@ -378,17 +416,8 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
   std::vector<core::Vec3> along = {start};
   for (size_t i = 0; i < planned.path.points.size(); i += 5) along.push_back(planned.path.points[i]);
   if (!planned.path.points.empty()) along.push_back(planned.path.points.back());
-  const double time_to_home = exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(along) : -1.0;
-  result.time_to_home(time_to_home);
-  for (size_t i = 0; i < planned.path.points.size(); ++i) {
-    msgs::vehicle::Waypoint w;
-    w.x(planned.path.points[i].x());
-    w.y(planned.path.points[i].y());
-    w.z(planned.path.points[i].z());
-    w.yaw(planned.path.yaws[i]);
-    if (i < planned.path.pitches.size()) w.camera_pitch(planned.path.pitches[i]);
-    result.path().push_back(w);
-  }
+  result.time_to_home(exploration_->globalGraph().size() > 0 ? exploration_->timeToHome(along) : -1.0);
+  writePath(planned.path, result);
   result.cost(planned.cost_s);
   result.gain(planned.gain);
   if (planned.homing) result.behaviour(msgs::planner::BEHAVIOUR_RETURN_HOME);

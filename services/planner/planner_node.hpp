@@ -6,6 +6,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <thread>
 
@@ -52,7 +53,19 @@ class PlannerNode : public dds::Node {
   void onRequest(const msgs::planner::PlanRequest& request);
   void onMesh(const msgs::semantic::SemanticMesh& mesh);
   void work();
+  /// One request answered: checked, planned by the behaviour's planner, its path as waypoints.
   msgs::planner::PlanResult answer(const msgs::planner::PlanRequest& request);
+  /// The exact collision check of the map's current tree, if configured (grid_mutex_ held).
+  std::unique_ptr<FclValidator> exactValidator();
+  /// The last mesh of a semantic, if one was received.
+  std::optional<SemanticModel> meshOf(uint32_t semantic_id);
+  /// Hole coverage or inspection of `model` (grid_mutex_ held); an inspection's residual faces
+  /// go into `result`.
+  ExplorationResult planSemantic(const msgs::planner::PlanRequest& request, const SemanticModel& model,
+                                 const core::Vec3& start, double yaw, std::chrono::steady_clock::time_point started,
+                                 msgs::planner::PlanResult& result);
+  /// A found path that fails the exact check becomes no_path, with where it failed.
+  void rejectIfColliding(ExplorationResult& planned, const FclValidator* validator, const core::Vec3& start) const;
 
   dds::Service& service_;
   PlannerNodeParams params_;

@@ -3,8 +3,10 @@ with random bytes of its CDR overwritten, as far as the real deserialiser accept
 numbers, wrong sizes, unknown enum values, garbage strings and ids), from a participant on the
 mission's domain for --seconds. Not on the clock and the heartbeats, whose writer is trusted with
 everybody's time and liveness (DDS-Security decides who that is). Asserts that no service
-crashes or hangs: all run throughout, and afterwards every service still beats and `swapctl
-status` answers. What such content does to the mission (a forged path flies the vehicle away, a
+crashes or hangs: all run throughout, the supervisor never loses a heartbeat (a handler stuck
+for longer than the 1.5 s lease would show), no service's peak memory grows by more than
+--max-growth-mb over the stream, and afterwards every service still beats and `swapctl status`
+answers. What such content does to the mission (a forged path flies the vehicle away, a
 forged command aborts) is a matter of authority, not robustness: under DDS-Security only the
 identities of config/security/access.yaml may write those topics (integration.security).
 
@@ -26,6 +28,7 @@ parser.add_argument("--bin", required=True)
 parser.add_argument("--world", required=True)
 parser.add_argument("--seconds", type=float, default=20)
 parser.add_argument("--seed", type=int, default=1, help="of the mutations (any value: a different stream)")
+parser.add_argument("--max-growth-mb", type=float, default=256, help="peak memory growth allowed per service")
 args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
 SERVICES = ["swap_mapping", "swap_meshing", "swap_planner", "swap_supervisor", "swap_sim"]
@@ -37,16 +40,43 @@ def status(group):
     return r.returncode, r.stdout + r.stderr
 
 
+def peak_mb(proc):
+    """The process's peak resident memory so far (VmHWM), in MB."""
+    with open(f"/proc/{proc.popen.pid}/status") as f:
+        return int(re.search(r"^VmHWM:\s+(\d+) kB", f.read(), re.M).group(1)) / 1024
+
+
 def test():
     with ProcessGroup("hostile_samples", env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
         argv = mission_argv(args.bin, args.world, out)
-        start_mission(group, argv)
+        procs = start_mission(group, argv)
+        before = {name: peak_mb(p) for name, p in procs.items()}
         print(f"hostile samples for {args.seconds:.0f} s, seed {args.seed}", flush=True)
         hostile = group.start("hostile", [b("swap_msg_probe"), "hostile", "--seconds", str(args.seconds),
                                           "--seed", str(args.seed)], exits_by_itself=True)
         group.expect_exit(hostile, 0, timeout=args.seconds + 60)  # check_alive() runs meanwhile
         print("\n".join(l for l in hostile.output().splitlines() if l.startswith("hostile ")))
+        after = {name: peak_mb(p) for name, p in procs.items()}
+        print("peak memory MB before -> after: " + ", ".join(f"{n} {before[n]:.0f} -> {after[n]:.0f}" for n in procs))
+        grown = [n for n in procs if after[n] - before[n] > args.max_growth_mb]
+        if grown:
+            raise TestFailure(f"peak memory grew by more than {args.max_growth_mb} MB in {', '.join(grown)}")
+        # A handler stuck past the lease shows as a lost heartbeat; one back within a second or so
+        # of the 2 s timeout is the loaded machine, longer is a hang.
+        log = procs["supervisor"].output().splitlines()
+        for i, line in enumerate(log):
+            m = re.match(r"\[(\d\d):(\d\d):(\d\d\.\d+)\].*?(\S+) heartbeat lost", line)
+            if not m:
+                continue
+            lost_at = int(m.group(1)) * 3600 + int(m.group(2)) * 60 + float(m.group(3))
+            back = next((l for l in log[i:] if f"{m.group(4)} heartbeat back" in l), None)
+            b_at = re.match(r"\[(\d\d):(\d\d):(\d\d\.\d+)\]", back) if back else None
+            gap = int(b_at.group(1)) * 3600 + int(b_at.group(2)) * 60 + float(b_at.group(3)) - lost_at if b_at else None
+            print(f"under the hostile samples: {line.strip()} (back after {gap:.1f} s)" if gap is not None else line)
+            if gap is None or gap > 3:
+                raise TestFailure(f"{m.group(4)} stopped beating under the hostile samples")
+        print(f"heartbeats: {sum('heartbeat lost' in l for l in log)} lost and back within 3 s")
         # Heartbeats arrive with discovery, after the status at times: ask until every one is in.
         for attempt in range(5):
             time.sleep(2)
