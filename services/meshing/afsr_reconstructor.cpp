@@ -60,20 +60,21 @@ using Reconstruction = CGAL::Advancing_front_surface_reconstruction<Delaunay, Ed
 // The point spacing of a cloud: the 90th percentile over the points of the distance to the
 // nearest neighbour (always joined to it by a Delaunay edge). A high quantile, because real scans
 // are sampled unevenly and their sparser regions are surface too.
-double pointSpacing(const Delaunay& delaunay) {
-  std::vector<double> nearest;
-  nearest.reserve(delaunay.number_of_vertices());
-  std::vector<Delaunay::Vertex_handle> neighbours;
-  for (auto v = delaunay.finite_vertices_begin(); v != delaunay.finite_vertices_end(); ++v) {
-    neighbours.clear();
-    delaunay.finite_adjacent_vertices(v, std::back_inserter(neighbours));
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& n : neighbours) best = std::min(best, CGAL::to_double(CGAL::squared_distance(v->point(), n->point())));
-    if (std::isfinite(best)) nearest.push_back(best);
+double pointSpacing(const Delaunay& delaunay, std::size_t points) {
+  // One pass over the finite edges (about 7 per vertex), keeping each vertex's shortest; vertices
+  // carry their input index as id.
+  std::vector<double> shortest(points, std::numeric_limits<double>::infinity());
+  for (auto e = delaunay.finite_edges_begin(); e != delaunay.finite_edges_end(); ++e) {
+    const auto a = e->first->vertex(e->second), b = e->first->vertex(e->third);
+    const double squared = CGAL::to_double(CGAL::squared_distance(a->point(), b->point()));
+    shortest[a->id()] = std::min(shortest[a->id()], squared);
+    shortest[b->id()] = std::min(shortest[b->id()], squared);
   }
-  if (nearest.empty()) return 0.0;
-  auto at = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() * 9 / 10);
-  std::nth_element(nearest.begin(), at, nearest.end());
+  // Duplicates of a point are one vertex: the others keep infinity and are left out.
+  const auto end = std::remove_if(shortest.begin(), shortest.end(), [](double d) { return !std::isfinite(d); });
+  if (end == shortest.begin()) return 0.0;
+  auto at = shortest.begin() + (end - shortest.begin()) * 9 / 10;
+  std::nth_element(shortest.begin(), at, end);
   return std::sqrt(*at);
 }
 
@@ -108,6 +109,9 @@ void validate(const AfsrParams& params) {
   }
   if (!std::isfinite(params.max_edge_length_m)) {
     throw std::invalid_argument("AfsrParams.max_edge_length_m must be finite (<= 0 disables it)");
+  }
+  if (!std::isfinite(params.max_edge_spacing_factor)) {
+    throw std::invalid_argument("AfsrParams.max_edge_spacing_factor must be finite (<= 0 disables it)");
   }
   if (params.min_points < 4) throw std::invalid_argument("AfsrParams.min_points must be >= 4");
 }
@@ -146,7 +150,7 @@ ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& poin
       return failure(ReconstructionStatus::kCoplanar, "all points lie exactly on one plane");
     }
     ReconstructionResult result;
-    result.point_spacing_m = pointSpacing(delaunay);
+    result.point_spacing_m = pointSpacing(delaunay, points.size());
     result.edge_bound_m = std::max(params.max_edge_length_m, params.max_edge_spacing_factor * result.point_spacing_m);
     EdgeBoundedPriority priority;
     priority.max_edge_squared = result.edge_bound_m > 0.0 ? result.edge_bound_m * result.edge_bound_m : 0.0;
