@@ -6,7 +6,7 @@ step_s: 0.02                 # [s] simulation step
 state_rate_hz: 20            # vehicle state publication rate
 duration_s: 0                # [s] stop after this simulated time; 0 = run until stopped
 threads: 0                   # ray casting threads, 0 = all cores
-state_dir: ""                # checkpoint kept here and resumed at start (--state-dir); "" = none
+state_dir: ""                # checkpoint kept here, resumed after a crash (--state-dir); a requested stop removes it; "" = none
 checkpoint_period_s: 0.5     # [s sim] between checkpoints: a restart rolls the vehicle back at most this
 
 lidar:

@@ -4,6 +4,7 @@
 #include <systemd/sd-daemon.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -38,8 +39,9 @@ std::optional<ServiceArgs> parseServiceArgs(const std::string& name, int argc, c
   app.get_formatter()->column_width(34);
   std::string config;
   int domain = -1;
-  app.add_option("--config", config, "config file (default: $SWAP_" + core::serviceShortName(name) +
-                                         "_CONFIG, /etc/swap/, the data dir)");
+  std::string short_name = core::serviceShortName(name);
+  for (auto& c : short_name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  app.add_option("--config", config, "config file (default: $SWAP_" + short_name + "_CONFIG, /etc/swap/, the data dir)");
   app.add_option("--domain", domain, "DDS domain (default: $SWAP_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   app.add_option("--clock", args.clock, "time source")
       ->envname("SWAP_CLOCK")

@@ -113,6 +113,12 @@ SimNode::~SimNode() {
   map_reader_.reset();
   commands_reader_.reset();
   writeOutputs();
+  // A requested stop ends the run: the next start is a new one. After a crash or a SIGKILL the
+  // checkpoint stays, and the restarted simulator resumes from it.
+  if (!params_.state_dir.empty() && service_.stopping()) {
+    std::error_code ec;
+    std::filesystem::remove(params_.state_dir + "/checkpoint.json", ec);
+  }
 }
 
 bool SimNode::publishBlocking(const std::function<bool()>& write) {

@@ -11,9 +11,10 @@
 // heartbeat is gone.
 //
 // Restart: with a state directory, the vehicle, sensor schedules and ground-truth metric are
-// saved every `checkpoint_period_s` of simulated time; a restarted swap_sim resumes from there,
-// the vehicle hovering (as an autopilot holds when its driver node dies) and its clock going on
-// from the latest time it can have published.
+// saved every `checkpoint_period_s` of simulated time; a swap_sim restarted after a crash or a
+// SIGKILL resumes from there, the vehicle hovering (as an autopilot holds when its driver node
+// dies) and its clock going on from the latest time it can have published. A requested stop
+// (SIGTERM, the duration reached) removes the checkpoint: the next start is a new run.
 
 #include <atomic>
 #include <deque>

@@ -153,5 +153,7 @@ def test():
         finish_mission(group, supervisor, procs["sim"], out, args.min_coverage, f"{args.fault} {args.service}: {watched}")
         if map_at_kill:
             check_map_kept(group, procs, out, map_at_kill)
+        if args.service == "sim" and os.path.exists(f"{out}/sim/checkpoint.json"):
+            raise TestFailure("the simulator's stop at the end left its checkpoint: the next start would resume it")
 
 run(test)

@@ -187,6 +187,8 @@ def matrix():
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--out", f"{out}/sim",
                                   "--real-time-factor", "2", "--lidar-rate", "2"])
         procs["sim"] = sim
+        restart_argv = dict(services, sim=[b("swap_sim"), "--world", args.world, "--out", f"{out}/sim",
+                                           "--real-time-factor", "2", "--lidar-rate", "2"])
         supervisor = procs["supervisor"]
         ctl = Runner(group)
         swapctl = b("swapctl")
@@ -251,12 +253,24 @@ def matrix():
             group.wait_for_output(p, "ready", timeout=60)
         print(f"robot side ready after {time.monotonic() - t0:.1f} s", flush=True)
 
+        def secure_read(label, identity):
+            """An authorised `swapctl status` as `identity`. A participant that Fast DDS 2.9.1's
+            secure discovery race leaves matched without data (README) hears nothing: a new
+            swapctl, a new participant, reads again, twice at most, and says so."""
+            for attempt in range(3):
+                rc, text = ctl(f"{label}-{attempt}", [swapctl, "status", "--timeout", "30"], as_(identity))
+                if rc == 0 or "no mission status" not in text:
+                    break
+                print(f"secure discovery race? {identity}'s status read heard nothing; a new swapctl reads again",
+                      flush=True)
+            return rc, text
+
         def status(label):
             """Mode and output of an authorised status read (the operator). A new secure participant
             authenticates with every service first; on a loaded 2-core machine, and right after a
             participant failed authentication (row 2), Fast DDS 2.9.1 took more than 10 s for that
             (CI), so the read may take 30."""
-            rc, text = ctl(f"status-{label}", [swapctl, "status", "--timeout", "30"], as_("operator"))
+            rc, text = secure_read(f"status-{label}", "operator")
             m = re.search(r"^mode\s+(\S+)", text, re.M)
             if rc != 0 or not m:
                 raise TestFailure(f"authorised swapctl status failed (exit {rc}): {first_line(text)}")
@@ -289,7 +303,21 @@ def matrix():
         state = {}
 
         def row6_start():
-            attempts = accepted("start", ["heartbeat not alive", "no robot position yet"])
+            transient = ["heartbeat not alive", "no robot position yet"]
+            try:
+                attempts = accepted("start", transient)
+            except TestFailure:
+                # Fast DDS 2.9.1's secure discovery race (README): the supervisor never hears one
+                # service. The operator's remedy, once: restart that unit.
+                never = re.findall(r"start: (\w+) heartbeat not alive", log_of())
+                if not never:
+                    raise
+                name = {"vehicle": "sim"}.get(never[-1], never[-1])
+                print(f"secure discovery race: the supervisor never heard {name}; restarting it", flush=True)
+                group.kill(procs[name])
+                procs[name] = group.start(f"{name}-restarted", restart_argv[name])
+                group.wait_for_output(procs[name], "ready", timeout=60)
+                attempts = accepted("start", transient)
             mode, _ = status("after-start")
             expect(mode in ("exploration", "hole_coverage", "inspection"), f"mode after start is {mode}")
             state["running_mode"] = mode
@@ -359,7 +387,7 @@ def matrix():
 
         def row5():
             log_before = log_of()
-            s_rc, s_text = ctl("viewer-status", [swapctl, "status", "--timeout", "30"], as_("viewer"))
+            s_rc, s_text = secure_read("viewer-status", "viewer")
             expect(s_rc == 0 and re.search(r"^mode\s+paused", s_text, re.M),
                    f"viewer's status read (it may subscribe) exited {s_rc}: {first_line(s_text)}")
             rc, text = command("abort", as_("viewer"), args.deny_timeout)
