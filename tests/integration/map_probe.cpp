@@ -42,7 +42,15 @@ int replica(const std::string& out) {
       });
   std::printf("replica ready\n");
   std::fflush(stdout);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  bool announced = false;
+  while (!g_stop) {
+    if (!announced && replica.ready()) {  // for tests that must not stop it before its first snapshot
+      std::printf("snapshot received\n");
+      std::fflush(stdout);
+      announced = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   if (!replica.ready()) {
     std::printf("no snapshot received\n");
     return 1;

@@ -63,7 +63,10 @@ def test():
         group.wait_for_output(replica, "replica ready")
         group.expect_exit(driver, 0, timeout=90)
         group.kill(sim, signal.SIGTERM)
-        time.sleep(3)  # the last updates and a fresh snapshot reach the replica
+        # The restarted replica has caught up with a snapshot (discovery may take a while on a
+        # loaded machine), then the last updates and a fresh snapshot reach it.
+        group.wait_for_output(replica, "snapshot received", timeout=60)
+        time.sleep(3)
         group.kill(replica, signal.SIGTERM)
         group.kill(mapping, signal.SIGTERM)
         compare(group, replica_file, os.path.join(tmp, "source.bt"), "replica after SIGKILL and restart")
@@ -92,6 +95,7 @@ def test():
         replica = group.start("replica-3", [b("swap_map_probe"), "replica", "--out",
                                             os.path.join(tmp, "replica3.swapmap")])
         group.wait_for_output(replica, "replica ready")
+        group.wait_for_output(replica, "snapshot received", timeout=60)
         time.sleep(2)
         group.kill(replica, signal.SIGTERM)
         group.kill(mapping, signal.SIGTERM)
