@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace swap::core {
 
@@ -32,6 +33,13 @@ inline CLI::Validator nonNegativeNumber() {
         return v >= 0 ? std::string() : "must be >= 0 (got " + text + ")";
       },
       ">= 0");
+}
+
+/// Parses arguments given as a vector (without the program name), as the offline modes' tests
+/// do; throws CLI::ParseError (CLI::CallForHelp for --help).
+inline void parseArguments(CLI::App& app, const std::vector<std::string>& args) {
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  app.parse(reversed);
 }
 
 /// Parses; on --help (help printed) returns 0, on a usage error (message printed) kExitUsage,

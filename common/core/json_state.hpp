@@ -57,4 +57,18 @@ void checkFormat(const JsonField& root, const char* format, uint64_t version);
 /// `max_bytes` or unreadable.
 std::optional<std::string> readStateFile(const std::string& path, std::size_t max_bytes);
 
+/// `decode(contents)` of a state file, nullopt if there is none; a StateFileError of the decoder
+/// gets the file's name in front.
+template <class Decode>
+auto loadStateFile(const std::string& path, std::size_t max_bytes, Decode decode)
+    -> std::optional<decltype(decode(std::string()))> {
+  const auto text = readStateFile(path, max_bytes);
+  if (!text) return std::nullopt;
+  try {
+    return decode(*text);
+  } catch (const StateFileError& e) {
+    throw StateFileError(path + ": " + e.what());
+  }
+}
+
 }  // namespace swap::core

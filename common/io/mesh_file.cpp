@@ -36,7 +36,7 @@ std::vector<std::string> tokens(const std::string& line) {
   return out;
 }
 
-double toDouble(const std::string& s, const std::string& name, const std::string& where) {
+double parseNumber(const std::string& s, const std::string& name, const std::string& where) {
   try {
     size_t used = 0;
     const double v = std::stod(s, &used);
@@ -47,7 +47,7 @@ double toDouble(const std::string& s, const std::string& name, const std::string
   }
 }
 
-int64_t toInt(const std::string& s, const std::string& name, const std::string& where) {
+int64_t parseInteger(const std::string& s, const std::string& name, const std::string& where) {
   try {
     size_t used = 0;
     const long long v = std::stoll(s, &used);
@@ -80,8 +80,8 @@ TriangleMesh parseOff(const std::string& contents, const std::string& name) {
     counts = lines[li++].second;
   }
   if (counts.size() < 2) fail(name, "counts line needs vertex and face counts");
-  const int64_t nv = toInt(counts[0], name, "counts");
-  const int64_t nf = toInt(counts[1], name, "counts");
+  const int64_t nv = parseInteger(counts[0], name, "counts");
+  const int64_t nf = parseInteger(counts[1], name, "counts");
   if (nv < 0 || nf < 0) fail(name, "negative element count");
   if (lines.size() < li + static_cast<size_t>(nv) + static_cast<size_t>(nf))
     fail(name, "file ends before " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
@@ -91,18 +91,18 @@ TriangleMesh parseOff(const std::string& contents, const std::string& name) {
     const auto& [no, t] = lines[li];
     const std::string where = "line " + std::to_string(no);
     if (t.size() < 3) fail(name, where + ": vertex needs 3 coordinates");
-    Eigen::Vector3d p(toDouble(t[0], name, where), toDouble(t[1], name, where), toDouble(t[2], name, where));
+    Eigen::Vector3d p(parseNumber(t[0], name, where), parseNumber(t[1], name, where), parseNumber(t[2], name, where));
     checkVertex(p, name, where);
     mesh.vertices.push_back(p);
   }
   for (int64_t f = 0; f < nf; ++f, ++li) {
     const auto& [no, t] = lines[li];
     const std::string where = "line " + std::to_string(no);
-    const int64_t n = toInt(t[0], name, where);
+    const int64_t n = parseInteger(t[0], name, where);
     if (n < 3 || static_cast<size_t>(n) + 1 > t.size())
       fail(name, where + ": face vertex count " + std::to_string(n) + " does not match the line");
     std::vector<int64_t> poly;
-    for (int64_t k = 1; k <= n; ++k) poly.push_back(toInt(t[static_cast<size_t>(k)], name, where));
+    for (int64_t k = 1; k <= n; ++k) poly.push_back(parseInteger(t[static_cast<size_t>(k)], name, where));
     addPolygon(mesh, poly, name, where);
   }
   if (mesh.triangles.empty()) fail(name, "no faces");
@@ -121,14 +121,14 @@ TriangleMesh parseObj(const std::string& contents, const std::string& name) {
     const std::string where = "line " + std::to_string(line_no);
     if (t[0] == "v") {
       if (t.size() < 4) fail(name, where + ": vertex needs 3 coordinates");
-      Eigen::Vector3d p(toDouble(t[1], name, where), toDouble(t[2], name, where), toDouble(t[3], name, where));
+      Eigen::Vector3d p(parseNumber(t[1], name, where), parseNumber(t[2], name, where), parseNumber(t[3], name, where));
       checkVertex(p, name, where);
       mesh.vertices.push_back(p);
     } else if (t[0] == "f") {
       std::vector<int64_t> poly;
       for (size_t k = 1; k < t.size(); ++k) {
         // "a", "a/b", "a//c", "a/b/c": the vertex index is before the first slash; 1-based or negative.
-        const int64_t idx = toInt(t[k].substr(0, t[k].find('/')), name, where);
+        const int64_t idx = parseInteger(t[k].substr(0, t[k].find('/')), name, where);
         if (idx == 0) fail(name, where + ": vertex index 0 (OBJ indices start at 1)");
         poly.push_back(idx > 0 ? idx - 1 : static_cast<int64_t>(mesh.vertices.size()) + idx);
       }

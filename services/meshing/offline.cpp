@@ -23,11 +23,7 @@ nlohmann::json vector(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; 
 
 std::string OfflineOptions::reportPath() const {
   std::string base = out_path;
-  if (base.size() >= 4) {
-    std::string tail = base.substr(base.size() - 4);
-    std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (tail == ".ply") base.resize(base.size() - 4);
-  }
+  if (io::lowerExtension(base) == "ply") base.resize(base.size() - 4);
   return base + ".holes.json";
 }
 
@@ -75,9 +71,8 @@ bool isOfflineInvocation(const std::vector<std::string>& args) {
 OfflineOptions parseOfflineArgs(const std::vector<std::string>& args) {
   OfflineCommandLine cli;
   cli.min_hole_edges = cli.o.meshing.holes.min_edges;
-  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {
-    cli.app.parse(reversed);
+    core::parseArguments(cli.app, args);
   } catch (const CLI::ParseError& e) {
     throw UsageError(e.what());
   }

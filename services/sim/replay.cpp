@@ -157,9 +157,8 @@ std::string replayUsage() { return ReplayCommandLine().app.help(); }
 ReplayOptions parseReplayArgs(const std::vector<std::string>& args, bool* help) {
   ReplayCommandLine cli;
   if (help) *help = false;
-  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {
-    cli.app.parse(reversed);
+    core::parseArguments(cli.app, args);
   } catch (const CLI::CallForHelp&) {
     if (help) *help = true;
     return cli.o;

@@ -111,13 +111,7 @@ void saveSimCheckpoint(const std::string& path, const SimCheckpoint& checkpoint)
 }
 
 std::optional<SimCheckpoint> loadSimCheckpoint(const std::string& path) {
-  const auto text = core::readStateFile(path, kMaxFileBytes);
-  if (!text) return std::nullopt;
-  try {
-    return decodeSimCheckpoint(*text);
-  } catch (const core::StateFileError& e) {
-    throw core::StateFileError(path + ": " + e.what());
-  }
+  return core::loadStateFile(path, kMaxFileBytes, decodeSimCheckpoint);
 }
 
 }  // namespace swap::sim

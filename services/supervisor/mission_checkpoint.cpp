@@ -203,13 +203,7 @@ void saveCheckpoint(const std::string& path, const SupervisorCheckpoint& checkpo
 }
 
 std::optional<SupervisorCheckpoint> loadCheckpoint(const std::string& path) {
-  const auto text = core::readStateFile(path, kMaxFileBytes);
-  if (!text) return std::nullopt;
-  try {
-    return decodeCheckpoint(*text);
-  } catch (const CheckpointError& e) {
-    throw CheckpointError(path + ": " + e.what());
-  }
+  return core::loadStateFile(path, kMaxFileBytes, decodeCheckpoint);
 }
 
 }  // namespace swap::supervisor

@@ -21,6 +21,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from datetime import datetime
 
 
 class TestFailure(Exception):
@@ -56,6 +57,13 @@ def unique_domain():
         else:
             raise TestFailure(f"all 200 test DDS domains are held (locks in {DOMAIN_LOCKS})")
     return _held_domain[0]
+
+
+def log_time(line):
+    """Wall time of a service log line '[HH:MM:SS.mmm] ...' today, in seconds since the epoch."""
+    stamp = re.match(r"\[(\d\d:\d\d:\d\d\.\d\d\d)\]", line).group(1)
+    day = datetime.now().strftime("%Y-%m-%d")
+    return datetime.strptime(f"{day} {stamp}", "%Y-%m-%d %H:%M:%S.%f").timestamp()
 
 
 def config_copy(bin_dir, name, out_dir, **overrides):

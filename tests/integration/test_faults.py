@@ -22,10 +22,9 @@ import shutil
 import signal
 import sys
 import time
-from datetime import datetime
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, finish_mission, mission_argv, run, start_mission  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, finish_mission, log_time, mission_argv, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -42,13 +41,6 @@ with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(args.worl
     MAP_PERSIST_PERIOD = float(re.search(r"^persist_period_s:\s*([\d.]+)", f.read(), re.M).group(1))
 b = lambda name: os.path.join(args.bin, name)
 WATCHED = {"mapping", "planner", "sim"}  # the supervisor's heartbeats (FAILSAFES.md)
-
-
-def log_time(line):
-    """Wall time of a log line '[HH:MM:SS.mmm] ...' today, in seconds since the epoch."""
-    stamp = re.match(r"\[(\d\d:\d\d:\d\d\.\d\d\d)\]", line).group(1)
-    day = datetime.now().strftime("%Y-%m-%d")
-    return datetime.strptime(f"{day} {stamp}", "%Y-%m-%d %H:%M:%S.%f").timestamp()
 
 
 def first_line_after(proc, text, after):

@@ -21,7 +21,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, mission_argv, run, start_mission  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, log_time, mission_argv, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -66,16 +66,14 @@ def test():
         # of the 2 s timeout is the loaded machine, longer is a hang.
         log = procs["supervisor"].output().splitlines()
         for i, line in enumerate(log):
-            m = re.match(r"\[(\d\d):(\d\d):(\d\d\.\d+)\].*?(\S+) heartbeat lost", line)
+            m = re.match(r"\[.*?(\S+) heartbeat lost", line)
             if not m:
                 continue
-            lost_at = int(m.group(1)) * 3600 + int(m.group(2)) * 60 + float(m.group(3))
-            back = next((l for l in log[i:] if f"{m.group(4)} heartbeat back" in l), None)
-            b_at = re.match(r"\[(\d\d):(\d\d):(\d\d\.\d+)\]", back) if back else None
-            gap = int(b_at.group(1)) * 3600 + int(b_at.group(2)) * 60 + float(b_at.group(3)) - lost_at if b_at else None
+            back = next((l for l in log[i:] if f"{m.group(1)} heartbeat back" in l), None)
+            gap = log_time(back) - log_time(line) if back else None
             print(f"under the hostile samples: {line.strip()} (back after {gap:.1f} s)" if gap is not None else line)
             if gap is None or gap > 3:
-                raise TestFailure(f"{m.group(4)} stopped beating under the hostile samples")
+                raise TestFailure(f"{m.group(1)} stopped beating under the hostile samples")
         print(f"heartbeats: {sum('heartbeat lost' in l for l in log)} lost and back within 3 s")
         # Heartbeats arrive with discovery, after the status at times: ask until every one is in.
         for attempt in range(5):
