@@ -23,23 +23,6 @@ double msSince(Clock::time_point t0) {
 constexpr unsigned kTreeDepth = 16;
 constexpr size_t kRayChunk = 512;  // rays per work item; small enough to balance two threads
 
-/// Clip box and dense index of the scratch bitsets (local to one scan).
-struct ScratchBox {
-  int min[3];
-  int max[3];
-  uint64_t nx = 0;
-  uint64_t nxy = 0;
-
-  bool contains(const int k[3]) const {
-    return k[0] >= min[0] && k[0] <= max[0] && k[1] >= min[1] && k[1] <= max[1] && k[2] >= min[2] &&
-           k[2] <= max[2];
-  }
-  uint64_t index(const int k[3]) const {
-    return uint64_t(k[0] - min[0]) + nx * uint64_t(k[1] - min[1]) + nxy * uint64_t(k[2] - min[2]);
-  }
-  uint64_t voxels() const { return nxy * uint64_t(max[2] - min[2] + 1); }
-};
-
 uint64_t codeOf(const int k[3], bool occupied) {
   const octomap::OcTreeKey key(static_cast<octomap::key_type>(k[0]), static_cast<octomap::key_type>(k[1]),
                                static_cast<octomap::key_type>(k[2]));
@@ -55,9 +38,9 @@ bool inKeyExtent(const octomap::OcTree& tree, const octomap::point3d& p) {
 /// OcTreeBaseImpl::computeRayKeys with identical arithmetic (so the voxel sequence is identical),
 /// minus the KeyRay buffer, and stopped where the ray leaves `clip`. Calls visit(int key[3]) for
 /// every free voxel: the origin voxel and each voxel before the end voxel.
-template <class Visit>
+template <class Clip, class Visit>
 inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
-                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, const ScratchBox& clip,
+                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, const Clip& clip,
                     Visit&& visit) {
   if (key_origin == key_end) return;  // same cell: stock adds no free voxel
   int current[3] = {key_origin[0], key_origin[1], key_origin[2]};
@@ -91,25 +74,79 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
     }
   }
 
+  // The loop state lives in registers and the axis is chosen without branches: the choice is as
+  // good as random along a ray, so a branch would mispredict at about every other voxel.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   while (true) {
-    unsigned dim;
-    if (t_max[0] < t_max[1]) {
-      dim = t_max[0] < t_max[2] ? 0 : 2;
-    } else {
-      dim = t_max[1] < t_max[2] ? 1 : 2;
-    }
-    current[dim] += step[dim];
-    t_max[dim] += t_delta[dim];
+    // Stock: if (tx < ty) axis = tx < tz ? x : z; else axis = ty < tz ? y : z.
+    const bool x_before_y = tx < ty;
+    const bool on_x = x_before_y & (tx < tz);
+    const bool on_y = !x_before_y & (ty < tz);
+    const bool on_z = !(on_x | on_y);
+    current[0] += on_x ? step[0] : 0;
+    current[1] += on_y ? step[1] : 0;
+    current[2] += on_z ? step[2] : 0;
+    tx += on_x ? t_delta[0] : 0.0;
+    ty += on_y ? t_delta[1] : 0.0;
+    tz += on_z ? t_delta[2] : 0.0;
     if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return;
     // Rounding can step past the end voxel; stock stops once the traversed length exceeds the ray.
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
+    if (std::min(std::min(tx, ty), tz) > length) return;
     // The box is convex and the origin inside it, so once out the ray stays out.
-    if (current[dim] < clip.min[dim] || current[dim] > clip.max[dim]) return;
+    if (current[0] < clip.min[0] || current[0] > clip.max[0] || current[1] < clip.min[1] ||
+        current[1] > clip.max[1] || current[2] < clip.min[2] || current[2] > clip.max[2]) {
+      return;
+    }
     visit(current);
   }
 }
 
 }  // namespace
+
+/// Clip box of one scan: the map's key box cut to the scan's extent.
+struct Integrator::ScratchBox {
+  int min[3];
+  int max[3];
+
+  bool contains(const int k[3]) const {
+    return k[0] >= min[0] && k[0] <= max[0] && k[1] >= min[1] && k[1] <= max[1] && k[2] >= min[2] &&
+           k[2] <= max[2];
+  }
+};
+
+/// The scratch box in 4x4x4 voxel blocks, one 64-bit word per block. A voxel's bit in its word
+/// is its Morton code within the block and a block's own Morton code is the voxel code's upper
+/// bits, so sorting the touched blocks and reading their bits in order yields the scan's voxels
+/// in Morton order without sorting the voxels.
+struct Integrator::BlockGrid {
+  int min[3];  // block coordinates (key >> 2)
+  uint64_t nx = 0;
+  uint64_t nxy = 0;
+  uint64_t count = 0;
+
+  explicit BlockGrid(const ScratchBox& sb) {
+    for (int a = 0; a < 3; ++a) min[a] = sb.min[a] >> 2;
+    nx = uint64_t((sb.max[0] >> 2) - min[0] + 1);
+    nxy = nx * uint64_t((sb.max[1] >> 2) - min[1] + 1);
+    count = nxy * uint64_t((sb.max[2] >> 2) - min[2] + 1);
+  }
+  uint64_t index(const int k[3]) const {
+    return uint64_t((k[0] >> 2) - min[0]) + nx * uint64_t((k[1] >> 2) - min[1]) + nxy * uint64_t((k[2] >> 2) - min[2]);
+  }
+  uint64_t indexOfBlock(uint64_t block_code) const {
+    const int b[3] = {int(morton::compact3(block_code)), int(morton::compact3(block_code >> 1)),
+                      int(morton::compact3(block_code >> 2))};
+    return uint64_t(b[0] - min[0]) + nx * uint64_t(b[1] - min[1]) + nxy * uint64_t(b[2] - min[2]);
+  }
+  static uint64_t blockCode(const int k[3]) {
+    return morton::spread3(unsigned(k[0]) >> 2) | (morton::spread3(unsigned(k[1]) >> 2) << 1) |
+           (morton::spread3(unsigned(k[2]) >> 2) << 2);
+  }
+  static unsigned bit(const int k[3]) {
+    const auto spread2 = [](int v) { return unsigned((v & 1) | ((v & 2) << 2)); };
+    return spread2(k[0] & 3) | (spread2(k[1] & 3) << 1) | (spread2(k[2] & 3) << 2);
+  }
+};
 
 void IntegratorParams::validate() const {
   if (num_threads == 0 || num_threads > 64) throw MappingError("mapping parameter 'num_threads': must be in 1..64");
@@ -186,8 +223,6 @@ Integrator::Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParam
   if (!(hit_log_ > 0.0f) || !(miss_log_ < 0.0f)) {
     throw MappingError("mapping integrator needs prob_hit > 0.5 and prob_miss < 0.5");
   }
-  thread_lists_.resize(params_.num_threads);
-  thread_buffers_.resize(params_.num_threads);
   recomputeStatistics();
 }
 
@@ -239,118 +274,160 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
     sb.min[a] = std::max<int>(lo[a] - 1, box_.min[a]);
     sb.max[a] = std::min<int>(hi[a] + 1, box_.max[a]);
   }
-  sb.nx = uint64_t(sb.max[0] - sb.min[0] + 1);
-  sb.nxy = sb.nx * uint64_t(sb.max[1] - sb.min[1] + 1);
-  const bool dense = sb.voxels() <= params_.max_dense_voxels;
-  if (dense) {
-    const size_t words = size_t((sb.voxels() + 63) / 64);
-    if (free_bits_.size() < words || bits_dirty_) {
-      // Grow, or recover from a scan that threw before clearing its bits.
-      free_bits_.assign(std::max(words, free_bits_.size()), 0);
-      occupied_bits_.assign(free_bits_.size(), 0);
-    }
-    bits_dirty_ = true;
+  const BlockGrid grid(sb);
+  const unsigned threads = num_rays >= 4 * kRayChunk ? params_.num_threads : 1;
+  if (grid.count * 64 <= params_.max_dense_voxels) {
+    castDense(cloud, origin_key, sb, grid, threads, cast_start, result);
+  } else {
+    castSparse(cloud, origin_key, sb, threads, cast_start, result);
   }
+}
 
-  // Occupied end points first: "occupied wins" means free rays must skip them.
-  updates_.clear();
-  for (size_t i = 0; i < num_hits; ++i) {
-    if (!valid[i]) continue;
-    const int k[3] = {end_keys_[i][0], end_keys_[i][1], end_keys_[i][2]};
-    if (!sb.contains(k)) continue;  // outside the bounds: the ray is clipped, no occupied end
-    if (dense) {
-      const uint64_t idx = sb.index(k);
-      uint64_t& word = occupied_bits_[idx >> 6];
-      const uint64_t mask = uint64_t(1) << (idx & 63);
-      if (word & mask) continue;
-      word |= mask;
-    }
-    updates_.push_back(codeOf(k, true));
-  }
-  radixSort(updates_, sort_buffer_);
-  if (!dense) updates_.erase(std::unique(updates_.begin(), updates_.end()), updates_.end());
-  const size_t num_occupied = updates_.size();
-  occupied_codes_.swap(updates_);
-
-  // Free space, in parallel: each thread takes chunks of rays and appends newly seen voxels to
-  // its own list; the dense bitset (atomic test-and-set) makes the lists disjoint.
+template <class Worker>
+void Integrator::runRayWorkers(size_t num_rays, unsigned threads, Worker&& cast_ray) {
   std::atomic<size_t> next_chunk{0};
-  const octomap::point3d origin = cloud.origin;
   const auto worker = [&](unsigned t) {
-    std::vector<uint64_t>& list = thread_lists_[t];
-    list.clear();
-    // Dense scans near the sensor revisit the same voxels; reserve for the typical unique count.
-    list.reserve(num_rays * 8 / params_.num_threads);
-    uint64_t* free_bits = free_bits_.data();
-    const uint64_t* occupied_bits = occupied_bits_.data();
-    const auto visit_dense = [&](const int k[3]) {
-      const uint64_t idx = sb.index(k);
-      const uint64_t mask = uint64_t(1) << (idx & 63);
-      if (occupied_bits[idx >> 6] & mask) return;
-      uint64_t* word = free_bits + (idx >> 6);
-      if (__atomic_load_n(word, __ATOMIC_RELAXED) & mask) return;
-      if (__atomic_fetch_or(word, mask, __ATOMIC_RELAXED) & mask) return;
-      list.push_back(codeOf(k, false));
-    };
-    const auto visit_sparse = [&](const int k[3]) { list.push_back(codeOf(k, false)); };
     while (true) {
       const size_t begin = next_chunk.fetch_add(kRayChunk);
       if (begin >= num_rays) break;
       const size_t end = std::min(num_rays, begin + kRayChunk);
       for (size_t i = begin; i < end; ++i) {
-        if (!valid[i]) continue;
-        if (dense) {
-          castRay(tree_, origin, origin_key, ray_end(i), end_keys_[i], sb, visit_dense);
-        } else {
-          castRay(tree_, origin, origin_key, ray_end(i), end_keys_[i], sb, visit_sparse);
-        }
+        if (valid_[i]) cast_ray(t, i);
       }
     }
-    // Each thread sorts its own list; the lists are merged below.
-    radixSort(list, thread_buffers_[t]);
-    if (!dense) list.erase(std::unique(list.begin(), list.end()), list.end());
   };
-  const unsigned threads = num_rays >= 4 * kRayChunk ? params_.num_threads : 1;
-  if (threads == 1) {
-    worker(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
-    worker(0);
-    for (auto& th : pool) th.join();
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+}
+
+void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                           const BlockGrid& grid, unsigned threads, TimePoint cast_start,
+                           IntegrationResult& result) {
+  const size_t num_hits = cloud.hits.size();
+  const size_t num_rays = cloud.rayCount();
+  const size_t words = size_t(grid.count);
+  if (block_bits_.size() < threads + 1) block_bits_.resize(threads + 1);
+  if (touched_.size() < threads + 1) touched_.resize(threads + 1);
+  for (unsigned t = 0; t <= threads; ++t) {
+    // Grow, or recover from a scan that threw before clearing its bits.
+    if (block_bits_[t].size() < words || bits_dirty_) block_bits_[t].assign(std::max(words, block_bits_[t].size()), 0);
+    touched_[t].clear();
+  }
+  bits_dirty_ = true;
+
+  // Occupied end points first (set 0 = occupied, sets 1.. = free per thread): "occupied wins"
+  // means free rays must skip them.
+  uint64_t* occupied = block_bits_[0].data();
+  size_t num_occupied = 0;
+  for (size_t i = 0; i < num_hits; ++i) {
+    if (!valid_[i]) continue;
+    const int k[3] = {end_keys_[i][0], end_keys_[i][1], end_keys_[i][2]};
+    if (!sb.contains(k)) continue;  // outside the bounds: the ray is clipped, no occupied end
+    uint64_t& word = occupied[grid.index(k)];
+    const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
+    if (word & mask) continue;
+    if (word == 0) touched_[0].push_back(BlockGrid::blockCode(k));
+    word |= mask;
+    ++num_occupied;
+  }
+
+  // Free space: each thread marks its own bitset (no atomics) and lists the blocks it touched
+  // first; a voxel two threads both reach is merged below.
+  const octomap::point3d origin = cloud.origin;
+  runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
+    uint64_t* bits = block_bits_[t + 1].data();
+    std::vector<uint64_t>& touched = touched_[t + 1];
+    const octomap::point3d& end = i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
+    castRay(tree_, origin, origin_key, end, end_keys_[i], sb, [&](const int k[3]) {
+      const uint64_t b = grid.index(k);
+      const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
+      const uint64_t word = bits[b];
+      if ((word | occupied[b]) & mask) return;
+      if (word == 0) touched.push_back(BlockGrid::blockCode(k));
+      bits[b] = word | mask;
+    });
+  });
+  result.cast_ms = msSince(cast_start);
+
+  // Sorting the touched blocks' Morton codes sorts the scan: within a block the bit index is the
+  // voxel's Morton code. Emit each block's voxels in bit order and clear its words.
+  const auto merge_start = Clock::now();
+  std::vector<uint64_t>& blocks = sort_buffer_;
+  blocks.clear();
+  for (unsigned t = 0; t <= threads; ++t) blocks.insert(blocks.end(), touched_[t].begin(), touched_[t].end());
+  radixSort(blocks, updates_);
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  updates_.clear();
+  for (const uint64_t block_code : blocks) {
+    const uint64_t b = grid.indexOfBlock(block_code);
+    const uint64_t occupied_word = occupied[b];
+    uint64_t all = occupied_word;
+    occupied[b] = 0;
+    for (unsigned t = 1; t <= threads; ++t) {
+      all |= block_bits_[t][b];
+      block_bits_[t][b] = 0;
+    }
+    const uint64_t base = block_code << 6;
+    for (; all != 0; all &= all - 1) {
+      const unsigned bit = unsigned(__builtin_ctzll(all));
+      updates_.push_back(((base | bit) << 1) | ((occupied_word >> bit) & 1));
+    }
+  }
+  bits_dirty_ = false;
+  result.sort_ms = msSince(merge_start);
+  result.occupied_updates = num_occupied;
+  result.free_updates = updates_.size() - num_occupied;
+}
+
+void Integrator::castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                            unsigned threads, TimePoint cast_start, IntegrationResult& result) {
+  const size_t num_hits = cloud.hits.size();
+  const size_t num_rays = cloud.rayCount();
+  std::vector<uint64_t>& occupied = occupied_codes_;
+  occupied.clear();
+  for (size_t i = 0; i < num_hits; ++i) {
+    if (!valid_[i]) continue;
+    const int k[3] = {end_keys_[i][0], end_keys_[i][1], end_keys_[i][2]};
+    if (sb.contains(k)) occupied.push_back(codeOf(k, true));
+  }
+  radixSort(occupied, sort_buffer_);
+  occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
+  const size_t num_occupied = occupied.size();
+
+  // Every thread lists the free voxels of its rays, sorted and unique.
+  if (thread_lists_.size() < threads) thread_lists_.resize(threads);
+  for (unsigned t = 0; t < threads; ++t) thread_lists_[t].clear();
+  const octomap::point3d origin = cloud.origin;
+  runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
+    std::vector<uint64_t>& list = thread_lists_[t];
+    const octomap::point3d& end = i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
+    castRay(tree_, origin, origin_key, end, end_keys_[i], sb, [&](const int k[3]) { list.push_back(codeOf(k, false)); });
+  });
+  for (unsigned t = 0; t < threads; ++t) {
+    radixSort(thread_lists_[t], sort_buffer_);
+    thread_lists_[t].erase(std::unique(thread_lists_[t].begin(), thread_lists_[t].end()), thread_lists_[t].end());
   }
   result.cast_ms = msSince(cast_start);
 
-  // Merge the sorted lists (occupied + one per thread) into one Morton-ordered update list.
+  // Merge; lists may repeat voxels across threads and hold occupied ends as free: a free code
+  // (m << 1) sorts right before its occupied twin (m << 1 | 1).
   const auto merge_start = Clock::now();
   std::vector<uint64_t>& merged = updates_;
-  merged = occupied_codes_;
+  merged = occupied;
   for (unsigned t = 0; t < threads; ++t) {
     sort_buffer_.resize(merged.size() + thread_lists_[t].size());
     std::merge(merged.begin(), merged.end(), thread_lists_[t].begin(), thread_lists_[t].end(), sort_buffer_.begin());
     merged.swap(sort_buffer_);
   }
-  if (dense) {
-    // Clear only what this scan set, so the bitsets are ready for the next scan.
-    for (uint64_t code : merged) {
-      const octomap::OcTreeKey key = morton::decode(code >> 1);
-      const int k[3] = {key[0], key[1], key[2]};
-      const uint64_t w = sb.index(k) >> 6;
-      free_bits_[w] = 0;
-      occupied_bits_[w] = 0;
-    }
-    bits_dirty_ = false;
-  } else {
-    // Sparse lists may repeat voxels across threads and contain occupied ends as free: a free
-    // code (m << 1) sorts right before its occupied twin (m << 1 | 1).
-    merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
-    size_t out = 0;
-    for (size_t i = 0; i < merged.size(); ++i) {
-      const bool shadowed = (merged[i] & 1) == 0 && i + 1 < merged.size() && merged[i + 1] == (merged[i] | 1);
-      if (!shadowed) merged[out++] = merged[i];
-    }
-    merged.resize(out);
+  merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+  size_t out = 0;
+  for (size_t i = 0; i < merged.size(); ++i) {
+    const bool shadowed = (merged[i] & 1) == 0 && i + 1 < merged.size() && merged[i + 1] == (merged[i] | 1);
+    if (!shadowed) merged[out++] = merged[i];
   }
+  merged.resize(out);
   result.sort_ms = msSince(merge_start);
   result.occupied_updates = num_occupied;
   result.free_updates = updates_.size() - num_occupied;
@@ -360,7 +437,8 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
 struct Integrator::UpdateContext {
   long node_delta = 0;                  // nodes created minus deleted (for tree_size)
   int64_t class_delta[3] = {0, 0, 0};   // per VoxelClass, finest voxels
-  std::vector<ChangedVoxel>* changed = nullptr;
+  ChangedVoxel* changed = nullptr;       // next free change slot, null if changes are not recorded
+  size_t whole_node_updates = 0;         // updates applied to a whole node at once
 };
 
 namespace {
@@ -389,7 +467,15 @@ unsigned splitDepth(const std::vector<uint64_t>& codes, size_t min_groups) {
 void Integrator::applyUpdates(IntegrationResult& result) {
   if (updates_.empty()) return;
   const auto t0 = Clock::now();
-  std::vector<ChangedVoxel>* changed = params_.record_changes ? &result.changed : nullptr;
+  // Each update changes at most one voxel class, so the changes of the updates [i, j) fit in
+  // slots [1 + i, 1 + j) (slot 0: the root's first update below): threads write without growing.
+  const size_t n = updates_.size();
+  ChangedVoxel* slots = nullptr;
+  if (params_.record_changes) {
+    if (change_slots_.size() < n + 1) change_slots_.resize(n + 1);
+    slots = change_slots_.data();
+  }
+  ChangedVoxel* first_change = slots;
 
   if (tree_.getRoot() == nullptr) {
     // OctoMap creates its root only inside its own update calls: apply the first update that way
@@ -400,16 +486,17 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     const VoxelClass after = classOf(tree_, leaf);
     --stats_.unknown_voxels;
     ++(after == VoxelClass::kOccupied ? stats_.occupied_voxels : stats_.free_voxels);
-    if (changed) changed->push_back({key, VoxelClass::kUnknown, after, leaf->getLogOdds()});
+    if (slots) *first_change++ = {key, VoxelClass::kUnknown, after, leaf->getLogOdds()};
     presets_code_ = first;
   }
 
   UpdateContext main_ctx;
-  main_ctx.changed = changed;
-  const size_t n = updates_.size();
+  if (slots) result.changed.assign(slots, first_change);
+  main_ctx.changed = slots ? slots + 1 : nullptr;
   const unsigned threads = n >= params_.min_parallel_updates ? params_.num_threads : 1;
   if (threads == 1) {
     updateRecurs(tree_.getRoot(), 0, false, updates_.data(), updates_.data() + n, main_ctx);
+    if (slots) result.changed.insert(result.changed.end(), slots + 1, main_ctx.changed);
   } else {
     // Parallel pass: cut the tree at a depth with enough subtrees, build the paths down to the
     // cut on this thread, let the threads update whole subtrees (dynamic scheduling), then
@@ -420,7 +507,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
       const uint64_t* end;
       octomap::OcTreeNode* node;
       bool created;
-      std::vector<ChangedVoxel> changed;
+      ChangedVoxel* changed_end;  // after the task's last change
     };
     std::vector<Task> tasks;
     const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
@@ -445,7 +532,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
         node = tree_.getNodeChild(node, pos);
         created = false;
       }
-      tasks.push_back({p, q, node, created, {}});
+      tasks.push_back({p, q, node, created, nullptr});
       p = q;
     }
     std::atomic<size_t> next_task{0};
@@ -454,8 +541,9 @@ void Integrator::applyUpdates(IntegrationResult& result) {
       UpdateContext& ctx = contexts[t];
       for (size_t i = next_task.fetch_add(1); i < tasks.size(); i = next_task.fetch_add(1)) {
         Task& task = tasks[i];
-        ctx.changed = changed ? &task.changed : nullptr;
+        ctx.changed = slots ? slots + 1 + (task.begin - updates_.data()) : nullptr;
         updateRecurs(task.node, cut, task.created, task.begin, task.end, ctx);
+        task.changed_end = ctx.changed;
       }
     };
     {
@@ -468,12 +556,15 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     for (const UpdateContext& ctx : contexts) {
       main_ctx.node_delta += ctx.node_delta;
       for (int c = 0; c < 3; ++c) main_ctx.class_delta[c] += ctx.class_delta[c];
+      main_ctx.whole_node_updates += ctx.whole_node_updates;
     }
-    if (changed) {
-      size_t total = changed->size();
-      for (const Task& task : tasks) total += task.changed.size();
-      changed->reserve(total);
-      for (const Task& task : tasks) changed->insert(changed->end(), task.changed.begin(), task.changed.end());
+    if (slots) {
+      size_t total = result.changed.size();
+      for (const Task& task : tasks) total += size_t(task.changed_end - (slots + 1 + (task.begin - updates_.data())));
+      result.changed.reserve(total);
+      for (const Task& task : tasks) {
+        result.changed.insert(result.changed.end(), slots + 1 + (task.begin - updates_.data()), task.changed_end);
+      }
     }
   }
   map::detail::commitNodeDelta(tree_, main_ctx.node_delta);
@@ -481,6 +572,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
   stats_.free_voxels = uint64_t(int64_t(stats_.free_voxels) + main_ctx.class_delta[1]);
   stats_.occupied_voxels = uint64_t(int64_t(stats_.occupied_voxels) + main_ctx.class_delta[2]);
   presets_code_ = ~uint64_t(0);
+  result.whole_node_updates = main_ctx.whole_node_updates;
   result.update_ms = msSince(t0);
 }
 
@@ -502,6 +594,12 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
                               const uint64_t* end, UpdateContext& ctx) {
   if (depth == kTreeDepth) {
     applyLeaf(node, node_created, *begin, ctx);
+    return;
+  }
+  if ((node_created || !tree_.nodeHasChildren(node)) && coversUniformly(depth, begin, end)) {
+    // Every voxel below a new or pruned node gets the same update: the leaves stock would
+    // create would all end equal and be pruned back into this node, so update it in place.
+    applyUniform(node, node_created, begin, end, ctx);
     return;
   }
   if (!node_created && !tree_.nodeHasChildren(node)) {
@@ -535,6 +633,37 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
   if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
 }
 
+bool Integrator::coversUniformly(unsigned depth, const uint64_t* begin, const uint64_t* end) const {
+  // Codes are unique, so as many codes as voxels below the node means all of them.
+  if (uint64_t(end - begin) != uint64_t(1) << (3 * (kTreeDepth - depth))) return false;
+  const uint64_t occupied = *begin & 1;
+  for (const uint64_t* p = begin; p != end; ++p) {
+    if ((*p & 1) != occupied || *p == presets_code_) return false;
+  }
+  return true;
+}
+
+void Integrator::applyUniform(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+                              UpdateContext& ctx) {
+  const bool occupied = (*begin & 1) != 0;
+  ctx.whole_node_updates += size_t(end - begin);
+  const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
+  if (!node_created) {
+    const float value = node->getLogOdds();
+    if (occupied ? value >= clamp_max_ : value <= clamp_min_) return;  // clamped: no change
+    if (!occupied && params_.keep_occupied && before == VoxelClass::kOccupied) return;
+  }
+  tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
+  const VoxelClass after = classOf(tree_, node);
+  if (before == after) return;
+  const int64_t voxels = end - begin;
+  ctx.class_delta[int(before)] -= voxels;
+  ctx.class_delta[int(after)] += voxels;
+  if (!ctx.changed) return;
+  const float log_odds = node->getLogOdds();
+  for (const uint64_t* p = begin; p != end; ++p) *ctx.changed++ = {morton::decode(*p >> 1), before, after, log_odds};
+}
+
 void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx) {
   if (code == presets_code_) return;
   const bool occupied = (code & 1) != 0;
@@ -549,7 +678,7 @@ void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_
   if (before == after) return;
   --ctx.class_delta[int(before)];
   ++ctx.class_delta[int(after)];
-  if (ctx.changed) ctx.changed->push_back({morton::decode(code >> 1), before, after, node->getLogOdds()});
+  if (ctx.changed) *ctx.changed++ = {morton::decode(code >> 1), before, after, node->getLogOdds()};
 }
 
 void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree) {

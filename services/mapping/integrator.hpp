@@ -12,6 +12,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -64,6 +65,7 @@ struct IntegrationResult {
   size_t rays_out_of_key_range = 0; ///< rays whose end lies outside the octree (skipped, as stock does)
   size_t free_updates = 0;          ///< unique voxels updated as free
   size_t occupied_updates = 0;      ///< unique voxels updated as occupied
+  size_t whole_node_updates = 0;    ///< of those, applied to a whole new or pruned node at once
   std::vector<ChangedVoxel> changed;  ///< class changes, in Morton order
   double cast_ms = 0.0;             ///< ray casting and per-thread Morton sort
   double sort_ms = 0.0;             ///< merge of the sorted per-thread lists
@@ -91,13 +93,27 @@ class Integrator {
 
  private:
   struct UpdateContext;
+  struct ScratchBox;
+  struct BlockGrid;
+  using TimePoint = std::chrono::steady_clock::time_point;
   void castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, IntegrationResult& result);
+  void castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                 const BlockGrid& grid, unsigned threads, TimePoint cast_start, IntegrationResult& result);
+  void castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                  unsigned threads, TimePoint cast_start, IntegrationResult& result);
+  /// Calls cast_ray(thread, ray) for every valid ray, chunks spread over `threads` threads.
+  template <class CastRay>
+  void runRayWorkers(size_t num_rays, unsigned threads, CastRay&& cast_ray);
   void applyUpdates(IntegrationResult& result);
   void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
   void refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
   void applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx);
+  /// True if [begin, end) updates every voxel below a node at `depth` the same way.
+  bool coversUniformly(unsigned depth, const uint64_t* begin, const uint64_t* end) const;
+  void applyUniform(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+                    UpdateContext& ctx);
 
   octomap::OcTree& tree_;
   KeyBox box_;
@@ -110,12 +126,12 @@ class Integrator {
   uint64_t presets_code_ = ~uint64_t(0);  // leaf already applied while creating the root
   std::vector<uint64_t> updates_;        // Morton code << 1 | occupied
   std::vector<uint64_t> sort_buffer_;
-  std::vector<uint64_t> free_bits_;
-  std::vector<uint64_t> occupied_bits_;
-  bool bits_dirty_ = false;  // set while a scan's bits are in the bitsets
-  std::vector<uint64_t> occupied_codes_;
-  std::vector<std::vector<uint64_t>> thread_lists_;
-  std::vector<std::vector<uint64_t>> thread_buffers_;
+  std::vector<std::vector<uint64_t>> block_bits_;  // dense path: [0] occupied, [1 + t] free of thread t
+  std::vector<std::vector<uint64_t>> touched_;     // dense path: block codes first set, per bitset
+  bool bits_dirty_ = false;                        // set while a scan's bits are in the bitsets
+  std::vector<uint64_t> occupied_codes_;           // sparse path
+  std::vector<std::vector<uint64_t>> thread_lists_;  // sparse path: free codes per thread
+  std::vector<ChangedVoxel> change_slots_;  // one per update, reused across scans
   std::vector<octomap::OcTreeKey> end_keys_;
   std::vector<uint8_t> valid_;
 };

@@ -56,6 +56,9 @@ TEST(Integrator, RaysToAWallEqualStockExactly) {
   const IntegrationResult r = insertSwap(integrator, scan, filterParams(wideBounds(), 50.0));
   EXPECT_GT(r.occupied_updates, 100u);
   EXPECT_GT(r.free_updates, 1000u);
+  // Near the sensor the rays cross every voxel of whole octree nodes, which are updated at once.
+  EXPECT_GT(r.whole_node_updates, 100u);
+  EXPECT_LT(r.whole_node_updates, r.free_updates);
   EXPECT_TRUE(stock == fast);  // same structure, same log-odds
   const MapComparison cmp = compareMaps(stock, fast);
   EXPECT_TRUE(cmp.sameClasses());

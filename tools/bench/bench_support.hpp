@@ -92,6 +92,30 @@ inline std::vector<Eigen::Isometry3d> lidarPoses(const sim::World& world, const 
   return poses;
 }
 
+/// Lidar poses of a flight: from the start towards the world centre at `speed_mps`, one scan per
+/// 1 / `rate_hz` s (a 10 Hz lidar at 2 m/s: 0.2 m apart), turning 90 degrees before obstacles.
+inline std::vector<Eigen::Isometry3d> flightPoses(const sim::World& world, const sim::RayCaster& caster, size_t scans,
+                                                  double rate_hz = 10.0, double speed_mps = 2.0) {
+  Eigen::Vector3d p = world.start.position();
+  Eigen::Vector3d dir = world.bounds.center() - p;
+  dir.z() = 0;
+  dir = dir.norm() > 1e-6 ? dir.normalized() : Eigen::Vector3d::UnitX();
+  const double step = speed_mps / rate_hz;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int turns = 0; poses.size() < scans && turns < 4;) {
+    poses.push_back(sim::Pose4::fromPositionYaw(p, std::atan2(dir.y(), dir.x())).toIsometry());
+    const Eigen::Vector3f from = p.cast<float>(), ahead = dir.cast<float>();
+    if (caster.occluded({from, ahead, float(step + 1.5)}) || !world.bounds.contains(p + (step + 1.5) * dir)) {
+      dir = Eigen::Vector3d(-dir.y(), dir.x(), 0.0);  // turn left
+      ++turns;
+      continue;
+    }
+    turns = 0;
+    p += step * dir;
+  }
+  return poses;
+}
+
 /// A SegmentedScan as the mapping core's RawCloud: no-return points just beyond max range.
 inline mapping::RawCloud toRawCloud(const sim::SegmentedScan& s, double max_range_m) {
   mapping::RawCloud raw;
@@ -143,7 +167,10 @@ class WorldMap {
 /// benchmarks on real scene geometry.
 class SimLidarSource : public mapping::ScanSource {
  public:
-  SimLidarSource(const std::string& world_file, size_t scans);
+  /// Scans on the survey path (lidarPoses: far apart, mostly new space each) or a 10 Hz flight
+  /// (flightPoses: overlapping, as the mapping service meets them in a mission).
+  enum class Path { kSurvey, kFlight };
+  SimLidarSource(const std::string& world_file, size_t scans, Path path = Path::kSurvey);
   std::string name() const override { return name_; }
   size_t scanCount() const override { return poses_.size(); }
   mapping::RawCloud scan(size_t i) const override;

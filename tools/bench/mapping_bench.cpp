@@ -1,14 +1,18 @@
 // Benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scan sequence,
 // each into its own fresh tree in the same order. Prints one JSON object on stdout.
 //
-//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic] [--json]
+//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic]
+//                      [--path survey|flight] [--json]
 //
-// Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world
-// along a path through it; --synthetic uses the analytic scene of synthetic_scene.hpp instead.
+// Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world:
+// on the survey path (poses far apart, mostly new space in every scan: the worst case) or on a
+// 10 Hz flight at 2 m/s (overlapping scans, as the service meets them in a mission); --synthetic
+// uses the analytic scene of synthetic_scene.hpp instead.
 // Besides the exact integrator, the discretized variant the service runs by default is timed.
 #include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
+#include "core/file.hpp"
 #include "map/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
@@ -17,9 +21,15 @@
 
 #include <octomap/OcTree.h>
 
-#include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <stdexcept>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -35,12 +45,65 @@ using namespace swap::map;
 using swap::bench::Clock;
 using swap::bench::median;
 using swap::bench::msSince;
+using swap::bench::Json;
 
-std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world) {
+std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world, bool flight) {
   if (world.empty()) return SyntheticLidarSource::plantPath(scans, seed);
-  return std::make_unique<swap::bench::SimLidarSource>(world, scans);
+  using Path = swap::bench::SimLidarSource::Path;
+  return std::make_unique<swap::bench::SimLidarSource>(world, scans, flight ? Path::kFlight : Path::kSurvey);
 }
 
+
+/// A variant's run in its own process: its series and its maps (saved by name).
+struct ChildResult {
+  Json series;
+  std::map<std::string, std::unique_ptr<octomap::OcTree>> trees;
+};
+using SaveTree = std::function<void(const octomap::OcTree&, const std::string&)>;
+
+std::string makeTempDir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "swap_bench_mapping.XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
+  return pattern;
+}
+
+/// Runs one variant over all scans in a child process, so that each integrates on its own heap
+/// as a service does: stock frees millions of hash-set nodes per scan, and in one process
+/// whoever runs after it pays for that fragmentation. The child hands its series (JSON) and maps
+/// (.ot) back through `dir`.
+template <class Run>
+ChildResult runInChild(const std::string& dir, const std::string& name, Run&& run) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    int code = 0;
+    try {
+      Json series;
+      std::vector<std::string> saved;
+      run(series, [&](const octomap::OcTree& tree, const std::string& tree_name) {
+        saveAtomically(tree, dir + "/" + name + "." + tree_name + ".ot");
+        saved.push_back(tree_name);
+      });
+      series["__trees"] = saved;
+      swap::core::writeFileAtomically(dir + "/" + name + ".json", series.dump());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+      code = 1;
+    }
+    std::_Exit(code);  // the parent owns stdout; skip freeing the child's maps
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("the " + name + " run failed");
+  ChildResult result;
+  std::ifstream in(dir + "/" + name + ".json");
+  result.series = Json::parse(in);
+  for (const std::string& tree_name : result.series.at("__trees").get<std::vector<std::string>>()) {
+    result.trees[tree_name] = load(dir + "/" + name + "." + tree_name + ".ot");
+  }
+  return result;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,21 +120,21 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the synthetic scene")
       ->check(CLI::Range(uint32_t{1}, std::numeric_limits<uint32_t>::max(), ">= 1"));
   CLI::Option* world_option = swap::bench::addWorldOption(app, world);
-  app.add_flag("--synthetic", synthetic, "scans of the analytic scene of synthetic_scene.hpp instead of a world")
-      ->excludes(world_option);
+  std::string path = "survey";
+  CLI::Option* synthetic_option =
+      app.add_flag("--synthetic", synthetic, "scans of the analytic scene of synthetic_scene.hpp instead of a world")
+          ->excludes(world_option);
+  app.add_option("--path", path, "lidar poses in the world: survey (far apart, new space) or flight (10 Hz at 2 m/s)")
+      ->check(CLI::IsMember({"survey", "flight"}))
+      ->excludes(synthetic_option);
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   if (synthetic) world.clear();
 
-  std::unique_ptr<ScanSource> source = makeSource(scans, seed, world);
+  std::unique_ptr<ScanSource> source = makeSource(scans, seed, world, path == "flight");
   const double max_range = source->maxRangeM();
   std::fprintf(stderr, "generating %zu scans from %s...\n", scans, source->name().c_str());
   std::vector<RawCloud> clouds;
   for (size_t i = 0; i < source->scanCount(); ++i) clouds.push_back(source->scan(i));
-
-  octomap::OcTree stock(resolution);
-  octomap::OcTree bounded(resolution);
-  octomap::OcTree unbounded(resolution);
-  octomap::OcTree discretized(resolution);
 
   FilterParams bounded_params;
   bounded_params.bounds = source->bounds();
@@ -83,92 +146,130 @@ int main(int argc, char** argv) {
   const CloudFilter unbounded_filter(unbounded_params);
   IntegratorParams iparams;
   iparams.num_threads = threads;
-  Integrator bounded_integrator(bounded, bounded_params.bounds, iparams);
-  Integrator unbounded_integrator(unbounded, fullKeyBox(), iparams);
-  Integrator discretized_integrator(discretized, bounded_params.bounds, iparams);
-  std::vector<double> discretized_ms;
+  const std::string dir = makeTempDir();
 
-  octomap::OcTree replica(resolution);
-  std::vector<double> delta_bytes, delta_encode_ms, delta_apply_ms;
-  std::vector<double> stock_ms, swap_ms, swap_unbounded_ms, cast_ms, sort_ms, update_ms, changed, updates;
-  size_t points = 0;
-  for (size_t i = 0; i < clouds.size(); ++i) {
-    const RawCloud& raw = clouds[i];
-    points = raw.points.size();
+  const ChildResult stock_run = runInChild(dir, "stock", [&](Json& series, const SaveTree& save) {
+    octomap::OcTree stock(resolution);
+    std::vector<double> ms;
+    for (const RawCloud& raw : clouds) {
+      octomap::Pointcloud pc;
+      pc.reserve(raw.points.size());
+      for (const auto& p : raw.points) pc.push_back(p);
+      const auto t0 = Clock::now();
+      stock.insertPointCloud(pc, raw.origin, max_range, false, false);
+      ms.push_back(msSince(t0));
+      std::fprintf(stderr, "stock scan %zu: %.1f ms\n", ms.size() - 1, ms.back());
+    }
+    series["ms"] = ms;
+    save(stock, "");
+  });
 
-    octomap::Pointcloud pc;
-    pc.reserve(raw.points.size());
-    for (const auto& p : raw.points) pc.push_back(p);
-    auto t0 = Clock::now();
-    stock.insertPointCloud(pc, raw.origin, max_range, false, false);
-    stock_ms.push_back(msSince(t0));
-    // Stock frees millions of hash-set nodes on return; consolidate the heap now (untimed) so the
-    // next allocation of whoever runs after it does not pay for that.
-    malloc_trim(0);
+  // The service's path: filter, integrate, encode the delta; a replica decodes and applies it.
+  const ChildResult swap_run = runInChild(dir, "swap", [&](Json& series, const SaveTree& save) {
+    octomap::OcTree bounded(resolution);
+    octomap::OcTree replica(resolution);
+    Integrator integrator(bounded, bounded_params.bounds, iparams);
+    std::map<std::string, std::vector<double>> v;
+    for (size_t i = 0; i < clouds.size(); ++i) {
+      auto t0 = Clock::now();
+      ValidatedCloud cloud;
+      const FilterReport report = bounded_filter.filter(clouds[i], cloud);
+      const IntegrationResult result = integrator.integrate(cloud);
+      v["ms"].push_back(msSince(t0));
+      if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
+      v["cast_ms"].push_back(result.cast_ms);
+      v["sort_ms"].push_back(result.sort_ms);
+      v["update_ms"].push_back(result.update_ms);
+      v["changed"].push_back(double(result.changed.size()));
+      v["updates"].push_back(double(result.free_updates + result.occupied_updates));
+      t0 = Clock::now();
+      const std::vector<uint8_t> wire =
+          encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
+      v["delta_encode_ms"].push_back(msSince(t0));
+      v["delta_bytes"].push_back(double(wire.size()));
+      t0 = Clock::now();
+      applyDelta(replica, decodeDelta(wire));
+      v["delta_apply_ms"].push_back(msSince(t0));
+      // What the node's snapshot publication pays (map::serializeTree), every snapshot_period_s.
+      t0 = Clock::now();
+      v["snapshot_bytes"].push_back(double(writeSnapshot(bounded, SnapshotFormat::kFull).size()));
+      v["snapshot_ms"].push_back(msSince(t0));
+      std::fprintf(stderr, "swap scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", i,
+                   v["ms"].back(), result.cast_ms, result.sort_ms, result.update_ms,
+                   result.free_updates + result.occupied_updates);
+    }
+    for (const auto& [key, values] : v) series[key] = values;
+    const MapStatistics& stats = integrator.statistics();
+    series["statistics_consistent"] = computeStatistics(bounded, integrator.keyBox()) == stats;
+    series["free_volume_m3"] = stats.freeVolumeM3();
+    series["occupied_volume_m3"] = stats.occupiedVolumeM3();
+    series["unknown_volume_m3"] = stats.unknownVolumeM3();
+    save(bounded, "");
+    save(replica, "replica");
+  });
 
-    t0 = Clock::now();
-    ValidatedCloud cloud;
-    const FilterReport report = bounded_filter.filter(raw, cloud);
-    const IntegrationResult result = bounded_integrator.integrate(cloud);
-    swap_ms.push_back(msSince(t0));
-    malloc_trim(0);
-    if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
-    cast_ms.push_back(result.cast_ms);
-    sort_ms.push_back(result.sort_ms);
-    update_ms.push_back(result.update_ms);
-    changed.push_back(double(result.changed.size()));
-    updates.push_back(double(result.free_updates + result.occupied_updates));
+  const ChildResult discretized_run = runInChild(dir, "discretized", [&](Json& series, const SaveTree& save) {
+    octomap::OcTree discretized(resolution);
+    Integrator integrator(discretized, bounded_params.bounds, iparams);
+    std::vector<double> ms;
+    for (const RawCloud& raw : clouds) {
+      const auto t0 = Clock::now();
+      ValidatedCloud cloud;
+      bounded_filter.filter(raw, cloud);
+      discretizeEndpoints(cloud, discretized);
+      integrator.integrate(cloud);
+      ms.push_back(msSince(t0));
+    }
+    series["ms"] = ms;
+    save(discretized, "");
+  });
 
-    // What the DDS node publishes per scan, and what a subscriber pays to apply it.
-    t0 = Clock::now();
-    const std::vector<uint8_t> wire = encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
-    delta_encode_ms.push_back(msSince(t0));
-    delta_bytes.push_back(double(wire.size()));
-    t0 = Clock::now();
-    applyDelta(replica, decodeDelta(wire));
-    delta_apply_ms.push_back(msSince(t0));
+  const ChildResult unbounded_run = runInChild(dir, "unbounded", [&](Json& series, const SaveTree& save) {
+    octomap::OcTree unbounded(resolution);
+    Integrator integrator(unbounded, fullKeyBox(), iparams);
+    std::map<std::string, std::vector<double>> v;
+    for (size_t i = 0; i < clouds.size(); ++i) {
+      const auto t0 = Clock::now();
+      ValidatedCloud cloud;
+      unbounded_filter.filter(clouds[i], cloud);
+      const IntegrationResult result = integrator.integrate(cloud);
+      v["ms"].push_back(msSince(t0));
+      v["cast_ms"].push_back(result.cast_ms);
+      v["sort_ms"].push_back(result.sort_ms);
+      v["update_ms"].push_back(result.update_ms);
+      std::fprintf(stderr, "unbounded scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", i,
+                   v["ms"].back(), result.cast_ms, result.sort_ms, result.update_ms,
+                   result.free_updates + result.occupied_updates);
+    }
+    for (const auto& [key, values] : v) series[key] = values;
+    save(unbounded, "");
+  });
+  std::filesystem::remove_all(dir);
 
-    t0 = Clock::now();
-    ValidatedCloud cloud_d;
-    bounded_filter.filter(raw, cloud_d);
-    discretizeEndpoints(cloud_d, discretized);
-    discretized_integrator.integrate(cloud_d);
-    discretized_ms.push_back(msSince(t0));
-    malloc_trim(0);
-
-    t0 = Clock::now();
-    ValidatedCloud cloud_u;
-    unbounded_filter.filter(raw, cloud_u);
-    const IntegrationResult result_u = unbounded_integrator.integrate(cloud_u);
-    swap_unbounded_ms.push_back(msSince(t0));
-    malloc_trim(0);
-    std::fprintf(stderr,
-                 "scan %zu: stock %.1f ms, swap %.1f ms (cast %.1f sort %.1f update %.1f), unbounded %.1f ms (cast "
-                 "%.1f sort %.1f update %.1f, %zu updates)\n",
-                 i, stock_ms.back(), swap_ms.back(), result.cast_ms, result.sort_ms, result.update_ms,
-                 swap_unbounded_ms.back(), result_u.cast_ms, result_u.sort_ms, result_u.update_ms,
-                 result_u.free_updates + result_u.occupied_updates);
-  }
-
+  const octomap::OcTree& stock = *stock_run.trees.at("");
+  const octomap::OcTree& bounded = *swap_run.trees.at("");
+  const octomap::OcTree& replica = *swap_run.trees.at("replica");
+  const octomap::OcTree& discretized = *discretized_run.trees.at("");
+  const octomap::OcTree& unbounded = *unbounded_run.trees.at("");
+  const auto series = [](const ChildResult& run, const char* key) { return run.series.at(key).get<std::vector<double>>(); };
   const KeyBox box = keyBoxOf(bounded, bounded_params.bounds);
   const MapComparison in_bounds = compareMaps(stock, bounded, box);
   const MapComparison everywhere = compareMaps(stock, unbounded);
   const MapComparison discretized_cmp = compareMaps(stock, discretized, box);
-  const MapStatistics recount = computeStatistics(bounded, box);
-  const bool stats_consistent = recount == bounded_integrator.statistics();
   const MapComparison stock_all = compareMaps(stock, stock);
   const MapComparison replica_cmp = compareMaps(bounded, replica);
 
-  const double stock_med = median(stock_ms);
-  const double swap_med = median(swap_ms);
-  const double swap_u_med = median(swap_unbounded_ms);
+  const double stock_med = median(series(stock_run, "ms"));
+  const double swap_med = median(series(swap_run, "ms"));
+  const double swap_u_med = median(series(unbounded_run, "ms"));
+  const double discretized_med = median(series(discretized_run, "ms"));
   using swap::bench::rounded;
-  const MapStatistics& stats = bounded_integrator.statistics();
-  swap::bench::Json out;
+  Json out;
   out["bench"] = "mapping";
   out["scan_source"] = source->name();
+  out["path"] = synthetic ? "synthetic" : path;
   out["scans"] = clouds.size();
-  out["points_per_scan"] = points;
+  out["points_per_scan"] = clouds.empty() ? 0 : clouds.back().points.size();
   out["resolution_m"] = rounded(resolution, 3);
   out["max_range_m"] = rounded(max_range, 1);
   out["threads"] = threads;
@@ -179,26 +280,32 @@ int main(int argc, char** argv) {
   out["swap_unbounded_median_ms"] = rounded(swap_u_med, 2);
   out["speedup_unbounded"] = rounded(swap_u_med > 0 ? stock_med / swap_u_med : 0.0, 2);
   out["agreement_unbounded"] = rounded(everywhere.agreement(), 6);
-  out["swap_cast_median_ms"] = rounded(median(cast_ms), 2);
-  out["swap_sort_median_ms"] = rounded(median(sort_ms), 2);
-  out["swap_update_median_ms"] = rounded(median(update_ms), 2);
-  out["updates_per_scan_median"] = rounded(median(updates), 0);
-  out["changed_voxels_per_scan_median"] = rounded(median(changed), 0);
+  out["swap_cast_median_ms"] = rounded(median(series(swap_run, "cast_ms")), 2);
+  out["swap_sort_median_ms"] = rounded(median(series(swap_run, "sort_ms")), 2);
+  out["swap_update_median_ms"] = rounded(median(series(swap_run, "update_ms")), 2);
+  out["swap_unbounded_cast_median_ms"] = rounded(median(series(unbounded_run, "cast_ms")), 2);
+  out["swap_unbounded_sort_median_ms"] = rounded(median(series(unbounded_run, "sort_ms")), 2);
+  out["swap_unbounded_update_median_ms"] = rounded(median(series(unbounded_run, "update_ms")), 2);
+  out["updates_per_scan_median"] = rounded(median(series(swap_run, "updates")), 0);
+  out["changed_voxels_per_scan_median"] = rounded(median(series(swap_run, "changed")), 0);
   out["known_voxels_in_bounds"] = static_cast<unsigned long long>(in_bounds.unionKnown());
   out["disagreeing_voxels_in_bounds"] = static_cast<unsigned long long>(in_bounds.unionKnown() - in_bounds.agreeing());
   out["stock_known_voxels_total"] = static_cast<unsigned long long>(stock_all.unionKnown());
-  out["statistics_consistent"] = stats_consistent;
-  out["free_volume_m3"] = rounded(stats.freeVolumeM3(), 1);
-  out["occupied_volume_m3"] = rounded(stats.occupiedVolumeM3(), 1);
-  out["unknown_volume_m3"] = rounded(stats.unknownVolumeM3(), 1);
-  out["delta_size_bytes_median"] = rounded(median(delta_bytes), 0);
-  out["delta_encode_median_ms"] = rounded(median(delta_encode_ms), 2);
-  out["delta_decode_apply_median_ms"] = rounded(median(delta_apply_ms), 2);
+  out["statistics_consistent"] = swap_run.series.at("statistics_consistent");
+  out["free_volume_m3"] = rounded(swap_run.series.at("free_volume_m3").get<double>(), 1);
+  out["occupied_volume_m3"] = rounded(swap_run.series.at("occupied_volume_m3").get<double>(), 1);
+  out["unknown_volume_m3"] = rounded(swap_run.series.at("unknown_volume_m3").get<double>(), 1);
+  out["delta_size_bytes_median"] = rounded(median(series(swap_run, "delta_bytes")), 0);
+  out["delta_encode_median_ms"] = rounded(median(series(swap_run, "delta_encode_ms")), 2);
+  out["delta_decode_apply_median_ms"] = rounded(median(series(swap_run, "delta_apply_ms")), 2);
   out["replica_agreement"] = rounded(replica_cmp.agreement(), 6);
-  out["swap_discretized_median_ms"] = rounded(median(discretized_ms), 2);
-  out["speedup_discretized"] = rounded(median(discretized_ms) > 0 ? stock_med / median(discretized_ms) : 0.0, 2);
+  out["snapshot_encode_median_ms"] = rounded(median(series(swap_run, "snapshot_ms")), 2);
+  out["snapshot_size_bytes_median"] = rounded(median(series(swap_run, "snapshot_bytes")), 0);
+  out["swap_discretized_median_ms"] = rounded(discretized_med, 2);
+  out["speedup_discretized"] = rounded(discretized_med > 0 ? stock_med / discretized_med : 0.0, 2);
   out["agreement_discretized"] = rounded(discretized_cmp.agreement(), 6);
-  out["target_speedup"] = 10;
+  out["target_median_ms"] = 50;
+  out["target_speedup_unbounded"] = 25;
   out["target_agreement"] = 0.995;
   swap::bench::printJson(out);
   return 0;
