@@ -103,3 +103,11 @@ swap_add_integration_test(integration.mission_secure test_mission.py TIMEOUT 900
 add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60
          ${CMAKE_BINARY_DIR}/fuzz/mapping)
 set_tests_properties(slow.mapping_fuzz PROPERTIES LABELS "slow;fuzz" TIMEOUT 400)
+
+# Another DDS vendor (Cyclone DDS 0.10, Debian's cyclonedds-dev) reads, starts and commands a
+# mission (INTEROP.md).
+if(TARGET swap_cyclone_probe)
+  swap_add_integration_test(integration.cyclone_interop test_cyclone_interop.py TIMEOUT 120 LABELS interop
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+         --probe $<TARGET_FILE:swap_cyclone_probe>)
+endif()

@@ -1,0 +1,57 @@
+# swap_cyclone_probe: a Cyclone DDS (Debian's cyclonedds-dev 0.10) participant that reads and
+# commands a running swap mission, to prove that another DDS vendor speaks swap's wire (issue #18).
+#
+# Standalone:  cmake -S tests/interop/cyclone -B /tmp/cyclone-build -G Ninja && cmake --build /tmp/cyclone-build
+# In swap:     add_subdirectory(interop/cyclone) from tests/; without Cyclone DDS it is skipped.
+#
+# The C types come from swap's own IDL (idl/*.idl) through Cyclone's idlc at build time: no copy.
+cmake_minimum_required(VERSION 3.22)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(swap_cyclone_interop LANGUAGES C)
+endif()
+
+find_package(CycloneDDS 0.10 QUIET)
+# idlc ships in cyclonedds-tools, separately from the library: both are needed.
+find_program(SWAP_CYCLONE_IDLC idlc)
+if(NOT CycloneDDS_FOUND OR NOT SWAP_CYCLONE_IDLC)
+  message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: the Cyclone DDS interop probe "
+                 "and its test are skipped")
+  return()
+endif()
+message(STATUS "Cyclone DDS ${CycloneDDS_VERSION} found: building swap_cyclone_probe (idlc ${SWAP_CYCLONE_IDLC})")
+
+set(SWAP_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../../idl CACHE PATH "swap's IDL files")
+get_filename_component(idl_dir ${SWAP_IDL_DIR} ABSOLUTE)
+# The probe's three topics and every file they include (mission -> planner -> vehicle -> common).
+set(idl_names common vehicle planner mission map semantic)
+set(idl_files)
+foreach(name IN LISTS idl_names)
+  list(APPEND idl_files ${idl_dir}/${name}.idl)
+endforeach()
+
+# Not idlc_generate() from CycloneDDS's CMake: its sources would be compiled with the including
+# project's warnings (swap's -Wall -Wextra) and it finds idlc with REQUIRED (a hard error).
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(gen_sources)
+foreach(name IN LISTS idl_names)
+  add_custom_command(
+    OUTPUT ${gen_dir}/${name}.c ${gen_dir}/${name}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+    # -I: the IDL's own `#include "common.idl"` resolve in idl/, exactly as for fastddsgen.
+    # No -x: idlc's default extensibility is final, and every swap type says @final anyway.
+    COMMAND ${SWAP_CYCLONE_IDLC} -l c -I ${idl_dir} -o ${gen_dir} ${idl_dir}/${name}.idl
+    DEPENDS ${idl_files} ${SWAP_CYCLONE_IDLC}
+    COMMENT "idlc ${name}.idl"
+    VERBATIM)
+  list(APPEND gen_sources ${gen_dir}/${name}.c)
+endforeach()
+
+add_library(swap_cyclone_msgs STATIC ${gen_sources})
+target_include_directories(swap_cyclone_msgs PUBLIC ${gen_dir})
+target_link_libraries(swap_cyclone_msgs PUBLIC CycloneDDS::ddsc)
+target_compile_options(swap_cyclone_msgs PRIVATE -w)  # generated code is not ours to warn about
+
+add_executable(swap_cyclone_probe cyclone_probe.c)
+target_link_libraries(swap_cyclone_probe PRIVATE swap_cyclone_msgs m)
+set_target_properties(swap_cyclone_probe PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(swap_cyclone_probe PRIVATE -Wall -Wextra)
