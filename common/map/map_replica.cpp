@@ -44,11 +44,12 @@ MapReplica::Result MapReplica::applySnapshot(const swap::msgs::mapping::MapSnaps
   const auto& hi = snapshot.bounds_max();
   bounds_ = {core::Vec3(lo.x(), lo.y(), lo.z()), core::Vec3(hi.x(), hi.y(), hi.z())};
   stats_ = snapshot.stats();
-  drainBuffered();
+  drainBuffered({});  // a snapshot's readers rebuild from the tree, which holds these too
   return Result::kApplied;
 }
 
-MapReplica::Result MapReplica::applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why) {
+MapReplica::Result MapReplica::applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why,
+                                           const VoxelSink& sink) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   if (update.keys().size() != update.log_odds().size()) {
     setWhy(why, "update has " + std::to_string(update.keys().size()) + " keys but " +
@@ -71,30 +72,33 @@ MapReplica::Result MapReplica::applyUpdate(const swap::msgs::mapping::MapUpdate&
     buffered_[update.seq()] = update;
     return Result::kBuffered;
   }
-  applyVoxels(update);
-  drainBuffered();
+  applyVoxels(update, sink);
+  drainBuffered(sink);
   return Result::kApplied;
 }
 
-void MapReplica::applyVoxels(const swap::msgs::mapping::MapUpdate& update) {
+void MapReplica::applyVoxels(const swap::msgs::mapping::MapUpdate& update, const VoxelSink& sink) {
   const auto& keys = update.keys();
   const auto& values = update.log_odds();
+  const float threshold = tree_->getOccupancyThresLog();
   for (size_t i = 0; i < keys.size(); ++i) {
+    const octomap::OcTreeKey key = unpackKey(keys[i]);
     // lazy_eval: inner nodes are refreshed once after the batch.
-    tree_->setNodeValue(unpackKey(keys[i]), values[i], true);
+    tree_->setNodeValue(key, values[i], true);
+    if (sink) sink(key, values[i], values[i] >= threshold);
   }
   tree_->updateInnerOccupancy();
   seq_ = update.seq();
   stats_ = update.stats();
 }
 
-void MapReplica::drainBuffered() {
+void MapReplica::drainBuffered(const VoxelSink& sink) {
   while (!buffered_.empty()) {
     auto it = buffered_.begin();
     if (it->first <= seq_) {
       buffered_.erase(it);
     } else if (it->first == seq_ + 1) {
-      applyVoxels(it->second);
+      applyVoxels(it->second, sink);
       buffered_.erase(it);
     } else {
       break;
@@ -176,9 +180,11 @@ void MapReplica::read(const std::function<void(const octomap::OcTree&)>& f) cons
   f(*tree_);
 }
 
-std::shared_ptr<octomap::OcTree> MapReplica::copyTree() const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
-  return tree_ ? std::make_shared<octomap::OcTree>(*tree_) : nullptr;
+std::shared_ptr<const octomap::OcTree> MapReplica::lockedTree() const {
+  auto lock = std::make_shared<std::shared_lock<std::shared_mutex>>(mutex_);
+  if (!tree_) return nullptr;
+  // Aliasing: shares ownership of the lock, points at the tree.
+  return std::shared_ptr<const octomap::OcTree>(lock, tree_.get());
 }
 
 }  // namespace swap::map

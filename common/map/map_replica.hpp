@@ -49,8 +49,13 @@ class MapReplica {
 
   /// Replaces the map when the snapshot is newer; then applies buffered updates that follow it.
   Result applySnapshot(const swap::msgs::mapping::MapSnapshot& snapshot, std::string* why = nullptr);
-  /// Applies an update that directly follows the current sequence number.
-  Result applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why = nullptr);
+  /// Receives each voxel an update sets (key, log-odds, occupied by the tree's threshold), so a
+  /// mirror of the map (the planner's grid) follows the same updates without decoding them again.
+  using VoxelSink = std::function<void(const octomap::OcTreeKey&, float log_odds, bool occupied)>;
+  /// Applies an update that directly follows the current sequence number, then the buffered ones
+  /// that follow it; `sink` sees every voxel of every update applied.
+  Result applyUpdate(const swap::msgs::mapping::MapUpdate& update, std::string* why = nullptr,
+                     const VoxelSink& sink = {});
 
   /// True once a snapshot has been applied.
   bool ready() const;
@@ -73,15 +78,17 @@ class MapReplica {
   BoxCounts countInBox(const core::Aabb& box) const;
   /// Runs `f` with the tree under a shared lock (no map change while it runs). Not before ready().
   void read(const std::function<void(const octomap::OcTree&)>& f) const;
-  /// A deep copy of the current tree (for FCL, which keeps a shared_ptr), or null before ready().
-  std::shared_ptr<octomap::OcTree> copyTree() const;
+  /// The current tree, no copy: the replica's shared lock is held as long as the returned pointer
+  /// or a copy of it lives, so no update changes the tree meanwhile (updates wait). For FCL, which
+  /// wants a shared_ptr. Null before ready(). Release it before applying updates on this thread.
+  std::shared_ptr<const octomap::OcTree> lockedTree() const;
 
   /// Maximum updates held back while waiting for a gap to close.
   static constexpr size_t kMaxBuffered = 256;
 
  private:
-  void applyVoxels(const swap::msgs::mapping::MapUpdate& update);
-  void drainBuffered();
+  void applyVoxels(const swap::msgs::mapping::MapUpdate& update, const VoxelSink& sink);
+  void drainBuffered(const VoxelSink& sink);
 
   mutable std::shared_mutex mutex_;
   std::unique_ptr<octomap::OcTree> tree_;

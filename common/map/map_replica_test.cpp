@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 namespace swap::map {
 namespace {
 
@@ -47,7 +51,7 @@ TEST(MapKeys, PackRoundTrip) {
 TEST_F(MapReplicaTest, NotReadyBeforeSnapshot) {
   EXPECT_FALSE(replica.ready());
   EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kUnknown);
-  EXPECT_EQ(replica.copyTree(), nullptr);
+  EXPECT_EQ(replica.lockedTree(), nullptr);
 }
 
 TEST_F(MapReplicaTest, SnapshotGivesSameStates) {
@@ -151,13 +155,43 @@ TEST_F(MapReplicaTest, RayCastsAndBoxCounts) {
   EXPECT_EQ(counts.unknown, 0u);
 }
 
-TEST_F(MapReplicaTest, CopyIsIndependent) {
+TEST_F(MapReplicaTest, LockedTreeIsTheReplicaItselfAndHoldsUpdatesBack) {
+  EXPECT_EQ(replica.lockedTree(), nullptr);
   replica.applySnapshot(snapshotOf(source, 5));
-  auto copy = replica.copyTree();
-  ASSERT_NE(copy, nullptr);
-  replica.applyUpdate(updateOf(6, {{key(1, 1, 1), -3.0f}}));
-  EXPECT_TRUE(copy->isNodeOccupied(copy->search(key(1, 1, 1))));
+  auto tree = replica.lockedTree();
+  ASSERT_NE(tree, nullptr);
+  EXPECT_TRUE(tree->isNodeOccupied(tree->search(key(1, 1, 1))));
+  // An update from another thread waits until the pointer is released, then applies.
+  std::atomic<bool> applied{false};
+  std::thread writer([&] {
+    replica.applyUpdate(updateOf(6, {{key(1, 1, 1), -3.0f}}));
+    applied = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(applied);
+  EXPECT_TRUE(tree->isNodeOccupied(tree->search(key(1, 1, 1))));
+  tree.reset();
+  writer.join();
+  EXPECT_TRUE(applied);
   EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kFree);
+}
+
+TEST_F(MapReplicaTest, SinkSeesEveryVoxelOfEveryAppliedUpdateIncludingBufferedOnes) {
+  replica.applySnapshot(snapshotOf(source, 5));
+  std::vector<std::pair<octomap::OcTreeKey, bool>> seen;
+  const MapReplica::VoxelSink sink = [&](const octomap::OcTreeKey& k, float, bool occupied) {
+    seen.emplace_back(k, occupied);
+  };
+  EXPECT_EQ(replica.applyUpdate(updateOf(7, {{key(3, 1, 1), 2.0f}}), nullptr, sink), MapReplica::Result::kBuffered);
+  EXPECT_TRUE(seen.empty());
+  EXPECT_EQ(replica.applyUpdate(updateOf(6, {{key(1, 1, 1), -3.0f}, {key(2, 1, 1), -1.0f}}), nullptr, sink),
+            MapReplica::Result::kApplied);
+  ASSERT_EQ(seen.size(), 3u);  // update 6, then the buffered 7
+  EXPECT_EQ(seen[0].first, key(1, 1, 1));
+  EXPECT_FALSE(seen[0].second);
+  EXPECT_EQ(seen[2].first, key(3, 1, 1));
+  EXPECT_TRUE(seen[2].second);
+  EXPECT_EQ(replica.seq(), 7u);
 }
 
 }  // namespace

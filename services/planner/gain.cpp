@@ -48,29 +48,31 @@ double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, std
   const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
   const double range = kind == GainKind::kVolumetric ? params_.depth_sensor.range : params_.camera.range;
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
-  auto nextToFree = [&](const Index& i) {
-    const Index n[6] = {{i.x + 1, i.y, i.z}, {i.x - 1, i.y, i.z}, {i.x, i.y + 1, i.z},
-                        {i.x, i.y - 1, i.z}, {i.x, i.y, i.z + 1}, {i.x, i.y, i.z - 1}};
-    for (const auto& j : n)
-      if (grid_.at(j) == Cell::kFree) return true;
-    return false;
+  const int nx = grid_.sizeX(), ny = grid_.sizeY(), nz = grid_.sizeZ();
+  const size_t sy = size_t(nx), sz = size_t(nx) * size_t(ny);
+  auto nextToFree = [&](const Index& i, size_t l) {  // outside the grid is unknown, never free
+    return (i.x + 1 < nx && grid_.atLinear(l + 1) == Cell::kFree) || (i.x > 0 && grid_.atLinear(l - 1) == Cell::kFree) ||
+           (i.y + 1 < ny && grid_.atLinear(l + sy) == Cell::kFree) || (i.y > 0 && grid_.atLinear(l - sy) == Cell::kFree) ||
+           (i.z + 1 < nz && grid_.atLinear(l + sz) == Cell::kFree) || (i.z > 0 && grid_.atLinear(l - sz) == Cell::kFree);
   };
+  const RayOrigin start = rayOrigin(grid_, p);
   double gain = 0;
   for (const auto& ray : rays) {
-    castRay(grid_, p, rot * ray, range, [&](const Index& i, Cell c) {
-      auto& s = stamps[grid_.linear(i)];
-      if (kind == GainKind::kVolumetric) {
+    if (kind == GainKind::kVolumetric) {
+      traverseRay(grid_, start, rot * ray, range, [&](const Index&, size_t l, Cell c) {
         if (c == Cell::kOccupied) return false;
-        if (c == Cell::kUnknown && s != stamp) {
-          s = stamp;
+        if (c == Cell::kUnknown && stamps[l] != stamp) {
+          stamps[l] = stamp;
           gain += 1;
         }
         return true;
-      }
-      const bool surface_candidate =
-          c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCamera(i));
-      if (surface_candidate && s != stamp && nextToFree(i)) {
-        s = stamp;
+      });
+      continue;
+    }
+    traverseRay(grid_, start, rot * ray, range, [&](const Index& i, size_t l, Cell c) {
+      const bool surface_candidate = c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCameraLinear(l));
+      if (surface_candidate && stamps[l] != stamp && nextToFree(i, l)) {
+        stamps[l] = stamp;
         gain += 1;
       }
       return c != Cell::kOccupied;

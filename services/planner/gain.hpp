@@ -62,37 +62,87 @@ class GainEvaluator {
   std::vector<uint32_t> next_stamp_;
 };
 
+/// Where rays from one point start: its cell, computed once for all rays from there.
+struct RayOrigin {
+  core::Vec3 point;
+  Index index;
+  size_t linear = 0;
+  core::Vec3 cell_lo;  // the cell's lower corner
+  bool inside = false;
+};
+
+inline RayOrigin rayOrigin(const OccupancyGrid& grid, const core::Vec3& point) {
+  RayOrigin o;
+  o.point = point;
+  o.index = grid.indexOf(point);
+  o.inside = grid.inside(o.index);
+  if (o.inside) {
+    o.linear = grid.linear(o.index);
+    o.cell_lo = grid.centre(o.index) - core::Vec3::Constant(0.5 * grid.resolution());
+  }
+  return o;
+}
+
+/// castRay's traversal (Amanatides-Woo) with the cell's linear index kept incrementally:
+/// `visit(index, linear, cell)` returns false to stop. The state stays in registers and the axis
+/// is chosen without branches (it is as good as random along a ray, so a branch mispredicts
+/// about every other cell).
 template <class Visit>
-void castRay(const OccupancyGrid& grid, const core::Vec3& origin, const core::Vec3& direction, double range,
-             Visit&& visit) {
+void traverseRay(const OccupancyGrid& grid, const RayOrigin& start, const core::Vec3& direction, double range,
+                 Visit&& visit) {
+  if (!start.inside) return;
   const double r = grid.resolution();
-  Index i = grid.indexOf(origin);
+  const long stride[3] = {1, long(grid.sizeX()), long(grid.sizeX()) * grid.sizeY()};
+  const int limit[3] = {grid.sizeX(), grid.sizeY(), grid.sizeZ()};
   int step[3];
   double t_max[3], t_delta[3];
-  const core::Vec3 cell_lo = grid.centre(i) - core::Vec3::Constant(0.5 * r);
   for (int a = 0; a < 3; ++a) {
     const double d = direction[a];
     if (d > 0) {
       step[a] = 1;
-      t_max[a] = (cell_lo[a] + r - origin[a]) / d;
+      t_max[a] = (start.cell_lo[a] + r - start.point[a]) / d;
       t_delta[a] = r / d;
     } else if (d < 0) {
       step[a] = -1;
-      t_max[a] = (cell_lo[a] - origin[a]) / d;
+      t_max[a] = (start.cell_lo[a] - start.point[a]) / d;
       t_delta[a] = -r / d;
     } else {
       step[a] = 0;
       t_max[a] = t_delta[a] = std::numeric_limits<double>::infinity();
     }
   }
-  double t = 0;
-  while (t <= range && grid.inside(i)) {
-    if (!visit(i, grid.at(i))) return;
-    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    t = t_max[a];
-    t_max[a] += t_delta[a];
-    (a == 0 ? i.x : a == 1 ? i.y : i.z) += step[a];
+  const long move[3] = {step[0] * stride[0], step[1] * stride[1], step[2] * stride[2]};
+  Index i = start.index;
+  size_t linear = start.linear;
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  while (true) {
+    const Cell cell = grid.atLinear(linear);
+    if (!visit(i, linear, cell)) return;
+    // if (tx < ty) axis = tx < tz ? x : z; else axis = ty < tz ? y : z
+    const bool x_before_y = tx < ty;
+    const bool on_x = x_before_y & (tx < tz);
+    const bool on_y = !x_before_y & (ty < tz);
+    const bool on_z = !(on_x | on_y);
+    const double t = on_x ? tx : on_y ? ty : tz;
+    tx += on_x ? t_delta[0] : 0.0;
+    ty += on_y ? t_delta[1] : 0.0;
+    tz += on_z ? t_delta[2] : 0.0;
+    i.x += on_x ? step[0] : 0;
+    i.y += on_y ? step[1] : 0;
+    i.z += on_z ? step[2] : 0;
+    linear += size_t((on_x ? move[0] : 0) + (on_y ? move[1] : 0) + (on_z ? move[2] : 0));
+    if (t > range || unsigned(i.x) >= unsigned(limit[0]) || unsigned(i.y) >= unsigned(limit[1]) ||
+        unsigned(i.z) >= unsigned(limit[2])) {
+      return;
+    }
   }
+}
+
+template <class Visit>
+void castRay(const OccupancyGrid& grid, const core::Vec3& origin, const core::Vec3& direction, double range,
+             Visit&& visit) {
+  traverseRay(grid, rayOrigin(grid, origin), direction, range,
+              [&](const Index& i, size_t, Cell c) { return visit(i, c); });
 }
 
 }  // namespace swap::planner

@@ -71,9 +71,13 @@ void OccupancyGrid::assign(const octomap::OcTree& tree) {
   }
 }
 
-void OccupancyGrid::setFromLogOdds(const octomap::OcTreeKey& key, float log_odds, float occupancy_threshold_log) {
+void OccupancyGrid::set(const octomap::OcTreeKey& key, Cell c) {
   const Index i{key[0] - origin_key_[0], key[1] - origin_key_[1], key[2] - origin_key_[2]};
-  if (inside(i)) setCell(i, log_odds >= occupancy_threshold_log ? Cell::kOccupied : Cell::kFree);
+  if (inside(i)) setCell(i, c);
+}
+
+void OccupancyGrid::setFromLogOdds(const octomap::OcTreeKey& key, float log_odds, float occupancy_threshold_log) {
+  set(key, log_odds >= occupancy_threshold_log ? Cell::kOccupied : Cell::kFree);
 }
 
 uint64_t OccupancyGrid::count(Cell c) const {

@@ -27,6 +27,8 @@ class OccupancyGrid {
 
   /// Rebuilds every cell from a tree (unknown where the tree has no node).
   void assign(const octomap::OcTree& tree);
+  /// Sets the cell of one finest-level key (outside the grid: ignored).
+  void set(const octomap::OcTreeKey& key, Cell c);
   /// Sets the cell of one finest-level key from its log-odds (tree thresholds apply).
   void setFromLogOdds(const octomap::OcTreeKey& key, float log_odds, float occupancy_threshold_log);
 
@@ -44,6 +46,9 @@ class OccupancyGrid {
   /// Cell state; outside the grid everything is unknown.
   Cell at(const Index& i) const { return inside(i) ? static_cast<Cell>(cells_[linear(i)] & 3) : Cell::kUnknown; }
   Cell at(const core::Vec3& p) const { return at(indexOf(p)); }
+  /// Cell state by linear index (which must be inside: linear(i) of an inside i).
+  Cell atLinear(size_t linear) const { return static_cast<Cell>(cells_[linear] & 3); }
+  bool seenByCameraLinear(size_t linear) const { return (cells_[linear] & kSeenBit) != 0; }
 
   /// Camera marks for occupied cells (GBPlannerMod's "seen by the camera").
   bool seenByCamera(const Index& i) const { return inside(i) && (cells_[linear(i)] & kSeenBit); }

@@ -149,6 +149,8 @@ PlannerNode::~PlannerNode() {
 }
 
 void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
+  // Lock order everywhere: the grid, then the replica (planning holds both).
+  std::lock_guard<std::mutex> lock(grid_mutex_);
   std::string why;
   const auto r = replica_.applySnapshot(snapshot, &why);
   if (r == map::MapReplica::Result::kRejected) {
@@ -156,7 +158,6 @@ void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
     return;
   }
   if (r != map::MapReplica::Result::kApplied) return;
-  std::lock_guard<std::mutex> lock(grid_mutex_);
   const auto bounds = replica_.bounds();
   if (!grid_ || (grid_->bounds().min - bounds.min).norm() > 1e-9 || (grid_->bounds().max - bounds.max).norm() > 1e-9 ||
       std::abs(grid_->resolution() - replica_.resolution()) > 1e-12) {
@@ -166,24 +167,14 @@ void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
 }
 
 void PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
-  std::string why;
-  const auto r = replica_.applyUpdate(update, &why);
-  if (r == map::MapReplica::Result::kRejected) {
-    spdlog::warn("map update {} rejected: {}", update.seq(), why);
-    return;
-  }
-  if (r != map::MapReplica::Result::kApplied) return;
+  // One update path: the replica decodes each voxel once and the grid follows through the sink,
+  // for this update and any buffered ones it releases.
   std::lock_guard<std::mutex> lock(grid_mutex_);
-  if (!grid_) return;
-  if (replica_.seq() != update.seq()) {
-    // Buffered updates were drained as well: rebuild from the tree.
-    replica_.read([&](const octomap::OcTree& tree) { grid_->assign(tree); });
-    return;
-  }
-  float threshold = 0;
-  replica_.read([&](const octomap::OcTree& tree) { threshold = tree.getOccupancyThresLog(); });
-  for (size_t i = 0; i < update.keys().size(); ++i)
-    grid_->setFromLogOdds(map::unpackKey(update.keys()[i]), update.log_odds()[i], threshold);
+  std::string why;
+  const auto r = replica_.applyUpdate(update, &why, [this](const octomap::OcTreeKey& key, float, bool occupied) {
+    if (grid_) grid_->set(key, occupied ? Cell::kOccupied : Cell::kFree);
+  });
+  if (r == map::MapReplica::Result::kRejected) spdlog::warn("map update {} rejected: {}", update.seq(), why);
 }
 
 void PlannerNode::onMesh(const msgs::semantic::SemanticMesh& mesh) {
@@ -303,11 +294,10 @@ void writePath(const PlannedPath& path, msgs::planner::PlanResult& result) {
 
 std::unique_ptr<FclValidator> PlannerNode::exactValidator() {
   if (!params_.validate_with_fcl) return nullptr;
-  if (!fcl_tree_ || fcl_tree_seq_ != replica_.seq()) {
-    fcl_tree_ = replica_.copyTree();
-    fcl_tree_seq_ = replica_.seq();
-  }
-  return std::make_unique<FclValidator>(fcl_tree_, params_.collision.robot_size, params_.collision.margin);
+  // The replica's own tree, not a copy: map updates wait while the validator lives (one plan).
+  const auto tree = replica_.lockedTree();
+  if (!tree) return nullptr;
+  return std::make_unique<FclValidator>(tree, params_.collision.robot_size, params_.collision.margin);
 }
 
 std::optional<SemanticModel> PlannerNode::meshOf(uint32_t semantic_id) {

@@ -78,8 +78,6 @@ class PlannerNode : public dds::Node {
   std::mutex meshes_mutex_;
   std::map<uint32_t, SemanticModel> meshes_;
   bool have_camera_intrinsics_ = false;
-  std::shared_ptr<octomap::OcTree> fcl_tree_;
-  uint64_t fcl_tree_seq_ = 0;
 
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;

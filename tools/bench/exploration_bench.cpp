@@ -269,8 +269,8 @@ int main(int argc, char** argv) {
   js["cores"] = std::thread::hardware_concurrency();
   js["paper_median_ms"] = 648;
   js["paper_cpu"] = "i9-10885H";
-  js["target_median_ms"] = 65;
-  js["meets_target"] = overall <= 65;
+  js["target_median_ms"] = 40;  // issue #16: within a 10 Hz lidar period with room for the rest
+  js["meets_target"] = overall <= 40;
   printJson(js);
   return 0;
 }
