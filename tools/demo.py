@@ -59,8 +59,8 @@ class Services:
 
     def restart(self, name):
         """As systemd's Restart=on-failure: the service restores its state from its state dir."""
+        # No `fastdds shm clean` here: under the running participants it crashes them.
         self.restarts[name] = self.restarts.get(name, 0) + 1
-        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
         self.start(name, self.argv[name])
 
     def wait_ready(self, name, timeout=120):
@@ -135,7 +135,8 @@ def main():
     for sub in ("state", "sim"):
         subprocess.run(["rm", "-rf", os.path.join(out, sub)], check=False)
     env = dict(os.environ, SWAP_CLOCK="sim", SWAP_DOMAIN_ID=os.environ.get("SWAP_DOMAIN_ID", str(201 + os.getpid() % 30)))
-    subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    # No `fastdds shm clean`: it crashes any participant running on this machine (a test, another
+    # demo); tools/swap runs it where nothing else can be running.
     b = lambda name: os.path.join(a.bin, name)
     s = Services(out, env)
     started = time.monotonic()
@@ -203,7 +204,8 @@ def report(a, out, wall, restarts):
         "explored_volume_m3": float(cov_rows[-1]["explored_volume_m3"]) if cov_rows else None,
         "distance_m": sim_summary.get("distance_m"),
         "collisions": sim_summary.get("collisions"),
-        "per_semantic": sim_summary.get("per_semantic"),
+        # Ground truth per semantic, from the simulator (the supervisor's estimates: "semantics").
+        "per_semantic": sim_summary.get("semantics"),
         "mode_changes": len(timeline),
         "service_restarts": restarts,
         **status,
