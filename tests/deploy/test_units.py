@@ -49,9 +49,9 @@ args = parser.parse_args()
 TARGETS = {
     "swap-robot.target": {"swap-sim.service", "swap-mapping.service", "swap-planner.service",
                           "swap-supervisor.service"},
-    "swap-ground.target": {"swap-meshing.service"},
+    "swap-ground.target": {"swap-meshing.service", "swap-ground.service"},
 }
-SERVICES = ["sim", "mapping", "meshing", "planner", "supervisor"]
+SERVICES = ["sim", "mapping", "meshing", "planner", "supervisor", "ground"]
 PERSISTENT = {"mapping", "meshing"}  # persistence on by default: --state-dir %S/swap/<name>
 # The host's own units the swap units refer to (default dependencies, network-online.target).
 HOST_UNITS = ["sysinit.target", "basic.target", "shutdown.target", "network-online.target",

@@ -57,6 +57,18 @@ swap_add_integration_test(integration.mission_planner_kill test_mission.py TIMEO
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --min-coverage 60 --kill-planner)
 
+# Each planner's full small-world mission through tools/demo.py, as a user runs one (summary.json,
+# per-semantic ground truth, coverage series).
+foreach(planner swap gbplanner gbplanner_mod)
+  set(min_coverage 0)
+  if(planner STREQUAL swap)
+    set(min_coverage 80)
+  endif()
+  swap_add_integration_test(integration.demo_${planner} test_demo_planners.py TIMEOUT 600 LABELS mission
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+         --planner ${planner} --min-coverage ${min_coverage})
+endforeach()
+
 # Fault matrix: one service killed (and restarted, as systemd would) or frozen past its lease
 # (SIGSTOP, then SIGCONT) mid-mission; the supervisor holds, the mission completes.
 foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;sim" "kill;supervisor"
@@ -111,3 +123,7 @@ if(TARGET swap_cyclone_probe)
     ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
          --probe $<TARGET_FILE:swap_cyclone_probe>)
 endif()
+
+# swap_ground's web view of a small-world mission in headless Chromium, and its replay of a report.
+swap_add_integration_test(integration.ground_view test_ground_view.py TIMEOUT 180 LABELS ground
+  ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)

@@ -1,0 +1,161 @@
+#include "ground/ground_node.hpp"
+
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include "ground/report_loader.hpp"
+
+namespace swap::ground {
+
+GroundNodeParams GroundNodeParams::fromConfig(const core::Config& config) {
+  GroundNodeParams p;
+  p.web.bind_address = config.getString("bind_address", "127.0.0.1");
+  p.web.port = static_cast<int>(config.getInt("http_port", 8080, {0, 65535}));
+  p.web.web_root = findWebRoot(config.getString("web_root", ""));
+  p.web.max_body_bytes = static_cast<size_t>(config.getInt("max_body_bytes", 4096, {64, 1 << 20}));
+  p.replay = config.getString("replay", "");
+  p.command_timeout_s = config.getDouble("command_timeout_s", 5.0, {0.1, 60});
+  p.limits.max_voxels = static_cast<size_t>(config.getInt("max_voxels", 200000, {1, 5000000}));
+  p.limits.max_series_points = static_cast<size_t>(config.getInt("max_series_points", 400, {10, 100000}));
+  p.limits.heartbeat_timeout_s = config.getDouble("heartbeat_timeout_s", 2.0, {0.1, 60});
+  if (!std::filesystem::exists(p.web.web_root / "index.html"))
+    config.fail("web_root", "no index.html in " + p.web.web_root.string() + " (is swap_ground's page built?)");
+  if (!p.replay.empty() && !std::filesystem::is_directory(p.replay))
+    config.fail("replay", p.replay + " is not a directory");
+  return p;
+}
+
+std::filesystem::path findWebRoot(const std::string& configured) {
+  if (!configured.empty()) return configured;
+  const auto installed = core::dataDir() / "web";
+  if (std::filesystem::exists(installed / "index.html")) return installed;
+  return core::dataDir().parent_path() / "swap-web";  // dataDir() is lexical: <bin>/../share/swap
+}
+
+GroundNode::GroundNode(dds::Service& service, const core::Config& config)
+    : service_(service), params_(GroundNodeParams::fromConfig(config)), view_(params_.limits) {
+  if (!params_.replay.empty()) {
+    const auto load = loadReport(params_.replay, view_);
+    for (const auto& p : load.problems) spdlog::warn("replay: skipped {}", p);
+    spdlog::info("replay of {}: {} files loaded", params_.replay, load.loaded.size());
+    command_unavailable_ = "replay of a finished mission: no mission to command";
+  } else {
+    subscribe();
+  }
+  web_ = std::make_unique<WebServer>(params_.web, view_,
+                                     [this](const std::string& command) { return sendCommand(command); });
+  // The test and the operator read the actual port here (http_port 0 picks a free one).
+  spdlog::info("listening on http://{}:{}/ (web root {})", params_.web.bind_address, web_->port(),
+               params_.web.web_root.string());
+  service_.setStatus("serving on port " + std::to_string(web_->port()) + (params_.replay.empty() ? "" : " (replay)"));
+}
+
+GroundNode::~GroundNode() { web_.reset(); }
+
+void GroundNode::subscribe() {
+  auto& p = service_.participant();
+  using dds::fdds::SampleInfo;
+  status_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionStatusPubSubType>>(
+      p, dds::topics::kMissionStatus, [this](const msgs::mission::MissionStatus& s, const SampleInfo&) {
+        view_.onStatus(s);
+        std::lock_guard<std::mutex> lock(reply_mutex_);
+        if (awaited_command_ != 0 && s.last_command().command_id() == awaited_command_) {
+          reply_ = s.last_command();
+          replied_.notify_all();
+        }
+      });
+  vehicle_reader_ = std::make_unique<dds::Reader<msgs::vehicle::VehicleStatePubSubType>>(
+      p, dds::topics::kVehicleState,
+      [this](const msgs::vehicle::VehicleState& v, const SampleInfo&) { view_.onVehicle(v); });
+  metrics_reader_ = std::make_unique<dds::Reader<msgs::eval::EvalMetricsPubSubType>>(
+      p, dds::topics::kEvalMetrics, [this](const msgs::eval::EvalMetrics& m, const SampleInfo&) { view_.onMetrics(m); });
+  health_reader_ = std::make_unique<dds::Reader<msgs::health::HeartbeatPubSubType>>(
+      p, dds::topics::kHealth, [this](const msgs::health::Heartbeat& h, const SampleInfo&) {
+        view_.onHeartbeat(h, std::chrono::steady_clock::now());
+      });
+  meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
+      p, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const SampleInfo&) {
+        if (const auto why = view_.onMesh(m); !why.empty()) rejected_.record("mesh " + std::to_string(m.semantic_id()) + ": " + why);
+      });
+  snapshot_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
+      p, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const SampleInfo&) {
+        if (const auto why = view_.onMapSnapshot(s); !why.empty()) rejected_.record("map snapshot: " + why);
+      });
+  update_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
+      p, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const SampleInfo&) {
+        if (const auto why = view_.onMapUpdate(u); !why.empty()) rejected_.record("map update: " + why);
+      });
+  // Optional parts: config/security/access.yaml grants a ground identity neither the planner's
+  // results nor mission commands (an operator's). Without them the page shows no planned path,
+  // or its command buttons answer 403; the rest works.
+  try {
+    plans_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
+        p, dds::topics::kPlanResult,
+        [this](const msgs::planner::PlanResult& r, const SampleInfo&) { view_.onPlan(r); });
+  } catch (const std::runtime_error& e) {
+    spdlog::warn("no planned paths: {}", e.what());
+  }
+  try {
+    commands_ = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
+  } catch (const std::runtime_error& e) {
+    command_unavailable_ = "this identity may not send mission commands";
+    spdlog::warn("no mission commands: {}", e.what());
+  }
+}
+
+CommandOutcome GroundNode::sendCommand(const std::string& command) {
+  CommandOutcome out;
+  if (!command_unavailable_.empty()) {
+    out.http_status = params_.replay.empty() ? 403 : 409;
+    out.reason = command_unavailable_;
+    return out;
+  }
+  static const std::map<std::string, msgs::mission::CommandKind> kinds{
+      {"start", msgs::mission::COMMAND_START}, {"pause", msgs::mission::COMMAND_PAUSE},
+      {"resume", msgs::mission::COMMAND_RESUME}, {"abort", msgs::mission::COMMAND_ABORT},
+      {"home", msgs::mission::COMMAND_RETURN_HOME}};
+  std::lock_guard<std::mutex> one_at_a_time(command_mutex_);
+  if (commands_->matchedReaders() == 0) {
+    out.http_status = 503;
+    out.reason = "no supervisor accepts mission commands";
+    return out;
+  }
+  // Unique across restarts and ground stations, as swapctl makes them.
+  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
+                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  {
+    std::lock_guard<std::mutex> lock(reply_mutex_);
+    awaited_command_ = id;
+    reply_.reset();
+  }
+  msgs::mission::MissionCommand c;
+  c.header().frame_id("world");
+  c.header().seq(1);
+  c.command_id(id);
+  c.kind(kinds.at(command));
+  char host[128] = {};
+  gethostname(host, sizeof(host) - 1);
+  c.issuer(std::string("swap_ground@") + host);
+  out.command_id = id;
+  if (!commands_->write(c)) {
+    out.http_status = 503;
+    out.reason = "the command could not be sent";
+    return out;
+  }
+  std::unique_lock<std::mutex> lock(reply_mutex_);
+  const auto timeout = std::chrono::duration<double>(params_.command_timeout_s);
+  if (!replied_.wait_for(lock, timeout, [&] { return reply_.has_value(); })) {
+    awaited_command_ = 0;
+    out.http_status = 504;
+    out.reason = "the supervisor did not answer within " + std::to_string(static_cast<int>(params_.command_timeout_s)) + " s";
+    return out;
+  }
+  awaited_command_ = 0;
+  out.accepted = reply_->accepted();
+  out.reason = reply_->reason();
+  out.issuer = reply_->issuer();
+  return out;
+}
+
+}  // namespace swap::ground

@@ -1,0 +1,267 @@
+#include "ground/report_loader.hpp"
+
+#include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/mesh_file.hpp"
+#include "io/ply.hpp"
+
+namespace swap::ground {
+namespace {
+
+namespace fs = std::filesystem;
+using Rows = std::vector<std::map<std::string, std::string>>;
+
+// A small CSV reader for the report's own files (header line, comma separated, quoted fields).
+Rows readCsv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot open");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == '"') {
+        if (quoted && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+        else quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        out.emplace_back();
+      } else if (c != '\r') {
+        out.back() += c;
+      }
+    }
+    return out;
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error("empty");
+  const auto header = split(line);
+  Rows rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto fields = split(line);
+    if (fields.size() != header.size())
+      throw std::runtime_error("line " + std::to_string(rows.size() + 2) + " has " + std::to_string(fields.size()) +
+                               " fields, the header " + std::to_string(header.size()));
+    auto& row = rows.emplace_back();
+    for (size_t i = 0; i < header.size(); ++i) row[header[i]] = fields[i];
+  }
+  return rows;
+}
+
+double number(const std::map<std::string, std::string>& row, const std::string& column) {
+  const auto it = row.find(column);
+  if (it == row.end()) throw std::runtime_error("no column '" + column + "'");
+  size_t used = 0;
+  const double v = std::stod(it->second, &used);
+  if (used != it->second.size() || !std::isfinite(v)) throw std::runtime_error("'" + it->second + "' is not a number");
+  return v;
+}
+
+msgs::mission::MissionMode modeOf(const std::string& name) {
+  for (int i = 0; i <= static_cast<int>(msgs::mission::MODE_ABORTED); ++i)
+    if (name == modeName(static_cast<msgs::mission::MissionMode>(i))) return static_cast<msgs::mission::MissionMode>(i);
+  throw std::runtime_error("unknown mode '" + name + "'");
+}
+
+msgs::mission::SemanticPhase phaseOf(const std::string& name) {
+  for (int i = 0; i <= static_cast<int>(msgs::mission::SEMANTIC_INSPECTED); ++i)
+    if (name == phaseName(static_cast<msgs::mission::SemanticPhase>(i)))
+      return static_cast<msgs::mission::SemanticPhase>(i);
+  throw std::runtime_error("unknown phase '" + name + "'");
+}
+
+msgs::semantic::SemanticMesh meshFromPly(const fs::path& file, uint16_t id) {
+  const auto mesh = io::readMeshFile(file.string());  // range-checked indices, finite vertices
+  msgs::semantic::SemanticMesh m;
+  m.semantic_id(id);
+  m.revision(1);
+  for (const auto& v : mesh.vertices) {
+    msgs::common::Vec3 p;
+    p.x(v.x());
+    p.y(v.y());
+    p.z(v.z());
+    m.vertices().push_back(p);
+  }
+  for (const auto& t : mesh.triangles) {
+    msgs::semantic::Face f;
+    f.v0(t[0]);
+    f.v1(t[1]);
+    f.v2(t[2]);
+    m.faces().push_back(f);
+  }
+  // Per-face attributes of meshing's export (ply_io.hpp): inspected (uchar), best_distance (-1 none).
+  const auto ply = io::readPly(file.string());
+  const auto* faces = ply.element("face");
+  const auto* inspected = faces ? faces->scalar("inspected") : nullptr;
+  const auto* distance = faces ? faces->scalar("best_distance") : nullptr;
+  double total = 0, seen = 0;
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) {
+    // Fan triangulation of polygons would shift the rows; only a pure triangle file maps 1:1.
+    const bool rows_match = faces && faces->count == mesh.triangles.size();
+    const bool is_inspected = rows_match && inspected && (*inspected)[f] != 0;
+    const double d = rows_match && distance ? (*distance)[f] : -1;
+    m.face_inspected().push_back(is_inspected);
+    m.face_best_distance().push_back(d >= 0 ? static_cast<float>(d) : INFINITY);
+    const auto& t = mesh.triangles[f];
+    const double area =
+        0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+    total += area;
+    if (is_inspected) seen += area;
+  }
+  m.total_area(total);
+  m.inspected_area(seen);
+  return m;
+}
+
+}  // namespace
+
+ReportLoad loadReport(const fs::path& dir, MissionView& view) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
+  ReportLoad result;
+  const auto attempt = [&](const fs::path& file, const auto& load) {
+    if (!fs::exists(file)) return;
+    try {
+      load();
+      result.loaded.push_back(file.string());
+    } catch (const std::exception& e) {
+      result.problems.push_back(file.string() + ": " + e.what());
+    }
+  };
+  view.setSource("replay", dir.string());
+
+  msgs::mission::MissionStatus status;
+  status.header().frame_id("world");
+  status.mode(msgs::mission::MODE_DONE);
+  bool have_status = false;
+  attempt(dir / "mission.json", [&] {
+    std::ifstream in(dir / "mission.json");
+    const auto j = nlohmann::json::parse(in);
+    status.mode(modeOf(j.at("mode").get<std::string>()));
+    status.mission_time(j.value("mission_time_s", 0.0));
+    status.distance_flown(j.value("distance_flown_m", 0.0));
+    status.explored_volume(j.value("explored_volume_m3", 0.0));
+    status.semantic_coverage(j.value("mesh_coverage", 0.0));
+    status.planner_compute_time(j.value("planner_compute_time_s", 0.0));
+    for (const auto& s : j.value("semantics", nlohmann::json::array())) {
+      msgs::mission::SemanticState sem;
+      sem.semantic_id(s.at("id").get<uint16_t>());
+      sem.phase(phaseOf(s.at("phase").get<std::string>()));
+      sem.coverage(s.value("mesh_coverage", 0.0));
+      sem.holes(s.value("holes", 0u));
+      sem.time_spent(s.value("time_spent_s", 0.0));
+      status.semantics().push_back(sem);
+    }
+    have_status = true;
+  });
+  attempt(dir / "summary.json", [&] {
+    std::ifstream in(dir / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    if (j.contains("duration_s") && j["duration_s"].is_number()) status.time_budget(j["duration_s"].get<double>());
+    if (!have_status && j.contains("final_mode") && j["final_mode"].is_string())
+      status.mode(modeOf(j["final_mode"].get<std::string>()));
+    status.detail("replay of " + dir.filename().string());
+  });
+  attempt(dir / "timeline.csv", [&] {
+    for (const auto& row : readCsv(dir / "timeline.csv")) {
+      msgs::mission::ModeChange c;
+      c.time_ns(static_cast<uint64_t>(std::max(0.0, number(row, "mission_time_s")) * 1e9));
+      c.mode(modeOf(row.at("mode")));
+      c.semantic_id(static_cast<uint16_t>(number(row, "semantic")));
+      c.reason(row.at("reason"));
+      status.timeline().push_back(c);
+    }
+  });
+  attempt(dir / "path.csv", [&] {
+    for (const auto& row : readCsv(dir / "path.csv")) {
+      msgs::vehicle::Waypoint w;
+      w.x(number(row, "x"));
+      w.y(number(row, "y"));
+      w.z(number(row, "z"));
+      w.yaw(number(row, "yaw"));
+      status.flown_path().push_back(w);
+    }
+  });
+  std::vector<msgs::mission::ProgressSample> history;
+  attempt(dir / "coverage.csv", [&] {
+    for (const auto& row : readCsv(dir / "coverage.csv")) {
+      msgs::mission::ProgressSample p;
+      p.mission_time(number(row, "mission_time_s"));
+      p.semantic_coverage(number(row, "semantic_coverage_percent") / 100);
+      p.explored_volume(number(row, "explored_volume_m3"));
+      history.push_back(p);
+    }
+  });
+  // The coverage series of the live view are built from successive statuses: replay the history
+  // as such, then the final status.
+  for (const auto& p : history) {
+    msgs::mission::MissionStatus s;
+    s.mission_time(p.mission_time());
+    s.semantic_coverage(p.semantic_coverage());
+    view.onStatus(s);
+  }
+  status.history(history);
+  if (status.mission_time() == 0 && !history.empty()) status.mission_time(history.back().mission_time());
+  view.onStatus(status);
+  if (!status.flown_path().empty()) {
+    const auto& w = status.flown_path().back();
+    msgs::vehicle::VehicleState v;
+    v.pose().position().x(w.x());
+    v.pose().position().y(w.y());
+    v.pose().position().z(w.z());
+    v.pose().orientation().w(std::cos(w.yaw() / 2));
+    v.pose().orientation().z(std::sin(w.yaw() / 2));
+    v.yaw(w.yaw());
+    view.onVehicle(v);
+  }
+  for (const auto& metrics_file : {dir / "metrics.csv", dir / "sim" / "metrics.csv"}) {
+    if (!fs::exists(metrics_file)) continue;
+    attempt(metrics_file, [&] {
+      for (const auto& row : readCsv(metrics_file)) {
+        msgs::eval::EvalMetrics m;
+        m.mission_time(number(row, "t"));
+        m.coverage(number(row, "coverage_percent") / 100);
+        m.distance_flown(number(row, "distance_m"));
+        view.onMetrics(m);
+      }
+    });
+    break;
+  }
+  if (fs::is_directory(dir / "meshes")) {
+    for (const auto& entry : fs::directory_iterator(dir / "meshes")) {
+      const auto name = entry.path().filename().string();
+      unsigned id = 0;
+      char tail = 0;
+      // semantic_<id>.ply, as swapctl export names them
+      if (std::sscanf(name.c_str(), "semantic_%u.pl%c", &id, &tail) != 2 || tail != 'y' || id == 0 || id > 65535)
+        continue;
+      attempt(entry.path(), [&] {
+        const auto why = view.onMesh(meshFromPly(entry.path(), static_cast<uint16_t>(id)));
+        if (!why.empty()) throw std::runtime_error(why);
+      });
+    }
+  }
+  attempt(dir / "map.bt", [&] {
+    octomap::OcTree tree(0.1);
+    if (!tree.readBinary((dir / "map.bt").string())) throw std::runtime_error("not an OctoMap binary file");
+    msgs::mapping::MapSnapshot snapshot;
+    snapshot.header().frame_id("world");
+    snapshot.seq(1);
+    snapshot.resolution(tree.getResolution());
+    double x0, y0, z0, x1, y1, z1;
+    tree.getMetricMin(x0, y0, z0);
+    tree.getMetricMax(x1, y1, z1);
+    snapshot.bounds_min().x(x0), snapshot.bounds_min().y(y0), snapshot.bounds_min().z(z0);
+    snapshot.bounds_max().x(x1), snapshot.bounds_max().y(y1), snapshot.bounds_max().z(z1);
+    snapshot.octree(map::serializeTree(tree));
+    if (const auto why = view.onMapSnapshot(snapshot); !why.empty()) throw std::runtime_error(why);
+  });
+  return result;
+}
+
+}  // namespace swap::ground

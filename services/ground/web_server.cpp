@@ -1,0 +1,138 @@
+#include "ground/web_server.hpp"
+
+// Debian's compiled cpp-httplib: its pool has 8 threads; each open page holds one with its event stream.
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <stdexcept>
+
+namespace swap::ground {
+namespace {
+
+using nlohmann::json;
+
+void error(httplib::Response& res, int status, const std::string& what) {
+  res.status = status;
+  res.set_content(json{{"error", what}}.dump(), "application/json");
+}
+
+}  // namespace
+
+const std::vector<std::string>& commandNames() {
+  static const std::vector<std::string> names{"start", "pause", "resume", "abort", "home"};
+  return names;
+}
+
+std::optional<std::string> parseCommandBody(const std::string& body, std::string& error) {
+  const auto j = json::parse(body, nullptr, false);
+  if (j.is_discarded()) {
+    error = "the body is not JSON";
+    return std::nullopt;
+  }
+  if (!j.is_object() || !j.contains("command") || !j["command"].is_string()) {
+    error = "expected {\"command\": \"start|pause|resume|abort|home\"}";
+    return std::nullopt;
+  }
+  const auto command = j["command"].get<std::string>();
+  for (const auto& name : commandNames())
+    if (command == name) return command;
+  error = "unknown command '" + command.substr(0, 32) + "' (start, pause, resume, abort, home)";
+  return std::nullopt;
+}
+
+WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender send_command)
+    : params_(std::move(params)), view_(view), send_command_(std::move(send_command)),
+      server_(std::make_unique<httplib::Server>()) {
+  auto& s = *server_;
+  s.set_payload_max_length(params_.max_body_bytes);  // larger bodies: 413 before the handler runs
+  s.set_read_timeout(5, 0);
+  s.set_write_timeout(5, 0);
+  if (!s.set_mount_point("/static", params_.web_root.string()))
+    throw std::runtime_error("web root " + params_.web_root.string() + " is not a directory");
+  s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+
+  const auto index = params_.web_root / "index.html";
+  s.Get("/", [index](const httplib::Request&, httplib::Response& res) {
+    std::ifstream in(index, std::ios::binary);
+    if (!in) return error(res, 500, "index.html missing from the web root");
+    res.set_content(std::string(std::istreambuf_iterator<char>(in), {}), "text/html; charset=utf-8");
+  });
+  s.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(view_.state(std::chrono::steady_clock::now()).dump(), "application/json");
+  });
+  s.Get("/api/map", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(view_.mapJson(), "application/json");
+  });
+  s.Get("/api/meshes", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(view_.meshesJson(), "application/json");
+  });
+  s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    res.set_chunked_content_provider("text/event-stream", [this](size_t, httplib::DataSink& sink) {
+      // One provider call per client, looping here: each change is sent as it happens, at most
+      // five times a second (vehicle states come at 10 Hz and more).
+      Versions seen{~0ULL, ~0ULL, ~0ULL};
+      while (!view_.closed() && sink.is_writable()) {
+        const auto now = view_.waitForChange(seen, std::chrono::seconds(params_.keepalive_s));
+        std::string chunk;
+        if (now != seen) {
+          chunk = "event: change\ndata: " +
+                  json{{"state", now.state}, {"map", now.map}, {"meshes", now.meshes}}.dump() + "\n\n";
+          seen = now;
+        } else {
+          chunk = ": keepalive\n\n";
+        }
+        if (!sink.write(chunk.data(), chunk.size())) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+      sink.done();
+      return true;
+    });
+  });
+  s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
+    std::string why;
+    const auto command = parseCommandBody(req.body, why);
+    if (!command) return error(res, 400, why);
+    const auto outcome = send_command_(*command);
+    if (outcome.http_status != 200) return error(res, outcome.http_status, outcome.reason);
+    spdlog::info("command {} from the web page: {}{}", *command, outcome.accepted ? "accepted" : "rejected: ",
+                 outcome.accepted ? "" : outcome.reason);
+    res.set_content(json{{"command", *command}, {"command_id", outcome.command_id}, {"accepted", outcome.accepted},
+                         {"reason", outcome.reason}, {"issuer", outcome.issuer}}.dump(),
+                    "application/json");
+  });
+  // Unknown paths and wrong methods: a JSON 404/405 instead of the library's empty page.
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404) error(res, 404, "no such path: " + req.path.substr(0, 200));
+    else if (res.status == 413) error(res, 413, "request body too large");
+    else if (res.body.empty()) error(res, res.status, "request refused");
+  });
+  s.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown error";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    spdlog::error("http {} {}: {}", req.method, req.path.substr(0, 200), what);
+    error(res, 500, "internal error");
+  });
+
+  port_ = params_.port == 0 ? s.bind_to_any_port(params_.bind_address)
+                            : (s.bind_to_port(params_.bind_address, params_.port) ? params_.port : -1);
+  if (port_ <= 0)
+    throw std::runtime_error("cannot listen on " + params_.bind_address + ":" + std::to_string(params_.port) +
+                             " (in use, or not an address of this host)");
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+WebServer::~WebServer() {
+  view_.close();  // ends the event streams, so stop() can join their threads
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace swap::ground

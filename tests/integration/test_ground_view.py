@@ -1,0 +1,192 @@
+"""swap_ground's web view (issue #18) of a real small-world mission, in headless Chromium.
+
+A mission of real services runs in the small world; swap_ground (a Fast DDS participant) serves
+its page on a free port. Checked:
+- the JSON API fills from the mission (a semantic mesh with faces, the robot, the map);
+- a pause sent through the page's POST /api/command is accepted by the supervisor;
+- headless Chromium (WebGL on SwiftShader) draws a mesh, the robot and the voxels, and the page's
+  mode and coverage equal what swapctl (another participant) reads from MissionStatus;
+- bad requests get HTTP errors (malformed or unknown commands 400, unknown paths 404, a huge
+  body 413) and swap_ground keeps running;
+- `swap_ground --replay` of the report `swapctl export` wrote serves the same page from files.
+Screenshots of both go to the test's directory (ground_live.png, ground_replay.png).
+
+    test_ground_view.py --bin DIR --world W [--chromium PATH] [--out DIR]
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
+from swaptest import ProcessGroup, TestFailure, config_copy, mission_argv, run, start_mission  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--bin", required=True, help="directory of swap's binaries")
+parser.add_argument("--world", required=True)
+parser.add_argument("--chromium", default=shutil.which("chromium") or "chromium")
+parser.add_argument("--out", help="where the screenshots go (default: the test's log directory)")
+args = parser.parse_args()
+
+# Headless Chromium as root (CI) needs --no-sandbox; WebGL comes from SwiftShader (software).
+CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle=swiftshader",
+                  "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
+                  "--window-size=1280,800"]
+
+
+def check(condition, what):
+    if not condition:
+        raise TestFailure(what)
+
+
+def http(port, path, body=None, raw=None, timeout=10):
+    """(status, parsed JSON or text) of a request to swap_ground."""
+    data = raw if raw is not None else (json.dumps(body).encode() if body is not None else None)
+    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=data,
+                                 headers={"Content-Type": "application/json"} if data is not None else {})
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            status, text = r.status, r.read().decode()
+    except urllib.error.HTTPError as e:
+        status, text = e.code, e.read().decode()
+    try:
+        return status, json.loads(text)
+    except ValueError:
+        return status, text
+
+
+def start_ground(group, name, extra):
+    proc = group.start(name, [os.path.join(args.bin, "swap_ground"), "--http-port", "0"] + extra)
+    group.wait_for_output(proc, "listening on http://", timeout=30)
+    port = int(re.search(r"listening on http://[\d.]+:(\d+)/", proc.output()).group(1))
+    group.wait_for_output(proc, "] ready", timeout=30)
+    return proc, port
+
+
+def page_status(group, port, screenshot, budget_ms=4000):
+    """The #status element's data-* attributes after Chromium ran the page for `budget_ms` of
+    virtual time, and a screenshot of it (one Chromium run).
+
+    The page polls (?poll=500) instead of holding /api/events open: an open stream never lets
+    headless Chromium's virtual time run out, so --dump-dom would wait forever. The event stream
+    itself is read by the test directly."""
+    r = subprocess.run([args.chromium] + CHROMIUM_FLAGS + [f"--virtual-time-budget={budget_ms}", "--dump-dom",
+                                                           f"--screenshot={screenshot}",
+                                                           f"http://127.0.0.1:{port}/?poll=500"],
+                       capture_output=True, text=True, timeout=90)
+    group.check_alive()
+    m = re.search(r'<div id="status"([^>]*)>', r.stdout)
+    check(m, f"no #status in Chromium's DOM (exit {r.returncode}): {r.stdout[-500:]} {r.stderr[-1500:]}")
+    check(os.path.exists(screenshot) and os.path.getsize(screenshot) > 10000, f"no screenshot {screenshot}")
+    print(f"screenshot: {screenshot}")
+    return dict(re.findall(r'data-([\w-]+)="([^"]*)"', m.group(1)))
+
+
+def swapctl_status(group):
+    """(mode, mesh coverage in %) as swapctl reads MissionStatus."""
+    p = group.start("swapctl-status", [os.path.join(args.bin, "swapctl"), "status", "--timeout", "3"],
+                    exits_by_itself=True)
+    group.expect_exit(p, 0, timeout=30)
+    text = p.output()
+    mode = re.search(r"^mode\s+(\w+)", text, re.M).group(1)
+    coverage = float(re.search(r"^coverage\s+([\d.]+) %", text, re.M).group(1))
+    return mode, coverage
+
+
+def check_page(st, mode, coverage_range, what):
+    check(st.get("ready") == "1" and st.get("error") == "", f"{what}: page not ready or in error: {st}")
+    check(st.get("webgl") == "1", f"{what}: no WebGL in headless Chromium: {st}")
+    check(int(st["meshes-drawn"]) >= 1 and int(st["mesh-faces"]) > 0, f"{what}: no mesh drawn: {st}")
+    check(st["robot-drawn"] == "1", f"{what}: robot not drawn: {st}")
+    check(int(st["voxels"]) > 0 and int(st["flown-points"]) >= 2, f"{what}: no voxels or flown path drawn: {st}")
+    check(st["mode"] == mode, f"{what}: page shows mode {st['mode']}, MissionStatus says {mode}")
+    # swapctl prints one decimal: the page's value, rounded so, within what MissionStatus said.
+    shown = round(100 * float(st["coverage"]), 1)
+    check(min(coverage_range) - 0.05 <= shown <= max(coverage_range) + 0.05,
+          f"{what}: page shows coverage {shown} %, MissionStatus said {coverage_range} %")
+
+
+def test():
+    with ProcessGroup("ground_view", env={"SWAP_CLOCK": "sim"}) as group:
+        out = args.out or group.dir
+        os.makedirs(out, exist_ok=True)
+        t0 = time.monotonic()
+        argv = mission_argv(args.bin, args.world, group.dir, duration=600)
+        # Short exploration and hole coverage: inspection (and mesh coverage above 0, a real
+        # number to compare) begins within seconds.
+        argv["supervisor"][argv["supervisor"].index("--config") + 1] = config_copy(
+            args.bin, "supervisor", group.dir, hold_timeout_s=120, exploration_time_s=20, hole_coverage_time_s=10)
+        start_mission(group, argv)
+        ground, port = start_ground(group, "ground", [])
+        t_ground = time.monotonic()
+
+        # The API fills from the mission: a mesh with faces, the robot, the map, a planned path,
+        # some inspected mesh area.
+        def filled():
+            status, s = http(port, "/api/state")
+            return (status == 200 and s["robot"] and s["map"]["ready"] and s["planned_path"]
+                    and any(m["faces"] > 0 for m in s["meshes"]) and s["mission"]["semantic_coverage"] > 0.02)
+        group.wait_until(filled, 90, "a mesh, the robot, the map, a planned path and coverage in /api/state")
+        t_filled = time.monotonic() - t_ground
+
+        # Pause through the page's command endpoint: the mode (and the coverage) then hold still
+        # while the page and swapctl are compared.
+        status, reply = http(port, "/api/command", {"command": "pause"})
+        check(status == 200 and reply["accepted"], f"pause from the page: HTTP {status} {reply}")
+        group.wait_until(lambda: http(port, "/api/state")[1]["mission"]["mode"] == "paused", 15, "mode paused")
+        time.sleep(1.0)  # the last mesh revision in flight reaches both readers
+
+        # Bad input: HTTP errors, never a crash.
+        for path, body, raw, want in [("/api/command", None, b"{not json", 400),
+                                      ("/api/command", {"command": "selfdestruct"}, None, 400),
+                                      ("/api/command", {"cmd": "start"}, None, 400),
+                                      ("/api/command", None, b"x" * 100000, 413),
+                                      ("/nope", None, None, 404),
+                                      ("/static/../../../etc/passwd", None, None, 404)]:
+            got, _ = http(port, path, body, raw)
+            check(got == want, f"{path} {raw[:20] if raw else body}: HTTP {got}, expected {want}")
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/events", timeout=10) as r:
+            first = r.read(64).decode()
+        check(first.startswith("event: change\ndata: {"), f"/api/events began with {first!r}")
+        group.check_alive()
+
+        # Paused, the camera still marks faces: coverage may grow a little while the page runs.
+        # swapctl reads MissionStatus before and after; the page must show a value in between.
+        mode_before, coverage_before = swapctl_status(group)
+        st = page_status(group, port, os.path.join(out, "ground_live.png"))
+        mode, coverage = swapctl_status(group)
+        check(mode_before == mode == "paused", f"swapctl: mode {mode_before}, then {mode}")
+        check_page(st, mode, (coverage_before, coverage), "live")
+        check(int(st["planned-points"]) >= 2, f"live: no planned path drawn: {st}")
+        print(f"live page: mode {st['mode']}, coverage {100 * float(st['coverage']):.1f} % (swapctl: {mode}, "
+              f"{coverage_before}..{coverage} %), {st['meshes-drawn']} meshes ({st['mesh-faces']} faces), {st['voxels']} voxels, "
+              f"robot drawn, {st['flown-points']} flown / {st['planned-points']} planned points, "
+              f"{st['services']} services alive; API filled {t_filled:.1f} s after swap_ground's start")
+
+        # Replay: the report swapctl export writes, served from the files alone.
+        report = os.path.join(group.dir, "report")
+        export = group.start("swapctl-export", [os.path.join(args.bin, "swapctl"), "export", report, "--timeout", "3"],
+                             exits_by_itself=True)
+        group.expect_exit(export, 0, timeout=30)
+        meshes = len([f for f in os.listdir(os.path.join(report, "meshes")) if f.endswith(".ply")])
+        replay, replay_port = start_ground(group, "ground-replay", ["--replay", report])
+        check("skipped" not in replay.output(), f"replay skipped files: {replay.output()}")
+        status, reply = http(replay_port, "/api/command", {"command": "resume"})
+        check(status == 409, f"a command to a replay: HTTP {status} {reply}, expected 409")
+        exported = json.load(open(os.path.join(report, "mission.json")))
+        st = page_status(group, replay_port, os.path.join(out, "ground_replay.png"))
+        check_page(st, exported["mode"], (round(100 * exported["mesh_coverage"], 1),), "replay")
+        check(st["source"] == "replay" and int(st["meshes-drawn"]) == meshes,
+              f"replay page: {st}, {meshes} meshes exported")
+        print(f"replay page: mode {st['mode']}, {st['meshes-drawn']} meshes, {st['voxels']} voxels, "
+              f"{st['flown-points']} flown points")
+        group.check_alive()
+        print(f"wall time {time.monotonic() - t0:.1f} s")
+
+run(test)
