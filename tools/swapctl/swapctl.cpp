@@ -32,6 +32,7 @@
 #include "dds/endpoints.hpp"
 #include "map/map_replica.hpp"
 #include "meshing/ply_io.hpp"
+#include "recording.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/mapPubSubTypes.h"
@@ -334,6 +335,7 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
 
 int main(int argc, char** argv) {
   std::signal(SIGINT, [](int) { swap::g_interrupted = 1; });
+  std::signal(SIGTERM, [](int) { swap::g_interrupted = 1; });
   CLI::App app("swapctl: the DDS-speaking ground tool of swap (domain and DDS profile as for the services)", "swapctl");
   app.require_subcommand(1);
   app.fallthrough();  // `swapctl status --domain 5` as well as `swapctl --domain 5 status`
@@ -354,6 +356,26 @@ int main(int argc, char** argv) {
   auto* exporter = app.add_subcommand("export", "meshes (PLY by viewing distance), map (.bt), path, coverage, timeline");
   exporter->add_option("DIR", export_dir, "output directory (created)")->required();
   timeout(exporter);
+  swap::recording::RecordOptions record_options;
+  auto* recorder = app.add_subcommand("record", "every topic into FILE (format: tools/swapctl/recording.hpp) until Ctrl-C");
+  recorder->add_option("FILE", record_options.path, "recording to write")->required();
+  recorder->add_option("--duration", record_options.duration_s, "[s] stop after this long")
+      ->check(CLI::Range(0.0, 1e7));
+  recorder->add_flag("--until-done", record_options.until_done, "stop when the mission is done or aborted");
+  std::string topic_list;
+  for (const auto& t : swap::recording::topicNames()) topic_list += (topic_list.empty() ? "" : ", ") + t;
+  recorder->add_option("--exclude", record_options.exclude, "topics not to record (of: " + topic_list + ")")
+      ->delimiter(',');
+  swap::recording::PlayOptions play_options;
+  auto* player = app.add_subcommand("play", "a recording into the domain, at its recorded pace");
+  player->add_option("FILE", play_options.path, "recording to play")->required()->check(CLI::ExistingFile);
+  player->add_option("--rate", play_options.rate, "recorded seconds per wall second (0: as fast as possible)")
+      ->check(CLI::Range(0.0, 1000.0));
+  player->add_option("--discovery", play_options.discovery_s, "[s] wait for readers before the first sample")
+      ->check(CLI::Range(0.0, 60.0));
+  player->add_option("--linger", play_options.linger_s,
+                     "[s] stay after the last sample, so late readers get the latched status, meshes and map")
+      ->check(CLI::Range(0.0, 3600.0));
   using swap::msgs::mission::CommandKind;
   const std::pair<const char*, CommandKind> commands[] = {{"start", swap::msgs::mission::COMMAND_START},
                                                           {"pause", swap::msgs::mission::COMMAND_PAUSE},
@@ -375,6 +397,8 @@ int main(int argc, char** argv) {
     if (status->parsed()) return swap::status(participant, timeout_s);
     if (watch->parsed()) return swap::watch(participant, until_done, plain);
     if (exporter->parsed()) return swap::exportAll(participant, export_dir, timeout_s);
+    if (recorder->parsed()) return swap::recording::record(participant, record_options, swap::g_interrupted);
+    if (player->parsed()) return swap::recording::play(participant, play_options, swap::g_interrupted);
     for (const auto& [sub, kind] : command_of)
       if (sub->parsed()) return swap::command(participant, kind, timeout_s);
     return 2;
