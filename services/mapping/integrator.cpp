@@ -593,13 +593,14 @@ void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigne
 void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                               const uint64_t* end, UpdateContext& ctx) {
   if (depth == kTreeDepth) {
-    applyLeaf(node, node_created, *begin, ctx);
+    if (*begin != presets_code_) applyToNode(node, node_created, begin, begin + 1, ctx);
     return;
   }
   if ((node_created || !tree_.nodeHasChildren(node)) && coversUniformly(depth, begin, end)) {
     // Every voxel below a new or pruned node gets the same update: the leaves stock would
     // create would all end equal and be pruned back into this node, so update it in place.
-    applyUniform(node, node_created, begin, end, ctx);
+    ctx.whole_node_updates += size_t(end - begin);
+    applyToNode(node, node_created, begin, end, ctx);
     return;
   }
   if (!node_created && !tree_.nodeHasChildren(node)) {
@@ -643,10 +644,9 @@ bool Integrator::coversUniformly(unsigned depth, const uint64_t* begin, const ui
   return true;
 }
 
-void Integrator::applyUniform(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
-                              UpdateContext& ctx) {
+void Integrator::applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+                             UpdateContext& ctx) {
   const bool occupied = (*begin & 1) != 0;
-  ctx.whole_node_updates += size_t(end - begin);
   const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
   if (!node_created) {
     const float value = node->getLogOdds();
@@ -662,23 +662,6 @@ void Integrator::applyUniform(octomap::OcTreeNode* node, bool node_created, cons
   if (!ctx.changed) return;
   const float log_odds = node->getLogOdds();
   for (const uint64_t* p = begin; p != end; ++p) *ctx.changed++ = {morton::decode(*p >> 1), before, after, log_odds};
-}
-
-void Integrator::applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx) {
-  if (code == presets_code_) return;
-  const bool occupied = (code & 1) != 0;
-  const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
-  if (!node_created) {
-    const float value = node->getLogOdds();
-    if (occupied ? value >= clamp_max_ : value <= clamp_min_) return;  // clamped: no change
-    if (!occupied && params_.keep_occupied && before == VoxelClass::kOccupied) return;
-  }
-  tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
-  const VoxelClass after = classOf(tree_, node);
-  if (before == after) return;
-  --ctx.class_delta[int(before)];
-  ++ctx.class_delta[int(after)];
-  if (ctx.changed) *ctx.changed++ = {morton::decode(code >> 1), before, after, node->getLogOdds()};
 }
 
 void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree) {

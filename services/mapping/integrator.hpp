@@ -109,11 +109,12 @@ class Integrator {
                     const uint64_t* end, UpdateContext& ctx);
   void refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
-  void applyLeaf(octomap::OcTreeNode* node, bool node_created, uint64_t code, UpdateContext& ctx);
   /// True if [begin, end) updates every voxel below a node at `depth` the same way.
   bool coversUniformly(unsigned depth, const uint64_t* begin, const uint64_t* end) const;
-  void applyUniform(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
-                    UpdateContext& ctx);
+  /// Applies the update of `*begin` to a leaf, or to a new or pruned node standing for the voxels
+  /// [begin, end) that all get that update; records their class changes.
+  void applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+                   UpdateContext& ctx);
 
   octomap::OcTree& tree_;
   KeyBox box_;
