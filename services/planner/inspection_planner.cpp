@@ -361,7 +361,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     tp.seed = params_.seed + static_cast<uint64_t>(k);
     const auto tour = tsp::solvePath(tsp::DistanceMatrix(n, d), 0, tp);
     const double cost = tour.length;
+    result.candidate_costs.push_back(cost);
     if (cost < best_cost) {
+      result.chosen_tour = k;
       best_cost = cost;
       best_order.assign(tour.order.begin(), tour.order.end());
       best_cover = cover;

@@ -58,6 +58,8 @@ struct InspectionResult {
   size_t residual_faces = 0;          ///< no collision-free viewpoint inspects them
   int graph_vertices = 0;
   int candidate_tours = 0;            ///< covers and tours evaluated (fewer than k past the deadline)
+  std::vector<double> candidate_costs;  ///< each candidate tour's execution time [s], in order
+  int chosen_tour = -1;                 ///< index into candidate_costs of the tour returned
   double compute_s = 0.0;
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "planner/hole_coverage_planner.hpp"
 #include "planner/inspection_planner.hpp"
 #include "planner/test_maps.hpp"
@@ -176,6 +178,22 @@ TEST(Inspection, ADeadlineBoundsTheCandidateTours) {
   const auto rushed = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0.0, std::chrono::steady_clock::now());
   ASSERT_EQ(rushed.outcome, PlanOutcome::kFound) << rushed.reason;
   EXPECT_EQ(rushed.candidate_tours, 1);
+}
+
+TEST(Inspection, TheCheapestOfTheCandidateToursIsReturned) {
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  auto params = inspectionParams();
+  params.candidate_tours = 10;
+  InspectionPlanner planner(params, CollisionParams{});
+  const auto r = planner.plan(*scene.grid, box, Vec3(2, 2, 2), 0.0);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  ASSERT_EQ(r.candidate_costs.size(), 10u);
+  const auto cheapest = std::min_element(r.candidate_costs.begin(), r.candidate_costs.end());
+  // The randomised covers give tours of different costs, so picking any but the cheapest shows.
+  EXPECT_LT(*cheapest, *std::max_element(r.candidate_costs.begin(), r.candidate_costs.end()));
+  EXPECT_EQ(r.chosen_tour, int(cheapest - r.candidate_costs.begin()));
+  EXPECT_DOUBLE_EQ(r.cost_s, *cheapest);
 }
 
 TEST(Inspection, AFewFacesLeftAreNotWorthATour) {
