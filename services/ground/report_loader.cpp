@@ -184,6 +184,7 @@ ReportLoad loadReport(const fs::path& dir, MissionView& view) {
       w.y(number(row, "y"));
       w.z(number(row, "z"));
       w.yaw(number(row, "yaw"));
+      if (row.count("pitch")) w.camera_pitch(number(row, "pitch"));  // path.csv before it had pitch
       status.flown_path().push_back(w);
     }
   });

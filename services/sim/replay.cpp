@@ -9,6 +9,7 @@
 #include "sim/world.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -47,6 +48,18 @@ Pose4 interpolate(const PathFile& path, double t) {
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z), wrapAngle(a.yaw + f * wrapAngle(b.yaw - a.yaw))};
 }
 
+// Camera pitch on a timed trajectory at time t (linear), if the file has one.
+std::optional<double> pitchAt(const PathFile& path, double t) {
+  const auto& p = path.camera_pitches;
+  if (p.empty()) return std::nullopt;
+  const auto& ts = path.times_s;
+  if (t <= ts.front()) return p.front();
+  if (t >= ts.back()) return p.back();
+  const size_t i = static_cast<size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
+  const double f = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+  return p[i - 1] + f * (p[i] - p[i - 1]);
+}
+
 }  // namespace
 
 PathFile parsePathCsv(const std::string& text, const std::string& name) {
@@ -54,7 +67,8 @@ PathFile parsePathCsv(const std::string& text, const std::string& name) {
   std::istringstream in(text);
   std::string line;
   size_t line_no = 0;
-  int columns = 0;  // 4 or 5 once known
+  int columns = 0;  // 4 or 5 once known (6 with t and pitch)
+  bool has_time = false, has_pitch = false;
   while (std::getline(in, line)) {
     ++line_no;
     const std::string where = name + ": line " + std::to_string(line_no);
@@ -70,15 +84,19 @@ PathFile parsePathCsv(const std::string& text, const std::string& name) {
     if (is_header) {
       std::string joined;
       for (const auto& c : cells) joined += (joined.empty() ? "" : ",") + c;
-      if (joined == "t,x,y,z,yaw") columns = 5;
-      else if (joined == "x,y,z,yaw") columns = 4;
-      else throw PathFileError(where + ": header must be 't,x,y,z,yaw' or 'x,y,z,yaw' (got '" + joined + "')");
+      has_time = joined.rfind("t,", 0) == 0;
+      has_pitch = joined.size() >= 6 && joined.compare(joined.size() - 6, 6, ",pitch") == 0;
+      const std::string core = joined.substr(has_time ? 2 : 0, joined.size() - (has_time ? 2 : 0) - (has_pitch ? 6 : 0));
+      if (core != "x,y,z,yaw")
+        throw PathFileError(where + ": header must be '[t,]x,y,z,yaw[,pitch]' (got '" + joined + "')");
+      columns = 4 + int(has_time) + int(has_pitch);
       continue;
     }
     if (columns == 0) {
       if (cells.size() != 4 && cells.size() != 5)
         throw PathFileError(where + ": expected 4 (x,y,z,yaw) or 5 (t,x,y,z,yaw) columns, got " + std::to_string(cells.size()));
       columns = static_cast<int>(cells.size());
+      has_time = columns == 5;  // without a header: x,y,z,yaw or t,x,y,z,yaw
     }
     if (static_cast<int>(cells.size()) != columns)
       throw PathFileError(where + ": expected " + std::to_string(columns) + " columns, got " + std::to_string(cells.size()));
@@ -96,15 +114,19 @@ PathFile parsePathCsv(const std::string& text, const std::string& name) {
         throw PathFileError(where + ": '" + c + "' is not a number");
       }
     }
-    const size_t o = columns == 5 ? 1 : 0;
-    if (columns == 5) {
+    const size_t o = has_time ? 1 : 0;
+    if (has_time) {
       if (v[0] < 0.0) throw PathFileError(where + ": t must be >= 0");
       if (!out.times_s.empty() && v[0] <= out.times_s.back()) throw PathFileError(where + ": t must increase strictly");
       out.times_s.push_back(v[0]);
     }
     out.poses.push_back({v[o], v[o + 1], v[o + 2], wrapAngle(v[o + 3])});
+    if (has_pitch) {
+      if (std::abs(v[o + 4]) > M_PI / 2 + 1e-9) throw PathFileError(where + ": pitch must be in [-pi/2, pi/2] rad");
+      out.camera_pitches.push_back(v[o + 4]);
+    }
   }
-  out.timed = columns == 5;
+  out.timed = has_time;
   if (out.poses.empty()) throw PathFileError(name + ": no waypoints");
   return out;
 }
@@ -134,7 +156,9 @@ struct ReplayCommandLine {
   ReplayCommandLine() {
     app.add_option("--config", config, "swap_sim config (default: $SWAP_SIM_CONFIG, /etc/swap/sim.yaml, the data dir)");
     app.add_option("--world", o.world_path, "world file (services/sim/WORLD_FORMAT.md)")->required();
-    app.add_option("--path", o.path_csv, "CSV of waypoints x,y,z,yaw or a timed trajectory t,x,y,z,yaw (yaw in rad)");
+    app.add_option("--path", o.path_csv,
+                   "CSV of waypoints x,y,z,yaw or a timed trajectory t,x,y,z,yaw (rad); with a header, a last "
+                   "column pitch aims the camera gimbal");
     app.add_option("--out", o.out_dir, "output directory for metrics.csv and summary.json (created)");
     app.add_flag("--describe", o.describe, "print the world's semantics, areas and reachable coverage as JSON");
     app.add_option("--camera-rate", camera_rate_hz, "[Hz] camera frames per second")->check(swap::core::positiveNumber());
@@ -202,7 +226,7 @@ ReplayResult runReplay(const ReplayOptions& options) {
   Simulator sim(loadWorld(options.world_path), params);
   const double t0 = path.timed ? path.times_s.front() : 0.0;
   if (path.timed) sim.resetVehicle(path.poses.front(), t0);
-  else sim.vehicle().setPath(path.poses, 1);
+  else sim.vehicle().setPath(path.poses, 1, path.camera_pitches);
 
   // Output directory first, so a bad --out fails before the flight rather than after.
   std::filesystem::create_directories(options.out_dir);
@@ -217,7 +241,8 @@ ReplayResult runReplay(const ReplayOptions& options) {
     // Time from the step count, not a running sum, so long runs do not drift.
     t = t0 + static_cast<double>(k) * options.dt_s;
     if (path.timed) {
-      sim.vehicle().teleport(interpolate(path, std::min(t, path.times_s.back())), t);
+      const double at = std::min(t, path.times_s.back());
+      sim.vehicle().teleport(interpolate(path, at), t, pitchAt(path, at));
     } else {
       sim.step(options.dt_s);
     }

@@ -33,9 +33,12 @@ struct PathFile {
   bool timed = false;
   std::vector<double> times_s;  ///< only when timed, strictly increasing
   std::vector<Pose4> poses;     ///< yaw in radians
+  std::vector<double> camera_pitches;  ///< [rad] per pose (> 0 looks up) with a pitch column, else empty
 };
 
-/// Reads `t,x,y,z,yaw` or `x,y,z,yaw` rows (optional header line, '#' comments, yaw in radians).
+/// Reads `t,x,y,z,yaw` or `x,y,z,yaw` rows (optional header line, '#' comments, yaw in radians);
+/// with a header, a last column `pitch` gives the camera's gimbal pitch per row [rad] (a path of
+/// any planner, `swapctl export`'s path.csv among them, is then flown with its camera as flown).
 PathFile loadPathCsv(const std::string& path);
 /// Same from text; `name` is used in error messages.
 PathFile parsePathCsv(const std::string& text, const std::string& name);

@@ -63,6 +63,34 @@ TEST(PathCsv, FormatsAndErrors) {
   refuse("1,2,nan,4\n", "not finite");
   refuse("1,2,abc,4\n", "not a number");
   refuse("t,x,y,z,yaw\n1,0,0,0,0\n1,1,0,0,0\n", "increase");
+  refuse("x,y,z,pitch\n1,2,3,0\n", "header");
+  refuse("x,y,z,yaw,pitch\n1,2,3,0,2.0\n", "pitch must be");
+  const PathFile c = parsePathCsv("x,y,z,yaw,pitch\n1,2,3,0,-0.5\n4,5,6,0,0.25\n", "c.csv");
+  EXPECT_FALSE(c.timed);
+  ASSERT_EQ(c.camera_pitches.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.camera_pitches[1], 0.25);
+  const PathFile d = parsePathCsv("t,x,y,z,yaw,pitch\n0,1,2,3,0,0\n1,1,2,3,0,-1\n", "d.csv");
+  EXPECT_TRUE(d.timed);
+  EXPECT_DOUBLE_EQ(d.camera_pitches[1], -1.0);
+  EXPECT_TRUE(a.camera_pitches.empty());
+}
+
+TEST_F(ReplayTest, APitchColumnAimsTheGimbal) {
+  // In front of the small world's first semantic (as FliesAPathAndWritesMetrics), looking at it
+  // level and then tilted down steeply:
+  // with a gimbal the pitch column changes what the camera sees; with a fixed camera it cannot.
+  const std::string level = write("level.csv", "t,x,y,z,yaw,pitch\n0,-3,-1,2,0,0\n4,-3,1,2,0,0\n");
+  const std::string down = write("down.csv", "t,x,y,z,yaw,pitch\n0,-3,-1,2,0,-1.2\n4,-3,1,2,0,-1.2\n");
+  const auto coverage = [&](const std::string& path, const char* gimbal, const char* out) {
+    return runReplay(parseReplayArgs({"--world", kSmallWorld, "--path", path, "--out", (dir_ / out).string(),
+                                      "--gimbal", gimbal}))
+        .coverage_fraction;
+  };
+  const double level_gimbal = coverage(level, "-90:30", "a"), down_gimbal = coverage(down, "-90:30", "b");
+  const double down_fixed = coverage(down, "0:0", "c");
+  EXPECT_GT(level_gimbal, 0.0);
+  EXPECT_NE(down_gimbal, level_gimbal);
+  EXPECT_DOUBLE_EQ(down_fixed, level_gimbal);  // a fixed camera is clamped level
 }
 
 TEST_F(ReplayTest, FliesAPathAndWritesMetrics) {

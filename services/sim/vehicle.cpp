@@ -230,9 +230,14 @@ void VehicleModel::step(double dt) {
   }
 }
 
-void VehicleModel::teleport(const Pose4& pose, double time_s) {
-  if (!pose.position().allFinite() || !std::isfinite(pose.yaw) || !std::isfinite(time_s))
-    throw std::invalid_argument("VehicleModel::teleport: pose or time is not finite");
+void VehicleModel::teleport(const Pose4& pose, double time_s, std::optional<double> camera_pitch) {
+  if (!pose.position().allFinite() || !std::isfinite(pose.yaw) || !std::isfinite(time_s) ||
+      (camera_pitch && !std::isfinite(*camera_pitch)))
+    throw std::invalid_argument("VehicleModel::teleport: pose, time or pitch is not finite");
+  if (camera_pitch) {
+    state_.camera_pitch =
+        std::clamp(*camera_pitch, params_.gimbal_min_pitch_deg * M_PI / 180.0, params_.gimbal_max_pitch_deg * M_PI / 180.0);
+  }
   const double dt = time_s - state_.time_s;
   const Eigen::Vector3d before = state_.pose.position();
   const double yaw_before = state_.pose.yaw;

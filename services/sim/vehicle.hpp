@@ -6,6 +6,7 @@
 #include "sim/types.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace swap::sim {
@@ -64,7 +65,7 @@ class VehicleModel {
   /// Advances by dt seconds.
   void step(double dt);
   /// Moves the vehicle to a pose without dynamics (trajectory replay); counts distance and collisions.
-  void teleport(const Pose4& pose, double time_s);
+  void teleport(const Pose4& pose, double time_s, std::optional<double> camera_pitch = std::nullopt);
 
   const VehicleState& state() const { return state_; }
   const VehicleParams& params() const { return params_; }

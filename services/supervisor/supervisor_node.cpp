@@ -111,6 +111,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
           w.y(p.y());
           w.z(p.z());
           w.yaw(s.yaw());
+          w.camera_pitch(s.camera_pitch());
           flown_.push_back(w);
           // The way home without a planner: the flown trajectory with its loops cut out (where the
           // robot came back within half a metre of an earlier point, both points were free).

@@ -290,8 +290,10 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   if (l.last_status) {
     const auto& s = *l.last_status;
     std::ofstream path(dir / "path.csv");
-    path << "x,y,z,yaw\n";
-    for (const auto& w : s.flown_path()) path << w.x() << "," << w.y() << "," << w.z() << "," << w.yaw() << "\n";
+    // As swap_sim --path reads it: the flown trajectory with the camera's pitch.
+    path << "x,y,z,yaw,pitch\n";
+    for (const auto& w : s.flown_path())
+      path << w.x() << "," << w.y() << "," << w.z() << "," << w.yaw() << "," << w.camera_pitch() << "\n";
     std::ofstream cov(dir / "coverage.csv");
     cov << "mission_time_s,semantic_coverage_percent,explored_volume_m3\n";
     for (const auto& h : s.history())
