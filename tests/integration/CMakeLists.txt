@@ -98,7 +98,7 @@ swap_add_integration_test(integration.two_hosts test_two_hosts.py TIMEOUT 900 LA
 
 # DDS-Security with real participants and certificates (tools/pki/swap_pki.py, config/security/access.yaml):
 # the negative matrix on one host, a passive capture between two network namespaces, a secure mission.
-swap_add_integration_test(integration.security test_security.py TIMEOUT 240 LABELS security
+swap_add_integration_test(integration.security test_security.py TIMEOUT 300 LABELS security
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py --part matrix)
 swap_add_integration_test(integration.security_capture test_security.py TIMEOUT 180 LABELS "security;netns"

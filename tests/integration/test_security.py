@@ -285,10 +285,18 @@ def matrix():
 
         def accepted(kind, transient=()):
             deadline = time.monotonic() + 30
-            attempts = 0
+            attempts = races = 0
             while True:
                 attempts += 1
                 rc, text = command(kind, as_("operator"))
+                if rc != 0 and "no supervisor accepts mission commands" in text and races < 2:
+                    # The secure discovery race (README) in the command's direction: this swapctl's
+                    # writer never matched the supervisor. A new swapctl is a new participant.
+                    races += 1
+                    print(f"secure discovery race? swapctl {kind} matched no supervisor; a new swapctl sends it again",
+                          flush=True)
+                    deadline = time.monotonic() + 30
+                    continue
                 if rc == 0 or not any(t in text for t in transient) or time.monotonic() > deadline:
                     break
                 time.sleep(1)
