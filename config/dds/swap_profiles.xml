@@ -131,6 +131,10 @@
             <qos>
                 <reliability><kind>BEST_EFFORT</kind></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -144,6 +148,10 @@
             <qos>
                 <reliability><kind>BEST_EFFORT</kind></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
@@ -155,6 +163,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -168,6 +180,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
@@ -180,6 +196,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind><max_blocking_time><sec>2</sec><nanosec>0</nanosec></max_blocking_time></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -194,6 +214,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
@@ -209,6 +233,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -223,6 +251,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind></reliability>
                 <durability><kind>VOLATILE</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
@@ -235,6 +267,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time></reliability>
                 <durability><kind>TRANSIENT_LOCAL</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -249,6 +285,10 @@
             <qos>
                 <reliability><kind>RELIABLE</kind></reliability>
                 <durability><kind>TRANSIENT_LOCAL</kind></durability>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
@@ -266,6 +306,10 @@
                     <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
                     <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
                 </liveliness>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <times>
                 <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -285,6 +329,10 @@
                     <lease_duration><sec>1</sec><nanosec>500000000</nanosec></lease_duration>
                     <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
                 </liveliness>
+                <!-- No data sharing: a segment left by a killed process is reopened by a later
+                     one that gets the same GUID, and Fast DDS 2.9.1 asserts (seen in CI). Only
+                     small bounded types would use it; the SHM transport still carries the rest. -->
+                <data_sharing><kind>OFF</kind></data_sharing>
             </qos>
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
