@@ -106,9 +106,10 @@ def check_page(st, mode, coverage_range, what):
     check(st["robot-drawn"] == "1", f"{what}: robot not drawn: {st}")
     check(int(st["voxels"]) > 0 and int(st["flown-points"]) >= 2, f"{what}: no voxels or flown path drawn: {st}")
     check(st["mode"] == mode, f"{what}: page shows mode {st['mode']}, MissionStatus says {mode}")
-    # swapctl prints one decimal: the page's value, rounded so, within what MissionStatus said.
-    shown = round(100 * float(st["coverage"]), 1)
-    check(min(coverage_range) - 0.05 <= shown <= max(coverage_range) + 0.05,
+    # swapctl prints one decimal (within 0.05 of the value) and the page the fraction with four
+    # (within 0.005 %): the page's value lies within 0.055 % of what swapctl printed.
+    shown = 100 * float(st["coverage"])
+    check(min(coverage_range) - 0.056 <= shown <= max(coverage_range) + 0.056,
           f"{what}: page shows coverage {shown} %, MissionStatus said {coverage_range} %")
 
 
@@ -181,7 +182,11 @@ def test():
         check(status == 409, f"a command to a replay: HTTP {status} {reply}, expected 409")
         exported = json.load(open(os.path.join(report, "mission.json")))
         st = page_status(group, replay_port, os.path.join(out, "ground_replay.png"))
-        check_page(st, exported["mode"], (round(100 * exported["mesh_coverage"], 1),), "replay")
+        # The page writes the fraction with 4 decimals: compare it with the exported value itself
+        # (rounding both to swapctl's one decimal can split them: 0.03949 vs 0.0395).
+        check_page(st, exported["mode"], (100 * exported["mesh_coverage"],), "replay")
+        check(abs(float(st["coverage"]) - exported["mesh_coverage"]) <= 0.00006,
+              f"replay: page shows coverage {st['coverage']}, the report says {exported['mesh_coverage']}")
         check(st["source"] == "replay" and int(st["meshes-drawn"]) == meshes,
               f"replay page: {st}, {meshes} meshes exported")
         print(f"replay page: mode {st['mode']}, {st['meshes-drawn']} meshes, {st['voxels']} voxels, "
