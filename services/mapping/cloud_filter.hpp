@@ -89,6 +89,8 @@ struct ValidatedCloud {
   std::vector<octomap::point3d> max_range_ends;   ///< free-only rays, ending exactly at max range
 
   size_t rayCount() const { return hits.size() + max_range_ends.size(); }
+  /// End of ray i: the hits first, then the max-range ends.
+  const octomap::point3d& rayEnd(size_t i) const { return i < hits.size() ? hits[i] : max_range_ends[i - hits.size()]; }
 };
 
 /// Validates raw clouds against FilterParams. Stateless and thread-safe.

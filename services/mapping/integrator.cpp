@@ -243,11 +243,7 @@ IntegrationResult Integrator::integrate(const ValidatedCloud& cloud) {
 void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key,
                           IntegrationResult& result) {
   const auto cast_start = Clock::now();
-  const size_t num_hits = cloud.hits.size();
   const size_t num_rays = cloud.rayCount();
-  const auto ray_end = [&](size_t i) -> const octomap::point3d& {
-    return i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
-  };
 
   // End keys, and the scratch box: bounding box of origin and ends (+1 voxel for DDA rounding),
   // clipped to the map's key box.
@@ -257,7 +253,7 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
   int lo[3] = {origin_key[0], origin_key[1], origin_key[2]};
   int hi[3] = {origin_key[0], origin_key[1], origin_key[2]};
   for (size_t i = 0; i < num_rays; ++i) {
-    const octomap::point3d& p = ray_end(i);
+    const octomap::point3d& p = cloud.rayEnd(i);
     if (!inKeyExtent(tree_, p) || !tree_.coordToKeyChecked(p, end_keys_[i])) {
       ++result.rays_out_of_key_range;  // stock computeRayKeys fails and skips these too
       continue;
@@ -339,8 +335,7 @@ void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey
   runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
     uint64_t* bits = block_bits_[t + 1].data();
     std::vector<uint64_t>& touched = touched_[t + 1];
-    const octomap::point3d& end = i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
-    castRay(tree_, origin, origin_key, end, end_keys_[i], sb, [&](const int k[3]) {
+    castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, [&](const int k[3]) {
       const uint64_t b = grid.index(k);
       const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
       const uint64_t word = bits[b];
@@ -402,8 +397,8 @@ void Integrator::castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKe
   const octomap::point3d origin = cloud.origin;
   runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
     std::vector<uint64_t>& list = thread_lists_[t];
-    const octomap::point3d& end = i < num_hits ? cloud.hits[i] : cloud.max_range_ends[i - num_hits];
-    castRay(tree_, origin, origin_key, end, end_keys_[i], sb, [&](const int k[3]) { list.push_back(codeOf(k, false)); });
+    castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb,
+            [&](const int k[3]) { list.push_back(codeOf(k, false)); });
   });
   for (unsigned t = 0; t < threads; ++t) {
     radixSort(thread_lists_[t], sort_buffer_);
@@ -507,7 +502,8 @@ void Integrator::applyUpdates(IntegrationResult& result) {
       const uint64_t* end;
       octomap::OcTreeNode* node;
       bool created;
-      ChangedVoxel* changed_end;  // after the task's last change
+      ChangedVoxel* changed_begin;  // the task's change slots (null: changes not recorded)
+      ChangedVoxel* changed_end;    // after its last change
     };
     std::vector<Task> tasks;
     const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
@@ -532,7 +528,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
         node = tree_.getNodeChild(node, pos);
         created = false;
       }
-      tasks.push_back({p, q, node, created, nullptr});
+      tasks.push_back({p, q, node, created, slots ? slots + 1 + (p - updates_.data()) : nullptr, nullptr});
       p = q;
     }
     std::atomic<size_t> next_task{0};
@@ -541,7 +537,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
       UpdateContext& ctx = contexts[t];
       for (size_t i = next_task.fetch_add(1); i < tasks.size(); i = next_task.fetch_add(1)) {
         Task& task = tasks[i];
-        ctx.changed = slots ? slots + 1 + (task.begin - updates_.data()) : nullptr;
+        ctx.changed = task.changed_begin;
         updateRecurs(task.node, cut, task.created, task.begin, task.end, ctx);
         task.changed_end = ctx.changed;
       }
@@ -560,11 +556,9 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     }
     if (slots) {
       size_t total = result.changed.size();
-      for (const Task& task : tasks) total += size_t(task.changed_end - (slots + 1 + (task.begin - updates_.data())));
+      for (const Task& task : tasks) total += size_t(task.changed_end - task.changed_begin);
       result.changed.reserve(total);
-      for (const Task& task : tasks) {
-        result.changed.insert(result.changed.end(), slots + 1 + (task.begin - updates_.data()), task.changed_end);
-      }
+      for (const Task& task : tasks) result.changed.insert(result.changed.end(), task.changed_begin, task.changed_end);
     }
   }
   map::detail::commitNodeDelta(tree_, main_ctx.node_delta);

@@ -76,10 +76,6 @@ void OccupancyGrid::set(const octomap::OcTreeKey& key, Cell c) {
   if (inside(i)) setCell(i, c);
 }
 
-void OccupancyGrid::setFromLogOdds(const octomap::OcTreeKey& key, float log_odds, float occupancy_threshold_log) {
-  set(key, log_odds >= occupancy_threshold_log ? Cell::kOccupied : Cell::kFree);
-}
-
 uint64_t OccupancyGrid::count(Cell c) const {
   uint64_t n = 0;
   for (const auto v : cells_) n += static_cast<Cell>(v & 3) == c;

@@ -27,10 +27,9 @@ class OccupancyGrid {
 
   /// Rebuilds every cell from a tree (unknown where the tree has no node).
   void assign(const octomap::OcTree& tree);
-  /// Sets the cell of one finest-level key (outside the grid: ignored).
+  /// Sets the cell of one finest-level key (outside the grid: ignored); the map replica's
+  /// VoxelSink says free or occupied by the tree's threshold.
   void set(const octomap::OcTreeKey& key, Cell c);
-  /// Sets the cell of one finest-level key from its log-odds (tree thresholds apply).
-  void setFromLogOdds(const octomap::OcTreeKey& key, float log_odds, float occupancy_threshold_log);
 
   const core::Aabb& bounds() const { return bounds_; }
   double resolution() const { return resolution_; }

@@ -28,14 +28,14 @@ TEST(OccupancyGrid, UpdatesFromKeysAndKeepsCameraMarks) {
   octomap::OcTree tree(0.2);
   OccupancyGrid grid({Vec3(0, 0, 0), Vec3(2, 2, 2)}, 0.2);
   const auto key = tree.coordToKey(1.1, 1.1, 1.1);
-  grid.setFromLogOdds(key, 2.0f, 0.0f);
+  grid.set(key, Cell::kOccupied);
   EXPECT_EQ(grid.at(Vec3(1.1, 1.1, 1.1)), Cell::kOccupied);
   const auto i = grid.indexOf(Vec3(1.1, 1.1, 1.1));
   grid.markSeenByCamera(i);
-  grid.setFromLogOdds(key, -1.0f, 0.0f);
+  grid.set(key, Cell::kFree);
   EXPECT_EQ(grid.at(i), Cell::kFree);
   EXPECT_TRUE(grid.seenByCamera(i));
-  grid.setFromLogOdds(tree.coordToKey(50, 50, 50), 2.0f, 0.0f);  // outside: ignored
+  grid.set(tree.coordToKey(50, 50, 50), Cell::kOccupied);  // outside: ignored
   EXPECT_EQ(grid.count(Cell::kOccupied), 0u);
 }
 

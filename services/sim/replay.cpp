@@ -9,10 +9,10 @@
 #include "sim/world.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -36,28 +36,24 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
-// Pose on a timed trajectory at time t (linear position, shortest-arc yaw).
-Pose4 interpolate(const PathFile& path, double t) {
+// Pose (linear position, shortest-arc yaw) and camera pitch (linear, when the file has one) on a
+// timed trajectory at time t.
+std::pair<Pose4, std::optional<double>> interpolate(const PathFile& path, double t) {
   const auto& ts = path.times_s;
-  if (t <= ts.front()) return path.poses.front();
-  if (t >= ts.back()) return path.poses.back();
+  const auto& pitches = path.camera_pitches;
+  const auto row = [&](size_t k) {
+    return std::make_pair(path.poses[k], pitches.empty() ? std::nullopt : std::optional<double>(pitches[k]));
+  };
+  if (t <= ts.front()) return row(0);
+  if (t >= ts.back()) return row(ts.size() - 1);
   const size_t i = static_cast<size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
   const double f = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
   const Pose4& a = path.poses[i - 1];
   const Pose4& b = path.poses[i];
-  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z), wrapAngle(a.yaw + f * wrapAngle(b.yaw - a.yaw))};
-}
-
-// Camera pitch on a timed trajectory at time t (linear), if the file has one.
-std::optional<double> pitchAt(const PathFile& path, double t) {
-  const auto& p = path.camera_pitches;
-  if (p.empty()) return std::nullopt;
-  const auto& ts = path.times_s;
-  if (t <= ts.front()) return p.front();
-  if (t >= ts.back()) return p.back();
-  const size_t i = static_cast<size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
-  const double f = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
-  return p[i - 1] + f * (p[i] - p[i - 1]);
+  const Pose4 pose{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z),
+                   wrapAngle(a.yaw + f * wrapAngle(b.yaw - a.yaw))};
+  if (pitches.empty()) return {pose, std::nullopt};
+  return {pose, pitches[i - 1] + f * (pitches[i] - pitches[i - 1])};
 }
 
 }  // namespace
@@ -241,8 +237,8 @@ ReplayResult runReplay(const ReplayOptions& options) {
     // Time from the step count, not a running sum, so long runs do not drift.
     t = t0 + static_cast<double>(k) * options.dt_s;
     if (path.timed) {
-      const double at = std::min(t, path.times_s.back());
-      sim.vehicle().teleport(interpolate(path, at), t, pitchAt(path, at));
+      const auto [pose, pitch] = interpolate(path, std::min(t, path.times_s.back()));
+      sim.vehicle().teleport(pose, t, pitch);
     } else {
       sim.step(options.dt_s);
     }

@@ -53,13 +53,24 @@ std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::s
   return std::make_unique<swap::bench::SimLidarSource>(world, scans, flight ? Path::kFlight : Path::kSurvey);
 }
 
-
 /// A variant's run in its own process: its series and its maps (saved by name).
 struct ChildResult {
   Json series;
   std::map<std::string, std::unique_ptr<octomap::OcTree>> trees;
 };
 using SaveTree = std::function<void(const octomap::OcTree&, const std::string&)>;
+using Series = std::map<std::string, std::vector<double>>;
+
+/// Keeps one scan's time and integrator phases in `v` and prints them (stderr) under `label`.
+void addScan(Series& v, const char* label, double ms, const IntegrationResult& r) {
+  v["ms"].push_back(ms);
+  v["cast_ms"].push_back(r.cast_ms);
+  v["sort_ms"].push_back(r.sort_ms);
+  v["update_ms"].push_back(r.update_ms);
+  v["updates"].push_back(double(r.free_updates + r.occupied_updates));
+  std::fprintf(stderr, "%s scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", label,
+               v["ms"].size() - 1, ms, r.cast_ms, r.sort_ms, r.update_ms, r.free_updates + r.occupied_updates);
+}
 
 std::string makeTempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "swap_bench_mapping.XXXXXX").string();
@@ -169,19 +180,15 @@ int main(int argc, char** argv) {
     octomap::OcTree bounded(resolution);
     octomap::OcTree replica(resolution);
     Integrator integrator(bounded, bounded_params.bounds, iparams);
-    std::map<std::string, std::vector<double>> v;
+    Series v;
     for (size_t i = 0; i < clouds.size(); ++i) {
       auto t0 = Clock::now();
       ValidatedCloud cloud;
       const FilterReport report = bounded_filter.filter(clouds[i], cloud);
       const IntegrationResult result = integrator.integrate(cloud);
-      v["ms"].push_back(msSince(t0));
+      addScan(v, "swap", msSince(t0), result);
       if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
-      v["cast_ms"].push_back(result.cast_ms);
-      v["sort_ms"].push_back(result.sort_ms);
-      v["update_ms"].push_back(result.update_ms);
       v["changed"].push_back(double(result.changed.size()));
-      v["updates"].push_back(double(result.free_updates + result.occupied_updates));
       t0 = Clock::now();
       const std::vector<uint8_t> wire =
           encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
@@ -194,9 +201,6 @@ int main(int argc, char** argv) {
       t0 = Clock::now();
       v["snapshot_bytes"].push_back(double(writeSnapshot(bounded, SnapshotFormat::kFull).size()));
       v["snapshot_ms"].push_back(msSince(t0));
-      std::fprintf(stderr, "swap scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", i,
-                   v["ms"].back(), result.cast_ms, result.sort_ms, result.update_ms,
-                   result.free_updates + result.occupied_updates);
     }
     for (const auto& [key, values] : v) series[key] = values;
     const MapStatistics& stats = integrator.statistics();
@@ -227,19 +231,13 @@ int main(int argc, char** argv) {
   const ChildResult unbounded_run = runInChild(dir, "unbounded", [&](Json& series, const SaveTree& save) {
     octomap::OcTree unbounded(resolution);
     Integrator integrator(unbounded, fullKeyBox(), iparams);
-    std::map<std::string, std::vector<double>> v;
-    for (size_t i = 0; i < clouds.size(); ++i) {
+    Series v;
+    for (const RawCloud& raw : clouds) {
       const auto t0 = Clock::now();
       ValidatedCloud cloud;
-      unbounded_filter.filter(clouds[i], cloud);
+      unbounded_filter.filter(raw, cloud);
       const IntegrationResult result = integrator.integrate(cloud);
-      v["ms"].push_back(msSince(t0));
-      v["cast_ms"].push_back(result.cast_ms);
-      v["sort_ms"].push_back(result.sort_ms);
-      v["update_ms"].push_back(result.update_ms);
-      std::fprintf(stderr, "unbounded scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", i,
-                   v["ms"].back(), result.cast_ms, result.sort_ms, result.update_ms,
-                   result.free_updates + result.occupied_updates);
+      addScan(v, "unbounded", msSince(t0), result);
     }
     for (const auto& [key, values] : v) series[key] = values;
     save(unbounded, "");

@@ -255,8 +255,8 @@ std::vector<std::string> topicNames() {
 }
 
 int record(dds::Participant& participant, const RecordOptions& options, const volatile std::sig_atomic_t& stop) {
+  const auto names = topicNames();
   for (const std::string& name : options.exclude) {
-    const auto names = topicNames();
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       std::fprintf(stderr, "swapctl record: --exclude %s: no such topic (topics: swapctl record --help)\n", name.c_str());
       return 2;
