@@ -12,6 +12,8 @@ min_semantic_faces: 20           # smaller meshes are not worth the semantic beh
 inspected_share_complete: 0.98
 max_inspection_passes: 3         # tours per semantic: later ones serve faces the first missed
 min_inspection_pass_gain: 0.02   # a tour that raised the inspected share less ends the passes
+max_residual_sweeps: 2           # with time left and nothing else to do: sweeps per semantic below target
+min_sweep_time_s: 60             # a sweep starts only with this much time beyond the way home and its reserve
 auto_start: false                # start without a ground command (`--auto-start`)
 exit_when_done: false            # end the process at mission end (`--exit-when-done`)
 exploration_only: false          # the baselines: explore for the whole mission, no semantic behaviours (`--exploration-only`)

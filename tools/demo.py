@@ -2,8 +2,8 @@
 """Runs a full simulated SWAP mission: every service as its own process over DDS, the simulator
 as the robot, and writes a report directory.
 
-    tools/swap demo [--world W] [--planner swap|gbplanner|gbplanner_mod] [--duration S]
-                    [--seed N] [--out DIR] [--real-time-factor F]
+    tools/swap demo [--world W] [--planner swap|gbplanner|gbplanner_mod] [--camera gimbal|level]
+                    [--duration S] [--seed N] [--out DIR] [--real-time-factor F]
 
 Report (in --out): summary.json, metrics.csv (ground-truth coverage over mission time),
 coverage.csv (explored volume and mesh coverage), coverage.svg, meshes/*.ply (faces coloured by
@@ -28,6 +28,8 @@ def parse_args():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--world", default=os.path.join(ROOT, "config/worlds/chemical_plant.yaml"))
     p.add_argument("--planner", default="swap", choices=["swap", "gbplanner", "gbplanner_mod"])
+    p.add_argument("--camera", default="gimbal", choices=["gimbal", "level"],
+                   help="gimbal: config/sim.yaml's pitch gimbal; level: the paper's fixed level camera")
     p.add_argument("--duration", type=float, default=1850.0, help="mission seconds (default 1850)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--out", default=None, help="report directory (default out/<planner>-<world>)")
@@ -154,7 +156,7 @@ def main():
             s.wait_ready(n)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
                         f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
-                        "--lidar-rate", str(a.lidar_rate)])
+                        "--lidar-rate", str(a.lidar_rate)] + (["--gimbal", "0:0"] if a.camera == "level" else []))
         s.wait_ready("sim")
         # swapctl watch ends when the mission status says done or aborted.
         watch_out = open(os.path.join(out, "logs", "watch.log"), "w") if a.quiet else None
@@ -195,6 +197,7 @@ def report(a, out, wall, restarts):
         status["supervisor_log"] = "logs/supervisor.log"
     summary = {
         "planner": a.planner,
+        "camera": a.camera,
         "world": a.world,
         "seed": a.seed,
         "duration_s": a.duration,
@@ -217,6 +220,14 @@ def report(a, out, wall, restarts):
         summary["planner_compute_time_s"] = m.get("planner_compute_time_s")
         summary["final_mode"] = m.get("mode")
         summary["semantics"] = m.get("semantics")
+        summary["end_reason"] = m.get("end_reason")
+        # Real time: each service's lag behind the sensor (mission clock from a sample's stamp to
+        # the end of the service's work on it) and the simulated seconds flown per wall second.
+        summary["sensor_lag_s"] = {name: {"mean": v["sensor_lag_mean_s"], "max": v["sensor_lag_max_s"],
+                                          "samples": v["lag_samples"]}
+                                   for name, v in (m.get("services") or {}).items() if v.get("lag_samples")}
+        if m.get("mission_time_s"):
+            summary["real_time_factor_achieved"] = round(m["mission_time_s"] / max(wall, 1e-9), 3)
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=2)
     series = {"coverage_percent": [(float(r["t"]), float(r["coverage_percent"])) for r in rows],
               "explored_volume_m3": [(float(r["mission_time_s"]), float(r["explored_volume_m3"])) for r in cov_rows]}
@@ -224,6 +235,12 @@ def report(a, out, wall, restarts):
     print(f"[demo] done in {wall:.0f} s wall: coverage {summary['final_coverage_percent']:.1f} %, "
           f"explored {summary['explored_volume_m3'] or 0:.0f} m3, distance {summary['distance_m'] or 0:.0f} m, "
           f"collisions {summary['collisions']}; report: {out}/summary.json", flush=True)
+    if a.real_time_factor > 0 and summary.get("sensor_lag_s"):
+        period = 1.0 / a.lidar_rate
+        lags = ", ".join(f"{n} {v['mean'] * 1e3:.0f} ms mean / {v['max'] * 1e3:.0f} ms max"
+                         for n, v in sorted(summary["sensor_lag_s"].items()))
+        print(f"[demo] lag behind the lidar (scan period {period * 1e3:.0f} ms): {lags}; "
+              f"real-time factor achieved {summary.get('real_time_factor_achieved')}", flush=True)
 
 
 if __name__ == "__main__":

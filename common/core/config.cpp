@@ -100,13 +100,25 @@ void Config::fail(const std::string& key, const std::string& problem) const {
   throw ConfigError(it == overridden_.end() ? origin_ : "command line " + it->second, key, problem);
 }
 
-void Config::override(const std::string& key, const std::string& value, const std::string& source) {
+void Config::override(const std::string& key, const std::string& value, const std::string& source,
+                      char list_separator) {
   // yaml-cpp handles alias each other and `a = b` rebinds, so only ever assign through operator[].
   std::function<void(YAML::Node, size_t)> set = [&](YAML::Node node, size_t pos) {
     const auto dot = key.find('.', pos);
     const auto part = key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
     if (dot == std::string::npos) {
-      node[part] = value;
+      if (list_separator == 0) {
+        node[part] = value;
+        return;
+      }
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (size_t from = 0;;) {
+        const auto end = value.find(list_separator, from);
+        list.push_back(value.substr(from, end == std::string::npos ? std::string::npos : end - from));
+        if (end == std::string::npos) break;
+        from = end + 1;
+      }
+      node[part] = list;
       return;
     }
     if (!node[part].IsMap()) node[part] = YAML::Node(YAML::NodeType::Map);

@@ -71,8 +71,10 @@ class Config {
   void rejectUnknownKeys() const;
   /// Sets `key` to the YAML scalar `value` as if the file said so (a command-line option such
   /// as `--duration 60` for `duration_s`): the accessors check it as any other value, and an
-  /// error about it names `source` instead of the file.
-  void override(const std::string& key, const std::string& value, const std::string& source);
+  /// error about it names `source` instead of the file. With a `list_separator`, `value` is a
+  /// list (`--gimbal -90:30` sets `[-90, 30]`).
+  void override(const std::string& key, const std::string& value, const std::string& source,
+                char list_separator = 0);
 
   /// Throws a ConfigError for `key` with this file's name (for cross-key checks).
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;

@@ -82,6 +82,7 @@ std::string outOfBounds(const msgs::mission::MissionStatus& m) {
   Check c;
   c.header(m.header())
       .text("detail", m.detail())
+      .text("end_reason", m.end_reason())
       .text("last_command.issuer", m.last_command().issuer())
       .text("last_command.reason", m.last_command().reason())
       .size("semantics", m.semantics().size(), bounds::kSemantics)
@@ -90,6 +91,7 @@ std::string outOfBounds(const msgs::mission::MissionStatus& m) {
       .size("history", m.history().size(), bounds::kTrajectory)
       .size("compute_time_by_behaviour", m.compute_time_by_behaviour().size(), 16);
   for (const auto& t : m.timeline()) c.text("timeline[].reason", t.reason());
+  for (const auto& s : m.semantics()) c.text("semantics[].note", s.note());
   return c.why();
 }
 std::string outOfBounds(const msgs::health::Heartbeat& m) {

@@ -217,6 +217,16 @@ TEST(ServiceArgs, AnOverriddenKeyIsCheckedAndNamesTheOption) {
   }
 }
 
+TEST(ServiceArgs, AListOptionSetsAListAndIsCheckedAsOne) {
+  auto config = core::Config::fromString("vehicle: {gimbal_pitch_range_deg: [-90, 30]}\n", "sim.yaml");
+  config.override("vehicle.gimbal_pitch_range_deg", "0:0", "--gimbal", ':');
+  EXPECT_EQ(config.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90}), (std::vector<double>{0, 0}));
+  config.override("vehicle.gimbal_pitch_range_deg", "-10", "--gimbal", ':');
+  EXPECT_THROW(config.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90}), core::ConfigError);
+  config.override("vehicle.gimbal_pitch_range_deg", "-10:x", "--gimbal", ':');
+  EXPECT_THROW(config.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90}), core::ConfigError);
+}
+
 }  // namespace swap
 
 namespace swap {

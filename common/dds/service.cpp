@@ -4,7 +4,9 @@
 #include <systemd/sd-daemon.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -65,7 +67,7 @@ std::optional<ServiceArgs> parseServiceArgs(const std::string& name, int argc, c
   if (domain >= 0) args.domain = domain;
   for (size_t i = 0; i < command_line.options.size(); ++i) {
     const auto& o = command_line.options[i];
-    if (given[i]->count() > 0) args.overrides.push_back({o.flag, o.key, o.is_flag ? "true" : values[i]});
+    if (given[i]->count() > 0) args.overrides.push_back({o.flag, o.key, o.is_flag ? "true" : values[i], o.list_separator});
   }
   return args;
 }
@@ -87,6 +89,8 @@ struct Service::Impl {
   std::map<uint64_t, std::pair<std::string, std::chrono::steady_clock::time_point>> pledges;  // what, deadline
   uint64_t next_pledge = 1;
   bool withholding = false;  // heartbeats withheld for an overdue pledge (logged once per episode)
+  double lag_sum_s = 0.0, lag_max_s = 0.0;  // recordSensorLag
+  uint64_t lag_samples = 0;
 };
 
 Service::WorkPledge::~WorkPledge() {
@@ -158,6 +162,16 @@ void Service::setDegraded(bool degraded) {
   impl_->degraded = degraded;
 }
 
+void Service::recordSensorLag(uint64_t stamp_ns) {
+  if (!clock_->valid() || stamp_ns == 0) return;
+  const double lag = 1e-9 * (static_cast<double>(clock_->now()) - static_cast<double>(stamp_ns));
+  if (!std::isfinite(lag) || lag < 0.0) return;  // a stamp from the future (another clock) says nothing
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->lag_sum_s += lag;
+  impl_->lag_max_s = std::max(impl_->lag_max_s, lag);
+  ++impl_->lag_samples;
+}
+
 void Service::ready() {
   impl_->state = swap::msgs::health::SERVICE_READY;
   sd_notify(0, "READY=1");
@@ -192,6 +206,9 @@ void Service::beat() {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     hb.header().seq(++impl_->beat_seq);
     hb.status(impl_->status);
+    hb.sensor_lag_mean(impl_->lag_samples ? impl_->lag_sum_s / static_cast<double>(impl_->lag_samples) : 0.0);
+    hb.sensor_lag_max(impl_->lag_max_s);
+    hb.lag_samples(impl_->lag_samples);
     hb.state(impl_->degraded && impl_->state == swap::msgs::health::SERVICE_READY ? swap::msgs::health::SERVICE_DEGRADED
                                                                             : impl_->state);
   }
@@ -282,7 +299,7 @@ int runService(const std::string& name, int argc, char** argv, const ServiceComm
   core::initLogging(name, args.log_level);
   try {
     auto config = core::Config::fromFile(core::resolveConfigPath(name, args.config));
-    for (const auto& o : args.overrides) config.override(o.key, o.value, o.flag);
+    for (const auto& o : args.overrides) config.override(o.key, o.value, o.flag, o.list_separator);
     Service service(name, args);
     std::unique_ptr<Node> node = make_node(service, config);
     config.rejectUnknownKeys();

@@ -31,6 +31,7 @@ struct ConfigOption {
   std::string key;       ///< "duration_s"
   std::string help;
   bool is_flag = false;  ///< takes no value and sets the key to true
+  char list_separator = 0;  ///< the value is a list of this separator's items (`-90:30`)
 };
 
 /// What a service's command line said: the options every service has and the config overrides.
@@ -41,6 +42,7 @@ struct ServiceArgs {
   std::string log_level = "info";               ///< --log-level trace|debug|info|warn|error
   struct Override {
     std::string flag, key, value;
+    char list_separator = 0;
   };
   std::vector<Override> overrides;              ///< from the service's ConfigOptions, in order
 };
@@ -72,6 +74,9 @@ class Service {
   void setStatus(const std::string& status);
   /// Marks the service degraded (or healthy again) in its heartbeat.
   void setDegraded(bool degraded);
+  /// The service has finished its work on a sensor sample stamped `stamp_ns`: its lag behind the
+  /// sensor (clock now - stamp) goes into the heartbeat's mean and maximum. Thread-safe.
+  void recordSensorLag(uint64_t stamp_ns);
   /// A worker thread's pledge that the work it starts now ends within `limit` (wall time). While
   /// any pledge is overdue the service withholds its heartbeat and its systemd watchdog pings, so
   /// a hung worker looks like what it is, a dead service: the supervisor holds, systemd restarts

@@ -148,6 +148,7 @@ ReportLoad loadReport(const fs::path& dir, MissionView& view) {
     status.explored_volume(j.value("explored_volume_m3", 0.0));
     status.semantic_coverage(j.value("mesh_coverage", 0.0));
     status.planner_compute_time(j.value("planner_compute_time_s", 0.0));
+    status.end_reason(j.value("end_reason", std::string()));
     for (const auto& s : j.value("semantics", nlohmann::json::array())) {
       msgs::mission::SemanticState sem;
       sem.semantic_id(s.at("id").get<uint16_t>());
@@ -155,6 +156,9 @@ ReportLoad loadReport(const fs::path& dir, MissionView& view) {
       sem.coverage(s.value("mesh_coverage", 0.0));
       sem.holes(s.value("holes", 0u));
       sem.time_spent(s.value("time_spent_s", 0.0));
+      sem.unreachable_faces(s.value("unreachable_faces", 0u));
+      sem.sweeps(s.value("residual_sweeps", 0u));
+      sem.note(s.value("note", std::string()));
       status.semantics().push_back(sem);
     }
     have_status = true;

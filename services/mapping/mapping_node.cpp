@@ -209,6 +209,7 @@ void MappingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {
   }
   update.stats(statsMsg());
   updates_->write(update);
+  service_.recordSensorLag(cloud.header().stamp_ns());
 }
 
 void MappingNode::publishSemanticPoints(const msgs::sensor::SegmentedCloud& scan, const ValidatedCloud& valid) {

@@ -135,6 +135,7 @@ void MeshingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {
       }
     }
   }
+  service_.recordSensorLag(cloud.header().stamp_ns());
 }
 
 void MeshingNode::onCamera(const msgs::sensor::CameraView& view) {

@@ -55,8 +55,17 @@ double elevationTo(const core::Vec3& from, const core::Vec3& to) {
 
 InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const SemanticModel& semantic,
                                          const core::Vec3& robot, double robot_yaw,
-                                         std::chrono::steady_clock::time_point deadline) {
+                                         std::chrono::steady_clock::time_point deadline, int effort) {
   const auto started = std::chrono::steady_clock::now();
+  // A residual sweep: the few faces left get many more, wider samples, and any of them is worth
+  // flying to (the mission has nothing else left to do).
+  const int e = std::clamp(effort, 0, 3);
+  const int viewpoint_samples = params_.viewpoint_samples * (1 + 2 * e);
+  const int tries_per_face = params_.tries_per_face * (1 + 3 * e);
+  const double min_view_distance = e > 0 ? 0.5 * params_.min_view_distance : params_.min_view_distance;
+  const double cone = e > 0 ? 1.0 : 0.8;  // share of tan(theta_max) the view directions span
+  const double min_tour_share = e > 0 ? 0.0 : params_.min_tour_share;
+  const double cover_share = e > 0 ? 1.0 : params_.cover_share;
   InspectionResult result;
   auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
   if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
@@ -207,9 +216,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   std::shuffle(order_faces.begin(), order_faces.end(), rng_);
   int samples = 0;
   for (uint32_t f : order_faces) {
-    if (samples >= params_.viewpoint_samples) break;
-    for (int attempt = 0; attempt < params_.tries_per_face && !has_candidate[f] && samples < params_.viewpoint_samples;
-         ++attempt) {
+    if (samples >= viewpoint_samples || std::chrono::steady_clock::now() >= deadline) break;
+    for (int attempt = 0; attempt < tries_per_face && !has_candidate[f] && samples < viewpoint_samples; ++attempt) {
       ++samples;
       const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
       if (n.isZero()) break;
@@ -218,9 +226,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       do {
         dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
       } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
-      dir = (n + std::tan(params_.camera.theta_max) * 0.8 * u01(rng_) * dir.normalized()).normalized();
+      dir = (n + std::tan(params_.camera.theta_max) * cone * u01(rng_) * dir.normalized()).normalized();
       if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
-      const double dist = params_.min_view_distance + u01(rng_) * (params_.camera.l_max - params_.min_view_distance);
+      const double dist = min_view_distance + u01(rng_) * (params_.camera.l_max - min_view_distance);
       const core::Vec3 p = c + dir * dist;
       if (!grid.inside(p) || !checker.pointFree(p)) continue;
       const double yaw = headingTo(p, c), pitch = params_.camera.clampPitch(elevationTo(p, c));
@@ -273,7 +281,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     mesh_area += semantic.area(f);
     if (coverable[f]) coverable_area += semantic.area(f);
   }
-  if (coverable_area < params_.min_tour_share * mesh_area)
+  if (coverable_area < min_tour_share * mesh_area)
     return done(PlanOutcome::kNoGain, "the faces a viewpoint still inspects are " +
                                           std::to_string(100.0 * coverable_area / mesh_area).substr(0, 4) +
                                           " % of the mesh: not worth a tour");
@@ -307,7 +315,7 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     std::vector<size_t> gains(reachable.size());
     size_t covered_count = 0;
     double covered_area = 0;
-    while (covered_area < params_.cover_share * coverable_area) {
+    while (covered_area < cover_share * coverable_area) {
       std::vector<int> order;
       for (size_t i = 0; i < reachable.size(); ++i) {
         gains[i] = 0;

@@ -5,7 +5,9 @@
 // tour from the robot over execution times (shortest G_I path vs yaw turn), and the cheapest tour.
 // Where the camera has a gimbal, each viewpoint also aims the camera's pitch (paper: a level
 // camera, for which flat tops are out of reach). Faces no collision-free viewpoint can inspect are
-// residual surface, reported rather than planned for forever.
+// residual surface, reported rather than planned for forever. A residual sweep (effort >= 1) searches
+// harder for the faces left: more samples per face, the whole theta_max cone, closer distances,
+// and every face worth a tour.
 
 #include <chrono>
 #include <random>
@@ -66,10 +68,12 @@ struct InspectionResult {
 class InspectionPlanner {
  public:
   InspectionPlanner(const InspectionParams& params, const CollisionParams& collision);
-  /// Past `deadline` no further candidate tours are started (the first one always is).
+  /// Past `deadline` no further viewpoint samples or candidate tours are started (the first tour
+  /// always is). `effort` 0 is a normal plan, n >= 1 the n-th residual sweep (capped at 3).
   InspectionResult plan(const OccupancyGrid& grid, const SemanticModel& semantic, const core::Vec3& robot,
                         double robot_yaw,
-                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
+                        int effort = 0);
   const InspectionParams& params() const { return params_; }
 
  private:

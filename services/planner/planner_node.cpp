@@ -175,6 +175,7 @@ void PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
     if (grid_) grid_->set(key, occupied ? Cell::kOccupied : Cell::kFree);
   });
   if (r == map::MapReplica::Result::kRejected) spdlog::warn("map update {} rejected: {}", update.seq(), why);
+  else service_.recordSensorLag(update.header().stamp_ns());
 }
 
 void PlannerNode::onMesh(const msgs::semantic::SemanticMesh& mesh) {
@@ -313,16 +314,17 @@ ExplorationResult PlannerNode::planSemantic(const msgs::planner::PlanRequest& re
                                             msgs::planner::PlanResult& result) {
   ExplorationResult planned;
   if (request.behaviour() == msgs::planner::BEHAVIOUR_INSPECTION) {
-    const auto r = inspection_->plan(*grid_, model, start, yaw, deadlineOf(request, started));
+    const auto r = inspection_->plan(*grid_, model, start, yaw, deadlineOf(request, started), request.effort());
     planned.outcome = r.outcome;
     planned.reason = r.reason;
     planned.path = r.path;
     planned.cost_s = r.cost_s;
     planned.gain = static_cast<double>(r.faces_covered);
     result.residual_faces(static_cast<uint32_t>(r.residual_faces));
-    spdlog::info("inspection of semantic {}: {} ({}), {} viewpoints, {:.0f} m, {:.0f} s; covers {} of {} pending "
+    spdlog::info("inspection of semantic {}{}: {} ({}), {} viewpoints, {:.0f} m, {:.0f} s; covers {} of {} pending "
                  "faces, {} residual; {:.0f} ms",
-                 request.semantic_id(), outcomeName(r.outcome), r.reason.empty() ? "-" : r.reason,
+                 request.semantic_id(), request.effort() > 0 ? fmt::format(" (residual sweep {})", request.effort()) : "",
+                 outcomeName(r.outcome), r.reason.empty() ? "-" : r.reason,
                  r.viewpoint_indices.size(), r.path.length(), r.cost_s, r.faces_covered, r.faces_to_inspect,
                  r.residual_faces, 1e3 * r.compute_s);
   } else {

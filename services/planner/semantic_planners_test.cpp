@@ -205,6 +205,19 @@ TEST(Inspection, AFewFacesLeftAreNotWorthATour) {
   EXPECT_NE(r.reason.find("not worth a tour"), std::string::npos);
 }
 
+TEST(Inspection, AResidualSweepFliesForTheFewFacesLeft) {
+  // What a normal plan leaves (not worth a tour) is all a sweep is for: the mission has time left.
+  Scene scene;
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 4);
+  for (size_t f = 0; f < box.faces.size(); ++f) box.inspected[f] = f % 200 != 0;
+  const auto deadline = std::chrono::steady_clock::time_point::max();
+  const auto r = InspectionPlanner(inspectionParams(), CollisionParams{})
+                     .plan(*scene.grid, box, Vec3(2, 2, 2), 0.0, deadline, /*effort=*/1);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  EXPECT_EQ(r.faces_covered + r.residual_faces, r.faces_to_inspect);  // every coverable face: cover_share 1
+  EXPECT_GT(r.faces_covered, 0u);
+}
+
 TEST(Inspection, InspectedFacesAreNotPlannedFor) {
   Scene scene;
   auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);

@@ -2,7 +2,7 @@
 //   swap_sim --world W --path P.csv --out DIR   offline replay of a path (see replay.hpp)
 //   swap_sim --world W --describe               the world's semantics and reachability as JSON
 //   swap_sim [--config F] [--domain N] [--world W] [--duration S] [--out DIR] [--seed N]
-//            [--real-time-factor F] [--lidar-rate HZ] [--state-dir DIR]
+//            [--real-time-factor F] [--lidar-rate HZ] [--gimbal MIN:MAX] [--state-dir DIR]
 //                                               the simulated robot over DDS
 #include <algorithm>
 #include <string>
@@ -29,5 +29,6 @@ int main(int argc, char** argv) {
         {"--seed", "seed", "lidar noise seed"},
         {"--real-time-factor", "real_time_factor", "simulated seconds per wall second; 0 = unpaced"},
         {"--lidar-rate", "lidar.rate_hz", "[Hz] lidar scan rate"},
+        {"--gimbal", "vehicle.gimbal_pitch_range_deg", "MIN:MAX camera pitch range [deg] (0:0 = a level camera)", false, ':'},
         {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"}}});
 }

@@ -175,6 +175,24 @@ TEST(ShippedWorlds, AGimbalReachesTheFlatTopsALevelCameraCannot) {
   EXPECT_GT(tilted, fixed + 0.06);
 }
 TEST(ShippedWorlds, SmallTest) { checkShippedWorld("small_test.yaml", 2, {12, 10, 6}); }
+TEST(ShippedWorlds, Basement) { checkShippedWorld("basement.yaml", 4, {30, 20, 4.5}); }
+TEST(ShippedWorlds, Yard) { checkShippedWorld("yard.yaml", 5, {40, 30, 15}); }
+TEST(ShippedWorlds, ScannedParts) { checkShippedWorld("scanned_parts.yaml", 4, {30, 24, 10}); }
+
+// The worlds of other kinds keep what their documentation promises with the shipped gimbal camera:
+// most of their surface, and much of every semantic, can be seen at all (WORLD_FORMAT.md).
+TEST(ShippedWorlds, TheOtherWorldsCanMostlyBeInspected) {
+  SimulatorParams gimbal;
+  gimbal.vehicle.gimbal_min_pitch_deg = -90;
+  gimbal.vehicle.gimbal_max_pitch_deg = 30;
+  for (const std::string file : {"basement.yaml", "yard.yaml", "scanned_parts.yaml"}) {
+    const WorldReport r = checkWorld(Simulator(loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/worlds/" + file), gimbal));
+    EXPECT_FALSE(r.start_in_collision) << file;
+    EXPECT_GT(r.reachable_fraction, 0.85) << file;
+    EXPECT_LT(r.reachable_fraction, 1.0) << file;
+    for (const auto& s : r.semantics) EXPECT_GT(s.reachable_fraction, 0.6) << file << ": " << s.info.object_name;
+  }
+}
 
 }  // namespace
 }  // namespace swap::sim

@@ -91,11 +91,14 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"inspection_time_s", st.inspection_time_s},
                          {"inspection_passes", st.inspection_passes},
                          {"reopen_count", st.reopen_count},
+                         {"sweeps", st.sweeps},
+                         {"unreachable_faces", st.unreachable_faces},
                          {"last_reason", st.last_reason},
                          {"hole_time_this_round_s", s.hole_time_this_round_s},
                          {"faces_when_finished", s.faces_when_finished},
                          {"share_before_tour", s.share_before_tour},
-                         {"deferred", s.deferred}});
+                         {"deferred", s.deferred},
+                         {"sweeping", s.sweeping}});
   }
   json timeline = json::array();
   for (const auto& t : m.timeline)
@@ -162,11 +165,14 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     st.inspection_time_s = s["inspection_time_s"].number();
     st.inspection_passes = static_cast<uint32_t>(s["inspection_passes"].count(UINT32_MAX));
     st.reopen_count = static_cast<uint32_t>(s["reopen_count"].count(UINT32_MAX));
+    st.sweeps = static_cast<uint32_t>(s["sweeps"].count(UINT32_MAX));
+    st.unreachable_faces = static_cast<uint32_t>(s["unreachable_faces"].count(UINT32_MAX));
     st.last_reason = s["last_reason"].text();
     out.hole_time_this_round_s = s["hole_time_this_round_s"].number();
     out.faces_when_finished = static_cast<uint32_t>(s["faces_when_finished"].count(UINT32_MAX));
     out.share_before_tour = s["share_before_tour"].number();
     out.deferred = s["deferred"].boolean();
+    out.sweeping = s["sweeping"].boolean();
     m.semantics.push_back(std::move(out));
   }
   const Field tl = mf["timeline"];

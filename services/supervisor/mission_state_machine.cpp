@@ -25,6 +25,14 @@ std::string seconds(double s) {
   return out.str();
 }
 
+std::string percent(double share) {
+  std::ostringstream out;
+  out << std::fixed;
+  out.precision(1);
+  out << std::floor(1000.0 * share + 1e-9) / 10.0 << " %";  // floored: 97.99 % is not "98.0 %"
+  return out.str();
+}
+
 // The planner behaviour that serves a working mode.
 std::optional<Behaviour> behaviourOf(Mode mode) {
   switch (mode) {
@@ -157,6 +165,7 @@ void Params::validate() const {
   require(nonneg(min_inspection_pass_gain) && min_inspection_pass_gain <= 1.0, "min_inspection_pass_gain",
           "must be in [0, 1]");
   require(nonneg(reopen_face_growth), "reopen_face_growth", "must be finite and >= 0");
+  require(nonneg(min_sweep_time_s), "min_sweep_time_s", "must be finite and >= 0");
   require(max_timeline_entries >= 1, "max_timeline_entries", "must be >= 1");
 }
 
@@ -180,7 +189,8 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   c.next_id = next_id_;
   c.use_retrace = use_retrace_;
   for (const auto& [id, r] : semantics_)
-    c.semantics.push_back({r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred});
+    c.semantics.push_back(
+        {r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred, r.sweeping});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -219,7 +229,7 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
       check(finite(t) && t >= 0, which + "times must be >= 0");
     check(finite(s.share_before_tour), which + "share_before_tour is not finite");
     semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
-                                            s.share_before_tour, s.deferred};
+                                            s.share_before_tour, s.deferred, s.sweeping};
   }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
@@ -461,6 +471,10 @@ void MissionStateMachine::requestPlan(double now_s, Behaviour behaviour, Semanti
   a.plan.planning_time_budget_s = params_.planning_time_budget_s;
   a.plan.behaviour_time_left_s = behaviourTimeLeftS();
   a.plan.mission_time_left_s = std::max(0.0, missionTimeLeftS());
+  if (behaviour == Behaviour::kInspection) {
+    const SemanticRecord& record = semantics_.at(semantic);
+    if (record.sweeping) a.plan.effort = record.status.sweeps;
+  }
   outstanding_ = Outstanding{a.plan.request_id, behaviour, semantic, now_s};
   ++counters_.plan_requests;
   out.actions.push_back(std::move(a));
@@ -504,9 +518,63 @@ void MissionStateMachine::chooseNext(double now_s, const std::string& reason) {
 void MissionStateMachine::finishExploration(double now_s, StepResult& out, const std::string& reason) {
   if (hasPendingSemanticWork()) {
     chooseNext(now_s, reason);
+  } else if (const auto id = sweepCandidate()) {
+    startSweep(now_s, *id, reason);
   } else {
-    enterReturnHome(now_s, out, "nothing left to explore or inspect (" + reason + ")");
+    enterReturnHome(now_s, out, "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary());
   }
+}
+
+std::optional<SemanticId> MissionStateMachine::sweepCandidate() const {
+  if (missionTimeLeftS() - timeToHomeS() - params_.return_home_reserve_s < params_.min_sweep_time_s) return std::nullopt;
+  std::optional<SemanticId> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  const Vec3 from = robot_.value_or(home_);
+  for (const auto& [id, record] : semantics_) {
+    const SemanticStatus& s = record.status;
+    if (s.phase != SemanticPhase::kInspected || s.faces < params_.min_semantic_faces ||
+        s.inspected_share >= params_.inspected_share_complete || s.sweeps >= params_.max_residual_sweeps)
+      continue;
+    // Fewest sweeps first, then the closest: every semantic gets its first before any its second.
+    const double d = distance(from, s.centroid) + 1e9 * s.sweeps;
+    if (d < best_distance) {
+      best_distance = d;
+      best = id;
+    }
+  }
+  return best;
+}
+
+void MissionStateMachine::startSweep(double now_s, SemanticId id, const std::string& reason) {
+  SemanticRecord& record = semantics_.at(id);
+  SemanticStatus& s = record.status;
+  record.sweeping = true;
+  ++s.sweeps;
+  s.phase = SemanticPhase::kInspection;
+  s.inspection_passes = 0;
+  record.share_before_tour = s.inspected_share;
+  s.last_reason = "residual sweep " + std::to_string(s.sweeps) + " of " + std::to_string(params_.max_residual_sweeps) +
+                  ": " + percent(s.inspected_share) + " inspected, below the target " +
+                  percent(params_.inspected_share_complete);
+  setBehaviour(now_s, Mode::kInspection, id, reason + "; semantic " + std::to_string(id) + " " + s.last_reason);
+}
+
+std::string MissionStateMachine::belowTargetSummary() const {
+  std::string out;
+  for (const auto& [id, record] : semantics_) {
+    const SemanticStatus& s = record.status;
+    if (s.faces < params_.min_semantic_faces || s.inspected_share >= params_.inspected_share_complete) continue;
+    out += out.empty() ? "; below target: " : "; ";
+    out += "semantic " + std::to_string(id) + " at " + percent(s.inspected_share) + " after " +
+           std::to_string(s.sweeps) + " residual sweeps, ";
+    if (s.unreachable_faces > 0) {
+      out += std::to_string(s.unreachable_faces) + " of " + std::to_string(s.faces) +
+             " faces judged unreachable (no collision-free viewpoint within l_max and theta_max inspects them)";
+    } else {
+      out += "no face judged unreachable (views planned but not achieved)";
+    }
+  }
+  return out;
 }
 
 void MissionStateMachine::finishSemanticPhase(double now_s, SemanticPhase phase, const std::string& reason) {
@@ -514,6 +582,7 @@ void MissionStateMachine::finishSemanticPhase(double now_s, SemanticPhase phase,
   record.status.phase = phase;
   record.status.last_reason = reason;
   record.faces_when_finished = record.status.faces;
+  record.sweeping = false;
   settle(record);
   last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + reason;
   chooseNext(now_s, last_event_);
@@ -705,7 +774,9 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
         // Once, the semantic waits for a retry after every other one (from elsewhere the planner
         // may well reach it); the second time it is given up.
         auto& r = semantics_.at(active_semantic_);
-        if (!r.deferred) {
+        if (r.sweeping) {
+          finishSemanticPhase(now_s, SemanticPhase::kInspected, "residual sweep " + gave_up);
+        } else if (!r.deferred) {
           r.deferred = true;
           finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "inspection " + gave_up + ", retried last");
         } else {
@@ -923,6 +994,10 @@ StepResult MissionStateMachine::onPlanResult(double now_s, const PlanResult& res
     return finish(now_s, std::move(out));
   }
   const std::string what = std::string(toString(request.behaviour)) + " plan " + std::string(toString(result.status));
+  if (request.behaviour == Behaviour::kInspection &&
+      (result.status == PlanStatus::kFound || result.status == PlanStatus::kNoGain)) {
+    semantics_.at(request.semantic).status.unreachable_faces = result.residual_faces;
+  }
   switch (result.status) {
     case PlanStatus::kFound: {
       if (!std::isfinite(result.path_cost_s) || result.path_cost_s < 0.0) {

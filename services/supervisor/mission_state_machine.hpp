@@ -7,7 +7,10 @@
 // last one raised the inspected share by min_inspection_pass_gain, up to max_inspection_passes;
 // a semantic whose planning fails max_consecutive_failures times is retried once after all the
 // others), then exploration again. A semantic with holes detected during inspection is served after the
-// current tour (Algorithm 2's loop condition). Budgets are checked between path segments, never
+// current tour (Algorithm 2's loop condition). When exploration has nothing left and every semantic
+// has had its tours, the time left goes to residual sweeps of the semantics still below target
+// (the planner searches harder for views of the faces left), then home; the end reason names
+// the faces the planner judged unreachable. Budgets are checked between path segments, never
 // mid-segment; the return-home trigger and the failsafes act immediately. See FAILSAFES.md.
 #pragma once
 
@@ -99,6 +102,10 @@ struct Params {
   double min_inspection_pass_gain = 0.02;   ///< a tour that raised the share less ends the passes
   double reopen_face_growth = 0.25;         ///< a finished semantic whose face count grows by this
                                             ///< share is reopened (0 disables)
+  std::uint32_t max_residual_sweeps = 2;    ///< sweeps per semantic still below target once
+                                            ///< nothing else is left (0 disables)
+  double min_sweep_time_s = 60.0;           ///< a sweep starts only with this much time to spare
+                                            ///< beyond the way home and its reserve
   std::size_t max_timeline_entries = 2000;  ///< oldest mode changes are dropped beyond this
 
   /// Throws std::invalid_argument naming the first bad field.
@@ -120,6 +127,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kInvalid;
   double path_cost_s = 0.0;        ///< [s] estimated execution time of the path (found only)
   double compute_time_s = 0.0;     ///< [s] planner thinking time
+  std::uint32_t residual_faces = 0;  ///< inspection: faces no collision-free view inspects
 };
 
 /// A plan request to send to the planner.
@@ -130,6 +138,7 @@ struct PlanRequest {
   double planning_time_budget_s = 0.0;  ///< planning time allowed
   double behaviour_time_left_s = 0.0;   ///< left in the behaviour's budget, for the planner's horizon
   double mission_time_left_s = 0.0;     ///< for the planner's own return-home decisions
+  std::uint32_t effort = 0;             ///< inspection: 0 normal, n = the n-th residual sweep
 };
 
 /// One thing the node must do.
@@ -170,6 +179,8 @@ struct SemanticStatus {
   double inspection_time_s = 0.0;     ///< total time spent in inspection of it
   std::uint32_t inspection_passes = 0; ///< tours flown in the current round
   std::uint32_t reopen_count = 0;     ///< times it was reopened because its mesh grew
+  std::uint32_t sweeps = 0;           ///< residual sweeps started
+  std::uint32_t unreachable_faces = 0;  ///< the planner's last count of faces no view inspects
   std::string last_reason;            ///< why its phase last changed
 };
 
@@ -230,6 +241,7 @@ struct MissionCheckpoint {
     std::uint32_t faces_when_finished = 0;
     double share_before_tour = 0.0;
     bool deferred = false;
+    bool sweeping = false;
   };
   double taken_at_s = 0.0;         ///< time of the machine's last call
   double start_time_s = 0.0;       ///< mission start
@@ -292,6 +304,7 @@ class MissionStateMachine {
     std::uint32_t faces_when_finished = 0;
     double share_before_tour = 0.0;       // inspected share when the current tour was started
     bool deferred = false;                // inspection failed from where the robot was: retry last
+    bool sweeping = false;                // the current inspection round is a residual sweep
   };
   struct Outstanding {
     std::uint64_t id = 0;
@@ -342,6 +355,9 @@ class MissionStateMachine {
   bool wantsInspection(const SemanticRecord& record) const;
   bool hasPendingSemanticWork() const;
   std::optional<SemanticId> closest(bool for_hole_coverage) const;
+  std::optional<SemanticId> sweepCandidate() const;
+  void startSweep(double now_s, SemanticId id, const std::string& reason);
+  std::string belowTargetSummary() const;
   double timeToHomeS() const;
   double missionTimeLeftS() const;
   double behaviourTimeLeftS() const;

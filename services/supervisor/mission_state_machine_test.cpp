@@ -67,6 +67,7 @@ struct Event {
   Service service = Service::kPlanner;
   Liveness liveness = Liveness::kAlive;
   double value = 0.0;
+  std::uint32_t residual_faces = 0;
 };
 
 Event cmd(double at, Command c) {
@@ -82,6 +83,11 @@ Event plan(double at, PlanStatus s, double cost = 5.0) {
   e.at = at;
   e.status = s;
   e.cost = cost;
+  return e;
+}
+Event planResidual(double at, PlanStatus s, std::uint32_t residual_faces, double cost = 5.0) {
+  Event e = plan(at, s, cost);
+  e.residual_faces = residual_faces;
   return e;
 }
 Event planId(double at, std::uint64_t id) {
@@ -152,6 +158,7 @@ struct Harness {
         r.status = e.status;
         r.path_cost_s = e.cost;
         r.compute_time_s = 0.1;
+        r.residual_faces = e.residual_faces;
         last = m.onPlanResult(e.at, r);
         break;
       }
@@ -887,6 +894,94 @@ TEST(Inspection, AFailedSemanticIsRetriedAfterTheOthers) {
   h.apply(plan(27, PlanStatus::kFound, 10.0));
   h.apply(path(40));
   EXPECT_EQ(h.m.status().active_semantic, 1);  // retried last
+}
+
+// With time left and nothing else to do, a semantic below target gets residual sweeps (the planner
+// asked to search harder), then the mission returns home naming the faces judged unreachable.
+TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
+  sv::Params p = testParams();
+  p.max_residual_sweeps = 2;
+  Harness h(p);
+  h.applyAll(script(Start::kInspectionFlying));     // semantic 1 at 10 %, tour 1 flying
+  h.apply(sem(30, 1, kS1, 0, 0.74));
+  h.apply(path(32));                                 // another tour is requested (+64 %)
+  EXPECT_EQ(h.last_plan.effort, 0u);
+  h.apply(planResidual(33, PlanStatus::kNoGain, 40));
+  ASSERT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->unreachable_faces, 40u);
+
+  // Exploration has nothing left: a sweep, not home.
+  h.apply(plan(34, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 1);
+  EXPECT_EQ(h.last_plan.behaviour, Behaviour::kInspection);
+  EXPECT_EQ(h.last_plan.effort, 1u);
+  auto s = findSemantic(h.m.status(), 1);
+  EXPECT_EQ(s->sweeps, 1u);
+  EXPECT_NE(s->last_reason.find("residual sweep 1 of 2: 74.0 % inspected"), std::string::npos) << s->last_reason;
+
+  // The sweep finds views for some of them; the tour is flown.
+  h.apply(planResidual(35, PlanStatus::kFound, 12, 20.0));
+  h.apply(sem(50, 1, kS1, 0, 0.9));
+  h.apply(path(56));                                 // +16 %: another tour of the same sweep
+  EXPECT_EQ(h.last_plan.effort, 1u);
+  h.apply(planResidual(57, PlanStatus::kNoGain, 12));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+
+  // The second sweep, then home.
+  h.apply(plan(58, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.last_plan.effort, 2u);
+  h.apply(planResidual(59, PlanStatus::kNoGain, 12));
+  h.apply(plan(60, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
+  const std::string why = h.m.status().end_reason;
+  EXPECT_NE(why.find("nothing left to explore or inspect"), std::string::npos) << why;
+  EXPECT_NE(why.find("semantic 1 at 90.0 % after 2 residual sweeps, 12 of 100 faces judged unreachable "
+                     "(no collision-free viewpoint within l_max and theta_max inspects them)"),
+            std::string::npos)
+      << why;
+}
+
+TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
+  for (const bool disabled : {false, true}) {
+    sv::Params p = testParams();
+    p.max_residual_sweeps = disabled ? 0 : 2;
+    p.min_sweep_time_s = disabled ? 0.0 : 2000.0;  // more than the mission has
+    Harness h(p);
+    h.applyAll(script(Start::kInspectionFlying));
+    h.apply(sem(30, 1, kS1, 0, 0.11));  // +1 %: the passes end
+    h.apply(path(32));
+    ASSERT_EQ(h.m.mode(), Mode::kExploration);
+    h.apply(plan(33, PlanStatus::kNoGain));
+    EXPECT_EQ(h.m.mode(), Mode::kReturnHome) << (disabled ? "disabled" : "no time to spare");
+    EXPECT_NE(h.m.status().end_reason.find("semantic 1 at 11.0 % after 0 residual sweeps, no face judged unreachable"),
+              std::string::npos)
+        << h.m.status().end_reason;
+  }
+}
+
+TEST(ResidualSweeps, ASweepSurvivesASupervisorRestart) {
+  sv::Params p = testParams();
+  Harness h(p);
+  h.applyAll(script(Start::kInspectionFlying));
+  h.apply(sem(30, 1, kS1, 0, 0.11));
+  h.apply(path(32));
+  h.apply(plan(33, PlanStatus::kNoGain));  // sweep 1 requested
+  ASSERT_EQ(h.last_plan.effort, 1u);
+  sv::MissionStateMachine restored(p);
+  restored.restore(40, h.m.checkpoint());
+  const auto s = findSemantic(restored.status(), 1);
+  EXPECT_EQ(s->sweeps, 1u);
+  std::vector<sv::Action> actions;
+  for (auto service : {Service::kPlanner, Service::kMapping, Service::kVehicle})
+    for (const auto& a : restored.onHeartbeat(41, service, Liveness::kAlive).actions) actions.push_back(a);
+  for (const auto& a : restored.tick(42).actions) actions.push_back(a);
+  ASSERT_FALSE(actions.empty());
+  EXPECT_EQ(actions.back().kind, Kind::kRequestPlan);
+  EXPECT_EQ(actions.back().plan.behaviour, Behaviour::kInspection);
+  EXPECT_EQ(actions.back().plan.effort, 1u);
 }
 
 TEST(Timeline, RecordsEveryModeChangeWithReasons) {

@@ -55,6 +55,8 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.inspected_share_complete = c.getDouble("inspected_share_complete", {0.01, 1});
   m.max_inspection_passes = static_cast<uint32_t>(c.getInt("max_inspection_passes", {1, 100}));
   m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain", {0, 1});
+  m.max_residual_sweeps = static_cast<uint32_t>(c.getInt("max_residual_sweeps", {0, 100}));
+  m.min_sweep_time_s = c.getDouble("min_sweep_time_s", {0, 1e6});
   p.auto_start = c.getBool("auto_start");
   p.exit_when_done = c.getBool("exit_when_done");
   p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});
@@ -254,6 +256,7 @@ void SupervisorNode::apply(const StepResult& result) {
         req.start(vehicle_->pose());
         req.time_budget(a.plan.planning_time_budget_s);
         req.mission_time_left(a.plan.mission_time_left_s);
+        req.effort(static_cast<uint16_t>(std::min<uint32_t>(a.plan.effort, UINT16_MAX)));
         if (home_) req.home_position(*home_);
         requests_->write(req);
         break;
@@ -310,6 +313,9 @@ void SupervisorNode::publishStatus() {
     ss.coverage(s.inspected_share);
     ss.holes(s.holes);
     ss.time_spent(s.hole_coverage_time_s + s.inspection_time_s);
+    ss.unreachable_faces(s.unreachable_faces);
+    ss.sweeps(s.sweeps);
+    ss.note(s.last_reason);
     msg.semantics().push_back(ss);
   }
   for (const auto& mc : machine_.timeline()) {
@@ -326,6 +332,7 @@ void SupervisorNode::publishStatus() {
   msg.planner_compute_time(compute_total_);
   msg.compute_time_by_behaviour(compute_by_behaviour_);
   msg.detail(st.detail);
+  msg.end_reason(st.end_reason);
   msg.last_command(last_command_);
   status_->write(msg);
   service_.setStatus(std::string(toString(st.mode)) + ": " + st.detail);
@@ -466,7 +473,7 @@ void SupervisorNode::step() {
       const bool flown = r.status() == msgs::planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
       planner_home_estimate_ = {t + std::max(30.0, flown ? 2.0 * r.cost() : 0.0), r.time_to_home()};
     }
-    PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time()};
+    PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time(), r.residual_faces()};
     if (r.status() != msgs::planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), toString(pr.status), r.reason());
     apply(machine_.onPlanResult(t, pr));

@@ -69,6 +69,10 @@ foreach(planner swap gbplanner gbplanner_mod)
          --planner ${planner} --min-coverage ${min_coverage})
 endforeach()
 
+# `tools/swap study`: two planners, two short runs each, table, plot and page (tools/study.py).
+swap_add_integration_test(integration.study test_study.py TIMEOUT 1200 LABELS mission
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+
 # Fault matrix: one service killed (and restarted, as systemd would) or frozen past its lease
 # (SIGSTOP, then SIGCONT) mid-mission; the supervisor holds, the mission completes.
 foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;sim" "kill;supervisor"

@@ -61,6 +61,23 @@ def test():
               f"per_semantic ids {[s['id'] for s in per_semantic]} are not the world's {sorted(semantics)}")
         for s in per_semantic:
             check(s["area_m2"] > 0 and 0 <= s["coverage_percent"] <= 100, f"semantic entry {s}")
+        if args.planner == "swap":
+            # A mission that ends early with a semantic below target names why (the residual
+            # sweeps are spent and what the planner judged unreachable).
+            below = [s for s in summary.get("semantics") or [] if s["mesh_coverage"] < 0.98 and s["phase"] != "detected"]
+            reason = summary.get("end_reason") or ""
+            ended_early = "nothing left to explore or inspect" in reason
+            print(f"end reason: {reason}")
+            for s in below if ended_early else []:
+                check(f"semantic {s['id']} at" in reason, f"semantic {s['id']} is below target but the end reason "
+                                                          f"does not name it: {reason}")
+                check(s["residual_sweeps"] >= 1, f"semantic {s['id']} is below target without a residual sweep")
+        # Every service fed by the lidar reports its lag behind it (heartbeats, through swapctl export).
+        lag = summary.get("sensor_lag_s") or {}
+        print(f"sensor lag: {lag}")
+        for name in ("swap_mapping", "swap_meshing", "swap_planner"):
+            check(name in lag and lag[name]["samples"] > 10 and 0 <= lag[name]["mean"] <= lag[name]["max"],
+                  f"no sensor lag of {name} in the report: {lag}")
         rows = list(csv.DictReader(open(os.path.join(out, "metrics.csv"))))
         check(len(rows) > 10, f"metrics.csv has {len(rows)} rows")
         check(abs(float(rows[-1]["coverage_percent"]) - summary["final_coverage_percent"]) < 0.01,

@@ -125,9 +125,14 @@ int status(dds::Participant& p, double timeout_s) {
   if (l.last_metrics) std::printf("ground truth %.1f %% of all semantic surface\n", 100 * l.last_metrics->coverage());
   std::printf("explored    %.0f m3, flown %.0f m, planner %.1f s\n", s.explored_volume(), s.distance_flown(),
               s.planner_compute_time());
-  for (const auto& sem : s.semantics())
-    std::printf("semantic %-3u %-13s %5.1f %%  holes %u  %.0f s\n", sem.semantic_id(), phaseName(sem.phase()),
+  for (const auto& sem : s.semantics()) {
+    std::printf("semantic %-3u %-13s %5.1f %%  holes %u  %.0f s", sem.semantic_id(), phaseName(sem.phase()),
                 100 * sem.coverage(), sem.holes(), sem.time_spent());
+    if (sem.sweeps() > 0) std::printf("  sweeps %u", sem.sweeps());
+    if (sem.unreachable_faces() > 0) std::printf("  unreachable %u faces", sem.unreachable_faces());
+    std::printf("\n");
+  }
+  if (!s.end_reason().empty()) std::printf("end reason  %s\n", s.end_reason().c_str());
   for (const auto& [name, hb] : l.heartbeats) {
     const auto state = hb.first.state();
     const char* state_name = state == msgs::health::SERVICE_STARTING   ? "starting"
@@ -135,7 +140,10 @@ int status(dds::Participant& p, double timeout_s) {
                              : state == msgs::health::SERVICE_DEGRADED ? "DEGRADED"
                              : state == msgs::health::SERVICE_STOPPING ? "stopping"
                                                                  : "?";
-    std::printf("service %-16s pid %-7u %-9s %s\n", name.c_str(), hb.first.pid(), state_name, hb.first.status().c_str());
+    std::printf("service %-16s pid %-7u %-9s %s", name.c_str(), hb.first.pid(), state_name, hb.first.status().c_str());
+    if (hb.first.lag_samples() > 0)
+      std::printf("  (sensor lag %.3f s mean, %.3f s max)", hb.first.sensor_lag_mean(), hb.first.sensor_lag_max());
+    std::printf("\n");
   }
   std::printf("%s\n", s.detail().c_str());
   return 0;
@@ -307,13 +315,23 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     nlohmann::json by_behaviour = nlohmann::json::object();
     for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
       by_behaviour[behaviours[i]] = s.compute_time_by_behaviour()[i];
+    // Each service's lag behind the sensor (heartbeats), the real-time check of a mission.
+    nlohmann::json services = nlohmann::json::object();
+    for (const auto& [name, hb] : l.heartbeats)
+      services[name] = {{"host", hb.first.host()},
+                        {"sensor_lag_mean_s", hb.first.sensor_lag_mean()},
+                        {"sensor_lag_max_s", hb.first.sensor_lag_max()},
+                        {"lag_samples", hb.first.lag_samples()}};
     nlohmann::json semantics = nlohmann::json::array();
     for (const auto& sem : s.semantics())
       semantics.push_back({{"id", sem.semantic_id()},
                            {"phase", phaseName(sem.phase())},
                            {"mesh_coverage", sem.coverage()},
                            {"holes", sem.holes()},
-                           {"time_spent_s", sem.time_spent()}});
+                           {"time_spent_s", sem.time_spent()},
+                           {"unreachable_faces", sem.unreachable_faces()},
+                           {"residual_sweeps", sem.sweeps()},
+                           {"note", sem.note()}});
     const nlohmann::json mission = {{"mode", modeName(s.mode())},
                                     {"mission_time_s", s.mission_time()},
                                     {"distance_flown_m", s.distance_flown()},
@@ -321,7 +339,9 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
                                     {"mesh_coverage", s.semantic_coverage()},
                                     {"planner_compute_time_s", s.planner_compute_time()},
                                     {"compute_time_s_by_behaviour", by_behaviour},
-                                    {"semantics", semantics}};
+                                    {"end_reason", s.end_reason()},
+                                    {"semantics", semantics},
+                                    {"services", services}};
     std::ofstream(dir / "mission.json") << mission.dump(1) << "\n";
     std::printf("path (%zu points), coverage (%zu samples), timeline (%zu changes) -> %s\n", s.flown_path().size(),
                 s.history().size(), s.timeline().size(), dir.c_str());

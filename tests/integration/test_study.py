@@ -1,0 +1,93 @@
+"""`tools/swap study` as a user runs it, small: two planners with the level camera, two runs each
+of a short small-world mission. Checks: every run's report exists and the aggregate agrees with
+them (mean, std, collisions), the table names every group, the plot has a band and a mean line
+per group, the HTML page embeds plot and table; a second call keeps the runs (resume) and
+--report-only flies nothing.
+
+    test_study.py --bin DIR --world W
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
+from swaptest import TestFailure, run, unique_domain  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--bin", required=True)
+parser.add_argument("--world", required=True)
+parser.add_argument("--duration", type=float, default=400, help="[s] mission time per run")
+args = parser.parse_args()
+
+
+def check(condition, what):
+    if not condition:
+        raise TestFailure(what)
+
+
+def study(out, env, *extra):
+    argv = [sys.executable, os.path.join(ROOT, "tools", "study.py"), "--bin", args.bin, "--world", args.world,
+            "--planners", "swap,gbplanner", "--camera", "level", "--runs", "2", "--duration", str(args.duration),
+            "--out", out, "--wall-timeout", "300", *extra]
+    print(f"running {' '.join(argv)}", flush=True)
+    started = time.monotonic()
+    done = subprocess.run(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=1200)
+    print(done.stdout[-4000:])
+    check(done.returncode == 0, f"the study exited with {done.returncode}")
+    return done.stdout, time.monotonic() - started
+
+
+def test():
+    with tempfile.TemporaryDirectory(prefix="swap-study-") as out:
+        env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()))
+        log, _ = study(out, env)
+        check("4 to fly" in log, "the study did not plan 4 runs")
+        doc = json.load(open(os.path.join(out, "study.json")))
+        groups = {(g["planner"], g["camera"]): g for g in doc["groups"]}
+        check(set(groups) == {("swap", "level"), ("gbplanner", "level")}, f"groups {sorted(groups)}")
+        world = os.path.splitext(os.path.basename(args.world))[0]
+        for (planner, camera), g in groups.items():
+            finals = []
+            collisions = 0
+            for k in (1, 2):
+                summary = json.load(open(os.path.join(out, world, f"{planner}-{camera}", f"run{k}", "summary.json")))
+                check(summary["camera"] == "level" and summary["seed"] == k, f"run {k} of {planner}: {summary}")
+                finals.append(summary["final_coverage_percent"])
+                collisions += summary["collisions"]
+            check(g["runs"] == 2, f"{planner}: {g['runs']} runs")
+            check(abs(g["final_coverage_mean"] - statistics.fmean(finals)) < 1e-9, f"{planner}: mean of {finals}")
+            check(abs(g["final_coverage_std"] - statistics.stdev(finals)) < 1e-9, f"{planner}: std of {finals}")
+            check(g["collisions_total"] == collisions == 0, f"{planner}: {collisions} collisions")
+            check(g["reachable_percent"] and 0 < g["reachable_percent"] <= 100, f"reachable share {g['reachable_percent']}")
+            check(g["per_semantic"] and all(v["mean"] is not None for v in g["per_semantic"].values()),
+                  f"{planner}: per semantic {g['per_semantic']}")
+            band = g["band"]
+            check(len(band) > 5 and all(lo <= mean <= hi for _, mean, lo, hi, _ in band), f"{planner}: band")
+            # (the summary rounds to two decimals)
+            check(abs(band[-1][1] - g["final_coverage_mean"]) < 0.011, f"{planner}: the band does not end at the finals")
+        check(groups[("swap", "level")]["final_coverage_mean"] > groups[("gbplanner", "level")]["final_coverage_mean"],
+              "SWAP does not inspect more than GBPlanner")
+        table = open(os.path.join(out, "table.md")).read()
+        for planner in ("swap", "gbplanner"):
+            check(f"| {world} | {planner} | level | 2 |" in table, f"table has no row for {planner}:\n{table}")
+        svg = open(os.path.join(out, f"coverage-{world}.svg")).read()
+        check(svg.count("<polygon") == 2 and svg.count("<polyline") == 2, "the plot lacks a band or a line per group")
+        page = open(os.path.join(out, "index.html")).read()
+        check("<svg" in page and "<table" in page, "index.html lacks the plot or the table")
+
+        # Resume: nothing is flown again; --report-only rebuilds the same aggregate.
+        log, wall = study(out, env)
+        check("0 to fly" in log, "a second call flew the runs again")
+        log, _ = study(out, env, "--report-only")
+        again = json.load(open(os.path.join(out, "study.json")))
+        check(again["groups"] == doc["groups"], "--report-only changed the aggregate")
+
+
+run(test)

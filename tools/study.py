@@ -1,0 +1,288 @@
+#!/usr/bin/env python3
+"""The comparison study of the paper's Fig. 5: full simulated missions of each planner with each
+camera, several runs each (one after the other: a mission uses both cores), then a table and a
+plot of ground-truth coverage over mission time with a band per planner and camera.
+
+    tools/swap study [--world W ...] [--planners swap,gbplanner,gbplanner_mod] [--camera level,gimbal]
+                     [--runs N] [--duration S] [--out DIR] [--fresh] [--report-only]
+
+Each run is a `tools/swap demo` report directory, OUT/<world>/<planner>-<camera>/run<k> (seed k);
+a run whose summary.json exists is kept unless --fresh, so an interrupted study goes on where it
+stopped. Written to OUT: study.json (every run and the aggregates), table.md, coverage-<world>.svg
+and index.html (table and plots). The reachable share of each world and camera comes from
+`swap_sim --describe`: coverage is also given as a share of what any camera position could see.
+"""
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PLANNERS = ("swap", "gbplanner", "gbplanner_mod")
+CAMERAS = ("gimbal", "level")
+COLOURS = {"swap": "#1f77b4", "gbplanner": "#d62728", "gbplanner_mod": "#2ca02c"}
+THRESHOLDS = (50, 90, 95)
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--world", action="append", default=None,
+                   help="world file (repeatable; default config/worlds/chemical_plant.yaml)")
+    p.add_argument("--planners", default=",".join(PLANNERS), help="comma-separated, of " + ", ".join(PLANNERS))
+    p.add_argument("--camera", default="level,gimbal", help="comma-separated, of " + ", ".join(CAMERAS))
+    p.add_argument("--runs", type=int, default=5, help="runs per planner and camera (seeds 1..N)")
+    p.add_argument("--duration", type=float, default=1850.0, help="mission seconds per run")
+    p.add_argument("--out", default=os.path.join(ROOT, "out", "study"))
+    p.add_argument("--fresh", action="store_true", help="run again even where a run's report exists")
+    p.add_argument("--report-only", action="store_true", help="no missions: aggregate the runs already there")
+    p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
+    p.add_argument("--wall-timeout", type=float, default=1800.0, help="per run, as tools/swap demo")
+    a = p.parse_args()
+    a.world = a.world or [os.path.join(ROOT, "config/worlds/chemical_plant.yaml")]
+    a.planners = split_choices(p, "--planners", a.planners, PLANNERS)
+    a.camera = split_choices(p, "--camera", a.camera, CAMERAS)
+    if a.runs < 1:
+        p.error("--runs must be >= 1")
+    if not a.duration > 0:
+        p.error("--duration must be > 0")
+    for w in a.world:
+        if not os.path.isfile(w):
+            p.error(f"--world {w}: no such file")
+    return a
+
+
+def split_choices(parser, flag, text, allowed):
+    items = [x.strip() for x in text.split(",") if x.strip()]
+    bad = [x for x in items if x not in allowed]
+    if bad or not items:
+        parser.error(f"{flag}: unknown {', '.join(bad) or '(empty)'}; choose from {', '.join(allowed)}")
+    return list(dict.fromkeys(items))
+
+
+def world_name(path):
+    return os.path.splitext(os.path.basename(path))[0]
+
+
+def run_dir(a, world, planner, camera, k):
+    return os.path.join(a.out, world_name(world), f"{planner}-{camera}", f"run{k}")
+
+
+def run_missions(a):
+    jobs = [(w, p, c, k) for w in a.world for c in a.camera for p in a.planners for k in range(1, a.runs + 1)]
+    todo = [j for j in jobs if a.fresh or not os.path.exists(os.path.join(run_dir(a, *j), "summary.json"))]
+    print(f"[study] {len(jobs)} runs, {len(jobs) - len(todo)} already there, {len(todo)} to fly; out: {a.out}",
+          flush=True)
+    walls = []
+    for i, (w, p, c, k) in enumerate(todo, 1):
+        out = run_dir(a, w, p, c, k)
+        eta = f", about {statistics.median(walls) * (len(todo) - i + 1) / 60:.0f} min left" if walls else ""
+        print(f"[study] {i}/{len(todo)}: {world_name(w)} {p} {c} camera run {k}{eta}", flush=True)
+        started = time.monotonic()
+        cmd = [sys.executable, os.path.join(ROOT, "tools/demo.py"), "--bin", a.bin, "--world", w, "--planner", p,
+               "--camera", c, "--seed", str(k), "--duration", str(a.duration), "--out", out, "--quiet",
+               "--wall-timeout", str(a.wall_timeout)]
+        done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        walls.append(time.monotonic() - started)
+        last = done.stdout.strip().splitlines()[-1] if done.stdout.strip() else ""
+        if done.returncode != 0:
+            # A failed run is reported and left out; the study goes on with the others.
+            print(f"[study]   failed (exit {done.returncode}): {last}", flush=True)
+        else:
+            print(f"[study]   {last.replace('[demo] ', '')}", flush=True)
+
+
+def reachable_share(a, world, camera):
+    """swap_sim --describe: the share of semantic area some collision-free camera pose sees."""
+    cmd = [os.path.join(a.bin, "swap_sim"), "--world", world, "--describe"] + (["--gimbal", "0:0"] if camera == "level" else [])
+    try:
+        doc = json.loads(subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, check=True,
+                                        text=True).stdout)
+    except (OSError, subprocess.CalledProcessError, json.JSONDecodeError) as e:
+        print(f"[study] warning: no reachable share for {world} ({camera}): {e}", file=sys.stderr)
+        return None
+    return {"percent": doc.get("reachable_percent"),
+            "semantics": {str(s["id"]): s.get("reachable_percent") for s in doc.get("semantics", []) if "id" in s}}
+
+
+def load_run(path):
+    summary = json.load(open(os.path.join(path, "summary.json")))
+    rows = list(csv.DictReader(open(os.path.join(path, "metrics.csv"))))
+    curve = [(float(r["t"]), float(r["coverage_percent"])) for r in rows]
+    return summary, curve
+
+
+def mean_std(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None, None
+    return statistics.fmean(values), (statistics.stdev(values) if len(values) > 1 else 0.0)
+
+
+def sample(curve, t):
+    """Coverage at mission time t (the last sample at or before it; coverage never decreases)."""
+    value = 0.0
+    for ct, cv in curve:
+        if ct > t:
+            break
+        value = cv
+    return value
+
+
+def aggregate(a):
+    groups = []
+    for w in a.world:
+        reach = {c: reachable_share(a, w, c) for c in a.camera}
+        for c in a.camera:
+            for p in a.planners:
+                runs = []
+                for k in range(1, a.runs + 1):
+                    d = run_dir(a, w, p, c, k)
+                    if os.path.exists(os.path.join(d, "summary.json")) and os.path.exists(os.path.join(d, "metrics.csv")):
+                        summary, curve = load_run(d)
+                        runs.append({"run": k, "dir": os.path.relpath(d, a.out), "summary": summary, "curve": curve})
+                if runs:
+                    groups.append(summarise(w, p, c, runs, reach.get(c)))
+    return groups
+
+
+def summarise(world, planner, camera, runs, reach):
+    finals = [r["summary"]["final_coverage_percent"] for r in runs]
+    g = {"world": world_name(world), "planner": planner, "camera": camera, "runs": len(runs),
+         "reachable_percent": reach["percent"] if reach else None}
+    g["final_coverage_mean"], g["final_coverage_std"] = mean_std(finals)
+    if g["reachable_percent"]:
+        g["of_reachable_mean"] = 100.0 * g["final_coverage_mean"] / g["reachable_percent"]
+    for t in THRESHOLDS:
+        times = [r["summary"].get(f"time_to_{t}_percent_s") for r in runs]
+        reached = [x for x in times if x is not None]
+        g[f"time_to_{t}_mean_s"], _ = mean_std(reached)
+        g[f"time_to_{t}_reached"] = len(reached)
+    g["distance_mean_m"], _ = mean_std([r["summary"].get("distance_m") for r in runs])
+    g["collisions_total"] = sum(int(r["summary"].get("collisions") or 0) for r in runs)
+    g["wall_time_mean_s"], _ = mean_std([r["summary"].get("wall_time_s") for r in runs])
+    per = {}
+    for r in runs:
+        for s in r["summary"].get("per_semantic") or []:
+            per.setdefault(str(s["id"]), {"name": s.get("object"), "values": []})["values"].append(s["coverage_percent"])
+    g["per_semantic"] = {sid: {"name": v["name"], "mean": mean_std(v["values"])[0], "std": mean_std(v["values"])[1],
+                               "reachable_percent": (reach or {}).get("semantics", {}).get(sid)}
+                         for sid, v in sorted(per.items(), key=lambda kv: int(kv[0]))}
+    g["end_reasons"] = [r["summary"].get("end_reason") for r in runs]
+    g["run_finals"] = finals
+    duration = max(r["curve"][-1][0] for r in runs if r["curve"]) if any(r["curve"] for r in runs) else 0.0
+    grid = [i * 10.0 for i in range(int(duration // 10) + 1)]
+    if grid[-1] < duration:
+        grid.append(duration)  # the band ends where the runs do
+    band = []
+    for t in grid:
+        vals = [sample(r["curve"], t) for r in runs]
+        m, s = mean_std(vals)
+        band.append((t, m, min(vals), max(vals), s))
+    g["band"] = band
+    return g
+
+
+def fmt(v, digits=1, unit=""):
+    return "–" if v is None else f"{v:.{digits}f}{unit}"
+
+
+def table_markdown(groups):
+    lines = ["| world | planner | camera | runs | final coverage [%] | of reachable [%] | t 50 % [s] | t 90 % [s] | "
+             "t 95 % [s] | distance [m] | collisions |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for g in groups:
+        def t(th):
+            mean, n = g[f"time_to_{th}_mean_s"], g[f"time_to_{th}_reached"]
+            return fmt(mean, 0) + ("" if n == g["runs"] else f" ({n}/{g['runs']})")
+        lines.append(f"| {g['world']} | {g['planner']} | {g['camera']} | {g['runs']} | "
+                     f"{fmt(g['final_coverage_mean'])} ± {fmt(g['final_coverage_std'])} | {fmt(g.get('of_reachable_mean'))} | "
+                     f"{t(50)} | {t(90)} | {t(95)} | {fmt(g['distance_mean_m'], 0)} | {g['collisions_total']} |")
+    lines.append("")
+    lines.append("Per semantic (ground truth, mean over runs; reachable share in brackets):")
+    lines.append("")
+    for g in groups:
+        parts = [f"{v['name'] or sid} {fmt(v['mean'])} % ({fmt(v['reachable_percent'], 0)})" for sid, v in g["per_semantic"].items()]
+        lines.append(f"- {g['world']} {g['planner']} {g['camera']}: " + ", ".join(parts))
+    return "\n".join(lines) + "\n"
+
+
+def svg_plot(world, groups, duration):
+    """Coverage over mission time, a mean line and a min-max band per planner and camera."""
+    w, h, m = 760, 420, 56
+    x = lambda t: m + (w - 2 * m) * t / max(duration, 1)
+    y = lambda v: h - m - (h - 2 * m) * min(max(v, 0), 100) / 100
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
+             f'<rect width="{w}" height="{h}" fill="white"/>',
+             f'<text x="{w / 2}" y="20" text-anchor="middle" font-size="14">{html.escape(world)}: ground-truth '
+             f'inspection coverage (mean, band min-max over runs)</text>']
+    for v in (0, 25, 50, 75, 100):
+        parts.append(f'<line x1="{m}" y1="{y(v):.1f}" x2="{w - m}" y2="{y(v):.1f}" stroke="#e5e5e5"/>'
+                     f'<text x="{m - 6}" y="{y(v) + 4:.1f}" text-anchor="end">{v}</text>')
+    step = 300 if duration > 900 else 60
+    for t in range(0, int(duration) + 1, step):
+        parts.append(f'<text x="{x(t):.1f}" y="{h - m + 16}" text-anchor="middle">{t}</text>')
+    parts += [f'<line x1="{m}" y1="{h - m}" x2="{w - m}" y2="{h - m}" stroke="black"/>',
+              f'<line x1="{m}" y1="{m}" x2="{m}" y2="{h - m}" stroke="black"/>',
+              f'<text x="{w / 2}" y="{h - 14}" text-anchor="middle">mission time [s]</text>',
+              f'<text x="16" y="{h / 2}" transform="rotate(-90 16 {h / 2})" text-anchor="middle">coverage [%]</text>']
+    for i, g in enumerate(groups):
+        colour = COLOURS.get(g["planner"], "#555")
+        dash = ' stroke-dasharray="6 4"' if g["camera"] == "level" else ""
+        band = g["band"]
+        upper = " ".join(f"{x(t):.1f},{y(hi):.1f}" for t, _, _, hi, _ in band)
+        lower = " ".join(f"{x(t):.1f},{y(lo):.1f}" for t, _, lo, _, _ in reversed(band))
+        parts.append(f'<polygon points="{upper} {lower}" fill="{colour}" fill-opacity="0.15" stroke="none"/>')
+        line = " ".join(f"{x(t):.1f},{y(mean):.1f}" for t, mean, _, _, _ in band)
+        parts.append(f'<polyline fill="none" stroke="{colour}" stroke-width="2"{dash} points="{line}"/>')
+        ly = m + 8 + 18 * i
+        parts.append(f'<line x1="{w - m - 190}" y1="{ly}" x2="{w - m - 160}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>'
+                     f'<text x="{w - m - 154}" y="{ly + 4}">{g["planner"]}, {g["camera"]} ({g["runs"]} runs)</text>')
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def write_report(a, groups):
+    os.makedirs(a.out, exist_ok=True)
+    json.dump({"duration_s": a.duration, "groups": groups}, open(os.path.join(a.out, "study.json"), "w"), indent=1)
+    table = table_markdown(groups)
+    open(os.path.join(a.out, "table.md"), "w").write(table)
+    body = [f"<h1>swap study</h1><p>{a.duration:.0f} s missions, seeds 1..{a.runs}. Coverage is the simulator's "
+            "ground truth (paper Sec. V): the share of semantic surface seen at r_min and within theta_max.</p>"]
+    for w in dict.fromkeys(g["world"] for g in groups):
+        svg_name = f"coverage-{w}.svg"
+        svg = svg_plot(w, [g for g in groups if g["world"] == w], a.duration)
+        open(os.path.join(a.out, svg_name), "w").write(svg)
+        body.append(f"<h2>{html.escape(w)}</h2>{svg}")
+    rows = "".join("<tr>" + "".join(f"<td>{html.escape(c.strip())}</td>" for c in line.strip("|").split("|")) + "</tr>"
+                   for line in table.splitlines()[2:] if line.startswith("|"))
+    head = "".join(f"<th>{html.escape(c.strip())}</th>" for c in table.splitlines()[0].strip("|").split("|"))
+    body.append(f"<h2>Table</h2><table border=1 cellspacing=0 cellpadding=4><tr>{head}</tr>{rows}</table>")
+    body.append("<pre>" + html.escape(table.split("\n\n", 1)[1] if "\n\n" in table else "") + "</pre>")
+    open(os.path.join(a.out, "index.html"), "w").write(
+        "<!doctype html><meta charset=utf-8><title>swap study</title><body style='font-family:sans-serif'>" +
+        "\n".join(body) + "</body>\n")
+    print(table, end="")
+    print(f"[study] report: {a.out}/index.html, table.md, study.json", flush=True)
+
+
+def main():
+    a = parse_args()
+    a.out = os.path.abspath(a.out)
+    if not a.report_only:
+        run_missions(a)
+    groups = aggregate(a)
+    if not groups:
+        print(f"[study] error: no finished runs under {a.out}", file=sys.stderr)
+        return 1
+    write_report(a, groups)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
