@@ -74,7 +74,8 @@ def run_dir(a, world, planner, camera, k):
 
 
 def run_missions(a):
-    jobs = [(w, p, c, k) for w in a.world for c in a.camera for p in a.planners for k in range(1, a.runs + 1)]
+    # Seed by seed: a study cut short still has about as many runs of every planner and camera.
+    jobs = [(w, p, c, k) for k in range(1, a.runs + 1) for w in a.world for c in a.camera for p in a.planners]
     todo = [j for j in jobs if a.fresh or not os.path.exists(os.path.join(run_dir(a, *j), "summary.json"))]
     print(f"[study] {len(jobs)} runs, {len(jobs) - len(todo)} already there, {len(todo)} to fly; out: {a.out}",
           flush=True)

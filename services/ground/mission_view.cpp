@@ -200,13 +200,15 @@ json MissionView::state(SteadyTime now) const {
     for (const auto& sem : s.semantics())
       semantics.push_back({{"id", sem.semantic_id()}, {"phase", phaseName(sem.phase())},
                            {"coverage", finite(sem.coverage())}, {"holes", sem.holes()},
-                           {"time_spent_s", finite(sem.time_spent())}});
+                           {"time_spent_s", finite(sem.time_spent())}, {"sweeps", sem.sweeps()},
+                           {"unreachable_faces", sem.unreachable_faces()}, {"note", sem.note()}});
     json timeline = json::array();
     for (const auto& m : s.timeline())
       timeline.push_back({{"t", m.time_ns() * 1e-9}, {"mode", modeName(m.mode())}, {"semantic", m.semantic_id()},
                           {"reason", m.reason()}});
     out["mission"] = {{"mode", modeName(s.mode())},
                       {"active_semantic", s.active_semantic()},
+                      {"end_reason", s.end_reason()},
                       {"mission_time_s", finite(s.mission_time())},
                       {"time_budget_s", finite(s.time_budget())},
                       {"behaviour_time_left_s", finite(s.behaviour_time_left())},
@@ -244,7 +246,9 @@ json MissionView::state(SteadyTime now) const {
     const double age = std::chrono::duration<double>(now - b.at).count();
     services.push_back({{"service", name}, {"state", serviceStateName(b.beat.state())}, {"status", b.beat.status()},
                         {"pid", b.beat.pid()}, {"host", b.beat.host()}, {"age_s", std::round(age * 10) / 10},
-                        {"alive", age <= limits_.heartbeat_timeout_s}});
+                        {"alive", age <= limits_.heartbeat_timeout_s}, {"lag_samples", b.beat.lag_samples()},
+                        {"sensor_lag_mean_s", finite(b.beat.sensor_lag_mean())},
+                        {"sensor_lag_max_s", finite(b.beat.sensor_lag_max())}});
   }
   out["services"] = services;
   if (vehicle_) {

@@ -571,7 +571,7 @@ std::string MissionStateMachine::belowTargetSummary() const {
       out += std::to_string(s.unreachable_faces) + " of " + std::to_string(s.faces) +
              " faces judged unreachable (no collision-free viewpoint within l_max and theta_max inspects them)";
     } else {
-      out += "no face judged unreachable (views planned but not achieved)";
+      out += "no face judged unreachable";
     }
   }
   return out;

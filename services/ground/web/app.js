@@ -199,23 +199,26 @@ function drawState(s) {
     $('explored').textContent = m.explored_volume_m3.toFixed(0) + ' m³';
     $('flown').textContent = m.distance_flown_m.toFixed(0) + ' m';
     $('budget-bar').style.width = Math.min(100, 100 * m.mission_time_s / Math.max(1, m.time_budget_s)) + '%';
-    $('detail').textContent = m.detail;
+    $('detail').textContent = m.end_reason ? 'ends: ' + m.end_reason : m.detail;
     mark('mode', m.mode);
     mark('coverage', m.semantic_coverage.toFixed(4));
     mark('active-semantic', m.active_semantic);
     const sem = $('semantics');
-    sem.replaceChildren(row(['id', 'phase', 'mesh', 'truth', 'holes']));
+    sem.replaceChildren(row(['id', 'phase', 'mesh', 'truth', 'holes', 'sweeps', 'unreachable']));
     for (const x of m.semantics) {
       const t = s.truth && s.truth.semantics[x.id];
       sem.appendChild(row([x.id, x.phase.replace('_', ' '), pct(x.coverage),
-        t && t.total_m2 > 0 ? pct(t.seen_m2 / t.total_m2) : '-', x.holes]));
+        t && t.total_m2 > 0 ? pct(t.seen_m2 / t.total_m2) : '-', x.holes, x.sweeps, x.unreachable_faces ? x.unreachable_faces + ' faces' : '-']));
     }
     drawPlot(s.coverage_series, Math.max(1, ...allTimes(s.coverage_series), m.mission_time_s));
   }
   if (s.truth) $('truth').textContent = pct(s.truth.coverage);
   const svc = $('services');
   svc.replaceChildren();
-  for (const x of s.services) svc.appendChild(row([x.service, x.alive ? x.state : 'LOST', x.status.slice(0, 28)], x.alive ? 'alive' : 'lost'));
+  for (const x of s.services) {
+    const lag = x.lag_samples > 0 ? `lag ${(1e3 * x.sensor_lag_mean_s).toFixed(0)} ms` : '';
+    svc.appendChild(row([x.service, x.alive ? x.state : 'LOST', x.status.slice(0, 28), lag], x.alive ? 'alive' : 'lost'));
+  }
   mark('services', s.services.filter((x) => x.alive).length);
   layers.flown = line(layers.flown, s.flown_path, 0xffffff);
   layers.planned = line(layers.planned, s.planned_path && s.planned_path.points, 0xff40ff);
