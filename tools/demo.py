@@ -243,9 +243,18 @@ def report(a, out, wall, restarts):
               f"real-time factor achieved {summary.get('real_time_factor_achieved')}", flush=True)
 
 
+def stop_on_sigterm(signum, frame):
+    # SIGTERM (a study or a user stopping the demo) unwinds like Ctrl-C: the services are stopped.
+    raise KeyboardInterrupt
+
+
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, stop_on_sigterm)
     try:
         main()
     except (RuntimeError, FileNotFoundError) as e:
         print(f"[demo] error: {e}", file=sys.stderr)
         sys.exit(1)
+    except KeyboardInterrupt:
+        print("[demo] stopped: services stopped, no report", file=sys.stderr)
+        sys.exit(130)

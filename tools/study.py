@@ -18,6 +18,7 @@ import html
 import json
 import math
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -88,12 +89,18 @@ def run_missions(a):
         cmd = [sys.executable, os.path.join(ROOT, "tools/demo.py"), "--bin", a.bin, "--world", w, "--planner", p,
                "--camera", c, "--seed", str(k), "--duration", str(a.duration), "--out", out, "--quiet",
                "--wall-timeout", str(a.wall_timeout)]
-        done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        demo = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            output, _ = demo.communicate()
+        except KeyboardInterrupt:
+            demo.terminate()  # the demo stops its services before it exits
+            demo.wait()
+            raise
         walls.append(time.monotonic() - started)
-        last = done.stdout.strip().splitlines()[-1] if done.stdout.strip() else ""
-        if done.returncode != 0:
+        last = output.strip().splitlines()[-1] if output.strip() else ""
+        if demo.returncode != 0:
             # A failed run is reported and left out; the study goes on with the others.
-            print(f"[study]   failed (exit {done.returncode}): {last}", flush=True)
+            print(f"[study]   failed (exit {demo.returncode}): {last}", flush=True)
         else:
             print(f"[study]   {last.replace('[demo] ', '')}", flush=True)
 
@@ -285,5 +292,14 @@ def main():
     return 0
 
 
+def stop_on_sigterm(signum, frame):
+    raise KeyboardInterrupt
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    signal.signal(signal.SIGTERM, stop_on_sigterm)
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        print("[study] stopped; the runs finished so far are kept (run again to go on)", file=sys.stderr)
+        sys.exit(130)

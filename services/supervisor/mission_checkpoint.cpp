@@ -98,7 +98,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"faces_when_finished", s.faces_when_finished},
                          {"share_before_tour", s.share_before_tour},
                          {"deferred", s.deferred},
-                         {"sweeping", s.sweeping}});
+                         {"sweeping", s.sweeping},
+                         {"tours_later", s.tours_later}});
   }
   json timeline = json::array();
   for (const auto& t : m.timeline)
@@ -173,6 +174,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.share_before_tour = s["share_before_tour"].number();
     out.deferred = s["deferred"].boolean();
     out.sweeping = s["sweeping"].boolean();
+    out.tours_later = s["tours_later"].boolean();
     m.semantics.push_back(std::move(out));
   }
   const Field tl = mf["timeline"];

@@ -190,7 +190,8 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   c.use_retrace = use_retrace_;
   for (const auto& [id, r] : semantics_)
     c.semantics.push_back(
-        {r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred, r.sweeping});
+        {r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred, r.sweeping,
+         r.tours_later});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -229,7 +230,7 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
       check(finite(t) && t >= 0, which + "times must be >= 0");
     check(finite(s.share_before_tour), which + "share_before_tour is not finite");
     semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
-                                            s.share_before_tour, s.deferred, s.sweeping};
+                                            s.share_before_tour, s.deferred, s.sweeping, s.tours_later};
   }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
@@ -307,7 +308,7 @@ std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) c
     const bool wanted = for_hole_coverage ? wantsHoleCoverage(record) : wantsInspection(record);
     if (!wanted) continue;
     // Deferred semantics come after all others.
-    const double d = distance(from, record.status.centroid) + (record.deferred ? 1e9 : 0.0);
+    const double d = distance(from, record.status.centroid) + (record.deferred || record.tours_later ? 1e9 : 0.0);
     if (d < best_distance) {  // strict: ties go to the lower id
       best_distance = d;
       best = id;
@@ -508,6 +509,7 @@ void MissionStateMachine::chooseNext(double now_s, const std::string& reason) {
     record.status.last_reason = "inspection started";
     record.status.inspection_passes = 0;
     record.share_before_tour = record.status.inspected_share;
+    record.tours_later = false;
     setBehaviour(now_s, Mode::kInspection, *id, reason);
     return;
   }
@@ -526,7 +528,7 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
 }
 
 std::optional<SemanticId> MissionStateMachine::sweepCandidate() const {
-  if (missionTimeLeftS() - timeToHomeS() - params_.return_home_reserve_s < params_.min_sweep_time_s) return std::nullopt;
+  if (spareTimeS() < params_.min_sweep_time_s) return std::nullopt;
   std::optional<SemanticId> best;
   double best_distance = std::numeric_limits<double>::infinity();
   const Vec3 from = robot_.value_or(home_);
@@ -557,6 +559,28 @@ void MissionStateMachine::startSweep(double now_s, SemanticId id, const std::str
                   ": " + percent(s.inspected_share) + " inspected, below the target " +
                   percent(params_.inspected_share_complete);
   setBehaviour(now_s, Mode::kInspection, id, reason + "; semantic " + std::to_string(id) + " " + s.last_reason);
+}
+
+double MissionStateMachine::spareTimeS() const {
+  return missionTimeLeftS() - timeToHomeS() - params_.return_home_reserve_s;
+}
+
+std::optional<std::string> MissionStateMachine::deferTours(SemanticId id) const {
+  // Inspection time per inspected face so far: a rough price of the faces still to inspect.
+  double spent_s = 0.0, faces_done = 0.0, waiting_faces = 0.0;
+  for (const auto& [other, record] : semantics_) {
+    const SemanticStatus& s = record.status;
+    spent_s += s.inspection_time_s;
+    faces_done += s.inspected_share * s.faces;
+    if (other != id && wantsInspection(record) && !record.tours_later) waiting_faces += (1.0 - s.inspected_share) * s.faces;
+  }
+  if (waiting_faces <= 0.0 || faces_done <= 0.0) return std::nullopt;
+  const SemanticStatus& s = semantics_.at(id).status;
+  const double per_face_s = spent_s / faces_done;
+  const double need_s = per_face_s * (waiting_faces + (1.0 - s.inspected_share) * s.faces);
+  if (spareTimeS() >= need_s) return std::nullopt;
+  return "another tour waits for the other semantics' first: " + seconds(std::max(0.0, spareTimeS())) +
+         " to spare, about " + seconds(need_s) + " needed for them and it";
 }
 
 std::string MissionStateMachine::belowTargetSummary() const {
@@ -597,6 +621,11 @@ void MissionStateMachine::finishInspectionTour(double now_s) {
   const bool holes_waiting = closest(true).has_value();  // Algorithm 2: new holes come first
   if (s.inspected_share < params_.inspected_share_complete && s.inspection_passes < params_.max_inspection_passes &&
       gain >= params_.min_inspection_pass_gain && !holes_waiting) {
+    if (const auto why = deferTours(active_semantic_)) {
+      record.tours_later = true;
+      finishSemanticPhase(now_s, SemanticPhase::kHolesDone, *why);
+      return;
+    }
     s.last_reason = "inspection tour " + std::to_string(s.inspection_passes) + " flown, another for the faces left";
     last_event_ = "semantic " + std::to_string(active_semantic_) + ": " + s.last_reason;
     return;  // the next drive requests the next tour

@@ -7,7 +7,9 @@
 // last one raised the inspected share by min_inspection_pass_gain, up to max_inspection_passes;
 // a semantic whose planning fails max_consecutive_failures times is retried once after all the
 // others), then exploration again. A semantic with holes detected during inspection is served after the
-// current tour (Algorithm 2's loop condition). When exploration has nothing left and every semantic
+// current tour (Algorithm 2's loop condition). Where the time left would not cover another tour
+// and the first tours of the semantics still waiting (estimated from the inspection time per face
+// so far), the further tours wait until those are flown. When exploration has nothing left and every semantic
 // has had its tours, the time left goes to residual sweeps of the semantics still below target
 // (the planner searches harder for views of the faces left), then home; the end reason names
 // the faces the planner judged unreachable. Budgets are checked between path segments, never
@@ -242,6 +244,7 @@ struct MissionCheckpoint {
     double share_before_tour = 0.0;
     bool deferred = false;
     bool sweeping = false;
+    bool tours_later = false;
   };
   double taken_at_s = 0.0;         ///< time of the machine's last call
   double start_time_s = 0.0;       ///< mission start
@@ -305,6 +308,7 @@ class MissionStateMachine {
     double share_before_tour = 0.0;       // inspected share when the current tour was started
     bool deferred = false;                // inspection failed from where the robot was: retry last
     bool sweeping = false;                // the current inspection round is a residual sweep
+    bool tours_later = false;             // its further tours wait for the others' first ones
   };
   struct Outstanding {
     std::uint64_t id = 0;
@@ -358,6 +362,8 @@ class MissionStateMachine {
   std::optional<SemanticId> sweepCandidate() const;
   void startSweep(double now_s, SemanticId id, const std::string& reason);
   std::string belowTargetSummary() const;
+  double spareTimeS() const;
+  std::optional<std::string> deferTours(SemanticId id) const;
   double timeToHomeS() const;
   double missionTimeLeftS() const;
   double behaviourTimeLeftS() const;

@@ -872,6 +872,37 @@ TEST(Inspection, ATourThatGainsTooLittleEndsThePasses) {
   EXPECT_NE(findSemantic(h.m.status(), 1)->last_reason.find("gained 1 %"), std::string::npos);
 }
 
+TEST(Inspection, AnotherTourWaitsWhenTheTimeLeftIsForTheOthersFirstTours) {
+  Harness h;
+  h.applyAll(script(Start::kInspectionPlanning));  // semantic 1 (100 faces), inspection requested at 21
+  h.apply(sem(21.5, 2, {kS1.x + 30, kS1.y, kS1.z}, 0, 0.0, 100000));  // a huge one waits for its first tour
+  h.apply(plan(22, PlanStatus::kFound, 10.0));
+  h.apply(sem(30, 1, kS1, 0, 0.6));
+  h.apply(path(32));  // +50 %: another tour would be due, but 100000 faces at ~0.2 s each do not fit
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 2);
+  const auto s1 = findSemantic(h.m.status(), 1);
+  EXPECT_EQ(s1->phase, SemanticPhase::kHolesDone);
+  EXPECT_NE(s1->last_reason.find("another tour waits for the other semantics' first"), std::string::npos)
+      << s1->last_reason;
+  // Semantic 2's tour done, semantic 1 gets its further tours.
+  h.apply(plan(33, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 1);
+}
+
+TEST(Inspection, AnotherTourIsFlownAtOnceWhenTimeAllowsTheOthersToo) {
+  Harness h;
+  h.applyAll(script(Start::kInspectionPlanning));
+  h.apply(sem(21.5, 2, {kS1.x + 30, kS1.y, kS1.z}, 0, 0.0, 100));  // a small one waits
+  h.apply(plan(22, PlanStatus::kFound, 10.0));
+  h.apply(sem(30, 1, kS1, 0, 0.6));
+  h.apply(path(32));
+  EXPECT_EQ(h.m.status().active_semantic, 1);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspection);
+  EXPECT_EQ(h.last_plan.semantic, 1);
+}
+
 TEST(Inspection, NewHolesComeBeforeAnotherTour) {
   Harness h;
   h.applyAll(script(Start::kInspectionFlying));
