@@ -16,7 +16,6 @@ import argparse
 import csv
 import html
 import json
-import math
 import os
 import signal
 import statistics
@@ -249,8 +248,9 @@ def svg_plot(world, groups, duration):
         line = " ".join(f"{x(t):.1f},{y(mean):.1f}" for t, mean, _, _, _ in band)
         parts.append(f'<polyline fill="none" stroke="{colour}" stroke-width="2"{dash} points="{line}"/>')
         ly = m + 8 + 18 * i
-        parts.append(f'<line x1="{w - m - 190}" y1="{ly}" x2="{w - m - 160}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>'
-                     f'<text x="{w - m - 154}" y="{ly + 4}">{g["planner"]}, {g["camera"]} ({g["runs"]} runs)</text>')
+        # Top left: coverage starts low, so the curves leave that corner free.
+        parts.append(f'<line x1="{m + 12}" y1="{ly}" x2="{m + 42}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>'
+                     f'<text x="{m + 48}" y="{ly + 4}">{g["planner"]}, {g["camera"]} ({g["runs"]} runs)</text>')
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 

@@ -13,7 +13,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
 from swaptest import TestFailure, run, unique_domain  # noqa: E402
@@ -37,17 +36,16 @@ def study(out, env, *extra):
             "--planners", "swap,gbplanner", "--camera", "level", "--runs", "2", "--duration", str(args.duration),
             "--out", out, "--wall-timeout", "300", *extra]
     print(f"running {' '.join(argv)}", flush=True)
-    started = time.monotonic()
     done = subprocess.run(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=1200)
     print(done.stdout[-4000:])
     check(done.returncode == 0, f"the study exited with {done.returncode}")
-    return done.stdout, time.monotonic() - started
+    return done.stdout
 
 
 def test():
     with tempfile.TemporaryDirectory(prefix="swap-study-") as out:
         env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()))
-        log, _ = study(out, env)
+        log = study(out, env)
         check("4 to fly" in log, "the study did not plan 4 runs")
         doc = json.load(open(os.path.join(out, "study.json")))
         groups = {(g["planner"], g["camera"]): g for g in doc["groups"]}
@@ -83,9 +81,9 @@ def test():
         check("<svg" in page and "<table" in page, "index.html lacks the plot or the table")
 
         # Resume: nothing is flown again; --report-only rebuilds the same aggregate.
-        log, wall = study(out, env)
+        log = study(out, env)
         check("0 to fly" in log, "a second call flew the runs again")
-        log, _ = study(out, env, "--report-only")
+        study(out, env, "--report-only")
         again = json.load(open(os.path.join(out, "study.json")))
         check(again["groups"] == doc["groups"], "--report-only changed the aggregate")
 
