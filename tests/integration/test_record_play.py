@@ -82,7 +82,9 @@ def test():
         mode, coverage, explored, flown, semantics = status_figures(shown_status.stdout)
         print(f"replayed: mode {mode}, coverage {coverage} %, explored {explored} m3, flown {flown} m, {semantics}")
         check(mode == live["mode"], f"replayed mode {mode}, live {live['mode']}")
-        check(abs(coverage - 100 * live["mesh_coverage"]) < 0.051, f"replayed coverage {coverage}, live {live}")
+        # One printed decimal (0.05) plus the drift between the exported status and the last one
+        # recorded after it (meshing may still publish: within the 5e-4 the page is held to below).
+        check(abs(coverage - 100 * live["mesh_coverage"]) < 0.101, f"replayed coverage {coverage}, live {live}")
         check(abs(explored - live["explored_volume_m3"]) < 0.51, f"replayed explored {explored}, live {live}")
         check(abs(flown - live["distance_flown_m"]) < 0.51, f"replayed distance {flown}, live {live}")
         check({s["id"]: s["phase"] for s in live["semantics"]} == {i: p for i, (p, _) in semantics.items()},
