@@ -76,14 +76,14 @@ def run_dir(a, world, planner, camera, k):
 def run_missions(a):
     # Seed by seed: a study cut short still has about as many runs of every planner and camera.
     jobs = [(w, p, c, k) for k in range(1, a.runs + 1) for w in a.world for c in a.camera for p in a.planners]
-    todo = [j for j in jobs if a.fresh or not os.path.exists(os.path.join(run_dir(a, *j), "summary.json"))]
-    print(f"[study] {len(jobs)} runs, {len(jobs) - len(todo)} already there, {len(todo)} to fly; out: {a.out}",
+    pending = [j for j in jobs if a.fresh or not os.path.exists(os.path.join(run_dir(a, *j), "summary.json"))]
+    print(f"[study] {len(jobs)} runs, {len(jobs) - len(pending)} already there, {len(pending)} to fly; out: {a.out}",
           flush=True)
     walls = []
-    for i, (w, p, c, k) in enumerate(todo, 1):
+    for i, (w, p, c, k) in enumerate(pending, 1):
         out = run_dir(a, w, p, c, k)
-        eta = f", about {statistics.median(walls) * (len(todo) - i + 1) / 60:.0f} min left" if walls else ""
-        print(f"[study] {i}/{len(todo)}: {world_name(w)} {p} {c} camera run {k}{eta}", flush=True)
+        eta = f", about {statistics.median(walls) * (len(pending) - i + 1) / 60:.0f} min left" if walls else ""
+        print(f"[study] {i}/{len(pending)}: {world_name(w)} {p} {c} camera run {k}{eta}", flush=True)
         started = time.monotonic()
         cmd = [sys.executable, os.path.join(ROOT, "tools/demo.py"), "--bin", a.bin, "--world", w, "--planner", p,
                "--camera", c, "--seed", str(k), "--duration", str(a.duration), "--out", out, "--quiet",
@@ -177,9 +177,11 @@ def summarise(world, planner, camera, runs, reach):
     for r in runs:
         for s in r["summary"].get("per_semantic") or []:
             per.setdefault(str(s["id"]), {"name": s.get("object"), "values": []})["values"].append(s["coverage_percent"])
-    g["per_semantic"] = {sid: {"name": v["name"], "mean": mean_std(v["values"])[0], "std": mean_std(v["values"])[1],
-                               "reachable_percent": (reach or {}).get("semantics", {}).get(sid)}
-                         for sid, v in sorted(per.items(), key=lambda kv: int(kv[0]))}
+    g["per_semantic"] = {}
+    for sid, v in sorted(per.items(), key=lambda kv: int(kv[0])):
+        mean, std = mean_std(v["values"])
+        g["per_semantic"][sid] = {"name": v["name"], "mean": mean, "std": std,
+                                  "reachable_percent": (reach or {}).get("semantics", {}).get(sid)}
     g["end_reasons"] = [r["summary"].get("end_reason") for r in runs]
     g["run_finals"] = finals
     duration = max(r["curve"][-1][0] for r in runs if r["curve"]) if any(r["curve"] for r in runs) else 0.0

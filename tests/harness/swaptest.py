@@ -28,6 +28,12 @@ class TestFailure(Exception):
     pass
 
 
+def check(condition, what):
+    """Fails the test with `what` unless `condition` holds."""
+    if not condition:
+        raise TestFailure(what)
+
+
 DOMAIN_LOCKS = os.path.join(tempfile.gettempdir(), "swap-test-domains")
 _held_domain = None
 

@@ -18,7 +18,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, mission_argv, run  # noqa: E402
+from swaptest import check, mission_argv, ProcessGroup, run  # noqa: E402
 
 here = os.path.dirname(os.path.abspath(__file__))
 parser = argparse.ArgumentParser()
@@ -46,11 +46,6 @@ def world_bounds(path):
     """[min, max] of the world file's `bounds: {min: [x, y, z], max: [x, y, z]}`."""
     m = re.search(r"^bounds:\s*\{min:\s*\[([^\]]*)\],\s*max:\s*\[([^\]]*)\]", open(path).read(), re.M)
     return [[float(v) for v in m.group(i).split(",")] for i in (1, 2)]
-
-
-def check(condition, what):
-    if not condition:
-        raise TestFailure(what)
 
 
 def test():

@@ -16,7 +16,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import TestFailure, run, unique_domain  # noqa: E402
+from swaptest import check, run, unique_domain  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 
@@ -27,11 +27,6 @@ parser.add_argument("--planner", required=True, choices=["swap", "gbplanner", "g
 parser.add_argument("--duration", type=float, default=600, help="[s] mission time")
 parser.add_argument("--min-coverage", type=float, default=0.0, help="[%%] final ground-truth coverage")
 args = parser.parse_args()
-
-
-def check(condition, what):
-    if not condition:
-        raise TestFailure(what)
 
 
 def test():

@@ -25,7 +25,7 @@ import urllib.error
 import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, config_copy, mission_argv, run, start_mission  # noqa: E402
+from swaptest import check, config_copy, mission_argv, ProcessGroup, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True, help="directory of swap's binaries")
@@ -38,11 +38,6 @@ args = parser.parse_args()
 CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle=swiftshader",
                   "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
                   "--window-size=1280,800"]
-
-
-def check(condition, what):
-    if not condition:
-        raise TestFailure(what)
 
 
 def http(port, path, body=None, raw=None, timeout=10):

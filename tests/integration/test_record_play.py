@@ -16,7 +16,7 @@ import sys
 import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import check, ProcessGroup, run  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 
@@ -24,11 +24,6 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
 parser.add_argument("--world", required=True)
 args = parser.parse_args()
-
-
-def check(condition, what):
-    if not condition:
-        raise TestFailure(what)
 
 
 def swapctl(group, *argv, timeout=30):

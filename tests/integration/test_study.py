@@ -15,7 +15,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import TestFailure, run, unique_domain  # noqa: E402
+from swaptest import check, run, unique_domain  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 
@@ -24,11 +24,6 @@ parser.add_argument("--bin", required=True)
 parser.add_argument("--world", required=True)
 parser.add_argument("--duration", type=float, default=400, help="[s] mission time per run")
 args = parser.parse_args()
-
-
-def check(condition, what):
-    if not condition:
-        raise TestFailure(what)
 
 
 def study(out, env, *extra):
