@@ -47,15 +47,16 @@ inspection:                     # semantics inspection (paper III-D)
   graph_vertices: 250           # G_I uniform vertices also evaluated as viewpoints
   roadmap_density: 0.25         # [1/m^3] G_I uniform vertices per m^3 of the region (connectivity)
   max_roadmap_vertices: 2000
-  viewpoint_samples: 4000       # face-directed viewpoint samples at most
+  viewpoint_samples: 8000       # face-directed viewpoint samples at most
   tries_per_face: 3             # samples aimed at one not yet covered face
+  candidate_rounds: 2           # sampling rounds: round r aims at faces fewer than r viewpoints see
   yaw_samples: 8
   edge_max: 2.0                 # [m]
   box_margin: 1.5               # [m] beyond l_max around the oriented box
   min_view_distance: 0.7        # [m] closer views put the inflated robot box into the surface voxels
   yaw_rate_dps: 60              # for execution time
   tsp_time_ms: 30               # per candidate tour
-  min_tour_share: 0.01          # a tour must inspect at least this share of the mesh area
+  min_tour_share: 0.03          # a tour must inspect at least this share of the mesh area (residual sweeps: any)
   cover_share: 0.97             # a tour stops at this share of the inspectable area (the rest: a later pass)
   acceleration_mps2: 1.0        # [m/s^2] vehicle acceleration, for execution time
   theta_i_max_deg: 45           # paper: 45

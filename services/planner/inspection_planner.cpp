@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <chrono>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -16,11 +16,13 @@ namespace swap::planner {
 void InspectionParams::validate() const {
   if (candidate_tours < 1) throw std::invalid_argument("candidate_tours must be >= 1");
   if (!(top_share > 0 && top_share <= 1)) throw std::invalid_argument("top_share must be in (0, 1]");
-  if (graph_vertices < 2 || viewpoint_samples < 1 || yaw_samples < 1)
-    throw std::invalid_argument("graph_vertices >= 2, viewpoint_samples >= 1, yaw_samples >= 1");
+  if (graph_vertices < 2 || viewpoint_samples < 1 || yaw_samples < 1 || tries_per_face < 1 || candidate_rounds < 1)
+    throw std::invalid_argument(
+        "graph_vertices >= 2, viewpoint_samples, yaw_samples, tries_per_face and candidate_rounds >= 1");
   if (!(roadmap_density >= 0) || max_roadmap_vertices < graph_vertices)
     throw std::invalid_argument("roadmap_density must be >= 0 and max_roadmap_vertices >= graph_vertices");
-  if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0)) throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
+  if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0))
+    throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
   if (!(min_tour_share >= 0 && min_tour_share < 1)) throw std::invalid_argument("min_tour_share must be in [0, 1)");
   if (!(cover_share > 0 && cover_share <= 1)) throw std::invalid_argument("cover_share must be in (0, 1]");
   if (!(acceleration > 0)) throw std::invalid_argument("acceleration must be > 0");
@@ -39,13 +41,18 @@ InspectionPlanner::InspectionPlanner(const InspectionParams& params, const Colli
 namespace {
 
 struct Viewpoint {
-  int vertex;                  ///< in G_I
+  int vertex;  ///< in G_I
   double yaw;
-  double pitch;                ///< camera elevation (0 without a gimbal)
+  double pitch;                 ///< camera elevation (0 without a gimbal)
   std::vector<uint32_t> faces;  ///< L_i
 };
 
-double headingTo(const core::Vec3& from, const core::Vec3& to) { return std::atan2(to.y() - from.y(), to.x() - from.x()); }
+constexpr double kWidestShare = 0.75;  // share of face-directed samples near the widest view
+constexpr double kWidestCone = 0.3;    // their share of tan(theta_max) off the normal
+
+double headingTo(const core::Vec3& from, const core::Vec3& to) {
+  return std::atan2(to.y() - from.y(), to.x() - from.x());
+}
 double elevationTo(const core::Vec3& from, const core::Vec3& to) {
   const core::Vec3 d = to - from;
   return std::atan2(d.z(), std::hypot(d.x(), d.y()));
@@ -68,7 +75,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   const double cover_share = e > 0 ? 1.0 : params_.cover_share;
   InspectionResult result;
   auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
-  if (const auto problem = semantic.validate(); !problem.empty()) return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
+  if (const auto problem = semantic.validate(); !problem.empty())
+    return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
 
   std::vector<uint32_t> pending;
   for (uint32_t f = 0; f < semantic.faces.size(); ++f)
@@ -91,9 +99,9 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   region.min = region.min.cwiseMax(grid.bounds().min);
   region.max = region.max.cwiseMin(grid.bounds().max);
   CollisionChecker checker(grid, collision_);
-  checker.prepare({region.min.cwiseMin(robot) - core::Vec3::Constant(1.0),
-                   region.max.cwiseMax(robot) + core::Vec3::Constant(1.0)},
-                  robot);
+  checker.prepare(
+      {region.min.cwiseMin(robot) - core::Vec3::Constant(1.0), region.max.cwiseMax(robot) + core::Vec3::Constant(1.0)},
+      robot);
 
   // G_I: a roadmap sampled over the region (PRM style: every free sample joins its free
   // neighbours), the robot joined to it directly or by an OMPL path, then face-directed viewpoints.
@@ -207,39 +215,52 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     }
     if (!best.faces.empty()) viewpoints.push_back(std::move(best));
   }
-  // Face-directed viewpoints, aimed at faces no candidate sees yet (a few tries each), until every
-  // face has a candidate or the sample budget is spent: large meshes get as many as they need.
-  std::vector<uint8_t> has_candidate(semantic.faces.size(), 0);
+  // Face-directed viewpoints, aimed at faces fewer than `rounds` candidates see yet (a few tries
+  // each), round after round until the sample budget is spent: large meshes get as many as they
+  // need, and a second round gives the cover a choice between overlapping views.
+  std::vector<uint8_t> candidates(semantic.faces.size(), 0);
   for (const auto& vp : viewpoints)
-    for (uint32_t f : vp.faces) has_candidate[f] = 1;
+    for (uint32_t f : vp.faces) candidates[f] = static_cast<uint8_t>(std::min(255, candidates[f] + 1));
+  // On a plane, a view along the normal at distance d inspects the disc of radius
+  // min(d tan theta_max, sqrt(l_max^2 - d^2)): widest at d = l_max cos theta_max.
+  const double widest_distance =
+      std::clamp(params_.camera.l_max * std::cos(params_.camera.theta_max), min_view_distance, params_.camera.l_max);
   std::vector<uint32_t> order_faces = pending;
   std::shuffle(order_faces.begin(), order_faces.end(), rng_);
   int samples = 0;
-  for (uint32_t f : order_faces) {
-    if (samples >= viewpoint_samples || std::chrono::steady_clock::now() >= deadline) break;
-    for (int attempt = 0; attempt < tries_per_face && !has_candidate[f] && samples < viewpoint_samples; ++attempt) {
-      ++samples;
-      const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
-      if (n.isZero()) break;
-      // A direction within theta_max of the normal, at a distance the camera resolves.
-      core::Vec3 dir;
-      do {
-        dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
-      } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
-      dir = (n + std::tan(params_.camera.theta_max) * cone * u01(rng_) * dir.normalized()).normalized();
-      if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
-      const double dist = min_view_distance + u01(rng_) * (params_.camera.l_max - min_view_distance);
-      const core::Vec3 p = c + dir * dist;
-      if (!grid.inside(p) || !checker.pointFree(p)) continue;
-      const double yaw = headingTo(p, c), pitch = params_.camera.clampPitch(elevationTo(p, c));
-      auto seen = visibility(p, yaw, pitch);
-      if (seen.empty()) continue;
-      const int v = g.addVertex(p);
-      if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
-      for (uint32_t s2 : seen) has_candidate[s2] = 1;
-      viewpoints.push_back({v, yaw, pitch, std::move(seen)});
+  for (int round = 1; round <= params_.candidate_rounds; ++round)
+    for (uint32_t f : order_faces) {
+      if (samples >= viewpoint_samples || std::chrono::steady_clock::now() >= deadline) break;
+      for (int attempt = 0; attempt < tries_per_face && candidates[f] < round && samples < viewpoint_samples;
+           ++attempt) {
+        ++samples;
+        const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
+        if (n.isZero()) break;
+        // A direction within theta_max of the normal, at a distance the camera resolves. Most
+        // samples sit near the normal at the distance whose footprint is widest; the rest spread
+        // over the whole cone and range for faces in tight places.
+        const bool widest = u01(rng_) < kWidestShare;
+        core::Vec3 dir;
+        do {
+          dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
+        } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
+        const double spread = widest ? kWidestCone : cone;
+        dir = (n + std::tan(params_.camera.theta_max) * spread * u01(rng_) * dir.normalized()).normalized();
+        if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
+        const double dist =
+            widest ? std::clamp(widest_distance * (0.85 + 0.3 * u01(rng_)), min_view_distance, params_.camera.l_max)
+                   : min_view_distance + u01(rng_) * (params_.camera.l_max - min_view_distance);
+        const core::Vec3 p = c + dir * dist;
+        if (!grid.inside(p) || !checker.pointFree(p)) continue;
+        const double yaw = headingTo(p, c), pitch = params_.camera.clampPitch(elevationTo(p, c));
+        auto seen = visibility(p, yaw, pitch);
+        if (seen.empty()) continue;
+        const int v = g.addVertex(p);
+        if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
+        for (uint32_t s2 : seen) candidates[s2] = static_cast<uint8_t>(std::min(255, candidates[s2] + 1));
+        viewpoints.push_back({v, yaw, pitch, std::move(seen)});
+      }
     }
-  }
   result.graph_vertices = g.size();
 
   // The robot may have joined a part of the roadmap that no viewpoint is on (a random roadmap
@@ -271,8 +292,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
     // elsewhere); none at all with the robot on the roadmap means what is left is residual.
     if (g.edges(root).empty()) return done(PlanOutcome::kNoPath, "the robot cannot reach the inspection roadmap");
     if (!viewpoints.empty()) return done(PlanOutcome::kNoPath, "no viewpoint is reachable from the robot");
-    return done(PlanOutcome::kNoGain, std::to_string(pending.size()) +
-                                          " faces left are residual: no collision-free viewpoint inspects them");
+    return done(PlanOutcome::kNoGain,
+                std::to_string(pending.size()) + " faces left are residual: no collision-free viewpoint inspects them");
   }
 
   // A few faces left over are not worth a tour of the whole semantic.

@@ -30,8 +30,9 @@ struct InspectionParams {
   double roadmap_density = 0.25;     ///< [1/m^3] uniform vertices per m^3 of the region: a large
                                      ///< semantic's roadmap stays connected (capped by max_roadmap_vertices)
   int max_roadmap_vertices = 2000;
-  int viewpoint_samples = 4000;      ///< face-directed viewpoint samples at most (visibility)
+  int viewpoint_samples = 8000;      ///< face-directed viewpoint samples at most (visibility)
   int tries_per_face = 3;            ///< samples aimed at one uncovered face before moving on
+  int candidate_rounds = 2;          ///< sampling rounds: round r aims at faces fewer than r candidates see
   int yaw_samples = 8;               ///< yaws tried per uniform vertex
   double edge_max = 2.0;             ///< [m]
   double box_margin = 1.5;           ///< [m] added to the oriented box (beyond l_max)
@@ -41,7 +42,7 @@ struct InspectionParams {
   double acceleration = 1.0;         ///< [m/s^2] for execution time: short hops never reach speed
   double yaw_rate = 1.0;             ///< [rad/s] for execution time
   double tsp_time_ms = 30;           ///< per candidate tour
-  double min_tour_share = 0.01;      ///< a tour must inspect at least this share of the mesh area
+  double min_tour_share = 0.03;      ///< a tour must inspect at least this share of the mesh area
   double cover_share = 0.97;         ///< a cover stops at this share of the inspectable area: the
                                      ///< last few percent cost a third of the viewpoints (next pass)
   uint64_t seed = 1;

@@ -72,6 +72,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   in.viewpoint_samples = static_cast<int>(c.getInt("inspection.viewpoint_samples", {1, 100000}));
   in.yaw_samples = static_cast<int>(c.getInt("inspection.yaw_samples", {1, 360}));
   in.tries_per_face = static_cast<int>(c.getInt("inspection.tries_per_face", {1, 1000}));
+  in.candidate_rounds = static_cast<int>(c.getInt("inspection.candidate_rounds", {1, 10}));
   in.edge_max = c.getDouble("inspection.edge_max", {0.1, 20});
   in.box_margin = c.getDouble("inspection.box_margin", {0, 50});
   in.min_view_distance = c.getDouble("inspection.min_view_distance", {0, 10});

@@ -115,7 +115,8 @@ TEST(Inspection, CoverCoversEveryCoverableFaceAndStartsAtTheRobot) {
     if (std::abs(box.normal(f).z()) >= 0.5) continue;
     bool seen = false;
     for (int i : r.viewpoint_indices)
-      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], r.path.pitches.empty() ? 0.0 : r.path.pitches[i], box.centroid(f), box.normal(f));
+      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], r.path.pitches.empty() ? 0.0 : r.path.pitches[i],
+                              box.centroid(f), box.normal(f));
     EXPECT_TRUE(seen) << "face " << f;
   }
   // The tour is collision-free.
@@ -124,11 +125,41 @@ TEST(Inspection, CoverCoversEveryCoverableFaceAndStartsAtTheRobot) {
   EXPECT_TRUE(checker.pathFree(r.path.points));
 }
 
+TEST(Inspection, AWallIsCoveredByFewWideViews) {
+  // A 10 x 3 m wall face on: a view along the normal at l_max cos(theta_max) inspects a disc of
+  // radius l_max sin(theta_max), and discs that tile a plane each cover 2.6 r^2 of it. A 3 m strip
+  // and a randomised greedy cover need more, but views sampled at random distances within l_max
+  // need 2.5 times as many (50 here), views near the widest distance about 2.2 times (43).
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(16, 8, 6), false);
+  testmaps::fill(tree, Vec3(3, 3.8, 1.5), Vec3(13, 4.2, 4.5), true);
+  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(16, 8, 6)};
+  const auto grid = testmaps::gridOf(tree, bounds);
+  auto wall = boxMesh(Vec3(3, 3.8, 1.5), Vec3(13, 4.2, 4.5), 20);
+  InspectionParams params = inspectionParams();
+  params.cover_share = 0.97;
+  const auto r = InspectionPlanner(params, CollisionParams{}).plan(grid, wall, Vec3(1, 1, 3), 0.0);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  double covered_side_area = 0;  // the faces of the two long sides the tour's views inspect
+  for (size_t f = 0; f < wall.faces.size(); ++f) {
+    if (std::abs(wall.normal(f).y()) < 0.5) continue;
+    bool seen = false;
+    for (int i : r.viewpoint_indices)
+      seen = seen ||
+             params.camera.sees(r.path.points[i], r.path.yaws[i], r.path.pitches[i], wall.centroid(f), wall.normal(f));
+    if (seen) covered_side_area += wall.area(f);
+  }
+  EXPECT_GT(covered_side_area, 0.9 * 60.0);
+  const double disc = std::pow(params.camera.l_max * std::sin(params.camera.theta_max), 2);
+  const double ideal_views = covered_side_area / (2.6 * disc);
+  EXPECT_LT(double(r.viewpoint_indices.size()), 2.3 * ideal_views) << "ideal " << ideal_views;
+}
+
 TEST(Inspection, AGimbalLetsTheCameraInspectTopFaces) {
   InspectionCamera cam;
   cam.l_max = 1.5;
   const Vec3 top_centre(0, 0, 0), up(0, 0, 1), eye(0.3, 0, 1.0);
-  EXPECT_FALSE(cam.sees(eye, M_PI, 0.0, top_centre, up));          // level: outside the frustum
+  EXPECT_FALSE(cam.sees(eye, M_PI, 0.0, top_centre, up));                   // level: outside the frustum
   EXPECT_FALSE(cam.sees(eye, M_PI, cam.clampPitch(-1.2), top_centre, up));  // no gimbal: clamped to 0
   cam.min_pitch = -M_PI / 2;
   cam.max_pitch = M_PI / 6;
@@ -148,7 +179,8 @@ TEST(Inspection, AGimbalLetsTheCameraInspectTopFaces) {
     ++top;
     bool seen = false;
     for (int i : r.viewpoint_indices)
-      seen = seen || params.camera.sees(r.path.points[i], r.path.yaws[i], r.path.pitches[i], box.centroid(f), box.normal(f));
+      seen = seen ||
+             params.camera.sees(r.path.points[i], r.path.yaws[i], r.path.pitches[i], box.centroid(f), box.normal(f));
     top_seen += seen;
   }
   ASSERT_GT(top, 0u);
