@@ -87,6 +87,15 @@ struct Scene {
   std::unique_ptr<OccupancyGrid> grid;
 };
 
+// Whether some viewpoint of the tour inspects face f.
+bool tourSees(const InspectionResult& r, const InspectionCamera& cam, const SemanticModel& mesh, size_t f) {
+  for (int i : r.viewpoint_indices) {
+    const double pitch = r.path.pitches.empty() ? 0.0 : r.path.pitches[i];
+    if (cam.sees(r.path.points[i], r.path.yaws[i], pitch, mesh.centroid(f), mesh.normal(f))) return true;
+  }
+  return false;
+}
+
 InspectionParams inspectionParams() {
   InspectionParams p;
   p.camera.l_max = 1.5;
@@ -113,11 +122,7 @@ TEST(Inspection, CoverCoversEveryCoverableFaceAndStartsAtTheRobot) {
   InspectionCamera cam = inspectionParams().camera;
   for (size_t f = 0; f < box.faces.size(); ++f) {
     if (std::abs(box.normal(f).z()) >= 0.5) continue;
-    bool seen = false;
-    for (int i : r.viewpoint_indices)
-      seen = seen || cam.sees(r.path.points[i], r.path.yaws[i], r.path.pitches.empty() ? 0.0 : r.path.pitches[i],
-                              box.centroid(f), box.normal(f));
-    EXPECT_TRUE(seen) << "face " << f;
+    EXPECT_TRUE(tourSees(r, cam, box, f)) << "face " << f;
   }
   // The tour is collision-free.
   CollisionChecker checker(*scene.grid, CollisionParams{});
@@ -142,12 +147,7 @@ TEST(Inspection, AWallIsCoveredByFewWideViews) {
   ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
   double covered_side_area = 0;  // the faces of the two long sides the tour's views inspect
   for (size_t f = 0; f < wall.faces.size(); ++f) {
-    if (std::abs(wall.normal(f).y()) < 0.5) continue;
-    bool seen = false;
-    for (int i : r.viewpoint_indices)
-      seen = seen ||
-             params.camera.sees(r.path.points[i], r.path.yaws[i], r.path.pitches[i], wall.centroid(f), wall.normal(f));
-    if (seen) covered_side_area += wall.area(f);
+    if (std::abs(wall.normal(f).y()) >= 0.5 && tourSees(r, params.camera, wall, f)) covered_side_area += wall.area(f);
   }
   EXPECT_GT(covered_side_area, 0.9 * 60.0);
   const double disc = std::pow(params.camera.l_max * std::sin(params.camera.theta_max), 2);
