@@ -14,6 +14,7 @@ max_inspection_passes: 3         # tours per semantic: later ones serve faces th
 min_inspection_pass_gain: 0.02   # a tour that raised the inspected share less ends the passes
 max_residual_sweeps: 2           # with time left and nothing else to do: sweeps per semantic below target
 min_sweep_time_s: 60             # a sweep starts only with this much time beyond the way home and its reserve
+final_sweep: true                # then one more round for every semantic below 100 %, closest first, before home
 auto_start: false                # start without a ground command (`--auto-start`)
 exit_when_done: false            # end the process at mission end (`--exit-when-done`)
 exploration_only: false          # the baselines: explore for the whole mission, no semantic behaviours (`--exploration-only`)

@@ -99,7 +99,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"share_before_tour", s.share_before_tour},
                          {"deferred", s.deferred},
                          {"sweeping", s.sweeping},
-                         {"tours_later", s.tours_later}});
+                         {"tours_later", s.tours_later},
+                         {"final_swept", s.final_swept}});
   }
   json timeline = json::array();
   for (const auto& t : m.timeline)
@@ -175,6 +176,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.deferred = s["deferred"].boolean();
     out.sweeping = s["sweeping"].boolean();
     out.tours_later = s["tours_later"].boolean();
+    out.final_swept = s["final_swept"].boolean();
     m.semantics.push_back(std::move(out));
   }
   const Field tl = mf["timeline"];

@@ -131,7 +131,8 @@ TEST(MissionCheckpoint, BadFilesNameTheField) {
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
   };
-  refused(edit("\"version\": 2", "\"version\": 9"), "checkpoint.version");
+  refused(edit("\"version\": " + std::to_string(sv::kCheckpointVersion), "\"version\": 9"), "checkpoint.version");
+  refused(edit("\"final_swept\"", "\"final_swept_\""), "checkpoint.mission.semantics[0].final_swept: missing");
   refused(edit("\"behaviour\": \"", "\"behaviour\": \"flying_"), "checkpoint.mission.behaviour: unknown value");
   refused(edit("\"next_id\": ", "\"next_id\": -"), "checkpoint.mission.next_id");
   refused(edit("\"faces\": 120", "\"faces\": \"many\""), "checkpoint.mission.semantics[0].faces");

@@ -191,7 +191,7 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   for (const auto& [id, r] : semantics_)
     c.semantics.push_back(
         {r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred, r.sweeping,
-         r.tours_later});
+         r.tours_later, r.final_swept});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -230,7 +230,8 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
       check(finite(t) && t >= 0, which + "times must be >= 0");
     check(finite(s.share_before_tour), which + "share_before_tour is not finite");
     semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
-                                            s.share_before_tour, s.deferred, s.sweeping, s.tours_later};
+                                            s.share_before_tour, s.deferred, s.sweeping, s.tours_later,
+                                            s.final_swept};
   }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
@@ -520,45 +521,58 @@ void MissionStateMachine::chooseNext(double now_s, const std::string& reason) {
 void MissionStateMachine::finishExploration(double now_s, StepResult& out, const std::string& reason) {
   if (hasPendingSemanticWork()) {
     chooseNext(now_s, reason);
-  } else if (const auto id = sweepCandidate()) {
-    startSweep(now_s, *id, reason);
+  } else if (const auto sweep = sweepCandidate()) {
+    startSweep(now_s, *sweep, reason);
   } else {
     enterReturnHome(now_s, out, "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary());
   }
 }
 
-std::optional<SemanticId> MissionStateMachine::sweepCandidate() const {
+std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() const {
   if (spareTimeS() < params_.min_sweep_time_s) return std::nullopt;
-  std::optional<SemanticId> best;
-  double best_distance = std::numeric_limits<double>::infinity();
   const Vec3 from = robot_.value_or(home_);
+  // Residual sweeps of the semantics below target come first: fewest sweeps, then the closest, so
+  // every semantic gets its first before any its second. Then the final sweep, closest first.
+  std::optional<Sweep> residual, final;
+  double residual_cost = std::numeric_limits<double>::infinity(), final_cost = residual_cost;
   for (const auto& [id, record] : semantics_) {
     const SemanticStatus& s = record.status;
-    if (s.phase != SemanticPhase::kInspected || s.faces < params_.min_semantic_faces ||
-        s.inspected_share >= params_.inspected_share_complete || s.sweeps >= params_.max_residual_sweeps)
-      continue;
-    // Fewest sweeps first, then the closest: every semantic gets its first before any its second.
-    const double d = distance(from, s.centroid) + 1e9 * s.sweeps;
-    if (d < best_distance) {
-      best_distance = d;
-      best = id;
+    if (s.phase != SemanticPhase::kInspected || s.faces < params_.min_semantic_faces) continue;
+    const double d = distance(from, s.centroid);
+    if (s.inspected_share < params_.inspected_share_complete && s.sweeps < params_.max_residual_sweeps) {
+      if (d + 1e9 * s.sweeps < residual_cost) {
+        residual_cost = d + 1e9 * s.sweeps;
+        residual = Sweep{id, false};
+      }
+    } else if (params_.final_sweep && !record.final_swept && s.inspected_share < 1.0 && d < final_cost) {
+      final_cost = d;
+      final = Sweep{id, true};
     }
   }
-  return best;
+  return residual ? residual : final;
 }
 
-void MissionStateMachine::startSweep(double now_s, SemanticId id, const std::string& reason) {
-  SemanticRecord& record = semantics_.at(id);
+void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::string& reason) {
+  SemanticRecord& record = semantics_.at(sweep.id);
   SemanticStatus& s = record.status;
   record.sweeping = true;
+  record.final_swept = record.final_swept || sweep.final;
   ++s.sweeps;
   s.phase = SemanticPhase::kInspection;
   s.inspection_passes = 0;
   record.share_before_tour = s.inspected_share;
-  s.last_reason = "residual sweep " + std::to_string(s.sweeps) + " of " + std::to_string(params_.max_residual_sweeps) +
-                  ": " + percent(s.inspected_share) + " inspected, below the target " +
-                  percent(params_.inspected_share_complete);
-  setBehaviour(now_s, Mode::kInspection, id, reason + "; semantic " + std::to_string(id) + " " + s.last_reason);
+  if (sweep.final) {
+    s.last_reason = "final sweep: " + percent(s.inspected_share) + " inspected";
+  } else {
+    s.last_reason = "residual sweep " + std::to_string(s.sweeps) + " of " +
+                    std::to_string(params_.max_residual_sweeps) + ": " + percent(s.inspected_share) +
+                    " inspected, below the target " + percent(params_.inspected_share_complete);
+  }
+  setBehaviour(now_s, Mode::kInspection, sweep.id, reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
+}
+
+double MissionStateMachine::roundTarget(const SemanticRecord& record) const {
+  return record.sweeping && record.final_swept ? 1.0 : params_.inspected_share_complete;
 }
 
 double MissionStateMachine::spareTimeS() const {
@@ -590,7 +604,8 @@ std::string MissionStateMachine::belowTargetSummary() const {
     if (s.faces < params_.min_semantic_faces || s.inspected_share >= params_.inspected_share_complete) continue;
     out += out.empty() ? "; below target: " : "; ";
     out += "semantic " + std::to_string(id) + " at " + percent(s.inspected_share) + " after " +
-           std::to_string(s.sweeps) + " residual sweeps, ";
+           std::to_string(s.sweeps - (record.final_swept ? 1 : 0)) + " residual sweeps" +
+           (record.final_swept ? " and the final sweep, " : ", ");
     if (s.unreachable_faces > 0) {
       out += std::to_string(s.unreachable_faces) + " of " + std::to_string(s.faces) +
              " faces judged unreachable (no collision-free viewpoint within l_max and theta_max inspects them)";
@@ -619,7 +634,7 @@ void MissionStateMachine::finishInspectionTour(double now_s) {
   record.share_before_tour = s.inspected_share;
   ++s.inspection_passes;
   const bool holes_waiting = closest(true).has_value();  // Algorithm 2: new holes come first
-  if (s.inspected_share < params_.inspected_share_complete && s.inspection_passes < params_.max_inspection_passes &&
+  if (s.inspected_share < roundTarget(record) && s.inspection_passes < params_.max_inspection_passes &&
       gain >= params_.min_inspection_pass_gain && !holes_waiting) {
     if (const auto why = deferTours(active_semantic_)) {
       record.tours_later = true;
@@ -795,7 +810,7 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
     }
     case Mode::kInspection: {
       const SemanticRecord& record = semantics_.at(active_semantic_);
-      if (record.status.inspected_share >= params_.inspected_share_complete) {
+      if (record.status.inspected_share >= roundTarget(record)) {
         finishSemanticPhase(now_s, SemanticPhase::kInspected, "inspected share reached");
         return true;
       }

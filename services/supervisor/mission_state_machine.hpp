@@ -11,8 +11,9 @@
 // and the first tours of the semantics still waiting (estimated from the inspection time per face
 // so far), the further tours wait until those are flown. When exploration has nothing left and every semantic
 // has had its tours, the time left goes to residual sweeps of the semantics still below target
-// (the planner searches harder for views of the faces left), then home; the end reason names
-// the faces the planner judged unreachable. Budgets are checked between path segments, never
+// (the planner searches harder for views of the faces left), then to a final sweep over every
+// semantic not yet fully inspected (closest first, one round each, aiming at all its faces), then
+// home; the end reason names the faces the planner judged unreachable. Budgets are checked between path segments, never
 // mid-segment; the return-home trigger and the failsafes act immediately. See FAILSAFES.md.
 #pragma once
 
@@ -108,6 +109,8 @@ struct Params {
                                             ///< nothing else is left (0 disables)
   double min_sweep_time_s = 60.0;           ///< a sweep starts only with this much time to spare
                                             ///< beyond the way home and its reserve
+  bool final_sweep = true;                  ///< after the residual sweeps, one more round for every
+                                            ///< semantic not fully inspected, aiming at all faces
   std::size_t max_timeline_entries = 2000;  ///< oldest mode changes are dropped beyond this
 
   /// Throws std::invalid_argument naming the first bad field.
@@ -181,7 +184,7 @@ struct SemanticStatus {
   double inspection_time_s = 0.0;     ///< total time spent in inspection of it
   std::uint32_t inspection_passes = 0; ///< tours flown in the current round
   std::uint32_t reopen_count = 0;     ///< times it was reopened because its mesh grew
-  std::uint32_t sweeps = 0;           ///< residual sweeps started
+  std::uint32_t sweeps = 0;           ///< sweeps started: residual ones, then the final one
   std::uint32_t unreachable_faces = 0;  ///< the planner's last count of faces no view inspects
   std::string last_reason;            ///< why its phase last changed
 };
@@ -245,6 +248,7 @@ struct MissionCheckpoint {
     bool deferred = false;
     bool sweeping = false;
     bool tours_later = false;
+    bool final_swept = false;
   };
   double taken_at_s = 0.0;         ///< time of the machine's last call
   double start_time_s = 0.0;       ///< mission start
@@ -309,6 +313,7 @@ class MissionStateMachine {
     bool deferred = false;                // inspection failed from where the robot was: retry last
     bool sweeping = false;                // the current inspection round is a residual sweep
     bool tours_later = false;             // its further tours wait for the others' first ones
+    bool final_swept = false;             // has had (or is in) the mission's final sweep
   };
   struct Outstanding {
     std::uint64_t id = 0;
@@ -359,8 +364,14 @@ class MissionStateMachine {
   bool wantsInspection(const SemanticRecord& record) const;
   bool hasPendingSemanticWork() const;
   std::optional<SemanticId> closest(bool for_hole_coverage) const;
-  std::optional<SemanticId> sweepCandidate() const;
-  void startSweep(double now_s, SemanticId id, const std::string& reason);
+  struct Sweep {
+    SemanticId id = 0;
+    bool final = false;  // the final sweep over every semantic, not a residual one below target
+  };
+  std::optional<Sweep> sweepCandidate() const;
+  void startSweep(double now_s, Sweep sweep, const std::string& reason);
+  /// The inspected share at which the semantic's current inspection round ends.
+  double roundTarget(const SemanticRecord& record) const;
   std::string belowTargetSummary() const;
   double spareTimeS() const;
   std::optional<std::string> deferTours(SemanticId id) const;

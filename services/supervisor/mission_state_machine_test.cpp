@@ -960,19 +960,59 @@ TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
   h.apply(planResidual(57, PlanStatus::kNoGain, 12));
   EXPECT_EQ(h.m.mode(), Mode::kExploration);
 
-  // The second sweep, then home.
+  // The second sweep, the final one, then home.
   h.apply(plan(58, PlanStatus::kNoGain));
   EXPECT_EQ(h.m.mode(), Mode::kInspection);
   EXPECT_EQ(h.last_plan.effort, 2u);
   h.apply(planResidual(59, PlanStatus::kNoGain, 12));
   h.apply(plan(60, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.last_plan.effort, 3u);
+  EXPECT_NE(findSemantic(h.m.status(), 1)->last_reason.find("final sweep: 90.0 % inspected"), std::string::npos);
+  h.apply(planResidual(61, PlanStatus::kNoGain, 12));
+  h.apply(plan(62, PlanStatus::kNoGain));
   EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
   const std::string why = h.m.status().end_reason;
   EXPECT_NE(why.find("nothing left to explore or inspect"), std::string::npos) << why;
-  EXPECT_NE(why.find("semantic 1 at 90.0 % after 2 residual sweeps, 12 of 100 faces judged unreachable "
-                     "(no collision-free viewpoint within l_max and theta_max inspects them)"),
+  EXPECT_NE(why.find("semantic 1 at 90.0 % after 2 residual sweeps and the final sweep, 12 of 100 faces judged "
+                     "unreachable (no collision-free viewpoint within l_max and theta_max inspects them)"),
             std::string::npos)
       << why;
+}
+
+// Once no semantic below target has sweeps left, every semantic not fully inspected gets one
+// more round aiming at all its faces, closest first; one already at 100 % is not visited.
+TEST(ResidualSweeps, AFinalSweepVisitsEverySemanticNotFullyInspected) {
+  Harness h;
+  h.applyAll(script(Start::kInspectionFlying));  // semantic 1 (at x = 10) on its first tour
+  h.apply(sem(25, 2, kS2, 0, 1.0));             // semantic 2 (at x = -20): fully inspected on the way
+  h.apply(sem(30, 1, kS1, 0, 0.99));            // above the 0.98 target: done
+  h.apply(path(32));
+  ASSERT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+  ASSERT_EQ(h.m.mode(), Mode::kExploration);
+
+  h.apply(plan(33, PlanStatus::kNoGain));
+  ASSERT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 1);
+  EXPECT_EQ(h.last_plan.effort, 1u);
+  EXPECT_NE(findSemantic(h.m.status(), 1)->last_reason.find("final sweep: 99.0 % inspected"), std::string::npos);
+  // Above target, the round still asks for a tour (it aims at 100 %), and flies it.
+  h.apply(plan(34, PlanStatus::kFound, 8.0));
+  ASSERT_EQ(h.m.mode(), Mode::kInspection);
+  h.apply(sem(40, 1, kS1, 0, 0.995));
+  h.apply(path(42));  // +0.5 %: below the pass gain, the round ends
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+
+  // Exploration has nothing either: every semantic has had its final sweep, so home.
+  h.apply(plan(44, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kReturnHome) << h.m.status().end_reason;
+  EXPECT_EQ(findSemantic(h.m.status(), 2)->sweeps, 0u);
+  EXPECT_EQ(findSemantic(h.m.status(), 1)->sweeps, 1u);
+  EXPECT_EQ(h.m.status().end_reason.find("below target"), std::string::npos) << h.m.status().end_reason;
+  // A restarted supervisor remembers which semantics have had it.
+  sv::MissionStateMachine restored(testParams());
+  restored.restore(45, h.m.checkpoint());
+  for (const auto& s : restored.checkpoint().semantics) EXPECT_EQ(s.final_swept, s.status.id == 1) << s.status.id;
 }
 
 TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
@@ -980,6 +1020,7 @@ TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
     sv::Params p = testParams();
     p.max_residual_sweeps = disabled ? 0 : 2;
     p.min_sweep_time_s = disabled ? 0.0 : 2000.0;  // more than the mission has
+    p.final_sweep = !disabled;
     Harness h(p);
     h.applyAll(script(Start::kInspectionFlying));
     h.apply(sem(30, 1, kS1, 0, 0.11));  // +1 %: the passes end

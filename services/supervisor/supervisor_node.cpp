@@ -57,6 +57,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain", {0, 1});
   m.max_residual_sweeps = static_cast<uint32_t>(c.getInt("max_residual_sweeps", {0, 100}));
   m.min_sweep_time_s = c.getDouble("min_sweep_time_s", {0, 1e6});
+  m.final_sweep = c.getBool("final_sweep");
   p.auto_start = c.getBool("auto_start");
   p.exit_when_done = c.getBool("exit_when_done");
   p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});
