@@ -9,6 +9,15 @@ namespace {
 
 using core::Vec3;
 
+// A request from `position` with no home given (the first position planned from is home).
+ExplorationRequest request(const Vec3& position, double yaw, double time_left_s) {
+  ExplorationRequest r;
+  r.position = position;
+  r.yaw = yaw;
+  r.time_left_s = time_left_s;
+  return r;
+}
+
 ExplorationPlanner makePlanner(GainKind kind = GainKind::kVolumetric) {
   ExplorationParams params;
   params.local_half_extent = Vec3(5, 5, 1.5);
@@ -28,7 +37,7 @@ TEST(ExplorationPlanner, HeadsTowardsUnknownSpace) {
   Corridor c;
   const auto grid = testmaps::gridOf(c.tree, c.bounds);
   auto planner = makePlanner();
-  const auto result = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  const auto result = planner.plan(grid, request(Vec3(1, 2, 2), 0.0, 1e6));
   ASSERT_EQ(result.outcome, PlanOutcome::kFound) << result.reason;
   EXPECT_GT(result.path.points.back().x(), 3.0);
   EXPECT_LE(result.path.length(), 6.0 + 1e-9);
@@ -66,7 +75,7 @@ TEST(ExplorationPlanner, NothingLeftMeansNoGain) {
   testmaps::fill(tree, Vec3(0, 0, 0), Vec3(8, 4, 4), false);
   const auto grid = testmaps::gridOf(tree, {Vec3(0, 0, 0), Vec3(8, 4, 4)});
   auto planner = makePlanner();
-  const auto result = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  const auto result = planner.plan(grid, request(Vec3(1, 2, 2), 0.0, 1e6));
   EXPECT_EQ(result.outcome, PlanOutcome::kNoGain) << result.reason;
 }
 
@@ -82,12 +91,12 @@ TEST(ExplorationPlanner, FrontiersAreKeptAndRevisitedWhenLocalGainRunsOut) {
   GainParams gain;
   gain.depth_sensor.range = 5.0;
   ExplorationPlanner planner(params, CollisionParams{}, gain, GainKind::kVolumetric);
-  const auto near_end = planner.plan(grid, {Vec3(10, 2, 2), 0.0, 1e6});
+  const auto near_end = planner.plan(grid, request(Vec3(10, 2, 2), 0.0, 1e6));
   ASSERT_EQ(near_end.outcome, PlanOutcome::kFound) << near_end.reason;
   EXPECT_FALSE(near_end.global);
   ASSERT_GT(planner.frontierCount(), 0);
-  planner.plan(grid, {Vec3(7.5, 2, 2), M_PI, 1e6});
-  const auto far = planner.plan(grid, {Vec3(4, 2, 2), M_PI, 1e6});
+  planner.plan(grid, request(Vec3(7.5, 2, 2), M_PI, 1e6));
+  const auto far = planner.plan(grid, request(Vec3(4, 2, 2), M_PI, 1e6));
   ASSERT_EQ(far.outcome, PlanOutcome::kFound) << far.reason;
   EXPECT_TRUE(far.global);
   EXPECT_GT(far.path.points.back().x(), 8.0);
@@ -97,8 +106,8 @@ TEST(ExplorationPlanner, ReturnsHomeWhenTheBudgetRequires) {
   Corridor c;
   const auto grid = testmaps::gridOf(c.tree, c.bounds);
   auto planner = makePlanner();
-  ASSERT_EQ(planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6}).outcome, PlanOutcome::kFound);
-  const auto home = planner.plan(grid, {Vec3(4, 2, 2), 0.0, 10.0});  // 10 s left < reserve
+  ASSERT_EQ(planner.plan(grid, request(Vec3(1, 2, 2), 0.0, 1e6)).outcome, PlanOutcome::kFound);
+  const auto home = planner.plan(grid, request(Vec3(4, 2, 2), 0.0, 10.0));  // 10 s left < reserve
   EXPECT_TRUE(home.homing);
   ASSERT_EQ(home.outcome, PlanOutcome::kFound) << home.reason;
   EXPECT_LT((home.path.points.back() - Vec3(1, 2, 2)).norm(), 1e-6);
@@ -108,7 +117,7 @@ TEST(ExplorationPlanner, RobotOutsideBoundsIsReported) {
   Corridor c;
   const auto grid = testmaps::gridOf(c.tree, c.bounds);
   auto planner = makePlanner();
-  const auto r = planner.plan(grid, {Vec3(-5, 2, 2), 0.0, 1e6});
+  const auto r = planner.plan(grid, request(Vec3(-5, 2, 2), 0.0, 1e6));
   EXPECT_EQ(r.outcome, PlanOutcome::kNoPath);
   EXPECT_FALSE(r.reason.empty());
 }
@@ -118,7 +127,7 @@ TEST(ExplorationPlanner, SurfaceGainModeAlsoPlans) {
   testmaps::fill(c.tree, Vec3(3, 0, 0), Vec3(3.2, 1.0, 4), true);  // a surface to look at
   const auto grid = testmaps::gridOf(c.tree, c.bounds);
   auto planner = makePlanner(GainKind::kSurface);
-  const auto r = planner.plan(grid, {Vec3(1, 2, 2), 0.0, 1e6});
+  const auto r = planner.plan(grid, request(Vec3(1, 2, 2), 0.0, 1e6));
   EXPECT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
 }
 

@@ -72,11 +72,19 @@ void addScan(Series& v, const char* label, double ms, const IntegrationResult& r
                v["ms"].size() - 1, ms, r.cast_ms, r.sort_ms, r.update_ms, r.free_updates + r.occupied_updates);
 }
 
-std::string makeTempDir() {
-  std::string pattern = (std::filesystem::temp_directory_path() / "swap_bench_mapping.XXXXXX").string();
-  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
-  return pattern;
-}
+/// A private temporary directory, removed with everything in it however the bench ends.
+struct TempDir {
+  TempDir() : path((std::filesystem::temp_directory_path() / "swap_bench_mapping.XXXXXX").string()) {
+    if (mkdtemp(path.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string path;
+};
 
 /// Runs one variant over all scans in a child process, so that each integrates on its own heap
 /// as a service does: stock frees millions of hash-set nodes per scan, and in one process
@@ -117,7 +125,7 @@ ChildResult runInChild(const std::string& dir, const std::string& name, Run&& ru
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int runBench(int argc, char** argv) {
   size_t scans = 8;
   unsigned threads = 2;
   uint32_t seed = 1;
@@ -157,7 +165,8 @@ int main(int argc, char** argv) {
   const CloudFilter unbounded_filter(unbounded_params);
   IntegratorParams iparams;
   iparams.num_threads = threads;
-  const std::string dir = makeTempDir();
+  const TempDir temp;
+  const std::string& dir = temp.path;
 
   const ChildResult stock_run = runInChild(dir, "stock", [&](Json& series, const SaveTree& save) {
     octomap::OcTree stock(resolution);
@@ -242,7 +251,6 @@ int main(int argc, char** argv) {
     for (const auto& [key, values] : v) series[key] = values;
     save(unbounded, "");
   });
-  std::filesystem::remove_all(dir);
 
   const octomap::OcTree& stock = *stock_run.trees.at("");
   const octomap::OcTree& bounded = *swap_run.trees.at("");
@@ -307,4 +315,13 @@ int main(int argc, char** argv) {
   out["target_agreement"] = 0.995;
   swap::bench::printJson(out);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return runBench(argc, argv);
+  } catch (const std::exception& e) {  // unwinds, so the temporary directory goes too
+    std::fprintf(stderr, "swap_bench_mapping: %s\n", e.what());
+    return 1;
+  }
 }
