@@ -13,8 +13,9 @@
 // has had its tours, the time left goes to residual sweeps of the semantics still below target
 // (the planner searches harder for views of the faces left), then to a final sweep over every
 // semantic not yet fully inspected (closest first, one round each, aiming at all its faces), then
-// home; the end reason names the faces the planner judged unreachable. Budgets are checked between path segments, never
-// mid-segment; the return-home trigger and the failsafes act immediately. See FAILSAFES.md.
+// home; the end reason names the faces the planner judged unreachable. Budgets are checked
+// between path segments, never mid-segment; the return-home trigger and the failsafes act
+// immediately. See FAILSAFES.md.
 #pragma once
 
 #include <array>
@@ -311,7 +312,7 @@ class MissionStateMachine {
     std::uint32_t faces_when_finished = 0;
     double share_before_tour = 0.0;       // inspected share when the current tour was started
     bool deferred = false;                // inspection failed from where the robot was: retry last
-    bool sweeping = false;                // the current inspection round is a residual sweep
+    bool sweeping = false;                // the current inspection round is a sweep (residual or final)
     bool tours_later = false;             // its further tours wait for the others' first ones
     bool final_swept = false;             // has had (or is in) the mission's final sweep
   };
