@@ -189,9 +189,8 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   c.next_id = next_id_;
   c.use_retrace = use_retrace_;
   for (const auto& [id, r] : semantics_)
-    c.semantics.push_back(
-        {r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred, r.sweeping,
-         r.tours_later, r.final_swept});
+    c.semantics.push_back({r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred,
+                           r.sweeping, r.tours_later, r.final_swept});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -229,8 +228,13 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
     for (double t : {s.status.hole_coverage_time_s, s.status.inspection_time_s, s.hole_time_this_round_s})
       check(finite(t) && t >= 0, which + "times must be >= 0");
     check(finite(s.share_before_tour), which + "share_before_tour is not finite");
-    semantics[s.status.id] = SemanticRecord{s.status, s.hole_time_this_round_s, s.faces_when_finished,
-                                            s.share_before_tour, s.deferred, s.sweeping, s.tours_later,
+    semantics[s.status.id] = SemanticRecord{s.status,
+                                            s.hole_time_this_round_s,
+                                            s.faces_when_finished,
+                                            s.share_before_tour,
+                                            s.deferred,
+                                            s.sweeping,
+                                            s.tours_later,
                                             s.final_swept};
   }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
@@ -568,7 +572,8 @@ void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::strin
                     std::to_string(params_.max_residual_sweeps) + ": " + percent(s.inspected_share) +
                     " inspected, below the target " + percent(params_.inspected_share_complete);
   }
-  setBehaviour(now_s, Mode::kInspection, sweep.id, reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
+  setBehaviour(now_s, Mode::kInspection, sweep.id,
+               reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
 }
 
 double MissionStateMachine::roundTarget(const SemanticRecord& record) const {

@@ -985,8 +985,8 @@ TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
 TEST(ResidualSweeps, AFinalSweepVisitsEverySemanticNotFullyInspected) {
   Harness h;
   h.applyAll(script(Start::kInspectionFlying));  // semantic 1 (at x = 10) on its first tour
-  h.apply(sem(25, 2, kS2, 0, 1.0));             // semantic 2 (at x = -20): fully inspected on the way
-  h.apply(sem(30, 1, kS1, 0, 0.99));            // above the 0.98 target: done
+  h.apply(sem(25, 2, kS2, 0, 1.0));              // semantic 2 (at x = -20): fully inspected on the way
+  h.apply(sem(30, 1, kS1, 0, 0.99));             // above the 0.98 target: done
   h.apply(path(32));
   ASSERT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
   ASSERT_EQ(h.m.mode(), Mode::kExploration);
