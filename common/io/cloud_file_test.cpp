@@ -1,6 +1,8 @@
 #include "io/cloud_file.hpp"
 #include "io/ply.hpp"
 
+#include "core/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -13,21 +15,7 @@
 namespace swap::io {
 namespace {
 
-namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / ("swap_io_cloud_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using core::TempDir;
 
 // `read` must throw a std::runtime_error whose message contains `text`.
 template <class Read>

@@ -1,5 +1,7 @@
 #include "io/mesh_file.hpp"
 
+#include "core/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -30,21 +32,14 @@ double signedVolume(const TriangleMesh& m) {
   return v;
 }
 
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("swap_io_mesh_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string write(const std::string& name, const std::string& contents) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << contents;
-    return p.string();
-  }
+using core::TempDir;
 
- private:
-  fs::path path_;
-};
+// Writes `contents` to `name` in `dir`; returns its path.
+std::string write(const TempDir& dir, const std::string& name, const std::string& contents) {
+  const std::string path = dir.file(name);
+  std::ofstream(path, std::ios::binary) << contents;
+  return path;
+}
 
 // Unit cube [0,1]^3 as 6 quads, counter-clockwise from outside.
 const char* kCubeVertices =
@@ -56,7 +51,7 @@ TEST(MeshFile, OffCubeWithCommentsAndColours) {
   std::string off = "OFF\n# a comment\n8 6 0\n";
   off += kCubeVertices;
   for (const char* q : kCubeQuads) off += std::string("4 ") + q + " 255 0 0\n";  // trailing face colour
-  const TriangleMesh m = readMeshFile(dir.write("cube.off", off));
+  const TriangleMesh m = readMeshFile(write(dir, "cube.off", off));
   EXPECT_EQ(m.vertices.size(), 8u);
   EXPECT_EQ(m.triangles.size(), 12u);
   EXPECT_NEAR(area(m), 6.0, 1e-12);
@@ -68,7 +63,7 @@ TEST(MeshFile, ObjSlashFormsAndNegativeIndices) {
   const std::string obj =
       "# triangle and a quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\n"
       "f 1/1/1 2/1/1 3/1/1\nf -4//1 -2//1 -1//1\no quad\nf 1 2 3 4\n";
-  const TriangleMesh m = readMeshFile(dir.write("a.OBJ", obj));
+  const TriangleMesh m = readMeshFile(write(dir, "a.OBJ", obj));
   ASSERT_EQ(m.triangles.size(), 4u);
   EXPECT_EQ(m.triangles[1], (std::array<uint32_t, 3>{0, 2, 3}));
   EXPECT_NEAR(area(m), 0.5 + 0.5 + 1.0, 1e-12);
@@ -83,7 +78,7 @@ TEST(MeshFile, PlyAscii) {
   std::string line;
   while (std::getline(vs, line)) ply += line + " 7\n";
   for (const char* q : kCubeQuads) ply += std::string("4 ") + q + "\n";
-  const TriangleMesh m = readMeshFile(dir.write("cube.ply", ply));
+  const TriangleMesh m = readMeshFile(write(dir, "cube.ply", ply));
   EXPECT_EQ(m.triangles.size(), 12u);
   EXPECT_NEAR(signedVolume(m), 1.0, 1e-6);
 }
@@ -115,7 +110,7 @@ std::string binaryTrianglePly(bool big_endian) {
 TEST(MeshFile, PlyBinaryBothEndiannesses) {
   TempDir dir;
   for (bool be : {false, true}) {
-    const TriangleMesh m = readMeshFile(dir.write(be ? "be.ply" : "le.ply", binaryTrianglePly(be)));
+    const TriangleMesh m = readMeshFile(write(dir, be ? "be.ply" : "le.ply", binaryTrianglePly(be)));
     ASSERT_EQ(m.triangles.size(), 1u);
     EXPECT_NEAR(area(m), 2.0, 1e-12);
     EXPECT_DOUBLE_EQ(m.vertices[1].x(), 2.0);
@@ -133,16 +128,16 @@ TEST(MeshFile, ErrorsNameTheFileAndProblem) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  expectError(dir.write("bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), "out of range");
-  expectError(dir.write("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"), "ends before");
-  expectError(dir.write("nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "not finite");
-  expectError(dir.write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "index 0");
+  expectError(write(dir, "bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), "out of range");
+  expectError(write(dir, "short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"), "ends before");
+  expectError(write(dir, "nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "not finite");
+  expectError(write(dir, "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), "index 0");
   std::string truncated = binaryTrianglePly(false);
   truncated.resize(truncated.size() - 6);
-  expectError(dir.write("trunc.ply", truncated), "truncated");
-  expectError(dir.write("noheader.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "end_header");
-  expectError(dir.write("x.stl", "solid"), "unsupported mesh extension");
-  expectError(dir.write("huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
+  expectError(write(dir, "trunc.ply", truncated), "truncated");
+  expectError(write(dir, "noheader.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "end_header");
+  expectError(write(dir, "x.stl", "solid"), "unsupported mesh extension");
+  expectError(write(dir, "huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000000\nproperty float x\n"
                                     "property float y\nproperty float z\nend_header\n0 0 0\n"),
               "count exceeds the file size");
   expectError((fs::temp_directory_path() / "swap_io_does_not_exist.obj").string(), "cannot open");
@@ -151,7 +146,7 @@ TEST(MeshFile, ErrorsNameTheFileAndProblem) {
 // Found by tests/fuzz: an element of 8.9e18 rows without properties kept the parser busy forever.
 TEST(MeshFile, PlyElementsWithoutPropertiesAreSkippedAtOnce) {
   TempDir dir;
-  const TriangleMesh m = readMeshFile(dir.write(
+  const TriangleMesh m = readMeshFile(write(dir, 
       "empty_rows.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                         "property float z\nelement junk 8888888888888888888\nelement face 1\n"
                         "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));

@@ -3,6 +3,8 @@
 #include "mapping/integrator.hpp"
 #include "mapping/synthetic_scene.hpp"
 
+#include "core/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -44,18 +46,7 @@ std::vector<std::vector<ChangedVoxel>> buildMap(octomap::OcTree& tree, size_t sc
   return changes;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/swap_mapping_test_XXXXXX";
-    path_ = ::mkdtemp(tmpl);
-  }
-  ~TempDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using core::TempDir;
 
 std::vector<uint8_t> readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -3,6 +3,7 @@
 #include "supervisor/mission_checkpoint.hpp"
 
 #include "core/file.hpp"
+#include "core/temp_dir.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -51,12 +52,7 @@ sv::SupervisorCheckpoint withNodeState(const sv::MissionStateMachine& m) {
   return cp;
 }
 
-struct TempDir {
-  std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("swap_checkpoint_test_" + std::to_string(::getpid()));
-  TempDir() { std::filesystem::create_directories(path); }
-  ~TempDir() { std::filesystem::remove_all(path); }
-};
+using swap::core::TempDir;
 
 }  // namespace
 
@@ -142,7 +138,7 @@ TEST(MissionCheckpoint, BadFilesNameTheField) {
 
 TEST(MissionCheckpoint, SavedAtomicallyAndLoadedBack) {
   TempDir dir;
-  const auto path = (dir.path / "mission.json").string();
+  const auto path = dir.file("mission.json");
   EXPECT_FALSE(sv::loadCheckpoint(path));  // none yet
   const auto cp = withNodeState(missionUnderWay());
   sv::saveCheckpoint(path, cp);
@@ -150,7 +146,7 @@ TEST(MissionCheckpoint, SavedAtomicallyAndLoadedBack) {
   ASSERT_TRUE(back);
   EXPECT_EQ(back->mission.semantics.size(), 1u);
   // A failed save (here: no such directory) says why and leaves nothing behind.
-  EXPECT_THROW(sv::saveCheckpoint((dir.path / "absent" / "mission.json").string(), cp), swap::core::FileError);
+  EXPECT_THROW(sv::saveCheckpoint(dir.file("absent/mission.json"), cp), swap::core::FileError);
   std::ofstream(path, std::ios::trunc) << "{ torn";
   try {
     sv::loadCheckpoint(path);

@@ -13,6 +13,7 @@
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "core/file.hpp"
+#include "core/temp_dir.hpp"
 #include "map/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
 #include "sim/lidar.hpp"
@@ -71,20 +72,6 @@ void addScan(Series& v, const char* label, double ms, const IntegrationResult& r
   std::fprintf(stderr, "%s scan %zu: %.1f ms (cast %.1f sort %.1f update %.1f, %zu updates)\n", label,
                v["ms"].size() - 1, ms, r.cast_ms, r.sort_ms, r.update_ms, r.free_updates + r.occupied_updates);
 }
-
-/// A private temporary directory, removed with everything in it however the bench ends.
-struct TempDir {
-  TempDir() : path((std::filesystem::temp_directory_path() / "swap_bench_mapping.XXXXXX").string()) {
-    if (mkdtemp(path.data()) == nullptr) throw std::runtime_error("cannot create a temporary directory");
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string path;
-};
 
 /// Runs one variant over all scans in a child process, so that each integrates on its own heap
 /// as a service does: stock frees millions of hash-set nodes per scan, and in one process
@@ -165,8 +152,8 @@ int runBench(int argc, char** argv) {
   const CloudFilter unbounded_filter(unbounded_params);
   IntegratorParams iparams;
   iparams.num_threads = threads;
-  const TempDir temp;
-  const std::string& dir = temp.path;
+  const swap::core::TempDir temp("swap_bench_mapping");
+  const std::string& dir = temp.path();
 
   const ChildResult stock_run = runInChild(dir, "stock", [&](Json& series, const SaveTree& save) {
     octomap::OcTree stock(resolution);
