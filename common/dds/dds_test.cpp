@@ -7,7 +7,10 @@
 #include <string>
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "dds/endpoints.hpp"
@@ -80,6 +83,71 @@ TEST(Participant, DomainFromEnvironmentIsValidated) {
   EXPECT_EQ(dds::defaultDomain(), 17);
   unsetenv("SWAP_DOMAIN_ID");
   EXPECT_EQ(dds::defaultDomain(), 0);
+}
+
+// Runs `role` in a child process (this one holds no participant yet: Fast DDS starts clean
+// there) and returns its pid; the child exits with what `role` returns.
+template <typename Role>
+pid_t spawn(Role role) {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(role());
+  return pid;
+}
+
+int waitStatus(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+// A reader killed with SIGKILL leaves its shared-memory ports behind. Had its successor the same
+// participant id, Fast DDS would reset the ports while the writer keeps writing into the old
+// segment: the successor would never receive (what integration.faults.kill_mapping once hung
+// on). A swap participant skips the killed one's id, and receives.
+TEST(Participant, ASuccessorSkipsTheIdOfAKilledReaderAndReceives) {
+  constexpr int kKilledId = 17;
+  const int domain = heldTestDomain();
+  int stop[2];
+  ASSERT_EQ(::pipe(stop), 0);
+  auto options = [&](int id) {
+    auto o = testOptions();
+    o.participant_id = id;
+    return o;
+  };
+  auto received = [&](int id, bool killed_then) {  // a clock sample within 20 s
+    dds::Participant participant(options(id));
+    std::atomic<bool> got{false};
+    dds::Reader<msgs::sim::ClockPubSubType> reader(
+        participant, dds::topics::kClock, [&](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) { got = true; });
+    const bool ok = dds::waitForCount([&] { return got.load() ? 1 : 0; }, 1, 20s);
+    if (killed_then) ::raise(SIGKILL);  // its participant still open
+    return ok;
+  };
+  const pid_t writer = spawn([&] {
+    ::close(stop[1]);
+    dds::Participant participant(options(kKilledId + 20));
+    dds::Writer<msgs::sim::ClockPubSubType> clock(participant, dds::topics::kClock);
+    pollfd until_closed{stop[0], POLLIN, 0};
+    for (int64_t t = 1; ::poll(&until_closed, 1, 50) == 0; ++t) {
+      msgs::sim::Clock tick;
+      tick.time_ns(t);
+      clock.write(tick);
+    }
+    return 0;
+  });
+  ::close(stop[0]);
+  const pid_t killed = spawn([&] { return received(kKilledId, true) ? 0 : 1; });
+  const int killed_status = waitStatus(killed);
+  ASSERT_TRUE(WIFSIGNALED(killed_status))
+      << "the first reader never received (exit " << WEXITSTATUS(killed_status) << ")";
+  dds::fdds::DomainParticipantQos qos;
+  EXPECT_TRUE(dds::participantPortsHeld(domain, kKilledId, qos.wire_protocol().port));
+  const pid_t successor = spawn([&] { return received(kKilledId, false) ? 0 : 3; });
+  const int successor_status = waitStatus(successor);
+  ::close(stop[1]);
+  waitStatus(writer);
+  ASSERT_TRUE(WIFEXITED(successor_status));
+  EXPECT_EQ(WEXITSTATUS(successor_status), 0) << "the successor never received from the writer";
 }
 
 TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {

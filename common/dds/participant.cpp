@@ -119,6 +119,15 @@ void loadProfiles(const std::filesystem::path& file) {
   loaded.insert(key);
 }
 
+bool participantPortsHeld(int domain, int id, const eprosima::fastrtps::rtps::PortParameters& ports) {
+  const uint32_t base = ports.portBase + ports.domainIDGain * static_cast<uint32_t>(domain) +
+                        ports.participantIDGain * static_cast<uint32_t>(id);
+  std::error_code ec;
+  for (const uint32_t port : {base + ports.offsetd1, base + ports.offsetd3})  // metatraffic, user unicast
+    if (std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(port) + "_el", ec)) return true;
+  return false;
+}
+
 Participant::Participant(const ParticipantOptions& options) {
   loadProfiles(options.profiles.value_or(defaultProfilesFile()));
   domain_ = options.domain.value_or(defaultDomain());
@@ -144,17 +153,19 @@ Participant::Participant(const ParticipantOptions& options) {
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;
-  // Participant ids pick the shared-memory port. A process killed with SIGKILL leaves its port
-  // behind, and a restarted process that reuses the lowest free id (the library default) may then
-  // never receive (Fast DDS 2.9.1). Starting from an id derived from the process id makes a
-  // restarted process take a fresh port; ids stay below maxInitialPeersRange (64) so unicast
-  // discovery finds them.
-  if (options.pid_participant_id && qos.wire_protocol().participant_id < 0) {
-    const int first = static_cast<int>(getpid() % 60);
+  // Participant ids pick the shared-memory ports. Skip those a killed process left (see
+  // participantPortsHeld); if every id is held (many kills since boot), take any the library can.
+  const int first = options.participant_id.value_or(static_cast<int>(getpid() % kParticipantIds));
+  if (first >= 0 && qos.wire_protocol().participant_id < 0) {
+    const auto& ports = qos.wire_protocol().port;
     // Under DDS-Security a failure is most likely the identity, not a taken port: few retries.
-    for (int attempt = 0; attempt < (secure_ ? 3 : 60) && !participant_; ++attempt) {
-      qos.wire_protocol().participant_id = (first + attempt) % 60;
+    int attempts = secure_ ? 3 : kParticipantIds;
+    for (int k = 0; k < kParticipantIds && attempts > 0 && !participant_; ++k) {
+      const int id = (first + k) % kParticipantIds;
+      if (participantPortsHeld(domain_, id, ports)) continue;
+      qos.wire_protocol().participant_id = id;
       participant_ = factory->create_participant(domain_, qos, discovery_.get(), discovery_only);
+      --attempts;
     }
     qos.wire_protocol().participant_id = -1;
   }

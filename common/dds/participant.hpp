@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/PortParameters.h>
 
 #include <filesystem>
 #include <map>
@@ -29,10 +30,21 @@ struct ParticipantOptions {
   std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else dds/swap_profiles.xml under /etc/swap or the data dir
   std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
   std::optional<std::string> identity;             ///< DDS-Security identity unless $SWAP_IDENTITY is set; default defaultIdentity(name)
-  /// Take a participant id derived from the process id (a fresh shared-memory port after a
-  /// restart). Needs the profile's maxInitialPeersRange >= 60; off for Fast DDS's own defaults.
-  bool pid_participant_id = true;
+  /// The first participant id tried (0..59); later ones follow, skipping those whose ports are
+  /// held (participantPortsHeld). Default: the process id mod 60, so that a restarted process
+  /// takes a fresh shared-memory port. Needs the profile's maxInitialPeersRange >= 60. -1: the
+  /// library's lowest free id (for Fast DDS's own profiles).
+  std::optional<int> participant_id;
 };
+
+/// Ids a participant can take on one host: below maxInitialPeersRange (64), so that unicast
+/// discovery on localhost reaches them.
+constexpr int kParticipantIds = 60;
+/// Whether participant `id` on `domain` has shared-memory ports in use, or left by a process
+/// killed with SIGKILL (their "_el" lock files in /dev/shm). Fast DDS 2.9.1 resets such a port
+/// for the next participant that takes the id, but live peers keep writing into the old segment:
+/// the new participant never hears from them.
+bool participantPortsHeld(int domain, int id, const eprosima::fastrtps::rtps::PortParameters& ports);
 
 /// Adds the comma-separated IPv4 addresses `peers` (e.g. $SWAP_DDS_PEERS, the other host of a
 /// robot + ground station pair) to the participant's initial peers: unicast discovery.

@@ -117,10 +117,12 @@ def start_mission(group, argv):
     return procs
 
 
-def finish_mission(group, supervisor, sim, out, min_coverage, label):
+def finish_mission(group, supervisor, sim, out, min_coverage, label, timeout=600):
     """Waits for the end of a mission_argv mission, stops the simulator, prints `label: coverage
-    ..., collisions ...; how it ended` and fails on a collision or less than min_coverage %."""
-    group.wait_for_output(supervisor, "mission done", timeout=900)
+    ..., collisions ...; how it ended` and fails on a collision or less than min_coverage %.
+    `timeout` [s wall] stays below the tests' CTest timeout (900 s), so that a mission that never
+    ends fails with every process's log printed rather than being killed by CTest silently."""
+    group.wait_for_output(supervisor, "mission done", timeout=timeout)
     group.kill(sim, signal.SIGTERM)
     with open(f"{out}/sim/summary.json") as f:
         summary = json.load(f)
@@ -136,7 +138,8 @@ def finish_mission(group, supervisor, sim, out, min_coverage, label):
 # No `fastdds shm clean` here: with tests running in parallel it removes segments other live
 # participants still write to, and Fast DDS 2.9.1 then crashes them (SIGSEGV in libfastrtps; the
 # upstream fix of zombie-port cleanup came later). A killed process's files stay in /dev/shm; a
-# restarted one does not reuse them because participant ids derive from the process id.
+# restarted one skips its participant id (dds::participantPortsHeld), whose reset port its peers
+# would never write to again.
 
 
 class Process:

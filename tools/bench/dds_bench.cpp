@@ -69,7 +69,7 @@ dds::ParticipantOptions participantOptions(const std::string& name, bool library
   o.identity = identity;
   if (library_defaults) {
     o.profile = "fastdds_builtin_defaults";
-    o.pid_participant_id = false;  // the library's ids: its 4 initial-peer ports must reach them
+    o.participant_id = -1;  // the library's ids: its 4 initial-peer ports must reach them
   }
   return o;
 }
