@@ -121,17 +121,27 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
   hole_coverage_ = std::make_unique<HoleCoveragePlanner>(params_.hole_coverage, params_.collision);
   auto& dp = service.participant();
   results_ = std::make_unique<dds::Writer<msgs::planner::PlanResultPubSubType>>(dp, dds::topics::kPlanResult);
+  // Map and camera input waits for the grid while a plan holds it, on the grid thread: a DDS
+  // listener that waited would stall every sample and acknowledgement to this participant.
   snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
-      dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { onSnapshot(s); });
+      dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
+        onGridInput([this, s] { onSnapshot(s); });
+      });
   updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
-      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { onUpdate(u); });
+      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
+        onGridInput([this, u] { onUpdate(u); });
+      });
   cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
-      dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) { onCamera(v); });
+      dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) {
+        onGridInput([this, v] { onCamera(v); });
+      });
   requests_ = std::make_unique<dds::Reader<msgs::planner::PlanRequestPubSubType>>(
-      dp, dds::topics::kPlanRequest, [this](const msgs::planner::PlanRequest& r, const dds::fdds::SampleInfo&) { onRequest(r); });
+      dp, dds::topics::kPlanRequest,
+      [this](const msgs::planner::PlanRequest& r, const dds::fdds::SampleInfo& info) { onRequest(r, info); });
   meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
       dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) { onMesh(m); });
   worker_ = std::thread([this] { work(); });
+  grid_worker_ = std::thread([this] { applyGridInput(); });
   service.setStatus("waiting for the map");
 }
 
@@ -141,12 +151,36 @@ PlannerNode::~PlannerNode() {
     stopping_ = true;
   }
   queue_cv_.notify_all();
+  grid_input_cv_.notify_all();
   requests_.reset();
   meshes_reader_.reset();
   cameras_.reset();
   updates_.reset();
   snapshots_.reset();
   worker_.join();
+  grid_worker_.join();
+}
+
+void PlannerNode::onGridInput(std::function<void()> apply) {
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    grid_input_.push_back(std::move(apply));
+  }
+  grid_input_cv_.notify_one();
+}
+
+void PlannerNode::applyGridInput() {
+  for (;;) {
+    std::function<void()> apply;
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      grid_input_cv_.wait(lock, [this] { return stopping_ || !grid_input_.empty(); });
+      if (stopping_) return;
+      apply = std::move(grid_input_.front());
+      grid_input_.pop_front();
+    }
+    apply();  // takes grid_mutex_
+  }
 }
 
 void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
@@ -239,10 +273,20 @@ void PlannerNode::onCamera(const msgs::sensor::CameraView& view) {
     GainEvaluator::markCameraView(*grid_, pose, {view.hfov(), view.vfov(), view.max_range()}, params_.gain.ray_step);
 }
 
-void PlannerNode::onRequest(const msgs::planner::PlanRequest& request) {
+void PlannerNode::onRequest(const msgs::planner::PlanRequest& request, const dds::fdds::SampleInfo& info) {
+  // A requester waits for its latest request only: a newer one takes the place of its queued
+  // predecessor, which is answered as superseded. A writer flooding requests (a bug, a replay,
+  // hostile samples) thus queues at most one plan ahead of the supervisor's.
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    queue_.push_back(request);
+    const auto writer = info.sample_identity.writer_guid();
+    const auto queued = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) { return q.writer == writer; });
+    if (queued == queue_.end()) {
+      queue_.push_back({request, writer});
+    } else {
+      superseded_.emplace_back(std::move(queued->request), request.request_id());
+      queued->request = request;
+    }
   }
   queue_cv_.notify_one();
 }
@@ -250,13 +294,18 @@ void PlannerNode::onRequest(const msgs::planner::PlanRequest& request) {
 void PlannerNode::work() {
   for (;;) {
     msgs::planner::PlanRequest request;
+    std::deque<std::pair<msgs::planner::PlanRequest, uint32_t>> superseded;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
-      request = queue_.front();
+      superseded.swap(superseded_);
+      request = queue_.front().request;
       queue_.pop_front();
     }
+    for (const auto& [old, by] : superseded)
+      results_->write(unanswered(old, msgs::planner::PLAN_TIMED_OUT,
+                                 "superseded by request " + std::to_string(by) + " of the same writer"));
     // A plan is bounded by its request's budget: twice that and 10 s more means the planner hangs,
     // and the service stops beating until the plan ends (Service::pledge).
     const double budget = std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
@@ -351,8 +400,7 @@ void PlannerNode::rejectIfColliding(ExplorationResult& planned, const FclValidat
   }
 }
 
-msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& request) {
-  const auto started = std::chrono::steady_clock::now();
+msgs::planner::PlanResult PlannerNode::resultFor(const msgs::planner::PlanRequest& request) const {
   msgs::planner::PlanResult result;
   result.header().stamp_ns(service_.clock().now());
   result.header().frame_id("world");
@@ -360,6 +408,21 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
   result.request_id(request.request_id());
   result.behaviour(request.behaviour());
   result.semantic_id(request.semantic_id());
+  return result;
+}
+
+msgs::planner::PlanResult PlannerNode::unanswered(const msgs::planner::PlanRequest& request,
+                                                  msgs::planner::PlanStatus status, const std::string& reason) {
+  auto result = resultFor(request);
+  ++answered_;
+  result.status(status);
+  result.reason(reason);
+  return result;
+}
+
+msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
+  auto result = resultFor(request);
   auto finish = [&](msgs::planner::PlanStatus status, const std::string& reason) {
     result.status(status);
     result.reason(reason);

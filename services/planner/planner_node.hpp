@@ -4,6 +4,7 @@
 
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -50,11 +51,21 @@ class PlannerNode : public dds::Node {
   void onSnapshot(const msgs::mapping::MapSnapshot& snapshot);
   void onUpdate(const msgs::mapping::MapUpdate& update);
   void onCamera(const msgs::sensor::CameraView& view);
-  void onRequest(const msgs::planner::PlanRequest& request);
+  void onRequest(const msgs::planner::PlanRequest& request, const dds::fdds::SampleInfo& info);
   void onMesh(const msgs::semantic::SemanticMesh& mesh);
+  /// Runs `apply` on the grid thread (under grid_mutex_): a DDS listener never waits for a plan.
+  void onGridInput(std::function<void()> apply);
+  /// The grid thread: map and camera input, in arrival order.
+  void applyGridInput();
+  /// The planning thread: superseded requests answered, then one plan.
   void work();
   /// One request answered: checked, planned by the behaviour's planner, its path as waypoints.
   msgs::planner::PlanResult answer(const msgs::planner::PlanRequest& request);
+  /// A result's header and the request's ids (worker thread).
+  msgs::planner::PlanResult resultFor(const msgs::planner::PlanRequest& request) const;
+  /// The result of a request not planned (worker thread): `status` with `reason`.
+  msgs::planner::PlanResult unanswered(const msgs::planner::PlanRequest& request, msgs::planner::PlanStatus status,
+                                       const std::string& reason);
   /// The exact collision check of the map's current tree, if configured (grid_mutex_ held).
   std::unique_ptr<FclValidator> exactValidator();
   /// The last mesh of a semantic, if one was received.
@@ -81,7 +92,14 @@ class PlannerNode : public dds::Node {
 
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
-  std::deque<msgs::planner::PlanRequest> queue_;
+  struct Queued {
+    msgs::planner::PlanRequest request;
+    eprosima::fastrtps::rtps::GUID_t writer;
+  };
+  std::deque<Queued> queue_;                                                ///< at most one request per writer
+  std::deque<std::pair<msgs::planner::PlanRequest, uint32_t>> superseded_;  ///< (request, by request id)
+  std::deque<std::function<void()>> grid_input_;
+  std::condition_variable grid_input_cv_;
   bool stopping_ = false;
   uint64_t answered_ = 0;
 
@@ -92,6 +110,7 @@ class PlannerNode : public dds::Node {
   std::unique_ptr<dds::Reader<msgs::planner::PlanRequestPubSubType>> requests_;
   std::unique_ptr<dds::Reader<msgs::semantic::SemanticMeshPubSubType>> meshes_reader_;
   std::thread worker_;
+  std::thread grid_worker_;
 };
 
 }  // namespace swap::planner

@@ -74,10 +74,17 @@ def run_mission(group, out, state):
     group.wait_for_output(supervisor, "cannot save the mission state", timeout=10)
     group.wait_for_output(procs["mapping"], "cannot persist the map", timeout=20)
     group.wait_for_output(procs["meshing"], "points meshed but not journaled", timeout=30)
-    status = subprocess.run([b("swapctl"), "status", "--timeout", "5"], capture_output=True, text=True,
-                            env=group.env, timeout=30).stdout
-    for service in ["swap_mapping", "swap_meshing", "swap_supervisor"]:
-        if not any(line.startswith(f"service {service} ") and "DEGRADED" in line for line in status.splitlines()):
+    # A new swapctl hears each heartbeat once discovery is through, after its status at times:
+    # ask until every service is in.
+    for attempt in range(5):
+        status = subprocess.run([b("swapctl"), "status", "--timeout", "5"], capture_output=True, text=True,
+                                env=group.env, timeout=30).stdout
+        rows = {s: [l for l in status.splitlines() if l.startswith(f"service {s} ")]
+                for s in ["swap_mapping", "swap_meshing", "swap_supervisor"]}
+        if all(rows.values()):
+            break
+    for service, lines in rows.items():
+        if not any("DEGRADED" in line for line in lines):
             raise TestFailure(f"{service} not reported DEGRADED while the disk is full:\n{status}")
     # The state saved before the disk filled is intact: it parses, and a restarted mapping loads it.
     with open(f"{state}/supervisor/mission.json") as f:
