@@ -42,6 +42,7 @@ swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::s
 swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_open_requests_test SOURCES open_requests_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_simulator_test SOURCES simulator_test.cpp sim_checkpoint_test.cpp LIBS swap::sim_core)
 foreach(t sim_world_test sim_replay_test sim_simulator_test)
   if(TARGET ${t})

@@ -88,7 +88,7 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   result_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
       dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(planning_mutex_);
-        open_requests_.erase(r.request_id());
+        open_requests_.answered(r.request_id());
       });
   request_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanRequestPubSubType>>(
       dp, dds::topics::kPlanRequest, [this](const msgs::planner::PlanRequest& r, const dds::fdds::SampleInfo&) {
@@ -97,7 +97,7 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
         // result reader is created before, and destroyed after, this one.
         if (!result_reader_ || result_reader_->matchedWriters() == 0 || !plannerAlive()) return;
         std::lock_guard<std::mutex> lock(planning_mutex_);
-        open_requests_.insert(r.request_id());
+        open_requests_.requested(r.request_id());
       });
   resume();
   wall_start_ = std::chrono::steady_clock::now();

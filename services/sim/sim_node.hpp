@@ -19,7 +19,6 @@
 #include <atomic>
 #include <deque>
 #include <functional>
-#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -28,6 +27,7 @@
 #include "core/geometry.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
+#include "sim/open_requests.hpp"
 #include "sim/simulator.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
@@ -90,7 +90,7 @@ class SimNode : public dds::Node {
   double explored_volume_ = 0.0;
   std::atomic<uint64_t> last_map_stamp_{0};
   std::mutex planning_mutex_;
-  std::set<uint64_t> open_requests_;  // plan requests whose result the clock waits for
+  OpenRequests open_requests_;
   std::atomic<int64_t> planner_beat_ns_{0};  // steady-clock time of swap_planner's last heartbeat
   double last_scan_stamp_ = -1.0;
   double next_scan_ = 0.0, next_frame_ = 0.0, next_state_ = 0.0;
