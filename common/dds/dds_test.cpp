@@ -100,15 +100,16 @@ int waitStatus(pid_t pid) {
   return status;
 }
 
-// A reader killed with SIGKILL leaves its shared-memory ports behind. Had its successor the same
-// participant id, Fast DDS would reset the ports while the writer keeps writing into the old
-// segment: the successor would never receive (what integration.faults.kill_mapping once hung
-// on). A swap participant skips the killed one's id, and receives.
+// A reader killed with SIGKILL leaves its shared-memory ports behind. A successor with the same
+// participant id gets them reset by Fast DDS while the writer keeps the old segment: in a mission
+// the restarted mapping never received again (integration.faults.kill_mapping hung on it). A
+// swap participant skips the killed one's id, and receives.
 TEST(Participant, ASuccessorSkipsTheIdOfAKilledReaderAndReceives) {
-  constexpr int kKilledId = 17;
+  constexpr int kFirstId = 17;  // held already if a run before left its zombie: then the next free
   const int domain = heldTestDomain();
-  int stop[2];
+  int stop[2], taken[2];
   ASSERT_EQ(::pipe(stop), 0);
+  ASSERT_EQ(::pipe(taken), 0);
   auto options = [&](int id) {
     auto o = testOptions();
     o.participant_id = id;
@@ -116,16 +117,21 @@ TEST(Participant, ASuccessorSkipsTheIdOfAKilledReaderAndReceives) {
   };
   auto received = [&](int id, bool killed_then) {  // a clock sample within 20 s
     dds::Participant participant(options(id));
+    if (!killed_then && participant.get().get_qos().wire_protocol().participant_id == id) return false;
     std::atomic<bool> got{false};
     dds::Reader<msgs::sim::ClockPubSubType> reader(
         participant, dds::topics::kClock, [&](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) { got = true; });
     const bool ok = dds::waitForCount([&] { return got.load() ? 1 : 0; }, 1, 20s);
-    if (killed_then) ::raise(SIGKILL);  // its participant still open
+    if (killed_then) {
+      const int32_t mine = participant.get().get_qos().wire_protocol().participant_id;
+      if (!ok || ::write(taken[1], &mine, sizeof mine) != sizeof mine) return false;
+      ::raise(SIGKILL);  // its participant still open
+    }
     return ok;
   };
   const pid_t writer = spawn([&] {
     ::close(stop[1]);
-    dds::Participant participant(options(kKilledId + 20));
+    dds::Participant participant(options(kFirstId + 20));
     dds::Writer<msgs::sim::ClockPubSubType> clock(participant, dds::topics::kClock);
     pollfd until_closed{stop[0], POLLIN, 0};
     for (int64_t t = 1; ::poll(&until_closed, 1, 50) == 0; ++t) {
@@ -136,18 +142,21 @@ TEST(Participant, ASuccessorSkipsTheIdOfAKilledReaderAndReceives) {
     return 0;
   });
   ::close(stop[0]);
-  const pid_t killed = spawn([&] { return received(kKilledId, true) ? 0 : 1; });
+  const pid_t killed = spawn([&] { return received(kFirstId, true) ? 0 : 1; });
   const int killed_status = waitStatus(killed);
   ASSERT_TRUE(WIFSIGNALED(killed_status))
       << "the first reader never received (exit " << WEXITSTATUS(killed_status) << ")";
+  int32_t killed_id = -1;
+  ASSERT_EQ(::read(taken[0], &killed_id, sizeof killed_id), static_cast<ssize_t>(sizeof killed_id));
   dds::fdds::DomainParticipantQos qos;
-  EXPECT_TRUE(dds::participantPortsHeld(domain, kKilledId, qos.wire_protocol().port));
-  const pid_t successor = spawn([&] { return received(kKilledId, false) ? 0 : 3; });
+  EXPECT_TRUE(dds::participantPortsHeld(domain, killed_id, qos.wire_protocol().port));
+  // The successor asks for the killed id first, takes another, and hears the writer.
+  const pid_t successor = spawn([&] { return received(killed_id, false) ? 0 : 3; });
   const int successor_status = waitStatus(successor);
   ::close(stop[1]);
   waitStatus(writer);
   ASSERT_TRUE(WIFEXITED(successor_status));
-  EXPECT_EQ(WEXITSTATUS(successor_status), 0) << "the successor never received from the writer";
+  EXPECT_EQ(WEXITSTATUS(successor_status), 0) << "the successor took the killed id or never received";
 }
 
 TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
