@@ -90,7 +90,7 @@ class PlannerNode : public dds::Node {
   std::map<uint32_t, SemanticModel> meshes_;
   bool have_camera_intrinsics_ = false;
 
-  std::mutex queue_mutex_;
+  std::mutex queue_mutex_;  // guards the request queue, superseded_, grid_input_ and stopping_
   std::condition_variable queue_cv_;
   struct Queued {
     msgs::planner::PlanRequest request;

@@ -19,7 +19,8 @@ class OpenRequests {
   void answered(std::uint64_t id) {
     if (open_.erase(id) > 0) return;
     early_.insert(id);
-    // Results of requests never seen here (sent before a restart, or by others): keep the newest.
+    // Results of requests never seen here (sent before a restart, or by others) are bounded:
+    // the lowest id goes first, the oldest of the supervisor's (its ids increase).
     if (early_.size() > kMaxEarly) early_.erase(early_.begin());
   }
   bool empty() const { return open_.empty(); }

@@ -28,7 +28,7 @@ TEST(OpenRequests, AResultThatOvertookItsRequestIsNotWaitedFor) {
   EXPECT_FALSE(open.empty());
 }
 
-TEST(OpenRequests, ResultsOfRequestsNeverSeenAreForgottenOldestFirst) {
+TEST(OpenRequests, ResultsOfRequestsNeverSeenAreForgottenLowestIdFirst) {
   OpenRequests open;
   for (std::uint64_t id = 1; id <= 1000; ++id) open.answered(id);  // e.g. a hostile stream
   open.requested(1);  // long forgotten: waited for
