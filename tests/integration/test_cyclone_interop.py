@@ -88,7 +88,9 @@ def test():
         updates = kinds("map_update")
         check(all(u["resolution"] == resolution and u["keys"] == u["log_odds"] for u in updates),
               f"MapUpdate decoded wrong (resolution {resolution}): {updates[:3]}")
-        check(any(u["keys"] > 0 and u["integrated_scans"] > 0 for u in updates), "no map update with voxels")
+        # The probe prints only some updates (the first five may all be empty: the idle robot rescans
+        # the same view), so the voxels are checked on its count over all of them.
+        check(summary["max_update_keys"] > 0, "no map update with voxels")
         # The full map: an OctoMap stream with the mapping's resolution and the world's bounds
         # (swap_mapping --world).
         bounds = world_bounds(args.world)
