@@ -236,6 +236,30 @@ TEST(Endpoints, PollingReaderTakesSamples) {
   EXPECT_EQ(got[0].time_ns(), 123u);
 }
 
+TEST(Endpoints, AWorkerWaitsForSamplesAndTakesThemOneAtATime) {
+  // The mapping's integration thread: samples wait in the reader's history until taken.
+  dds::Participant participant(testOptions());
+  dds::Reader<msgs::sensor::SegmentedCloudPubSubType> reader(participant, dds::topics::kCloud);
+  dds::Writer<msgs::sensor::SegmentedCloudPubSubType> writer(participant, dds::topics::kCloud);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(reader.waitForSample(50ms));
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 45ms);
+  msgs::sensor::SegmentedCloud cloud;
+  for (uint64_t seq = 1; seq <= 3; ++seq) {
+    cloud.header().seq(seq);
+    ASSERT_TRUE(writer.write(cloud));
+  }
+  std::vector<uint64_t> got;
+  while (got.size() < 3 && reader.waitForSample(5s)) {
+    const auto one = reader.take(1);
+    ASSERT_EQ(one.size(), 1u);
+    got.push_back(one[0].header().seq());
+  }
+  EXPECT_THAT(got, testing::ElementsAre(1u, 2u, 3u));  // in order, none lost
+  EXPECT_FALSE(reader.waitForSample(10ms));
+}
+
 TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
   dds::Participant participant(testOptions());
   std::atomic<int> calls{0};

@@ -114,17 +114,23 @@ class Reader : private fdds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes every valid sample waiting within the bounds (for readers without a callback).
-  std::vector<Message> take() {
+  /// Takes up to `max_samples` valid samples waiting within the bounds (for readers without a
+  /// callback); the rest stay in the reader's history, which the QoS bounds.
+  std::vector<Message> take(size_t max_samples = SIZE_MAX) {
     std::vector<Message> out;
     Message message;
     fdds::SampleInfo info;
-    while (reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
+    while (out.size() < max_samples && reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (const auto why = outOfBounds(message); !why.empty()) out_of_bounds_.record(why);
       else out.push_back(message);
     }
     return out;
+  }
+
+  /// Blocks until a sample is waiting (true) or the timeout passes (false).
+  bool waitForSample(std::chrono::milliseconds timeout) {
+    return reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1e3));
   }
 
   int matchedWriters() const {

@@ -121,11 +121,13 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
   snapshots_ = std::make_unique<dds::Writer<msgs::mapping::MapSnapshotPubSubType>>(dp, dds::topics::kMapSnapshot);
   semantic_out_ = std::make_unique<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kSemanticPoints);
   publishSnapshot();
-  clouds_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
-      dp, dds::topics::kCloud, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
+  clouds_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kCloud);
+  integration_ = std::thread([this] { integrateClouds(); });
 }
 
 MappingNode::~MappingNode() {
+  stopping_ = true;
+  integration_.join();
   clouds_.reset();
   spdlog::info("published {} semantic points in {} samples, of {} points in {} accepted clouds", semantic_points_,
                semantic_samples_, cloud_points_, scans_);
@@ -150,6 +152,27 @@ msgs::mapping::MapStats MappingNode::statsMsg() const {
   m.integrated_scans(scans_);
   m.rejected_points(rejected_points_);
   return m;
+}
+
+void MappingNode::integrateClouds() {
+  // Scans wait in the reader's history, not in a DDS listener: integrating one takes tens of
+  // milliseconds, and a listener thread that long busy would hold up every other sample and
+  // acknowledgement of this process. The history is reliable and keep-all, 64 deep: when it is
+  // full the sensor's writer waits, so no scan is dropped.
+  while (!stopping_) {
+    if (!clouds_->waitForSample(std::chrono::milliseconds(100))) continue;
+    for (const auto& cloud : clouds_->take(1)) {
+      // The largest cloud accepted takes seconds; a minute means the integration hangs, and the
+      // service stops beating (Service::pledge).
+      const auto pledge = service_.pledge("integration of scan " + std::to_string(cloud.header().seq()),
+                                          std::chrono::minutes(1));
+      try {
+        onCloud(cloud);
+      } catch (const std::exception& e) {
+        spdlog::error("{}: cloud not integrated: {}", dds::topics::kCloud.name, e.what());
+      }
+    }
+  }
 }
 
 void MappingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {

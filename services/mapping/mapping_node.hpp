@@ -1,10 +1,10 @@
 #pragma once
-// The DDS node of swap_mapping: validates and integrates segmented clouds into the OctoMap,
-// publishes the changed voxels of every scan (`swap/map/update`) and a periodic full snapshot
-// (`swap/map/snapshot`, transient local), forwards the semantic points of every validated scan
-// to meshing (`swap/semantic/points`: what crosses the link to a ground station instead of the
-// full cloud), and persists the map so a restart loses at most one
-// persistence interval.
+// The DDS node of swap_mapping: validates and integrates segmented clouds into the OctoMap (on a
+// thread of its own, one scan at a time from the reader's history), publishes the changed voxels
+// of every scan (`swap/map/update`) and a periodic full snapshot (`swap/map/snapshot`, transient
+// local), forwards the semantic points of every validated scan to meshing
+// (`swap/semantic/points`: what crosses the link to a ground station instead of the full cloud),
+// and persists the map so a restart loses at most one persistence interval.
 //
 // Sequence numbers carry a restart epoch in their top bits (epoch << 40 | revision), so the
 // revisions of a restarted service are newer than anything a replica holds and the replica
@@ -12,9 +12,11 @@
 
 #include <octomap/OcTree.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/config.hpp"
 #include "core/log.hpp"
@@ -50,6 +52,7 @@ class MappingNode : public dds::Node {
   static constexpr int kEpochShift = 40;
 
  private:
+  void integrateClouds();  // the integration thread: takes one scan at a time from clouds_
   void onCloud(const msgs::sensor::SegmentedCloud& cloud);
   void publishSemanticPoints(const msgs::sensor::SegmentedCloud& scan, const ValidatedCloud& valid);
   void publishSnapshot();
@@ -80,6 +83,8 @@ class MappingNode : public dds::Node {
   std::unique_ptr<dds::Writer<msgs::mapping::MapSnapshotPubSubType>> snapshots_;
   std::unique_ptr<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>> semantic_out_;
   std::unique_ptr<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>> clouds_;
+  std::atomic<bool> stopping_{false};
+  std::thread integration_;
 };
 
 }  // namespace swap::mapping
