@@ -1,5 +1,6 @@
 #include "planner/gain.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -15,14 +16,34 @@ void GainParams::validate() const {
   if (!(ray_step > 0 && ray_step < 0.5)) throw std::invalid_argument("ray_step must be in (0, 0.5) rad");
 }
 
+CountedCells::CountedCells(const OccupancyGrid& grid, double range, size_t max_local_cells) {
+  // A ray ends at the first cell boundary beyond `range`: one cell more than range / resolution.
+  reach_ = static_cast<int>(std::ceil(range / grid.resolution())) + 1;
+  width_ = size_t(2 * reach_ + 1);
+  local_ = width_ * width_ * width_ <= max_local_cells;
+  if (local_) bits_.assign((width_ * width_ * width_ + 63) / 64, 0);
+  else stamps_.assign(size_t(grid.sizeX()) * grid.sizeY() * grid.sizeZ(), 0);
+}
+
+void CountedCells::reset(const Index& centre) {
+  if (local_) {
+    std::fill(bits_.begin(), bits_.end(), 0);
+    lo_ = {centre.x - reach_, centre.y - reach_, centre.z - reach_};
+    return;
+  }
+  if (++stamp_ == 0) {  // wrapped: forget the old stamps
+    std::fill(stamps_.begin(), stamps_.end(), 0);
+    stamp_ = 1;
+  }
+}
+
 GainEvaluator::GainEvaluator(const OccupancyGrid& grid, const GainParams& params, unsigned threads)
     : grid_(grid), params_(params), threads_(std::max(1u, threads)) {
   params.validate();
   depth_rays_ = rayDirections(params.depth_sensor);
   camera_rays_ = rayDirections(params.camera);
-  const size_t cells = static_cast<size_t>(grid.sizeX()) * grid.sizeY() * grid.sizeZ();
-  stamps_.assign(threads_, std::vector<uint32_t>(cells, 0));
-  next_stamp_.assign(threads_, 0);
+  const double range = std::max(params.depth_sensor.range, params.camera.range);
+  counted_.assign(threads_, CountedCells(grid, range));
 }
 
 std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
@@ -43,8 +64,7 @@ std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
   return rays;
 }
 
-double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, std::vector<uint32_t>& stamps,
-                             uint32_t stamp) const {
+double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const {
   const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
   const double range = kind == GainKind::kVolumetric ? params_.depth_sensor.range : params_.camera.range;
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
@@ -56,25 +76,21 @@ double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, std
            (i.z + 1 < nz && grid_.atLinear(l + sz) == Cell::kFree) || (i.z > 0 && grid_.atLinear(l - sz) == Cell::kFree);
   };
   const RayOrigin start = rayOrigin(grid_, p);
+  if (!start.inside) return 0;  // no ray is cast from outside the grid
+  counted.reset(start.index);
   double gain = 0;
   for (const auto& ray : rays) {
     if (kind == GainKind::kVolumetric) {
-      traverseRay(grid_, start, rot * ray, range, [&](const Index&, size_t l, Cell c) {
+      traverseRay(grid_, start, rot * ray, range, [&](const Index& i, size_t l, Cell c) {
         if (c == Cell::kOccupied) return false;
-        if (c == Cell::kUnknown && stamps[l] != stamp) {
-          stamps[l] = stamp;
-          gain += 1;
-        }
+        if (c == Cell::kUnknown && counted.firstVisit(i, l)) gain += 1;
         return true;
       });
       continue;
     }
     traverseRay(grid_, start, rot * ray, range, [&](const Index& i, size_t l, Cell c) {
       const bool surface_candidate = c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCameraLinear(l));
-      if (surface_candidate && stamps[l] != stamp && nextToFree(i, l)) {
-        stamps[l] = stamp;
-        gain += 1;
-      }
+      if (surface_candidate && nextToFree(i, l) && counted.firstVisit(i, l)) gain += 1;
       return c != Cell::kOccupied;
     });
   }
@@ -85,17 +101,10 @@ std::vector<double> GainEvaluator::evaluate(const std::vector<core::Vec3>& posit
                                             GainKind kind) {
   std::vector<double> gains(positions.size(), 0);
   auto work = [&](unsigned t) {
-    for (size_t k = t; k < positions.size(); k += threads_) {
-      if (++next_stamp_[t] == 0) {  // wrapped: reset the stamps
-        std::fill(stamps_[t].begin(), stamps_[t].end(), 0);
-        next_stamp_[t] = 1;
-      }
-      gains[k] = gainAt(positions[k], yaws[k], kind, stamps_[t], next_stamp_[t]);
-    }
+    for (size_t k = t; k < positions.size(); k += threads_) gains[k] = gainAt(positions[k], yaws[k], kind, counted_[t]);
   };
   if (threads_ == 1 || positions.size() < 4) {
     work(0);
-    // keep the other threads' stamp counters valid: nothing else to do
   } else {
     std::vector<std::thread> pool;
     for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);

@@ -36,6 +36,40 @@ template <class Visit>
 void castRay(const OccupancyGrid& grid, const core::Vec3& origin, const core::Vec3& direction, double range,
              Visit&& visit);
 
+/// The cells one viewpoint has counted already (rays overlap near their origin). Its rays stay
+/// within `range` of the viewpoint, so a bit per cell of that cube does: 72 KB for 8 m at 0.2 m,
+/// which stays in cache where a stamp per cell of the whole grid (12 MB for the default world)
+/// does not. A cube of more than `max_local_cells` falls back to the stamps.
+class CountedCells {
+ public:
+  static constexpr size_t kMaxLocalCells = size_t(1) << 26;  // an 8 MB bit set
+  CountedCells(const OccupancyGrid& grid, double range, size_t max_local_cells = kMaxLocalCells);
+  /// Forgets every cell counted; the next viewpoint is at `centre`.
+  void reset(const Index& centre);
+  /// True the first time since reset() that cell `i` (linear index `linear`) is seen.
+  bool firstVisit(const Index& i, size_t linear) {
+    if (local_) {
+      const size_t b = size_t(i.x - lo_.x) + width_ * (size_t(i.y - lo_.y) + width_ * size_t(i.z - lo_.z));
+      const uint64_t bit = uint64_t(1) << (b & 63);
+      if (bits_[b >> 6] & bit) return false;
+      bits_[b >> 6] |= bit;
+      return true;
+    }
+    if (stamps_[linear] == stamp_) return false;
+    stamps_[linear] = stamp_;
+    return true;
+  }
+
+ private:
+  int reach_ = 0;  // [cells] how far a ray gets from its origin's cell, per axis
+  size_t width_ = 0;
+  bool local_ = true;
+  Index lo_;
+  std::vector<uint64_t> bits_;
+  std::vector<uint32_t> stamps_;
+  uint32_t stamp_ = 0;
+};
+
 class GainEvaluator {
  public:
   GainEvaluator(const OccupancyGrid& grid, const GainParams& params, unsigned threads = 2);
@@ -51,15 +85,14 @@ class GainEvaluator {
   const GainParams& params() const { return params_; }
 
  private:
-  double gainAt(const core::Vec3& p, double yaw, GainKind kind, std::vector<uint32_t>& stamps, uint32_t stamp) const;
+  double gainAt(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const;
   std::vector<core::Vec3> rayDirections(const Frustum& f) const;
 
   const OccupancyGrid& grid_;
   GainParams params_;
   unsigned threads_;
   std::vector<core::Vec3> depth_rays_, camera_rays_;  // in the robot frame (yaw 0)
-  std::vector<std::vector<uint32_t>> stamps_;          // per thread: last viewpoint that counted a cell
-  std::vector<uint32_t> next_stamp_;
+  std::vector<CountedCells> counted_;                  // per thread
 };
 
 /// Where rays from one point start: its cell, computed once for all rays from there.
