@@ -12,7 +12,8 @@ min_semantic_faces: 20           # smaller meshes are not worth the semantic beh
 inspected_share_complete: 0.98
 max_inspection_passes: 3         # tours per semantic: later ones serve faces the first missed
 min_inspection_pass_gain: 0.02   # a tour that raised the inspected share less ends the passes
-max_residual_sweeps: 2           # with time left and nothing else to do: sweeps per semantic below target
+max_residual_hole_passes: 1      # with time left and nothing else to do, first: hole coverage again (T_hc) for a semantic whose T_hc ran out with holes left
+max_residual_sweeps: 2           # then: sweeps per semantic below target
 min_sweep_time_s: 60             # a sweep starts only with this much time beyond the way home and its reserve
 final_sweep: true                # then one more round for every semantic below 100 %, closest first, before home
 auto_start: false                # start without a ground command (`--auto-start`)

@@ -100,7 +100,9 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"deferred", s.deferred},
                          {"sweeping", s.sweeping},
                          {"tours_later", s.tours_later},
-                         {"final_swept", s.final_swept}});
+                         {"final_swept", s.final_swept},
+                         {"holes_timed_out", s.holes_timed_out},
+                         {"residual_hole_passes", s.residual_hole_passes}});
   }
   json timeline = json::array();
   for (const auto& t : m.timeline)
@@ -177,6 +179,8 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.sweeping = s["sweeping"].boolean();
     out.tours_later = s["tours_later"].boolean();
     out.final_swept = s["final_swept"].boolean();
+    out.holes_timed_out = s["holes_timed_out"].boolean();
+    out.residual_hole_passes = static_cast<uint32_t>(s["residual_hole_passes"].count(UINT32_MAX));
     m.semantics.push_back(std::move(out));
   }
   const Field tl = mf["timeline"];

@@ -34,7 +34,7 @@ struct SupervisorCheckpoint {
   std::map<SemanticId, std::pair<double, double>> semantic_area;  ///< inspected, total [m^2]
 };
 
-inline constexpr int kCheckpointVersion = 3;  // 2: residual sweeps, 3: the final sweep
+inline constexpr int kCheckpointVersion = 4;  // 2: residual sweeps, 3: the final sweep, 4: hole rounds again
 
 /// JSON text of a checkpoint (format "swap-supervisor-checkpoint", version kCheckpointVersion).
 std::string encodeCheckpoint(const SupervisorCheckpoint& checkpoint);

@@ -190,7 +190,7 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   c.use_retrace = use_retrace_;
   for (const auto& [id, r] : semantics_)
     c.semantics.push_back({r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred,
-                           r.sweeping, r.tours_later, r.final_swept});
+                           r.sweeping, r.tours_later, r.final_swept, r.holes_timed_out, r.residual_hole_passes});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -235,7 +235,9 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
                                             s.deferred,
                                             s.sweeping,
                                             s.tours_later,
-                                            s.final_swept};
+                                            s.final_swept,
+                                            s.holes_timed_out,
+                                            s.residual_hole_passes};
   }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
@@ -535,14 +537,24 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
 std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() const {
   if (spareTimeS() < params_.min_sweep_time_s) return std::nullopt;
   const Vec3 from = robot_.value_or(home_);
-  // Residual sweeps of the semantics below target come first: fewest sweeps, then the closest, so
-  // every semantic gets its first before any its second. Then the final sweep, closest first.
-  std::optional<Sweep> residual, final;
-  double residual_cost = std::numeric_limits<double>::infinity(), final_cost = residual_cost;
+  // Hole coverage rounds again come first, closest first: a semantic whose T_hc ran out with
+  // holes left may be missing surface its inspected share cannot show (the share is of the mesh),
+  // and the grown map may now allow views into them. Then the residual sweeps of the semantics
+  // below target: fewest sweeps, then the closest, so every semantic gets its first before any its
+  // second. Then the final sweep, closest first.
+  std::optional<Sweep> holes, residual, final;
+  double holes_cost = std::numeric_limits<double>::infinity(), residual_cost = holes_cost, final_cost = holes_cost;
   for (const auto& [id, record] : semantics_) {
     const SemanticStatus& s = record.status;
-    if (s.phase != SemanticPhase::kInspected || s.faces < params_.min_semantic_faces) continue;
+    // A semantic back from its last hole round may have nothing left to inspect: kHolesDone.
+    const bool done = s.phase == SemanticPhase::kInspected || s.phase == SemanticPhase::kHolesDone;
+    if (!done || s.faces < params_.min_semantic_faces) continue;
     const double d = distance(from, s.centroid);
+    if (record.holes_timed_out && s.holes >= params_.min_holes_for_coverage &&
+        record.residual_hole_passes < params_.max_residual_hole_passes && d < holes_cost) {
+      holes_cost = d;
+      holes = Sweep{id, false, true};
+    }
     if (s.inspected_share < params_.inspected_share_complete && s.sweeps < params_.max_residual_sweeps) {
       if (d + 1e9 * s.sweeps < residual_cost) {
         residual_cost = d + 1e9 * s.sweeps;
@@ -553,12 +565,23 @@ std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() 
       final = Sweep{id, true};
     }
   }
-  return residual ? residual : final;
+  return holes ? holes : residual ? residual : final;
 }
 
 void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::string& reason) {
   SemanticRecord& record = semantics_.at(sweep.id);
   SemanticStatus& s = record.status;
+  if (sweep.holes) {
+    record.holes_timed_out = false;
+    ++record.residual_hole_passes;
+    record.hole_time_this_round_s = 0.0;
+    s.phase = SemanticPhase::kHoleCoverage;
+    s.last_reason = "hole coverage again (" + std::to_string(record.residual_hole_passes) + " of " +
+                    std::to_string(params_.max_residual_hole_passes) + "): " + std::to_string(s.holes) +
+                    " holes left when T_hc ran out";
+    setBehaviour(now_s, Mode::kHoleCoverage, sweep.id, reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
+    return;
+  }
   record.sweeping = true;
   record.final_swept = record.final_swept || sweep.final;
   ++s.sweeps;
@@ -802,6 +825,7 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
         return true;
       }
       if (record.hole_time_this_round_s >= params_.hole_coverage_time_s) {
+        semantics_.at(active_semantic_).holes_timed_out = true;  // another round may come at the end
         finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "hole coverage time T_hc spent");
         return true;
       }

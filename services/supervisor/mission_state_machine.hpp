@@ -108,6 +108,9 @@ struct Params {
                                             ///< share is reopened (0 disables)
   std::uint32_t max_residual_sweeps = 2;    ///< sweeps per semantic still below target once
                                             ///< nothing else is left (0 disables)
+  std::uint32_t max_residual_hole_passes = 1;  ///< once nothing else is left, hole coverage rounds
+                                            ///< again (T_hc each) for a semantic whose T_hc ran out
+                                            ///< with holes left, before the sweeps (0 disables)
   double min_sweep_time_s = 60.0;           ///< a sweep starts only with this much time to spare
                                             ///< beyond the way home and its reserve
   bool final_sweep = true;                  ///< after the residual sweeps, one more round for every
@@ -250,6 +253,8 @@ struct MissionCheckpoint {
     bool sweeping = false;
     bool tours_later = false;
     bool final_swept = false;
+    bool holes_timed_out = false;
+    std::uint32_t residual_hole_passes = 0;
   };
   double taken_at_s = 0.0;         ///< time of the machine's last call
   double start_time_s = 0.0;       ///< mission start
@@ -315,6 +320,8 @@ class MissionStateMachine {
     bool sweeping = false;                // the current inspection round is a sweep (residual or final)
     bool tours_later = false;             // its further tours wait for the others' first ones
     bool final_swept = false;             // has had (or is in) the mission's final sweep
+    bool holes_timed_out = false;         // its last hole coverage round ended on T_hc, holes left
+    std::uint32_t residual_hole_passes = 0;  // hole coverage rounds started again at the end
   };
   struct Outstanding {
     std::uint64_t id = 0;
@@ -368,6 +375,7 @@ class MissionStateMachine {
   struct Sweep {
     SemanticId id = 0;
     bool final = false;  // the final sweep over every semantic, not a residual one below target
+    bool holes = false;  // a residual hole coverage round, not an inspection sweep
   };
   std::optional<Sweep> sweepCandidate() const;
   void startSweep(double now_s, Sweep sweep, const std::string& reason);

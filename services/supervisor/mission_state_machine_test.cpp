@@ -1034,6 +1034,66 @@ TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
   }
 }
 
+// A semantic whose T_hc ran out with holes left may be missing surface its inspected share (of
+// the mesh) cannot show: once nothing else is left, it gets another hole coverage round first,
+// then the inspection the grown mesh asks for; one round only, and none when disabled.
+TEST(ResidualSweeps, HolesLeftWhenTHcRanOutGetAnotherRoundFirst) {
+  enum class Then { kDisabled, kMeshCloses, kTimesOutAgain };
+  for (const Then then : {Then::kDisabled, Then::kMeshCloses, Then::kTimesOutAgain}) {
+    SCOPED_TRACE(static_cast<int>(then));
+    sv::Params p = testParams();
+    p.max_residual_hole_passes = then == Then::kDisabled ? 0 : 1;
+    Harness h(p);
+    h.applyAll(script(Start::kHolePlanning));  // semantic 1, 2 holes, hole coverage from 21 s
+    h.apply(plan(22, PlanStatus::kFound, 20.0));
+    h.apply(tick(51.5));
+    h.apply(path(52));  // T_hc (30 s) spent, both holes still there: inspection
+    ASSERT_EQ(h.m.mode(), Mode::kInspection);
+    h.apply(plan(53, PlanStatus::kFound, 10.0));
+    h.apply(sem(60, 1, kS1, 2, 0.99));  // the mesh as it is: above target
+    h.apply(path(65));
+    ASSERT_EQ(findSemantic(h.m.status(), 1)->phase, SemanticPhase::kInspected);
+    ASSERT_EQ(h.m.mode(), Mode::kExploration);
+
+    h.apply(plan(66, PlanStatus::kNoGain));  // exploration has nothing left
+    if (then == Then::kDisabled) {
+      EXPECT_EQ(h.m.mode(), Mode::kInspection);  // straight to the final sweep
+      EXPECT_EQ(h.last_plan.behaviour, Behaviour::kInspection);
+      continue;
+    }
+    ASSERT_EQ(h.m.mode(), Mode::kHoleCoverage);
+    EXPECT_EQ(h.m.status().active_semantic, 1);
+    EXPECT_EQ(h.last_plan.behaviour, Behaviour::kHoleCoverage);
+    EXPECT_NEAR(h.m.status().behaviour_time_left_s, 30.0, 1e-9);  // a fresh T_hc
+    const auto s = findSemantic(h.m.status(), 1);
+    EXPECT_NE(s->last_reason.find("hole coverage again (1 of 1): 2 holes left when T_hc ran out"), std::string::npos)
+        << s->last_reason;
+    sv::MissionStateMachine restored(p);  // a restarted supervisor knows the round was had
+    restored.restore(66, h.m.checkpoint());
+    EXPECT_EQ(restored.checkpoint().semantics.at(0).residual_hole_passes, 1u);
+
+    if (then == Then::kMeshCloses) {
+      // The round's views see into the holes: the mesh closes and grows, its share drops.
+      h.apply(plan(67, PlanStatus::kFound, 5.0));
+      h.apply(sem(70, 1, kS1, 0, 0.9, 120));
+      h.apply(path(73));
+      EXPECT_EQ(h.m.mode(), Mode::kInspection);  // the new faces are inspected next
+      EXPECT_EQ(h.m.status().active_semantic, 1);
+      EXPECT_EQ(h.last_plan.behaviour, Behaviour::kInspection);
+      continue;
+    }
+    // T_hc runs out again with the holes left: no second round, the final sweep comes instead.
+    h.apply(plan(67, PlanStatus::kFound, 40.0));
+    h.apply(tick(96.5));
+    h.apply(path(97));
+    ASSERT_EQ(h.m.mode(), Mode::kExploration);
+    h.apply(plan(98, PlanStatus::kNoGain));
+    EXPECT_EQ(h.m.mode(), Mode::kInspection);
+    EXPECT_EQ(h.last_plan.behaviour, Behaviour::kInspection);
+    EXPECT_NE(findSemantic(h.m.status(), 1)->last_reason.find("final sweep"), std::string::npos);
+  }
+}
+
 TEST(ResidualSweeps, ASweepSurvivesASupervisorRestart) {
   sv::Params p = testParams();
   Harness h(p);

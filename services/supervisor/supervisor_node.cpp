@@ -56,6 +56,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.max_inspection_passes = static_cast<uint32_t>(c.getInt("max_inspection_passes", {1, 100}));
   m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain", {0, 1});
   m.max_residual_sweeps = static_cast<uint32_t>(c.getInt("max_residual_sweeps", {0, 100}));
+  m.max_residual_hole_passes = static_cast<uint32_t>(c.getInt("max_residual_hole_passes", {0, 100}));
   m.min_sweep_time_s = c.getDouble("min_sweep_time_s", {0, 1e6});
   m.final_sweep = c.getBool("final_sweep");
   p.auto_start = c.getBool("auto_start");
