@@ -579,7 +579,8 @@ void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::strin
     s.last_reason = "hole coverage again (" + std::to_string(record.residual_hole_passes) + " of " +
                     std::to_string(params_.max_residual_hole_passes) + "): " + std::to_string(s.holes) +
                     " holes left when T_hc ran out";
-    setBehaviour(now_s, Mode::kHoleCoverage, sweep.id, reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
+    setBehaviour(now_s, Mode::kHoleCoverage, sweep.id,
+                 reason + "; semantic " + std::to_string(sweep.id) + " " + s.last_reason);
     return;
   }
   record.sweeping = true;

@@ -10,7 +10,8 @@
 // current tour (Algorithm 2's loop condition). Where the time left would not cover another tour
 // and the first tours of the semantics still waiting (estimated from the inspection time per face
 // so far), the further tours wait until those are flown. When exploration has nothing left and every semantic
-// has had its tours, the time left goes to residual sweeps of the semantics still below target
+// has had its tours, the time left goes to another hole coverage round of each semantic whose T_hc
+// ran out with holes left, then to residual sweeps of the semantics still below target
 // (the planner searches harder for views of the faces left), then to a final sweep over every
 // semantic not yet fully inspected (closest first, one round each, aiming at all its faces), then
 // home; the end reason names the faces the planner judged unreachable. Budgets are checked
@@ -108,9 +109,9 @@ struct Params {
                                             ///< share is reopened (0 disables)
   std::uint32_t max_residual_sweeps = 2;    ///< sweeps per semantic still below target once
                                             ///< nothing else is left (0 disables)
-  std::uint32_t max_residual_hole_passes = 1;  ///< once nothing else is left, hole coverage rounds
-                                            ///< again (T_hc each) for a semantic whose T_hc ran out
-                                            ///< with holes left, before the sweeps (0 disables)
+  /// Once nothing else is left, hole coverage rounds again (T_hc each) for a semantic whose T_hc
+  /// ran out with holes left, before the sweeps (0 disables).
+  std::uint32_t max_residual_hole_passes = 1;
   double min_sweep_time_s = 60.0;           ///< a sweep starts only with this much time to spare
                                             ///< beyond the way home and its reserve
   bool final_sweep = true;                  ///< after the residual sweeps, one more round for every
