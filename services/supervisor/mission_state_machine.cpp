@@ -553,16 +553,16 @@ std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() 
     if (record.holes_timed_out && s.holes >= params_.min_holes_for_coverage &&
         record.residual_hole_passes < params_.max_residual_hole_passes && d < holes_cost) {
       holes_cost = d;
-      holes = Sweep{id, false, true};
+      holes = Sweep{id, Sweep::Kind::kHoles};
     }
     if (s.inspected_share < params_.inspected_share_complete && s.sweeps < params_.max_residual_sweeps) {
       if (d + 1e9 * s.sweeps < residual_cost) {
         residual_cost = d + 1e9 * s.sweeps;
-        residual = Sweep{id, false};
+        residual = Sweep{id, Sweep::Kind::kResidual};
       }
     } else if (params_.final_sweep && !record.final_swept && s.inspected_share < 1.0 && d < final_cost) {
       final_cost = d;
-      final = Sweep{id, true};
+      final = Sweep{id, Sweep::Kind::kFinal};
     }
   }
   return holes ? holes : residual ? residual : final;
@@ -571,7 +571,7 @@ std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() 
 void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::string& reason) {
   SemanticRecord& record = semantics_.at(sweep.id);
   SemanticStatus& s = record.status;
-  if (sweep.holes) {
+  if (sweep.kind == Sweep::Kind::kHoles) {
     record.holes_timed_out = false;
     ++record.residual_hole_passes;
     record.hole_time_this_round_s = 0.0;
@@ -584,12 +584,13 @@ void MissionStateMachine::startSweep(double now_s, Sweep sweep, const std::strin
     return;
   }
   record.sweeping = true;
-  record.final_swept = record.final_swept || sweep.final;
+  const bool final = sweep.kind == Sweep::Kind::kFinal;
+  record.final_swept = record.final_swept || final;
   ++s.sweeps;
   s.phase = SemanticPhase::kInspection;
   s.inspection_passes = 0;
   record.share_before_tour = s.inspected_share;
-  if (sweep.final) {
+  if (final) {
     s.last_reason = "final sweep: " + percent(s.inspected_share) + " inspected";
   } else {
     s.last_reason = "residual sweep " + std::to_string(s.sweeps) + " of " +

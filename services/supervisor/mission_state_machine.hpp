@@ -374,9 +374,13 @@ class MissionStateMachine {
   bool hasPendingSemanticWork() const;
   std::optional<SemanticId> closest(bool for_hole_coverage) const;
   struct Sweep {
+    enum class Kind : std::uint8_t {
+      kHoles,     // hole coverage again: T_hc ran out with holes left
+      kResidual,  // inspection of a semantic below target
+      kFinal,     // the final inspection round over every semantic below 100 %
+    };
     SemanticId id = 0;
-    bool final = false;  // the final sweep over every semantic, not a residual one below target
-    bool holes = false;  // a residual hole coverage round, not an inspection sweep
+    Kind kind = Kind::kResidual;
   };
   std::optional<Sweep> sweepCandidate() const;
   void startSweep(double now_s, Sweep sweep, const std::string& reason);
