@@ -112,16 +112,26 @@ bool CollisionChecker::pointFree(const core::Vec3& p) const {
   return pointFreeDirect(p);
 }
 
+bool CollisionChecker::startAllowed(const core::Vec3& p) const { return pointFree(p) || isBlockedRobot(p); }
+
 bool CollisionChecker::segmentFree(const core::Vec3& a, const core::Vec3& b) const {
-  const double length = (b - a).norm();
-  const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.step)));
-  const bool escaping = robot_blocked_ && (a - robot_).norm() < 1e-9;
+  return !firstBlocked(a, b).has_value();
+}
+
+std::optional<double> CollisionChecker::firstBlocked(const core::Vec3& a, const core::Vec3& b) const {
+  // A segment longer than any map (or not finite) is not free; this also keeps the step count an int.
+  const double samples = std::ceil((b - a).norm() / params_.step);
+  if (!(samples <= 1e7)) return 0.0;
+  const int steps = std::max(1, static_cast<int>(samples));
+  const bool from_robot = isBlockedRobot(a), to_robot = isBlockedRobot(b);
   for (int s = 0; s <= steps; ++s) {
-    const core::Vec3 p = a + (b - a) * (static_cast<double>(s) / steps);
-    if (escaping && (p - a).norm() <= escape_radius_) continue;
-    if (!pointFree(p)) return false;
+    const double t = static_cast<double>(s) / steps;
+    const core::Vec3 p = a + (b - a) * t;
+    if (from_robot && (p - a).norm() <= escape_radius_) continue;
+    if (to_robot && (p - b).norm() <= escape_radius_) continue;
+    if (!pointFree(p)) return t;
   }
-  return true;
+  return std::nullopt;
 }
 
 bool CollisionChecker::pathFree(const std::vector<core::Vec3>& path) const {

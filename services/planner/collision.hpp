@@ -38,8 +38,15 @@ class CollisionChecker {
 
   /// True if the inflated robot box at `p` overlaps no occupied or unknown cell and lies in bounds.
   bool pointFree(const core::Vec3& p) const;
-  /// True if every sample along the segment is free.
+  /// pointFree, or the robot's own pose when it is blocked: a planner's start state may be where
+  /// the robot stands even when the map has grown around it, so that it can leave.
+  bool startAllowed(const core::Vec3& p) const;
+  /// True if every sample along the segment is free. Either end may be a blocked robot's pose:
+  /// samples within the escape radius of it are then skipped (an edge is flown either way).
   bool segmentFree(const core::Vec3& a, const core::Vec3& b) const;
+  /// Where along a->b (a share of its length, 0..1) the first blocked sample lies, if any; the
+  /// same rules as segmentFree.
+  std::optional<double> firstBlocked(const core::Vec3& a, const core::Vec3& b) const;
   /// True if every segment of the polyline is free.
   bool pathFree(const std::vector<core::Vec3>& path) const;
 
@@ -49,6 +56,7 @@ class CollisionChecker {
 
  private:
   bool pointFreeDirect(const core::Vec3& p) const;
+  bool isBlockedRobot(const core::Vec3& p) const { return robot_blocked_ && (p - robot_).norm() < 1e-9; }
   bool blockedCell(const Index& i) const;
 
   const OccupancyGrid& grid_;
@@ -57,7 +65,7 @@ class CollisionChecker {
   Index radius_;  // inflation in cells
   core::Vec3 robot_{core::Vec3::Constant(1e300)};
   // The map can grow around a hovering robot until its own inflated box looks blocked (a scan
-  // from close by adds surface voxels); then segments leaving the robot may pass the first
+  // from close by adds surface voxels); then segments from or to the robot may pass the first
   // `escape_radius` metres so the robot can back away instead of being stuck for good.
   bool robot_blocked_ = false;
   double escape_radius_ = 0.0;

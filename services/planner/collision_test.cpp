@@ -48,6 +48,7 @@ TEST_F(CollisionTest, FarAwayRobotAndRegionAreHarmless) {
     EXPECT_FALSE(checker.pointFree(robot));
     EXPECT_TRUE(checker.pointFree(Vec3(2, 2, 2)));
     EXPECT_FALSE(checker.segmentFree(Vec3(2, 2, 2), robot));
+    EXPECT_FALSE(checker.segmentFree(robot, Vec3(2, 2, 2)));
   }
   const auto i = grid.indexOf(Vec3(std::nan(""), 1e300, -1e300));
   EXPECT_FALSE(grid.inside(i));
@@ -87,6 +88,17 @@ TEST_F(CollisionTest, ABlockedRobotMayBackAwayButNotGoDeeper) {
   EXPECT_TRUE(checker.segmentFree(robot, Vec3(3.5, 2.0, 2.0)));    // away from the wall
   EXPECT_FALSE(checker.segmentFree(robot, Vec3(5.5, 2.0, 2.0)));   // through it
   EXPECT_FALSE(checker.segmentFree(Vec3(4.74, 2.0, 2.0), Vec3(3.5, 2.0, 2.0)));  // only from the robot
+  // An edge is flown either way: one that ends at the robot is checked as the one from it.
+  EXPECT_TRUE(checker.segmentFree(Vec3(3.5, 2.0, 2.0), robot));
+  EXPECT_FALSE(checker.segmentFree(Vec3(5.5, 2.0, 2.0), robot));
+  // A planner may start there, but nowhere else that is blocked.
+  EXPECT_TRUE(checker.startAllowed(robot));
+  EXPECT_FALSE(checker.startAllowed(Vec3(4.74, 2.0, 2.0)));
+  // The first blocked sample of a segment that goes deeper lies beyond the escape radius.
+  const auto blocked = checker.firstBlocked(robot, Vec3(5.75, 2.0, 2.0));
+  ASSERT_TRUE(blocked.has_value());
+  EXPECT_GT(*blocked, CollisionParams{}.margin + tree.getResolution() - 1e-9);  // of 1 m
+  EXPECT_FALSE(checker.firstBlocked(robot, Vec3(3.5, 2.0, 2.0)).has_value());
 }
 
 TEST_F(CollisionTest, MaskAndDirectCheckAgreeEverywhere) {

@@ -29,15 +29,12 @@ class SegmentValidator : public ob::MotionValidator {
   }
   bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
     const core::Vec3 pa = toVec(a), pb = toVec(b);
-    const int steps = std::max(1, static_cast<int>(std::ceil((pb - pa).norm() / checker_.params().step)));
-    for (int i = 1; i <= steps; ++i) {
-      if (!checker_.pointFree(pa + (pb - pa) * (double(i) / steps))) {
-        last_valid.second = double(i - 1) / steps;
-        if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
-        return false;
-      }
-    }
-    return true;
+    const auto blocked = checker_.firstBlocked(pa, pb);
+    if (!blocked) return true;
+    const double step = checker_.params().step / std::max((pb - pa).norm(), 1e-9);
+    last_valid.second = std::max(0.0, *blocked - step);
+    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
+    return false;
   }
 
  private:
@@ -61,7 +58,8 @@ std::optional<std::vector<core::Vec3>> planPointToPoint(const CollisionChecker& 
   }
   space->setBounds(bounds);
   og::SimpleSetup setup(space);
-  setup.setStateValidityChecker([&checker](const ob::State* s) { return checker.pointFree(toVec(s)); });
+  // The start may be a blocked robot's pose (it backs away along the first edge, see segmentFree).
+  setup.setStateValidityChecker([&checker](const ob::State* s) { return checker.startAllowed(toVec(s)); });
   setup.getSpaceInformation()->setMotionValidator(
       std::make_shared<SegmentValidator>(setup.getSpaceInformation(), checker));
   auto planner = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());

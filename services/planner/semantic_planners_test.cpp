@@ -287,6 +287,25 @@ TEST(Inspection, CutOffRobotIsNoPath) {
   EXPECT_EQ(r.outcome, PlanOutcome::kNoPath) << r.reason;
 }
 
+// Found by a default-world mission (seed 1): a robot whose own box looked blocked after the map
+// grew around it could not join the roadmap (neither by an edge to it nor by OMPL), and every
+// inspection plan failed with 428 s of the mission left.
+TEST(Inspection, ABlockedRobotBacksAwayOntoTheRoadmap) {
+  Scene scene;
+  testmaps::fill(scene.tree, Vec3(1.4, 2.2, 0), Vec3(2.6, 2.6, 6), true);  // a pillar by the robot
+  const auto grid = testmaps::gridOf(scene.tree, scene.bounds);
+  auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);
+  const Vec3 robot(2, 1.95, 2);  // its inflated box reaches into the pillar
+  CollisionChecker checker(grid, CollisionParams{});
+  checker.prepare(scene.bounds, robot);
+  ASSERT_FALSE(checker.pointFree(robot));
+  InspectionPlanner planner(inspectionParams(), CollisionParams{});
+  const auto r = planner.plan(grid, box, robot, 0.0);
+  ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+  EXPECT_EQ(r.path.points.front(), robot);
+  EXPECT_TRUE(checker.pathFree(r.path.points));
+}
+
 TEST(Inspection, MalformedMeshIsRejected) {
   Scene scene;
   auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 2);

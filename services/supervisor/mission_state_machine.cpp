@@ -11,6 +11,7 @@ namespace swap::supervisor {
 namespace {
 
 constexpr double kNever = std::numeric_limits<double>::lowest();
+constexpr std::size_t kMaxPlanReason = 240;  // characters of a planner's reason kept in events and reasons
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -264,6 +265,7 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
   outstanding_.reset();
   path_.reset();
   consecutive_failures_ = 0;
+  last_failure_.clear();
   fallback_failures_ = 0;
   map_not_ready_since_s_.reset();
   retry_not_before_s_ = now_s;
@@ -464,6 +466,7 @@ void MissionStateMachine::abandonPath(StepResult& out, const std::string& reason
 
 void MissionStateMachine::countFailure(double now_s, const std::string& reason) {
   ++consecutive_failures_;
+  last_failure_ = reason;
   ++counters_.plan_failures;
   retry_not_before_s_ = now_s + params_.plan_retry_delay_s;
   last_event_ = reason + " (failure " + std::to_string(consecutive_failures_) + " of " +
@@ -495,6 +498,7 @@ void MissionStateMachine::setBehaviour(double now_s, Mode behaviour, SemanticId 
   behaviour_ = behaviour;
   active_semantic_ = semantic;
   consecutive_failures_ = 0;
+  last_failure_.clear();
   retry_not_before_s_ = kNever;
   map_not_ready_since_s_.reset();
   recordMode(now_s, reason);
@@ -642,6 +646,7 @@ std::string MissionStateMachine::belowTargetSummary() const {
     } else {
       out += "no face judged unreachable";
     }
+    if (!s.last_reason.empty()) out += "; its last step: " + s.last_reason;
   }
   return out;
 }
@@ -806,7 +811,9 @@ void MissionStateMachine::drive(double now_s, StepResult& out) {
 
 bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
   const std::uint32_t max_failures = params_.max_consecutive_failures;
-  const std::string gave_up = "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures";
+  // The last failure says why (a robot that cannot reach the roadmap is not an unreachable face).
+  const std::string gave_up = "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures" +
+                              (last_failure_.empty() ? "" : " (the last: " + last_failure_ + ")");
   switch (behaviour_) {
     case Mode::kExploration:
       if (consecutive_failures_ >= max_failures) {
@@ -1068,7 +1075,9 @@ StepResult MissionStateMachine::onPlanResult(double now_s, const PlanResult& res
     last_event_ = "discarded result of request " + std::to_string(request.id) + " (behaviour no longer active)";
     return finish(now_s, std::move(out));
   }
-  const std::string what = std::string(toString(request.behaviour)) + " plan " + std::string(toString(result.status));
+  std::string what = std::string(toString(request.behaviour)) + " plan " + std::string(toString(result.status));
+  if (result.status != PlanStatus::kFound && !result.reason.empty())
+    what += ": " + result.reason.substr(0, kMaxPlanReason);  // from another process: bounded
   if (request.behaviour == Behaviour::kInspection &&
       (result.status == PlanStatus::kFound || result.status == PlanStatus::kNoGain)) {
     semantics_.at(request.semantic).status.unreachable_faces = result.residual_faces;
@@ -1147,6 +1156,7 @@ StepResult MissionStateMachine::onPathProgress(double now_s, std::uint64_t path_
       finishMission(now_s, out, "arrived home");
     } else {
       consecutive_failures_ = 0;
+      last_failure_.clear();
       map_not_ready_since_s_.reset();
       if (path.behaviour == Behaviour::kInspection) finishInspectionTour(now_s);
     }

@@ -138,6 +138,7 @@ struct PlanResult {
   double path_cost_s = 0.0;        ///< [s] estimated execution time of the path (found only)
   double compute_time_s = 0.0;     ///< [s] planner thinking time
   std::uint32_t residual_faces = 0;  ///< inspection: faces no collision-free view inspects
+  std::string reason;                ///< the planner's detail on a failure (bounded, may be empty)
 };
 
 /// A plan request to send to the planner.
@@ -426,6 +427,7 @@ class MissionStateMachine {
   Counters counters_;
   std::string end_reason_;
   std::string last_event_;
+  std::string last_failure_;  // the latest failed plan, for the reason a behaviour gives up
 };
 
 }  // namespace swap::supervisor

@@ -68,6 +68,7 @@ struct Event {
   Liveness liveness = Liveness::kAlive;
   double value = 0.0;
   std::uint32_t residual_faces = 0;
+  std::string reason;
 };
 
 Event cmd(double at, Command c) {
@@ -88,6 +89,11 @@ Event plan(double at, PlanStatus s, double cost = 5.0) {
 Event planResidual(double at, PlanStatus s, std::uint32_t residual_faces, double cost = 5.0) {
   Event e = plan(at, s, cost);
   e.residual_faces = residual_faces;
+  return e;
+}
+Event planFailed(double at, PlanStatus s, std::string reason) {
+  Event e = plan(at, s);
+  e.reason = std::move(reason);
   return e;
 }
 Event planId(double at, std::uint64_t id) {
@@ -159,6 +165,7 @@ struct Harness {
         r.path_cost_s = e.cost;
         r.compute_time_s = 0.1;
         r.residual_faces = e.residual_faces;
+        r.reason = e.reason;
         last = m.onPlanResult(e.at, r);
         break;
       }
@@ -978,6 +985,34 @@ TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
                      "unreachable (no collision-free viewpoint within l_max and theta_max inspects them)"),
             std::string::npos)
       << why;
+}
+
+// Found by a default-world mission (seed 1): every sweep failed because the robot could not reach
+// the roadmap, and the end reason named only the faces judged unreachable by an earlier plan.
+TEST(ResidualSweeps, ASweepGivenUpSaysWhyItsPlansFailed) {
+  sv::Params p = testParams();
+  p.max_residual_sweeps = 1;
+  p.final_sweep = false;
+  Harness h(p);
+  h.applyAll(script(Start::kInspectionFlying));
+  h.apply(sem(30, 1, kS1, 0, 0.74));
+  h.apply(path(32));
+  h.apply(planResidual(33, PlanStatus::kNoGain, 40));
+  h.apply(plan(34, PlanStatus::kNoGain));  // exploration has nothing left: the sweep
+  ASSERT_EQ(h.m.mode(), Mode::kInspection);
+  const std::string cut_off = "the robot cannot reach the inspection roadmap";
+  h.apply(planFailed(35, PlanStatus::kNoPath, cut_off));
+  EXPECT_NE(h.m.status().last_event.find("no_path: " + cut_off), std::string::npos) << h.m.status().last_event;
+  h.applyAll({tick(37), planFailed(38, PlanStatus::kNoPath, cut_off), tick(40),
+              planFailed(41, PlanStatus::kNoPath, std::string(5000, 'x') + cut_off), tick(43)});
+  h.apply(plan(44, PlanStatus::kNoGain));
+  ASSERT_EQ(h.m.mode(), Mode::kReturnHome);
+  const std::string why = h.m.status().end_reason;
+  EXPECT_NE(why.find("semantic 1 at 74.0 %"), std::string::npos) << why;
+  EXPECT_NE(why.find("residual sweep gave up after 3 consecutive failures (the last: inspection plan no_path: xxx"),
+            std::string::npos)
+      << why;
+  EXPECT_LT(why.size(), 1000u) << "a planner's reason is bounded";
 }
 
 // Once no semantic below target has sweeps left, every semantic not fully inspected gets one

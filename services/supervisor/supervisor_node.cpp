@@ -475,7 +475,7 @@ void SupervisorNode::step() {
       const bool flown = r.status() == msgs::planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
       planner_home_estimate_ = {t + std::max(30.0, flown ? 2.0 * r.cost() : 0.0), r.time_to_home()};
     }
-    PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time(), r.residual_faces()};
+    PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time(), r.residual_faces(), r.reason()};
     if (r.status() != msgs::planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), toString(pr.status), r.reason());
     apply(machine_.onPlanResult(t, pr));
