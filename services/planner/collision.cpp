@@ -118,18 +118,21 @@ bool CollisionChecker::segmentFree(const core::Vec3& a, const core::Vec3& b) con
   return !firstBlocked(a, b).has_value();
 }
 
-std::optional<double> CollisionChecker::firstBlocked(const core::Vec3& a, const core::Vec3& b) const {
+std::optional<CollisionChecker::Blocked> CollisionChecker::firstBlocked(const core::Vec3& a,
+                                                                        const core::Vec3& b) const {
   // A segment longer than any map (or not finite) is not free; this also keeps the step count an int.
   const double samples = std::ceil((b - a).norm() / params_.step);
-  if (!(samples <= 1e7)) return 0.0;
+  if (!(samples <= 1e7)) return Blocked{};
   const int steps = std::max(1, static_cast<int>(samples));
   const bool from_robot = isBlockedRobot(a), to_robot = isBlockedRobot(b);
+  double last_free = 0.0;
   for (int s = 0; s <= steps; ++s) {
     const double t = static_cast<double>(s) / steps;
     const core::Vec3 p = a + (b - a) * t;
     if (from_robot && (p - a).norm() <= escape_radius_) continue;
     if (to_robot && (p - b).norm() <= escape_radius_) continue;
-    if (!pointFree(p)) return t;
+    if (!pointFree(p)) return Blocked{t, last_free};
+    last_free = t;
   }
   return std::nullopt;
 }

@@ -44,9 +44,15 @@ class CollisionChecker {
   /// True if every sample along the segment is free. Either end may be a blocked robot's pose:
   /// samples within the escape radius of it are then skipped (an edge is flown either way).
   bool segmentFree(const core::Vec3& a, const core::Vec3& b) const;
-  /// Where along a->b (a share of its length, 0..1) the first blocked sample lies, if any; the
-  /// same rules as segmentFree.
-  std::optional<double> firstBlocked(const core::Vec3& a, const core::Vec3& b) const;
+  /// Shares of a segment's length (0..1): its first blocked sample, and the last sample before it
+  /// that was checked free (0, the start, when there is none).
+  struct Blocked {
+    double at = 0.0;
+    double last_free = 0.0;
+  };
+  /// The first blocked sample of a->b, if any, by the same rules as segmentFree; a segment
+  /// longer than any map (or not finite) is blocked at 0.
+  std::optional<Blocked> firstBlocked(const core::Vec3& a, const core::Vec3& b) const;
   /// True if every segment of the polyline is free.
   bool pathFree(const std::vector<core::Vec3>& path) const;
 

@@ -94,11 +94,21 @@ TEST_F(CollisionTest, ABlockedRobotMayBackAwayButNotGoDeeper) {
   // A planner may start there, but nowhere else that is blocked.
   EXPECT_TRUE(checker.startAllowed(robot));
   EXPECT_FALSE(checker.startAllowed(Vec3(4.74, 2.0, 2.0)));
-  // The first blocked sample of a segment that goes deeper lies beyond the escape radius.
+  // The first blocked sample of a segment that goes deeper is the first past the escape radius
+  // (0.3 m of this 1 m segment, sampled every 0.1 m); none before it was checked, so the last
+  // free one is the start.
   const auto blocked = checker.firstBlocked(robot, Vec3(5.75, 2.0, 2.0));
   ASSERT_TRUE(blocked.has_value());
-  EXPECT_GT(*blocked, CollisionParams{}.margin + tree.getResolution() - 1e-9);  // of 1 m
+  EXPECT_NEAR(blocked->at, 0.4, 0.051);
+  EXPECT_EQ(blocked->last_free, 0.0);
   EXPECT_FALSE(checker.firstBlocked(robot, Vec3(3.5, 2.0, 2.0)).has_value());
+  // From a free pose toward the wall: the last free sample is the one just before the blocked one.
+  const auto toward = checker.firstBlocked(Vec3(3.9, 2.0, 2.0), Vec3(4.9, 2.0, 2.0));  // 1 m
+  ASSERT_TRUE(toward.has_value());
+  EXPECT_GT(toward->at, toward->last_free);
+  EXPECT_LE(toward->at - toward->last_free, 0.1 + 1e-9);  // one sample apart
+  EXPECT_TRUE(checker.pointFree(Vec3(3.9 + toward->last_free, 2.0, 2.0)));
+  EXPECT_FALSE(checker.pointFree(Vec3(3.9 + toward->at, 2.0, 2.0)));
 }
 
 TEST_F(CollisionTest, MaskAndDirectCheckAgreeEverywhere) {

@@ -167,14 +167,17 @@ void ExplorationPlanner::addTraversedPath(const OccupancyGrid& grid, const std::
     // way home from its far end run back along the whole tour.
     const auto close = global_.near(points[i], 0.3);
     int v = -1;
+    // The graph is kept: it links no blocked vertex (a blocked robot's start) but by the flown edge.
     for (int u : close)
-      if (checker.segmentFree(global_.position(previous), global_.position(u))) v = u;
+      if (checker.pointFree(global_.position(u)) &&
+          checker.segmentFree(global_.position(previous), global_.position(u)))
+        v = u;
     if (v < 0) {
       v = global_.addVertex(points[i]);
       int links = 0;
       for (int u : global_.near(points[i], params_.edge_max)) {
         if (u == v || u == previous || links >= 3) continue;
-        if (checker.segmentFree(points[i], global_.position(u))) {
+        if (checker.pointFree(global_.position(u)) && checker.segmentFree(points[i], global_.position(u))) {
           global_.addEdge(v, u);
           ++links;
         }
@@ -398,7 +401,8 @@ ExplorationResult ExplorationPlanner::globalStage(const OccupancyGrid& grid, con
       const core::Vec3 goal = global_.position(frontiers_[by_gain[k]].vertex);
       PointToPointParams pp;
       pp.seed = params_.seed + frontiers_.size();
-      const auto found = planPointToPoint(checker, grid.bounds(), global_.position(root), goal, pp);
+      // From the robot's own pose (root may be a vertex near it): a blocked robot may leave it.
+      const auto found = planPointToPoint(checker, grid.bounds(), request.position, goal, pp);
       if (!found) continue;
       PlannedPath path;
       path.points = *found;

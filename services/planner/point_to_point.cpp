@@ -31,8 +31,7 @@ class SegmentValidator : public ob::MotionValidator {
     const core::Vec3 pa = toVec(a), pb = toVec(b);
     const auto blocked = checker_.firstBlocked(pa, pb);
     if (!blocked) return true;
-    const double step = checker_.params().step / std::max((pb - pa).norm(), 1e-9);
-    last_valid.second = std::max(0.0, *blocked - step);
+    last_valid.second = blocked->last_free;  // a checked sample, or the start
     if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
     return false;
   }

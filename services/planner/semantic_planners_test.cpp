@@ -304,6 +304,15 @@ TEST(Inspection, ABlockedRobotBacksAwayOntoTheRoadmap) {
   ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
   EXPECT_EQ(r.path.points.front(), robot);
   EXPECT_TRUE(checker.pathFree(r.path.points));
+  // Only the first escape radius is exempt: past it the first leg is free by the strict rules (from
+  // a pose that is not the robot's), and so is every later waypoint.
+  const auto& pts = r.path.points;
+  ASSERT_GE(pts.size(), 2u);
+  const double escape = CollisionParams{}.margin + scene.tree.getResolution();
+  const Vec3 out = robot + (pts[1] - robot).normalized() * (escape + CollisionParams{}.step);
+  EXPECT_TRUE(checker.pointFree(out)) << out.transpose();
+  EXPECT_TRUE(checker.segmentFree(out, pts[1]));
+  for (size_t i = 1; i < pts.size(); ++i) EXPECT_TRUE(checker.pointFree(pts[i])) << i;
 }
 
 TEST(Inspection, MalformedMeshIsRejected) {

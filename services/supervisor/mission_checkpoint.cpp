@@ -135,7 +135,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
       {"compute_total_s", cp.compute_total_s},
       {"compute_by_behaviour_s", cp.compute_by_behaviour_s},
       {"semantic_area", area}};
-  return doc.dump(1) + "\n";
+  // Reasons may quote other processes' text: invalid UTF-8 is replaced rather than thrown on.
+  return doc.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 SupervisorCheckpoint decodeCheckpoint(const std::string& text) {

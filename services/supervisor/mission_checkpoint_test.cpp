@@ -94,6 +94,13 @@ TEST(MissionCheckpoint, NodeStateSurvivesTheRoundTrip) {
   EXPECT_EQ(back.mission.behaviour, cp.mission.behaviour);
 }
 
+TEST(MissionCheckpoint, TextThatIsNotUtf8IsSavedNotThrownOn) {
+  auto cp = withNodeState(missionUnderWay());
+  cp.mission.end_reason = "cut short \xe2\x82";
+  const auto back = sv::decodeCheckpoint(sv::encodeCheckpoint(cp));
+  EXPECT_EQ(back.mission.end_reason.rfind("cut short ", 0), 0u) << back.mission.end_reason;
+}
+
 TEST(MissionCheckpoint, ACheckpointFromAnotherRunIsRefused) {
   const auto cp = missionUnderWay().checkpoint();
   sv::MissionStateMachine fresh;

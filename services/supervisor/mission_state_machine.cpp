@@ -13,6 +13,16 @@ namespace {
 constexpr double kNever = std::numeric_limits<double>::lowest();
 constexpr std::size_t kMaxPlanReason = 240;  // characters of a planner's reason kept in events and reasons
 
+// Text from another process, for events and reasons: printable ASCII and bounded (a control
+// character or a UTF-8 sequence cut short would make the checkpoint's JSON invalid); each byte
+// of a multi-byte character becomes a '?'.
+std::string boundedText(const std::string& text, std::size_t max) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && out.size() < max; ++i)
+    out += text[i] >= 0x20 && text[i] < 0x7f ? text[i] : '?';
+  return out;
+}
+
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 double distance(const Vec3& a, const Vec3& b) {
@@ -534,12 +544,16 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
   } else if (const auto sweep = sweepCandidate()) {
     startSweep(now_s, *sweep, reason);
   } else {
-    enterReturnHome(now_s, out, "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary());
+    std::string why = "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary();
+    if (sweepCandidate(/*ignore_time=*/true))
+      why += "; no time for another sweep (" + seconds(std::max(0.0, spareTimeS())) +
+             " to spare before the return home, min_sweep_time_s " + seconds(params_.min_sweep_time_s) + ")";
+    enterReturnHome(now_s, out, why);
   }
 }
 
-std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate() const {
-  if (spareTimeS() < params_.min_sweep_time_s) return std::nullopt;
+std::optional<MissionStateMachine::Sweep> MissionStateMachine::sweepCandidate(bool ignore_time) const {
+  if (!ignore_time && spareTimeS() < params_.min_sweep_time_s) return std::nullopt;
   const Vec3 from = robot_.value_or(home_);
   // Hole coverage rounds again come first, closest first: a semantic whose T_hc ran out with
   // holes left may be missing surface its inspected share cannot show (the share is of the mesh),
@@ -1077,7 +1091,7 @@ StepResult MissionStateMachine::onPlanResult(double now_s, const PlanResult& res
   }
   std::string what = std::string(toString(request.behaviour)) + " plan " + std::string(toString(result.status));
   if (result.status != PlanStatus::kFound && !result.reason.empty())
-    what += ": " + result.reason.substr(0, kMaxPlanReason);  // from another process: bounded
+    what += ": " + boundedText(result.reason, kMaxPlanReason);
   if (request.behaviour == Behaviour::kInspection &&
       (result.status == PlanStatus::kFound || result.status == PlanStatus::kNoGain)) {
     semantics_.at(request.semantic).status.unreachable_faces = result.residual_faces;
@@ -1116,7 +1130,7 @@ StepResult MissionStateMachine::onPlanResult(double now_s, const PlanResult& res
       break;
     case PlanStatus::kNoPath:
       if (request.behaviour == Behaviour::kHoleCoverage) {
-        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "no reachable hole viewpoint (no_path)");
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "no reachable hole viewpoint (" + what + ")");
       } else {
         countFailure(now_s, what);
       }

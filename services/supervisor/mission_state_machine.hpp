@@ -138,7 +138,7 @@ struct PlanResult {
   double path_cost_s = 0.0;        ///< [s] estimated execution time of the path (found only)
   double compute_time_s = 0.0;     ///< [s] planner thinking time
   std::uint32_t residual_faces = 0;  ///< inspection: faces no collision-free view inspects
-  std::string reason;                ///< the planner's detail on a failure (bounded, may be empty)
+  std::string reason{};              ///< the planner's detail on a failure (may be empty)
 };
 
 /// A plan request to send to the planner.
@@ -383,7 +383,8 @@ class MissionStateMachine {
     SemanticId id = 0;
     Kind kind = Kind::kResidual;
   };
-  std::optional<Sweep> sweepCandidate() const;
+  /// The next sweep due, if the time to spare allows one (or regardless, to tell why none came).
+  std::optional<Sweep> sweepCandidate(bool ignore_time = false) const;
   void startSweep(double now_s, Sweep sweep, const std::string& reason);
   /// The inspected share at which the semantic's current inspection round ends.
   double roundTarget(const SemanticRecord& record) const;

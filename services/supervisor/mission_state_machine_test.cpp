@@ -1004,15 +1004,16 @@ TEST(ResidualSweeps, ASweepGivenUpSaysWhyItsPlansFailed) {
   h.apply(planFailed(35, PlanStatus::kNoPath, cut_off));
   EXPECT_NE(h.m.status().last_event.find("no_path: " + cut_off), std::string::npos) << h.m.status().last_event;
   h.applyAll({tick(37), planFailed(38, PlanStatus::kNoPath, cut_off), tick(40),
-              planFailed(41, PlanStatus::kNoPath, std::string(5000, 'x') + cut_off), tick(43)});
+              planFailed(41, PlanStatus::kNoPath, "\xff\n\x01" + std::string(5000, 'x') + cut_off), tick(43)});
   h.apply(plan(44, PlanStatus::kNoGain));
   ASSERT_EQ(h.m.mode(), Mode::kReturnHome);
   const std::string why = h.m.status().end_reason;
   EXPECT_NE(why.find("semantic 1 at 74.0 %"), std::string::npos) << why;
-  EXPECT_NE(why.find("residual sweep gave up after 3 consecutive failures (the last: inspection plan no_path: xxx"),
+  EXPECT_NE(why.find("residual sweep gave up after 3 consecutive failures (the last: inspection plan no_path: ???xxx"),
             std::string::npos)
       << why;
   EXPECT_LT(why.size(), 1000u) << "a planner's reason is bounded";
+  for (char c : why) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "byte " << int(static_cast<unsigned char>(c));
 }
 
 // Once no semantic below target has sweeps left, every semantic not fully inspected gets one
@@ -1054,7 +1055,7 @@ TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
   for (const bool disabled : {false, true}) {
     sv::Params p = testParams();
     p.max_residual_sweeps = disabled ? 0 : 2;
-    p.min_sweep_time_s = disabled ? 0.0 : 2000.0;  // more than the mission has
+    p.min_sweep_time_s = 2000.0;  // more than the mission has: disabled, time is not the reason
     p.final_sweep = !disabled;
     Harness h(p);
     h.applyAll(script(Start::kInspectionFlying));
@@ -1066,6 +1067,9 @@ TEST(ResidualSweeps, NeedTimeToSpareAndCanBeDisabled) {
     EXPECT_NE(h.m.status().end_reason.find("semantic 1 at 11.0 % after 0 residual sweeps, no face judged unreachable"),
               std::string::npos)
         << h.m.status().end_reason;
+    // Only a lack of time is named as one (with sweeps disabled, none would have come anyway).
+    const bool names_time = h.m.status().end_reason.find("no time for another sweep") != std::string::npos;
+    EXPECT_EQ(names_time, !disabled) << h.m.status().end_reason;
   }
 }
 
