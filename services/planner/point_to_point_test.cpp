@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <optional>
+#include <vector>
+
 #include "planner/test_maps.hpp"
 
 namespace swap::planner {
@@ -9,20 +13,34 @@ namespace {
 
 using core::Vec3;
 
-TEST(PointToPoint, FindsAWayAroundAWallWithOmpl) {
-  // A wall across the room with a single door near one side.
-  octomap::OcTree tree(0.2);
-  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 8, 4), false);
-  testmaps::fill(tree, Vec3(6, 0, 0), Vec3(6.2, 6.4, 4), true);
-  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 4)};
-  const auto grid = testmaps::gridOf(tree, bounds);
-  CollisionChecker checker(grid, CollisionParams{});
-  checker.prepare(bounds, Vec3(2, 2, 2));
-  const Vec3 start(2, 2, 2), goal(10, 2, 2);
-  ASSERT_FALSE(checker.segmentFree(start, goal));
+// A 12 x 8 x 4 m room with a wall across it at x = 6 from y = 0 to `wall_end` (8: closed; less
+// leaves a door at that side).
+struct Room {
+  explicit Room(double wall_end) : tree(0.2) {
+    testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 8, 4), false);
+    testmaps::fill(tree, Vec3(6, 0, 0), Vec3(6.2, wall_end, 4), true);
+    grid = std::make_unique<OccupancyGrid>(testmaps::gridOf(tree, bounds));
+  }
+  octomap::OcTree tree;
+  core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 4)};
+  std::unique_ptr<OccupancyGrid> grid;
+};
+
+// Plans from `start` (the robot) to `goal` with a second of OMPL time.
+std::optional<std::vector<Vec3>> plan(const Room& room, const CollisionChecker& checker, const Vec3& start,
+                                      const Vec3& goal, double budget_s = 1.0) {
   PointToPointParams params;
-  params.time_budget_s = 1.0;
-  const auto path = planPointToPoint(checker, bounds, start, goal, params);
+  params.time_budget_s = budget_s;
+  return planPointToPoint(checker, room.bounds, start, goal, params);
+}
+
+TEST(PointToPoint, FindsAWayAroundAWallWithOmpl) {
+  const Room room(6.4);
+  CollisionChecker checker(*room.grid, CollisionParams{});
+  const Vec3 start(2, 2, 2), goal(10, 2, 2);
+  checker.prepare(room.bounds, start);
+  ASSERT_FALSE(checker.segmentFree(start, goal));
+  const auto path = plan(room, checker, start, goal);
   ASSERT_TRUE(path.has_value());
   EXPECT_EQ(path->front(), start);
   EXPECT_LT((path->back() - goal).norm(), 1e-6);
@@ -35,18 +53,12 @@ TEST(PointToPoint, FindsAWayAroundAWallWithOmpl) {
 // Found by a default-world mission (seed 1): the map grew around a hovering robot until its own
 // box looked blocked, OMPL skipped the start as invalid, and no plan could leave from there.
 TEST(PointToPoint, ABlockedRobotBacksAwayAndFindsItsWay) {
-  octomap::OcTree tree(0.2);
-  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 8, 4), false);
-  testmaps::fill(tree, Vec3(6, 0, 0), Vec3(6.2, 6.4, 4), true);
-  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 4)};
-  const auto grid = testmaps::gridOf(tree, bounds);
-  CollisionChecker checker(grid, CollisionParams{});
+  const Room room(6.4);
+  CollisionChecker checker(*room.grid, CollisionParams{});
   const Vec3 start(5.75, 2, 2), goal(10, 2, 2);  // the inflated box reaches into the wall
-  checker.prepare(bounds, start);
+  checker.prepare(room.bounds, start);
   ASSERT_FALSE(checker.pointFree(start));
-  PointToPointParams params;
-  params.time_budget_s = 1.0;
-  const auto path = planPointToPoint(checker, bounds, start, goal, params);
+  const auto path = plan(room, checker, start, goal);
   ASSERT_TRUE(path.has_value());
   EXPECT_EQ(path->front(), start);
   EXPECT_LT((path->back() - goal).norm(), 1e-6);
@@ -55,16 +67,10 @@ TEST(PointToPoint, ABlockedRobotBacksAwayAndFindsItsWay) {
 }
 
 TEST(PointToPoint, NoWayThroughAClosedWall) {
-  octomap::OcTree tree(0.2);
-  testmaps::fill(tree, Vec3(0, 0, 0), Vec3(12, 8, 4), false);
-  testmaps::fill(tree, Vec3(6, 0, 0), Vec3(6.2, 8, 4), true);
-  const core::Aabb bounds{Vec3(0, 0, 0), Vec3(12, 8, 4)};
-  const auto grid = testmaps::gridOf(tree, bounds);
-  CollisionChecker checker(grid, CollisionParams{});
-  checker.prepare(bounds, Vec3(2, 2, 2));
-  PointToPointParams params;
-  params.time_budget_s = 0.2;
-  EXPECT_FALSE(planPointToPoint(checker, bounds, Vec3(2, 2, 2), Vec3(10, 2, 2), params).has_value());
+  const Room room(8.0);
+  CollisionChecker checker(*room.grid, CollisionParams{});
+  checker.prepare(room.bounds, Vec3(2, 2, 2));
+  EXPECT_FALSE(plan(room, checker, Vec3(2, 2, 2), Vec3(10, 2, 2), 0.2).has_value());
 }
 
 }  // namespace
