@@ -825,13 +825,16 @@ void MissionStateMachine::drive(double now_s, StepResult& out) {
 
 bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
   const std::uint32_t max_failures = params_.max_consecutive_failures;
-  // The last failure says why (a robot that cannot reach the roadmap is not an unreachable face).
-  const std::string gave_up = "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures" +
-                              (last_failure_.empty() ? "" : " (the last: " + last_failure_ + ")");
+  // Built only when a behaviour is given up (this runs on every step). The last failure says why:
+  // a robot that cannot reach the roadmap is not an unreachable face.
+  const auto gaveUp = [this] {
+    return "gave up after " + std::to_string(consecutive_failures_) + " consecutive failures" +
+           (last_failure_.empty() ? "" : " (the last: " + last_failure_ + ")");
+  };
   switch (behaviour_) {
     case Mode::kExploration:
       if (consecutive_failures_ >= max_failures) {
-        finishExploration(now_s, out, "exploration " + gave_up);
+        finishExploration(now_s, out, "exploration " + gaveUp());
         return true;
       }
       if (exploration_elapsed_s_ >= params_.exploration_time_s && hasPendingSemanticWork()) {
@@ -853,7 +856,7 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
         return true;
       }
       if (consecutive_failures_ >= max_failures) {
-        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "hole coverage " + gave_up);
+        finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "hole coverage " + gaveUp());
         return true;
       }
       if (now_s < retry_not_before_s_) return false;  // after a failure
@@ -871,12 +874,12 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
         // may well reach it); the second time it is given up.
         auto& r = semantics_.at(active_semantic_);
         if (r.sweeping) {
-          finishSemanticPhase(now_s, SemanticPhase::kInspected, "residual sweep " + gave_up);
+          finishSemanticPhase(now_s, SemanticPhase::kInspected, "residual sweep " + gaveUp());
         } else if (!r.deferred) {
           r.deferred = true;
-          finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "inspection " + gave_up + ", retried last");
+          finishSemanticPhase(now_s, SemanticPhase::kHolesDone, "inspection " + gaveUp() + ", retried last");
         } else {
-          finishSemanticPhase(now_s, SemanticPhase::kInspected, "inspection " + gave_up);
+          finishSemanticPhase(now_s, SemanticPhase::kInspected, "inspection " + gaveUp());
         }
         return true;
       }
