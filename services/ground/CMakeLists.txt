@@ -15,7 +15,8 @@ target_include_directories(swap_ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(swap_ground_core PUBLIC swap::map swap::msgs nlohmann_json::nlohmann_json
                                        PRIVATE swap::io PkgConfig::CPP_HTTPLIB spdlog::spdlog Threads::Threads)
 
-swap_add_unit_test(NAME ground_view_test SOURCES mission_view_test.cpp LIBS swap::ground_core LABELS ground)
+swap_add_unit_test(NAME ground_view_test SOURCES mission_view_test.cpp web_server_test.cpp
+                   LIBS swap::ground_core swap::core PkgConfig::CPP_HTTPLIB LABELS ground)
 
 add_library(swap_ground_node ground_node.cpp)
 target_link_libraries(swap_ground_node PUBLIC swap::ground_core swap::dds)

@@ -48,6 +48,23 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
   s.set_payload_max_length(params_.max_body_bytes);  // larger bodies: 413 before the handler runs
   s.set_read_timeout(5, 0);
   s.set_write_timeout(5, 0);
+  // The library prefers brotli whenever a browser accepts it, at quality 11: 6.7 s of a core for
+  // three.js here, and every map poll pays it again. Gzip takes 0.19 s for the same file, so "br"
+  // is struck from Accept-Encoding before the library reads it. (The request object is the
+  // library's own, non-const; the hook merely hands it over as const.)
+  s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    auto& headers = const_cast<httplib::Request&>(req).headers;  // a case-insensitive multimap
+    bool brotli = false, gzip = false;
+    for (auto [it, end] = headers.equal_range("Accept-Encoding"); it != end; ++it) {
+      brotli = brotli || it->second.find("br") != std::string::npos;
+      gzip = gzip || it->second.find("gzip") != std::string::npos;
+    }
+    if (brotli) {
+      headers.erase("Accept-Encoding");
+      if (gzip) headers.emplace("Accept-Encoding", "gzip");
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   if (!s.set_mount_point("/static", params_.web_root.string()))
     throw std::runtime_error("web root " + params_.web_root.string() + " is not a directory");
   s.set_file_extension_and_mimetype_mapping("js", "text/javascript");

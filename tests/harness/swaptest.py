@@ -176,6 +176,9 @@ class ProcessGroup:
         self.failed = self.failed or exc_type is not None
         self.stop_all()
         if self.failed:
+            # The reason first: a CI excerpt of a long output keeps its head and tail only.
+            if exc is not None:
+                print(f"FAIL: {exc}", flush=True)
             for p in self.processes:
                 print(f"----- {p.name} (exit {p.popen.returncode}) -----\n{p.output()[-6000:]}", flush=True)
         return False

@@ -129,7 +129,7 @@ if(TARGET swap_cyclone_probe)
 endif()
 
 # swap_ground's web view of a small-world mission in headless Chromium, and its replay of a report.
-swap_add_integration_test(integration.ground_view test_ground_view.py TIMEOUT 180 LABELS ground
+swap_add_integration_test(integration.ground_view test_ground_view.py TIMEOUT 240 LABELS ground
   ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
 
 # A small-world mission recorded (swapctl record) replays (swapctl play) into swapctl status and

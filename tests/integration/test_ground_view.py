@@ -64,22 +64,23 @@ def start_ground(group, name, extra):
     return proc, port
 
 
-def page_status(group, port, screenshot, budget_ms=4000):
+def page_status(group, port, screenshot, budget_ms=2500):
     """The #status element's data-* attributes after Chromium ran the page for `budget_ms` of
     virtual time, and a screenshot of it (one Chromium run).
 
     The page polls (?poll=500) instead of holding /api/events open: an open stream never lets
     headless Chromium's virtual time run out, so --dump-dom would wait forever. The event stream
     itself is read by the test directly."""
+    t0 = time.monotonic()
     r = subprocess.run([args.chromium] + CHROMIUM_FLAGS + [f"--virtual-time-budget={budget_ms}", "--dump-dom",
                                                            f"--screenshot={screenshot}",
                                                            f"http://127.0.0.1:{port}/?poll=500"],
-                       capture_output=True, text=True, timeout=90)
+                       capture_output=True, text=True, timeout=120)
     group.check_alive()
     m = re.search(r'<div id="status"([^>]*)>', r.stdout)
     check(m, f"no #status in Chromium's DOM (exit {r.returncode}): {r.stdout[-500:]} {r.stderr[-1500:]}")
     check(os.path.exists(screenshot) and os.path.getsize(screenshot) > 10000, f"no screenshot {screenshot}")
-    print(f"screenshot: {screenshot}")
+    print(f"screenshot: {screenshot} (Chromium ran {time.monotonic() - t0:.1f} s)")
     return dict(re.findall(r'data-([\w-]+)="([^"]*)"', m.group(1)))
 
 
@@ -155,7 +156,8 @@ def test():
         # Paused, the camera still marks faces: coverage may grow a little while the page runs.
         # swapctl reads MissionStatus before and after; the page must show a value in between.
         mode_before, coverage_before = swapctl_status(group)
-        st = page_status(group, port, os.path.join(out, "ground_live.png"))
+        # Three polls: each redraws the changed map, meshes and state (software WebGL, seconds each).
+        st = page_status(group, port, os.path.join(out, "ground_live.png"), budget_ms=1500)
         mode, coverage = swapctl_status(group)
         check(mode_before == mode == "paused", f"swapctl: mode {mode_before}, then {mode}")
         check_page(st, mode, (coverage_before, coverage), "live")

@@ -44,7 +44,13 @@ function resize() {
   if (renderer) renderer.setSize(c.clientWidth, c.clientHeight, false);
   render();
 }
-function render() { if (renderer) renderer.render(scene, camera); }
+// One draw per frame however many parts changed in it (software WebGL takes a second a draw).
+let renderQueued = false;
+function render() {
+  if (!renderer || renderQueued) return;
+  renderQueued = true;
+  requestAnimationFrame(() => { renderQueued = false; renderer.render(scene, camera); });
+}
 window.addEventListener('resize', resize);
 
 function frame(min, max) {
@@ -186,6 +192,7 @@ function drawPlot(series, tmax) {
   $('plot-legend').innerHTML = legend.join(' ') + ' &mdash; solid: ground truth, dashed: mesh';
 }
 
+let sceneState = -1;  // the state version whose paths and robot are in the scene
 function drawState(s) {
   mark('source', s.source);
   $('source').textContent = s.source === 'replay' ? 'replay: ' + s.source_detail : 'live';
@@ -220,13 +227,18 @@ function drawState(s) {
     svc.appendChild(row([x.service, x.alive ? x.state : 'LOST', x.status.slice(0, 28), lag], x.alive ? 'alive' : 'lost'));
   }
   mark('services', s.services.filter((x) => x.alive).length);
-  layers.flown = line(layers.flown, s.flown_path, 0xffffff);
-  layers.planned = line(layers.planned, s.planned_path && s.planned_path.points, 0xff40ff);
-  mark('flown-points', s.flown_path.length);
-  mark('planned-points', s.planned_path ? s.planned_path.points.length : 0);
-  drawRobot(s.robot);
+  // The panels every time (a service ages into LOST with no new message); the scene only when
+  // the state changed, since a polled state that did not change would draw the same picture.
+  if (s.versions.state !== sceneState) {
+    sceneState = s.versions.state;
+    layers.flown = line(layers.flown, s.flown_path, 0xffffff);
+    layers.planned = line(layers.planned, s.planned_path && s.planned_path.points, 0xff40ff);
+    mark('flown-points', s.flown_path.length);
+    mark('planned-points', s.planned_path ? s.planned_path.points.length : 0);
+    drawRobot(s.robot);
+    render();
+  }
   mark('ready', 1);
-  render();
 }
 function allTimes(series) {
   const out = [];
