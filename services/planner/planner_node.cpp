@@ -291,6 +291,17 @@ void PlannerNode::onRequest(const msgs::planner::PlanRequest& request, const dds
   queue_cv_.notify_one();
 }
 
+namespace {
+
+// The planning time a request is granted: its budget within [0 s, 1 h] (0: the first tour only).
+// The work's pledge and the inspection's deadline both derive from it, so no plan outlives the
+// pledge by running without a deadline (a budget of 0 or less once meant none).
+double grantedBudgetS(const msgs::planner::PlanRequest& request) {
+  return std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
+}
+
+}  // namespace
+
 void PlannerNode::work() {
   for (;;) {
     msgs::planner::PlanRequest request;
@@ -308,7 +319,7 @@ void PlannerNode::work() {
                                  "superseded by request " + std::to_string(by) + " of the same writer"));
     // A plan is bounded by its request's budget: twice that and 10 s more means the planner hangs,
     // and the service stops beating until the plan ends (Service::pledge).
-    const double budget = std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
+    const double budget = grantedBudgetS(request);
     const auto pledge = service_.pledge("plan " + std::to_string(request.request_id()),
                                         std::chrono::milliseconds(static_cast<int64_t>(1000 * (2 * budget + 10))));
     auto result = answer(request);
@@ -319,14 +330,12 @@ void PlannerNode::work() {
 
 namespace {
 
-// A plan request's time budget as a deadline: it bounds the inspection planner's candidate tours
+// A plan request's granted time as a deadline: it bounds the inspection planner's candidate tours
 // (the first is always planned).
 std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request,
                                                  std::chrono::steady_clock::time_point started) {
-  if (!(std::isfinite(request.time_budget()) && request.time_budget() > 0 && request.time_budget() < 3600))
-    return std::chrono::steady_clock::time_point::max();
   return started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(request.time_budget()));
+                       std::chrono::duration<double>(grantedBudgetS(request)));
 }
 
 void writePath(const PlannedPath& path, msgs::planner::PlanResult& result) {
@@ -434,6 +443,8 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
   const core::Quat q(s.orientation().w(), s.orientation().x(), s.orientation().y(), s.orientation().z());
   if (!start.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-6)
     return finish(msgs::planner::PLAN_INVALID_REQUEST, "start pose is not finite");
+  if (!std::isfinite(request.time_budget()))
+    return finish(msgs::planner::PLAN_INVALID_REQUEST, "time budget is not finite");
   if (!replica_.ready()) return finish(msgs::planner::PLAN_MAP_NOT_READY, "no map snapshot received yet");
 
   const double yaw = core::Pose{start, q.normalized()}.yaw();

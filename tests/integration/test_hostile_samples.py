@@ -75,13 +75,17 @@ def test():
             if gap is None or gap > 3:
                 raise TestFailure(f"{m.group(1)} stopped beating under the hostile samples")
         print(f"heartbeats: {sum('heartbeat lost' in l for l in log)} lost and back within 3 s")
-        # Heartbeats arrive with discovery, after the status at times: ask until every one is in.
-        for attempt in range(5):
+        # Heartbeats arrive with discovery, after the status at times, and a service whose last
+        # hostile plan runs past its pledge withholds its own until that plan ends (the planner
+        # grants at most the request's budget, 2.5 s in the valid sample; Service::pledge): ask
+        # until every one is in.
+        for attempt in range(10):
             time.sleep(2)
             rc, text = status(group)
             missing = [s for s in SERVICES if not re.search(rf"^service {s} ", text, re.M)]
             if rc == 0 and not missing:
                 break
+            print(f"status {attempt + 1}: exit {rc}, no heartbeat from {', '.join(missing) or '-'}", flush=True)
         if rc != 0:
             raise TestFailure(f"swapctl status failed after the hostile samples:\n{text}")
         if missing:
