@@ -95,7 +95,7 @@ def swapctl_status(group):
     return mode, coverage
 
 
-def check_page(st, mode, coverage_range, what):
+def check_page(st, mode, coverage_range, what, slack=0.0):
     check(st.get("ready") == "1" and st.get("error") == "", f"{what}: page not ready or in error: {st}")
     check(st.get("webgl") == "1", f"{what}: no WebGL in headless Chromium: {st}")
     check(int(st["meshes-drawn"]) >= 1 and int(st["mesh-faces"]) > 0, f"{what}: no mesh drawn: {st}")
@@ -103,9 +103,9 @@ def check_page(st, mode, coverage_range, what):
     check(int(st["voxels"]) > 0 and int(st["flown-points"]) >= 2, f"{what}: no voxels or flown path drawn: {st}")
     check(st["mode"] == mode, f"{what}: page shows mode {st['mode']}, MissionStatus says {mode}")
     # swapctl prints one decimal (within 0.05 of the value) and the page the fraction with four
-    # (within 0.005 %): the page's value lies within 0.055 % of what swapctl printed.
+    # (within 0.005 %): the page's value lies within 0.055 % (and the slack) of what swapctl printed.
     shown = 100 * float(st["coverage"])
-    check(min(coverage_range) - 0.056 <= shown <= max(coverage_range) + 0.056,
+    check(min(coverage_range) - 0.056 - slack <= shown <= max(coverage_range) + 0.056 + slack,
           f"{what}: page shows coverage {shown} %, MissionStatus said {coverage_range} %")
 
 
@@ -153,14 +153,16 @@ def test():
         check(first.startswith("event: change\ndata: {"), f"/api/events began with {first!r}")
         group.check_alive()
 
-        # Paused, the camera still marks faces: coverage may grow a little while the page runs.
+        # Paused, the camera still marks faces: coverage may change a little while the page runs.
         # swapctl reads MissionStatus before and after; the page must show a value in between.
         mode_before, coverage_before = swapctl_status(group)
         # Three polls: each redraws the changed map, meshes and state (software WebGL, seconds each).
         st = page_status(group, port, os.path.join(out, "ground_live.png"), budget_ms=1500)
         mode, coverage = swapctl_status(group)
         check(mode_before == mode == "paused", f"swapctl: mode {mode_before}, then {mode}")
-        check_page(st, mode, (coverage_before, coverage), "live")
+        # The share is not monotonic: a remesh adds faces not yet marked, so it may dip between
+        # the two reads (CI saw 5.34 % on the page between two reads of 5.4 %). 0.3 points of slack.
+        check_page(st, mode, (coverage_before, coverage), "live", slack=0.3)
         check(int(st["planned-points"]) >= 2, f"live: no planned path drawn: {st}")
         print(f"live page: mode {st['mode']}, coverage {100 * float(st['coverage']):.1f} % (swapctl: {mode}, "
               f"{coverage_before}..{coverage} %), {st['meshes-drawn']} meshes ({st['mesh-faces']} faces), {st['voxels']} voxels, "
