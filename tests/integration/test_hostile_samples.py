@@ -75,10 +75,9 @@ def test():
             if gap is None or gap > 3:
                 raise TestFailure(f"{m.group(1)} stopped beating under the hostile samples")
         print(f"heartbeats: {sum('heartbeat lost' in l for l in log)} lost and back within 3 s")
-        # Heartbeats arrive with discovery, after the status at times, and a service whose last
-        # hostile plan runs past its pledge withholds its own until that plan ends (the planner
-        # grants at most the request's budget, 2.5 s in the valid sample; Service::pledge): ask
-        # until every one is in.
+        # Heartbeats arrive with discovery, after the status at times: ask until every one is in.
+        # (A hostile plan request ends within its pledge: the planner's deadline is the request's
+        # budget, clamped to 0 s..1 h, so the planner keeps beating while it plans.)
         for attempt in range(10):
             time.sleep(2)
             rc, text = status(group)
