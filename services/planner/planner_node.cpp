@@ -300,6 +300,14 @@ double grantedBudgetS(const msgs::planner::PlanRequest& request) {
   return std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
 }
 
+// A plan request's granted time as a deadline: it bounds the inspection planner's candidate tours
+// (the first is always planned).
+std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request,
+                                                 std::chrono::steady_clock::time_point started) {
+  return started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(grantedBudgetS(request)));
+}
+
 }  // namespace
 
 void PlannerNode::work() {
@@ -329,14 +337,6 @@ void PlannerNode::work() {
 }
 
 namespace {
-
-// A plan request's granted time as a deadline: it bounds the inspection planner's candidate tours
-// (the first is always planned).
-std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request,
-                                                 std::chrono::steady_clock::time_point started) {
-  return started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(grantedBudgetS(request)));
-}
 
 void writePath(const PlannedPath& path, msgs::planner::PlanResult& result) {
   for (size_t i = 0; i < path.points.size(); ++i) {
