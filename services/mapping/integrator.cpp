@@ -77,6 +77,7 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
   // The loop state lives in registers and the axis is chosen without branches: the choice is as
   // good as random along a ray, so a branch would mispredict at about every other voxel.
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double max_t = length;  // stock compares the double t with its float length
   while (true) {
     // Stock: if (tx < ty) axis = tx < tz ? x : z; else axis = ty < tz ? y : z.
     const bool x_before_y = tx < ty;
@@ -91,7 +92,8 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
     tz += on_z ? t_delta[2] : 0.0;
     if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return;
     // Rounding can step past the end voxel; stock stops once the traversed length exceeds the ray.
-    if (std::min(std::min(tx, ty), tz) > length) return;
+    const double t_xy = tx < ty ? tx : ty;
+    if ((t_xy < tz ? t_xy : tz) > max_t) return;
     // The box is convex and the origin inside it, so once out the ray stays out.
     if (current[0] < clip.min[0] || current[0] > clip.max[0] || current[1] < clip.min[1] ||
         current[1] > clip.max[1] || current[2] < clip.min[2] || current[2] > clip.max[2]) {
@@ -117,26 +119,36 @@ struct Integrator::ScratchBox {
 /// The scratch box in 4x4x4 voxel blocks, one 64-bit word per block. A voxel's bit in its word
 /// is its Morton code within the block and a block's own Morton code is the voxel code's upper
 /// bits, so sorting the touched blocks and reading their bits in order yields the scan's voxels
-/// in Morton order without sorting the voxels.
+/// in Morton order without sorting the voxels. The words of 2x2x2 blocks share a cache line (an
+/// 8x8x8-voxel cube): a ray in any direction crosses few lines, where a row-major layout would
+/// start a new line at every fourth voxel along y or z.
 struct Integrator::BlockGrid {
-  int min[3];  // block coordinates (key >> 2)
-  uint64_t nx = 0;
-  uint64_t nxy = 0;
-  uint64_t count = 0;
+  int min[3];          // block coordinates (key >> 2) of the first tile's first block: even
+  uint64_t nx = 0;     // tiles along x
+  uint64_t nxy = 0;    // tiles in an xy layer
+  uint64_t count = 0;  // words
 
   explicit BlockGrid(const ScratchBox& sb) {
-    for (int a = 0; a < 3; ++a) min[a] = sb.min[a] >> 2;
-    nx = uint64_t((sb.max[0] >> 2) - min[0] + 1);
-    nxy = nx * uint64_t((sb.max[1] >> 2) - min[1] + 1);
-    count = nxy * uint64_t((sb.max[2] >> 2) - min[2] + 1);
+    uint64_t n[3];
+    for (int a = 0; a < 3; ++a) {
+      min[a] = (sb.min[a] >> 3) << 1;
+      n[a] = uint64_t((sb.max[a] >> 3) - (sb.min[a] >> 3) + 1);
+    }
+    nx = n[0];
+    nxy = n[0] * n[1];
+    count = nxy * n[2] * 8;
   }
-  uint64_t index(const int k[3]) const {
-    return uint64_t((k[0] >> 2) - min[0]) + nx * uint64_t((k[1] >> 2) - min[1]) + nxy * uint64_t((k[2] >> 2) - min[2]);
-  }
+  uint64_t index(const int k[3]) const { return indexOfBlockAt(k[0] >> 2, k[1] >> 2, k[2] >> 2); }
   uint64_t indexOfBlock(uint64_t block_code) const {
-    const int b[3] = {int(morton::compact3(block_code)), int(morton::compact3(block_code >> 1)),
-                      int(morton::compact3(block_code >> 2))};
-    return uint64_t(b[0] - min[0]) + nx * uint64_t(b[1] - min[1]) + nxy * uint64_t(b[2] - min[2]);
+    return indexOfBlockAt(int(morton::compact3(block_code)), int(morton::compact3(block_code >> 1)),
+                          int(morton::compact3(block_code >> 2)));
+  }
+  uint64_t indexOfBlockAt(int bx, int by, int bz) const {
+    bx -= min[0];
+    by -= min[1];
+    bz -= min[2];
+    const uint64_t tile = uint64_t(bx >> 1) + nx * uint64_t(by >> 1) + nxy * uint64_t(bz >> 1);
+    return (tile << 3) | unsigned((bx & 1) | ((by & 1) << 1) | ((bz & 1) << 2));
   }
   static uint64_t blockCode(const int k[3]) {
     return morton::spread3(unsigned(k[0]) >> 2) | (morton::spread3(unsigned(k[1]) >> 2) << 1) |
@@ -330,16 +342,18 @@ void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey
   }
 
   // Free space: each thread marks its own bitset (no atomics) and lists the blocks it touched
-  // first; a voxel two threads both reach is merged below.
+  // first; a voxel two threads both reach, or that is also an occupied end, is merged below
+  // (occupied wins there, so a ray need not read the occupied set).
   const octomap::point3d origin = cloud.origin;
   runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
     uint64_t* bits = block_bits_[t + 1].data();
     std::vector<uint64_t>& touched = touched_[t + 1];
+    const BlockGrid g = grid;  // a local: the stores to bits cannot alias it, so it stays in registers
     castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, [&](const int k[3]) {
-      const uint64_t b = grid.index(k);
+      const uint64_t b = g.index(k);
       const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
       const uint64_t word = bits[b];
-      if ((word | occupied[b]) & mask) return;
+      if (word & mask) return;
       if (word == 0) touched.push_back(BlockGrid::blockCode(k));
       bits[b] = word | mask;
     });
@@ -438,6 +452,25 @@ struct Integrator::UpdateContext {
 
 namespace {
 
+/// End of the run of sorted codes from `p` that share `*p`'s bits from `shift` up (one subtree).
+/// Deep in the tree runs are short and scanned; long runs near the root are found by doubling
+/// and bisection, so a tree level costs O(subtrees log n) rather than O(n) comparisons.
+inline const uint64_t* subtreeEnd(const uint64_t* p, const uint64_t* end, unsigned shift) {
+  const uint64_t prefix = *p >> shift;
+  const auto inside = [&](uint64_t code) { return (code >> shift) == prefix; };
+  for (unsigned i = 0; i < 16; ++i) {
+    if (++p == end || !inside(*p)) return p;
+  }
+  size_t step = 16;
+  const uint64_t* last_inside = p;  // *p is inside
+  while (true) {
+    const uint64_t* probe = size_t(end - last_inside) > step ? last_inside + step : end;
+    if (probe == end || !inside(*probe)) return std::partition_point(last_inside + 1, probe, inside);
+    last_inside = probe;
+    step *= 2;
+  }
+}
+
 /// Smallest depth (1..12) at which the sorted codes fall into at least `min_groups` subtrees,
 /// from one pass over adjacent pairs (the depth at which two neighbours part ways).
 unsigned splitDepth(const std::vector<uint64_t>& codes, size_t min_groups) {
@@ -508,8 +541,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     std::vector<Task> tasks;
     const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
     for (const uint64_t* p = updates_.data(), *end = p + n; p != end;) {
-      const uint64_t* q = p + 1;
-      while (q != end && (*q >> cut_shift) == (*p >> cut_shift)) ++q;
+      const uint64_t* q = subtreeEnd(p, end, cut_shift);
       octomap::OcTreeNode* node = tree_.getRoot();
       bool created = false;
       for (unsigned depth = 0; depth < cut; ++depth) {
@@ -576,8 +608,7 @@ void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigne
   const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
   for (const uint64_t* p = begin; p != end;) {
     const unsigned pos = unsigned(*p >> shift) & 7u;
-    const uint64_t* q = p + 1;
-    while (q != end && (unsigned(*q >> shift) & 7u) == pos) ++q;
+    const uint64_t* q = subtreeEnd(p, end, shift);
     refreshAbove(tree_.getNodeChild(node, pos), depth + 1, cut, p, q, ctx);
     p = q;
   }
@@ -611,8 +642,7 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
   const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
   for (const uint64_t* p = begin; p != end;) {
     const unsigned pos = unsigned(*p >> shift) & 7u;
-    const uint64_t* q = p + 1;
-    while (q != end && (unsigned(*q >> shift) & 7u) == pos) ++q;
+    const uint64_t* q = subtreeEnd(p, end, shift);
     octomap::OcTreeNode* child;
     bool child_created = false;
     if (tree_.nodeChildExists(node, pos)) {
