@@ -75,9 +75,19 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
   }
 
   // The loop state lives in registers and the axis is chosen without branches: the choice is as
-  // good as random along a ray, so a branch would mispredict at about every other voxel.
+  // good as random along a ray, so a branch would mispredict at about every other voxel. Steps
+  // left per axis replace stock's comparisons of the key with the end key and with the box: the
+  // end voxel is reached when none is left on any axis, and the box is left when an axis runs out
+  // of room (the box is convex and holds the origin, so only the side the ray steps towards counts).
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   const double max_t = length;  // stock compares the double t with its float length
+  constexpr int kFar = std::numeric_limits<int>::max() / 2;  // an axis the ray does not move along
+  int to_end[3];
+  int room[3];
+  for (unsigned i = 0; i < 3; ++i) {
+    to_end[i] = (target[i] - current[i]) * step[i];
+    room[i] = step[i] > 0 ? clip.max[i] - current[i] : step[i] < 0 ? current[i] - clip.min[i] : kFar;
+  }
   while (true) {
     // Stock: if (tx < ty) axis = tx < tz ? x : z; else axis = ty < tz ? y : z.
     const bool x_before_y = tx < ty;
@@ -90,15 +100,17 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
     tx += on_x ? t_delta[0] : 0.0;
     ty += on_y ? t_delta[1] : 0.0;
     tz += on_z ? t_delta[2] : 0.0;
-    if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return;
+    to_end[0] -= on_x;
+    to_end[1] -= on_y;
+    to_end[2] -= on_z;
+    room[0] -= on_x;
+    room[1] -= on_y;
+    room[2] -= on_z;
+    if ((to_end[0] | to_end[1] | to_end[2]) == 0) return;
     // Rounding can step past the end voxel; stock stops once the traversed length exceeds the ray.
     const double t_xy = tx < ty ? tx : ty;
     if ((t_xy < tz ? t_xy : tz) > max_t) return;
-    // The box is convex and the origin inside it, so once out the ray stays out.
-    if (current[0] < clip.min[0] || current[0] > clip.max[0] || current[1] < clip.min[1] ||
-        current[1] > clip.max[1] || current[2] < clip.min[2] || current[2] > clip.max[2]) {
-      return;
-    }
+    if ((room[0] | room[1] | room[2]) < 0) return;
     visit(current);
   }
 }
@@ -352,8 +364,9 @@ void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey
     castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, [&](const int k[3]) {
       const uint64_t b = g.index(k);
       const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
+      // Store without testing the bit first: whether a voxel is new is as good as random where
+      // rays thin out, and a branch on it would mispredict there.
       const uint64_t word = bits[b];
-      if (word & mask) return;
       if (word == 0) touched.push_back(BlockGrid::blockCode(k));
       bits[b] = word | mask;
     });
