@@ -1,8 +1,10 @@
 // swap_mapping: the volumetric map over DDS (`swap_mapping --help`).
+#include "core/heap.hpp"
 #include "dds/service.hpp"
 #include "mapping/mapping_node.hpp"
 
 int main(int argc, char** argv) {
+  swap::core::useHugePageHeap(argv);  // the map's nodes: see core/heap.hpp
   return swap::dds::runService<swap::mapping::MappingNode>(
       "swap_mapping", argc, argv,
       {"swap_mapping: the volumetric map (OctoMap) from the segmented lidar clouds, published as "

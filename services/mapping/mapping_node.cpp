@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/file.hpp"
+#include "core/heap.hpp"
 #include "map/map_replica.hpp"
 #include "map/map_codec.hpp"
 
@@ -82,6 +83,7 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
       filter_(params_.filter),
       gate_(params_.stamps) {
   namespace fs = std::filesystem;
+  spdlog::info("{}", core::hugePageHeapStatus());
   if (!params_.state_dir.empty()) {
     fs::create_directories(params_.state_dir);
     const auto map_file = fs::path(params_.state_dir) / "map.swapmap";

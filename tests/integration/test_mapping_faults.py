@@ -1,6 +1,8 @@
 """Mapping fault tests over real processes:
 1. a map replica killed with SIGKILL and restarted mid-stream ends equal to the source map;
-2. swap_mapping killed with SIGKILL restores exactly the map it last persisted."""
+2. swap_mapping killed with SIGKILL restores exactly the map it last persisted.
+On the way, swap_mapping's heap: huge pages by default (core/heap.hpp), ordinary ones when the
+environment opts out."""
 import argparse
 import os
 import shutil
@@ -40,6 +42,29 @@ def compare(group, a, c, what):
     print(f"{what}: {probe.output().strip()}")
 
 
+def thp_mode():
+    try:
+        line = open("/sys/kernel/mm/transparent_hugepage/enabled").read()
+    except OSError:
+        return ""
+    return line[line.find("[") + 1:line.find("]")] if "[" in line else ""
+
+
+def check_heap(proc, opted_out):
+    """The service says which heap it runs on, and a re-executed one kept its process id."""
+    mode, out = thp_mode(), proc.output()
+    environ = open(f"/proc/{proc.popen.pid}/environ", "rb").read().decode(errors="replace")
+    if mode == "madvise" and not opted_out:
+        if "heap on huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1)" not in out:
+            raise TestFailure(f"{proc.name}: no huge-page heap in its log")
+        if "glibc.malloc.hugetlb=1" not in environ:
+            raise TestFailure(f"{proc.name}: process {proc.popen.pid} does not run with the tunable")
+    elif mode == "madvise":
+        if "heap on ordinary pages" not in out:
+            raise TestFailure(f"{proc.name}: opted out of huge pages but its log does not say so")
+    print(f"{proc.name}: transparent_hugepage mode '{mode}', heap checked")
+
+
 def test():
     with ProcessGroup("mapping_faults") as group:
         tmp = group.dir
@@ -49,6 +74,7 @@ def test():
                                           "--state-dir", state, "--export-bt", os.path.join(tmp, "source.bt")],
                               env={"SWAP_CLOCK": "sim"})
         group.wait_for_output(mapping, "ready", timeout=30)
+        check_heap(mapping, opted_out=False)
         replica_file = os.path.join(tmp, "replica.swapmap")
         replica = group.start("replica-1", [b("swap_map_probe"), "replica", "--out", replica_file])
         group.wait_for_output(replica, "replica ready")
@@ -73,8 +99,10 @@ def test():
 
         # Phase 2: SIGKILL the service mid-stream, restart it, compare with what it had persisted.
         mapping = group.start("mapping-2", [b("swap_mapping"), "--config", config, "--world", args.world,
-                                            "--state-dir", state], env={"SWAP_CLOCK": "sim"})
+                                            "--state-dir", state],
+                              env={"SWAP_CLOCK": "sim", "GLIBC_TUNABLES": "glibc.malloc.hugetlb=0"})
         group.wait_for_output(mapping, "ready", timeout=30)
+        check_heap(mapping, opted_out=True)
         if "restored map" not in mapping.output():
             raise TestFailure("the restarted service did not restore its map")
         sim = group.start("sim-2", [b("swap_sim"), "--world", args.world, "--real-time-factor", "2",

@@ -13,6 +13,7 @@
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
 #include "core/file.hpp"
+#include "core/heap.hpp"
 #include "core/temp_dir.hpp"
 #include "map/map_codec.hpp"
 #include "mapping/synthetic_scene.hpp"
@@ -266,6 +267,7 @@ int runBench(int argc, char** argv) {
   out["resolution_m"] = rounded(resolution, 3);
   out["max_range_m"] = rounded(max_range, 1);
   out["threads"] = threads;
+  out["heap"] = swap::core::hugePageHeapStatus();
   out["stock_median_ms"] = rounded(stock_med, 2);
   out["swap_median_ms"] = rounded(swap_med, 2);
   out["speedup"] = rounded(swap_med > 0 ? stock_med / swap_med : 0.0, 2);
@@ -305,6 +307,7 @@ int runBench(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  swap::core::useHugePageHeap(argv);  // as the mapping service runs (core/heap.hpp)
   try {
     return runBench(argc, argv);
   } catch (const std::exception& e) {  // unwinds, so the temporary directory goes too
