@@ -35,84 +35,95 @@ bool inKeyExtent(const octomap::OcTree& tree, const octomap::point3d& p) {
   return std::fabs(p.x()) < half_extent && std::fabs(p.y()) < half_extent && std::fabs(p.z()) < half_extent;
 }
 
-/// OcTreeBaseImpl::computeRayKeys with identical arithmetic (so the voxel sequence is identical),
-/// minus the KeyRay buffer, and stopped where the ray leaves `clip`. Calls visit(int key[3]) for
-/// every free voxel: the origin voxel and each voxel before the end voxel.
-template <class Clip, class Visit>
-inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
-                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, const Clip& clip,
-                    Visit&& visit) {
-  if (key_origin == key_end) return;  // same cell: stock adds no free voxel
-  int current[3] = {key_origin[0], key_origin[1], key_origin[2]};
-  const int target[3] = {key_end[0], key_end[1], key_end[2]};
-  visit(current);
-
-  octomap::point3d direction = (end - origin);
-  const float length = static_cast<float>(direction.norm());
-  direction /= length;
-
+/// One ray's walk through the voxels as OcTreeBaseImpl::computeRayKeys takes it, with identical
+/// arithmetic (so the voxel sequence is identical), minus the KeyRay buffer, and stopped where the
+/// ray leaves a clip box. The free voxels are the origin voxel and each voxel before the end voxel.
+struct RayWalk {
+  int current[3];  // the voxel reached
   int step[3];
-  double t_max[3];
+  int to_end[3];  // steps left per axis to the end voxel
+  int room[3];    // steps left per axis before the clip box is left
+  double t[3];
   double t_delta[3];
-  const double resolution = tree.getResolution();
-  for (unsigned i = 0; i < 3; ++i) {
-    if (direction(i) > 0.0) {
-      step[i] = 1;
-    } else if (direction(i) < 0.0) {
-      step[i] = -1;
-    } else {
-      step[i] = 0;
+  double max_t;
+
+  /// Starts at the origin voxel (the first free voxel); false if the ray has none.
+  template <class Clip>
+  bool start(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
+             const octomap::point3d& end, const octomap::OcTreeKey& key_end, const Clip& clip) {
+    if (key_origin == key_end) return false;  // same cell: stock adds no free voxel
+    octomap::point3d direction = (end - origin);
+    const float length = static_cast<float>(direction.norm());
+    direction /= length;
+    max_t = length;  // stock compares the double t with its float length
+    const double resolution = tree.getResolution();
+    constexpr int kFar = std::numeric_limits<int>::max() / 2;  // an axis the ray does not move along
+    for (unsigned i = 0; i < 3; ++i) {
+      current[i] = key_origin[i];
+      if (direction(i) > 0.0) {
+        step[i] = 1;
+      } else if (direction(i) < 0.0) {
+        step[i] = -1;
+      } else {
+        step[i] = 0;
+      }
+      if (step[i] != 0) {
+        double voxel_border = tree.keyToCoord(key_origin[i]);
+        voxel_border += static_cast<float>(step[i] * resolution * 0.5);
+        t[i] = (voxel_border - origin(i)) / direction(i);
+        t_delta[i] = resolution / std::fabs(direction(i));
+      } else {
+        t[i] = std::numeric_limits<double>::max();
+        t_delta[i] = std::numeric_limits<double>::max();
+      }
+      // Steps left per axis replace stock's comparisons of the key with the end key and with the
+      // box: the end voxel is reached when none is left on any axis, and the box is left when an
+      // axis runs out of room (the box is convex and holds the origin, so only the side the ray
+      // steps towards counts).
+      to_end[i] = (int(key_end[i]) - current[i]) * step[i];
+      room[i] = step[i] > 0 ? clip.max[i] - current[i] : step[i] < 0 ? current[i] - clip.min[i] : kFar;
     }
-    if (step[i] != 0) {
-      double voxel_border = tree.keyToCoord(key_origin[i]);
-      voxel_border += static_cast<float>(step[i] * resolution * 0.5);
-      t_max[i] = (voxel_border - origin(i)) / direction(i);
-      t_delta[i] = resolution / std::fabs(direction(i));
-    } else {
-      t_max[i] = std::numeric_limits<double>::max();
-      t_delta[i] = std::numeric_limits<double>::max();
-    }
+    return true;
   }
 
-  // The loop state lives in registers and the axis is chosen without branches: the choice is as
-  // good as random along a ray, so a branch would mispredict at about every other voxel. Steps
-  // left per axis replace stock's comparisons of the key with the end key and with the box: the
-  // end voxel is reached when none is left on any axis, and the box is left when an axis runs out
-  // of room (the box is convex and holds the origin, so only the side the ray steps towards counts).
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  const double max_t = length;  // stock compares the double t with its float length
-  constexpr int kFar = std::numeric_limits<int>::max() / 2;  // an axis the ray does not move along
-  int to_end[3];
-  int room[3];
-  for (unsigned i = 0; i < 3; ++i) {
-    to_end[i] = (target[i] - current[i]) * step[i];
-    room[i] = step[i] > 0 ? clip.max[i] - current[i] : step[i] < 0 ? current[i] - clip.min[i] : kFar;
-  }
-  while (true) {
+  /// Steps to the next free voxel; false once the walk is over.
+  bool next() {
+    // The axis is chosen without branches: the choice is as good as random along a ray, so a
+    // branch would mispredict at about every other voxel.
     // Stock: if (tx < ty) axis = tx < tz ? x : z; else axis = ty < tz ? y : z.
-    const bool x_before_y = tx < ty;
-    const bool on_x = x_before_y & (tx < tz);
-    const bool on_y = !x_before_y & (ty < tz);
+    const bool x_before_y = t[0] < t[1];
+    const bool on_x = x_before_y & (t[0] < t[2]);
+    const bool on_y = !x_before_y & (t[1] < t[2]);
     const bool on_z = !(on_x | on_y);
     current[0] += on_x ? step[0] : 0;
     current[1] += on_y ? step[1] : 0;
     current[2] += on_z ? step[2] : 0;
-    tx += on_x ? t_delta[0] : 0.0;
-    ty += on_y ? t_delta[1] : 0.0;
-    tz += on_z ? t_delta[2] : 0.0;
+    t[0] += on_x ? t_delta[0] : 0.0;
+    t[1] += on_y ? t_delta[1] : 0.0;
+    t[2] += on_z ? t_delta[2] : 0.0;
     to_end[0] -= on_x;
     to_end[1] -= on_y;
     to_end[2] -= on_z;
     room[0] -= on_x;
     room[1] -= on_y;
     room[2] -= on_z;
-    if ((to_end[0] | to_end[1] | to_end[2]) == 0) return;
+    if ((to_end[0] | to_end[1] | to_end[2]) == 0) return false;
     // Rounding can step past the end voxel; stock stops once the traversed length exceeds the ray.
-    const double t_xy = tx < ty ? tx : ty;
-    if ((t_xy < tz ? t_xy : tz) > max_t) return;
-    if ((room[0] | room[1] | room[2]) < 0) return;
-    visit(current);
+    const double t_xy = t[0] < t[1] ? t[0] : t[1];
+    if ((t_xy < t[2] ? t_xy : t[2]) > max_t) return false;
+    return (room[0] | room[1] | room[2]) >= 0;
   }
+};
+
+/// Calls visit(int key[3]) for every free voxel of one ray (see RayWalk).
+template <class Clip, class Visit>
+inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
+                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, const Clip& clip, Visit&& visit) {
+  RayWalk walk;
+  if (!walk.start(tree, origin, key_origin, end, key_end, clip)) return;
+  do {
+    visit(walk.current);
+  } while (walk.next());
 }
 
 }  // namespace
