@@ -663,20 +663,32 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
     if (unchanged) return;
     map::detail::expand(node, ctx.node_delta);
   }
-  const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
-  for (const uint64_t* p = begin; p != end;) {
-    const unsigned pos = unsigned(*p >> shift) & 7u;
-    const uint64_t* q = subtreeEnd(p, end, shift);
-    octomap::OcTreeNode* child;
-    bool child_created = false;
-    if (tree_.nodeChildExists(node, pos)) {
-      child = tree_.getNodeChild(node, pos);
-    } else {
-      child = map::detail::createChild(node, pos, ctx.node_delta);
-      child_created = true;
+  if (depth + 1 == kTreeDepth) {
+    // The children are leaves, one per code: no runs to find and no call per leaf.
+    for (const uint64_t* p = begin; p != end; ++p) {
+      const unsigned pos = unsigned(*p >> 1) & 7u;
+      if (!tree_.nodeChildExists(node, pos)) {
+        applyToNode(map::detail::createChild(node, pos, ctx.node_delta), true, p, p + 1, ctx);
+      } else if (*p != presets_code_) {
+        applyToNode(tree_.getNodeChild(node, pos), false, p, p + 1, ctx);
+      }
     }
-    updateRecurs(child, depth + 1, child_created, p, q, ctx);
-    p = q;
+  } else {
+    const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
+    for (const uint64_t* p = begin; p != end;) {
+      const unsigned pos = unsigned(*p >> shift) & 7u;
+      const uint64_t* q = subtreeEnd(p, end, shift);
+      octomap::OcTreeNode* child;
+      bool child_created = false;
+      if (tree_.nodeChildExists(node, pos)) {
+        child = tree_.getNodeChild(node, pos);
+      } else {
+        child = map::detail::createChild(node, pos, ctx.node_delta);
+        child_created = true;
+      }
+      updateRecurs(child, depth + 1, child_created, p, q, ctx);
+      p = q;
+    }
   }
   // Same end state as stock's per-update "prune, else update from children" on the way up.
   if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
