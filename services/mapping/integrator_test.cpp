@@ -194,6 +194,46 @@ TEST(Integrator, ClipsRaysToTheBounds) {
             box.voxelCount());
 }
 
+/// Rays along the axes (the other two never step), along diagonals, into the origin's own voxel,
+/// and out of the bounds through each of the six faces, on the dense bitset and on the sparse
+/// lists: the in-bounds map equals stock's.
+TEST(Integrator, RaysAlongAxesAndThroughEveryFaceEqualStock) {
+  const Bounds bounds{point3d(-1.3f, -0.9f, -0.7f), point3d(1.1f, 1.5f, 0.9f)};
+  RawCloud scan;
+  scan.origin = point3d(0.05f, 0.1f, 0.1f);
+  const point3d o = scan.origin;
+  for (const float d : {0.5f, 0.9f, 3.0f}) {  // inside, and out through the face ahead
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const float sign : {1.0f, -1.0f}) {
+        point3d p = o;
+        p(axis) += sign * d;
+        scan.points.push_back(p);
+      }
+    }
+    for (const float sx : {1.0f, -1.0f}) {
+      for (const float sy : {1.0f, -1.0f}) {
+        for (const float sz : {1.0f, -1.0f}) scan.points.emplace_back(o.x() + sx * d, o.y() + sy * d, o.z() + sz * d);
+      }
+    }
+  }
+  scan.points.emplace_back(o.x() + 0.01f, o.y(), o.z());  // the origin's own voxel: no free voxel
+  octomap::OcTree stock(kRes);
+  insertStock(stock, scan, 50.0);
+  for (const uint64_t max_dense : {uint64_t(1) << 28, uint64_t(64)}) {
+    octomap::OcTree fast(kRes);
+    IntegratorParams params;
+    params.max_dense_voxels = max_dense;
+    Integrator integrator(fast, bounds, params);
+    const IntegrationResult r = insertSwap(integrator, scan, filterParams(bounds, 50.0));
+    EXPECT_GT(r.free_updates, 50u);
+    const KeyBox box = keyBoxOf(fast, bounds);
+    const MapComparison in_box = compareMaps(stock, fast, box);
+    EXPECT_TRUE(in_box.sameClasses()) << "max_dense_voxels " << max_dense;
+    EXPECT_EQ(in_box.log_odds_mismatches, 0u) << "max_dense_voxels " << max_dense;
+    EXPECT_EQ(integrator.statistics(), computeStatistics(fast, box));
+  }
+}
+
 TEST(Integrator, OriginOutsideKeyBoxIntegratesNothing) {
   octomap::OcTree fast(kRes);
   Integrator integrator(fast, Bounds{point3d(0, 0, 0), point3d(1, 1, 1)});
