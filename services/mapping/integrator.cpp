@@ -641,10 +641,7 @@ void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigne
 
 void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                               const uint64_t* end, UpdateContext& ctx) {
-  if (depth == kTreeDepth) {
-    if (*begin != presets_code_) applyToNode(node, node_created, begin, begin + 1, ctx);
-    return;
-  }
+  // Inner nodes only (depth < kTreeDepth): a leaf parent applies its leaves' updates itself, below.
   if ((node_created || !tree_.nodeHasChildren(node)) && coversUniformly(depth, begin, end)) {
     // Every voxel below a new or pruned node gets the same update: the leaves stock would
     // create would all end equal and be pruned back into this node, so update it in place.
