@@ -124,11 +124,12 @@ def test():
         t_ground = time.monotonic()
 
         # The API fills from the mission: a mesh with faces, the robot, the map, a planned path,
-        # some inspected mesh area.
+        # some inspected mesh area. The mission status is null until swap_ground has received one.
         def filled():
             status, s = http(port, "/api/state")
             return (status == 200 and s["robot"] and s["map"]["ready"] and s["planned_path"]
-                    and any(m["faces"] > 0 for m in s["meshes"]) and s["mission"]["semantic_coverage"] > 0.02)
+                    and any(m["faces"] > 0 for m in s["meshes"])
+                    and s["mission"] is not None and s["mission"]["semantic_coverage"] > 0.02)
         group.wait_until(filled, 90, "a mesh, the robot, the map, a planned path and coverage in /api/state")
         t_filled = time.monotonic() - t_ground
 
