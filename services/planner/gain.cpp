@@ -64,10 +64,105 @@ std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
   return rays;
 }
 
-double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const {
-  const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
-  const double range = kind == GainKind::kVolumetric ? params_.depth_sensor.range : params_.camera.range;
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
+RayTree::RayTree(const std::vector<core::Vec3>& directions, double range, double resolution) {
+  reach_ = static_cast<int>(std::ceil(range / resolution)) + 1;  // as CountedCells
+  if (reach_ > std::numeric_limits<int16_t>::max()) throw std::invalid_argument("gain range / resolution too large");
+  // The rays' cells come from traverseRay itself, in a cube of free cells around the origin's.
+  struct Cube {
+    int n;
+    double r;
+    double resolution() const { return r; }
+    int sizeX() const { return n; }
+    int sizeY() const { return n; }
+    int sizeZ() const { return n; }
+    Cell atLinear(size_t) const { return Cell::kFree; }
+  } const cube{2 * reach_ + 1, resolution};
+  RayOrigin origin;
+  origin.index = {reach_, reach_, reach_};
+  origin.cell_lo = core::Vec3::Constant(reach_ * resolution);
+  origin.point = origin.cell_lo + originInCell() * resolution;
+  origin.inside = true;
+
+  // A trie of the rays' cell sequences, then flattened depth first.
+  struct Trie {
+    int16_t dx, dy, dz;
+    std::vector<uint32_t> children;
+  };
+  std::vector<Trie> trie{{0, 0, 0, {}}};
+  for (const auto& d : directions) {
+    uint32_t at = 0;
+    traverseRay(cube, origin, d, range, [&](const Index& i, size_t, Cell) {
+      const auto dx = int16_t(i.x - reach_), dy = int16_t(i.y - reach_), dz = int16_t(i.z - reach_);
+      if (dx == 0 && dy == 0 && dz == 0) return true;  // the root: every ray starts there
+      const auto& children = trie[at].children;
+      const auto next = std::find_if(children.begin(), children.end(), [&](uint32_t c) {
+        return trie[c].dx == dx && trie[c].dy == dy && trie[c].dz == dz;
+      });
+      if (next != children.end()) {
+        at = *next;
+        return true;
+      }
+      trie.push_back({dx, dy, dz, {}});
+      trie[at].children.push_back(uint32_t(trie.size() - 1));
+      at = uint32_t(trie.size() - 1);
+      return true;
+    });
+  }
+  // Depth first, iteratively: a node's end is known once its last child's subtree is out.
+  struct Open {
+    uint32_t trie, node;
+    size_t child;
+  };
+  nodes_.reserve(trie.size());
+  nodes_.push_back({0, 0, 0, 0});
+  std::vector<Open> open{{0, 0, 0}};
+  while (!open.empty()) {
+    Open& top = open.back();
+    if (top.child < trie[top.trie].children.size()) {
+      const uint32_t c = trie[top.trie].children[top.child++];
+      nodes_.push_back({trie[c].dx, trie[c].dy, trie[c].dz, 0});
+      open.push_back({c, uint32_t(nodes_.size() - 1), 0});
+      continue;
+    }
+    nodes_[top.node].end = uint32_t(nodes_.size());
+    open.pop_back();
+  }
+}
+
+namespace {
+
+/// Walks a ray tree from cell `o`: `visit(index, linear, cell)` returns false to stop that node's
+/// rays. With kClip, nodes outside the grid stop theirs (a ray that left the box stays out).
+template <bool kClip, class Visit>
+void walkTree(const RayTree& tree, const OccupancyGrid& grid, const Index& o, Visit&& visit) {
+  const auto& nodes = tree.nodes();
+  const long sy = grid.sizeX(), sz = long(grid.sizeX()) * grid.sizeY();
+  const long base = long(grid.linear(o));
+  for (size_t n = 0; n < nodes.size();) {
+    const RayTree::Node& node = nodes[n];
+    const Index i{o.x + node.dx, o.y + node.dy, o.z + node.dz};
+    if (kClip && !grid.inside(i)) {
+      n = node.end;
+      continue;
+    }
+    const size_t l = size_t(base + node.dx + sy * node.dy + sz * node.dz);
+    n = visit(i, l, grid.atLinear(l)) ? n + 1 : node.end;
+  }
+}
+
+}  // namespace
+
+template <class Cast>
+double GainEvaluator::count(GainKind kind, CountedCells& counted, Cast&& cast) const {
+  double gain = 0;
+  if (kind == GainKind::kVolumetric) {
+    cast([&](const Index& i, size_t l, Cell c) {
+      if (c == Cell::kOccupied) return false;
+      if (c == Cell::kUnknown && counted.firstVisit(i, l)) gain += 1;
+      return true;
+    });
+    return gain;
+  }
   const int nx = grid_.sizeX(), ny = grid_.sizeY(), nz = grid_.sizeZ();
   const size_t sy = size_t(nx), sz = size_t(nx) * size_t(ny);
   auto nextToFree = [&](const Index& i, size_t l) {  // outside the grid is unknown, never free
@@ -75,33 +170,78 @@ double GainEvaluator::gainAt(const core::Vec3& p, double yaw, GainKind kind, Cou
            (i.y + 1 < ny && grid_.atLinear(l + sy) == Cell::kFree) || (i.y > 0 && grid_.atLinear(l - sy) == Cell::kFree) ||
            (i.z + 1 < nz && grid_.atLinear(l + sz) == Cell::kFree) || (i.z > 0 && grid_.atLinear(l - sz) == Cell::kFree);
   };
-  const RayOrigin start = rayOrigin(grid_, p);
-  if (!start.inside) return 0;  // no ray is cast from outside the grid
-  counted.reset(start.index);
-  double gain = 0;
-  for (const auto& ray : rays) {
-    if (kind == GainKind::kVolumetric) {
-      traverseRay(grid_, start, rot * ray, range, [&](const Index& i, size_t l, Cell c) {
-        if (c == Cell::kOccupied) return false;
-        if (c == Cell::kUnknown && counted.firstVisit(i, l)) gain += 1;
-        return true;
-      });
-      continue;
-    }
-    traverseRay(grid_, start, rot * ray, range, [&](const Index& i, size_t l, Cell c) {
-      const bool surface_candidate = c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCameraLinear(l));
-      if (surface_candidate && nextToFree(i, l) && counted.firstVisit(i, l)) gain += 1;
-      return c != Cell::kOccupied;
-    });
-  }
+  cast([&](const Index& i, size_t l, Cell c) {
+    const bool surface_candidate = c == Cell::kUnknown || (c == Cell::kOccupied && !grid_.seenByCameraLinear(l));
+    if (surface_candidate && nextToFree(i, l) && counted.firstVisit(i, l)) gain += 1;
+    return c != Cell::kOccupied;
+  });
   return gain;
 }
 
+double GainEvaluator::gainByRays(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const {
+  const RayOrigin start = rayOrigin(grid_, p);
+  if (!start.inside) return 0;  // no ray is cast from outside the grid
+  counted.reset(start.index);
+  const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
+  return count(kind, counted, [&](auto&& visit) {
+    for (const auto& ray : rays) traverseRay(grid_, start, rot * ray, frustum(kind).range, visit);
+  });
+}
+
+double GainEvaluator::gainByTree(const core::Vec3& p, const RayTree& tree, GainKind kind, CountedCells& counted) const {
+  const Index o = grid_.indexOf(p);
+  if (!grid_.inside(o)) return 0;
+  counted.reset(o);
+  const int r = tree.reach();
+  const bool clip =
+      o.x < r || o.y < r || o.z < r || o.x + r >= grid_.sizeX() || o.y + r >= grid_.sizeY() || o.z + r >= grid_.sizeZ();
+  return count(kind, counted, [&](auto&& visit) {
+    if (clip)
+      walkTree<true>(tree, grid_, o, visit);
+    else
+      walkTree<false>(tree, grid_, o, visit);
+  });
+}
+
+int GainEvaluator::yawBins(GainKind kind) const {
+  if (frustum(kind).hfov >= 2 * M_PI - 1e-9) return 1;
+  return std::max(1, static_cast<int>(std::lround(2 * M_PI / params_.ray_step)));
+}
+
+int GainEvaluator::yawBin(GainKind kind, double yaw) const {
+  const int n = yawBins(kind);
+  if (n == 1 || !std::isfinite(yaw)) return 0;
+  const long k = std::lround(yaw / (2 * M_PI) * n) % n;
+  return int(k < 0 ? k + n : k);
+}
+
+const RayTree& GainEvaluator::tree(GainKind kind, int bin) {
+  auto& trees = trees_[kind == GainKind::kVolumetric ? 0 : 1];
+  if (trees.empty()) trees.resize(size_t(yawBins(kind)));
+  auto& t = trees[size_t(bin)];
+  if (!t) {
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(binYaw(kind, bin), core::Vec3::UnitZ()).toRotationMatrix();
+    std::vector<core::Vec3> directions;
+    for (const auto& ray : kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_) directions.push_back(rot * ray);
+    t = std::make_unique<const RayTree>(directions, frustum(kind).range, grid_.resolution());
+  }
+  return *t;
+}
+
 std::vector<double> GainEvaluator::evaluate(const std::vector<core::Vec3>& positions, const std::vector<double>& yaws,
-                                            GainKind kind) {
+                                            GainKind kind, GainMethod method) {
+  if (yaws.size() != positions.size()) throw std::invalid_argument("gain: one yaw per position");
+  std::vector<const RayTree*> trees(positions.size(), nullptr);
+  if (method == GainMethod::kRayTree) {  // built here, before the threads share them
+    for (size_t k = 0; k < positions.size(); ++k) trees[k] = &tree(kind, yawBin(kind, yaws[k]));
+  }
   std::vector<double> gains(positions.size(), 0);
   auto work = [&](unsigned t) {
-    for (size_t k = t; k < positions.size(); k += threads_) gains[k] = gainAt(positions[k], yaws[k], kind, counted_[t]);
+    for (size_t k = t; k < positions.size(); k += threads_) {
+      gains[k] = trees[k] ? gainByTree(positions[k], *trees[k], kind, counted_[t])
+                          : gainByRays(positions[k], yaws[k], kind, counted_[t]);
+    }
   };
   if (threads_ == 1 || positions.size() < 4) {
     work(0);
@@ -114,8 +254,8 @@ std::vector<double> GainEvaluator::evaluate(const std::vector<core::Vec3>& posit
   return gains;
 }
 
-double GainEvaluator::evaluateOne(const core::Vec3& position, double yaw, GainKind kind) {
-  return evaluate({position}, {yaw}, kind).front();
+double GainEvaluator::evaluateOne(const core::Vec3& position, double yaw, GainKind kind, GainMethod method) {
+  return evaluate({position}, {yaw}, kind, method).front();
 }
 
 void GainEvaluator::markCameraView(OccupancyGrid& grid, const core::Pose& camera, const Frustum& frustum,

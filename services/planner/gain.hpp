@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -70,14 +71,50 @@ class CountedCells {
   uint32_t stamp_ = 0;
 };
 
+/// The rays of one frustum at one yaw, cast from (near) the centre of a cell and merged where
+/// they cross the same cells. Near its origin a viewpoint's rays are closer than a cell (4 deg
+/// apart, within 2.9 m at 0.2 m), so they share most of their first cells: the tree looks at each
+/// of those once per viewpoint, not once per ray. Its nodes are cell offsets from the origin's cell, depth
+/// first; every ray through a node continues in that node's subtree, which ends at `end`, so a ray
+/// stopped by an occupied cell or the grid's edge skips all the rays behind it at once.
+class RayTree {
+ public:
+  struct Node {
+    int16_t dx, dy, dz;
+    uint32_t end;  ///< one past the last node of this node's subtree
+  };
+  /// Where in its cell a viewpoint's rays start, in cells from the cell's lower corner: near the
+  /// centre but off it, so that no ray runs exactly through a cell's edge or corner (which cell
+  /// comes next there would be up to rounding).
+  static core::Vec3 originInCell() { return {0.5123, 0.4871, 0.5347}; }
+  /// Throws std::invalid_argument if range / resolution exceeds what an offset holds.
+  RayTree(const std::vector<core::Vec3>& directions, double range, double resolution);
+  const std::vector<Node>& nodes() const { return nodes_; }
+  int reach() const { return reach_; }  ///< [cells] no offset is larger along any axis
+
+ private:
+  std::vector<Node> nodes_;
+  int reach_ = 0;
+};
+
+/// How gains are counted: on ray trees (the planner's), or by casting every ray on its own from
+/// the exact position and yaw (the reference the ray trees are checked and timed against).
+enum class GainMethod { kRayTree, kRays };
+
 class GainEvaluator {
  public:
   GainEvaluator(const OccupancyGrid& grid, const GainParams& params, unsigned threads = 2);
 
-  /// Gain of each viewpoint (position + yaw), evaluated in parallel.
-  std::vector<double> evaluate(const std::vector<core::Vec3>& positions, const std::vector<double>& yaws,
-                               GainKind kind);
-  double evaluateOne(const core::Vec3& position, double yaw, GainKind kind);
+  /// Gain of each viewpoint (position + yaw), evaluated in parallel. On ray trees, a viewpoint's
+  /// rays start near the centre of its position's cell (RayTree::originInCell) and turn by its
+  /// yaw rounded to the ray spacing (an all-round sensor ignores the yaw): within a cell and half
+  /// a ray step of kRays, which casts them from the exact pose.
+  std::vector<double> evaluate(const std::vector<core::Vec3>& positions, const std::vector<double>& yaws, GainKind kind,
+                               GainMethod method = GainMethod::kRayTree);
+  double evaluateOne(const core::Vec3& position, double yaw, GainKind kind, GainMethod method = GainMethod::kRayTree);
+
+  /// The yaw a ray tree turns the frustum of `kind` by for a viewpoint at `yaw`.
+  double treeYaw(GainKind kind, double yaw) const { return binYaw(kind, yawBin(kind, yaw)); }
 
   /// Marks occupied cells the camera sees from this pose (for surface gain).
   static void markCameraView(OccupancyGrid& grid, const core::Pose& camera, const Frustum& frustum, double ray_step);
@@ -85,13 +122,24 @@ class GainEvaluator {
   const GainParams& params() const { return params_; }
 
  private:
-  double gainAt(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const;
+  const Frustum& frustum(GainKind kind) const {
+    return kind == GainKind::kVolumetric ? params_.depth_sensor : params_.camera;
+  }
+  int yawBins(GainKind kind) const;
+  int yawBin(GainKind kind, double yaw) const;
+  double binYaw(GainKind kind, int bin) const { return 2 * M_PI * bin / yawBins(kind); }
+  const RayTree& tree(GainKind kind, int bin);  // built on first use
+  template <class Cast>
+  double count(GainKind kind, CountedCells& counted, Cast&& cast) const;
+  double gainByRays(const core::Vec3& p, double yaw, GainKind kind, CountedCells& counted) const;
+  double gainByTree(const core::Vec3& p, const RayTree& tree, GainKind kind, CountedCells& counted) const;
   std::vector<core::Vec3> rayDirections(const Frustum& f) const;
 
   const OccupancyGrid& grid_;
   GainParams params_;
   unsigned threads_;
   std::vector<core::Vec3> depth_rays_, camera_rays_;  // in the robot frame (yaw 0)
+  std::vector<std::unique_ptr<const RayTree>> trees_[2];  // per kind, per yaw bin
   std::vector<CountedCells> counted_;                  // per thread
 };
 
@@ -119,10 +167,9 @@ inline RayOrigin rayOrigin(const OccupancyGrid& grid, const core::Vec3& point) {
 /// castRay's traversal (Amanatides-Woo) with the cell's linear index kept incrementally:
 /// `visit(index, linear, cell)` returns false to stop. The state stays in registers and the axis
 /// is chosen without branches (it is as good as random along a ray, so a branch mispredicts
-/// about every other cell).
-template <class Visit>
-void traverseRay(const OccupancyGrid& grid, const RayOrigin& start, const core::Vec3& direction, double range,
-                 Visit&& visit) {
+/// about every other cell). `Grid` is an OccupancyGrid, or what RayTree walks its rays in.
+template <class Grid, class Visit>
+void traverseRay(const Grid& grid, const RayOrigin& start, const core::Vec3& direction, double range, Visit&& visit) {
   if (!start.inside) return;
   const double r = grid.resolution();
   const long stride[3] = {1, long(grid.sizeX()), long(grid.sizeX()) * grid.sizeY()};

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <set>
@@ -72,6 +73,97 @@ TEST(Gain, SurfaceGainCountsUnseenSurfaceUntilTheCameraSawIt) {
   EXPECT_EQ(gain.evaluateOne(viewpoint, M_PI, GainKind::kSurface), 0);  // looking away
   GainEvaluator::markCameraView(grid, core::Pose::fromXYZYaw(2.5, 3, 2, 0), params.camera, params.ray_step / 2);
   EXPECT_LT(gain.evaluateOne(viewpoint, 0, GainKind::kSurface), 0.1 * before);
+}
+
+/// A grid of random cells: mostly free, some occupied (a few of them seen by the camera), some
+/// unknown, so that rays stop at different depths and both gains count.
+OccupancyGrid randomGrid(const core::Aabb& bounds, unsigned seed) {
+  OccupancyGrid grid(bounds, 0.2);
+  octomap::OcTree keys(0.2);
+  std::mt19937 rng(seed);
+  for (int z = 0; z < grid.sizeZ(); ++z)
+    for (int y = 0; y < grid.sizeY(); ++y)
+      for (int x = 0; x < grid.sizeX(); ++x) {
+        const Index i{x, y, z};
+        const unsigned u = rng() % 100;
+        const Cell c = u < 3 ? Cell::kOccupied : u < 80 ? Cell::kFree : Cell::kUnknown;
+        grid.set(keys.coordToKey(octomap::point3d(grid.centre(i).x(), grid.centre(i).y(), grid.centre(i).z())), c);
+        if (c == Cell::kOccupied && rng() % 3 == 0) grid.markSeenByCamera(i);
+      }
+  return grid;
+}
+
+TEST(RayTree, CountsWhatEveryRayCastOnItsOwnFromItsOriginInTheCellCounts) {
+  const auto grid = randomGrid({Vec3(0, 0, 0), Vec3(9, 7, 5)}, 3);
+  GainParams params;
+  params.depth_sensor.range = 4.0;  // reaches past every face of the grid from some viewpoints
+  params.camera.range = 3.5;
+  GainEvaluator gain(grid, params, 2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const GainKind kind : {GainKind::kVolumetric, GainKind::kSurface}) {
+    std::vector<Vec3> origins;
+    std::vector<double> yaws, tree_yaws;
+    const Vec3 in_cell = (RayTree::originInCell() - Vec3::Constant(0.5)) * grid.resolution();
+    for (int k = 0; k < 40; ++k) {
+      // Near the faces and corners too, where the tree's nodes leave the grid.
+      const Index i{int(rng() % grid.sizeX()), int(rng() % grid.sizeY()), int(rng() % grid.sizeZ())};
+      origins.push_back(grid.centre(i) + in_cell);
+      yaws.push_back(2 * M_PI * (u(rng) - 0.5) * 3);  // any yaw, several turns either way
+      tree_yaws.push_back(gain.treeYaw(kind, yaws.back()));
+    }
+    const auto by_tree = gain.evaluate(origins, yaws, kind);
+    const auto by_rays = gain.evaluate(origins, tree_yaws, kind, GainMethod::kRays);
+    ASSERT_EQ(by_tree, by_rays) << (kind == GainKind::kVolumetric ? "volumetric" : "surface");
+    EXPECT_GT(*std::max_element(by_tree.begin(), by_tree.end()), 10);
+    // Anywhere in the cell is the same.
+    std::vector<Vec3> elsewhere;
+    for (const auto& o : origins) elsewhere.push_back(o - in_cell + Vec3(0.09 * (u(rng) - 0.5), 0.09, -0.09 * u(rng)));
+    EXPECT_EQ(gain.evaluate(elsewhere, yaws, kind), by_tree);
+  }
+}
+
+TEST(RayTree, NodesAreTheRaysCellsDepthFirstAndSharedNearTheOrigin) {
+  octomap::OcTree empty(0.2);
+  const auto grid = testmaps::gridOf(empty, {Vec3(0, 0, 0), Vec3(8, 8, 8)});
+  std::vector<Vec3> directions;
+  for (int k = 0; k < 200; ++k) directions.push_back(Vec3(1, 0.002 * k, 0.001 * k).normalized());  // a thin fan
+  const RayTree tree(directions, 3.0, 0.2);
+  const auto& nodes = tree.nodes();
+  ASSERT_FALSE(nodes.empty());
+  EXPECT_EQ(nodes[0].dx, 0);
+  EXPECT_EQ(nodes[0].end, nodes.size());  // the origin's cell: every ray starts there
+  const RayOrigin o = rayOrigin(grid, grid.centre(grid.indexOf(Vec3(1.1, 1.1, 1.1))));
+  size_t cells = 0;
+  for (const auto& d : directions)
+    traverseRay(grid, o, d, 3.0, [&](const Index&, size_t, Cell) { return ++cells, true; });
+  EXPECT_LT(nodes.size(), cells / 5);  // the fan's rays share most of their cells
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    ASSERT_GT(nodes[n].end, n);
+    ASSERT_LE(nodes[n].end, nodes.size());
+    // A child is one step from its parent (the node before it, or an ancestor's later child).
+    for (size_t c = n + 1; c < nodes[n].end; c = nodes[c].end) {
+      ASSERT_LE(std::abs(nodes[c].dx - nodes[n].dx) + std::abs(nodes[c].dy - nodes[n].dy) +
+                    std::abs(nodes[c].dz - nodes[n].dz),
+                1);
+      ASSERT_LE(nodes[c].end, nodes[n].end);
+    }
+  }
+  EXPECT_THROW(RayTree(directions, 1e4, 0.2), std::invalid_argument);
+}
+
+TEST(RayTree, YawIsRoundedToTheRaySpacingAndIgnoredAllAround) {
+  octomap::OcTree empty(0.2);
+  const auto grid = testmaps::gridOf(empty, {Vec3(0, 0, 0), Vec3(4, 4, 4)});
+  GainParams params;
+  params.ray_step = 2 * M_PI / 90;
+  GainEvaluator gain(grid, params, 1);
+  EXPECT_EQ(gain.treeYaw(GainKind::kVolumetric, 1.234), 0);  // 360 deg lidar
+  EXPECT_NEAR(gain.treeYaw(GainKind::kSurface, 1.234), 2 * M_PI * std::round(1.234 / params.ray_step) / 90, 1e-12);
+  EXPECT_NEAR(gain.treeYaw(GainKind::kSurface, -params.ray_step * 1.2), 2 * M_PI - params.ray_step, 1e-12);
+  EXPECT_EQ(gain.treeYaw(GainKind::kSurface, 2 * M_PI - 1e-6), 0);
+  EXPECT_EQ(gain.treeYaw(GainKind::kSurface, NAN), 0);
+  EXPECT_THROW(gain.evaluate({Vec3(1, 1, 1)}, {}, GainKind::kSurface), std::invalid_argument);
 }
 
 TEST(CountedCells, ABitPerCellOfTheCubeAndAStampPerCellOfTheGridAgree) {

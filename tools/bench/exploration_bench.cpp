@@ -8,7 +8,8 @@
 // (0.2 m) by the mapping core and mirrored into the planner's OccupancyGrid. Per stage a fresh
 // planner is asked from several robot positions in turn (its global graph grows as in a mission).
 // Phases are timed from outside: the collision mask, the gain of a full local graph (180
-// viewpoints), the FCL check of the returned path.
+// viewpoints) on ray trees and, for comparison, with every ray cast on its own, the FCL check of
+// the returned path.
 #include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
@@ -49,7 +50,8 @@ struct StageReport {
   std::map<std::string, int> reasons;
   int global = 0, homing = 0, fcl_failed_after = 0;
   double first_call_ms = 0;
-  std::vector<double> prepare_ms, graph_ms, gain_ms, gain_cpu_ms, fcl_path_ms, phase_vertices;
+  std::vector<double> prepare_ms, graph_ms, gain_ms, gain_cpu_ms, gain_rays_ms, gain_tree_to_rays, fcl_path_ms,
+      phase_vertices;
   uint64_t free_cells = 0, occupied_cells = 0, unknown_cells = 0;
   int positions = 0;
   int origins_in_collision = 0;
@@ -205,12 +207,20 @@ int main(int argc, char** argv) {
         const auto gains = evaluator.evaluate(ps, ys, planner::GainKind::kVolumetric);
         rep.gain_ms.push_back(msSince(t0));
         rep.gain_cpu_ms.push_back(cpuMs() - c0);
-        (void)gains;
+        // The reference: every ray cast on its own from the exact pose.
+        t0 = Clock::now();
+        const auto by_rays = evaluator.evaluate(ps, ys, planner::GainKind::kVolumetric, planner::GainMethod::kRays);
+        rep.gain_rays_ms.push_back(msSince(t0));
+        double sum_tree = 0, sum_rays = 0;
+        for (size_t v = 0; v < gains.size(); ++v) sum_tree += gains[v], sum_rays += by_rays[v];
+        if (sum_rays > 0) rep.gain_tree_to_rays.push_back(sum_tree / sum_rays);
       }
     }
-    std::fprintf(stderr, "stage %d: median %.1f ms (cpu %.1f), p90 %.1f ms; phases: mask %.1f, graph %.1f, gain %.1f ms\n",
+    std::fprintf(stderr,
+                 "stage %d: median %.1f ms (cpu %.1f), p90 %.1f ms; phases: mask %.1f, graph %.1f, gain %.1f ms "
+                 "(every ray on its own %.1f ms)\n",
                  rep.scans, median(rep.ms), median(rep.cpu_ms), quantile(rep.ms, 0.9), median(rep.prepare_ms),
-                 median(rep.graph_ms), median(rep.gain_ms));
+                 median(rep.graph_ms), median(rep.gain_ms), median(rep.gain_rays_ms));
     reports.push_back(std::move(rep));
   }
 
@@ -254,6 +264,8 @@ int main(int argc, char** argv) {
     row["phase_local_graph_vertices_median"] = ms2(median(r.phase_vertices));
     row["phase_gain_median_ms"] = ms2(median(r.gain_ms));
     row["phase_gain_cpu_median_ms"] = ms2(median(r.gain_cpu_ms));
+    row["phase_gain_every_ray_median_ms"] = ms2(median(r.gain_rays_ms));
+    row["gain_ray_tree_over_every_ray_median"] = rounded(median(r.gain_tree_to_rays), 4);
     row["phase_fcl_path_check_median_ms"] = ms2(median(r.fcl_path_ms));
     row["fcl_rejected_returned_paths"] = r.fcl_failed_after;
     stage_rows.push_back(std::move(row));
