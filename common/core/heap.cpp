@@ -33,6 +33,14 @@ void useHugePageHeap(char** argv) {
   if (current.find(kTunable) != std::string::npos || thpMode() != "madvise") return;
   const std::string wanted = (current.empty() ? "" : current + ":") + kTunable + "=1";
   if (setenv("GLIBC_TUNABLES", wanted.c_str(), 1) != 0) return;
+  // By the executable's own path: exec'd as /proc/self/exe, the process would be named "exe"
+  // (ps, top, pkill and the journal go by that name).
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n > 0) {
+    self[n] = '\0';
+    execv(self, argv);
+  }
   execv("/proc/self/exe", argv);
   // Not re-executed (no /proc, say): run on as we are, without claiming the tunable.
   if (current.empty()) {

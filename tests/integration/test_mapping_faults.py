@@ -51,9 +51,12 @@ def thp_mode():
 
 
 def check_heap(proc, opted_out):
-    """The service says which heap it runs on, and a re-executed one kept its process id."""
+    """The service says which heap it runs on, and a re-executed one kept its process id and name."""
     mode, out = thp_mode(), proc.output()
     environ = open(f"/proc/{proc.popen.pid}/environ", "rb").read().decode(errors="replace")
+    name = open(f"/proc/{proc.popen.pid}/comm").read().strip()
+    if name != "swap_mapping":
+        raise TestFailure(f"{proc.name}: process {proc.popen.pid} is named '{name}', not swap_mapping")
     if mode == "madvise" and not opted_out:
         if "heap on huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1)" not in out:
             raise TestFailure(f"{proc.name}: no huge-page heap in its log")
