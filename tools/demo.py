@@ -36,8 +36,8 @@ def parse_args():
     p.add_argument("--real-time-factor", type=float, default=0.0,
                    help="simulated seconds per wall second; 0 = as fast as the services keep up")
     p.add_argument("--lidar-rate", type=float, default=2.0,
-                   help="lidar scans per second (default 2: a 1850 s mission then fits in 10 min on 2 cores; "
-                        "the mapping benchmark shows the 10 Hz capability on its own)")
+                   help="lidar scans per second (default 2: a 1850 s mission then takes about 3 min on 2 cores; "
+                        "at the configured 10 Hz it takes about 17 min, the mapping service's share the largest)")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
