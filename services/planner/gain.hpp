@@ -71,12 +71,12 @@ class CountedCells {
   uint32_t stamp_ = 0;
 };
 
-/// The rays of one frustum at one yaw, cast from (near) the centre of a cell and merged where
-/// they cross the same cells. Near its origin a viewpoint's rays are closer than a cell (4 deg
-/// apart, within 2.9 m at 0.2 m), so they share most of their first cells: the tree looks at each
-/// of those once per viewpoint, not once per ray. Its nodes are cell offsets from the origin's cell, depth
-/// first; every ray through a node continues in that node's subtree, which ends at `end`, so a ray
-/// stopped by an occupied cell or the grid's edge skips all the rays behind it at once.
+/// The rays of one frustum at one yaw, cast once from a fixed point in a cell: their cells as
+/// offsets from that cell, merged where rays cross the same cells (the lidar's 1 928 rays of 8 m
+/// cross 119 k cells, 103 k once merged), depth first. A viewpoint walks this array: an offset
+/// and a read per cell instead of the DDA's arithmetic. Every ray through a node continues in
+/// that node's subtree, which ends at `end`, so a ray stopped by an occupied cell or the grid's
+/// edge skips all the rays behind it at once.
 class RayTree {
  public:
   struct Node {
