@@ -17,8 +17,7 @@ void GainParams::validate() const {
 }
 
 CountedCells::CountedCells(const OccupancyGrid& grid, double range, size_t max_local_cells) {
-  // A ray ends at the first cell boundary beyond `range`: one cell more than range / resolution.
-  reach_ = static_cast<int>(std::ceil(range / grid.resolution())) + 1;
+  reach_ = rayReach(range, grid.resolution());
   width_ = size_t(2 * reach_ + 1);
   local_ = width_ * width_ * width_ <= max_local_cells;
   if (local_) bits_.assign((width_ * width_ * width_ + 63) / 64, 0);
@@ -65,7 +64,7 @@ std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
 }
 
 RayTree::RayTree(const std::vector<core::Vec3>& directions, double range, double resolution) {
-  reach_ = static_cast<int>(std::ceil(range / resolution)) + 1;  // as CountedCells
+  reach_ = rayReach(range, resolution);
   if (reach_ > std::numeric_limits<int16_t>::max()) throw std::invalid_argument("gain range / resolution too large");
   // The rays' cells come from traverseRay itself, in a cube of free cells around the origin's.
   struct Cube {
@@ -182,10 +181,9 @@ double GainEvaluator::gainByRays(const core::Vec3& p, double yaw, GainKind kind,
   const RayOrigin start = rayOrigin(grid_, p);
   if (!start.inside) return 0;  // no ray is cast from outside the grid
   counted.reset(start.index);
-  const auto& rays = kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(yaw, core::Vec3::UnitZ()).toRotationMatrix();
   return count(kind, counted, [&](auto&& visit) {
-    for (const auto& ray : rays) traverseRay(grid_, start, rot * ray, frustum(kind).range, visit);
+    for (const auto& ray : rays(kind)) traverseRay(grid_, start, rot * ray, frustum(kind).range, visit);
   });
 }
 
@@ -223,7 +221,7 @@ const RayTree& GainEvaluator::tree(GainKind kind, int bin) {
   if (!t) {
     const Eigen::Matrix3d rot = Eigen::AngleAxisd(binYaw(kind, bin), core::Vec3::UnitZ()).toRotationMatrix();
     std::vector<core::Vec3> directions;
-    for (const auto& ray : kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_) directions.push_back(rot * ray);
+    for (const auto& ray : rays(kind)) directions.push_back(rot * ray);
     t = std::make_unique<const RayTree>(directions, frustum(kind).range, grid_.resolution());
   }
   return *t;

@@ -37,6 +37,10 @@ template <class Visit>
 void castRay(const OccupancyGrid& grid, const core::Vec3& origin, const core::Vec3& direction, double range,
              Visit&& visit);
 
+/// [cells] How far a ray of `range` gets from its origin's cell along any axis: it ends at the
+/// first cell boundary beyond `range`, one cell more than range / resolution.
+inline int rayReach(double range, double resolution) { return static_cast<int>(std::ceil(range / resolution)) + 1; }
+
 /// The cells one viewpoint has counted already (rays overlap near their origin). Its rays stay
 /// within `range` of the viewpoint, so a bit per cell of that cube does: 72 KB for 8 m at 0.2 m,
 /// which stays in cache where a stamp per cell of the whole grid (12 MB for the default world)
@@ -124,6 +128,9 @@ class GainEvaluator {
  private:
   const Frustum& frustum(GainKind kind) const {
     return kind == GainKind::kVolumetric ? params_.depth_sensor : params_.camera;
+  }
+  const std::vector<core::Vec3>& rays(GainKind kind) const {
+    return kind == GainKind::kVolumetric ? depth_rays_ : camera_rays_;
   }
   int yawBins(GainKind kind) const;
   int yawBin(GainKind kind, double yaw) const;
