@@ -16,6 +16,8 @@ max_residual_hole_passes: 1      # with time left and nothing else to do, first:
 max_residual_sweeps: 2           # then: sweeps per semantic below target
 min_sweep_time_s: 60             # a sweep starts only with this much time beyond the way home and its reserve
 final_sweep: true                # then one more round for every semantic below 100 %, closest first, before home
+mesh_wait_s: 30                  # exploration done: hover this long for the meshes of semantics mapping has seen but meshing has not reported (0: never)
+min_sighted_points: 100          # points of a semantic mapping must have forwarded for that wait
 auto_start: false                # start without a ground command (`--auto-start`)
 exit_when_done: false            # end the process at mission end (`--exit-when-done`)
 exploration_only: false          # the baselines: explore for the whole mission, no semantic behaviours (`--exploration-only`)

@@ -35,7 +35,7 @@ topics:
     subscribe: [meshing, planner]
   swap/semantic/points:          # what crosses the link instead: the semantic points only
     publish: [mapping]
-    subscribe: [meshing]
+    subscribe: [meshing, supervisor]   # the supervisor: which semantics exist before their mesh
   swap/map/update:
     publish: [mapping]
     subscribe: [meshing, planner, sim, ground/*]

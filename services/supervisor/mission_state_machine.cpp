@@ -178,6 +178,7 @@ void Params::validate() const {
   require(nonneg(reopen_face_growth), "reopen_face_growth", "must be finite and >= 0");
   require(nonneg(min_sweep_time_s), "min_sweep_time_s", "must be finite and >= 0");
   require(max_timeline_entries >= 1, "max_timeline_entries", "must be >= 1");
+  require(nonneg(mesh_wait_s), "mesh_wait_s", "must be finite and >= 0");
 }
 
 MissionStateMachine::MissionStateMachine(Params params) : params_(params) {
@@ -317,6 +318,13 @@ bool MissionStateMachine::hasPendingSemanticWork() const {
   return std::any_of(semantics_.begin(), semantics_.end(), [this](const auto& entry) {
     return wantsHoleCoverage(entry.second) || wantsInspection(entry.second);
   });
+}
+
+std::vector<SemanticId> MissionStateMachine::awaitedMeshes() const {
+  std::vector<SemanticId> ids;
+  for (const auto& [id, sighting] : sighted_)
+    if (!sighting.given_up && sighting.points >= params_.min_sighted_points && !semantics_.count(id)) ids.push_back(id);
+  return ids;
 }
 
 std::optional<SemanticId> MissionStateMachine::closest(bool for_hole_coverage) const {
@@ -507,6 +515,7 @@ void MissionStateMachine::requestPlan(double now_s, Behaviour behaviour, Semanti
 void MissionStateMachine::setBehaviour(double now_s, Mode behaviour, SemanticId semantic, const std::string& reason) {
   behaviour_ = behaviour;
   active_semantic_ = semantic;
+  mesh_wait_.reset();
   consecutive_failures_ = 0;
   last_failure_.clear();
   retry_not_before_s_ = kNever;
@@ -541,10 +550,32 @@ void MissionStateMachine::chooseNext(double now_s, const std::string& reason) {
 void MissionStateMachine::finishExploration(double now_s, StepResult& out, const std::string& reason) {
   if (hasPendingSemanticWork()) {
     chooseNext(now_s, reason);
-  } else if (const auto sweep = sweepCandidate()) {
-    startSweep(now_s, *sweep, reason);
+    return;
+  }
+  // Semantics mapping has seen but meshing has not reported yet would be left behind: hover for
+  // their meshes, once, up to mesh_wait_s (stepBehaviour comes back here while it lasts).
+  std::string unmeshed;
+  if (const auto awaited = awaitedMeshes(); !awaited.empty() && params_.mesh_wait_s > 0.0) {
+    std::string ids;
+    for (const SemanticId id : awaited)
+      ids +=
+          (ids.empty() ? "" : ", ") + std::to_string(id) + " (" + std::to_string(sighted_.at(id).points) + " points)";
+    if (!mesh_wait_) {
+      mesh_wait_ = MeshWait{now_s, reason};
+      last_event_ = reason + "; waiting up to " + seconds(params_.mesh_wait_s) + " for the meshes of semantics " + ids +
+                    " seen by mapping";
+      hold(out, last_event_);
+      return;
+    }
+    if (now_s - mesh_wait_->since_s < params_.mesh_wait_s) return;
+    for (const SemanticId id : awaited) sighted_.at(id).given_up = true;
+    unmeshed =
+        "; no mesh within mesh_wait_s " + seconds(params_.mesh_wait_s) + " of semantics " + ids + " seen by mapping";
+  }
+  if (const auto sweep = sweepCandidate()) {  // (a new behaviour ends the wait)
+    startSweep(now_s, *sweep, reason + unmeshed);
   } else {
-    std::string why = "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary();
+    std::string why = "nothing left to explore or inspect (" + reason + ")" + belowTargetSummary() + unmeshed;
     if (sweepCandidate(/*ignore_time=*/true))
       why += "; no time for another sweep (" + seconds(std::max(0.0, spareTimeS())) +
              " to spare before the return home, min_sweep_time_s " + seconds(params_.min_sweep_time_s) + ")";
@@ -833,6 +864,11 @@ bool MissionStateMachine::stepBehaviour(double now_s, StepResult& out) {
   };
   switch (behaviour_) {
     case Mode::kExploration:
+      if (mesh_wait_) {  // exploration is done: waiting for meshes, or for the wait to end
+        const std::string reason = mesh_wait_->reason;  // a copy: ending the wait destroys it
+        finishExploration(now_s, out, reason);
+        return !mesh_wait_;
+      }
       if (consecutive_failures_ >= max_failures) {
         finishExploration(now_s, out, "exploration " + gaveUp());
         return true;
@@ -1018,6 +1054,14 @@ StepResult MissionStateMachine::onSemanticUpdate(double now_s, const SemanticUpd
     last_event_ = "semantic " + std::to_string(update.id) + " " + s.last_reason;
   }
   settle(record);
+  return finish(now_s, std::move(out));
+}
+
+StepResult MissionStateMachine::onSemanticSighting(double now_s, const std::map<SemanticId, std::uint32_t>& points) {
+  StepResult out;
+  if (!begin(now_s, out)) return out;
+  for (const auto& [id, n] : points)
+    if (id != 0 && !semantics_.count(id)) sighted_[id].points += n;
   return finish(now_s, std::move(out));
 }
 

@@ -9,7 +9,9 @@
 // others), then exploration again. A semantic with holes detected during inspection is served after the
 // current tour (Algorithm 2's loop condition). Where the time left would not cover another tour
 // and the first tours of the semantics still waiting (estimated from the inspection time per face
-// so far), the further tours wait until those are flown. When exploration has nothing left and every semantic
+// so far), the further tours wait until those are flown. When exploration has nothing left while
+// mapping has seen semantics that meshing has not reported yet (it may run off-board, behind a
+// slow link), the robot hovers up to mesh_wait_s for their meshes. When exploration has nothing left and every semantic
 // has had its tours, the time left goes to another hole coverage round of each semantic whose T_hc
 // ran out with holes left, then to residual sweeps of the semantics still below target
 // (the planner searches harder for views of the faces left), then to a final sweep over every
@@ -116,6 +118,9 @@ struct Params {
                                             ///< beyond the way home and its reserve
   bool final_sweep = true;                  ///< after the residual sweeps, one more round for every
                                             ///< semantic not fully inspected, aiming at all faces
+  double mesh_wait_s = 30.0;                ///< exploration done, semantics seen by mapping but not
+                                            ///< meshed yet are waited for this long (0: never)
+  std::uint32_t min_sighted_points = 100;   ///< points of a semantic mapping must have seen for it
   std::size_t max_timeline_entries = 2000;  ///< oldest mode changes are dropped beyond this
 
   /// Throws std::invalid_argument naming the first bad field.
@@ -283,6 +288,9 @@ class MissionStateMachine {
   StepResult onCommand(double now_s, Command command);
   /// A semantic mesh summary (new or updated).
   StepResult onSemanticUpdate(double now_s, const SemanticUpdate& update);
+  /// Mapping's semantic points of one scan, counted by semantic id (0 is none, ignored): semantics
+  /// that exist before their first mesh.
+  StepResult onSemanticSighting(double now_s, const std::map<SemanticId, std::uint32_t>& points);
   /// The robot's current position; the position at start becomes home.
   StepResult onRobotPosition(double now_s, const Vec3& position);
   /// The planner's answer; results not matching the outstanding request are rejected as stale.
@@ -373,6 +381,8 @@ class MissionStateMachine {
   bool wantsHoleCoverage(const SemanticRecord& record) const;
   bool wantsInspection(const SemanticRecord& record) const;
   bool hasPendingSemanticWork() const;
+  /// Semantics seen by mapping (min_sighted_points) without a mesh yet, not given up on.
+  std::vector<SemanticId> awaitedMeshes() const;
   std::optional<SemanticId> closest(bool for_hole_coverage) const;
   struct Sweep {
     enum class Kind : std::uint8_t {
@@ -403,6 +413,16 @@ class MissionStateMachine {
   SemanticId active_semantic_ = 0;
   std::array<ServiceHealth, kServiceCount> services_{};
   std::map<SemanticId, SemanticRecord> semantics_;
+  struct Sighting {
+    std::uint64_t points = 0;
+    bool given_up = false;  // waited for mesh_wait_s once without a mesh
+  };
+  std::map<SemanticId, Sighting> sighted_;  // seen by mapping, no mesh yet
+  struct MeshWait {
+    double since_s = 0.0;
+    std::string reason;  // why exploration ended
+  };
+  std::optional<MeshWait> mesh_wait_;
 
   std::optional<Outstanding> outstanding_;
   std::optional<ActivePath> path_;

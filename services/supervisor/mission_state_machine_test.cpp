@@ -678,6 +678,7 @@ TEST(Params, BadValuesNameTheField) {
       {"inspected_share_complete", [](sv::Params& p) { p.inspected_share_complete = 1.5; }},
       {"reopen_face_growth", [nan](sv::Params& p) { p.reopen_face_growth = nan; }},
       {"max_timeline_entries", [](sv::Params& p) { p.max_timeline_entries = 0; }},
+      {"mesh_wait_s", [](sv::Params& p) { p.mesh_wait_s = -1; }},
   };
   for (const Bad& b : bad) {
     sv::Params p;
@@ -1153,6 +1154,62 @@ TEST(ResidualSweeps, ASweepSurvivesASupervisorRestart) {
   EXPECT_EQ(actions.back().kind, Kind::kRequestPlan);
   EXPECT_EQ(actions.back().plan.behaviour, Behaviour::kInspection);
   EXPECT_EQ(actions.back().plan.effort, 1u);
+}
+
+// Mapping has seen a semantic that meshing (maybe off-board, behind a slow link) has not meshed
+// yet when exploration runs out: the robot hovers for its mesh instead of flying home without it.
+TEST(MeshWait, ExplorationDoneWaitsForTheMeshOfASemanticMappingHasSeen) {
+  Harness h;
+  h.applyAll(script(Start::kExplorePlanning));
+  h.last = h.m.onSemanticSighting(1, {{3, 60}, {0, 500}});
+  h.last = h.m.onSemanticSighting(1.5, {{3, 90}});
+  const std::uint64_t requests = h.m.status().counters.plan_requests;
+  h.apply(plan(2, PlanStatus::kNoGain));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  EXPECT_EQ(describe(kinds(h.last)), describe({Kind::kHold}));
+  EXPECT_NE(h.m.status().last_event.find("waiting up to 30 s for the meshes of semantics 3 (150 points)"),
+            std::string::npos)
+      << h.m.status().last_event;
+  h.apply(tick(10));
+  h.apply(tick(31));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  EXPECT_EQ(h.m.status().counters.plan_requests, requests) << "hovers: no more exploration plans";
+  h.apply(sem(31.5, 3, kS1, 0, 0.1));
+  EXPECT_EQ(h.m.mode(), Mode::kInspection);
+  EXPECT_EQ(h.m.status().active_semantic, 3);
+  EXPECT_EQ(h.m.timeline().back().reason, "exploration: no gain left");
+}
+
+TEST(MeshWait, EndsAfterMeshWaitNamingTheSemantic) {
+  Harness h;
+  h.applyAll(script(Start::kExplorePlanning));
+  h.last = h.m.onSemanticSighting(1, {{3, 150}, {4, 20}});
+  h.apply(plan(2, PlanStatus::kNoGain));
+  h.apply(tick(31.9));
+  EXPECT_EQ(h.m.mode(), Mode::kExploration);
+  h.apply(tick(32));
+  EXPECT_EQ(h.m.mode(), Mode::kReturnHome);
+  const std::string reason = h.m.status().end_reason;
+  EXPECT_NE(reason.find("nothing left to explore or inspect (exploration: no gain left)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("no mesh within mesh_wait_s 30 s of semantics 3 (150 points) seen by mapping"),
+            std::string::npos)
+      << reason;
+  EXPECT_EQ(reason.find("4 ("), std::string::npos) << "20 points are below min_sighted_points: " << reason;
+}
+
+TEST(MeshWait, NotForFewPointsAMeshedSemanticOrWhenDisabled) {
+  enum class Case { kFewPoints, kMeshed, kDisabled };
+  for (const Case c : {Case::kFewPoints, Case::kMeshed, Case::kDisabled}) {
+    sv::Params p = testParams();
+    if (c == Case::kDisabled) p.mesh_wait_s = 0;
+    Harness h(p);
+    h.applyAll(script(Start::kExplorePlanning));
+    // A mesh too small for the semantic behaviours: meshed, so not waited for.
+    if (c == Case::kMeshed) h.apply(sem(0.5, 3, kS1, 0, 0.1, 5));
+    h.last = h.m.onSemanticSighting(1, {{3, c == Case::kFewPoints ? 99u : 5000u}});
+    h.apply(plan(2, PlanStatus::kNoGain));
+    EXPECT_EQ(h.m.mode(), Mode::kReturnHome) << static_cast<int>(c);
+  }
 }
 
 TEST(Timeline, RecordsEveryModeChangeWithReasons) {

@@ -59,6 +59,8 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.max_residual_hole_passes = static_cast<uint32_t>(c.getInt("max_residual_hole_passes", {0, 100}));
   m.min_sweep_time_s = c.getDouble("min_sweep_time_s", {0, 1e6});
   m.final_sweep = c.getBool("final_sweep");
+  m.mesh_wait_s = c.getDouble("mesh_wait_s", {0, 3600});
+  m.min_sighted_points = static_cast<uint32_t>(c.getInt("min_sighted_points", {1, 1e9}));
   p.auto_start = c.getBool("auto_start");
   p.exit_when_done = c.getBool("exit_when_done");
   p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});
@@ -77,6 +79,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
     // The baselines (GBPlanner, GBPlannerMod) explore for the whole mission: no semantic behaviours.
     m.exploration_time_s = m.mission_time_budget_s;
     m.min_semantic_faces = std::numeric_limits<uint32_t>::max();
+    m.mesh_wait_s = 0;
   }
   try {
     m.validate();
@@ -162,6 +165,18 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
         apply(machine_.onSemanticUpdate(now(), u));
       });
+  // Mapping's semantic points tell which semantics exist before meshing (maybe off-board) has
+  // meshed them: exploration does not end in a return home that leaves them behind.
+  sightings_reader_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
+      dp, dds::topics::kSemanticPoints, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
+        if (c.semantic().size() * 3 != c.xyz().size()) return;  // malformed: mapping never sends it
+        std::map<SemanticId, uint32_t> points;
+        for (const auto id : c.semantic())
+          if (id != 0) ++points[id];
+        if (points.empty()) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        apply(machine_.onSemanticSighting(now(), points));
+      });
   commands_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionCommandPubSubType>>(
       dp, dds::topics::kMissionCommand, [this](const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
         // Who may send commands is decided by DDS-Security's permissions (only operator identities
@@ -216,6 +231,7 @@ SupervisorNode::~SupervisorNode() {
   metrics_reader_.reset();
   health_reader_.reset();
   commands_reader_.reset();
+  sightings_reader_.reset();
   meshes_reader_.reset();
   vehicle_reader_.reset();
   results_reader_.reset();
@@ -272,6 +288,7 @@ void SupervisorNode::apply(const StepResult& result) {
         break;
       }
       case Action::Kind::kHold:
+        spdlog::info("hold: {}", a.reason);
         hold();
         break;
       case Action::Kind::kRetraceHome: {

@@ -8,10 +8,10 @@
 
 #include <deque>
 #include <map>
-#include <set>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 
 #include "core/config.hpp"
 #include "core/log.hpp"
@@ -24,6 +24,7 @@
 #include "swap_msgs/missionPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
 #include "swap_msgs/semanticPubSubTypes.h"
+#include "swap_msgs/sensorPubSubTypes.h"
 #include "swap_msgs/vehiclePubSubTypes.h"
 
 namespace swap::supervisor {
@@ -105,6 +106,7 @@ class SupervisorNode : public dds::Node {
   std::unique_ptr<dds::Reader<msgs::planner::PlanResultPubSubType>> results_reader_;
   std::unique_ptr<dds::Reader<msgs::vehicle::VehicleStatePubSubType>> vehicle_reader_;
   std::unique_ptr<dds::Reader<msgs::semantic::SemanticMeshPubSubType>> meshes_reader_;
+  std::unique_ptr<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>> sightings_reader_;
   std::unique_ptr<dds::Reader<msgs::mission::MissionCommandPubSubType>> commands_reader_;
   std::unique_ptr<dds::Reader<msgs::health::HeartbeatPubSubType>> health_reader_;
   std::unique_ptr<dds::Reader<msgs::eval::EvalMetricsPubSubType>> metrics_reader_;

@@ -108,6 +108,11 @@ swap_add_integration_test(integration.security test_security.py TIMEOUT 300 LABE
 swap_add_integration_test(integration.security_capture test_security.py TIMEOUT 180 LABELS "security;netns"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py --part capture)
+# The ground station's meshing stalled: the supervisor waits for the meshes of what mapping has seen.
+swap_add_integration_test(integration.mission_stalled_meshing test_mission.py TIMEOUT 900 LABELS mission
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --min-coverage 90 --stall-meshing)
+
 swap_add_integration_test(integration.mission_secure test_mission.py TIMEOUT 900 LABELS "security;mission"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py

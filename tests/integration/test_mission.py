@@ -1,7 +1,10 @@
 """A full SWAP mission in the small world, every service a separate process over DDS: it ends
 with the vehicle home, no collision and the semantic surface inspected. With --kill-planner the
 planner is killed (SIGKILL) mid-mission: the vehicle holds, the planner is restarted, and the
-mission still completes. With --secure every process (swapctl export too, as the operator) runs
+mission still completes. With --stall-meshing the ground station's meshing is frozen (SIGSTOP, as
+behind a stalled link: its points queue up) from the start until the supervisor, exploration done,
+waits for the meshes of the semantics mapping has seen: the mission must still inspect them rather
+than fly home. With --secure every process (swapctl export too, as the operator) runs
 with DDS-Security on, from a PKI the test makes with tools/pki/swap_pki.py in its own directory."""
 import argparse
 import json
@@ -20,6 +23,7 @@ parser.add_argument("--world", required=True)
 parser.add_argument("--duration", type=float, default=600)
 parser.add_argument("--min-coverage", type=float, required=True, help="[%] ground truth")
 parser.add_argument("--kill-planner", action="store_true")
+parser.add_argument("--stall-meshing", action="store_true", help="meshing frozen until the supervisor waits for it")
 parser.add_argument("--real-time-factor", type=float, default=0, help="simulated s per wall s; 0 = as fast as possible")
 parser.add_argument("--min-explored", type=float, default=0, help="[m^3] explored volume at the end")
 parser.add_argument("--secure", action="store_true", help="DDS-Security on for every process (SWAP_SECURITY=on)")
@@ -63,7 +67,8 @@ def test_again_on_the_race():
 
 
 def test():
-    name = "mission" + ("_planner_kill" if args.kill_planner else "") + ("_secure" if args.secure else "")
+    name = "mission" + ("_planner_kill" if args.kill_planner else "") + ("_stall_meshing" if args.stall_meshing else "") \
+        + ("_secure" if args.secure else "")
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
         if args.secure:
@@ -93,6 +98,8 @@ def test():
                 time.sleep(0.5)
         for p in procs.values():
             group.wait_for_output(p, "ready", timeout=60)
+        if args.stall_meshing:
+            procs["meshing"].popen.send_signal(signal.SIGSTOP)  # before the first scan
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
                                   "--out", f"{out}/sim", "--real-time-factor", str(args.real_time_factor), "--lidar-rate", "2"],
                           exits_by_itself=True)
@@ -114,6 +121,9 @@ def test():
             planner = group.start("planner-2", services["planner"])
             group.wait_for_output(planner, "ready", timeout=60)
             group.wait_for_output(supervisor, "swap_planner heartbeat back", timeout=30)
+        if args.stall_meshing:
+            group.wait_for_output(supervisor, "seen by mapping", timeout=300)
+            procs["meshing"].popen.send_signal(signal.SIGCONT)
         group.wait_for_output(supervisor, "mission done", timeout=900)
         wall = time.monotonic() - t_start
         export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "3"],
