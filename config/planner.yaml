@@ -2,6 +2,7 @@
 # simulation column (Table II) where it gives a value.
 mode: swap                      # swap | gbplanner | gbplanner_mod (the paper's baselines) (`--mode`)
 seed: 1                         # random graph sampling
+max_time_budget_s: 60           # [s] a plan request's time budget is capped at this (the supervisor asks planning_time_budget_s)
 
 robot:
   size: [0.38, 0.38, 0.24]      # [m] robot box x, y, z

@@ -63,6 +63,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   p.gain.camera.range = c.getDouble("gain.camera_range", {0.1, 200});
   p.gain.ray_step = core::degToRad(c.getDouble("gain.ray_step_deg", {0.1, 20}));
   p.validate_with_fcl = c.getBool("collision.validate_with_fcl");
+  p.max_time_budget_s = c.getDouble("max_time_budget_s", {0, 3600});
   auto& in = p.inspection;
   in.candidate_tours = static_cast<int>(c.getInt("inspection.candidate_tours", {1, 1000}));
   in.top_share = c.getDouble("inspection.top_share", {0.001, 1});
@@ -125,15 +126,15 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
   // listener that waited would stall every sample and acknowledgement to this participant.
   snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
       dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
-        onGridInput([this, s] { onSnapshot(s); });
+        onGridInput({[this, s] { onSnapshot(s); }, s.octree().size(), true});
       });
   updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
       dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
-        onGridInput([this, u] { onUpdate(u); });
+        onGridInput({[this, u] { onUpdate(u); }, u.keys().size() * (sizeof(uint64_t) + sizeof(float)), false});
       });
   cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
       dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) {
-        onGridInput([this, v] { onCamera(v); });
+        onGridInput({[this, v] { onCamera(v); }, sizeof(v), false});
       });
   requests_ = std::make_unique<dds::Reader<msgs::planner::PlanRequestPubSubType>>(
       dp, dds::topics::kPlanRequest,
@@ -161,11 +162,32 @@ PlannerNode::~PlannerNode() {
   grid_worker_.join();
 }
 
-void PlannerNode::onGridInput(std::function<void()> apply) {
+void PlannerNode::onGridInput(GridInput input) {
+  std::size_t dropped = 0;
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    grid_input_.push_back(std::move(apply));
+    if (input.snapshot) {
+      const auto older =
+          std::find_if(grid_input_.begin(), grid_input_.end(), [](const GridInput& i) { return i.snapshot; });
+      if (older != grid_input_.end()) {
+        grid_input_bytes_ -= older->bytes;
+        grid_input_.erase(older);
+      }
+    }
+    grid_input_bytes_ += input.bytes;
+    grid_input_.push_back(std::move(input));
+    for (auto it = grid_input_.begin(); grid_input_bytes_ > kMaxGridInputBytes && it != grid_input_.end();) {
+      if (it->snapshot || std::next(it) == grid_input_.end()) {
+        ++it;
+        continue;
+      }
+      grid_input_bytes_ -= it->bytes;
+      it = grid_input_.erase(it);
+      ++dropped;
+    }
   }
+  if (dropped > 0)
+    grid_input_dropped_.record("the oldest beyond " + std::to_string(kMaxGridInputBytes >> 20) + " MB queued", dropped);
   grid_input_cv_.notify_one();
 }
 
@@ -176,7 +198,8 @@ void PlannerNode::applyGridInput() {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       grid_input_cv_.wait(lock, [this] { return stopping_ || !grid_input_.empty(); });
       if (stopping_) return;
-      apply = std::move(grid_input_.front());
+      apply = std::move(grid_input_.front().apply);
+      grid_input_bytes_ -= grid_input_.front().bytes;
       grid_input_.pop_front();
     }
     apply();  // takes grid_mutex_
@@ -264,8 +287,10 @@ void PlannerNode::onCamera(const msgs::sensor::CameraView& view) {
   const auto& p = view.pose();
   core::Pose pose{core::Vec3(p.position().x(), p.position().y(), p.position().z()),
                   core::Quat(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())};
+  // Fields of view beyond a full turn would cast rays by the billion (hostile or corrupt views).
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() || !(view.max_range() > 0) ||
-      !(view.hfov() > 0) || !(view.vfov() > 0))
+      !std::isfinite(view.max_range()) || !(view.hfov() > 0 && view.hfov() <= 2 * M_PI) ||
+      !(view.vfov() > 0 && view.vfov() <= M_PI) || pose.orientation.norm() < 1e-6)
     return;
   pose.orientation.normalize();
   std::lock_guard<std::mutex> lock(grid_mutex_);
@@ -293,19 +318,20 @@ void PlannerNode::onRequest(const msgs::planner::PlanRequest& request, const dds
 
 namespace {
 
-// The planning time a request is granted: its budget within [0 s, 1 h] (0: the first tour only).
-// The work's pledge and the inspection's deadline both derive from it, so no plan outlives the
-// pledge by running without a deadline (a budget of 0 or less once meant none).
-double grantedBudgetS(const msgs::planner::PlanRequest& request) {
-  return std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, 3600.0) : 0.0;
+// The planning time a request is granted: its budget within [0 s, max_time_budget_s] (0: the
+// first tour only). The work's pledge and the inspection's deadline both derive from it, so no
+// plan outlives the pledge by running without a deadline, and no request (a bug, hostile
+// samples) holds the planner, and the supervisor's next plan, for longer than the cap.
+double grantedBudgetS(const msgs::planner::PlanRequest& request, double max_s) {
+  return std::isfinite(request.time_budget()) ? std::clamp(request.time_budget(), 0.0, max_s) : 0.0;
 }
 
 // A plan request's granted time as a deadline: it bounds the inspection planner's candidate tours
 // (the first is always planned).
-std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request,
+std::chrono::steady_clock::time_point deadlineOf(const msgs::planner::PlanRequest& request, double max_s,
                                                  std::chrono::steady_clock::time_point started) {
   return started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(grantedBudgetS(request)));
+                       std::chrono::duration<double>(grantedBudgetS(request, max_s)));
 }
 
 }  // namespace
@@ -327,7 +353,7 @@ void PlannerNode::work() {
                                  "superseded by request " + std::to_string(by) + " of the same writer"));
     // A plan is bounded by its request's budget: twice that and 10 s more means the planner hangs,
     // and the service stops beating until the plan ends (Service::pledge).
-    const double budget = grantedBudgetS(request);
+    const double budget = grantedBudgetS(request, params_.max_time_budget_s);
     const auto pledge = service_.pledge("plan " + std::to_string(request.request_id()),
                                         std::chrono::milliseconds(static_cast<int64_t>(1000 * (2 * budget + 10))));
     auto result = answer(request);
@@ -373,7 +399,8 @@ ExplorationResult PlannerNode::planSemantic(const msgs::planner::PlanRequest& re
                                             msgs::planner::PlanResult& result) {
   ExplorationResult planned;
   if (request.behaviour() == msgs::planner::BEHAVIOUR_INSPECTION) {
-    const auto r = inspection_->plan(*grid_, model, start, yaw, deadlineOf(request, started), request.effort());
+    const auto r = inspection_->plan(*grid_, model, start, yaw, deadlineOf(request, params_.max_time_budget_s, started),
+                                     request.effort());
     planned.outcome = r.outcome;
     planned.reason = r.reason;
     planned.path = r.path;

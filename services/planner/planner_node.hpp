@@ -7,11 +7,12 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "core/config.hpp"
+#include "core/log.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
 #include "map/map_replica.hpp"
@@ -37,6 +38,7 @@ struct PlannerNodeParams {
   HoleCoverageParams hole_coverage;
   double r_min_px_per_cm2 = 20.67;  ///< with the camera views' intrinsics gives l_max
   bool validate_with_fcl = true;
+  double max_time_budget_s = 60.0;  ///< a request's planning time is capped at this
 
   static PlannerNodeParams fromConfig(const core::Config& config);
 };
@@ -48,13 +50,21 @@ class PlannerNode : public dds::Node {
   void step() override;
 
  private:
+  /// Map and camera input waiting for the grid while a plan holds it: at most one snapshot (the
+  /// newest; the replica would skip the others) and kMaxGridInputBytes in all, the oldest updates
+  /// dropped beyond (the replica then buffers the later ones until the next snapshot).
+  struct GridInput {
+    std::function<void()> apply;
+    std::size_t bytes = 0;
+    bool snapshot = false;
+  };
   void onSnapshot(const msgs::mapping::MapSnapshot& snapshot);
   void onUpdate(const msgs::mapping::MapUpdate& update);
   void onCamera(const msgs::sensor::CameraView& view);
   void onRequest(const msgs::planner::PlanRequest& request, const dds::fdds::SampleInfo& info);
   void onMesh(const msgs::semantic::SemanticMesh& mesh);
   /// Runs `apply` on the grid thread (under grid_mutex_): a DDS listener never waits for a plan.
-  void onGridInput(std::function<void()> apply);
+  void onGridInput(GridInput input);
   /// The grid thread: map and camera input, in arrival order.
   void applyGridInput();
   /// The planning thread: superseded requests answered, then one plan.
@@ -98,7 +108,10 @@ class PlannerNode : public dds::Node {
   };
   std::deque<Queued> queue_;                                                ///< at most one request per writer
   std::deque<std::pair<msgs::planner::PlanRequest, uint32_t>> superseded_;  ///< (request, by request id)
-  std::deque<std::function<void()>> grid_input_;
+  static constexpr std::size_t kMaxGridInputBytes = 128u << 20;
+  std::deque<GridInput> grid_input_;  ///< see GridInput
+  std::size_t grid_input_bytes_ = 0;
+  core::RateLimitedWarning grid_input_dropped_{"map input dropped while a plan held the grid"};
   std::condition_variable grid_input_cv_;
   bool stopping_ = false;
   uint64_t answered_ = 0;

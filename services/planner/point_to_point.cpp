@@ -7,6 +7,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <mutex>
+
 namespace swap::planner {
 
 namespace ob = ompl::base;
@@ -25,9 +27,11 @@ class SegmentValidator : public ob::MotionValidator {
   SegmentValidator(const ob::SpaceInformationPtr& si, const CollisionChecker& checker)
       : ob::MotionValidator(si), checker_(checker) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    ++checks_;
     return checker_.segmentFree(toVec(a), toVec(b));
   }
   bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    ++checks_;
     const core::Vec3 pa = toVec(a), pb = toVec(b);
     const auto blocked = checker_.firstBlocked(pa, pb);
     if (!blocked) return true;
@@ -35,9 +39,11 @@ class SegmentValidator : public ob::MotionValidator {
     if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
     return false;
   }
+  std::size_t checks() const { return checks_; }
 
  private:
   const CollisionChecker& checker_;
+  mutable std::size_t checks_ = 0;  // RRT-Connect checks from one thread
 };
 
 }  // namespace
@@ -47,8 +53,13 @@ std::optional<std::vector<core::Vec3>> planPointToPoint(const CollisionChecker& 
                                                         const PointToPointParams& params) {
   if (!checker.pointFree(goal)) return std::nullopt;
   if (checker.segmentFree(start, goal)) return std::vector<core::Vec3>{start, goal};
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(params.seed));
+  // OMPL seeds every planner's generator from one process-wide seed, which can be set only before
+  // the first use (again, it logs an error each time and changes nothing): the first call's seed.
+  static std::once_flag seeded;
+  std::call_once(seeded, [&] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(params.seed));
+  });
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
@@ -59,8 +70,8 @@ std::optional<std::vector<core::Vec3>> planPointToPoint(const CollisionChecker& 
   og::SimpleSetup setup(space);
   // The start may be a blocked robot's pose (it backs away along the first edge, see segmentFree).
   setup.setStateValidityChecker([&checker](const ob::State* s) { return checker.startAllowed(toVec(s)); });
-  setup.getSpaceInformation()->setMotionValidator(
-      std::make_shared<SegmentValidator>(setup.getSpaceInformation(), checker));
+  const auto validator = std::make_shared<SegmentValidator>(setup.getSpaceInformation(), checker);
+  setup.getSpaceInformation()->setMotionValidator(validator);
   auto planner = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
   planner->setRange(params.range);
   setup.setPlanner(planner);
@@ -70,7 +81,10 @@ std::optional<std::vector<core::Vec3>> planPointToPoint(const CollisionChecker& 
     to[i] = goal[i];
   }
   setup.setStartAndGoalStates(from, to);
-  if (setup.solve(params.time_budget_s) != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
+  const auto done = ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(params.time_budget_s),
+      ob::PlannerTerminationCondition([&] { return validator->checks() >= params.max_motion_checks; }));
+  if (setup.solve(done) != ob::PlannerStatus::EXACT_SOLUTION) return std::nullopt;
   setup.simplifySolution(0.5 * params.time_budget_s);
   std::vector<core::Vec3> path;
   for (const auto* s : setup.getSolutionPath().getStates()) path.push_back(toVec(s));

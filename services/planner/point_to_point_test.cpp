@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -71,6 +72,20 @@ TEST(PointToPoint, NoWayThroughAClosedWall) {
   CollisionChecker checker(*room.grid, CollisionParams{});
   checker.prepare(room.bounds, Vec3(2, 2, 2));
   EXPECT_FALSE(plan(room, checker, Vec3(2, 2, 2), Vec3(10, 2, 2), 0.2).has_value());
+}
+
+// Found by hostile plan requests: a goal sealed off made RRT-Connect grow its trees for the whole
+// budget, and the planner's memory by 300 MB. The motion checks end the search long before.
+TEST(PointToPoint, ASealedOffGoalEndsAtTheMotionChecksBeforeTheBudget) {
+  const Room room(8.0);
+  CollisionChecker checker(*room.grid, CollisionParams{});
+  checker.prepare(room.bounds, Vec3(2, 2, 2));
+  PointToPointParams params;
+  params.time_budget_s = 30.0;
+  params.max_motion_checks = 20'000;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(planPointToPoint(checker, room.bounds, Vec3(2, 2, 2), Vec3(10, 2, 2), params).has_value());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
 
 }  // namespace

@@ -87,10 +87,11 @@ endforeach()
 # Hostile samples on every topic (CDR bytes mutated, through the real deserialiser) into every service.
 swap_add_integration_test(integration.hostile_samples test_hostile_samples.py TIMEOUT 300 LABELS "faults"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
-# The slow tier's minute of them, another stream.
+# The slow tier's minute of them, another stream (seed 3 grew the planner by 340 MB while its map
+# input queued behind 2 s plans, before that queue was bounded).
 swap_add_integration_test(slow.hostile_samples test_hostile_samples.py TIMEOUT 400 LABELS "slow;faults"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
-       --seconds 60 --seed 2)
+       --seconds 60 --seed 3)
 
 # Disk-full row: the state directories on a small tmpfs that fills up mid-mission.
 swap_add_integration_test(integration.faults.disk_full test_disk_full.py TIMEOUT 900 LABELS "mission;faults"

@@ -77,7 +77,7 @@ def test():
         print(f"heartbeats: {sum('heartbeat lost' in l for l in log)} lost and back within 3 s")
         # Heartbeats arrive with discovery, after the status at times: ask until every one is in.
         # (A hostile plan request ends within its pledge: the planner's deadline is the request's
-        # budget, clamped to 0 s..1 h, so the planner keeps beating while it plans.)
+        # budget, capped at the config's max_time_budget_s, so the planner keeps beating while it plans.)
         for attempt in range(10):
             time.sleep(2)
             rc, text = status(group)
