@@ -1,10 +1,12 @@
 #include "map/map_replica.hpp"
 
-#include "map/map_codec.hpp"
-
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <sstream>
+#include <vector>
+
+#include "map/map_codec.hpp"
 
 namespace swap::map {
 
@@ -16,6 +18,23 @@ namespace {
 
 void setWhy(std::string* why, const std::string& text) {
   if (why) *why = text;
+}
+
+// What OcTree::updateInnerOccupancy() computes, for the nodes above the voxels [begin, end)
+// (Morton codes, ascending) only: a full refresh visits the whole tree for every update, which
+// cost the planner and meshing most of their CPU at 10 Hz.
+void refreshAbove(const octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned depth, const uint64_t* begin,
+                  const uint64_t* end) {
+  if (depth >= tree.getTreeDepth() || !tree.nodeHasChildren(node)) return;
+  const unsigned shift = 3 * (tree.getTreeDepth() - 1 - depth);  // this depth's child index
+  for (const uint64_t* it = begin; it != end;) {
+    const unsigned child = unsigned(*it >> shift) & 7;
+    const uint64_t* next = it;
+    while (next != end && (unsigned(*next >> shift) & 7) == child) ++next;
+    if (tree.nodeChildExists(node, child)) refreshAbove(tree, tree.getNodeChild(node, child), depth + 1, it, next);
+    it = next;
+  }
+  node->updateOccupancyChildren();
 }
 
 }  // namespace
@@ -81,13 +100,17 @@ void MapReplica::applyVoxels(const swap::msgs::mapping::MapUpdate& update, const
   const auto& keys = update.keys();
   const auto& values = update.log_odds();
   const float threshold = tree_->getOccupancyThresLog();
+  std::vector<uint64_t> codes(keys.size());
   for (size_t i = 0; i < keys.size(); ++i) {
     const octomap::OcTreeKey key = unpackKey(keys[i]);
     // lazy_eval: inner nodes are refreshed once after the batch.
     tree_->setNodeValue(key, values[i], true);
     if (sink) sink(key, values[i], values[i] >= threshold);
+    codes[i] = morton::encode(key);
   }
-  tree_->updateInnerOccupancy();
+  if (!std::is_sorted(codes.begin(), codes.end())) std::sort(codes.begin(), codes.end());  // mapping's are
+  if (tree_->getRoot() && !codes.empty())
+    refreshAbove(*tree_, tree_->getRoot(), 0, codes.data(), codes.data() + codes.size());
   seq_ = update.seq();
   stats_ = update.stats();
 }

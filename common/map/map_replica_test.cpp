@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <random>
 #include <thread>
 
 namespace swap::map {
@@ -94,6 +95,42 @@ TEST_F(MapReplicaTest, LateJoinerResynchronisesAtSnapshot) {
   EXPECT_EQ(replica.seq(), 7u);
   EXPECT_EQ(replica.state(core::Vec3(4, 4, 4)), VoxelClass::kOccupied);
   EXPECT_EQ(replica.applySnapshot(snapshotOf(source, 6)), MapReplica::Result::kStale);
+}
+
+// An update refreshes only the inner nodes above its voxels: every node must hold what a refresh
+// of the whole tree gives, for updates in Morton order (mapping's) or not, into pruned space too.
+TEST_F(MapReplicaTest, UpdatesLeaveEveryInnerNodeAsAFullRefreshWould) {
+  for (double x = 4; x < 6.4; x += 0.1)  // a pruned free block: updates inside expand it
+    for (double y = 4; y < 6.4; y += 0.1)
+      for (double z = 0; z < 1.6; z += 0.1) source.updateNode(octomap::point3d(x, y, z), false);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.05, 7.95);
+  for (int i = 0; i < 3000; ++i) source.updateNode(octomap::point3d(u(rng), u(rng), u(rng) / 4), i % 3 == 0);
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, 5)), MapReplica::Result::kApplied);
+  const auto reference = deserializeTree(serializeTree(source));
+  std::uniform_real_distribution<float> value(-2.0f, 3.5f);
+  for (uint64_t seq = 6; seq <= 8; ++seq) {
+    std::vector<std::pair<octomap::OcTreeKey, float>> voxels;
+    for (int i = 0; i < 2000; ++i) voxels.emplace_back(key(u(rng), u(rng), u(rng) / 4), value(rng));
+    if (seq == 7)  // Morton order, as mapping sends them
+      std::sort(voxels.begin(), voxels.end(),
+                [](const auto& a, const auto& b) { return morton::encode(a.first) < morton::encode(b.first); });
+    ASSERT_EQ(replica.applyUpdate(updateOf(seq, voxels)), MapReplica::Result::kApplied);
+    for (const auto& [k, v] : voxels) reference->setNodeValue(k, v, true);
+    reference->updateInnerOccupancy();
+    replica.read([&](const octomap::OcTree& tree) {
+      ASSERT_EQ(tree.size(), reference->size());
+      size_t inner = 0;
+      for (auto it = reference->begin_tree(), end = reference->end_tree(); it != end; ++it) {
+        // (search at depth 0 would mean the full depth)
+        const auto* node = it.getDepth() == 0 ? tree.getRoot() : tree.search(it.getKey(), it.getDepth());
+        ASSERT_NE(node, nullptr);
+        ASSERT_EQ(node->getLogOdds(), it->getLogOdds()) << "depth " << it.getDepth() << ", update " << seq;
+        inner += it.isLeaf() ? 0 : 1;
+      }
+      EXPECT_GT(inner, 1000u);
+    });
+  }
 }
 
 TEST_F(MapReplicaTest, MalformedInputIsRejectedWithoutChangingTheMap) {
