@@ -37,7 +37,7 @@ def parse_args():
                    help="simulated seconds per wall second; 0 = as fast as the services keep up")
     p.add_argument("--lidar-rate", type=float, default=2.0,
                    help="lidar scans per second (default 2: a 1850 s mission then takes about 3 min on 2 cores; "
-                        "at the configured 10 Hz it takes about 17 min, the mapping service's share the largest)")
+                        "at the configured 10 Hz it takes 17 min or more, the mapping service's CPU the limit)")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
