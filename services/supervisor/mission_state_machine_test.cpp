@@ -54,11 +54,12 @@ sv::Params testParams() {
 // One input event. Plan results and path progress refer to the last request / path the machine
 // emitted unless `id` is set.
 struct Event {
-  enum class Type { kCommand, kSemantic, kPosition, kPlan, kPath, kHeartbeat, kTimeToHome, kTick };
+  enum class Type { kCommand, kSemantic, kSighting, kPosition, kPlan, kPath, kHeartbeat, kTimeToHome, kTick };
   Type type = Type::kTick;
   double at = 0.0;
   Command command = Command::kStart;
   sv::SemanticUpdate semantic;
+  std::map<sv::SemanticId, std::uint32_t> sighting;
   sv::Vec3 position;
   PlanStatus status = PlanStatus::kFound;
   double cost = 5.0;
@@ -141,6 +142,13 @@ Event sem(double at, sv::SemanticId id, sv::Vec3 c, std::uint32_t holes, double 
   e.semantic = {id, c, holes, share, faces};
   return e;
 }
+Event seen(double at, std::map<sv::SemanticId, std::uint32_t> points) {
+  Event e;
+  e.type = Event::Type::kSighting;
+  e.at = at;
+  e.sighting = std::move(points);
+  return e;
+}
 Event tth(double at, double v) {
   Event e;
   e.type = Event::Type::kTimeToHome;
@@ -157,6 +165,9 @@ struct Harness {
     switch (e.type) {
       case Event::Type::kCommand: last = m.onCommand(e.at, e.command); break;
       case Event::Type::kSemantic: last = m.onSemanticUpdate(e.at, e.semantic); break;
+      case Event::Type::kSighting:
+        last = m.onSemanticSighting(e.at, e.sighting);
+        break;
       case Event::Type::kPosition: last = m.onRobotPosition(e.at, e.position); break;
       case Event::Type::kPlan: {
         sv::PlanResult r;
@@ -1161,8 +1172,8 @@ TEST(ResidualSweeps, ASweepSurvivesASupervisorRestart) {
 TEST(MeshWait, ExplorationDoneWaitsForTheMeshOfASemanticMappingHasSeen) {
   Harness h;
   h.applyAll(script(Start::kExplorePlanning));
-  h.last = h.m.onSemanticSighting(1, {{3, 60}, {0, 500}});
-  h.last = h.m.onSemanticSighting(1.5, {{3, 90}});
+  h.apply(seen(1, {{3, 60}, {0, 500}}));
+  h.apply(seen(1.5, {{3, 90}}));
   const std::uint64_t requests = h.m.status().counters.plan_requests;
   h.apply(plan(2, PlanStatus::kNoGain));
   EXPECT_EQ(h.m.mode(), Mode::kExploration);
@@ -1183,7 +1194,7 @@ TEST(MeshWait, ExplorationDoneWaitsForTheMeshOfASemanticMappingHasSeen) {
 TEST(MeshWait, EndsAfterMeshWaitNamingTheSemantic) {
   Harness h;
   h.applyAll(script(Start::kExplorePlanning));
-  h.last = h.m.onSemanticSighting(1, {{3, 150}, {4, 20}});
+  h.apply(seen(1, {{3, 150}, {4, 20}}));
   h.apply(plan(2, PlanStatus::kNoGain));
   h.apply(tick(31.9));
   EXPECT_EQ(h.m.mode(), Mode::kExploration);
@@ -1206,7 +1217,7 @@ TEST(MeshWait, NotForFewPointsAMeshedSemanticOrWhenDisabled) {
     h.applyAll(script(Start::kExplorePlanning));
     // A mesh too small for the semantic behaviours: meshed, so not waited for.
     if (c == Case::kMeshed) h.apply(sem(0.5, 3, kS1, 0, 0.1, 5));
-    h.last = h.m.onSemanticSighting(1, {{3, c == Case::kFewPoints ? 99u : 5000u}});
+    h.apply(seen(1, {{3, c == Case::kFewPoints ? 99u : 5000u}}));
     h.apply(plan(2, PlanStatus::kNoGain));
     EXPECT_EQ(h.m.mode(), Mode::kReturnHome) << static_cast<int>(c);
   }
