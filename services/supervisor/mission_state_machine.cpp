@@ -556,6 +556,7 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
   // their meshes, once, up to mesh_wait_s (stepBehaviour comes back here while it lasts).
   std::string unmeshed;
   if (const auto awaited = awaitedMeshes(); !awaited.empty() && params_.mesh_wait_s > 0.0) {
+    if (mesh_wait_ && now_s - mesh_wait_->since_s < params_.mesh_wait_s) return;  // every tick while it lasts
     std::string ids;
     for (const SemanticId id : awaited)
       ids +=
@@ -567,7 +568,6 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
       hold(out, last_event_);
       return;
     }
-    if (now_s - mesh_wait_->since_s < params_.mesh_wait_s) return;
     for (const SemanticId id : awaited) sighted_.at(id).given_up = true;
     unmeshed =
         "; no mesh within mesh_wait_s " + seconds(params_.mesh_wait_s) + " of semantics " + ids + " seen by mapping";
