@@ -125,7 +125,9 @@ void MissionView::onMetrics(const msgs::eval::EvalMetrics& metrics) {
   metrics_ = metrics;
   addPoint(truth_series_[0], metrics.mission_time(), metrics.coverage());
   for (const auto& s : metrics.semantics())
-    if (s.total_area() > 0) addPoint(truth_series_[s.semantic_id()], metrics.mission_time(), s.seen_area() / s.total_area());
+    if (s.total_area() > 0)
+      addPoint(truth_series_[s.semantic_id()], metrics.mission_time(),
+               std::min(1.0, s.seen_area() / s.total_area()));  // sums in different orders: may pass 1 by ulps
   bump(&Versions::state);
 }
 

@@ -145,7 +145,10 @@ void CoverageTracker::restoreSeen(const std::vector<uint32_t>& seen) {
   }
 }
 
-double CoverageTracker::coveredFraction() const { return total_area_ > 0.0 ? seen_area_ / total_area_ : 0.0; }
+// Clamped for the reason SemanticCoverage::fraction is.
+double CoverageTracker::coveredFraction() const {
+  return total_area_ > 0.0 ? std::min(1.0, seen_area_ / total_area_) : 0.0;
+}
 
 std::map<int32_t, SemanticCoverage> CoverageTracker::perSemantic() const { return per_semantic_; }
 

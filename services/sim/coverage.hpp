@@ -2,12 +2,13 @@
 // the quality limits (frustum, distance <= l_max, incidence < theta_I_max, not occluded).
 #pragma once
 
+#include <algorithm>
+#include <map>
+#include <vector>
+
 #include "sim/camera.hpp"
 #include "sim/ray_caster.hpp"
 #include "sim/world.hpp"
-
-#include <map>
-#include <vector>
 
 namespace swap::sim {
 
@@ -31,7 +32,9 @@ struct SurfaceElement {
 struct SemanticCoverage {
   double total_area_m2 = 0.0;
   double seen_area_m2 = 0.0;
-  double fraction() const { return total_area_m2 > 0.0 ? seen_area_m2 / total_area_m2 : 0.0; }
+  /// Seen and total sum the same element areas in different orders, so a fully seen semantic can
+  /// come out a few ulps above 1: clamped.
+  double fraction() const { return total_area_m2 > 0.0 ? std::min(1.0, seen_area_m2 / total_area_m2) : 0.0; }
 };
 
 /// Accumulates which surface elements the camera has seen.

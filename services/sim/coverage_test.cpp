@@ -94,6 +94,14 @@ TEST(Coverage, PlaneSeenHeadOnIsFullyCovered) {
   EXPECT_DOUBLE_EQ(tracker.coveredFraction(), 0.0);
 }
 
+TEST(Coverage, AFullySeenSemanticIsNeverAboveOne) {
+  // Seen and total sum the same areas in different orders; a CI run reported 100.00000000000003 %.
+  const double a = 0.1, b = 0.2, c = 0.3;
+  const SemanticCoverage s{a + (b + c), (a + b) + c};  // total, seen
+  ASSERT_GT(s.seen_area_m2, s.total_area_m2);          // the rounding this test is about
+  EXPECT_EQ(s.fraction(), 1.0);
+}
+
 TEST(Coverage, PlaneSeenFromBehindIsNotCovered) {
   World w;
   addSquareFacingX(w, 0.0, 0.5, 0.0, 3);
