@@ -104,6 +104,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"holes_timed_out", s.holes_timed_out},
                          {"residual_hole_passes", s.residual_hole_passes}});
   }
+  json sightings = json::array();
+  for (const auto& s : m.sightings) sightings.push_back({s.id, s.points, s.given_up});
   json timeline = json::array();
   for (const auto& t : m.timeline)
     timeline.push_back({{"time_s", t.time_s}, {"mode", std::string(toString(t.mode))}, {"semantic", t.semantic},
@@ -112,29 +114,29 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
   for (const auto& h : cp.history) history.push_back({h.mission_time_s, h.semantic_coverage, h.explored_volume_m3});
   json area = json::array();
   for (const auto& [id, a] : cp.semantic_area) area.push_back({id, a.first, a.second});
-  const json doc = {
-      {"format", kFormat},
-      {"version", kCheckpointVersion},
-      {"mission",
-       {{"taken_at_s", m.taken_at_s},
-        {"start_time_s", m.start_time_s},
-        {"home", vec(m.home)},
-        {"behaviour", std::string(toString(m.behaviour))},
-        {"paused", m.paused},
-        {"active_semantic", m.active_semantic},
-        {"exploration_elapsed_s", m.exploration_elapsed_s},
-        {"next_id", m.next_id},
-        {"use_retrace", m.use_retrace},
-        {"semantics", semantics},
-        {"timeline", timeline},
-        {"counters", counters(m.counters)},
-        {"end_reason", m.end_reason}}},
-      {"flown", poses(cp.flown)},
-      {"retrace", poses(cp.retrace)},
-      {"history", history},
-      {"compute_total_s", cp.compute_total_s},
-      {"compute_by_behaviour_s", cp.compute_by_behaviour_s},
-      {"semantic_area", area}};
+  const json doc = {{"format", kFormat},
+                    {"version", kCheckpointVersion},
+                    {"mission",
+                     {{"taken_at_s", m.taken_at_s},
+                      {"start_time_s", m.start_time_s},
+                      {"home", vec(m.home)},
+                      {"behaviour", std::string(toString(m.behaviour))},
+                      {"paused", m.paused},
+                      {"active_semantic", m.active_semantic},
+                      {"exploration_elapsed_s", m.exploration_elapsed_s},
+                      {"next_id", m.next_id},
+                      {"use_retrace", m.use_retrace},
+                      {"semantics", semantics},
+                      {"sightings", sightings},
+                      {"timeline", timeline},
+                      {"counters", counters(m.counters)},
+                      {"end_reason", m.end_reason}}},
+                    {"flown", poses(cp.flown)},
+                    {"retrace", poses(cp.retrace)},
+                    {"history", history},
+                    {"compute_total_s", cp.compute_total_s},
+                    {"compute_by_behaviour_s", cp.compute_by_behaviour_s},
+                    {"semantic_area", area}};
   // Reasons may quote other processes' text: invalid UTF-8 is replaced rather than thrown on.
   return doc.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
@@ -183,6 +185,12 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.holes_timed_out = s["holes_timed_out"].boolean();
     out.residual_hole_passes = static_cast<uint32_t>(s["residual_hole_passes"].count(UINT32_MAX));
     m.semantics.push_back(std::move(out));
+  }
+  const Field sightings = mf["sightings"];
+  for (std::size_t i = 0, n = sightings.size(); i < n; ++i) {
+    const Field s = sightings.at(i);
+    s.size(3);
+    m.sightings.push_back({static_cast<SemanticId>(s.at(0).count(65535)), s.at(1).count(), s.at(2).boolean()});
   }
   const Field tl = mf["timeline"];
   for (std::size_t i = 0, n = tl.size(); i < n; ++i) {

@@ -34,7 +34,8 @@ struct SupervisorCheckpoint {
   std::map<SemanticId, std::pair<double, double>> semantic_area;  ///< inspected, total [m^2]
 };
 
-inline constexpr int kCheckpointVersion = 4;  // 2: residual sweeps, 3: the final sweep, 4: hole rounds again
+// 2: residual sweeps, 3: the final sweep, 4: hole rounds again, 5: semantics seen without a mesh
+inline constexpr int kCheckpointVersion = 5;
 
 /// JSON text of a checkpoint (format "swap-supervisor-checkpoint", version kCheckpointVersion).
 std::string encodeCheckpoint(const SupervisorCheckpoint& checkpoint);

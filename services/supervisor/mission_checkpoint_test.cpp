@@ -83,6 +83,56 @@ TEST(MissionCheckpoint, RestoredMissionHoldsThenGoesOnWhereItWas) {
   EXPECT_GE(*request, before.checkpoint().next_id);  // no id of the old instance is reused
 }
 
+TEST(MissionCheckpoint, SemanticsSeenWithoutAMeshSurviveTheRestart) {
+  // Semantic 9 was seen by mapping (150 points) but has no mesh: a restarted supervisor whose
+  // exploration then ends still waits for its mesh, unless the old one had waited in vain.
+  for (const bool given_up : {false, true}) {
+    sv::MissionStateMachine before;  // exploring, no mesh yet
+    for (auto s : kAll) before.onHeartbeat(10, s, sv::Liveness::kAlive);
+    before.onRobotPosition(10, {1, 2, 3});
+    const auto id = requestIn(before.onCommand(10, sv::Command::kStart));
+    ASSERT_TRUE(id);
+    before.onPlanResult(11, {*id, sv::PlanStatus::kFound, 5.0, 0.2});
+    before.onSemanticSighting(12, {{9, 100}});
+    before.onSemanticSighting(13, {{9, 50}});
+    before.tick(14);
+    auto cp = sv::decodeCheckpoint(sv::encodeCheckpoint(withNodeState(before))).mission;
+    ASSERT_EQ(cp.sightings.size(), 1u);
+    EXPECT_EQ(cp.sightings[0].id, 9);
+    EXPECT_EQ(cp.sightings[0].points, 150u);
+    EXPECT_FALSE(cp.sightings[0].given_up);
+    cp.sightings[0].given_up = given_up;
+    sv::MissionStateMachine after;
+    after.restore(60, cp);
+    std::optional<std::uint64_t> request;
+    for (auto s : kAll) {
+      const auto r = after.onHeartbeat(61, s, sv::Liveness::kAlive);
+      if (!request) request = requestIn(r);
+    }
+    ASSERT_TRUE(request);
+    ASSERT_EQ(after.mode(), Mode::kExploration);
+    after.onPlanResult(62, {*request, sv::PlanStatus::kNoGain, 0.0, 0.1});
+    const std::string event = after.status().last_event;
+    if (given_up) {
+      EXPECT_THAT(event, testing::Not(HasSubstr("waiting up to"))) << event;
+    } else {
+      EXPECT_THAT(event, HasSubstr("meshes of semantics 9 (150 points)")) << event;
+    }
+  }
+  auto meshed = missionUnderWay();
+  meshed.onSemanticSighting(51, {{7, 400}});
+  auto cp = meshed.checkpoint();
+  EXPECT_TRUE(cp.sightings.empty()) << "7 has a mesh: not a sighting";
+  cp.sightings.push_back({7, 10, false});
+  sv::MissionStateMachine m;
+  try {
+    m.restore(60, cp);
+    FAIL() << "restored a sighting of a meshed semantic";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sighting 7"));
+  }
+}
+
 TEST(MissionCheckpoint, NodeStateSurvivesTheRoundTrip) {
   const auto cp = withNodeState(missionUnderWay());
   const auto back = sv::decodeCheckpoint(sv::encodeCheckpoint(cp));

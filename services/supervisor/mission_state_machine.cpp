@@ -203,6 +203,8 @@ MissionCheckpoint MissionStateMachine::checkpoint() const {
   for (const auto& [id, r] : semantics_)
     c.semantics.push_back({r.status, r.hole_time_this_round_s, r.faces_when_finished, r.share_before_tour, r.deferred,
                            r.sweeping, r.tours_later, r.final_swept, r.holes_timed_out, r.residual_hole_passes});
+  for (const auto& [id, sighting] : sighted_)
+    if (!semantics_.count(id)) c.sightings.push_back({id, sighting.points, sighting.given_up});
   c.timeline = timeline_;
   c.counters = counters_;
   c.end_reason = end_reason_;
@@ -251,6 +253,12 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
                                             s.holes_timed_out,
                                             s.residual_hole_passes};
   }
+  std::map<SemanticId, Sighting> sighted;
+  for (const auto& s : c.sightings) {
+    check(s.id != 0 && sighted.count(s.id) == 0 && semantics.count(s.id) == 0,
+          "sighting " + std::to_string(s.id) + ": id must be unique, non-zero and without a mesh");
+    sighted[s.id] = Sighting{s.points, s.given_up};
+  }
   check(!isSemanticBehaviour(c.behaviour) || semantics.count(c.active_semantic) == 1,
         "the active semantic " + std::to_string(c.active_semantic) + " is not among the semantics");
   for (const auto& m : c.timeline) check(finite(m.time_s) && m.time_s <= c.taken_at_s, "timeline entry after taken_at_s");
@@ -265,6 +273,7 @@ void MissionStateMachine::restore(double now_s, const MissionCheckpoint& c) {
   next_id_ = c.next_id;
   use_retrace_ = c.use_retrace;
   semantics_ = std::move(semantics);
+  sighted_ = std::move(sighted);
   timeline_ = c.timeline;
   counters_ = c.counters;
   end_reason_ = c.end_reason;

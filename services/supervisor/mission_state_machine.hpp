@@ -263,6 +263,11 @@ struct MissionCheckpoint {
     bool holes_timed_out = false;
     std::uint32_t residual_hole_passes = 0;
   };
+  struct Sighting {  ///< a semantic mapping has seen that has no mesh yet
+    SemanticId id = 0;
+    std::uint64_t points = 0;
+    bool given_up = false;  ///< its mesh was waited for once (mesh_wait_s) in vain
+  };
   double taken_at_s = 0.0;         ///< time of the machine's last call
   double start_time_s = 0.0;       ///< mission start
   Vec3 home;
@@ -273,6 +278,7 @@ struct MissionCheckpoint {
   std::uint64_t next_id = 1;       ///< request and path ids go on from here
   bool use_retrace = false;
   std::vector<Semantic> semantics;
+  std::vector<Sighting> sightings;
   std::vector<ModeChange> timeline;
   Counters counters;
   std::string end_reason;
