@@ -2,13 +2,13 @@
 // the quality limits (frustum, distance <= l_max, incidence < theta_I_max, not occluded).
 #pragma once
 
-#include <algorithm>
-#include <map>
-#include <vector>
-
 #include "sim/camera.hpp"
 #include "sim/ray_caster.hpp"
 #include "sim/world.hpp"
+
+#include <algorithm>
+#include <map>
+#include <vector>
 
 namespace swap::sim {
 
