@@ -11,6 +11,10 @@
 #include <sstream>
 #include <thread>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace swap::mapping {
 namespace {
 
@@ -125,6 +129,110 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
     visit(walk.current);
   } while (walk.next());
 }
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SWAP_FOUR_WIDE_CAST 1
+
+/// Walks four rays at once, one per AVX2 lane, each with RayWalk's arithmetic lane by lane (the
+/// same IEEE operations, so each lane visits the voxels castRay would); a lane whose ray ends
+/// takes the next one from start_next(RayWalk&), false once there is none. The four t chains run
+/// side by side, and no branch depends on which axis a ray steps along.
+template <class StartNext, class Visit>
+__attribute__((target("avx2"))) void castFourWide(StartNext&& start_next, Visit&& visit) {
+  alignas(32) int64_t cur[3][4], step[3][4], to_end[3][4], room[3][4];
+  alignas(32) double t[3][4], t_delta[3][4], max_t[4];
+  const auto load = [&](unsigned j) {
+    RayWalk w;
+    if (start_next(w)) {
+      for (unsigned a = 0; a < 3; ++a) {
+        cur[a][j] = w.current[a];
+        step[a][j] = w.step[a];
+        to_end[a][j] = w.to_end[a];
+        room[a][j] = w.room[a];
+        t[a][j] = w.t[a];
+        t_delta[a][j] = w.t_delta[a];
+      }
+      max_t[j] = w.max_t;
+      visit(w.current);
+      return true;
+    }
+    for (unsigned a = 0; a < 3; ++a) {  // parked: steps in place, never ends
+      cur[a][j] = step[a][j] = 0;
+      to_end[a][j] = 1;
+      room[a][j] = int64_t(1) << 62;
+      t[a][j] = t_delta[a][j] = 0.0;
+    }
+    max_t[j] = std::numeric_limits<double>::infinity();
+    return false;
+  };
+  unsigned live = 0;
+  for (unsigned j = 0; j < 4; ++j) live |= unsigned(load(j)) << j;
+  __m256d vt[3], vdelta[3], vmax;
+  __m256i vcur[3], vstep[3], vend[3], vroom[3];
+  // Lane state between memory (where rays are loaded, lane by lane) and registers (where they
+  // step). Macros, not lambdas: a lambda would not inherit the AVX2 target.
+#define SWAP_LANES_TO_REGISTERS()                                             \
+  for (unsigned a = 0; a < 3; ++a) {                                          \
+    vt[a] = _mm256_load_pd(t[a]);                                             \
+    vdelta[a] = _mm256_load_pd(t_delta[a]);                                   \
+    vcur[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(cur[a]));    \
+    vstep[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(step[a]));  \
+    vend[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(to_end[a])); \
+    vroom[a] = _mm256_load_si256(reinterpret_cast<const __m256i*>(room[a]));  \
+  }                                                                           \
+  vmax = _mm256_load_pd(max_t)
+#define SWAP_LANES_TO_MEMORY()                                          \
+  for (unsigned a = 0; a < 3; ++a) {                                    \
+    _mm256_store_pd(t[a], vt[a]);                                       \
+    _mm256_store_si256(reinterpret_cast<__m256i*>(cur[a]), vcur[a]);    \
+    _mm256_store_si256(reinterpret_cast<__m256i*>(to_end[a]), vend[a]); \
+    _mm256_store_si256(reinterpret_cast<__m256i*>(room[a]), vroom[a]);  \
+  }
+  SWAP_LANES_TO_REGISTERS();
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  while (live != 0) {
+    // RayWalk::next, per lane.
+    const __m256d x_before_y = _mm256_cmp_pd(vt[0], vt[1], _CMP_LT_OQ);
+    const __m256d on_x = _mm256_and_pd(x_before_y, _mm256_cmp_pd(vt[0], vt[2], _CMP_LT_OQ));
+    const __m256d on_y = _mm256_andnot_pd(x_before_y, _mm256_cmp_pd(vt[1], vt[2], _CMP_LT_OQ));
+    const __m256d on_z = _mm256_andnot_pd(_mm256_or_pd(on_x, on_y), all);
+    const __m256d on[3] = {on_x, on_y, on_z};
+    __m256i ends = zero, rooms = zero;
+    for (unsigned a = 0; a < 3; ++a) {
+      const __m256i on_i = _mm256_castpd_si256(on[a]);  // -1 where this axis steps
+      vcur[a] = _mm256_add_epi64(vcur[a], _mm256_and_si256(on_i, vstep[a]));
+      vt[a] = _mm256_add_pd(vt[a], _mm256_and_pd(on[a], vdelta[a]));
+      vend[a] = _mm256_add_epi64(vend[a], on_i);
+      vroom[a] = _mm256_add_epi64(vroom[a], on_i);
+      ends = _mm256_or_si256(ends, vend[a]);
+      rooms = _mm256_or_si256(rooms, vroom[a]);
+    }
+    const __m256d t_min = _mm256_min_pd(_mm256_min_pd(vt[0], vt[1]), vt[2]);  // a < b ? a : b, as RayWalk
+    const __m256i over = _mm256_or_si256(
+        _mm256_or_si256(_mm256_cmpeq_epi64(ends, zero), _mm256_castpd_si256(_mm256_cmp_pd(t_min, vmax, _CMP_GT_OQ))),
+        _mm256_cmpgt_epi64(zero, rooms));
+    const unsigned done = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(over))) & live;
+    alignas(32) int64_t k64[3][4];
+    for (unsigned a = 0; a < 3; ++a) _mm256_store_si256(reinterpret_cast<__m256i*>(k64[a]), vcur[a]);
+    for (unsigned j = 0, going = live & ~done; going != 0; ++j, going >>= 1) {
+      if (going & 1) {
+        const int k[3] = {int(k64[0][j]), int(k64[1][j]), int(k64[2][j])};
+        visit(k);
+      }
+    }
+    if (done != 0) {
+      SWAP_LANES_TO_MEMORY();
+      for (unsigned j = 0; j < 4; ++j) {
+        if ((done >> j) & 1) live = (live & ~(1u << j)) | (unsigned(load(j)) << j);
+      }
+      SWAP_LANES_TO_REGISTERS();
+    }
+  }
+#undef SWAP_LANES_TO_REGISTERS
+#undef SWAP_LANES_TO_MEMORY
+}
+#endif
 
 }  // namespace
 
@@ -247,6 +355,9 @@ Integrator::Integrator(octomap::OcTree& tree, const Bounds& bounds, IntegratorPa
 Integrator::Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParams params)
     : tree_(tree), box_(box), params_(params) {
   params_.validate();
+#ifdef SWAP_FOUR_WIDE_CAST
+  four_wide_ = params_.four_wide_cast && __builtin_cpu_supports("avx2");
+#endif
   for (int i = 0; i < 3; ++i) {
     if (box_.min[i] > box_.max[i]) throw MappingError("mapping key box is inverted");
   }
@@ -315,22 +426,43 @@ void Integrator::castRays(const ValidatedCloud& cloud, const octomap::OcTreeKey&
 }
 
 template <class Worker>
-void Integrator::runRayWorkers(size_t num_rays, unsigned threads, Worker&& cast_ray) {
+void Integrator::runRayWorkers(size_t num_rays, unsigned threads, Worker&& cast_rays) {
   std::atomic<size_t> next_chunk{0};
   const auto worker = [&](unsigned t) {
     while (true) {
       const size_t begin = next_chunk.fetch_add(kRayChunk);
       if (begin >= num_rays) break;
-      const size_t end = std::min(num_rays, begin + kRayChunk);
-      for (size_t i = begin; i < end; ++i) {
-        if (valid_[i]) cast_ray(t, i);
-      }
+      cast_rays(t, begin, std::min(num_rays, begin + kRayChunk));
     }
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
   for (auto& th : pool) th.join();
+}
+
+template <class Visit>
+void Integrator::castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                           size_t begin, size_t end, Visit&& visit) const {
+#ifdef SWAP_FOUR_WIDE_CAST
+  if (four_wide_) {
+    size_t next = begin;
+    castFourWide(
+        [&](RayWalk& walk) {
+          while (next < end) {
+            const size_t i = next++;
+            if (valid_[i] && walk.start(tree_, cloud.origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb))
+              return true;
+          }
+          return false;
+        },
+        visit);
+    return;
+  }
+#endif
+  for (size_t i = begin; i < end; ++i) {
+    if (valid_[i]) castRay(tree_, cloud.origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, visit);
+  }
 }
 
 void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
@@ -367,12 +499,11 @@ void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey
   // Free space: each thread marks its own bitset (no atomics) and lists the blocks it touched
   // first; a voxel two threads both reach, or that is also an occupied end, is merged below
   // (occupied wins there, so a ray need not read the occupied set).
-  const octomap::point3d origin = cloud.origin;
-  runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
+  runRayWorkers(num_rays, threads, [&](unsigned t, size_t begin, size_t end) {
     uint64_t* bits = block_bits_[t + 1].data();
     std::vector<uint64_t>& touched = touched_[t + 1];
     const BlockGrid g = grid;  // a local: the stores to bits cannot alias it, so it stays in registers
-    castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, [&](const int k[3]) {
+    castRange(cloud, origin_key, sb, begin, end, [&](const int k[3]) {
       const uint64_t b = g.index(k);
       const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
       // Store without testing the bit first: whether a voxel is new is as good as random where
@@ -432,11 +563,9 @@ void Integrator::castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKe
   // Every thread lists the free voxels of its rays, sorted and unique.
   if (thread_lists_.size() < threads) thread_lists_.resize(threads);
   for (unsigned t = 0; t < threads; ++t) thread_lists_[t].clear();
-  const octomap::point3d origin = cloud.origin;
-  runRayWorkers(num_rays, threads, [&](unsigned t, size_t i) {
+  runRayWorkers(num_rays, threads, [&](unsigned t, size_t begin, size_t end) {
     std::vector<uint64_t>& list = thread_lists_[t];
-    castRay(tree_, origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb,
-            [&](const int k[3]) { list.push_back(codeOf(k, false)); });
+    castRange(cloud, origin_key, sb, begin, end, [&](const int k[3]) { list.push_back(codeOf(k, false)); });
   });
   for (unsigned t = 0; t < threads; ++t) {
     radixSort(thread_lists_[t], sort_buffer_);

@@ -28,6 +28,8 @@ struct IntegratorParams {
   /// Misses never clear an occupied voxel. A plate thinner than a voxel is otherwise carved away
   /// by rays grazing past it inside its voxels; keep it for static sites (stock OctoMap: false).
   bool keep_occupied = false;
+  /// Casts four rays at once (AVX2, where the CPU has it; the same voxels as one at a time).
+  bool four_wide_cast = true;
 
   void validate() const;
 };
@@ -101,9 +103,13 @@ class Integrator {
                  const BlockGrid& grid, unsigned threads, TimePoint cast_start, IntegrationResult& result);
   void castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
                   unsigned threads, TimePoint cast_start, IntegrationResult& result);
-  /// Calls cast_ray(thread, ray) for every valid ray, chunks spread over `threads` threads.
-  template <class CastRay>
-  void runRayWorkers(size_t num_rays, unsigned threads, CastRay&& cast_ray);
+  /// Calls cast_rays(thread, begin, end) for chunks of the rays, spread over `threads` threads.
+  template <class CastRays>
+  void runRayWorkers(size_t num_rays, unsigned threads, CastRays&& cast_rays);
+  /// Calls visit(int key[3]) for the free voxels of the valid rays in [begin, end).
+  template <class Visit>
+  void castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb, size_t begin,
+                 size_t end, Visit&& visit) const;
   void applyUpdates(IntegrationResult& result);
   void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
@@ -125,6 +131,7 @@ class Integrator {
   float clamp_min_;
   float clamp_max_;
   uint64_t presets_code_ = ~uint64_t(0);  // leaf already applied while creating the root
+  bool four_wide_ = false;                // four_wide_cast, and the CPU has AVX2
   std::vector<uint64_t> updates_;        // Morton code << 1 | occupied
   std::vector<uint64_t> sort_buffer_;
   std::vector<std::vector<uint64_t>> block_bits_;  // dense path: [0] occupied, [1 + t] free of thread t

@@ -259,17 +259,20 @@ class SceneTest : public ::testing::Test {
 TEST_F(SceneTest, RandomSceneMatchesStock) {
   auto source = SyntheticLidarSource::plantPath(3, 7, smallLidar());
   const Bounds bounds = source->bounds();
-  octomap::OcTree stock(kRes), fast(kRes), fast_bounded(kRes), sparse(kRes), single(kRes);
+  octomap::OcTree stock(kRes), fast(kRes), fast_bounded(kRes), sparse(kRes), single(kRes), one_wide(kRes);
   IntegratorParams sparse_params;
   sparse_params.max_dense_voxels = 64;  // forces the sort+unique path
   IntegratorParams single_params;
   single_params.num_threads = 1;
+  IntegratorParams one_wide_params;
+  one_wide_params.four_wide_cast = false;  // one ray at a time (also where the CPU has no AVX2)
   IntegratorParams parallel_params;
   parallel_params.min_parallel_updates = 1;  // split the tree pass over threads even for small scans
   Integrator unbounded(fast, fullKeyBox(), parallel_params);
   Integrator bounded(fast_bounded, bounds, parallel_params);
   Integrator sparse_integrator(sparse, fullKeyBox(), sparse_params);
   Integrator single_integrator(single, fullKeyBox(), single_params);
+  Integrator one_wide_integrator(one_wide, fullKeyBox(), one_wide_params);
   const float e = float(kRes * 32768 * 0.99);
   const FilterParams everywhere = filterParams(Bounds{point3d(-e, -e, -e), point3d(e, e, e)}, 15.0);
   for (size_t i = 0; i < source->scanCount(); ++i) {
@@ -279,12 +282,14 @@ TEST_F(SceneTest, RandomSceneMatchesStock) {
     insertSwap(bounded, scan, filterParams(bounds, 15.0));
     insertSwap(sparse_integrator, scan, everywhere);
     insertSwap(single_integrator, scan, everywhere);
+    insertSwap(one_wide_integrator, scan, everywhere);
   }
   const MapComparison all = compareMaps(stock, fast);
   EXPECT_GE(all.agreement(), 0.995);
   EXPECT_TRUE(stock == fast) << "agreement " << all.agreement();
   EXPECT_TRUE(fast == sparse);
   EXPECT_TRUE(fast == single);
+  EXPECT_TRUE(fast == one_wide);
   const KeyBox box = keyBoxOf(fast_bounded, bounds);
   const MapComparison in_box = compareMaps(stock, fast_bounded, box);
   EXPECT_GE(in_box.agreement(), 0.995);

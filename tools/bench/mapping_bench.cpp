@@ -225,6 +225,23 @@ int runBench(int argc, char** argv) {
     save(discretized, "");
   });
 
+  // The same job one ray at a time (IntegratorParams::four_wide_cast off), for the cast's speedup.
+  const ChildResult one_wide_run = runInChild(dir, "one_wide", [&](Json& series, const SaveTree& save) {
+    octomap::OcTree one_wide(resolution);
+    IntegratorParams one_wide_params = iparams;
+    one_wide_params.four_wide_cast = false;
+    Integrator integrator(one_wide, bounded_params.bounds, one_wide_params);
+    Series v;
+    for (const RawCloud& raw : clouds) {
+      const auto t0 = Clock::now();
+      ValidatedCloud cloud;
+      bounded_filter.filter(raw, cloud);
+      addScan(v, "one_wide", msSince(t0), integrator.integrate(cloud));
+    }
+    for (const auto& [key, values] : v) series[key] = values;
+    save(one_wide, "");
+  });
+
   const ChildResult unbounded_run = runInChild(dir, "unbounded", [&](Json& series, const SaveTree& save) {
     octomap::OcTree unbounded(resolution);
     Integrator integrator(unbounded, fullKeyBox(), iparams);
@@ -245,6 +262,7 @@ int runBench(int argc, char** argv) {
   const octomap::OcTree& replica = *swap_run.trees.at("replica");
   const octomap::OcTree& discretized = *discretized_run.trees.at("");
   const octomap::OcTree& unbounded = *unbounded_run.trees.at("");
+  const octomap::OcTree& one_wide = *one_wide_run.trees.at("");
   const auto series = [](const ChildResult& run, const char* key) { return run.series.at(key).get<std::vector<double>>(); };
   const KeyBox box = keyBoxOf(bounded, bounded_params.bounds);
   const MapComparison in_bounds = compareMaps(stock, bounded, box);
@@ -278,6 +296,9 @@ int runBench(int argc, char** argv) {
   out["swap_cast_median_ms"] = rounded(median(series(swap_run, "cast_ms")), 2);
   out["swap_sort_median_ms"] = rounded(median(series(swap_run, "sort_ms")), 2);
   out["swap_update_median_ms"] = rounded(median(series(swap_run, "update_ms")), 2);
+  out["swap_one_wide_median_ms"] = rounded(median(series(one_wide_run, "ms")), 2);
+  out["swap_one_wide_cast_median_ms"] = rounded(median(series(one_wide_run, "cast_ms")), 2);
+  out["one_wide_same_map"] = bounded == one_wide;
   out["swap_unbounded_cast_median_ms"] = rounded(median(series(unbounded_run, "cast_ms")), 2);
   out["swap_unbounded_sort_median_ms"] = rounded(median(series(unbounded_run, "sort_ms")), 2);
   out["swap_unbounded_update_median_ms"] = rounded(median(series(unbounded_run, "update_ms")), 2);
