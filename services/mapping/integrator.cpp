@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -130,15 +131,39 @@ inline void castRay(const octomap::OcTree& tree, const octomap::point3d& origin,
   } while (walk.next());
 }
 
+/// Visits without a block grid: visit(int key[3]).
+struct KeyVisits {};
+
+/// One free voxel to a visit: visit(key) without a block grid, else visit(word index, bit mask, key).
+template <class Grid, class Visit>
+inline void visitKey(const Grid& grid, const int k[3], Visit&& visit) {
+  if constexpr (std::is_same_v<Grid, KeyVisits>) {
+    visit(k);
+  } else {
+    visit(grid.index(k), uint64_t(1) << Grid::bit(k), k);
+  }
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define SWAP_FOUR_WIDE_CAST 1
+
+/// Bit `kBit` of each lane's key, interleaved x y z into a lane's bits 0 1 2.
+template <int kBit>
+__attribute__((target("avx2"))) inline __m256i interleavedKeyBits(const __m256i key[3]) {
+  const __m256i one = _mm256_set1_epi64x(1);
+  return _mm256_or_si256(_mm256_and_si256(_mm256_srli_epi64(key[0], kBit), one),
+                         _mm256_or_si256(_mm256_slli_epi64(_mm256_and_si256(_mm256_srli_epi64(key[1], kBit), one), 1),
+                                         _mm256_slli_epi64(_mm256_and_si256(_mm256_srli_epi64(key[2], kBit), one), 2)));
+}
 
 /// Walks four rays at once, one per AVX2 lane, each with RayWalk's arithmetic lane by lane (the
 /// same IEEE operations, so each lane visits the voxels castRay would); a lane whose ray ends
 /// takes the next one from start_next(RayWalk&), false once there is none. The four t chains run
-/// side by side, and no branch depends on which axis a ray steps along.
-template <class StartNext, class Visit>
-__attribute__((target("avx2"))) void castFourWide(StartNext&& start_next, Visit&& visit) {
+/// side by side, and no branch depends on which axis a ray steps along. Visits as castRange
+/// does; with a block grid, the four lanes' word indices and bit masks are computed in the
+/// vector registers too, leaving only the stores to each lane.
+template <class Grid, class StartNext, class Visit>
+__attribute__((target("avx2"))) void castFourWide(const Grid& grid, StartNext&& start_next, Visit&& visit) {
   alignas(32) int64_t cur[3][4], step[3][4], to_end[3][4], room[3][4];
   alignas(32) double t[3][4], t_delta[3][4], max_t[4];
   const auto load = [&](unsigned j) {
@@ -153,7 +178,7 @@ __attribute__((target("avx2"))) void castFourWide(StartNext&& start_next, Visit&
         t_delta[a][j] = w.t_delta[a];
       }
       max_t[j] = w.max_t;
-      visit(w.current);
+      visitKey(grid, w.current, visit);
       return true;
     }
     for (unsigned a = 0; a < 3; ++a) {  // parked: steps in place, never ends
@@ -189,6 +214,12 @@ __attribute__((target("avx2"))) void castFourWide(StartNext&& start_next, Visit&
     _mm256_store_si256(reinterpret_cast<__m256i*>(room[a]), vroom[a]);  \
   }
   SWAP_LANES_TO_REGISTERS();
+  __m256i vmin[3], vnx, vnxy;
+  if constexpr (!std::is_same_v<Grid, KeyVisits>) {
+    for (unsigned a = 0; a < 3; ++a) vmin[a] = _mm256_set1_epi64x(grid.min[a]);
+    vnx = _mm256_set1_epi64x(int64_t(grid.nx));
+    vnxy = _mm256_set1_epi64x(int64_t(grid.nxy));
+  }
   const __m256i zero = _mm256_setzero_si256();
   const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   while (live != 0) {
@@ -215,10 +246,33 @@ __attribute__((target("avx2"))) void castFourWide(StartNext&& start_next, Visit&
     const unsigned done = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(over))) & live;
     alignas(32) int64_t k64[3][4];
     for (unsigned a = 0; a < 3; ++a) _mm256_store_si256(reinterpret_cast<__m256i*>(k64[a]), vcur[a]);
-    for (unsigned j = 0, going = live & ~done; going != 0; ++j, going >>= 1) {
-      if (going & 1) {
-        const int k[3] = {int(k64[0][j]), int(k64[1][j]), int(k64[2][j])};
-        visit(k);
+    if constexpr (std::is_same_v<Grid, KeyVisits>) {
+      for (unsigned j = 0, going = live & ~done; going != 0; ++j, going >>= 1) {
+        if (going & 1) {
+          const int k[3] = {int(k64[0][j]), int(k64[1][j]), int(k64[2][j])};
+          visit(k);
+        }
+      }
+    } else {
+      // BlockGrid::index and BlockGrid::bit, per lane: bits 0 and 1 of the key make the bit
+      // within the word, bit 2 the block within its tile (the grid's first block is even, so
+      // this is the bit of the block's offset too).
+      const __m256i tile_x = _mm256_srli_epi64(_mm256_sub_epi64(_mm256_srli_epi64(vcur[0], 2), vmin[0]), 1);
+      const __m256i tile_y = _mm256_srli_epi64(_mm256_sub_epi64(_mm256_srli_epi64(vcur[1], 2), vmin[1]), 1);
+      const __m256i tile_z = _mm256_srli_epi64(_mm256_sub_epi64(_mm256_srli_epi64(vcur[2], 2), vmin[2]), 1);
+      const __m256i tile =
+          _mm256_add_epi64(tile_x, _mm256_add_epi64(_mm256_mul_epu32(tile_y, vnx), _mm256_mul_epu32(tile_z, vnxy)));
+      const __m256i word = _mm256_or_si256(_mm256_slli_epi64(tile, 3), interleavedKeyBits<2>(vcur));
+      const __m256i bit =
+          _mm256_or_si256(interleavedKeyBits<0>(vcur), _mm256_slli_epi64(interleavedKeyBits<1>(vcur), 3));
+      alignas(32) uint64_t words[4], masks[4];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(words), word);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(masks), _mm256_sllv_epi64(_mm256_set1_epi64x(1), bit));
+      for (unsigned j = 0, going = live & ~done; going != 0; ++j, going >>= 1) {
+        if (going & 1) {
+          const int k[3] = {int(k64[0][j]), int(k64[1][j]), int(k64[2][j])};
+          visit(words[j], masks[j], k);
+        }
       }
     }
     if (done != 0) {
@@ -441,13 +495,14 @@ void Integrator::runRayWorkers(size_t num_rays, unsigned threads, Worker&& cast_
   for (auto& th : pool) th.join();
 }
 
-template <class Visit>
+template <class Grid, class Visit>
 void Integrator::castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
-                           size_t begin, size_t end, Visit&& visit) const {
+                           const Grid& grid, size_t begin, size_t end, Visit&& visit) const {
 #ifdef SWAP_FOUR_WIDE_CAST
   if (four_wide_) {
     size_t next = begin;
     castFourWide(
+        grid,
         [&](RayWalk& walk) {
           while (next < end) {
             const size_t i = next++;
@@ -461,7 +516,10 @@ void Integrator::castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey
   }
 #endif
   for (size_t i = begin; i < end; ++i) {
-    if (valid_[i]) castRay(tree_, cloud.origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb, visit);
+    if (valid_[i]) {
+      castRay(tree_, cloud.origin, origin_key, cloud.rayEnd(i), end_keys_[i], sb,
+              [&](const int k[3]) { visitKey(grid, k, visit); });
+    }
   }
 }
 
@@ -503,9 +561,7 @@ void Integrator::castDense(const ValidatedCloud& cloud, const octomap::OcTreeKey
     uint64_t* bits = block_bits_[t + 1].data();
     std::vector<uint64_t>& touched = touched_[t + 1];
     const BlockGrid g = grid;  // a local: the stores to bits cannot alias it, so it stays in registers
-    castRange(cloud, origin_key, sb, begin, end, [&](const int k[3]) {
-      const uint64_t b = g.index(k);
-      const uint64_t mask = uint64_t(1) << BlockGrid::bit(k);
+    castRange(cloud, origin_key, sb, g, begin, end, [&](uint64_t b, uint64_t mask, const int k[3]) {
       // Store without testing the bit first: whether a voxel is new is as good as random where
       // rays thin out, and a branch on it would mispredict there.
       const uint64_t word = bits[b];
@@ -565,7 +621,8 @@ void Integrator::castSparse(const ValidatedCloud& cloud, const octomap::OcTreeKe
   for (unsigned t = 0; t < threads; ++t) thread_lists_[t].clear();
   runRayWorkers(num_rays, threads, [&](unsigned t, size_t begin, size_t end) {
     std::vector<uint64_t>& list = thread_lists_[t];
-    castRange(cloud, origin_key, sb, begin, end, [&](const int k[3]) { list.push_back(codeOf(k, false)); });
+    castRange(cloud, origin_key, sb, KeyVisits{}, begin, end,
+              [&](const int k[3]) { list.push_back(codeOf(k, false)); });
   });
   for (unsigned t = 0; t < threads; ++t) {
     radixSort(thread_lists_[t], sort_buffer_);

@@ -106,10 +106,11 @@ class Integrator {
   /// Calls cast_rays(thread, begin, end) for chunks of the rays, spread over `threads` threads.
   template <class CastRays>
   void runRayWorkers(size_t num_rays, unsigned threads, CastRays&& cast_rays);
-  /// Calls visit(int key[3]) for the free voxels of the valid rays in [begin, end).
-  template <class Visit>
-  void castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb, size_t begin,
-                 size_t end, Visit&& visit) const;
+  /// Calls visit for the free voxels of the valid rays in [begin, end): visit(int key[3]) with
+  /// a KeyVisits grid, visit(word index, bit mask, int key[3]) with a BlockGrid.
+  template <class Grid, class Visit>
+  void castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
+                 const Grid& grid, size_t begin, size_t end, Visit&& visit) const;
   void applyUpdates(IntegrationResult& result);
   void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
