@@ -1,7 +1,12 @@
 #include "map/map_codec.hpp"
 
+#include "core/crc32.hpp"
 #include "core/file.hpp"
 #include "map/octree_access.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,10 +16,6 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace swap::map {
 namespace {
@@ -259,21 +260,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-uint32_t crc32(const uint8_t* data, size_t size) {
-  static const auto table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
 std::vector<uint8_t> encodeDelta(const MapDelta& delta, DeltaEncoding encoding) {
   if (!std::isfinite(delta.resolution) || delta.resolution <= 0.0) {
     throw MapCodecError("map delta: resolution must be finite and > 0");
@@ -313,7 +299,7 @@ std::vector<uint8_t> encodeDelta(const MapDelta& delta, DeltaEncoding encoding) 
       putU32(out, bits);
     }
   }
-  putU32(out, crc32(out.data(), out.size()));
+  putU32(out, core::crc32(out.data(), out.size()));
   return out;
 }
 
@@ -322,7 +308,7 @@ MapDelta decodeDelta(const uint8_t* data, size_t size) {
   constexpr size_t kFixed = 4 + 1 + 1 + 8 + 4 + 4;
   if (size < kFixed) throw MapCodecError("map delta: " + std::to_string(size) + " bytes is shorter than the header");
   if (std::memcmp(data, kDeltaMagic, 4) != 0) throw MapCodecError("map delta: bad magic");
-  if (crc32(data, size - 4) != getU32(data + size - 4)) {
+  if (core::crc32(data, size - 4) != getU32(data + size - 4)) {
     throw MapCodecError("map delta: checksum mismatch (corrupt or truncated)");
   }
   Reader r(data, size - 4);
@@ -578,7 +564,7 @@ void saveAtomically(const octomap::OcTree& tree, const std::string& path) {
   file.reserve(kContainerHeader + payload.size());
   file.insert(file.end(), std::begin(kContainerMagic), std::end(kContainerMagic));
   putU64(file, payload.size());
-  putU32(file, crc32(payload.data(), payload.size()));
+  putU32(file, core::crc32(payload.data(), payload.size()));
   file.insert(file.end(), payload.begin(), payload.end());
   writeFileAtomically(path, file);
 }
@@ -595,7 +581,7 @@ std::unique_ptr<octomap::OcTree> load(const std::string& path) {
                             std::to_string(bytes.size() - kContainerHeader) + " (truncated or corrupt)");
       }
       const uint8_t* payload = bytes.data() + kContainerHeader;
-      if (crc32(payload, payload_size) != getU32(bytes.data() + 16)) {
+      if (core::crc32(payload, payload_size) != getU32(bytes.data() + 16)) {
         throw MapCodecError("checksum mismatch (file corrupt)");
       }
       return readSnapshot(payload, payload_size);

@@ -92,7 +92,4 @@ std::unique_ptr<octomap::OcTree> load(const std::string& path);
 /// Exports the standard OctoMap binary file (.bt) for octovis and friends, atomically.
 void exportBt(const octomap::OcTree& tree, const std::string& path);
 
-/// CRC-32 (IEEE 802.3) of a byte range.
-uint32_t crc32(const uint8_t* data, size_t size);
-
 }  // namespace swap::map

@@ -1,5 +1,7 @@
 #include "meshing/cloud_journal.hpp"
 
+#include "core/crc32.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -16,15 +18,6 @@ namespace {
 constexpr uint32_t kRecordMagic = 0x53574A31;  // "SWJ1"
 constexpr size_t kSyncEvery = 20;
 
-uint32_t crc32(const uint8_t* data, size_t size) {
-  uint32_t crc = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) {
-    crc ^= data[i];
-    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
-
 // Record: magic, semantic id, point count, payload crc, then count x (point xyz, view dir xyz).
 std::vector<uint8_t> encode(uint32_t id, const OrientedCloud& cloud) {
   const uint32_t count = static_cast<uint32_t>(cloud.points.size());
@@ -35,7 +28,7 @@ std::vector<uint8_t> encode(uint32_t id, const OrientedCloud& cloud) {
     std::memcpy(f + 6 * i, cloud.points[i].data(), 3 * sizeof(float));
     std::memcpy(f + 6 * i + 3, d.data(), 3 * sizeof(float));
   }
-  const uint32_t header[4] = {kRecordMagic, id, count, crc32(payload.data(), payload.size())};
+  const uint32_t header[4] = {kRecordMagic, id, count, core::crc32(payload.data(), payload.size())};
   std::vector<uint8_t> out(sizeof(header) + payload.size());
   std::memcpy(out.data(), header, sizeof(header));
   std::memcpy(out.data() + sizeof(header), payload.data(), payload.size());
@@ -59,7 +52,7 @@ size_t readRecords(std::istream& in, const std::function<void(uint32_t, const Or
     if (payload_size > size - static_cast<size_t>(in.tellg())) break;
     std::vector<uint8_t> payload(payload_size);
     if (!in.read(reinterpret_cast<char*>(payload.data()), static_cast<std::streamsize>(payload.size()))) break;
-    if (crc32(payload.data(), payload.size()) != header[3]) break;
+    if (core::crc32(payload.data(), payload.size()) != header[3]) break;
     OrientedCloud cloud;
     const auto* f = reinterpret_cast<const float*>(payload.data());
     for (uint32_t i = 0; i < header[2]; ++i) {

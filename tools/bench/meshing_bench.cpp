@@ -3,13 +3,18 @@
 //
 //   swap_bench_meshing [--json] [--repeats N] [--leaf M]
 //
+// Also the cloud journal's checksum (CRC-32 of a full 300k-point semantic record, as every
+// checkpoint writes it) against zlib's crc32 in the same run.
+//
 // Paper reference (Table III): 0.024 s per mesh computation in simulation. "Typical" is the
 // slower of the two 10k-raw-point semantics (a 3 m x 5 m vertical tank, a 2 m x 6 m vessel).
 #include "bench/bench_support.hpp"
+#include "core/crc32.hpp"
 #include "meshing/semantic_mesher.hpp"
 #include "meshing/test_shapes.hpp"
 
 #include <time.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <chrono>
@@ -176,6 +181,21 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
 
+  // A cloud journal record of a semantic at max_points_per_semantic: 300k x (point, view dir).
+  std::vector<uint8_t> record(300000 * 6 * sizeof(float));
+  for (size_t i = 0; i < record.size(); ++i) record[i] = uint8_t((i * 2654435761u) >> 13);
+  std::vector<double> crc_ms, zlib_ms;
+  bool crc_same = true;
+  for (int r = 0; r < 7; ++r) {
+    auto t0 = Clock::now();
+    const uint32_t ours = swap::core::crc32(record.data(), record.size());
+    crc_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    t0 = Clock::now();
+    const uint32_t stock = uint32_t(::crc32(::crc32(0L, Z_NULL, 0), record.data(), uInt(record.size())));
+    zlib_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    crc_same = crc_same && ours == stock;
+  }
+
   Json out;
   out["benchmark"] = "meshing";
   out["leaf_m"] = ms3(leaf);
@@ -197,6 +217,12 @@ int main(int argc, char** argv) {
   coverage["per_view_with_external_occluder_median_ms"] = ms3(percentile(view_external_ms, 0.5));
   coverage["self_occluder_build_median_ms"] = ms3(percentile(occluder_build_ms, 0.5));
   out["coverage"] = std::move(coverage);
+  Json checksum;
+  checksum["record_bytes"] = record.size();
+  checksum["crc32_median_ms"] = ms3(percentile(crc_ms, 0.5));
+  checksum["zlib_crc32_median_ms"] = ms3(percentile(zlib_ms, 0.5));
+  checksum["same_checksum"] = crc_same;
+  out["journal_checksum"] = std::move(checksum);
   swap::bench::printJson(out, 2);
   return 0;
 }
