@@ -825,16 +825,16 @@ void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigne
   if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
 }
 
-void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
+bool Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                               const uint64_t* end, UpdateContext& ctx) {
   // Inner nodes only (depth < kTreeDepth): a leaf parent applies its leaves' updates itself, below.
   if ((node_created || !tree_.nodeHasChildren(node)) && coversUniformly(depth, begin, end)) {
     // Every voxel below a new or pruned node gets the same update: the leaves stock would
     // create would all end equal and be pruned back into this node, so update it in place.
     ctx.whole_node_updates += size_t(end - begin);
-    applyToNode(node, node_created, begin, end, ctx);
-    return;
+    return applyToNode(node, node_created, begin, end, ctx);
   }
+  bool modified = node_created;
   if (!node_created && !tree_.nodeHasChildren(node)) {
     // A pruned node standing for all voxels below it. Stock skips updates towards a bound the
     // value already sits at; if all updates here are such, nothing changes.
@@ -843,8 +843,9 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
     for (const uint64_t* p = begin; unchanged && p != end; ++p) {
       unchanged = (*p & 1) ? value >= clamp_max_ : value <= clamp_min_;
     }
-    if (unchanged) return;
+    if (unchanged) return false;
     map::detail::expand(node, ctx.node_delta);
+    modified = true;
   }
   if (depth + 1 == kTreeDepth) {
     // The children are leaves, one per code: no runs to find and no call per leaf.
@@ -852,8 +853,11 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
       const unsigned pos = unsigned(*p >> 1) & 7u;
       if (!tree_.nodeChildExists(node, pos)) {
         applyToNode(map::detail::createChild(node, pos, ctx.node_delta), true, p, p + 1, ctx);
+        modified = true;
       } else if (*p != presets_code_) {
-        applyToNode(tree_.getNodeChild(node, pos), false, p, p + 1, ctx);
+        modified |= applyToNode(tree_.getNodeChild(node, pos), false, p, p + 1, ctx);
+      } else {
+        modified = true;  // applied lazily while creating the root: its inner nodes are ours to update
       }
     }
   } else {
@@ -869,12 +873,16 @@ void Integrator::updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool no
         child = map::detail::createChild(node, pos, ctx.node_delta);
         child_created = true;
       }
-      updateRecurs(child, depth + 1, child_created, p, q, ctx);
+      modified |= updateRecurs(child, depth + 1, child_created, p, q, ctx);
       p = q;
     }
   }
-  // Same end state as stock's per-update "prune, else update from children" on the way up.
+  // Same end state as stock's per-update "prune, else update from children" on the way up. A
+  // node nothing below has changed in stays as it is: it is already pruned, or holds the
+  // maximum of its children, as every update left it (the tree is consistent between scans).
+  if (!modified) return false;
   if (!map::detail::prune(tree_, node, ctx.node_delta)) node->updateOccupancyChildren();
+  return true;
 }
 
 bool Integrator::coversUniformly(unsigned depth, const uint64_t* begin, const uint64_t* end) const {
@@ -887,41 +895,61 @@ bool Integrator::coversUniformly(unsigned depth, const uint64_t* begin, const ui
   return true;
 }
 
-void Integrator::applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+bool Integrator::applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
                              UpdateContext& ctx) {
   const bool occupied = (*begin & 1) != 0;
   const VoxelClass before = node_created ? VoxelClass::kUnknown : classOf(tree_, node);
   if (!node_created) {
     const float value = node->getLogOdds();
-    if (occupied ? value >= clamp_max_ : value <= clamp_min_) return;  // clamped: no change
-    if (!occupied && params_.keep_occupied && before == VoxelClass::kOccupied) return;
+    if (occupied ? value >= clamp_max_ : value <= clamp_min_) return false;  // clamped: no change
+    if (!occupied && params_.keep_occupied && before == VoxelClass::kOccupied) return false;
   }
   tree_.updateNodeLogOdds(node, occupied ? hit_log_ : miss_log_);
   const VoxelClass after = classOf(tree_, node);
-  if (before == after) return;
+  if (before == after) return true;
   const int64_t voxels = end - begin;
   ctx.class_delta[int(before)] -= voxels;
   ctx.class_delta[int(after)] += voxels;
-  if (!ctx.changed) return;
+  if (!ctx.changed) return true;
   const float log_odds = node->getLogOdds();
   for (const uint64_t* p = begin; p != end; ++p) *ctx.changed++ = {morton::decode(*p >> 1), before, after, log_odds};
+  return true;
 }
 
 void discretizeEndpoints(ValidatedCloud& cloud, const octomap::OcTree& tree) {
+  std::vector<uint64_t> packed, buffer;
   auto dedupe = [&](std::vector<octomap::point3d>& points, std::vector<int32_t>* ids) {
-    std::vector<std::pair<uint64_t, uint32_t>> keyed;
-    keyed.reserve(points.size());
-    for (uint32_t i = 0; i < points.size(); ++i) {
-      octomap::OcTreeKey k;
-      if (tree.coordToKeyChecked(points[i], k)) keyed.emplace_back(morton::encode(k), i);
+    // The first point (by index) of each voxel is kept, in the voxels' Morton order. The 48-bit
+    // voxel code with the index below it sorts as one word (radix) where the index fits 16 bits.
+    std::vector<uint32_t> first;
+    if (points.size() <= (size_t(1) << 16)) {
+      packed.clear();
+      for (uint32_t i = 0; i < points.size(); ++i) {
+        octomap::OcTreeKey k;
+        if (tree.coordToKeyChecked(points[i], k)) packed.push_back((morton::encode(k) << 16) | i);
+      }
+      radixSort(packed, buffer);
+      for (size_t j = 0; j < packed.size(); ++j) {
+        if (j == 0 || (packed[j] >> 16) != (packed[j - 1] >> 16)) first.push_back(uint32_t(packed[j] & 0xFFFF));
+      }
+    } else {
+      std::vector<std::pair<uint64_t, uint32_t>> keyed;
+      keyed.reserve(points.size());
+      for (uint32_t i = 0; i < points.size(); ++i) {
+        octomap::OcTreeKey k;
+        if (tree.coordToKeyChecked(points[i], k)) keyed.emplace_back(morton::encode(k), i);
+      }
+      std::sort(keyed.begin(), keyed.end());
+      for (size_t j = 0; j < keyed.size(); ++j) {
+        if (j == 0 || keyed[j].first != keyed[j - 1].first) first.push_back(keyed[j].second);
+      }
     }
-    std::sort(keyed.begin(), keyed.end());
     std::vector<octomap::point3d> kept;
     std::vector<int32_t> kept_ids;
-    for (size_t i = 0; i < keyed.size(); ++i) {
-      if (i > 0 && keyed[i].first == keyed[i - 1].first) continue;
-      kept.push_back(points[keyed[i].second]);
-      if (ids) kept_ids.push_back((*ids)[keyed[i].second]);
+    kept.reserve(first.size());
+    for (const uint32_t i : first) {
+      kept.push_back(points[i]);
+      if (ids) kept_ids.push_back((*ids)[i]);
     }
     points.swap(kept);
     if (ids) ids->swap(kept_ids);

@@ -112,15 +112,16 @@ class Integrator {
   void castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
                  const Grid& grid, size_t begin, size_t end, Visit&& visit) const;
   void applyUpdates(IntegrationResult& result);
-  void updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
+  /// Applies [begin, end) below `node`; true if anything below it changed.
+  bool updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
   void refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);
   /// True if [begin, end) updates every voxel below a node at `depth` the same way.
   bool coversUniformly(unsigned depth, const uint64_t* begin, const uint64_t* end) const;
   /// Applies the update of `*begin` to a leaf, or to a new or pruned node standing for the voxels
-  /// [begin, end) that all get that update; records their class changes.
-  void applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
+  /// [begin, end) that all get that update; records their class changes. True if its value changed.
+  bool applyToNode(octomap::OcTreeNode* node, bool node_created, const uint64_t* begin, const uint64_t* end,
                    UpdateContext& ctx);
 
   octomap::OcTree& tree_;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 namespace swap::mapping {
@@ -368,6 +369,40 @@ TEST(RadixSort, SortsLikeStdSort) {
   std::sort(expected.begin(), expected.end());
   radixSort(v, buffer);
   EXPECT_EQ(v, expected);
+}
+
+TEST(Discretize, KeepsTheFirstPointOfEachVoxelInMortonOrder) {
+  octomap::OcTree tree(kRes);
+  // Below and above 2^16 points (the sort packs the point index into 16 bits below it).
+  for (const size_t n : {size_t(5000), size_t(70000)}) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> coord(-1.0f, 1.0f);  // 10^3 voxels: many points share one
+    ValidatedCloud cloud;
+    for (size_t i = 0; i < n; ++i) {
+      cloud.hits.emplace_back(coord(rng), coord(rng), coord(rng));
+      cloud.hit_semantic_ids.push_back(int32_t(i));
+    }
+    for (size_t i = 0; i < n / 2; ++i) cloud.max_range_ends.emplace_back(coord(rng), coord(rng), coord(rng));
+    // The definition: per voxel code, the point with the smallest index.
+    const auto expected = [&](const std::vector<point3d>& points) {
+      std::map<uint64_t, size_t> first;
+      for (size_t i = 0; i < points.size(); ++i) first.emplace(morton::encode(tree.coordToKey(points[i])), i);
+      std::vector<size_t> order;
+      for (const auto& [code, i] : first) order.push_back(i);
+      return order;
+    };
+    const auto hits = expected(cloud.hits), ends = expected(cloud.max_range_ends);
+    const ValidatedCloud input = cloud;
+    discretizeEndpoints(cloud, tree);
+    ASSERT_EQ(cloud.hits.size(), hits.size()) << n << " points";
+    ASSERT_LT(hits.size(), n / 2) << "the test wants voxels with many points";
+    for (size_t j = 0; j < hits.size(); ++j) {
+      ASSERT_EQ(cloud.hits[j], input.hits[hits[j]]) << n << " points, voxel " << j;
+      ASSERT_EQ(cloud.hit_semantic_ids[j], int32_t(hits[j]));
+    }
+    ASSERT_EQ(cloud.max_range_ends.size(), ends.size());
+    for (size_t j = 0; j < ends.size(); ++j) ASSERT_EQ(cloud.max_range_ends[j], input.max_range_ends[ends[j]]);
+  }
 }
 
 }  // namespace
