@@ -19,7 +19,7 @@ cxx=${CXX_FUZZ:-clang++}
   "$here/parsers_fuzz.cpp" "$common/io/ply.cpp" "$common/io/mesh_file.cpp" "$common/io/cloud_file.cpp" "$common/io/cloud_pcd.cpp" "$src/sim/world.cpp" "$src/sim/shapes.cpp" "$src/sim/types.cpp" "$src/meshing/ply_io.cpp" \
   "$src/meshing/cloud_journal.cpp" "$src/meshing/mesh.cpp" "$src/meshing/coverage.cpp" "$src/meshing/subsampler.cpp" \
   "$src/supervisor/mission_checkpoint.cpp" "$src/supervisor/mission_state_machine.cpp" \
-  "$src/sim/sim_checkpoint.cpp" "$common/core/file.cpp" "$common/core/json_state.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
+  "$src/sim/sim_checkpoint.cpp" "$common/core/file.cpp" "$common/core/json_state.cpp" "$common/core/crc32.cpp" -lpcl_io -lpcl_filters -lpcl_common -lyaml-cpp -o "$work/parsers_fuzz"
 
 cd "$work"
 # The kept corpus seeds every parser with a valid file; libFuzzer adds what it finds to $work/corpus.
