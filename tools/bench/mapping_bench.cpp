@@ -225,37 +225,29 @@ int runBench(int argc, char** argv) {
     save(discretized, "");
   });
 
+  // The scans through a filter into a new tree of their own, with other integrator settings.
+  const auto integrateRun = [&](const char* name, const CloudFilter& filter, const auto& region,
+                                const IntegratorParams& params) {
+    return runInChild(dir, name, [&](Json& series, const SaveTree& save) {
+      octomap::OcTree tree(resolution);
+      Integrator integrator(tree, region, params);
+      Series v;
+      for (const RawCloud& raw : clouds) {
+        const auto t0 = Clock::now();
+        ValidatedCloud cloud;
+        filter.filter(raw, cloud);
+        const IntegrationResult result = integrator.integrate(cloud);
+        addScan(v, name, msSince(t0), result);
+      }
+      for (const auto& [key, values] : v) series[key] = values;
+      save(tree, "");
+    });
+  };
   // The same job one ray at a time (IntegratorParams::four_wide_cast off), for the cast's speedup.
-  const ChildResult one_wide_run = runInChild(dir, "one_wide", [&](Json& series, const SaveTree& save) {
-    octomap::OcTree one_wide(resolution);
-    IntegratorParams one_wide_params = iparams;
-    one_wide_params.four_wide_cast = false;
-    Integrator integrator(one_wide, bounded_params.bounds, one_wide_params);
-    Series v;
-    for (const RawCloud& raw : clouds) {
-      const auto t0 = Clock::now();
-      ValidatedCloud cloud;
-      bounded_filter.filter(raw, cloud);
-      addScan(v, "one_wide", msSince(t0), integrator.integrate(cloud));
-    }
-    for (const auto& [key, values] : v) series[key] = values;
-    save(one_wide, "");
-  });
-
-  const ChildResult unbounded_run = runInChild(dir, "unbounded", [&](Json& series, const SaveTree& save) {
-    octomap::OcTree unbounded(resolution);
-    Integrator integrator(unbounded, fullKeyBox(), iparams);
-    Series v;
-    for (const RawCloud& raw : clouds) {
-      const auto t0 = Clock::now();
-      ValidatedCloud cloud;
-      unbounded_filter.filter(raw, cloud);
-      const IntegrationResult result = integrator.integrate(cloud);
-      addScan(v, "unbounded", msSince(t0), result);
-    }
-    for (const auto& [key, values] : v) series[key] = values;
-    save(unbounded, "");
-  });
+  IntegratorParams one_wide_params = iparams;
+  one_wide_params.four_wide_cast = false;
+  const ChildResult one_wide_run = integrateRun("one_wide", bounded_filter, bounded_params.bounds, one_wide_params);
+  const ChildResult unbounded_run = integrateRun("unbounded", unbounded_filter, fullKeyBox(), iparams);
 
   const octomap::OcTree& stock = *stock_run.trees.at("");
   const octomap::OcTree& bounded = *swap_run.trees.at("");
