@@ -35,9 +35,9 @@ def parse_args():
     p.add_argument("--out", default=None, help="report directory (default out/<planner>-<world>)")
     p.add_argument("--real-time-factor", type=float, default=0.0,
                    help="simulated seconds per wall second; 0 = as fast as the services keep up")
-    p.add_argument("--lidar-rate", type=float, default=2.0,
-                   help="lidar scans per second (default 2: a 1850 s mission then takes about 3 min on 2 cores; "
-                        "at the configured 10 Hz it takes 17 min or more, the mapping service's CPU the limit)")
+    p.add_argument("--lidar-rate", type=float, default=None,
+                   help="lidar scans per second (default: config/sim.yaml's 10 Hz; a 1850 s mission then takes "
+                        "about 7 min of wall time on 2 cores, the mapping service's CPU the limit; 2 Hz about 3 min)")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
@@ -155,8 +155,9 @@ def main():
         for n in ("mapping", "meshing", "planner", "supervisor"):
             s.wait_ready(n)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
-                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
-                        "--lidar-rate", str(a.lidar_rate)] + (["--gimbal", "0:0"] if a.camera == "level" else []))
+                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor)]
+                + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate is not None else [])
+                + (["--gimbal", "0:0"] if a.camera == "level" else []))
         s.wait_ready("sim")
         # swapctl watch ends when the mission status says done or aborted.
         watch_out = open(os.path.join(out, "logs", "watch.log"), "w") if a.quiet else None
@@ -211,6 +212,9 @@ def report(a, out, wall, restarts):
         "per_semantic": sim_summary.get("semantics"),
         "mode_changes": len(timeline),
         "service_restarts": restarts,
+        # Where the simulator's wall time went: casting scans, and waiting for the services it
+        # keeps in step with (unpaced, the slowest of them sets the pace).
+        "sim_wall_s": {k: round(v, 1) for k, v in (sim_summary.get("wall_s") or {}).items()},
         **status,
     }
     mission = os.path.join(out, "mission.json")
@@ -235,8 +239,11 @@ def report(a, out, wall, restarts):
     print(f"[demo] done in {wall:.0f} s wall: coverage {summary['final_coverage_percent']:.1f} %, "
           f"explored {summary['explored_volume_m3'] or 0:.0f} m3, distance {summary['distance_m'] or 0:.0f} m, "
           f"collisions {summary['collisions']}; report: {out}/summary.json", flush=True)
+    waits = {k[len("waiting_for_"):]: v for k, v in summary["sim_wall_s"].items() if k.startswith("waiting_for_")}
+    if waits:
+        print("[demo] the simulator waited " + ", ".join(f"{v:.0f} s for {k}" for k, v in sorted(waits.items())), flush=True)
     if a.real_time_factor > 0 and summary.get("sensor_lag_s"):
-        period = 1.0 / a.lidar_rate
+        period = 1.0 / sim_summary["lidar_rate_hz"]
         lags = ", ".join(f"{n} {v['mean'] * 1e3:.0f} ms mean / {v['max'] * 1e3:.0f} ms max"
                          for n, v in sorted(summary["sensor_lag_s"].items()))
         print(f"[demo] lag behind the lidar (scan period {period * 1e3:.0f} ms): {lags}; "

@@ -42,9 +42,11 @@ std::string summaryJson(const RunSummary& s) {
                                       {"coverage_percent", 100.0 * s.coverage_fraction},
                                       {"camera_frames", s.camera_frames},
                                       {"camera_rate_hz", s.camera_rate_hz},
+                                      {"lidar_rate_hz", s.lidar_rate_hz},
                                       {"l_max_m", s.l_max_m},
                                       {"seed", s.seed},
-                                      {"semantics", semantics}};
+                                      {"semantics", semantics},
+                                      {"wall_s", s.wall_s}};
   return doc.dump(2) + "\n";
 }
 

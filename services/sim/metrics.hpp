@@ -31,10 +31,12 @@ struct RunSummary {
   double coverage_fraction = 0.0;
   size_t camera_frames = 0;
   double camera_rate_hz = 0.0;
+  double lidar_rate_hz = 0.0;
   double l_max_m = 0.0;
   uint64_t seed = 0;
   std::vector<SemanticInfo> semantics;
   std::map<int32_t, SemanticCoverage> per_semantic;
+  std::map<std::string, double> wall_s;  ///< where the wall time went: "total", parts waited or worked
 };
 
 /// Time series of metrics samples.

@@ -164,7 +164,13 @@ void SimNode::publishState() {
 }
 
 bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, const char* what) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto start = std::chrono::steady_clock::now();
+  struct Account {  // on every way out
+    double& total;
+    std::chrono::steady_clock::time_point start;
+    ~Account() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+  } account{waited_s_[what], start};
+  const auto deadline = start + std::chrono::duration<double>(timeout_s);
   auto last_tick = std::chrono::steady_clock::time_point{};
   while (!ready()) {
     if (service_.stopping()) return false;
@@ -192,6 +198,10 @@ bool SimNode::plannerAlive() const {
 }
 
 void SimNode::publishScan() {
+  // The scan depends on the pose only, so it is cast while the mapper may still be busy.
+  const auto cast_start = std::chrono::steady_clock::now();
+  const auto scan = sim_->scanLidar();
+  scan_cast_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - cast_start).count();
   // Never outrun the map: the previous scan, if a reader took it, must be integrated first
   // whenever a mapper is matched (not only once its first update arrived: until then the lidar
   // queue would fill and the mapper fall seconds behind).
@@ -199,7 +209,6 @@ void SimNode::publishScan() {
     const uint64_t previous = core::secondsToNs(last_scan_stamp_);
     waitFor([&] { return last_map_stamp_.load() >= previous; }, params_.sync_timeout_s, "swap_mapping");
   }
-  const auto scan = sim_->scanLidar();
   last_scan_stamp_ = cloud_->matchedReaders() > 0 ? scan.stamp : -1.0;
   msgs::sensor::SegmentedCloud msg;
   msg.header().stamp_ns(core::secondsToNs(scan.stamp));
@@ -269,7 +278,7 @@ void SimNode::stepOnce() {
           spdlog::warn("swap_planner heartbeat lost: not waiting for {} open plan request(s)", open_requests_.size());
           return true;
         },
-        params_.planning_timeout_s, "the planner");
+        params_.planning_timeout_s, "swap_planner");
     std::lock_guard<std::mutex> lock(planning_mutex_);
     open_requests_.clear();  // a request that timed out is not waited for again
   }
@@ -426,10 +435,17 @@ void SimNode::writeOutputs() {
     summary.coverage_fraction = sim_->coverage().coveredFraction();
     summary.camera_frames = sim_->cameraFrames();
     summary.camera_rate_hz = params_.sim.camera.rate_hz;
+    summary.lidar_rate_hz = params_.sim.lidar.rate_hz;
     summary.l_max_m = sim_->coverage().lMax();
     summary.seed = params_.sim.lidar.seed;
     summary.semantics = sim_->world().semantics();
     summary.per_semantic = sim_->coverage().perSemantic();
+    summary.wall_s["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    summary.wall_s["casting_lidar_scans"] = scan_cast_s_;
+    for (const auto& [what, seconds] : waited_s_) summary.wall_s["waiting_for_" + what] = seconds;
+    std::string parts;
+    for (const auto& [part, seconds] : summary.wall_s) parts += fmt::format(" {} {:.1f}", part, seconds);
+    spdlog::info("wall time [s]:{}", parts);
     writeSummaryJson(summary, params_.output_dir + "/summary.json");
   } catch (const std::exception& e) {
     spdlog::error("cannot write outputs to {}: {}", params_.output_dir, e.what());

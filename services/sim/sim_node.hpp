@@ -19,6 +19,7 @@
 #include <atomic>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -100,6 +101,10 @@ class SimNode : public dds::Node {
   bool finished_ = false;
   double next_checkpoint_ = 0.0;
   bool checkpoint_failing_ = false;
+  // Where the wall time of an unpaced run goes (logged at the end): the sim sets the pace only
+  // for what it does itself; the rest it waits for.
+  std::map<std::string, double> waited_s_;  // by what was waited for
+  double scan_cast_s_ = 0.0;
 
   std::unique_ptr<dds::Writer<swap::msgs::sim::ClockPubSubType>> clock_;
   std::unique_ptr<dds::Writer<msgs::vehicle::VehicleStatePubSubType>> state_;

@@ -51,7 +51,10 @@ TEST(Simulator, SummaryJsonHasEverySemantic) {
   s.world = "w \"quoted\".yaml";
   s.semantics = {{1, "tank", "tank_1", 10.0}, {2, "pump", "pump_1", 5.0}};
   s.per_semantic[1] = {10.0, 5.0};
+  s.wall_s = {{"total", 12.5}, {"waiting_for_swap_mapping", 7.25}};
   const auto js = nlohmann::json::parse(summaryJson(s));
+  EXPECT_DOUBLE_EQ(js["wall_s"]["total"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(js["wall_s"]["waiting_for_swap_mapping"].get<double>(), 7.25);
   EXPECT_EQ(js["world"], "w \"quoted\".yaml");
   ASSERT_EQ(js["semantics"].size(), 2u);
   EXPECT_EQ(js["semantics"][0]["id"], 1);

@@ -73,6 +73,10 @@ def test():
         for name in ("swap_mapping", "swap_meshing", "swap_planner"):
             check(name in lag and lag[name]["samples"] > 10 and 0 <= lag[name]["mean"] <= lag[name]["max"],
                   f"no sensor lag of {name} in the report: {lag}")
+        # The simulator says where its wall time went, parts within the whole.
+        wall = summary.get("sim_wall_s") or {}
+        check(wall.get("total", 0) > 0 and all(0 <= v <= wall["total"] + 0.1 for v in wall.values())
+              and "waiting_for_swap_mapping" in wall, f"sim_wall_s is {wall}")
         rows = list(csv.DictReader(open(os.path.join(out, "metrics.csv"))))
         check(len(rows) > 10, f"metrics.csv has {len(rows)} rows")
         check(abs(float(rows[-1]["coverage_percent"]) - summary["final_coverage_percent"]) < 0.01,
