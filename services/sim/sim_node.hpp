@@ -101,8 +101,8 @@ class SimNode : public dds::Node {
   bool finished_ = false;
   double next_checkpoint_ = 0.0;
   bool checkpoint_failing_ = false;
-  // Where the wall time of an unpaced run goes (logged at the end): the sim sets the pace only
-  // for what it does itself; the rest it waits for.
+  // Where the wall time of an unpaced run goes (logged, and in summary.json): the sim sets the
+  // pace only for what it does itself; the rest it waits for.
   std::map<std::string, double> waited_s_;  // by what was waited for
   double scan_cast_s_ = 0.0;
 
