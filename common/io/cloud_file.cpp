@@ -63,7 +63,7 @@ std::int64_t toLabel(double value) {
   return std::isfinite(value) && std::abs(value) < 9.0e15 ? static_cast<std::int64_t>(value) : -1;
 }
 
-void checkPcdHeader(const std::string& path) {
+PcdHeader checkPcdHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError("cannot open PCD file '" + path + "'");
   const auto fail = [&](int line, const std::string& what) {
@@ -76,6 +76,7 @@ void checkPcdHeader(const std::string& path) {
                                                           {"DATA", true}};
   std::size_t next = 0, fields = 0;
   std::uint64_t width = 0, height = 0;
+  PcdHeader header;
   std::string line;
   for (int number = 1; number <= 64 && std::getline(in, line); ++number) {
     if (line.size() > 4096) fail(number, "longer than 4096 bytes");
@@ -100,12 +101,18 @@ void checkPcdHeader(const std::string& path) {
     if (key == "FIELDS") {
       fields = values.size();
       if (fields == 0 || fields > 256) fail(number, "FIELDS needs 1 to 256 names");
+      header.fields = values;
+      header.counts.assign(fields, 1);
     } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
       if (values.size() != fields) fail(number, key + " has " + std::to_string(values.size()) + " entries for " + std::to_string(fields) + " fields");
-      for (const auto& v : values) {
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const std::string& v = values[i];
         if (key == "SIZE" && v != "1" && v != "2" && v != "4" && v != "8") fail(number, "SIZE must be 1, 2, 4 or 8");
         if (key == "TYPE" && v != "I" && v != "U" && v != "F") fail(number, "TYPE must be I, U or F");
-        if (key == "COUNT" && whole(v, 1u << 16) == 0) fail(number, "COUNT must be >= 1");
+        if (key == "COUNT") {
+          header.counts[i] = static_cast<std::uint32_t>(whole(v, 1u << 16));
+          if (header.counts[i] == 0) fail(number, "COUNT must be >= 1");
+        }
       }
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       if (values.size() != 1) fail(number, key + " needs one value");
@@ -113,12 +120,21 @@ void checkPcdHeader(const std::string& path) {
       if (key == "WIDTH") width = n;
       if (key == "HEIGHT") height = n;
       if (key == "POINTS" && n != width * height) fail(number, "POINTS is not WIDTH x HEIGHT");
+      header.points = width * height;
     } else if (key == "VIEWPOINT") {
       if (values.size() != 7) fail(number, "VIEWPOINT needs 7 values");
     } else if (key == "DATA") {
       if (values.size() != 1 || (values[0] != "ascii" && values[0] != "binary" && values[0] != "binary_compressed"))
         fail(number, "DATA must be ascii, binary or binary_compressed");
-      return;
+      header.data = values[0];
+      std::streamoff at = in.tellg();
+      if (at < 0) {  // the DATA line ends the file
+        in.clear();
+        in.seekg(0, std::ios::end);
+        at = in.tellg();
+      }
+      header.data_offset = static_cast<std::uint64_t>(std::max<std::streamoff>(at, 0));
+      return header;
     }
   }
   throw FormatError("PCD file '" + path + "': no complete header (FIELDS ... DATA) in its first 64 lines");

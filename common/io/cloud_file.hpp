@@ -34,7 +34,14 @@ LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name
 /// Checks a PCD header line by line as the format defines it (VERSION, FIELDS, SIZE, TYPE, COUNT,
 /// WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA in this order, consistent counts) before PCL reads the
 /// file: PCL's reader crashes on some malformed headers. Throws FormatError naming the line.
-void checkPcdHeader(const std::string& path);
+struct PcdHeader {
+  std::vector<std::string> fields;
+  std::vector<std::uint32_t> counts;  ///< values per field (COUNT; 1 each when absent)
+  std::uint64_t points = 0;           ///< WIDTH x HEIGHT
+  std::string data;                   ///< ascii, binary or binary_compressed
+  std::uint64_t data_offset = 0;      ///< where the data begin in the file
+};
+PcdHeader checkPcdHeader(const std::string& path);
 /// A label value as an integer; -1 for a value that is not finite or beyond 2^53.
 std::int64_t toLabel(double value);
 

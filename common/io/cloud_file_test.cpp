@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -126,6 +127,35 @@ TEST(CloudFile, MalformedPcdHeadersAreRefusedBeforePclReadsThem) {
   expectRuntimeError([&] { readCloudFile(dir.file("points.pcd")); }, "POINTS is not WIDTH x HEIGHT");
   std::ofstream(dir.file("size.pcd")) << "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n";
   expectRuntimeError([&] { readCloudFile(dir.file("size.pcd")); }, "SIZE has 2 entries for 3 fields");
+}
+
+// Found by tests/fuzz (corpus/parsers/pcd_ascii_body_not_numbers): PCL's ASCII body reader
+// crashed on a header line repeated as data. The body is now read strictly, line by point.
+TEST(CloudFile, MalformedPcdAsciiBodiesAreRefusedNamingTheLine) {
+  TempDir dir;
+  const auto header = [](int points) {
+    return "FIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH " + std::to_string(points) + "\nHEIGHT 1\nPOINTS " +
+           std::to_string(points) + "\nDATA ascii\n";
+  };
+  std::ofstream(dir.file("words.pcd")) << header(1) << "COUNT ( 1 1 1";
+  expectRuntimeError([&] { readCloudFile(dir.file("words.pcd")); }, "data line 1: 'COUNT' is not a number");
+  std::ofstream(dir.file("glued.pcd")) << header(2) << "1 2 3 4\n1 2 3x 4\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("glued.pcd")); }, "data line 2: '3x' is not a number");
+  std::ofstream(dir.file("short.pcd")) << header(1) << "1 2 3         \n";
+  expectRuntimeError([&] { readCloudFile(dir.file("short.pcd")); },
+                     "data line 1: 3 values where the header's fields have 4");
+  std::ofstream(dir.file("few.pcd")) << header(2) << "1 2 3 4\n\n\n\n\n\n\n\n\n\n\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("few.pcd")); }, "holds 1 points, fewer than its header's 2");
+  std::ofstream(dir.file("huge.pcd")) << header(100000000) << "1 2 3 4\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("huge.pcd")); }, "declares 100000000 points");
+  // A field of two values: x is its first.
+  std::ofstream(dir.file("count.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 2 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                          "POINTS 1\nDATA ascii\n\t5 6 7 nan\r\n";
+  const LabelledCloud c = readCloudFile(dir.file("count.pcd"));
+  ASSERT_EQ(c.points.size(), 1u);
+  EXPECT_EQ(c.points[0].x(), 5.0f);
+  EXPECT_EQ(c.points[0].y(), 7.0f);
+  EXPECT_TRUE(std::isnan(c.points[0].z()));
 }
 
 TEST(CloudFile, ReadsPcdWithAndWithoutLabels) {

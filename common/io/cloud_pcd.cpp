@@ -4,8 +4,11 @@
 #include <pcl/io/pcd_io.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <vector>
 
 namespace swap::io {
 namespace {
@@ -30,10 +33,79 @@ double fieldValue(const std::uint8_t* record, const pcl::PCLPointField& field) {
   }
 }
 
+// An ASCII body, read here from the checked header rather than by PCL: its header reader goes on
+// past DATA and takes a data line that looks like a header line for one (a fuzzed "COUNT ( 1 1 1"
+// crashed it), and its body reader counts a line of the wrong length as a point of zeros. Here
+// each line must be one point, every element a number.
+LabelledCloud readAsciiBody(const std::string& path, const PcdHeader& header, const std::string& label_field) {
+  std::size_t elements = 0;
+  std::ptrdiff_t x = -1, y = -1, z = -1, label = -1;  // element index of each field's first value
+  for (std::size_t i = 0; i < header.fields.size(); ++i) {
+    const auto at = static_cast<std::ptrdiff_t>(elements);
+    const std::string& name = header.fields[i];
+    if (name == "x" && x < 0) x = at;
+    if (name == "y" && y < 0) y = at;
+    if (name == "z" && z < 0) z = at;
+    if (name == label_field && label < 0) label = at;
+    elements += header.counts[i];
+  }
+  if (x < 0 || y < 0 || z < 0) throw FormatError("PCD file '" + path + "' has no x y z fields");
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  const double body = ec || file_size < header.data_offset ? 0.0 : static_cast<double>(file_size - header.data_offset);
+  // At least 2 bytes per value ("0 "): a small file declaring 10^8 points fails before allocating.
+  if (static_cast<double>(header.points) * 2.0 * static_cast<double>(elements) > body + 1) {
+    throw FormatError("PCD file '" + path + "' declares " + std::to_string(header.points) + " points, more than its " +
+                      std::to_string(static_cast<std::uint64_t>(body)) + " bytes of data can hold");
+  }
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(header.data_offset));
+  if (!in) throw FormatError("cannot read the data of PCD file '" + path + "'");
+  const auto n = static_cast<std::size_t>(header.points);
+  LabelledCloud result;
+  result.points.reserve(n);
+  if (label >= 0) result.labels.reserve(n);
+  std::vector<double> values;
+  std::string line;
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  for (std::size_t number = 1; result.points.size() < n && std::getline(in, line); ++number) {
+    const auto fail = [&](const std::string& what) {
+      throw FormatError("PCD file '" + path + "', data line " + std::to_string(number) + ": " + what);
+    };
+    values.clear();
+    for (const char* p = line.c_str();;) {
+      while (space(*p)) ++p;
+      if (*p == '\0') break;
+      char* end = nullptr;
+      const double value = std::strtod(p, &end);
+      if (end == p || (*end != '\0' && !space(*end))) {
+        const char* stop = p;
+        while (*stop != '\0' && !space(*stop)) ++stop;
+        fail("'" + std::string(p, stop).substr(0, 32) + "' is not a number");
+      }
+      values.push_back(value);
+      p = end;
+    }
+    if (values.empty()) continue;
+    if (values.size() != elements) {
+      fail(std::to_string(values.size()) + " values where the header's fields have " + std::to_string(elements));
+    }
+    result.points.emplace_back(static_cast<float>(values[std::size_t(x)]), static_cast<float>(values[std::size_t(y)]),
+                               static_cast<float>(values[std::size_t(z)]));
+    if (label >= 0) result.labels.push_back(toLabel(values[std::size_t(label)]));
+  }
+  if (result.points.size() < n) {
+    throw FormatError("PCD file '" + path + "' holds " + std::to_string(result.points.size()) +
+                      " points, fewer than its header's " + std::to_string(n));
+  }
+  return result;
+}
+
 }  // namespace
 
 LabelledCloud readPcdCloud(const std::string& path, const std::string& label_field) {
-  checkPcdHeader(path);  // PCL's reader crashes on some malformed headers
+  const PcdHeader header = checkPcdHeader(path);  // PCL's reader crashes on some malformed headers
+  if (header.data == "ascii") return readAsciiBody(path, header, label_field);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   // Check the header's point count against the file size before PCL allocates for it: a
