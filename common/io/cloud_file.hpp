@@ -27,13 +27,12 @@ struct LabelledCloud {
 LabelledCloud readCloudFile(const std::string& path, const std::string& label_field = "label");
 /// x y z [label_field] of a PLY file's vertex element.
 LabelledCloud readPlyCloud(const std::string& path, const std::string& label_field = "label");
-/// x y z [label_field] of a PCD file (ascii, binary or binary_compressed; any numeric field type).
+/// x y z [label_field] of a PCD file (ascii, binary or binary_compressed; any numeric field type;
+/// ascii bodies are read here, one point per line, the others by PCL).
 LabelledCloud readPcdCloud(const std::string& path, const std::string& label_field = "label");
 /// Lines of `x y z` or `x y z label` (whitespace or commas; '#' comments); `name` for errors.
 LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name);
-/// Checks a PCD header line by line as the format defines it (VERSION, FIELDS, SIZE, TYPE, COUNT,
-/// WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA in this order, consistent counts) before PCL reads the
-/// file: PCL's reader crashes on some malformed headers. Throws FormatError naming the line.
+/// A PCD header as checkPcdHeader read it.
 struct PcdHeader {
   std::vector<std::string> fields;
   std::vector<std::uint32_t> counts;  ///< values per field (COUNT; 1 each when absent)
@@ -41,6 +40,9 @@ struct PcdHeader {
   std::string data;                   ///< ascii, binary or binary_compressed
   std::uint64_t data_offset = 0;      ///< where the data begin in the file
 };
+/// Checks a PCD header line by line as the format defines it (VERSION, FIELDS, SIZE, TYPE, COUNT,
+/// WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA in this order, consistent counts) before PCL reads the
+/// file: PCL's reader crashes on some malformed headers. Throws FormatError naming the line.
 PcdHeader checkPcdHeader(const std::string& path);
 /// A label value as an integer; -1 for a value that is not finite or beyond 2^53.
 std::int64_t toLabel(double value);
