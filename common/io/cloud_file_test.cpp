@@ -158,6 +158,29 @@ TEST(CloudFile, MalformedPcdAsciiBodiesAreRefusedNamingTheLine) {
   EXPECT_TRUE(std::isnan(c.points[0].z()));
 }
 
+// Binary data are still read by PCL, whose header reader would take data beginning "COUNT 2 1 1"
+// for a COUNT line: refused when what it read is not the checked header.
+TEST(CloudFile, PcdBinaryDataThatPclWouldReadAsHeaderAreRefused) {
+  TempDir dir;
+  const std::string header = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  const float rest[3] = {1.0f, 2.0f, 3.0f};
+  {
+    std::ofstream out(dir.file("b.pcd"), std::ios::binary);
+    out << header << "COUNT 2 1 1\n";  // 12 bytes: the first point's three floats
+    out.write(reinterpret_cast<const char*>(rest), sizeof(rest));
+  }
+  expectRuntimeError([&] { readCloudFile(dir.file("b.pcd")); }, "PCL would read the start of its data as header lines");
+  {
+    std::ofstream out(dir.file("ok.pcd"), std::ios::binary);
+    out << header;
+    out.write(reinterpret_cast<const char*>(rest), sizeof(rest));
+    out.write(reinterpret_cast<const char*>(rest), sizeof(rest));
+  }
+  const LabelledCloud ok = readCloudFile(dir.file("ok.pcd"));
+  ASSERT_EQ(ok.points.size(), 2u);
+  EXPECT_EQ(ok.points[1], Eigen::Vector3f(1, 2, 3));
+}
+
 TEST(CloudFile, ReadsPcdWithAndWithoutLabels) {
   TempDir dir;
   std::ofstream(dir.file("l.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"

@@ -117,6 +117,15 @@ LabelledCloud readPcdCloud(const std::string& path, const std::string& label_fie
   if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_index) < 0) {
     throw FormatError("cannot read the header of PCD file '" + path + "'");
   }
+  // PCL's header reader goes on past DATA and takes data that look like a header line for one:
+  // what it read must be the header checked above.
+  bool same = data_index == header.data_offset && blob.fields.size() == header.fields.size() &&
+              static_cast<std::uint64_t>(blob.width) * blob.height == header.points;
+  for (std::size_t i = 0; same && i < blob.fields.size(); ++i) {
+    same =
+        blob.fields[i].name == header.fields[i] && std::max<std::uint32_t>(1, blob.fields[i].count) == header.counts[i];
+  }
+  if (!same) throw FormatError("PCD file '" + path + "': PCL would read the start of its data as header lines");
   std::error_code ec;
   const auto file_size = std::filesystem::file_size(path, ec);
   const double body = ec || file_size < data_index ? 0.0 : static_cast<double>(file_size - data_index);
