@@ -33,6 +33,18 @@ double fieldValue(const std::uint8_t* record, const pcl::PCLPointField& field) {
   }
 }
 
+// A small file declaring 10^8 points must fail at once, not after PCL or we allocated a gigabyte:
+// the data after the header must hold the header's points at `bytes_per_point` at least.
+void requireDataFor(const std::string& path, const PcdHeader& header, double bytes_per_point) {
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  const double body = ec || file_size < header.data_offset ? 0.0 : static_cast<double>(file_size - header.data_offset);
+  if (static_cast<double>(header.points) * bytes_per_point > body + 1) {
+    throw FormatError("PCD file '" + path + "' declares " + std::to_string(header.points) + " points, more than its " +
+                      std::to_string(static_cast<std::uint64_t>(body)) + " bytes of data can hold");
+  }
+}
+
 // An ASCII body, read here from the checked header rather than by PCL: its header reader goes on
 // past DATA and takes a data line that looks like a header line for one (a fuzzed "COUNT ( 1 1 1"
 // crashed it), and its body reader counts a line of the wrong length as a point of zeros. Here
@@ -50,14 +62,7 @@ LabelledCloud readAsciiBody(const std::string& path, const PcdHeader& header, co
     elements += header.counts[i];
   }
   if (x < 0 || y < 0 || z < 0) throw FormatError("PCD file '" + path + "' has no x y z fields");
-  std::error_code ec;
-  const auto file_size = std::filesystem::file_size(path, ec);
-  const double body = ec || file_size < header.data_offset ? 0.0 : static_cast<double>(file_size - header.data_offset);
-  // At least 2 bytes per value ("0 "): a small file declaring 10^8 points fails before allocating.
-  if (static_cast<double>(header.points) * 2.0 * static_cast<double>(elements) > body + 1) {
-    throw FormatError("PCD file '" + path + "' declares " + std::to_string(header.points) + " points, more than its " +
-                      std::to_string(static_cast<std::uint64_t>(body)) + " bytes of data can hold");
-  }
+  requireDataFor(path, header, 2.0 * static_cast<double>(elements));  // at least "0 " per value
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(header.data_offset));
   if (!in) throw FormatError("cannot read the data of PCD file '" + path + "'");
@@ -108,8 +113,6 @@ LabelledCloud readPcdCloud(const std::string& path, const std::string& label_fie
   if (header.data == "ascii") return readAsciiBody(path, header, label_field);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  // Check the header's point count against the file size before PCL allocates for it: a
-  // 100-byte file declaring 10^8 points must fail at once, not after a gigabyte.
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
@@ -126,20 +129,11 @@ LabelledCloud readPcdCloud(const std::string& path, const std::string& label_fie
         blob.fields[i].name == header.fields[i] && std::max<std::uint32_t>(1, blob.fields[i].count) == header.counts[i];
   }
   if (!same) throw FormatError("PCD file '" + path + "': PCL would read the start of its data as header lines");
-  std::error_code ec;
-  const auto file_size = std::filesystem::file_size(path, ec);
-  const double body = ec || file_size < data_index ? 0.0 : static_cast<double>(file_size - data_index);
-  const double points = static_cast<double>(blob.width) * static_cast<double>(blob.height);
-  // Bytes a point needs at least: binary its record; ascii 2 per field ("0 "); compressed
-  // (LZF) data expands at most about 100-fold.
-  const double per_point = data_type == 0 ? 2.0 * static_cast<double>(std::max<size_t>(1, blob.fields.size()))
-                           : data_type == 1 ? static_cast<double>(blob.point_step)
-                                            : static_cast<double>(blob.point_step) / 100.0;
-  if (points * per_point > body + 1) {
-    throw FormatError("PCD file '" + path + "' declares " + std::to_string(static_cast<uint64_t>(points)) +
-                             " points, more than its " + std::to_string(static_cast<uint64_t>(body)) +
-                             " bytes of data can hold");
-  }
+  // Bytes a point needs at least, before PCL allocates for them: binary its record; compressed
+  // (LZF) data expand at most about 100-fold.
+  requireDataFor(
+      path, header,
+      header.data == "binary" ? static_cast<double>(blob.point_step) : static_cast<double>(blob.point_step) / 100.0);
   if (reader.read(path, blob) < 0) {
     throw FormatError("cannot read PCD file '" + path + "'");
   }
