@@ -11,10 +11,13 @@
 #include <thread>
 
 namespace swap::sim {
-
 namespace {
 
 constexpr double kEps = 1e-9;
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 msgs::common::Pose poseMsg(const Eigen::Isometry3d& t) {
   msgs::common::Pose p;
@@ -136,7 +139,7 @@ bool SimNode::publishBlocking(const std::function<bool()>& write) {
 void SimNode::publishClock(bool paused) {
   swap::msgs::sim::Clock tick;
   tick.time_ns(core::secondsToNs(sim_->time()));
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  const double wall = secondsSince(wall_start_);
   tick.real_time_factor(wall > 0 ? (sim_->time() - sim_start_) / wall : 0.0);
   tick.paused(paused);
   clock_->write(tick);
@@ -168,7 +171,7 @@ bool SimNode::waitFor(const std::function<bool()>& ready, double timeout_s, cons
   struct Account {  // on every way out
     double& total;
     std::chrono::steady_clock::time_point start;
-    ~Account() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+    ~Account() { total += secondsSince(start); }
   } account{waited_s_[what], start};
   const auto deadline = start + std::chrono::duration<double>(timeout_s);
   auto last_tick = std::chrono::steady_clock::time_point{};
@@ -201,7 +204,7 @@ void SimNode::publishScan() {
   // The scan depends on the pose only, so it is cast while the mapper may still be busy.
   const auto cast_start = std::chrono::steady_clock::now();
   const auto scan = sim_->scanLidar();
-  scan_cast_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - cast_start).count();
+  scan_cast_s_ += secondsSince(cast_start);
   // Never outrun the map: the previous scan, if a reader took it, must be integrated first
   // whenever a mapper is matched (not only once its first update arrived: until then the lidar
   // queue would fill and the mapper fall seconds behind).
@@ -341,7 +344,7 @@ void SimNode::step() {
   const auto wall_begin = std::chrono::steady_clock::now();
   // Run as many steps as the pacing allows, but hand control back at least every 50 ms.
   while (!service_.stopping()) {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    const double wall = secondsSince(wall_start_);
     if (params_.real_time_factor > 0 && sim_->time() - sim_start_ >= wall * params_.real_time_factor) break;
     if (params_.duration_s > 0 && sim_->time() >= params_.duration_s) {
       finished_ = true;
@@ -440,7 +443,7 @@ void SimNode::writeOutputs() {
     summary.seed = params_.sim.lidar.seed;
     summary.semantics = sim_->world().semantics();
     summary.per_semantic = sim_->coverage().perSemantic();
-    summary.wall_s["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    summary.wall_s["total"] = secondsSince(wall_start_);
     summary.wall_s["casting_lidar_scans"] = scan_cast_s_;
     for (const auto& [what, seconds] : waited_s_) summary.wall_s["waiting_for_" + what] = seconds;
     std::string parts;
