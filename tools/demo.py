@@ -90,6 +90,7 @@ class Services:
                 self.procs[n].wait(timeout=30)
             except subprocess.TimeoutExpired:
                 self.procs[n].kill()
+                self.procs[n].wait()
 
 
 def threshold_times(rows, key):
@@ -182,7 +183,20 @@ def main():
     finally:
         s.stop()
     wall = time.monotonic() - started
+    for name, proc in sorted(s.procs.items()):
+        if proc.returncode != 0:  # a crash or a hang in teardown: the report may lack its part
+            print(f"[demo] warning: {name} exited with {proc.returncode} when stopped (see {out}/logs/{name}.log)",
+                  file=sys.stderr, flush=True)
+    if not os.path.exists(os.path.join(out, "sim", "summary.json")):
+        # The simulator writes it as it stops; without it there is no report, only its log to tell why.
+        raise RuntimeError(f"the simulator wrote no summary (exit {s.procs['sim'].returncode}); "
+                           f"the end of {out}/logs/sim.log:\n" + log_tail(os.path.join(out, "logs", "sim.log")))
     report(a, out, wall, s.restarts)
+
+
+def log_tail(path, lines=8):
+    with open(path, errors="replace") as f:
+        return "".join(f.readlines()[-lines:])
 
 
 def report(a, out, wall, restarts):

@@ -99,10 +99,14 @@ def run_missions(a):
             demo.wait()
             raise
         walls.append(time.monotonic() - started)
-        last = output.strip().splitlines()[-1] if output.strip() else ""
+        lines = output.strip().splitlines()
+        last = lines[-1] if lines else ""
         if demo.returncode != 0:
-            # A failed run is reported and left out; the study goes on with the others.
-            print(f"[study]   failed (exit {demo.returncode}): {last}", flush=True)
+            # A failed run is reported (its whole error, which may quote a log) and left out; the
+            # study goes on with the others.
+            error = next((i for i, line in enumerate(lines) if line.startswith("[demo] error")), len(lines) - 1)
+            why = "\n".join(lines[error:]) if lines else ""
+            print(f"[study]   failed (exit {demo.returncode}): {why}", flush=True)
         else:
             print(f"[study]   {last.replace('[demo] ', '')}", flush=True)
 

@@ -110,12 +110,12 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
 }
 
 SimNode::~SimNode() {
+  writeOutputs();           // first: the run's report does not depend on the DDS teardown below
   request_reader_.reset();  // its callback reads result_reader_ and the heartbeat time
   result_reader_.reset();
   health_reader_.reset();
   map_reader_.reset();
   commands_reader_.reset();
-  writeOutputs();
   // A requested stop ends the run: the next start is a new one. After a crash or a SIGKILL the
   // checkpoint stays, and the restarted simulator resumes from it.
   if (!params_.state_dir.empty() && service_.stopping()) {
@@ -263,7 +263,7 @@ void SimNode::publishCamera() {
     sc.seen_area(c.seen_area_m2);
     m.semantics().push_back(sc);
   }
-  m.explored_volume(explored_volume_);
+  m.explored_volume(explored_volume_.load());
   m.distance_flown(sim_->vehicle().state().distance_flown_m);
   m.collisions(sim_->vehicle().state().collisions);
   metrics_->write(m);
@@ -407,7 +407,7 @@ void SimNode::saveCheckpoint() {
   cp.next_scan_s = next_scan_;
   cp.next_frame_s = next_frame_;
   cp.next_state_s = next_state_;
-  cp.explored_volume_m3 = explored_volume_;
+  cp.explored_volume_m3 = explored_volume_.load();
   cp.seen = sim_->coverage().seenElements();
   cp.samples = sim_->metrics().samples();
   next_checkpoint_ = cp.resume_at_s;

@@ -88,7 +88,7 @@ class SimNode : public dds::Node {
   std::unique_ptr<Simulator> sim_;
   std::mutex command_mutex_;
   std::deque<msgs::vehicle::PathCommand> commands_;
-  double explored_volume_ = 0.0;
+  std::atomic<double> explored_volume_{0.0};  // written by the map reader's thread
   std::atomic<uint64_t> last_map_stamp_{0};
   std::mutex planning_mutex_;
   OpenRequests open_requests_;

@@ -37,15 +37,27 @@ def study(out, env, *extra):
     return done.stdout
 
 
+def show_logs(run_dir):
+    """A run without a report: the end of each of its service logs, before the directory goes."""
+    logs = os.path.join(run_dir, "logs")
+    for name in sorted(os.listdir(logs)) if os.path.isdir(logs) else []:
+        with open(os.path.join(logs, name), errors="replace") as f:
+            print(f"--- {run_dir}/logs/{name} (end)\n" + "".join(f.readlines()[-15:]), flush=True)
+
+
 def test():
     with tempfile.TemporaryDirectory(prefix="swap-study-") as out:
         env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()))
         log = study(out, env)
         check("4 to fly" in log, "the study did not plan 4 runs")
+        world = os.path.splitext(os.path.basename(args.world))[0]
+        for planner, k in [(p, k) for p in ("swap", "gbplanner") for k in (1, 2)]:
+            run_dir = os.path.join(out, world, f"{planner}-level", f"run{k}")
+            if not os.path.exists(os.path.join(run_dir, "summary.json")):
+                show_logs(run_dir)
         doc = json.load(open(os.path.join(out, "study.json")))
         groups = {(g["planner"], g["camera"]): g for g in doc["groups"]}
         check(set(groups) == {("swap", "level"), ("gbplanner", "level")}, f"groups {sorted(groups)}")
-        world = os.path.splitext(os.path.basename(args.world))[0]
         for (planner, camera), g in groups.items():
             finals = []
             collisions = 0
