@@ -1,10 +1,16 @@
 #include "core/heap.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <future>
+#include <numeric>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace swap::core {
 namespace {
@@ -24,6 +30,24 @@ std::string thpMode() {
 std::string tunables() {
   const char* value = std::getenv("GLIBC_TUNABLES");
   return value ? value : "";
+}
+
+/// Allocates `bytes` from this thread's arena in blocks, writes one byte per page, frees them.
+std::size_t touchArena(std::size_t bytes) {
+  constexpr std::size_t kBlock = std::size_t(16) << 20;  // below the mmap threshold
+  const auto page = std::size_t(sysconf(_SC_PAGESIZE));
+  std::vector<char*> blocks;
+  blocks.reserve(bytes / kBlock + 1);
+  std::size_t touched = 0;
+  while (touched < bytes) {
+    auto* block = static_cast<char*>(std::malloc(kBlock));
+    if (block == nullptr) break;
+    for (std::size_t i = 0; i < kBlock; i += page) static_cast<volatile char*>(block)[i] = 0;
+    blocks.push_back(block);
+    touched += kBlock;
+  }
+  for (char* block : blocks) std::free(block);  // back into the arena, which keeps them
+  return touched;
 }
 
 }  // namespace
@@ -48,6 +72,36 @@ void useHugePageHeap(char** argv) {
   } else {
     setenv("GLIBC_TUNABLES", current.c_str(), 1);
   }
+}
+
+std::size_t reserveHeap(std::size_t bytes, unsigned threads) {
+  if (bytes == 0) return 0;
+  mallopt(M_TRIM_THRESHOLD, -1);        // never trim the main arena's top
+  mallopt(M_TOP_PAD, 64 << 20);         // a thread arena's heap (64 MiB) is never unmapped when free
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest, where its dynamic threshold ends
+  threads = std::max(threads, 1u);
+  const std::size_t share = bytes / threads;
+  std::vector<std::size_t> reserved(threads, 0);
+  std::vector<std::thread> others;
+  std::vector<std::future<void>> touched;
+  std::promise<void> release;  // alive together until all have touched, so each has an arena of its own
+  const std::shared_future<void> released = release.get_future().share();
+  for (unsigned t = 1; t < threads; ++t) {
+    std::promise<void> done;
+    touched.push_back(done.get_future());
+    others.emplace_back(
+        [&reserved, share, t, released](std::promise<void> done) {
+          reserved[t] = touchArena(share);
+          done.set_value();
+          released.wait();
+        },
+        std::move(done));
+  }
+  reserved[0] = touchArena(share);
+  for (auto& f : touched) f.wait();
+  release.set_value();
+  for (auto& thread : others) thread.join();
+  return std::accumulate(reserved.begin(), reserved.end(), std::size_t(0));
 }
 
 std::string hugePageHeapStatus() {

@@ -7,6 +7,7 @@
 // starts, so a process that wants them re-executes itself once, first thing in main().
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace swap::core {
@@ -17,6 +18,16 @@ namespace swap::core {
 /// request, "never" grants none). Call before any thread starts. Returns when no re-execution
 /// was needed or it failed; the process then runs as it was started.
 void useHugePageHeap(char** argv);
+
+/// Touches `bytes` of heap once and keeps them: a map growing later takes its nodes from pages
+/// already faulted in instead of paying a page fault (in a virtual machine a costly one) inside
+/// the scans. Split over `threads` arenas: the calling thread's, and those of threads-1 threads
+/// started here together (each gets an arena of its own, which glibc hands to the next threads
+/// started once they end: the integrator's workers). Freed memory is no longer given back to
+/// the kernel and blocks up to 32 MiB come from the heap (mallopt's M_TRIM_THRESHOLD,
+/// M_TOP_PAD and M_MMAP_THRESHOLD), so the process keeps its peak size. Returns the bytes
+/// reserved: fewer if the heap could not grow that far.
+std::size_t reserveHeap(std::size_t bytes, unsigned threads = 1);
 
 /// One line for the log: whether this process's heap is backed by huge pages, and why not.
 std::string hugePageHeapStatus();

@@ -702,6 +702,12 @@ unsigned splitDepth(const std::vector<uint64_t>& codes, size_t min_groups) {
 
 }  // namespace
 
+std::size_t heapReserveFor(const Bounds& bounds, double resolution) {
+  const octomap::point3d size = bounds.max - bounds.min;
+  const double voxels = double(size.x()) * size.y() * size.z() / (resolution * resolution * resolution);
+  return std::size_t(std::clamp(64.0 * voxels, 0.0, double(std::size_t(1) << 30)));
+}
+
 void Integrator::applyUpdates(IntegrationResult& result) {
   if (updates_.empty()) return;
   const auto t0 = Clock::now();

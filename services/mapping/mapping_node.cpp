@@ -67,6 +67,9 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   if (lo.size() != 3 || hi.size() != 3 || !(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2]))
     c.fail("bounds", "bounds.max must exceed bounds.min on every axis");
   p.filter.bounds = {point(lo), point(hi)};
+  const int64_t reserve_mb = c.getInt("heap_reserve_mb", {-1, 1 << 20});
+  p.heap_reserve_bytes =
+      reserve_mb >= 0 ? std::size_t(reserve_mb) << 20 : heapReserveFor(p.filter.bounds, p.resolution);
   try {
     p.filter.validate();
     p.stamps.validate();
@@ -157,6 +160,13 @@ msgs::mapping::MapStats MappingNode::statsMsg() const {
 }
 
 void MappingNode::integrateClouds() {
+  if (params_.heap_reserve_bytes > 0) {
+    // Here, so that the arenas reserved are this thread's and its workers' (see core/heap.hpp).
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t reserved = core::reserveHeap(params_.heap_reserve_bytes, params_.integrator.num_threads);
+    spdlog::info("heap: {} MiB reserved for the map to grow into (heap_reserve_mb), in {:.2f} s", reserved >> 20,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   // Scans wait in the reader's history, not in a DDS listener: integrating one takes tens of
   // milliseconds, and a listener thread that long busy would hold up every other sample and
   // acknowledgement of this process. The history is reliable and keep-all, 64 deep: when it is

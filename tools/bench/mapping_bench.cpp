@@ -78,14 +78,21 @@ void addScan(Series& v, const char* label, double ms, const IntegrationResult& r
 /// as a service does: stock frees millions of hash-set nodes per scan, and in one process
 /// whoever runs after it pays for that fragmentation. The child hands its series (JSON) and maps
 /// (.ot) back through `dir`.
+/// Before it starts, untimed, the child reserves `reserve.mb` MiB of heap over the arenas of its
+/// `reserve.threads` threads (core::reserveHeap), as the mapping service does.
+struct HeapReserve {
+  size_t mb = 0;
+  unsigned threads = 1;
+};
 template <class Run>
-ChildResult runInChild(const std::string& dir, const std::string& name, Run&& run) {
+ChildResult runInChild(const std::string& dir, const std::string& name, HeapReserve reserve, Run&& run) {
   std::fflush(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     int code = 0;
     try {
+      swap::core::reserveHeap(reserve.mb << 20, reserve.threads);
       Json series;
       std::vector<std::string> saved;
       run(series, [&](const octomap::OcTree& tree, const std::string& tree_name) {
@@ -120,12 +127,18 @@ int runBench(int argc, char** argv) {
   const double resolution = 0.2;
   std::string world = swap::bench::defaultWorldFile();
   bool synthetic = false;
+  int64_t heap_reserve_mb = -1;
   CLI::App app{"Mapping benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scans."};
   swap::bench::addCommonOptions(app);
   app.add_option("--scans", scans, "scans in the sequence")->check(swap::bench::atLeast(1));
   app.add_option("--threads", threads, "integrator threads")->check(swap::bench::atLeast(1));
   app.add_option("--seed", seed, "seed of the synthetic scene")
       ->check(CLI::Range(uint32_t{1}, std::numeric_limits<uint32_t>::max(), ">= 1"));
+  app.add_option("--heap-reserve-mb", heap_reserve_mb,
+                 "MiB of heap each run (stock's too) reserves before its first scan, as the mapping service's "
+                 "heap_reserve_mb: -1 = the service's default for the run's bounds (the whole key space: "
+                 "1 GiB), 0 = none")
+      ->check(CLI::Range(int64_t{-1}, int64_t{1} << 20));
   CLI::Option* world_option = swap::bench::addWorldOption(app, world);
   std::string path = "survey";
   CLI::Option* synthetic_option =
@@ -151,84 +164,92 @@ int runBench(int argc, char** argv) {
   unbounded_params.bounds = Bounds{octomap::point3d(-extent, -extent, -extent), octomap::point3d(extent, extent, extent)};
   const CloudFilter bounded_filter(bounded_params);
   const CloudFilter unbounded_filter(unbounded_params);
+  const auto reserveMb = [&](const Bounds& bounds) {
+    return heap_reserve_mb >= 0 ? size_t(heap_reserve_mb) : heapReserveFor(bounds, resolution) >> 20;
+  };
+  const size_t bounded_reserve_mb = reserveMb(bounded_params.bounds);
+  const size_t unbounded_reserve_mb = reserveMb(unbounded_params.bounds);
   IntegratorParams iparams;
   iparams.num_threads = threads;
   const swap::core::TempDir temp("swap_bench_mapping");
   const std::string& dir = temp.path();
 
-  const ChildResult stock_run = runInChild(dir, "stock", [&](Json& series, const SaveTree& save) {
-    octomap::OcTree stock(resolution);
-    std::vector<double> ms;
-    for (const RawCloud& raw : clouds) {
-      octomap::Pointcloud pc;
-      pc.reserve(raw.points.size());
-      for (const auto& p : raw.points) pc.push_back(p);
-      const auto t0 = Clock::now();
-      stock.insertPointCloud(pc, raw.origin, max_range, false, false);
-      ms.push_back(msSince(t0));
-      std::fprintf(stderr, "stock scan %zu: %.1f ms\n", ms.size() - 1, ms.back());
-    }
-    series["ms"] = ms;
-    save(stock, "");
-  });
+  const ChildResult stock_run =
+      runInChild(dir, "stock", {unbounded_reserve_mb, 1}, [&](Json& series, const SaveTree& save) {
+        octomap::OcTree stock(resolution);
+        std::vector<double> ms;
+        for (const RawCloud& raw : clouds) {
+          octomap::Pointcloud pc;
+          pc.reserve(raw.points.size());
+          for (const auto& p : raw.points) pc.push_back(p);
+          const auto t0 = Clock::now();
+          stock.insertPointCloud(pc, raw.origin, max_range, false, false);
+          ms.push_back(msSince(t0));
+          std::fprintf(stderr, "stock scan %zu: %.1f ms\n", ms.size() - 1, ms.back());
+        }
+        series["ms"] = ms;
+        save(stock, "");
+      });
 
   // The service's path: filter, integrate, encode the delta; a replica decodes and applies it.
-  const ChildResult swap_run = runInChild(dir, "swap", [&](Json& series, const SaveTree& save) {
-    octomap::OcTree bounded(resolution);
-    octomap::OcTree replica(resolution);
-    Integrator integrator(bounded, bounded_params.bounds, iparams);
-    Series v;
-    for (size_t i = 0; i < clouds.size(); ++i) {
-      auto t0 = Clock::now();
-      ValidatedCloud cloud;
-      const FilterReport report = bounded_filter.filter(clouds[i], cloud);
-      const IntegrationResult result = integrator.integrate(cloud);
-      addScan(v, "swap", msSince(t0), result);
-      if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
-      v["changed"].push_back(double(result.changed.size()));
-      t0 = Clock::now();
-      const std::vector<uint8_t> wire =
-          encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
-      v["delta_encode_ms"].push_back(msSince(t0));
-      v["delta_bytes"].push_back(double(wire.size()));
-      t0 = Clock::now();
-      applyDelta(replica, decodeDelta(wire));
-      v["delta_apply_ms"].push_back(msSince(t0));
-      // What the node's snapshot publication pays (map::serializeTree), every snapshot_period_s.
-      t0 = Clock::now();
-      v["snapshot_bytes"].push_back(double(writeSnapshot(bounded, SnapshotFormat::kFull).size()));
-      v["snapshot_ms"].push_back(msSince(t0));
-    }
-    for (const auto& [key, values] : v) series[key] = values;
-    const MapStatistics& stats = integrator.statistics();
-    series["statistics_consistent"] = computeStatistics(bounded, integrator.keyBox()) == stats;
-    series["free_volume_m3"] = stats.freeVolumeM3();
-    series["occupied_volume_m3"] = stats.occupiedVolumeM3();
-    series["unknown_volume_m3"] = stats.unknownVolumeM3();
-    save(bounded, "");
-    save(replica, "replica");
-  });
+  const ChildResult swap_run =
+      runInChild(dir, "swap", {bounded_reserve_mb, threads}, [&](Json& series, const SaveTree& save) {
+        octomap::OcTree bounded(resolution);
+        octomap::OcTree replica(resolution);
+        Integrator integrator(bounded, bounded_params.bounds, iparams);
+        Series v;
+        for (size_t i = 0; i < clouds.size(); ++i) {
+          auto t0 = Clock::now();
+          ValidatedCloud cloud;
+          const FilterReport report = bounded_filter.filter(clouds[i], cloud);
+          const IntegrationResult result = integrator.integrate(cloud);
+          addScan(v, "swap", msSince(t0), result);
+          if (!report.accepted()) std::fprintf(stderr, "scan %zu rejected: %s\n", i, toString(report.verdict));
+          v["changed"].push_back(double(result.changed.size()));
+          t0 = Clock::now();
+          const std::vector<uint8_t> wire =
+              encodeDelta(deltaFromChanges(result.changed, resolution), DeltaEncoding::kLogOdds);
+          v["delta_encode_ms"].push_back(msSince(t0));
+          v["delta_bytes"].push_back(double(wire.size()));
+          t0 = Clock::now();
+          applyDelta(replica, decodeDelta(wire));
+          v["delta_apply_ms"].push_back(msSince(t0));
+          // What the node's snapshot publication pays (map::serializeTree), every snapshot_period_s.
+          t0 = Clock::now();
+          v["snapshot_bytes"].push_back(double(writeSnapshot(bounded, SnapshotFormat::kFull).size()));
+          v["snapshot_ms"].push_back(msSince(t0));
+        }
+        for (const auto& [key, values] : v) series[key] = values;
+        const MapStatistics& stats = integrator.statistics();
+        series["statistics_consistent"] = computeStatistics(bounded, integrator.keyBox()) == stats;
+        series["free_volume_m3"] = stats.freeVolumeM3();
+        series["occupied_volume_m3"] = stats.occupiedVolumeM3();
+        series["unknown_volume_m3"] = stats.unknownVolumeM3();
+        save(bounded, "");
+        save(replica, "replica");
+      });
 
-  const ChildResult discretized_run = runInChild(dir, "discretized", [&](Json& series, const SaveTree& save) {
-    octomap::OcTree discretized(resolution);
-    Integrator integrator(discretized, bounded_params.bounds, iparams);
-    std::vector<double> ms;
-    for (const RawCloud& raw : clouds) {
-      const auto t0 = Clock::now();
-      ValidatedCloud cloud;
-      bounded_filter.filter(raw, cloud);
-      discretizeEndpoints(cloud, discretized);
-      integrator.integrate(cloud);
-      ms.push_back(msSince(t0));
-    }
-    series["ms"] = ms;
-    save(discretized, "");
-  });
+  const ChildResult discretized_run =
+      runInChild(dir, "discretized", {bounded_reserve_mb, threads}, [&](Json& series, const SaveTree& save) {
+        octomap::OcTree discretized(resolution);
+        Integrator integrator(discretized, bounded_params.bounds, iparams);
+        std::vector<double> ms;
+        for (const RawCloud& raw : clouds) {
+          const auto t0 = Clock::now();
+          ValidatedCloud cloud;
+          bounded_filter.filter(raw, cloud);
+          discretizeEndpoints(cloud, discretized);
+          integrator.integrate(cloud);
+          ms.push_back(msSince(t0));
+        }
+        series["ms"] = ms;
+        save(discretized, "");
+      });
 
   // The scans through a filter into a new tree of their own, with other integrator settings.
   const auto integrateRun = [&](const char* name, const CloudFilter& filter, const auto& region,
-                                const IntegratorParams& params) {
-    return runInChild(dir, name, [&](Json& series, const SaveTree& save) {
+                                const IntegratorParams& params, size_t reserve_mb) {
+    return runInChild(dir, name, HeapReserve{reserve_mb, params.num_threads}, [&](Json& series, const SaveTree& save) {
       octomap::OcTree tree(resolution);
       Integrator integrator(tree, region, params);
       Series v;
@@ -246,8 +267,10 @@ int runBench(int argc, char** argv) {
   // The same job one ray at a time (IntegratorParams::four_wide_cast off), for the cast's speedup.
   IntegratorParams one_wide_params = iparams;
   one_wide_params.four_wide_cast = false;
-  const ChildResult one_wide_run = integrateRun("one_wide", bounded_filter, bounded_params.bounds, one_wide_params);
-  const ChildResult unbounded_run = integrateRun("unbounded", unbounded_filter, fullKeyBox(), iparams);
+  const ChildResult one_wide_run =
+      integrateRun("one_wide", bounded_filter, bounded_params.bounds, one_wide_params, bounded_reserve_mb);
+  const ChildResult unbounded_run =
+      integrateRun("unbounded", unbounded_filter, fullKeyBox(), iparams, unbounded_reserve_mb);
 
   const octomap::OcTree& stock = *stock_run.trees.at("");
   const octomap::OcTree& bounded = *swap_run.trees.at("");
@@ -278,6 +301,8 @@ int runBench(int argc, char** argv) {
   out["max_range_m"] = rounded(max_range, 1);
   out["threads"] = threads;
   out["heap"] = swap::core::hugePageHeapStatus();
+  out["heap_reserve_mb_bounded"] = bounded_reserve_mb;  // each run's, stock's as the unbounded one's
+  out["heap_reserve_mb_unbounded"] = unbounded_reserve_mb;
   out["stock_median_ms"] = rounded(stock_med, 2);
   out["swap_median_ms"] = rounded(swap_med, 2);
   out["speedup"] = rounded(swap_med > 0 ? stock_med / swap_med : 0.0, 2);
