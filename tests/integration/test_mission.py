@@ -82,11 +82,17 @@ def test():
             "planner": [b("swap_planner")],
             "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
         }
+        # While the planner restarts, or meshing works off its backlog, the unpaced simulation runs
+        # on at several times the wall clock (time does not stop for them), and the hold timeout and
+        # the mesh wait are simulated time: these tests are about holding and resuming, waiting and
+        # inspecting; the timeouts have their unit tests.
+        supervisor_config = {}
         if args.kill_planner:
-            # While the planner restarts, the unpaced simulation runs on at several times the wall
-            # clock (time does not stop for a dead planner), and the hold timeout is simulated time:
-            # this test is about holding and resuming, the timeout has its unit test.
-            services["supervisor"] += ["--config", config_copy(args.bin, "supervisor", out, hold_timeout_s=300)]
+            supervisor_config["hold_timeout_s"] = 300
+        if args.stall_meshing:
+            supervisor_config["mesh_wait_s"] = 300
+        if supervisor_config:
+            services["supervisor"] += ["--config", config_copy(args.bin, "supervisor", out, **supervisor_config)]
         procs = {}
         for n, argv in services.items():
             procs[n] = group.start(n, argv)
