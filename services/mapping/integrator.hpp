@@ -74,14 +74,14 @@ struct IntegrationResult {
   double update_ms = 0.0;           ///< tree update
 };
 
-/// Integrates validated clouds into one tree, clipped to a key box, and keeps volume statistics of
-/// that box up to date from the class changes it makes (exact as long as nobody else edits the
-/// tree; call recomputeStatistics() after outside edits).
 /// The heap a tree of `bounds` could take at full `resolution`: 64 B a voxel (a leaf, its share
 /// of its parent's child array and of the inner nodes above, with malloc's headers), at most
 /// 1 GiB. What the mapping service reserves by default (heap_reserve_mb: -1, core::reserveHeap).
 std::size_t heapReserveFor(const Bounds& bounds, double resolution);
 
+/// Integrates validated clouds into one tree, clipped to a key box, and keeps volume statistics of
+/// that box up to date from the class changes it makes (exact as long as nobody else edits the
+/// tree; call recomputeStatistics() after outside edits).
 class Integrator {
  public:
   /// The tree must outlive the integrator. Throws MappingError on bad bounds or parameters.
