@@ -7,6 +7,7 @@ max_range: 50                 # [m] longer returns only clear free space
 min_range: 0.3                # [m] shorter returns are dropped (hits on the robot itself)
 max_points: 262144            # clouds with more points are rejected whole
 threads: 2                    # ray casting threads
+block_pool: true              # the map's nodes (blocks <= 64 B) from swap's pool, without malloc's headers: half the memory (common/core/block_pool.hpp); false = malloc
 heap_reserve_mb: -1           # [MiB] heap faulted in at start for the map to grow into (no page faults in the scans); -1 = 64 B per voxel of the bounds, at most 1024; 0 = none
 discretize_endpoints: true    # one ray per end voxel (octomap discretize); bench_mapping compares it with exact
 keep_occupied: true           # rays never clear an occupied voxel: thin plates survive grazing rays (static sites; false = stock OctoMap)

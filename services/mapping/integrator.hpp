@@ -76,7 +76,8 @@ struct IntegrationResult {
 
 /// The heap a tree of `bounds` could take at full `resolution`: 64 B a voxel (a leaf, its share
 /// of its parent's child array and of the inner nodes above, with malloc's headers), at most
-/// 1 GiB. What the mapping service reserves by default (heap_reserve_mb: -1, core::reserveHeap).
+/// 1 GiB. What the mapping service reserves by default (heap_reserve_mb: -1, core::reserveTreeHeap);
+/// on the block pool (no malloc headers) the same bytes hold about twice the voxels.
 std::size_t heapReserveFor(const Bounds& bounds, double resolution);
 
 /// Integrates validated clouds into one tree, clipped to a key box, and keeps volume statistics of

@@ -7,10 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/block_pool.hpp"
 #include "core/file.hpp"
 #include "core/heap.hpp"
-#include "map/map_replica.hpp"
 #include "map/map_codec.hpp"
+#include "map/map_replica.hpp"
 
 namespace swap::mapping {
 using namespace swap::map;  // the map codec
@@ -67,6 +68,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   if (lo.size() != 3 || hi.size() != 3 || !(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2]))
     c.fail("bounds", "bounds.max must exceed bounds.min on every axis");
   p.filter.bounds = {point(lo), point(hi)};
+  p.block_pool = c.getBool("block_pool");
   const int64_t reserve_mb = c.getInt("heap_reserve_mb", {-1, 1 << 20});
   p.heap_reserve_bytes =
       reserve_mb >= 0 ? std::size_t(reserve_mb) << 20 : heapReserveFor(p.filter.bounds, p.resolution);
@@ -86,7 +88,8 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
       filter_(params_.filter),
       gate_(params_.stamps) {
   namespace fs = std::filesystem;
-  spdlog::info("{}", core::hugePageHeapStatus());
+  if (params_.block_pool) core::enableBlockPool();
+  spdlog::info("{}; {}", core::hugePageHeapStatus(), core::blockPoolStatus());
   if (!params_.state_dir.empty()) {
     fs::create_directories(params_.state_dir);
     const auto map_file = fs::path(params_.state_dir) / "map.swapmap";
@@ -161,9 +164,10 @@ msgs::mapping::MapStats MappingNode::statsMsg() const {
 
 void MappingNode::integrateClouds() {
   if (params_.heap_reserve_bytes > 0) {
-    // Here, so that the arenas reserved are this thread's and its workers' (see core/heap.hpp).
+    // Here, so that without the block pool the arenas reserved are this thread's and its
+    // workers' (see core/heap.hpp).
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t reserved = core::reserveHeap(params_.heap_reserve_bytes, params_.integrator.num_threads);
+    const std::size_t reserved = core::reserveTreeHeap(params_.heap_reserve_bytes, params_.integrator.num_threads);
     spdlog::info("heap: {} MiB reserved for the map to grow into (heap_reserve_mb), in {:.2f} s", reserved >> 20,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }

@@ -39,7 +39,8 @@ struct MappingNodeParams {
   double persist_period_s = 10.0;    ///< [s wall] map file interval
   std::string state_dir;             ///< map.swapmap + epoch file; "" = no persistence
   std::string export_bt;             ///< .bt written on stop; "" = none
-  std::size_t heap_reserve_bytes = 0;  ///< heap touched at start for the map to grow into (core::reserveHeap)
+  bool block_pool = true;            ///< the map's nodes from core/block_pool.hpp instead of malloc
+  std::size_t heap_reserve_bytes = 0;  ///< heap touched at start for the map to grow into (core::reserveTreeHeap)
 
   static MappingNodeParams fromConfig(const core::Config& config);
 };

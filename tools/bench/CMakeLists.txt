@@ -9,7 +9,7 @@ target_link_libraries(swap_bench_support PUBLIC swap::core swap::sim_core swap::
 
 swap_add_bench(NAME dds SOURCES dds_bench.cpp LIBS swap_bench_support swap::dds)
 swap_add_bench(NAME lidar SOURCES lidar_bench.cpp LIBS swap_bench_support)
-swap_add_bench(NAME mapping SOURCES mapping_bench.cpp LIBS swap_bench_support)
+swap_add_bench(NAME mapping SOURCES mapping_bench.cpp LIBS swap_bench_support swap::block_pool)
 find_package(ZLIB REQUIRED)  # the journal checksum's stock reference
 swap_add_bench(NAME meshing SOURCES meshing_bench.cpp LIBS swap_bench_support swap::meshing_core swap::core ZLIB::ZLIB)
 swap_add_bench(NAME tsp SOURCES tsp_bench.cpp LIBS swap_bench_support swap::tsp)

@@ -2,7 +2,7 @@
 // each into its own fresh tree in the same order. Prints one JSON object on stdout.
 //
 //   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic]
-//                      [--path survey|flight] [--json]
+//                      [--path survey|flight] [--heap-reserve-mb MB] [--block-pool B] [--json]
 //
 // Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world:
 // on the survey path (poses far apart, mostly new space in every scan: the worst case) or on a
@@ -12,6 +12,7 @@
 #include "bench/bench_support.hpp"
 #include "mapping/cloud_filter.hpp"
 #include "mapping/integrator.hpp"
+#include "core/block_pool.hpp"
 #include "core/file.hpp"
 #include "core/heap.hpp"
 #include "core/temp_dir.hpp"
@@ -78,11 +79,13 @@ void addScan(Series& v, const char* label, double ms, const IntegrationResult& r
 /// as a service does: stock frees millions of hash-set nodes per scan, and in one process
 /// whoever runs after it pays for that fragmentation. The child hands its series (JSON) and maps
 /// (.ot) back through `dir`.
-/// Before it starts, untimed, the child reserves `reserve.mb` MiB of heap over the arenas of its
-/// `reserve.threads` threads (core::reserveHeap), as the mapping service does.
+/// Before it starts, untimed, the child serves small blocks from the block pool if asked to and
+/// reserves `reserve.mb` MiB of heap for its tree (core::reserveTreeHeap: in the pool, or over
+/// the arenas of its `reserve.threads` threads), as the mapping service does.
 struct HeapReserve {
   size_t mb = 0;
   unsigned threads = 1;
+  bool block_pool = true;
 };
 template <class Run>
 ChildResult runInChild(const std::string& dir, const std::string& name, HeapReserve reserve, Run&& run) {
@@ -92,7 +95,8 @@ ChildResult runInChild(const std::string& dir, const std::string& name, HeapRese
   if (pid == 0) {
     int code = 0;
     try {
-      swap::core::reserveHeap(reserve.mb << 20, reserve.threads);
+      if (reserve.block_pool) swap::core::enableBlockPool();
+      swap::core::reserveTreeHeap(reserve.mb << 20, reserve.threads);
       Json series;
       std::vector<std::string> saved;
       run(series, [&](const octomap::OcTree& tree, const std::string& tree_name) {
@@ -128,6 +132,7 @@ int runBench(int argc, char** argv) {
   std::string world = swap::bench::defaultWorldFile();
   bool synthetic = false;
   int64_t heap_reserve_mb = -1;
+  bool block_pool = true;
   CLI::App app{"Mapping benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scans."};
   swap::bench::addCommonOptions(app);
   app.add_option("--scans", scans, "scans in the sequence")->check(swap::bench::atLeast(1));
@@ -139,6 +144,9 @@ int runBench(int argc, char** argv) {
                  "heap_reserve_mb: -1 = the service's default for the run's bounds (the whole key space: "
                  "1 GiB), 0 = none")
       ->check(CLI::Range(int64_t{-1}, int64_t{1} << 20));
+  app.add_option("--block-pool", block_pool,
+                 "swap's runs take their small blocks from the block pool, as the mapping service's block_pool "
+                 "(core/block_pool.hpp); false = malloc. Stock always runs on malloc");
   CLI::Option* world_option = swap::bench::addWorldOption(app, world);
   std::string path = "survey";
   CLI::Option* synthetic_option =
@@ -171,11 +179,13 @@ int runBench(int argc, char** argv) {
   const size_t unbounded_reserve_mb = reserveMb(unbounded_params.bounds);
   IntegratorParams iparams;
   iparams.num_threads = threads;
+  const HeapReserve bounded_heap{bounded_reserve_mb, threads, block_pool};
   const swap::core::TempDir temp("swap_bench_mapping");
   const std::string& dir = temp.path();
 
+  // Stock as it ships, on malloc: on the block pool it took 5 % longer (its hash sets' nodes churn).
   const ChildResult stock_run =
-      runInChild(dir, "stock", {unbounded_reserve_mb, 1}, [&](Json& series, const SaveTree& save) {
+      runInChild(dir, "stock", {unbounded_reserve_mb, 1, /*block_pool=*/false}, [&](Json& series, const SaveTree& save) {
         octomap::OcTree stock(resolution);
         std::vector<double> ms;
         for (const RawCloud& raw : clouds) {
@@ -193,7 +203,7 @@ int runBench(int argc, char** argv) {
 
   // The service's path: filter, integrate, encode the delta; a replica decodes and applies it.
   const ChildResult swap_run =
-      runInChild(dir, "swap", {bounded_reserve_mb, threads}, [&](Json& series, const SaveTree& save) {
+      runInChild(dir, "swap", bounded_heap, [&](Json& series, const SaveTree& save) {
         octomap::OcTree bounded(resolution);
         octomap::OcTree replica(resolution);
         Integrator integrator(bounded, bounded_params.bounds, iparams);
@@ -230,7 +240,7 @@ int runBench(int argc, char** argv) {
       });
 
   const ChildResult discretized_run =
-      runInChild(dir, "discretized", {bounded_reserve_mb, threads}, [&](Json& series, const SaveTree& save) {
+      runInChild(dir, "discretized", bounded_heap, [&](Json& series, const SaveTree& save) {
         octomap::OcTree discretized(resolution);
         Integrator integrator(discretized, bounded_params.bounds, iparams);
         std::vector<double> ms;
@@ -249,7 +259,8 @@ int runBench(int argc, char** argv) {
   // The scans through a filter into a new tree of their own, with other integrator settings.
   const auto integrateRun = [&](const char* name, const CloudFilter& filter, const auto& region,
                                 const IntegratorParams& params, size_t reserve_mb) {
-    return runInChild(dir, name, HeapReserve{reserve_mb, params.num_threads}, [&](Json& series, const SaveTree& save) {
+    const HeapReserve heap{reserve_mb, params.num_threads, block_pool};
+    return runInChild(dir, name, heap, [&](Json& series, const SaveTree& save) {
       octomap::OcTree tree(resolution);
       Integrator integrator(tree, region, params);
       Series v;
@@ -303,6 +314,7 @@ int runBench(int argc, char** argv) {
   out["heap"] = swap::core::hugePageHeapStatus();
   out["heap_reserve_mb_bounded"] = bounded_reserve_mb;  // each run's, stock's as the unbounded one's
   out["heap_reserve_mb_unbounded"] = unbounded_reserve_mb;
+  out["block_pool"] = block_pool;
   out["stock_median_ms"] = rounded(stock_med, 2);
   out["swap_median_ms"] = rounded(swap_med, 2);
   out["speedup"] = rounded(swap_med > 0 ? stock_med / swap_med : 0.0, 2);
