@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
@@ -251,7 +252,8 @@ std::size_t reserveBlocks(std::size_t block_size, std::size_t bytes) {
   const std::uintptr_t end = std::min(start + bytes, base + (k + 1) * kClassBytes);
   if (start >= end) return 0;
   if (madvise(reinterpret_cast<void*>(start), end - start, MADV_POPULATE_WRITE) != 0) {
-    // An older kernel: a write fault that changes nothing, atomic against a thread using the block.
+    if (errno != EINVAL) return 0;  // no memory for it
+    // A kernel before 5.14: a write fault that changes nothing, atomic against a thread using the block.
     for (std::uintptr_t p = start; p < end; p += page) {
       reinterpret_cast<std::atomic<char>*>(p)->fetch_add(0, std::memory_order_relaxed);
     }
