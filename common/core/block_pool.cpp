@@ -40,8 +40,11 @@ constexpr std::size_t blockBytes(unsigned k) { return 16 * std::size_t(k + 1); }
 // Published once (after g_next); a pointer inside [base, base + kRange) is a pool block. An
 // acquire load (a plain load on x86) that sees it also sees g_next set.
 std::atomic<std::uintptr_t> g_base{0};
-std::atomic<char*> g_next[kClasses];  // each class's first block not yet carved
-std::atomic<bool> g_exhausted[kClasses];
+std::atomic<char*> g_next[kClasses];  // each class's first block not carved yet; past its end: exhausted
+
+/// Where class k's part of the range begins and ends.
+std::uintptr_t classBegin(unsigned k) { return g_base.load(std::memory_order_relaxed) + k * kClassBytes; }
+std::uintptr_t classEnd(unsigned k) { return classBegin(k + 1); }
 
 // The depot: blocks that threads handed back, linked through the blocks (no allocation under
 // the lock). Free lists are chained by their heads' second word, and a list's length is kept in
@@ -148,13 +151,10 @@ void* pop(ClassCache& c) {
       return carve(c, k);
     }
   }
-  if (g_exhausted[k].load(std::memory_order_relaxed)) return nullptr;
+  const auto class_end = reinterpret_cast<char*>(classEnd(k));
+  if (g_next[k].load(std::memory_order_relaxed) + kChunk > class_end) return nullptr;  // exhausted
   char* chunk = g_next[k].fetch_add(kChunk, std::memory_order_relaxed);
-  const auto class_end = reinterpret_cast<char*>(g_base.load(std::memory_order_relaxed) + (k + 1) * kClassBytes);
-  if (chunk + kChunk > class_end) {
-    g_exhausted[k].store(true, std::memory_order_relaxed);
-    return nullptr;
-  }
+  if (chunk + kChunk > class_end) return nullptr;
   c.bump = chunk;
   c.end = chunk + kChunk;
   return carve(c, k);
@@ -249,7 +249,7 @@ std::size_t reserveBlocks(std::size_t block_size, std::size_t bytes) {
   const unsigned k = classOf(block_size);
   const auto page = std::size_t(sysconf(_SC_PAGESIZE));
   const auto start = reinterpret_cast<std::uintptr_t>(g_next[k].load()) & ~(page - 1);
-  const std::uintptr_t end = std::min(start + bytes, base + (k + 1) * kClassBytes);
+  const std::uintptr_t end = std::min(start + bytes, classEnd(k));
   if (start >= end) return 0;
   if (madvise(reinterpret_cast<void*>(start), end - start, MADV_POPULATE_WRITE) != 0) {
     if (errno != EINVAL) return 0;  // no memory for it
@@ -273,7 +273,7 @@ std::size_t blockPoolCarvedBytes(std::size_t block_size) {
   if (base == 0 || block_size == 0 || block_size > kMaxBlock) return 0;
   const unsigned k = classOf(block_size);
   const auto next = reinterpret_cast<std::uintptr_t>(g_next[k].load());
-  return std::min(next, base + (k + 1) * kClassBytes) - (base + k * kClassBytes);
+  return std::min(next, classEnd(k)) - classBegin(k);
 }
 
 std::string blockPoolStatus() {
