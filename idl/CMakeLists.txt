@@ -21,9 +21,25 @@ foreach(name IN LISTS SWAP_IDL_FILES)
   list(APPEND gen_sources ${gen_dir}/${name}.cxx ${gen_dir}/${name}PubSubTypes.cxx)
 endforeach()
 
+# The wire checks (swap_idl.py): every sample's CDR bytes are walked before fastcdr decodes them.
+set(idl_paths)
+foreach(name IN LISTS SWAP_IDL_FILES)
+  list(APPEND idl_paths ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+endforeach()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_custom_command(
+  OUTPUT ${gen_dir}/wire_check.hpp ${gen_dir}/wire_check.cpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py wire-check --out ${gen_dir}
+          -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_paths}
+  DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py
+  COMMENT "swap_idl.py wire-check"
+  VERBATIM)
+list(APPEND gen_sources ${gen_dir}/wire_check.cpp)
+
 add_library(swap_msgs ${gen_sources})
 add_library(swap::msgs ALIAS swap_msgs)
-target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swap_msgs PUBLIC fastcdr fastrtps)
 # Generated code is not ours to warn about.
 target_compile_options(swap_msgs PRIVATE -w)

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "dds/endpoints.hpp"
+#include "dds/raw.hpp"
 #include "dds/service.hpp"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/mapPubSubTypes.h"
@@ -163,6 +164,7 @@ TEST(Endpoints, ReliableCloudArrivesIntactInProcess) {
   dds::Participant participant(testOptions());
   std::atomic<int> received{0};
   msgs::sensor::SegmentedCloud sent;
+  sent.sensor_pose().orientation().w(1);
   sent.xyz().assign(3000, 1.5f);
   sent.semantic().assign(1000, 3);
   sent.flags().assign(1000, 0);
@@ -186,37 +188,85 @@ TEST(Endpoints, SamplesBeyondTheBoundsNeverReachTheHandler) {
   dds::Writer<msgs::vehicle::PathCommandPubSubType> writer(participant, dds::topics::kVehicleCommand);
   ASSERT_TRUE(writer.waitForReaders(1, 5s));
   msgs::vehicle::PathCommand huge;
+  huge.path_id(1);
   huge.waypoints().resize(dds::bounds::kWaypoints + 1);
-  EXPECT_THAT(dds::outOfBounds(huge), testing::HasSubstr("waypoints: 100001 > 100000"));
+  EXPECT_THAT(dds::invalid(huge), testing::HasSubstr("waypoints: 100001 > 100000"));
   ASSERT_TRUE(writer.write(huge));
   msgs::vehicle::PathCommand fine;
+  fine.path_id(2);
   fine.waypoints().resize(3);
   ASSERT_TRUE(writer.write(fine));
   ASSERT_TRUE(dds::waitForCount([&] { return received.load(); }, 1, 5s));
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(received.load(), 1);  // only the path within the bounds
-  EXPECT_EQ(reader.droppedOutOfBounds(), 1u);
+  EXPECT_EQ(reader.refused(), 1u);
 }
 
-TEST(Bounds, EveryMessageWithSequencesIsChecked) {
-  msgs::sensor::SegmentedCloud cloud;
-  cloud.semantic().resize(dds::bounds::kCloudPoints + 1);
-  EXPECT_THAT(dds::outOfBounds(cloud), testing::HasSubstr("semantic"));
-  msgs::mapping::MapSnapshot snapshot;
-  snapshot.header().frame_id(std::string(dds::bounds::kText + 1, 'w'));
-  EXPECT_THAT(dds::outOfBounds(snapshot), testing::HasSubstr("header.frame_id"));
-  msgs::mission::MissionStatus status;
-  status.timeline().resize(dds::bounds::kTimeline + 1);
-  EXPECT_THAT(dds::outOfBounds(status), testing::HasSubstr("timeline"));
-  msgs::semantic::SemanticMesh mesh;
-  mesh.holes().resize(2);
-  mesh.holes()[0].edges().resize(dds::bounds::kMeshFaces);
-  mesh.holes()[1].edges().resize(1);
-  EXPECT_THAT(dds::outOfBounds(mesh), testing::HasSubstr("holes[].edges"));
+// The bytes of a valid sample, as Fast DDS puts them on the wire.
+template <class PubSubType>
+std::vector<uint8_t> wireBytes(const typename PubSubType::type& message) {
+  PubSubType type;
+  auto* data = const_cast<typename PubSubType::type*>(&message);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  EXPECT_TRUE(type.serialize(data, &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+TEST(Endpoints, MalformedBytesFromAnotherParticipantAreCountedWithTheirSenderAndNeverCrash) {
+  // A peer that writes raw bytes under swap's type name, as a buggy or hostile one could: a
+  // boolean byte of 2, a wrong encapsulation, a cut payload. fastcdr throws on the first two;
+  // before the safe type support, that exception ended the receiving process.
+  dds::Participant participant(testOptions());
+  auto hostile_options = testOptions();
+  hostile_options.name = "hostile_peer";
+  dds::Participant hostile(hostile_options);
+  dds::Rejections::process().clear();
+  std::atomic<int> received{0};
+  dds::Reader<msgs::sim::ClockPubSubType> reader(
+      participant, dds::topics::kClock, [&](const msgs::sim::Clock& c, const dds::fdds::SampleInfo&) {
+        EXPECT_EQ(c.time_ns(), 42u);
+        ++received;
+      });
+  dds::RawWriter writer(hostile, dds::topics::kClock);
+  ASSERT_TRUE(dds::waitForCount([&] { return writer.matchedReaders(); }, 1, 5s));
+  msgs::sim::Clock tick;
+  tick.time_ns(42);
+  tick.paused(true);
+  const auto good = wireBytes<msgs::sim::ClockPubSubType>(tick);
+  auto send = [&](std::vector<uint8_t> bytes) {
+    dds::RawSample sample{std::move(bytes), {}};
+    ASSERT_TRUE(writer.write(sample));
+    std::this_thread::sleep_for(20ms);  // best effort, keep last 1: one at a time
+  };
+  auto bad_bool = good;
+  bad_bool.back() = 2;  // `paused` is the last byte
+  send(bad_bool);
+  auto bad_encapsulation = good;
+  bad_encapsulation[0] = 0x7f;
+  send(bad_encapsulation);
+  send({good.begin(), good.begin() + 9});
+  send(good);
+  ASSERT_TRUE(dds::waitForCount([&] { return received.load(); }, 1, 5s));
+  ASSERT_TRUE(dds::waitForCount([&] { return static_cast<int>(reader.refused()); }, 3, 5s));
+  EXPECT_EQ(received.load(), 1);
+  const auto entries = dds::Rejections::process().top(8);
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].topic, "swap/sim/clock");
+  EXPECT_EQ(entries[0].sender, "unauthenticated:hostile_peer");
+  EXPECT_EQ(entries[0].count, 3u);
+  EXPECT_THAT(entries[0].last_reason, testing::HasSubstr("needs 8 bytes"));
+}
+
+TEST(Endpoints, AHeartbeatWhoseKeyOverflowsItsBufferIsDroppedNotFatal) {
+  // The generated getKey serializes the key into a fixed buffer and throws past its end; Fast
+  // DDS calls it on the receive thread for a keyed sample that comes without a key hash.
   msgs::health::Heartbeat beat;
-  beat.status(std::string(dds::bounds::kText + 1, 's'));
-  EXPECT_THAT(dds::outOfBounds(beat), testing::HasSubstr("status"));
-  EXPECT_EQ(dds::outOfBounds(msgs::sensor::SegmentedCloud{}), "");
+  beat.service(std::string(5000, 'k'));
+  dds::SafeTypeSupport<msgs::health::HeartbeatPubSubType> type;
+  eprosima::fastrtps::rtps::InstanceHandle_t handle;
+  EXPECT_FALSE(type.getKey(&beat, &handle, false));
+  msgs::health::HeartbeatPubSubType stock;
+  EXPECT_ANY_THROW(stock.getKey(&beat, &handle, false));
 }
 
 TEST(Endpoints, PollingReaderTakesSamples) {
@@ -246,6 +296,7 @@ TEST(Endpoints, AWorkerWaitsForSamplesAndTakesThemOneAtATime) {
   EXPECT_FALSE(reader.waitForSample(50ms));
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 45ms);
   msgs::sensor::SegmentedCloud cloud;
+  cloud.sensor_pose().orientation().w(1);
   for (uint64_t seq = 1; seq <= 3; ++seq) {
     cloud.header().seq(seq);
     ASSERT_TRUE(writer.write(cloud));
@@ -263,7 +314,7 @@ TEST(Endpoints, AWorkerWaitsForSamplesAndTakesThemOneAtATime) {
 TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
   dds::Participant participant(testOptions());
   std::atomic<int> calls{0};
-  const dds::TopicSpec topic{"swap/test/throwing", "reliable_stream"};
+  const dds::Topic<msgs::sim::ClockPubSubType> topic{"swap/test/throwing", "reliable_stream"};
   dds::Reader<msgs::sim::ClockPubSubType> reader(participant, topic,
                                            [&](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) {
                                              ++calls;

@@ -9,6 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <mutex>
@@ -17,8 +18,10 @@
 #include <vector>
 
 #include "core/log.hpp"
-#include "dds/bounds.hpp"
 #include "dds/participant.hpp"
+#include "dds/rejections.hpp"
+#include "dds/type_support.hpp"
+#include "dds/validation.hpp"
 
 namespace swap::dds {
 
@@ -46,9 +49,9 @@ class Writer {
  public:
   using Message = typename PubSubType::type;
 
-  Writer(Participant& participant, const TopicSpec& spec) : participant_(participant) {
+  Writer(Participant& participant, const Topic<PubSubType>& spec) : participant_(participant) {
     const auto profile = std::string(spec.qos) + "_writer";
-    writer_ = participant.publisher().create_datawriter_with_profile(&participant.topic<PubSubType>(spec), profile);
+    writer_ = participant.publisher().create_datawriter_with_profile(&participant.topic(spec), profile);
     if (!writer_)
       throw std::runtime_error("cannot create DDS writer for '" + std::string(spec.name) + "' with profile '" +
                                profile + "'" + (participant.secure() ? permissionHint() : ""));
@@ -82,6 +85,8 @@ class Writer {
 
 /// Receives messages of one IDL type. With a callback, every valid sample is handed to it on the
 /// middleware's listener thread (keep it short, hand work to your own thread); without, call take().
+/// A sample that does not pass validation.hpp never reaches the callback or take(): it is
+/// counted per topic and sender (rejections.hpp) and dropped.
 template <class PubSubType>
 class Reader : private fdds::DataReaderListener {
  public:
@@ -90,22 +95,22 @@ class Reader : private fdds::DataReaderListener {
   /// alive / not-alive writer counts after a liveliness change, and the writer concerned.
   using LivelinessCallback = std::function<void(const fdds::LivelinessChangedStatus&)>;
 
-  Reader(Participant& participant, const TopicSpec& spec, Callback on_message = {},
+  Reader(Participant& participant, const Topic<PubSubType>& spec, Callback on_message = {},
          LivelinessCallback on_liveliness = {})
       : participant_(participant),
+        topic_(spec.name),
         on_message_(std::move(on_message)),
-        on_liveliness_(std::move(on_liveliness)),
-        out_of_bounds_("sample dropped on " + std::string(spec.name) + ", beyond swap's bounds") {
+        on_liveliness_(std::move(on_liveliness)) {
     const auto profile = std::string(spec.qos) + "_reader";
     const bool listen = static_cast<bool>(on_message_) || static_cast<bool>(on_liveliness_);
     fdds::StatusMask mask = fdds::StatusMask::none();
     if (on_message_) mask |= fdds::StatusMask::data_available();
     if (on_liveliness_) mask |= fdds::StatusMask::liveliness_changed();
     reader_ = participant.subscriber().create_datareader_with_profile(
-        &participant.topic<PubSubType>(spec), profile, listen ? this : nullptr, mask);
+        &participant.topic(spec), profile, listen ? this : nullptr, mask);
     if (!reader_)
-      throw std::runtime_error("cannot create DDS reader for '" + std::string(spec.name) + "' with profile '" +
-                               profile + "'" + (participant.secure() ? permissionHint() : ""));
+      throw std::runtime_error("cannot create DDS reader for '" + topic_ + "' with profile '" + profile + "'" +
+                               (participant.secure() ? permissionHint() : ""));
   }
   ~Reader() override {
     reader_->set_listener(nullptr);
@@ -114,18 +119,21 @@ class Reader : private fdds::DataReaderListener {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes up to `max_samples` valid samples waiting within the bounds (for readers without a
-  /// callback); the rest stay in the reader's history, which the QoS bounds.
+  /// Takes up to `max_samples` valid samples waiting (for readers without a callback); the rest
+  /// stay in the reader's history, which the QoS bounds.
   std::vector<Message> take(size_t max_samples = SIZE_MAX) {
     std::vector<Message> out;
-    Message message;
+    Received<Message> sample;
     fdds::SampleInfo info;
-    while (out.size() < max_samples && reader_->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (const auto why = outOfBounds(message); !why.empty()) out_of_bounds_.record(why);
-      else out.push_back(message);
-    }
+    while (out.size() < max_samples && takeNext(sample, info))
+      if (accepted(sample, info)) out.push_back(sample);
     return out;
+  }
+
+  /// Counts a well-formed sample that the handler refuses by its own rules, with its sender.
+  void reject(const fdds::SampleInfo& info, const std::string& why) {
+    ++refused_;
+    Rejections::process().record(topic_, participant_.senderIdentity(info), why);
   }
 
   /// Blocks until a sample is waiting (true) or the timeout passes (false).
@@ -142,25 +150,32 @@ class Reader : private fdds::DataReaderListener {
     return waitForCount([this] { return matchedWriters(); }, n, timeout);
   }
   fdds::DataReader& raw() { return *reader_; }
-  /// Samples dropped for exceeding the bounds.
-  uint64_t droppedOutOfBounds() const { return out_of_bounds_.total(); }
+  /// Samples this reader refused (validation.hpp, or reject()).
+  uint64_t refused() const { return refused_.load(); }
 
  private:
-  void on_data_available(fdds::DataReader* reader) override {
-    Message message;
+  bool takeNext(Received<Message>& sample, fdds::SampleInfo& info) {
+    // The type support (type_support.hpp) decodes into the Received it is given.
+    return reader_->take_next_sample(static_cast<Message*>(&sample), &info) == ReturnCode::RETCODE_OK;
+  }
+  bool accepted(const Received<Message>& sample, const fdds::SampleInfo& info) {
+    if (!info.valid_data) return false;
+    std::string why = sample.refused;
+    if (why.empty()) why = invalid(static_cast<const Message&>(sample));
+    if (why.empty()) return true;
+    reject(info, why);
+    return false;
+  }
+  void on_data_available(fdds::DataReader*) override {
+    Received<Message> sample;
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&message, &info) == ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      // Sequences beyond swap's bounds (dds/bounds.hpp) never reach a handler.
-      if (const auto why = outOfBounds(message); !why.empty()) {
-        out_of_bounds_.record(why);
-        continue;
-      }
+    while (takeNext(sample, info)) {
+      if (!accepted(sample, info)) continue;
       // A handler that throws on one bad sample must not take the process (or the listener) down.
       try {
-        on_message_(message, info);
+        on_message_(sample, info);
       } catch (const std::exception& e) {
-        spdlog::error("{}: message handler failed: {}", reader->get_topicdescription()->get_name(), e.what());
+        spdlog::error("{}: message handler failed: {}", topic_, e.what());
       }
     }
   }
@@ -169,10 +184,16 @@ class Reader : private fdds::DataReaderListener {
   }
 
   Participant& participant_;
+  std::string topic_;
   Callback on_message_;
   LivelinessCallback on_liveliness_;
-  core::RateLimitedWarning out_of_bounds_;
+  std::atomic<uint64_t> refused_{0};
   fdds::DataReader* reader_ = nullptr;
 };
+
+template <class PubSubType>
+Writer(Participant&, const Topic<PubSubType>&) -> Writer<PubSubType>;
+template <class PubSubType>
+Reader(Participant&, const Topic<PubSubType>&) -> Reader<PubSubType>;
 
 }  // namespace swap::dds

@@ -35,8 +35,9 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
     // carries the certificate's subject name.
     const auto* subject =
         eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
-    identities_[prefix] = subject && !subject->empty() ? rfc2253(*subject)
-                                                       : "unauthenticated:" + std::string(info.info.m_participantName);
+    // Names come from the remote participant: printable and short before they reach logs and pages.
+    identities_[prefix] = subject && !subject->empty() ? printable(rfc2253(*subject))
+                                                       : "unauthenticated:" + printable(info.info.m_participantName.to_string());
   }
 
   void onParticipantAuthentication(fdds::DomainParticipant*,
@@ -48,6 +49,13 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
       guid << info.guid.guidPrefix;
       rejected_.record("participant " + guid.str() + " is ignored");
     }
+  }
+
+  static std::string printable(const std::string& s) {
+    std::string out = s.substr(0, 128);
+    for (auto& c : out)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    return out;
   }
 
   /// Fast DDS reports subjects in OpenSSL's "/O=swap/OU=operator/CN=operator" form; swap names

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "dds/topics.hpp"
+#include "dds/type_support.hpp"
 
 namespace swap::dds {
 
@@ -79,10 +80,15 @@ class Participant {
   /// True when this participant runs with DDS-Security (authentication, access control, crypto).
   bool secure() const { return secure_; }
 
-  /// The topic `spec.name` of type PubSubType (registered on first use, shared afterwards).
+  /// The topic `spec.name` (registered on first use, shared afterwards), its type registered with
+  /// the safe type support (type_support.hpp).
   template <class PubSubType>
-  fdds::Topic& topic(const TopicSpec& spec) {
-    return topicFor(std::string(spec.name), fdds::TypeSupport(new PubSubType()));
+  fdds::Topic& topic(const Topic<PubSubType>& spec) {
+    return topicFor(std::string(spec.name), fdds::TypeSupport(new SafeTypeSupport<PubSubType>()));
+  }
+  /// A topic whose samples are passed through as bytes (raw.hpp); takes `type` over.
+  fdds::Topic& rawTopic(std::string_view name, fdds::TopicDataType* type) {
+    return topicFor(std::string(name), fdds::TypeSupport(type));
   }
 
  private:

@@ -17,6 +17,7 @@
 #include "core/cli.hpp"
 #include "core/log.hpp"
 #include "dds/endpoints.hpp"
+#include "dds/rejections.hpp"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/simPubSubTypes.h"
 
@@ -218,6 +219,16 @@ void Service::beat() {
   hb.pid(static_cast<uint32_t>(getpid()));
   hb.host(hostName());
   hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->started).count());
+  const auto& rejections = Rejections::process();
+  hb.rejected(rejections.total());
+  for (const auto& r : rejections.top(bounds::kRejections)) {
+    msgs::health::Rejection out;
+    out.topic(r.topic);
+    out.sender(r.sender);
+    out.count(r.count);
+    out.last_reason(r.last_reason.substr(0, 512));
+    hb.rejections().push_back(std::move(out));
+  }
   if (impl_->heartbeat) impl_->heartbeat->write(hb);
 }
 

@@ -63,7 +63,7 @@ int publish(std::optional<int> domain, double timeout_s) {
   std::vector<std::function<bool()>> senders;  // each returns true once acknowledged
   std::vector<std::shared_ptr<void>> keep;
   bool matched = true;
-  forEachType([&](const dds::TopicSpec& spec, auto member, auto tag) {
+  forEachType([&](const auto& spec, auto member, auto tag) {
     using PubSub = decltype(tag);
     auto writer = std::make_shared<dds::Writer<PubSub>>(participant, spec);
     keep.push_back(writer);
@@ -105,7 +105,7 @@ int hostile(double seconds, uint64_t seed) {
   std::vector<std::function<bool()>> senders;  // each sends one mutated sample; false if none came out
   std::vector<std::shared_ptr<void>> keep;
   std::map<std::string, std::pair<uint64_t, uint64_t>> counts;  // topic: sent, refused by the deserialiser
-  forEachType([&](const dds::TopicSpec& spec, auto member, auto tag) {
+  forEachType([&](const auto& spec, auto member, auto tag) {
     using PubSub = decltype(tag);
     // Not the clock and the heartbeats: whoever writes them sets everybody's time and liveness
     // (random service names would also fill the readers' 1024 instances). Who may write them is
@@ -162,7 +162,7 @@ class Checker : public dds::Node {
         start_(std::chrono::steady_clock::now()) {
     if (expected_points_ != testing::kCloudPoints)
       config.fail("expected_cloud_points", "this probe publishes " + std::to_string(testing::kCloudPoints));
-    forEachType([&](const dds::TopicSpec& spec, auto member, auto tag) {
+    forEachType([&](const auto& spec, auto member, auto tag) {
       using PubSub = decltype(tag);
       const std::string name(spec.name);
       const auto& expected = expected_.*member;

@@ -142,6 +142,7 @@ inline SampleSet makeSamples() {
   s.map_snapshot.resolution(0.2);
   s.map_snapshot.bounds_min(vec(-1));
   s.map_snapshot.bounds_max(vec(40));
+  s.map_snapshot.bounds_max().y(30);  // a box, as receivers require
   s.map_snapshot.octree().resize(300'000);
   for (size_t i = 0; i < s.map_snapshot.octree().size(); ++i)
     s.map_snapshot.octree()[i] = static_cast<uint8_t>((i * 31) ^ (i >> 8));

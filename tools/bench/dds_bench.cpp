@@ -39,10 +39,10 @@ namespace {
 using Snapshot = msgs::mapping::MapSnapshot;
 using SnapshotType = msgs::mapping::MapSnapshotPubSubType;
 
-constexpr dds::TopicSpec kBenchTopic{"swap/bench/latency", "reliable_queue"};
+constexpr dds::Topic<SnapshotType> kBenchTopic{"swap/bench/latency", "reliable_queue"};
 // Under DDS-Security only topics of the access table exist: the map snapshot topic, whose type
 // the benchmark uses, between identities allowed to write and read it.
-constexpr dds::TopicSpec kSecureBenchTopic{"swap/map/snapshot", "reliable_queue"};
+constexpr dds::Topic<SnapshotType> kSecureBenchTopic{"swap/map/snapshot", "reliable_queue"};
 constexpr uint64_t kEndPhase = 99;
 const std::vector<size_t> kSizes = {1024, 64 * 1024, 1024 * 1024};
 
@@ -60,7 +60,7 @@ struct Options {
   bool secure = false;            // DDS-Security on (identities mapping -> planner)
 };
 
-const dds::TopicSpec& benchTopic(const Options& o) { return o.secure ? kSecureBenchTopic : kBenchTopic; }
+const dds::Topic<SnapshotType>& benchTopic(const Options& o) { return o.secure ? kSecureBenchTopic : kBenchTopic; }
 
 dds::ParticipantOptions participantOptions(const std::string& name, bool library_defaults,
                                           const std::string& identity) {

@@ -225,7 +225,7 @@ class SwapPkiTest(unittest.TestCase):
             self.assertIn(t, self.grant("alice")["subscribe"], t)
 
     def test_every_topic_of_topics_hpp_is_in_the_table(self):
-        names = set(re.findall(r'TopicSpec k\w+\{"([^"]+)"', TOPICS_HPP.read_text()))
+        names = set(re.findall(r'> k\w+\{"([^"]+)"', TOPICS_HPP.read_text()))
         self.assertTrue(names)
         self.assertEqual(names - set(self.table.topics), set())
 

@@ -104,7 +104,7 @@ struct AnyWriter {
 
 template <class PubSubType>
 struct TypedReader : AnyReader {
-  TypedReader(dds::Participant& p, const dds::TopicSpec& spec, uint16_t index, Sink& sink, std::atomic<bool>& done)
+  TypedReader(dds::Participant& p, const dds::Topic<PubSubType>& spec, uint16_t index, Sink& sink, std::atomic<bool>& done)
       : reader(p, spec, [this, index, &sink, &done](const typename PubSubType::type& m, const dds::fdds::SampleInfo&) {
           auto* sample = const_cast<typename PubSubType::type*>(&m);
           Payload payload(type.getSerializedSizeProvider(sample)());
@@ -119,34 +119,35 @@ struct TypedReader : AnyReader {
 
 template <class PubSubType>
 struct TypedWriter : AnyWriter {
-  TypedWriter(dds::Participant& p, const dds::TopicSpec& spec) : writer(p, spec) {}
+  TypedWriter(dds::Participant& p, const dds::Topic<PubSubType>& spec) : writer(p, spec) {}
   bool write(const uint8_t* data, uint32_t size) override {
     Payload payload(size);
     std::memcpy(payload.data, data, size);
     payload.length = size;
-    typename PubSubType::type message;
-    if (!type.deserialize(&payload, &message)) return false;
-    // A recording is input from outside: hold it to the bounds every reader holds samples to.
-    if (!dds::outOfBounds(message).empty()) return false;
+    // A recording is input from outside: hold it to what every reader holds samples to.
+    dds::Received<typename PubSubType::type> message;
+    type.deserialize(&payload, static_cast<typename PubSubType::type*>(&message));
+    if (!message.refused.empty() || !dds::invalid(static_cast<const typename PubSubType::type&>(message)).empty())
+      return false;
     return writer.write(message);
   }
   int matchedReaders() const override { return writer.matchedReaders(); }
   void waitForAcknowledgments(std::chrono::milliseconds timeout) override { writer.waitForAcknowledgments(timeout); }
-  PubSubType type;
+  dds::SafeTypeSupport<PubSubType> type;
   dds::Writer<PubSubType> writer;
 };
 
 /// One topic of swap and its type, with typed reader and writer factories.
 struct Channel {
-  dds::TopicSpec spec;
+  std::string_view name;
   std::string type_name;
   std::function<std::unique_ptr<AnyReader>(dds::Participant&, uint16_t, Sink&, std::atomic<bool>&)> reader;
   std::function<std::unique_ptr<AnyWriter>(dds::Participant&)> writer;
 };
 
 template <class PubSubType>
-Channel channel(const dds::TopicSpec& spec) {
-  return {spec, PubSubType().getName(),
+Channel channel(const dds::Topic<PubSubType>& spec) {
+  return {spec.name, PubSubType().getName(),
           [spec](dds::Participant& p, uint16_t index, Sink& sink, std::atomic<bool>& done) {
             return std::make_unique<TypedReader<PubSubType>>(p, spec, index, sink, done);
           },
@@ -250,7 +251,7 @@ class Source {
 
 std::vector<std::string> topicNames() {
   std::vector<std::string> names;
-  for (const Channel& c : channels()) names.emplace_back(c.spec.name);
+  for (const Channel& c : channels()) names.emplace_back(c.name);
   return names;
 }
 
@@ -266,8 +267,8 @@ int record(dds::Participant& participant, const RecordOptions& options, const vo
   std::vector<std::pair<std::string, std::string>> table;
   std::vector<const Channel*> recorded;
   for (const Channel& c : channels()) {
-    if (std::find(options.exclude.begin(), options.exclude.end(), c.spec.name) != options.exclude.end()) continue;
-    table.emplace_back(std::string(c.spec.name), c.type_name);
+    if (std::find(options.exclude.begin(), options.exclude.end(), c.name) != options.exclude.end()) continue;
+    table.emplace_back(std::string(c.name), c.type_name);
     recorded.push_back(&c);
   }
   sink.header(table);
@@ -299,7 +300,7 @@ int play(dds::Participant& participant, const PlayOptions& options, const volati
     std::vector<std::unique_ptr<AnyWriter>> writers;
     for (const auto& [name, type] : source.topics()) {
       const auto it = std::find_if(channels().begin(), channels().end(),
-                                   [&](const Channel& c) { return c.spec.name == name && c.type_name == type; });
+                                   [&](const Channel& c) { return c.name == name && c.type_name == type; });
       if (it == channels().end()) std::fprintf(stderr, "swapctl play: skipping unknown topic %s (%s)\n", name.c_str(), type.c_str());
       writers.push_back(it == channels().end() ? nullptr : it->writer(participant));
     }

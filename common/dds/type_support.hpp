@@ -1,0 +1,84 @@
+#pragma once
+// The type support every swap topic is registered with (Participant::topic): the fastddsgen one,
+// made safe to receive. fastddsgen's deserialize lets fastcdr's BadParamException (a boolean
+// byte of 2, a wrong encapsulation) out into Fast DDS's take, which ends the process; its getKey
+// throws on a key longer than its buffer, on the receive thread. Here no exception leaves either.
+//
+// A payload is decoded only when it is at most maxWireBytes<T>() and the generated wire check
+// (swap_msgs/wire_check.hpp) finds its bytes well-formed; otherwise it is not decoded at all. A
+// refused sample is still handed to the Reader, marked, so that the Reader can count it with
+// its sender (SampleInfo), which the type support never sees.
+
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <exception>
+#include <new>
+#include <string>
+
+#include "dds/validation.hpp"
+#include "swap_msgs/wire_check.hpp"
+
+namespace swap::dds {
+
+/// A sample as the Reader takes it: the message, or why its bytes were refused.
+template <class Message>
+struct Received : Message {
+  std::string refused;  ///< "" when the payload decoded
+};
+
+template <class PubSubType>
+class SafeTypeSupport : public PubSubType {
+ public:
+  using Message = typename PubSubType::type;
+  using Payload = eprosima::fastrtps::rtps::SerializedPayload_t;
+
+  // Every sample this type support creates is a Received<Message>: Fast DDS's own (the key
+  // holder of a keyed topic's history) and the Reader's.
+  void* createData() override { return static_cast<Message*>(new Received<Message>()); }
+  void deleteData(void* data) override { delete static_cast<Received<Message>*>(static_cast<Message*>(data)); }
+
+  /// Always true: a refused payload is delivered as a Received with `refused` set.
+  bool deserialize(Payload* payload, void* data) override {
+    auto& out = static_cast<Received<Message>&>(*static_cast<Message*>(data));
+    out.refused = refusal(*payload);
+    if (!out.refused.empty()) return true;
+    try {
+      if (!PubSubType::deserialize(payload, data)) out.refused = "payload ends before the message does";
+    } catch (const eprosima::fastcdr::exception::Exception& e) {
+      out.refused = std::string("undecodable: ") + e.what();
+    } catch (const std::bad_alloc&) {
+      out.refused = "undecodable: out of memory";
+    } catch (const std::exception& e) {
+      out.refused = std::string("undecodable: ") + e.what();
+    }
+    return true;
+  }
+
+  bool serialize(void* data, Payload* payload) override {
+    try {
+      return PubSubType::serialize(data, payload);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+    try {
+      return PubSubType::getKey(data, handle, force_md5);
+    } catch (const std::exception&) {
+      return false;  // a key too long for its buffer: the sample has no instance and is dropped
+    }
+  }
+
+  /// Why a payload must not be decoded ("" when it may).
+  std::string refusal(const Payload& payload) const {
+    const uint32_t max = maxWireBytes<Message>();
+    if (payload.length > max)
+      return std::to_string(payload.length) + " bytes, more than the " + std::to_string(max) + " a " +
+             this->getName() + " can take";
+    return msgs::wireError<Message>(payload.data, payload.length);
+  }
+};
+
+}  // namespace swap::dds

@@ -1,0 +1,368 @@
+#!/usr/bin/env python3
+"""swap's reader of its own IDL: one parser for the message definitions, two products.
+
+    swap_idl.py wire-check --out DIR [-I DIR] FILE.idl...   C++ that checks a sample's CDR bytes
+                                                            before fastcdr decodes them
+    swap_idl.py schema TYPE [-I DIR] FILE.idl...            the flattened IDL text of one type and
+                                                            everything it uses (MCAP's omgidl)
+
+The wire check walks a serialized sample (the 4-byte encapsulation, then plain CDR of @final
+types, as Fast DDS 2.9.1 writes them) without allocating: every length must fit in the bytes
+left (at the smallest size its elements can have), booleans are 0 or 1, enum values are
+declared ones, strings are NUL-terminated UTF-8. So a decode that follows can neither throw nor
+allocate more than a small multiple of the payload. Understands the subset swap's IDL uses:
+modules, @final structs (@key members), enums, constants (skipped), primitive types, strings,
+sequences and fixed arrays.
+"""
+
+import argparse
+import os
+import re
+import sys
+
+PRIMITIVES = {  # IDL name -> wire size
+    "boolean": 1, "octet": 1, "char": 1, "int8": 1, "uint8": 1,
+    "short": 2, "unsigned short": 2, "int16": 2, "uint16": 2,
+    "long": 4, "unsigned long": 4, "int32": 4, "uint32": 4, "float": 4,
+    "long long": 8, "unsigned long long": 8, "int64": 8, "uint64": 8, "double": 8,
+}
+
+
+class IdlError(Exception):
+    pass
+
+
+class Type:
+    """kind: prim | string | enum | struct | sequence | array"""
+
+    def __init__(self, kind, name=None, elem=None, count=None, size=None):
+        self.kind, self.name, self.elem, self.count, self.size = kind, name, elem, count, size
+
+
+class Struct:
+    def __init__(self, scoped, members, annotations, source):
+        self.scoped, self.members, self.annotations, self.source = scoped, members, annotations, source
+
+
+class Enum:
+    def __init__(self, scoped, values, source):
+        self.scoped, self.values, self.source = scoped, values, source
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", lambda m: "\n" * m.group(0).count("\n"), text, flags=re.S)
+    return re.sub(r"//[^\n]*", "", text)
+
+
+class Parser:
+    def __init__(self, include_dirs):
+        self.include_dirs = include_dirs
+        self.definitions = {}  # scoped name -> Struct | Enum, in declaration order
+        self.order = []
+        self.seen_files = set()
+
+    def parse_file(self, path):
+        path = os.path.abspath(path)
+        if path in self.seen_files:
+            return
+        self.seen_files.add(path)
+        with open(path) as f:
+            raw = f.read()
+        text = []
+        for line in strip_comments(raw).splitlines():
+            m = re.match(r'\s*#\s*include\s+"([^"]+)"', line)
+            if m:
+                self.parse_file(self.find_include(m.group(1), os.path.dirname(path)))
+            elif not line.lstrip().startswith("#"):
+                text.append(line)
+        self.parse_text("\n".join(text), path)
+
+    def find_include(self, name, here):
+        for d in [here] + self.include_dirs:
+            p = os.path.join(d, name)
+            if os.path.exists(p):
+                return p
+        raise IdlError(f"include '{name}' not found in {[here] + self.include_dirs}")
+
+    def parse_text(self, text, source):
+        tokens = re.findall(r"::|[A-Za-z_][A-Za-z0-9_]*|@[A-Za-z_]+(?:\([^)]*\))?|-?\d+|[{}<>;,=\[\]()]|\S", text)
+        self.tokens, self.pos, self.source = tokens, 0, source
+        self.parse_scope([])
+        if self.pos != len(self.tokens):
+            raise IdlError(f"{source}: unexpected '{self.tokens[self.pos]}'")
+
+    def peek(self, k=0):
+        return self.tokens[self.pos + k] if self.pos + k < len(self.tokens) else None
+
+    def next(self, expect=None):
+        t = self.peek()
+        if t is None or (expect is not None and t != expect):
+            raise IdlError(f"{self.source}: expected '{expect}', got '{t}'")
+        self.pos += 1
+        return t
+
+    def parse_scope(self, scope):
+        while self.peek() not in (None, "}"):
+            annotations = []
+            while self.peek().startswith("@"):
+                annotations.append(self.next())
+            t = self.next()
+            if t == "module":
+                name = self.next()
+                self.next("{")
+                self.parse_scope(scope + [name])
+                self.next("}")
+                self.next(";")
+            elif t == "struct":
+                self.parse_struct(scope, annotations)
+            elif t == "enum":
+                self.parse_enum(scope)
+            elif t == "const":
+                while self.next() != ";":
+                    pass
+            else:
+                raise IdlError(f"{self.source}: unsupported '{t}' in module {'::'.join(scope)}")
+
+    def add(self, definition):
+        if definition.scoped in self.definitions:
+            raise IdlError(f"{self.source}: {definition.scoped} defined twice")
+        self.definitions[definition.scoped] = definition
+        self.order.append(definition.scoped)
+
+    def parse_enum(self, scope):
+        name = self.next()
+        self.next("{")
+        values = []
+        while self.peek() != "}":
+            values.append(self.next())
+            if self.peek() == ",":
+                self.next()
+        self.next("}")
+        self.next(";")
+        self.add(Enum("::".join(scope + [name]), values, self.source))
+
+    def parse_struct(self, scope, annotations):
+        name = self.next()
+        if "@final" not in annotations:
+            raise IdlError(f"{self.source}: struct {name} must be @final (plain CDR on the wire)")
+        self.next("{")
+        members = []
+        while self.peek() != "}":
+            member_annotations = []
+            while self.peek().startswith("@"):
+                member_annotations.append(self.next())
+            mtype = self.parse_type(scope)
+            mname = self.next()
+            if self.peek() == "[":
+                self.next()
+                count = int(self.next())
+                self.next("]")
+                mtype = Type("array", elem=mtype, count=count)
+            self.next(";")
+            members.append((mname, mtype, member_annotations))
+        self.next("}")
+        self.next(";")
+        self.add(Struct("::".join(scope + [name]), members, annotations, self.source))
+
+    def parse_type(self, scope):
+        t = self.next()
+        if t == "sequence":
+            self.next("<")
+            elem = self.parse_type(scope)
+            if self.peek() == ",":
+                raise IdlError(f"{self.source}: bounded sequences are not used in swap's IDL (dds/bounds.hpp)")
+            self.next(">")
+            return Type("sequence", elem=elem)
+        if t == "string":
+            return Type("string")
+        if t == "unsigned":
+            t += " " + self.next()
+            if t == "unsigned long" and self.peek() == "long":
+                t += " " + self.next()
+        elif t == "long" and self.peek() == "long":
+            t += " " + self.next()
+        if t in PRIMITIVES:
+            return Type("prim", name=t, size=PRIMITIVES[t])
+        # A scoped or relative name of a struct or enum defined earlier.
+        name = t
+        while self.peek() == "::":
+            self.next()
+            name += "::" + self.next()
+        for i in range(len(scope), -1, -1):
+            candidate = "::".join(scope[:i] + [name]) if i else name
+            if candidate in self.definitions:
+                d = self.definitions[candidate]
+                return Type("enum" if isinstance(d, Enum) else "struct", name=candidate)
+        raise IdlError(f"{self.source}: unknown type '{name}'")
+
+
+def min_wire(parser, t):
+    """The fewest bytes an element of type t takes on the wire (alignment padding aside)."""
+    if t.kind == "prim":
+        return t.size
+    if t.kind in ("string", "sequence", "enum"):
+        return 4
+    if t.kind == "array":
+        return t.count * min_wire(parser, t.elem)
+    return sum(min_wire(parser, mt) for _, mt, _ in parser.definitions[t.name].members)
+
+
+def cname(scoped):
+    return "walk_" + scoped.replace("::", "_")
+
+
+def walk_expr(parser, t, field, depth=0):
+    """C++ that walks one value of type t; true when it is well-formed."""
+    f = f'"{field}"'
+    if t.kind == "prim":
+        return f"w.boolean({f})" if t.name == "boolean" else f"w.primitive({t.size}, {f})"
+    if t.kind == "string":
+        return f"w.string({f})"
+    if t.kind == "enum":
+        return f"w.enumeration({len(parser.definitions[t.name].values)}, {f})"
+    if t.kind == "struct":
+        return f"w.inside({f}, {cname(t.name)}(w))"
+    i = f"i{depth}"
+    if t.kind == "array":
+        if t.elem.kind == "prim" and t.elem.name != "boolean":
+            return f"w.primitives({t.elem.size}, {t.count}, {f})"
+        body = walk_expr(parser, t.elem, field, depth + 1)
+        return f"[&] {{ for (uint32_t {i} = 0; {i} < {t.count}; ++{i}) if (!w.at({i}, {body})) return false; return true; }}()"
+    # sequence
+    elem = t.elem
+    if elem.kind == "prim" and elem.name != "boolean":
+        return f"w.primitiveSequence({elem.size}, {f})"
+    body = walk_expr(parser, elem, field, depth + 1)
+    n = f"n{depth}"
+    return (f"[&] {{ uint32_t {n} = 0; if (!w.sequence({min_wire(parser, elem)}, {n}, {f})) return false; "
+            f"for (uint32_t {i} = 0; {i} < {n}; ++{i}) if (!w.at({i}, {body})) return false; return true; }}()")
+
+
+def cpp_type(scoped):
+    return "::" + scoped
+
+
+def wire_check(parser, out_dir, header_name):
+    structs = [parser.definitions[n] for n in parser.order if isinstance(parser.definitions[n], Struct)]
+    os.makedirs(out_dir, exist_ok=True)
+    hpp = ["// Generated by idl/swap_idl.py from idl/*.idl: do not edit.",
+           "// wireError<T>(bytes, size): why a serialized sample of T is malformed, \"\" when it is not.",
+           "#pragma once", "", "#include <cstddef>", "#include <cstdint>", "#include <string>", ""]
+    for s in structs:
+        *ns, name = s.scoped.split("::")
+        hpp.append(f"namespace {'::'.join(ns)} {{ class {name}; }}")
+    hpp += ["", "namespace swap::msgs {", "",
+            "template <class Message>", "std::string wireError(const uint8_t* data, std::size_t size);", ""]
+    for s in structs:
+        hpp.append(f"template <> std::string wireError<{cpp_type(s.scoped)}>(const uint8_t* data, std::size_t size);")
+    hpp += ["", "}  // namespace swap::msgs", ""]
+    cpp = ["// Generated by idl/swap_idl.py from idl/*.idl: do not edit.", f'#include "{header_name}"', "",
+           '#include "cdr_walker.hpp"', "", "namespace swap::msgs {", "namespace {", ""]
+    for s in structs:
+        cpp.append(f"bool {cname(s.scoped)}(CdrWalker& w);")
+    cpp.append("")
+    for s in structs:
+        exprs = [walk_expr(parser, mt, mn) for mn, mt, _ in s.members] or ["true"]
+        cpp.append(f"bool {cname(s.scoped)}(CdrWalker& w) {{")
+        cpp.append("  return " + "\n      && ".join(exprs) + ";")
+        cpp.append("}")
+    cpp += ["", "}  // namespace", ""]
+    for s in structs:
+        cpp.append(f"template <> std::string wireError<{cpp_type(s.scoped)}>(const uint8_t* data, std::size_t size) {{")
+        cpp.append(f"  CdrWalker w(data, size);")
+        cpp.append(f"  if (w.encapsulation() && {cname(s.scoped)}(w)) return \"\";")
+        cpp.append(f"  return w.error();")
+        cpp.append("}")
+    cpp += ["", "}  // namespace swap::msgs", ""]
+    write_if_changed(os.path.join(out_dir, header_name), "\n".join(hpp))
+    write_if_changed(os.path.join(out_dir, os.path.splitext(header_name)[0] + ".cpp"), "\n".join(cpp))
+
+
+def type_text(t):
+    if t.kind == "prim":
+        return t.name
+    if t.kind == "string":
+        return "string"
+    if t.kind in ("enum", "struct"):
+        return "::" + t.name
+    if t.kind == "sequence":
+        return f"sequence<{type_text(t.elem)}>"
+    raise IdlError("arrays are written after the member name")
+
+
+def schema(parser, type_name):
+    """The flattened IDL of `type_name`: every definition it depends on, then itself, in modules."""
+    if type_name not in parser.definitions:
+        raise IdlError(f"no type {type_name}")
+    needed, order = set(), []
+
+    def visit(name):
+        if name in needed:
+            return
+        needed.add(name)
+        d = parser.definitions[name]
+        if isinstance(d, Struct):
+            for _, mt, _ in d.members:
+                while mt.kind in ("sequence", "array"):
+                    mt = mt.elem
+                if mt.kind in ("struct", "enum"):
+                    visit(mt.name)
+        order.append(name)
+
+    visit(type_name)
+    out = []
+    for name in order:
+        d = parser.definitions[name]
+        *ns, short = name.split("::")
+        opening = " ".join(f"module {m} {{" for m in ns)
+        closing = " ".join("};" for _ in ns)
+        if isinstance(d, Enum):
+            body = f"enum {short} {{ {', '.join(d.values)} }};"
+        else:
+            members = []
+            for mn, mt, ann in d.members:
+                prefix = "@key " if "@key" in ann else ""
+                if mt.kind == "array":
+                    members.append(f"  {prefix}{type_text(mt.elem)} {mn}[{mt.count}];")
+                else:
+                    members.append(f"  {prefix}{type_text(mt)} {mn};")
+            body = "@final\nstruct " + short + " {\n" + "\n".join(members) + "\n};"
+        out.append(f"{opening}\n{body}\n{closing}")
+    return "\n".join(out) + "\n"
+
+
+def write_if_changed(path, text):
+    if os.path.exists(path):
+        with open(path) as f:
+            if f.read() == text:
+                return
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    w = sub.add_parser("wire-check")
+    w.add_argument("--out", required=True)
+    w.add_argument("--header", default="wire_check.hpp")
+    s = sub.add_parser("schema")
+    s.add_argument("type", help="scoped name, e.g. swap::msgs::sim::Clock")
+    for q in (w, s):
+        q.add_argument("-I", dest="include", action="append", default=[])
+        q.add_argument("files", nargs="+")
+    a = p.parse_args()
+    parser = Parser(a.include)
+    try:
+        for f in a.files:
+            parser.parse_file(f)
+        if a.command == "wire-check":
+            wire_check(parser, a.out, a.header)
+        else:
+            sys.stdout.write(schema(parser, a.type))
+    except IdlError as e:
+        sys.exit(f"swap_idl: {e}")
+
+
+if __name__ == "__main__":
+    main()
