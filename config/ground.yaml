@@ -5,6 +5,8 @@ web_root: ""                     # the page's files (`--web-root`); "" = the ins
 replay: ""                       # serve this report directory of a finished mission instead of live DDS data (`--replay`)
 command_timeout_s: 5.0           # [s wall] wait this long for the supervisor's answer to a command from the page
 max_body_bytes: 4096             # larger request bodies are refused (413)
+allowed_hosts: []                # host names or addresses the page is opened by, besides loopback and bind_address (with 0.0.0.0: this host's names); other Host headers are refused (421, against DNS rebinding)
+max_event_streams: 4             # open pages (event streams) at most, of the server's 8 threads; more answer 503
 max_voxels: 200000               # occupied voxels sent to the page at most (the count is always exact)
 max_series_points: 400           # per coverage-over-time series; older points are thinned beyond this
 heartbeat_timeout_s: 2.0         # [s wall] a service whose heartbeat is older is shown as lost

@@ -214,6 +214,19 @@ std::vector<double> Config::getDoubles(const std::string& key, size_t count, Ran
   return out;
 }
 
+std::vector<std::string> Config::getStrings(const std::string& key, const std::vector<std::string>& fallback) const {
+  used_.insert(key);
+  const auto node = find(key);
+  if (!node || node->IsNull()) return fallback;
+  if (!node->IsSequence()) fail(key, "must be a list of strings ([a, b])");
+  std::vector<std::string> out;
+  for (const auto& item : *node) {
+    if (!item.IsScalar()) fail(key, "must be a list of strings ([a, b])");
+    out.push_back(item.Scalar());
+  }
+  return out;
+}
+
 void Config::rejectUnknownKeys() const {
   std::vector<std::string> keys;
   collectLeafKeys(*root_, "", keys);

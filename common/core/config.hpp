@@ -66,6 +66,8 @@ class Config {
   std::string getChoice(const std::string& key, const std::vector<std::string>& choices,
                         std::optional<std::string> fallback = std::nullopt) const;
   std::vector<double> getDoubles(const std::string& key, size_t count, Range range = {}) const;
+  /// A list of strings (`[a, b]`); `fallback` when the key is absent.
+  std::vector<std::string> getStrings(const std::string& key, const std::vector<std::string>& fallback) const;
 
   /// Throws for the first key present in the file that no accessor asked for (typos).
   void rejectUnknownKeys() const;

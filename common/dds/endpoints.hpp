@@ -130,11 +130,6 @@ class Reader : private fdds::DataReaderListener {
     return out;
   }
 
-  /// Counts a well-formed sample that the handler refuses by its own rules, with its sender.
-  void reject(const fdds::SampleInfo& info, const std::string& why) {
-    ++refused_;
-    Rejections::process().record(topic_, participant_.senderIdentity(info), why);
-  }
 
   /// Blocks until a sample is waiting (true) or the timeout passes (false).
   bool waitForSample(std::chrono::milliseconds timeout) {
@@ -150,7 +145,7 @@ class Reader : private fdds::DataReaderListener {
     return waitForCount([this] { return matchedWriters(); }, n, timeout);
   }
   fdds::DataReader& raw() { return *reader_; }
-  /// Samples this reader refused (validation.hpp, or reject()).
+  /// Samples this reader refused (validation.hpp).
   uint64_t refused() const { return refused_.load(); }
 
  private:
@@ -163,7 +158,8 @@ class Reader : private fdds::DataReaderListener {
     std::string why = sample.refused;
     if (why.empty()) why = invalid(static_cast<const Message&>(sample));
     if (why.empty()) return true;
-    reject(info, why);
+    ++refused_;
+    participant_.reject(topic_, participant_.senderIdentity(info), why);
     return false;
   }
   void on_data_available(fdds::DataReader*) override {

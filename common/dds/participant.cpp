@@ -2,6 +2,7 @@
 
 #include "core/config.hpp"
 #include "core/log.hpp"
+#include "dds/rejections.hpp"
 #include "dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -199,6 +200,10 @@ Participant::~Participant() {
 
 std::string Participant::senderIdentity(const fdds::SampleInfo& info) const {
   return discovery_->identity(info.sample_identity.writer_guid().guidPrefix);
+}
+
+void Participant::reject(std::string_view topic, const std::string& sender, const std::string& why) const {
+  Rejections::process().record(topic, sender, why);
 }
 
 fdds::Topic& Participant::topicFor(const std::string& name, fdds::TypeSupport type) {

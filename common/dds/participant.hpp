@@ -77,6 +77,9 @@ class Participant {
   /// subject, e.g. "CN=operator,OU=operator,O=swap") when DDS-Security is on, else
   /// "unauthenticated:<participant name>"; "unknown" for a participant not (yet) discovered.
   std::string senderIdentity(const fdds::SampleInfo& info) const;
+  /// Counts a sample refused on `topic` (rejections.hpp), by a Reader or by a handler's own rules
+  /// (which may run later, on another thread: keep senderIdentity(info) until then).
+  void reject(std::string_view topic, const std::string& sender, const std::string& why) const;
   /// True when this participant runs with DDS-Security (authentication, access control, crypto).
   bool secure() const { return secure_; }
 

@@ -470,9 +470,13 @@ std::vector<uint8_t> writeSnapshot(const octomap::OcTree& tree, SnapshotFormat f
   return std::vector<uint8_t>(s.begin(), s.end());
 }
 
-std::unique_ptr<octomap::OcTree> readSnapshot(const uint8_t* data, size_t size) {
+std::unique_ptr<octomap::OcTree> readSnapshot(const uint8_t* data, size_t size,
+                                              std::optional<SnapshotFormat> expected) {
   if (data == nullptr && size != 0) throw MapCodecError("octree stream: null data");
   const StreamHeader h = parseHeader(data, size);
+  if (expected && (*expected == SnapshotFormat::kBinary) != h.binary)
+    throw MapCodecError(std::string("octree stream: a ") + (h.binary ? "binary" : "full") + " tree where a " +
+                        (h.binary ? "full" : "binary") + " one is expected");
   const uint8_t* body = data + h.body_offset;
   const size_t body_size = size - h.body_offset;
   auto tree = std::make_unique<octomap::OcTree>(h.resolution);

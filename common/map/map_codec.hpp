@@ -59,9 +59,12 @@ enum class SnapshotFormat : uint8_t { kBinary = 0, kFull = 1 };
 
 /// The tree in OctoMap's stream format (readable by octovis and octomap tools).
 std::vector<uint8_t> writeSnapshot(const octomap::OcTree& tree, SnapshotFormat format);
-/// Parses a snapshot (format from its header). The node stream is checked for structure, depth,
-/// truncation and non-finite values before OctoMap reads it; throws MapCodecError.
-std::unique_ptr<octomap::OcTree> readSnapshot(const uint8_t* data, size_t size);
+/// Parses a snapshot (format from its header, or only `expected`). The node stream is checked for
+/// structure, depth, truncation and non-finite values before OctoMap reads it; throws
+/// MapCodecError. A binary stream makes up to 8 nodes of every 2 bytes (about 100 bytes of tree
+/// per byte): where a peer sends the stream, ask for the full format (5 bytes a node).
+std::unique_ptr<octomap::OcTree> readSnapshot(const uint8_t* data, size_t size,
+                                              std::optional<SnapshotFormat> expected = std::nullopt);
 inline std::unique_ptr<octomap::OcTree> readSnapshot(const std::vector<uint8_t>& bytes) {
   return readSnapshot(bytes.data(), bytes.size());
 }

@@ -39,16 +39,42 @@ void refreshAbove(const octomap::OcTree& tree, octomap::OcTreeNode* node, unsign
 
 }  // namespace
 
+std::string MapReplica::rejectSnapshot(const swap::msgs::mapping::MapSnapshot& snapshot) const {
+  const double res = snapshot.resolution();
+  if (!(res > 0) || !std::isfinite(res)) return "snapshot resolution must be a finite value > 0";
+  const auto& lo = snapshot.bounds_min();
+  const auto& hi = snapshot.bounds_max();
+  double voxels = 1;
+  for (const double extent : {hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()}) {
+    if (!(extent > 0) || !std::isfinite(extent)) return "snapshot bounds are not a box";
+    voxels *= std::ceil(extent / res);
+  }
+  if (voxels > double(limits_.max_voxels))
+    return "snapshot bounds hold " + std::to_string(uint64_t(voxels)) + " voxels at " + std::to_string(res) +
+           " m, more than the " + std::to_string(limits_.max_voxels) + " a replica takes";
+  // The octree addresses 2^16 voxels per axis around the origin.
+  const double reach = res * 32768.0;
+  for (const double c : {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()})
+    if (std::abs(c) > reach) return "snapshot bounds reach beyond the octree's +-" + std::to_string(reach) + " m";
+  return "";
+}
+
+MapReplica::Result MapReplica::stale() {
+  ++stale_run_;
+  return Result::kStale;
+}
+
 MapReplica::Result MapReplica::applySnapshot(const swap::msgs::mapping::MapSnapshot& snapshot, std::string* why) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
-  if (tree_ && snapshot.seq() <= seq_) return Result::kStale;
-  if (!(snapshot.resolution() > 0)) {
-    setWhy(why, "snapshot resolution must be > 0");
+  const bool resync = stale_run_ >= kStaleRunToResync;
+  if (tree_ && !resync && epochOf(snapshot.seq()) == epochOf(seq_) && snapshot.seq() <= seq_) return stale();
+  if (const auto reason = rejectSnapshot(snapshot); !reason.empty()) {
+    setWhy(why, reason);
     return Result::kRejected;
   }
   std::unique_ptr<octomap::OcTree> tree;
   try {
-    tree = deserializeTree(snapshot.octree());
+    tree = readSnapshot(snapshot.octree().data(), snapshot.octree().size(), SnapshotFormat::kFull);
   } catch (const std::exception& e) {
     setWhy(why, e.what());
     return Result::kRejected;
@@ -59,6 +85,7 @@ MapReplica::Result MapReplica::applySnapshot(const swap::msgs::mapping::MapSnaps
   }
   tree_ = std::move(tree);
   seq_ = snapshot.seq();
+  stale_run_ = 0;
   const auto& lo = snapshot.bounds_min();
   const auto& hi = snapshot.bounds_max();
   bounds_ = {core::Vec3(lo.x(), lo.y(), lo.z()), core::Vec3(hi.x(), hi.y(), hi.z())};
@@ -75,22 +102,38 @@ MapReplica::Result MapReplica::applyUpdate(const swap::msgs::mapping::MapUpdate&
                     std::to_string(update.log_odds().size()) + " values");
     return Result::kRejected;
   }
-  if (tree_ && std::abs(update.resolution() - tree_->getResolution()) > 1e-9) {
-    setWhy(why, "update resolution differs from the map's");
-    return Result::kRejected;
-  }
   for (const float v : update.log_odds()) {
     if (!std::isfinite(v)) {
       setWhy(why, "update carries a non-finite log-odds value");
       return Result::kRejected;
     }
   }
-  if (tree_ && update.seq() <= seq_) return Result::kStale;
+  const bool same_epoch = tree_ && epochOf(update.seq()) == epochOf(seq_);
+  if (same_epoch && update.seq() <= seq_) return stale();
+  if (tree_ && update.seq() == seq_ + 1 && std::abs(update.resolution() - tree_->getResolution()) > 1e-9) {
+    setWhy(why, "update resolution differs from the map's");
+    return Result::kRejected;
+  }
   if (!tree_ || update.seq() != seq_ + 1) {
-    if (buffered_.size() >= kMaxBuffered) buffered_.erase(buffered_.begin());
+    // Held until the gap closes or a snapshot of its epoch arrives; the oldest go first.
+    const std::size_t bytes = update.keys().size() * (sizeof(uint64_t) + sizeof(float));
+    if (bytes > limits_.max_buffered_bytes) {
+      setWhy(why, "update of " + std::to_string(update.keys().size()) + " voxels is larger than the replica's buffer");
+      return Result::kRejected;
+    }
+    if (auto old = buffered_.find(update.seq()); old != buffered_.end()) {
+      buffered_bytes_ -= old->second.keys().size() * (sizeof(uint64_t) + sizeof(float));
+      buffered_.erase(old);
+    }
+    while (!buffered_.empty() && buffered_bytes_ + bytes > limits_.max_buffered_bytes) {
+      buffered_bytes_ -= buffered_.begin()->second.keys().size() * (sizeof(uint64_t) + sizeof(float));
+      buffered_.erase(buffered_.begin());
+    }
     buffered_[update.seq()] = update;
+    buffered_bytes_ += bytes;
     return Result::kBuffered;
   }
+  stale_run_ = 0;
   applyVoxels(update, sink);
   drainBuffered(sink);
   return Result::kApplied;
@@ -116,16 +159,18 @@ void MapReplica::applyVoxels(const swap::msgs::mapping::MapUpdate& update, const
 }
 
 void MapReplica::drainBuffered(const VoxelSink& sink) {
-  while (!buffered_.empty()) {
-    auto it = buffered_.begin();
-    if (it->first <= seq_) {
-      buffered_.erase(it);
-    } else if (it->first == seq_ + 1) {
-      applyVoxels(it->second, sink);
-      buffered_.erase(it);
-    } else {
-      break;
+  // Updates of the map's epoch are applied in sequence up to the first gap; those of other
+  // epochs wait for a snapshot of theirs.
+  for (auto it = buffered_.begin(); it != buffered_.end();) {
+    if (epochOf(it->first) != epochOf(seq_)) {
+      ++it;
+      continue;
     }
+    if (it->first > seq_ + 1) break;
+    if (it->first == seq_ + 1 && std::abs(it->second.resolution() - tree_->getResolution()) <= 1e-9)
+      applyVoxels(it->second, sink);
+    buffered_bytes_ -= it->second.keys().size() * (sizeof(uint64_t) + sizeof(float));
+    it = buffered_.erase(it);
   }
 }
 

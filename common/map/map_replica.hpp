@@ -31,6 +31,19 @@ inline octomap::OcTreeKey unpackKey(uint64_t packed) {
                             static_cast<uint16_t>((packed >> 32) & 0xFFFF));
 }
 
+/// Sequence numbers of the map (MapUpdate.seq, MapSnapshot.seq): a restart epoch of the mapping
+/// service in the top bits, the map's revision within that epoch below.
+constexpr int kEpochShift = 40;
+inline uint64_t epochOf(uint64_t seq) { return seq >> kEpochShift; }
+
+/// What a replica holds at most, so that a snapshot cannot make it allocate without bound.
+struct ReplicaLimits {
+  /// Voxels in a snapshot's bounds at its resolution (the planner keeps a grid of them).
+  uint64_t max_voxels = uint64_t(1) << 28;
+  /// Bytes of updates held back while waiting for a gap to close (the oldest go first).
+  std::size_t max_buffered_bytes = std::size_t(64) << 20;
+};
+
 /// Serialises a tree as MapSnapshot.octree expects (map codec, full format with log-odds).
 std::vector<uint8_t> serializeTree(const octomap::OcTree& tree);
 /// Parses MapSnapshot.octree with the map codec's validated reader (structure, depth, sizes and
@@ -46,6 +59,8 @@ class MapReplica {
     kBuffered,  ///< an update ahead of a gap: held until the gap closes or a snapshot arrives
     kRejected   ///< malformed (resolution mismatch, sizes differ, corrupt octree)
   };
+
+  explicit MapReplica(ReplicaLimits limits = {}) : limits_(limits) {}
 
   /// Replaces the map when the snapshot is newer; then applies buffered updates that follow it.
   Result applySnapshot(const swap::msgs::mapping::MapSnapshot& snapshot, std::string* why = nullptr);
@@ -83,10 +98,12 @@ class MapReplica {
   /// wants a shared_ptr. Null before ready(). Release it before applying updates on this thread.
   std::shared_ptr<const octomap::OcTree> lockedTree() const;
 
-  /// Maximum updates held back while waiting for a gap to close.
-  static constexpr size_t kMaxBuffered = 256;
+  /// Stale samples in a row after which the next snapshot is taken whatever its number.
+  static constexpr int kStaleRunToResync = 20;
 
  private:
+  Result stale();
+  std::string rejectSnapshot(const swap::msgs::mapping::MapSnapshot& snapshot) const;
   void applyVoxels(const swap::msgs::mapping::MapUpdate& update, const VoxelSink& sink);
   void drainBuffered(const VoxelSink& sink);
 
@@ -96,6 +113,9 @@ class MapReplica {
   core::Aabb bounds_;
   swap::msgs::mapping::MapStats stats_;
   std::map<uint64_t, swap::msgs::mapping::MapUpdate> buffered_;
+  std::size_t buffered_bytes_ = 0;
+  int stale_run_ = 0;
+  ReplicaLimits limits_;
 };
 
 }  // namespace swap::map

@@ -1,5 +1,7 @@
 #include "map/map_replica.hpp"
 
+#include "map/map_codec.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -229,6 +231,80 @@ TEST_F(MapReplicaTest, SinkSeesEveryVoxelOfEveryAppliedUpdateIncludingBufferedOn
   EXPECT_EQ(seen[2].first, key(3, 1, 1));
   EXPECT_TRUE(seen[2].second);
   EXPECT_EQ(replica.seq(), 7u);
+}
+
+}  // namespace
+}  // namespace swap::map
+
+namespace swap::map {
+namespace {
+
+constexpr uint64_t kEpoch = 7;
+uint64_t seqOf(uint64_t epoch, uint64_t revision) { return (epoch << kEpochShift) | revision; }
+
+TEST_F(MapReplicaTest, AForgedFarFutureSequenceNumberDoesNotFreezeTheReplica) {
+  // One tiny snapshot with seq 2^64 - 2 once froze every replica: it "won", and every real
+  // sample after it was older. Another epoch's snapshot now always replaces the map, so the
+  // next real snapshot puts the replica back on the real stream.
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, seqOf(kEpoch, 10))), MapReplica::Result::kApplied);
+  octomap::OcTree empty(0.2);
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(empty, ~uint64_t(0) - 1)), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.applyUpdate(updateOf(seqOf(kEpoch, 11), {{key(3, 3, 3), 2.0f}})), MapReplica::Result::kBuffered);
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, seqOf(kEpoch, 10))), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.seq(), seqOf(kEpoch, 11)) << "the buffered real update followed the real snapshot";
+  EXPECT_EQ(replica.state(core::Vec3(3, 3, 3)), VoxelClass::kOccupied);
+  EXPECT_EQ(replica.applyUpdate(updateOf(seqOf(kEpoch, 12), {{key(4, 3, 3), 2.0f}})), MapReplica::Result::kApplied);
+}
+
+TEST_F(MapReplicaTest, AForgedRevisionAheadInTheSameEpochIsLeftAfterARunOfStaleSamples) {
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, seqOf(kEpoch, 10))), MapReplica::Result::kApplied);
+  octomap::OcTree empty(0.2);
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(empty, seqOf(kEpoch, (uint64_t(1) << 40) - 1))),
+            MapReplica::Result::kApplied);
+  uint64_t revision = 11;
+  for (int i = 0; i < MapReplica::kStaleRunToResync; ++i)
+    EXPECT_EQ(replica.applyUpdate(updateOf(seqOf(kEpoch, revision++), {{key(3, 3, 3), 2.0f}})),
+              MapReplica::Result::kStale);
+  ASSERT_EQ(replica.applySnapshot(snapshotOf(source, seqOf(kEpoch, revision - 1))), MapReplica::Result::kApplied);
+  EXPECT_EQ(replica.state(core::Vec3(1, 1, 1)), VoxelClass::kOccupied);
+  EXPECT_EQ(replica.applyUpdate(updateOf(seqOf(kEpoch, revision), {{key(3, 3, 3), 2.0f}})),
+            MapReplica::Result::kApplied);
+}
+
+TEST_F(MapReplicaTest, ASnapshotWhoseBoundsWouldNeedAHugeGridIsRejected) {
+  // ~100 bytes with 250 m bounds made the planner allocate a 2 GB grid.
+  auto s = snapshotOf(source, seqOf(kEpoch, 1));
+  s.bounds_min().x(-125), s.bounds_min().y(-125), s.bounds_min().z(-125);
+  s.bounds_max().x(125), s.bounds_max().y(125), s.bounds_max().z(125);
+  std::string why;
+  EXPECT_EQ(replica.applySnapshot(s, &why), MapReplica::Result::kRejected);
+  EXPECT_NE(why.find("voxels"), std::string::npos) << why;
+  EXPECT_FALSE(replica.ready());
+  s.bounds_max().x(1e9);
+  EXPECT_EQ(replica.applySnapshot(s, &why), MapReplica::Result::kRejected);
+}
+
+TEST_F(MapReplicaTest, ABinarySnapshotIsRefusedOnTheWire) {
+  // OctoMap's binary stream makes up to 8 nodes of 2 bytes (~100x): the wire carries the full one.
+  auto s = snapshotOf(source, seqOf(kEpoch, 1));
+  s.octree(writeSnapshot(source, SnapshotFormat::kBinary));
+  std::string why;
+  EXPECT_EQ(replica.applySnapshot(s, &why), MapReplica::Result::kRejected);
+  EXPECT_NE(why.find("binary"), std::string::npos) << why;
+}
+
+TEST_F(MapReplicaTest, HeldBackUpdatesAreBoundedInBytes) {
+  MapReplica small({uint64_t(1) << 28, 100 * 12});  // room for 100 voxels of updates
+  ASSERT_EQ(small.applySnapshot(snapshotOf(source, seqOf(kEpoch, 1))), MapReplica::Result::kApplied);
+  std::vector<std::pair<octomap::OcTreeKey, float>> forty;
+  for (int i = 0; i < 40; ++i) forty.push_back({key(0.2 * i, 0, 0), 1.0f});
+  for (uint64_t r = 10; r < 20; ++r) EXPECT_EQ(small.applyUpdate(updateOf(seqOf(kEpoch, r), forty)), MapReplica::Result::kBuffered);
+  std::vector<std::pair<octomap::OcTreeKey, float>> many(200, {key(1, 1, 1), 1.0f});
+  std::string why;
+  EXPECT_EQ(small.applyUpdate(updateOf(seqOf(kEpoch, 30), many), &why), MapReplica::Result::kRejected) << why;
+  // The newest two (18, 19) are what is left: closing the gap to 17 applies nothing more.
+  for (uint64_t r = 2; r < 18; ++r) small.applyUpdate(updateOf(seqOf(kEpoch, r), {}));
+  EXPECT_EQ(small.seq(), seqOf(kEpoch, 19));
 }
 
 }  // namespace

@@ -14,6 +14,8 @@ GroundNodeParams GroundNodeParams::fromConfig(const core::Config& config) {
   p.web.port = static_cast<int>(config.getInt("http_port", 8080, {0, 65535}));
   p.web.web_root = findWebRoot(config.getString("web_root", ""));
   p.web.max_body_bytes = static_cast<size_t>(config.getInt("max_body_bytes", 4096, {64, 1 << 20}));
+  p.web.allowed_hosts = config.getStrings("allowed_hosts", {});
+  p.web.max_event_streams = static_cast<int>(config.getInt("max_event_streams", 4, {1, 6}));
   p.replay = config.getString("replay", "");
   p.command_timeout_s = config.getDouble("command_timeout_s", 5.0, {0.1, 60});
   p.limits.max_voxels = static_cast<size_t>(config.getInt("max_voxels", 200000, {1, 5000000}));
@@ -75,16 +77,19 @@ void GroundNode::subscribe() {
         view_.onHeartbeat(h, std::chrono::steady_clock::now());
       });
   meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
-      p, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const SampleInfo&) {
-        if (const auto why = view_.onMesh(m); !why.empty()) rejected_.record("mesh " + std::to_string(m.semantic_id()) + ": " + why);
+      p, dds::topics::kSemanticMesh, [this, &p](const msgs::semantic::SemanticMesh& m, const SampleInfo& info) {
+        if (const auto why = view_.onMesh(m); !why.empty())
+          p.reject(dds::topics::kSemanticMesh.name, p.senderIdentity(info), why);
       });
   snapshot_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
-      p, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const SampleInfo&) {
-        if (const auto why = view_.onMapSnapshot(s); !why.empty()) rejected_.record("map snapshot: " + why);
+      p, dds::topics::kMapSnapshot, [this, &p](const msgs::mapping::MapSnapshot& s, const SampleInfo& info) {
+        if (const auto why = view_.onMapSnapshot(s); !why.empty())
+          p.reject(dds::topics::kMapSnapshot.name, p.senderIdentity(info), why);
       });
   update_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
-      p, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const SampleInfo&) {
-        if (const auto why = view_.onMapUpdate(u); !why.empty()) rejected_.record("map update: " + why);
+      p, dds::topics::kMapUpdate, [this, &p](const msgs::mapping::MapUpdate& u, const SampleInfo& info) {
+        if (const auto why = view_.onMapUpdate(u); !why.empty())
+          p.reject(dds::topics::kMapUpdate.name, p.senderIdentity(info), why);
       });
   // Optional parts: config/security/access.yaml grants a ground identity neither the planner's
   // results nor mission commands (an operator's). Without them the page shows no planned path,

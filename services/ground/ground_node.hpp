@@ -49,7 +49,6 @@ class GroundNode : public dds::Node {
   dds::Service& service_;
   GroundNodeParams params_;
   MissionView view_;
-  core::RateLimitedWarning rejected_{"sample rejected"};
 
   // Commands: one at a time, answered through MissionStatus.last_command.
   std::mutex command_mutex_;

@@ -296,17 +296,18 @@ std::string MissionView::mapJson() {
       const double res = tree.getResolution();
       for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
         if (!tree.isNodeOccupied(*it)) continue;
-        // A pruned leaf stands for (size / resolution)^3 finest voxels: the page draws each.
-        const int n = std::max(1, static_cast<int>(std::lround(it.getSize() / res)));
+        // A pruned leaf stands for (size / resolution)^3 finest voxels: the page draws each, up to
+        // max_voxels in all; beyond, they are only counted (a leaf can be the whole tree: 2^48).
+        const uint64_t n = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(it.getSize() / res)));
+        count += n * n * n;
         const double x0 = it.getX() - it.getSize() / 2 + res / 2, y0 = it.getY() - it.getSize() / 2 + res / 2,
                      z0 = it.getZ() - it.getSize() / 2 + res / 2;
-        for (int i = 0; i < n; ++i)
-          for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) {
-              if (++count > limits_.max_voxels) continue;
-              flat.push_back(static_cast<int32_t>(std::lround((x0 + i * res) * 100)));
-              flat.push_back(static_cast<int32_t>(std::lround((y0 + j * res) * 100)));
-              flat.push_back(static_cast<int32_t>(std::lround((z0 + k * res) * 100)));
+        for (uint64_t i = 0; i < n && flat.size() < 3 * limits_.max_voxels; ++i)
+          for (uint64_t j = 0; j < n && flat.size() < 3 * limits_.max_voxels; ++j)
+            for (uint64_t k = 0; k < n && flat.size() < 3 * limits_.max_voxels; ++k) {
+              flat.push_back(static_cast<int32_t>(std::lround((x0 + double(i) * res) * 100)));
+              flat.push_back(static_cast<int32_t>(std::lround((y0 + double(j) * res) * 100)));
+              flat.push_back(static_cast<int32_t>(std::lround((z0 + double(k) * res) * 100)));
             }
       }
     });
@@ -316,7 +317,7 @@ std::string MissionView::mapJson() {
            {"count", count}, {"truncated", count > limits_.max_voxels}, {"voxels_cm", std::move(flat)}};
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  map_json_ = out.dump();
+  map_json_ = toJson(out);
   map_json_version_ = version;
   return map_json_;
 }
@@ -342,7 +343,7 @@ std::string MissionView::meshesJson() {
                    {"vertices_mm", vertices}, {"faces", faces}, {"inspected", inspected},
                    {"best_distance_cm", distance_cm}, {"holes", m.holes().size()}});
   }
-  meshes_json_ = json{{"meshes", out}}.dump();
+  meshes_json_ = toJson(json{{"meshes", out}});
   meshes_json_version_ = versions_.meshes;
   return meshes_json_;
 }

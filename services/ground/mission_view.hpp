@@ -28,6 +28,9 @@
 
 namespace swap::ground {
 
+/// JSON text that is valid UTF-8 whatever the strings held (invalid bytes become U+FFFD).
+inline std::string toJson(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 using SteadyTime = std::chrono::steady_clock::time_point;
 
 struct ViewLimits {

@@ -163,6 +163,41 @@ TEST(GroundMissionView, MapFromSnapshotListsOccupiedVoxels) {
   EXPECT_EQ(json::parse(view.mapJson())["count"], 1);
 }
 
+TEST(GroundMissionView, AMapWhoseRootIsOneOccupiedLeafIsCountedNotWalked) {
+  // A 17-byte snapshot whose root is an occupied leaf stands for 2^48 voxels: /api/map once
+  // looped over each of them, holding the map lock.
+  MissionView view;
+  const std::string head = "# Octomap OcTree file\nid OcTree\nsize 1\nres 0.2\ndata\n";
+  std::vector<uint8_t> stream(head.begin(), head.end());
+  const float occupied = 3.5f;
+  const auto* bytes = reinterpret_cast<const uint8_t*>(&occupied);
+  stream.insert(stream.end(), bytes, bytes + 4);
+  stream.push_back(0);  // no children
+  msgs::mapping::MapSnapshot s;
+  s.seq(1);
+  s.resolution(0.2);
+  s.bounds_max().x(4), s.bounds_max().y(4), s.bounds_max().z(4);
+  s.octree(stream);
+  ASSERT_EQ(view.onMapSnapshot(s), "");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto j = json::parse(view.mapJson());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  EXPECT_EQ(j["count"].get<uint64_t>(), uint64_t(1) << 48);
+  EXPECT_TRUE(j["truncated"].get<bool>());
+  EXPECT_EQ(j["voxels_cm"].size(), 3 * ViewLimits{}.max_voxels);
+}
+
+TEST(GroundMissionView, InvalidUtf8FromASampleStillGivesValidJson) {
+  MissionView view;
+  msgs::health::Heartbeat b;
+  b.service("swap_\xff\xfe");
+  b.status("caf\xc3");
+  view.onHeartbeat(b, std::chrono::steady_clock::now());
+  const auto text = toJson(view.state(std::chrono::steady_clock::now()));
+  EXPECT_NO_THROW(json::parse(text));
+  EXPECT_NE(text.find("\xef\xbf\xbd"), std::string::npos);  // U+FFFD in place of the bad bytes
+}
+
 TEST(GroundCommandBody, AcceptsOnlyKnownCommands) {
   std::string why;
   EXPECT_EQ(parseCommandBody(R"({"command":"pause"})", why).value_or(""), "pause");

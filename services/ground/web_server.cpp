@@ -4,7 +4,9 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 
 namespace swap::ground {
@@ -14,7 +16,22 @@ using nlohmann::json;
 
 void error(httplib::Response& res, int status, const std::string& what) {
   res.status = status;
-  res.set_content(json{{"error", what}}.dump(), "application/json");
+  res.set_content(toJson(json{{"error", what}}), "application/json");
+}
+
+std::string randomToken() {
+  std::random_device rd;  // the kernel's CSPRNG on Linux
+  std::string token;
+  static const char* hex = "0123456789abcdef";
+  for (int i = 0; i < 32; ++i) token += hex[rd() & 15];
+  return token;
+}
+
+/// "name" of "name:port" or "[v6]:port", lower case.
+std::string hostName(std::string host) {
+  for (auto& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!host.empty() && host[0] == '[') return host.substr(0, host.find(']') + 1);
+  return host.substr(0, host.find(':'));
 }
 
 }  // namespace
@@ -43,16 +60,23 @@ std::optional<std::string> parseCommandBody(const std::string& body, std::string
 
 WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender send_command)
     : params_(std::move(params)), view_(view), send_command_(std::move(send_command)),
-      server_(std::make_unique<httplib::Server>()) {
+      server_(std::make_unique<httplib::Server>()), csrf_token_(randomToken()) {
   auto& s = *server_;
   s.set_payload_max_length(params_.max_body_bytes);  // larger bodies: 413 before the handler runs
   s.set_read_timeout(5, 0);
   s.set_write_timeout(5, 0);
+  s.set_keep_alive_timeout(5);
+  s.set_keep_alive_max_count(100);
   // The library prefers brotli whenever a browser accepts it, at quality 11: 6.7 s of a core for
   // three.js here, and every map poll pays it again. Gzip takes 0.19 s for the same file, so "br"
   // is struck from Accept-Encoding before the library reads it. (The request object is the
   // library's own, non-const; the hook merely hands it over as const.)
-  s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!hostAllowed(req.get_header_value("Host"))) {
+      error(res, 421, "Host '" + req.get_header_value("Host").substr(0, 100) +
+                          "' is not this ground station's (ground.yaml allowed_hosts)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     auto& headers = const_cast<httplib::Request&>(req).headers;  // a case-insensitive multimap
     bool brotli = false, gzip = false;
     for (auto [it, end] = headers.equal_range("Accept-Encoding"); it != end; ++it) {
@@ -71,13 +95,20 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
   s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
 
   const auto index = params_.web_root / "index.html";
-  s.Get("/", [index](const httplib::Request&, httplib::Response& res) {
+  s.Get("/", [this, index](const httplib::Request&, httplib::Response& res) {
     std::ifstream in(index, std::ios::binary);
     if (!in) return error(res, 500, "index.html missing from the web root");
-    res.set_content(std::string(std::istreambuf_iterator<char>(in), {}), "text/html; charset=utf-8");
+    std::string page(std::istreambuf_iterator<char>(in), {});
+    // The page reads its command token from here; other sites' pages cannot read this response.
+    const auto head = page.find("<head>");
+    if (head != std::string::npos)
+      page.insert(head + 6, "\n<meta name=\"swap-csrf\" content=\"" + csrf_token_ + "\">");
+    res.set_header("Cache-Control", "no-store");
+    res.set_header("X-Frame-Options", "DENY");
+    res.set_content(page, "text/html; charset=utf-8");
   });
   s.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(view_.state(std::chrono::steady_clock::now()).dump(), "application/json");
+    res.set_content(toJson(view_.state(std::chrono::steady_clock::now())), "application/json");
   });
   s.Get("/api/map", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(view_.mapJson(), "application/json");
@@ -86,6 +117,13 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     res.set_content(view_.meshesJson(), "application/json");
   });
   s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    // Each stream holds one of the server's threads for as long as the page is open.
+    if (event_streams_.fetch_add(1) >= params_.max_event_streams) {
+      event_streams_.fetch_sub(1);
+      res.set_header("Retry-After", "5");
+      return error(res, 503, "too many open event streams (" + std::to_string(params_.max_event_streams) +
+                                 "): close another page of this ground station");
+    }
     res.set_header("Cache-Control", "no-cache");
     res.set_chunked_content_provider("text/event-stream", [this](size_t, httplib::DataSink& sink) {
       // One provider call per client, looping here: each change is sent as it happens, at most
@@ -96,7 +134,7 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
         std::string chunk;
         if (now != seen) {
           chunk = "event: change\ndata: " +
-                  json{{"state", now.state}, {"map", now.map}, {"meshes", now.meshes}}.dump() + "\n\n";
+                  toJson(json{{"state", now.state}, {"map", now.map}, {"meshes", now.meshes}}) + "\n\n";
           seen = now;
         } else {
           chunk = ": keepalive\n\n";
@@ -106,9 +144,14 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
       }
       sink.done();
       return true;
-    });
+    }, [this](bool) { event_streams_.fetch_sub(1); });
   });
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto origin = req.get_header_value("Origin");
+    if (!origin.empty() && origin != "http://" + req.get_header_value("Host"))
+      return error(res, 403, "a command from another site's page (Origin " + origin.substr(0, 100) + ")");
+    if (req.get_header_value("X-Swap-CSRF") != csrf_token_)
+      return error(res, 403, "a command without this page's token (X-Swap-CSRF): reload the page");
     std::string why;
     const auto command = parseCommandBody(req.body, why);
     if (!command) return error(res, 400, why);
@@ -116,8 +159,8 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     if (outcome.http_status != 200) return error(res, outcome.http_status, outcome.reason);
     spdlog::info("command {} from the web page: {}{}", *command, outcome.accepted ? "accepted" : "rejected: ",
                  outcome.accepted ? "" : outcome.reason);
-    res.set_content(json{{"command", *command}, {"command_id", outcome.command_id}, {"accepted", outcome.accepted},
-                         {"reason", outcome.reason}, {"issuer", outcome.issuer}}.dump(),
+    res.set_content(toJson(json{{"command", *command}, {"command_id", outcome.command_id},
+                                {"accepted", outcome.accepted}, {"reason", outcome.reason}, {"issuer", outcome.issuer}}),
                     "application/json");
   });
   // Unknown paths and wrong methods: a JSON 404/405 instead of the library's empty page.
@@ -144,6 +187,18 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     throw std::runtime_error("cannot listen on " + params_.bind_address + ":" + std::to_string(params_.port) +
                              " (in use, or not an address of this host)");
   thread_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+bool WebServer::hostAllowed(const std::string& host) const {
+  const auto name = hostName(host);
+  if (name.empty()) return false;  // HTTP/1.1 requires a Host
+  static const char* loopback[] = {"localhost", "127.0.0.1", "[::1]"};
+  for (const char* l : loopback)
+    if (name == l) return true;
+  if (name == hostName(params_.bind_address)) return true;
+  for (const auto& allowed : params_.allowed_hosts)
+    if (name == hostName(allowed)) return true;
+  return false;
 }
 
 WebServer::~WebServer() {

@@ -13,6 +13,13 @@
 // Bad requests get a JSON error with a 4xx status ({"error": "..."}), never a crash: unknown
 // paths 404, malformed command JSON 400, bodies over max_body_bytes 413, commands that cannot be
 // sent (replay, no supervisor, no permission) 409/503/403.
+//
+// Against other web pages in the operator's browser: every request must name this server in its
+// Host header (a loopback name or address, the bind address, or one of allowed_hosts), so a
+// DNS-rebinding page is refused (421); a command must carry the page's CSRF token (a random one
+// per start, in the page's <meta name="swap-csrf">) in X-Swap-CSRF, and an Origin, when the
+// browser sends one, must be this server's (403). Event streams are capped (503 beyond), and
+// every JSON answer is valid UTF-8 whatever the samples carried.
 
 #include <atomic>
 #include <filesystem>
@@ -48,6 +55,8 @@ struct WebServerParams {
   std::filesystem::path web_root;       ///< index.html, app.js, vendor/three.module.js, ...
   size_t max_body_bytes = 4096;
   int keepalive_s = 15;                 ///< SSE comment line this often, so proxies keep the stream
+  std::vector<std::string> allowed_hosts;  ///< Host names the page may be reached by, besides loopback and the bind address
+  int max_event_streams = 4;            ///< open /api/events streams at most (the server has 8 threads)
 };
 
 /// The mission command names the page may send, in order.
@@ -64,14 +73,19 @@ class WebServer {
   WebServer& operator=(const WebServer&) = delete;
 
   int port() const { return port_; }
+  /// The token a command must carry (X-Swap-CSRF); the page has it in its <meta name="swap-csrf">.
+  const std::string& csrfToken() const { return csrf_token_; }
 
  private:
+  bool hostAllowed(const std::string& host) const;
   WebServerParams params_;
   MissionView& view_;
   CommandSender send_command_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   int port_ = 0;
+  std::string csrf_token_;
+  std::atomic<int> event_streams_{0};
 };
 
 }  // namespace swap::ground

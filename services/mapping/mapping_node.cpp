@@ -238,7 +238,7 @@ void MappingNode::onCloud(const msgs::sensor::SegmentedCloud& cloud) {
   update.header().stamp_ns(cloud.header().stamp_ns());
   update.header().frame_id("world");
   update.header().seq(revision_);
-  update.seq((epoch_ << kEpochShift) | revision_);
+  update.seq((epoch_ << map::kEpochShift) | revision_);
   update.resolution(params_.resolution);
   update.keys().reserve(result.changed.size());
   update.log_odds().reserve(result.changed.size());
@@ -277,7 +277,7 @@ void MappingNode::publishSnapshot() {
     s.header().stamp_ns(service_.clock().valid() ? service_.clock().now() : 0);
     s.header().frame_id("world");
     s.header().seq(revision_);
-    s.seq((epoch_ << kEpochShift) | revision_);
+    s.seq((epoch_ << map::kEpochShift) | revision_);
     s.resolution(params_.resolution);
     const auto& b = params_.filter.bounds;
     s.bounds_min().x(b.min.x());

@@ -51,7 +51,6 @@ class MappingNode : public dds::Node {
   ~MappingNode() override;
   void step() override;
 
-  static constexpr int kEpochShift = 40;
 
  private:
   void integrateClouds();  // the integration thread: takes one scan at a time from clouds_

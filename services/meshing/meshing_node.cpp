@@ -68,10 +68,16 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
   meshes_ = std::make_unique<dds::Writer<msgs::semantic::SemanticMeshPubSubType>>(dp, dds::topics::kSemanticMesh);
   snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
       dp, dds::topics::kMapSnapshot,
-      [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) { replica_.applySnapshot(s); });
+      [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo& info) {
+        std::string why;
+        if (replica_.applySnapshot(s, &why) == map::MapReplica::Result::kRejected) service_.participant().reject(dds::topics::kMapSnapshot.name, service_.participant().senderIdentity(info), why);
+      });
   updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
       dp, dds::topics::kMapUpdate,
-      [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) { replica_.applyUpdate(u); });
+      [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo& info) {
+        std::string why;
+        if (replica_.applyUpdate(u, &why) == map::MapReplica::Result::kRejected) service_.participant().reject(dds::topics::kMapUpdate.name, service_.participant().senderIdentity(info), why);
+      });
   clouds_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
       dp, dds::topics::kSemanticPoints, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) { onCloud(c); });
   cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(

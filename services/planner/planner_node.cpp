@@ -125,12 +125,20 @@ PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
   // Map and camera input waits for the grid while a plan holds it, on the grid thread: a DDS
   // listener that waited would stall every sample and acknowledgement to this participant.
   snapshots_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
-      dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
-        onGridInput({[this, s] { onSnapshot(s); }, s.octree().size(), true});
+      dp, dds::topics::kMapSnapshot, [this](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo& info) {
+        onGridInput({[this, s, sender = service_.participant().senderIdentity(info)] {
+                       if (const auto why = onSnapshot(s); !why.empty())
+                         service_.participant().reject(dds::topics::kMapSnapshot.name, sender, why);
+                     },
+                     s.octree().size(), true});
       });
   updates_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
-      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
-        onGridInput({[this, u] { onUpdate(u); }, u.keys().size() * (sizeof(uint64_t) + sizeof(float)), false});
+      dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo& info) {
+        onGridInput({[this, u, sender = service_.participant().senderIdentity(info)] {
+                       if (const auto why = onUpdate(u); !why.empty())
+                         service_.participant().reject(dds::topics::kMapUpdate.name, sender, why);
+                     },
+                     u.keys().size() * (sizeof(uint64_t) + sizeof(float)), false});
       });
   cameras_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
       dp, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const dds::fdds::SampleInfo&) {
@@ -206,25 +214,23 @@ void PlannerNode::applyGridInput() {
   }
 }
 
-void PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
+std::string PlannerNode::onSnapshot(const msgs::mapping::MapSnapshot& snapshot) {
   // Lock order everywhere: the grid, then the replica (planning holds both).
   std::lock_guard<std::mutex> lock(grid_mutex_);
   std::string why;
   const auto r = replica_.applySnapshot(snapshot, &why);
-  if (r == map::MapReplica::Result::kRejected) {
-    spdlog::warn("map snapshot {} rejected: {}", snapshot.seq(), why);
-    return;
-  }
-  if (r != map::MapReplica::Result::kApplied) return;
+  if (r == map::MapReplica::Result::kRejected) return why;
+  if (r != map::MapReplica::Result::kApplied) return "";
   const auto bounds = replica_.bounds();
   if (!grid_ || (grid_->bounds().min - bounds.min).norm() > 1e-9 || (grid_->bounds().max - bounds.max).norm() > 1e-9 ||
       std::abs(grid_->resolution() - replica_.resolution()) > 1e-12) {
     grid_ = std::make_unique<OccupancyGrid>(bounds, replica_.resolution());
   }
   replica_.read([&](const octomap::OcTree& tree) { grid_->assign(tree); });
+  return "";
 }
 
-void PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
+std::string PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
   // One update path: the replica decodes each voxel once and the grid follows through the sink,
   // for this update and any buffered ones it releases.
   std::lock_guard<std::mutex> lock(grid_mutex_);
@@ -232,8 +238,9 @@ void PlannerNode::onUpdate(const msgs::mapping::MapUpdate& update) {
   const auto r = replica_.applyUpdate(update, &why, [this](const octomap::OcTreeKey& key, float, bool occupied) {
     if (grid_) grid_->set(key, occupied ? Cell::kOccupied : Cell::kFree);
   });
-  if (r == map::MapReplica::Result::kRejected) spdlog::warn("map update {} rejected: {}", update.seq(), why);
-  else service_.recordSensorLag(update.header().stamp_ns());
+  if (r == map::MapReplica::Result::kRejected) return why;
+  service_.recordSensorLag(update.header().stamp_ns());
+  return "";
 }
 
 void PlannerNode::onMesh(const msgs::semantic::SemanticMesh& mesh) {

@@ -58,8 +58,9 @@ class PlannerNode : public dds::Node {
     std::size_t bytes = 0;
     bool snapshot = false;
   };
-  void onSnapshot(const msgs::mapping::MapSnapshot& snapshot);
-  void onUpdate(const msgs::mapping::MapUpdate& update);
+  /// Why the replica refused the sample ("" when it took it or it was stale).
+  std::string onSnapshot(const msgs::mapping::MapSnapshot& snapshot);
+  std::string onUpdate(const msgs::mapping::MapUpdate& update);
   void onCamera(const msgs::sensor::CameraView& view);
   void onRequest(const msgs::planner::PlanRequest& request, const dds::fdds::SampleInfo& info);
   void onMesh(const msgs::semantic::SemanticMesh& mesh);

@@ -40,11 +40,20 @@ CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--
                   "--window-size=1280,800"]
 
 
-def http(port, path, body=None, raw=None, timeout=10):
-    """(status, parsed JSON or text) of a request to swap_ground."""
+def page_token(port):
+    """The command token swap_ground puts in its page, as the page's script reads it."""
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
+        return re.search(r'<meta name="swap-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
+
+
+def http(port, path, body=None, raw=None, timeout=10, headers=None, token=True):
+    """(status, parsed JSON or text) of a request to swap_ground; a POST carries the page's token."""
     data = raw if raw is not None else (json.dumps(body).encode() if body is not None else None)
-    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=data,
-                                 headers={"Content-Type": "application/json"} if data is not None else {})
+    h = {"Content-Type": "application/json"} if data is not None else {}
+    if data is not None and token:
+        h["X-Swap-CSRF"] = page_token(port)
+    h.update(headers or {})
+    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=data, headers=h)
     try:
         with urllib.request.urlopen(req, timeout=timeout) as r:
             status, text = r.status, r.read().decode()
@@ -140,6 +149,12 @@ def test():
         group.wait_until(lambda: http(port, "/api/state")[1]["mission"]["mode"] == "paused", 15, "mode paused")
         time.sleep(1.0)  # the last mesh revision in flight reaches both readers
 
+        # Another site's page: no token, a foreign Origin, a rebound host name: refused.
+        for what, kwargs, want in [("no token", {"token": False}, 403),
+                                   ("foreign Origin", {"headers": {"Origin": "http://evil.example"}}, 403),
+                                   ("rebound Host", {"headers": {"Host": "evil.example"}}, 421)]:
+            got, reply = http(port, "/api/command", {"command": "abort"}, **kwargs)
+            check(got == want, f"a command with {what}: HTTP {got} {reply}, expected {want}")
         # Bad input: HTTP errors, never a crash.
         for path, body, raw, want in [("/api/command", None, b"{not json", 400),
                                       ("/api/command", {"command": "selfdestruct"}, None, 400),

@@ -305,7 +305,9 @@ $('confirm-yes').onclick = async () => {
   pending = null;
   if (!c) return;
   try {
-    const r = await fetch('/api/command', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ command: c }) });
+    // The server's token for this page (a command without it is refused: another site's page cannot read it).
+    const token = document.querySelector('meta[name="swap-csrf"]')?.content ?? '';
+    const r = await fetch('/api/command', { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Swap-CSRF': token }, body: JSON.stringify({ command: c }) });
     const j = await r.json();
     $('command-result').textContent = !r.ok ? `${c}: not sent: ${j.error}` : j.accepted ? `${c}: accepted` : `${c}: rejected: ${j.reason}`;
   } catch (e) {
