@@ -19,9 +19,10 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# Services that keep their state on disk (or need none) and are restarted when they die, as the
-# systemd units do; the supervisor holds the vehicle while one is gone.
-RESTARTABLE = ("mapping", "meshing", "planner")
+# Every service restores its state from its state directory, so the demo restarts whichever dies,
+# as the units' Restart=on-failure does (here at most MAX_RESTARTS times each);
+# the supervisor holds the vehicle while one it needs is gone.
+MAX_RESTARTS = 3
 
 
 def parse_args():
@@ -51,6 +52,7 @@ class Services:
         self.procs = {}
         self.argv = {}
         self.restarts = {}
+        self.restart_events = []  # what died, how and when, for summary.json
         os.makedirs(os.path.join(out, "logs"), exist_ok=True)
 
     def start(self, name, argv):
@@ -59,10 +61,12 @@ class Services:
         self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, env=self.env,
                                             stdin=subprocess.DEVNULL)
 
-    def restart(self, name):
+    def restart(self, name, wall_s):
         """As systemd's Restart=on-failure: the service restores its state from its state dir."""
         # No `fastdds shm clean` here: under the running participants it crashes them.
         self.restarts[name] = self.restarts.get(name, 0) + 1
+        self.restart_events.append({"service": name, "exit_code": self.procs[name].returncode,
+                                    "wall_s": round(wall_s, 1)})
         self.start(name, self.argv[name])
 
     def wait_ready(self, name, timeout=120):
@@ -149,14 +153,16 @@ def main():
                             "--export-bt", f"{out}/map.bt"])
         s.start("meshing", [b("swap_meshing"), "--state-dir", f"{out}/state/meshing"])
         s.start("planner", [b("swap_planner"), "--mode", a.planner])
-        supervisor = [b("swap_supervisor"), "--auto-start", "--duration", str(a.duration)]
+        supervisor = [b("swap_supervisor"), "--auto-start", "--duration", str(a.duration), "--state-dir",
+                      f"{out}/state/supervisor"]
         if a.planner != "swap":
             supervisor.append("--exploration-only")
         s.start("supervisor", supervisor)
         for n in ("mapping", "meshing", "planner", "supervisor"):
             s.wait_ready(n)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
-                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor)]
+                        f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
+                        "--state-dir", f"{out}/state/sim"]
                 + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate is not None else [])
                 + (["--gimbal", "0:0"] if a.camera == "level" else []))
         s.wait_ready("sim")
@@ -168,12 +174,14 @@ def main():
         while watch.poll() is None:
             for name in s.dead():
                 code = s.procs[name].returncode
-                if name in RESTARTABLE and s.restarts.get(name, 0) < 3:
+                # Exit 0 is a service that ended by itself (the simulator at its duration); 2 a
+                # config error, which a restart would only repeat.
+                if code not in (0, 2) and s.restarts.get(name, 0) < MAX_RESTARTS:
                     print(f"[demo] {name} died (exit {code}): restarting it", flush=True)
-                    s.restart(name)
+                    s.restart(name, time.monotonic() - started)
                     continue
                 watch.kill()
-                raise RuntimeError(f"{name} died during the mission (exit {code}, see {out}/logs)")
+                raise RuntimeError(f"{name} ended during the mission (exit {code}, see {out}/logs)")
             if time.monotonic() > deadline:
                 watch.kill()
                 raise RuntimeError(f"mission not done after {a.wall_timeout:.0f} s wall (see {out}/logs)")
@@ -191,7 +199,7 @@ def main():
         # The simulator writes it as it stops; without it there is no report, only its log to tell why.
         raise RuntimeError(f"the simulator wrote no summary (exit {s.procs['sim'].returncode}); "
                            f"the end of {out}/logs/sim.log:\n" + log_tail(os.path.join(out, "logs", "sim.log")))
-    report(a, out, wall, s.restarts)
+    report(a, out, wall, s)
 
 
 def log_tail(path, lines=8):
@@ -199,7 +207,7 @@ def log_tail(path, lines=8):
         return "".join(f.readlines()[-lines:])
 
 
-def report(a, out, wall, restarts):
+def report(a, out, wall, services):
     sim_summary = json.load(open(os.path.join(out, "sim", "summary.json")))
     rows = list(csv.DictReader(open(os.path.join(out, "sim", "metrics.csv"))))
     os.replace(os.path.join(out, "sim", "metrics.csv"), os.path.join(out, "metrics.csv"))
@@ -225,7 +233,8 @@ def report(a, out, wall, restarts):
         # Ground truth per semantic, from the simulator (the supervisor's estimates: "semantics").
         "per_semantic": sim_summary.get("semantics"),
         "mode_changes": len(timeline),
-        "service_restarts": restarts,
+        "service_restarts": services.restarts,
+        "restart_events": services.restart_events,
         # Where the simulator's wall time went: casting scans, and waiting for the services it
         # keeps in step with (unpaced, the slowest of them sets the pace).
         "sim_wall_s": {k: round(v, 1) for k, v in (sim_summary.get("wall_s") or {}).items()},

@@ -69,6 +69,11 @@ foreach(planner swap gbplanner gbplanner_mod)
          --planner ${planner} --min-coverage ${min_coverage})
 endforeach()
 
+# The demo restarts every service that dies, the supervisor and the simulator included: each is
+# SIGKILLed in turn mid-mission and the mission completes.
+swap_add_integration_test(integration.demo_restarts test_demo_restarts.py TIMEOUT 900 LABELS mission
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+
 # `tools/swap study`: two planners, two short runs each, table, plot and page (tools/study.py).
 swap_add_integration_test(integration.study test_study.py TIMEOUT 1200 LABELS mission
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)

@@ -44,6 +44,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
+/// Text from a sample, fit for a terminal: control characters (escape sequences) become '?'.
+std::string shown(std::string text) {
+  for (auto& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+
 volatile std::sig_atomic_t g_interrupted = 0;
 
 // A CSV field in quotes, inner quotes doubled (RFC 4180).
@@ -132,7 +139,7 @@ int status(dds::Participant& p, double timeout_s) {
     if (sem.unreachable_faces() > 0) std::printf("  unreachable %u faces", sem.unreachable_faces());
     std::printf("\n");
   }
-  if (!s.end_reason().empty()) std::printf("end reason  %s\n", s.end_reason().c_str());
+  if (!s.end_reason().empty()) std::printf("end reason  %s\n", shown(s.end_reason()).c_str());
   for (const auto& [name, hb] : l.heartbeats) {
     const auto state = hb.first.state();
     const char* state_name = state == msgs::health::SERVICE_STARTING   ? "starting"
@@ -140,12 +147,18 @@ int status(dds::Participant& p, double timeout_s) {
                              : state == msgs::health::SERVICE_DEGRADED ? "DEGRADED"
                              : state == msgs::health::SERVICE_STOPPING ? "stopping"
                                                                  : "?";
-    std::printf("service %-16s pid %-7u %-9s %s", name.c_str(), hb.first.pid(), state_name, hb.first.status().c_str());
+    std::printf("service %-16s pid %-7u %-9s %s", shown(name).c_str(), hb.first.pid(), state_name,
+                shown(hb.first.status()).c_str());
     if (hb.first.lag_samples() > 0)
       std::printf("  (sensor lag %.3f s mean, %.3f s max)", hb.first.sensor_lag_mean(), hb.first.sensor_lag_max());
     std::printf("\n");
+    // Samples the service refused on receipt, per topic and sender (dds/validation.hpp).
+    if (hb.first.rejected() > 0) std::printf("  refused %llu samples\n", static_cast<unsigned long long>(hb.first.rejected()));
+    for (const auto& r : hb.first.rejections())
+      std::printf("    refused %-8llu on %-22s from %s: %s\n", static_cast<unsigned long long>(r.count()),
+                  shown(r.topic()).c_str(), shown(r.sender()).c_str(), shown(r.last_reason()).c_str());
   }
-  std::printf("%s\n", s.detail().c_str());
+  std::printf("%s\n", shown(s.detail()).c_str());
   return 0;
 }
 
@@ -321,7 +334,8 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
       services[name] = {{"host", hb.first.host()},
                         {"sensor_lag_mean_s", hb.first.sensor_lag_mean()},
                         {"sensor_lag_max_s", hb.first.sensor_lag_max()},
-                        {"lag_samples", hb.first.lag_samples()}};
+                        {"lag_samples", hb.first.lag_samples()},
+                        {"rejected", hb.first.rejected()}};
     nlohmann::json semantics = nlohmann::json::array();
     for (const auto& sem : s.semantics())
       semantics.push_back({{"id", sem.semantic_id()},
