@@ -36,10 +36,12 @@ add_custom_command(
   COMMENT "swap_idl.py wire-check"
   VERBATIM)
 list(APPEND gen_sources ${gen_dir}/wire_check.cpp)
+# The walker the checks run on, beside them (the generated header includes it).
+configure_file(cdr_walker.hpp ${gen_dir}/cdr_walker.hpp COPYONLY)
 
 add_library(swap_msgs ${gen_sources})
 add_library(swap::msgs ALIAS swap_msgs)
-target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(swap_msgs PUBLIC fastcdr fastrtps)
 # Generated code is not ours to warn about.
 target_compile_options(swap_msgs PRIVATE -w)

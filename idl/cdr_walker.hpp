@@ -9,12 +9,23 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace swap::msgs {
 
+/// One value on the wire, as fieldMap<T>() lists them (the hostile peer of the tests mutates them).
+struct WireField {
+  enum Kind : uint8_t { kInteger, kFloat, kBoolean, kEnum, kLength };
+  Kind kind;
+  uint32_t offset;  ///< of the first element, from the start of the payload
+  uint8_t size;     ///< bytes per element
+  uint32_t count;   ///< elements (a run of primitives, or 1)
+};
+
 class CdrWalker {
  public:
-  CdrWalker(const uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  CdrWalker(const uint8_t* data, std::size_t size, std::vector<WireField>* fields = nullptr)
+      : data_(data), size_(size), fields_(fields) {}
 
   /// The encapsulation header: CDR_BE (00 00) or CDR_LE (00 01), two option bytes.
   bool encapsulation() {
@@ -26,25 +37,27 @@ class CdrWalker {
     return true;
   }
 
-  bool primitive(std::size_t n, const char* field) { return align(n, field) && skip(n, field); }
-  bool primitives(std::size_t n, uint64_t count, const char* field) {
-    return count == 0 || (align(n, field) && skip(n * count, field));
+  bool primitive(std::size_t n, const char* field, WireField::Kind kind = WireField::kInteger) {
+    return align(n, field) && note(kind, n, 1) && skip(n, field);
+  }
+  bool primitives(std::size_t n, uint64_t count, const char* field, WireField::Kind kind = WireField::kInteger) {
+    return count == 0 || (align(n, field) && note(kind, n, count) && skip(n * count, field));
   }
   bool boolean(const char* field) {
-    if (!skip(1, field)) return false;
+    if (!note(WireField::kBoolean, 1, 1) || !skip(1, field)) return false;
     const uint8_t v = data_[pos_ - 1];
     return v <= 1 || fail(field, "boolean byte " + std::to_string(v) + " (expected 0 or 1)");
   }
   bool enumeration(uint32_t count, const char* field) {
     uint32_t v = 0;
-    if (!u32(v, field)) return false;
+    if (!u32(v, field, WireField::kEnum)) return false;
     return v < count || fail(field, "enum value " + std::to_string(v) + " is not one of the " + std::to_string(count) +
                                         " declared");
   }
   /// A string: its length (the terminating NUL included), then as many bytes of UTF-8.
   bool string(const char* field) {
     uint32_t n = 0;
-    if (!u32(n, field)) return false;
+    if (!u32(n, field, WireField::kLength)) return false;
     if (n == 0) return true;  // fastcdr reads a zero length as the empty string
     if (n > left()) return fail(field, "string of " + std::to_string(n) + " bytes, " + std::to_string(left()) + " left");
     const auto* s = data_ + pos_;
@@ -55,15 +68,15 @@ class CdrWalker {
   }
   /// A sequence's length, which must fit the bytes left at `min_element_bytes` an element.
   bool sequence(std::size_t min_element_bytes, uint32_t& count, const char* field) {
-    if (!u32(count, field)) return false;
+    if (!u32(count, field, WireField::kLength)) return false;
     if (uint64_t(count) * min_element_bytes > left())
       return fail(field, "sequence of " + std::to_string(count) + " elements, " + std::to_string(left()) +
                              " bytes left");
     return true;
   }
-  bool primitiveSequence(std::size_t n, const char* field) {
+  bool primitiveSequence(std::size_t n, const char* field, WireField::Kind kind = WireField::kInteger) {
     uint32_t count = 0;
-    return sequence(n, count, field) && primitives(n, count, field);
+    return sequence(n, count, field) && primitives(n, count, field, kind);
   }
 
   /// Prefixes the member that holds a malformation: `ok` is the walk of its value.
@@ -93,8 +106,12 @@ class CdrWalker {
     pos_ += n;
     return true;
   }
-  bool u32(uint32_t& v, const char* field) {
-    if (!align(4, field) || !skip(4, field)) return false;
+  bool note(WireField::Kind kind, std::size_t n, uint64_t count) {
+    if (fields_) fields_->push_back({kind, uint32_t(pos_), uint8_t(n), uint32_t(count)});
+    return true;
+  }
+  bool u32(uint32_t& v, const char* field, WireField::Kind kind) {
+    if (!align(4, field) || !note(kind, 4, 1) || !skip(4, field)) return false;
     std::memcpy(&v, data_ + pos_ - 4, 4);
     if (!little_) v = __builtin_bswap32(v);
     return true;
@@ -140,6 +157,7 @@ class CdrWalker {
   std::size_t size_;
   std::size_t pos_ = 0, origin_ = 0;
   bool little_ = true;
+  std::vector<WireField>* fields_;
   std::string path_, why_;
 };
 

@@ -257,16 +257,39 @@ TEST(Endpoints, MalformedBytesFromAnotherParticipantAreCountedWithTheirSenderAnd
   EXPECT_THAT(entries[0].last_reason, testing::HasSubstr("needs 8 bytes"));
 }
 
-TEST(Endpoints, AHeartbeatWhoseKeyOverflowsItsBufferIsDroppedNotFatal) {
+TEST(Endpoints, AHeartbeatWhoseKeyOverflowsItsBufferStillHasAnInstance) {
   // The generated getKey serializes the key into a fixed buffer and throws past its end; Fast
-  // DDS calls it on the receive thread for a keyed sample that comes without a key hash.
+  // DDS calls it on the receive thread, and asserts on a complete sample it has no key for.
   msgs::health::Heartbeat beat;
   beat.service(std::string(5000, 'k'));
-  dds::SafeTypeSupport<msgs::health::HeartbeatPubSubType> type;
-  eprosima::fastrtps::rtps::InstanceHandle_t handle;
-  EXPECT_FALSE(type.getKey(&beat, &handle, false));
   msgs::health::HeartbeatPubSubType stock;
+  eprosima::fastrtps::rtps::InstanceHandle_t handle;
   EXPECT_ANY_THROW(stock.getKey(&beat, &handle, false));
+  dds::SafeTypeSupport<msgs::health::HeartbeatPubSubType> type;
+  ASSERT_TRUE(type.getKey(&beat, &handle, false));
+  eprosima::fastrtps::rtps::InstanceHandle_t other;
+  beat.service(std::string(5000, 'j'));
+  ASSERT_TRUE(type.getKey(&beat, &other, false));
+  EXPECT_NE(handle, other);
+  beat.service("swap_mapping");  // short keys: exactly the generated code's
+  ASSERT_TRUE(type.getKey(&beat, &handle, false));
+  ASSERT_TRUE(stock.getKey(&beat, &other, false));
+  EXPECT_EQ(handle, other);
+
+  // And through a real reader, from a peer that sends no key hash of its own making.
+  dds::Participant participant(testOptions());
+  auto peer_options = testOptions();
+  peer_options.name = "long_names";
+  dds::Participant peer(peer_options);
+  std::atomic<int> received{0};
+  dds::Reader<msgs::health::HeartbeatPubSubType> reader(
+      participant, dds::topics::kHealth,
+      [&](const msgs::health::Heartbeat& h, const dds::fdds::SampleInfo&) { received += h.service().size() == 5000; });
+  dds::Writer<msgs::health::HeartbeatPubSubType> writer(peer, dds::topics::kHealth);
+  ASSERT_TRUE(writer.waitForReaders(1, 5s));
+  beat.service(std::string(5000, 'k'));
+  ASSERT_TRUE(writer.write(beat));
+  EXPECT_TRUE(dds::waitForCount([&] { return received.load(); }, 1, 5s));
 }
 
 TEST(Endpoints, PollingReaderTakesSamples) {

@@ -9,12 +9,17 @@
 // refused sample is still handed to the Reader, marked, so that the Reader can count it with
 // its sender (SampleInfo), which the type support never sees.
 
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastrtps/utils/md5.h>
 
+#include <cstring>
 #include <exception>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "dds/validation.hpp"
 #include "swap_msgs/wire_check.hpp"
@@ -63,11 +68,30 @@ class SafeTypeSupport : public PubSubType {
     }
   }
 
+  /// Never fails for a keyed type: Fast DDS 2.9.1 keeps a complete sample whose key it could not
+  /// compute in its history without an instance and then asserts (DataReaderHistory.cpp:822).
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
     try {
       return PubSubType::getKey(data, handle, force_md5);
     } catch (const std::exception&) {
-      return false;  // a key too long for its buffer: the sample has no instance and is dropped
+      // A key longer than the generated buffer (a 5000-byte service name): its MD5, as the
+      // generated code does for keys over 16 bytes, from a buffer the size of the message.
+      if (!this->m_isGetKeyDefined) return false;
+      const auto& message = *static_cast<const Message*>(data);
+      std::vector<char> buffer(Message::getCdrSerializedSize(message) + 16);
+      eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
+      eprosima::fastcdr::Cdr ser(fast, eprosima::fastcdr::Cdr::BIG_ENDIANNESS);
+      try {
+        message.serializeKey(ser);
+      } catch (const std::exception&) {
+        return false;
+      }
+      ::MD5 md5;  // Fast DDS's, at global scope as the generated code uses it
+      md5.init();
+      md5.update(buffer.data(), static_cast<unsigned int>(ser.getSerializedDataLength()));
+      md5.finalize();
+      std::memcpy(handle->value, md5.digest, 16);
+      return true;
     }
   }
 

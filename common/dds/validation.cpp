@@ -17,11 +17,13 @@ namespace swap::dds {
 namespace {
 
 constexpr double kInf = INFINITY;
+/// No quantity of swap's (metres, seconds, square or cubic metres, voxels) comes near this.
+constexpr double kHuge = 1e12;
 constexpr std::size_t kNone = std::size_t(-1);
 /// A share that rounding may put a few ulps above 1.
 constexpr double kShareMax = 1 + 1e-6;
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) { return std::isfinite(v) && std::abs(v) <= kHuge; }
 
 /// The first index in [0, n) where bad(i) holds, kNone if none.
 template <class Bad>
@@ -39,8 +41,8 @@ class Check {
     return *this;
   }
   Check& text(const char* field, const std::string& s) { return size(field, s.size(), bounds::kText); }
-  /// A quantity: finite and within [lo, hi].
-  Check& value(const char* field, double v, double lo = -kInf, double hi = kInf) {
+  /// A quantity: finite and within [lo, hi] (by default, within +-1e12).
+  Check& value(const char* field, double v, double lo = -kHuge, double hi = kHuge) {
     if (ok() && !(std::isfinite(v) && v >= lo && v <= hi)) {
       why_ = std::string(field) + ": " + std::to_string(v) + " is not a finite value";
       if (std::isfinite(v)) why_ = std::string(field) + ": " + std::to_string(v) + " is outside [" + num(lo) + ", " + num(hi) + "]";
@@ -171,7 +173,7 @@ std::string invalid(const msgs::mapping::MapUpdate& m) {
       .that(m.log_odds().size() == m.keys().size(), "log_odds: " + std::to_string(m.log_odds().size()) + " for " +
                                                         std::to_string(m.keys().size()) + " keys")
       .value("resolution", m.resolution(), 1e-3, 100);
-  const auto bad = firstWhere(m.log_odds().size(), [&](std::size_t i) { return !std::isfinite(m.log_odds()[i]); });
+  const auto bad = firstWhere(m.log_odds().size(), [&](std::size_t i) { return !finite(m.log_odds()[i]); });
   c.unless(bad == kNone, [&] { return "log_odds[" + std::to_string(bad) + "]: not finite"; });
   return stats(c, m.stats()).why();
 }
@@ -212,7 +214,7 @@ std::string invalid(const msgs::semantic::SemanticMesh& m) {
   const auto bad_vertex = firstWhere(nv, [&](std::size_t i) {
     return !(finite(vs[i].x()) && finite(vs[i].y()) && finite(vs[i].z()));
   });
-  c.unless(bad_vertex == kNone, [&] { return "vertices[" + std::to_string(bad_vertex) + "]: not finite"; });
+  c.unless(bad_vertex == kNone, [&] { return "vertices[" + std::to_string(bad_vertex) + "]: not a finite coordinate"; });
   const auto bad_face = c.ok() ? firstWhere(nf, [&](std::size_t i) {
     const auto& f = m.faces()[i];
     return !(f.v0() < nv && f.v1() < nv && f.v2() < nv);
@@ -220,8 +222,10 @@ std::string invalid(const msgs::semantic::SemanticMesh& m) {
   c.unless(bad_face == kNone, [&] {
     return "faces[" + std::to_string(bad_face) + "]: a vertex index beyond the " + std::to_string(nv) + " vertices";
   });
-  const auto bad_distance = c.ok() ? firstWhere(nf, [&](std::size_t i) { return !(m.face_best_distance()[i] >= 0); })
-                                   : kNone;
+  const auto bad_distance = c.ok() ? firstWhere(nf, [&](std::size_t i) {
+    const float d = m.face_best_distance()[i];
+    return !(d >= 0 && (d <= kHuge || std::isinf(d)));
+  }) : kNone;
   c.unless(bad_distance == kNone, [&] {
     return "face_best_distance[" + std::to_string(bad_distance) + "]: not >= 0 (+inf: never seen)";
   });

@@ -1,6 +1,9 @@
 # Multi-process integration tests: real processes over real Fast DDS, driven by tests/harness.
 add_executable(swap_msg_probe msg_probe.cpp)
 target_link_libraries(swap_msg_probe PRIVATE swap::dds CLI11::CLI11)
+# Malformed and crafted samples to every topic, as raw bytes under swap's type names.
+add_executable(swap_hostile_peer hostile_peer.cpp)
+target_link_libraries(swap_hostile_peer PRIVATE swap::dds CLI11::CLI11)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -89,14 +92,18 @@ foreach(row "kill;mapping" "kill;meshing" "kill;planner" "kill;sim" "kill;superv
          --fault ${fault} --service ${service})
 endforeach()
 
-# Hostile samples on every topic (CDR bytes mutated, through the real deserialiser) into every service.
-swap_add_integration_test(integration.hostile_samples test_hostile_samples.py TIMEOUT 300 LABELS "faults"
+# Hostile samples on every topic of a live mission (swap_hostile_peer: malformed bytes, values
+# out of range, crafted samples): no service dies, the refusals show, the mission completes.
+swap_add_integration_test(integration.hostile_samples test_hostile_samples.py TIMEOUT 600 LABELS "mission;faults"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
-# The slow tier's minute of them, another stream (seed 3 grew the planner by 340 MB while its map
-# input queued behind 2 s plans, before that queue was bounded).
-swap_add_integration_test(slow.hostile_samples test_hostile_samples.py TIMEOUT 400 LABELS "slow;faults"
+swap_add_integration_test(slow.hostile_samples test_hostile_samples.py TIMEOUT 800 LABELS "slow;faults"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --seconds 60 --seed 3)
+# The same under DDS-Security, the peers holding an operator's and a ground observer's identities.
+swap_add_integration_test(integration.hostile_samples_secure test_hostile_samples.py TIMEOUT 600
+  LABELS "security;faults"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py)
 
 # Disk-full row: the state directories on a small tmpfs that fills up mid-mission.
 swap_add_integration_test(integration.faults.disk_full test_disk_full.py TIMEOUT 900 LABELS "mission;faults"

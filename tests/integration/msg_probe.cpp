@@ -3,11 +3,6 @@
 //   swap_msg_probe publish [--domain N] [--timeout S]   sends one sample of every type
 //   swap_msg_probe check [--config F] [--domain N]      a swap service that receives them and
 //                                                       compares each with the expected sample
-//   swap_msg_probe hostile [--seconds S] [--seed N]     sends mutated samples of every type but
-//                                                       the clock's and the heartbeat's:
-//                                                       each valid sample's CDR bytes with random
-//                                                       bytes overwritten, read back by the real
-//                                                       deserialiser (those it accepts are sent)
 //
 // `check` exits 0 once every type arrived equal, 1 on a mismatch or when its timeout passes.
 
@@ -96,62 +91,6 @@ int publish(std::optional<int> domain, double timeout_s) {
   return 1;
 }
 
-int hostile(double seconds, uint64_t seed) {
-  dds::ParticipantOptions options;
-  options.name = "swap_msg_probe_hostile";
-  dds::Participant participant(options);
-  const auto samples = testing::makeSamples();
-  std::mt19937_64 rng(seed);
-  std::vector<std::function<bool()>> senders;  // each sends one mutated sample; false if none came out
-  std::vector<std::shared_ptr<void>> keep;
-  std::map<std::string, std::pair<uint64_t, uint64_t>> counts;  // topic: sent, refused by the deserialiser
-  forEachType([&](const auto& spec, auto member, auto tag) {
-    using PubSub = decltype(tag);
-    // Not the clock and the heartbeats: whoever writes them sets everybody's time and liveness
-    // (random service names would also fill the readers' 1024 instances). Who may write them is
-    // DDS-Security's publish rule (config/security/access.yaml, integration.security).
-    if (spec.name == dds::topics::kClock.name || spec.name == dds::topics::kHealth.name) return;
-    auto writer = std::make_shared<dds::Writer<PubSub>>(participant, spec);
-    auto type = std::make_shared<PubSub>();
-    keep.push_back(writer);
-    keep.push_back(type);
-    const auto& valid = samples.*member;
-    auto& count = counts[std::string(spec.name)];
-    senders.push_back([writer, type, &valid, &rng, &count] {
-      using Message = typename PubSub::type;
-      Message copy = valid;
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(&copy)());
-      if (!type->serialize(&copy, &payload) || payload.length <= 4) return false;
-      // Overwrite 1-8 random bytes after the 4-byte encapsulation: lengths, ids, floats, enums.
-      const int flips = 1 + static_cast<int>(rng() % 8);
-      for (int f = 0; f < flips; ++f) payload.data[4 + rng() % (payload.length - 4)] = static_cast<uint8_t>(rng());
-      Message mutated;
-      bool ok = false;
-      try {
-        ok = type->deserialize(&payload, &mutated);
-      } catch (...) {
-      }
-      if (!ok) {
-        ++count.second;
-        return false;
-      }
-      ++count.first;
-      return writer->write(mutated);
-    });
-  });
-  std::printf("hostile: sending mutated samples of %zu types for %.0f s\n", senders.size(), seconds);
-  std::fflush(stdout);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    for (auto& send : senders) send();
-    std::this_thread::sleep_for(20ms);
-  }
-  for (const auto& [topic, c] : counts)
-    std::printf("hostile %s: %llu sent, %llu refused by the deserialiser\n", topic.c_str(),
-                static_cast<unsigned long long>(c.first), static_cast<unsigned long long>(c.second));
-  return 0;
-}
-
 class Checker : public dds::Node {
  public:
   Checker(dds::Service& service, const core::Config& config)
@@ -218,16 +157,11 @@ int main(int argc, char** argv) {
   CLI::App app("swap_msg_probe: one sample of every message type across a process boundary", "swap_msg_probe");
   app.require_subcommand(1);
   std::optional<int> domain;
-  double timeout_s = 30, seconds = 20;
-  uint64_t seed = 1;
+  double timeout_s = 30;
   auto* publish = app.add_subcommand("publish", "send one sample of every type (then: check)");
   publish->add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
   publish->add_option("--timeout", timeout_s, "[s] wait this long for the checker")->check(swap::core::positiveNumber());
-  auto* hostile = app.add_subcommand("hostile", "send mutated samples of every type (not clock, heartbeat)");
-  hostile->add_option("--seconds", seconds, "[s] for this long")->check(swap::core::positiveNumber());
-  hostile->add_option("--seed", seed, "mutation seed");
   app.add_subcommand("check", "a swap service that checks what arrives (service options: check --help)");
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
-  if (publish->parsed()) return swap::publish(domain, timeout_s);
-  return swap::hostile(seconds, seed);
+  return swap::publish(domain, timeout_s);
 }
