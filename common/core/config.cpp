@@ -167,6 +167,10 @@ int64_t Config::getInt(const std::string& key, int64_t fallback, Range range) co
   return has(key) ? getInt(key, range) : fallback;
 }
 
+uint32_t Config::getCount(const std::string& key) const {
+  return static_cast<uint32_t>(getInt(key, {0, 4294967295.0}));
+}
+
 bool Config::getBool(const std::string& key) const { return scalar<bool>(key, "boolean (true/false)"); }
 
 bool Config::getBool(const std::string& key, bool fallback) const {
