@@ -21,21 +21,22 @@ foreach(name IN LISTS SWAP_IDL_FILES)
   list(APPEND gen_sources ${gen_dir}/${name}.cxx ${gen_dir}/${name}PubSubTypes.cxx)
 endforeach()
 
-# The wire checks (swap_idl.py): every sample's CDR bytes are walked before fastcdr decodes them.
+# The wire checks (swap_idl.py): every sample's CDR bytes are walked before fastcdr decodes them;
+# and the names of the enums' values, the one table swap prints and parses them by.
 set(idl_paths)
 foreach(name IN LISTS SWAP_IDL_FILES)
   list(APPEND idl_paths ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
 endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_custom_command(
-  OUTPUT ${gen_dir}/wire_check.hpp ${gen_dir}/wire_check.cpp
+  OUTPUT ${gen_dir}/wire_check.hpp ${gen_dir}/wire_check.cpp ${gen_dir}/enum_names.hpp ${gen_dir}/enum_names.cpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py wire-check --out ${gen_dir}
           -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_paths}
   DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py
   COMMENT "swap_idl.py wire-check"
   VERBATIM)
-list(APPEND gen_sources ${gen_dir}/wire_check.cpp)
+list(APPEND gen_sources ${gen_dir}/wire_check.cpp ${gen_dir}/enum_names.cpp)
 # The walker the checks run on, beside them (the generated header includes it).
 configure_file(cdr_walker.hpp ${gen_dir}/cdr_walker.hpp COPYONLY)
 
