@@ -27,7 +27,9 @@
 
 #include "bench/bench_support.hpp"
 #include "dds/endpoints.hpp"
+#include "dds/validation.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
+#include "swap_msgs/wire_check.hpp"
 
 extern char** environ;
 
@@ -45,6 +47,15 @@ constexpr dds::Topic<SnapshotType> kBenchTopic{"swap/bench/latency", "reliable_q
 constexpr dds::Topic<SnapshotType> kSecureBenchTopic{"swap/map/snapshot", "reliable_queue"};
 constexpr uint64_t kEndPhase = 99;
 const std::vector<size_t> kSizes = {1024, 64 * 1024, 1024 * 1024};
+
+/// A snapshot every receiver accepts (resolution and bounds in range), its octree sized per phase.
+Snapshot validSample() {
+  Snapshot s;
+  s.resolution(0.2);
+  s.bounds_min().x(-20), s.bounds_min().y(-20), s.bounds_min().z(0);
+  s.bounds_max().x(20), s.bounds_max().y(20), s.bounds_max().z(10);
+  return s;
+}
 
 uint64_t monotonicNs() {
   return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -82,7 +93,7 @@ int runPublisher(const Options& options) {
     return 1;
   }
   std::this_thread::sleep_for(300ms);
-  Snapshot sample;
+  Snapshot sample = validSample();
   uint64_t seq = 0;
   auto send = [&](uint64_t phase, size_t bytes) {
     sample.octree().resize(bytes);
@@ -110,6 +121,24 @@ int runPublisher(const Options& options) {
   writer.waitForAcknowledgments(10s);
   std::this_thread::sleep_for(200ms);
   return 0;
+}
+
+/// What every receiver checks on arrival (dds/validation.hpp) of one 1 MB sample, timed alone:
+/// the wire check of its bytes and the checks of the decoded message [us, median of 200].
+double validationMicros(size_t bytes) {
+  Snapshot sample = validSample();
+  sample.octree().resize(bytes);
+  SnapshotType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  type.serialize(&sample, &payload);
+  std::vector<double> us;
+  for (int i = 0; i < 200; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = msgs::wireError<Snapshot>(payload.data, payload.length).empty() && dds::invalid(sample).empty();
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (!ok) throw std::logic_error("the benchmark's sample is not a valid snapshot");
+  }
+  return bench::quantile(us, 0.5);
 }
 
 struct PhaseStats {
@@ -236,6 +265,11 @@ int main(int argc, char** argv) {
     out["fastdds_builtin_defaults"] = swap::runReceiver(argv[0], stock);
   }
   out["target_1mb_median_ms"] = 1.0;
+  // The receipt checks' share of the 1 MB latency (issue: at most 2 %).
+  const double check_us = swap::validationMicros(1024 * 1024);
+  const double median_ms = out["swap"]["sizes"][2]["median_ms"].get<double>();
+  out["validation_1mb_us"] = swap::bench::rounded(check_us, 2);
+  out["validation_share_of_1mb_median_percent"] = swap::bench::rounded(100 * check_us / (median_ms * 1000), 2);
   swap::bench::printJson(out);
   return 0;
 }
