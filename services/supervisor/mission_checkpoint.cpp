@@ -1,11 +1,10 @@
 #include "supervisor/mission_checkpoint.hpp"
 
-#include "core/file.hpp"
-#include "core/json_state.hpp"
-
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include <cmath>
+#include "core/file.hpp"
+#include "core/json_state.hpp"
 
 namespace swap::supervisor {
 
@@ -40,13 +39,20 @@ std::vector<SupervisorCheckpoint::Pose> poses(const Field& f) {
 }
 
 json counters(const Counters& c) {
-  return {{"plan_requests", c.plan_requests},     {"plans_found", c.plans_found},
-          {"plan_failures", c.plan_failures},     {"planner_timeouts", c.planner_timeouts},
-          {"paths_sent", c.paths_sent},           {"paths_arrived", c.paths_arrived},
-          {"paths_rejected", c.paths_rejected},   {"path_timeouts", c.path_timeouts},
-          {"stale_results", c.stale_results},     {"discarded_results", c.discarded_results},
-          {"rejected_inputs", c.rejected_inputs}, {"dropped_timeline_entries", c.dropped_timeline_entries},
-          {"planner_compute_time_s", c.planner_compute_time_s}, {"planned_path_cost_s", c.planned_path_cost_s}};
+  return {{"plan_requests", c.plan_requests},
+          {"plans_found", c.plans_found},
+          {"plan_failures", c.plan_failures},
+          {"planner_timeouts", c.planner_timeouts},
+          {"paths_sent", c.paths_sent},
+          {"paths_arrived", c.paths_arrived},
+          {"paths_rejected", c.paths_rejected},
+          {"path_timeouts", c.path_timeouts},
+          {"stale_results", c.stale_results},
+          {"discarded_results", c.discarded_results},
+          {"rejected_inputs", c.rejected_inputs},
+          {"dropped_timeline_entries", c.dropped_timeline_entries},
+          {"planner_compute_time_s", c.planner_compute_time_s},
+          {"planned_path_cost_s", c.planned_path_cost_s}};
 }
 Counters counters(const Field& f) {
   Counters c;
@@ -77,9 +83,9 @@ std::string_view nameOf(E e) {
 }  // namespace
 
 std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
-  const MissionCheckpoint& m = cp.mission;
+  const MissionState& m = cp.mission.mission;
   json semantics = json::array();
-  for (const auto& s : m.semantics) {
+  for (const auto& [id, s] : m.semantics) {
     const SemanticStatus& st = s.status;
     semantics.push_back({{"id", st.id},
                          {"phase", std::string(toString(st.phase))},
@@ -105,10 +111,12 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"residual_hole_passes", s.residual_hole_passes}});
   }
   json sightings = json::array();
-  for (const auto& s : m.sightings) sightings.push_back({s.id, s.points, s.given_up});
+  for (const auto& [id, s] : m.sightings) sightings.push_back({id, s.points, s.given_up});
   json timeline = json::array();
-  for (const auto& t : m.timeline)
-    timeline.push_back({{"time_s", t.time_s}, {"mode", std::string(toString(t.mode))}, {"semantic", t.semantic},
+  for (const auto& t : m.timeline.entries())
+    timeline.push_back({{"time_s", t.time_s},
+                        {"mode", std::string(toString(t.mode))},
+                        {"semantic", t.semantic},
                         {"reason", t.reason}});
   json history = json::array();
   for (const auto& h : cp.history) history.push_back({h.mission_time_s, h.semantic_coverage, h.explored_volume_m3});
@@ -117,7 +125,7 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
   const json doc = {{"format", kFormat},
                     {"version", kCheckpointVersion},
                     {"mission",
-                     {{"taken_at_s", m.taken_at_s},
+                     {{"taken_at_s", cp.mission.taken_at_s},
                       {"start_time_s", m.start_time_s},
                       {"home", vec(m.home)},
                       {"behaviour", std::string(toString(m.behaviour))},
@@ -146,9 +154,9 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
   const Field root(doc, "checkpoint");
   core::checkFormat(root, kFormat, kCheckpointVersion);
   SupervisorCheckpoint cp;
-  MissionCheckpoint& m = cp.mission;
+  MissionState& m = cp.mission.mission;
   const Field mf = root["mission"];
-  m.taken_at_s = mf["taken_at_s"].number();
+  cp.mission.taken_at_s = mf["taken_at_s"].number();
   m.start_time_s = mf["start_time_s"].number();
   m.home = vec(mf["home"]);
   m.behaviour = mf["behaviour"].choice<Mode>(kModes, nameOf<Mode>);
@@ -160,7 +168,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
   const Field sems = mf["semantics"];
   for (std::size_t i = 0, n = sems.size(); i < n; ++i) {
     const Field s = sems.at(i);
-    MissionCheckpoint::Semantic out;
+    SemanticRecord out;
     SemanticStatus& st = out.status;
     st.id = static_cast<SemanticId>(s["id"].count(65535));
     st.phase = s["phase"].choice<SemanticPhase>(kPhases, nameOf<SemanticPhase>);
@@ -184,20 +192,25 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.final_swept = s["final_swept"].boolean();
     out.holes_timed_out = s["holes_timed_out"].boolean();
     out.residual_hole_passes = static_cast<uint32_t>(s["residual_hole_passes"].count(UINT32_MAX));
-    m.semantics.push_back(std::move(out));
+    if (!m.semantics.emplace(st.id, std::move(out)).second)
+      s["id"].fail("semantic " + std::to_string(st.id) + " twice");
   }
   const Field sightings = mf["sightings"];
   for (std::size_t i = 0, n = sightings.size(); i < n; ++i) {
     const Field s = sightings.at(i);
     s.size(3);
-    m.sightings.push_back({static_cast<SemanticId>(s.at(0).count(65535)), s.at(1).count(), s.at(2).boolean()});
+    const auto id = static_cast<SemanticId>(s.at(0).count(65535));
+    if (!m.sightings.emplace(id, Sighting{s.at(1).count(), s.at(2).boolean()}).second)
+      s.at(0).fail("sighting " + std::to_string(id) + " twice");
   }
   const Field tl = mf["timeline"];
+  std::vector<ModeChange> timeline;
   for (std::size_t i = 0, n = tl.size(); i < n; ++i) {
     const Field t = tl.at(i);
-    m.timeline.push_back({t["time_s"].number(), t["mode"].choice<Mode>(kModes, nameOf<Mode>),
-                          static_cast<SemanticId>(t["semantic"].count(65535)), t["reason"].text()});
+    timeline.push_back({t["time_s"].number(), t["mode"].choice<Mode>(kModes, nameOf<Mode>),
+                        static_cast<SemanticId>(t["semantic"].count(65535)), t["reason"].text()});
   }
+  m.timeline.assign(std::move(timeline));
   m.counters = counters(mf["counters"]);
   m.end_reason = mf["end_reason"].text();
   cp.flown = poses(root["flown"]);

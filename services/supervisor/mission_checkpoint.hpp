@@ -2,9 +2,6 @@
 // (flown path, way home, progress history, compute time), as versioned JSON written atomically.
 #pragma once
 
-#include "core/json_state.hpp"
-#include "supervisor/mission_state_machine.hpp"
-
 #include <array>
 #include <map>
 #include <optional>
@@ -12,6 +9,9 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "core/json_state.hpp"
+#include "supervisor/mission_state.hpp"
 
 namespace swap::supervisor {
 

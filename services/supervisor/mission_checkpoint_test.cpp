@@ -2,15 +2,16 @@
 // was; bad files are refused with the field they got wrong.
 #include "supervisor/mission_checkpoint.hpp"
 
-#include "core/file.hpp"
-#include "core/temp_dir.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
+
+#include "core/file.hpp"
+#include "core/temp_dir.hpp"
+#include "supervisor/mission_state_machine.hpp"
 
 namespace sv = swap::supervisor;
 using sv::Mode;
@@ -80,7 +81,7 @@ TEST(MissionCheckpoint, RestoredMissionHoldsThenGoesOnWhereItWas) {
   }
   EXPECT_EQ(after.mode(), before.mode());
   ASSERT_TRUE(request) << "the resumed behaviour asks the planner again";
-  EXPECT_GE(*request, before.checkpoint().next_id);  // no id of the old instance is reused
+  EXPECT_GE(*request, before.checkpoint().mission.next_id);  // no id of the old instance is reused
 }
 
 TEST(MissionCheckpoint, SemanticsSeenWithoutAMeshSurviveTheRestart) {
@@ -97,11 +98,12 @@ TEST(MissionCheckpoint, SemanticsSeenWithoutAMeshSurviveTheRestart) {
     before.onSemanticSighting(13, {{9, 50}});
     before.tick(14);
     auto cp = sv::decodeCheckpoint(sv::encodeCheckpoint(withNodeState(before))).mission;
-    ASSERT_EQ(cp.sightings.size(), 1u);
-    EXPECT_EQ(cp.sightings[0].id, 9);
-    EXPECT_EQ(cp.sightings[0].points, 150u);
-    EXPECT_FALSE(cp.sightings[0].given_up);
-    cp.sightings[0].given_up = given_up;
+    auto& sightings = cp.mission.sightings;
+    ASSERT_EQ(sightings.size(), 1u);
+    EXPECT_EQ(sightings.begin()->first, 9);
+    EXPECT_EQ(sightings.at(9).points, 150u);
+    EXPECT_FALSE(sightings.at(9).given_up);
+    sightings.at(9).given_up = given_up;
     sv::MissionStateMachine after;
     after.restore(60, cp);
     std::optional<std::uint64_t> request;
@@ -122,8 +124,8 @@ TEST(MissionCheckpoint, SemanticsSeenWithoutAMeshSurviveTheRestart) {
   auto meshed = missionUnderWay();
   meshed.onSemanticSighting(51, {{7, 400}});
   auto cp = meshed.checkpoint();
-  EXPECT_TRUE(cp.sightings.empty()) << "7 has a mesh: not a sighting";
-  cp.sightings.push_back({7, 10, false});
+  EXPECT_TRUE(cp.mission.sightings.empty()) << "7 has a mesh: not a sighting";
+  cp.mission.sightings[7] = {10, false};
   sv::MissionStateMachine m;
   try {
     m.restore(60, cp);
@@ -140,15 +142,15 @@ TEST(MissionCheckpoint, NodeStateSurvivesTheRoundTrip) {
   EXPECT_DOUBLE_EQ(back.flown[1].yaw, 0.5);
   EXPECT_EQ(back.history.size(), 2u);
   EXPECT_DOUBLE_EQ(back.semantic_area.at(7).second, 6.0);
-  EXPECT_DOUBLE_EQ(back.mission.home.z, 3.0);
-  EXPECT_EQ(back.mission.behaviour, cp.mission.behaviour);
+  EXPECT_DOUBLE_EQ(back.mission.mission.home.z, 3.0);
+  EXPECT_EQ(back.mission.mission.behaviour, cp.mission.mission.behaviour);
 }
 
 TEST(MissionCheckpoint, TextThatIsNotUtf8IsSavedNotThrownOn) {
   auto cp = withNodeState(missionUnderWay());
-  cp.mission.end_reason = "cut short \xe2\x82";
+  cp.mission.mission.end_reason = "cut short \xe2\x82";
   const auto back = sv::decodeCheckpoint(sv::encodeCheckpoint(cp));
-  EXPECT_EQ(back.mission.end_reason.rfind("cut short ", 0), 0u) << back.mission.end_reason;
+  EXPECT_EQ(back.mission.mission.end_reason.rfind("cut short ", 0), 0u) << back.mission.mission.end_reason;
 }
 
 TEST(MissionCheckpoint, ACheckpointFromAnotherRunIsRefused) {
@@ -201,7 +203,7 @@ TEST(MissionCheckpoint, SavedAtomicallyAndLoadedBack) {
   sv::saveCheckpoint(path, cp);
   const auto back = sv::loadCheckpoint(path);
   ASSERT_TRUE(back);
-  EXPECT_EQ(back->mission.semantics.size(), 1u);
+  EXPECT_EQ(back->mission.mission.semantics.size(), 1u);
   // A failed save (here: no such directory) says why and leaves nothing behind.
   EXPECT_THROW(sv::saveCheckpoint(dir.file("absent/mission.json"), cp), swap::core::FileError);
   std::ofstream(path, std::ios::trunc) << "{ torn";

@@ -3,9 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+
+#include "core/params.hpp"
 
 namespace swap::supervisor {
 
@@ -13,54 +16,60 @@ namespace {
 
 std::string checkpointPath(const std::string& dir) { return (std::filesystem::path(dir) / "mission.json").string(); }
 
-msgs::planner::Behaviour behaviourMsg(Behaviour b) {
-  switch (b) {
-    case Behaviour::kExploration: return msgs::planner::BEHAVIOUR_EXPLORATION;
-    case Behaviour::kHoleCoverage: return msgs::planner::BEHAVIOUR_HOLE_COVERAGE;
-    case Behaviour::kInspection: return msgs::planner::BEHAVIOUR_INSPECTION;
-    case Behaviour::kReturnHome: return msgs::planner::BEHAVIOUR_RETURN_HOME;
-  }
-  return msgs::planner::BEHAVIOUR_EXPLORATION;
+// The supervisor's enums are the IDL's, value for value (pinned in mission_types.cpp); the wire
+// check has refused any value beyond the declared ones before a sample gets here.
+msgs::planner::Behaviour behaviourMsg(Behaviour b) { return static_cast<msgs::planner::Behaviour>(b); }
+PlanStatus statusOf(msgs::planner::PlanStatus s) { return static_cast<PlanStatus>(s); }
+msgs::mission::MissionMode modeMsg(Mode m) { return static_cast<msgs::mission::MissionMode>(m); }
+msgs::mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<msgs::mission::SemanticPhase>(p); }
+
+msgs::vehicle::Waypoint waypointOf(const FlownPose& p) {
+  msgs::vehicle::Waypoint w;
+  w.x(p.x);
+  w.y(p.y);
+  w.z(p.z);
+  w.yaw(p.yaw);
+  w.camera_pitch(p.camera_pitch);
+  return w;
 }
 
-PlanStatus statusOf(msgs::planner::PlanStatus s) {
-  switch (s) {
-    case msgs::planner::PLAN_FOUND: return PlanStatus::kFound;
-    case msgs::planner::PLAN_NO_GAIN: return PlanStatus::kNoGain;
-    case msgs::planner::PLAN_NO_PATH: return PlanStatus::kNoPath;
-    case msgs::planner::PLAN_TIMED_OUT: return PlanStatus::kTimedOut;
-    case msgs::planner::PLAN_MAP_NOT_READY: return PlanStatus::kMapNotReady;
-    default: return PlanStatus::kInvalid;
-  }
+std::vector<msgs::vehicle::Waypoint> waypointsOf(const std::vector<FlownPose>& poses) {
+  std::vector<msgs::vehicle::Waypoint> out;
+  out.reserve(poses.size());
+  for (const auto& p : poses) out.push_back(waypointOf(p));
+  return out;
 }
 
-msgs::mission::MissionMode modeMsg(Mode m) { return static_cast<msgs::mission::MissionMode>(static_cast<int>(m)); }
-msgs::mission::SemanticPhase phaseMsg(SemanticPhase p) { return static_cast<msgs::mission::SemanticPhase>(static_cast<int>(p)); }
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 }  // namespace
 
 SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   SupervisorNodeParams p;
   auto& m = p.mission;
-  m.exploration_time_s = c.getDouble("exploration_time_s", {0, 1e6});
-  m.hole_coverage_time_s = c.getDouble("hole_coverage_time_s", {0, 1e6});
-  m.mission_time_budget_s = c.getDouble("mission_time_budget_s", {1, 1e7});
-  m.return_home_reserve_s = c.getDouble("return_home_reserve_s", {0, 1e5});
-  m.homing_speed_mps = c.getDouble("homing_speed_mps", {0.01, 50});
-  m.hold_timeout_s = c.getDouble("hold_timeout_s", {0.1, 3600});
-  m.planner_timeout_s = c.getDouble("planner_timeout_s", {0.1, 3600});
-  m.planning_time_budget_s = c.getDouble("planning_time_budget_s", {0.01, 3600});
-  m.max_consecutive_failures = static_cast<uint32_t>(c.getInt("max_consecutive_failures", {1, 1000}));
-  m.min_semantic_faces = static_cast<uint32_t>(c.getInt("min_semantic_faces", {1, 1e9}));
-  m.inspected_share_complete = c.getDouble("inspected_share_complete", {0.01, 1});
-  m.max_inspection_passes = static_cast<uint32_t>(c.getInt("max_inspection_passes", {1, 100}));
-  m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain", {0, 1});
-  m.max_residual_sweeps = static_cast<uint32_t>(c.getInt("max_residual_sweeps", {0, 100}));
-  m.max_residual_hole_passes = static_cast<uint32_t>(c.getInt("max_residual_hole_passes", {0, 100}));
-  m.min_sweep_time_s = c.getDouble("min_sweep_time_s", {0, 1e6});
+  // The mission's ranges are Params::validate()'s, declared once there and checked below.
+  m.exploration_time_s = c.getDouble("exploration_time_s");
+  m.hole_coverage_time_s = c.getDouble("hole_coverage_time_s");
+  m.mission_time_budget_s = c.getDouble("mission_time_budget_s");
+  m.return_home_reserve_s = c.getDouble("return_home_reserve_s");
+  m.homing_speed_mps = c.getDouble("homing_speed_mps");
+  m.hold_timeout_s = c.getDouble("hold_timeout_s");
+  m.planner_timeout_s = c.getDouble("planner_timeout_s");
+  m.planning_time_budget_s = c.getDouble("planning_time_budget_s");
+  m.max_consecutive_failures = c.getCount("max_consecutive_failures");
+  m.min_semantic_faces = c.getCount("min_semantic_faces");
+  m.inspected_share_complete = c.getDouble("inspected_share_complete");
+  m.max_inspection_passes = c.getCount("max_inspection_passes");
+  m.min_inspection_pass_gain = c.getDouble("min_inspection_pass_gain");
+  m.max_residual_sweeps = c.getCount("max_residual_sweeps");
+  m.max_residual_hole_passes = c.getCount("max_residual_hole_passes");
+  m.min_sweep_time_s = c.getDouble("min_sweep_time_s");
   m.final_sweep = c.getBool("final_sweep");
-  m.mesh_wait_s = c.getDouble("mesh_wait_s", {0, 3600});
-  m.min_sighted_points = static_cast<uint32_t>(c.getInt("min_sighted_points", {1, 1e9}));
+  m.mesh_wait_s = c.getDouble("mesh_wait_s");
+  m.min_sighted_points = c.getCount("min_sighted_points");
+  core::validateConfig(c, [&] { m.validate(); });
   p.auto_start = c.getBool("auto_start");
   p.exit_when_done = c.getBool("exit_when_done");
   p.heartbeat_timeout_s = c.getDouble("heartbeat_timeout_s", {0.1, 600});
@@ -74,17 +83,11 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   p.fixed_charge_s[int(Behaviour::kReturnHome)] = c.getDouble("fixed_charge_s.return_home", {0, 600});
   p.state_dir = c.getString("state_dir", "");
   p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {0.01, 3600});
-  const bool exploration_only = c.getBool("exploration_only", false);
-  if (exploration_only) {
+  if (c.getBool("exploration_only", false)) {
     // The baselines (GBPlanner, GBPlannerMod) explore for the whole mission: no semantic behaviours.
     m.exploration_time_s = m.mission_time_budget_s;
     m.min_semantic_faces = std::numeric_limits<uint32_t>::max();
     m.mesh_wait_s = 0;
-  }
-  try {
-    m.validate();
-  } catch (const std::invalid_argument& e) {
-    c.fail("mission", e.what());
   }
   return p;
 }
@@ -99,7 +102,8 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
       dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         compute_total_ += r.compute_time();
-        if (r.behaviour() <= msgs::planner::BEHAVIOUR_RETURN_HOME) compute_by_behaviour_[r.behaviour()] += r.compute_time();
+        if (r.behaviour() <= msgs::planner::BEHAVIOUR_RETURN_HOME)
+          compute_by_behaviour_[r.behaviour()] += r.compute_time();
         // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
         const auto behaviour = static_cast<int>(r.behaviour());
         const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
@@ -110,25 +114,7 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         std::lock_guard<std::mutex> lock(mutex_);
         vehicle_ = s;
         const auto& p = s.pose().position();
-        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return;
-        if (flown_.empty() || std::hypot(std::hypot(p.x() - flown_.back().x(), p.y() - flown_.back().y()),
-                                         p.z() - flown_.back().z()) > 0.5) {
-          msgs::vehicle::Waypoint w;
-          w.x(p.x());
-          w.y(p.y());
-          w.z(p.z());
-          w.yaw(s.yaw());
-          w.camera_pitch(s.camera_pitch());
-          flown_.push_back(w);
-          // The way home without a planner: the flown trajectory with its loops cut out (where the
-          // robot came back within half a metre of an earlier point, both points were free).
-          auto near = [&](const msgs::vehicle::Waypoint& a) {
-            return std::hypot(std::hypot(a.x() - w.x(), a.y() - w.y()), a.z() - w.z()) < 0.5;
-          };
-          const auto loop = std::find_if(retrace_.begin(), retrace_.end(), near);
-          if (loop != retrace_.end()) retrace_.erase(loop + 1, retrace_.end());
-          else retrace_.push_back(w);
-        }
+        path_.add({p.x(), p.y(), p.z(), s.yaw(), s.camera_pitch()});
         if (!home_ && started_) {
           msgs::common::Vec3 h;
           h.x(p.x());
@@ -140,7 +126,8 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         if (s.path_status() == msgs::vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
           apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
-        } else if (s.path_status() == msgs::vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+        } else if (s.path_status() == msgs::vehicle::PATH_REJECTED && s.path_id() != 0 &&
+                   s.path_id() != arrived_path_) {
           arrived_path_ = s.path_id();
           apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
         }
@@ -178,7 +165,8 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         apply(machine_.onSemanticSighting(now(), points));
       });
   commands_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionCommandPubSubType>>(
-      dp, dds::topics::kMissionCommand, [this](const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
+      dp, dds::topics::kMissionCommand,
+      [this](const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
         // Who may send commands is decided by DDS-Security's permissions (only operator identities
         // may write this topic); the issuer recorded is the sender's authenticated identity, never
         // the message's own words.
@@ -197,8 +185,10 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
         const auto r = machine_.onCommand(now(), kind);
         last_command_.accepted(r.accepted);
         last_command_.reason(r.accepted ? "" : r.rejection);
-        if (!r.accepted) spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
-        else spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
+        if (!r.accepted)
+          spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
+        else
+          spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
         if (c.kind() == msgs::mission::COMMAND_START && r.accepted) started_ = true;
         apply(r);
         status_due_ = true;  // the answer goes out with the next step, not from this callback
@@ -216,9 +206,13 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
             return;
           }
         }
+        const auto service = watchedService(hb.service());
+        if (!service) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        if (hb.state() != msgs::health::SERVICE_STOPPING) last_beat_[hb.service()] = std::chrono::steady_clock::now();
-        else last_beat_.erase(hb.service());
+        if (hb.state() != msgs::health::SERVICE_STOPPING)
+          machine_.services().beat(*service, wallSeconds());
+        else
+          machine_.services().stopping(*service);
       });
   metrics_reader_ = std::make_unique<dds::Reader<msgs::eval::EvalMetricsPubSubType>>(
       dp, dds::topics::kEvalMetrics, [this](const msgs::eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
@@ -238,6 +232,24 @@ SupervisorNode::~SupervisorNode() {
 }
 
 double SupervisorNode::now() const { return core::nsToSeconds(service_.clock().now()); }
+
+std::optional<Service> SupervisorNode::watchedService(const std::string& name) const {
+  if (name == params_.planner_service) return Service::kPlanner;
+  if (name == params_.mapping_service) return Service::kMapping;
+  if (name == params_.vehicle_service) return Service::kVehicle;
+  return std::nullopt;
+}
+
+const std::string& SupervisorNode::serviceName(Service service) const {
+  switch (service) {
+    case Service::kPlanner:
+      return params_.planner_service;
+    case Service::kMapping:
+      return params_.mapping_service;
+    default:
+      return params_.vehicle_service;
+  }
+}
 
 void SupervisorNode::sendPath(uint64_t path_id, const std::vector<msgs::vehicle::Waypoint>& waypoints) {
   msgs::vehicle::PathCommand cmd;
@@ -291,12 +303,10 @@ void SupervisorNode::apply(const StepResult& result) {
         spdlog::info("hold: {}", a.reason);
         hold();
         break;
-      case Action::Kind::kRetraceHome: {
+      case Action::Kind::kRetraceHome:
         // Back along the flown trajectory: space the vehicle has been in is known free.
-        std::vector<msgs::vehicle::Waypoint> back(retrace_.rbegin(), retrace_.rend());
-        sendPath(a.path_id, back);
+        sendPath(a.path_id, waypointsOf(path_.retraceHome()));
         break;
-      }
       case Action::Kind::kMissionDone:
       case Action::Kind::kMissionAborted:
         spdlog::info("mission {}: {}", a.kind == Action::Kind::kMissionDone ? "done" : "aborted", a.reason);
@@ -345,7 +355,7 @@ void SupervisorNode::publishStatus() {
     m.reason(mc.reason);
     msg.timeline().push_back(m);
   }
-  msg.flown_path(flown_);
+  msg.flown_path(waypointsOf(path_.flown()));
   msg.history(history_);
   msg.distance_flown(vehicle_ ? vehicle_->distance_flown() : 0.0);
   msg.planner_compute_time(compute_total_);
@@ -365,7 +375,7 @@ void SupervisorNode::resumeSavedMission(double now_s) {
     std::filesystem::create_directories(params_.state_dir);
     saved = loadCheckpoint(path);
     if (!saved) return;
-    const Mode behaviour = saved->mission.behaviour;
+    const Mode behaviour = saved->mission.mission.behaviour;
     if (behaviour == Mode::kIdle || behaviour == Mode::kDone || behaviour == Mode::kAborted) {
       // A mission that ended (or never began) is over: the next start begins a new one.
       spdlog::info("state {}: the previous mission is {}; not resumed", path, toString(behaviour));
@@ -380,16 +390,12 @@ void SupervisorNode::resumeSavedMission(double now_s) {
     return;
   }
   const auto& cp = *saved;
-  auto waypoint = [](const SupervisorCheckpoint::Pose& p) {
-    msgs::vehicle::Waypoint w;
-    w.x(p.x);
-    w.y(p.y);
-    w.z(p.z);
-    w.yaw(p.yaw);
-    return w;
+  auto poses = [](const std::vector<SupervisorCheckpoint::Pose>& saved) {
+    std::vector<FlownPose> out;
+    for (const auto& p : saved) out.push_back({p.x, p.y, p.z, p.yaw, 0.0});
+    return out;
   };
-  for (const auto& p : cp.flown) flown_.push_back(waypoint(p));
-  for (const auto& p : cp.retrace) retrace_.push_back(waypoint(p));
+  path_.assign(poses(cp.flown), poses(cp.retrace));
   for (const auto& h : cp.history) {
     msgs::mission::ProgressSample s;
     s.mission_time(h.mission_time_s);
@@ -401,22 +407,24 @@ void SupervisorNode::resumeSavedMission(double now_s) {
   compute_by_behaviour_.assign(cp.compute_by_behaviour_s.begin(), cp.compute_by_behaviour_s.end());
   semantic_area_ = cp.semantic_area;
   msgs::common::Vec3 h;
-  h.x(cp.mission.home.x);
-  h.y(cp.mission.home.y);
-  h.z(cp.mission.home.z);
+  h.x(cp.mission.mission.home.x);
+  h.y(cp.mission.mission.home.y);
+  h.z(cp.mission.mission.home.z);
   home_ = h;
   started_ = true;
   hold();  // the old instance's path is not ours to trust; the machine asks for a new one
-  spdlog::info("resumed mission from {}: {} at {:.1f} s of mission time, {} semantics; holding until the services are seen",
-               path, toString(cp.mission.behaviour), now_s - cp.mission.start_time_s, cp.mission.semantics.size());
+  spdlog::info(
+      "resumed mission from {}: {} at {:.1f} s of mission time, {} semantics; holding until the services are seen",
+      path, toString(cp.mission.mission.behaviour), now_s - cp.mission.mission.start_time_s,
+      cp.mission.mission.semantics.size());
 }
 
 void SupervisorNode::saveMission() {
   SupervisorCheckpoint cp;
   cp.mission = machine_.checkpoint();
-  auto pose = [](const msgs::vehicle::Waypoint& w) { return SupervisorCheckpoint::Pose{w.x(), w.y(), w.z(), w.yaw()}; };
-  for (const auto& w : flown_) cp.flown.push_back(pose(w));
-  for (const auto& w : retrace_) cp.retrace.push_back(pose(w));
+  auto pose = [](const FlownPose& p) { return SupervisorCheckpoint::Pose{p.x, p.y, p.z, p.yaw}; };
+  for (const auto& p : path_.flown()) cp.flown.push_back(pose(p));
+  for (const auto& p : path_.loopFree()) cp.retrace.push_back(pose(p));
   for (const auto& s : history_) cp.history.push_back({s.mission_time(), s.semantic_coverage(), s.explored_volume()});
   cp.compute_total_s = compute_total_;
   for (size_t i = 0; i < cp.compute_by_behaviour_s.size() && i < compute_by_behaviour_.size(); ++i)
@@ -447,27 +455,22 @@ void SupervisorNode::step() {
     resume_checked_ = true;
     resumeSavedMission(t);
   }
-  // Heartbeats: a service is alive while it beats within the timeout.
+  // Heartbeats: a service is alive while it beats within the timeout (the machine's table).
   const auto wall = std::chrono::steady_clock::now();
-  const std::pair<Service, std::string> watched[] = {{Service::kPlanner, params_.planner_service},
-                                                     {Service::kMapping, params_.mapping_service},
-                                                     {Service::kVehicle, params_.vehicle_service}};
-  bool all_alive = true;
-  std::string missing;  // what keeps an automatic start waiting
-  for (const auto& [svc, name] : watched) {
-    const auto it = last_beat_.find(name);
-    const bool alive = it != last_beat_.end() &&
-                       wall - it->second < std::chrono::duration<double>(params_.heartbeat_timeout_s);
-    all_alive = all_alive && alive;
-    if (!alive) missing += (missing.empty() ? "no heartbeat from " : ", ") + name;
-    const auto known = alive_.find(svc);
-    if (known == alive_.end() || known->second != alive) {
-      alive_[svc] = alive;
-      if (alive && seen_.insert(svc).second) spdlog::info("{} heartbeat seen", name);
-      else if (known != alive_.end()) spdlog::warn("{} heartbeat {}", name, alive ? "back" : "lost");
-      apply(machine_.onHeartbeat(t, svc, alive ? Liveness::kAlive : Liveness::kLost));
-    }
+  const auto changes = machine_.services().refresh(wallSeconds(), params_.heartbeat_timeout_s);
+  for (const auto& change : changes) {
+    const auto& name = serviceName(change.service);
+    if (change.first)
+      spdlog::info("{} heartbeat seen", name);
+    else
+      spdlog::warn("{} heartbeat {}", name, change.liveness == Liveness::kAlive ? "back" : "lost");
   }
+  apply(machine_.refreshServices(t, changes));
+  std::string missing;  // what keeps an automatic start waiting
+  const auto alive = machine_.services().alive();
+  for (std::size_t i = 0; i < kServiceCount; ++i)
+    if (!alive[i]) missing += (missing.empty() ? "no heartbeat from " : ", ") + serviceName(static_cast<Service>(i));
+  const bool all_alive = missing.empty();
   if (params_.auto_start && !started_) {
     if (!vehicle_) missing += std::string(missing.empty() ? "" : "; ") + "no vehicle state";
     if (all_alive && vehicle_) {
@@ -487,27 +490,16 @@ void SupervisorNode::step() {
     const auto r = deferred_.front().result;
     deferred_.pop_front();
     if (r.status() == msgs::planner::PLAN_FOUND) results_[r.request_id()] = r;
-    // The estimate holds along the planned path, i.e. while it is flown (with slack), else briefly.
-    if (std::isfinite(r.time_to_home()) && r.time_to_home() >= 0) {
-      const bool flown = r.status() == msgs::planner::PLAN_FOUND && std::isfinite(r.cost()) && r.cost() > 0;
-      planner_home_estimate_ = {t + std::max(30.0, flown ? 2.0 * r.cost() : 0.0), r.time_to_home()};
-    }
+    home_estimate_.planned(t, r.time_to_home(), r.status() == msgs::planner::PLAN_FOUND ? r.cost() : 0.0);
     PlanResult pr{r.request_id(), statusOf(r.status()), r.cost(), r.compute_time(), r.residual_faces(), r.reason()};
     if (r.status() != msgs::planner::PLAN_FOUND && !r.reason().empty())
       spdlog::info("plan {} ({}): {}", r.request_id(), toString(pr.status), r.reason());
     apply(machine_.onPlanResult(t, pr));
   }
   // The retrace route home bounds how long returning home can take without a planner.
-  if (retrace_.size() > 1 && wall - last_home_estimate_ > std::chrono::seconds(1)) {
-    double length = 0;
-    for (size_t i = 1; i < retrace_.size(); ++i)
-      length += std::hypot(std::hypot(retrace_[i].x() - retrace_[i - 1].x(), retrace_[i].y() - retrace_[i - 1].y()),
-                           retrace_[i].z() - retrace_[i - 1].z());
-    // The planner's graph usually knows a much shorter way home than the flown trajectory.
-    double estimate = length / params_.mission.homing_speed_mps;
-    if (planner_home_estimate_ && t < planner_home_estimate_->first)
-      estimate = std::min(estimate, planner_home_estimate_->second);
-    apply(machine_.onTimeToHomeEstimate(t, estimate));
+  if (path_.loopFree().size() > 1 && wall - last_home_estimate_ > kHomeEstimatePeriod) {
+    apply(machine_.onTimeToHomeEstimate(
+        t, home_estimate_.estimate(t, path_.retraceLength(), params_.mission.homing_speed_mps)));
     last_home_estimate_ = wall;
   }
   apply(machine_.tick(t));

@@ -17,6 +17,7 @@
 #include "core/log.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
+#include "supervisor/flown_path.hpp"
 #include "supervisor/mission_checkpoint.hpp"
 #include "supervisor/mission_state_machine.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
@@ -31,18 +32,18 @@ namespace swap::supervisor {
 
 struct SupervisorNodeParams {
   Params mission;
-  bool auto_start = false;              ///< start by itself once every service is alive
-  bool exit_when_done = false;          ///< end the process when the mission is done/aborted
-  double heartbeat_timeout_s = 2.0;     ///< [s wall] no heartbeat this long = lost
+  bool auto_start = false;           ///< start by itself once every service is alive
+  bool exit_when_done = false;       ///< end the process when the mission is done/aborted
+  double heartbeat_timeout_s = 2.0;  ///< [s wall] no heartbeat this long = lost
   std::string planner_service = "swap_planner";
   std::string mapping_service = "swap_mapping";
   std::string vehicle_service = "swap_sim";
-  bool fixed_compute_charge = false;    ///< charge a fixed model instead of measured compute time
-  std::map<int, double> fixed_charge_s; ///< per behaviour, for the fixed model
-  double status_period_s = 0.5;         ///< [s wall]
-  double history_period_s = 5.0;        ///< [s mission]
-  std::string state_dir;                ///< mission state saved here ("" = none)
-  double checkpoint_period_s = 1.0;     ///< [s wall] and at every mode change
+  bool fixed_compute_charge = false;     ///< charge a fixed model instead of measured compute time
+  std::map<int, double> fixed_charge_s;  ///< per behaviour, for the fixed model
+  double status_period_s = 0.5;          ///< [s wall]
+  double history_period_s = 5.0;         ///< [s mission]
+  std::string state_dir;                 ///< mission state saved here ("" = none)
+  double checkpoint_period_s = 1.0;      ///< [s wall] and at every mode change
 
   static SupervisorNodeParams fromConfig(const core::Config& config);
 };
@@ -59,6 +60,9 @@ class SupervisorNode : public dds::Node {
   void hold();
   void publishStatus();
   double now() const;
+  /// The watched service a heartbeat's name is (services.* in the config), if any.
+  std::optional<Service> watchedService(const std::string& name) const;
+  const std::string& serviceName(Service service) const;
   /// Takes up the mission saved in the state directory, if there is one worth resuming.
   void resumeSavedMission(double now_s);
   void saveMission();
@@ -67,23 +71,19 @@ class SupervisorNode : public dds::Node {
   SupervisorNodeParams params_;
   std::mutex mutex_;  // guards everything below (DDS callbacks and the main loop)
   MissionStateMachine machine_;
-  std::map<uint64_t, msgs::planner::PlanResult> results_;        // found paths waiting to be flown
+  std::map<uint64_t, msgs::planner::PlanResult> results_;  // found paths waiting to be flown
   struct Deferred {
     double due_s;
     msgs::planner::PlanResult result;
   };
-  std::deque<Deferred> deferred_;                           // results hovering out their compute time
-  std::map<std::string, std::chrono::steady_clock::time_point> last_beat_;
-  std::map<Service, bool> alive_;
-  std::set<Service> seen_;  // heartbeats seen at least once (the first is "seen", not "back")
+  std::deque<Deferred> deferred_;  // results hovering out their compute time
   std::optional<msgs::vehicle::VehicleState> vehicle_;
   std::optional<msgs::common::Vec3> home_;  // position at mission start
   uint64_t arrived_path_ = 0;
-  std::vector<msgs::vehicle::Waypoint> flown_;    // decimated trajectory, for the status
-  std::vector<msgs::vehicle::Waypoint> retrace_;  // the same with loops cut: the fallback way home
+  FlownPath path_;  // the flown trajectory, for the status and the fallback way home
+  static constexpr std::chrono::seconds kHomeEstimatePeriod{1};  // [wall] between time-to-home estimates
   std::chrono::steady_clock::time_point last_home_estimate_{};
-  // The planner's time home from anywhere on the path it planned, valid until (mission time).
-  std::optional<std::pair<double, double>> planner_home_estimate_;  // (valid until, seconds home)
+  HomeEstimate home_estimate_;
   std::vector<msgs::mission::ProgressSample> history_;
   double coverage_ = 0.0, explored_ = 0.0, compute_total_ = 0.0;
   std::vector<double> compute_by_behaviour_ = std::vector<double>(4, 0.0);
@@ -93,7 +93,7 @@ class SupervisorNode : public dds::Node {
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
   msgs::mission::CommandReply last_command_;  // answer to the last mission command, in the status
-  bool status_due_ = false;             // publish the status (with that answer) at the next step
+  bool status_due_ = false;                   // publish the status (with that answer) at the next step
   core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
   core::RateLimitedWarning forged_beats_{"heartbeat rejected: its service is not its sender"};
   bool resume_checked_ = false;  // the state directory was looked at
