@@ -100,6 +100,172 @@ std::int64_t toListItem(double value, const std::string& path) {
   return static_cast<std::int64_t>(value);
 }
 
+// The header line at `pos`, without its line end; `pos` moves past it.
+std::string nextHeaderLine(const std::string& data, std::size_t& pos, const std::string& path) {
+  if (pos >= data.size()) throw FormatError("PLY '" + path + "': header has no end_header");
+  std::size_t end = data.find('\n', pos);
+  if (end == std::string::npos) end = data.size();
+  std::string line = data.substr(pos, end - pos);
+  pos = end + 1;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
+// The rest of a "format" line.
+Encoding parseFormat(std::istringstream& words, const std::string& path) {
+  std::string format;
+  words >> format;
+  if (format == "ascii") return Encoding::kAscii;
+  if (format == "binary_little_endian") return Encoding::kLittle;
+  if (format == "binary_big_endian") return Encoding::kBig;
+  throw FormatError("PLY '" + path + "': unknown format '" + format + "'");
+}
+
+// The rest of an "element" line: a new element without data yet, and its empty spec.
+void addElement(std::istringstream& words, const std::string& line, const std::string& path, PlyData& result,
+                std::vector<ElementSpec>& specs) {
+  PlyElement element;
+  long long count = -1;
+  words >> element.name >> count;
+  if (element.name.empty() || count < 0) throw FormatError("PLY '" + path + "': bad element line '" + line + "'");
+  element.count = static_cast<std::size_t>(count);
+  result.elements.push_back(std::move(element));
+  specs.emplace_back();
+}
+
+// The rest of a "property" line: a column of the last element, and its spec.
+void addProperty(std::istringstream& words, const std::string& path, PlyData& result,
+                 std::vector<ElementSpec>& specs) {
+  if (result.elements.empty()) throw FormatError("PLY '" + path + "': property before element");
+  PropertySpec spec;
+  std::string type;
+  words >> type;
+  PlyElement& element = result.elements.back();
+  if (type == "list") {
+    std::string count_type, item_type;
+    words >> count_type >> item_type >> spec.name;
+    spec.is_list = true;
+    spec.count_type = parseType(count_type, path);
+    spec.type = parseType(item_type, path);
+    spec.column = element.list_names.size();
+    element.list_names.push_back(spec.name);
+    element.lists.emplace_back();
+  } else {
+    spec.type = parseType(type, path);
+    words >> spec.name;
+    spec.column = element.scalar_names.size();
+    element.scalar_names.push_back(spec.name);
+    element.scalars.emplace_back();
+  }
+  if (spec.name.empty()) throw FormatError("PLY '" + path + "': property without name");
+  specs.back().properties.push_back(spec);
+}
+
+// Header: text lines up to "end_header". Elements (without data) go to `result`, their properties
+// to `specs`; `pos` ends where the body begins.
+Encoding parseHeader(const std::string& data, const std::string& path, std::size_t& pos, PlyData& result,
+                     std::vector<ElementSpec>& specs) {
+  if (nextHeaderLine(data, pos, path) != "ply") {
+    throw FormatError("'" + path + "' is not a PLY file (no 'ply' magic)");
+  }
+  Encoding encoding = Encoding::kAscii;
+  bool have_format = false;
+  while (true) {
+    const std::string line = nextHeaderLine(data, pos, path);
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword == "end_header") break;
+    if (keyword == "format") {
+      encoding = parseFormat(words, path);
+      have_format = true;
+    } else if (keyword == "element") {
+      addElement(words, line, path, result, specs);
+    } else if (keyword == "property") {
+      addProperty(words, path, result, specs);
+    } else {
+      throw FormatError("PLY '" + path + "': unexpected header line '" + line + "'");
+    }
+  }
+  if (!have_format) throw FormatError("PLY '" + path + "': missing format line");
+  return encoding;
+}
+
+double readAsciiValue(std::istringstream& body, const std::string& path) {
+  std::string token;
+  if (!(body >> token)) throw FormatError("PLY '" + path + "': truncated ascii data");
+  try {
+    return std::stod(token);
+  } catch (const std::exception&) {
+    // stod rejects "nan"/"inf" spellings on some inputs; treat anything unparsable as NaN so
+    // callers count it as a non-finite point rather than aborting the whole file.
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+// The ascii body from `pos` into the columns of `result`'s elements.
+void readAsciiBody(const std::string& data, std::size_t pos, const std::string& path,
+                   const std::vector<ElementSpec>& specs, PlyData& result) {
+  std::istringstream body(data.substr(std::min(pos, data.size())));
+  const std::size_t body_bytes = data.size() - std::min(pos, data.size());
+  for (std::size_t e = 0; e < result.elements.size(); ++e) {
+    PlyElement& element = result.elements[e];
+    // An element without properties holds no data, however many rows it declares (a count of
+    // 10^18 must not become a loop); otherwise every value takes at least 2 bytes ("0 ").
+    if (specs[e].properties.empty()) continue;
+    if (element.count > (body_bytes + 1) / (2 * specs[e].properties.size()))
+      throw FormatError("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
+    for (std::size_t row = 0; row < element.count; ++row) {
+      for (const PropertySpec& spec : specs[e].properties) {
+        if (spec.is_list) {
+          const double n = readAsciiValue(body, path);
+          if (!(n >= 0.0 && n < 1e6)) throw FormatError("PLY '" + path + "': bad list length");
+          std::vector<std::int64_t> items(static_cast<std::size_t>(n));
+          for (auto& item : items) item = toListItem(readAsciiValue(body, path), path);
+          element.lists[spec.column].push_back(std::move(items));
+        } else {
+          element.scalars[spec.column].push_back(readAsciiValue(body, path));
+        }
+      }
+    }
+  }
+}
+
+// The binary body from `pos` into the columns of `result`'s elements; `swap`: bytes reversed.
+void readBinaryBody(const std::string& data, std::size_t pos, bool swap, const std::string& path,
+                    const std::vector<ElementSpec>& specs, PlyData& result) {
+  BinaryCursor cursor(data, std::min(pos, data.size()), swap, path);
+  for (std::size_t e = 0; e < result.elements.size(); ++e) {
+    PlyElement& element = result.elements[e];
+    std::size_t min_row_bytes = 0;
+    for (const PropertySpec& spec : specs[e].properties) {
+      min_row_bytes += spec.is_list ? typeSize(spec.count_type) : typeSize(spec.type);
+    }
+    if (min_row_bytes == 0) continue;  // no properties: no data, whatever the count says
+    // Reject absurd counts before allocating for them.
+    if (element.count > cursor.remaining() / min_row_bytes) {
+      throw FormatError("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
+    }
+    for (auto& column : element.scalars) column.reserve(element.count);
+    for (std::size_t row = 0; row < element.count; ++row) {
+      for (const PropertySpec& spec : specs[e].properties) {
+        if (spec.is_list) {
+          const double n = cursor.read(spec.count_type);
+          if (!(n >= 0.0) || static_cast<std::size_t>(n) * typeSize(spec.type) > cursor.remaining()) {
+            throw FormatError("PLY '" + path + "': truncated list data");
+          }
+          std::vector<std::int64_t> items(static_cast<std::size_t>(n));
+          for (auto& item : items) item = toListItem(cursor.read(spec.type), path);
+          element.lists[spec.column].push_back(std::move(items));
+        } else {
+          element.scalars[spec.column].push_back(cursor.read(spec.type));
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool hostIsLittleEndian() {
@@ -146,147 +312,15 @@ const PlyElement* PlyData::element(const std::string& name) const {
 }
 
 PlyData parsePly(const std::string& data, const std::string& path) {
-
-  // Header: text lines up to "end_header".
-  std::size_t pos = 0;
-  auto nextLine = [&]() -> std::string {
-    if (pos >= data.size()) throw FormatError("PLY '" + path + "': header has no end_header");
-    std::size_t end = data.find('\n', pos);
-    if (end == std::string::npos) end = data.size();
-    std::string line = data.substr(pos, end - pos);
-    pos = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return line;
-  };
-  if (nextLine() != "ply") throw FormatError("'" + path + "' is not a PLY file (no 'ply' magic)");
-  Encoding encoding = Encoding::kAscii;
-  bool have_format = false;
   PlyData result;
   std::vector<ElementSpec> specs;
-  while (true) {
-    const std::string line = nextLine();
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
-    if (keyword == "end_header") break;
-    if (keyword == "format") {
-      std::string format;
-      words >> format;
-      if (format == "ascii") {
-        encoding = Encoding::kAscii;
-      } else if (format == "binary_little_endian") {
-        encoding = Encoding::kLittle;
-      } else if (format == "binary_big_endian") {
-        encoding = Encoding::kBig;
-      } else {
-        throw FormatError("PLY '" + path + "': unknown format '" + format + "'");
-      }
-      have_format = true;
-    } else if (keyword == "element") {
-      PlyElement element;
-      long long count = -1;
-      words >> element.name >> count;
-      if (element.name.empty() || count < 0) throw FormatError("PLY '" + path + "': bad element line '" + line + "'");
-      element.count = static_cast<std::size_t>(count);
-      result.elements.push_back(std::move(element));
-      specs.emplace_back();
-    } else if (keyword == "property") {
-      if (result.elements.empty()) throw FormatError("PLY '" + path + "': property before element");
-      PropertySpec spec;
-      std::string type;
-      words >> type;
-      PlyElement& element = result.elements.back();
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type >> spec.name;
-        spec.is_list = true;
-        spec.count_type = parseType(count_type, path);
-        spec.type = parseType(item_type, path);
-        spec.column = element.list_names.size();
-        element.list_names.push_back(spec.name);
-        element.lists.emplace_back();
-      } else {
-        spec.type = parseType(type, path);
-        words >> spec.name;
-        spec.column = element.scalar_names.size();
-        element.scalar_names.push_back(spec.name);
-        element.scalars.emplace_back();
-      }
-      if (spec.name.empty()) throw FormatError("PLY '" + path + "': property without name");
-      specs.back().properties.push_back(spec);
-    } else {
-      throw FormatError("PLY '" + path + "': unexpected header line '" + line + "'");
-    }
-  }
-  if (!have_format) throw FormatError("PLY '" + path + "': missing format line");
-
+  std::size_t pos = 0;
+  const Encoding encoding = parseHeader(data, path, pos, result, specs);
   if (encoding == Encoding::kAscii) {
-    std::istringstream body(data.substr(std::min(pos, data.size())));
-    auto readValue = [&]() -> double {
-      std::string token;
-      if (!(body >> token)) throw FormatError("PLY '" + path + "': truncated ascii data");
-      try {
-        return std::stod(token);
-      } catch (const std::exception&) {
-        // stod rejects "nan"/"inf" spellings on some inputs; treat anything unparsable as NaN so
-        // callers count it as a non-finite point rather than aborting the whole file.
-        return std::numeric_limits<double>::quiet_NaN();
-      }
-    };
-    const std::size_t body_bytes = data.size() - std::min(pos, data.size());
-    for (std::size_t e = 0; e < result.elements.size(); ++e) {
-      PlyElement& element = result.elements[e];
-      // An element without properties holds no data, however many rows it declares (a count of
-      // 10^18 must not become a loop); otherwise every value takes at least 2 bytes ("0 ").
-      if (specs[e].properties.empty()) continue;
-      if (element.count > (body_bytes + 1) / (2 * specs[e].properties.size()))
-        throw FormatError("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
-      for (std::size_t row = 0; row < element.count; ++row) {
-        for (const PropertySpec& spec : specs[e].properties) {
-          if (spec.is_list) {
-            const double n = readValue();
-            if (!(n >= 0.0 && n < 1e6)) throw FormatError("PLY '" + path + "': bad list length");
-            std::vector<std::int64_t> items(static_cast<std::size_t>(n));
-            for (auto& item : items) item = toListItem(readValue(), path);
-            element.lists[spec.column].push_back(std::move(items));
-          } else {
-            element.scalars[spec.column].push_back(readValue());
-          }
-        }
-      }
-    }
+    readAsciiBody(data, pos, path, specs, result);
   } else {
     const bool swap = (encoding == Encoding::kLittle) != hostIsLittleEndian();
-    BinaryCursor cursor(data, std::min(pos, data.size()), swap, path);
-    for (std::size_t e = 0; e < result.elements.size(); ++e) {
-      PlyElement& element = result.elements[e];
-      std::size_t min_row_bytes = 0;
-      for (const PropertySpec& spec : specs[e].properties) {
-        min_row_bytes += spec.is_list ? typeSize(spec.count_type) : typeSize(spec.type);
-      }
-      if (min_row_bytes == 0) continue;  // no properties: no data, whatever the count says
-      // Reject absurd counts before allocating for them.
-      if (element.count > cursor.remaining() / min_row_bytes) {
-        throw FormatError("PLY '" + path + "': element '" + element.name + "' count exceeds the file size");
-      }
-      for (auto& column : element.scalars) column.reserve(element.count);
-      for (std::size_t row = 0; row < element.count; ++row) {
-        for (const PropertySpec& spec : specs[e].properties) {
-          if (spec.is_list) {
-            const double n = cursor.read(spec.count_type);
-            if (!(n >= 0.0) || static_cast<std::size_t>(n) * typeSize(spec.type) > cursor.remaining()) {
-              throw FormatError("PLY '" + path + "': truncated list data");
-            }
-            std::vector<std::int64_t> items(static_cast<std::size_t>(n));
-            for (auto& item : items) item = toListItem(cursor.read(spec.type), path);
-            element.lists[spec.column].push_back(std::move(items));
-          } else {
-            element.scalars[spec.column].push_back(cursor.read(spec.type));
-          }
-        }
-      }
-    }
+    readBinaryBody(data, pos, swap, path, specs, result);
   }
   return result;
 }

@@ -119,91 +119,104 @@ msgs::semantic::SemanticMesh meshFromPly(const fs::path& file, uint16_t id) {
   return m;
 }
 
-}  // namespace
+// Runs `load` when `file` exists: the file is listed as loaded, or as a problem with what it threw.
+template <typename Load>
+void attempt(ReportLoad& result, const fs::path& file, const Load& load) {
+  if (!fs::exists(file)) return;
+  try {
+    load();
+    result.loaded.push_back(file.string());
+  } catch (const std::exception& e) {
+    result.problems.push_back(file.string() + ": " + e.what());
+  }
+}
 
-ReportLoad loadReport(const fs::path& dir, MissionView& view) {
-  if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
-  ReportLoad result;
-  const auto attempt = [&](const fs::path& file, const auto& load) {
-    if (!fs::exists(file)) return;
-    try {
-      load();
-      result.loaded.push_back(file.string());
-    } catch (const std::exception& e) {
-      result.problems.push_back(file.string() + ": " + e.what());
-    }
-  };
-  view.setSource("replay", dir.string());
+msgs::mission::SemanticState semanticFromJson(const nlohmann::json& s) {
+  msgs::mission::SemanticState sem;
+  sem.semantic_id(s.at("id").get<uint16_t>());
+  sem.phase(phaseOf(s.at("phase").get<std::string>()));
+  sem.coverage(s.value("mesh_coverage", 0.0));
+  sem.holes(s.value("holes", 0u));
+  sem.time_spent(s.value("time_spent_s", 0.0));
+  sem.unreachable_faces(s.value("unreachable_faces", 0u));
+  sem.sweeps(s.value("residual_sweeps", 0u));
+  sem.note(s.value("note", std::string()));
+  return sem;
+}
 
-  msgs::mission::MissionStatus status;
-  status.header().frame_id("world");
-  status.mode(msgs::mission::MODE_DONE);
-  bool have_status = false;
-  attempt(dir / "mission.json", [&] {
-    std::ifstream in(dir / "mission.json");
-    const auto j = nlohmann::json::parse(in);
-    status.mode(modeOf(j.at("mode").get<std::string>()));
-    status.mission_time(j.value("mission_time_s", 0.0));
-    status.distance_flown(j.value("distance_flown_m", 0.0));
-    status.explored_volume(j.value("explored_volume_m3", 0.0));
-    status.semantic_coverage(j.value("mesh_coverage", 0.0));
-    status.planner_compute_time(j.value("planner_compute_time_s", 0.0));
-    status.end_reason(j.value("end_reason", std::string()));
-    for (const auto& s : j.value("semantics", nlohmann::json::array())) {
-      msgs::mission::SemanticState sem;
-      sem.semantic_id(s.at("id").get<uint16_t>());
-      sem.phase(phaseOf(s.at("phase").get<std::string>()));
-      sem.coverage(s.value("mesh_coverage", 0.0));
-      sem.holes(s.value("holes", 0u));
-      sem.time_spent(s.value("time_spent_s", 0.0));
-      sem.unreachable_faces(s.value("unreachable_faces", 0u));
-      sem.sweeps(s.value("residual_sweeps", 0u));
-      sem.note(s.value("note", std::string()));
-      status.semantics().push_back(sem);
-    }
-    have_status = true;
-  });
-  attempt(dir / "summary.json", [&] {
-    std::ifstream in(dir / "summary.json");
-    const auto j = nlohmann::json::parse(in);
-    if (j.contains("duration_s") && j["duration_s"].is_number()) status.time_budget(j["duration_s"].get<double>());
-    if (!have_status && j.contains("final_mode") && j["final_mode"].is_string())
-      status.mode(modeOf(j["final_mode"].get<std::string>()));
-    status.detail("replay of " + dir.filename().string());
-  });
-  attempt(dir / "timeline.csv", [&] {
-    for (const auto& row : readCsv(dir / "timeline.csv")) {
-      msgs::mission::ModeChange c;
-      c.time_ns(static_cast<uint64_t>(std::max(0.0, number(row, "mission_time_s")) * 1e9));
-      c.mode(modeOf(row.at("mode")));
-      c.semantic_id(static_cast<uint16_t>(number(row, "semantic")));
-      c.reason(row.at("reason"));
-      status.timeline().push_back(c);
-    }
-  });
-  attempt(dir / "path.csv", [&] {
-    for (const auto& row : readCsv(dir / "path.csv")) {
-      msgs::vehicle::Waypoint w;
-      w.x(number(row, "x"));
-      w.y(number(row, "y"));
-      w.z(number(row, "z"));
-      w.yaw(number(row, "yaw"));
-      if (row.count("pitch")) w.camera_pitch(number(row, "pitch"));  // path.csv before it had pitch
-      status.flown_path().push_back(w);
-    }
-  });
-  std::vector<msgs::mission::ProgressSample> history;
-  attempt(dir / "coverage.csv", [&] {
-    for (const auto& row : readCsv(dir / "coverage.csv")) {
-      msgs::mission::ProgressSample p;
-      p.mission_time(number(row, "mission_time_s"));
-      p.semantic_coverage(number(row, "semantic_coverage_percent") / 100);
-      p.explored_volume(number(row, "explored_volume_m3"));
-      history.push_back(p);
-    }
-  });
-  // The coverage series of the live view are built from successive statuses: replay the history
-  // as such, then the final status.
+// mission.json, as swapctl export writes it.
+void readMissionJson(const fs::path& file, msgs::mission::MissionStatus& status) {
+  std::ifstream in(file);
+  const auto j = nlohmann::json::parse(in);
+  status.mode(modeOf(j.at("mode").get<std::string>()));
+  status.mission_time(j.value("mission_time_s", 0.0));
+  status.distance_flown(j.value("distance_flown_m", 0.0));
+  status.explored_volume(j.value("explored_volume_m3", 0.0));
+  status.semantic_coverage(j.value("mesh_coverage", 0.0));
+  status.planner_compute_time(j.value("planner_compute_time_s", 0.0));
+  status.end_reason(j.value("end_reason", std::string()));
+  for (const auto& s : j.value("semantics", nlohmann::json::array())) status.semantics().push_back(semanticFromJson(s));
+}
+
+// summary.json (the simulator's run summary): the budget, and the final mode when mission.json gave none.
+void readSummaryJson(const fs::path& dir, bool have_status, msgs::mission::MissionStatus& status) {
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  if (j.contains("duration_s") && j["duration_s"].is_number()) status.time_budget(j["duration_s"].get<double>());
+  if (!have_status && j.contains("final_mode") && j["final_mode"].is_string())
+    status.mode(modeOf(j["final_mode"].get<std::string>()));
+  status.detail("replay of " + dir.filename().string());
+}
+
+void readTimeline(const fs::path& file, msgs::mission::MissionStatus& status) {
+  for (const auto& row : readCsv(file)) {
+    msgs::mission::ModeChange c;
+    c.time_ns(static_cast<uint64_t>(std::max(0.0, number(row, "mission_time_s")) * 1e9));
+    c.mode(modeOf(row.at("mode")));
+    c.semantic_id(static_cast<uint16_t>(number(row, "semantic")));
+    c.reason(row.at("reason"));
+    status.timeline().push_back(c);
+  }
+}
+
+void readFlownPath(const fs::path& file, msgs::mission::MissionStatus& status) {
+  for (const auto& row : readCsv(file)) {
+    msgs::vehicle::Waypoint w;
+    w.x(number(row, "x"));
+    w.y(number(row, "y"));
+    w.z(number(row, "z"));
+    w.yaw(number(row, "yaw"));
+    if (row.count("pitch")) w.camera_pitch(number(row, "pitch"));  // path.csv before it had pitch
+    status.flown_path().push_back(w);
+  }
+}
+
+void readCoverageHistory(const fs::path& file, std::vector<msgs::mission::ProgressSample>& history) {
+  for (const auto& row : readCsv(file)) {
+    msgs::mission::ProgressSample p;
+    p.mission_time(number(row, "mission_time_s"));
+    p.semantic_coverage(number(row, "semantic_coverage_percent") / 100);
+    p.explored_volume(number(row, "explored_volume_m3"));
+    history.push_back(p);
+  }
+}
+
+// The robot where the flown path ends.
+msgs::vehicle::VehicleState vehicleAt(const msgs::vehicle::Waypoint& w) {
+  msgs::vehicle::VehicleState v;
+  v.pose().position().x(w.x());
+  v.pose().position().y(w.y());
+  v.pose().position().z(w.z());
+  v.pose().orientation().w(std::cos(w.yaw() / 2));
+  v.pose().orientation().z(std::sin(w.yaw() / 2));
+  v.yaw(w.yaw());
+  return v;
+}
+
+// The coverage series of the live view are built from successive statuses: replay the history
+// as such, then the final status, and the robot at the end of its path.
+void replayStatus(const std::vector<msgs::mission::ProgressSample>& history, msgs::mission::MissionStatus& status,
+                  MissionView& view) {
   for (const auto& p : history) {
     msgs::mission::MissionStatus s;
     s.mission_time(p.mission_time());
@@ -213,20 +226,14 @@ ReportLoad loadReport(const fs::path& dir, MissionView& view) {
   status.history(history);
   if (status.mission_time() == 0 && !history.empty()) status.mission_time(history.back().mission_time());
   view.onStatus(status);
-  if (!status.flown_path().empty()) {
-    const auto& w = status.flown_path().back();
-    msgs::vehicle::VehicleState v;
-    v.pose().position().x(w.x());
-    v.pose().position().y(w.y());
-    v.pose().position().z(w.z());
-    v.pose().orientation().w(std::cos(w.yaw() / 2));
-    v.pose().orientation().z(std::sin(w.yaw() / 2));
-    v.yaw(w.yaw());
-    view.onVehicle(v);
-  }
+  if (!status.flown_path().empty()) view.onVehicle(vehicleAt(status.flown_path().back()));
+}
+
+// metrics.csv of the report, else of its sim/ directory.
+void loadMetrics(const fs::path& dir, MissionView& view, ReportLoad& result) {
   for (const auto& metrics_file : {dir / "metrics.csv", dir / "sim" / "metrics.csv"}) {
     if (!fs::exists(metrics_file)) continue;
-    attempt(metrics_file, [&] {
+    attempt(result, metrics_file, [&] {
       for (const auto& row : readCsv(metrics_file)) {
         msgs::eval::EvalMetrics m;
         m.mission_time(number(row, "t"));
@@ -237,34 +244,66 @@ ReportLoad loadReport(const fs::path& dir, MissionView& view) {
     });
     break;
   }
-  if (fs::is_directory(dir / "meshes")) {
-    for (const auto& entry : fs::directory_iterator(dir / "meshes")) {
-      const auto name = entry.path().filename().string();
-      unsigned id = 0;
-      char tail = 0;
-      // semantic_<id>.ply, as swapctl export names them
-      if (std::sscanf(name.c_str(), "semantic_%u.pl%c", &id, &tail) != 2 || tail != 'y' || id == 0 || id > 65535)
-        continue;
-      attempt(entry.path(), [&] {
-        const auto why = view.onMesh(meshFromPly(entry.path(), static_cast<uint16_t>(id)));
-        if (!why.empty()) throw std::runtime_error(why);
-      });
-    }
+}
+
+void loadMeshes(const fs::path& dir, MissionView& view, ReportLoad& result) {
+  if (!fs::is_directory(dir / "meshes")) return;
+  for (const auto& entry : fs::directory_iterator(dir / "meshes")) {
+    const auto name = entry.path().filename().string();
+    unsigned id = 0;
+    char tail = 0;
+    // semantic_<id>.ply, as swapctl export names them
+    if (std::sscanf(name.c_str(), "semantic_%u.pl%c", &id, &tail) != 2 || tail != 'y' || id == 0 || id > 65535)
+      continue;
+    attempt(result, entry.path(), [&] {
+      const auto why = view.onMesh(meshFromPly(entry.path(), static_cast<uint16_t>(id)));
+      if (!why.empty()) throw std::runtime_error(why);
+    });
   }
-  attempt(dir / "map.bt", [&] {
-    octomap::OcTree tree(0.1);
-    if (!tree.readBinary((dir / "map.bt").string())) throw std::runtime_error("not an OctoMap binary file");
-    msgs::mapping::MapSnapshot snapshot;
-    snapshot.header().frame_id("world");
-    snapshot.seq(1);
-    snapshot.resolution(tree.getResolution());
-    double x0, y0, z0, x1, y1, z1;
-    tree.getMetricMin(x0, y0, z0);
-    tree.getMetricMax(x1, y1, z1);
-    snapshot.bounds_min().x(x0), snapshot.bounds_min().y(y0), snapshot.bounds_min().z(z0);
-    snapshot.bounds_max().x(x1), snapshot.bounds_max().y(y1), snapshot.bounds_max().z(z1);
-    snapshot.octree(map::serializeTree(tree));
-    if (const auto why = view.onMapSnapshot(snapshot); !why.empty()) throw std::runtime_error(why);
+}
+
+msgs::mapping::MapSnapshot snapshotFromOctomap(const fs::path& file) {
+  octomap::OcTree tree(0.1);
+  if (!tree.readBinary(file.string())) throw std::runtime_error("not an OctoMap binary file");
+  msgs::mapping::MapSnapshot snapshot;
+  snapshot.header().frame_id("world");
+  snapshot.seq(1);
+  snapshot.resolution(tree.getResolution());
+  double x0, y0, z0, x1, y1, z1;
+  tree.getMetricMin(x0, y0, z0);
+  tree.getMetricMax(x1, y1, z1);
+  snapshot.bounds_min().x(x0), snapshot.bounds_min().y(y0), snapshot.bounds_min().z(z0);
+  snapshot.bounds_max().x(x1), snapshot.bounds_max().y(y1), snapshot.bounds_max().z(z1);
+  snapshot.octree(map::serializeTree(tree));
+  return snapshot;
+}
+
+}  // namespace
+
+ReportLoad loadReport(const fs::path& dir, MissionView& view) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
+  ReportLoad result;
+  view.setSource("replay", dir.string());
+
+  msgs::mission::MissionStatus status;
+  status.header().frame_id("world");
+  status.mode(msgs::mission::MODE_DONE);
+  bool have_status = false;
+  attempt(result, dir / "mission.json", [&] {
+    readMissionJson(dir / "mission.json", status);
+    have_status = true;
+  });
+  attempt(result, dir / "summary.json", [&] { readSummaryJson(dir, have_status, status); });
+  attempt(result, dir / "timeline.csv", [&] { readTimeline(dir / "timeline.csv", status); });
+  attempt(result, dir / "path.csv", [&] { readFlownPath(dir / "path.csv", status); });
+  std::vector<msgs::mission::ProgressSample> history;
+  attempt(result, dir / "coverage.csv", [&] { readCoverageHistory(dir / "coverage.csv", history); });
+  replayStatus(history, status, view);
+  loadMetrics(dir, view, result);
+  loadMeshes(dir, view, result);
+  attempt(result, dir / "map.bt", [&] {
+    if (const auto why = view.onMapSnapshot(snapshotFromOctomap(dir / "map.bt")); !why.empty())
+      throw std::runtime_error(why);
   });
   return result;
 }

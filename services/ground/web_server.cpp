@@ -67,11 +67,32 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
   s.set_write_timeout(5, 0);
   s.set_keep_alive_timeout(5);
   s.set_keep_alive_max_count(100);
+  filterRequests();
+  if (!s.set_mount_point("/static", params_.web_root.string()))
+    throw std::runtime_error("web root " + params_.web_root.string() + " is not a directory");
+  s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+
+  routePage();
+  routeApi();
+  routeEvents();
+  routeCommand();
+  handleErrors();
+
+  port_ = params_.port == 0 ? s.bind_to_any_port(params_.bind_address)
+                            : (s.bind_to_port(params_.bind_address, params_.port) ? params_.port : -1);
+  if (port_ <= 0)
+    throw std::runtime_error("cannot listen on " + params_.bind_address + ":" + std::to_string(params_.port) +
+                             " (in use, or not an address of this host)");
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+void WebServer::filterRequests() {
   // The library prefers brotli whenever a browser accepts it, at quality 11: 6.7 s of a core for
   // three.js here, and every map poll pays it again. Gzip takes 0.19 s for the same file, so "br"
   // is struck from Accept-Encoding before the library reads it. (The request object is the
   // library's own, non-const; the hook merely hands it over as const.)
-  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!hostAllowed(req.get_header_value("Host"))) {
       error(res, 421, "Host '" + req.get_header_value("Host").substr(0, 100) +
                           "' is not this ground station's (ground.yaml allowed_hosts)");
@@ -89,13 +110,11 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
-  if (!s.set_mount_point("/static", params_.web_root.string()))
-    throw std::runtime_error("web root " + params_.web_root.string() + " is not a directory");
-  s.set_file_extension_and_mimetype_mapping("js", "text/javascript");
-  s.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+}
 
+void WebServer::routePage() {
   const auto index = params_.web_root / "index.html";
-  s.Get("/", [this, index](const httplib::Request&, httplib::Response& res) {
+  server_->Get("/", [this, index](const httplib::Request&, httplib::Response& res) {
     std::ifstream in(index, std::ios::binary);
     if (!in) return error(res, 500, "index.html missing from the web root");
     std::string page(std::istreambuf_iterator<char>(in), {});
@@ -107,6 +126,10 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     res.set_header("X-Frame-Options", "DENY");
     res.set_content(page, "text/html; charset=utf-8");
   });
+}
+
+void WebServer::routeApi() {
+  auto& s = *server_;
   s.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(toJson(view_.state(std::chrono::steady_clock::now())), "application/json");
   });
@@ -116,7 +139,10 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
   s.Get("/api/meshes", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(view_.meshesJson(), "application/json");
   });
-  s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+}
+
+void WebServer::routeEvents() {
+  server_->Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
     // Each stream holds one of the server's threads for as long as the page is open.
     if (event_streams_.fetch_add(1) >= params_.max_event_streams) {
       event_streams_.fetch_sub(1);
@@ -146,7 +172,10 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
       return true;
     }, [this](bool) { event_streams_.fetch_sub(1); });
   });
-  s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
+}
+
+void WebServer::routeCommand() {
+  server_->Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
     const auto origin = req.get_header_value("Origin");
     if (!origin.empty() && origin != "http://" + req.get_header_value("Host"))
       return error(res, 403, "a command from another site's page (Origin " + origin.substr(0, 100) + ")");
@@ -163,6 +192,10 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
                                 {"accepted", outcome.accepted}, {"reason", outcome.reason}, {"issuer", outcome.issuer}}),
                     "application/json");
   });
+}
+
+void WebServer::handleErrors() {
+  auto& s = *server_;
   // Unknown paths and wrong methods: a JSON 404/405 instead of the library's empty page.
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.status == 404) error(res, 404, "no such path: " + req.path.substr(0, 200));
@@ -180,13 +213,6 @@ WebServer::WebServer(WebServerParams params, MissionView& view, CommandSender se
     spdlog::error("http {} {}: {}", req.method, req.path.substr(0, 200), what);
     error(res, 500, "internal error");
   });
-
-  port_ = params_.port == 0 ? s.bind_to_any_port(params_.bind_address)
-                            : (s.bind_to_port(params_.bind_address, params_.port) ? params_.port : -1);
-  if (port_ <= 0)
-    throw std::runtime_error("cannot listen on " + params_.bind_address + ":" + std::to_string(params_.port) +
-                             " (in use, or not an address of this host)");
-  thread_ = std::thread([this] { server_->listen_after_bind(); });
 }
 
 bool WebServer::hostAllowed(const std::string& host) const {

@@ -77,6 +77,13 @@ class WebServer {
   const std::string& csrfToken() const { return csrf_token_; }
 
  private:
+  // The constructor's parts, each registering its handlers on server_ (in this order).
+  void filterRequests();  // Host check, Accept-Encoding without brotli
+  void routePage();       // GET /
+  void routeApi();        // GET /api/state, /api/map, /api/meshes
+  void routeEvents();     // GET /api/events
+  void routeCommand();    // POST /api/command
+  void handleErrors();    // JSON errors and exceptions
   bool hostAllowed(const std::string& host) const;
   WebServerParams params_;
   MissionView& view_;

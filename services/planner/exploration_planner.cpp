@@ -106,6 +106,19 @@ PlannedPath truncate(const PlannedPath& path, double max_length) {
   return out;
 }
 
+constexpr int kLocalRoot = 0;  // the robot's vertex of the local graph (sampleLocalGraph)
+
+// Whether any cell within 2 m of `p` is mapped free.
+bool freeSpaceAround(const OccupancyGrid& grid, const core::Vec3& p) {
+  const Index c = grid.indexOf(p);
+  const int r = std::max(1, static_cast<int>(std::ceil(2.0 / grid.resolution())));
+  bool any_free = false;
+  for (int z = c.z - r; z <= c.z + r && !any_free; ++z)
+    for (int y = c.y - r; y <= c.y + r && !any_free; ++y)
+      for (int x = c.x - r; x <= c.x + r && !any_free; ++x) any_free = grid.at(Index{x, y, z}) == Cell::kFree;
+  return any_free;
+}
+
 }  // namespace
 
 Graph sampleLocalGraph(const CollisionChecker& checker, const core::Vec3& root, const core::Aabb& bounds,
@@ -221,6 +234,13 @@ double ExplorationPlanner::timeToHome(const std::vector<core::Vec3>& points) con
   return worst / params_.homing_speed;
 }
 
+// Per vertex of the local graph, in vertex order.
+struct ExplorationPlanner::LocalScores {
+  std::vector<double> score;        // the path's discounted gain, penalised by turning away
+  std::vector<double> accumulated;  // the path's discounted gain
+  std::vector<int> order;           // vertices by distance from the robot
+};
+
 ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const ExplorationRequest& request,
                                            const FclValidator* validator) {
   const auto start = std::chrono::steady_clock::now();
@@ -234,19 +254,11 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   }
 
   // An empty map (the mapper has only just started) says nothing about what is left to explore.
-  {
-    const Index c = grid.indexOf(root_p);
-    const int r = std::max(1, static_cast<int>(std::ceil(2.0 / grid.resolution())));
-    bool any_free = false;
-    for (int z = c.z - r; z <= c.z + r && !any_free; ++z)
-      for (int y = c.y - r; y <= c.y + r && !any_free; ++y)
-        for (int x = c.x - r; x <= c.x + r && !any_free; ++x) any_free = grid.at(Index{x, y, z}) == Cell::kFree;
-    if (!any_free) {
-      result.outcome = PlanOutcome::kMapNotReady;
-      result.reason = "no free space mapped around the robot yet";
-      result.compute_s = seconds(start);
-      return result;
-    }
+  if (!freeSpaceAround(grid, root_p)) {
+    result.outcome = PlanOutcome::kMapNotReady;
+    result.reason = "no free space mapped around the robot yet";
+    result.compute_s = seconds(start);
+    return result;
   }
 
   CollisionChecker checker(grid, collision_params_);
@@ -265,7 +277,6 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
 
   // Local graph: RRG in the local box.
   const Graph local = sampleLocalGraph(checker, root_p, grid.bounds(), params_, rng_);
-  const int root = 0;
   result.local_vertices = local.size();
   if (local.size() < 2 && frontiers_.empty()) {
     result.outcome = PlanOutcome::kNoPath;
@@ -273,38 +284,63 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
     result.compute_s = seconds(start);
     return result;
   }
-  const auto sp = dijkstra(local, root);
+  const auto sp = dijkstra(local, kLocalRoot);
+  const auto gains = localGains(local, sp, request.yaw);
+  const LocalScores scores = scoreLocalPaths(local, sp, gains, root_p, request.yaw);
+  rememberFrontiers(grid, local, sp, gains, scores.order, global_root);
+  if (tryLocalTargets(grid, request, validator, local, sp, scores, global_root, result)) {
+    result.compute_s = seconds(start);
+    return result;
+  }
+  result = globalStage(grid, request, checker, global_root);
+  result.local_vertices = local.size();
+  result.compute_s = seconds(start);
+  return result;
+}
 
+std::vector<double> ExplorationPlanner::localGains(const Graph& local, const ShortestPaths& sp, double yaw) {
   // Gain of every vertex, with the yaw it would be reached with.
   std::vector<core::Vec3> positions;
   std::vector<double> yaws;
   for (int v = 0; v < local.size(); ++v) {
     positions.push_back(local.position(v));
     const int parent = sp.parent[v];
-    yaws.push_back(parent < 0 ? request.yaw : headingOf(local.position(v) - local.position(parent), request.yaw));
+    yaws.push_back(parent < 0 ? yaw : headingOf(local.position(v) - local.position(parent), yaw));
   }
-  const auto gains = evaluator_->evaluate(positions, yaws, kind_);
+  return evaluator_->evaluate(positions, yaws, kind_);
+}
 
+ExplorationPlanner::LocalScores ExplorationPlanner::scoreLocalPaths(const Graph& local, const ShortestPaths& sp,
+                                                                    const std::vector<double>& gains,
+                                                                    const core::Vec3& root_p, double yaw) const {
   // Path score: discounted gains along the path, penalised by turning away from the heading.
-  std::vector<double> score(local.size(), 0.0), accumulated(local.size(), 0.0);
-  std::vector<int> order(local.size());
-  for (int v = 0; v < local.size(); ++v) order[v] = v;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return sp.distance[a] < sp.distance[b]; });
-  for (int v : order) {
+  LocalScores s;
+  s.score.assign(local.size(), 0.0);
+  s.accumulated.assign(local.size(), 0.0);
+  s.order.resize(local.size());
+  for (int v = 0; v < local.size(); ++v) s.order[v] = v;
+  std::sort(s.order.begin(), s.order.end(), [&](int a, int b) { return sp.distance[a] < sp.distance[b]; });
+  for (int v : s.order) {
     if (!sp.reachable(v)) continue;
     const int parent = sp.parent[v];
-    accumulated[v] = (parent < 0 ? 0.0 : accumulated[parent]) + gains[v] * std::exp(-params_.lambda_length * sp.distance[v]);
+    s.accumulated[v] =
+        (parent < 0 ? 0.0 : s.accumulated[parent]) + gains[v] * std::exp(-params_.lambda_length * sp.distance[v]);
     const double heading_dev =
-        v == root ? 0.0 : std::abs(core::wrapAngle(headingOf(local.position(v) - root_p, request.yaw) - request.yaw));
-    score[v] = accumulated[v] * std::exp(-params_.lambda_direction * heading_dev);
+        v == kLocalRoot ? 0.0 : std::abs(core::wrapAngle(headingOf(local.position(v) - root_p, yaw) - yaw));
+    s.score[v] = s.accumulated[v] * std::exp(-params_.lambda_direction * heading_dev);
   }
+  return s;
+}
 
+void ExplorationPlanner::rememberFrontiers(const OccupancyGrid& grid, const Graph& local, const ShortestPaths& sp,
+                                           const std::vector<double>& gains, const std::vector<int>& order,
+                                           int global_root) {
   // Remember frontiers: vertices of useful gain, spaced apart, reachable through the global graph.
   std::vector<int> by_gain(order);
   std::sort(by_gain.begin(), by_gain.end(), [&](int a, int b) { return gains[a] > gains[b]; });
   for (int v : by_gain) {
     if (gainMeasure(gains[v], grid) < frontierGain()) break;
-    if (!sp.reachable(v) || v == root) continue;
+    if (!sp.reachable(v) || v == kLocalRoot) continue;
     bool near_existing = false;
     for (const auto& f : frontiers_)
       if ((global_.position(f.vertex) - local.position(v)).norm() < params_.frontier_spacing) near_existing = true;
@@ -312,50 +348,50 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
     // Add the local path to the frontier into the global graph.
     int previous = global_root;
     for (int u : sp.pathTo(v)) {
-      if (u == root) continue;
+      if (u == kLocalRoot) continue;
       const int g = global_.addVertex(local.position(u));
       global_.addEdge(previous, g);
       previous = g;
     }
     frontiers_.push_back({previous, gains[v]});
   }
+}
 
+bool ExplorationPlanner::tryLocalTargets(const OccupancyGrid& grid, const ExplorationRequest& request,
+                                         const FclValidator* validator, const Graph& local, const ShortestPaths& sp,
+                                         const LocalScores& scores, int global_root, ExplorationResult& result) {
+  const auto& score = scores.score;
+  const auto& accumulated = scores.accumulated;
   int best = -1;
   for (int v = 0; v < local.size(); ++v)
-    if (v != root && sp.reachable(v) && (best < 0 || score[v] > score[best])) best = v;
-
+    if (v != kLocalRoot && sp.reachable(v) && (best < 0 || score[v] > score[best])) best = v;
   const bool local_gain_low = best < 0 || gainMeasure(accumulated[best], grid) < minLocalGain();
-  if (!local_gain_low) {
-    // Try the best targets until one survives the exact check.
-    std::vector<int> candidates;
-    for (int v = 0; v < local.size(); ++v)
-      if (v != root && sp.reachable(v)) candidates.push_back(v);
-    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return score[a] > score[b]; });
-    for (size_t c = 0; c < std::min<size_t>(5, candidates.size()); ++c) {
-      const int target = candidates[c];
-      if (gainMeasure(accumulated[target], grid) < minLocalGain()) break;
-      PlannedPath path = withYaws(truncate(pathAlong(local, sp.pathTo(target)), params_.max_local_path), request.yaw);
-      if (validator && !validator->pathFree(path.points, collision_params_.step)) continue;
-      result.outcome = PlanOutcome::kFound;
-      result.path = path;
-      result.gain = accumulated[target];
-      result.cost_s = path.length() / params_.speed;
-      // The flown path joins the global graph (it is known to be free).
-      int previous = global_root;
-      for (size_t i = 1; i < path.points.size(); ++i) {
-        const int g = global_.addVertex(path.points[i]);
-        global_.addEdge(previous, g);
-        previous = g;
-      }
-      result.frontiers = frontierCount();
-      result.compute_s = seconds(start);
-      return result;
+  if (local_gain_low) return false;
+  // Try the best targets until one survives the exact check.
+  std::vector<int> candidates;
+  for (int v = 0; v < local.size(); ++v)
+    if (v != kLocalRoot && sp.reachable(v)) candidates.push_back(v);
+  std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return score[a] > score[b]; });
+  for (size_t c = 0; c < std::min<size_t>(5, candidates.size()); ++c) {
+    const int target = candidates[c];
+    if (gainMeasure(accumulated[target], grid) < minLocalGain()) break;
+    PlannedPath path = withYaws(truncate(pathAlong(local, sp.pathTo(target)), params_.max_local_path), request.yaw);
+    if (validator && !validator->pathFree(path.points, collision_params_.step)) continue;
+    result.outcome = PlanOutcome::kFound;
+    result.path = path;
+    result.gain = accumulated[target];
+    result.cost_s = path.length() / params_.speed;
+    // The flown path joins the global graph (it is known to be free).
+    int previous = global_root;
+    for (size_t i = 1; i < path.points.size(); ++i) {
+      const int g = global_.addVertex(path.points[i]);
+      global_.addEdge(previous, g);
+      previous = g;
     }
+    result.frontiers = frontierCount();
+    return true;
   }
-  result = globalStage(grid, request, checker, global_root);
-  result.local_vertices = local.size();
-  result.compute_s = seconds(start);
-  return result;
+  return false;
 }
 
 ExplorationResult ExplorationPlanner::globalStage(const OccupancyGrid& grid, const ExplorationRequest& request,

@@ -135,6 +135,17 @@ class ExplorationPlanner {
   PlannedPath shortcut(const PlannedPath& path, const CollisionChecker& checker) const;
   ExplorationResult globalStage(const OccupancyGrid& grid, const ExplorationRequest& request,
                                 CollisionChecker& checker, int root);
+  // The local stage of plan(), over the local graph and its shortest paths `sp` from the robot.
+  struct LocalScores;
+  std::vector<double> localGains(const Graph& local, const ShortestPaths& sp, double yaw);
+  LocalScores scoreLocalPaths(const Graph& local, const ShortestPaths& sp, const std::vector<double>& gains,
+                              const core::Vec3& root_p, double yaw) const;
+  void rememberFrontiers(const OccupancyGrid& grid, const Graph& local, const ShortestPaths& sp,
+                         const std::vector<double>& gains, const std::vector<int>& order, int global_root);
+  /// Fills `result` with a path to the best local target that passes `validator`; false when none does.
+  bool tryLocalTargets(const OccupancyGrid& grid, const ExplorationRequest& request, const FclValidator* validator,
+                       const Graph& local, const ShortestPaths& sp, const LocalScores& scores, int global_root,
+                       ExplorationResult& result);
 
   ExplorationParams params_;
   CollisionParams collision_params_;

@@ -72,27 +72,35 @@ inline msgs::mapping::MapStats mapStats() {
   return s;
 }
 
-inline SampleSet makeSamples() {
-  SampleSet s;
-  s.clock.time_ns(987'654'321'000ull);
-  s.clock.real_time_factor(3.75);
-  s.clock.paused(true);
+inline msgs::sim::Clock sampleClock() {
+  msgs::sim::Clock c;
+  c.time_ns(987'654'321'000ull);
+  c.real_time_factor(3.75);
+  c.paused(true);
+  return c;
+}
 
-  s.vehicle_state.header(header(2));
-  s.vehicle_state.pose(pose(0.7));
-  s.vehicle_state.velocity(vec(1.25));
-  s.vehicle_state.yaw(0.7);
-  s.vehicle_state.path_id(42);
-  s.vehicle_state.path_status(msgs::vehicle::PATH_ACTIVE);
-  s.vehicle_state.waypoint_index(3);
-  s.vehicle_state.path_progress(0.375);
-  s.vehicle_state.distance_flown(512.5);
-  s.vehicle_state.collisions(2);
-  s.vehicle_state.camera_pitch(-0.7);
+inline msgs::vehicle::VehicleState sampleVehicleState() {
+  msgs::vehicle::VehicleState v;
+  v.header(header(2));
+  v.pose(pose(0.7));
+  v.velocity(vec(1.25));
+  v.yaw(0.7);
+  v.path_id(42);
+  v.path_status(msgs::vehicle::PATH_ACTIVE);
+  v.waypoint_index(3);
+  v.path_progress(0.375);
+  v.distance_flown(512.5);
+  v.collisions(2);
+  v.camera_pitch(-0.7);
+  return v;
+}
 
-  s.path_command.header(header(3));
-  s.path_command.path_id(43);
-  s.path_command.mode(msgs::vehicle::PATH_REPLACE);
+inline msgs::vehicle::PathCommand samplePathCommand() {
+  msgs::vehicle::PathCommand p;
+  p.header(header(3));
+  p.path_id(43);
+  p.mode(msgs::vehicle::PATH_REPLACE);
   for (int i = 0; i < 50; ++i) {
     msgs::vehicle::Waypoint w;
     w.x(0.5 * i);
@@ -100,122 +108,159 @@ inline SampleSet makeSamples() {
     w.z(1.5 + 0.01 * i);
     w.yaw(0.03 * i - 1);
     w.camera_pitch(-0.02 * i);
-    s.path_command.waypoints().push_back(w);
+    p.waypoints().push_back(w);
   }
-  s.path_command.max_speed(2.5);
+  p.max_speed(2.5);
+  return p;
+}
 
-  s.cloud.header(header(4));
-  s.cloud.sensor_pose(pose(1.1));
-  s.cloud.max_range(50.0f);
-  s.cloud.xyz().resize(3 * kCloudPoints);
-  s.cloud.semantic().resize(kCloudPoints);
-  s.cloud.flags().resize(kCloudPoints);
+inline msgs::sensor::SegmentedCloud sampleCloud() {
+  msgs::sensor::SegmentedCloud c;
+  c.header(header(4));
+  c.sensor_pose(pose(1.1));
+  c.max_range(50.0f);
+  c.xyz().resize(3 * kCloudPoints);
+  c.semantic().resize(kCloudPoints);
+  c.flags().resize(kCloudPoints);
   for (uint32_t i = 0; i < kCloudPoints; ++i) {
-    s.cloud.xyz()[3 * i] = 0.001f * static_cast<float>(i);
-    s.cloud.xyz()[3 * i + 1] = -0.002f * static_cast<float>(i % 977);
-    s.cloud.xyz()[3 * i + 2] = 0.5f + static_cast<float>(i % 31);
-    s.cloud.semantic()[i] = static_cast<uint16_t>(i % 7);
-    s.cloud.flags()[i] = static_cast<uint8_t>(i % 13 == 0 ? msgs::sensor::POINT_NO_RETURN : 0);
+    c.xyz()[3 * i] = 0.001f * static_cast<float>(i);
+    c.xyz()[3 * i + 1] = -0.002f * static_cast<float>(i % 977);
+    c.xyz()[3 * i + 2] = 0.5f + static_cast<float>(i % 31);
+    c.semantic()[i] = static_cast<uint16_t>(i % 7);
+    c.flags()[i] = static_cast<uint8_t>(i % 13 == 0 ? msgs::sensor::POINT_NO_RETURN : 0);
   }
+  return c;
+}
 
-  s.camera.header(header(5));
-  s.camera.pose(pose(-0.4));
-  s.camera.hfov(2.0943951);
-  s.camera.vfov(1.5707963);
-  s.camera.width_px(1280);
-  s.camera.height_px(960);
-  s.camera.max_range(7.0);
-  s.camera.min_pitch(-1.5707963);
-  s.camera.max_pitch(0.5235988);
+inline msgs::sensor::CameraView sampleCamera() {
+  msgs::sensor::CameraView c;
+  c.header(header(5));
+  c.pose(pose(-0.4));
+  c.hfov(2.0943951);
+  c.vfov(1.5707963);
+  c.width_px(1280);
+  c.height_px(960);
+  c.max_range(7.0);
+  c.min_pitch(-1.5707963);
+  c.max_pitch(0.5235988);
+  return c;
+}
 
-  s.map_update.header(header(6));
-  s.map_update.seq(77);
-  s.map_update.resolution(0.2);
+inline msgs::mapping::MapUpdate sampleMapUpdate() {
+  msgs::mapping::MapUpdate u;
+  u.header(header(6));
+  u.seq(77);
+  u.resolution(0.2);
   for (uint64_t i = 0; i < 5000; ++i) {
-    s.map_update.keys().push_back((i * 2654435761ull) & 0xFFFFFFFFFFFFull);
-    s.map_update.log_odds().push_back(i % 11 == 0 ? -0.4f : 0.85f + 0.001f * static_cast<float>(i));
+    u.keys().push_back((i * 2654435761ull) & 0xFFFFFFFFFFFFull);
+    u.log_odds().push_back(i % 11 == 0 ? -0.4f : 0.85f + 0.001f * static_cast<float>(i));
   }
-  s.map_update.stats(mapStats());
+  u.stats(mapStats());
+  return u;
+}
 
-  s.map_snapshot.header(header(7));
-  s.map_snapshot.seq(78);
-  s.map_snapshot.resolution(0.2);
-  s.map_snapshot.bounds_min(vec(-1));
-  s.map_snapshot.bounds_max(vec(40));
-  s.map_snapshot.bounds_max().y(30);  // a box, as receivers require
-  s.map_snapshot.octree().resize(300'000);
-  for (size_t i = 0; i < s.map_snapshot.octree().size(); ++i)
-    s.map_snapshot.octree()[i] = static_cast<uint8_t>((i * 31) ^ (i >> 8));
-  s.map_snapshot.stats(mapStats());
+inline msgs::mapping::MapSnapshot sampleMapSnapshot() {
+  msgs::mapping::MapSnapshot m;
+  m.header(header(7));
+  m.seq(78);
+  m.resolution(0.2);
+  m.bounds_min(vec(-1));
+  m.bounds_max(vec(40));
+  m.bounds_max().y(30);  // a box, as receivers require
+  m.octree().resize(300'000);
+  for (size_t i = 0; i < m.octree().size(); ++i) m.octree()[i] = static_cast<uint8_t>((i * 31) ^ (i >> 8));
+  m.stats(mapStats());
+  return m;
+}
 
-  s.mesh.header(header(8));
-  s.mesh.semantic_id(5);
-  s.mesh.semantic_class("storage_tank");
-  s.mesh.revision(12);
-  s.mesh.point_count(25000);
-  for (int i = 0; i < 2000; ++i) s.mesh.vertices().push_back(vec(0.01 * i));
+inline msgs::semantic::SemanticMesh sampleMesh() {
+  msgs::semantic::SemanticMesh m;
+  m.header(header(8));
+  m.semantic_id(5);
+  m.semantic_class("storage_tank");
+  m.revision(12);
+  m.point_count(25000);
+  for (int i = 0; i < 2000; ++i) m.vertices().push_back(vec(0.01 * i));
   for (uint32_t i = 0; i + 2 < 2000; ++i) {
     msgs::semantic::Face f;
     f.v0(i);
     f.v1(i + 1);
     f.v2(i + 2);
-    s.mesh.faces().push_back(f);
-    s.mesh.face_inspected().push_back(i % 3 == 0);
-    s.mesh.face_best_distance().push_back(i % 3 == 0 ? 1.5f + 0.001f * static_cast<float>(i) : INFINITY);
+    m.faces().push_back(f);
+    m.face_inspected().push_back(i % 3 == 0);
+    m.face_best_distance().push_back(i % 3 == 0 ? 1.5f + 0.001f * static_cast<float>(i) : INFINITY);
   }
   for (uint32_t i = 0; i < 40; ++i) {
     msgs::semantic::Edge e;
     e.v0(i);
     e.v1(i + 1);
     e.face(i);
-    s.mesh.boundary_edges().push_back(e);
+    m.boundary_edges().push_back(e);
   }
   msgs::semantic::Hole hole;
   hole.edge_count(40);
   hole.perimeter(3.25);
   hole.centroid(vec(2.5));
   for (uint32_t i = 0; i < 40; ++i) hole.edges().push_back(i);
-  s.mesh.holes().push_back(hole);
-  s.mesh.bounding_box().pose(pose(0.3));
-  s.mesh.bounding_box().half_extent(vec(1.75));
-  s.mesh.inspected_area(12.5);
-  s.mesh.total_area(80.25);
+  m.holes().push_back(hole);
+  m.bounding_box().pose(pose(0.3));
+  m.bounding_box().half_extent(vec(1.75));
+  m.inspected_area(12.5);
+  m.total_area(80.25);
+  return m;
+}
 
-  s.plan_request.header(header(9));
-  s.plan_request.request_id(1001);
-  s.plan_request.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
-  s.plan_request.semantic_id(5);
-  s.plan_request.start(pose(0.9));
-  s.plan_request.time_budget(2.5);
-  s.plan_request.mission_time_left(900.5);
-  s.plan_request.home_position(vec(-3.5));
+inline msgs::planner::PlanRequest samplePlanRequest() {
+  msgs::planner::PlanRequest r;
+  r.header(header(9));
+  r.request_id(1001);
+  r.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
+  r.semantic_id(5);
+  r.start(pose(0.9));
+  r.time_budget(2.5);
+  r.mission_time_left(900.5);
+  r.home_position(vec(-3.5));
+  return r;
+}
 
-  s.plan_result.header(header(10));
-  s.plan_result.request_id(1001);
-  s.plan_result.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
-  s.plan_result.semantic_id(5);
-  s.plan_result.status(msgs::planner::PLAN_NO_PATH);
-  s.plan_result.reason("3 goals unreachable: unknown space around the vessel");
-  s.plan_result.path(s.path_command.waypoints());
-  s.plan_result.cost(33.5);
-  s.plan_result.gain(120.0);
-  s.plan_result.compute_time(0.125);
-  s.plan_result.residual_faces(14);
-  s.plan_result.time_to_home(42.5);
+/// `path`: the path command's waypoints, so the result carries the same path.
+inline msgs::planner::PlanResult samplePlanResult(const std::vector<msgs::vehicle::Waypoint>& path) {
+  msgs::planner::PlanResult r;
+  r.header(header(10));
+  r.request_id(1001);
+  r.behaviour(msgs::planner::BEHAVIOUR_INSPECTION);
+  r.semantic_id(5);
+  r.status(msgs::planner::PLAN_NO_PATH);
+  r.reason("3 goals unreachable: unknown space around the vessel");
+  r.path(path);
+  r.cost(33.5);
+  r.gain(120.0);
+  r.compute_time(0.125);
+  r.residual_faces(14);
+  r.time_to_home(42.5);
+  return r;
+}
 
-  s.mission_command.header(header(11));
-  s.mission_command.command_id(7);
-  s.mission_command.kind(msgs::mission::COMMAND_RETURN_HOME);
-  s.mission_command.issuer("swapctl@ground");
+inline msgs::mission::MissionCommand sampleMissionCommand() {
+  msgs::mission::MissionCommand c;
+  c.header(header(11));
+  c.command_id(7);
+  c.kind(msgs::mission::COMMAND_RETURN_HOME);
+  c.issuer("swapctl@ground");
+  return c;
+}
 
-  s.mission_status.header(header(12));
-  s.mission_status.mode(msgs::mission::MODE_HOLE_COVERAGE);
-  s.mission_status.active_semantic(3);
-  s.mission_status.mission_time(456.5);
-  s.mission_status.time_budget(1850);
-  s.mission_status.behaviour_time_left(33.25);
-  s.mission_status.explored_volume(15000.5);
-  s.mission_status.semantic_coverage(0.625);
+/// `flown_path`: the path command's waypoints, as flown.
+inline msgs::mission::MissionStatus sampleMissionStatus(const std::vector<msgs::vehicle::Waypoint>& flown_path) {
+  msgs::mission::MissionStatus m;
+  m.header(header(12));
+  m.mode(msgs::mission::MODE_HOLE_COVERAGE);
+  m.active_semantic(3);
+  m.mission_time(456.5);
+  m.time_budget(1850);
+  m.behaviour_time_left(33.25);
+  m.explored_volume(15000.5);
+  m.semantic_coverage(0.625);
   for (uint16_t id = 1; id <= 6; ++id) {
     msgs::mission::SemanticState st;
     st.semantic_id(id);
@@ -223,48 +268,75 @@ inline SampleSet makeSamples() {
     st.coverage(0.1 * id);
     st.holes(id * 2);
     st.time_spent(11.5 * id);
-    s.mission_status.semantics().push_back(st);
+    m.semantics().push_back(st);
     msgs::mission::ModeChange mc;
     mc.time_ns(1'000'000'000ull * id);
     mc.mode(static_cast<msgs::mission::MissionMode>(id));
     mc.semantic_id(id);
     mc.reason("step " + std::to_string(id));
-    s.mission_status.timeline().push_back(mc);
+    m.timeline().push_back(mc);
   }
-  s.mission_status.flown_path(s.path_command.waypoints());
+  m.flown_path(flown_path);
   for (int i = 0; i < 20; ++i) {
     msgs::mission::ProgressSample ps;
     ps.mission_time(5.0 * i);
     ps.semantic_coverage(0.01 * i);
     ps.explored_volume(100.5 * i);
-    s.mission_status.history().push_back(ps);
+    m.history().push_back(ps);
   }
-  s.mission_status.distance_flown(321.25);
-  s.mission_status.planner_compute_time(12.5);
-  s.mission_status.compute_time_by_behaviour({4.5, 0.25, 7.5, 0.25});
-  s.mission_status.detail("hole coverage of semantic 3: 4 boundary edges left");
+  m.distance_flown(321.25);
+  m.planner_compute_time(12.5);
+  m.compute_time_by_behaviour({4.5, 0.25, 7.5, 0.25});
+  m.detail("hole coverage of semantic 3: 4 boundary edges left");
+  return m;
+}
 
-  s.heartbeat.header(header(13));
-  s.heartbeat.service("swap_sample_service");
-  s.heartbeat.pid(4242);
-  s.heartbeat.host("robot-1");
-  s.heartbeat.state(msgs::health::SERVICE_DEGRADED);
-  s.heartbeat.status("integrating 10 Hz, 2 rejected clouds");
-  s.heartbeat.uptime(3600.5);
+inline msgs::health::Heartbeat sampleHeartbeat() {
+  msgs::health::Heartbeat h;
+  h.header(header(13));
+  h.service("swap_sample_service");
+  h.pid(4242);
+  h.host("robot-1");
+  h.state(msgs::health::SERVICE_DEGRADED);
+  h.status("integrating 10 Hz, 2 rejected clouds");
+  h.uptime(3600.5);
+  return h;
+}
 
-  s.metrics.header(header(14));
-  s.metrics.mission_time(1200.5);
-  s.metrics.coverage(0.875);
+inline msgs::eval::EvalMetrics sampleMetrics() {
+  msgs::eval::EvalMetrics m;
+  m.header(header(14));
+  m.mission_time(1200.5);
+  m.coverage(0.875);
   for (uint16_t id = 1; id <= 6; ++id) {
     msgs::eval::SemanticCoverage c;
     c.semantic_id(id);
     c.total_area(100.0 + id);
     c.seen_area(80.0 + id);
-    s.metrics.semantics().push_back(c);
+    m.semantics().push_back(c);
   }
-  s.metrics.explored_volume(20000.25);
-  s.metrics.distance_flown(1500.75);
-  s.metrics.collisions(1);
+  m.explored_volume(20000.25);
+  m.distance_flown(1500.75);
+  m.collisions(1);
+  return m;
+}
+
+inline SampleSet makeSamples() {
+  SampleSet s;
+  s.clock = sampleClock();
+  s.vehicle_state = sampleVehicleState();
+  s.path_command = samplePathCommand();
+  s.cloud = sampleCloud();
+  s.camera = sampleCamera();
+  s.map_update = sampleMapUpdate();
+  s.map_snapshot = sampleMapSnapshot();
+  s.mesh = sampleMesh();
+  s.plan_request = samplePlanRequest();
+  s.plan_result = samplePlanResult(s.path_command.waypoints());
+  s.mission_command = sampleMissionCommand();
+  s.mission_status = sampleMissionStatus(s.path_command.waypoints());
+  s.heartbeat = sampleHeartbeat();
+  s.metrics = sampleMetrics();
   return s;
 }
 

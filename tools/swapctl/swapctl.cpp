@@ -73,6 +73,9 @@ const char* phaseName(msgs::mission::SemanticPhase p) {
   return i >= 0 && i < 5 ? names[i] : "?";
 }
 
+/// Last heartbeat per service, with when it came.
+using Heartbeats = std::map<std::string, std::pair<msgs::health::Heartbeat, std::chrono::steady_clock::time_point>>;
+
 /// Everything the tool listens to, collected from the latched and live topics.
 struct Listener {
   explicit Listener(dds::Participant& p)
@@ -94,7 +97,7 @@ struct Listener {
   std::mutex mutex;
   std::optional<msgs::mission::MissionStatus> last_status;
   std::optional<msgs::eval::EvalMetrics> last_metrics;
-  std::map<std::string, std::pair<msgs::health::Heartbeat, std::chrono::steady_clock::time_point>> heartbeats;
+  Heartbeats heartbeats;
   dds::Reader<msgs::mission::MissionStatusPubSubType> status;
   dds::Reader<msgs::eval::EvalMetricsPubSubType> metrics;
   dds::Reader<msgs::health::HeartbeatPubSubType> health;
@@ -243,6 +246,107 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
   return 0;
 }
 
+// One received mesh as meshes/semantic_<id>.ply; false (and a message) when it is skipped.
+bool writeMesh(const std::filesystem::path& dir, uint16_t id, const msgs::semantic::SemanticMesh& m) {
+  // A received mesh is outside input: a face naming a vertex the mesh does not have, or a
+  // non-finite vertex, makes the whole mesh unexportable rather than crashing the tool.
+  const size_t n = m.vertices().size();
+  const bool faces_ok = std::all_of(m.faces().begin(), m.faces().end(), [n](const auto& f) {
+    return f.v0() < n && f.v1() < n && f.v2() < n;
+  });
+  const bool vertices_ok = std::all_of(m.vertices().begin(), m.vertices().end(), [](const auto& v) {
+    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+  });
+  if (!faces_ok || !vertices_ok) {
+    std::fprintf(stderr, "swapctl: mesh %u skipped: %s\n", id,
+                 !faces_ok ? "a face refers to a vertex it does not have" : "a vertex is not finite");
+    return false;
+  }
+  meshing::Mesh mesh;
+  for (const auto& v : m.vertices()) mesh.vertices.emplace_back(v.x(), v.y(), v.z());
+  for (const auto& f : m.faces()) mesh.faces.push_back({f.v0(), f.v1(), f.v2()});
+  meshing::computeFaceNormals(mesh);
+  meshing::FaceCoverage coverage;
+  coverage.reset(mesh.faces.size());
+  for (size_t f = 0; f < mesh.faces.size() && f < m.face_inspected().size(); ++f) {
+    coverage.inspected[f] = m.face_inspected()[f];
+    if (f < m.face_best_distance().size()) coverage.best_distance_m[f] = m.face_best_distance()[f];
+  }
+  const auto file = dir / "meshes" / ("semantic_" + std::to_string(id) + ".ply");
+  meshing::writeMeshPly(file.string(), mesh, &coverage, 7.0f);
+  std::printf("mesh %u: %zu faces -> %s\n", id, mesh.faces.size(), file.c_str());
+  return true;
+}
+
+// The snapshot's octree as map.bt; false (and a message) when it does not decode.
+bool writeMap(const std::filesystem::path& dir, const msgs::mapping::MapSnapshot& snapshot) {
+  try {
+    const auto tree = map::deserializeTree(snapshot.octree());
+    const auto file = dir / "map.bt";
+    tree->writeBinary(file.string());
+    std::printf("map: %zu nodes -> %s\n", tree->size(), file.c_str());
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swapctl: map snapshot rejected: %s\n", e.what());
+    return false;
+  }
+}
+
+// path.csv, coverage.csv and timeline.csv of a status.
+void writeStatusCsv(const std::filesystem::path& dir, const msgs::mission::MissionStatus& s) {
+  std::ofstream path(dir / "path.csv");
+  // As swap_sim --path reads it: the flown trajectory with the camera's pitch.
+  path << "x,y,z,yaw,pitch\n";
+  for (const auto& w : s.flown_path())
+    path << w.x() << "," << w.y() << "," << w.z() << "," << w.yaw() << "," << w.camera_pitch() << "\n";
+  std::ofstream cov(dir / "coverage.csv");
+  cov << "mission_time_s,semantic_coverage_percent,explored_volume_m3\n";
+  for (const auto& h : s.history())
+    cov << h.mission_time() << "," << 100 * h.semantic_coverage() << "," << h.explored_volume() << "\n";
+  std::ofstream timeline(dir / "timeline.csv");
+  timeline << "mission_time_s,mode,semantic,reason\n";
+  for (const auto& m : s.timeline())
+    timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ","
+             << csvQuoted(m.reason()) << "\n";
+}
+
+// What mission.json holds: the status' figures, its semantics and the services' lag.
+nlohmann::json missionJson(const msgs::mission::MissionStatus& s, const Heartbeats& heartbeats) {
+  const char* behaviours[] = {"exploration", "hole_coverage", "inspection", "return_home"};
+  nlohmann::json by_behaviour = nlohmann::json::object();
+  for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
+    by_behaviour[behaviours[i]] = s.compute_time_by_behaviour()[i];
+  // Each service's lag behind the sensor (heartbeats), the real-time check of a mission.
+  nlohmann::json services = nlohmann::json::object();
+  for (const auto& [name, hb] : heartbeats)
+    services[name] = {{"host", hb.first.host()},
+                      {"sensor_lag_mean_s", hb.first.sensor_lag_mean()},
+                      {"sensor_lag_max_s", hb.first.sensor_lag_max()},
+                      {"lag_samples", hb.first.lag_samples()},
+                      {"rejected", hb.first.rejected()}};
+  nlohmann::json semantics = nlohmann::json::array();
+  for (const auto& sem : s.semantics())
+    semantics.push_back({{"id", sem.semantic_id()},
+                         {"phase", phaseName(sem.phase())},
+                         {"mesh_coverage", sem.coverage()},
+                         {"holes", sem.holes()},
+                         {"time_spent_s", sem.time_spent()},
+                         {"unreachable_faces", sem.unreachable_faces()},
+                         {"residual_sweeps", sem.sweeps()},
+                         {"note", sem.note()}});
+  const nlohmann::json mission = {{"mode", modeName(s.mode())},
+                                  {"mission_time_s", s.mission_time()},
+                                  {"distance_flown_m", s.distance_flown()},
+                                  {"explored_volume_m3", s.explored_volume()},
+                                  {"mesh_coverage", s.semantic_coverage()},
+                                  {"planner_compute_time_s", s.planner_compute_time()},
+                                  {"compute_time_s_by_behaviour", by_behaviour},
+                                  {"end_reason", s.end_reason()},
+                                  {"semantics", semantics},
+                                  {"services", services}};
+  return mission;
+}
+
 int exportAll(dds::Participant& p, const std::filesystem::path& dir, double timeout_s) {
   namespace fs = std::filesystem;
   std::mutex mutex;
@@ -265,98 +369,17 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   std::lock_guard<std::mutex> lock(mutex);
   std::lock_guard<std::mutex> lock2(l.mutex);
   int failures = 0;
-  for (const auto& [id, m] : meshes) {
-    // A received mesh is outside input: a face naming a vertex the mesh does not have, or a
-    // non-finite vertex, makes the whole mesh unexportable rather than crashing the tool.
-    const size_t n = m.vertices().size();
-    const bool faces_ok = std::all_of(m.faces().begin(), m.faces().end(), [n](const auto& f) {
-      return f.v0() < n && f.v1() < n && f.v2() < n;
-    });
-    const bool vertices_ok = std::all_of(m.vertices().begin(), m.vertices().end(), [](const auto& v) {
-      return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-    });
-    if (!faces_ok || !vertices_ok) {
-      std::fprintf(stderr, "swapctl: mesh %u skipped: %s\n", id,
-                   !faces_ok ? "a face refers to a vertex it does not have" : "a vertex is not finite");
-      ++failures;
-      continue;
-    }
-    meshing::Mesh mesh;
-    for (const auto& v : m.vertices()) mesh.vertices.emplace_back(v.x(), v.y(), v.z());
-    for (const auto& f : m.faces()) mesh.faces.push_back({f.v0(), f.v1(), f.v2()});
-    meshing::computeFaceNormals(mesh);
-    meshing::FaceCoverage coverage;
-    coverage.reset(mesh.faces.size());
-    for (size_t f = 0; f < mesh.faces.size() && f < m.face_inspected().size(); ++f) {
-      coverage.inspected[f] = m.face_inspected()[f];
-      if (f < m.face_best_distance().size()) coverage.best_distance_m[f] = m.face_best_distance()[f];
-    }
-    const auto file = dir / "meshes" / ("semantic_" + std::to_string(id) + ".ply");
-    meshing::writeMeshPly(file.string(), mesh, &coverage, 7.0f);
-    std::printf("mesh %u: %zu faces -> %s\n", id, mesh.faces.size(), file.c_str());
-  }
+  for (const auto& [id, m] : meshes)
+    if (!writeMesh(dir, id, m)) ++failures;
   if (snapshot) {
-    try {
-      const auto tree = map::deserializeTree(snapshot->octree());
-      const auto file = dir / "map.bt";
-      tree->writeBinary(file.string());
-      std::printf("map: %zu nodes -> %s\n", tree->size(), file.c_str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "swapctl: map snapshot rejected: %s\n", e.what());
-      ++failures;
-    }
+    if (!writeMap(dir, *snapshot)) ++failures;
   } else {
     std::fprintf(stderr, "swapctl: no map snapshot received\n");
   }
   if (l.last_status) {
     const auto& s = *l.last_status;
-    std::ofstream path(dir / "path.csv");
-    // As swap_sim --path reads it: the flown trajectory with the camera's pitch.
-    path << "x,y,z,yaw,pitch\n";
-    for (const auto& w : s.flown_path())
-      path << w.x() << "," << w.y() << "," << w.z() << "," << w.yaw() << "," << w.camera_pitch() << "\n";
-    std::ofstream cov(dir / "coverage.csv");
-    cov << "mission_time_s,semantic_coverage_percent,explored_volume_m3\n";
-    for (const auto& h : s.history())
-      cov << h.mission_time() << "," << 100 * h.semantic_coverage() << "," << h.explored_volume() << "\n";
-    std::ofstream timeline(dir / "timeline.csv");
-    timeline << "mission_time_s,mode,semantic,reason\n";
-    for (const auto& m : s.timeline())
-      timeline << m.time_ns() * 1e-9 << "," << modeName(m.mode()) << "," << m.semantic_id() << ","
-               << csvQuoted(m.reason()) << "\n";
-    const char* behaviours[] = {"exploration", "hole_coverage", "inspection", "return_home"};
-    nlohmann::json by_behaviour = nlohmann::json::object();
-    for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
-      by_behaviour[behaviours[i]] = s.compute_time_by_behaviour()[i];
-    // Each service's lag behind the sensor (heartbeats), the real-time check of a mission.
-    nlohmann::json services = nlohmann::json::object();
-    for (const auto& [name, hb] : l.heartbeats)
-      services[name] = {{"host", hb.first.host()},
-                        {"sensor_lag_mean_s", hb.first.sensor_lag_mean()},
-                        {"sensor_lag_max_s", hb.first.sensor_lag_max()},
-                        {"lag_samples", hb.first.lag_samples()},
-                        {"rejected", hb.first.rejected()}};
-    nlohmann::json semantics = nlohmann::json::array();
-    for (const auto& sem : s.semantics())
-      semantics.push_back({{"id", sem.semantic_id()},
-                           {"phase", phaseName(sem.phase())},
-                           {"mesh_coverage", sem.coverage()},
-                           {"holes", sem.holes()},
-                           {"time_spent_s", sem.time_spent()},
-                           {"unreachable_faces", sem.unreachable_faces()},
-                           {"residual_sweeps", sem.sweeps()},
-                           {"note", sem.note()}});
-    const nlohmann::json mission = {{"mode", modeName(s.mode())},
-                                    {"mission_time_s", s.mission_time()},
-                                    {"distance_flown_m", s.distance_flown()},
-                                    {"explored_volume_m3", s.explored_volume()},
-                                    {"mesh_coverage", s.semantic_coverage()},
-                                    {"planner_compute_time_s", s.planner_compute_time()},
-                                    {"compute_time_s_by_behaviour", by_behaviour},
-                                    {"end_reason", s.end_reason()},
-                                    {"semantics", semantics},
-                                    {"services", services}};
-    std::ofstream(dir / "mission.json") << mission.dump(1) << "\n";
+    writeStatusCsv(dir, s);
+    std::ofstream(dir / "mission.json") << missionJson(s, l.heartbeats).dump(1) << "\n";
     std::printf("path (%zu points), coverage (%zu samples), timeline (%zu changes) -> %s\n", s.flown_path().size(),
                 s.history().size(), s.timeline().size(), dir.c_str());
   } else {
