@@ -58,36 +58,32 @@ double elevationTo(const core::Vec3& from, const core::Vec3& to) {
   return std::atan2(d.z(), std::hypot(d.x(), d.y()));
 }
 
-}  // namespace
+/// What a residual sweep changes: the few faces left get many more, wider samples, and any of
+/// them is worth flying to (the mission has nothing else left to do).
+struct Search {
+  int viewpoint_samples;
+  int tries_per_face;
+  double min_view_distance;
+  double cone;  ///< share of tan(theta_max) the view directions span
+  double min_tour_share;
+  double cover_share;
+};
 
-InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const SemanticModel& semantic,
-                                         const core::Vec3& robot, double robot_yaw,
-                                         std::chrono::steady_clock::time_point deadline, int effort) {
-  const auto started = std::chrono::steady_clock::now();
-  // A residual sweep: the few faces left get many more, wider samples, and any of them is worth
-  // flying to (the mission has nothing else left to do).
+Search searchFor(const InspectionParams& p, int effort) {
   const int e = std::clamp(effort, 0, 3);
-  const int viewpoint_samples = params_.viewpoint_samples * (1 + 2 * e);
-  const int tries_per_face = params_.tries_per_face * (1 + 3 * e);
-  const double min_view_distance = e > 0 ? 0.5 * params_.min_view_distance : params_.min_view_distance;
-  const double cone = e > 0 ? 1.0 : 0.8;  // share of tan(theta_max) the view directions span
-  const double min_tour_share = e > 0 ? 0.0 : params_.min_tour_share;
-  const double cover_share = e > 0 ? 1.0 : params_.cover_share;
-  InspectionResult result;
-  auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
-  if (const auto problem = semantic.validate(); !problem.empty())
-    return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
+  return {p.viewpoint_samples * (1 + 2 * e),
+          p.tries_per_face * (1 + 3 * e),
+          e > 0 ? 0.5 * p.min_view_distance : p.min_view_distance,
+          e > 0 ? 1.0 : 0.8,
+          e > 0 ? 0.0 : p.min_tour_share,
+          e > 0 ? 1.0 : p.cover_share};
+}
 
-  std::vector<uint32_t> pending;
-  for (uint32_t f = 0; f < semantic.faces.size(); ++f)
-    if (!semantic.inspected[f] && semantic.area(f) > 1e-9) pending.push_back(f);
-  result.faces_to_inspect = pending.size();
-  if (pending.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
-
-  // Region: the semantic's box grown by l_max and a margin. The robot may be far from it.
+/// The semantic's box grown by l_max and a margin, within the map. The robot may be far from it.
+core::Aabb inspectionRegion(const SemanticModel& semantic, const InspectionParams& p, const OccupancyGrid& grid) {
   const core::Vec3 inf = core::Vec3::Constant(std::numeric_limits<double>::infinity());
   core::Aabb region{inf, -inf};
-  const double grow = params_.camera.l_max + params_.box_margin;
+  const double grow = p.camera.l_max + p.box_margin;
   for (int corner = 0; corner < 8; ++corner) {
     const core::Vec3 local((corner & 1 ? 1 : -1) * (semantic.box_half_extent.x() + grow),
                            (corner & 2 ? 1 : -1) * (semantic.box_half_extent.y() + grow),
@@ -98,162 +94,239 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   }
   region.min = region.min.cwiseMax(grid.bounds().min);
   region.max = region.max.cwiseMin(grid.bounds().max);
-  CollisionChecker checker(grid, collision_);
-  checker.prepare(
-      {region.min.cwiseMin(robot) - core::Vec3::Constant(1.0), region.max.cwiseMax(robot) + core::Vec3::Constant(1.0)},
-      robot);
+  return region;
+}
 
-  // G_I: a roadmap sampled over the region (PRM style: every free sample joins its free
-  // neighbours), the robot joined to it directly or by an OMPL path, then face-directed viewpoints.
-  Graph g;
-  const int root = g.addVertex(robot);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  auto connect = [&](int v, int max_links) {
-    int links = 0;
-    for (int w : g.near(g.position(v), params_.edge_max)) {
-      if (w == v) continue;
-      if (checker.segmentFree(g.position(v), g.position(w))) {
-        g.addEdge(v, w);
-        if (++links >= max_links) break;
-      }
-    }
-    return links;
-  };
-  // Joins the robot to vertex `target` along an OMPL path searched in `search`.
-  auto joinRobot = [&](int target, const core::Aabb& search, double budget_s, uint64_t seed) {
-    PointToPointParams pp;
-    pp.seed = seed;
-    pp.time_budget_s = budget_s;
-    const auto way = planPointToPoint(checker, search, robot, g.position(target), pp);
-    if (!way) return false;
-    int previous = root;
-    for (size_t i = 1; i + 1 < way->size(); ++i) {
-      const int v = g.addVertex((*way)[i]);
-      g.addEdge(previous, v);
-      previous = v;
-    }
-    g.addEdge(previous, target);
-    return true;
-  };
-  const core::Vec3 extent = region.max - region.min;
-  const int roadmap_size = std::clamp(static_cast<int>(params_.roadmap_density * extent.prod()), params_.graph_vertices,
-                                      params_.max_roadmap_vertices);
-  for (int attempt = 0; attempt < 20 * roadmap_size && g.size() < roadmap_size; ++attempt) {
-    const core::Vec3 p =
-        region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng_), u01(rng_), u01(rng_)));
-    if (!checker.pointFree(p)) continue;
-    const int nearest = g.nearest(p);
-    if ((g.position(nearest) - p).norm() < 0.3) continue;
-    connect(g.addVertex(p), 6);
+/// Faces to inspect, bucketed by centroid in cells of l_max: a viewpoint only looks at the 27
+/// cells around it instead of every face of the mesh.
+class FaceBuckets {
+ public:
+  FaceBuckets(const SemanticModel& semantic, const std::vector<uint32_t>& faces, const InspectionParams& p,
+              const OccupancyGrid& grid)
+      : semantic_(semantic), params_(p), grid_(grid), cell_(p.camera.l_max) {
+    for (uint32_t f : faces) buckets_[cellOf(semantic.centroid(f))].push_back(f);
   }
-  // The robot joins the roadmap: directly, else by an OMPL path to one of the nearest roadmap
-  // vertices, searched in the box spanned by the region and the robot, and at last (a far robot
-  // may have to fly around the structures in between) across the whole map with more time.
-  if (g.edges(root).empty() && g.size() > 1) {
-    std::vector<std::pair<double, int>> by_distance;
-    for (int v = 1; v < g.size(); ++v) by_distance.emplace_back((g.position(v) - robot).norm(), v);
-    std::sort(by_distance.begin(), by_distance.end());
-    struct Attempt {
-      int target;
-      core::Aabb search;
-      double budget_s;
-    };
-    const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
-    std::vector<Attempt> attempts;
-    for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
-      attempts.push_back({by_distance[k].second, spanned, 0.2});
-    attempts.push_back({by_distance[0].second, grid.bounds(), 1.0});
-    for (const auto& attempt : attempts)
-      if (joinRobot(attempt.target, attempt.search, attempt.budget_s, params_.seed)) break;
-  }
-  // The first graph_vertices uniform vertices are also evaluated as viewpoints (the rest only
-  // connect; face-directed samples below supply the viewpoints that matter most).
-  const int uniform_count = std::min(g.size(), params_.graph_vertices + 1);
-
-  // Candidate viewpoints with their visibility sets.
-  std::vector<Viewpoint> viewpoints;
-  // Faces to inspect, bucketed by centroid in cells of l_max: a viewpoint only looks at the
-  // 27 cells around it instead of every face of the mesh.
-  const double cell = params_.camera.l_max;
-  auto cellOf = [&](const core::Vec3& p) {
-    return std::array<long, 3>{static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
-                               static_cast<long>(std::floor(p.z() / cell))};
-  };
-  std::map<std::array<long, 3>, std::vector<uint32_t>> buckets;
-  for (uint32_t f : pending) buckets[cellOf(semantic.centroid(f))].push_back(f);
-  auto visibility = [&](const core::Vec3& p, double yaw, double pitch) {
+  /// L_i: the faces a view from `p` with `yaw` and `pitch` inspects.
+  std::vector<uint32_t> visible(const core::Vec3& p, double yaw, double pitch) const {
     std::vector<uint32_t> seen;
     const auto c0 = cellOf(p);
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy)
         for (long dz = -1; dz <= 1; ++dz) {
-          const auto it = buckets.find({c0[0] + dx, c0[1] + dy, c0[2] + dz});
-          if (it == buckets.end()) continue;
+          const auto it = buckets_.find({c0[0] + dx, c0[1] + dy, c0[2] + dz});
+          if (it == buckets_.end()) continue;
           for (uint32_t f : it->second) {
-            const core::Vec3 c = semantic.centroid(f);
-            if (params_.camera.sees(p, yaw, pitch, c, semantic.normal(f)) &&
-                !occluded(grid, p, c, params_.occlusion_end_margin))
+            const core::Vec3 c = semantic_.centroid(f);
+            if (params_.camera.sees(p, yaw, pitch, c, semantic_.normal(f)) &&
+                !occluded(grid_, p, c, params_.occlusion_end_margin))
               seen.push_back(f);
           }
         }
     return seen;
+  }
+
+ private:
+  std::array<long, 3> cellOf(const core::Vec3& p) const {
+    return {static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_)),
+            static_cast<long>(std::floor(p.z() / cell_))};
+  }
+  const SemanticModel& semantic_;
+  const InspectionParams& params_;
+  const OccupancyGrid& grid_;
+  double cell_;
+  std::map<std::array<long, 3>, std::vector<uint32_t>> buckets_;
+};
+
+/// One randomised greedy cover (pick among the top eta % by new faces) with redundant picks dropped.
+struct Cover {
+  std::vector<int> picks;  ///< into the reachable viewpoints
+  size_t covered = 0;      ///< faces
+};
+
+}  // namespace
+
+/// One inspection plan's working state: G_I, its viewpoints and the stages that build them.
+struct InspectionPlanner::Plan {
+  Plan(InspectionPlanner& planner, const OccupancyGrid& grid, const SemanticModel& semantic, const core::Vec3& robot,
+       double robot_yaw, const Search& search)
+      : params(planner.params_),
+        rng(planner.rng_),
+        grid(grid),
+        semantic(semantic),
+        robot(robot),
+        robot_yaw(robot_yaw),
+        search(search),
+        checker(grid, planner.collision_) {}
+
+  void prepare(const core::Aabb& r) {
+    region = r;
+    checker.prepare({region.min.cwiseMin(robot) - core::Vec3::Constant(1.0),
+                     region.max.cwiseMax(robot) + core::Vec3::Constant(1.0)},
+                    robot);
+    root = g.addVertex(robot);
+  }
+  int connect(int v, int max_links);
+  bool joinRobot(int target, const core::Aabb& search_box, double budget_s, uint64_t seed);
+  void sampleRoadmap();
+  void joinRobotToRoadmap();
+  void uniformViewpoints(const FaceBuckets& faces, int uniform_count);
+  void faceDirectedViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
+                              std::chrono::steady_clock::time_point deadline);
+  std::vector<Viewpoint> reachableViewpoints();
+  Cover randomCover(const std::vector<Viewpoint>& reachable, double coverable_area);
+  double tourCost(const std::vector<Viewpoint>& reachable, const Cover& cover, uint64_t seed, std::vector<int>& order);
+  PlannedPath pathThrough(const std::vector<Viewpoint>& reachable, const Cover& cover, const std::vector<int>& order,
+                          std::vector<int>& viewpoint_indices);
+  const ShortestPaths& pathsFrom(int v);
+  double flightTime(double distance) const;
+  /// Residual faces, the tour's worth, k covers and their tours, the path: the plan's result.
+  void coverAndOrder(const std::vector<Viewpoint>& reachable, const std::vector<uint32_t>& pending,
+                     std::chrono::steady_clock::time_point deadline, InspectionResult& result);
+
+  const InspectionParams& params;
+  std::mt19937_64& rng;
+  const OccupancyGrid& grid;
+  const SemanticModel& semantic;
+  const core::Vec3 robot;
+  const double robot_yaw;
+  const Search search;
+  CollisionChecker checker;
+  core::Aabb region;
+  Graph g;
+  int root = 0;
+  std::vector<Viewpoint> viewpoints;
+  std::vector<ShortestPaths> paths_from;  // shortest paths from a vertex, computed lazily
+  std::vector<uint8_t> have_paths;
+};
+
+int InspectionPlanner::Plan::connect(int v, int max_links) {
+  int links = 0;
+  for (int w : g.near(g.position(v), params.edge_max)) {
+    if (w == v) continue;
+    if (checker.segmentFree(g.position(v), g.position(w))) {
+      g.addEdge(v, w);
+      if (++links >= max_links) break;
+    }
+  }
+  return links;
+}
+
+// Joins the robot to vertex `target` along an OMPL path searched in `search_box`.
+bool InspectionPlanner::Plan::joinRobot(int target, const core::Aabb& search_box, double budget_s, uint64_t seed) {
+  PointToPointParams pp;
+  pp.seed = seed;
+  pp.time_budget_s = budget_s;
+  const auto way = planPointToPoint(checker, search_box, robot, g.position(target), pp);
+  if (!way) return false;
+  int previous = root;
+  for (size_t i = 1; i + 1 < way->size(); ++i) {
+    const int v = g.addVertex((*way)[i]);
+    g.addEdge(previous, v);
+    previous = v;
+  }
+  g.addEdge(previous, target);
+  return true;
+}
+
+// G_I: a roadmap sampled over the region (PRM style: every free sample joins its free neighbours).
+void InspectionPlanner::Plan::sampleRoadmap() {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const core::Vec3 extent = region.max - region.min;
+  const int roadmap_size = std::clamp(static_cast<int>(params.roadmap_density * extent.prod()), params.graph_vertices,
+                                      params.max_roadmap_vertices);
+  for (int attempt = 0; attempt < 20 * roadmap_size && g.size() < roadmap_size; ++attempt) {
+    const core::Vec3 p = region.min + (region.max - region.min).cwiseProduct(core::Vec3(u01(rng), u01(rng), u01(rng)));
+    if (!checker.pointFree(p)) continue;
+    const int nearest = g.nearest(p);
+    if ((g.position(nearest) - p).norm() < 0.3) continue;
+    connect(g.addVertex(p), 6);
+  }
+}
+
+// The robot joins the roadmap: directly, else by an OMPL path to one of the nearest roadmap
+// vertices, searched in the box spanned by the region and the robot, and at last (a far robot may
+// have to fly around the structures in between) across the whole map with more time.
+void InspectionPlanner::Plan::joinRobotToRoadmap() {
+  if (!g.edges(root).empty() || g.size() <= 1) return;
+  std::vector<std::pair<double, int>> by_distance;
+  for (int v = 1; v < g.size(); ++v) by_distance.emplace_back((g.position(v) - robot).norm(), v);
+  std::sort(by_distance.begin(), by_distance.end());
+  struct Attempt {
+    int target;
+    core::Aabb search;
+    double budget_s;
   };
-  // Camera elevations tried from the uniform vertices: level, and half the FOV up and down
-  // where a gimbal allows it.
+  const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
+  std::vector<Attempt> attempts;
+  for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
+    attempts.push_back({by_distance[k].second, spanned, 0.2});
+  attempts.push_back({by_distance[0].second, grid.bounds(), 1.0});
+  for (const auto& attempt : attempts)
+    if (joinRobot(attempt.target, attempt.search, attempt.budget_s, params.seed)) break;
+}
+
+// The first graph_vertices uniform vertices are also viewpoints: each with its best yaw and, where
+// a gimbal allows, camera elevation (level, and half the FOV up and down).
+void InspectionPlanner::Plan::uniformViewpoints(const FaceBuckets& faces, int uniform_count) {
   std::vector<double> pitches = {0.0};
-  for (double pitch : {-params_.camera.vfov / 2, params_.camera.vfov / 2})
-    if (const double clamped = params_.camera.clampPitch(pitch); std::abs(clamped) > 1e-3) pitches.push_back(clamped);
+  for (double pitch : {-params.camera.vfov / 2, params.camera.vfov / 2})
+    if (const double clamped = params.camera.clampPitch(pitch); std::abs(clamped) > 1e-3) pitches.push_back(clamped);
   for (int v = 1; v < uniform_count; ++v) {
     const double toward = headingTo(g.position(v), semantic.box_pose.position);
     Viewpoint best{v, toward, 0.0, {}};
-    for (int k = 0; k < params_.yaw_samples; ++k) {
-      const double yaw = core::wrapAngle(toward + 2 * M_PI * k / params_.yaw_samples);
+    for (int k = 0; k < params.yaw_samples; ++k) {
+      const double yaw = core::wrapAngle(toward + 2 * M_PI * k / params.yaw_samples);
       for (double pitch : pitches) {
-        auto seen = visibility(g.position(v), yaw, pitch);
+        auto seen = faces.visible(g.position(v), yaw, pitch);
         if (seen.size() > best.faces.size()) best = {v, yaw, pitch, std::move(seen)};
       }
     }
     if (!best.faces.empty()) viewpoints.push_back(std::move(best));
   }
-  // Face-directed viewpoints, aimed at faces fewer than `rounds` candidates see yet (a few tries
-  // each), round after round until the sample budget is spent: large meshes get as many as they
-  // need, and a second round gives the cover a choice between overlapping views.
+}
+
+// Face-directed viewpoints, aimed at faces fewer than `rounds` candidates see yet (a few tries
+// each), round after round until the sample budget is spent: large meshes get as many as they
+// need, and a second round gives the cover a choice between overlapping views.
+void InspectionPlanner::Plan::faceDirectedViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
+                                                     std::chrono::steady_clock::time_point deadline) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const auto& cam = params.camera;
   std::vector<uint8_t> candidates(semantic.faces.size(), 0);
   for (const auto& vp : viewpoints)
     for (uint32_t f : vp.faces) candidates[f] = static_cast<uint8_t>(std::min(255, candidates[f] + 1));
   // On a plane, a view along the normal at distance d inspects the disc of radius
   // min(d tan theta_max, sqrt(l_max^2 - d^2)): widest at d = l_max cos theta_max.
-  const double widest_distance =
-      std::clamp(params_.camera.l_max * std::cos(params_.camera.theta_max), min_view_distance, params_.camera.l_max);
+  const double widest_distance = std::clamp(cam.l_max * std::cos(cam.theta_max), search.min_view_distance, cam.l_max);
   std::vector<uint32_t> order_faces = pending;
-  std::shuffle(order_faces.begin(), order_faces.end(), rng_);
+  std::shuffle(order_faces.begin(), order_faces.end(), rng);
   int samples = 0;
-  for (int round = 1; round <= params_.candidate_rounds; ++round)
+  for (int round = 1; round <= params.candidate_rounds; ++round)
     for (uint32_t f : order_faces) {
-      if (samples >= viewpoint_samples || std::chrono::steady_clock::now() >= deadline) break;
-      for (int attempt = 0; attempt < tries_per_face && candidates[f] < round && samples < viewpoint_samples;
-           ++attempt) {
+      if (samples >= search.viewpoint_samples || std::chrono::steady_clock::now() >= deadline) break;
+      for (int attempt = 0;
+           attempt < search.tries_per_face && candidates[f] < round && samples < search.viewpoint_samples; ++attempt) {
         ++samples;
         const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
         if (n.isZero()) break;
         // A direction within theta_max of the normal, at a distance the camera resolves. Most
         // samples sit near the normal at the distance whose footprint is widest; the rest spread
         // over the whole cone and range for faces in tight places.
-        const bool widest = u01(rng_) < kWidestShare;
+        const bool widest = u01(rng) < kWidestShare;
         core::Vec3 dir;
         do {
-          dir = core::Vec3(u01(rng_) * 2 - 1, u01(rng_) * 2 - 1, u01(rng_) * 2 - 1);
+          dir = core::Vec3(u01(rng) * 2 - 1, u01(rng) * 2 - 1, u01(rng) * 2 - 1);
         } while (dir.squaredNorm() > 1 || dir.squaredNorm() < 1e-6);
-        const double spread = widest ? kWidestCone : cone;
-        dir = (n + std::tan(params_.camera.theta_max) * spread * u01(rng_) * dir.normalized()).normalized();
-        if (dir.dot(n) <= std::cos(params_.camera.theta_max)) continue;
+        const double spread = widest ? kWidestCone : search.cone;
+        dir = (n + std::tan(cam.theta_max) * spread * u01(rng) * dir.normalized()).normalized();
+        if (dir.dot(n) <= std::cos(cam.theta_max)) continue;
         const double dist =
-            widest ? std::clamp(widest_distance * (0.85 + 0.3 * u01(rng_)), min_view_distance, params_.camera.l_max)
-                   : min_view_distance + u01(rng_) * (params_.camera.l_max - min_view_distance);
+            widest ? std::clamp(widest_distance * (0.85 + 0.3 * u01(rng)), search.min_view_distance, cam.l_max)
+                   : search.min_view_distance + u01(rng) * (cam.l_max - search.min_view_distance);
         const core::Vec3 p = c + dir * dist;
         if (!grid.inside(p) || !checker.pointFree(p)) continue;
-        const double yaw = headingTo(p, c), pitch = params_.camera.clampPitch(elevationTo(p, c));
-        auto seen = visibility(p, yaw, pitch);
+        const double yaw = headingTo(p, c), pitch = cam.clampPitch(elevationTo(p, c));
+        auto seen = faces.visible(p, yaw, pitch);
         if (seen.empty()) continue;
         const int v = g.addVertex(p);
         if (connect(v, 3) == 0) continue;  // unreachable viewpoints are useless (vertex stays isolated)
@@ -261,155 +334,128 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
         viewpoints.push_back({v, yaw, pitch, std::move(seen)});
       }
     }
-  result.graph_vertices = g.size();
+}
 
-  // The robot may have joined a part of the roadmap that no viewpoint is on (a random roadmap
-  // around structures can fall apart): then it is joined by OMPL to the nearest viewpoints too.
-  auto from_root = dijkstra(g, root);
+// The viewpoints the robot can reach. It may have joined a part of the roadmap that no viewpoint
+// is on (a random roadmap around structures can fall apart): then it is joined by OMPL to the
+// nearest viewpoints too.
+std::vector<Viewpoint> InspectionPlanner::Plan::reachableViewpoints() {
+  paths_from.assign(g.size(), {});
+  have_paths.assign(g.size(), 0);
+  const auto* from_root = &pathsFrom(root);
   const bool none_reachable = std::none_of(viewpoints.begin(), viewpoints.end(),
-                                           [&](const Viewpoint& vp) { return from_root.reachable(vp.vertex); });
+                                           [&](const Viewpoint& vp) { return from_root->reachable(vp.vertex); });
   if (none_reachable && !viewpoints.empty()) {
     std::vector<std::pair<double, int>> by_distance;
     for (const auto& vp : viewpoints) by_distance.emplace_back((g.position(vp.vertex) - robot).norm(), vp.vertex);
     std::sort(by_distance.begin(), by_distance.end());
     const core::Aabb spanned{region.min.cwiseMin(robot), region.max.cwiseMax(robot)};
     for (size_t k = 0; k < std::min<size_t>(3, by_distance.size()); ++k)
-      if (joinRobot(by_distance[k].second, k == 0 ? grid.bounds() : spanned, k == 0 ? 1.0 : 0.3, params_.seed + k))
+      if (joinRobot(by_distance[k].second, k == 0 ? grid.bounds() : spanned, k == 0 ? 1.0 : 0.3, params.seed + k))
         break;
-    from_root = dijkstra(g, root);
+    paths_from.assign(g.size(), {});  // the graph grew: every path anew
+    have_paths.assign(g.size(), 0);
+    from_root = &pathsFrom(root);
   }
-  // Residual surface: faces no viewpoint reachable from the robot inspects.
   std::vector<Viewpoint> reachable;
   for (auto& vp : viewpoints)
-    if (from_root.reachable(vp.vertex)) reachable.push_back(std::move(vp));
-  std::vector<uint8_t> coverable(semantic.faces.size(), 0);
-  for (const auto& vp : reachable)
-    for (uint32_t f : vp.faces) coverable[f] = 1;
-  const size_t coverable_count = std::count(coverable.begin(), coverable.end(), 1);
-  result.residual_faces = pending.size() - coverable_count;
-  if (reachable.empty()) {
-    // Viewpoints that exist but cannot be reached mean the robot is cut off (try again from
-    // elsewhere); none at all with the robot on the roadmap means what is left is residual.
-    if (g.edges(root).empty()) return done(PlanOutcome::kNoPath, "the robot cannot reach the inspection roadmap");
-    if (!viewpoints.empty()) return done(PlanOutcome::kNoPath, "no viewpoint is reachable from the robot");
-    return done(PlanOutcome::kNoGain,
-                std::to_string(pending.size()) + " faces left are residual: no collision-free viewpoint inspects them");
-  }
+    if (from_root->reachable(vp.vertex)) reachable.push_back(std::move(vp));
+  return reachable;
+}
 
-  // A few faces left over are not worth a tour of the whole semantic.
-  double coverable_area = 0, mesh_area = 0;
-  for (uint32_t f = 0; f < semantic.faces.size(); ++f) {
-    mesh_area += semantic.area(f);
-    if (coverable[f]) coverable_area += semantic.area(f);
+const ShortestPaths& InspectionPlanner::Plan::pathsFrom(int v) {
+  if (!have_paths[v]) {
+    paths_from[v] = dijkstra(g, v);
+    have_paths[v] = 1;
   }
-  if (coverable_area < min_tour_share * mesh_area)
-    return done(PlanOutcome::kNoGain, "the faces a viewpoint still inspects are " +
-                                          std::to_string(100.0 * coverable_area / mesh_area).substr(0, 4) +
-                                          " % of the mesh: not worth a tour");
+  return paths_from[v];
+}
 
-  // Shortest paths between every candidate viewpoint's vertex (computed lazily per cover).
-  std::vector<ShortestPaths> paths_from(g.size());
-  std::vector<uint8_t> have_paths(g.size(), 0);
-  auto pathsFrom = [&](int v) -> const ShortestPaths& {
-    if (!have_paths[v]) {
-      paths_from[v] = dijkstra(g, v);
-      have_paths[v] = 1;
+// Rest to rest under the speed and acceleration limits.
+double InspectionPlanner::Plan::flightTime(double distance) const {
+  const double v = params.speed, a = params.acceleration;
+  return distance < v * v / a ? 2.0 * std::sqrt(distance / a) : distance / v + v / a;
+}
+
+Cover InspectionPlanner::Plan::randomCover(const std::vector<Viewpoint>& reachable, double coverable_area) {
+  std::vector<uint8_t> covered(semantic.faces.size(), 0);
+  Cover cover;
+  std::vector<size_t> gains(reachable.size());
+  double covered_area = 0;
+  while (covered_area < search.cover_share * coverable_area) {
+    std::vector<int> order;
+    for (size_t i = 0; i < reachable.size(); ++i) {
+      gains[i] = 0;
+      for (uint32_t f : reachable[i].faces) gains[i] += !covered[f];
+      if (gains[i] > 0) order.push_back(static_cast<int>(i));
     }
-    return paths_from[v];
-  };
-  pathsFrom(root);
-
-  // Rest to rest under the speed and acceleration limits.
-  auto flightTime = [&](double distance) {
-    const double v = params_.speed, a = params_.acceleration;
-    return distance < v * v / a ? 2.0 * std::sqrt(distance / a) : distance / v + v / a;
-  };
-  double best_cost = std::numeric_limits<double>::infinity();
-  std::vector<int> best_order;
-  std::vector<int> best_cover;
-  size_t best_covered = 0;
-  for (int k = 0; k < params_.candidate_tours && (k == 0 || std::chrono::steady_clock::now() < deadline); ++k) {
-    ++result.candidate_tours;
-    // Randomised greedy cover.
-    std::vector<uint8_t> covered(semantic.faces.size(), 0);
-    std::vector<int> cover;
-    std::vector<size_t> gains(reachable.size());
-    size_t covered_count = 0;
-    double covered_area = 0;
-    while (covered_area < cover_share * coverable_area) {
-      std::vector<int> order;
-      for (size_t i = 0; i < reachable.size(); ++i) {
-        gains[i] = 0;
-        for (uint32_t f : reachable[i].faces) gains[i] += !covered[f];
-        if (gains[i] > 0) order.push_back(static_cast<int>(i));
+    if (order.empty()) break;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return gains[a] > gains[b]; });
+    const size_t top = std::max<size_t>(1, static_cast<size_t>(std::ceil(params.top_share * order.size())));
+    const int chosen = order[std::uniform_int_distribution<size_t>(0, top - 1)(rng)];
+    cover.picks.push_back(chosen);
+    for (uint32_t f : reachable[chosen].faces)
+      if (!covered[f]) {
+        covered[f] = 1;
+        ++cover.covered;
+        covered_area += semantic.area(f);
       }
-      if (order.empty()) break;
-      std::sort(order.begin(), order.end(), [&](int a, int b) { return gains[a] > gains[b]; });
-      const size_t top = std::max<size_t>(1, static_cast<size_t>(std::ceil(params_.top_share * order.size())));
-      const int chosen = order[std::uniform_int_distribution<size_t>(0, top - 1)(rng_)];
-      cover.push_back(chosen);
-      for (uint32_t f : reachable[chosen].faces)
-        if (!covered[f]) {
-          covered[f] = 1;
-          ++covered_count;
-          covered_area += semantic.area(f);
-        }
-    }
-    // Drop picks made redundant by later ones (the usual set-cover clean-up): the latest, smallest
-    // picks go first.
-    std::vector<int> multiplicity(semantic.faces.size(), 0);
-    for (int c : cover)
-      for (uint32_t f : reachable[c].faces) ++multiplicity[f];
-    for (size_t i = cover.size(); i-- > 0;) {
-      const auto& faces = reachable[cover[i]].faces;
-      if (std::all_of(faces.begin(), faces.end(), [&](uint32_t f) { return multiplicity[f] > 1; })) {
-        for (uint32_t f : faces) --multiplicity[f];
-        cover.erase(cover.begin() + static_cast<long>(i));
-      }
-    }
-    // Open tour from the robot over execution times: a leg takes as long as the longer of its
-    // flight (from rest to rest) and its turn (the yaw turns on the way).
-    const size_t n = cover.size() + 1;
-    std::vector<double> d(n * n, 0.0);
-    std::vector<int> nodes = {root};
-    std::vector<double> yaws = {robot_yaw};
-    for (int c : cover) {
-      nodes.push_back(reachable[c].vertex);
-      yaws.push_back(reachable[c].yaw);
-    }
-    for (size_t a = 0; a < n; ++a) {
-      const auto& sp = pathsFrom(nodes[a]);
-      for (size_t b = 0; b < n; ++b) d[a * n + b] = a == b ? 0.0 : sp.distance[nodes[b]];
-    }
-    for (size_t a = 0; a < n; ++a)
-      for (size_t b = a + 1; b < n; ++b)
-        d[a * n + b] = d[b * n + a] = std::max(flightTime(std::min(d[a * n + b], d[b * n + a])),
-                                               std::abs(core::wrapAngle(yaws[a] - yaws[b])) / params_.yaw_rate);
-    tsp::SolverParams tp;
-    tp.time_budget_ms = params_.tsp_time_ms;
-    tp.seed = params_.seed + static_cast<uint64_t>(k);
-    const auto tour = tsp::solvePath(tsp::DistanceMatrix(n, d), 0, tp);
-    const double cost = tour.length;
-    result.candidate_costs.push_back(cost);
-    if (cost < best_cost) {
-      result.chosen_tour = k;
-      best_cost = cost;
-      best_order.assign(tour.order.begin(), tour.order.end());
-      best_cover = cover;
-      best_covered = covered_count;
+  }
+  // Drop picks made redundant by later ones (the usual set-cover clean-up): the latest, smallest
+  // picks go first.
+  std::vector<int> multiplicity(semantic.faces.size(), 0);
+  for (int c : cover.picks)
+    for (uint32_t f : reachable[c].faces) ++multiplicity[f];
+  for (size_t i = cover.picks.size(); i-- > 0;) {
+    const auto& faces = reachable[cover.picks[i]].faces;
+    if (std::all_of(faces.begin(), faces.end(), [&](uint32_t f) { return multiplicity[f] > 1; })) {
+      for (uint32_t f : faces) --multiplicity[f];
+      cover.picks.erase(cover.picks.begin() + static_cast<long>(i));
     }
   }
+  return cover;
+}
 
-  // The path: shortest G_I paths between consecutive viewpoints, shortcut where the straight line
-  // is free. A multirotor need not face where it flies: the yaw turns towards the next viewpoint's
-  // yaw on the way, so the camera is ready on arrival and the vehicle never slows to swing it.
+// Open tour from the robot over execution times: a leg takes as long as the longer of its flight
+// (from rest to rest) and its turn (the yaw turns on the way).
+double InspectionPlanner::Plan::tourCost(const std::vector<Viewpoint>& reachable, const Cover& cover, uint64_t seed,
+                                         std::vector<int>& order) {
+  const size_t n = cover.picks.size() + 1;
+  std::vector<double> d(n * n, 0.0);
+  std::vector<int> nodes = {root};
+  std::vector<double> yaws = {robot_yaw};
+  for (int c : cover.picks) {
+    nodes.push_back(reachable[c].vertex);
+    yaws.push_back(reachable[c].yaw);
+  }
+  for (size_t a = 0; a < n; ++a) {
+    const auto& sp = pathsFrom(nodes[a]);
+    for (size_t b = 0; b < n; ++b) d[a * n + b] = a == b ? 0.0 : sp.distance[nodes[b]];
+  }
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      d[a * n + b] = d[b * n + a] = std::max(flightTime(std::min(d[a * n + b], d[b * n + a])),
+                                             std::abs(core::wrapAngle(yaws[a] - yaws[b])) / params.yaw_rate);
+  tsp::SolverParams tp;
+  tp.time_budget_ms = params.tsp_time_ms;
+  tp.seed = seed;
+  const auto tour = tsp::solvePath(tsp::DistanceMatrix(n, d), 0, tp);
+  order.assign(tour.order.begin(), tour.order.end());
+  return tour.length;
+}
+
+// The path: shortest G_I paths between consecutive viewpoints, shortcut where the straight line is
+// free. A multirotor need not face where it flies: the yaw turns towards the next viewpoint's yaw
+// on the way, so the camera is ready on arrival and the vehicle never slows to swing it.
+PlannedPath InspectionPlanner::Plan::pathThrough(const std::vector<Viewpoint>& reachable, const Cover& cover,
+                                                 const std::vector<int>& order, std::vector<int>& viewpoint_indices) {
   PlannedPath path;
   path.points.push_back(robot);
   path.yaws.push_back(robot_yaw);
   path.pitches.push_back(0.0);
   int at = root;
-  for (size_t i = 1; i < best_order.size(); ++i) {
-    const auto& vp = reachable[best_cover[best_order[i] - 1]];
+  for (size_t i = 1; i < order.size(); ++i) {
+    const auto& vp = reachable[cover.picks[order[i] - 1]];
     const auto leg = pathsFrom(at).pathTo(vp.vertex);
     std::vector<core::Vec3> points;
     for (int v : leg) points.push_back(g.position(v));
@@ -422,13 +468,90 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
       path.pitches.push_back(vp.pitch);
       from = to;
     }
-    result.viewpoint_indices.push_back(static_cast<int>(path.points.size()) - 1);
+    viewpoint_indices.push_back(static_cast<int>(path.points.size()) - 1);
     at = vp.vertex;
   }
-  result.path = std::move(path);
+  return path;
+}
+
+InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const SemanticModel& semantic,
+                                         const core::Vec3& robot, double robot_yaw,
+                                         std::chrono::steady_clock::time_point deadline, int effort) {
+  const auto started = std::chrono::steady_clock::now();
+  InspectionResult result;
+  auto done = [&](PlanOutcome o, const std::string& why) { return finishPlan(result, o, why, started); };
+  if (const auto problem = semantic.validate(); !problem.empty())
+    return done(PlanOutcome::kNoPath, "semantic mesh: " + problem);
+  std::vector<uint32_t> pending;
+  for (uint32_t f = 0; f < semantic.faces.size(); ++f)
+    if (!semantic.inspected[f] && semantic.area(f) > 1e-9) pending.push_back(f);
+  result.faces_to_inspect = pending.size();
+  if (pending.empty()) return done(PlanOutcome::kNoGain, "every face is inspected");
+
+  // G_I: the roadmap, the robot joined to it directly or by an OMPL path, then the viewpoints.
+  Plan p(*this, grid, semantic, robot, robot_yaw, searchFor(params_, effort));
+  p.prepare(inspectionRegion(semantic, params_, grid));
+  p.sampleRoadmap();
+  p.joinRobotToRoadmap();
+  const FaceBuckets faces(semantic, pending, params_, grid);
+  p.uniformViewpoints(faces, std::min(p.g.size(), params_.graph_vertices + 1));
+  p.faceDirectedViewpoints(faces, pending, deadline);
+  result.graph_vertices = p.g.size();
+  p.coverAndOrder(p.reachableViewpoints(), pending, deadline, result);
+  return done(result.outcome, result.reason);
+}
+
+void InspectionPlanner::Plan::coverAndOrder(const std::vector<Viewpoint>& reachable,
+                                            const std::vector<uint32_t>& pending,
+                                            std::chrono::steady_clock::time_point deadline, InspectionResult& result) {
+  auto done = [&](PlanOutcome o, std::string why) {
+    result.outcome = o;
+    result.reason = std::move(why);
+  };
+  // Residual surface: faces no viewpoint reachable from the robot inspects.
+  std::vector<uint8_t> coverable(semantic.faces.size(), 0);
+  for (const auto& vp : reachable)
+    for (uint32_t f : vp.faces) coverable[f] = 1;
+  result.residual_faces = pending.size() - std::count(coverable.begin(), coverable.end(), 1);
+  if (reachable.empty()) {
+    // Viewpoints that exist but cannot be reached mean the robot is cut off (try again from
+    // elsewhere); none at all with the robot on the roadmap means what is left is residual.
+    if (g.edges(root).empty()) return done(PlanOutcome::kNoPath, "the robot cannot reach the inspection roadmap");
+    if (!viewpoints.empty()) return done(PlanOutcome::kNoPath, "no viewpoint is reachable from the robot");
+    return done(PlanOutcome::kNoGain,
+                std::to_string(pending.size()) + " faces left are residual: no collision-free viewpoint inspects them");
+  }
+  // A few faces left over are not worth a tour of the whole semantic.
+  double coverable_area = 0, mesh_area = 0;
+  for (uint32_t f = 0; f < semantic.faces.size(); ++f) {
+    mesh_area += semantic.area(f);
+    if (coverable[f]) coverable_area += semantic.area(f);
+  }
+  if (coverable_area < search.min_tour_share * mesh_area)
+    return done(PlanOutcome::kNoGain, "the faces a viewpoint still inspects are " +
+                                          std::to_string(100.0 * coverable_area / mesh_area).substr(0, 4) +
+                                          " % of the mesh: not worth a tour");
+  // k randomised covers, each ordered by an open tour from the robot: the cheapest wins.
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<int> best_order;
+  Cover best_cover;
+  for (int k = 0; k < params.candidate_tours && (k == 0 || std::chrono::steady_clock::now() < deadline); ++k) {
+    ++result.candidate_tours;
+    const Cover cover = randomCover(reachable, coverable_area);
+    std::vector<int> order;
+    const double cost = tourCost(reachable, cover, params.seed + static_cast<uint64_t>(k), order);
+    result.candidate_costs.push_back(cost);
+    if (cost < best_cost) {
+      result.chosen_tour = k;
+      best_cost = cost;
+      best_order = std::move(order);
+      best_cover = cover;
+    }
+  }
+  result.path = pathThrough(reachable, best_cover, best_order, result.viewpoint_indices);
   result.cost_s = best_cost;
-  result.faces_covered = best_covered;
-  return done(PlanOutcome::kFound, "");
+  result.faces_covered = best_cover.covered;
+  done(PlanOutcome::kFound, "");
 }
 
 }  // namespace swap::planner

@@ -78,6 +78,8 @@ class InspectionPlanner {
   const InspectionParams& params() const { return params_; }
 
  private:
+  struct Plan;  // one plan's working state and its stages (region, roadmap, viewpoints, tours)
+
   InspectionParams params_;
   CollisionParams collision_;
   std::mt19937_64 rng_;
