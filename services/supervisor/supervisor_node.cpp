@@ -95,130 +95,144 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
 SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config)
     : service_(service), params_(SupervisorNodeParams::fromConfig(config)), machine_(params_.mission) {
   auto& dp = service.participant();
+  using dds::fdds::SampleInfo;
   requests_ = std::make_unique<dds::Writer<msgs::planner::PlanRequestPubSubType>>(dp, dds::topics::kPlanRequest);
   paths_ = std::make_unique<dds::Writer<msgs::vehicle::PathCommandPubSubType>>(dp, dds::topics::kVehicleCommand);
   status_ = std::make_unique<dds::Writer<msgs::mission::MissionStatusPubSubType>>(dp, dds::topics::kMissionStatus);
   results_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
-      dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const dds::fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        compute_total_ += r.compute_time();
-        if (r.behaviour() <= msgs::planner::BEHAVIOUR_RETURN_HOME)
-          compute_by_behaviour_[r.behaviour()] += r.compute_time();
-        // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
-        const auto behaviour = static_cast<int>(r.behaviour());
-        const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
-        deferred_.push_back({now() + charge, r});
-      });
+      dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const SampleInfo&) { onResult(r); });
   vehicle_reader_ = std::make_unique<dds::Reader<msgs::vehicle::VehicleStatePubSubType>>(
-      dp, dds::topics::kVehicleState, [this](const msgs::vehicle::VehicleState& s, const dds::fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        vehicle_ = s;
-        const auto& p = s.pose().position();
-        path_.add({p.x(), p.y(), p.z(), s.yaw(), s.camera_pitch()});
-        if (!home_ && started_) {
-          msgs::common::Vec3 h;
-          h.x(p.x());
-          h.y(p.y());
-          h.z(p.z());
-          home_ = h;
-        }
-        apply(machine_.onRobotPosition(now(), {p.x(), p.y(), p.z()}));
-        if (s.path_status() == msgs::vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
-          arrived_path_ = s.path_id();
-          apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
-        } else if (s.path_status() == msgs::vehicle::PATH_REJECTED && s.path_id() != 0 &&
-                   s.path_id() != arrived_path_) {
-          arrived_path_ = s.path_id();
-          apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
-        }
-      });
+      dp, dds::topics::kVehicleState,
+      [this](const msgs::vehicle::VehicleState& s, const SampleInfo&) { onVehicle(s); });
   meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
-      dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const dds::fdds::SampleInfo&) {
-        if (m.vertices().empty() || m.semantic_id() == 0) return;
-        SemanticUpdate u;
-        u.id = m.semantic_id();
-        double x = 0, y = 0, z = 0;
-        for (const auto& v : m.vertices()) {
-          x += v.x();
-          y += v.y();
-          z += v.z();
-        }
-        const double n = static_cast<double>(m.vertices().size());
-        u.centroid = {x / n, y / n, z / n};
-        u.holes = static_cast<uint32_t>(m.holes().size());
-        u.faces = static_cast<uint32_t>(m.faces().size());
-        u.inspected_share = m.total_area() > 0 ? std::clamp(m.inspected_area() / m.total_area(), 0.0, 1.0) : 0.0;
-        std::lock_guard<std::mutex> lock(mutex_);
-        semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
-        apply(machine_.onSemanticUpdate(now(), u));
-      });
+      dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const SampleInfo&) { onMesh(m); });
   // Mapping's semantic points tell which semantics exist before meshing (maybe off-board) has
   // meshed them: exploration does not end in a return home that leaves them behind.
   sightings_reader_ = std::make_unique<dds::Reader<msgs::sensor::SegmentedCloudPubSubType>>(
-      dp, dds::topics::kSemanticPoints, [this](const msgs::sensor::SegmentedCloud& c, const dds::fdds::SampleInfo&) {
-        if (c.semantic().size() * 3 != c.xyz().size()) return;  // malformed: mapping never sends it
-        std::map<SemanticId, uint32_t> points;
-        for (const auto id : c.semantic())
-          if (id != 0) ++points[id];
-        if (points.empty()) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        apply(machine_.onSemanticSighting(now(), points));
-      });
+      dp, dds::topics::kSemanticPoints,
+      [this](const msgs::sensor::SegmentedCloud& c, const SampleInfo&) { onSighting(c); });
   commands_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionCommandPubSubType>>(
       dp, dds::topics::kMissionCommand,
-      [this](const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
-        // Who may send commands is decided by DDS-Security's permissions (only operator identities
-        // may write this topic); the issuer recorded is the sender's authenticated identity, never
-        // the message's own words.
-        const auto issuer = service_.participant().senderIdentity(info);
-        std::lock_guard<std::mutex> lock(mutex_);
-        last_command_.command_id(c.command_id());
-        last_command_.issuer(issuer);
-        if (c.kind() > msgs::mission::COMMAND_RETURN_HOME) {
-          last_command_.accepted(false);
-          last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
-          spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
-          status_due_ = true;
-          return;
-        }
-        const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
-        const auto r = machine_.onCommand(now(), kind);
-        last_command_.accepted(r.accepted);
-        last_command_.reason(r.accepted ? "" : r.rejection);
-        if (!r.accepted)
-          spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
-        else
-          spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
-        if (c.kind() == msgs::mission::COMMAND_START && r.accepted) started_ = true;
-        apply(r);
-        status_due_ = true;  // the answer goes out with the next step, not from this callback
-      });
+      [this](const msgs::mission::MissionCommand& c, const SampleInfo& info) { onCommand(c, info); });
   health_reader_ = std::make_unique<dds::Reader<msgs::health::HeartbeatPubSubType>>(
-      dp, dds::topics::kHealth, [this](const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo& info) {
-        // Under DDS-Security a heartbeat counts only from the service it names: swap_planner's
-        // from the identity CN=planner, so no other participant can keep a dead service "alive"
-        // or send a live one's SERVICE_STOPPING.
-        if (hb.service() == service_.name()) return;  // our own beat
-        if (service_.participant().secure()) {
-          const auto identity = service_.participant().senderIdentity(info);
-          if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {
-            forged_beats_.record(hb.service() + " from " + identity);
-            return;
-          }
-        }
-        const auto service = watchedService(hb.service());
-        if (!service) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (hb.state() != msgs::health::SERVICE_STOPPING)
-          machine_.services().beat(*service, wallSeconds());
-        else
-          machine_.services().stopping(*service);
-      });
+      dp, dds::topics::kHealth,
+      [this](const msgs::health::Heartbeat& hb, const SampleInfo& info) { onBeat(hb, info); });
   metrics_reader_ = std::make_unique<dds::Reader<msgs::eval::EvalMetricsPubSubType>>(
-      dp, dds::topics::kEvalMetrics, [this](const msgs::eval::EvalMetrics& m, const dds::fdds::SampleInfo&) {
+      dp, dds::topics::kEvalMetrics, [this](const msgs::eval::EvalMetrics& m, const SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
         explored_ = m.explored_volume();
       });
+}
+
+void SupervisorNode::onResult(const msgs::planner::PlanResult& r) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  compute_total_ += r.compute_time();
+  if (r.behaviour() <= msgs::planner::BEHAVIOUR_RETURN_HOME) compute_by_behaviour_[r.behaviour()] += r.compute_time();
+  // The vehicle hovers while the planner thinks: the result takes effect after its compute time.
+  const auto behaviour = static_cast<int>(r.behaviour());
+  const double charge = params_.fixed_compute_charge ? params_.fixed_charge_s[behaviour] : r.compute_time();
+  deferred_.push_back({now() + charge, r});
+}
+
+void SupervisorNode::onVehicle(const msgs::vehicle::VehicleState& s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  vehicle_ = s;
+  const auto& p = s.pose().position();
+  path_.add({p.x(), p.y(), p.z(), s.yaw(), s.camera_pitch()});
+  if (!home_ && started_) {
+    msgs::common::Vec3 h;
+    h.x(p.x());
+    h.y(p.y());
+    h.z(p.z());
+    home_ = h;
+  }
+  apply(machine_.onRobotPosition(now(), {p.x(), p.y(), p.z()}));
+  if (s.path_status() == msgs::vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+    arrived_path_ = s.path_id();
+    apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
+  } else if (s.path_status() == msgs::vehicle::PATH_REJECTED && s.path_id() != 0 && s.path_id() != arrived_path_) {
+    arrived_path_ = s.path_id();
+    apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
+  }
+}
+
+void SupervisorNode::onMesh(const msgs::semantic::SemanticMesh& m) {
+  if (m.vertices().empty() || m.semantic_id() == 0) return;
+  SemanticUpdate u;
+  u.id = m.semantic_id();
+  double x = 0, y = 0, z = 0;
+  for (const auto& v : m.vertices()) {
+    x += v.x();
+    y += v.y();
+    z += v.z();
+  }
+  const double n = static_cast<double>(m.vertices().size());
+  u.centroid = {x / n, y / n, z / n};
+  u.holes = static_cast<uint32_t>(m.holes().size());
+  u.faces = static_cast<uint32_t>(m.faces().size());
+  u.inspected_share = m.total_area() > 0 ? std::clamp(m.inspected_area() / m.total_area(), 0.0, 1.0) : 0.0;
+  std::lock_guard<std::mutex> lock(mutex_);
+  semantic_area_[u.id] = {m.inspected_area(), m.total_area()};
+  apply(machine_.onSemanticUpdate(now(), u));
+}
+
+void SupervisorNode::onSighting(const msgs::sensor::SegmentedCloud& c) {
+  if (c.semantic().size() * 3 != c.xyz().size()) return;  // malformed: mapping never sends it
+  std::map<SemanticId, uint32_t> points;
+  for (const auto id : c.semantic())
+    if (id != 0) ++points[id];
+  if (points.empty()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  apply(machine_.onSemanticSighting(now(), points));
+}
+
+void SupervisorNode::onCommand(const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info) {
+  // Who may send commands is decided by DDS-Security's permissions (only operator identities
+  // may write this topic); the issuer recorded is the sender's authenticated identity, never
+  // the message's own words.
+  const auto issuer = service_.participant().senderIdentity(info);
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_command_.command_id(c.command_id());
+  last_command_.issuer(issuer);
+  if (c.kind() > msgs::mission::COMMAND_RETURN_HOME) {
+    last_command_.accepted(false);
+    last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
+    spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
+    status_due_ = true;
+    return;
+  }
+  const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
+  const auto r = machine_.onCommand(now(), kind);
+  last_command_.accepted(r.accepted);
+  last_command_.reason(r.accepted ? "" : r.rejection);
+  if (!r.accepted)
+    spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
+  else
+    spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
+  if (c.kind() == msgs::mission::COMMAND_START && r.accepted) started_ = true;
+  apply(r);
+  status_due_ = true;  // the answer goes out with the next step, not from this callback
+}
+
+void SupervisorNode::onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo& info) {
+  // Under DDS-Security a heartbeat counts only from the service it names: swap_planner's
+  // from the identity CN=planner, so no other participant can keep a dead service "alive"
+  // or send a live one's SERVICE_STOPPING.
+  if (hb.service() == service_.name()) return;  // our own beat
+  if (service_.participant().secure()) {
+    const auto identity = service_.participant().senderIdentity(info);
+    if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {
+      forged_beats_.record(hb.service() + " from " + identity);
+      return;
+    }
+  }
+  const auto service = watchedService(hb.service());
+  if (!service) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (hb.state() != msgs::health::SERVICE_STOPPING)
+    machine_.services().beat(*service, wallSeconds());
+  else
+    machine_.services().stopping(*service);
 }
 
 SupervisorNode::~SupervisorNode() {

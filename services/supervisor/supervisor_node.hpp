@@ -55,6 +55,14 @@ class SupervisorNode : public dds::Node {
   void step() override;
 
  private:
+  // DDS input, each on the middleware's listener thread.
+  void onResult(const msgs::planner::PlanResult& r);
+  void onVehicle(const msgs::vehicle::VehicleState& s);
+  void onMesh(const msgs::semantic::SemanticMesh& m);
+  void onSighting(const msgs::sensor::SegmentedCloud& c);
+  void onCommand(const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info);
+  void onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo& info);
+
   void apply(const StepResult& result);
   void sendPath(uint64_t path_id, const std::vector<msgs::vehicle::Waypoint>& waypoints);
   void hold();
