@@ -1,4 +1,5 @@
 #include "ground/mission_view.hpp"
+#include "swap_msgs/enum_names.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -35,27 +36,6 @@ json seriesJson(const std::map<uint16_t, std::vector<std::pair<double, double>>>
 }
 
 }  // namespace
-
-const char* modeName(msgs::mission::MissionMode mode) {
-  static const char* const names[] = {"idle",  "exploration", "hole_coverage", "inspection", "paused",
-                                      "hold",  "return_home", "done",          "aborted"};
-  return nameOf(names, static_cast<int>(mode));
-}
-
-const char* phaseName(msgs::mission::SemanticPhase phase) {
-  static const char* const names[] = {"detected", "hole_coverage", "holes_done", "inspection", "inspected"};
-  return nameOf(names, static_cast<int>(phase));
-}
-
-const char* behaviourName(msgs::planner::Behaviour behaviour) {
-  static const char* const names[] = {"exploration", "hole_coverage", "inspection", "return_home"};
-  return nameOf(names, static_cast<int>(behaviour));
-}
-
-const char* serviceStateName(msgs::health::ServiceState state) {
-  static const char* const names[] = {"starting", "ready", "degraded", "stopping"};
-  return nameOf(names, static_cast<int>(state));
-}
 
 std::string meshProblem(const msgs::semantic::SemanticMesh& mesh) {
   const size_t n = mesh.vertices().size();
@@ -200,15 +180,15 @@ json MissionView::state(SteadyTime now) const {
     const auto& s = *status_;
     json semantics = json::array();
     for (const auto& sem : s.semantics())
-      semantics.push_back({{"id", sem.semantic_id()}, {"phase", phaseName(sem.phase())},
+      semantics.push_back({{"id", sem.semantic_id()}, {"phase", std::string(msgs::name(sem.phase()))},
                            {"coverage", finite(sem.coverage())}, {"holes", sem.holes()},
                            {"time_spent_s", finite(sem.time_spent())}, {"sweeps", sem.sweeps()},
                            {"unreachable_faces", sem.unreachable_faces()}, {"note", sem.note()}});
     json timeline = json::array();
     for (const auto& m : s.timeline())
-      timeline.push_back({{"t", m.time_ns() * 1e-9}, {"mode", modeName(m.mode())}, {"semantic", m.semantic_id()},
+      timeline.push_back({{"t", m.time_ns() * 1e-9}, {"mode", std::string(msgs::name(m.mode()))}, {"semantic", m.semantic_id()},
                           {"reason", m.reason()}});
-    out["mission"] = {{"mode", modeName(s.mode())},
+    out["mission"] = {{"mode", std::string(msgs::name(s.mode()))},
                       {"active_semantic", s.active_semantic()},
                       {"end_reason", s.end_reason()},
                       {"mission_time_s", finite(s.mission_time())},
@@ -246,7 +226,7 @@ json MissionView::state(SteadyTime now) const {
   json services = json::array();
   for (const auto& [name, b] : heartbeats_) {
     const double age = std::chrono::duration<double>(now - b.at).count();
-    services.push_back({{"service", name}, {"state", serviceStateName(b.beat.state())}, {"status", b.beat.status()},
+    services.push_back({{"service", name}, {"state", std::string(msgs::name(b.beat.state()))}, {"status", b.beat.status()},
                         {"pid", b.beat.pid()}, {"host", b.beat.host()}, {"age_s", std::round(age * 10) / 10},
                         {"alive", age <= limits_.heartbeat_timeout_s}, {"lag_samples", b.beat.lag_samples()},
                         {"sensor_lag_mean_s", finite(b.beat.sensor_lag_mean())},
@@ -265,7 +245,7 @@ json MissionView::state(SteadyTime now) const {
     out["robot"] = nullptr;
   }
   if (plan_)
-    out["planned_path"] = {{"behaviour", behaviourName(plan_->behaviour())}, {"semantic", plan_->semantic_id()},
+    out["planned_path"] = {{"behaviour", std::string(msgs::name(plan_->behaviour()))}, {"semantic", plan_->semantic_id()},
                            {"request_id", plan_->request_id()}, {"points", waypoints(plan_->path())}};
   else
     out["planned_path"] = nullptr;

@@ -46,11 +46,6 @@ struct Versions {
   bool operator!=(const Versions& o) const { return !(*this == o); }
 };
 
-/// Names as swapctl prints them ("exploration", "hole_coverage", ...); "?" out of range.
-const char* modeName(msgs::mission::MissionMode mode);
-const char* phaseName(msgs::mission::SemanticPhase phase);
-const char* behaviourName(msgs::planner::Behaviour behaviour);
-const char* serviceStateName(msgs::health::ServiceState state);
 
 /// Why a received mesh cannot be drawn ("" when it can): indices beyond the vertices, non-finite
 /// vertices, per-face arrays of the wrong length.

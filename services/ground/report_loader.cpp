@@ -11,6 +11,7 @@
 
 #include "io/mesh_file.hpp"
 #include "io/ply.hpp"
+#include "swap_msgs/enum_names.hpp"
 
 namespace swap::ground {
 namespace {
@@ -64,15 +65,12 @@ double number(const std::map<std::string, std::string>& row, const std::string& 
 }
 
 msgs::mission::MissionMode modeOf(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(msgs::mission::MODE_ABORTED); ++i)
-    if (name == modeName(static_cast<msgs::mission::MissionMode>(i))) return static_cast<msgs::mission::MissionMode>(i);
+  if (const auto mode = msgs::parseMissionMode(name)) return *mode;
   throw std::runtime_error("unknown mode '" + name + "'");
 }
 
 msgs::mission::SemanticPhase phaseOf(const std::string& name) {
-  for (int i = 0; i <= static_cast<int>(msgs::mission::SEMANTIC_INSPECTED); ++i)
-    if (name == phaseName(static_cast<msgs::mission::SemanticPhase>(i)))
-      return static_cast<msgs::mission::SemanticPhase>(i);
+  if (const auto phase = msgs::parseSemanticPhase(name)) return *phase;
   throw std::runtime_error("unknown phase '" + name + "'");
 }
 

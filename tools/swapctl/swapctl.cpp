@@ -38,6 +38,7 @@
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/missionPubSubTypes.h"
 #include "swap_msgs/semanticPubSubTypes.h"
+#include "swap_msgs/enum_names.hpp"
 
 namespace swap {
 namespace {
@@ -60,18 +61,9 @@ std::string csvQuoted(const std::string& text) {
   return out + "\"";
 }
 
-const char* modeName(msgs::mission::MissionMode m) {
-  static const char* names[] = {"idle",  "exploration", "hole_coverage", "inspection", "paused",
-                                "hold",  "return_home", "done",          "aborted"};
-  const int i = static_cast<int>(m);
-  return i >= 0 && i < 9 ? names[i] : "?";
-}
-
-const char* phaseName(msgs::mission::SemanticPhase p) {
-  static const char* names[] = {"detected", "hole_coverage", "holes_done", "inspection", "inspected"};
-  const int i = static_cast<int>(p);
-  return i >= 0 && i < 5 ? names[i] : "?";
-}
+// Names from the IDL's one table (swap_msgs/enum_names.hpp).
+const char* modeName(msgs::mission::MissionMode m) { return msgs::name(m).data(); }
+const char* phaseName(msgs::mission::SemanticPhase p) { return msgs::name(p).data(); }
 
 /// Last heartbeat per service, with when it came.
 using Heartbeats = std::map<std::string, std::pair<msgs::health::Heartbeat, std::chrono::steady_clock::time_point>>;
