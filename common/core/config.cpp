@@ -171,6 +171,10 @@ uint32_t Config::getCount(const std::string& key) const {
   return static_cast<uint32_t>(getInt(key, {0, 4294967295.0}));
 }
 
+int Config::getWhole(const std::string& key) const {
+  return static_cast<int>(getInt(key, {-2147483648.0, 2147483647.0}));
+}
+
 bool Config::getBool(const std::string& key) const { return scalar<bool>(key, "boolean (true/false)"); }
 
 bool Config::getBool(const std::string& key, bool fallback) const {

@@ -60,6 +60,8 @@ class Config {
   int64_t getInt(const std::string& key, int64_t fallback, Range range = {}) const;
   /// A whole number >= 0 that fits 32 bits (a count); its range is the parameter's validate()'s.
   uint32_t getCount(const std::string& key) const;
+  /// A whole number that fits an int; its range is the parameter's validate()'s.
+  int getWhole(const std::string& key) const;
   bool getBool(const std::string& key) const;
   bool getBool(const std::string& key, bool fallback) const;
   std::string getString(const std::string& key) const;

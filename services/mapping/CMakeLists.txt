@@ -33,7 +33,8 @@ swap_add_unit_test(NAME mapping_codec_test SOURCES map_codec_test.cpp LIBS swap:
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   add_executable(swap_mapping_fuzz mapping_fuzz.cpp cloud_filter.cpp integrator.cpp
     ${PROJECT_SOURCE_DIR}/common/map/voxel_types.cpp ${PROJECT_SOURCE_DIR}/common/map/map_codec.cpp
-    ${PROJECT_SOURCE_DIR}/common/core/file.cpp ${PROJECT_SOURCE_DIR}/common/core/crc32.cpp)
+    ${PROJECT_SOURCE_DIR}/common/core/file.cpp ${PROJECT_SOURCE_DIR}/common/core/crc32.cpp
+    ${PROJECT_SOURCE_DIR}/common/core/params.cpp)
   target_include_directories(swap_mapping_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/common ${OCTOMAP_INCLUDE_DIRS})
   target_compile_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(swap_mapping_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

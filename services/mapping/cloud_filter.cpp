@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <utility>
 
 namespace swap::mapping {
@@ -10,10 +11,6 @@ namespace {
 
 bool isFinite(const octomap::point3d& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-}
-
-[[noreturn]] void fail(const std::string& key, const std::string& why) {
-  throw MappingError("mapping parameter '" + key + "': " + why);
 }
 
 }  // namespace
@@ -43,19 +40,23 @@ const char* toString(StampVerdict v) {
 }
 
 void FilterParams::validate() const {
+  core::ParamCheck check;
+  std::string inverted;  // the first axis where max does not exceed min
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(bounds.min(i)) || !std::isfinite(bounds.max(i)) || bounds.min(i) > bounds.max(i)) {
+    check.range("bounds.min", bounds.min(i), {-1e5, 1e5}).range("bounds.max", bounds.max(i), {-1e5, 1e5});
+    if (!(bounds.max(i) > bounds.min(i)) && inverted.empty()) {
       std::ostringstream msg;
-      msg << "axis " << i << " has min " << bounds.min(i) << " and max " << bounds.max(i)
-          << "; need finite min <= max";
-      fail("bounds", msg.str());
+      msg << "bounds.max must exceed bounds.min on every axis (axis " << i << ": min " << bounds.min(i) << ", max "
+          << bounds.max(i) << ")";
+      inverted = msg.str();
     }
   }
-  if (!std::isfinite(max_range_m) || max_range_m <= 0.0) fail("max_range_m", "must be finite and > 0");
-  if (!std::isfinite(min_range_m) || min_range_m < 0.0 || min_range_m >= max_range_m) {
-    fail("min_range_m", "must be finite, >= 0 and < max_range_m");
-  }
-  if (max_points == 0) fail("max_points", "must be > 0");
+  check.rule("bounds", inverted.empty(), inverted)
+      .range("max_range", max_range_m, {0.1, 1000})
+      .range("min_range", min_range_m, {0, 100})
+      .rule("min_range", min_range_m < max_range_m, "must be < max_range")
+      .range("max_points", static_cast<double>(max_points), {1, 1 << 24})
+      .done();
 }
 
 CloudFilter::CloudFilter(FilterParams params) : params_(std::move(params)) { params_.validate(); }
@@ -142,9 +143,13 @@ FilterReport CloudFilter::filter(const RawCloud& cloud, ValidatedCloud& out) con
 }
 
 void StampGateParams::validate() const {
-  if (max_age_ns <= 0) fail("max_age_ns", "must be > 0");
-  if (reorder_tolerance_ns < 0) fail("reorder_tolerance_ns", "must be >= 0");
-  if (max_future_ns < 0) fail("max_future_ns", "must be >= 0");
+  // Kept in nanoseconds, read in seconds (stamps.*_s): checked in seconds.
+  constexpr double kNsPerS = 1e9;
+  core::ParamCheck()
+      .range("max_age_s", static_cast<double>(max_age_ns) / kNsPerS, {0.001, 1e6})
+      .range("reorder_tolerance_s", static_cast<double>(reorder_tolerance_ns) / kNsPerS, {0, 1e3})
+      .range("max_future_s", static_cast<double>(max_future_ns) / kNsPerS, {0, 1e3})
+      .done();
 }
 
 StampGate::StampGate(StampGateParams params) : params_(params) { params_.validate(); }

@@ -2,6 +2,7 @@
 // integrated (as a hit or as a max-range ray) or counted under the reason it was dropped.
 #pragma once
 
+#include "core/params.hpp"
 #include "map/voxel_types.hpp"
 
 #include <octomap/octomap_types.h>
@@ -39,7 +40,7 @@ struct RawCloud {
   std::vector<int32_t> semantic_ids;      ///< per point, 0 = no semantic; empty = all 0
 };
 
-/// Filter parameters; validate() throws MappingError naming the bad key.
+/// Filter parameters; validate() throws core::ParamError naming the mapping config's key.
 struct FilterParams {
   Bounds bounds;                 ///< exploration volume; the sensor origin must lie inside
   double max_range_m = 50.0;     ///< longer hits become max-range rays (free space only)
@@ -113,7 +114,8 @@ enum class StampVerdict : uint8_t { kAccepted, kStale, kOutOfOrder, kDuplicate, 
 
 const char* toString(StampVerdict v);
 
-/// StampGate parameters (nanoseconds); validate() throws MappingError.
+/// StampGate parameters (nanoseconds, the config's stamps.*_s); validate() throws core::ParamError
+/// naming the key in the `stamps` section.
 struct StampGateParams {
   int64_t max_age_ns = 1'000'000'000;      ///< older than now - max_age is stale
   int64_t reorder_tolerance_ns = 0;        ///< accept stamps this much older than the newest accepted

@@ -135,35 +135,49 @@ TEST(CloudFilter, InvalidParamsThrowNamingTheKey) {
   p.max_range_m = -1;
   try {
     CloudFilter f(p);
-    FAIL() << "expected MappingError";
-  } catch (const MappingError& e) {
-    EXPECT_NE(std::string(e.what()).find("max_range_m"), std::string::npos);
+    FAIL() << "expected core::ParamError";
+  } catch (const core::ParamError& e) {
+    EXPECT_EQ(e.key(), "max_range");  // the config's key
+    EXPECT_EQ(e.problem(), "must be in [0.1, 1000] (got -1)");
   }
   p = params();
   p.bounds.min = point3d(5, 0, 0);
   p.bounds.max = point3d(0, 1, 1);
-  EXPECT_THROW(CloudFilter{p}, MappingError);
+  EXPECT_THROW(CloudFilter{p}, core::ParamError);
   p = params();
   p.min_range_m = 25;
-  EXPECT_THROW(CloudFilter{p}, MappingError);
+  EXPECT_THROW(CloudFilter{p}, core::ParamError);
 }
 
 TEST(StampGate, AcceptsInOrderAndRejectsBadStamps) {
+  constexpr int64_t kMs = 1'000'000;  // [ns] the stale limit is at least a millisecond
   StampGateParams p;
-  p.max_age_ns = 1000;
-  p.reorder_tolerance_ns = 50;
-  p.max_future_ns = 10;
+  p.max_age_ns = 1000 * kMs;
+  p.reorder_tolerance_ns = 50 * kMs;
+  p.max_future_ns = 10 * kMs;
   StampGate gate(p);
-  EXPECT_EQ(gate.check(10'000, 10'100), StampVerdict::kAccepted);
-  EXPECT_EQ(gate.check(10'000, 10'100), StampVerdict::kDuplicate);
-  EXPECT_EQ(gate.check(9'960, 10'100), StampVerdict::kAccepted);   // within reorder tolerance
-  EXPECT_EQ(gate.check(9'900, 10'100), StampVerdict::kOutOfOrder); // 100 ns older than newest
-  EXPECT_EQ(gate.check(8'000, 10'100), StampVerdict::kStale);
-  EXPECT_EQ(gate.check(10'200, 10'100), StampVerdict::kFromFuture);
-  EXPECT_EQ(gate.check(10'105, 10'100), StampVerdict::kAccepted);  // within future tolerance
-  EXPECT_EQ(*gate.newest(), 10'105);
+  EXPECT_EQ(gate.check(10'000 * kMs, 10'100 * kMs), StampVerdict::kAccepted);
+  EXPECT_EQ(gate.check(10'000 * kMs, 10'100 * kMs), StampVerdict::kDuplicate);
+  EXPECT_EQ(gate.check(9'960 * kMs, 10'100 * kMs), StampVerdict::kAccepted);    // within reorder tolerance
+  EXPECT_EQ(gate.check(9'900 * kMs, 10'100 * kMs), StampVerdict::kOutOfOrder);  // 100 ms older than newest
+  EXPECT_EQ(gate.check(8'000 * kMs, 10'100 * kMs), StampVerdict::kStale);
+  EXPECT_EQ(gate.check(10'200 * kMs, 10'100 * kMs), StampVerdict::kFromFuture);
+  EXPECT_EQ(gate.check(10'105 * kMs, 10'100 * kMs), StampVerdict::kAccepted);  // within future tolerance
+  EXPECT_EQ(*gate.newest(), 10'105 * kMs);
   gate.reset();
-  EXPECT_EQ(gate.check(9'500, 10'100), StampVerdict::kAccepted);
+  EXPECT_EQ(gate.check(9'500 * kMs, 10'100 * kMs), StampVerdict::kAccepted);
+}
+
+TEST(StampGate, AnErrorNamesTheConfigKeyInSeconds) {
+  StampGateParams p;
+  p.max_age_ns = 500'000;  // read from stamps.max_age_s
+  try {
+    StampGate gate(p);
+    FAIL() << "expected core::ParamError";
+  } catch (const core::ParamError& e) {
+    EXPECT_EQ(e.key(), "max_age_s");
+    EXPECT_EQ(e.problem(), "must be in [0.001, 1e+06] (got 0.0005)");
+  }
 }
 
 TEST(StampGate, ExtremeStampsDoNotOverflow) {
@@ -172,7 +186,7 @@ TEST(StampGate, ExtremeStampsDoNotOverflow) {
   const int64_t hi = std::numeric_limits<int64_t>::max();
   EXPECT_EQ(gate.check(lo, hi), StampVerdict::kStale);
   EXPECT_EQ(gate.check(hi, lo), StampVerdict::kFromFuture);
-  EXPECT_THROW(StampGate(StampGateParams{0, 0, 0}), MappingError);
+  EXPECT_THROW(StampGate(StampGateParams{0, 0, 0}), core::ParamError);
 }
 
 }  // namespace

@@ -346,8 +346,11 @@ struct Integrator::BlockGrid {
 };
 
 void IntegratorParams::validate() const {
-  if (num_threads == 0 || num_threads > 64) throw MappingError("mapping parameter 'num_threads': must be in 1..64");
-  if (max_dense_voxels < 64) throw MappingError("mapping parameter 'max_dense_voxels': must be >= 64");
+  // num_threads is the config's `threads`; max_dense_voxels is not in the config.
+  core::ParamCheck()
+      .range("threads", num_threads, {1, 64})
+      .rule("max_dense_voxels", max_dense_voxels >= 64, "must be >= 64")
+      .done();
 }
 
 MapStatistics computeStatistics(const octomap::OcTree& tree, const KeyBox& box) {

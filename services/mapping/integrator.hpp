@@ -19,7 +19,7 @@
 
 namespace swap::mapping {
 
-/// Integrator tuning; validate() throws MappingError.
+/// Integrator tuning; validate() throws core::ParamError naming the mapping config's key.
 struct IntegratorParams {
   unsigned num_threads = 2;                   ///< ray-casting and tree-update threads (1 = none started)
   uint64_t max_dense_voxels = uint64_t(1) << 28;  ///< scratch bitset bound; larger scans use sort+unique
@@ -85,7 +85,8 @@ std::size_t heapReserveFor(const Bounds& bounds, double resolution);
 /// tree; call recomputeStatistics() after outside edits).
 class Integrator {
  public:
-  /// The tree must outlive the integrator. Throws MappingError on bad bounds or parameters.
+  /// The tree must outlive the integrator. Throws MappingError on bad bounds, core::ParamError on
+  /// bad parameters.
   Integrator(octomap::OcTree& tree, const Bounds& bounds, IntegratorParams params = {});
   Integrator(octomap::OcTree& tree, const KeyBox& box, IntegratorParams params = {});
 

@@ -348,7 +348,7 @@ TEST(Integrator, RejectsBadSetup) {
   EXPECT_THROW(Integrator(tree, Bounds{point3d(0, 0, 0), point3d(1e7f, 1, 1)}), MappingError);
   IntegratorParams p;
   p.num_threads = 0;
-  EXPECT_THROW(Integrator(tree, wideBounds(), p), MappingError);
+  EXPECT_THROW(Integrator(tree, wideBounds(), p), core::ParamError);
 }
 
 TEST(Morton, RoundTripsAndOrdersLikeTheTree) {

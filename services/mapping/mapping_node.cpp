@@ -4,12 +4,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
 #include "core/block_pool.hpp"
 #include "core/file.hpp"
 #include "core/heap.hpp"
+#include "core/params.hpp"
 #include "map/map_codec.hpp"
 #include "map/map_replica.hpp"
 
@@ -33,20 +35,29 @@ octomap::point3d point(const std::vector<double>& v) {
   return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
 }
 
+/// [ns] A duration read in seconds (its range is StampGateParams::validate()'s): beyond int64 it
+/// saturates, which is out of that range.
+int64_t nanoseconds(const core::Config& c, const std::string& key) {
+  constexpr double kMaxNs = 9.2e18;  // below 2^63
+  return static_cast<int64_t>(std::clamp(c.getDouble(key) * 1e9, -kMaxNs, kMaxNs));
+}
+
 }  // namespace
 
 MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   MappingNodeParams p;
   p.resolution = c.getDouble("resolution", {0.01, 5});
-  auto lo = c.getDoubles("bounds.min", 3, {-1e5, 1e5});
-  auto hi = c.getDoubles("bounds.max", 3, {-1e5, 1e5});
-  p.filter.max_range_m = c.getDouble("max_range", {0.1, 1000});
-  p.filter.min_range_m = c.getDouble("min_range", {0, 100});
-  p.filter.max_points = static_cast<size_t>(c.getInt("max_points", {1, 1 << 24}));
-  p.stamps.max_age_ns = static_cast<int64_t>(c.getDouble("stamps.max_age_s", {0.001, 1e6}) * 1e9);
-  p.stamps.reorder_tolerance_ns = static_cast<int64_t>(c.getDouble("stamps.reorder_tolerance_s", {0, 1e3}) * 1e9);
-  p.stamps.max_future_ns = static_cast<int64_t>(c.getDouble("stamps.max_future_s", {0, 1e3}) * 1e9);
-  p.integrator.num_threads = static_cast<unsigned>(c.getInt("threads", {1, 64}));
+  // The filter's, the stamp gate's and the integrator's ranges are their validate()'s, declared
+  // once there and checked at the end.
+  auto lo = c.getDoubles("bounds.min", 3);
+  auto hi = c.getDoubles("bounds.max", 3);
+  p.filter.max_range_m = c.getDouble("max_range");
+  p.filter.min_range_m = c.getDouble("min_range");
+  p.filter.max_points = c.getCount("max_points");
+  p.stamps.max_age_ns = nanoseconds(c, "stamps.max_age_s");
+  p.stamps.reorder_tolerance_ns = nanoseconds(c, "stamps.reorder_tolerance_s");
+  p.stamps.max_future_ns = nanoseconds(c, "stamps.max_future_s");
+  p.integrator.num_threads = c.getCount("threads");
   p.discretize_endpoints = c.getBool("discretize_endpoints");
   p.integrator.keep_occupied = c.getBool("keep_occupied");
   p.snapshot_period_s = c.getDouble("snapshot_period_s", {0.1, 3600});
@@ -65,20 +76,15 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
       throw core::ConfigError(file, "bounds", std::string("cannot read bounds.min/max: ") + e.what());
     }
   }
-  if (lo.size() != 3 || hi.size() != 3 || !(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2]))
-    c.fail("bounds", "bounds.max must exceed bounds.min on every axis");
+  if (lo.size() != 3 || hi.size() != 3) c.fail("bounds", "bounds.min and bounds.max need 3 numbers each");
   p.filter.bounds = {point(lo), point(hi)};
+  core::validateConfig(c, [&] { p.filter.validate(); });
+  core::validateConfig(c, [&] { p.stamps.validate(); }, "stamps.");
+  core::validateConfig(c, [&] { p.integrator.validate(); });
   p.block_pool = c.getBool("block_pool");
   const int64_t reserve_mb = c.getInt("heap_reserve_mb", {-1, 1 << 20});
   p.heap_reserve_bytes =
       reserve_mb >= 0 ? std::size_t(reserve_mb) << 20 : heapReserveFor(p.filter.bounds, p.resolution);
-  try {
-    p.filter.validate();
-    p.stamps.validate();
-    p.integrator.validate();
-  } catch (const std::exception& e) {
-    c.fail("max_range", e.what());
-  }
   return p;
 }
 

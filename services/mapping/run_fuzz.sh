@@ -14,7 +14,8 @@ cxx=${CXX_FUZZ:-clang++}
 "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I"$here/.." -I"$here/../../common" \
   "$here/mapping_fuzz.cpp" "$here/cloud_filter.cpp" "$here/integrator.cpp" \
-  "$here/../../common/map/voxel_types.cpp" "$here/../../common/map/map_codec.cpp" "$here/../../common/core/file.cpp" "$here/../../common/core/crc32.cpp" -loctomap -loctomath -lpthread -o "$work/mapping_fuzz"
+  "$here/../../common/map/voxel_types.cpp" "$here/../../common/map/map_codec.cpp" "$here/../../common/core/file.cpp" "$here/../../common/core/crc32.cpp" \
+  "$here/../../common/core/params.cpp" -loctomap -loctomath -lpthread -o "$work/mapping_fuzz"
 
 cd "$work"
 # The kept seeds (fuzz_corpus/: random bytes of 1-8 KiB, from a fixed seed) give the cloud path

@@ -31,7 +31,7 @@ add_library(swap::meshing_core ALIAS swap_meshing_core)
 target_include_directories(swap_meshing_core PUBLIC ${SWAP_MESHING_INCLUDE_ROOT})
 # Object libraries linked PRIVATE contribute their objects; their own dependencies are link-only.
 target_link_libraries(swap_meshing_core
-  PUBLIC Eigen3::Eigen swap::io
+  PUBLIC Eigen3::Eigen swap::io swap::core
   PRIVATE swap_meshing_cgal swap_meshing_pcl CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The DDS node (ingestion, worker re-meshing, camera marks, publishing, cloud journal).

@@ -4,8 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
+
+#include "core/geometry.hpp"
+#include "core/params.hpp"
 
 namespace swap::meshing {
 
@@ -38,18 +43,20 @@ void validate(const CameraView& view) {
 }
 
 void validate(const CoverageParams& params) {
-  if (!(params.l_max_m > 0.0f) || !std::isfinite(params.l_max_m)) {
-    throw std::invalid_argument("CoverageParams.l_max_m must be finite and > 0");
-  }
-  if (!(params.theta_i_max_rad > 0.0f && params.theta_i_max_rad <= static_cast<float>(M_PI / 2))) {
-    throw std::invalid_argument("CoverageParams.theta_i_max_rad must be in (0, pi/2]");
-  }
-  if (!(params.external_occluder_margin_m >= 0.0f) || !std::isfinite(params.external_occluder_margin_m)) {
-    throw std::invalid_argument("CoverageParams.external_occluder_margin_m must be finite and >= 0");
-  }
-  if (!(params.self_occlusion_tolerance_m >= 0.0f) || !std::isfinite(params.self_occlusion_tolerance_m)) {
-    throw std::invalid_argument("CoverageParams.self_occlusion_tolerance_m must be finite and >= 0");
-  }
+  // theta_i_max is read in degrees (theta_i_max_deg) into a float in radians: compared in that float
+  // with the bounds converted the same way, so that exactly the degrees [1, 90] pass; the error reads
+  // in degrees. l_max_m and the occlusion margins are not in the config: they go by their field names.
+  const float theta = params.theta_i_max_rad;
+  const bool theta_ok =
+      theta >= static_cast<float>(core::degToRad(1)) && theta <= static_cast<float>(core::degToRad(90));
+  std::ostringstream theta_problem;
+  if (!theta_ok) theta_problem << "must be in [1, 90] (got " << core::radToDeg(theta) << ")";
+  core::ParamCheck()
+      .above("l_max_m", params.l_max_m, 0)
+      .rule("theta_i_max_deg", theta_ok, theta_problem.str())
+      .range("external_occluder_margin_m", params.external_occluder_margin_m, {0, core::Range{}.max})
+      .range("self_occlusion_tolerance_m", params.self_occlusion_tolerance_m, {0, core::Range{}.max})
+      .done();
 }
 
 CallbackOccluder::CallbackOccluder(Fn fn) : fn_(std::move(fn)) {

@@ -40,7 +40,8 @@ struct CoverageParams {
   float self_occlusion_tolerance_m = 1e-3f;
 };
 
-/// Throws std::invalid_argument naming the field when out of range.
+/// Throws core::ParamError (a std::invalid_argument) naming the key, as in the meshing config's
+/// `coverage` section where it has one.
 void validate(const CoverageParams& params);
 
 /// Plug-in line-of-sight test; the DDS node adapts the volumetric map replica to it.

@@ -4,13 +4,24 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+
+#include "core/params.hpp"
 
 namespace swap::meshing {
 
 namespace {
+
+/// A float parameter whose range is its struct's validate(): beyond float it saturates, which is
+/// out of every such range.
+float toFloat(double v) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  return static_cast<float>(std::clamp(v, -kMax, kMax));
+}
 
 Eigen::Vector3f vec3f(const msgs::common::Vec3& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
@@ -29,27 +40,24 @@ msgs::common::Vec3 vecMsg(const Eigen::Vector3f& v) {
 MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c) {
   MeshingNodeParams p;
   auto& m = p.mesher.meshing;
-  m.leaf_m = static_cast<float>(c.getDouble("leaf", {0.01, 2}));
-  m.max_edge_length_factor = static_cast<float>(c.getDouble("max_edge_length_factor", {1, 100}));
-  m.min_points = static_cast<size_t>(c.getInt("min_points", {4, 1e6}));
-  m.holes.min_perimeter_m = c.getDouble("holes.min_perimeter", {0, 1e3});
-  m.holes.min_edges = static_cast<size_t>(c.getInt("holes.min_edges", {1, 1e6}));
+  // The mesher's ranges are validate(MesherParams)'s, declared once there and checked below.
+  m.leaf_m = toFloat(c.getDouble("leaf"));
+  m.max_edge_length_factor = toFloat(c.getDouble("max_edge_length_factor"));
+  m.min_points = c.getCount("min_points");
+  m.holes.min_perimeter_m = c.getDouble("holes.min_perimeter");
+  m.holes.min_edges = c.getCount("holes.min_edges");
   p.r_min_px_per_cm2 = c.getDouble("coverage.r_min_px_per_cm2", {1e-4, 1e6});
   p.mesher.coverage.l_max_m = 1e4f;  // the limit is set per view from r_min and the view's intrinsics
-  p.mesher.coverage.theta_i_max_rad = static_cast<float>(core::degToRad(c.getDouble("coverage.theta_i_max_deg", {1, 90})));
-  p.mesher.max_point_range_m = static_cast<float>(c.getDouble("max_point_range", {0, 1000}));
-  p.mesher.max_semantic_extent_m = static_cast<float>(c.getDouble("max_semantic_extent", {0, 1000}));
-  p.mesher.max_points_per_semantic = static_cast<size_t>(c.getInt("max_points_per_semantic", {1000, 1e8}));
+  p.mesher.coverage.theta_i_max_rad = toFloat(core::degToRad(c.getDouble("coverage.theta_i_max_deg")));
+  p.mesher.max_point_range_m = toFloat(c.getDouble("max_point_range"));
+  p.mesher.max_semantic_extent_m = toFloat(c.getDouble("max_semantic_extent"));
+  p.mesher.max_points_per_semantic = c.getCount("max_points_per_semantic");
   p.remesh_period_s = c.getDouble("remesh_period_s", {0.05, 3600});
   p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {1, 86400});
   p.marks_period_s = c.getDouble("marks_period_s", {0.1, 86400});
   p.state_dir = c.getString("state_dir", "");
   p.occlusion_by_map = c.getBool("occlusion_by_map");
-  try {
-    validate(p.mesher);
-  } catch (const std::invalid_argument& e) {
-    c.fail("leaf", e.what());
-  }
+  core::validateConfig(c, [&] { validate(p.mesher); });
   return p;
 }
 

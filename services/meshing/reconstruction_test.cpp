@@ -1,5 +1,7 @@
 #include "meshing/semantic_mesher.hpp"
 
+#include "core/geometry.hpp"
+#include "core/params.hpp"
 #include "meshing/test_shapes.hpp"
 
 #include <gtest/gtest.h>
@@ -371,6 +373,30 @@ TEST(Topology, TetrahedronIsClosedAndOrientedOutward) {
   const Eigen::Vector3f centre(0.25f, 0.25f, 0.25f);
   for (std::size_t f = 0; f < 4; ++f) EXPECT_GT(mesh.face_normals[f].dot(mesh.faceCentroid(f) - centre), 0.0f);
   EXPECT_TRUE(analyseBoundary(mesh, HoleParams{}).boundary_edges.empty());
+}
+
+TEST(MesherParams, AnErrorNamesTheMeshingConfigKey) {
+  MesherParams params;
+  params.coverage.theta_i_max_rad = 2.0f;  // read from coverage.theta_i_max_deg
+  try {
+    validate(params);
+    FAIL() << "expected core::ParamError";
+  } catch (const core::ParamError& e) {
+    EXPECT_EQ(e.key(), "coverage.theta_i_max_deg");
+    EXPECT_EQ(e.problem(), "must be in [1, 90] (got 114.592)");
+  }
+  params = MesherParams{};
+  params.coverage.theta_i_max_rad = static_cast<float>(core::degToRad(90));  // as the node reads 90
+  EXPECT_NO_THROW(validate(params));
+  params.meshing.leaf_m = 0.005f;
+  try {
+    validate(params);
+    FAIL() << "expected core::ParamError";
+  } catch (const core::ParamError& e) {
+    EXPECT_EQ(e.key(), "leaf");
+    EXPECT_EQ(e.problem(), "must be in [0.01, 2] (got 0.005)");
+  }
+  EXPECT_NO_THROW(validate(params.meshing));  // the offline mode meshes at finer leaves
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "core/params.hpp"
+
 namespace swap::meshing {
 namespace {
 
@@ -21,49 +23,51 @@ bool positiveFinite(float value) { return value > 0.0f && std::isfinite(value); 
 }  // namespace
 
 void validate(const MeshingParams& params) {
-  if (!positiveFinite(params.leaf_m)) throw std::invalid_argument("MeshingParams.leaf_m must be finite and > 0");
-  if (!(params.merge_radius_factor >= 0.0f && params.merge_radius_factor < 1.0f)) {
-    throw std::invalid_argument("MeshingParams.merge_radius_factor must be in [0, 1)");
-  }
-  if (!(params.max_edge_length_factor >= 0.0f) || !std::isfinite(params.max_edge_length_factor)) {
-    throw std::invalid_argument("MeshingParams.max_edge_length_factor must be finite and >= 0 (0 = unbounded)");
-  }
+  // Keys as in the meshing config. The offline mode meshes real scans at leaves of millimetres: the
+  // service's range of `leaf` is MesherParams's.
+  core::ParamCheck()
+      .above("leaf", params.leaf_m, 0)
+      .range("max_edge_length_factor", params.max_edge_length_factor, {1, 100})
+      .rule("merge_radius_factor", params.merge_radius_factor >= 0.0f && params.merge_radius_factor < 1.0f,
+            "must be in [0, 1)")
+      .range("min_points", static_cast<double>(params.min_points), {4, 1e6})
+      .range("holes.min_perimeter", params.holes.min_perimeter_m, {0, 1e3})
+      .done();
   AfsrParams afsr;
   afsr.radius_ratio_bound = params.radius_ratio_bound;
   afsr.beta_rad = params.beta_rad;
   afsr.min_points = params.min_points;
-  try {
+  try {  // radius_ratio_bound and beta_rad, not in the config
     validate(afsr);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("MeshingParams: ") + e.what());
   }
-  if (!(params.holes.min_perimeter_m >= 0.0) || !std::isfinite(params.holes.min_perimeter_m)) {
-    throw std::invalid_argument("MeshingParams.holes.min_perimeter_m must be finite and >= 0");
-  }
 }
 
 void validate(const MesherParams& params) {
+  // Keys as in the meshing config: first the service's ranges of two keys the offline mode takes
+  // wider (MeshingParams: a leaf of a millimetre for a real scan, any hole edge count).
+  core::ParamCheck()
+      .range("leaf", params.meshing.leaf_m, {static_cast<float>(0.01), 2})  // the float a file's 0.01 becomes
+      .range("holes.min_edges", static_cast<double>(params.meshing.holes.min_edges), {1, 1e6})
+      .done();
   validate(params.meshing);
-  validate(params.coverage);
-  if (params.bounds.has_value() &&
-      (params.bounds->isEmpty() || !params.bounds->min().allFinite() || !params.bounds->max().allFinite())) {
-    throw std::invalid_argument("MesherParams.bounds must be a finite, non-empty box");
+  try {
+    validate(params.coverage);
+  } catch (const core::ParamError& e) {
+    throw core::ParamError("coverage." + e.key(), e.problem());
   }
-  if (!std::isfinite(params.max_semantic_extent_m)) {
-    throw std::invalid_argument("MesherParams.max_semantic_extent_m must be finite (<= 0 disables it)");
-  }
-  if (!std::isfinite(params.max_point_range_m)) {
-    throw std::invalid_argument("MesherParams.max_point_range_m must be finite (<= 0 disables it)");
-  }
-  if (params.max_points_per_semantic < 1000) {
-    throw std::invalid_argument("MesherParams.max_points_per_semantic must be >= 1000");
-  }
-  if (!positiveFinite(params.store_leaf_m)) {
-    throw std::invalid_argument("MesherParams.store_leaf_m must be finite and > 0");
-  }
-  if (!std::isfinite(params.mark_transfer_tolerance_m)) {
-    throw std::invalid_argument("MesherParams.mark_transfer_tolerance_m must be finite (<= 0: leaf_m)");
-  }
+  const auto& b = params.bounds;
+  core::ParamCheck()
+      .rule("bounds", !b || (!b->isEmpty() && b->min().allFinite() && b->max().allFinite()),
+            "must be a finite, non-empty box")
+      .range("max_point_range", params.max_point_range_m, {0, 1000})
+      .range("max_semantic_extent", params.max_semantic_extent_m, {0, 1000})
+      .range("max_points_per_semantic", static_cast<double>(params.max_points_per_semantic), {1000, 1e8})
+      .rule("store_leaf_m", positiveFinite(params.store_leaf_m), "must be finite and > 0")
+      .rule("mark_transfer_tolerance_m", std::isfinite(params.mark_transfer_tolerance_m),
+            "must be finite (<= 0: leaf_m)")
+      .done();
 }
 
 MeshBuild buildMesh(const OrientedCloud& cloud, const MeshingParams& params) {

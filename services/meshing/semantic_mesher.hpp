@@ -47,7 +47,8 @@ struct MeshingParams {
   HoleParams holes;                 ///< threshold below which a gap is not a hole
 };
 
-/// Throws std::invalid_argument naming the field.
+/// Throws core::ParamError naming the key as in the meshing config (std::invalid_argument for the
+/// AFSR's own parameters).
 void validate(const MeshingParams& params);
 
 /// Wall-clock cost of one mesh update, ms.
@@ -82,11 +83,11 @@ struct MesherParams {
   CoverageParams coverage;
   /// Exploration bounds; points outside are rejected (counted). Unset: unbounded.
   std::optional<Eigen::AlignedBox3f> bounds;
-  /// Points farther than this from their sensor origin are rejected (counted); <= 0: no limit.
+  /// Points farther than this from their sensor origin are rejected (counted); 0: no limit.
   float max_point_range_m = 0.0f;
   /// Crop on the semantic's running bounding box: a point that would stretch the box beyond this
   /// size on any axis is rejected as out of bounds (mislabelled far returns would otherwise blow
-  /// up the voxel extent and the mesh). <= 0: no limit.
+  /// up the voxel extent and the mesh). 0: no limit.
   float max_semantic_extent_m = 0.0f;
   /// Stored points per semantic before the store is voxel-compacted (memory bound, ~24 B/point).
   std::size_t max_points_per_semantic = 300000;
@@ -96,7 +97,8 @@ struct MesherParams {
   float mark_transfer_tolerance_m = 0.0f;
 };
 
-/// Throws std::invalid_argument naming the field.
+/// Throws core::ParamError naming the key as in the meshing config (the coverage's under
+/// `coverage.`); the service's ranges, narrower than MeshingParams's for `leaf` and `holes.min_edges`.
 void validate(const MesherParams& params);
 
 /// Result of adding one batch of points.

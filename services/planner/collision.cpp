@@ -7,13 +7,17 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/params.hpp"
+
 namespace swap::planner {
 
 void CollisionParams::validate() const {
-  if (!(robot_size.array() > 0).all()) throw std::invalid_argument("robot_size must be > 0 on every axis");
-  if (!(margin >= 0)) throw std::invalid_argument("margin must be >= 0");
-  if (!(step > 0)) throw std::invalid_argument("step must be > 0");
-  if (!(clear_radius >= 0)) throw std::invalid_argument("clear_radius must be >= 0");
+  core::ParamCheck check;
+  for (int a = 0; a < 3; ++a) check.range("robot.size", robot_size[a], {0.01, 10});
+  check.range("robot.margin", margin, {0, 2})
+      .range("collision.step", step, {0.01, 1})
+      .range("collision.clear_radius", clear_radius, {0, 5})
+      .done();
 }
 
 CollisionChecker::CollisionChecker(const OccupancyGrid& grid, const CollisionParams& params)

@@ -25,6 +25,8 @@ struct CollisionParams {
   /// the robot occupies that space, but the lidar cannot see right around (or below) itself.
   double clear_radius = 0.8;
 
+  /// Throws core::ParamError naming the config key in full: these come from two sections of the
+  /// planner's config (`robot.size`, `robot.margin`, `collision.step`, `collision.clear_radius`).
   void validate() const;
 };
 

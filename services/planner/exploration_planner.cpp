@@ -1,5 +1,6 @@
 #include "planner/exploration_planner.hpp"
 
+#include "core/params.hpp"
 #include "planner/point_to_point.hpp"
 
 #include <algorithm>
@@ -23,15 +24,28 @@ double seconds(std::chrono::steady_clock::time_point since) {
 }  // namespace
 
 void ExplorationParams::validate() const {
-  if (!(local_half_extent.array() > 0).all()) throw std::invalid_argument("local_half_extent must be > 0");
-  if (max_vertices < 2 || max_samples < max_vertices) throw std::invalid_argument("need max_samples >= max_vertices >= 2");
-  if (!(edge_min > 0 && edge_max > edge_min)) throw std::invalid_argument("need 0 < edge_min < edge_max");
-  if (!(speed > 0 && homing_speed > 0)) throw std::invalid_argument("speeds must be > 0");
-  if (!(max_local_path > 0)) throw std::invalid_argument("max_local_path must be > 0");
-  if (lambda_length < 0 || lambda_direction < 0 || lambda_global < 0) throw std::invalid_argument("lambdas must be >= 0");
-  if (min_local_gain_m3 < 0 || frontier_gain_m3 < 0 || min_local_gain_m2 < 0 || frontier_gain_m2 < 0 ||
-      home_reserve_s < 0 || frontier_spacing < 0)
-    throw std::invalid_argument("gain thresholds, reserve and spacing must be >= 0");
+  core::ParamCheck check;
+  for (int a = 0; a < 3; ++a) check.range("local_half_extent", local_half_extent[a], {0.5, 100});
+  check.range("max_vertices", max_vertices, {2, 5000})
+      .range("max_samples", max_samples, {2, 100000})
+      .rule("max_samples", max_samples >= max_vertices, "must be >= max_vertices")
+      .range("edge_min", edge_min, {0.05, 10})
+      .range("edge_max", edge_max, {0.1, 20})
+      .rule("edge_max", edge_max > edge_min, "must be > edge_min")
+      .range("max_neighbours", max_neighbours, {0, 100})
+      .range("lambda_length", lambda_length, {0, 10})
+      .range("lambda_direction", lambda_direction, {0, 10})
+      .range("min_local_gain_m3", min_local_gain_m3, {0, 1e6})
+      .range("frontier_gain_m3", frontier_gain_m3, {0, 1e6})
+      .range("min_local_gain_m2", min_local_gain_m2, {0, 1e6})
+      .range("frontier_gain_m2", frontier_gain_m2, {0, 1e6})
+      .range("frontier_spacing", frontier_spacing, {0, 100})
+      .range("lambda_global", lambda_global, {0, 10})
+      .range("max_local_path", max_local_path, {0.1, 1000})
+      .range("speed", speed, {0.05, 20})
+      .range("homing_speed", homing_speed, {0.05, 20})
+      .range("home_reserve_s", home_reserve_s, {0, 1e5})
+      .done();
 }
 
 double PlannedPath::length() const {

@@ -40,6 +40,7 @@ struct ExplorationParams {
   double home_reserve_s = 30.0;                  ///< [s] margin kept when deciding to return home
   uint64_t seed = 1;
 
+  /// Throws core::ParamError naming the config key (in the planner's `exploration` section).
   void validate() const;
 };
 

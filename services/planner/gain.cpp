@@ -5,15 +5,22 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/params.hpp"
+
 namespace swap::planner {
 
 void GainParams::validate() const {
-  for (const auto* f : {&depth_sensor, &camera}) {
-    if (!(f->hfov > 0 && f->hfov <= 2 * M_PI)) throw std::invalid_argument("frustum hfov must be in (0, 2 pi]");
-    if (!(f->vfov > 0 && f->vfov <= M_PI)) throw std::invalid_argument("frustum vfov must be in (0, pi]");
-    if (!(f->range > 0)) throw std::invalid_argument("frustum range must be > 0");
-  }
-  if (!(ray_step > 0 && ray_step < 0.5)) throw std::invalid_argument("ray_step must be in (0, 0.5) rad");
+  // The angles are kept in radians but read in degrees (gain.*_deg): checked in degrees, so that an
+  // error reads in the unit of the key it names.
+  core::ParamCheck()
+      .range("depth_hfov_deg", core::radToDeg(depth_sensor.hfov), {1, 360})
+      .range("depth_vfov_deg", core::radToDeg(depth_sensor.vfov), {1, 180})
+      .range("depth_range", depth_sensor.range, {0.1, 200})
+      .range("camera_hfov_deg", core::radToDeg(camera.hfov), {1, 360})
+      .range("camera_vfov_deg", core::radToDeg(camera.vfov), {1, 180})
+      .range("camera_range", camera.range, {0.1, 200})
+      .range("ray_step_deg", core::radToDeg(ray_step), {0.1, 20})
+      .done();
 }
 
 CountedCells::CountedCells(const OccupancyGrid& grid, double range, size_t max_local_cells) {

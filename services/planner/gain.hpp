@@ -29,6 +29,7 @@ struct GainParams {
   Frustum camera{M_PI * 2 / 3, M_PI / 2, 7.0};       ///< for surface gain and camera marks
   double ray_step = 4.0 * M_PI / 180;                ///< [rad] angular spacing of the cast rays
 
+  /// Throws core::ParamError naming the config key (in the planner's `gain` section).
   void validate() const;
 };
 

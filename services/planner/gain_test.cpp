@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/params.hpp"
 #include "planner/test_maps.hpp"
 
 namespace swap::planner {
@@ -214,6 +215,23 @@ TEST(CountedCells, NoRayLeavesTheCubeAroundItsOrigin) {
   }
   EXPECT_LE(farthest, reach);
   EXPECT_GE(farthest, reach - 1);  // the bound is tight
+}
+
+TEST(GainParams, AnErrorNamesTheConfigKeyInItsUnit) {
+  GainParams params;
+  params.camera.hfov = core::degToRad(400);  // read from gain.camera_hfov_deg
+  try {
+    params.validate();
+    FAIL() << "expected core::ParamError";
+  } catch (const core::ParamError& e) {
+    EXPECT_EQ(e.key(), "camera_hfov_deg");
+    EXPECT_EQ(e.problem(), "must be in [1, 360] (got 400)");
+  }
+  params = GainParams{};  // the bounds pass as a file gives them, in degrees
+  params.depth_sensor.hfov = core::degToRad(360);
+  params.depth_sensor.vfov = core::degToRad(180);
+  params.ray_step = core::degToRad(0.1);
+  EXPECT_NO_THROW(params.validate());
 }
 
 }  // namespace

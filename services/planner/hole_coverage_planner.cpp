@@ -5,16 +5,26 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/params.hpp"
 #include "planner/camera_model.hpp"
 
 namespace swap::planner {
 
 void HoleCoverageParams::validate() const {
-  if (!(d_v_max > d_v_min && d_v_min > 0)) throw std::invalid_argument("need 0 < d_v_min < d_v_max");
-  if (!(theta_h_max > 0 && theta_h_max <= M_PI)) throw std::invalid_argument("theta_h_max must be in (0, pi]");
-  if (!(sensor_vfov > 0 && sensor_vfov <= M_PI)) throw std::invalid_argument("sensor_vfov must be in (0, pi]");
-  if (samples_per_edge < 1 || max_edges < 1 || graph_vertices < 2) throw std::invalid_argument("counts must be >= 1");
-  if (!(edge_max > 0 && speed > 0)) throw std::invalid_argument("edge_max and speed must be > 0");
+  // theta_h_max is read in degrees (theta_h_max_deg). sensor_vfov, edge_max and speed are the gain's
+  // and the exploration's, read and checked there: they go by their field names.
+  core::ParamCheck()
+      .range("d_v_max", d_v_max, {0.1, 100})
+      .range("d_v_min", d_v_min, {0.05, 100})
+      .rule("d_v_max", d_v_max > d_v_min, "must be > d_v_min")
+      .range("theta_h_max_deg", core::radToDeg(theta_h_max), {1, 180})
+      .above("sensor_vfov", sensor_vfov, 0, M_PI)
+      .range("samples_per_edge", samples_per_edge, {1, 10000})
+      .range("max_edges", max_edges, {1, 100000})
+      .range("graph_vertices", graph_vertices, {2, 100000})
+      .above("edge_max", edge_max, 0)
+      .above("speed", speed, 0)
+      .done();
 }
 
 double holeViewingAngle(const SemanticModel& s, const BoundaryEdge& e, const core::Vec3& viewpoint) {

@@ -8,28 +8,41 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/params.hpp"
 #include "planner/point_to_point.hpp"
 #include "tsp/solver.hpp"
 
 namespace swap::planner {
 
+// Keys and units are the planner config's inspection section (rates and angles in degrees).
 void InspectionParams::validate() const {
-  if (candidate_tours < 1) throw std::invalid_argument("candidate_tours must be >= 1");
-  if (!(top_share > 0 && top_share <= 1)) throw std::invalid_argument("top_share must be in (0, 1]");
-  if (graph_vertices < 2 || viewpoint_samples < 1 || yaw_samples < 1 || tries_per_face < 1 || candidate_rounds < 1)
-    throw std::invalid_argument(
-        "graph_vertices >= 2, viewpoint_samples, yaw_samples, tries_per_face and candidate_rounds >= 1");
-  if (!(roadmap_density >= 0) || max_roadmap_vertices < graph_vertices)
-    throw std::invalid_argument("roadmap_density must be >= 0 and max_roadmap_vertices >= graph_vertices");
-  if (!(edge_max > 0 && speed > 0 && yaw_rate > 0 && tsp_time_ms > 0))
-    throw std::invalid_argument("edge_max, speed, yaw_rate, tsp_time_ms must be > 0");
-  if (!(min_tour_share >= 0 && min_tour_share < 1)) throw std::invalid_argument("min_tour_share must be in [0, 1)");
-  if (!(cover_share > 0 && cover_share <= 1)) throw std::invalid_argument("cover_share must be in (0, 1]");
-  if (!(acceleration > 0)) throw std::invalid_argument("acceleration must be > 0");
-  if (!(camera.l_max > 0 && camera.hfov > 0 && camera.vfov > 0 && camera.theta_max > 0))
-    throw std::invalid_argument("camera l_max, fov and theta_max must be > 0");
-  if (!(min_view_distance >= 0 && min_view_distance < camera.l_max))
-    throw std::invalid_argument("min_view_distance must be in [0, l_max)");
+  core::ParamCheck()
+      .range("candidate_tours", candidate_tours, {1, 1000})
+      .range("top_share", top_share, {0.001, 1})
+      .range("graph_vertices", graph_vertices, {2, 100000})
+      .range("roadmap_density", roadmap_density, {0, 100})
+      .range("max_roadmap_vertices", max_roadmap_vertices, {2, 1000000})
+      .rule("max_roadmap_vertices", max_roadmap_vertices >= graph_vertices, "must be >= graph_vertices")
+      .range("viewpoint_samples", viewpoint_samples, {1, 100000})
+      .range("yaw_samples", yaw_samples, {1, 360})
+      .range("tries_per_face", tries_per_face, {1, 1000})
+      .range("candidate_rounds", candidate_rounds, {1, 10})
+      .range("edge_max", edge_max, {0.1, 20})
+      .range("box_margin", box_margin, {0, 50})
+      .range("min_view_distance", min_view_distance, {0, 10})
+      .rule("min_view_distance", min_view_distance < camera.l_max, "must be below l_max")
+      .range("occlusion_end_margin", occlusion_end_margin, {0, 10})
+      .above("speed", speed, 0, 100)
+      .range("yaw_rate_dps", core::radToDeg(yaw_rate), {1, 1000})
+      .range("tsp_time_ms", tsp_time_ms, {1, 60000})
+      .range("min_tour_share", min_tour_share, {0, 0.99})
+      .range("cover_share", cover_share, {0.01, 1})
+      .range("acceleration_mps2", acceleration, {0.01, 100})
+      .above("camera_hfov", camera.hfov, 0, 2 * M_PI)
+      .above("camera_vfov", camera.vfov, 0, M_PI)
+      .range("theta_i_max_deg", core::radToDeg(camera.theta_max), {1, 90})
+      .range("l_max", camera.l_max, {0.05, 100})
+      .done();
 }
 
 InspectionPlanner::InspectionPlanner(const InspectionParams& params, const CollisionParams& collision)

@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "core/params.hpp"
 
 namespace swap::planner {
 
 namespace {
 
-core::Vec3 vec3(const core::Config& c, const std::string& key, core::Range range) {
+core::Vec3 vec3(const core::Config& c, const std::string& key, core::Range range = {}) {
   const auto v = c.getDoubles(key, 3, range);
   return {v[0], v[1], v[2]};
 }
@@ -31,85 +35,84 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   PlannerNodeParams p;
   const auto mode = c.getChoice("mode", {"swap", "gbplanner", "gbplanner_mod"});
   p.mode = mode == "swap" ? PlannerMode::kSwap : mode == "gbplanner" ? PlannerMode::kGbplanner : PlannerMode::kGbplannerMod;
-  p.collision.robot_size = vec3(c, "robot.size", {0.01, 10});
-  p.collision.margin = c.getDouble("robot.margin", {0, 2});
-  p.collision.step = c.getDouble("collision.step", {0.01, 1});
-  p.collision.clear_radius = c.getDouble("collision.clear_radius", {0, 5});
+  // The ranges of the collision, exploration, gain and hole coverage parameters are their
+  // validate()'s, declared once there and checked at the end under each one's section.
+  p.collision.robot_size = vec3(c, "robot.size");
+  p.collision.margin = c.getDouble("robot.margin");
+  p.collision.step = c.getDouble("collision.step");
+  p.collision.clear_radius = c.getDouble("collision.clear_radius");
   auto& e = p.exploration;
-  e.local_half_extent = vec3(c, "exploration.local_half_extent", {0.5, 100});
-  e.max_vertices = static_cast<int>(c.getInt("exploration.max_vertices", {2, 5000}));
-  e.max_samples = static_cast<int>(c.getInt("exploration.max_samples", {2, 100000}));
-  e.edge_min = c.getDouble("exploration.edge_min", {0.05, 10});
-  e.edge_max = c.getDouble("exploration.edge_max", {0.1, 20});
-  e.max_neighbours = static_cast<int>(c.getInt("exploration.max_neighbours", {0, 100}));
-  e.lambda_length = c.getDouble("exploration.lambda_length", {0, 10});
-  e.lambda_direction = c.getDouble("exploration.lambda_direction", {0, 10});
-  e.min_local_gain_m3 = c.getDouble("exploration.min_local_gain_m3", {0, 1e6});
-  e.frontier_gain_m3 = c.getDouble("exploration.frontier_gain_m3", {0, 1e6});
-  e.min_local_gain_m2 = c.getDouble("exploration.min_local_gain_m2", {0, 1e6});
-  e.frontier_gain_m2 = c.getDouble("exploration.frontier_gain_m2", {0, 1e6});
-  e.frontier_spacing = c.getDouble("exploration.frontier_spacing", {0, 100});
-  e.lambda_global = c.getDouble("exploration.lambda_global", {0, 10});
-  e.max_local_path = c.getDouble("exploration.max_local_path", {0.1, 1000});
-  e.speed = c.getDouble("exploration.speed", {0.05, 20});
-  e.homing_speed = c.getDouble("exploration.homing_speed", {0.05, 20});
-  e.home_reserve_s = c.getDouble("exploration.home_reserve_s", {0, 1e5});
-  e.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
-  p.gain.depth_sensor.hfov = core::degToRad(c.getDouble("gain.depth_hfov_deg", {1, 360}));
-  p.gain.depth_sensor.vfov = core::degToRad(c.getDouble("gain.depth_vfov_deg", {1, 180}));
-  p.gain.depth_sensor.range = c.getDouble("gain.depth_range", {0.1, 200});
-  p.gain.camera.hfov = core::degToRad(c.getDouble("gain.camera_hfov_deg", {1, 360}));
-  p.gain.camera.vfov = core::degToRad(c.getDouble("gain.camera_vfov_deg", {1, 180}));
-  p.gain.camera.range = c.getDouble("gain.camera_range", {0.1, 200});
-  p.gain.ray_step = core::degToRad(c.getDouble("gain.ray_step_deg", {0.1, 20}));
+  e.local_half_extent = vec3(c, "exploration.local_half_extent");
+  e.max_vertices = c.getWhole("exploration.max_vertices");
+  e.max_samples = c.getWhole("exploration.max_samples");
+  e.edge_min = c.getDouble("exploration.edge_min");
+  e.edge_max = c.getDouble("exploration.edge_max");
+  e.max_neighbours = c.getWhole("exploration.max_neighbours");
+  e.lambda_length = c.getDouble("exploration.lambda_length");
+  e.lambda_direction = c.getDouble("exploration.lambda_direction");
+  e.min_local_gain_m3 = c.getDouble("exploration.min_local_gain_m3");
+  e.frontier_gain_m3 = c.getDouble("exploration.frontier_gain_m3");
+  e.min_local_gain_m2 = c.getDouble("exploration.min_local_gain_m2");
+  e.frontier_gain_m2 = c.getDouble("exploration.frontier_gain_m2");
+  e.frontier_spacing = c.getDouble("exploration.frontier_spacing");
+  e.lambda_global = c.getDouble("exploration.lambda_global");
+  e.max_local_path = c.getDouble("exploration.max_local_path");
+  e.speed = c.getDouble("exploration.speed");
+  e.homing_speed = c.getDouble("exploration.homing_speed");
+  e.home_reserve_s = c.getDouble("exploration.home_reserve_s");
+  e.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the planners take any seed: a file's range
+  p.gain.depth_sensor.hfov = core::degToRad(c.getDouble("gain.depth_hfov_deg"));
+  p.gain.depth_sensor.vfov = core::degToRad(c.getDouble("gain.depth_vfov_deg"));
+  p.gain.depth_sensor.range = c.getDouble("gain.depth_range");
+  p.gain.camera.hfov = core::degToRad(c.getDouble("gain.camera_hfov_deg"));
+  p.gain.camera.vfov = core::degToRad(c.getDouble("gain.camera_vfov_deg"));
+  p.gain.camera.range = c.getDouble("gain.camera_range");
+  p.gain.ray_step = core::degToRad(c.getDouble("gain.ray_step_deg"));
   p.validate_with_fcl = c.getBool("collision.validate_with_fcl");
   p.max_time_budget_s = c.getDouble("max_time_budget_s", {0, 3600});
   auto& in = p.inspection;
-  in.candidate_tours = static_cast<int>(c.getInt("inspection.candidate_tours", {1, 1000}));
-  in.top_share = c.getDouble("inspection.top_share", {0.001, 1});
-  in.graph_vertices = static_cast<int>(c.getInt("inspection.graph_vertices", {2, 100000}));
-  in.roadmap_density = c.getDouble("inspection.roadmap_density", {0, 100});
-  in.max_roadmap_vertices = static_cast<int>(c.getInt("inspection.max_roadmap_vertices", {2, 1000000}));
-  in.viewpoint_samples = static_cast<int>(c.getInt("inspection.viewpoint_samples", {1, 100000}));
-  in.yaw_samples = static_cast<int>(c.getInt("inspection.yaw_samples", {1, 360}));
-  in.tries_per_face = static_cast<int>(c.getInt("inspection.tries_per_face", {1, 1000}));
-  in.candidate_rounds = static_cast<int>(c.getInt("inspection.candidate_rounds", {1, 10}));
-  in.edge_max = c.getDouble("inspection.edge_max", {0.1, 20});
-  in.box_margin = c.getDouble("inspection.box_margin", {0, 50});
-  in.min_view_distance = c.getDouble("inspection.min_view_distance", {0, 10});
+  in.candidate_tours = c.getWhole("inspection.candidate_tours");
+  in.top_share = c.getDouble("inspection.top_share");
+  in.graph_vertices = c.getWhole("inspection.graph_vertices");
+  in.roadmap_density = c.getDouble("inspection.roadmap_density");
+  in.max_roadmap_vertices = c.getWhole("inspection.max_roadmap_vertices");
+  in.viewpoint_samples = c.getWhole("inspection.viewpoint_samples");
+  in.yaw_samples = c.getWhole("inspection.yaw_samples");
+  in.tries_per_face = c.getWhole("inspection.tries_per_face");
+  in.candidate_rounds = c.getWhole("inspection.candidate_rounds");
+  in.edge_max = c.getDouble("inspection.edge_max");
+  in.box_margin = c.getDouble("inspection.box_margin");
+  in.min_view_distance = c.getDouble("inspection.min_view_distance");
   in.speed = p.exploration.speed;
-  in.yaw_rate = core::degToRad(c.getDouble("inspection.yaw_rate_dps", {1, 1000}));
-  in.tsp_time_ms = c.getDouble("inspection.tsp_time_ms", {1, 60000});
-  in.min_tour_share = c.getDouble("inspection.min_tour_share", {0, 0.99});
-  in.cover_share = c.getDouble("inspection.cover_share", {0.01, 1});
-  in.acceleration = c.getDouble("inspection.acceleration_mps2", {0.01, 100});
+  in.yaw_rate = core::degToRad(c.getDouble("inspection.yaw_rate_dps"));
+  in.tsp_time_ms = c.getDouble("inspection.tsp_time_ms");
+  in.min_tour_share = c.getDouble("inspection.min_tour_share");
+  in.cover_share = c.getDouble("inspection.cover_share");
+  in.acceleration = c.getDouble("inspection.acceleration_mps2");
   in.camera.hfov = p.gain.camera.hfov;
   in.camera.vfov = p.gain.camera.vfov;
-  in.camera.theta_max = core::degToRad(c.getDouble("inspection.theta_i_max_deg", {1, 90}));
+  in.camera.theta_max = core::degToRad(c.getDouble("inspection.theta_i_max_deg"));
   p.r_min_px_per_cm2 = c.getDouble("inspection.r_min_px_per_cm2", {1e-4, 1e6});
   // Until the first camera view tells the image size, l_max is the config's.
-  in.camera.l_max = c.getDouble("inspection.l_max", {0.05, 100});
+  in.camera.l_max = c.getDouble("inspection.l_max");
   in.seed = p.exploration.seed;
   auto& hc = p.hole_coverage;
-  hc.d_v_max = c.getDouble("hole_coverage.d_v_max", {0.1, 100});
-  hc.d_v_min = c.getDouble("hole_coverage.d_v_min", {0.05, 100});
-  hc.theta_h_max = core::degToRad(c.getDouble("hole_coverage.theta_h_max_deg", {1, 180}));
+  hc.d_v_max = c.getDouble("hole_coverage.d_v_max");
+  hc.d_v_min = c.getDouble("hole_coverage.d_v_min");
+  hc.theta_h_max = core::degToRad(c.getDouble("hole_coverage.theta_h_max_deg"));
   hc.sensor_vfov = p.gain.depth_sensor.vfov;
-  hc.samples_per_edge = static_cast<int>(c.getInt("hole_coverage.samples_per_edge", {1, 10000}));
-  hc.max_edges = static_cast<int>(c.getInt("hole_coverage.max_edges", {1, 100000}));
-  hc.graph_vertices = static_cast<int>(c.getInt("hole_coverage.graph_vertices", {2, 100000}));
+  hc.samples_per_edge = c.getWhole("hole_coverage.samples_per_edge");
+  hc.max_edges = c.getWhole("hole_coverage.max_edges");
+  hc.graph_vertices = c.getWhole("hole_coverage.graph_vertices");
   hc.edge_max = p.exploration.edge_max;
   hc.speed = p.exploration.speed;
   hc.seed = p.exploration.seed;
-  try {
-    p.collision.validate();
-    p.exploration.validate();
-    p.gain.validate();
-    p.inspection.validate();
-    p.hole_coverage.validate();
-  } catch (const std::invalid_argument& err) {
-    c.fail("exploration", err.what());
-  }
+  core::validateConfig(c, [&] { p.collision.validate(); });
+  core::validateConfig(c, [&] { p.exploration.validate(); }, "exploration.");
+  core::validateConfig(c, [&] { p.gain.validate(); }, "gain.");
+  core::validateConfig(c, [&] { p.inspection.validate(); }, "inspection.");
+  // After the gain and the exploration: its sensor_vfov, edge_max and speed are theirs.
+  core::validateConfig(c, [&] { p.hole_coverage.validate(); }, "hole_coverage.");
   return p;
 }
 

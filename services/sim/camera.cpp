@@ -5,24 +5,21 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/params.hpp"
+
 namespace swap::sim {
-namespace {
-void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw std::invalid_argument("CameraParams: '" + field + "' " + problem);
-}
-}  // namespace
 
 void CameraParams::validate() const {
-  require(std::isfinite(horizontal_fov_deg) && horizontal_fov_deg > 0.0 && horizontal_fov_deg < 180.0,
-          "horizontal_fov_deg", "must be in (0, 180)");
-  require(std::isfinite(vertical_fov_deg) && vertical_fov_deg > 0.0 && vertical_fov_deg < 180.0, "vertical_fov_deg",
-          "must be in (0, 180)");
-  require(image_width_px > 0 && image_width_px <= 100000, "image_width_px", "must be in [1, 100000]");
-  require(image_height_px > 0 && image_height_px <= 100000, "image_height_px", "must be in [1, 100000]");
-  require(std::isfinite(max_range_m) && max_range_m > 0.0, "max_range_m", "must be > 0");
-  require(std::isfinite(r_min_px_per_cm2) && r_min_px_per_cm2 > 0.0, "r_min_px_per_cm2", "must be > 0");
-  require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "must be > 0");
-  require(mount.matrix().allFinite(), "mount", "must be finite");
+  core::ParamCheck()
+      .range("horizontal_fov_deg", horizontal_fov_deg, {1, 179})
+      .range("vertical_fov_deg", vertical_fov_deg, {1, 179})
+      .range("image_width_px", image_width_px, {1, 100000})
+      .range("image_height_px", image_height_px, {1, 100000})
+      .range("max_range_m", max_range_m, {0.1, 1000})
+      .range("r_min_px_per_cm2", r_min_px_per_cm2, {0.001, 1e6})
+      .range("rate_hz", rate_hz, {0.1, 100})
+      .rule("mount", mount.matrix().allFinite(), "must be finite")
+      .done();
 }
 
 CameraModel::CameraModel(CameraParams params) : params_(std::move(params)) {

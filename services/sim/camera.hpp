@@ -17,7 +17,8 @@ struct CameraParams {
   /// Camera pose in the body frame; the camera looks along its +x, y left, z up.
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
 
-  /// Throws std::invalid_argument naming the offending field.
+  /// Throws core::ParamError (a std::invalid_argument) naming the key in the sim config's `camera`
+  /// section.
   void validate() const;
 };
 

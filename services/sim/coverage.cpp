@@ -4,15 +4,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/params.hpp"
+
 namespace swap::sim {
 
 void CoverageParams::validate() const {
-  if (!(std::isfinite(max_element_area_m2) && max_element_area_m2 > 1e-6))
-    throw std::invalid_argument("CoverageParams: 'max_element_area_m2' must be > 1e-6");
-  if (!(std::isfinite(max_incidence_deg) && max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
-    throw std::invalid_argument("CoverageParams: 'max_incidence_deg' must be in (0, 90]");
-  if (!(std::isfinite(occlusion_epsilon_m) && occlusion_epsilon_m >= 0.0))
-    throw std::invalid_argument("CoverageParams: 'occlusion_epsilon_m' must be >= 0");
+  // max_incidence_deg is the config's theta_i_max_deg; occlusion_epsilon_m is not in the config.
+  core::ParamCheck()
+      .range("max_element_area_m2", max_element_area_m2, {1e-4, 10})
+      .range("theta_i_max_deg", max_incidence_deg, {1, 90})
+      .range("occlusion_epsilon_m", occlusion_epsilon_m, {0, core::Range{}.max})
+      .done();
 }
 
 void subdivideTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double max_area,

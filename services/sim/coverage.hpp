@@ -17,6 +17,8 @@ struct CoverageParams {
   double max_element_area_m2 = 0.05;  ///< semantic triangles are split until each piece is this small
   double max_incidence_deg = 45.0;    ///< theta_I_max: view ray vs outward normal, strictly less
   double occlusion_epsilon_m = 0.01;  ///< the occlusion ray stops this short of the element
+  /// Throws core::ParamError (a std::invalid_argument) naming the key in the sim config's `coverage`
+  /// section (max_incidence_deg is theta_i_max_deg there).
   void validate() const;
 };
 

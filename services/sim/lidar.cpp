@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/params.hpp"
+
 namespace swap::sim {
 namespace {
 
@@ -13,10 +15,6 @@ uint64_t splitmix64(uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
-}
-
-void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw std::invalid_argument("LidarParams: '" + field + "' " + problem);
 }
 
 }  // namespace
@@ -31,16 +29,16 @@ double hashedGaussian(uint64_t seed, uint64_t stream, uint64_t index) {
 }
 
 void LidarParams::validate() const {
-  require(std::isfinite(horizontal_fov_deg) && horizontal_fov_deg > 0.0 && horizontal_fov_deg <= 360.0,
-          "horizontal_fov_deg", "must be in (0, 360]");
-  require(std::isfinite(vertical_fov_deg) && vertical_fov_deg >= 0.0 && vertical_fov_deg <= 180.0,
-          "vertical_fov_deg", "must be in [0, 180]");
-  require(channels >= 1 && channels <= 4096, "channels", "must be in [1, 4096]");
-  require(points_per_revolution >= 1 && points_per_revolution <= 65536, "points_per_revolution", "must be in [1, 65536]");
-  require(std::isfinite(max_range_m) && max_range_m > 0.0, "max_range_m", "must be > 0");
-  require(std::isfinite(range_noise_sigma_m) && range_noise_sigma_m >= 0.0, "range_noise_sigma_m", "must be >= 0");
-  require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "must be > 0");
-  require(mount.matrix().allFinite(), "mount", "must be finite");
+  core::ParamCheck()
+      .range("horizontal_fov_deg", horizontal_fov_deg, {1, 360})
+      .range("vertical_fov_deg", vertical_fov_deg, {1, 180})
+      .range("channels", channels, {1, 1024})
+      .range("points_per_revolution", points_per_revolution, {1, 16384})
+      .range("max_range_m", max_range_m, {0.5, 1000})
+      .range("range_noise_sigma_m", range_noise_sigma_m, {0, 1})
+      .range("rate_hz", rate_hz, {0.1, 100})
+      .rule("mount", mount.matrix().allFinite(), "must be finite")
+      .done();
 }
 
 size_t SegmentedScan::returnCount() const {

@@ -20,7 +20,8 @@ struct LidarParams {
   uint64_t seed = 1;                   ///< noise seed; scans are reproducible from (seed, seq)
   Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();  ///< sensor pose in the body frame
 
-  /// Throws std::invalid_argument naming the offending field.
+  /// Throws core::ParamError (a std::invalid_argument) naming the key in the sim config's `lidar`
+  /// section (the seed's range is the file's).
   void validate() const;
 };
 

@@ -30,8 +30,7 @@ TEST(Lidar, HitsKnownBoxAtKnownRangesWithSemanticIds) {
   const World w = knownWorld();
   const RayCaster caster(w.soup);
   LidarParams p;
-  p.channels = 1;
-  p.vertical_fov_deg = 0.0;
+  p.channels = 1;               // one ray plane, level whatever the vertical FOV
   p.points_per_revolution = 4;  // azimuths -180, -90, 0, 90 deg
   p.max_range_m = 20.0;
   const Lidar lidar(caster, p);
@@ -61,7 +60,6 @@ TEST(Lidar, PoseAndMountMoveTheRays) {
   const RayCaster caster(w.soup);
   LidarParams p;
   p.channels = 1;
-  p.vertical_fov_deg = 0.0;
   p.points_per_revolution = 4;
   p.mount.translation() = Eigen::Vector3d(0.5, 0, 0);  // sensor 0.5 m ahead of the body centre
   const Lidar lidar(caster, p);

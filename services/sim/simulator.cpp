@@ -1,47 +1,48 @@
 #include "sim/simulator.hpp"
 
+#include <cstdint>
+
 #include "core/config.hpp"
+#include "core/params.hpp"
 
 namespace swap::sim {
 
 SimulatorParams SimulatorParams::fromConfig(const core::Config& c) {
   SimulatorParams p;
+  // The sensors', the vehicle's and the coverage's ranges are their validate()'s, declared once
+  // there and checked below under each one's section.
   auto& l = p.lidar;
-  l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg", {1, 360});
-  l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg", {1, 180});
-  l.channels = static_cast<int>(c.getInt("lidar.channels", {1, 1024}));
-  l.points_per_revolution = static_cast<int>(c.getInt("lidar.points_per_revolution", {1, 16384}));
-  l.max_range_m = c.getDouble("lidar.max_range_m", {0.5, 1000});
-  l.range_noise_sigma_m = c.getDouble("lidar.range_noise_sigma_m", {0, 1});
-  l.rate_hz = c.getDouble("lidar.rate_hz", {0.1, 100});
-  l.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
+  l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg");
+  l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg");
+  l.channels = c.getWhole("lidar.channels");
+  l.points_per_revolution = c.getWhole("lidar.points_per_revolution");
+  l.max_range_m = c.getDouble("lidar.max_range_m");
+  l.range_noise_sigma_m = c.getDouble("lidar.range_noise_sigma_m");
+  l.rate_hz = c.getDouble("lidar.rate_hz");
+  l.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the lidar takes any seed: a file's range
   auto& cam = p.camera;
-  cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg", {1, 179});
-  cam.vertical_fov_deg = c.getDouble("camera.vertical_fov_deg", {1, 179});
-  cam.image_width_px = static_cast<int>(c.getInt("camera.image_width_px", {1, 100000}));
-  cam.image_height_px = static_cast<int>(c.getInt("camera.image_height_px", {1, 100000}));
-  cam.max_range_m = c.getDouble("camera.max_range_m", {0.1, 1000});
-  cam.r_min_px_per_cm2 = c.getDouble("camera.r_min_px_per_cm2", {0.001, 1e6});
-  cam.rate_hz = c.getDouble("camera.rate_hz", {0.1, 100});
+  cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg");
+  cam.vertical_fov_deg = c.getDouble("camera.vertical_fov_deg");
+  cam.image_width_px = c.getWhole("camera.image_width_px");
+  cam.image_height_px = c.getWhole("camera.image_height_px");
+  cam.max_range_m = c.getDouble("camera.max_range_m");
+  cam.r_min_px_per_cm2 = c.getDouble("camera.r_min_px_per_cm2");
+  cam.rate_hz = c.getDouble("camera.rate_hz");
   auto& v = p.vehicle;
-  v.max_speed_mps = c.getDouble("vehicle.max_speed_mps", {0.01, 50});
-  v.max_acceleration_mps2 = c.getDouble("vehicle.max_acceleration_mps2", {0.01, 50});
-  v.max_yaw_rate_dps = c.getDouble("vehicle.max_yaw_rate_dps", {1, 1000});
-  const auto gimbal = c.getDoubles("vehicle.gimbal_pitch_range_deg", 2, {-90, 90});
+  v.max_speed_mps = c.getDouble("vehicle.max_speed_mps");
+  v.max_acceleration_mps2 = c.getDouble("vehicle.max_acceleration_mps2");
+  v.max_yaw_rate_dps = c.getDouble("vehicle.max_yaw_rate_dps");
+  const auto gimbal = c.getDoubles("vehicle.gimbal_pitch_range_deg", 2);
   v.gimbal_min_pitch_deg = gimbal[0];
   v.gimbal_max_pitch_deg = gimbal[1];
-  v.gimbal_rate_dps = c.getDouble("vehicle.gimbal_rate_dps", {1, 1000});
-  p.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg", {1, 90});
-  p.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2", {1e-4, 10});
+  v.gimbal_rate_dps = c.getDouble("vehicle.gimbal_rate_dps");
+  p.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg");
+  p.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2");
   p.threads = static_cast<int>(c.getInt("threads", {0, 256}));
-  try {
-    p.lidar.validate();
-    p.camera.validate();
-    p.vehicle.validate();
-    p.coverage.validate();
-  } catch (const std::invalid_argument& e) {
-    c.fail("lidar/camera/vehicle/coverage", e.what());
-  }
+  core::validateConfig(c, [&] { p.lidar.validate(); }, "lidar.");
+  core::validateConfig(c, [&] { p.camera.validate(); }, "camera.");
+  core::validateConfig(c, [&] { p.vehicle.validate(); }, "vehicle.");
+  core::validateConfig(c, [&] { p.coverage.validate(); }, "coverage.");
   return p;
 }
 

@@ -5,25 +5,24 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/params.hpp"
+
 namespace swap::sim {
-namespace {
-void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw std::invalid_argument("VehicleParams: '" + field + "' " + problem);
-}
-}  // namespace
 
 void VehicleParams::validate() const {
-  require(std::isfinite(max_speed_mps) && max_speed_mps > 0.0, "max_speed_mps", "must be > 0");
-  require(std::isfinite(max_acceleration_mps2) && max_acceleration_mps2 > 0.0, "max_acceleration_mps2", "must be > 0");
-  require(std::isfinite(max_yaw_rate_dps) && max_yaw_rate_dps > 0.0, "max_yaw_rate_dps", "must be > 0");
-  require(std::isfinite(yaw_tolerance_deg) && yaw_tolerance_deg > 0.0, "yaw_tolerance_deg", "must be > 0");
-  require(box_size.allFinite() && box_size.minCoeff() > 0.0, "box_size", "must be > 0");
-  require(std::isfinite(collision_check_step_m) && collision_check_step_m > 0.0, "collision_check_step_m", "must be > 0");
-  require(std::isfinite(gimbal_min_pitch_deg) && gimbal_min_pitch_deg >= -90.0 && gimbal_min_pitch_deg <= 0.0,
-          "gimbal_min_pitch_deg", "must be in [-90, 0]");
-  require(std::isfinite(gimbal_max_pitch_deg) && gimbal_max_pitch_deg >= 0.0 && gimbal_max_pitch_deg <= 90.0,
-          "gimbal_max_pitch_deg", "must be in [0, 90]");
-  require(std::isfinite(gimbal_rate_dps) && gimbal_rate_dps > 0.0, "gimbal_rate_dps", "must be > 0");
+  // The gimbal's elevation range is one key, [min, max]; yaw_tolerance_deg, box_size and
+  // collision_check_step_m are not in the config and go by their field names.
+  core::ParamCheck check;
+  check.range("max_speed_mps", max_speed_mps, {0.01, 50})
+      .range("max_acceleration_mps2", max_acceleration_mps2, {0.01, 50})
+      .range("max_yaw_rate_dps", max_yaw_rate_dps, {1, 1000})
+      .above("yaw_tolerance_deg", yaw_tolerance_deg, 0);
+  for (int a = 0; a < 3; ++a) check.above("box_size", box_size[a], 0);
+  check.above("collision_check_step_m", collision_check_step_m, 0)
+      .range("gimbal_pitch_range_deg", gimbal_min_pitch_deg, {-90, 0})
+      .range("gimbal_pitch_range_deg", gimbal_max_pitch_deg, {0, 90})
+      .range("gimbal_rate_dps", gimbal_rate_dps, {1, 1000})
+      .done();
 }
 
 VehicleModel::VehicleModel(VehicleParams params, const Pose4& start, const CollisionChecker* checker,

@@ -22,6 +22,8 @@ struct VehicleParams {
   double gimbal_rate_dps = 120.0;                  ///< gimbal slew rate
   Eigen::Vector3d box_size{0.38, 0.38, 0.24};      ///< collision box, yaw aligned
   double collision_check_step_m = 0.05;            ///< longest motion between two collision checks
+  /// Throws core::ParamError (a std::invalid_argument) naming the key in the sim config's `vehicle`
+  /// section (the gimbal's two under gimbal_pitch_range_deg).
   void validate() const;
 };
 
