@@ -162,8 +162,12 @@ __attribute__((target("avx2"))) inline __m256i interleavedKeyBits(const __m256i 
 /// side by side, and no branch depends on which axis a ray steps along. Visits as castRange
 /// does; with a block grid, the four lanes' word indices and bit masks are computed in the
 /// vector registers too, leaving only the stores to each lane.
+///
+/// One function over the 100-line rule on purpose: split into always-inlined steps (the four
+/// lanes' registers in structs) it cast 6 % slower in the mapping benchmark (BENCHMARKS.md).
 template <class Grid, class StartNext, class Visit>
-__attribute__((target("avx2"))) void castFourWide(const Grid& grid, StartNext&& start_next, Visit&& visit) {
+__attribute__((target("avx2"))) void castFourWide(const Grid& grid, StartNext&& start_next,  // NOLINT(readability-function-size)
+                                                  Visit&& visit) {
   alignas(32) int64_t cur[3][4], step[3][4], to_end[3][4], room[3][4];
   alignas(32) double t[3][4], t_delta[3][4], max_t[4];
   const auto load = [&](unsigned j) {
@@ -663,6 +667,16 @@ struct Integrator::UpdateContext {
   size_t whole_node_updates = 0;         // updates applied to a whole node at once
 };
 
+/// One subtree below the parallel pass's cut: its updates, its node and its change slots.
+struct Integrator::UpdateTask {
+  const uint64_t* begin;
+  const uint64_t* end;
+  octomap::OcTreeNode* node;
+  bool created;
+  ChangedVoxel* changed_begin;  // the task's change slots (null: changes not recorded)
+  ChangedVoxel* changed_end;    // after its last change
+};
+
 namespace {
 
 /// End of the run of sorted codes from `p` that share `*p`'s bits from `shift` up (one subtree).
@@ -723,19 +737,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     slots = change_slots_.data();
   }
   ChangedVoxel* first_change = slots;
-
-  if (tree_.getRoot() == nullptr) {
-    // OctoMap creates its root only inside its own update calls: apply the first update that way
-    // (lazily; the pass below fixes the inner nodes) and skip it in the pass.
-    const uint64_t first = updates_.front();
-    const octomap::OcTreeKey key = morton::decode(first >> 1);
-    octomap::OcTreeNode* leaf = tree_.updateNode(key, (first & 1) ? hit_log_ : miss_log_, true);
-    const VoxelClass after = classOf(tree_, leaf);
-    --stats_.unknown_voxels;
-    ++(after == VoxelClass::kOccupied ? stats_.occupied_voxels : stats_.free_voxels);
-    if (slots) *first_change++ = {key, VoxelClass::kUnknown, after, leaf->getLogOdds()};
-    presets_code_ = first;
-  }
+  if (tree_.getRoot() == nullptr) first_change = applyFirstToEmptyTree(slots);
 
   UpdateContext main_ctx;
   if (slots) result.changed.assign(slots, first_change);
@@ -745,72 +747,7 @@ void Integrator::applyUpdates(IntegrationResult& result) {
     updateRecurs(tree_.getRoot(), 0, false, updates_.data(), updates_.data() + n, main_ctx);
     if (slots) result.changed.insert(result.changed.end(), slots + 1, main_ctx.changed);
   } else {
-    // Parallel pass: cut the tree at a depth with enough subtrees, build the paths down to the
-    // cut on this thread, let the threads update whole subtrees (dynamic scheduling), then
-    // prune / refresh the levels above the cut here.
-    const unsigned cut = splitDepth(updates_, size_t(threads) * 32);
-    struct Task {
-      const uint64_t* begin;
-      const uint64_t* end;
-      octomap::OcTreeNode* node;
-      bool created;
-      ChangedVoxel* changed_begin;  // the task's change slots (null: changes not recorded)
-      ChangedVoxel* changed_end;    // after its last change
-    };
-    std::vector<Task> tasks;
-    const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
-    for (const uint64_t* p = updates_.data(), *end = p + n; p != end;) {
-      const uint64_t* q = subtreeEnd(p, end, cut_shift);
-      octomap::OcTreeNode* node = tree_.getRoot();
-      bool created = false;
-      for (unsigned depth = 0; depth < cut; ++depth) {
-        const unsigned pos = unsigned(*p >> (3 * (kTreeDepth - 1 - depth) + 1)) & 7u;
-        if (!tree_.nodeChildExists(node, pos)) {
-          if (!created && !tree_.nodeHasChildren(node)) {
-            // Pruned: expand (re-pruned below if nothing changes, so the end state is stock's).
-            map::detail::expand(node, main_ctx.node_delta);
-          } else {
-            map::detail::createChild(node, pos, main_ctx.node_delta);
-            node = tree_.getNodeChild(node, pos);
-            created = true;
-            continue;
-          }
-        }
-        node = tree_.getNodeChild(node, pos);
-        created = false;
-      }
-      tasks.push_back({p, q, node, created, slots ? slots + 1 + (p - updates_.data()) : nullptr, nullptr});
-      p = q;
-    }
-    std::atomic<size_t> next_task{0};
-    std::vector<UpdateContext> contexts(threads);
-    const auto worker = [&](unsigned t) {
-      UpdateContext& ctx = contexts[t];
-      for (size_t i = next_task.fetch_add(1); i < tasks.size(); i = next_task.fetch_add(1)) {
-        Task& task = tasks[i];
-        ctx.changed = task.changed_begin;
-        updateRecurs(task.node, cut, task.created, task.begin, task.end, ctx);
-        task.changed_end = ctx.changed;
-      }
-    };
-    {
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
-      worker(0);
-      for (auto& th : pool) th.join();
-    }
-    refreshAbove(tree_.getRoot(), 0, cut, updates_.data(), updates_.data() + n, main_ctx);
-    for (const UpdateContext& ctx : contexts) {
-      main_ctx.node_delta += ctx.node_delta;
-      for (int c = 0; c < 3; ++c) main_ctx.class_delta[c] += ctx.class_delta[c];
-      main_ctx.whole_node_updates += ctx.whole_node_updates;
-    }
-    if (slots) {
-      size_t total = result.changed.size();
-      for (const Task& task : tasks) total += size_t(task.changed_end - task.changed_begin);
-      result.changed.reserve(total);
-      for (const Task& task : tasks) result.changed.insert(result.changed.end(), task.changed_begin, task.changed_end);
-    }
+    applyInParallel(threads, slots, main_ctx, result);
   }
   map::detail::commitNodeDelta(tree_, main_ctx.node_delta);
   stats_.unknown_voxels = uint64_t(int64_t(stats_.unknown_voxels) + main_ctx.class_delta[0]);
@@ -819,6 +756,94 @@ void Integrator::applyUpdates(IntegrationResult& result) {
   presets_code_ = ~uint64_t(0);
   result.whole_node_updates = main_ctx.whole_node_updates;
   result.update_ms = msSince(t0);
+}
+
+ChangedVoxel* Integrator::applyFirstToEmptyTree(ChangedVoxel* slot) {
+  // OctoMap creates its root only inside its own update calls: apply the first update that way
+  // (lazily; the pass fixes the inner nodes) and skip it in the pass.
+  const uint64_t first = updates_.front();
+  const octomap::OcTreeKey key = morton::decode(first >> 1);
+  octomap::OcTreeNode* leaf = tree_.updateNode(key, (first & 1) ? hit_log_ : miss_log_, true);
+  const VoxelClass after = classOf(tree_, leaf);
+  --stats_.unknown_voxels;
+  ++(after == VoxelClass::kOccupied ? stats_.occupied_voxels : stats_.free_voxels);
+  if (slot) *slot++ = {key, VoxelClass::kUnknown, after, leaf->getLogOdds()};
+  presets_code_ = first;
+  return slot;
+}
+
+void Integrator::applyInParallel(unsigned threads, ChangedVoxel* slots, UpdateContext& main_ctx,
+                                 IntegrationResult& result) {
+  // Cut the tree at a depth with enough subtrees, build the paths down to the cut on this
+  // thread, let the threads update whole subtrees (dynamic scheduling), then prune / refresh the
+  // levels above the cut here.
+  const unsigned cut = splitDepth(updates_, size_t(threads) * 32);
+  std::vector<UpdateTask> tasks = tasksBelowCut(cut, slots, main_ctx);
+  const std::vector<UpdateContext> contexts = runUpdateTasks(tasks, cut, threads);
+  refreshAbove(tree_.getRoot(), 0, cut, updates_.data(), updates_.data() + updates_.size(), main_ctx);
+  for (const UpdateContext& ctx : contexts) {
+    main_ctx.node_delta += ctx.node_delta;
+    for (int c = 0; c < 3; ++c) main_ctx.class_delta[c] += ctx.class_delta[c];
+    main_ctx.whole_node_updates += ctx.whole_node_updates;
+  }
+  if (slots) {
+    size_t total = result.changed.size();
+    for (const UpdateTask& task : tasks) total += size_t(task.changed_end - task.changed_begin);
+    result.changed.reserve(total);
+    for (const UpdateTask& task : tasks) {
+      result.changed.insert(result.changed.end(), task.changed_begin, task.changed_end);
+    }
+  }
+}
+
+std::vector<Integrator::UpdateTask> Integrator::tasksBelowCut(unsigned cut, ChangedVoxel* slots,
+                                                              UpdateContext& main_ctx) {
+  std::vector<UpdateTask> tasks;
+  const unsigned cut_shift = 3 * (kTreeDepth - cut) + 1;
+  for (const uint64_t *p = updates_.data(), *end = p + updates_.size(); p != end;) {
+    const uint64_t* q = subtreeEnd(p, end, cut_shift);
+    octomap::OcTreeNode* node = tree_.getRoot();
+    bool created = false;
+    for (unsigned depth = 0; depth < cut; ++depth) {
+      const unsigned pos = unsigned(*p >> (3 * (kTreeDepth - 1 - depth) + 1)) & 7u;
+      if (!tree_.nodeChildExists(node, pos)) {
+        if (!created && !tree_.nodeHasChildren(node)) {
+          // Pruned: expand (re-pruned below if nothing changes, so the end state is stock's).
+          map::detail::expand(node, main_ctx.node_delta);
+        } else {
+          map::detail::createChild(node, pos, main_ctx.node_delta);
+          node = tree_.getNodeChild(node, pos);
+          created = true;
+          continue;
+        }
+      }
+      node = tree_.getNodeChild(node, pos);
+      created = false;
+    }
+    tasks.push_back({p, q, node, created, slots ? slots + 1 + (p - updates_.data()) : nullptr, nullptr});
+    p = q;
+  }
+  return tasks;
+}
+
+std::vector<Integrator::UpdateContext> Integrator::runUpdateTasks(std::vector<UpdateTask>& tasks, unsigned cut,
+                                                                  unsigned threads) {
+  std::atomic<size_t> next_task{0};
+  std::vector<UpdateContext> contexts(threads);
+  const auto worker = [&](unsigned t) {
+    UpdateContext& ctx = contexts[t];
+    for (size_t i = next_task.fetch_add(1); i < tasks.size(); i = next_task.fetch_add(1)) {
+      UpdateTask& task = tasks[i];
+      ctx.changed = task.changed_begin;
+      updateRecurs(task.node, cut, task.created, task.begin, task.end, ctx);
+      task.changed_end = ctx.changed;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+  return contexts;
 }
 
 void Integrator::refreshAbove(octomap::OcTreeNode* node, unsigned depth, unsigned cut, const uint64_t* begin,

@@ -102,6 +102,7 @@ class Integrator {
 
  private:
   struct UpdateContext;
+  struct UpdateTask;
   struct ScratchBox;
   struct BlockGrid;
   using TimePoint = std::chrono::steady_clock::time_point;
@@ -119,6 +120,15 @@ class Integrator {
   void castRange(const ValidatedCloud& cloud, const octomap::OcTreeKey& origin_key, const ScratchBox& sb,
                  const Grid& grid, size_t begin, size_t end, Visit&& visit) const;
   void applyUpdates(IntegrationResult& result);
+  /// Applies updates_.front() to an empty tree through OctoMap, which creates the root; returns
+  /// the change slot after the one it fills (null if changes are not recorded).
+  ChangedVoxel* applyFirstToEmptyTree(ChangedVoxel* slot);
+  /// The tree pass on `threads` threads, one subtree below a cut at a time.
+  void applyInParallel(unsigned threads, ChangedVoxel* slots, UpdateContext& main_ctx, IntegrationResult& result);
+  /// The subtrees at depth `cut` that updates_ falls into, with the paths to them built.
+  std::vector<UpdateTask> tasksBelowCut(unsigned cut, ChangedVoxel* slots, UpdateContext& main_ctx);
+  /// Runs `tasks` on `threads` threads; returns each thread's context.
+  std::vector<UpdateContext> runUpdateTasks(std::vector<UpdateTask>& tasks, unsigned cut, unsigned threads);
   /// Applies [begin, end) below `node`; true if anything below it changed.
   bool updateRecurs(octomap::OcTreeNode* node, unsigned depth, bool node_created, const uint64_t* begin,
                     const uint64_t* end, UpdateContext& ctx);

@@ -4,7 +4,7 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)  # no CMake target: ${OMPL_INCLUDE_DIRS} / ${OMPL_LIBRARIES}
 
 add_library(swap_planner_core occupancy_grid.cpp collision.cpp graph.cpp gain.cpp exploration_planner.cpp
-  inspection_planner.cpp hole_coverage_planner.cpp point_to_point.cpp)
+  plan_types.cpp inspection_planner.cpp hole_coverage_planner.cpp point_to_point.cpp)
 add_library(swap::planner_core ALIAS swap_planner_core)
 target_include_directories(swap_planner_core PUBLIC ${PROJECT_SOURCE_DIR}/services ${OCTOMAP_INCLUDE_DIRS})
 target_include_directories(swap_planner_core PRIVATE ${OMPL_INCLUDE_DIRS})

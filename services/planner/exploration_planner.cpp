@@ -48,12 +48,6 @@ void ExplorationParams::validate() const {
       .done();
 }
 
-double PlannedPath::length() const {
-  double l = 0;
-  for (size_t i = 0; i + 1 < points.size(); ++i) l += (points[i + 1] - points[i]).norm();
-  return l;
-}
-
 ExplorationPlanner::ExplorationPlanner(const ExplorationParams& params, const CollisionParams& collision,
                                        const GainParams& gain, GainKind kind)
     : params_(params), collision_params_(collision), gain_params_(gain), kind_(kind), rng_(params.seed) {

@@ -7,7 +7,6 @@
 #include <memory>
 #include <optional>
 #include <random>
-#include <chrono>
 #include <string>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "planner/gain.hpp"
 #include "planner/graph.hpp"
 #include "planner/occupancy_grid.hpp"
+#include "planner/plan_types.hpp"
 
 namespace swap::planner {
 
@@ -50,35 +50,6 @@ struct ExplorationRequest {
   double time_left_s = 1e9;  ///< [s] mission time left; triggers return home
   std::optional<core::Vec3> home;  ///< the mission's home (else the first position planned from)
 };
-
-struct PlannedPath {
-  std::vector<core::Vec3> points;
-  std::vector<double> yaws;
-  std::vector<double> pitches;  ///< camera elevation per point [rad]; empty = level
-  double length() const;
-};
-
-enum class PlanOutcome { kFound, kNoGain, kNoPath, kMapNotReady };
-
-/// Ends a plan: `result` gets the outcome, the reason and its compute time since `started`.
-template <class Result>
-Result finishPlan(Result& result, PlanOutcome outcome, const std::string& reason,
-                  std::chrono::steady_clock::time_point started) {
-  result.outcome = outcome;
-  result.reason = reason;
-  result.compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return result;
-}
-
-inline const char* outcomeName(PlanOutcome o) {
-  switch (o) {
-    case PlanOutcome::kFound: return "found";
-    case PlanOutcome::kNoGain: return "no_gain";
-    case PlanOutcome::kNoPath: return "no_path";
-    case PlanOutcome::kMapNotReady: return "map_not_ready";
-  }
-  return "?";
-}
 
 struct ExplorationResult {
   PlanOutcome outcome = PlanOutcome::kNoPath;

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "planner/collision.hpp"
-#include "planner/exploration_planner.hpp"
 #include "planner/graph.hpp"
+#include "planner/plan_types.hpp"
 #include "planner/semantic_model.hpp"
 
 namespace swap::planner {

@@ -16,8 +16,8 @@
 
 #include "planner/camera_model.hpp"
 #include "planner/collision.hpp"
-#include "planner/exploration_planner.hpp"
 #include "planner/graph.hpp"
+#include "planner/plan_types.hpp"
 #include "planner/semantic_model.hpp"
 
 namespace swap::planner {
