@@ -31,6 +31,8 @@ def parse_args():
     p.add_argument("--planner", default="swap", choices=["swap", "gbplanner", "gbplanner_mod"])
     p.add_argument("--camera", default="gimbal", choices=["gimbal", "level"],
                    help="gimbal: config/sim.yaml's pitch gimbal; level: the paper's fixed level camera")
+    p.add_argument("--vehicle", default="sim", choices=["sim", "px4"],
+                   help="sim: the simulator flies the paths; px4: an emulated PX4 flown by swap_vehicle_px4")
     p.add_argument("--duration", type=float, default=1850.0, help="mission seconds (default 1850)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--out", default=None, help="report directory (default out/<planner>-<world>)")
@@ -158,13 +160,16 @@ def main():
         if a.planner != "swap":
             supervisor.append("--exploration-only")
         s.start("supervisor", supervisor)
-        for n in ("mapping", "meshing", "planner", "supervisor"):
+        if a.vehicle == "px4":  # the vehicle bridge, flying swap_sim's emulated PX4 over PX4's DDS topics
+            s.start("vehicle_px4", [b("swap_vehicle_px4"), "--bounds-world", a.world])
+        for n in ("mapping", "meshing", "planner", "supervisor") + (("vehicle_px4",) if a.vehicle == "px4" else ()):
             s.wait_ready(n)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
                         f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
                         "--state-dir", f"{out}/state/sim"]
                 + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate is not None else [])
-                + (["--gimbal", "0:0"] if a.camera == "level" else []))
+                + (["--gimbal", "0:0"] if a.camera == "level" else [])
+                + (["--vehicle", "px4"] if a.vehicle == "px4" else []))
         s.wait_ready("sim")
         # swapctl watch ends when the mission status says done or aborted.
         watch_out = open(os.path.join(out, "logs", "watch.log"), "w") if a.quiet else None
@@ -186,7 +191,7 @@ def main():
                 watch.kill()
                 raise RuntimeError(f"mission not done after {a.wall_timeout:.0f} s wall (see {out}/logs)")
             time.sleep(0.5)
-        subprocess.run([b("swapctl"), "export", out, "--timeout", "4"], env=env, check=False,
+        subprocess.run([b("swapctl"), "export", out, "--timeout", "30"], env=env, check=False,
                        stdout=open(os.path.join(out, "logs", "export.log"), "w"), stderr=subprocess.STDOUT)
     finally:
         s.stop()
@@ -221,6 +226,7 @@ def report(a, out, wall, services):
     summary = {
         "planner": a.planner,
         "camera": a.camera,
+        "vehicle": a.vehicle,
         "world": a.world,
         "seed": a.seed,
         "duration_s": a.duration,
@@ -230,6 +236,8 @@ def report(a, out, wall, services):
         "explored_volume_m3": float(cov_rows[-1]["explored_volume_m3"]) if cov_rows else None,
         "distance_m": sim_summary.get("distance_m"),
         "collisions": sim_summary.get("collisions"),
+        "geofence_violations": sim_summary.get("geofence_violations"),
+        "px4": sim_summary.get("px4"),
         # Ground truth per semantic, from the simulator (the supervisor's estimates: "semantics").
         "per_semantic": sim_summary.get("semantics"),
         "mode_changes": len(timeline),

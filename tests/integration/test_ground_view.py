@@ -187,7 +187,7 @@ def test():
 
         # Replay: the report swapctl export writes, served from the files alone.
         report = os.path.join(group.dir, "report")
-        export = group.start("swapctl-export", [os.path.join(args.bin, "swapctl"), "export", report, "--timeout", "3"],
+        export = group.start("swapctl-export", [os.path.join(args.bin, "swapctl"), "export", report, "--timeout", "20"],
                              exits_by_itself=True)
         group.expect_exit(export, 0, timeout=30)
         meshes = len([f for f in os.listdir(os.path.join(report, "meshes")) if f.endswith(".ply")])

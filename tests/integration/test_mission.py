@@ -132,7 +132,7 @@ def test():
             procs["meshing"].popen.send_signal(signal.SIGCONT)
         group.wait_for_output(supervisor, "mission done", timeout=900)
         wall = time.monotonic() - t_start
-        export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "3"],
+        export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "20"],
                              exits_by_itself=True)
         group.expect_exit(export, 0, timeout=60)
         if args.secure:

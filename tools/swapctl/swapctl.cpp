@@ -355,8 +355,18 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
         std::lock_guard<std::mutex> lock(mutex);
         if (!snapshot || s.seq() > snapshot->seq()) snapshot = s;
       });
-  // Latched topics arrive right after discovery; give them the timeout.
-  std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+  // Latched topics arrive right after discovery, which a loaded host can stretch to seconds: wait for
+  // the status and the map, then until no new mesh has come for a while, at most the timeout.
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  auto last_mesh = Clock::now();
+  std::size_t mesh_count = 0;
+  while (Clock::now() < deadline && !g_interrupted) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::scoped_lock lock(mutex, l.mutex);
+    if (meshes.size() != mesh_count) mesh_count = meshes.size(), last_mesh = Clock::now();
+    if (snapshot && l.last_status && Clock::now() - last_mesh > std::chrono::seconds(2)) break;
+  }
   fs::create_directories(dir / "meshes");
   std::lock_guard<std::mutex> lock(mutex);
   std::lock_guard<std::mutex> lock2(l.mutex);
