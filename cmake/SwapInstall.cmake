@@ -7,10 +7,10 @@
 #   /lib/systemd/system/swap-*.{service,target}, /usr/lib/sysusers.d/swap.conf
 include(GNUInstallDirs)
 
-set(SWAP_INSTALLED_PROGRAMS swap_sim swap_mapping swap_meshing swap_planner swap_supervisor swap_ground swapctl)
+set(SWAP_INSTALLED_PROGRAMS swap_sim swap_mapping swap_meshing swap_planner swap_supervisor swap_ground swap_vehicle_px4 swapctl)
 install(TARGETS ${SWAP_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground)
+set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground vehicle_px4)
 foreach(name IN LISTS SWAP_SERVICE_CONFIGS)
   list(APPEND swap_config_files ${PROJECT_SOURCE_DIR}/config/${name}.yaml)
 endforeach()

@@ -8,6 +8,8 @@ duration_s: 0                # [s] stop after this simulated time; 0 = run until
 threads: 0                   # ray casting threads, 0 = all cores
 state_dir: ""                # checkpoint kept here, resumed after a crash (--state-dir); a requested stop removes it; "" = none
 checkpoint_period_s: 0.5     # [s sim] between checkpoints: a restart rolls the vehicle back at most this
+vehicle_interface: direct     # direct: fly swap/vehicle/command; px4: an emulated PX4 on PX4's DDS topics, for swap_vehicle_px4 (--vehicle)
+geofence_margin_m: 1.0       # [m] the vehicle beyond the world's bounds by more than this counts as a geofence violation
 
 lidar:
   horizontal_fov_deg: 360
@@ -44,3 +46,26 @@ sync:                        # never outrun the services
   timeout_s: 2.0             # [s wall] stop waiting for a consumer after this long
   planning_timeout_s: 30     # [s wall] an open plan request stops pausing after this long
   planner_lost_s: 2.0        # [s wall] no swap_planner heartbeat this long: its open requests are not waited for
+
+px4:                         # the emulated PX4 of `vehicle: px4` (services/sim/px4_autopilot.hpp says what is emulated)
+  release: v1.16             # message layouts and topic names: v1.15 | v1.16 (--px4-release)
+  domain_id: -1              # UXRCE_DDS_DOM_ID: PX4's DDS domain; -1 = swap's
+  namespace: ""              # the Agent's topic namespace (uxrce_dds_client -n), "" = none
+  system_id: 1               # MAV_SYS_ID: commands for another system are dropped, unanswered
+  component_id: 1            # MAV_COMP_ID
+  status_rate_hz: 5          # vehicle_status, and on every change
+  COM_OF_LOSS_T: 1.0         # [s] offboard stream silent this long: the failsafe below
+  COM_OBL_RC_ACT: position   # position | altitude | return | land | hold
+  COM_DISARM_LAND: 2.0       # [s] disarm this long after landing
+  COM_DISARM_PRFLT: 10.0     # [s] disarm when armed on the ground this long without taking off
+  lockstep_lead_s: 0.1       # [s sim] time never runs further past the companion's last OffboardControlMode
+  lockstep_wall_s: 0.5       # [s wall] a stream silent this long has stopped: time runs on
+  faults:                    # injected by tests; times in simulated seconds, -1 = never
+    deny_arming: false       # preflight checks fail: ARM is DENIED
+    takeover_at_s: -1        # the pilot switches to position mode
+    odometry_nan_at_s: -1    # odometry turns NaN for odometry_fault_s
+    odometry_stop_at_s: -1   # odometry stops for odometry_fault_s
+    odometry_fault_s: 2.0
+    ekf_reset_at_s: -1       # the EKF's local frame jumps by ekf_reset_shift_m and ekf_reset_yaw_deg
+    ekf_reset_shift_m: [3.0, -2.0, 0.5]
+    ekf_reset_yaw_deg: 20

@@ -25,7 +25,9 @@ heartbeat_timeout_s: 2.0         # [s wall] no heartbeat this long: service lost
 services:                        # heartbeat names of the services the mission depends on
   planner: swap_planner
   mapping: swap_mapping
-  vehicle: swap_sim              # the simulator stands in for the vehicle
+  vehicle: auto                  # auto: the service that publishes swap/vehicle/state (swap_sim, or swap_vehicle_px4 on a PX4 drone); or a name (`--vehicle-service`)
+takeoff_altitude_m: 1.5          # a start with the vehicle on the ground takes off this high first (a PX4 drone)
+takeoff_timeout_s: 30            # no hover at that height within this: the start fails
 compute_charge: measured         # measured | fixed (reproducible runs)
 fixed_charge_s:                  # charged per plan in the fixed model
   exploration: 0.1

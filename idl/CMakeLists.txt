@@ -46,3 +46,43 @@ target_include_directories(swap_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(swap_msgs PUBLIC fastcdr fastrtps)
 # Generated code is not ours to warn about.
 target_compile_options(swap_msgs PRIVATE -w)
+
+# PX4's messages (idl/px4/), for the vehicle bridge and the simulator's PX4 emulation: their own
+# library, so that no other service compiles or links them. Checked on receipt like swap's
+# (px4_wire_check.hpp); format_hash.hpp holds each message's PX4 format hash.
+set(SWAP_PX4_IDL_FILES px4_common px4_v1_15 px4_v1_16)
+set(px4_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/px4)
+set(px4_gen_dir ${CMAKE_BINARY_DIR}/generated/px4_msgs)
+set(px4_sources)
+set(px4_idl_paths)
+foreach(name IN LISTS SWAP_PX4_IDL_FILES)
+  list(APPEND px4_idl_paths ${px4_idl_dir}/${name}.idl)
+endforeach()
+foreach(name IN LISTS SWAP_PX4_IDL_FILES)
+  add_custom_command(
+    OUTPUT ${px4_gen_dir}/${name}.cxx ${px4_gen_dir}/${name}.h
+           ${px4_gen_dir}/${name}PubSubTypes.cxx ${px4_gen_dir}/${name}PubSubTypes.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${px4_gen_dir}
+    COMMAND ${FASTDDSGEN} -replace -cs -d ${px4_gen_dir} -I ${px4_idl_dir} ${px4_idl_dir}/${name}.idl
+    DEPENDS ${px4_idl_paths} ${FASTDDSGEN}
+    COMMENT "fastddsgen px4/${name}.idl"
+    VERBATIM)
+  list(APPEND px4_sources ${px4_gen_dir}/${name}.cxx ${px4_gen_dir}/${name}PubSubTypes.cxx)
+endforeach()
+add_custom_command(
+  OUTPUT ${px4_gen_dir}/px4_wire_check.hpp ${px4_gen_dir}/px4_wire_check.cpp ${px4_gen_dir}/format_hash.hpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${px4_gen_dir}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py wire-check --out ${px4_gen_dir}
+          --header px4_wire_check.hpp --walker swap_msgs/cdr_walker.hpp -I ${px4_idl_dir} ${px4_idl_paths}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py px4-hashes --out ${px4_gen_dir}
+          -I ${px4_idl_dir} ${px4_idl_paths}
+  DEPENDS ${px4_idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py
+  COMMENT "swap_idl.py wire-check, px4-hashes (PX4)"
+  VERBATIM)
+list(APPEND px4_sources ${px4_gen_dir}/px4_wire_check.cpp)
+
+add_library(swap_px4_msgs ${px4_sources})
+add_library(swap::px4_msgs ALIAS swap_px4_msgs)
+target_include_directories(swap_px4_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(swap_px4_msgs PUBLIC swap_msgs fastcdr fastrtps)
+target_compile_options(swap_px4_msgs PRIVATE -w)

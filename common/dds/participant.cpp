@@ -158,7 +158,8 @@ Participant::Participant(const ParticipantOptions& options) {
   addInitialPeers(peers, qos);
   // DDS-Security from the environment (SWAP_SECURITY, SWAP_PKI_DIR, SWAP_IDENTITY). A missing,
   // expired or foreign identity is a configuration error naming the file (exit code 2).
-  const auto security = securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)));
+  const auto security = options.allow_security ? securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)))
+                                               : SecurityOptions{};
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;

@@ -31,6 +31,7 @@ struct ParticipantOptions {
   std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else dds/swap_profiles.xml under /etc/swap or the data dir
   std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
   std::optional<std::string> identity;             ///< DDS-Security identity unless $SWAP_IDENTITY is set; default defaultIdentity(name)
+  bool allow_security = true;                      ///< false: plain DDS whatever $SWAP_SECURITY says (PX4's Agent has no DDS-Security)
   /// The first participant id tried (0..59); later ones follow, skipping those whose ports are
   /// held (participantPortsHeld). Default: the process id mod 60, so that a restarted process
   /// takes a fresh shared-memory port. Needs the profile's maxInitialPeersRange >= 60. -1: the
@@ -87,7 +88,9 @@ class Participant {
   /// the safe type support (type_support.hpp).
   template <class PubSubType>
   fdds::Topic& topic(const Topic<PubSubType>& spec) {
-    return topicFor(std::string(spec.name), fdds::TypeSupport(new SafeTypeSupport<PubSubType>()));
+    auto* type = new SafeTypeSupport<PubSubType>();
+    if (!spec.type_name.empty()) type->setName(std::string(spec.type_name).c_str());
+    return topicFor(std::string(spec.name), fdds::TypeSupport(type));
   }
   /// A topic whose samples are passed through as bytes (raw.hpp); takes `type` over.
   fdds::Topic& rawTopic(std::string_view name, fdds::TopicDataType* type) {

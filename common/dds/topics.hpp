@@ -25,7 +25,8 @@ template <class PubSubT>
 struct Topic {
   using PubSubType = PubSubT;
   std::string_view name;  ///< DDS topic name
-  std::string_view qos;   ///< QoS class: best_effort_latest, reliable_stream, reliable_queue, reliable_link, reliable_latched, heartbeat
+  std::string_view qos;   ///< QoS class: best_effort_latest, reliable_stream, reliable_queue, reliable_link, reliable_latched, heartbeat, px4_in, px4_out
+  std::string_view type_name = {};  ///< the type's name on the wire; empty: the IDL's (PX4's differ, px4/px4_interface.hpp)
 };
 
 namespace topics {

@@ -294,6 +294,7 @@ std::string invalid(const msgs::vehicle::VehicleState& m) {
       .value("path_progress", m.path_progress(), 0, kShareMax)
       .value("distance_flown", m.distance_flown(), 0)
       .value("camera_pitch", m.camera_pitch(), -M_PI, M_PI)
+      .text("note", m.note())
       .why();
 }
 

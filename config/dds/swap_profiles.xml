@@ -156,6 +156,48 @@
             <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
         </data_reader>
 
+        <!-- PX4's DDS interface (the Micro XRCE-DDS Agent): every PX4 endpoint is best effort.
+             px4_out: PX4 -> companion (fmu/out/*; PX4 writes transient local, a volatile reader
+             matches it and gets no stale history); px4_in: companion -> PX4 (fmu/in/*, PX4 reads
+             best effort volatile). swap_vehicle_px4 uses them, and swap_sim's PX4 emulation
+             with the roles swapped. -->
+        <data_writer profile_name="px4_out_writer">
+            <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>TRANSIENT_LOCAL</kind></durability>
+                <data_sharing><kind>OFF</kind></data_sharing>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="px4_out_reader">
+            <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+                <data_sharing><kind>OFF</kind></data_sharing>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+        <data_writer profile_name="px4_in_writer">
+            <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+                <data_sharing><kind>OFF</kind></data_sharing>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_writer>
+        <data_reader profile_name="px4_in_reader">
+            <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+            <qos>
+                <reliability><kind>BEST_EFFORT</kind></reliability>
+                <durability><kind>VOLATILE</kind></durability>
+                <data_sharing><kind>OFF</kind></data_sharing>
+            </qos>
+            <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+        </data_reader>
+
         <data_writer profile_name="reliable_stream_writer">
             <topic>
                 <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>

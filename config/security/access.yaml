@@ -12,7 +12,7 @@
 # The names an identity of each role may take. A name listed under one role is reserved for it;
 # `any` admits every other name (for ground: a read-only observer; for operator: a person).
 roles:
-  robot: [sim, mapping, planner, supervisor]
+  robot: [sim, vehicle_px4, mapping, planner, supervisor]
   ground: [meshing, ground, any]
   operator: [any]
 
@@ -21,17 +21,17 @@ topics:
     publish: [sim]
     # every process of a simulation follows the mission clock (the simulator reads its own too)
     subscribe: [everyone]
-  swap/vehicle/state:
-    publish: [sim]
+  swap/vehicle/state:             # the simulator's vehicle, or the PX4 bridge
+    publish: [sim, vehicle_px4]
     subscribe: [supervisor, ground/*]
   swap/vehicle/command:
     publish: [supervisor]
-    subscribe: [sim]
+    subscribe: [sim, vehicle_px4]
   swap/sensor/cloud:             # the full lidar clouds stay on the robot
     publish: [sim]
     subscribe: [mapping]
   swap/sensor/camera:
-    publish: [sim]
+    publish: [sim, vehicle_px4]
     subscribe: [meshing, planner]
   swap/semantic/points:          # what crosses the link instead: the semantic points only
     publish: [mapping]
@@ -53,14 +53,14 @@ topics:
     subscribe: [supervisor, sim]
   swap/mission/command:
     publish: [operator/*]
-    subscribe: [supervisor]
+    subscribe: [supervisor, vehicle_px4]   # the PX4 bridge: an operator's resume gives it control back
   swap/mission/status:
     publish: [supervisor]
-    subscribe: [ground/*, operator/*]
+    subscribe: [vehicle_px4, ground/*, operator/*]   # the PX4 bridge: land or hold at the mission's end
   swap/health:
     # only swap's services beat (the supervisor also checks that a heartbeat's service name is
     # its sender's own identity): an observer or operator cannot fake or erase one
-    publish: [sim, mapping, planner, supervisor, meshing, ground]
+    publish: [sim, vehicle_px4, mapping, planner, supervisor, meshing, ground]
     subscribe: [supervisor, sim, ground/*, operator/*]   # the simulator waits only for a live planner
   swap/eval/metrics:
     publish: [sim]

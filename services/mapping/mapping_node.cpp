@@ -1,7 +1,6 @@
 #include "mapping/mapping_node.hpp"
 
 #include <spdlog/spdlog.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -12,6 +11,7 @@
 #include "core/file.hpp"
 #include "core/heap.hpp"
 #include "core/params.hpp"
+#include "core/world_bounds.hpp"
 #include "map/map_codec.hpp"
 #include "map/map_replica.hpp"
 
@@ -65,16 +65,9 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   p.state_dir = c.getString("state_dir", "");
   p.export_bt = c.getString("export_bt", "");
   if (const auto world = c.getString("bounds_world", ""); !world.empty()) {
-    // The exploration bounds of a simulated world file (its `bounds` key); a relative path
-    // resolves as the simulator's does: the working directory, else /etc/swap/, else the data dir.
-    const std::string file = core::resolveDataPath(world).string();
-    try {
-      const auto doc = YAML::LoadFile(file);
-      lo = doc["bounds"]["min"].as<std::vector<double>>();
-      hi = doc["bounds"]["max"].as<std::vector<double>>();
-    } catch (const std::exception& e) {
-      throw core::ConfigError(file, "bounds", std::string("cannot read bounds.min/max: ") + e.what());
-    }
+    const auto b = core::worldFileBounds(world);  // the simulated world's exploration bounds
+    lo = {b.min.x(), b.min.y(), b.min.z()};
+    hi = {b.max.x(), b.max.y(), b.max.z()};
   }
   if (lo.size() != 3 || hi.size() != 3) c.fail("bounds", "bounds.min and bounds.max need 3 numbers each");
   p.filter.bounds = {point(lo), point(hi)};

@@ -26,9 +26,14 @@ target_link_libraries(swap_sim_core
   PRIVATE embree TBB::tbb yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_features(swap_sim_core PUBLIC cxx_std_17)
 
+# The emulated PX4 (vehicle px4) and its DDS link.
+add_library(swap_sim_px4 px4_autopilot.cpp px4_link.cpp)
+target_link_libraries(swap_sim_px4 PUBLIC swap::px4 swap::core)
+target_include_directories(swap_sim_px4 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
 # The DDS node: clock, vehicle state, clouds, camera views, metrics; flies path commands.
 add_library(swap_sim_node sim_node.cpp)
-target_link_libraries(swap_sim_node PUBLIC swap::sim_core swap::dds)
+target_link_libraries(swap_sim_node PUBLIC swap::sim_core swap::dds swap_sim_px4)
 
 add_executable(swap_sim main.cpp)
 target_link_libraries(swap_sim PRIVATE swap_sim_node)
@@ -42,6 +47,7 @@ swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::s
 swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_px4_autopilot_test SOURCES px4_autopilot_test.cpp LIBS swap_sim_px4)
 swap_add_unit_test(NAME sim_open_requests_test SOURCES open_requests_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_simulator_test SOURCES simulator_test.cpp sim_checkpoint_test.cpp LIBS swap::sim_core)
 foreach(t sim_world_test sim_replay_test sim_simulator_test)

@@ -3,6 +3,7 @@
 //   swap_sim --world W --describe               the world's semantics and reachability as JSON
 //   swap_sim [--config F] [--domain N] [--world W] [--duration S] [--out DIR] [--seed N]
 //            [--real-time-factor F] [--lidar-rate HZ] [--gimbal MIN:MAX] [--state-dir DIR]
+//            [--vehicle direct|px4] [--px4-release v1.15|v1.16]
 //                                               the simulated robot over DDS
 #include <algorithm>
 #include <string>
@@ -30,5 +31,7 @@ int main(int argc, char** argv) {
         {"--real-time-factor", "real_time_factor", "simulated seconds per wall second; 0 = unpaced"},
         {"--lidar-rate", "lidar.rate_hz", "[Hz] lidar scan rate"},
         {"--gimbal", "vehicle.gimbal_pitch_range_deg", "MIN:MAX camera pitch range [deg] (0:0 = a level camera)", false, ':'},
-        {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"}}});
+        {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"},
+        {"--vehicle", "vehicle_interface", "direct (fly swap's path commands) or px4 (an emulated PX4 for swap_vehicle_px4)"},
+        {"--px4-release", "px4.release", "the emulated PX4's release: v1.15 or v1.16"}}});
 }

@@ -31,7 +31,7 @@ std::string summaryJson(const RunSummary& s) {
                          {"area_m2", sem.area_m2},
                          {"coverage_percent", 100.0 * (it == s.per_semantic.end() ? 0.0 : it->second.fraction())}});
   }
-  const nlohmann::ordered_json doc = {{"world", s.world},
+  nlohmann::ordered_json doc = {{"world", s.world},
                                       {"path", s.path},
                                       {"mode", s.mode},
                                       {"completed", s.completed},
@@ -46,7 +46,25 @@ std::string summaryJson(const RunSummary& s) {
                                       {"l_max_m", s.l_max_m},
                                       {"seed", s.seed},
                                       {"semantics", semantics},
-                                      {"wall_s", s.wall_s}};
+                                      {"wall_s", s.wall_s},
+                                      {"vehicle", s.vehicle},
+                                      {"geofence_violations", s.geofence_violations}};
+  if (s.px4) {
+    nlohmann::ordered_json events = nlohmann::ordered_json::array();
+    for (const auto& [t, what] : s.px4->events) events.push_back({{"t", t}, {"event", what}});
+    doc["px4"] = {{"release", s.px4->release},
+                  {"offboard_entries", s.px4->offboard_entries},
+                  {"failsafes", s.px4->failsafes},
+                  {"failsafe_delays_s", s.px4->failsafe_delays_s},
+                  {"setpoints_while_released", s.px4->setpoints_while_released},
+                  {"setpoint_interval_ms",
+                   {{"count", s.px4->setpoint_intervals},
+                    {"p50", s.px4->setpoint_interval_p50_ms},
+                    {"p99", s.px4->setpoint_interval_p99_ms},
+                    {"max", s.px4->setpoint_interval_max_ms},
+                    {"silences", s.px4->setpoint_gaps}}},
+                  {"events", events}};
+  }
   return doc.dump(2) + "\n";
 }
 

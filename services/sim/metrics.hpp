@@ -5,6 +5,8 @@
 #include "sim/world.hpp"
 
 #include <map>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,20 @@ struct RunSummary {
   std::vector<SemanticInfo> semantics;
   std::map<int32_t, SemanticCoverage> per_semantic;
   std::map<std::string, double> wall_s;  ///< where the wall time went: "total", parts waited or worked
+  std::string vehicle = "direct";        ///< direct | px4 (the emulated PX4 flew it)
+  uint32_t geofence_violations = 0;      ///< times the vehicle left the bounds by more than the margin
+  /// The emulated PX4's account (vehicle px4).
+  struct Px4 {
+    std::string release;
+    uint32_t offboard_entries = 0, failsafes = 0;
+    uint64_t setpoints_while_released = 0;
+    std::vector<double> failsafe_delays_s;  ///< per offboard failsafe: since the stream's last message
+    std::vector<std::pair<double, std::string>> events;
+    /// Wall-time intervals between the companion's setpoints: count, p50, p99, max [ms], silences.
+    std::size_t setpoint_intervals = 0, setpoint_gaps = 0;
+    double setpoint_interval_p50_ms = 0, setpoint_interval_p99_ms = 0, setpoint_interval_max_ms = 0;
+  };
+  std::optional<Px4> px4;
 };
 
 /// Time series of metrics samples.

@@ -49,6 +49,9 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c) {
   p.planner_lost_s = c.getDouble("sync.planner_lost_s", {0.1, 600});
   p.state_dir = c.getString("state_dir", "");
   p.checkpoint_period_s = c.getDouble("checkpoint_period_s", {0.02, 3600});
+  p.vehicle = c.getChoice("vehicle_interface", {"direct", "px4"}, std::string("direct"));
+  p.px4 = Px4LinkParams::fromConfig(c);
+  p.geofence_margin_m = c.getDouble("geofence_margin_m", {0, 100});
   p.sim = SimulatorParams::fromConfig(c);
   p.world = core::resolveDataPath(p.world).string();
   return p;
@@ -66,15 +69,17 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   if (sim_->startInCollision()) spdlog::warn("the start pose of {} is in collision", params_.world);
   auto& dp = service.participant();
   clock_ = std::make_unique<dds::Writer<swap::msgs::sim::ClockPubSubType>>(dp, dds::topics::kClock);
-  state_ = std::make_unique<dds::Writer<msgs::vehicle::VehicleStatePubSubType>>(dp, dds::topics::kVehicleState);
   cloud_ = std::make_unique<dds::Writer<msgs::sensor::SegmentedCloudPubSubType>>(dp, dds::topics::kCloud);
-  camera_ = std::make_unique<dds::Writer<msgs::sensor::CameraViewPubSubType>>(dp, dds::topics::kCamera);
   metrics_ = std::make_unique<dds::Writer<msgs::eval::EvalMetricsPubSubType>>(dp, dds::topics::kEvalMetrics);
-  commands_reader_ = std::make_unique<dds::Reader<msgs::vehicle::PathCommandPubSubType>>(
-      dp, dds::topics::kVehicleCommand, [this](const msgs::vehicle::PathCommand& c, const dds::fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(command_mutex_);
-        commands_.push_back(c);
-      });
+  if (params_.vehicle == "direct") {  // with PX4, swap_vehicle_px4 has these topics
+    state_ = std::make_unique<dds::Writer<msgs::vehicle::VehicleStatePubSubType>>(dp, dds::topics::kVehicleState);
+    camera_ = std::make_unique<dds::Writer<msgs::sensor::CameraViewPubSubType>>(dp, dds::topics::kCamera);
+    commands_reader_ = std::make_unique<dds::Reader<msgs::vehicle::PathCommandPubSubType>>(
+        dp, dds::topics::kVehicleCommand, [this](const msgs::vehicle::PathCommand& c, const dds::fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> lock(command_mutex_);
+          commands_.push_back(c);
+        });
+  }
   map_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
       dp, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
         explored_volume_ = u.stats().free_m3() + u.stats().occupied_m3();
@@ -102,7 +107,13 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
         std::lock_guard<std::mutex> lock(planning_mutex_);
         open_requests_.requested(r.request_id());
       });
-  resume();
+  if (params_.vehicle == "px4") {
+    if (!params_.state_dir.empty())
+      spdlog::warn("vehicle px4: no checkpoint is kept or resumed (the emulated PX4's state is not saved)");
+    startPx4();
+  } else {
+    resume();
+  }
   wall_start_ = std::chrono::steady_clock::now();
   sim_start_ = sim_->time();
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
@@ -116,6 +127,7 @@ SimNode::~SimNode() {
   health_reader_.reset();
   map_reader_.reset();
   commands_reader_.reset();
+  px4_.reset();
   // A requested stop ends the run: the next start is a new one. After a crash or a SIGKILL the
   // checkpoint stays, and the restarted simulator resumes from it.
   if (!params_.state_dir.empty() && service_.stopping()) {
@@ -235,6 +247,11 @@ void SimNode::publishScan() {
 
 void SimNode::publishCamera() {
   sim_->takeCameraFrame();
+  if (!px4_) publishCameraView();
+  publishMetrics();
+}
+
+void SimNode::publishCameraView() {
   const auto& cam = params_.sim.camera;
   msgs::sensor::CameraView view;
   view.header().stamp_ns(core::secondsToNs(sim_->time()));
@@ -249,11 +266,13 @@ void SimNode::publishCamera() {
   view.min_pitch(core::degToRad(params_.sim.vehicle.gimbal_min_pitch_deg));
   view.max_pitch(core::degToRad(params_.sim.vehicle.gimbal_max_pitch_deg));
   publishBlocking([&] { return camera_->write(view); });
+}
 
+void SimNode::publishMetrics() {
   msgs::eval::EvalMetrics m;
-  m.header().stamp_ns(view.header().stamp_ns());
+  m.header().stamp_ns(core::secondsToNs(sim_->time()));
   m.header().frame_id("world");
-  m.header().seq(view.header().seq());
+  m.header().seq(sim_->cameraFrames());
   m.mission_time(sim_->time());
   m.coverage(sim_->coverage().coveredFraction());
   for (const auto& [id, c] : sim_->coverage().perSemantic()) {
@@ -267,6 +286,73 @@ void SimNode::publishCamera() {
   m.distance_flown(sim_->vehicle().state().distance_flown_m);
   m.collisions(sim_->vehicle().state().collisions);
   metrics_->write(m);
+}
+
+void SimNode::applyPathCommands() {
+  std::lock_guard<std::mutex> lock(command_mutex_);
+  for (const auto& c : commands_) {
+    if (c.mode() == msgs::vehicle::PATH_HOLD) {
+      sim_->vehicle().hold();
+      continue;
+    }
+    std::vector<Pose4> waypoints;
+    std::vector<double> pitches;
+    bool finite = true;
+    for (const auto& w : c.waypoints()) {
+      finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) &&
+               std::isfinite(w.yaw()) && std::isfinite(w.camera_pitch());
+      waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+      pitches.push_back(w.camera_pitch());
+    }
+    if (!finite || waypoints.empty() || c.path_id() == 0) {
+      spdlog::warn("path command {} rejected: {}", c.path_id(),
+                   !finite ? "non-finite waypoint" : waypoints.empty() ? "no waypoints" : "path id 0");
+      continue;
+    }
+    sim_->vehicle().setPath(waypoints, c.path_id(), pitches);
+  }
+  commands_.clear();
+}
+
+void SimNode::startPx4() {
+  // The vehicle stands on whatever lies below the world's start, its box's bottom just clear.
+  const auto& start = sim_->world().start;
+  const double half_height = params_.sim.vehicle.box_size.z() / 2 + 0.02;
+  const RayCaster* caster = &sim_->caster();  // sim_ lives as long as px4_ (no resume with PX4)
+  const auto ground = [caster, half_height](const core::Vec3& p) {
+    Ray down;
+    down.origin = p.cast<float>();
+    down.direction = Eigen::Vector3f(0, 0, -1);
+    down.max_range = 1000.0f;
+    const RayHit hit = caster->cast(down);
+    return hit.hit ? p.z() - hit.distance + half_height : -1e9;
+  };
+  const core::Vec3 home(start.x, start.y, std::max(ground(start.position()), sim_->world().bounds.min().z() + half_height));
+  sim_->resetVehicle({home.x(), home.y(), home.z(), start.yaw}, sim_->time());
+  px4_ = std::make_unique<Px4Link>(params_.px4, service_.participant().domain(), home, start.yaw, ground);
+  spdlog::info("vehicle px4: landed at ({:.2f}, {:.2f}, {:.2f}), {:.2f} m below the world's start", home.x(), home.y(),
+               home.z(), start.z - home.z());
+}
+
+void SimNode::stepPx4() {
+  const double t = sim_->time() + params_.step_s;
+  waitFor([&] { return px4_->mayAdvanceTo(t); }, 4 * params_.px4.lockstep_wall_s, "the PX4 companion");
+  px4_->step(params_.step_s, t);
+  const auto& ap = px4_->autopilot();
+  sim_->vehicle().teleport(Pose4::fromPositionYaw(ap.position(), ap.yaw()), t, ap.cameraPitch());
+}
+
+void SimNode::countGeofence() {
+  const auto& b = sim_->world().bounds;
+  const core::Vec3 p = sim_->vehicle().state().pose.position();
+  const double m = params_.geofence_margin_m;
+  const bool outside = (p.array() < b.min().array() - m).any() || (p.array() > b.max().array() + m).any();
+  if (outside && !outside_geofence_) {
+    ++geofence_violations_;
+    spdlog::warn("geofence: the vehicle left the world's bounds + {:.1f} m at ({:.2f}, {:.2f}, {:.2f})", m, p.x(),
+                 p.y(), p.z());
+  }
+  outside_geofence_ = outside;
 }
 
 void SimNode::stepOnce() {
@@ -285,33 +371,14 @@ void SimNode::stepOnce() {
     std::lock_guard<std::mutex> lock(planning_mutex_);
     open_requests_.clear();  // a request that timed out is not waited for again
   }
-  {
-    std::lock_guard<std::mutex> lock(command_mutex_);
-    for (const auto& c : commands_) {
-      if (c.mode() == msgs::vehicle::PATH_HOLD) {
-        sim_->vehicle().hold();
-        continue;
-      }
-      std::vector<Pose4> waypoints;
-      std::vector<double> pitches;
-      bool finite = true;
-      for (const auto& w : c.waypoints()) {
-        finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) &&
-                 std::isfinite(w.yaw()) && std::isfinite(w.camera_pitch());
-        waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
-        pitches.push_back(w.camera_pitch());
-      }
-      if (!finite || waypoints.empty() || c.path_id() == 0) {
-        spdlog::warn("path command {} rejected: {}", c.path_id(),
-                     !finite ? "non-finite waypoint" : waypoints.empty() ? "no waypoints" : "path id 0");
-        continue;
-      }
-      sim_->vehicle().setPath(waypoints, c.path_id(), pitches);
-    }
-    commands_.clear();
-  }
   const auto collisions_before = sim_->vehicle().state().collisions;
-  sim_->step(params_.step_s);
+  if (px4_) {
+    stepPx4();
+  } else {
+    applyPathCommands();
+    sim_->step(params_.step_s);
+  }
+  countGeofence();
   const double t = sim_->time();
   // Before anything stamped t goes out, so that a restart never turns the clock back.
   if (!params_.state_dir.empty() && t + kEps >= next_checkpoint_) saveCheckpoint();
@@ -333,7 +400,7 @@ void SimNode::stepOnce() {
     next_frame_ += 1.0 / params_.sim.camera.rate_hz;
   }
   if (t + kEps >= next_state_) {
-    publishState();
+    if (!px4_) publishState();  // with PX4, swap_vehicle_px4 publishes it from PX4's odometry
     next_state_ += 1.0 / params_.state_rate_hz;
   }
   publishClock(false);
@@ -396,6 +463,7 @@ void SimNode::resume() {
 }
 
 void SimNode::saveCheckpoint() {
+  if (px4_) return;
   SimCheckpoint cp;
   cp.world = params_.world;
   cp.surface_elements = sim_->coverage().elements().size();
@@ -430,6 +498,25 @@ void SimNode::writeOutputs() {
     RunSummary summary;
     summary.world = params_.world;
     summary.mode = "dds";
+    summary.vehicle = params_.vehicle;
+    summary.geofence_violations = geofence_violations_;
+    if (px4_) {
+      const auto& ap = px4_->autopilot();
+      RunSummary::Px4 r;
+      r.release = px4::releaseName(px4_->interface().release);
+      r.offboard_entries = ap.offboardEntries();
+      r.failsafes = ap.failsafes();
+      r.setpoints_while_released = ap.setpointsWhileReleased();
+      r.failsafe_delays_s = ap.failsafeDelays();
+      for (const auto& e : ap.events()) r.events.emplace_back(e.t, e.what);
+      const auto timing = px4_->setpointTiming();
+      r.setpoint_intervals = timing.intervals;
+      r.setpoint_gaps = timing.gaps;
+      r.setpoint_interval_p50_ms = timing.p50_ms;
+      r.setpoint_interval_p99_ms = timing.p99_ms;
+      r.setpoint_interval_max_ms = timing.max_ms;
+      summary.px4 = std::move(r);
+    }
     summary.completed = finished_;
     summary.duration_s = sim_->time();
     summary.distance_m = sim_->vehicle().state().distance_flown_m;

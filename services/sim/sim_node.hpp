@@ -3,6 +3,13 @@
 // Publishes the clock, vehicle state, segmented lidar clouds, camera views and ground-truth
 // metrics; flies the paths of `swap/vehicle/command`.
 //
+// Vehicle: `vehicle_interface: direct` flies the path commands itself and publishes the state and
+// camera views; `vehicle_interface: px4` puts an emulated PX4 (px4_link.hpp) behind PX4's own DDS topics
+// instead, for swap_vehicle_px4 to fly it: the vehicle starts landed below the world's start, and
+// the bridge publishes the vehicle state and camera views from PX4's odometry. The simulator's
+// camera still takes its ground-truth frames, and counts the times the vehicle left the world's
+// bounds by more than `geofence_margin_m`.
+//
 // Time: the simulation advances in fixed steps, paced to `real_time_factor` times wall time
 // (0 = as fast as the machine allows). It never outruns its consumers: clouds go out on a
 // reliable keep-all topic, and when a consumer's queue is full the write blocks and the
@@ -29,6 +36,7 @@
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
 #include "sim/open_requests.hpp"
+#include "sim/px4_link.hpp"
 #include "sim/simulator.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
@@ -54,6 +62,9 @@ struct SimNodeParams {
   double planner_lost_s = 2.0;     ///< [s wall] no swap_planner heartbeat this long: its requests are not waited for
   std::string state_dir;           ///< checkpoint.json kept here, resumed from at start; "" = none
   double checkpoint_period_s = 0.5;///< [s sim] between checkpoints: a restart rolls back at most this
+  std::string vehicle = "direct";  ///< direct | px4
+  Px4LinkParams px4;               ///< for vehicle px4
+  double geofence_margin_m = 1.0;  ///< [m] beyond the world's bounds counts as a geofence violation
   SimulatorParams sim;
 
   static SimNodeParams fromConfig(const core::Config& config);
@@ -68,11 +79,19 @@ class SimNode : public dds::Node {
 
  private:
   void stepOnce();
+  /// Applies the queued path commands to the simulated vehicle (vehicle direct).
+  void applyPathCommands();
+  /// Steps the emulated PX4 and moves the simulated vehicle where it flew (vehicle px4).
+  void startPx4();
+  void stepPx4();
+  void countGeofence();
   bool publishBlocking(const std::function<bool()>& write);
   void publishClock(bool paused);
   void publishState();
   void publishScan();
   void publishCamera();
+  void publishCameraView();
+  void publishMetrics();
   void writeOutputs();
   /// Resumes from state_dir/checkpoint.json if there is one; a bad one is set aside (.rejected).
   void resume();
@@ -86,6 +105,9 @@ class SimNode : public dds::Node {
   dds::Service& service_;
   SimNodeParams params_;
   std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<Px4Link> px4_;  // vehicle px4
+  uint32_t geofence_violations_ = 0;
+  bool outside_geofence_ = false;
   std::mutex command_mutex_;
   std::deque<msgs::vehicle::PathCommand> commands_;
   std::atomic<double> explored_volume_{0.0};  // written by the map reader's thread

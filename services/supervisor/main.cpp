@@ -11,5 +11,6 @@ int main(int argc, char** argv) {
         {"--exit-when-done", "exit_when_done", "end the process when the mission ends", true},
         {"--duration", "mission_time_budget_s", "[s] mission time budget"},
         {"--exploration-only", "exploration_only", "explore for the whole mission (the baselines)", true},
-        {"--state-dir", "state_dir", "the mission is saved here and resumed at start"}}});
+        {"--state-dir", "state_dir", "the mission is saved here and resumed at start"},
+        {"--vehicle-service", "services.vehicle", "the vehicle's heartbeat name (swap_sim, swap_vehicle_px4)"}}});
 }

@@ -450,6 +450,18 @@ StepResult MissionStateMachine::onCommand(double now_s, Command command) {
   });
 }
 
+StepResult MissionStateMachine::onVehicleSuspended(double now_s, const std::string& why) {
+  return handle(now_s, [&](StepResult& out) {
+    if (!started() || isTerminal(state_.behaviour) || state_.paused) return std::string();
+    state_.paused = true;
+    abandonPath(out, "vehicle suspended");
+    hold(out, "vehicle suspended");
+    last_event_ = "vehicle suspended: " + why;
+    recordMode(now_s, last_event_ + "; an operator's resume continues");
+    return std::string();
+  });
+}
+
 StepResult MissionStateMachine::onSemanticUpdate(double now_s, const SemanticUpdate& update) {
   return handle(now_s, [&](StepResult&) {
     if (update.id == 0) return std::string("semantic update: id 0 is reserved for 'none'");

@@ -59,6 +59,11 @@ class MissionStateMachine {
   StepResult onPlanResult(double now_s, const PlanResult& result);
   /// The vehicle's report on a path it was sent.
   StepResult onPathProgress(double now_s, std::uint64_t path_id, PathProgress progress);
+  /// The vehicle left swap's control (a pilot took over, an autopilot failsafe): the mission
+  /// pauses, for an operator's resume.
+  StepResult onVehicleSuspended(double now_s, const std::string& why);
+  /// Why `command` would be rejected now ("" when it would be taken).
+  std::string refusal(Command command) const { return commandRefusal(command); }
   /// Heartbeat liveness change of a service.
   StepResult onHeartbeat(double now_s, Service service, Liveness liveness);
   /// The planner side's time-to-home estimate [s] (along its graph).

@@ -216,6 +216,13 @@ const std::vector<Row> kRows = {
       {"resume_replans_current_behaviour", Start::kPaused, {cmd(5, Command::kResume)}, Mode::kExploration,
        {K::kRequestPlan}, true, Behaviour::kExploration},
       {"pause_twice_rejected", Start::kPaused, {cmd(3, Command::kPause)}, Mode::kPaused, {}, false},
+      // --- the vehicle leaves swap's control: a pause only an operator ends
+      {"vehicle_suspended_while_flying_pauses", Start::kExploreFlying, {suspended(2)}, Mode::kPaused, {K::kHold}},
+      {"vehicle_suspended_then_resume_replans", Start::kExploreFlying, {suspended(2), cmd(5, Command::kResume)},
+       Mode::kExploration, {K::kRequestPlan}, true, Behaviour::kExploration},
+      {"vehicle_suspended_before_start_is_ignored", Start::kIdle, {suspended(0.1)}, Mode::kIdle, {}},
+      {"vehicle_suspended_when_done_is_ignored", Start::kDone, {suspended(50)}, Mode::kDone, {}},
+      {"vehicle_suspended_while_returning_pauses", Start::kReturnHomeFlying, {suspended(3)}, Mode::kPaused, {K::kHold}},
       {"abort_while_paused", Start::kPaused, {cmd(3, Command::kAbort)}, Mode::kAborted,
        {K::kHold, K::kMissionAborted}},
       {"return_home_while_paused", Start::kPaused, {cmd(3, Command::kReturnHome)}, Mode::kReturnHome,

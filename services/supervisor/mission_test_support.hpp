@@ -59,7 +59,7 @@ sv::Params testParams() {
 // One input event. Plan results and path progress refer to the last request / path the machine
 // emitted unless `id` is set.
 struct Event {
-  enum class Type { kCommand, kSemantic, kSighting, kPosition, kPlan, kPath, kHeartbeat, kTimeToHome, kTick };
+  enum class Type { kCommand, kSemantic, kSighting, kPosition, kPlan, kPath, kHeartbeat, kTimeToHome, kSuspended, kTick };
   Type type = Type::kTick;
   double at = 0.0;
   Command command = Command::kStart;
@@ -132,6 +132,12 @@ Event tick(double at) {
   e.at = at;
   return e;
 }
+Event suspended(double at) {
+  Event e;
+  e.type = Event::Type::kSuspended;
+  e.at = at;
+  return e;
+}
 Event pos(double at, double x, double y = 0.0, double z = 0.0) {
   Event e;
   e.type = Event::Type::kPosition;
@@ -188,6 +194,7 @@ struct Harness {
       case Event::Type::kPath: last = m.onPathProgress(e.at, e.id.value_or(last_path), e.progress); break;
       case Event::Type::kHeartbeat: last = m.onHeartbeat(e.at, e.service, e.liveness); break;
       case Event::Type::kTimeToHome: last = m.onTimeToHomeEstimate(e.at, e.value); break;
+      case Event::Type::kSuspended: last = m.onVehicleSuspended(e.at, "a pilot took over"); break;
       case Event::Type::kTick: last = m.tick(e.at); break;
     }
     for (const sv::Action& a : last.actions) {

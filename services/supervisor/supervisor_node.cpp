@@ -76,6 +76,8 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   p.planner_service = c.getString("services.planner");
   p.mapping_service = c.getString("services.mapping");
   p.vehicle_service = c.getString("services.vehicle");
+  p.takeoff_altitude_m = c.getDouble("takeoff_altitude_m", {0.3, 100});
+  p.takeoff_timeout_s = c.getDouble("takeoff_timeout_s", {1, 600});
   p.fixed_compute_charge = c.getChoice("compute_charge", {"measured", "fixed"}) == "fixed";
   p.fixed_charge_s[int(Behaviour::kExploration)] = c.getDouble("fixed_charge_s.exploration", {0, 600});
   p.fixed_charge_s[int(Behaviour::kHoleCoverage)] = c.getDouble("fixed_charge_s.hole_coverage", {0, 600});
@@ -103,7 +105,14 @@ SupervisorNode::SupervisorNode(dds::Service& service, const core::Config& config
       dp, dds::topics::kPlanResult, [this](const msgs::planner::PlanResult& r, const SampleInfo&) { onResult(r); });
   vehicle_reader_ = std::make_unique<dds::Reader<msgs::vehicle::VehicleStatePubSubType>>(
       dp, dds::topics::kVehicleState,
-      [this](const msgs::vehicle::VehicleState& s, const SampleInfo&) { onVehicle(s); });
+      [this](const msgs::vehicle::VehicleState& s, const SampleInfo& info) {
+        if (params_.vehicle_service == "auto") {
+          const auto writer = service_.participant().senderIdentity(info);
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (writer != "unknown") vehicle_writer_ = writer;
+        }
+        onVehicle(s);
+      });
   meshes_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
       dp, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const SampleInfo&) { onMesh(m); });
   // Mapping's semantic points tell which semantics exist before meshing (maybe off-board) has
@@ -147,6 +156,14 @@ void SupervisorNode::onVehicle(const msgs::vehicle::VehicleState& s) {
     home_ = h;
   }
   apply(machine_.onRobotPosition(now(), {p.x(), p.y(), p.z()}));
+  if (takeoff_ && s.path_id() == takeoff_->path_id) return takeoffProgress(s);
+  // The vehicle left swap's control: the mission pauses, with the vehicle's reason.
+  const bool suspended = s.path_status() == msgs::vehicle::PATH_SUSPENDED;
+  if (suspended && !vehicle_suspended_) {
+    spdlog::warn("the vehicle is suspended: {}", s.note());
+    apply(machine_.onVehicleSuspended(now(), s.note()));
+  }
+  vehicle_suspended_ = suspended;
   if (s.path_status() == msgs::vehicle::PATH_ARRIVED && s.path_id() != 0 && s.path_id() != arrived_path_) {
     arrived_path_ = s.path_id();
     apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kArrived));
@@ -154,6 +171,81 @@ void SupervisorNode::onVehicle(const msgs::vehicle::VehicleState& s) {
     arrived_path_ = s.path_id();
     apply(machine_.onPathProgress(now(), s.path_id(), PathProgress::kRejected));
   }
+}
+
+void SupervisorNode::start(double now_s, const msgs::mission::CommandReply& reply) {
+  const auto refusal = machine_.refusal(Command::kStart);
+  if (!refusal.empty() || !vehicle_ || !vehicle_->landed()) return startMachine(now_s, reply);
+  // On the ground: straight up first. The path's first waypoint is where the vehicle stands,
+  // raised; the vehicle (a PX4 bridge) arms and climbs to it.
+  const auto& p = vehicle_->pose().position();
+  msgs::vehicle::Waypoint w;
+  w.x(p.x());
+  w.y(p.y());
+  w.z(p.z() + params_.takeoff_altitude_m);
+  w.yaw(vehicle_->yaw());
+  w.camera_pitch(0.0);
+  takeoff_ = Takeoff{kTakeoffPathIds + ++takeoffs_, now_s, reply};
+  spdlog::info("start: the vehicle is on the ground, taking off to {:.1f} m first", w.z());
+  sendPath(takeoff_->path_id, {w});
+}
+
+void SupervisorNode::startMachine(double now_s, msgs::mission::CommandReply reply) {
+  const auto r = machine_.onCommand(now_s, Command::kStart);
+  reply.accepted(r.accepted);
+  reply.reason(r.accepted ? "" : r.rejection);
+  if (r.accepted) {
+    started_ = true;
+    spdlog::info("mission started");
+  } else {
+    spdlog::warn("start from {} rejected: {}", reply.issuer(), r.rejection);
+  }
+  apply(r);
+  if (reply.command_id() != 0) {  // a ground command's answer (not an automatic start)
+    last_command_ = reply;
+    status_due_ = true;
+  }
+}
+
+void SupervisorNode::takeoffProgress(const msgs::vehicle::VehicleState& s) {
+  switch (s.path_status()) {
+    case msgs::vehicle::PATH_ARRIVED: {
+      auto reply = takeoff_->reply;
+      takeoff_.reset();
+      spdlog::info("takeoff done: the mission starts");
+      return startMachine(now(), reply);
+    }
+    case msgs::vehicle::PATH_REJECTED:
+    case msgs::vehicle::PATH_SUSPENDED:
+      return failTakeoff(s.note().empty() ? "the vehicle refused the takeoff" : s.note());
+    default: break;
+  }
+}
+
+void SupervisorNode::failTakeoff(const std::string& why) {
+  spdlog::error("start failed: takeoff: {}", why);
+  auto reply = takeoff_->reply;
+  takeoff_.reset();
+  hold();
+  if (reply.command_id() == 0) {  // an automatic start tries again, after a while
+    next_auto_start_s_ = now() + 10.0;
+    return;
+  }
+  reply.accepted(false);
+  reply.reason("takeoff: " + why);
+  last_command_ = reply;
+  status_due_ = true;
+}
+
+void SupervisorNode::autoStart(double now_s, std::string& missing) {
+  if (!vehicle_) missing += std::string(missing.empty() ? "" : "; ") + "no vehicle state";
+  if (now_s < next_auto_start_s_) missing = "a failed takeoff: trying again shortly";
+  if (missing.empty() && !takeoff_) {
+    start(now_s, msgs::mission::CommandReply{});
+    if (!started_ && !takeoff_) missing = machine_.refusal(Command::kStart);
+  }
+  if (takeoff_) missing = "taking off";
+  if (!started_ && !missing.empty()) waiting_to_start_.record(missing);
 }
 
 void SupervisorNode::onMesh(const msgs::semantic::SemanticMesh& m) {
@@ -192,25 +284,30 @@ void SupervisorNode::onCommand(const msgs::mission::MissionCommand& c, const dds
   // the message's own words.
   const auto issuer = service_.participant().senderIdentity(info);
   std::lock_guard<std::mutex> lock(mutex_);
-  last_command_.command_id(c.command_id());
-  last_command_.issuer(issuer);
-  if (c.kind() > msgs::mission::COMMAND_RETURN_HOME) {
-    last_command_.accepted(false);
-    last_command_.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
-    spdlog::warn("command from {} rejected: {}", issuer, last_command_.reason());
-    status_due_ = true;
-    return;
-  }
+  msgs::mission::CommandReply reply;
+  reply.command_id(c.command_id());
+  reply.issuer(issuer);
   const auto kind = static_cast<Command>(static_cast<int>(c.kind()));
-  const auto r = machine_.onCommand(now(), kind);
-  last_command_.accepted(r.accepted);
-  last_command_.reason(r.accepted ? "" : r.rejection);
-  if (!r.accepted)
-    spdlog::warn("command {} from {} rejected: {}", toString(kind), issuer, r.rejection);
+  if (kind == Command::kStart && !takeoff_) {
+    spdlog::info("command start from {} ({})", issuer, c.issuer());
+    return start(now(), reply);  // answered when the mission starts, after a takeoff
+  }
+  if (c.kind() > msgs::mission::COMMAND_RETURN_HOME) {
+    reply.reason("unknown command kind " + std::to_string(static_cast<int>(c.kind())));
+  } else if (kind == Command::kStart) {
+    reply.reason("start: taking off already");
+  } else {
+    const auto r = machine_.onCommand(now(), kind);
+    reply.accepted(r.accepted);
+    reply.reason(r.accepted ? "" : r.rejection);
+    apply(r);
+  }
+  if (!reply.accepted())
+    spdlog::warn("command {} from {} rejected: {}", c.kind() <= msgs::mission::COMMAND_RETURN_HOME ? toString(kind) : "?",
+                 issuer, reply.reason());
   else
     spdlog::info("command {} from {} ({})", toString(kind), issuer, c.issuer());
-  if (c.kind() == msgs::mission::COMMAND_START && r.accepted) started_ = true;
-  apply(r);
+  last_command_ = reply;
   status_due_ = true;  // the answer goes out with the next step, not from this callback
 }
 
@@ -226,9 +323,14 @@ void SupervisorNode::onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::
       return;
     }
   }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (params_.vehicle_service == "auto" && vehicle_name_.empty() && !vehicle_writer_.empty() &&
+      service_.participant().senderIdentity(info) == vehicle_writer_ && !watchedService(hb.service())) {
+    vehicle_name_ = hb.service();  // services.vehicle auto: the service whose participant publishes the state
+    spdlog::info("the vehicle is {}: it publishes swap/vehicle/state", vehicle_name_);
+  }
   const auto service = watchedService(hb.service());
   if (!service) return;
-  std::lock_guard<std::mutex> lock(mutex_);
   if (hb.state() != msgs::health::SERVICE_STOPPING)
     machine_.services().beat(*service, wallSeconds());
   else
@@ -250,7 +352,8 @@ double SupervisorNode::now() const { return core::nsToSeconds(service_.clock().n
 std::optional<Service> SupervisorNode::watchedService(const std::string& name) const {
   if (name == params_.planner_service) return Service::kPlanner;
   if (name == params_.mapping_service) return Service::kMapping;
-  if (name == params_.vehicle_service) return Service::kVehicle;
+  if (name == (params_.vehicle_service == "auto" ? vehicle_name_ : params_.vehicle_service) && !name.empty())
+    return Service::kVehicle;
   return std::nullopt;
 }
 
@@ -260,8 +363,11 @@ const std::string& SupervisorNode::serviceName(Service service) const {
       return params_.planner_service;
     case Service::kMapping:
       return params_.mapping_service;
-    default:
-      return params_.vehicle_service;
+    default: {
+      static const std::string unknown = "the vehicle (none publishes swap/vehicle/state yet)";
+      if (params_.vehicle_service != "auto") return params_.vehicle_service;
+      return vehicle_name_.empty() ? unknown : vehicle_name_;
+    }
   }
 }
 
@@ -484,21 +590,10 @@ void SupervisorNode::step() {
   const auto alive = machine_.services().alive();
   for (std::size_t i = 0; i < kServiceCount; ++i)
     if (!alive[i]) missing += (missing.empty() ? "no heartbeat from " : ", ") + serviceName(static_cast<Service>(i));
-  const bool all_alive = missing.empty();
-  if (params_.auto_start && !started_) {
-    if (!vehicle_) missing += std::string(missing.empty() ? "" : "; ") + "no vehicle state";
-    if (all_alive && vehicle_) {
-      const auto r = machine_.onCommand(t, Command::kStart);
-      if (r.accepted) {
-        started_ = true;
-        spdlog::info("mission started");
-      } else {
-        missing = r.rejection;
-      }
-      apply(r);
-    }
-    if (!started_) waiting_to_start_.record(missing);
-  }
+  if (params_.auto_start && !started_) autoStart(t, missing);
+  if (takeoff_ && t - takeoff_->started_s > params_.takeoff_timeout_s)
+    failTakeoff("the vehicle did not take off within " + std::to_string(static_cast<int>(params_.takeoff_timeout_s)) +
+                " s");
   // Results whose compute time has been hovered out.
   while (!deferred_.empty() && deferred_.front().due_s <= t) {
     const auto r = deferred_.front().result;

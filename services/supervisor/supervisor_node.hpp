@@ -37,7 +37,9 @@ struct SupervisorNodeParams {
   double heartbeat_timeout_s = 2.0;  ///< [s wall] no heartbeat this long = lost
   std::string planner_service = "swap_planner";
   std::string mapping_service = "swap_mapping";
-  std::string vehicle_service = "swap_sim";
+  std::string vehicle_service = "auto";  ///< heartbeat name; auto: the service publishing the vehicle state
+  double takeoff_altitude_m = 1.5;       ///< a mission started on the ground takes off this high first
+  double takeoff_timeout_s = 30.0;       ///< [s mission] for the takeoff, or the start fails
   bool fixed_compute_charge = false;     ///< charge a fixed model instead of measured compute time
   std::map<int, double> fixed_charge_s;  ///< per behaviour, for the fixed model
   double status_period_s = 0.5;          ///< [s wall]
@@ -62,6 +64,14 @@ class SupervisorNode : public dds::Node {
   void onSighting(const msgs::sensor::SegmentedCloud& c);
   void onCommand(const msgs::mission::MissionCommand& c, const dds::fdds::SampleInfo& info);
   void onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::SampleInfo& info);
+
+  /// A start (a ground command, or automatic): with the vehicle on the ground it takes off first
+  /// and the mission starts once it hovers; the command's answer waits for that.
+  void start(double now_s, const msgs::mission::CommandReply& reply);
+  void startMachine(double now_s, msgs::mission::CommandReply reply);
+  void takeoffProgress(const msgs::vehicle::VehicleState& s);
+  void failTakeoff(const std::string& why);
+  void autoStart(double now_s, std::string& missing);
 
   void apply(const StepResult& result);
   void sendPath(uint64_t path_id, const std::vector<msgs::vehicle::Waypoint>& waypoints);
@@ -88,6 +98,18 @@ class SupervisorNode : public dds::Node {
   std::optional<msgs::vehicle::VehicleState> vehicle_;
   std::optional<msgs::common::Vec3> home_;  // position at mission start
   uint64_t arrived_path_ = 0;
+  struct Takeoff {
+    uint64_t path_id = 0;
+    double started_s = 0;
+    msgs::mission::CommandReply reply;  // the start's answer, given once the vehicle hovers
+  };
+  std::optional<Takeoff> takeoff_;
+  uint64_t takeoffs_ = 0;
+  double next_auto_start_s_ = 0;  // after a failed takeoff
+  static constexpr uint64_t kTakeoffPathIds = 1ull << 62;  // above every plan's path id
+  bool vehicle_suspended_ = false;
+  // services.vehicle auto: who publishes the vehicle state, and the heartbeat name it beats under.
+  std::string vehicle_writer_, vehicle_name_;
   FlownPath path_;  // the flown trajectory, for the status and the fallback way home
   static constexpr std::chrono::seconds kHomeEstimatePeriod{1};  // [wall] between time-to-home estimates
   std::chrono::steady_clock::time_point last_home_estimate_{};

@@ -47,11 +47,12 @@ args = parser.parse_args()
 
 # Role targets and the services each must start.
 TARGETS = {
-    "swap-robot.target": {"swap-sim.service", "swap-mapping.service", "swap-planner.service",
+    "swap-robot.target": {"swap-vehicle-px4.service", "swap-mapping.service", "swap-planner.service",
                           "swap-supervisor.service"},
+    "swap-sim.target": {"swap-sim.service"},
     "swap-ground.target": {"swap-meshing.service", "swap-ground.service"},
 }
-SERVICES = ["sim", "mapping", "meshing", "planner", "supervisor", "ground"]
+SERVICES = ["sim", "vehicle-px4", "mapping", "meshing", "planner", "supervisor", "ground"]
 PERSISTENT = {"mapping", "meshing"}  # persistence on by default: --state-dir %S/swap/<name>
 # The host's own units the swap units refer to (default dependencies, network-online.target).
 HOST_UNITS = ["sysinit.target", "basic.target", "shutdown.target", "network-online.target",
@@ -119,8 +120,9 @@ def check_service(name, path):
         raise TestFailure(f"{svc}: DynamicUser= (a uid per unit breaks shared memory between services)")
     exec_start = last(u, "Service", "ExecStart") or ""
     argv = exec_start.lstrip("-@:+!").split()
-    if not argv or argv[0] != f"/usr/bin/swap_{name}":
-        raise TestFailure(f"{svc}: ExecStart={exec_start}, expected /usr/bin/swap_{name}")
+    binary = f"/usr/bin/swap_{name.replace('-', '_')}"  # swap-vehicle-px4.service runs swap_vehicle_px4
+    if not argv or argv[0] != binary:
+        raise TestFailure(f"{svc}: ExecStart={exec_start}, expected {binary}")
     if name in PERSISTENT and f"--state-dir %S/swap/{name}" not in " ".join(argv):
         raise TestFailure(f"{svc}: ExecStart= lacks --state-dir %S/swap/{name} (persistence off)")
     if "multi-user.target" not in words(u, "Install", "WantedBy"):

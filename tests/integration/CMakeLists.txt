@@ -105,6 +105,18 @@ swap_add_integration_test(integration.hostile_samples_secure test_hostile_sample
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py)
 
+# A PX4 drone: swap_sim's emulated PX4 flown by swap_vehicle_px4 through PX4's DDS interface, the
+# mission and the failsafe rows of the fault matrix (test_px4.py says what each checks).
+swap_add_integration_test(integration.px4_mission test_px4.py TIMEOUT 700 LABELS "mission;px4"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+foreach(row bridge_kill takeover arming_denied odometry_stale odometry_nan ekf_reset layout_mismatch)
+  swap_add_integration_test(integration.px4_faults.${row} test_px4.py TIMEOUT 700 LABELS "faults;px4"
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+         --fault ${row})
+endforeach()
+swap_add_integration_test(integration.config_errors.vehicle_px4 test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_vehicle_px4> --valid ${PROJECT_SOURCE_DIR}/config/vehicle_px4.yaml)
+
 # Disk-full row: the state directories on a small tmpfs that fills up mid-mission.
 swap_add_integration_test(integration.faults.disk_full test_disk_full.py TIMEOUT 900 LABELS "mission;faults"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
@@ -144,6 +156,12 @@ if(TARGET swap_cyclone_probe)
   swap_add_integration_test(integration.cyclone_interop test_cyclone_interop.py TIMEOUT 120 LABELS interop
     ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
          --probe $<TARGET_FILE:swap_cyclone_probe>)
+endif()
+# A Cyclone DDS program in the place of PX4's Agent: the bridge's PX4 wire, checked by another vendor.
+if(TARGET swap_cyclone_px4_peer)
+  swap_add_integration_test(integration.px4_cyclone test_px4_cyclone.py TIMEOUT 120 LABELS "interop;px4"
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --peer $<TARGET_FILE:swap_cyclone_px4_peer>
+         --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml --idl ${PROJECT_SOURCE_DIR}/idl)
 endif()
 
 # swap_ground's web view of a small-world mission in headless Chromium, and its replay of a report.

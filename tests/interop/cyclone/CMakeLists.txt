@@ -55,3 +55,35 @@ add_executable(swap_cyclone_probe cyclone_probe.c)
 target_link_libraries(swap_cyclone_probe PRIVATE swap_cyclone_msgs m)
 set_target_properties(swap_cyclone_probe PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(swap_cyclone_probe PRIVATE -Wall -Wextra)
+
+# swap_cyclone_px4_peer: a Cyclone DDS program in the place of PX4's Agent (issue #33). Its types
+# are the bridge's own PX4 IDL (idl/px4/) with the modules renamed to px4_msgs::msg::dds_, the
+# names PX4's px4_msgs give them, so that Cyclone announces PX4's exact type names.
+set(SWAP_PX4_IDL_DIR ${idl_dir}/px4)
+set(px4_dir ${CMAKE_CURRENT_BINARY_DIR}/px4_idl)
+set(px4_gen_sources)
+foreach(name px4_common px4_v1_16)
+  file(READ ${SWAP_PX4_IDL_DIR}/${name}.idl text)
+  string(REPLACE "module px4 {" "module px4_msgs { module msg {" text "${text}")
+  string(REPLACE "}; // module px4" "}; }; // module px4_msgs::msg" text "${text}")
+  string(REGEX REPLACE "module (common|v1_16) {" "module dds_ {" text "${text}")
+  file(WRITE ${px4_dir}/${name}.idl "${text}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SWAP_PX4_IDL_DIR}/${name}.idl)
+  add_custom_command(
+    OUTPUT ${gen_dir}/${name}.c ${gen_dir}/${name}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+    COMMAND ${SWAP_CYCLONE_IDLC} -l c -I ${px4_dir} -o ${gen_dir} ${px4_dir}/${name}.idl
+    DEPENDS ${px4_dir}/px4_common.idl ${px4_dir}/${name}.idl ${SWAP_CYCLONE_IDLC}
+    COMMENT "idlc px4/${name}.idl (as px4_msgs::msg::dds_)"
+    VERBATIM)
+  list(APPEND px4_gen_sources ${gen_dir}/${name}.c)
+endforeach()
+add_library(swap_cyclone_px4_msgs STATIC ${px4_gen_sources})
+target_include_directories(swap_cyclone_px4_msgs PUBLIC ${gen_dir})
+target_link_libraries(swap_cyclone_px4_msgs PUBLIC CycloneDDS::ddsc)
+target_compile_options(swap_cyclone_px4_msgs PRIVATE -w)
+
+add_executable(swap_cyclone_px4_peer px4_peer.c)
+target_link_libraries(swap_cyclone_px4_peer PRIVATE swap_cyclone_px4_msgs swap_cyclone_msgs m)
+set_target_properties(swap_cyclone_px4_peer PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(swap_cyclone_px4_peer PRIVATE -Wall -Wextra)
