@@ -278,7 +278,7 @@ std::string invalid(const msgs::planner::PlanResult& m) {
 std::string invalid(const msgs::vehicle::PathCommand& m) {
   return Check()
       .header(m.header())
-      .that(m.path_id() > 0, "path_id: 0 (ids start at 1)")
+      .that(m.path_id() > 0 || m.mode() == msgs::vehicle::PATH_HOLD, "path_id: 0 (ids start at 1)")
       .size("waypoints", m.waypoints().size(), bounds::kWaypoints)
       .waypoints("waypoints", m.waypoints())
       .value("max_speed", m.max_speed(), 0)

@@ -219,6 +219,17 @@ TEST(Validation, NonFiniteQuantitiesAreRefusedWhereverTheIdlMeansOne) {
   EXPECT_EQ(dds::invalid(cloud), "");
 }
 
+// The supervisor's hold carries no path (id 0): it must reach the vehicle, a path without an id not.
+TEST(Validation, AHoldNeedsNoPathIdAPathDoes) {
+  msgs::vehicle::PathCommand hold;
+  hold.header().frame_id("world");
+  hold.mode(msgs::vehicle::PATH_HOLD);
+  EXPECT_EQ(dds::invalid(hold), "");
+  msgs::vehicle::PathCommand path = hold;
+  path.mode(msgs::vehicle::PATH_REPLACE);
+  EXPECT_THAT(dds::invalid(path), ::testing::HasSubstr("path_id: 0"));
+}
+
 TEST(Validation, SequencesBeyondTheBoundsAreRefused) {
   msgs::sensor::SegmentedCloud cloud;
   cloud.sensor_pose().orientation().w(1);
