@@ -5,8 +5,8 @@
 // TrajectorySetpoint in swap's world, a VehicleCommand, the gimbal's pitch) and what to report.
 //
 //   waiting ----> idle --path--> engaging --offboard, armed--> flying --mission end--> handed over
-//                  ^                |  (stream first, then        |  \
-//                  |  refused, or   |   DO_SET_MODE, then ARM)    |   PX4 left offboard, disarmed
+//                  ^                |  (stream first, then        |  \ PX4 left offboard,
+//                  |  refused, or   |   DO_SET_MODE, then ARM)    |    disarmed
 //                  +--- a failure --+                             v
 //                                                              suspended --operator resume + path--> engaging
 //

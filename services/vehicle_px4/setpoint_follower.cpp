@@ -51,6 +51,15 @@ void SetpointFollower::follow(uint64_t path_id, const std::vector<FollowerWaypoi
     const double c = a.norm() > 1e-9 && b.norm() > 1e-9 ? a.normalized().dot(b.normalized()) : 1.0;
     corner_speed_[i] = cruise_ * std::max(0.0, c);
   }
+  // Along a segment the reference is slow enough for the yaw to reach the next waypoint's on the
+  // way (80 % of the rate: room for PX4's lag), so each viewpoint is passed looking where it should.
+  segment_speed_.assign(n, cruise_);
+  const double yaw_rate = 0.8 * params_.yaw_rate_dps * M_PI / 180.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double turn = std::abs(core::wrapAngle(points_[i].yaw - points_[i - 1].yaw));
+    const double length = cumulative_[i] - cumulative_[i - 1];
+    if (turn > 1e-9) segment_speed_[i] = std::min(cruise_, std::max(0.05, length * yaw_rate / turn));
+  }
   path_id_ = path_id;
   s_ = speed_ = 0.0;
   yaw_ = yaw;
@@ -79,10 +88,14 @@ bool SetpointFollower::resume(const core::Vec3& from, double yaw) {
 // and to the end within the acceleration limit.
 double SetpointFollower::speedAt(double s) const {
   double v = cruise_;
+  const auto reachable = [&](double limit, double ahead) {
+    return std::sqrt(limit * limit + 2 * params_.acceleration_mps2 * ahead);
+  };
   for (std::size_t i = 1; i < points_.size(); ++i) {
     const double ahead = cumulative_[i] - s;
     if (ahead < 0) continue;
-    v = std::min(v, std::sqrt(corner_speed_[i] * corner_speed_[i] + 2 * params_.acceleration_mps2 * ahead));
+    v = std::min(v, reachable(corner_speed_[i], ahead));
+    v = std::min(v, reachable(segment_speed_[i], std::max(0.0, cumulative_[i - 1] - s)));  // on or before segment i
   }
   return v;
 }
@@ -119,12 +132,19 @@ Setpoint SetpointFollower::step(double dt_s, const core::Vec3& vehicle, double v
                                                         params_.acceleration_mps2);
     }
   }
-  // Waypoints passed: the reference beyond them and the vehicle close.
-  while (next_ < points_.size() && s_ >= cumulative_[next_] - 1e-9 &&
-         (vehicle - points_[next_].position).norm() <= params_.acceptance_radius_m)
-    ++next_;
+  // Waypoints passed: the reference beyond them and the vehicle close, or already past them on
+  // the way to the next one (PX4's position loop lags and may cut a corner wider than the radius:
+  // waiting for a closeness that never comes would stall the path for good).
+  const auto passed = [&](std::size_t i) {
+    const core::Vec3 offset = vehicle - points_[i].position;
+    if (offset.norm() <= params_.acceptance_radius_m) return true;
+    if (i + 1 >= points_.size()) return false;
+    const core::Vec3 out = points_[i + 1].position - points_[i].position;
+    return out.norm() > 1e-9 && offset.dot(out) > 0;
+  };
+  while (next_ < points_.size() && s_ >= cumulative_[next_] - 1e-9 && passed(next_)) ++next_;
   // Yaw towards the waypoint ahead, at the rate limit.
-  const std::size_t aim = std::min(next_, points_.size() - 1);
+  const std::size_t aim = std::min(std::max(next_, seg), points_.size() - 1);  // the reference's segment's end
   const double max_turn = params_.yaw_rate_dps * M_PI / 180.0 * dt_s;
   yaw_ = core::wrapAngle(yaw_ + std::clamp(core::wrapAngle(points_[aim].yaw - yaw_), -max_turn, max_turn));
   sp.yaw = yaw_;

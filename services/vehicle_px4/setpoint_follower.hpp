@@ -76,6 +76,7 @@ class SetpointFollower {
   std::vector<FollowerWaypoint> points_;  // points_[0]: where the vehicle was when the path came
   std::vector<double> cumulative_;        // arc length at each point
   std::vector<double> corner_speed_;      // speed limit at each point
+  std::vector<double> segment_speed_;     // speed limit on the segment ending at each point (its turn)
   double cruise_ = 1.0;
   double s_ = 0.0, speed_ = 0.0;          // the reference's arc length and speed
   double yaw_ = 0.0;                      // the yaw setpoint

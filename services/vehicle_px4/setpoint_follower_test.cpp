@@ -90,6 +90,53 @@ TEST(SetpointFollower, YawTurnsAtTheRateLimitTheShortWayRound) {
   EXPECT_LE(steps, 8);  // 20 deg at 90 deg/s: about 0.22 s
 }
 
+// Inspection viewpoints: short hops with large turns. Each is passed already looking its way.
+TEST(SetpointFollower, EachWaypointIsReachedWithItsYaw) {
+  FollowerParams p;
+  p.speed_mps = 1.5;
+  p.yaw_rate_dps = 60;
+  SetpointFollower f(p);
+  Vec3 v(0, 0, 1);
+  double yaw = 0;
+  const std::vector<FollowerWaypoint> viewpoints = {
+      {{0.5, 0, 1}, M_PI / 2, 0}, {{1.0, 0, 1}, -M_PI / 2, 0}, {{1.5, 0, 1}, 0, 0}, {{3.0, 0, 1}, M_PI, 0}};
+  f.follow(3, viewpoints, 0, v, yaw);
+  std::size_t next = 0;
+  double worst = 0;
+  for (int n = 0; n < 4000 && !f.arrived(); ++n) {
+    const Setpoint sp = f.step(0.05, v, yaw);
+    v = sp.position;
+    yaw = sp.yaw;
+    if (next < viewpoints.size() && v.x() >= viewpoints[next].position.x() - 1e-6) {  // passing it (along x)
+      worst = std::max(worst, std::abs(core::wrapAngle(yaw - viewpoints[next].yaw)));
+      ++next;
+    }
+  }
+  EXPECT_TRUE(f.arrived());
+  EXPECT_EQ(next, viewpoints.size());
+  EXPECT_LT(worst, 5 * M_PI / 180) << "the yaw lagged its viewpoint by " << worst * 180 / M_PI << " deg";
+}
+
+// A vehicle that cuts a corner wider than the acceptance radius (PX4's lag, a gust) still
+// completes the path: the waypoint counts as passed once the vehicle is beyond it.
+TEST(SetpointFollower, AWaypointMissedWideIsPassedNotWaitedForForever) {
+  FollowerParams p;
+  p.acceptance_radius_m = 0.3;
+  SetpointFollower f(p);
+  Vec3 v(0, 0, 1);
+  double yaw = 0;
+  f.follow(5, {{{2, 0, 1}, 0, 0}, {{2, 2, 1}, 0, 0}, {{4, 2, 1}, 0, 0}}, 0, v, yaw);
+  int n = 0;
+  for (; n < 4000 && !f.arrived(); ++n) {
+    const Setpoint sp = f.step(0.05, v, yaw);
+    const bool near_corner = (sp.position - Vec3(2, 0, 1)).norm() < 0.8;
+    v = sp.position + (near_corner ? Vec3(-0.4, 0.4, 0) : Vec3::Zero());  // inside the corner, 0.57 m off it
+    yaw = sp.yaw;
+  }
+  EXPECT_TRUE(f.arrived()) << "stalled at " << v.transpose();
+  EXPECT_NEAR((v - Vec3(4, 2, 1)).norm(), 0.0, 1e-6);
+}
+
 TEST(SetpointFollower, HoldAndResumeGoOnWithTheRestOfThePath) {
   SetpointFollower f(FollowerParams{});
   Vec3 v(0, 0, 1);
