@@ -228,7 +228,9 @@ TEST(Endpoints, MalformedBytesFromAnotherParticipantAreCountedWithTheirSenderAnd
         ++received;
       });
   dds::RawWriter writer(hostile, dds::topics::kClock);
+  // Best effort: both sides matched before the first sample, or it may go to nobody.
   ASSERT_TRUE(dds::waitForCount([&] { return writer.matchedReaders(); }, 1, 5s));
+  ASSERT_TRUE(dds::waitForCount([&] { return reader.matchedWriters(); }, 1, 5s));
   msgs::sim::Clock tick;
   tick.time_ns(42);
   tick.paused(true);
@@ -236,10 +238,11 @@ TEST(Endpoints, MalformedBytesFromAnotherParticipantAreCountedWithTheirSenderAnd
   auto send = [&](std::vector<uint8_t> bytes) {
     dds::RawSample sample{std::move(bytes), {}};
     ASSERT_TRUE(writer.write(sample));
-    std::this_thread::sleep_for(20ms);  // best effort, keep last 1: one at a time
+    std::this_thread::sleep_for(50ms);  // best effort, keep last 1: one at a time
   };
+  ASSERT_GE(good.size(), 13u);  // encapsulation, time_ns, paused
   auto bad_bool = good;
-  bad_bool.back() = 2;  // `paused` is the last byte
+  bad_bool[good.size() - 1] = 2;  // `paused` is the last byte
   send(bad_bool);
   auto bad_encapsulation = good;
   bad_encapsulation[0] = 0x7f;

@@ -100,13 +100,13 @@ TEST(GroundWebServer, ARequestForAnotherHostNameIsRefusedAgainstDnsRebinding) {
   Served s;
   httplib::Client client("127.0.0.1", s.server->port());
   const auto port = std::to_string(s.server->port());
-  for (const std::string host : std::vector<std::string>{"evil.example:" + port, "evil.example", ""}) {
+  for (const std::string& host : std::vector<std::string>{"evil.example:" + port, "evil.example", ""}) {
     SCOPED_TRACE(host);
     auto res = client.Get("/api/state", {{"Host", host}});
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, 421);
   }
-  for (const std::string host : std::vector<std::string>{"127.0.0.1:" + port, "localhost:" + port, "LOCALHOST"}) {
+  for (const std::string& host : std::vector<std::string>{"127.0.0.1:" + port, "localhost:" + port, "LOCALHOST"}) {
     auto res = client.Get("/api/state", {{"Host", host}});
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, 200) << host;
