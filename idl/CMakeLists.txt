@@ -30,13 +30,16 @@ endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_custom_command(
   OUTPUT ${gen_dir}/wire_check.hpp ${gen_dir}/wire_check.cpp ${gen_dir}/enum_names.hpp ${gen_dir}/enum_names.cpp
+         ${gen_dir}/idl_schemas.hpp ${gen_dir}/idl_schemas.cpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py wire-check --out ${gen_dir}
           -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_paths}
-  DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py
-  COMMENT "swap_idl.py wire-check"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py schemas --out ${gen_dir}
+          -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove.idl
+  DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/swap_idl.py ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove.idl
+  COMMENT "swap_idl.py wire-check, schemas"
   VERBATIM)
-list(APPEND gen_sources ${gen_dir}/wire_check.cpp ${gen_dir}/enum_names.cpp)
+list(APPEND gen_sources ${gen_dir}/wire_check.cpp ${gen_dir}/enum_names.cpp ${gen_dir}/idl_schemas.cpp)
 # The walker the checks run on, beside them (the generated header includes it).
 configure_file(cdr_walker.hpp ${gen_dir}/cdr_walker.hpp COPYONLY)
 
@@ -86,3 +89,20 @@ add_library(swap::px4_msgs ALIAS swap_px4_msgs)
 target_include_directories(swap_px4_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(swap_px4_msgs PUBLIC swap_msgs fastcdr fastrtps)
 target_compile_options(swap_px4_msgs PRIVATE -w)
+
+# Foxglove's 3D schemas (idl/foxglove), for the scene swap_foxglove draws: written by swap only,
+# never read from DDS, so no wire check. Their IDL text is in swap_msgs' idlSchema() with swap's.
+set(foxglove_gen_dir ${CMAKE_BINARY_DIR}/generated/foxglove_msgs)
+add_custom_command(
+  OUTPUT ${foxglove_gen_dir}/foxglove.cxx ${foxglove_gen_dir}/foxglove.h
+         ${foxglove_gen_dir}/foxglovePubSubTypes.cxx ${foxglove_gen_dir}/foxglovePubSubTypes.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${foxglove_gen_dir}
+  COMMAND ${FASTDDSGEN} -replace -cs -d ${foxglove_gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove.idl ${FASTDDSGEN}
+  COMMENT "fastddsgen foxglove/foxglove.idl"
+  VERBATIM)
+add_library(swap_foxglove_msgs ${foxglove_gen_dir}/foxglove.cxx ${foxglove_gen_dir}/foxglovePubSubTypes.cxx)
+add_library(swap::foxglove_msgs ALIAS swap_foxglove_msgs)
+target_include_directories(swap_foxglove_msgs PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(swap_foxglove_msgs PUBLIC fastcdr fastrtps)
+target_compile_options(swap_foxglove_msgs PRIVATE -w)

@@ -168,7 +168,11 @@ endif()
 swap_add_integration_test(integration.ground_view test_ground_view.py TIMEOUT 240 LABELS ground
   ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
 
-# A small-world mission recorded (swapctl record) replays (swapctl play) into swapctl status and
-# swap_ground with the live run's final figures.
-swap_add_integration_test(integration.record_play test_record_play.py TIMEOUT 300 LABELS ground
-  ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+# A small-world mission recorded (swapctl record, MCAP) replays (swapctl play) into swapctl status and
+# swap_ground with the live run's final figures, and reads in Foxglove's npm readers (tools/swap deps
+# installs them; SWAP_NODE_MODULES elsewhere).
+set(SWAP_NODE_MODULES ${PROJECT_SOURCE_DIR}/build/_deps/foxglove-npm/node_modules CACHE PATH
+    "node_modules of tests/interop/foxglove/package-lock.json (tools/swap deps installs them)")
+swap_add_integration_test(integration.record_play test_record_play.py TIMEOUT 300 LABELS "ground;interop"
+  ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --node-modules ${SWAP_NODE_MODULES})

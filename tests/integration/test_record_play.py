@@ -1,10 +1,16 @@
-"""A small-world mission recorded with `swapctl record` replays with `swapctl play` into the
+"""A small-world mission recorded with `swapctl record` (MCAP) replays with `swapctl play` into the
 ground tools with the live run's final figures: `swapctl status` and swap_ground's /api/state
 show the mode, coverage, explored volume, distance and semantic phases that the live run's own
-report (mission.json, written by `swapctl export` at its end) holds. A recording cut off
-mid-record plays up to its last whole record; a file that is no recording is refused (exit 2).
+report (mission.json, written by `swapctl export` at its end) holds.
 
-    test_record_play.py --bin DIR --world W
+Third-party readers: @mcap/core's indexed reader (Foxglove's) reads the file, and every message
+of every channel decodes with @foxglove/omgidl-serialization from the schema in the file; its
+counts equal `swapctl info`'s and the recorder's, its last status the live report's.
+
+A recording cut off mid-write plays up to its last whole chunk and says so; a corrupt chunk stops
+play with exit 2 after what came before it (nothing twice); a file that is not MCAP is refused.
+
+    test_record_play.py --bin DIR --world W --node-modules DIR
 """
 import argparse
 import json
@@ -23,7 +29,12 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
 parser.add_argument("--world", required=True)
+parser.add_argument("--node-modules", required=True, help="tests/interop/foxglove's packages (tools/swap deps)")
 args = parser.parse_args()
+MODES = re.search(r"enum MissionMode \{([^}]*)\}", open(os.path.join(ROOT, "idl", "mission.idl")).read()).group(1)
+MODES = [m.strip()[len("MODE_"):].lower() for m in MODES.split(",") if m.strip()]
+PHASES = re.search(r"enum SemanticPhase \{([^}]*)\}", open(os.path.join(ROOT, "idl", "mission.idl")).read()).group(1)
+PHASES = [m.strip()[len("SEMANTIC_"):].lower() for m in PHASES.split(",") if m.strip()]
 
 
 def swapctl(group, *argv, timeout=30):
@@ -43,7 +54,7 @@ def status_figures(text):
 
 def test():
     with ProcessGroup("record_play") as group:
-        recording = os.path.join(group.dir, "mission.swaprec")
+        recording = os.path.join(group.dir, "mission.mcap")
         out = os.path.join(group.dir, "live")
         # Raw lidar clouds (1 MB per scan) and the semantic points are left out: the ground tools do
         # not read them.
@@ -57,9 +68,12 @@ def test():
         check(demo.returncode == 0, f"the live mission's demo exited with {demo.returncode}")
         recorder.popen.send_signal(signal.SIGINT)
         group.expect_exit(recorder, 0, timeout=30)
+        check(os.path.exists(os.path.join(out, "mission.json")), "the live mission's export wrote no mission.json")
         live = json.load(open(os.path.join(out, "mission.json")))
-        print(f"recorded {os.path.getsize(recording) / 1e6:.1f} MB; live: mode {live['mode']}, "
+        recorded = int(re.search(r"swapctl record: (\d+) samples", recorder.output()).group(1))
+        print(f"recorded {recorded} samples in {os.path.getsize(recording) / 1e6:.1f} MB; live: mode {live['mode']}, "
               f"coverage {100 * live['mesh_coverage']:.1f} %")
+        third_party_reads(recording, recorded, live)
 
         # The live services are gone; the recording is all there is on this domain now.
         ground = group.start("ground", [os.path.join(args.bin, "swap_ground"), "--http-port", "0"])
@@ -92,16 +106,60 @@ def test():
         player.popen.send_signal(signal.SIGINT)
         group.expect_exit(player, 0, timeout=30)
 
-        # A recording cut off mid-record (the recorder killed) and a file that is none.
-        cut = os.path.join(group.dir, "cut.swaprec")
-        with open(recording, "rb") as f, open(cut, "wb") as g:
-            g.write(f.read(os.path.getsize(recording) // 2))
-        p = swapctl(group, "play", cut, "--rate", "0", "--discovery", "0", timeout=120)
-        check(p.returncode == 0 and "ends mid-record" in p.stdout, f"cut recording: {p.returncode} {p.stdout[-300:]}")
-        junk = os.path.join(group.dir, "junk.swaprec")
-        open(junk, "wb").write(b"not a recording at all\n" * 10)
-        p = swapctl(group, "play", junk, "--discovery", "0")
-        check(p.returncode == 2 and "not a swap recording" in p.stdout, f"junk file: {p.returncode} {p.stdout}")
+        damaged_files(group, recording, recorded)
+
+
+def played(output):
+    return int(re.search(r"(\d+) samples played", output).group(1))
+
+
+def damaged_files(group, recording, recorded):
+    """Cut off, corrupt and foreign files: clear errors and exit codes, nothing played twice."""
+    data = open(recording, "rb").read()
+    cut = os.path.join(group.dir, "cut.mcap")
+    open(cut, "wb").write(data[:len(data) // 2])
+    p = swapctl(group, "play", cut, "--rate", "0", "--discovery", "0", timeout=120)
+    check(p.returncode == 0 and "cut off" in p.stdout and 0 < played(p.stdout) < recorded,
+          f"cut recording: {p.returncode} {p.stdout[-300:]}")
+    info = swapctl(group, "info", cut)
+    check(info.returncode == 0 and "no summary: cut off" in info.stdout, f"info of the cut file: {info.stdout[-300:]}")
+    # One byte changed in the middle of the file, inside a chunk: an error there, after what came before.
+    corrupt = os.path.join(group.dir, "corrupt.mcap")
+    middle = len(data) // 2
+    open(corrupt, "wb").write(data[:middle] + bytes([data[middle] ^ 0xFF]) + data[middle + 1:])
+    p = swapctl(group, "play", corrupt, "--rate", "0", "--discovery", "0", timeout=120)
+    check(p.returncode == 2 and "stopped there" in p.stdout and played(p.stdout) < recorded,
+          f"corrupt recording: {p.returncode} {p.stdout[-400:]}")
+    junk = os.path.join(group.dir, "junk.mcap")
+    open(junk, "wb").write(b"not a recording at all\n" * 10)
+    p = swapctl(group, "play", junk, "--discovery", "0")
+    check(p.returncode == 2 and "not an MCAP file" in p.stdout, f"junk file: {p.returncode} {p.stdout}")
+    p = swapctl(group, "info", junk)
+    check(p.returncode == 2 and "not an MCAP file" in p.stdout, f"info of a junk file: {p.returncode} {p.stdout}")
+
+
+def third_party_reads(recording, recorded, live):
+    """Foxglove's readers: the indexed MCAP reader and the OMG IDL decoder, from the file alone."""
+    info = json.loads(subprocess.run([os.path.join(args.bin, "swapctl"), "info", "--json", recording], check=True,
+                                     stdout=subprocess.PIPE, text=True, timeout=60).stdout)
+    check(info["indexed"] and info["messages"] == recorded, f"swapctl info: {info['messages']} of {recorded}")
+    ours = {c["topic"]: c["messages"] for c in info["channels"] if c["messages"]}
+    node = subprocess.run(["node", os.path.join(ROOT, "tests", "interop", "foxglove", "read_mcap.mjs"),
+                           args.node_modules, recording], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=300)
+    check(node.returncode == 0, f"the npm readers failed: {node.stdout[-1500:]}")
+    theirs = json.loads(node.stdout)
+    print(f"@mcap/core: {theirs['messages']} messages in {theirs['chunks']} chunks, {theirs['decoded']} decoded; "
+          f"failures {theirs['failures']}")
+    check(not theirs["failures"] and theirs["decoded"] == recorded, f"decode failures: {theirs['failures']}")
+    check(theirs["counts"] == ours and theirs["statistics"] == ours, f"counts: npm {theirs['counts']}, swapctl {ours}")
+    s = theirs["status"]
+    check(MODES[s["mode"]] == live["mode"], f"decoded mode {MODES[s['mode']]}, live {live['mode']}")
+    check(abs(s["semantic_coverage"] - live["mesh_coverage"]) < 5e-4 and
+          abs(s["distance_flown"] - live["distance_flown_m"]) < 0.5,
+          f"decoded status {s}, live {live}")
+    check({x["id"]: PHASES[x["phase"]] for x in s["semantics"]} == {x["id"]: x["phase"] for x in live["semantics"]},
+          f"decoded semantics {s['semantics']}, live {live['semantics']}")
 
 
 run(test)

@@ -15,3 +15,4 @@ swap_add_bench(NAME meshing SOURCES meshing_bench.cpp LIBS swap_bench_support sw
 swap_add_bench(NAME tsp SOURCES tsp_bench.cpp LIBS swap_bench_support swap::tsp)
 swap_add_bench(NAME exploration SOURCES exploration_bench.cpp LIBS swap_bench_support swap::planner_core fcl)
 swap_add_bench(NAME inspection SOURCES inspection_bench.cpp LIBS swap_bench_support swap::planner_core fcl)
+swap_add_bench(NAME mcap SOURCES mcap_bench.cpp LIBS swap_bench_support swap::mcap)

@@ -14,10 +14,15 @@
 #include <stdexcept>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "dds/endpoints.hpp"
+#include "dds/raw.hpp"
 #include "dds/topics.hpp"
+#include "mcap/mcap.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
+#include "swap_msgs/idl_schemas.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/missionPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
@@ -32,91 +37,31 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Payload = eprosima::fastrtps::rtps::SerializedPayload_t;
 
-constexpr char kMagic[8] = {'S', 'W', 'A', 'P', 'R', 'E', 'C', '\n'};
-constexpr uint32_t kVersion = 1;
-// Larger than any sample within swap's bounds (dds/bounds.hpp: a 512 MiB map is the largest).
-constexpr uint32_t kMaxRecordBytes = 600u << 20;
+uint64_t unixNs() {
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
 
-class FormatError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A topic's DDS QoS, as the channel's metadata says it (what a player or another tool needs to
+/// publish it again with the same semantics).
+mcap::Metadata qosMetadata(const dds::fdds::DataReaderQos& q, std::string_view profile, const std::string& type) {
+  using namespace eprosima::fastdds::dds;
+  const auto& h = q.history();
+  return {{"dds_type", type},
+          {"qos_profile", std::string(profile)},
+          {"reliability", q.reliability().kind == RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort"},
+          {"durability", q.durability().kind == TRANSIENT_LOCAL_DURABILITY_QOS ? "transient_local" : "volatile"},
+          {"history", h.kind == KEEP_ALL_HISTORY_QOS ? "keep_all" : "keep_last " + std::to_string(h.depth)}};
+}
 
-/// Appends records to the file; called from the middleware's listener threads.
-class Sink {
- public:
-  explicit Sink(const std::string& path) : out_(path, std::ios::binary | std::ios::trunc), t0_(Clock::now()) {
-    if (!out_) throw std::runtime_error(path + ": cannot write");
-  }
-  void header(const std::vector<std::pair<std::string, std::string>>& topics) {
-    out_.write(kMagic, sizeof kMagic);
-    put<uint32_t>(kVersion);
-    put<uint32_t>(uint32_t(topics.size()));
-    for (const auto& [name, type] : topics) {
-      putString(name);
-      putString(type);
-    }
-    out_.flush();
-  }
-  void append(uint16_t topic, const uint8_t* data, uint32_t size) {
-    const uint64_t t = uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0_).count());
-    std::lock_guard<std::mutex> lock(mutex_);
-    put<uint64_t>(t);
-    put<uint16_t>(topic);
-    put<uint32_t>(size);
-    out_.write(reinterpret_cast<const char*>(data), size);
-    ++samples_;
-    bytes_ += size;
-  }
-  void flush() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    out_.flush();
-  }
-  bool good() const { return bool(out_); }
-  uint64_t samples() const { return samples_; }
-  uint64_t bytes() const { return bytes_; }
-
- private:
-  template <class T>
-  void put(T v) {  // little-endian on every host swap builds for (x86-64, arm64)
-    out_.write(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void putString(const std::string& s) {
-    put<uint16_t>(uint16_t(s.size()));
-    out_.write(s.data(), std::streamsize(s.size()));
-  }
-  std::ofstream out_;
-  Clock::time_point t0_;
-  std::mutex mutex_;
-  uint64_t samples_ = 0, bytes_ = 0;
-};
-
-struct AnyReader {
-  virtual ~AnyReader() = default;
-};
 struct AnyWriter {
   virtual ~AnyWriter() = default;
   /// Decodes one recorded sample and publishes it; false if it does not decode.
   virtual bool write(const uint8_t* data, uint32_t size) = 0;
-  virtual int matchedReaders() const = 0;
   virtual void waitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
-template <class PubSubType>
-struct TypedReader : AnyReader {
-  TypedReader(dds::Participant& p, const dds::Topic<PubSubType>& spec, uint16_t index, Sink& sink, std::atomic<bool>& done)
-      : reader(p, spec, [this, index, &sink, &done](const typename PubSubType::type& m, const dds::fdds::SampleInfo&) {
-          auto* sample = const_cast<typename PubSubType::type*>(&m);
-          Payload payload(type.getSerializedSizeProvider(sample)());
-          if (type.serialize(sample, &payload)) sink.append(index, payload.data, payload.length);
-          if constexpr (std::is_same_v<PubSubType, msgs::mission::MissionStatusPubSubType>) {
-            if (m.mode() == msgs::mission::MODE_DONE || m.mode() == msgs::mission::MODE_ABORTED) done = true;
-          }
-        }) {}
-  PubSubType type;
-  dds::Reader<PubSubType> reader;  // last: its callback uses `type`
-};
-
+/// Publishes recorded bytes after the checks every reader makes (a recording is input from outside).
 template <class PubSubType>
 struct TypedWriter : AnyWriter {
   TypedWriter(dds::Participant& p, const dds::Topic<PubSubType>& spec) : writer(p, spec) {}
@@ -131,121 +76,44 @@ struct TypedWriter : AnyWriter {
       return false;
     return writer.write(message);
   }
-  int matchedReaders() const override { return writer.matchedReaders(); }
   void waitForAcknowledgments(std::chrono::milliseconds timeout) override { writer.waitForAcknowledgments(timeout); }
   dds::SafeTypeSupport<PubSubType> type;
   dds::Writer<PubSubType> writer;
 };
 
-/// One topic of swap and its type, with typed reader and writer factories.
+/// One topic of swap: its name, QoS profile and type, and a factory of its (checked) writer.
 struct Channel {
-  std::string_view name;
-  std::string type_name;
-  std::function<std::unique_ptr<AnyReader>(dds::Participant&, uint16_t, Sink&, std::atomic<bool>&)> reader;
+  std::string_view name, qos;
+  dds::RawType type;
   std::function<std::unique_ptr<AnyWriter>(dds::Participant&)> writer;
 };
 
 template <class PubSubType>
 Channel channel(const dds::Topic<PubSubType>& spec) {
-  return {spec.name, PubSubType().getName(),
-          [spec](dds::Participant& p, uint16_t index, Sink& sink, std::atomic<bool>& done) {
-            return std::make_unique<TypedReader<PubSubType>>(p, spec, index, sink, done);
-          },
+  return {spec.name, spec.qos, dds::rawTypeOf<PubSubType>(),
           [spec](dds::Participant& p) { return std::make_unique<TypedWriter<PubSubType>>(p, spec); }};
 }
 
 const std::vector<Channel>& channels() {
-  namespace t = dds::topics;
-  using namespace msgs;
-  static const std::vector<Channel> all = {
-      channel<sim::ClockPubSubType>(t::kClock),
-      channel<vehicle::VehicleStatePubSubType>(t::kVehicleState),
-      channel<vehicle::PathCommandPubSubType>(t::kVehicleCommand),
-      channel<sensor::SegmentedCloudPubSubType>(t::kCloud),
-      channel<sensor::CameraViewPubSubType>(t::kCamera),
-      channel<mapping::MapUpdatePubSubType>(t::kMapUpdate),
-      channel<sensor::SegmentedCloudPubSubType>(t::kSemanticPoints),
-      channel<mapping::MapSnapshotPubSubType>(t::kMapSnapshot),
-      channel<semantic::SemanticMeshPubSubType>(t::kSemanticMesh),
-      channel<planner::PlanRequestPubSubType>(t::kPlanRequest),
-      channel<planner::PlanResultPubSubType>(t::kPlanResult),
-      channel<mission::MissionCommandPubSubType>(t::kMissionCommand),
-      channel<mission::MissionStatusPubSubType>(t::kMissionStatus),
-      channel<health::HeartbeatPubSubType>(t::kHealth),
-      channel<eval::EvalMetricsPubSubType>(t::kEvalMetrics),
-  };
+  static const std::vector<Channel> all = [] {
+    std::vector<Channel> v;
+    dds::topics::forEach([&](const auto& spec) { v.push_back(channel(spec)); });
+    return v;
+  }();
   return all;
 }
 
-/// Reads a recording strictly: every error names the offset.
-class Source {
- public:
-  explicit Source(const std::string& path) : in_(path, std::ios::binary) {
-    if (!in_) throw std::runtime_error(path + ": cannot read");
-    char magic[8];
-    if (!in_.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0)
-      throw FormatError(path + ": not a swap recording (no SWAPREC header)");
-    const uint32_t version = get<uint32_t>("version");
-    if (version != kVersion)
-      throw FormatError(path + ": recording version " + std::to_string(version) + ", this swapctl reads " +
-                        std::to_string(kVersion));
-    const uint32_t n = get<uint32_t>("topic count");
-    if (n == 0 || n > 4096) throw FormatError(path + ": topic count " + std::to_string(n) + " is implausible");
-    for (uint32_t i = 0; i < n; ++i) {
-      std::string name = getString("topic name"), type = getString("type name");
-      topics_.emplace_back(std::move(name), std::move(type));
-    }
-  }
-  const std::vector<std::pair<std::string, std::string>>& topics() const { return topics_; }
-
-  struct Record {
-    uint64_t t_ns = 0;
-    uint16_t topic = 0;
-    std::vector<uint8_t> data;
-  };
-  /// The next whole record; false at the end (or at a record cut off there, with `truncated`).
-  bool next(Record& r) {
-    const auto at = in_.tellg();
-    char head[14];
-    if (!in_.read(head, sizeof head)) {
-      truncated_ = in_.gcount() > 0;
-      return false;
-    }
-    std::memcpy(&r.t_ns, head, 8);
-    std::memcpy(&r.topic, head + 8, 2);
-    uint32_t size = 0;
-    std::memcpy(&size, head + 10, 4);
-    if (r.topic >= topics_.size())
-      throw FormatError("record at byte " + std::to_string(at) + ": topic " + std::to_string(r.topic) + " of " +
-                        std::to_string(topics_.size()));
-    if (size > kMaxRecordBytes)
-      throw FormatError("record at byte " + std::to_string(at) + ": " + std::to_string(size) + " bytes");
-    r.data.resize(size);
-    if (!in_.read(reinterpret_cast<char*>(r.data.data()), size)) {
-      truncated_ = true;
-      return false;
-    }
-    return true;
-  }
-  bool truncated() const { return truncated_; }
-
- private:
-  template <class T>
-  T get(const char* what) {
-    T v{};
-    if (!in_.read(reinterpret_cast<char*>(&v), sizeof v)) throw FormatError(std::string("header cut off at the ") + what);
-    return v;
-  }
-  std::string getString(const char* what) {
-    const uint16_t n = get<uint16_t>(what);
-    std::string s(n, '\0');
-    if (!in_.read(s.data(), n)) throw FormatError(std::string("header cut off in a ") + what);
-    return s;
-  }
-  std::ifstream in_;
-  std::vector<std::pair<std::string, std::string>> topics_;
-  bool truncated_ = false;
-};
+/// Whether a MissionStatus sample (raw bytes) says the mission is over; false if it does not decode.
+bool missionOver(const std::vector<uint8_t>& bytes) {
+  static dds::SafeTypeSupport<msgs::mission::MissionStatusPubSubType> type;
+  Payload payload(static_cast<uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<uint32_t>(bytes.size());
+  dds::Received<msgs::mission::MissionStatus> status;
+  type.deserialize(&payload, static_cast<msgs::mission::MissionStatus*>(&status));
+  return status.refused.empty() &&
+         (status.mode() == msgs::mission::MODE_DONE || status.mode() == msgs::mission::MODE_ABORTED);
+}
 
 }  // namespace
 
@@ -263,82 +131,205 @@ int record(dds::Participant& participant, const RecordOptions& options, const vo
       return 2;
     }
   }
-  Sink sink(options.path);
-  std::vector<std::pair<std::string, std::string>> table;
-  std::vector<const Channel*> recorded;
+  const auto compression = mcap::parseCompression(options.compression);
+  if (!compression) {
+    std::fprintf(stderr, "swapctl record: --compression %s: one of zstd, lz4, none\n", options.compression.c_str());
+    return 2;
+  }
+  mcap::WriterOptions writer_options;
+  writer_options.compression = *compression;
+  writer_options.library = "swapctl record";
+  std::unique_ptr<mcap::Writer> writer;
+  try {
+    writer = std::make_unique<mcap::Writer>(options.path, writer_options);
+  } catch (const mcap::Error& e) {
+    std::fprintf(stderr, "swapctl record: %s\n", e.what());
+    return 1;
+  }
+  std::atomic<bool> done{false}, failed{false};
+  std::vector<std::unique_ptr<dds::RawReader>> readers;
   for (const Channel& c : channels()) {
     if (std::find(options.exclude.begin(), options.exclude.end(), c.name) != options.exclude.end()) continue;
-    table.emplace_back(std::string(c.name), c.type_name);
-    recorded.push_back(&c);
+    const auto schema = writer->addSchema(c.type.name, "omgidl", std::string(msgs::idlSchema(c.type.name)));
+    // The QoS the reader gets (its XML profile), into the channel's metadata.
+    dds::fdds::DataReaderQos qos;
+    participant.subscriber().get_datareader_qos_from_profile(std::string(c.qos) + "_reader", qos);
+    const uint16_t id = writer->addChannel(std::string(c.name), schema, "cdr", qosMetadata(qos, c.qos, c.type.name));
+    const bool is_status = c.name == dds::topics::kMissionStatus.name;
+    readers.push_back(std::make_unique<dds::RawReader>(
+        participant, c.name, c.qos, c.type,
+        [&writer, &done, &failed, id, is_status](const dds::RawSample& sample, const dds::fdds::SampleInfo& info) {
+          const uint64_t published = static_cast<uint64_t>(info.source_timestamp.to_ns());
+          try {
+            writer->write(id, unixNs(), published, sample.bytes.data(), sample.bytes.size());
+          } catch (const mcap::Error& e) {
+            if (!failed.exchange(true)) std::fprintf(stderr, "swapctl record: %s\n", e.what());
+          }
+          if (is_status && missionOver(sample.bytes)) done = true;
+        }));
   }
-  sink.header(table);
-  std::atomic<bool> done{false};
-  std::vector<std::unique_ptr<AnyReader>> readers;
-  for (size_t i = 0; i < recorded.size(); ++i) readers.push_back(recorded[i]->reader(participant, uint16_t(i), sink, done));
-  std::fprintf(stderr, "swapctl record: %zu topics on domain %d into %s\n", recorded.size(), participant.domain(),
-               options.path.c_str());
+  std::fprintf(stderr, "swapctl record: %zu topics on domain %d into %s (MCAP, %s)\n", readers.size(),
+               participant.domain(), options.path.c_str(), options.compression.c_str());
   const auto started = Clock::now();
-  while (!stop && !(options.until_done && done)) {
+  while (!stop && !failed && !(options.until_done && done)) {
     if (options.duration_s > 0 && Clock::now() - started >= std::chrono::duration<double>(options.duration_s)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   readers.clear();  // no callback runs past here
-  sink.flush();
-  if (!sink.good()) {
-    std::fprintf(stderr, "swapctl record: writing %s failed\n", options.path.c_str());
+  try {
+    writer->close();
+  } catch (const mcap::Error& e) {
+    std::fprintf(stderr, "swapctl record: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "swapctl record: %llu samples, %.1f MB\n", static_cast<unsigned long long>(sink.samples()),
-               double(sink.bytes()) / 1e6);
-  return 0;
+  const auto totals = writer->totals();
+  std::fprintf(stderr, "swapctl record: %llu samples, %.1f MB of samples in %.1f MB (%llu chunks)\n",
+               static_cast<unsigned long long>(totals.messages), double(totals.message_bytes) / 1e6,
+               double(totals.file_bytes) / 1e6, static_cast<unsigned long long>(totals.chunks));
+  return failed ? 1 : 0;
 }
 
+namespace {
+
+/// The writers for the recording's channels this swapctl knows (by topic and type), null for others.
+std::map<uint16_t, std::unique_ptr<AnyWriter>> writersFor(dds::Participant& participant, const mcap::Reader& reader) {
+  std::map<uint16_t, std::unique_ptr<AnyWriter>> writers;
+  for (const auto& [id, ch] : reader.channels()) {
+    const auto schema = reader.schemas().find(ch.schema_id);
+    const std::string type = schema == reader.schemas().end() ? "" : schema->second.name;
+    const auto it = std::find_if(channels().begin(), channels().end(),
+                                 [&](const Channel& c) { return c.name == ch.topic && c.type.name == type; });
+    if (it == channels().end() || ch.message_encoding != "cdr")
+      std::fprintf(stderr, "swapctl play: skipping channel %s (%s, %s): not one of swap's\n", ch.topic.c_str(),
+                   type.c_str(), ch.message_encoding.c_str());
+    writers[id] = it == channels().end() || ch.message_encoding != "cdr" ? nullptr : it->writer(participant);
+  }
+  return writers;
+}
+
+}  // namespace
+
 int play(dds::Participant& participant, const PlayOptions& options, const volatile std::sig_atomic_t& stop) {
+  uint64_t played = 0, undecodable = 0;
+  std::map<uint16_t, std::unique_ptr<AnyWriter>> writers;
+  int code = 0;
   try {
-    Source source(options.path);
-    // Writers for the recorded topics this swapctl knows, matched by topic and type name.
-    std::vector<std::unique_ptr<AnyWriter>> writers;
-    for (const auto& [name, type] : source.topics()) {
-      const auto it = std::find_if(channels().begin(), channels().end(),
-                                   [&](const Channel& c) { return c.name == name && c.type_name == type; });
-      if (it == channels().end()) std::fprintf(stderr, "swapctl play: skipping unknown topic %s (%s)\n", name.c_str(), type.c_str());
-      writers.push_back(it == channels().end() ? nullptr : it->writer(participant));
-    }
+    mcap::Reader reader(options.path);
+    mcap::Message m;
+    bool more = reader.next(m);  // the channels before the first message are known now
+    writers = writersFor(participant, reader);
     // Discovery: give the readers a moment to match, or volatile samples go to nobody.
     const auto discovery_end = Clock::now() + std::chrono::duration<double>(options.discovery_s);
     while (Clock::now() < discovery_end && !stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const auto started = Clock::now();
-    Source::Record r;
-    uint64_t played = 0, undecodable = 0;
-    while (!stop && source.next(r)) {
-      if (options.rate > 0) {
-        const auto due = started + std::chrono::nanoseconds(uint64_t(double(r.t_ns) / options.rate));
-        std::this_thread::sleep_until(due);
+    const uint64_t t0 = more ? m.log_time : 0;
+    for (; more && !stop; more = reader.next(m)) {
+      if (options.rate > 0 && m.log_time > t0) {
+        std::this_thread::sleep_until(started + std::chrono::nanoseconds(uint64_t(double(m.log_time - t0) / options.rate)));
       }
-      AnyWriter* w = writers[r.topic].get();
+      if (!writers.count(m.channel_id)) writers = writersFor(participant, reader);  // a channel added later
+      AnyWriter* w = writers[m.channel_id].get();
       if (!w) continue;
-      if (w->write(r.data.data(), uint32_t(r.data.size()))) {
+      if (w->write(m.data.data(), uint32_t(m.data.size()))) {
         ++played;
       } else {
         ++undecodable;
       }
     }
-    // Reliable readers get the last samples before the writers go (5 s for all of them at most).
-    const auto acks_end = Clock::now() + std::chrono::seconds(5);
-    for (const auto& w : writers) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(acks_end - Clock::now());
-      if (w && left.count() > 0) w->waitForAcknowledgments(left);
+    if (!reader.truncated().empty())
+      std::fprintf(stderr, "swapctl play: the recording is %s (not closed: the recorder was killed?); played up to it\n",
+                   reader.truncated().c_str());
+  } catch (const mcap::Error& e) {
+    std::fprintf(stderr, "swapctl play: %s; stopped there\n", e.what());
+    code = 2;
+  }
+  // Reliable readers get the last samples before the writers go (5 s for all of them at most).
+  const auto acks_end = Clock::now() + std::chrono::seconds(5);
+  for (const auto& [id, w] : writers) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(acks_end - Clock::now());
+    if (w && left.count() > 0) w->waitForAcknowledgments(left);
+  }
+  std::fprintf(stderr, "swapctl play: %llu samples played, %llu not decodable or beyond bounds\n",
+               static_cast<unsigned long long>(played), static_cast<unsigned long long>(undecodable));
+  if (code != 0 && played == 0) return code;
+  const auto linger_end = Clock::now() + std::chrono::duration<double>(options.linger_s);
+  while (Clock::now() < linger_end && !stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return code;
+}
+
+int info(const std::string& path, bool json) {
+  nlohmann::json doc;
+  try {
+    mcap::Reader reader(path);
+    std::optional<mcap::Summary> summary = reader.summary();
+    std::map<uint16_t, uint64_t> counts;
+    uint64_t messages = 0, start = 0, end = 0;
+    std::map<uint16_t, mcap::Channel> channels_by_id;
+    std::map<uint16_t, mcap::Schema> schemas_by_id;
+    if (summary) {
+      counts = summary->channel_message_counts;
+      messages = summary->message_count;
+      start = summary->message_start_time;
+      end = summary->message_end_time;
+      channels_by_id = summary->channels;
+      schemas_by_id = summary->schemas;
+      doc["chunks"] = summary->chunk_count;
+      doc["compression"] = summary->compressions;
+    } else {  // not closed: count by reading it all
+      mcap::Message m;
+      while (reader.next(m)) {
+        ++counts[m.channel_id];
+        start = messages++ ? std::min(start, m.log_time) : m.log_time;
+        end = std::max(end, m.log_time);
+      }
+      channels_by_id = reader.channels();
+      schemas_by_id = reader.schemas();
+      doc["truncated"] = reader.truncated();
     }
-    if (source.truncated()) std::fprintf(stderr, "swapctl play: the recording ends mid-record (cut off); played up to it\n");
-    std::fprintf(stderr, "swapctl play: %llu samples played, %llu not decodable or beyond bounds\n",
-                 static_cast<unsigned long long>(played), static_cast<unsigned long long>(undecodable));
-    const auto linger_end = Clock::now() + std::chrono::duration<double>(options.linger_s);
-    while (Clock::now() < linger_end && !stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    return 0;
-  } catch (const FormatError& e) {
-    std::fprintf(stderr, "swapctl play: %s\n", e.what());
+    doc["file"] = path;
+    doc["library"] = reader.library();
+    doc["indexed"] = summary.has_value();
+    doc["messages"] = messages;
+    doc["duration_s"] = messages ? double(end - start) * 1e-9 : 0.0;
+    doc["start_ns"] = start;
+    for (const auto& [id, ch] : channels_by_id) {
+      const auto schema = schemas_by_id.find(ch.schema_id);
+      doc["channels"].push_back({{"id", id},
+                                 {"topic", ch.topic},
+                                 {"schema", schema == schemas_by_id.end() ? "" : schema->second.name},
+                                 {"encoding", ch.message_encoding},
+                                 {"messages", counts.count(id) ? counts[id] : 0},
+                                 {"metadata", ch.metadata}});
+    }
+  } catch (const mcap::Error& e) {
+    std::fprintf(stderr, "swapctl info: %s\n", e.what());
     return 2;
   }
+  if (json) {
+    std::printf("%s\n", doc.dump(1).c_str());
+    return 0;
+  }
+  std::printf("%s: %llu messages over %.1f s, written by %s\n", path.c_str(),
+              static_cast<unsigned long long>(doc["messages"].get<uint64_t>()), doc["duration_s"].get<double>(),
+              doc["library"].get<std::string>().c_str());
+  if (doc["indexed"].get<bool>())
+    std::printf("indexed: %u chunks (%s)\n", doc["chunks"].get<unsigned>(),
+                doc["compression"].empty() ? "none" : doc["compression"][0].get<std::string>().c_str());
+  else
+    std::printf("no summary: %s; counted by reading\n",
+                doc["truncated"].get<std::string>().empty() ? "not indexed" : doc["truncated"].get<std::string>().c_str());
+  std::printf("%4s  %-26s %-40s %9s  %s\n", "id", "topic", "schema", "messages", "qos");
+  for (const auto& c : doc["channels"]) {
+    const auto& md = c["metadata"];
+    const std::string qos = md.contains("reliability") ? md["reliability"].get<std::string>() + ", " +
+                                                             md["durability"].get<std::string>() + ", " +
+                                                             md["history"].get<std::string>()
+                                                       : "";
+    std::printf("%4d  %-26s %-40s %9llu  %s\n", c["id"].get<int>(), c["topic"].get<std::string>().c_str(),
+                c["schema"].get<std::string>().c_str(), static_cast<unsigned long long>(c["messages"].get<uint64_t>()),
+                qos.c_str());
+  }
+  return 0;
 }
 
 }  // namespace swap::recording

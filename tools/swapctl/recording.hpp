@@ -1,14 +1,14 @@
 #pragma once
-// swapctl record / play: every topic of swap, as the CDR bytes of each sample with its arrival
-// time, so a mission can be replayed into the ground tools (swap_ground, swapctl) and into tests.
+// swapctl record / play / info: every topic of swap in an MCAP file (common/mcap), so a mission
+// is replayed into the ground tools (swap_ground, swapctl) and into tests, and opened by MCAP's
+// and Foxglove's own readers.
 //
-// File format, version 1 (all integers little-endian):
-//   header   "SWAPREC\n" (8 bytes), u32 version = 1, u32 topic count N,
-//            N x { u16 length, topic name; u16 length, type name }   (the table of topics)
-//   records  until the end: u64 nanoseconds since the recording began, u16 topic (index into the
-//            table), u32 size, size bytes: the sample as Fast DDS serializes it (the 4-byte
-//            encapsulation header, then XCDR1 of the @final type; INTEROP.md)
-// A recording cut off mid-record (the recorder was killed) plays up to its last whole record.
+// One channel per topic, its DDS QoS in the channel's metadata; its schema is the type's IDL,
+// flattened (`omgidl`, idl/swap_idl.py schemas), its messages the CDR bytes exactly as they came
+// off the wire (`cdr`: the 4-byte encapsulation, then XCDR1 of the @final type; INTEROP.md).
+// log_time is the recorder's reception time, publish_time the writer's source timestamp, both
+// in nanoseconds since the Unix epoch. A recording cut off (the recorder was killed) plays up to
+// its last whole chunk.
 
 #include <csignal>
 #include <cstdint>
@@ -24,6 +24,7 @@ struct RecordOptions {
   double duration_s = 0;              ///< stop after this many seconds (0: until interrupted)
   bool until_done = false;            ///< stop once the mission status says done or aborted
   std::vector<std::string> exclude;   ///< topic names not recorded (e.g. swap/sensor/cloud: 1 MB per scan)
+  std::string compression = "zstd";   ///< of the chunks: zstd, lz4 or none
 };
 
 struct PlayOptions {
@@ -39,7 +40,10 @@ std::vector<std::string> topicNames();
 
 /// Records until `stop` is set (or duration / until_done); returns a process exit code.
 int record(dds::Participant& participant, const RecordOptions& options, const volatile std::sig_atomic_t& stop);
-/// Plays a recording into the domain; returns a process exit code (2: not a readable recording).
+/// Plays a recording into the domain; returns a process exit code (2: not a readable recording,
+/// or corrupt: what was before the corruption has been played).
 int play(dds::Participant& participant, const PlayOptions& options, const volatile std::sig_atomic_t& stop);
+/// Prints a recording's channels, message counts and duration (JSON with `json`); exit code.
+int info(const std::string& path, bool json);
 
 }  // namespace swap::recording

@@ -418,7 +418,7 @@ int main(int argc, char** argv) {
   exporter->add_option("DIR", export_dir, "output directory (created)")->required();
   timeout(exporter);
   swap::recording::RecordOptions record_options;
-  auto* recorder = app.add_subcommand("record", "every topic into FILE (format: tools/swapctl/recording.hpp) until Ctrl-C");
+  auto* recorder = app.add_subcommand("record", "every topic into FILE (MCAP: tools/swapctl/recording.hpp) until Ctrl-C");
   recorder->add_option("FILE", record_options.path, "recording to write")->required();
   recorder->add_option("--duration", record_options.duration_s, "[s] stop after this long")
       ->check(CLI::Range(0.0, 1e7));
@@ -427,6 +427,8 @@ int main(int argc, char** argv) {
   for (const auto& t : swap::recording::topicNames()) topic_list += (topic_list.empty() ? "" : ", ") + t;
   recorder->add_option("--exclude", record_options.exclude, "topics not to record (of: " + topic_list + ")")
       ->delimiter(',');
+  recorder->add_option("--compression", record_options.compression, "of the chunks")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   swap::recording::PlayOptions play_options;
   auto* player = app.add_subcommand("play", "a recording into the domain, at its recorded pace");
   player->add_option("FILE", play_options.path, "recording to play")->required()->check(CLI::ExistingFile);
@@ -437,6 +439,11 @@ int main(int argc, char** argv) {
   player->add_option("--linger", play_options.linger_s,
                      "[s] stay after the last sample, so late readers get the latched status, meshes and map")
       ->check(CLI::Range(0.0, 3600.0));
+  std::string info_path;
+  bool info_json = false;
+  auto* info = app.add_subcommand("info", "a recording's channels, message counts and duration (no DDS)");
+  info->add_option("FILE", info_path, "MCAP recording")->required()->check(CLI::ExistingFile);
+  info->add_flag("--json", info_json, "as JSON");
   using swap::msgs::mission::CommandKind;
   const std::pair<const char*, CommandKind> commands[] = {{"start", swap::msgs::mission::COMMAND_START},
                                                           {"pause", swap::msgs::mission::COMMAND_PAUSE},
@@ -450,6 +457,7 @@ int main(int argc, char** argv) {
     command_of[sub] = kind;
   }
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
+  if (info->parsed()) return swap::recording::info(info_path, info_json);
   swap::dds::ParticipantOptions options;
   options.name = "swapctl";
   options.domain = domain;
