@@ -3,20 +3,21 @@
 #   /usr/bin/swap_*, /usr/bin/swapctl          services and the ground tool
 #   /usr/share/swap/{*.yaml,dds/,worlds/}      read-only data, found at run time as <bin>/../share/swap
 #   /usr/share/swap/web/                       swap_ground's page and the vendored three.js modules
+#   /usr/share/swap/foxglove/swap-layout.json  a Foxglove layout for swap_foxglove's scene
 #   /etc/swap/*.yaml, /etc/swap/swap.env       conffiles: the site's configuration
 #   /lib/systemd/system/swap-*.{service,target}, /usr/lib/sysusers.d/swap.conf
 include(GNUInstallDirs)
 
-set(SWAP_INSTALLED_PROGRAMS swap_sim swap_mapping swap_meshing swap_planner swap_supervisor swap_ground swap_vehicle_px4 swapctl)
+set(SWAP_INSTALLED_PROGRAMS swap_sim swap_mapping swap_meshing swap_planner swap_supervisor swap_ground swap_vehicle_px4 swap_foxglove swapctl)
 install(TARGETS ${SWAP_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground vehicle_px4)
+set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground vehicle_px4 foxglove)
 foreach(name IN LISTS SWAP_SERVICE_CONFIGS)
   list(APPEND swap_config_files ${PROJECT_SOURCE_DIR}/config/${name}.yaml)
 endforeach()
 install(FILES ${swap_config_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/dds ${PROJECT_SOURCE_DIR}/config/worlds
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
+                  ${PROJECT_SOURCE_DIR}/config/foxglove DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
 # Built by services/ground (the page, three.js from its npm tarball); swap_ground finds it as <data dir>/web.
 install(DIRECTORY ${CMAKE_BINARY_DIR}/share/swap-web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swap/web)
 

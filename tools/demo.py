@@ -13,6 +13,7 @@ import argparse
 import csv
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -41,6 +42,9 @@ def parse_args():
     p.add_argument("--lidar-rate", type=float, default=None,
                    help="lidar scans per second (default: config/sim.yaml's 10 Hz; a 1850 s mission then takes "
                         "about 7 min of wall time on 2 cores, the mapping service's CPU the limit; 2 Hz about 3 min)")
+    p.add_argument("--foxglove-port", type=int, default=int(os.environ.get("SWAP_FOXGLOVE_PORT", "8765")),
+                   help="swap_foxglove's WebSocket port on 127.0.0.1, for Foxglove (0: any free port; "
+                        "default $SWAP_FOXGLOVE_PORT, else 8765; -1: do not start it)")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
     p.add_argument("--quiet", action="store_true", help="no live progress line")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="give up after this many wall seconds")
@@ -162,8 +166,14 @@ def main():
         s.start("supervisor", supervisor)
         if a.vehicle == "px4":  # the vehicle bridge, flying swap_sim's emulated PX4 over PX4's DDS topics
             s.start("vehicle_px4", [b("swap_vehicle_px4"), "--bounds-world", a.world])
-        for n in ("mapping", "meshing", "planner", "supervisor") + (("vehicle_px4",) if a.vehicle == "px4" else ()):
+        if a.foxglove_port >= 0:  # the live view for Foxglove (open connection, Foxglove WebSocket)
+            s.start("foxglove", [b("swap_foxglove"), "--port", str(a.foxglove_port)])
+        for n in ("mapping", "meshing", "planner", "supervisor") + (("vehicle_px4",) if a.vehicle == "px4" else ()) \
+                + (("foxglove",) if a.foxglove_port >= 0 else ()):
             s.wait_ready(n)
+        if a.foxglove_port >= 0:
+            url = re.search(r"Foxglove WebSocket server on (ws://\S+)", open(os.path.join(out, "logs", "foxglove.log")).read())
+            print(f"[demo] Foxglove: open connection, Foxglove WebSocket, {url.group(1) if url else '?'}", flush=True)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
                         f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
                         "--state-dir", f"{out}/state/sim"]

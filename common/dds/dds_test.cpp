@@ -260,6 +260,18 @@ TEST(Endpoints, MalformedBytesFromAnotherParticipantAreCountedWithTheirSenderAnd
   EXPECT_THAT(entries[0].last_reason, testing::HasSubstr("needs 8 bytes"));
 }
 
+// Fast DDS binds a type support to the topic name: a raw reader beside a typed one in one
+// participant would have the typed support decode into its raw sample (a crash). Refused by name.
+TEST(Endpoints, RawAndTypedEndpointsOfOneTopicNeedTwoParticipants) {
+  dds::Participant participant(testOptions());
+  dds::Reader<msgs::sim::ClockPubSubType> typed(participant, dds::topics::kClock,
+                                                 [](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) {});
+  EXPECT_THROW(dds::RawReader(participant, dds::topics::kClock, [](const dds::RawSample&, const dds::fdds::SampleInfo&) {}),
+               std::logic_error);
+  dds::RawWriter raw(participant, dds::topics::kHealth);
+  EXPECT_THROW(dds::Writer<msgs::health::HeartbeatPubSubType>(participant, dds::topics::kHealth), std::logic_error);
+}
+
 TEST(Endpoints, AHeartbeatWhoseKeyOverflowsItsBufferStillHasAnInstance) {
   // The generated getKey serializes the key into a fixed buffer and throws past its end; Fast
   // DDS calls it on the receive thread, and asserts on a complete sample it has no key for.

@@ -207,13 +207,19 @@ void Participant::reject(std::string_view topic, const std::string& sender, cons
   Rejections::process().record(topic, sender, why);
 }
 
-fdds::Topic& Participant::topicFor(const std::string& name, fdds::TypeSupport type) {
+fdds::Topic& Participant::topicFor(const std::string& name, fdds::TypeSupport type, bool raw) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) {
     if (it->second->get_type_name() != type.get_type_name())
       throw std::logic_error("topic '" + name + "' already used with type " + it->second->get_type_name());
+    // The type registered first decodes every sample of the topic: raw bytes into a typed
+    // sample (or the reverse) would be read into the wrong memory.
+    if (raw_topics_[name] != raw)
+      throw std::logic_error("topic '" + name + "' already used " + (raw ? "typed" : "raw") +
+                             " in this participant: raw and typed endpoints need two participants");
     return *it->second;
   }
+  raw_topics_[name] = raw;
   if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
       !participant_->find_type(type.get_type_name()).get())
     throw std::runtime_error("cannot register DDS type " + type.get_type_name());

@@ -93,12 +93,15 @@ class Participant {
     return topicFor(std::string(spec.name), fdds::TypeSupport(type));
   }
   /// A topic whose samples are passed through as bytes (raw.hpp); takes `type` over.
+  /// A topic whose samples are the raw bytes (dds/raw.hpp). A participant cannot hold one topic
+  /// both raw and typed (Fast DDS binds the type to the topic name): std::logic_error; raw and
+  /// typed endpoints of one topic need two participants.
   fdds::Topic& rawTopic(std::string_view name, fdds::TopicDataType* type) {
-    return topicFor(std::string(name), fdds::TypeSupport(type));
+    return topicFor(std::string(name), fdds::TypeSupport(type), true);
   }
 
  private:
-  fdds::Topic& topicFor(const std::string& name, fdds::TypeSupport type);
+  fdds::Topic& topicFor(const std::string& name, fdds::TypeSupport type, bool raw = false);
 
   class Discovery;  // records the identities of discovered participants
 
@@ -110,6 +113,7 @@ class Participant {
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, bool> raw_topics_;  // per topic: raw bytes (true) or the typed support
 };
 
 }  // namespace swap::dds

@@ -28,7 +28,7 @@ source = os.path.realpath(args.source)
 build = os.path.realpath(args.build)
 
 SERVICES = ["swap_sim", "swap_mapping", "swap_meshing", "swap_planner", "swap_supervisor", "swap_ground",
-            "swap_vehicle_px4"]
+            "swap_vehicle_px4", "swap_foxglove"]
 
 
 def build_deb(out):
@@ -56,7 +56,8 @@ def check_package(deb, root):
                  ["usr/share/swap/dds/swap_profiles.xml", "usr/share/swap/worlds/small_test.yaml",
                   "etc/swap/planner.yaml", "lib/systemd/system/swap-robot.target",
                   "lib/systemd/system/swap-ground.target", "lib/systemd/system/swap-sim.target",
-                  "etc/swap/vehicle_px4.yaml", "usr/lib/sysusers.d/swap.conf",
+                  "etc/swap/vehicle_px4.yaml", "etc/swap/foxglove.yaml", "usr/share/swap/foxglove/swap-layout.json",
+                  "usr/lib/sysusers.d/swap.conf",
                   "usr/share/swap/web/index.html", "usr/share/swap/web/vendor/three.module.js"]):
         if not os.path.exists(os.path.join(root, path)):
             raise TestFailure(f"the package has no {path}")

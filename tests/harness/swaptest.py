@@ -164,6 +164,7 @@ class ProcessGroup:
         self.dir = tempfile.mkdtemp(prefix=f"swap-{test_name}-")
         self.env = dict(os.environ)
         self.env["SWAP_DOMAIN_ID"] = str(self.domain)
+        self.env["SWAP_FOXGLOVE_PORT"] = "0"  # a demo's Foxglove server on any free port: tests run side by side
         self.env.update(env or {})
         self.processes = []
         self.failed = False

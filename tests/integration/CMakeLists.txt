@@ -116,6 +116,8 @@ foreach(row bridge_kill takeover arming_denied odometry_stale odometry_nan ekf_r
 endforeach()
 swap_add_integration_test(integration.config_errors.vehicle_px4 test_config_errors.py
   ARGS --service $<TARGET_FILE:swap_vehicle_px4> --valid ${PROJECT_SOURCE_DIR}/config/vehicle_px4.yaml)
+swap_add_integration_test(integration.config_errors.foxglove test_config_errors.py
+  ARGS --service $<TARGET_FILE:swap_foxglove> --valid ${PROJECT_SOURCE_DIR}/config/foxglove.yaml)
 
 # Disk-full row: the state directories on a small tmpfs that fills up mid-mission.
 swap_add_integration_test(integration.faults.disk_full test_disk_full.py TIMEOUT 900 LABELS "mission;faults"
@@ -175,4 +177,9 @@ set(SWAP_NODE_MODULES ${PROJECT_SOURCE_DIR}/build/_deps/foxglove-npm/node_module
     "node_modules of tests/interop/foxglove/package-lock.json (tools/swap deps installs them)")
 swap_add_integration_test(integration.record_play test_record_play.py TIMEOUT 300 LABELS "ground;interop"
   ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --node-modules ${SWAP_NODE_MODULES})
+
+# Foxglove's own WebSocket client (@foxglove/ws-protocol) on a live mission through swap_foxglove.
+swap_add_integration_test(integration.foxglove_live test_foxglove.py TIMEOUT 500 LABELS "ground;interop"
+  ARGS --bin $<TARGET_FILE_DIR:swap_foxglove> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --node-modules ${SWAP_NODE_MODULES})

@@ -32,7 +32,7 @@ args = parser.parse_args()
 def test():
     semantics = {int(m.group(1)) for m in re.finditer(r"^\s*semantic:\s*(\d+)", open(args.world).read(), re.M)}
     with tempfile.TemporaryDirectory(prefix=f"swap-demo-{args.planner}-") as out:
-        env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()))
+        env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()), SWAP_FOXGLOVE_PORT="0")
         argv = [sys.executable, os.path.join(ROOT, "tools", "demo.py"), "--world", args.world, "--planner",
                 args.planner, "--duration", str(args.duration), "--bin", args.bin, "--out", out, "--quiet",
                 "--wall-timeout", "400"]

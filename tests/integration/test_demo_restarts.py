@@ -66,7 +66,7 @@ def test():
     rng = random.Random(args.seed)
     with tempfile.TemporaryDirectory(prefix="swap-demo-restarts-") as out:
         domain = unique_domain()
-        env = dict(os.environ, SWAP_DOMAIN_ID=str(domain))
+        env = dict(os.environ, SWAP_DOMAIN_ID=str(domain), SWAP_FOXGLOVE_PORT="0")
         argv = [sys.executable, os.path.join(ROOT, "tools", "demo.py"), "--world", args.world, "--duration",
                 str(args.duration), "--bin", args.bin, "--out", out, "--quiet", "--wall-timeout", "600"]
         print(f"running {' '.join(argv)}", flush=True)
