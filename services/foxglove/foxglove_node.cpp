@@ -3,8 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/topics.hpp"
-#include "foxglove/scene.hpp"
-#include "foxglove_msgs/foxglovePubSubTypes.h"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/idl_schemas.hpp"
@@ -36,9 +34,9 @@ FoxgloveNodeParams FoxgloveNodeParams::fromConfig(const core::Config& config) {
   p.server.send_buffer_limit = static_cast<std::size_t>(config.getDouble("send_buffer_limit_mb", {0.1, 1024}) * 1e6);
   p.server.max_clients = static_cast<std::size_t>(config.getInt("max_clients", {1, 64}));
   p.scene_rate_hz = config.getDouble("scene_rate_hz", {0.1, 50});
-  p.mesh_resend_s = config.getDouble("mesh_resend_s", {0.5, 600});
-  p.map_period_s = config.getDouble("map_period_s", {0.1, 600});
-  p.max_map_points = static_cast<std::size_t>(config.getInt("max_map_points", {1, 10000000}));
+  p.scene.mesh_resend_s = config.getDouble("mesh_resend_s", {0.5, 600});
+  p.scene.map_period_s = config.getDouble("map_period_s", {0.1, 600});
+  p.scene.max_map_points = static_cast<std::size_t>(config.getInt("max_map_points", {1, 10000000}));
   return p;
 }
 
@@ -49,11 +47,8 @@ FoxgloveNode::FoxgloveNode(dds::Service& service, const core::Config& config)
   } catch (const std::runtime_error& e) {
     config.fail("port", e.what());
   }
-  scene_.meshes = server_->addChannel(channelOf("/scene/meshes", "foxglove::SceneUpdate"));
-  scene_.paths = server_->addChannel(channelOf("/scene/paths", "foxglove::SceneUpdate"));
-  scene_.camera = server_->addChannel(channelOf("/scene/camera", "foxglove::SceneUpdate"));
-  scene_.map = server_->addChannel(channelOf("/scene/map", "foxglove::PointCloud"));
-  scene_.tf = server_->addChannel(channelOf("/tf", "foxglove::FrameTransform"));
+  scene_builder_ = std::make_unique<SceneBuilder>(params_.scene);
+  for (const auto& c : kSceneChannels) scene_channels_.push_back(server_->addChannel(channelOf(c.topic, c.schema_name)));
   forwardTopics();
   subscribeScene();
   // The test and the operator read the actual port here (port 0 picks a free one).
@@ -95,96 +90,33 @@ void FoxgloveNode::forwardTopics() {
 void FoxgloveNode::subscribeScene() {
   auto& p = service_.participant();
   using dds::fdds::SampleInfo;
+  auto& b = *scene_builder_;
   mesh_reader_ = std::make_unique<dds::Reader<msgs::semantic::SemanticMeshPubSubType>>(
-      p, dds::topics::kSemanticMesh, [this](const msgs::semantic::SemanticMesh& m, const SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        meshes_[m.semantic_id()] = m;
-      });
+      p, dds::topics::kSemanticMesh, [&b](const msgs::semantic::SemanticMesh& m, const SampleInfo&) { b.onMesh(m); });
   vehicle_reader_ = std::make_unique<dds::Reader<msgs::vehicle::VehicleStatePubSubType>>(
-      p, dds::topics::kVehicleState, [this](const msgs::vehicle::VehicleState& v, const SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        vehicle_ = v;
-      });
+      p, dds::topics::kVehicleState,
+      [&b](const msgs::vehicle::VehicleState& v, const SampleInfo&) { b.onVehicle(v); });
   camera_reader_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
-      p, dds::topics::kCamera, [this](const msgs::sensor::CameraView& v, const SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        camera_ = v;
-      });
+      p, dds::topics::kCamera, [&b](const msgs::sensor::CameraView& v, const SampleInfo&) { b.onCamera(v); });
   status_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionStatusPubSubType>>(
-      p, dds::topics::kMissionStatus, [this](const msgs::mission::MissionStatus& s, const SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        status_ = s;
-        paths_changed_ = true;
-      });
+      p, dds::topics::kMissionStatus,
+      [&b](const msgs::mission::MissionStatus& s, const SampleInfo&) { b.onStatus(s); });
   command_reader_ = std::make_unique<dds::Reader<msgs::vehicle::PathCommandPubSubType>>(
-      p, dds::topics::kVehicleCommand, [this](const msgs::vehicle::PathCommand& c, const SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        planned_ = c.mode() == msgs::vehicle::PATH_HOLD ? std::vector<msgs::vehicle::Waypoint>{} : c.waypoints();
-        paths_changed_ = true;
-      });
+      p, dds::topics::kVehicleCommand,
+      [&b](const msgs::vehicle::PathCommand& c, const SampleInfo&) { b.onPathCommand(c); });
   snapshot_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapSnapshotPubSubType>>(
       p, dds::topics::kMapSnapshot,
-      [this](const msgs::mapping::MapSnapshot& s, const SampleInfo&) { map_.applySnapshot(s); });
+      [&b](const msgs::mapping::MapSnapshot& s, const SampleInfo&) { b.onSnapshot(s); });
   update_reader_ = std::make_unique<dds::Reader<msgs::mapping::MapUpdatePubSubType>>(
-      p, dds::topics::kMapUpdate, [this](const msgs::mapping::MapUpdate& u, const SampleInfo&) { map_.applyUpdate(u); });
+      p, dds::topics::kMapUpdate, [&b](const msgs::mapping::MapUpdate& u, const SampleInfo&) { b.onUpdate(u); });
 }
 
 void FoxgloveNode::step() {
   const uint64_t now = unixNs();
-  std::vector<uint8_t> tf_body, tf_camera, frustum, paths;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (vehicle_) tf_body = cdrBytes<::foxglove::FrameTransformPubSubType>(bodyFrame(*vehicle_, now));
-    if (camera_) {
-      tf_camera = cdrBytes<::foxglove::FrameTransformPubSubType>(cameraFrame(*camera_, now));
-      ::foxglove::SceneUpdate u;
-      u.entities().push_back(frustumEntity(*camera_, now));
-      frustum = cdrBytes<::foxglove::SceneUpdatePubSubType>(u);
-    }
-    if (status_ && (paths_changed_ || server_->subscribed(scene_.paths))) {
-      paths = cdrBytes<::foxglove::SceneUpdatePubSubType>(pathsUpdate(*status_, planned_, now));
-      paths_changed_ = false;
-    }
-  }
-  for (const auto* tf : {&tf_body, &tf_camera})
-    if (!tf->empty()) server_->publish(scene_.tf, now, tf->data(), tf->size());
-  if (!frustum.empty()) server_->publish(scene_.camera, now, frustum.data(), frustum.size());
-  if (!paths.empty()) server_->publish(scene_.paths, now, paths.data(), paths.size());
-  publishMeshes(now);
-  publishMap(now);
-}
-
-// A mesh when it changed, and all of them every mesh_resend_s for clients that joined since.
-void FoxgloveNode::publishMeshes(uint64_t now_ns) {
-  if (!server_->subscribed(scene_.meshes)) return;
-  const auto wall = std::chrono::steady_clock::now();
-  const bool resend = wall - last_mesh_resend_ > std::chrono::duration<double>(params_.mesh_resend_s);
-  if (resend) last_mesh_resend_ = wall;
-  ::foxglove::SceneUpdate u;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, mesh] : meshes_) {
-      if (!resend && sent_revision_[id] == mesh.revision()) continue;
-      sent_revision_[id] = mesh.revision();
-      u.entities().push_back(meshEntity(mesh, now_ns));
-    }
-  }
-  if (u.entities().empty()) return;
-  const auto bytes = cdrBytes<::foxglove::SceneUpdatePubSubType>(u);
-  server_->publish(scene_.meshes, now_ns, bytes.data(), bytes.size());
-}
-
-void FoxgloveNode::publishMap(uint64_t now_ns) {
-  const auto wall = std::chrono::steady_clock::now();
-  if (!server_->subscribed(scene_.map) || !map_.ready() ||
-      wall - last_map_ < std::chrono::duration<double>(params_.map_period_s))
-    return;
-  last_map_ = wall;
-  std::vector<uint8_t> bytes;
-  map_.read([&](const octomap::OcTree& tree) {
-    bytes = cdrBytes<::foxglove::PointCloudPubSubType>(occupiedCloud(tree, params_.max_map_points, now_ns));
-  });
-  server_->publish(scene_.map, now_ns, bytes.data(), bytes.size());
+  std::vector<bool> wanted;
+  for (const uint32_t id : scene_channels_) wanted.push_back(server_->subscribed(id));
+  for (const auto& m : scene_builder_->step(now, wanted))
+    server_->publish(scene_channels_[m.channel], now, m.bytes.data(), m.bytes.size());
 }
 
 }  // namespace swap::foxglove

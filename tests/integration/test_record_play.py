@@ -5,7 +5,8 @@ report (mission.json, written by `swapctl export` at its end) holds.
 
 Third-party readers: @mcap/core's indexed reader (Foxglove's) reads the file, and every message
 of every channel decodes with @foxglove/omgidl-serialization from the schema in the file; its
-counts equal `swapctl info`'s and the recorder's, its last status the live report's.
+counts equal `swapctl info`'s and the recorder's, its last status the live report's, and the
+3D scene's channels (/scene/*, /tf) are in the file.
 
 A recording cut off mid-write plays up to its last whole chunk and says so; a corrupt chunk stops
 play with exit 2 after what came before it (nothing twice); a file that is not MCAP is refused.
@@ -153,6 +154,9 @@ def third_party_reads(recording, recorded, live):
           f"failures {theirs['failures']}")
     check(not theirs["failures"] and theirs["decoded"] == recorded, f"decode failures: {theirs['failures']}")
     check(theirs["counts"] == ours and theirs["statistics"] == ours, f"counts: npm {theirs['counts']}, swapctl {ours}")
+    # The 3D scene went into the file beside the topics, in Foxglove's schemas.
+    for topic in ["/scene/meshes", "/scene/paths", "/scene/camera", "/scene/map", "/tf"]:
+        check(theirs["counts"].get(topic, 0) > 0, f"no {topic} in the recording: {theirs['counts']}")
     s = theirs["status"]
     check(MODES[s["mode"]] == live["mode"], f"decoded mode {MODES[s['mode']]}, live {live['mode']}")
     check(abs(s["semantic_coverage"] - live["mesh_coverage"]) < 5e-4 and

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -19,6 +20,7 @@
 #include "dds/endpoints.hpp"
 #include "dds/raw.hpp"
 #include "dds/topics.hpp"
+#include "foxglove/scene_builder.hpp"
 #include "mcap/mcap.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
@@ -81,17 +83,57 @@ struct TypedWriter : AnyWriter {
   dds::Writer<PubSubType> writer;
 };
 
-/// One topic of swap: its name, QoS profile and type, and a factory of its (checked) writer.
+/// A recorded sample decoded and checked as a reader would; nothing if it is refused.
+template <class PubSubType>
+std::optional<typename PubSubType::type> decoded(const std::vector<uint8_t>& bytes) {
+  thread_local dds::SafeTypeSupport<PubSubType> type;
+  Payload payload(static_cast<uint32_t>(bytes.size()));
+  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<uint32_t>(bytes.size());
+  dds::Received<typename PubSubType::type> message;
+  type.deserialize(&payload, static_cast<typename PubSubType::type*>(&message));
+  if (!message.refused.empty() || !dds::invalid(static_cast<const typename PubSubType::type&>(message)).empty())
+    return std::nullopt;
+  return std::optional<typename PubSubType::type>(std::move(static_cast<typename PubSubType::type&>(message)));
+}
+
+/// Feeds the scene with a sample of the topics it is drawn from (others: nothing).
+template <class PubSubType>
+void feedScene(foxglove::SceneBuilder& scene, const std::vector<uint8_t>& bytes) {
+  using namespace msgs;
+  const auto feed = [&](auto&& apply) {
+    if (auto m = decoded<PubSubType>(bytes)) apply(*m);
+  };
+  if constexpr (std::is_same_v<PubSubType, semantic::SemanticMeshPubSubType>)
+    feed([&](const auto& m) { scene.onMesh(m); });
+  else if constexpr (std::is_same_v<PubSubType, vehicle::VehicleStatePubSubType>)
+    feed([&](const auto& m) { scene.onVehicle(m); });
+  else if constexpr (std::is_same_v<PubSubType, sensor::CameraViewPubSubType>)
+    feed([&](const auto& m) { scene.onCamera(m); });
+  else if constexpr (std::is_same_v<PubSubType, mission::MissionStatusPubSubType>)
+    feed([&](const auto& m) { scene.onStatus(m); });
+  else if constexpr (std::is_same_v<PubSubType, vehicle::PathCommandPubSubType>)
+    feed([&](const auto& m) { scene.onPathCommand(m); });
+  else if constexpr (std::is_same_v<PubSubType, mapping::MapSnapshotPubSubType>)
+    feed([&](const auto& m) { scene.onSnapshot(m); });
+  else if constexpr (std::is_same_v<PubSubType, mapping::MapUpdatePubSubType>)
+    feed([&](const auto& m) { scene.onUpdate(m); });
+}
+
+/// One topic of swap: its name, QoS profile and type, a factory of its (checked) writer, and
+/// what its samples add to the 3D scene.
 struct Channel {
   std::string_view name, qos;
   dds::RawType type;
   std::function<std::unique_ptr<AnyWriter>(dds::Participant&)> writer;
+  void (*scene)(foxglove::SceneBuilder&, const std::vector<uint8_t>&);
 };
 
 template <class PubSubType>
 Channel channel(const dds::Topic<PubSubType>& spec) {
   return {spec.name, spec.qos, dds::rawTypeOf<PubSubType>(),
-          [spec](dds::Participant& p) { return std::make_unique<TypedWriter<PubSubType>>(p, spec); }};
+          [spec](dds::Participant& p) { return std::make_unique<TypedWriter<PubSubType>>(p, spec); },
+          &feedScene<PubSubType>};
 }
 
 const std::vector<Channel>& channels() {
@@ -102,6 +144,39 @@ const std::vector<Channel>& channels() {
   }();
   return all;
 }
+
+/// The 3D scene recorded beside the topics, on the channels swap_foxglove serves it on, so an
+/// MCAP opened in Foxglove shows the mission in 3D. Fed from the recorded samples.
+class SceneRecorder {
+ public:
+  explicit SceneRecorder(mcap::Writer& writer) : writer_(writer), builder_(params()) {
+    std::map<std::string, uint16_t> schemas;
+    for (const auto& c : foxglove::kSceneChannels) {
+      auto& schema = schemas[c.schema_name];
+      if (!schema) schema = writer.addSchema(c.schema_name, "omgidl", std::string(msgs::idlSchema(c.schema_name)));
+      channels_.push_back(writer.addChannel(c.topic, schema, "cdr", {{"source", "swapctl record: swap's 3D scene"}}));
+    }
+  }
+  foxglove::SceneBuilder& builder() { return builder_; }
+  /// Records what changed in the scene since the last call.
+  void step() {
+    const uint64_t now = unixNs();
+    for (const auto& m : builder_.step(now, std::vector<bool>(channels_.size(), true)))
+      writer_.write(channels_[m.channel], now, now, m.bytes.data(), m.bytes.size());
+  }
+
+ private:
+  static foxglove::SceneParams params() {
+    foxglove::SceneParams p;
+    p.mesh_resend_s = 30;  // a reader that seeks finds every mesh within 30 s before
+    p.map_period_s = 5;
+    p.map_unchanged_too = false;
+    return p;
+  }
+  mcap::Writer& writer_;
+  foxglove::SceneBuilder builder_;
+  std::vector<uint16_t> channels_;
+};
 
 /// Whether a MissionStatus sample (raw bytes) says the mission is over; false if it does not decode.
 bool missionOver(const std::vector<uint8_t>& bytes) {
@@ -147,6 +222,7 @@ int record(dds::Participant& participant, const RecordOptions& options, const vo
     return 1;
   }
   std::atomic<bool> done{false}, failed{false};
+  std::unique_ptr<SceneRecorder> scene = options.scene ? std::make_unique<SceneRecorder>(*writer) : nullptr;
   std::vector<std::unique_ptr<dds::RawReader>> readers;
   for (const Channel& c : channels()) {
     if (std::find(options.exclude.begin(), options.exclude.end(), c.name) != options.exclude.end()) continue;
@@ -158,24 +234,36 @@ int record(dds::Participant& participant, const RecordOptions& options, const vo
     const bool is_status = c.name == dds::topics::kMissionStatus.name;
     readers.push_back(std::make_unique<dds::RawReader>(
         participant, c.name, c.qos, c.type,
-        [&writer, &done, &failed, id, is_status](const dds::RawSample& sample, const dds::fdds::SampleInfo& info) {
+        [&writer, &done, &failed, &scene, &c, id, is_status](const dds::RawSample& sample,
+                                                             const dds::fdds::SampleInfo& info) {
           const uint64_t published = static_cast<uint64_t>(info.source_timestamp.to_ns());
           try {
             writer->write(id, unixNs(), published, sample.bytes.data(), sample.bytes.size());
           } catch (const mcap::Error& e) {
             if (!failed.exchange(true)) std::fprintf(stderr, "swapctl record: %s\n", e.what());
           }
+          if (scene) c.scene(scene->builder(), sample.bytes);
           if (is_status && missionOver(sample.bytes)) done = true;
         }));
   }
   std::fprintf(stderr, "swapctl record: %zu topics on domain %d into %s (MCAP, %s)\n", readers.size(),
                participant.domain(), options.path.c_str(), options.compression.c_str());
   const auto started = Clock::now();
+  auto next_scene = started;
   while (!stop && !failed && !(options.until_done && done)) {
     if (options.duration_s > 0 && Clock::now() - started >= std::chrono::duration<double>(options.duration_s)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (scene && Clock::now() >= next_scene) {
+      next_scene += std::chrono::milliseconds(200);  // 5 Hz, as swap_foxglove serves it
+      try {
+        scene->step();
+      } catch (const mcap::Error& e) {
+        if (!failed.exchange(true)) std::fprintf(stderr, "swapctl record: %s\n", e.what());
+      }
+    }
   }
   readers.clear();  // no callback runs past here
+  if (scene && !failed) scene->step();  // the scene as the last samples left it
   try {
     writer->close();
   } catch (const mcap::Error& e) {
@@ -199,7 +287,8 @@ std::map<uint16_t, std::unique_ptr<AnyWriter>> writersFor(dds::Participant& part
     const std::string type = schema == reader.schemas().end() ? "" : schema->second.name;
     const auto it = std::find_if(channels().begin(), channels().end(),
                                  [&](const Channel& c) { return c.name == ch.topic && c.type.name == type; });
-    if (it == channels().end() || ch.message_encoding != "cdr")
+    const bool scene = type.rfind("foxglove::", 0) == 0;  // the recorder's 3D scene: for Foxglove, not DDS
+    if ((it == channels().end() || ch.message_encoding != "cdr") && !scene)
       std::fprintf(stderr, "swapctl play: skipping channel %s (%s, %s): not one of swap's\n", ch.topic.c_str(),
                    type.c_str(), ch.message_encoding.c_str());
     writers[id] = it == channels().end() || ch.message_encoding != "cdr" ? nullptr : it->writer(participant);

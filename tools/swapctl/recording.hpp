@@ -7,7 +7,9 @@
 // flattened (`omgidl`, idl/swap_idl.py schemas), its messages the CDR bytes exactly as they came
 // off the wire (`cdr`: the 4-byte encapsulation, then XCDR1 of the @final type; INTEROP.md).
 // log_time is the recorder's reception time, publish_time the writer's source timestamp, both
-// in nanoseconds since the Unix epoch. A recording cut off (the recorder was killed) plays up to
+// in nanoseconds since the Unix epoch. Beside the topics, the 3D scene swap_foxglove serves
+// (/scene/meshes, /scene/paths, /scene/camera, /scene/map, /tf in Foxglove's schemas), drawn from
+// the recorded samples, so that the file opened in Foxglove shows the mission in 3D. A recording cut off (the recorder was killed) plays up to
 // its last whole chunk.
 
 #include <csignal>
@@ -25,6 +27,7 @@ struct RecordOptions {
   bool until_done = false;            ///< stop once the mission status says done or aborted
   std::vector<std::string> exclude;   ///< topic names not recorded (e.g. swap/sensor/cloud: 1 MB per scan)
   std::string compression = "zstd";   ///< of the chunks: zstd, lz4 or none
+  bool scene = true;                  ///< also the 3D scene (/scene/*, /tf), drawn from the recorded topics
 };
 
 struct PlayOptions {

@@ -429,6 +429,8 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   recorder->add_option("--compression", record_options.compression, "of the chunks")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+  bool no_scene = false;
+  recorder->add_flag("--no-scene", no_scene, "without the 3D scene channels (/scene/*, /tf)");
   swap::recording::PlayOptions play_options;
   auto* player = app.add_subcommand("play", "a recording into the domain, at its recorded pace");
   player->add_option("FILE", play_options.path, "recording to play")->required()->check(CLI::ExistingFile);
@@ -466,6 +468,7 @@ int main(int argc, char** argv) {
     if (status->parsed()) return swap::status(participant, timeout_s);
     if (watch->parsed()) return swap::watch(participant, until_done, plain);
     if (exporter->parsed()) return swap::exportAll(participant, export_dir, timeout_s);
+    record_options.scene = !no_scene;
     if (recorder->parsed()) return swap::recording::record(participant, record_options, swap::g_interrupted);
     if (player->parsed()) return swap::recording::play(participant, play_options, swap::g_interrupted);
     for (const auto& [sub, kind] : command_of)
