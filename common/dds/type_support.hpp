@@ -18,6 +18,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,5 +105,24 @@ class SafeTypeSupport : public PubSubType {
     return msgs::wireError<Message>(payload.data, payload.length);
   }
 };
+
+/// Serialized bytes from outside DDS (a recording) decoded with the checks every Reader applies;
+/// nothing (and the reason in `why`) if they are refused.
+template <class PubSubType>
+std::optional<typename PubSubType::type> decodeChecked(const std::vector<uint8_t>& bytes, std::string* why = nullptr) {
+  using Message = typename PubSubType::type;
+  thread_local SafeTypeSupport<PubSubType> type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<uint32_t>(bytes.size());
+  Received<Message> message;
+  type.deserialize(&payload, static_cast<Message*>(&message));
+  std::string refused = message.refused.empty() ? invalid(static_cast<const Message&>(message)) : message.refused;
+  if (!refused.empty()) {
+    if (why) *why = std::move(refused);
+    return std::nullopt;
+  }
+  return std::optional<Message>(std::move(static_cast<Message&>(message)));
+}
 
 }  // namespace swap::dds

@@ -9,11 +9,11 @@ if(NOT CPP_HTTPLIB_FOUND)
   message(FATAL_ERROR "cpp-httplib not found: install the Debian package libcpp-httplib-dev (tools/swap deps)")
 endif()
 
-add_library(swap_ground_core mission_view.cpp report_loader.cpp web_server.cpp)
+add_library(swap_ground_core mission_view.cpp report_loader.cpp recording_loader.cpp web_server.cpp)
 add_library(swap::ground_core ALIAS swap_ground_core)
 target_include_directories(swap_ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(swap_ground_core PUBLIC swap::map swap::msgs nlohmann_json::nlohmann_json
-                                       PRIVATE swap::io PkgConfig::CPP_HTTPLIB spdlog::spdlog Threads::Threads)
+                                       PRIVATE swap::io swap::mcap swap::dds PkgConfig::CPP_HTTPLIB spdlog::spdlog Threads::Threads)
 
 swap_add_unit_test(NAME ground_view_test SOURCES mission_view_test.cpp web_server_test.cpp
                    LIBS swap::ground_core swap::core PkgConfig::CPP_HTTPLIB LABELS ground)

@@ -4,7 +4,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "ground/recording_loader.hpp"
 #include "ground/report_loader.hpp"
+#include "mcap/mcap.hpp"
 
 namespace swap::ground {
 
@@ -23,8 +25,8 @@ GroundNodeParams GroundNodeParams::fromConfig(const core::Config& config) {
   p.limits.heartbeat_timeout_s = config.getDouble("heartbeat_timeout_s", 2.0, {0.1, 60});
   if (!std::filesystem::exists(p.web.web_root / "index.html"))
     config.fail("web_root", "no index.html in " + p.web.web_root.string() + " (is swap_ground's page built?)");
-  if (!p.replay.empty() && !std::filesystem::is_directory(p.replay))
-    config.fail("replay", p.replay + " is not a directory");
+  if (!p.replay.empty() && !std::filesystem::is_directory(p.replay) && !std::filesystem::is_regular_file(p.replay))
+    config.fail("replay", p.replay + " is neither a report directory nor a recording");
   return p;
 }
 
@@ -37,7 +39,9 @@ std::filesystem::path findWebRoot(const std::string& configured) {
 
 GroundNode::GroundNode(dds::Service& service, const core::Config& config)
     : service_(service), params_(GroundNodeParams::fromConfig(config)), view_(params_.limits) {
-  if (!params_.replay.empty()) {
+  if (!params_.replay.empty() && std::filesystem::is_regular_file(params_.replay)) {
+    replayRecording(config);
+  } else if (!params_.replay.empty()) {
     const auto load = loadReport(params_.replay, view_);
     for (const auto& p : load.problems) spdlog::warn("replay: skipped {}", p);
     spdlog::info("replay of {}: {} files loaded", params_.replay, load.loaded.size());
@@ -54,6 +58,20 @@ GroundNode::GroundNode(dds::Service& service, const core::Config& config)
 }
 
 GroundNode::~GroundNode() { web_.reset(); }
+
+void GroundNode::replayRecording(const core::Config& config) {
+  try {
+    const auto load = loadRecording(params_.replay, view_);
+    if (!load.truncated.empty()) spdlog::warn("replay: the recording is {}; shown up to it", load.truncated);
+    if (!load.stopped.empty()) spdlog::warn("replay: {}; shown up to it", load.stopped);
+    if (load.refused) spdlog::warn("replay: {} samples refused (first: {})", load.refused, load.first_refusal);
+    spdlog::info("replay of recording {}: {} samples shown, {} of topics the page does not show", params_.replay,
+                 load.fed, load.skipped);
+  } catch (const mcap::Error& e) {
+    config.fail("replay", e.what());
+  }
+  command_unavailable_ = "replay of a recorded mission: no mission to command";
+}
 
 void GroundNode::subscribe() {
   auto& p = service_.participant();

@@ -26,7 +26,7 @@ namespace swap::ground {
 
 struct GroundNodeParams {
   WebServerParams web;
-  std::string replay;                  ///< report directory to serve instead of live data ("" = live)
+  std::string replay;                  ///< report directory or MCAP recording to serve instead of live data ("" = live)
   double command_timeout_s = 5.0;      ///< [s wall] wait this long for the supervisor's answer
   ViewLimits limits;
 
@@ -44,6 +44,7 @@ class GroundNode : public dds::Node {
 
  private:
   void subscribe();
+  void replayRecording(const core::Config& config);
   CommandOutcome sendCommand(const std::string& command);
 
   dds::Service& service_;

@@ -10,5 +10,5 @@ int main(int argc, char** argv) {
        {{"--http-port", "http_port", "TCP port of the web page (0: any free port, logged)"},
         {"--bind-address", "bind_address", "address to listen on (127.0.0.1: this host only)"},
         {"--web-root", "web_root", "directory of the page's files (default: the installed page)"},
-        {"--replay", "replay", "serve this report directory of a finished mission instead of live data"}}});
+        {"--replay", "replay", "serve this report directory or MCAP recording (swapctl record) instead of live data"}}});
 }

@@ -10,6 +10,7 @@ counts equal `swapctl info`'s and the recorder's, its last status the live repor
 
 A recording cut off mid-write plays up to its last whole chunk and says so; a corrupt chunk stops
 play with exit 2 after what came before it (nothing twice); a file that is not MCAP is refused.
+`swap_ground --replay FILE.mcap` serves the page from the recording alone, with the live figures.
 
     test_record_play.py --bin DIR --world W --node-modules DIR
 """
@@ -108,6 +109,24 @@ def test():
         group.expect_exit(player, 0, timeout=30)
 
         damaged_files(group, recording, recorded)
+        replay_in_ground(group, recording, live)
+
+
+def replay_in_ground(group, recording, live):
+    """swap_ground --replay FILE.mcap: the page from the recording alone, no DDS."""
+    ground = group.start("ground-replay", [os.path.join(args.bin, "swap_ground"), "--http-port", "0",
+                                           "--replay", recording])
+    group.wait_for_output(ground, "] ready", timeout=120)
+    port = int(re.search(r"listening on http://[\d.]+:(\d+)/", ground.output()).group(1))
+    shown = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/api/state", timeout=10))["mission"]
+    print(f"swap_ground --replay {os.path.basename(recording)}: mode {shown['mode']}, "
+          f"coverage {100 * shown['semantic_coverage']:.1f} %; {re.search(r'replay of recording.*', ground.output()).group(0)}")
+    check(shown["mode"] == live["mode"], f"replayed recording shows mode {shown['mode']}, live {live['mode']}")
+    check(abs(shown["semantic_coverage"] - live["mesh_coverage"]) < 5e-4,
+          f"replayed recording shows coverage {shown['semantic_coverage']}, live {live['mesh_coverage']}")
+    meshes = urllib.request.urlopen(f"http://127.0.0.1:{port}/api/meshes", timeout=30).read()
+    check(all(f'"id":{x["id"]}'.encode() in meshes.replace(b" ", b"") for x in live["semantics"]),
+          "the replayed recording's page lacks a semantic's mesh")
 
 
 def played(output):

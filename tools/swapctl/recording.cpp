@@ -37,7 +37,6 @@ namespace swap::recording {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Payload = eprosima::fastrtps::rtps::SerializedPayload_t;
 
 uint64_t unixNs() {
   return static_cast<uint64_t>(
@@ -59,7 +58,7 @@ mcap::Metadata qosMetadata(const dds::fdds::DataReaderQos& q, std::string_view p
 struct AnyWriter {
   virtual ~AnyWriter() = default;
   /// Decodes one recorded sample and publishes it; false if it does not decode.
-  virtual bool write(const uint8_t* data, uint32_t size) = 0;
+  virtual bool write(const std::vector<uint8_t>& bytes) = 0;
   virtual void waitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
@@ -67,42 +66,21 @@ struct AnyWriter {
 template <class PubSubType>
 struct TypedWriter : AnyWriter {
   TypedWriter(dds::Participant& p, const dds::Topic<PubSubType>& spec) : writer(p, spec) {}
-  bool write(const uint8_t* data, uint32_t size) override {
-    Payload payload(size);
-    std::memcpy(payload.data, data, size);
-    payload.length = size;
+  bool write(const std::vector<uint8_t>& bytes) override {
     // A recording is input from outside: hold it to what every reader holds samples to.
-    dds::Received<typename PubSubType::type> message;
-    type.deserialize(&payload, static_cast<typename PubSubType::type*>(&message));
-    if (!message.refused.empty() || !dds::invalid(static_cast<const typename PubSubType::type&>(message)).empty())
-      return false;
-    return writer.write(message);
+    const auto message = dds::decodeChecked<PubSubType>(bytes);
+    return message && writer.write(*message);
   }
   void waitForAcknowledgments(std::chrono::milliseconds timeout) override { writer.waitForAcknowledgments(timeout); }
-  dds::SafeTypeSupport<PubSubType> type;
   dds::Writer<PubSubType> writer;
 };
-
-/// A recorded sample decoded and checked as a reader would; nothing if it is refused.
-template <class PubSubType>
-std::optional<typename PubSubType::type> decoded(const std::vector<uint8_t>& bytes) {
-  thread_local dds::SafeTypeSupport<PubSubType> type;
-  Payload payload(static_cast<uint32_t>(bytes.size()));
-  if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<uint32_t>(bytes.size());
-  dds::Received<typename PubSubType::type> message;
-  type.deserialize(&payload, static_cast<typename PubSubType::type*>(&message));
-  if (!message.refused.empty() || !dds::invalid(static_cast<const typename PubSubType::type&>(message)).empty())
-    return std::nullopt;
-  return std::optional<typename PubSubType::type>(std::move(static_cast<typename PubSubType::type&>(message)));
-}
 
 /// Feeds the scene with a sample of the topics it is drawn from (others: nothing).
 template <class PubSubType>
 void feedScene(foxglove::SceneBuilder& scene, const std::vector<uint8_t>& bytes) {
   using namespace msgs;
   const auto feed = [&](auto&& apply) {
-    if (auto m = decoded<PubSubType>(bytes)) apply(*m);
+    if (auto m = dds::decodeChecked<PubSubType>(bytes)) apply(*m);
   };
   if constexpr (std::is_same_v<PubSubType, semantic::SemanticMeshPubSubType>)
     feed([&](const auto& m) { scene.onMesh(m); });
@@ -180,14 +158,8 @@ class SceneRecorder {
 
 /// Whether a MissionStatus sample (raw bytes) says the mission is over; false if it does not decode.
 bool missionOver(const std::vector<uint8_t>& bytes) {
-  static dds::SafeTypeSupport<msgs::mission::MissionStatusPubSubType> type;
-  Payload payload(static_cast<uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<uint32_t>(bytes.size());
-  dds::Received<msgs::mission::MissionStatus> status;
-  type.deserialize(&payload, static_cast<msgs::mission::MissionStatus*>(&status));
-  return status.refused.empty() &&
-         (status.mode() == msgs::mission::MODE_DONE || status.mode() == msgs::mission::MODE_ABORTED);
+  const auto status = dds::decodeChecked<msgs::mission::MissionStatusPubSubType>(bytes);
+  return status && (status->mode() == msgs::mission::MODE_DONE || status->mode() == msgs::mission::MODE_ABORTED);
 }
 
 }  // namespace
@@ -319,7 +291,7 @@ int play(dds::Participant& participant, const PlayOptions& options, const volati
       if (!writers.count(m.channel_id)) writers = writersFor(participant, reader);  // a channel added later
       AnyWriter* w = writers[m.channel_id].get();
       if (!w) continue;
-      if (w->write(m.data.data(), uint32_t(m.data.size()))) {
+      if (w->write(m.data)) {
         ++played;
       } else {
         ++undecodable;
