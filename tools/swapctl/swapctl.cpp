@@ -355,8 +355,10 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
         std::lock_guard<std::mutex> lock(mutex);
         if (!snapshot || s.seq() > snapshot->seq()) snapshot = s;
       });
-  // Latched topics arrive right after discovery, which a loaded host can stretch to seconds: wait for
-  // the status and the map, then until no new mesh has come for a while, at most the timeout.
+  // Latched topics arrive right after discovery, which a loaded host (or DDS-Security's handshakes)
+  // can stretch to seconds, each reader on its own: wait for the status, the map and a mesh of
+  // every semantic the status says is meshed, then until no new mesh has come for a second; at
+  // most the timeout.
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   auto last_mesh = Clock::now();
@@ -365,7 +367,10 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::scoped_lock lock(mutex, l.mutex);
     if (meshes.size() != mesh_count) mesh_count = meshes.size(), last_mesh = Clock::now();
-    if (snapshot && l.last_status && Clock::now() - last_mesh > std::chrono::seconds(2)) break;
+    if (!snapshot || !l.last_status) continue;
+    std::size_t meshed = 0;
+    for (const auto& s : l.last_status->semantics()) meshed += s.phase() != msgs::mission::SEMANTIC_DETECTED;
+    if (meshes.size() >= meshed && Clock::now() - last_mesh > std::chrono::seconds(1)) break;
   }
   fs::create_directories(dir / "meshes");
   std::lock_guard<std::mutex> lock(mutex);
