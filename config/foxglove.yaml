@@ -8,3 +8,4 @@ scene_rate_hz: 5.0           # /tf, /scene/camera and /scene/paths this often
 mesh_resend_s: 5.0           # [s] every mesh again after this long, for clients that joined late
 map_period_s: 2.0            # [s] /scene/map (the occupied voxels) at most this often
 max_map_points: 200000       # occupied voxels in /scene/map at most
+commands: false              # accept mission commands from Foxglove clients on /swap/command (JSON {"command": "pause", "confirm": "pause"}); under DDS-Security only with an operator identity (SWAP_IDENTITY)

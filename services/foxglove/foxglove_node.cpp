@@ -1,9 +1,14 @@
 #include "foxglove/foxglove_node.hpp"
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
 
 #include "dds/topics.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
+#include "swap_msgs/missionPubSubTypes.h"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/idl_schemas.hpp"
 #include "swap_msgs/plannerPubSubTypes.h"
@@ -34,6 +39,8 @@ FoxgloveNodeParams FoxgloveNodeParams::fromConfig(const core::Config& config) {
   p.server.send_buffer_limit = static_cast<std::size_t>(config.getDouble("send_buffer_limit_mb", {0.1, 1024}) * 1e6);
   p.server.max_clients = static_cast<std::size_t>(config.getInt("max_clients", {1, 64}));
   p.scene_rate_hz = config.getDouble("scene_rate_hz", {0.1, 50});
+  p.commands = config.getBool("commands");
+  p.server.client_publish = p.commands;
   p.scene.mesh_resend_s = config.getDouble("mesh_resend_s", {0.5, 600});
   p.scene.map_period_s = config.getDouble("map_period_s", {0.1, 600});
   p.scene.max_map_points = static_cast<std::size_t>(config.getInt("max_map_points", {1, 10000000}));
@@ -42,8 +49,17 @@ FoxgloveNodeParams FoxgloveNodeParams::fromConfig(const core::Config& config) {
 
 FoxgloveNode::FoxgloveNode(dds::Service& service, const core::Config& config)
     : service_(service), params_(FoxgloveNodeParams::fromConfig(config)) {
+  if (params_.commands) {
+    try {
+      commands_ = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(service_.participant(),
+                                                                                        dds::topics::kMissionCommand);
+    } catch (const std::runtime_error& e) {
+      commands_unavailable_ = "this identity may not send mission commands";
+      spdlog::warn("commands from Foxglove are on, but: {}", e.what());
+    }
+  }
   try {
-    server_ = std::make_unique<Server>(params_.server);
+    server_ = std::make_unique<Server>(params_.server, [this](const ClientMessage& m) { return onClientMessage(m); });
   } catch (const std::runtime_error& e) {
     config.fail("port", e.what());
   }
@@ -117,6 +133,41 @@ void FoxgloveNode::step() {
   for (const uint32_t id : scene_channels_) wanted.push_back(server_->subscribed(id));
   for (const auto& m : scene_builder_->step(now, wanted))
     server_->publish(scene_channels_[m.channel], now, m.bytes.data(), m.bytes.size());
+}
+
+// A mission command from a Foxglove client, under the page's rules: an explicit confirmation
+// (the command repeated in "confirm"), sent with this process's identity, answered at once with
+// what was sent; the supervisor's reply comes in swap/mission/status.last_command.
+ClientAnswer FoxgloveNode::onClientMessage(const ClientMessage& m) {
+  static const std::map<std::string, msgs::mission::CommandKind> kinds{
+      {"start", msgs::mission::COMMAND_START}, {"pause", msgs::mission::COMMAND_PAUSE},
+      {"resume", msgs::mission::COMMAND_RESUME}, {"abort", msgs::mission::COMMAND_ABORT},
+      {"home", msgs::mission::COMMAND_RETURN_HOME}};
+  if (m.topic != "/swap/command") return {"only /swap/command takes messages", true};
+  const auto j = nlohmann::json::parse(m.payload, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("command") || !j["command"].is_string() ||
+      !kinds.count(j["command"].get<std::string>()))
+    return {"a command is {\"command\": \"start|pause|resume|abort|home\", \"confirm\": the same}", true};
+  const std::string command = j["command"];
+  if (!j.contains("confirm") || j["confirm"] != command)
+    return {"not sent: confirm it with \"confirm\": \"" + command + "\"", true};
+  if (!commands_) return {"not sent: " + commands_unavailable_, true};
+  if (commands_->matchedReaders() == 0) return {"not sent: no supervisor accepts mission commands", true};
+  // Unique across restarts and ground tools, as swapctl makes them.
+  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
+                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  msgs::mission::MissionCommand c;
+  c.header().frame_id("world");
+  c.header().seq(1);
+  c.command_id(id);
+  c.kind(kinds.at(command));
+  char host[128] = {};
+  gethostname(host, sizeof(host) - 1);
+  c.issuer(std::string("swap_foxglove@") + host);
+  if (!commands_->write(c)) return {"not sent: the command could not be written", true};
+  spdlog::info("mission command {} (id {}) from a Foxglove client", command, id);
+  return {"sent " + command + " (command " + std::to_string(id) + "); the supervisor answers in swap/mission/status",
+          false};
 }
 
 }  // namespace swap::foxglove

@@ -3,7 +3,9 @@
 // schema, the samples' CDR bytes as they came off the wire), and swap's mission is a 3D scene on
 // the channels /scene/meshes, /scene/paths, /scene/camera, /scene/map (foxglove::SceneUpdate,
 // PointCloud) and /tf (foxglove::FrameTransform), built from the same topics. A ground tool: it
-// reads, never writes, DDS.
+// only reads DDS, unless `commands` is on: then a client may publish a mission command on
+// /swap/command (JSON {"command": "pause", "confirm": "pause"}), sent as swapctl sends it, with
+// this process's DDS identity (under DDS-Security only an operator's may).
 
 #include <chrono>
 #include <memory>
@@ -27,6 +29,7 @@ struct FoxgloveNodeParams {
   ServerOptions server;
   double scene_rate_hz = 5.0;       ///< frames, camera and paths
   SceneParams scene;
+  bool commands = false;            ///< accept mission commands from Foxglove clients
 
   static FoxgloveNodeParams fromConfig(const core::Config& config);
 };
@@ -42,9 +45,12 @@ class FoxgloveNode : public dds::Node {
  private:
   void forwardTopics();
   void subscribeScene();
+  ClientAnswer onClientMessage(const ClientMessage& message);
 
   dds::Service& service_;
   FoxgloveNodeParams params_;
+  std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> commands_;  // with `commands` only
+  std::string commands_unavailable_;  // why commands cannot be sent ("" = they can)
   std::unique_ptr<Server> server_;  // before the readers: they publish through it
   // The wire's bytes come through a participant of their own: the scene's typed readers of the
   // same topics are in the service's (dds::Participant::rawTopic).

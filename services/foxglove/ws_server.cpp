@@ -39,10 +39,12 @@ json advertiseOf(uint32_t id, const ChannelInfo& c) {
 struct Server::Impl {
   struct Client {
     std::map<uint32_t, uint32_t> subscriptions;  // subscription id -> channel id
+    std::map<uint32_t, std::string> channels;    // the client's own channels: id -> topic
     std::chrono::steady_clock::time_point last_warning{};
   };
 
   ServerOptions options;
+  ClientMessageHandler on_client_message;
   WsServer server;
   std::thread thread;
   mutable std::mutex mutex;
@@ -90,8 +92,8 @@ struct Server::Impl {
     }
     sendText(h, {{"op", "serverInfo"},
                  {"name", options.name},
-                 {"capabilities", json::array()},
-                 {"supportedEncodings", json::array()},
+                 {"capabilities", options.client_publish ? json::array({"clientPublish"}) : json::array()},
+                 {"supportedEncodings", options.client_publish ? json::array({"json"}) : json::array()},
                  {"metadata", json::object()},
                  {"sessionId", session}});
     sendText(h, advertise);
@@ -105,9 +107,57 @@ struct Server::Impl {
     clients.erase(it);
   }
 
+  // Client Message Data (opcode 1): u32 client channel id, then the payload.
+  void clientData(Handle h, const std::string& frame) {
+    if (!options.client_publish || !on_client_message) {
+      status(h, 2, "this server takes no client messages (no clientPublish capability)");
+      return;
+    }
+    if (frame.size() < 5 || static_cast<uint8_t>(frame[0]) != 0x01) {
+      status(h, 2, "malformed client message (opcode 1, u32 channel id, payload)");
+      return;
+    }
+    uint32_t channel = 0;
+    std::memcpy(&channel, frame.data() + 1, 4);
+    std::string topic;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const auto& mine = clients[h].channels;
+      if (const auto it = mine.find(channel); it != mine.end()) topic = it->second;
+    }
+    if (topic.empty()) {
+      status(h, 2, "client channel " + std::to_string(channel) + " was not advertised");
+      return;
+    }
+    const ClientAnswer answer = on_client_message({topic, frame.substr(5)});
+    if (!answer.message.empty()) status(h, answer.error ? 2 : 0, answer.message);
+  }
+
+  // A client's advertise / unadvertise of its own channels; the problem, or "".
+  std::string clientChannels(Client& client, const std::string& op, const json& request) {
+    if (!options.client_publish) return "this server takes no client channels (no clientPublish capability)";
+    if (op == "unadvertise") {
+      if (!request.contains("channelIds") || !request["channelIds"].is_array()) return "unadvertise needs channelIds";
+      for (const auto& id : request["channelIds"])
+        if (id.is_number_unsigned()) client.channels.erase(id.get<uint32_t>());
+      return "";
+    }
+    if (!request.contains("channels") || !request["channels"].is_array()) return "advertise needs channels";
+    std::string problem;
+    for (const auto& c : request["channels"]) {
+      if (!c.is_object() || !c.contains("id") || !c["id"].is_number_unsigned() || !c.contains("topic") ||
+          !c["topic"].is_string() || !c.contains("encoding") || c["encoding"] != "json") {
+        problem = "a client channel needs an unsigned id, a topic and encoding \"json\"";
+        continue;
+      }
+      client.channels[c["id"].get<uint32_t>()] = c["topic"].get<std::string>();
+    }
+    return problem;
+  }
+
   void message(Handle h, WsServer::message_ptr m) {
     if (m->get_opcode() != websocketpp::frame::opcode::text) {
-      status(h, 1, "this server takes no client messages (no clientPublish capability)");
+      clientData(h, m->get_payload());
       return;
     }
     const json request = json::parse(m->get_payload(), nullptr, false);
@@ -144,6 +194,8 @@ struct Server::Impl {
           --subscribers[it->second];
           client.subscriptions.erase(it);
         }
+      } else if (op == "advertise" || op == "unadvertise") {
+        problem = clientChannels(client, op, request);
       } else {
         problem = "unsupported or malformed operation \"" + op + "\"";
       }
@@ -152,9 +204,10 @@ struct Server::Impl {
   }
 };
 
-Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
+Server::Server(ServerOptions options, ClientMessageHandler on_client_message) : impl_(std::make_unique<Impl>()) {
   auto& s = impl_->server;
   impl_->options = std::move(options);
+  impl_->on_client_message = std::move(on_client_message);
   s.clear_access_channels(websocketpp::log::alevel::all);
   s.clear_error_channels(websocketpp::log::elevel::all);
   s.init_asio();

@@ -3,14 +3,17 @@
 // which Foxglove's current app asks for and which is the same protocol), server side, on
 // websocketpp: on connect a `serverInfo` and an `advertise` of every channel; clients
 // `subscribe` / `unsubscribe` by channel id and get binary Message Data frames (opcode 1,
-// subscription id, log time in ns, the message bytes). No client publishing, parameters or
-// services are offered: the capabilities list is empty, so Foxglove sends no commands.
+// subscription id, log time in ns, the message bytes). No parameters or services are offered;
+// client publishing (capability `clientPublish`, JSON messages) only when `client_publish` is
+// set: each message a client sends on a channel it advertised goes to `on_client_message`,
+// whose answer comes back to that client as a status.
 //
 // A client that does not read fast enough loses messages, never the server's memory: a message
 // that would push its queued bytes past `send_buffer_limit` is dropped and the client gets a
 // warning status (at most one per second).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -30,12 +33,25 @@ struct ServerOptions {
   std::size_t send_buffer_limit = 10u << 20;    ///< [bytes] queued per client before messages drop
   std::size_t max_clients = 8;
   std::string name = "swap";
+  bool client_publish = false;  ///< accept client channels and their messages (JSON only)
 };
+
+/// A client's message on one of its channels: topic and payload; returns the status to send back
+/// ("" for none) and whether it is an error.
+struct ClientMessage {
+  std::string topic;
+  std::string payload;
+};
+struct ClientAnswer {
+  std::string message;
+  bool error = false;
+};
+using ClientMessageHandler = std::function<ClientAnswer(const ClientMessage&)>;
 
 class Server {
  public:
   /// Listens at once; std::runtime_error naming the address and port if it cannot.
-  explicit Server(ServerOptions options);
+  explicit Server(ServerOptions options, ClientMessageHandler on_client_message = {});
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

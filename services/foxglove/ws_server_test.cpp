@@ -11,6 +11,7 @@
 #include <functional>
 #include <cstring>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -68,6 +69,10 @@ class TestClient {
   void send(const json& j) {
     websocketpp::lib::error_code ec;
     client_.send(handle_, j.dump(), websocketpp::frame::opcode::text, ec);
+  }
+  void sendBinary(const std::string& bytes) {
+    websocketpp::lib::error_code ec;
+    client_.send(handle_, bytes, websocketpp::frame::opcode::binary, ec);
   }
   std::vector<json> texts() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -165,6 +170,59 @@ TEST(FoxgloveServer, MalformedRequestsGetAStatusNotACrash) {
   for (std::size_t i = 2; i < 6; ++i) EXPECT_EQ(texts[i]["op"], "status") << texts[i].dump();
   EXPECT_NE(texts[4]["message"].get<std::string>().find("no channel 999"), std::string::npos);
   EXPECT_EQ(server.clients(), 1u);
+}
+
+std::string clientData(uint32_t channel, const std::string& payload) {
+  std::string frame(5, '\0');
+  frame[0] = 0x01;
+  std::memcpy(&frame[1], &channel, 4);
+  return frame + payload;
+}
+
+TEST(FoxgloveServer, ClientMessagesOnlyWhenClientPublishIsOnAndOnlyOnAdvertisedChannels) {
+  {
+    Server off(anyPort(), [](const ClientMessage&) { return ClientAnswer{"must not be called", true}; });
+    TestClient client(off.port());
+    ASSERT_TRUE(client.waitOpen());
+    ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 2; }));
+    EXPECT_TRUE(client.texts()[0]["capabilities"].empty());
+    client.sendBinary(clientData(1, "{}"));
+    ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 3; }));
+    EXPECT_EQ(client.texts()[2]["level"], 2);
+    EXPECT_NE(client.texts()[2]["message"].get<std::string>().find("no clientPublish"), std::string::npos);
+  }
+  ServerOptions o = anyPort();
+  o.client_publish = true;
+  std::mutex mutex;
+  std::vector<ClientMessage> got;
+  Server on(o, [&](const ClientMessage& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    got.push_back(m);
+    return ClientAnswer{"taken", false};
+  });
+  TestClient client(on.port());
+  ASSERT_TRUE(client.waitOpen());
+  ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 2; }));
+  EXPECT_EQ(client.texts()[0]["capabilities"][0], "clientPublish");
+  EXPECT_EQ(client.texts()[0]["supportedEncodings"][0], "json");
+  client.sendBinary(clientData(5, "{\"command\": \"pause\"}"));  // not advertised yet
+  ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 3; }));
+  EXPECT_NE(client.texts()[2]["message"].get<std::string>().find("not advertised"), std::string::npos);
+  client.send({{"op", "advertise"}, {"channels", {{{"id", 5}, {"topic", "/swap/command"}, {"encoding", "json"}}}}});
+  client.sendBinary(clientData(5, "{\"command\": \"pause\"}"));
+  ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 4; }));
+  EXPECT_EQ(client.texts()[3]["message"], "taken");
+  EXPECT_EQ(client.texts()[3]["level"], 0);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].topic, "/swap/command");
+    EXPECT_EQ(got[0].payload, "{\"command\": \"pause\"}");
+  }
+  client.send({{"op", "unadvertise"}, {"channelIds", {5}}});
+  client.sendBinary(clientData(5, "{}"));
+  ASSERT_TRUE(TestClient::waitFor([&] { return client.textCount() >= 5; }));
+  EXPECT_NE(client.texts()[4]["message"].get<std::string>().find("not advertised"), std::string::npos);
 }
 
 TEST(FoxgloveServer, AClientWithoutTheSubprotocolIsRefused) {

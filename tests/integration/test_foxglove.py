@@ -6,7 +6,9 @@ to the mission status and the 3D scene, and decodes every message with
 @foxglove/omgidl-serialization from the advertised `omgidl` schemas. It must see every swap
 topic advertised, the status as `swapctl status` prints it at the same moment (mode, semantics,
 coverage within what changes in between), a mesh entity per semantic with triangles, the occupied
-map, both paths, and the world -> base_link and world -> camera frames.
+map, both paths, and the world -> base_link and world -> camera frames. Commands: the demo's
+server offers no client publishing; one with `commands: true` refuses an unconfirmed command and
+obeys a confirmed one (the mission pauses).
 
     test_foxglove.py --bin DIR --world W --node-modules DIR
 """
@@ -40,6 +42,36 @@ def wait_for(predicate, timeout, what):
             return value
         time.sleep(0.5)
     raise AssertionError(f"timed out waiting for {what}")
+
+
+def publish(url, command):
+    """What swap_foxglove answers a Foxglove client that publishes `command` on /swap/command."""
+    p = subprocess.run(["node", os.path.join(ROOT, "tests", "interop", "foxglove", "publish_command.mjs"),
+                        args.node_modules, url, json.dumps(command)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True, timeout=60)
+    check(p.returncode == 0, f"the publishing client failed: {p.stdout[-800:]}")
+    return json.loads(p.stdout)
+
+
+def commands(group, url, status_text):
+    """Off by default (no clientPublish); on, a command needs its confirmation and then is obeyed."""
+    off = publish(url, {"command": "pause", "confirm": "pause"})
+    check("clientPublish" not in off["capabilities"] and any(s["level"] == 2 for s in off["statuses"]),
+          f"commands off: {off}")
+    config = os.path.join(group.dir, "foxglove-commands.yaml")
+    with open(os.path.join(ROOT, "config", "foxglove.yaml")) as f:
+        open(config, "w").write(f.read().replace("commands: false", "commands: true"))
+    server = group.start("foxglove-commands", [os.path.join(args.bin, "swap_foxglove"), "--config", config, "--port", "0"])
+    group.wait_for_output(server, "] ready", timeout=60)
+    on_url = re.search(r"server on (ws://\S+)", server.output()).group(1)
+    unconfirmed = publish(on_url, {"command": "pause"})
+    check("clientPublish" in unconfirmed["capabilities"] and
+          any(s["level"] == 2 and "confirm" in s["message"] for s in unconfirmed["statuses"]),
+          f"an unconfirmed command: {unconfirmed}")
+    sent = publish(on_url, {"command": "pause", "confirm": "pause"})
+    print(f"Foxglove command: {sent['statuses']}")
+    check(any(s["message"].startswith("sent pause") for s in sent["statuses"]), f"a confirmed command: {sent}")
+    wait_for(lambda: re.search(r"^mode\s+paused", status_text(), re.M), 30, "the mission paused from Foxglove")
 
 
 def test():
@@ -88,6 +120,7 @@ def test():
             check(seen["map_points"] > 100, f"map points {seen['map_points']}")
             check(seen["paths"].get("path/flown", 0) >= 2, f"paths {seen['paths']}")
             check(seen["counts"].get("/scene/camera", 0) >= 5, f"camera frustum messages {seen['counts']}")
+            commands(group, url, status_text)
         finally:
             demo.terminate()
             demo.wait(timeout=60)
