@@ -241,6 +241,17 @@ void BridgeNode::onMissionStatus(const msgs::mission::MissionStatus& s) {
   // bridge started (or restarted) must not land the vehicle.
   if (mission_mode_ && !terminal(*mission_mode_) && terminal(s.mode()))
     controller_.onMissionEnd(s.mode() == msgs::mission::MODE_DONE, now());
+  // An operator's start or resume the supervisor acted on, seen in its timeline: the command
+  // itself (MissionCommand, volatile) is missed when it was written before this reader matched
+  // the sender's writer. Only what is new since the first status counts: a restarted bridge does
+  // not take control on an old resume.
+  const auto& timeline = s.timeline();
+  if (mission_mode_ && timeline.size() > timeline_seen_) {
+    for (std::size_t i = timeline_seen_; i < timeline.size(); ++i)
+      if (timeline[i].reason().rfind("resume command", 0) == 0 || timeline[i].reason().rfind("start command", 0) == 0)
+        controller_.onOperatorResume(now());
+  }
+  timeline_seen_ = timeline.size();
   mission_mode_ = s.mode();
 }
 

@@ -86,6 +86,7 @@ class BridgeNode : public dds::Node {
   double distance_flown_ = 0;
   uint32_t resets_seen_ = 0;
   std::optional<msgs::mission::MissionMode> mission_mode_;
+  std::size_t timeline_seen_ = 0;  // mode changes of the mission status already looked at
   double next_stream_s_ = 0, next_state_s_ = 0, next_frame_s_ = 0, last_stream_s_ = -1;
   uint64_t state_seq_ = 0, frame_seq_ = 0;
   uint64_t setpoints_sent_ = 0;

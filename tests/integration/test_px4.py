@@ -139,6 +139,8 @@ def test():
         if fault == "arming_denied":
             procs = start(group, out, sim_faults={"deny_arming": "true"}, auto_start=False)
             group.wait_for_output(procs["bridge"], "waiting for PX4 -> idle", timeout=60)
+            # The supervisor takes a start only from a live vehicle: once it has heard the bridge.
+            group.wait_for_output(procs["supervisor"], "swap_vehicle_px4 heartbeat seen", timeout=60)
             cmd = group.start("start", [b("swapctl"), "start", "--timeout", "30"], exits_by_itself=True)
             group.expect_exit(cmd, 1, timeout=60)
             check("PX4 answered DENIED to ARM_DISARM (arm)" in cmd.output(),
