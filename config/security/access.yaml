@@ -13,7 +13,7 @@
 # `any` admits every other name (for ground: a read-only observer; for operator: a person).
 roles:
   robot: [sim, vehicle_px4, mapping, planner, supervisor]
-  ground: [meshing, ground, any]
+  ground: [meshing, ground, foxglove, any]
   operator: [any]
 
 topics:
@@ -60,7 +60,7 @@ topics:
   swap/health:
     # only swap's services beat (the supervisor also checks that a heartbeat's service name is
     # its sender's own identity): an observer or operator cannot fake or erase one
-    publish: [sim, vehicle_px4, mapping, planner, supervisor, meshing, ground]
+    publish: [sim, vehicle_px4, mapping, planner, supervisor, meshing, ground, foxglove]
     subscribe: [supervisor, sim, ground/*, operator/*]   # the simulator waits only for a live planner
   swap/eval/metrics:
     publish: [sim]

@@ -48,6 +48,13 @@ def check_package(deb, root):
     for needed in ["conffiles", "postinst", "prerm", "postrm"]:
         if needed not in control:
             raise TestFailure(f"package control has no {needed}:\n{control}")
+    # The maintainer scripts stop, disable and forget every unit shipped, none left behind.
+    shipped = sorted(os.listdir(os.path.join(source, "deploy", "systemd")))
+    for script, kinds in (("prerm", (".service", ".target")), ("postrm", (".service",))):
+        text = open(os.path.join(source, "deploy", "debian", script)).read()
+        missing = [u for u in shipped if u.endswith(kinds) and u not in text]
+        if missing:
+            raise TestFailure(f"deploy/debian/{script} does not name {missing}")
     conffiles = subprocess.run(["dpkg-deb", "--ctrl-tarfile", deb], capture_output=True, check=True).stdout
     for f in ["/etc/swap/mapping.yaml", "/etc/swap/swap.env"]:
         if f.encode() not in conffiles:
@@ -56,6 +63,7 @@ def check_package(deb, root):
                  ["usr/share/swap/dds/swap_profiles.xml", "usr/share/swap/worlds/small_test.yaml",
                   "etc/swap/planner.yaml", "lib/systemd/system/swap-robot.target",
                   "lib/systemd/system/swap-ground.target", "lib/systemd/system/swap-sim.target",
+                  "lib/systemd/system/swap-foxglove.service",
                   "etc/swap/vehicle_px4.yaml", "etc/swap/foxglove.yaml", "usr/share/swap/foxglove/swap-layout.json",
                   "usr/lib/sysusers.d/swap.conf",
                   "usr/share/swap/web/index.html", "usr/share/swap/web/vendor/three.module.js"]):

@@ -50,9 +50,9 @@ TARGETS = {
     "swap-robot.target": {"swap-vehicle-px4.service", "swap-mapping.service", "swap-planner.service",
                           "swap-supervisor.service"},
     "swap-sim.target": {"swap-sim.service"},
-    "swap-ground.target": {"swap-meshing.service", "swap-ground.service"},
+    "swap-ground.target": {"swap-meshing.service", "swap-ground.service", "swap-foxglove.service"},
 }
-SERVICES = ["sim", "vehicle-px4", "mapping", "meshing", "planner", "supervisor", "ground"]
+SERVICES = ["sim", "vehicle-px4", "mapping", "meshing", "planner", "supervisor", "ground", "foxglove"]
 PERSISTENT = {"mapping", "meshing"}  # persistence on by default: --state-dir %S/swap/<name>
 # The host's own units the swap units refer to (default dependencies, network-online.target).
 HOST_UNITS = ["sysinit.target", "basic.target", "shutdown.target", "network-online.target",
