@@ -190,7 +190,10 @@ def takeover(group, procs, out):
     print(f"px4 takeover: at t={took_over:.2f} s, the mission paused {delay:.2f} s later; "
           f"{s['px4']['setpoints_while_released']} setpoints after; mode {mission['mode']}", flush=True)
     check(mission["mode"] == "paused", f"mode {mission['mode']}, not paused")
-    check(0 <= delay <= 1.0, f"the mission paused {delay:.2f} s after the takeover (> 1 s)")
+    # Both times are on the simulated clock, stamped one simulation step (20 ms) apart at most: the
+    # emulated PX4 stamps the takeover at the end of the step in which it happens, the supervisor
+    # its pause with the clock it last received, from the start of that step.
+    check(-0.05 <= delay <= 1.0, f"the mission paused {delay:.2f} s after the takeover (not within 0..1 s)")
     check(s["px4"]["setpoints_while_released"] == 0, f"{s['px4']['setpoints_while_released']} setpoints after it")
 
 
