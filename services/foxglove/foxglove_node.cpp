@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/clock.hpp"
 #include "dds/topics.hpp"
 #include "swap_msgs/evalPubSubTypes.h"
 #include "swap_msgs/missionPubSubTypes.h"
@@ -17,9 +18,10 @@
 namespace swap::foxglove {
 namespace {
 
+// Unix time, as Foxglove and MCAP readers expect it.
 uint64_t unixNs() {
-  return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  static const core::WallClock wall;
+  return wall.now();
 }
 
 ChannelInfo channelOf(const std::string& topic, const std::string& type) {

@@ -19,6 +19,7 @@
 
 #include "dds/endpoints.hpp"
 #include "dds/raw.hpp"
+#include "core/clock.hpp"
 #include "dds/topics.hpp"
 #include "foxglove/scene_builder.hpp"
 #include "mcap/mcap.hpp"
@@ -38,9 +39,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Unix time, as Foxglove and MCAP readers expect it.
 uint64_t unixNs() {
-  return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  static const core::WallClock wall;
+  return wall.now();
 }
 
 /// A topic's DDS QoS, as the channel's metadata says it (what a player or another tool needs to
