@@ -59,7 +59,7 @@ px4:                         # the emulated PX4 of `vehicle: px4` (services/sim/
   COM_DISARM_LAND: 2.0       # [s] disarm this long after landing
   COM_DISARM_PRFLT: 10.0     # [s] disarm when armed on the ground this long without taking off
   lockstep_lead_s: 0.1       # [s sim] time never runs further past the companion's last OffboardControlMode
-  lockstep_wall_s: 0.5       # [s wall] a stream silent this long has stopped: time runs on
+  lockstep_wall_s: 2.0       # [s wall] a stream silent this long has stopped: time runs on
   faults:                    # injected by tests; times in simulated seconds, -1 = never
     deny_arming: false       # preflight checks fail: ARM is DENIED
     takeover_at_s: -1        # the pilot switches to position mode

@@ -129,9 +129,11 @@ Px4Link::~Px4Link() {
 }
 
 bool Px4Link::mayAdvanceTo(double t) const {
-  const bool streaming = steadyNs() - last_stream_wall_ns_.load() < static_cast<int64_t>(params_.lockstep_wall_s * 1e9);
   const double last = last_stream_sim_.load();
-  return !streaming || last < 0 || t - last <= params_.lockstep_lead_s;
+  if (last < 0 || t - last <= params_.lockstep_lead_s) return true;
+  // A companion whose participant is gone (lease expired, or left) is not waited for at all.
+  if (modes_reader_->matchedWriters() == 0) return true;
+  return steadyNs() - last_stream_wall_ns_.load() >= static_cast<int64_t>(params_.lockstep_wall_s * 1e9);
 }
 
 void Px4Link::step(double dt, double t) {

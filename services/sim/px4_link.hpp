@@ -8,7 +8,11 @@
 // Lockstep (as PX4's SITL with its simulator): while a companion streams OffboardControlMode,
 // simulated time does not run more than `lockstep_lead_s` past the last one, so a slow companion
 // on a loaded machine is not mistaken for a lost one. A stream silent for `lockstep_wall_s` of
-// wall time is gone (a killed bridge): time runs on, and COM_OF_LOSS_T takes its course.
+// wall time is gone (a killed bridge, or one that handed control back): time runs on, and
+// COM_OF_LOSS_T takes its course; a companion whose DDS participant is gone is not waited for.
+// The window is long (2 s) because a companion starved of CPU for half a second is common on a
+// loaded 2-core machine, and time that runs on under a stale setpoint with velocity feed-forward
+// carries the vehicle up to v / MPC_XY_P past it.
 
 #include <chrono>
 #include <memory>
@@ -27,7 +31,7 @@ struct Px4LinkParams {
   std::string ns;                  ///< the Agent's namespace, "" for none
   double status_rate_hz = 5.0;     ///< vehicle_status (and on every change)
   double lockstep_lead_s = 0.1;    ///< [s sim] ahead of the last OffboardControlMode at most
-  double lockstep_wall_s = 0.5;    ///< [s wall] a stream this silent is gone
+  double lockstep_wall_s = 2.0;    ///< [s wall] a stream this silent is gone
   AutopilotParams autopilot;
 
   /// From swap_sim's `px4` section; core::ConfigError naming the key.

@@ -109,7 +109,7 @@ swap_add_integration_test(integration.hostile_samples_secure test_hostile_sample
 # mission and the failsafe rows of the fault matrix (test_px4.py says what each checks).
 swap_add_integration_test(integration.px4_mission test_px4.py TIMEOUT 700 LABELS "mission;px4"
   ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
-foreach(row bridge_kill takeover arming_denied odometry_stale odometry_nan ekf_reset layout_mismatch)
+foreach(row bridge_stall bridge_kill takeover arming_denied odometry_stale odometry_nan ekf_reset layout_mismatch)
   swap_add_integration_test(integration.px4_faults.${row} test_px4.py TIMEOUT 700 LABELS "faults;px4"
     ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
          --fault ${row})

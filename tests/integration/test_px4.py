@@ -8,6 +8,9 @@ ends with a landing.
 Rows (--fault), each a failsafe of the fault matrix:
   none             the mission completes: coverage, no collision, no geofence violation, one
                    offboard entry, no setpoint after PX4 left offboard, took off and landed
+  bridge_stall     the bridge is stopped (SIGSTOP) for 1.5 s of wall time mid-flight, as a process
+                   starved of CPU on a loaded machine: simulated time waits for it, so no
+                   failsafe, no collision, the mission completes
   bridge_kill      the bridge is SIGKILLed mid-flight: PX4 takes its offboard-loss action within
                    COM_OF_LOSS_T + 0.5 s; a restarted bridge does not re-enter offboard by itself
                    (the mission pauses); an operator's resume flies the mission to its end
@@ -30,7 +33,7 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
 from swaptest import ProcessGroup, TestFailure, check, config_copy, run  # noqa: E402
 
-ROWS = ["none", "bridge_kill", "takeover", "arming_denied", "odometry_stale", "odometry_nan", "ekf_reset",
+ROWS = ["none", "bridge_stall", "bridge_kill", "takeover", "arming_denied", "odometry_stale", "odometry_nan", "ekf_reset",
         "layout_mismatch"]
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -106,7 +109,8 @@ def finish(group, procs, out, min_coverage):
     print(f"px4 {args.fault}: coverage {s['coverage_percent']:.1f} %, collisions {s['collisions']}, geofence "
           f"violations {s['geofence_violations']}, distance {s['distance_m']:.0f} m, PX4 {s['px4']['release']}: "
           f"{s['px4']['offboard_entries']} offboard entries, {s['px4']['failsafes']} failsafes; {ended}", flush=True)
-    check(s["collisions"] == 0, f"{s['collisions']} collisions")
+    where = [line.split("] ")[-1] for line in procs["sim"].output().splitlines() if "collision at" in line]
+    check(s["collisions"] == 0, f"{s['collisions']} collisions: {'; '.join(where[:3])}")
     check(s["geofence_violations"] == 0, f"{s['geofence_violations']} geofence violations")
     check(s["coverage_percent"] >= min_coverage, f"coverage {s['coverage_percent']:.1f} % < {min_coverage} %")
     check(events(s, "took off") and events(s, "landed"), "no takeoff or no landing in the emulated PX4's events")
@@ -173,6 +177,22 @@ def test():
             takeover(group, procs, out)
         elif fault == "bridge_kill":
             bridge_kill(group, procs, out)
+        elif fault == "bridge_stall":
+            bridge_stall(group, procs, out)
+
+
+def bridge_stall(group, procs, out):
+    group.wait_for_output(procs["supervisor"], "mode inspection", timeout=300)  # flying viewpoint tours
+    procs["bridge"].popen.send_signal(signal.SIGSTOP)
+    time.sleep(1.5)
+    procs["bridge"].popen.send_signal(signal.SIGCONT)
+    time.sleep(1)
+    check("offboard lost" not in procs["sim"].output(), "PX4 lost offboard while the bridge was stalled")
+    s = finish(group, procs, out, args.min_coverage)
+    print(f"px4 bridge_stall: {s['px4']['failsafes']} failsafes, {s['px4']['offboard_entries']} offboard entries, "
+          f"longest setpoint interval {s['px4']['setpoint_interval_ms']['max']:.0f} ms", flush=True)
+    check(s["px4"]["failsafes"] == 0, f"{s['px4']['failsafes']} failsafes: time ran on without the stalled bridge")
+    check(s["px4"]["offboard_entries"] == 1, f"{s['px4']['offboard_entries']} offboard entries")
 
 
 def takeover(group, procs, out):
