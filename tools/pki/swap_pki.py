@@ -1,19 +1,23 @@
 #!/usr/bin/env python3
 """swap_pki: the DDS-Security PKI of swap (Fast DDS builtin PKI-DH, Access-Control-Permissions).
 
-  swap_pki.py init DIR [--days N] [--table FILE]      identity CA, permissions CA, signed governance
+  swap_pki.py init DIR [--days N] [--table FILE] [--domain N]...
+                                                      identity CA, permissions CA, signed governance, empty CRL
   swap_pki.py issue NAME --role ROLE [--dir DIR] [--days N] [--not-before ISO] [--not-after ISO] [--force]
                                                       certificate, key and signed permissions of NAME
+  swap_pki.py revoke NAME [--dir DIR] [--reason R]    revokes NAME's certificate, re-signs the CRL
+  swap_pki.py crl [--dir DIR]                         re-signs the CRL (fresh next update)
   swap_pki.py verify [DIR] NAME                       checks an identity, prints what it may publish/subscribe
   swap_pki.py export DIR OUT NAME... [--group G]      what one host needs (no CA key) into OUT
   swap_pki.py table [--table FILE]                    prints the access table as the tool reads it
 
-DIR defaults to $SWAP_PKI_DIR, else /etc/swap/pki (for issue and verify). Python 3 standard
-library plus the openssl command. Usage errors exit 2 with one line on stderr; see README.md.
+DIR defaults to $SWAP_PKI_DIR, else /etc/swap/pki (for issue, revoke, crl and verify). Python 3
+standard library plus the openssl command. Usage errors exit 2 with one line on stderr; see README.md.
 """
 
 import argparse
 import datetime as dt
+import json
 import os
 import re
 import shutil
@@ -33,6 +37,11 @@ DEFAULT_TABLE = Path(__file__).resolve().parent.parent.parent / "config" / "secu
 CA_DAYS = 3650
 # What Fast DDS 2.9 accepts as a validity time (std::get_time "%Y-%m-%dT%T", read as local time).
 GRANT_TIME = "%Y-%m-%dT%H:%M:%S"
+CRL = "identity_crl.pem"  # Fast DDS: dds.sec.auth.builtin.PKI-DH.identity_crl
+RECORD = "serials.json"   # every certificate issue signed; the CRL is made from it
+REASONS = ("unspecified", "keyCompromise", "superseded", "cessationOfOperation")
+# A CRL whose lastUpdate is in a host's future makes OpenSSL refuse every certificate.
+CRL_BACKDATE = dt.timedelta(hours=1)
 
 
 class Error(Exception):
@@ -283,19 +292,16 @@ def smime_sign(dir_, src, dst):
     os.chmod(dst, 0o644)
 
 
-def sign_certificate(dir_, csr, cert, not_before, not_after):
-    """Signs CSR with the identity CA; `openssl ca` because it takes explicit start/end dates."""
-    with tempfile.TemporaryDirectory(prefix="swap_pki_") as tmp:
-        tmp = Path(tmp)
-        (tmp / "index.txt").write_text("")
-        (tmp / "serial").write_text("01\n")
-        cnf = tmp / "ca.cnf"
-        cnf.write_text(f"""[ca]
+def write_ca_config(dir_, tmp):
+    """An `openssl ca` configuration of the identity CA whose database lives in TMP."""
+    cnf = tmp / "ca.cnf"
+    cnf.write_text(f"""[ca]
 default_ca = swap_ca
 [swap_ca]
 dir = {tmp}
 database = $dir/index.txt
 serial = $dir/serial
+crlnumber = $dir/crlnumber
 new_certs_dir = $dir
 certificate = {dir_ / 'identity_ca.pem'}
 private_key = {dir_ / 'identity_ca.key'}
@@ -305,6 +311,7 @@ preserve = yes
 unique_subject = no
 copy_extensions = none
 x509_extensions = swap_identity
+crl_extensions = swap_crl
 [swap_policy]
 organizationName = supplied
 organizationalUnitName = supplied
@@ -314,17 +321,120 @@ basicConstraints = critical,CA:FALSE
 keyUsage = critical,digitalSignature,keyAgreement
 subjectKeyIdentifier = hash
 authorityKeyIdentifier = keyid
+[swap_crl]
+authorityKeyIdentifier = keyid:always
 """)
+    return cnf
+
+
+def sign_certificate(dir_, csr, cert, not_before, not_after):
+    """Signs CSR with the identity CA; `openssl ca` because it takes explicit start/end dates.
+    Its database is a scratch one: DIR/serials.json is the record (see Revocation)."""
+    with tempfile.TemporaryDirectory(prefix="swap_pki_") as tmp:
+        tmp = Path(tmp)
+        (tmp / "index.txt").write_text("")
+        (tmp / "serial").write_text("01\n")
+        cnf = write_ca_config(dir_, tmp)
         openssl("ca", "-batch", "-notext", "-config", str(cnf), "-rand_serial",
                 "-startdate", asn1_time(not_before), "-enddate", asn1_time(not_after),
                 "-in", str(csr), "-out", str(cert))
     os.chmod(cert, 0o644)
 
 
+def openssl_major():
+    """3 for OpenSSL 3.x; 0 for what is not OpenSSL (LibreSSL)."""
+    m = re.match(r"^OpenSSL (\d+)\.", openssl("version"))
+    return int(m.group(1)) if m else 0
+
+
+def openssl_date(text):
+    """A date as `openssl x509 -enddate` prints it: 'Jan  1 00:00:00 2021 GMT'."""
+    return dt.datetime.strptime(text.strip(), "%b %d %H:%M:%S %Y %Z").replace(tzinfo=dt.timezone.utc)
+
+
+def cert_info(cert):
+    """serial (hex, as openssl prints it), not_after, name and role of a swap certificate."""
+    out = openssl("x509", "-in", str(cert), "-noout", "-serial", "-enddate", "-subject", "-nameopt", "RFC2253")
+    fields = dict(l.split("=", 1) for l in out.splitlines() if "=" in l)
+    rdn = dict(p.split("=", 1) for p in fields.get("subject", "").strip().split(",") if "=" in p)
+    return {"serial": fields["serial"].strip().upper(), "name": rdn.get("CN", ""), "role": rdn.get("OU", ""),
+            "not_after": openssl_date(fields["notAfter"]).isoformat()}
+
+
+# --------------------------------------------------------------------------------------------
+# Domains: init --domain fixes them in the governance; issue reads them back from the signed
+# governance.p7s, so the governance domain rule and every grant name the same domains.
+
+def parse_domains(values):
+    """Sorted domain ids from --domain values ('7', '7,9', '10-12'); all of swap's when none."""
+    if not values:
+        return list(range(DOMAIN_MIN, DOMAIN_MAX + 1))
+    ids = set()
+    for value in values:
+        for part in [x for x in re.split(r"[,\s]+", value) if x] or [value]:
+            m = re.match(r"^(\d+)(?:-(\d+))?$", part)
+            lo, hi = (int(m.group(1)), int(m.group(2) or m.group(1))) if m else (-1, -1)
+            if not (DOMAIN_MIN <= lo <= hi <= DOMAIN_MAX):
+                raise Error(f"--domain: '{part}' is not a domain id or range in {DOMAIN_MIN}-{DOMAIN_MAX}")
+            ids.update(range(lo, hi + 1))
+    return sorted(ids)
+
+
+def domain_runs(domains):
+    """[(first, last)] of the consecutive runs of sorted DOMAINS."""
+    runs = []
+    for d in domains:
+        if runs and d == runs[-1][1] + 1:
+            runs[-1] = (runs[-1][0], d)
+        else:
+            runs.append((d, d))
+    return runs
+
+
+def format_domains(domains):
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in domain_runs(domains)) or "none"
+
+
+def domains_xml(domains, indent):
+    pad = " " * indent
+    return "\n".join(f"{pad}<id>{a}</id>" if a == b else f"{pad}<id_range><min>{a}</min><max>{b}</max></id_range>"
+                     for a, b in domain_runs(domains))
+
+
+def read_domains(element):
+    """Sorted domain ids of a <domains> element (<id> and <id_range>, as Fast DDS reads them)."""
+    ids = set()
+    if element is None:
+        return []
+    for child in element:
+        if child.tag == "id":
+            ids.add(int(child.text))
+        elif child.tag == "id_range":
+            lo = int(child.findtext("min") or DOMAIN_MIN)
+            ids.update(range(lo, int(child.findtext("max") or DOMAIN_MAX) + 1))
+    return sorted(ids)
+
+
+def signed_content(dir_, p7s):
+    """The content of P7S if it verifies against DIR/permissions_ca.pem, else None."""
+    r = subprocess.run(["openssl", "smime", "-verify", "-text", "-in", str(p7s),
+                        "-CAfile", str(dir_ / "permissions_ca.pem")], capture_output=True, text=True)
+    return r.stdout if r.returncode == 0 else None
+
+
+def governance_domains(dir_):
+    """The domains of the signed governance's domain rule."""
+    import xml.etree.ElementTree as ET
+    text = signed_content(dir_, dir_ / "governance.p7s")
+    if text is None:
+        raise Error(f"{dir_ / 'governance.p7s'}: signature does not verify against permissions_ca.pem")
+    return read_domains(ET.fromstring(text).find("domain_access_rules/domain_rule/domains"))
+
+
 # --------------------------------------------------------------------------------------------
 # Documents
 
-def governance_xml():
+def governance_xml(domains):
     return f"""<?xml version="1.0" encoding="utf-8"?>
 <!-- swap DDS-Security governance (generated by tools/pki/swap_pki.py; signed as governance.p7s).
      Only authenticated participants of the swap PKI may join; discovery, liveliness, every
@@ -334,7 +444,7 @@ def governance_xml():
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>{DOMAIN_MIN}</min><max>{DOMAIN_MAX}</max></id_range>
+{domains_xml(domains, 8)}
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
@@ -370,7 +480,7 @@ def _topics_block(tag, topics):
 """
 
 
-def permissions_xml(name, role, pub, sub, not_before, not_after):
+def permissions_xml(name, role, pub, sub, not_before, not_after, domains):
     # Fast DDS reads the validity with mktime (local time); swap hosts run in UTC.
     nb = not_before.astimezone(dt.timezone.utc).strftime(GRANT_TIME)
     na = not_after.astimezone(dt.timezone.utc).strftime(GRANT_TIME)
@@ -388,7 +498,7 @@ def permissions_xml(name, role, pub, sub, not_before, not_after):
       </validity>
       <allow_rule>
         <domains>
-          <id_range><min>{DOMAIN_MIN}</min><max>{DOMAIN_MAX}</max></id_range>
+{domains_xml(domains, 10)}
         </domains>
 {_topics_block("publish", pub)}{_topics_block("subscribe", sub)}      </allow_rule>
       <default>DENY</default>
@@ -396,6 +506,130 @@ def permissions_xml(name, role, pub, sub, not_before, not_after):
   </permissions>
 </dds>
 """
+
+
+# --------------------------------------------------------------------------------------------
+# Revocation. DIR/serials.json records every certificate issue signed (serial, name, role,
+# not_after, status); identity_crl.pem is made from it by `openssl ca -gencrl` with an index.txt
+# written for the occasion, so the record is the one truth and a lost CRL can always be re-made.
+
+def now_utc():
+    return dt.datetime.now(dt.timezone.utc).replace(microsecond=0)
+
+
+def load_record(dir_):
+    """DIR's record; made from the identities present if DIR predates it (saved by commit)."""
+    path = dir_ / RECORD
+    if not path.exists():
+        record = {"crl_number": 1, "certificates": []}
+        sync_record(dir_, record)
+        return record
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(record.get("crl_number"), int) or not isinstance(record.get("certificates"), list):
+            raise ValueError("expected crl_number and certificates")
+    except (OSError, ValueError) as e:
+        raise Error(f"{path} is not a swap serial record ({e}); move it away and run swap_pki.py crl to rebuild it")
+    return record
+
+
+def sync_record(dir_, record):
+    """Records the certificates of DIR/identities the record lacks (as valid); returns how many."""
+    added = 0
+    identities = dir_ / "identities"
+    for cert in sorted(identities.glob("*/cert.pem")) if identities.is_dir() else []:
+        if cert.parent.name.startswith("."):
+            continue  # an interrupted issue's scratch directory
+        info = cert_info(cert)
+        if find_entry(record, info["serial"]) is None:
+            record["certificates"].append(dict(info, status="valid"))
+            added += 1
+    return added
+
+
+def save_record(dir_, record):
+    """Written beside and renamed: a crash leaves the old record or the new one, never half."""
+    tmp = dir_ / f".{RECORD}.new"
+    tmp.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    os.chmod(tmp, 0o600)
+    os.replace(tmp, dir_ / RECORD)
+
+
+def find_entry(record, serial):
+    return next((e for e in record["certificates"] if e["serial"] == serial), None)
+
+
+def mark_revoked(record, info, reason):
+    """Revokes the certificate INFO describes (recording it first if the record lacks it)."""
+    entry = find_entry(record, info["serial"])
+    if entry is None:
+        entry = dict(info, status="valid")
+        record["certificates"].append(entry)
+    entry.update(status="revoked", revoked=now_utc().isoformat(), reason=reason)
+    return entry
+
+
+def index_time(t):
+    """openssl's index.txt time: UTCTime before 2050, GeneralizedTime from then on (RFC 5280)."""
+    t = t.astimezone(dt.timezone.utc)
+    return t.strftime("%y%m%d%H%M%SZ" if t.year < 2050 else "%Y%m%d%H%M%SZ")
+
+
+def index_txt(record):
+    lines = []
+    for e in record["certificates"]:
+        not_after = index_time(dt.datetime.fromisoformat(e["not_after"]))
+        subject = subject_openssl(e["name"], e["role"])
+        if e["status"] == "revoked":
+            when = index_time(dt.datetime.fromisoformat(e["revoked"]))
+            # RFC 5280: no reason code rather than "unspecified".
+            rev = when if e.get("reason", "unspecified") == "unspecified" else f"{when},{e['reason']}"
+            lines.append(f"R\t{not_after}\t{rev}\t{e['serial']}\tunknown\t{subject}")
+        else:
+            lines.append(f"V\t{not_after}\t\t{e['serial']}\tunknown\t{subject}")
+    return "".join(l + "\n" for l in lines)
+
+
+def crl_period(dir_):
+    """openssl ca options making the CRL valid from a little before now to the identity CA's end:
+    once nextUpdate has passed, OpenSSL (so Fast DDS) refuses every certificate checked against it."""
+    now = now_utc()
+    ca_end = openssl_date(openssl("x509", "-in", str(dir_ / "identity_ca.pem"), "-noout",
+                                  "-enddate").split("=", 1)[1])
+    if ca_end - now < dt.timedelta(hours=1):
+        raise Error(f"the identity CA expires {ca_end.isoformat()}: a CRL cannot outlive it; re-initialize the PKI")
+    if openssl_major() >= 3:
+        return ["-crl_lastupdate", asn1_time(now - CRL_BACKDATE), "-crl_nextupdate", asn1_time(ca_end)], ca_end
+    hours = int((ca_end - now).total_seconds() // 3600)  # OpenSSL 1.1: no explicit dates
+    return ["-crlhours", str(hours)], now + dt.timedelta(hours=hours)
+
+
+def write_crl(dir_, record):
+    """Re-signs DIR/identity_crl.pem (PEM, signed by the identity CA) from RECORD."""
+    period, next_update = crl_period(dir_)
+    with tempfile.TemporaryDirectory(prefix="swap_pki_") as tmp:
+        tmp = Path(tmp)
+        (tmp / "index.txt").write_text(index_txt(record))
+        (tmp / "crlnumber").write_text(f"{record['crl_number']:02X}\n")
+        cnf = write_ca_config(dir_, tmp)
+        openssl("ca", "-gencrl", "-config", str(cnf), *period, "-out", str(tmp / CRL))
+        record["crl_number"] += 1
+        save_record(dir_, record)
+        shutil.copyfile(tmp / CRL, dir_ / f".{CRL}.new")
+    os.chmod(dir_ / f".{CRL}.new", 0o644)
+    os.replace(dir_ / f".{CRL}.new", dir_ / CRL)
+    return next_update
+
+
+def commit(dir_, record):
+    """Saves RECORD first: should the CRL fail, the revocations are kept and `crl` re-makes it."""
+    save_record(dir_, record)
+    try:
+        next_update = write_crl(dir_, record)
+    except Error as e:
+        raise Error(f"{e}; the record is saved, `swap_pki.py crl --dir {dir_}` re-makes {CRL}")
+    revoked = sum(1 for e in record["certificates"] if e["status"] == "revoked")
+    return f"{dir_ / CRL}: {revoked} revoked, next update {next_update.isoformat()}"
 
 
 # --------------------------------------------------------------------------------------------
@@ -419,6 +653,7 @@ def require_pki(dir_, ca_keys=True):
 def cmd_init(a):
     dir_ = Path(a.dir)
     table = AccessTable(a.table)  # validate before writing anything
+    domains = parse_domains(a.domain)
     if a.days < 1:
         raise Error(f"--days must be at least 1 (got {a.days})")
     if (dir_ / "identity_ca.key").exists() or (dir_ / "permissions_ca.key").exists():
@@ -432,20 +667,16 @@ def cmd_init(a):
     make_ca(dir_, "permissions_ca", "swap permissions CA", a.days, "keyCertSign,cRLSign,digitalSignature")
     shutil.copyfile(table.path, dir_ / "access.yaml")
     os.chmod(dir_ / "access.yaml", 0o644)
-    (dir_ / "governance.xml").write_text(governance_xml())
+    (dir_ / "governance.xml").write_text(governance_xml(domains))
     smime_sign(dir_, dir_ / "governance.xml", dir_ / "governance.p7s")
-    print(f"initialized {dir_}: identity CA, permissions CA, governance (domains {DOMAIN_MIN}-{DOMAIN_MAX}), "
-          f"table {table.path}")
+    crl = commit(dir_, {"crl_number": 1, "certificates": []})
+    print(f"initialized {dir_}: identity CA, permissions CA, governance (domains {format_domains(domains)}), "
+          f"table {table.path}; CRL {crl}")
 
 
-def cmd_issue(a):
-    dir_ = pki_dir(a.dir)
-    if a.role not in ROLES:
-        raise Error(f"unknown role '{a.role}' (one of {', '.join(ROLES)})")
-    require_pki(dir_)
-    table = AccessTable(dir_ / "access.yaml")
-    table.check_identity(a.name, a.role)
-    now = dt.datetime.now(dt.timezone.utc).replace(microsecond=0)
+def issue_validity(a):
+    """(not_before, not_after) of issue's options."""
+    now = now_utc()
     not_before = parse_time(a.not_before, "--not-before") if a.not_before else now - dt.timedelta(minutes=5)
     if a.not_after:
         not_after = parse_time(a.not_after, "--not-after")
@@ -455,32 +686,96 @@ def cmd_issue(a):
         not_after = not_before + dt.timedelta(days=a.days)
     if not_after <= not_before:
         raise Error("--not-after must be later than --not-before")
-    out = dir_ / "identities" / a.name
-    if out.exists() and not a.force:
-        raise Error(f"identity '{a.name}' already exists in {out} (--force replaces it)")
-    pub, sub = table.rights(a.name, a.role)
+    return not_before, not_after
+
+
+def build_identity(dir_, name, role, permissions):
+    """Key, certificate and signed PERMISSIONS of NAME in DIR/identities/NAME. Built in a scratch
+    directory beside the final one, then renamed: a failure leaves nothing."""
+    out = dir_ / "identities" / name
     (dir_ / "identities").mkdir(mode=0o700, exist_ok=True)
-    # Built in a scratch directory beside the final one, then renamed: a failure leaves nothing.
-    new = Path(tempfile.mkdtemp(prefix=f".{a.name}.", dir=dir_ / "identities"))
+    new = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=dir_ / "identities"))
     try:
         os.chmod(new, 0o700)
         new_key(new / "key.pem")
         csr = new / "req.pem"
-        openssl("req", "-new", "-key", str(new / "key.pem"), "-subj", subject_openssl(a.name, a.role),
-                "-out", str(csr))
-        sign_certificate(dir_, csr, new / "cert.pem", not_before, not_after)
+        openssl("req", "-new", "-key", str(new / "key.pem"), "-subj", subject_openssl(name, role), "-out", str(csr))
+        sign_certificate(dir_, csr, new / "cert.pem", *permissions["validity"])
         csr.unlink()
-        (new / "permissions.xml").write_text(permissions_xml(a.name, a.role, pub, sub, not_before, not_after))
+        (new / "permissions.xml").write_text(permissions["xml"])
         os.chmod(new / "permissions.xml", 0o644)
         smime_sign(dir_, new / "permissions.xml", new / "permissions.p7s")
+        info = cert_info(new / "cert.pem")
         if out.exists():
             shutil.rmtree(out)
         new.rename(out)
     finally:
         if new.exists():
             shutil.rmtree(new)
+    return info
+
+
+def cmd_issue(a):
+    dir_ = pki_dir(a.dir)
+    if a.role not in ROLES:
+        raise Error(f"unknown role '{a.role}' (one of {', '.join(ROLES)})")
+    require_pki(dir_)
+    table = AccessTable(dir_ / "access.yaml")
+    table.check_identity(a.name, a.role)
+    not_before, not_after = issue_validity(a)
+    out = dir_ / "identities" / a.name
+    if out.exists() and not a.force:
+        raise Error(f"identity '{a.name}' already exists in {out} (--force replaces it)")
+    record = load_record(dir_)  # before signing: a broken record must not leave an unrecorded certificate
+    old = cert_info(out / "cert.pem") if (out / "cert.pem").is_file() else None
+    domains = governance_domains(dir_)
+    pub, sub = table.rights(a.name, a.role)
+    xml = permissions_xml(a.name, a.role, pub, sub, not_before, not_after, domains)
+    info = build_identity(dir_, a.name, a.role, {"xml": xml, "validity": (not_before, not_after)})
+    record["certificates"].append(dict(info, status="valid"))
+    superseded = ""
+    if old is not None and (find_entry(record, old["serial"]) or {}).get("status") != "revoked":
+        mark_revoked(record, old, "superseded")  # the replaced certificate must stop working
+        superseded = f"; revoked the certificate it replaces (serial {old['serial']}, superseded)"
+    crl = commit(dir_, record)
     print(f"issued {a.name} ({subject_rfc2253(a.name, a.role)}) valid {not_before.isoformat()} .. "
-          f"{not_after.isoformat()}: publishes {len(pub)}, subscribes {len(sub)} topics; in {out}")
+          f"{not_after.isoformat()}, domains {format_domains(domains)}: publishes {len(pub)}, subscribes {len(sub)} "
+          f"topics; in {out}{superseded}; CRL {crl}")
+
+
+def cmd_revoke(a):
+    dir_ = pki_dir(a.dir)
+    if not NAME_RE.match(a.name):
+        raise Error(f"invalid identity name '{a.name}' (letters, digits, '_', '.', '-'; at most 64)")
+    require_pki(dir_)
+    cert = dir_ / "identities" / a.name / "cert.pem"
+    if not cert.is_file():
+        raise Error(f"unknown identity '{a.name}': {cert} is missing")
+    record = load_record(dir_)
+    info = cert_info(cert)
+    entry = find_entry(record, info["serial"])
+    if entry is not None and entry["status"] == "revoked":
+        raise Error(f"identity '{a.name}' is already revoked (serial {info['serial']}, {entry.get('reason')}, "
+                    f"{entry.get('revoked')}); issue --force makes a new certificate")
+    mark_revoked(record, info, a.reason)
+    crl = commit(dir_, record)
+    print(f"revoked {a.name} (serial {info['serial']}, {a.reason}); CRL {crl}")
+    print("now copy identity_crl.pem to /etc/swap/pki on the robot and the ground station and restart their "
+          "services (README.md, Revocation)")
+
+
+def cmd_crl(a):
+    dir_ = pki_dir(a.dir)
+    require_pki(dir_)
+    fresh = not (dir_ / RECORD).exists()
+    record = load_record(dir_)
+    added = 0 if fresh else sync_record(dir_, record)
+    crl = commit(dir_, record)
+    if fresh:
+        print(f"made {dir_ / RECORD} from the {len(record['certificates'])} certificates in {dir_ / 'identities'}")
+    elif added:
+        print(f"recorded {added} certificates of {dir_ / 'identities'} missing from {dir_ / RECORD}")
+    print(f"re-signed CRL {crl}")
 
 
 def read_grant(xml_text):
@@ -499,7 +794,62 @@ def read_grant(xml_text):
         "default": grant.findtext("default"),
         "publish": pub,
         "subscribe": sub,
+        "domains": read_domains(rule.find("domains")) if rule is not None else [],
     }
+
+
+def verify_chain(dir_, cert):
+    """(chain, problems): CERT against the identity CA and its CRL, as Fast DDS checks it."""
+    crl = dir_ / CRL
+    if not crl.is_file():
+        crl_args, problems = [], [f"{crl} is missing: revocation is not checked (swap_pki.py crl, then export)"]
+    else:
+        crl_args, problems = ["-crl_check", "-CRLfile", str(crl)], []
+    r = subprocess.run(["openssl", "verify", *crl_args, "-CAfile", str(dir_ / "identity_ca.pem"), str(cert)],
+                       capture_output=True, text=True)
+    if r.returncode == 0:
+        return "ok", problems
+    text = (r.stdout + r.stderr).strip().splitlines()
+    reasons = [m.group(1) for m in (re.search(r"error \d+ at \d+ depth lookup: (.*)", l) for l in text) if m]
+    chain = reasons[0] if reasons else (text[-1] if text else "does not verify")
+    if chain == "certificate revoked" and (dir_ / RECORD).is_file():
+        entry = find_entry(load_record(dir_), cert_info(cert)["serial"]) or {}
+        if entry.get("status") == "revoked":
+            chain += f" ({entry.get('reason')}, {entry.get('revoked')})"
+    return chain, [f"certificate: {chain}"] + problems
+
+
+def crl_summary(dir_):
+    """'N revoked, next update DATE' of DIR/identity_crl.pem."""
+    if not (dir_ / CRL).is_file():
+        return "missing"
+    text = openssl("crl", "-in", str(dir_ / CRL), "-noout", "-text")
+    m = re.search(r"Next Update: (.*)", text)
+    return f"{text.count('Serial Number:')} revoked, next update {m.group(1).strip() if m else 'none'}"
+
+
+def verify_documents(dir_, out, subject):
+    """(grant, problems) of OUT's signed permissions and DIR's governance."""
+    problems = []
+    content = signed_content(dir_, out / "permissions.p7s")
+    if content is None:
+        problems.append("permissions.p7s: signature does not verify against permissions_ca.pem "
+                        "(rights below are from the unsigned permissions.xml)")
+        content = (out / "permissions.xml").read_text()
+    grant = read_grant(content)
+    now = now_utc().strftime(GRANT_TIME)
+    if not (grant["not_before"] or "") <= now <= (grant["not_after"] or ""):
+        problems.append(f"the grant is not valid now ({now} UTC)")
+    if grant["subject"] != subject:
+        problems.append(f"permissions subject '{grant['subject']}' does not match the certificate's '{subject}'")
+    try:
+        governed = governance_domains(dir_)
+        if grant["domains"] != governed:
+            problems.append(f"the grant's domains ({format_domains(grant['domains'])}) differ from the "
+                            f"governance's ({format_domains(governed)})")
+    except Error:
+        problems.append("governance.p7s: signature does not verify against permissions_ca.pem")
+    return grant, problems
 
 
 def cmd_verify(a):
@@ -514,16 +864,7 @@ def cmd_verify(a):
     for f in ("cert.pem", "key.pem", "permissions.xml", "permissions.p7s"):
         if not (out / f).is_file():
             raise Error(f"identity '{name}' is incomplete or unknown: {out / f} is missing")
-    problems = []
-    r = subprocess.run(["openssl", "verify", "-CAfile", str(dir_ / "identity_ca.pem"), str(out / "cert.pem")],
-                       capture_output=True, text=True)
-    chain = "ok"
-    if r.returncode != 0:
-        text = (r.stdout + r.stderr).strip().splitlines()
-        reasons = [m.group(1) for m in (re.search(r"error \d+ at \d+ depth lookup: (.*)", l) for l in text) if m]
-        chain = reasons[0] if reasons else (text[-1] if text else "does not verify")
-    if r.returncode != 0:
-        problems.append(f"certificate: {chain}")
+    chain, problems = verify_chain(dir_, out / "cert.pem")
     subject = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-subject", "-nameopt", "RFC2253").strip()
     subject = subject.split("=", 1)[1].strip() if subject.startswith("subject") else subject
     dates = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-startdate", "-enddate").split("\n")
@@ -531,27 +872,14 @@ def cmd_verify(a):
     cert_key = openssl("x509", "-in", str(out / "cert.pem"), "-noout", "-pubkey")
     if pub_key.strip() != cert_key.strip():
         problems.append("key.pem does not belong to cert.pem")
-    r = subprocess.run(["openssl", "smime", "-verify", "-text", "-in", str(out / "permissions.p7s"),
-                        "-CAfile", str(dir_ / "permissions_ca.pem")], capture_output=True, text=True)
-    if r.returncode != 0:
-        problems.append("permissions.p7s: signature does not verify against permissions_ca.pem "
-                        "(rights below are from the unsigned permissions.xml)")
-        grant = read_grant((out / "permissions.xml").read_text())
-    else:
-        grant = read_grant(r.stdout)
-    now = dt.datetime.now(dt.timezone.utc).strftime(GRANT_TIME)
-    if not (grant["not_before"] or "") <= now <= (grant["not_after"] or ""):
-        problems.append(f"the grant is not valid now ({now} UTC)")
-    if grant["subject"] != subject:
-        problems.append(f"permissions subject '{grant['subject']}' does not match the certificate's '{subject}'")
-    r = subprocess.run(["openssl", "smime", "-verify", "-text", "-in", str(dir_ / "governance.p7s"),
-                        "-CAfile", str(dir_ / "permissions_ca.pem")], capture_output=True, text=True)
-    if r.returncode != 0:
-        problems.append("governance.p7s: signature does not verify against permissions_ca.pem")
+    grant, more = verify_documents(dir_, out, subject)
+    problems += more
     print(f"identity:    {name}")
     print(f"subject:     {subject}")
     print(f"certificate: {chain}; " + "; ".join(d.strip() for d in dates if d.strip()))
+    print(f"crl:         {crl_summary(dir_)}")
     print(f"grant:       {grant['not_before']} .. {grant['not_after']} (UTC), default {grant['default']}")
+    print(f"domains:     {format_domains(grant['domains'])}")
     print("publish:     " + (", ".join(grant["publish"]) or "-"))
     print("subscribe:   " + (", ".join(grant["subscribe"]) or "-"))
     for p in problems:
@@ -559,7 +887,7 @@ def cmd_verify(a):
     return 1 if problems else 0
 
 
-PUBLIC_FILES = ("identity_ca.pem", "permissions_ca.pem", "governance.p7s", "governance.xml", "access.yaml")
+PUBLIC_FILES = ("identity_ca.pem", CRL, "permissions_ca.pem", "governance.p7s", "governance.xml", "access.yaml")
 IDENTITY_FILES = ("cert.pem", "key.pem", "permissions.p7s", "permissions.xml")
 
 
@@ -572,6 +900,8 @@ def cmd_export(a):
     out = Path(a.out)
     if out.resolve() == dir_.resolve():
         raise Error("OUT must differ from DIR")
+    if not (dir_ / CRL).is_file():
+        raise Error(f"{dir_ / CRL} is missing (a PKI made before revocation): run swap_pki.py crl --dir {dir_}")
     for name in a.names:
         for f in IDENTITY_FILES:
             if not (dir_ / "identities" / name / f).is_file():
@@ -631,6 +961,8 @@ def main(argv=None):
     s.add_argument("dir", metavar="DIR")
     s.add_argument("--days", type=int, default=CA_DAYS, help=f"CA validity (default {CA_DAYS})")
     s.add_argument("--table", default=str(DEFAULT_TABLE), help="access table (default config/security/access.yaml)")
+    s.add_argument("--domain", action="append", metavar="N",
+                   help=f"a domain the PKI serves: N, N,M or N-M; repeatable (default {DOMAIN_MIN}-{DOMAIN_MAX})")
     s = sub.add_parser("issue", help="issue an identity: certificate, key, signed permissions")
     s.add_argument("name", metavar="NAME")
     s.add_argument("--role", required=True, help="robot, ground or operator")
@@ -638,7 +970,13 @@ def main(argv=None):
     s.add_argument("--days", type=int, default=365, help="certificate validity (default 365)")
     s.add_argument("--not-before", help="ISO start of validity (default now - 5 min)")
     s.add_argument("--not-after", help="ISO end of validity (default not-before + days)")
-    s.add_argument("--force", action="store_true", help="replace an existing identity")
+    s.add_argument("--force", action="store_true", help="replace an existing identity (revokes its certificate)")
+    s = sub.add_parser("revoke", help="revoke an identity's certificate and re-sign the CRL")
+    s.add_argument("name", metavar="NAME")
+    s.add_argument("--dir", help="PKI directory (default $SWAP_PKI_DIR, else /etc/swap/pki)")
+    s.add_argument("--reason", choices=REASONS, default="unspecified", help="CRL reason (default unspecified)")
+    s = sub.add_parser("crl", help="re-sign the CRL (fresh next update); records a PKI made before revocation")
+    s.add_argument("--dir", help="PKI directory (default $SWAP_PKI_DIR, else /etc/swap/pki)")
     s = sub.add_parser("verify", help="check an identity and print what it may publish/subscribe")
     s.add_argument("args", nargs="+", metavar="[DIR] NAME")
     s = sub.add_parser("export", help="copy what one host needs (no CA key) to OUT")
@@ -651,8 +989,9 @@ def main(argv=None):
     try:
         a = p.parse_args(argv)
         if a.command is None:
-            raise Error("a command is needed: init, issue, verify, export or table (--help)")
-        commands = {"init": cmd_init, "issue": cmd_issue, "verify": cmd_verify, "export": cmd_export, "table": cmd_table}
+            raise Error("a command is needed: init, issue, revoke, crl, verify, export or table (--help)")
+        commands = {"init": cmd_init, "issue": cmd_issue, "revoke": cmd_revoke, "crl": cmd_crl, "verify": cmd_verify,
+                    "export": cmd_export, "table": cmd_table}
         return commands[a.command](a) or 0
     except Error as e:
         print(f"swap_pki: {e}", file=sys.stderr)

@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Unit test of tools/pki/swap_pki.py: runs init/issue into a temporary directory and checks the
-result with the openssl command (chains, S/MIME signatures, expiry) and against the access table.
+"""Unit test of tools/pki/swap_pki.py: runs init/issue/revoke into temporary directories and checks
+the result with the openssl command (chains, CRL, S/MIME signatures, expiry) and against the access
+table and the domains given to init.
 
     python3 tools/pki/test_swap_pki.py      (or: python3 -m unittest discover -s tools/pki)
 """
 
+import datetime as dt
+import json
 import os
 import re
 import shutil
@@ -44,7 +47,21 @@ def openssl(*args):
     return subprocess.run(["openssl", *map(str, args)], capture_output=True, text=True)
 
 
-class SwapPkiTest(unittest.TestCase):
+def crl_verify(dir_, cert):
+    """openssl verify with CRL checking, as Fast DDS checks a certificate given identity_crl."""
+    return openssl("verify", "-crl_check", "-CRLfile", dir_ / "identity_crl.pem", "-CAfile", dir_ / "identity_ca.pem",
+                   cert)
+
+
+class UsageErrors:
+    def assertUsageError(self, args, fragment):
+        r = run(*args, check=False)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertIn(fragment, r.stderr)
+
+
+class SwapPkiTest(UsageErrors, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = Path(tempfile.mkdtemp(prefix="swap_pki_test_"))
@@ -86,7 +103,7 @@ class SwapPkiTest(unittest.TestCase):
 
     def test_layout(self):
         for f in ("identity_ca.pem", "identity_ca.key", "permissions_ca.pem", "permissions_ca.key",
-                  "governance.xml", "governance.p7s", "access.yaml"):
+                  "governance.xml", "governance.p7s", "access.yaml", "identity_crl.pem", "serials.json"):
             self.assertTrue((self.dir / f).is_file(), f)
         for name in list(IDENTITIES) + ["expired"]:
             self.assertEqual(sorted(os.listdir(self.ident(name))),
@@ -241,15 +258,11 @@ class SwapPkiTest(unittest.TestCase):
         self.assertFalse((out / "identity_ca.key").exists())
         self.assertFalse((out / "permissions_ca.key").exists())
         self.assertEqual(sorted(os.listdir(out / "identities")), ["mapping", "sim"])
+        self.assertFalse((out / "serials.json").exists())
+        self.assertEqual((out / "identity_crl.pem").read_text(), (self.dir / "identity_crl.pem").read_text())
         self.assertEqual(run("verify", out, "sim").returncode, 0)
 
     # ---- errors: exit 2, one line ----
-
-    def assertUsageError(self, args, fragment):
-        r = run(*args, check=False)
-        self.assertEqual(r.returncode, 2, r.stderr)
-        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
-        self.assertIn(fragment, r.stderr)
 
     def test_errors(self):
         d = self.dir
@@ -267,6 +280,8 @@ class SwapPkiTest(unittest.TestCase):
         self.assertUsageError(["init", d], "already holds a PKI")
         self.assertUsageError(["verify", d, "nobody"], "nobody")
         self.assertUsageError(["issue", "x"], "--role")
+        self.assertUsageError(["init", self.tmp / "pki_bad_domain", "--domain", "233"], "not a domain id")
+        self.assertFalse((self.tmp / "pki_bad_domain").exists())
         self.assertUsageError([], "command")
         self.assertFalse(any(p.name.startswith(".") for p in (d / "identities").iterdir()), "no scratch left")
 
@@ -292,6 +307,174 @@ class SwapPkiTest(unittest.TestCase):
         except ImportError:
             self.skipTest("PyYAML not installed")
         self.assertEqual(swap_pki.parse_yaml_subset(TABLE.read_text(), "access.yaml"), yaml.safe_load(TABLE.read_text()))
+
+
+class RevocationTest(UsageErrors, unittest.TestCase):
+    """revoke, issue --force and crl against `openssl verify -crl_check`, in a PKI of their own."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="swap_pki_test_"))
+        cls.dir = cls.tmp / "pki"
+        run("init", cls.dir, "--days", "30")
+        cls.initial_crl = (cls.dir / "identity_crl.pem").read_text()
+        for name, role in (("mapping", "robot"), ("planner", "robot"), ("alice", "operator"), ("bob", "operator")):
+            run("issue", name, "--role", role, "--dir", cls.dir, "--days", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def cert(self, name):
+        return self.dir / "identities" / name / "cert.pem"
+
+    def serial(self, cert):
+        return openssl("x509", "-in", cert, "-noout", "-serial").stdout.strip().split("=")[1]
+
+    def crl_text(self):
+        return openssl("crl", "-in", self.dir / "identity_crl.pem", "-noout", "-text").stdout
+
+    def test_init_writes_an_empty_crl_signed_by_the_identity_ca(self):
+        crl = self.tmp / "initial_crl.pem"
+        crl.write_text(self.initial_crl)
+        r = openssl("crl", "-in", crl, "-noout", "-CAfile", self.dir / "identity_ca.pem")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("verify OK", r.stdout + r.stderr)
+        r = openssl("crl", "-in", crl, "-noout", "-CAfile", self.dir / "permissions_ca.pem")
+        self.assertNotIn("verify OK", r.stdout + r.stderr)
+        self.assertIn("No Revoked Certificates", openssl("crl", "-in", crl, "-noout", "-text").stdout)
+
+    def test_crl_lasts_as_long_as_the_identity_ca(self):
+        def date(args, key):
+            text = openssl(*args).stdout.strip().split(key + "=")[1]
+            return dt.datetime.strptime(text, "%b %d %H:%M:%S %Y %Z")
+        next_update = date(["crl", "-in", self.dir / "identity_crl.pem", "-noout", "-nextupdate"], "nextUpdate")
+        ca_end = date(["x509", "-in", self.dir / "identity_ca.pem", "-noout", "-enddate"], "notAfter")
+        self.assertLessEqual(abs((ca_end - next_update).total_seconds()), 3600)
+        last_update = date(["crl", "-in", self.dir / "identity_crl.pem", "-noout", "-lastupdate"], "lastUpdate")
+        now = dt.datetime.now(dt.timezone.utc).replace(tzinfo=None)
+        self.assertLess(last_update, now - dt.timedelta(minutes=30))  # a host's clock may lag
+
+    def test_revoke(self):
+        self.assertEqual(crl_verify(self.dir, self.cert("alice")).returncode, 0)
+        r = run("revoke", "alice", "--dir", self.dir, "--reason", "keyCompromise")
+        self.assertIn("revoked alice", r.stdout)
+        r = crl_verify(self.dir, self.cert("alice"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("certificate revoked", r.stdout + r.stderr)
+        r = run("verify", self.dir, "alice", check=False)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("certificate: certificate revoked (keyCompromise", r.stdout)
+        text = self.crl_text()
+        self.assertIn(self.serial(self.cert("alice")), text)
+        self.assertIn("Key Compromise", text)
+        # the others, and an identity issued after the revocation, still verify with the CRL
+        run("issue", "carol", "--role", "operator", "--dir", self.dir, "--days", "2")
+        for name in ("mapping", "carol"):
+            r = crl_verify(self.dir, self.cert(name))
+            self.assertEqual(r.returncode, 0, f"{name}: {r.stdout}{r.stderr}")
+            self.assertEqual(run("verify", self.dir, name).returncode, 0, name)
+        self.assertUsageError(["revoke", "alice", "--dir", self.dir], "already revoked")
+        entry = [e for e in self.record()["certificates"] if e["name"] == "alice"]
+        self.assertEqual([(e["status"], e["reason"]) for e in entry], [("revoked", "keyCompromise")])
+
+    def test_issue_force_revokes_the_replaced_certificate(self):
+        old = self.tmp / "planner_old.pem"
+        shutil.copyfile(self.cert("planner"), old)
+        r = run("issue", "planner", "--role", "robot", "--dir", self.dir, "--days", "2", "--force")
+        self.assertIn("superseded", r.stdout)
+        r = crl_verify(self.dir, old)
+        self.assertNotEqual(r.returncode, 0, "the replaced certificate must no longer be valid")
+        self.assertIn("certificate revoked", r.stdout + r.stderr)
+        self.assertIn("Superseded", self.crl_text())
+        self.assertEqual(crl_verify(self.dir, self.cert("planner")).returncode, 0)
+        self.assertEqual(run("verify", self.dir, "planner").returncode, 0)
+
+    def test_revoke_errors(self):
+        d = self.dir
+        self.assertUsageError(["revoke", "nobody", "--dir", d], "unknown identity 'nobody'")
+        self.assertUsageError(["revoke", "../x", "--dir", d], "invalid identity name")
+        self.assertUsageError(["revoke", "bob", "--dir", d, "--reason", "lost"], "invalid choice")
+        self.assertUsageError(["revoke", "bob", "--dir", self.tmp / "missing"], "does not exist")
+        self.assertUsageError(["revoke", "--dir", d], "NAME")
+        run("revoke", "bob", "--dir", d, "--reason", "cessationOfOperation")
+        self.assertUsageError(["revoke", "bob", "--dir", d], "already revoked")
+
+    def record(self):
+        return json.loads((self.dir / "serials.json").read_text())
+
+    def test_the_record_holds_every_certificate(self):
+        entries = {e["serial"]: e for e in self.record()["certificates"]}
+        for name in ("mapping", "planner", "alice", "bob"):
+            e = entries[self.serial(self.cert(name))]
+            self.assertEqual(e["name"], name)
+            self.assertLessEqual({"serial", "name", "role", "not_after", "status"}, set(e), e)
+        self.assertEqual(entries[self.serial(self.cert("mapping"))]["role"], "robot")
+
+    def test_crl_rebuilds_a_pki_made_before_revocation(self):
+        old = self.tmp / "legacy"
+        shutil.copytree(self.dir, old)
+        (old / "serials.json").unlink()
+        (old / "identity_crl.pem").unlink()
+        self.assertUsageError(["export", old, self.tmp / "legacy_out", "mapping"], "swap_pki.py crl")
+        r = run("verify", old, "mapping", check=False)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("identity_crl.pem is missing", r.stdout)
+        run("crl", "--dir", old)
+        names = sorted(e["name"] for e in json.loads((old / "serials.json").read_text())["certificates"])
+        self.assertEqual(names, sorted(p.name for p in (old / "identities").iterdir()))
+        self.assertEqual(run("verify", old, "mapping").returncode, 0)
+        before = openssl("crl", "-in", old / "identity_crl.pem", "-noout", "-crlnumber").stdout
+        run("crl", "--dir", old)
+        after = openssl("crl", "-in", old / "identity_crl.pem", "-noout", "-crlnumber").stdout
+        self.assertNotEqual(before, after)
+
+
+class DomainTest(UsageErrors, unittest.TestCase):
+    """init --domain: the governance domain rule and every grant name only those domains."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="swap_pki_test_"))
+        cls.dir = cls.tmp / "pki"
+        run("init", cls.dir, "--days", "30", "--domain", "7")
+        run("issue", "sim", "--role", "robot", "--dir", cls.dir, "--days", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def signed(self, p7s):
+        r = openssl("smime", "-verify", "-text", "-in", p7s, "-CAfile", self.dir / "permissions_ca.pem")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return ET.fromstring(r.stdout)
+
+    def domain_ids(self, domains):
+        self.assertIsNotNone(domains)
+        return [(c.tag, c.text) for c in domains]
+
+    def test_only_domain_7(self):
+        gov = self.signed(self.dir / "governance.p7s")
+        rules = gov.findall("domain_access_rules/domain_rule")
+        self.assertEqual(len(rules), 1)
+        self.assertEqual(self.domain_ids(rules[0].find("domains")), [("id", "7")])
+        perm = self.signed(self.dir / "identities" / "sim" / "permissions.p7s")
+        rules = perm.findall("permissions/grant/allow_rule")
+        self.assertEqual(len(rules), 1)
+        self.assertEqual(self.domain_ids(rules[0].find("domains")), [("id", "7")])
+        r = run("verify", self.dir, "sim")
+        self.assertIn("domains:     7\n", r.stdout)
+        self.assertIn("domains 7", run("issue", "mapping", "--role", "robot", "--dir", self.dir).stdout)
+
+    def test_parse_domains(self):
+        self.assertEqual(swap_pki.parse_domains(None), list(range(0, 233)))
+        self.assertEqual(swap_pki.parse_domains(["1,2", "4", "10-12 200"]), [1, 2, 4, 10, 11, 12, 200])
+        self.assertEqual(swap_pki.format_domains([1, 2, 4, 10, 11, 12, 200]), "1-2, 4, 10-12, 200")
+        self.assertIn("<id_range><min>0</min><max>232</max></id_range>",
+                      swap_pki.domains_xml(swap_pki.parse_domains(None), 0))
+        for bad in ("233", "-1", "x", "5-3", ""):
+            with self.assertRaises(swap_pki.Error, msg=bad):
+                swap_pki.parse_domains([bad])
 
 
 if __name__ == "__main__":
