@@ -14,7 +14,7 @@ function(swap_add_unit_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${ARG_NAME}
-    PROPERTIES LABELS "unit;${ARG_LABELS}"
+    PROPERTIES LABELS "unit;${ARG_LABELS}" ENVIRONMENT "SWAP_SECURITY=off"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

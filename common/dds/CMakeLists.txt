@@ -7,6 +7,9 @@ target_include_directories(swap_dds PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(swap_dds PUBLIC swap::core swap::msgs fastrtps PRIVATE PkgConfig::SYSTEMD OpenSSL::Crypto CLI11::CLI11)
 
 swap_add_unit_test(NAME dds_test SOURCES dds_test.cpp LIBS swap::dds)
+if(TARGET dds_test)
+  target_compile_definitions(dds_test PRIVATE SWAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the PKI tool
+endif()
 swap_add_unit_test(NAME validation_test SOURCES validation_test.cpp LIBS swap::dds)
 if(TARGET validation_test)
   # One real sample of every type: the set the wire round-trip test sends.

@@ -2,7 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -15,6 +17,8 @@
 
 #include "dds/endpoints.hpp"
 #include "dds/raw.hpp"
+#include "dds/security.hpp"
+#include "core/config.hpp"
 #include "dds/service.hpp"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/mapPubSubTypes.h"
@@ -444,6 +448,92 @@ TEST(Service, AnOverduePledgeWithholdsTheHeartbeat) {
   EXPECT_EQ(service.overdueWork(), "");
   const int after = beats.load();
   EXPECT_TRUE(dds::waitForCount([&] { return beats.load(); }, after + 2, 5s)) << "beats again once the work ended";
+}
+
+
+// ---- DDS-Security with a real PKI made by tools/pki/swap_pki.py ----
+
+class Security : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::filesystem::temp_directory_path() / ("swap-dds-test-pki-" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir_);
+    const std::string tool = std::string("python3 ") + SWAP_SOURCE_DIR + "/tools/pki/swap_pki.py ";
+    const std::string quiet = " >/dev/null 2>&1";
+    ASSERT_EQ(std::system((tool + "init " + dir_.string() + " --table " + SWAP_SOURCE_DIR +
+                           "/config/security/access.yaml" + quiet).c_str()), 0);
+    for (const auto* issue : {"mapping --role robot", "planner --role robot", "ground --role ground"})
+      ASSERT_EQ(std::system((tool + "issue " + issue + " --dir " + dir_.string() + quiet).c_str()), 0);
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
+  void SetUp() override {
+    setenv("SWAP_SECURITY", "on", 1);
+    setenv("SWAP_PKI_DIR", dir_.c_str(), 1);
+  }
+  void TearDown() override {
+    setenv("SWAP_SECURITY", "off", 1);
+    unsetenv("SWAP_PKI_DIR");
+  }
+  static dds::ParticipantOptions as(const std::string& identity) {
+    auto o = testOptions();
+    o.identity = identity;
+    return o;
+  }
+  static std::array<uint8_t, 12> prefixOf(dds::Participant& p) {
+    std::array<uint8_t, 12> out{};
+    const auto& prefix = p.get().guid().guidPrefix;
+    std::copy(std::begin(prefix.value), std::end(prefix.value), out.begin());
+    return out;
+  }
+  static inline std::filesystem::path dir_;
+};
+
+TEST_F(Security, TheGuidPrefixBindsTheCertificatesSubjectAndNoOther) {
+  dds::Participant mapping(as("mapping"));
+  ASSERT_TRUE(mapping.secure());
+  EXPECT_THAT(mapping.securityState(), ::testing::HasSubstr("DDS-Security on: identity mapping (CN=mapping,OU=robot,O=swap)"));
+  const auto prefix = prefixOf(mapping);
+  EXPECT_TRUE(dds::subjectMatchesGuidPrefix("/O=swap/OU=robot/CN=mapping", prefix));
+  // What another identity's token might claim, from this participant: not believed.
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("/O=swap/OU=robot/CN=planner", prefix));
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("/O=swap/OU=ground/CN=mapping", prefix));
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("/CN=mapping/OU=robot/O=swap", prefix));  // attribute order is DER's
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("CN=mapping,OU=robot,O=swap", prefix));
+  dds::Participant planner(as("planner"));
+  EXPECT_TRUE(dds::subjectMatchesGuidPrefix("/O=swap/OU=robot/CN=planner", prefixOf(planner)));
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("/O=swap/OU=robot/CN=mapping", prefixOf(planner)));
+  // A plain participant's prefix (vendor id first, flag bit clear) backs no subject at all.
+  setenv("SWAP_SECURITY", "off", 1);
+  dds::Participant plain(testOptions());
+  EXPECT_FALSE(dds::subjectMatchesGuidPrefix("/O=swap/OU=robot/CN=mapping", prefixOf(plain)));
+  EXPECT_THAT(plain.securityState(), ::testing::HasSubstr("DDS-Security OFF"));
+}
+
+TEST_F(Security, WithoutAnExplicitSettingAParticipantRefusesToStart) {
+  unsetenv("SWAP_SECURITY");
+  try {
+    dds::Participant p(testOptions());
+    FAIL() << "a participant started without SWAP_SECURITY";
+  } catch (const core::ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("SWAP_SECURITY"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("is not set"));
+  }
+}
+
+TEST_F(Security, ARevokedCertificateIsRefusedAtStartNamingTheList) {
+  const std::string tool = std::string("python3 ") + SWAP_SOURCE_DIR + "/tools/pki/swap_pki.py ";
+  ASSERT_EQ(std::system((tool + "issue revoked_one --role operator --dir " + dir_.string() + " >/dev/null 2>&1").c_str()), 0);
+  { dds::Participant before(as("revoked_one")); }
+  ASSERT_EQ(std::system((tool + "revoke revoked_one --dir " + dir_.string() + " >/dev/null 2>&1").c_str()), 0);
+  try {
+    dds::Participant after(as("revoked_one"));
+    FAIL() << "a revoked identity started";
+  } catch (const core::ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("certificate revoked"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("identity_crl.pem"));
+  }
+  dds::Participant other(as("mapping"));  // the others are not affected
+  EXPECT_TRUE(other.secure());
 }
 
 }  // namespace swap

@@ -10,8 +10,11 @@
 #include <fastdds/rtps/common/Token.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -32,13 +35,22 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
       identities_.erase(prefix);
       return;
     }
-    // With security on, a participant is only reported once authenticated; its identity token
-    // carries the certificate's subject name.
+    // With security on, a participant is only reported once authenticated. Its identity token
+    // claims a certificate subject, which Fast DDS does not check; the GUID prefix it checked
+    // against the certificate in the handshake decides whether the claim is the certificate's.
     const auto* subject =
         eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
     // Names come from the remote participant: printable and short before they reach logs and pages.
-    identities_[prefix] = subject && !subject->empty() ? printable(rfc2253(*subject))
-                                                       : "unauthenticated:" + printable(info.info.m_participantName.to_string());
+    std::array<uint8_t, 12> bytes{};
+    std::copy(std::begin(prefix.value), std::end(prefix.value), bytes.begin());
+    if (!subject || subject->empty()) {
+      identities_[prefix] = "unauthenticated:" + printable(info.info.m_participantName.to_string());
+    } else if (subjectMatchesGuidPrefix(*subject, bytes)) {
+      identities_[prefix] = printable(rfc2253(*subject));
+    } else {
+      identities_[prefix] = "unverified:" + printable(rfc2253(*subject));
+      unverified_.record("it claims " + identities_[prefix].substr(11) + ", which its GUID prefix does not derive from");
+    }
   }
 
   void onParticipantAuthentication(fdds::DomainParticipant*,
@@ -81,6 +93,8 @@ class Participant::Discovery : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> identities_;
   core::RateLimitedWarning rejected_{"DDS-Security: a participant failed authentication", std::chrono::seconds(30)};
+  core::RateLimitedWarning unverified_{"DDS-Security: a participant's claimed identity is not believed",
+                                       std::chrono::seconds(30)};
 };
 
 std::string defaultIdentity(const std::string& participant_name) {
@@ -163,6 +177,11 @@ Participant::Participant(const ParticipantOptions& options) {
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;
+  if (options.allow_security) {
+    security_state_ = describeSecurity(security);
+    if (secure_) spdlog::info("{}", security_state_);
+    else spdlog::warn("{}", security_state_);
+  }
   // Participant ids pick the shared-memory ports. Skip those a killed process left (see
   // participantPortsHeld); if every id is held (many kills since boot), take any the library can.
   const int first = options.participant_id.value_or(static_cast<int>(getpid() % kParticipantIds));

@@ -75,14 +75,19 @@ class Participant {
   int domain() const { return domain_; }
 
   /// Who wrote a sample: the authenticated identity of the sending participant (its certificate's
-  /// subject, e.g. "CN=operator,OU=operator,O=swap") when DDS-Security is on, else
-  /// "unauthenticated:<participant name>"; "unknown" for a participant not (yet) discovered.
+  /// subject, e.g. "CN=operator,OU=operator,O=swap", believed only when the participant's GUID
+  /// prefix derives from it: see subjectMatchesGuidPrefix) when DDS-Security is on;
+  /// "unverified:<claimed subject>" for a claim the prefix does not back;
+  /// "unauthenticated:<participant name>" without security; "unknown" for a participant not (yet)
+  /// discovered.
   std::string senderIdentity(const fdds::SampleInfo& info) const;
   /// Counts a sample refused on `topic` (rejections.hpp), by a Reader or by a handler's own rules
   /// (which may run later, on another thread: keep senderIdentity(info) until then).
   void reject(std::string_view topic, const std::string& sender, const std::string& why) const;
   /// True when this participant runs with DDS-Security (authentication, access control, crypto).
   bool secure() const { return secure_; }
+  /// One line: DDS-Security on with the identity and its files, or off (dds/security.hpp).
+  const std::string& securityState() const { return security_state_; }
 
   /// The topic `spec.name` (registered on first use, shared afterwards), its type registered with
   /// the safe type support (type_support.hpp).
@@ -107,6 +112,7 @@ class Participant {
 
   int domain_ = 0;
   bool secure_ = false;
+  std::string security_state_ = "plain DDS (this participant never uses DDS-Security)";
   std::unique_ptr<Discovery> discovery_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;

@@ -23,6 +23,7 @@
 #include <mutex>
 #include <regex>
 #include <sstream>
+#include <vector>
 
 #include "core/config.hpp"
 
@@ -172,13 +173,36 @@ std::string verifiedSmime(const std::filesystem::path& file, X509* ca, const std
   return bioText(out.get());
 }
 
-void checkIdentity(const std::filesystem::path& ca_file, const std::filesystem::path& cert_file,
-                   const std::filesystem::path& key_file, X509* cert) {
+using Crl = std::unique_ptr<X509_CRL, Deleter<X509_CRL, X509_CRL_free>>;
+
+// The identity CA's revocation list, as Fast DDS loads it (identity_crl): signed by the CA and
+// not past its next update, or Fast DDS would refuse every certificate it checks against it.
+Crl loadCrl(const std::filesystem::path& file, X509* ca, const std::filesystem::path& ca_file) {
+  Bio in(BIO_new_file(file.c_str(), "r"));
+  Crl crl(in ? PEM_read_bio_X509_CRL(in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!crl) invalid(file, "not a PEM certificate revocation list (" + opensslReason() + ")");
+  PKey ca_key(X509_get_pubkey(ca));
+  if (!ca_key || X509_CRL_verify(crl.get(), ca_key.get()) != 1) {
+    ERR_clear_error();
+    invalid(file, "not signed by " + ca_file.string() + " (made for another PKI?)");
+  }
+  const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl.get());
+  if (next && X509_cmp_current_time(next) <= 0)
+    invalid(file, "expired at " + asn1Time(next) +
+                      ": every certificate would be refused; re-sign it with tools/pki/swap_pki.py crl and copy it to "
+                      "every host");
+  return crl;
+}
+
+void checkIdentity(const std::filesystem::path& ca_file, const std::filesystem::path& crl_file,
+                   const std::filesystem::path& cert_file, const std::filesystem::path& key_file, X509* cert) {
   X509Ptr ca = loadCertificate(ca_file);
   Store store = storeOf(ca.get());
+  Crl crl = loadCrl(crl_file, ca.get(), ca_file);
+  X509_STORE_add_crl(store.get(), crl.get());
   StoreCtx ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr);
-  X509_STORE_CTX_set_flags(ctx.get(), X509_V_FLAG_CHECK_SS_SIGNATURE | X509_V_FLAG_POLICY_CHECK);
+  X509_STORE_CTX_set_flags(ctx.get(), X509_V_FLAG_CHECK_SS_SIGNATURE | X509_V_FLAG_POLICY_CHECK | X509_V_FLAG_CRL_CHECK);
   if (X509_verify_cert(ctx.get()) != 1) {
     const int err = X509_STORE_CTX_get_error(ctx.get());
     std::string why = X509_verify_cert_error_string(err);
@@ -186,6 +210,8 @@ void checkIdentity(const std::filesystem::path& ca_file, const std::filesystem::
       why += " (valid " + asn1Time(X509_get0_notBefore(cert)) + " to " + asn1Time(X509_get0_notAfter(cert)) + ")";
     else if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT)
       why += ": not issued by " + ca_file.string();
+    else if (err == X509_V_ERR_CERT_REVOKED)
+      why += " in " + crl_file.string() + ": issue a new one (tools/pki/swap_pki.py issue --force)";
     ERR_clear_error();
     invalid(cert_file, "certificate rejected: " + why);
   }
@@ -263,7 +289,12 @@ class SpdlogConsumer : public fdds::LogConsumer {
 
 SecurityOptions securityFromEnvironment(const std::string& default_identity) {
   SecurityOptions o;
-  std::string flag = envOr("SWAP_SECURITY", "off");
+  std::string flag = envOr("SWAP_SECURITY", "");
+  // Secure unless told otherwise: a lost or renamed swap.env must not give unsecured services.
+  if (flag.empty())
+    throw core::ConfigError("environment", "SWAP_SECURITY",
+                            "is not set: set SWAP_SECURITY=on (DDS-Security with the identities in SWAP_PKI_DIR) or "
+                            "write SWAP_SECURITY=off to run without it (packaged services: /etc/swap/swap.env)");
   for (auto& c : flag) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (flag == "on" || flag == "1" || flag == "true") o.enabled = true;
   else if (flag == "off" || flag == "0" || flag == "false") o.enabled = false;
@@ -290,6 +321,7 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
                             "no such identity in the PKI (issue it with tools/pki/swap_pki.py issue " + o.identity +
                                 " --role ROLE)");
   const auto identity_ca = readable(dir / "identity_ca.pem", o);
+  const auto identity_crl = readable(dir / "identity_crl.pem", o);
   const auto permissions_ca = readable(dir / "permissions_ca.pem", o);
   const auto governance = readable(dir / "governance.p7s", o);
   const auto cert = readable(id / "cert.pem", o);
@@ -297,7 +329,7 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   const auto permissions = readable(id / "permissions.p7s", o);
 
   X509Ptr certificate = loadCertificate(cert);
-  checkIdentity(identity_ca, cert, key, certificate.get());
+  checkIdentity(identity_ca, identity_crl, cert, key, certificate.get());
   X509Ptr permissions_ca_cert = loadCertificate(permissions_ca);
   verifiedSmime(governance, permissions_ca_cert.get(), permissions_ca);
   checkPermissions(permissions, verifiedSmime(permissions, permissions_ca_cert.get(), permissions_ca),
@@ -305,6 +337,7 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
 
   setProperty(qos, "dds.sec.auth.plugin", "builtin.PKI-DH");
   setProperty(qos, "dds.sec.auth.builtin.PKI-DH.identity_ca", fileUri(identity_ca));
+  setProperty(qos, "dds.sec.auth.builtin.PKI-DH.identity_crl", fileUri(identity_crl));
   setProperty(qos, "dds.sec.auth.builtin.PKI-DH.identity_certificate", fileUri(cert));
   setProperty(qos, "dds.sec.auth.builtin.PKI-DH.private_key", fileUri(key));
   setProperty(qos, "dds.sec.access.plugin", "builtin.Access-Permissions");
@@ -312,6 +345,60 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   setProperty(qos, "dds.sec.access.builtin.Access-Permissions.governance", fileUri(governance));
   setProperty(qos, "dds.sec.access.builtin.Access-Permissions.permissions", fileUri(permissions));
   setProperty(qos, "dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+namespace {
+
+// The subject's DER digest with each attribute value encoded as `type` (certificates made by
+// openssl carry UTF8String; PrintableString is the other common choice).
+bool subjectDigest(const std::vector<std::pair<std::string, std::string>>& rdns, int type, unsigned char* md) {
+  std::unique_ptr<X509_NAME, Deleter<X509_NAME, X509_NAME_free>> name(X509_NAME_new());
+  for (const auto& [key, value] : rdns)
+    if (X509_NAME_add_entry_by_txt(name.get(), key.c_str(), type, reinterpret_cast<const unsigned char*>(value.data()),
+                                   static_cast<int>(value.size()), -1, 0) != 1) {
+      ERR_clear_error();
+      return false;
+    }
+  unsigned int length = 0;
+  return X509_NAME_digest(name.get(), EVP_sha256(), md, &length) == 1 && length == 32;
+}
+
+}  // namespace
+
+bool subjectMatchesGuidPrefix(const std::string& oneline_subject, const std::array<uint8_t, 12>& prefix) {
+  if ((prefix[0] & 0x80) == 0 || oneline_subject.size() < 2 || oneline_subject[0] != '/') return false;
+  std::vector<std::pair<std::string, std::string>> rdns;
+  std::stringstream in(oneline_subject.substr(1));
+  for (std::string part; std::getline(in, part, '/');) {
+    const auto eq = part.find('=');
+    if (eq == std::string::npos || eq == 0) return false;  // a value holding '/' or '=' is no swap subject
+    rdns.emplace_back(part.substr(0, eq), part.substr(eq + 1));
+  }
+  // The 47 bits after the flag bit, realigned to the digest's first six bytes.
+  unsigned char expected[6];
+  for (int i = 0; i < 5; ++i) expected[i] = static_cast<unsigned char>((prefix[i] << 1) | (prefix[i + 1] >> 7));
+  expected[5] = static_cast<unsigned char>(prefix[5] << 1);
+  for (const int type : {V_ASN1_UTF8STRING, V_ASN1_PRINTABLESTRING}) {
+    unsigned char md[32];
+    if (!subjectDigest(rdns, type, md)) continue;
+    md[5] &= 0xFE;
+    if (std::memcmp(md, expected, 6) == 0) return true;
+  }
+  return false;
+}
+
+std::string describeSecurity(const SecurityOptions& o) {
+  if (!o.enabled)
+    return "DDS-Security OFF (SWAP_SECURITY=off): any participant on the network may read and write every topic";
+  const auto id = o.pki_dir / "identities" / o.identity;
+  std::string subject;
+  try {
+    X509Ptr cert = loadCertificate(id / "cert.pem");
+    subject = " (" + subjectRfc2253(cert.get()) + ")";
+  } catch (const core::ConfigError&) {
+  }
+  return "DDS-Security on: identity " + o.identity + subject + ", permissions " + (id / "permissions.p7s").string() +
+         ", revocation list " + (o.pki_dir / "identity_crl.pem").string();
 }
 
 void logFastddsSecurityEvents() {

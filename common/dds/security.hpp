@@ -11,6 +11,8 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -22,7 +24,8 @@ struct SecurityOptions {
   std::string identity;  ///< the directory name under PKI_DIR/identities, e.g. "mapping"
 };
 
-/// From the environment: SWAP_SECURITY (on|off|1|0|true|false, default off), SWAP_PKI_DIR
+/// From the environment: SWAP_SECURITY (on|off|1|0|true|false; no default: unset is a
+/// ConfigError, so that a lost environment file never silently disables security), SWAP_PKI_DIR
 /// (default /etc/swap/pki), SWAP_IDENTITY (default: `default_identity`, the service's short name
 /// e.g. "mapping"). Throws swap::core::ConfigError for a malformed SWAP_SECURITY; the identity's
 /// name is checked by applySecurity.
@@ -38,6 +41,18 @@ SecurityOptions securityFromEnvironment(const std::string& default_identity);
 /// file (or the bad identity name), e.g.
 ///   ".../identities/mapping/cert.pem: certificate rejected: certificate has expired (valid ... to ...)"
 void applySecurity(const SecurityOptions& o, eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// Whether a participant's GUID prefix derives from this certificate subject, given in OpenSSL's
+/// one-line form ("/O=swap/OU=ground/CN=ground", as a remote's identity token claims it). Fast
+/// DDS's PKI-DH derives a secure participant's prefix from its certificate (0x80 | the first 47
+/// bits of SHA-256 over the subject's DER) and refuses a handshake whose prefix does not match
+/// the certificate presented, so a matching claim is the certificate's own subject; the token
+/// alone is not checked by Fast DDS 2.9.1 and proves nothing.
+bool subjectMatchesGuidPrefix(const std::string& oneline_subject, const std::array<uint8_t, 12>& prefix);
+
+/// One line for a service's log: "DDS-Security on: identity mapping (CN=mapping,OU=robot,O=swap),
+/// permissions /etc/swap/pki/identities/mapping/permissions.p7s" or the off state.
+std::string describeSecurity(const SecurityOptions& o);
 
 /// Routes Fast DDS's log to spdlog (the service log, stderr): every Fast DDS error, plus the
 /// warnings of its security categories (SECURITY*), which alone carry the reason a remote

@@ -219,6 +219,7 @@ void Service::beat() {
   hb.pid(static_cast<uint32_t>(getpid()));
   hb.host(hostName());
   hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->started).count());
+  hb.security(participant_->securityState());
   const auto& rejections = Rejections::process();
   hb.rejected(rejections.total());
   for (const auto& r : rejections.top(bounds::kRejections)) {

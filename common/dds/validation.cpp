@@ -340,6 +340,7 @@ std::string invalid(const msgs::health::Heartbeat& m) {
       .that(!m.service().empty(), "service: no name")
       .text("host", m.host())
       .text("status", m.status())
+      .text("security", m.security())
       .value("uptime", m.uptime(), 0)
       .value("sensor_lag_mean", m.sensor_lag_mean(), 0)
       .value("sensor_lag_max", m.sensor_lag_max(), 0)

@@ -230,7 +230,7 @@ json MissionView::state(SteadyTime now) const {
                         {"pid", b.beat.pid()}, {"host", b.beat.host()}, {"age_s", std::round(age * 10) / 10},
                         {"alive", age <= limits_.heartbeat_timeout_s}, {"lag_samples", b.beat.lag_samples()},
                         {"sensor_lag_mean_s", finite(b.beat.sensor_lag_mean())},
-                        {"sensor_lag_max_s", finite(b.beat.sensor_lag_max())}});
+                        {"sensor_lag_max_s", finite(b.beat.sensor_lag_max())}, {"security", b.beat.security()}});
   }
   out["services"] = services;
   if (vehicle_) {

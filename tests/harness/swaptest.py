@@ -35,6 +35,9 @@ def check(condition, what):
 
 
 DOMAIN_LOCKS = os.path.join(tempfile.gettempdir(), "swap-test-domains")
+# A swap participant refuses to start without an explicit SWAP_SECURITY (dds/security.hpp): the
+# tests say off, except where they set it (the secure tests, and the one that checks the refusal).
+os.environ.setdefault("SWAP_SECURITY", "off")
 _held_domain = None
 
 

@@ -1,5 +1,6 @@
 """A service stops at start with exit code 2 and one line naming the key for: malformed YAML,
-an unknown key, a missing key, an out-of-range value, a bad command-line option."""
+an unknown key, a missing key, an out-of-range value, a bad command-line option, and an
+environment without SWAP_SECURITY (a lost /etc/swap/swap.env must not give unsecured services)."""
 import argparse
 import os
 import subprocess
@@ -33,19 +34,21 @@ def numeric(line):
 NUMERIC_KEY = next(line.split(":")[0] for line in TOP_LEVEL if numeric(line))
 
 
-def run_with(config_text, extra=()):
+def run_with(config_text, extra=(), unset=()):
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
         f.write(config_text)
         path = f.name
     env = dict(os.environ, SWAP_DOMAIN_ID=str(unique_domain()))
+    for key in unset:
+        env.pop(key, None)
     cmd = [args.service] + args.service_args.split() + ["--config", path] + list(extra)
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
     os.unlink(path)
     return p, path
 
 
-def expect_refused(name, config_text, must_contain, extra=()):
-    p, path = run_with(config_text, extra)
+def expect_refused(name, config_text, must_contain, extra=(), unset=()):
+    p, path = run_with(config_text, extra, unset)
     lines = [l for l in p.stderr.splitlines() if l.strip()]
     config_lines = [l for l in lines if must_contain in l]
     print(f"{name}: exit {p.returncode}: {config_lines[:1]}")
@@ -64,6 +67,7 @@ def test():
                              for l in VALID.splitlines())
     expect_refused("out of range", out_of_range, f"key '{NUMERIC_KEY}': must be in")
     expect_refused("bad option", VALID, "--domain: Value 999 not in range", extra=["--domain", "999"])
+    expect_refused("no SWAP_SECURITY", VALID, "key 'SWAP_SECURITY': is not set", unset=["SWAP_SECURITY"])
 
 
 run(test)

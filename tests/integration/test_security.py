@@ -71,9 +71,10 @@ def make_pki(directory, identities):
 
 
 def copy_public(src, dst):
-    """What a host gets: the CA certificates, the governance and the identities, never a CA key."""
+    """What a host gets: the CA certificates, the revocation list, the governance and the identities,
+    never a CA key."""
     os.makedirs(dst)
-    for f in ["identity_ca.pem", "permissions_ca.pem", "governance.p7s"]:
+    for f in ["identity_ca.pem", "identity_crl.pem", "permissions_ca.pem", "governance.p7s"]:
         shutil.copy(os.path.join(src, f), dst)
     shutil.copytree(os.path.join(src, "identities"), os.path.join(dst, "identities"))
 

@@ -147,6 +147,7 @@ int status(dds::Participant& p, double timeout_s) {
     if (hb.first.lag_samples() > 0)
       std::printf("  (sensor lag %.3f s mean, %.3f s max)", hb.first.sensor_lag_mean(), hb.first.sensor_lag_max());
     std::printf("\n");
+    if (!hb.first.security().empty()) std::printf("  %s\n", shown(hb.first.security()).c_str());
     // Samples the service refused on receipt, per topic and sender (dds/validation.hpp).
     if (hb.first.rejected() > 0) std::printf("  refused %llu samples\n", static_cast<unsigned long long>(hb.first.rejected()));
     for (const auto& r : hb.first.rejections())
@@ -315,7 +316,8 @@ nlohmann::json missionJson(const msgs::mission::MissionStatus& s, const Heartbea
                       {"sensor_lag_mean_s", hb.first.sensor_lag_mean()},
                       {"sensor_lag_max_s", hb.first.sensor_lag_max()},
                       {"lag_samples", hb.first.lag_samples()},
-                      {"rejected", hb.first.rejected()}};
+                      {"rejected", hb.first.rejected()},
+                      {"security", hb.first.security()}};
   nlohmann::json semantics = nlohmann::json::array();
   for (const auto& sem : s.semantics())
     semantics.push_back({{"id", sem.semantic_id()},
