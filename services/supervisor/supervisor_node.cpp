@@ -319,7 +319,7 @@ void SupervisorNode::onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::
   if (service_.participant().secure()) {
     const auto identity = service_.participant().senderIdentity(info);
     if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {
-      forged_beats_.record(hb.service() + " from " + identity);
+      forged_beats_.record(hb.service().substr(0, 64) + " from " + identity);  // names are the sender's: short
       return;
     }
   }
@@ -331,10 +331,12 @@ void SupervisorNode::onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::
   }
   const auto service = watchedService(hb.service());
   if (!service) return;
-  if (hb.state() != msgs::health::SERVICE_STOPPING)
+  if (hb.state() != msgs::health::SERVICE_STOPPING) {
     machine_.services().beat(*service, wallSeconds());
-  else
+  } else {
+    spdlog::info("{} says it is stopping: its heartbeat is gone until it beats again", hb.service());
     machine_.services().stopping(*service);
+  }
 }
 
 SupervisorNode::~SupervisorNode() {

@@ -106,6 +106,8 @@ def check_service(name, path):
         "RemoveIPC": "no", "Restart": "on-failure", "StateDirectory": f"swap/{name}",
         "StateDirectoryMode": "0750", "WorkingDirectory": f"%S/swap/{name}",
         "EnvironmentFile": "-/etc/swap/swap.env", "UMask": "0027", "NoNewPrivileges": "yes",
+        # keys: no core dumps, nothing executed from writable places, peers by address only
+        "LimitCORE": "0", "NoExecPaths": "/", "ExecPaths": "/usr", "IPAddressDeny": "any",
     }
     for key, want in expect.items():
         got = last(u, "Service", key)

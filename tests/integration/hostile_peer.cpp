@@ -200,12 +200,27 @@ class SnapshotTarget : public TypedTarget<msgs::mapping::MapSnapshotPubSubType> 
 
 class HeartbeatTarget : public TypedTarget<msgs::health::HeartbeatPubSubType> {
  public:
-  using TypedTarget::TypedTarget;
+  HeartbeatTarget(dds::Participant& p, const dds::Topic<msgs::health::HeartbeatPubSubType>& topic,
+                  const msgs::health::Heartbeat& sample, std::string impersonated)
+      : TypedTarget(p, topic, sample), impersonated_(std::move(impersonated)) {}
   std::vector<Bytes> crafted() override {
     auto h = testing::makeSamples().heartbeat;
     h.service(std::string(5000, 'k'));  // longer than the key buffer of the generated getKey
-    return {wireBytes<msgs::health::HeartbeatPubSubType>(h)};
+    std::vector<Bytes> out = {wireBytes<msgs::health::HeartbeatPubSubType>(h)};
+    // Well-formed beats in another service's name saying it stops: only the sender's
+    // authenticated identity tells them apart (the supervisor's heartbeat-origin check).
+    if (!impersonated_.empty())
+      for (int i = 0; i < 5; ++i) {
+        auto forged = testing::makeSamples().heartbeat;
+        forged.service(impersonated_);
+        forged.state(msgs::health::SERVICE_STOPPING);
+        out.push_back(wireBytes<msgs::health::HeartbeatPubSubType>(forged));
+      }
+    return out;
   }
+
+ private:
+  std::string impersonated_;
 };
 
 struct Options {
@@ -214,6 +229,7 @@ struct Options {
   uint64_t seed = 1;
   std::vector<std::string> classes = kClasses;
   std::vector<std::string> topics;  // all when empty
+  std::string impersonate;           // crafted heartbeats in this service's name, SERVICE_STOPPING
 };
 
 int run(const Options& o) {
@@ -254,7 +270,7 @@ int run(const Options& o) {
   plain(t::kMissionCommand, samples.mission_command);
   plain(t::kMissionStatus, samples.mission_status);
   if (wanted(t::kHealth.name))
-    add([&] { return std::make_unique<HeartbeatTarget>(participant, t::kHealth, samples.heartbeat); });
+    add([&] { return std::make_unique<HeartbeatTarget>(participant, t::kHealth, samples.heartbeat, o.impersonate); });
   plain(t::kEvalMetrics, samples.metrics);
   if (targets.empty()) {
     std::fprintf(stderr, "swap_hostile_peer: no topic to send to\n");
@@ -310,6 +326,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "of the mutations");
   app.add_option("--classes", o.classes, "of samples (default: all)")->delimiter(',')->check(CLI::IsMember(swap::kClasses));
   app.add_option("--topics", o.topics, "to send to (default: all)")->delimiter(',');
+  app.add_option("--impersonate", o.impersonate,
+                 "with the crafted samples: well-formed heartbeats in this service's name saying it stops");
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   try {
     return swap::run(o);

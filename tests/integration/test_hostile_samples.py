@@ -10,7 +10,8 @@ receiver, for --seconds. Asserts that
 With --secure every process runs under DDS-Security and two hostile peers hold real, authorised
 identities, each sending to what its permissions let it write: an operator (mallory) to the
 mission commands, and the ground station's own identity (ground, a compromised ground
-station) to the heartbeats, which every service that watches health reads.
+station) to the heartbeats, which every service that watches health reads; among them well-formed
+beats in swap_planner's name saying it stops, which the supervisor must reject by their origin.
 
     test_hostile_samples.py --bin DIR --world W [--seconds S] [--seed N] [--secure --pki-tool T]
 """
@@ -104,6 +105,8 @@ def test():
             argv = [b("swap_hostile_peer"), "--seconds", str(args.seconds), "--seed", str(args.seed)]
             if topics:
                 argv += ["--topics", ",".join(topics)]
+            if identity == "ground":
+                argv += ["--impersonate", "swap_planner"]  # a ground certificate claiming to be the planner
             hostile.append(group.start(f"hostile-{identity or 'peer'}", argv, exits_by_itself=True,
                                        env={"SWAP_IDENTITY": identity} if identity else None))
         for h in hostile:
@@ -133,6 +136,15 @@ def test():
         check(rc == 0, f"swapctl status failed after the hostile samples:\n{text}")
         check(not missing, f"no heartbeat from {', '.join(missing)} after the hostile samples:\n{text}")
         check(not unshown, f"swapctl status shows no refusals on {', '.join(unshown)}:\n{text}")
+        if args.secure:
+            # The ground identity's beats in swap_planner's name: rejected by origin, never believed.
+            log = procs["supervisor"].output()
+            forged = [l for l in log.splitlines() if "its service is not its sender" in l]
+            print(f"impersonation: {forged[0].split('] ')[-1] if forged else 'no rejection logged'}", flush=True)
+            check(any("swap_planner from CN=ground,OU=ground,O=swap" in l for l in forged),
+                  "the supervisor did not reject the ground identity's heartbeats in swap_planner's name")
+            check("swap_planner says it is stopping" not in log,
+                  "the supervisor believed a forged 'stopping' from the ground identity")
         group.check_alive()
         finish_mission(group, procs["supervisor"], procs["sim"], out, args.min_coverage,
                        "after the hostile samples")

@@ -12,6 +12,9 @@ planner, meshing, supervisor without --auto-start) and then tries, row by row:
   5 no write permission   a valid ground identity (viewer): its abort has no effect, exit 1
   6 authorised operator   start, pause, resume, home: exit 0, the mode follows, the supervisor
                           logs the authenticated identity
+  8 revoked certificate   an operator revoked (keyCompromise) before the robot side started, on a
+                          host that still has the PKI from before the revocation (so it starts):
+                          its abort has no effect, the robot's logs say "certificate revoked"
   7 passive capture       (--part capture, needs root) robot and ground in two network namespaces
                           over a veth pair; an AF_PACKET capture on the ground's veth finds known
                           payload text with security off (control) and none of it with security on
@@ -172,8 +175,14 @@ def matrix():
         in_parallel(
             lambda: make_pki(real, [(n, "robot") for n in ["sim", "mapping", "planner", "supervisor"]] +
                              [("meshing", "ground"), ("operator", "operator"), ("viewer", "ground"),
-                              ("expired", "operator", "--not-before", "2020-01-01", "--not-after", "2021-01-01")]),
+                              ("expired", "operator", "--not-before", "2020-01-01", "--not-after", "2021-01-01"),
+                              ("stolen", "operator")]),
             lambda: make_pki(foreign, [("operator", "operator")]))
+        # A laptop keeps the PKI as it was; then its operator identity is revoked, before the
+        # robot side starts (Fast DDS reads the revocation list when a participant is created).
+        stale = f"{out}/pki-before-revocation"
+        copy_public(real, stale)
+        pki("revoke", "stolen", "--dir", real, "--reason", "keyCompromise")
         print(f"PKI made in {time.monotonic() - t0:.1f} s: {real}, foreign {foreign}", flush=True)
         group.env["SWAP_PKI_DIR"] = real
 
@@ -366,15 +375,14 @@ def matrix():
             return (f"status exit 1 ('{first_line(s_text, 'swapctl')}'), abort exit 1 ('{first_line(a_text, 'swapctl')}'), "
                     f"insecure export exit 1 with nothing written; mode still {mode}, no abort in the supervisor log")
 
-        rejected = r"Invalidation error of certificate\s+\(unable to get local issuer certificate\)"
-
-        def row2_remote():
+        def remote_rejection(identity, pki_dir, rejected):
+            """`identity`'s abort, from pki_dir: no effect, and the robot side logs `rejected`."""
             log_before = log_of()
             logs_before = {n: len(p.output()) for n, p in procs.items()}
-            rc, text = command("abort", as_("operator", foreign), args.deny_timeout)
+            rc, text = command("abort", as_(identity, pki_dir), args.deny_timeout)
             problems = []
             if rc == 0:
-                problems.append(f"the foreign operator's abort exited 0: {text}")
+                problems.append(f"the abort of {identity} from {pki_dir} exited 0: {text}")
             # The robot side's reason for ignoring it (a warning, logged once per 30 s per process).
             seen = {}
             deadline = time.monotonic() + 5
@@ -387,12 +395,19 @@ def matrix():
             if not seen:
                 problems.append(f"no robot service logged '{rejected}'")
             expect(not problems, "; ".join(problems))
-            mode = unchanged("after-foreign", log_before)
+            mode = unchanged(f"after-{identity}", log_before)
             own = first_line(text, rejected)
             example = seen.get("supervisor") or next(iter(seen.values()))
             return (f"abort exit {rc} ('{first_line(text, 'swapctl:')}'); mode still {mode}; logged by "
                     f"{', '.join(sorted(seen))}: '{example[example.find('fastdds'):]}'"
-                    + (f"; the foreign swapctl itself: '{own[own.find('fastdds'):]}'" if own else ""))
+                    + (f"; that swapctl itself: '{own[own.find('fastdds'):]}'" if own else ""))
+
+        def row2_remote():
+            return remote_rejection("operator", foreign,
+                                    r"Invalidation error of certificate\s+\(unable to get local issuer certificate\)")
+
+        def row8():
+            return remote_rejection("stolen", stale, r"Invalidation error of certificate\s+\(certificate revoked\)")
 
         def row5():
             log_before = log_of()
@@ -436,6 +451,7 @@ def matrix():
             raise TestFailure("the mission could not be started and paused: rows 1, 2, 5 need it")
         row(1, "no certificate", row1)
         row(2, "foreign CA (remote)", row2_remote)
+        row(8, "revoked certificate", row8)
         row(5, "no write permission", row5)
         row(6, "authorised operator: resume, home", row6_rest)
         if not all(r[2] for r in rows):
