@@ -1,6 +1,7 @@
 #include "meshing/coverage.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -332,6 +333,71 @@ ViewMarkResult markView(const Mesh& mesh, const CameraView& view, const Coverage
   return result;
 }
 
+namespace {
+
+// The closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3f closestOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                  const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denom = va + vb + vc;
+  if (!(std::abs(denom) > 0)) return a;  // degenerate face
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+// Old faces by the grid cells (of size `cell`) their bounding boxes, grown by `cell`, overlap:
+// the faces within `cell` of a point are all in the point's own cell.
+class FaceGrid {
+ public:
+  FaceGrid(const Mesh& mesh, float cell) : inv_(1.0f / cell) {
+    for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+      Eigen::AlignedBox3f box;
+      for (const auto v : mesh.faces[f]) box.extend(mesh.vertices[v]);
+      const Eigen::Vector3f lo = (box.min().array() - cell) * inv_, hi = (box.max().array() + cell) * inv_;
+      for (auto x = cellOf(lo.x()); x <= cellOf(hi.x()); ++x)
+        for (auto y = cellOf(lo.y()); y <= cellOf(hi.y()); ++y)
+          for (auto z = cellOf(lo.z()); z <= cellOf(hi.z()); ++z) cells_[key(x, y, z)].push_back(f);
+    }
+  }
+  const std::vector<std::uint32_t>* near(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3f c = p * inv_;
+    const auto it = cells_.find(key(cellOf(c.x()), cellOf(c.y()), cellOf(c.z())));
+    return it == cells_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  static std::int64_t cellOf(float v) { return static_cast<std::int64_t>(std::floor(v)); }
+  static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
+           static_cast<std::uint64_t>(z & 0x1fffff);
+  }
+  float inv_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+// Sample points spread over a face: its centroid and one point towards each vertex.
+std::array<Eigen::Vector3f, 4> facePoints(const Mesh& mesh, std::size_t f) {
+  const Eigen::Vector3f c = mesh.faceCentroid(f);
+  std::array<Eigen::Vector3f, 4> out{c, c, c, c};
+  for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(k) + 1] = c + 0.6f * (mesh.vertices[mesh.faces[f][k]] - c);
+  return out;
+}
+
+}  // namespace
+
 FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_coverage, const Mesh& new_mesh,
                               float tolerance_m, float min_normal_dot) {
   if (!(tolerance_m > 0.0f) || !std::isfinite(tolerance_m)) {
@@ -340,52 +406,39 @@ FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_cove
   FaceCoverage result;
   result.reset(new_mesh.faces.size());
   if (old_coverage.size() != old_mesh.faces.size() || old_coverage.inspectedCount() == 0) return result;
-
-  // Hash grid of all old face centroids (cell = tolerance, so a 3x3x3 search suffices). Matching
-  // against all old faces, not only inspected ones, keeps the inspected region from dilating.
-  const float inv = 1.0f / tolerance_m;
-  auto cellKey = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
-           static_cast<std::uint64_t>(z & 0x1fffff);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
-  std::vector<Eigen::Vector3f> old_centroids(old_mesh.faces.size());
-  for (std::uint32_t f = 0; f < old_mesh.faces.size(); ++f) {
-    old_centroids[f] = old_mesh.faceCentroid(f);
-    const Eigen::Vector3f c = old_centroids[f] * inv;
-    grid[cellKey(static_cast<std::int64_t>(std::floor(c.x())), static_cast<std::int64_t>(std::floor(c.y())),
-                 static_cast<std::int64_t>(std::floor(c.z())))]
-        .push_back(f);
-  }
+  // By geometry, not by centroids: each sample point of a new face takes the state of the old
+  // surface under it (the nearest old face within tolerance and of a similar normal, inspected or
+  // not, so the inspected region does not dilate), and the face is inspected when most of its
+  // area is. A coarse face over many fine old ones, or the reverse, keeps its inspected share.
+  const FaceGrid grid(old_mesh, tolerance_m);
   const float tolerance_squared = tolerance_m * tolerance_m;
   const bool check_normals = old_mesh.face_normals.size() == old_mesh.faces.size() &&
                              new_mesh.face_normals.size() == new_mesh.faces.size();
   for (std::size_t f = 0; f < new_mesh.faces.size(); ++f) {
-    const Eigen::Vector3f centroid = new_mesh.faceCentroid(f);
-    const Eigen::Vector3f c = centroid * inv;
-    const auto cx = static_cast<std::int64_t>(std::floor(c.x()));
-    const auto cy = static_cast<std::int64_t>(std::floor(c.y()));
-    const auto cz = static_cast<std::int64_t>(std::floor(c.z()));
-    float best = tolerance_squared;
-    std::int64_t match = -1;
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(cellKey(cx + dx, cy + dy, cz + dz));
-          if (it == grid.end()) continue;
-          for (std::uint32_t old : it->second) {
-            const float d2 = (old_centroids[old] - centroid).squaredNorm();
-            if (d2 > best) continue;
-            if (check_normals && old_mesh.face_normals[old].dot(new_mesh.face_normals[f]) < min_normal_dot) continue;
-            best = d2;
-            match = old;
-          }
-        }
+    int covered = 0;  // weights: the centroid 2, each point towards a vertex 1 (no ties of 5)
+    float distance = std::numeric_limits<float>::infinity();
+    const auto points = facePoints(new_mesh, f);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
+      const auto* candidates = grid.near(p);
+      if (!candidates) continue;
+      float best = tolerance_squared;
+      std::int64_t match = -1;
+      for (const std::uint32_t old : *candidates) {
+        if (check_normals && old_mesh.face_normals[old].dot(new_mesh.face_normals[f]) < min_normal_dot) continue;
+        const auto& t = old_mesh.faces[old];
+        const float d2 =
+            (closestOnTriangle(p, old_mesh.vertices[t[0]], old_mesh.vertices[t[1]], old_mesh.vertices[t[2]]) - p)
+                .squaredNorm();
+        if (d2 <= best) best = d2, match = old;
       }
+      if (match < 0 || old_coverage.inspected[static_cast<std::size_t>(match)] == 0) continue;
+      covered += i == 0 ? 2 : 1;
+      distance = std::min(distance, old_coverage.best_distance_m[static_cast<std::size_t>(match)]);
     }
-    if (match >= 0 && old_coverage.inspected[static_cast<std::size_t>(match)] != 0) {
+    if (covered >= 3) {
       result.inspected[f] = 1;
-      result.best_distance_m[f] = old_coverage.best_distance_m[static_cast<std::size_t>(match)];
+      result.best_distance_m[f] = distance;
     }
   }
   return result;

@@ -118,9 +118,11 @@ struct ViewMarkResult {
 ViewMarkResult markView(const Mesh& mesh, const CameraView& view, const CoverageParams& params,
                         const MeshOccluder* self_occluder, const Occluder* external, FaceCoverage& coverage);
 
-/// Carries inspection marks across a re-mesh: each new face takes the state (inspected or not) of
-/// the nearest old face centroid within tolerance_m whose normal is within acos(min_normal_dot)
-/// of its own; new faces with no such old face start uninspected.
+/// Carries inspection marks across a re-mesh by geometry: points spread over each new face take
+/// the state (inspected or not) of the nearest old face (point-to-triangle) within tolerance_m
+/// whose normal is within acos(min_normal_dot) of the new face's; the face is inspected when most
+/// of its area is (centroid weighted 2, three points towards the vertices 1 each, 3 of 5 needed),
+/// with the closest distance among those. Faces over no old surface start uninspected.
 FaceCoverage transferCoverage(const Mesh& old_mesh, const FaceCoverage& old_coverage, const Mesh& new_mesh,
                               float tolerance_m, float min_normal_dot = 0.5f);
 

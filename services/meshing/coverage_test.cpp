@@ -191,6 +191,75 @@ TEST(Coverage, MarksSurviveARemesh) {
   }
 }
 
+// A square of side `size` in the plane z = 0 (normal +z) from `origin`, in cells of `cell` (two faces each).
+Mesh planeGrid(float size, float cell, Eigen::Vector2f origin = Eigen::Vector2f::Zero()) {
+  Mesh mesh;
+  const int n = static_cast<int>(std::round(size / cell));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) mesh.vertices.emplace_back(origin.x() + i * cell, origin.y() + j * cell, 0.0f);
+  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  computeFaceNormals(mesh);
+  return mesh;
+}
+
+// Marks the faces whose centroid lies at x < x_max, at 2 m.
+FaceCoverage inspectedBelowX(const Mesh& mesh, float x_max) {
+  FaceCoverage c;
+  c.reset(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    if (mesh.faceCentroid(f).x() < x_max) c.inspected[f] = 1, c.best_distance_m[f] = 2.0f;
+  return c;
+}
+
+TEST(Coverage, ARetessellationKeepsTheInspectedShareAndPlace) {
+  // A remesh may tessellate the same surface coarser or finer: the inspected area stays where it
+  // was and as large as it was (a centroid match put fine faces far from every coarse centroid).
+  const float tolerance = 0.2f;
+  const Mesh coarse = planeGrid(4.0f, 1.0f), fine = planeGrid(4.0f, 0.25f, {0.0f, 0.0f});
+  const Mesh shifted = planeGrid(3.5f, 0.5f, {0.25f, 0.25f});
+  struct Case {
+    const char* name;
+    const Mesh& from;
+    const Mesh& to;
+  };
+  for (const Case& c : {Case{"coarse to fine", coarse, fine}, Case{"fine to coarse", fine, coarse},
+                        Case{"fine to shifted", fine, shifted}}) {
+    const FaceCoverage before = inspectedBelowX(c.from, 2.0f);
+    const FaceCoverage after = transferCoverage(c.from, before, c.to, tolerance);
+    // Half of every mesh lies at x < 2 (`shifted` covers x, y in [0.25, 3.75]).
+    double area = 0, inspected = 0;
+    for (std::size_t f = 0; f < c.to.faces.size(); ++f) {
+      const Eigen::Vector3f centroid = c.to.faceCentroid(f);
+      area += c.to.faceArea(f);
+      if (after.inspected[f]) inspected += c.to.faceArea(f);
+      if (centroid.x() < 1.7f) {
+        EXPECT_TRUE(after.inspected[f]) << c.name << ": face at x = " << centroid.x();
+      }
+      if (centroid.x() > 2.3f) {
+        EXPECT_FALSE(after.inspected[f]) << c.name << ": face at x = " << centroid.x();
+      }
+      if (after.inspected[f]) {
+        EXPECT_FLOAT_EQ(after.best_distance_m[f], 2.0f);
+      }
+    }
+    EXPECT_NEAR(inspected / area, 0.5, 0.05) << c.name;
+  }
+  // A face over no old surface (beyond the tolerance, or facing the other way) starts uninspected.
+  Mesh away = planeGrid(4.0f, 1.0f);
+  for (auto& v : away.vertices) v.z() += 0.5f;
+  computeFaceNormals(away);
+  EXPECT_EQ(transferCoverage(fine, inspectedBelowX(fine, 2.0f), away, tolerance).inspectedCount(), 0u);
+  Mesh flipped = coarse;
+  for (auto& f : flipped.faces) std::swap(f[1], f[2]);
+  computeFaceNormals(flipped);
+  EXPECT_EQ(transferCoverage(fine, inspectedBelowX(fine, 2.0f), flipped, tolerance).inspectedCount(), 0u);
+}
+
 TEST(Coverage, RestoredMarksGoOntoTheNextMesh) {
   MesherParams params;
   params.meshing.leaf_m = 0.1f;
