@@ -172,8 +172,9 @@ Participant::Participant(const ParticipantOptions& options) {
   addInitialPeers(peers, qos);
   // DDS-Security from the environment (SWAP_SECURITY, SWAP_PKI_DIR, SWAP_IDENTITY). A missing,
   // expired or foreign identity is a configuration error naming the file (exit code 2).
-  const auto security = options.allow_security ? securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)))
-                                               : SecurityOptions{};
+  auto security = options.allow_security ? securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)))
+                                         : SecurityOptions{};
+  if (!options.identity_from_environment && options.identity) security.identity = *options.identity;
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;

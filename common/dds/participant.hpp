@@ -31,6 +31,7 @@ struct ParticipantOptions {
   std::optional<std::filesystem::path> profiles;   ///< default: $SWAP_DDS_PROFILES, else dds/swap_profiles.xml under /etc/swap or the data dir
   std::optional<std::string> profile;              ///< default: $SWAP_DDS_PARTICIPANT, else "swap_participant"
   std::optional<std::string> identity;             ///< DDS-Security identity unless $SWAP_IDENTITY is set; default defaultIdentity(name)
+  bool identity_from_environment = true;           ///< false: `identity` even when $SWAP_IDENTITY is set (a second identity)
   bool allow_security = true;                      ///< false: plain DDS whatever $SWAP_SECURITY says (PX4's Agent has no DDS-Security)
   /// The first participant id tried (0..59); later ones follow, skipping those whose ports are
   /// held (participantPortsHeld). Default: the process id mod 60, so that a restarted process

@@ -50,7 +50,7 @@ topics:
     subscribe: [planner, sim]
   swap/planner/result:
     publish: [planner]
-    subscribe: [supervisor, sim]
+    subscribe: [supervisor, sim, ground/*]   # ground: the planned path in swap_ground's view
   swap/mission/command:
     publish: [operator/*]
     subscribe: [supervisor, vehicle_px4]   # the PX4 bridge: an operator's resume gives it control back

@@ -20,6 +20,7 @@ GroundNodeParams GroundNodeParams::fromConfig(const core::Config& config) {
   p.web.max_event_streams = static_cast<int>(config.getInt("max_event_streams", 4, {1, 6}));
   p.replay = config.getString("replay", "");
   p.command_timeout_s = config.getDouble("command_timeout_s", 5.0, {0.1, 60});
+  p.operator_identity = config.getString("operator_identity", "");
   p.limits.max_voxels = static_cast<size_t>(config.getInt("max_voxels", 200000, {1, 5000000}));
   p.limits.max_series_points = static_cast<size_t>(config.getInt("max_series_points", 400, {10, 100000}));
   p.limits.heartbeat_timeout_s = config.getDouble("heartbeat_timeout_s", 2.0, {0.1, 60});
@@ -109,9 +110,9 @@ void GroundNode::subscribe() {
         if (const auto why = view_.onMapUpdate(u); !why.empty())
           p.reject(dds::topics::kMapUpdate.name, p.senderIdentity(info), why);
       });
-  // Optional parts: config/security/access.yaml grants a ground identity neither the planner's
-  // results nor mission commands (an operator's). Without them the page shows no planned path,
-  // or its command buttons answer 403; the rest works.
+  // Optional parts: config/security/access.yaml may grant an identity neither the planner's
+  // results nor mission commands (a ground identity: no commands, an operator's are needed).
+  // Without them the page shows no planned path, or its command buttons answer 403; the rest works.
   try {
     plans_reader_ = std::make_unique<dds::Reader<msgs::planner::PlanResultPubSubType>>(
         p, dds::topics::kPlanResult,
@@ -119,12 +120,31 @@ void GroundNode::subscribe() {
   } catch (const std::runtime_error& e) {
     spdlog::warn("no planned paths: {}", e.what());
   }
+  auto& commander = this->commander();  // a missing or invalid operator identity stops the service (exit 2)
   try {
-    commands_ = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
+    commands_ = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(commander, dds::topics::kMissionCommand);
   } catch (const std::runtime_error& e) {
-    command_unavailable_ = "this identity may not send mission commands";
+    command_unavailable_ = "this identity may not send mission commands" +
+                           std::string(p.secure() && params_.operator_identity.empty()
+                                           ? " (set operator_identity to an operator's identity)"
+                                           : "");
     spdlog::warn("no mission commands: {}", e.what());
   }
+}
+
+// Under DDS-Security the page's commands go out as an operator's identity of their own (a ground
+// identity may read the mission but not command it); the supervisor names that identity.
+dds::Participant& GroundNode::commander() {
+  auto& p = service_.participant();
+  if (!p.secure() || params_.operator_identity.empty()) return p;
+  dds::ParticipantOptions o;
+  o.name = "swap_ground";
+  o.domain = p.domain();
+  o.identity = params_.operator_identity;
+  o.identity_from_environment = false;
+  operator_ = std::make_unique<dds::Participant>(o);
+  spdlog::info("the page's mission commands go out as identity {}", params_.operator_identity);
+  return *operator_;
 }
 
 CommandOutcome GroundNode::sendCommand(const std::string& command) {

@@ -28,6 +28,7 @@ struct GroundNodeParams {
   WebServerParams web;
   std::string replay;                  ///< report directory or MCAP recording to serve instead of live data ("" = live)
   double command_timeout_s = 5.0;      ///< [s wall] wait this long for the supervisor's answer
+  std::string operator_identity;       ///< under DDS-Security: the identity the page's commands use ("" = the service's)
   ViewLimits limits;
 
   static GroundNodeParams fromConfig(const core::Config& config);
@@ -46,6 +47,7 @@ class GroundNode : public dds::Node {
   void subscribe();
   void replayRecording(const core::Config& config);
   CommandOutcome sendCommand(const std::string& command);
+  dds::Participant& commander();
 
   dds::Service& service_;
   GroundNodeParams params_;
@@ -59,6 +61,7 @@ class GroundNode : public dds::Node {
   std::optional<msgs::mission::CommandReply> reply_;
   std::string command_unavailable_;  // why commands cannot be sent at all ("" = they can)
 
+  std::unique_ptr<dds::Participant> operator_;  // the page's commands' own identity (operator_identity)
   std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> commands_;
   std::unique_ptr<dds::Reader<msgs::mission::MissionStatusPubSubType>> status_reader_;
   std::unique_ptr<dds::Reader<msgs::vehicle::VehicleStatePubSubType>> vehicle_reader_;

@@ -12,6 +12,9 @@ planner, meshing, supervisor without --auto-start) and then tries, row by row:
   5 no write permission   a valid ground identity (viewer): its abort has no effect, exit 1
   6 authorised operator   start, pause, resume, home: exit 0, the mode follows, the supervisor
                           logs the authenticated identity
+  9 ground station        swap_ground as the ground identity: its page shows the planned path; its
+                          command buttons answer 403 naming why, unless operator_identity names an
+                          operator, whose identity the supervisor then records for the command
   8 revoked certificate   an operator revoked (keyCompromise) before the robot side started, on a
                           host that still has the PKI from before the revocation (so it starts):
                           its abort has no effect, the robot's logs say "certificate revoked"
@@ -33,10 +36,13 @@ import subprocess
 import sys
 import threading
 import time
+import json
+import urllib.error
+import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
 from twohosts import TwoHosts  # noqa: E402
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 parser = argparse.ArgumentParser()
@@ -162,6 +168,36 @@ def row(number, name, fn):
         print(f"row {number} {name}: FAIL: {e}", flush=True)
 
 
+# ---------------------------------------------------------------- swap_ground (row 9)
+
+
+def ground_json(port, path, timeout=60):
+    """GET path as JSON, waiting (up to timeout) for a planned path to arrive."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}{path}", timeout=10) as r:
+                state = json.loads(r.read().decode())
+        except (urllib.error.URLError, ValueError):
+            state = None
+        if (state and state.get("planned_path") and state.get("meshes")) or time.monotonic() > deadline:
+            return state
+        time.sleep(1)
+
+
+def ground_command(port, command):
+    """(HTTP status, JSON) of the page's POST /api/command, with the page's token."""
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
+        token = re.search(r'<meta name="swap-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
+    req = urllib.request.Request(f"http://127.0.0.1:{port}/api/command", data=json.dumps({"command": command}).encode(),
+                                 headers={"Content-Type": "application/json", "X-Swap-CSRF": token})
+    try:
+        with urllib.request.urlopen(req, timeout=30) as r:
+            return r.status, json.loads(r.read().decode())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read().decode() or "{}")
+
+
 # ---------------------------------------------------------------- rows 1-6
 
 
@@ -176,7 +212,7 @@ def matrix():
             lambda: make_pki(real, [(n, "robot") for n in ["sim", "mapping", "planner", "supervisor"]] +
                              [("meshing", "ground"), ("operator", "operator"), ("viewer", "ground"),
                               ("expired", "operator", "--not-before", "2020-01-01", "--not-after", "2021-01-01"),
-                              ("stolen", "operator")]),
+                              ("stolen", "operator"), ("ground", "ground")]),
             lambda: make_pki(foreign, [("operator", "operator")]))
         # A laptop keeps the PKI as it was; then its operator identity is revoked, before the
         # robot side starts (Fast DDS reads the revocation list when a participant is created).
@@ -200,6 +236,12 @@ def matrix():
         restart_argv = dict(services, sim=[b("swap_sim"), "--world", args.world, "--out", f"{out}/sim",
                                            "--real-time-factor", "2", "--lidar-rate", "2"])
         supervisor = procs["supervisor"]
+        # Two ground stations (row 9), from the start so that they see the planned paths.
+        grounds = {}
+        for label, overrides in [("ground", {}), ("ground-operator", {"operator_identity": "operator"})]:
+            os.makedirs(f"{out}/{label}", exist_ok=True)
+            config = config_copy(args.bin, "ground", f"{out}/{label}", http_port=0, **overrides)
+            grounds[label] = group.start(label, [b("swap_ground"), "--config", config])
         ctl = Runner(group)
         swapctl = b("swapctl")
 
@@ -409,6 +451,25 @@ def matrix():
         def row8():
             return remote_rejection("stolen", stale, r"Invalidation error of certificate\s+\(certificate revoked\)")
 
+        def row9():
+            ports = {}
+            for label, proc in grounds.items():
+                group.wait_for_output(proc, "listening on http://", timeout=60)
+                ports[label] = int(re.search(r"listening on http://[\d.]+:(\d+)/", proc.output()).group(1))
+            state = ground_json(ports["ground"], "/api/state")
+            expect(state and state.get("planned_path"), "the ground identity's page shows no planned path")
+            expect(state.get("meshes"), "the ground identity's page shows no mesh")
+            denied_code, denied = ground_command(ports["ground"], "pause")
+            expect(denied_code == 403 and "may not send mission commands" in str(denied),
+                   f"the ground identity's command answered {denied_code}: {denied}")
+            code, reply = ground_command(ports["ground-operator"], "pause")
+            expect(code == 200 and subject(reply.get("issuer", "")) == OPERATOR,
+                   f"the page's command with operator_identity answered {code}: {reply}")
+            return (f"planned path of {len(state['planned_path']['points'])} points, {len(state['meshes'])} meshes; "
+                    f"commands as ground: {denied_code} {denied}; with operator_identity: "
+                    f"200, {'accepted' if reply.get('accepted') else 'rejected: ' + reply.get('reason', '')} "
+                    f"(as {reply.get('issuer')})")
+
         def row5():
             log_before = log_of()
             s_rc, s_text = secure_read("viewer-status", "viewer")
@@ -454,6 +515,7 @@ def matrix():
         row(8, "revoked certificate", row8)
         row(5, "no write permission", row5)
         row(6, "authorised operator: resume, home", row6_rest)
+        row(9, "ground station", row9)  # after the flight: the planned paths went by
         if not all(r[2] for r in rows):
             group.failed = True
 

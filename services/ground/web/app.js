@@ -309,7 +309,7 @@ $('confirm-yes').onclick = async () => {
     const token = document.querySelector('meta[name="swap-csrf"]')?.content ?? '';
     const r = await fetch('/api/command', { method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Swap-CSRF': token }, body: JSON.stringify({ command: c }) });
     const j = await r.json();
-    $('command-result').textContent = !r.ok ? `${c}: not sent: ${j.error}` : j.accepted ? `${c}: accepted` : `${c}: rejected: ${j.reason}`;
+    $('command-result').textContent = !r.ok ? `${c}: not sent: ${j.error}` : j.accepted ? `${c}: accepted (as ${j.issuer})` : `${c}: rejected: ${j.reason} (as ${j.issuer})`;
   } catch (e) {
     $('command-result').textContent = `${c}: ${e.message}`;
   }
