@@ -60,7 +60,7 @@ px4:                         # the emulated PX4 of `vehicle: px4` (services/sim/
   COM_DISARM_PRFLT: 10.0     # [s] disarm when armed on the ground this long without taking off
   lockstep_lead_s: 0.1       # [s sim] time never runs further past the companion's last OffboardControlMode
   lockstep_wall_s: 2.0       # [s wall] a stream silent this long has stopped: time runs on
-  faults:                    # injected by tests; times in simulated seconds, -1 = never
+  faults:                    # injected by tests; times in simulated seconds after the first takeoff, -1 = never
     deny_arming: false       # preflight checks fail: ARM is DENIED
     takeover_at_s: -1        # the pilot switches to position mode
     odometry_nan_at_s: -1    # odometry turns NaN for odometry_fault_s

@@ -210,13 +210,15 @@ std::optional<::px4::common::VehicleCommandAck_> Autopilot::command(const ::px4:
   return out;
 }
 
-void Autopilot::injectFaults(double t) {
+void Autopilot::injectFaults(double now) {
+  if (first_takeoff_ < 0) return;
+  const double t = now - first_takeoff_;
   const auto& f = params_.faults;
   if (f.takeover_at_s >= 0 && t >= f.takeover_at_s && !took_over_) {
     took_over_ = true;
     if (nav_ == px4::kNavOffboard) released_ = true;
     intention_ = px4::kNavPosition;
-    enter(px4::kNavPosition, t, "pilot takeover");
+    enter(px4::kNavPosition, now, "pilot takeover");
   }
   odometry_nan_ = f.odometry_nan_at_s >= 0 && t >= f.odometry_nan_at_s && t < f.odometry_nan_at_s + f.odometry_fault_s;
   odometry_stopped_ =
@@ -226,7 +228,7 @@ void Autopilot::injectFaults(double t) {
     shift_ += f.ekf_reset_shift;
     shift_yaw_ = core::wrapAngle(shift_yaw_ + core::degToRad(f.ekf_reset_yaw_deg));
     ++reset_counter_;
-    note(t, "EKF reset: local frame shifted");
+    note(now, "EKF reset: local frame shifted");
   }
 }
 
@@ -315,6 +317,7 @@ void Autopilot::fly(double dt, double t) {
   if (landed_) {
     if (p_.z() > floor + 0.1) {
       landed_ = false;
+      if (first_takeoff_ < 0) first_takeoff_ = t;
       note(t, "took off");
     } else {
       p_.x() = hold_.x(), p_.y() = hold_.y();

@@ -24,7 +24,8 @@
 
 namespace swap::sim {
 
-/// Faults a test injects (times in simulated seconds, < 0: never).
+/// Faults a test injects (times in simulated seconds after the first takeoff, < 0: never): a
+/// fault meant for the flight must not fall before it when the mission starts late.
 struct AutopilotFaults {
   bool deny_arming = false;          ///< preflight checks fail: ARM is DENIED
   double takeover_at_s = -1;         ///< the pilot switches to position mode
@@ -141,6 +142,7 @@ class Autopilot {
   uint8_t reset_counter_ = 0;
   bool odometry_nan_ = false, odometry_stopped_ = false;
   bool took_over_ = false, reset_done_ = false;
+  double first_takeoff_ = -1;  // simulated time of the first takeoff; the faults' times count from it
   std::vector<AutopilotEvent> events_;
   uint64_t setpoints_released_ = 0;
   uint32_t offboard_entries_ = 0, failsafes_ = 0;

@@ -76,6 +76,14 @@ struct Flight {
     ASSERT_EQ(send(command(px4::kCmdArmDisarm, 1)), px4::kAccepted);
     run(8.0, true, &hover);
   }
+  /// Runs until `after` simulated seconds past the takeoff (the faults' times count from it).
+  void runToAfterTakeoff(double after, bool stream, const TrajectorySetpoint_* sp = nullptr) {
+    double took_off = -1;
+    for (const auto& e : ap.events())
+      if (e.what == "took off" && took_off < 0) took_off = e.t;
+    ASSERT_GE(took_off, 0) << "not taken off";
+    run(took_off + after - t, stream, sp);
+  }
   TrajectorySetpoint_ hover;
 };
 
@@ -169,14 +177,15 @@ TEST(Px4Autopilot, LandsAndDisarms) {
 
 TEST(Px4Autopilot, EkfResetShiftsTheLocalFrameNotTheVehicle) {
   AutopilotParams p;
-  p.faults.ekf_reset_at_s = 9.5;
+  p.faults.ekf_reset_at_s = 9.0;  // after the takeoff
   p.faults.ekf_reset_shift = {3, -2, 0.5};
   p.faults.ekf_reset_yaw_deg = 30;
   Flight f(p);
-  f.takeOff(2.0);  // t = 9 s
+  f.takeOff(2.0);
+  f.runToAfterTakeoff(8.5, true, &f.hover);
   const Vec3 before = f.ap.position();
   const auto o1 = f.ap.odometry(f.t);
-  f.run(1.0, true, &f.hover);  // the old setpoint is now elsewhere in the world
+  f.runToAfterTakeoff(9.5, true, &f.hover);  // the old setpoint is now elsewhere in the world
   const auto o2 = f.ap.odometry(f.t);
   ASSERT_TRUE(o1 && o2);
   EXPECT_EQ(o2->reset_counter(), o1->reset_counter() + 1);
@@ -191,29 +200,35 @@ TEST(Px4Autopilot, EkfResetShiftsTheLocalFrameNotTheVehicle) {
 
 TEST(Px4Autopilot, OdometryFaults) {
   AutopilotParams p;
-  p.faults.odometry_nan_at_s = 1.0;
-  p.faults.odometry_stop_at_s = 4.0;
+  p.faults.odometry_nan_at_s = 10.0;  // after the takeoff
+  p.faults.odometry_stop_at_s = 13.0;
   p.faults.odometry_fault_s = 1.0;
   Flight f(p);
-  f.run(1.5, false);
+  f.takeOff(2.0);
+  f.runToAfterTakeoff(9.5, true, &f.hover);
+  ASSERT_TRUE(f.ap.odometry(f.t));
+  EXPECT_FALSE(std::isnan(f.ap.odometry(f.t)->q()[0]));
+  f.runToAfterTakeoff(10.5, true, &f.hover);
   auto o = f.ap.odometry(f.t);
   ASSERT_TRUE(o);
   EXPECT_TRUE(std::isnan(o->q()[0]));
-  f.run(1.0, false);
+  f.runToAfterTakeoff(11.5, true, &f.hover);
   ASSERT_TRUE(f.ap.odometry(f.t));
   EXPECT_FALSE(std::isnan(f.ap.odometry(f.t)->q()[0]));
-  f.run(2.0, false);
+  f.runToAfterTakeoff(13.5, true, &f.hover);
   EXPECT_FALSE(f.ap.odometry(f.t).has_value());
-  f.run(1.0, false);
+  f.runToAfterTakeoff(14.5, true, &f.hover);
   EXPECT_TRUE(f.ap.odometry(f.t).has_value());
 }
 
 TEST(Px4Autopilot, TakeoverLeavesOffboardForPositionMode) {
   AutopilotParams p;
-  p.faults.takeover_at_s = 10.0;
+  p.faults.takeover_at_s = 10.0;  // after the takeoff
   Flight f(p);
   f.takeOff(2.0);
-  f.run(1.5, true, &f.hover);
+  f.runToAfterTakeoff(9.5, true, &f.hover);
+  EXPECT_EQ(f.ap.navState(), px4::kNavOffboard);
+  f.runToAfterTakeoff(10.5, true, &f.hover);
   EXPECT_EQ(f.ap.navState(), px4::kNavPosition);
   EXPECT_EQ(f.ap.status(f.t).user_intention, px4::kNavPosition);
   EXPECT_EQ(f.ap.failsafes(), 0u);  // not a failsafe: the pilot asked

@@ -116,16 +116,24 @@ TEST(OffboardController, ArmingDeniedFailsThePathWithPx4sAnswer) {
   EXPECT_EQ(l.modes, modes);  // the stream stopped
 }
 
+// When the emulated PX4 took off (its faults' times count from it).
+double takeoffTime(const sim::Autopilot& autopilot) {
+  for (const auto& e : autopilot.events())
+    if (e.what == "took off") return e.t;
+  return -1;
+}
+
 TEST(OffboardController, APilotTakeoverSuspendsAndNothingMoreIsSentUntilAResume) {
   sim::AutopilotParams ap;
-  ap.faults.takeover_at_s = 6.0;  // path 1 arrives at about 4 s
+  ap.faults.takeover_at_s = 4.5;  // after the takeoff; path 1 arrives at about 4 s
   Loop l(ap);
   l.run(0.5);
   l.controller.onPath(path(1, {{0, 0, 1.5}}), l.t);
   ASSERT_TRUE(l.runUntil(PathReport::kArrived, 11));
   l.controller.onPath(path(2, {{5, 0, 1.5}}), l.t);
   ASSERT_TRUE(l.runUntil(PathReport::kSuspended, 5));
-  EXPECT_LT(l.t - 6.0, 1.0);
+  ASSERT_GE(takeoffTime(l.autopilot), 0);
+  EXPECT_LT(l.t - (takeoffTime(l.autopilot) + 4.5), 1.0);
   EXPECT_NE(l.controller.report().note.find("a pilot took over (PX4 in POSCTL)"), std::string::npos);
   l.controller.onPath(path(3, {{5, 0, 1.5}}), l.t);  // the supervisor's, before it paused: ignored
   l.run(3.0);
@@ -140,7 +148,7 @@ TEST(OffboardController, APilotTakeoverSuspendsAndNothingMoreIsSentUntilAResume)
 
 TEST(OffboardController, InvalidOdometryHoldsThenThePathGoesOn) {
   sim::AutopilotParams ap;
-  ap.faults.odometry_nan_at_s = 5.5;
+  ap.faults.odometry_nan_at_s = 4.0;  // after the takeoff, once path 1 arrived
   ap.faults.odometry_fault_s = 1.5;
   Loop l(ap);
   l.run(0.5);
@@ -158,7 +166,7 @@ TEST(OffboardController, InvalidOdometryHoldsThenThePathGoesOn) {
 
 TEST(OffboardController, AnEkfResetMidPathStillEndsAtTheWorldWaypoint) {
   sim::AutopilotParams ap;
-  ap.faults.ekf_reset_at_s = 6.0;
+  ap.faults.ekf_reset_at_s = 4.5;  // after the takeoff, once path 1 arrived
   Loop l(ap);
   l.run(0.5);
   l.controller.onPath(path(1, {{0, 0, 1.5}}), l.t);

@@ -43,7 +43,7 @@ parser.add_argument("--duration", type=float, default=None,
                     help="[s] mission budget (default 600; bridge_kill 1500: the pause until the operator's resume "
                          "runs at the unpaced simulator's speed and counts against the budget)")
 parser.add_argument("--min-coverage", type=float, default=85, help="[%%] ground truth at the end")
-parser.add_argument("--fault-at", type=float, default=50, help="[s sim] when the emulated PX4's fault begins")
+parser.add_argument("--fault-at", type=float, default=20, help="[s sim] after the takeoff, when the emulated PX4's fault begins")
 args = parser.parse_args()
 if args.duration is None:
     args.duration = 1500 if args.fault == "bridge_kill" else 600
