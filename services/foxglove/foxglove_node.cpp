@@ -1,10 +1,10 @@
 #include "foxglove/foxglove_node.hpp"
 
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
 
 #include <nlohmann/json.hpp>
+
+#include "dds/mission_command.hpp"
 
 #include "core/clock.hpp"
 #include "dds/topics.hpp"
@@ -141,10 +141,7 @@ void FoxgloveNode::step() {
 // (the command repeated in "confirm"), sent with this process's identity, answered at once with
 // what was sent; the supervisor's reply comes in swap/mission/status.last_command.
 ClientAnswer FoxgloveNode::onClientMessage(const ClientMessage& m) {
-  static const std::map<std::string, msgs::mission::CommandKind> kinds{
-      {"start", msgs::mission::COMMAND_START}, {"pause", msgs::mission::COMMAND_PAUSE},
-      {"resume", msgs::mission::COMMAND_RESUME}, {"abort", msgs::mission::COMMAND_ABORT},
-      {"home", msgs::mission::COMMAND_RETURN_HOME}};
+  const auto& kinds = dds::missionCommandKinds();
   if (m.topic != "/swap/command") return {"only /swap/command takes messages", true};
   const auto j = nlohmann::json::parse(m.payload, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("command") || !j["command"].is_string() ||
@@ -155,17 +152,8 @@ ClientAnswer FoxgloveNode::onClientMessage(const ClientMessage& m) {
     return {"not sent: confirm it with \"confirm\": \"" + command + "\"", true};
   if (!commands_) return {"not sent: " + commands_unavailable_, true};
   if (commands_->matchedReaders() == 0) return {"not sent: no supervisor accepts mission commands", true};
-  // Unique across restarts and ground tools, as swapctl makes them.
-  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
-                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  msgs::mission::MissionCommand c;
-  c.header().frame_id("world");
-  c.header().seq(1);
-  c.command_id(id);
-  c.kind(kinds.at(command));
-  char host[128] = {};
-  gethostname(host, sizeof(host) - 1);
-  c.issuer(std::string("swap_foxglove@") + host);
+  const auto c = dds::missionCommand(kinds.at(command), "swap_foxglove");
+  const uint64_t id = c.command_id();
   if (!commands_->write(c)) return {"not sent: the command could not be written", true};
   spdlog::info("mission command {} (id {}) from a Foxglove client", command, id);
   return {"sent " + command + " (command " + std::to_string(id) + "); the supervisor answers in swap/mission/status",

@@ -1,9 +1,8 @@
 #include "ground/ground_node.hpp"
 
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
 
+#include "dds/mission_command.hpp"
 #include "ground/recording_loader.hpp"
 #include "ground/report_loader.hpp"
 #include "mcap/mcap.hpp"
@@ -154,41 +153,23 @@ CommandOutcome GroundNode::sendCommand(const std::string& command) {
     out.reason = command_unavailable_;
     return out;
   }
-  static const std::map<std::string, msgs::mission::CommandKind> kinds{
-      {"start", msgs::mission::COMMAND_START}, {"pause", msgs::mission::COMMAND_PAUSE},
-      {"resume", msgs::mission::COMMAND_RESUME}, {"abort", msgs::mission::COMMAND_ABORT},
-      {"home", msgs::mission::COMMAND_RETURN_HOME}};
   std::lock_guard<std::mutex> one_at_a_time(command_mutex_);
   if (commands_->matchedReaders() == 0) {
     out.http_status = 503;
     out.reason = "no supervisor accepts mission commands";
     return out;
   }
-  // Unique across restarts and ground stations, as swapctl makes them.
-  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
-                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  const auto c = dds::missionCommand(dds::missionCommandKinds().at(command), "swap_ground");
+  const uint64_t id = c.command_id();
   {
     std::lock_guard<std::mutex> lock(reply_mutex_);
     awaited_command_ = id;
     reply_.reset();
   }
-  msgs::mission::MissionCommand c;
-  c.header().frame_id("world");
-  c.header().seq(1);
-  c.command_id(id);
-  c.kind(kinds.at(command));
-  char host[128] = {};
-  gethostname(host, sizeof(host) - 1);
-  c.issuer(std::string("swap_ground@") + host);
   out.command_id = id;
-  if (!commands_->write(c)) {
-    out.http_status = 503;
-    out.reason = "the command could not be sent";
-    return out;
-  }
   std::unique_lock<std::mutex> lock(reply_mutex_);
   const auto timeout = std::chrono::duration<double>(params_.command_timeout_s);
-  if (!replied_.wait_for(lock, timeout, [&] { return reply_.has_value(); })) {
+  if (!dds::sendUntilAnswered(*commands_, c, lock, replied_, [&] { return reply_.has_value(); }, timeout)) {
     awaited_command_ = 0;
     out.http_status = 504;
     out.reason = "the supervisor did not answer within " + std::to_string(static_cast<int>(params_.command_timeout_s)) + " s";

@@ -284,6 +284,11 @@ void SupervisorNode::onCommand(const msgs::mission::MissionCommand& c, const dds
   // the message's own words.
   const auto issuer = service_.participant().senderIdentity(info);
   std::lock_guard<std::mutex> lock(mutex_);
+  // Operator tools write a command again until its answer shows in the status (one written
+  // before this reader matched their writer is lost): act on each id once.
+  if (std::find(handled_commands_.begin(), handled_commands_.end(), c.command_id()) != handled_commands_.end()) return;
+  handled_commands_.push_back(c.command_id());
+  if (handled_commands_.size() > 64) handled_commands_.pop_front();
   msgs::mission::CommandReply reply;
   reply.command_id(c.command_id());
   reply.issuer(issuer);

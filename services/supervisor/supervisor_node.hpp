@@ -123,6 +123,7 @@ class SupervisorNode : public dds::Node {
   uint64_t seq_ = 0;
   std::chrono::steady_clock::time_point last_status_{};
   msgs::mission::CommandReply last_command_;  // answer to the last mission command, in the status
+  std::deque<uint64_t> handled_commands_;     // ids acted on (tools send a command until answered)
   bool status_due_ = false;                   // publish the status (with that answer) at the next step
   core::RateLimitedWarning waiting_to_start_{"automatic start waiting", std::chrono::seconds(10)};
   core::RateLimitedWarning forged_beats_{"heartbeat rejected: its service is not its sender"};

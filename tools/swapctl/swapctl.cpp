@@ -9,8 +9,6 @@
 //
 // Domain and DDS profile as for the services: $SWAP_DOMAIN_ID, --domain N.
 
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -30,6 +28,7 @@
 #include "core/cli.hpp"
 #include "core/config.hpp"
 #include "dds/endpoints.hpp"
+#include "dds/mission_command.hpp"
 #include "map/map_replica.hpp"
 #include "meshing/ply_io.hpp"
 #include "recording.hpp"
@@ -201,8 +200,8 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
   std::mutex mutex;
   std::condition_variable answered;
   std::optional<msgs::mission::CommandReply> reply;
-  const uint64_t id = (static_cast<uint64_t>(getpid()) << 32) ^
-                      static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  const msgs::mission::MissionCommand c = dds::missionCommand(kind, "swapctl");
+  const uint64_t id = c.command_id();
   dds::Reader<msgs::mission::MissionStatusPubSubType> status(
       p, dds::topics::kMissionStatus, [&](const msgs::mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -216,18 +215,8 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
                  "(none running, or this identity is not authorised)\n", p.domain(), timeout_s);
     return 1;
   }
-  msgs::mission::MissionCommand c;
-  c.header().stamp_ns(0);
-  c.header().frame_id("world");
-  c.header().seq(1);
-  c.command_id(id);
-  c.kind(kind);
-  char host[128] = {};
-  gethostname(host, sizeof(host) - 1);
-  c.issuer(std::string("swapctl@") + host);
-  writer->write(c);
   std::unique_lock<std::mutex> lock(mutex);
-  if (!answered.wait_for(lock, timeout, [&] { return reply.has_value(); })) {
+  if (!dds::sendUntilAnswered(*writer, c, lock, answered, [&] { return reply.has_value(); }, timeout)) {
     std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", timeout_s);
     return 1;
   }
@@ -454,13 +443,9 @@ int main(int argc, char** argv) {
   info->add_option("FILE", info_path, "MCAP recording")->required()->check(CLI::ExistingFile);
   info->add_flag("--json", info_json, "as JSON");
   using swap::msgs::mission::CommandKind;
-  const std::pair<const char*, CommandKind> commands[] = {{"start", swap::msgs::mission::COMMAND_START},
-                                                          {"pause", swap::msgs::mission::COMMAND_PAUSE},
-                                                          {"resume", swap::msgs::mission::COMMAND_RESUME},
-                                                          {"abort", swap::msgs::mission::COMMAND_ABORT},
-                                                          {"home", swap::msgs::mission::COMMAND_RETURN_HOME}};
   std::map<CLI::App*, CommandKind> command_of;
-  for (const auto& [name, kind] : commands) {
+  for (const char* name : {"start", "pause", "resume", "abort", "home"}) {  // in the order of --help
+    const CommandKind kind = swap::dds::missionCommandKinds().at(name);
     auto* sub = app.add_subcommand(name, std::string("mission command: ") + name + " (acknowledged by the supervisor)");
     timeout(sub);
     command_of[sub] = kind;
