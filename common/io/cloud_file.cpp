@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -25,16 +27,89 @@ LabelledCloud readPlyCloud(const std::string& path, const std::string& label_fie
     cloud.labels.reserve(vertex->count);
     for (double value : *label) cloud.labels.push_back(toLabel(value));
   }
+  const auto *nx = vertex->scalar("nx"), *ny = vertex->scalar("ny"), *nz = vertex->scalar("nz");
+  if (nx != nullptr && ny != nullptr && nz != nullptr) {
+    cloud.normals.reserve(vertex->count);
+    for (std::size_t i = 0; i < vertex->count; ++i)
+      cloud.normals.emplace_back(static_cast<float>((*nx)[i]), static_cast<float>((*ny)[i]), static_cast<float>((*nz)[i]));
+  }
   return cloud;
 }
 
-LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name) {
-  LabelledCloud cloud;
+namespace {
+
+// Column names of an XYZ header line ("x y z nx ny nz label", CloudCompare's "//X Y Z R G B"),
+// lower-cased; empty when the line holds a number (data, or an error the caller reports).
+std::vector<std::string> headerNames(std::string line) {
+  const auto first = line.find_first_not_of(" \t");
+  if (first != std::string::npos && line.compare(first, 2, "//") == 0) line.erase(first, 2);
+  std::istringstream words(line);
+  std::vector<std::string> names;
+  for (std::string word; words >> word;) {
+    char* end = nullptr;
+    std::strtod(word.c_str(), &end);
+    if (*end == '\0') return {};  // a number, "nan" and "inf" included
+    if (!std::isalpha(static_cast<unsigned char>(word[0])) && word[0] != '_') return {};
+    std::transform(word.begin(), word.end(), word.begin(), [](unsigned char c) { return std::tolower(c); });
+    names.push_back(word);
+  }
+  return names;
+}
+
+// Where each meaning sits: from the header's names, else by the column count.
+struct XyzColumns {
+  std::size_t count = 0;
+  int x = 0, y = 1, z = 2, nx = -1, label = -1;  // nx, ny, nz consecutive
+  int triple = -1;                               // 6 or 7 unnamed columns: normals or colours, decided by the data
+};
+
+XyzColumns namedColumns(const std::vector<std::string>& names, const std::string& label_field, const std::string& file) {
+  XyzColumns c;
+  c.count = names.size();
+  const auto at = [&](std::initializer_list<const char*> options) {
+    for (const char* o : options)
+      if (const auto it = std::find(names.begin(), names.end(), o); it != names.end())
+        return static_cast<int>(it - names.begin());
+    return -1;
+  };
+  c.x = at({"x"}), c.y = at({"y"}), c.z = at({"z"});
+  if (c.x < 0 || c.y < 0 || c.z < 0) throw FormatError("XYZ '" + file + "': its header names no x, y and z columns");
+  const int nx = at({"nx", "normal_x"}), ny = at({"ny", "normal_y"}), nz = at({"nz", "normal_z"});
+  if (nx >= 0 && ny == nx + 1 && nz == nx + 2) c.nx = nx;
+  std::string wanted = label_field;
+  std::transform(wanted.begin(), wanted.end(), wanted.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  c.label = at({wanted.c_str()});
+  return c;
+}
+
+XyzColumns countedColumns(std::size_t count, const std::string& file, std::size_t line_no) {
+  XyzColumns c;
+  c.count = count;
+  if (count == 4 || count == 7) c.label = static_cast<int>(count) - 1;
+  if (count == 6 || count == 7) c.triple = 3;
+  if (count != 3 && count != 4 && count != 6 && count != 7)
+    throw FormatError("XYZ '" + file + "', line " + std::to_string(line_no) + ": expected 3, 4, 6 or 7 columns " +
+                      "(x y z [nx ny nz | r g b] [label], or a header line naming them), got " + std::to_string(count));
+  return c;
+}
+
+}  // namespace
+
+LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name, const std::string& label_field) {
   std::istringstream in(contents);
   std::string line;
-  std::size_t line_no = 0, columns = 0;
+  std::size_t line_no = 0;
+  std::optional<XyzColumns> columns;
+  std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     ++line_no;
+    if (!columns && rows.empty()) {  // the first line with content may name the columns
+      const auto names = headerNames(line.substr(0, line.find('#')));
+      if (!names.empty()) {
+        columns = namedColumns(names, label_field, name);
+        continue;
+      }
+    }
     line = line.substr(0, line.find('#'));
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream words(line);
@@ -48,13 +123,37 @@ LabelledCloud parseXyzCloud(const std::string& contents, const std::string& name
       values.push_back(v);
     }
     if (values.empty()) continue;
-    if (columns == 0) columns = values.size();
-    if ((columns != 3 && columns != 4) || values.size() != columns)
+    if (!columns) columns = countedColumns(values.size(), name, line_no);
+    if (values.size() != columns->count)
       throw FormatError("XYZ '" + name + "', line " + std::to_string(line_no) + ": expected " +
-                        (columns == 3 || columns == 4 ? std::to_string(columns) : std::string("3 or 4")) +
-                        " columns (x y z [label]), got " + std::to_string(values.size()));
-    cloud.points.emplace_back(static_cast<float>(values[0]), static_cast<float>(values[1]), static_cast<float>(values[2]));
-    if (columns == 4) cloud.labels.push_back(toLabel(values[3]));
+                        std::to_string(columns->count) + " columns, got " + std::to_string(values.size()));
+    rows.push_back(std::move(values));
+  }
+  LabelledCloud cloud;
+  if (!columns) return cloud;
+  // Three unnamed columns after x y z: normals when every row's are of unit length or any is
+  // negative (unnormalised normals); else colours (0..1 or 0..255), which are not used.
+  int nx = columns->nx;
+  if (columns->triple >= 0) {
+    const auto t = static_cast<std::size_t>(columns->triple);
+    const bool unit = std::all_of(rows.begin(), rows.end(), [&](const std::vector<double>& r) {
+      return std::abs(std::sqrt(r[t] * r[t] + r[t + 1] * r[t + 1] + r[t + 2] * r[t + 2]) - 1.0) < 0.05;
+    });
+    const bool negative = std::any_of(rows.begin(), rows.end(), [&](const std::vector<double>& r) {
+      return r[t] < 0 || r[t + 1] < 0 || r[t + 2] < 0;
+    });
+    if (unit || negative) nx = columns->triple;
+  }
+  cloud.points.reserve(rows.size());
+  for (const auto& r : rows) {
+    cloud.points.emplace_back(static_cast<float>(r[static_cast<std::size_t>(columns->x)]),
+                              static_cast<float>(r[static_cast<std::size_t>(columns->y)]),
+                              static_cast<float>(r[static_cast<std::size_t>(columns->z)]));
+    if (nx >= 0) {
+      const auto n = static_cast<std::size_t>(nx);
+      cloud.normals.emplace_back(static_cast<float>(r[n]), static_cast<float>(r[n + 1]), static_cast<float>(r[n + 2]));
+    }
+    if (columns->label >= 0) cloud.labels.push_back(toLabel(r[static_cast<std::size_t>(columns->label)]));
   }
   return cloud;
 }
@@ -144,16 +243,16 @@ LabelledCloud readCloudFile(const std::string& path, const std::string& label_fi
   const std::string ext = lowerExtension(path);
   if (ext == "ply") return readPlyCloud(path, label_field);
   if (ext == "pcd") return readPcdCloud(path, label_field);
-  if (ext == "xyz" || ext == "txt") return parseXyzCloud(readFile(path, "XYZ"), path);
-  throw FormatError("unsupported cloud file '" + path + "' (expected .ply, .pcd or .xyz)");
+  if (ext == "xyz" || ext == "txt" || ext == "pwn") return parseXyzCloud(readFile(path, "XYZ"), path, label_field);
+  throw FormatError("unsupported cloud file '" + path + "' (expected .ply, .pcd, .xyz or .pwn)");
 }
 
-std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optional<std::int64_t> label,
-                                          std::size_t* dropped_non_finite) {
+std::vector<std::size_t> selectIndices(const LabelledCloud& cloud, std::optional<std::int64_t> label,
+                                       std::size_t* dropped_non_finite) {
   if (label.has_value() && !cloud.hasLabels()) {
     throw FormatError("a label was requested but the cloud has no label field");
   }
-  std::vector<Eigen::Vector3f> selected;
+  std::vector<std::size_t> selected;
   std::size_t dropped = 0;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (label.has_value() && cloud.labels[i] != *label) continue;
@@ -161,9 +260,16 @@ std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optio
       ++dropped;
       continue;
     }
-    selected.push_back(cloud.points[i]);
+    selected.push_back(i);
   }
   if (dropped_non_finite != nullptr) *dropped_non_finite = dropped;
+  return selected;
+}
+
+std::vector<Eigen::Vector3f> selectPoints(const LabelledCloud& cloud, std::optional<std::int64_t> label,
+                                          std::size_t* dropped_non_finite) {
+  std::vector<Eigen::Vector3f> selected;
+  for (const std::size_t i : selectIndices(cloud, label, dropped_non_finite)) selected.push_back(cloud.points[i]);
   return selected;
 }
 

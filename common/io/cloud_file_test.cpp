@@ -197,6 +197,23 @@ TEST(CloudFile, ReadsPcdWithAndWithoutLabels) {
   EXPECT_FALSE(n.hasLabels());
   EXPECT_EQ(n.points[1], Eigen::Vector3f(1, 2, 3));
   EXPECT_THROW(readCloudFile(dir.file("absent.pcd")), std::runtime_error);
+  // PCL's PointNormal fields, ascii and binary.
+  const std::string header = "VERSION 0.7\nFIELDS x y z normal_x normal_y normal_z curvature\nSIZE 4 4 4 4 4 4 4\n"
+                             "TYPE F F F F F F F\nCOUNT 1 1 1 1 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n";
+  std::ofstream(dir.file("pn.pcd")) << header << "DATA ascii\n1 2 3 0 0 1 0.5\n";
+  const LabelledCloud pn = readCloudFile(dir.file("pn.pcd"));
+  ASSERT_TRUE(pn.hasNormals());
+  EXPECT_EQ(pn.normals[0], Eigen::Vector3f(0, 0, 1));
+  {
+    std::ofstream out(dir.file("pb.pcd"), std::ios::binary);
+    out << header << "DATA binary\n";
+    const float record[7] = {1, 2, 3, 0, 1, 0, 0.5f};
+    out.write(reinterpret_cast<const char*>(record), sizeof(record));
+  }
+  const LabelledCloud pb = readCloudFile(dir.file("pb.pcd"));
+  ASSERT_TRUE(pb.hasNormals());
+  EXPECT_EQ(pb.points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(pb.normals[0], Eigen::Vector3f(0, 1, 0));
 }
 
 // Scanners and segmenters name the label field as they like; the caller says which.
@@ -241,6 +258,52 @@ TEST(CloudFile, ReadsXyzText) {
   expectRuntimeError([&] { readCloudFile(dir.file("d.xyz")); }, "'zero' is not a number");
   std::ofstream(dir.file("e.stl")) << "solid\n";
   expectRuntimeError([&] { readCloudFile(dir.file("e.stl")); }, "unsupported cloud file");
+}
+
+TEST(CloudFile, ReadsXyzWithNormalsColoursAndNamedColumns) {
+  TempDir dir;
+  // Six columns of unit normals (as CGAL writes them): normals.
+  std::ofstream(dir.file("n.xyz")) << "0 0 0 0 0 1\n1 0 0 0.6 0 -0.8\n";
+  const LabelledCloud n = readCloudFile(dir.file("n.xyz"));
+  ASSERT_TRUE(n.hasNormals());
+  EXPECT_FALSE(n.hasLabels());
+  EXPECT_EQ(n.normals[1], Eigen::Vector3f(0.6f, 0, -0.8f));
+  // Six columns of colours: points only. Unnormalised normals (a negative component): normals.
+  std::ofstream(dir.file("c.xyz")) << "0 0 0 255 128 0\n1 0 0 10 20 30\n";
+  EXPECT_FALSE(readCloudFile(dir.file("c.xyz")).hasNormals());
+  std::ofstream(dir.file("u.pwn")) << "0 0 0 0 0 2\n1 0 0 -3 0 0\n";
+  EXPECT_TRUE(readCloudFile(dir.file("u.pwn")).hasNormals());
+  // Seven: normals and a label.
+  std::ofstream(dir.file("s.xyz")) << "0 0 0 0 0 1 4\n1 0 0 1 0 0 5\n";
+  const LabelledCloud s7 = readCloudFile(dir.file("s.xyz"));
+  ASSERT_TRUE(s7.hasNormals() && s7.hasLabels());
+  EXPECT_EQ(s7.labels[1], 5);
+  EXPECT_EQ(selectIndices(s7, 5), std::vector<std::size_t>{1});
+  // A header names the columns (CloudCompare's "//" included); the label is the named field.
+  std::ofstream(dir.file("h.txt")) << "//X Y Z R G B Intensity segment\n0 0 0 1 2 3 0.5 7\n1 2 3 4 5 6 0.1 8\n";
+  const LabelledCloud h = readCloudFile(dir.file("h.txt"), "segment");
+  EXPECT_FALSE(h.hasNormals());
+  ASSERT_EQ(h.labels, (std::vector<std::int64_t>{7, 8}));
+  EXPECT_EQ(h.points[1], Eigen::Vector3f(1, 2, 3));
+  std::ofstream(dir.file("hn.xyz")) << "label nx ny nz x y z\n3 0 0 1 9 8 7\n";
+  const LabelledCloud hn = readCloudFile(dir.file("hn.xyz"));
+  EXPECT_EQ(hn.points[0], Eigen::Vector3f(9, 8, 7));
+  EXPECT_EQ(hn.normals[0], Eigen::Vector3f(0, 0, 1));
+  EXPECT_EQ(hn.labels[0], 3);
+  // A first row of NaN is data, not a header; other counts are refused naming what is read.
+  std::ofstream(dir.file("nan.xyz")) << "nan nan nan\n1 2 3\n";
+  EXPECT_EQ(readCloudFile(dir.file("nan.xyz")).points.size(), 2u);
+  std::ofstream(dir.file("five.xyz")) << "0 0 0 1 2\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("five.xyz")); }, "expected 3, 4, 6 or 7 columns");
+  std::ofstream(dir.file("noxyz.xyz")) << "a b c\n1 2 3\n";
+  expectRuntimeError([&] { readCloudFile(dir.file("noxyz.xyz")); }, "names no x, y and z columns");
+  // PLY: nx ny nz of the vertex element.
+  std::ofstream(dir.file("n.ply")) << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                                      "end_header\n1 2 3 0 1 0\n";
+  const LabelledCloud p = readCloudFile(dir.file("n.ply"));
+  ASSERT_TRUE(p.hasNormals());
+  EXPECT_EQ(p.normals[0], Eigen::Vector3f(0, 1, 0));
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ void requireDataFor(const std::string& path, const PcdHeader& header, double byt
 // each line must be one point, every element a number.
 LabelledCloud readAsciiBody(const std::string& path, const PcdHeader& header, const std::string& label_field) {
   std::size_t elements = 0;
-  std::ptrdiff_t x = -1, y = -1, z = -1, label = -1;  // element index of each field's first value
+  std::ptrdiff_t x = -1, y = -1, z = -1, label = -1, nx = -1, ny = -1, nz = -1;  // each field's first value
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
     const auto at = static_cast<std::ptrdiff_t>(elements);
     const std::string& name = header.fields[i];
@@ -59,6 +59,9 @@ LabelledCloud readAsciiBody(const std::string& path, const PcdHeader& header, co
     if (name == "y" && y < 0) y = at;
     if (name == "z" && z < 0) z = at;
     if (name == label_field && label < 0) label = at;
+    if (name == "normal_x" && nx < 0) nx = at;
+    if (name == "normal_y" && ny < 0) ny = at;
+    if (name == "normal_z" && nz < 0) nz = at;
     elements += header.counts[i];
   }
   if (x < 0 || y < 0 || z < 0) throw FormatError("PCD file '" + path + "' has no x y z fields");
@@ -98,6 +101,9 @@ LabelledCloud readAsciiBody(const std::string& path, const PcdHeader& header, co
     result.points.emplace_back(static_cast<float>(values[std::size_t(x)]), static_cast<float>(values[std::size_t(y)]),
                                static_cast<float>(values[std::size_t(z)]));
     if (label >= 0) result.labels.push_back(toLabel(values[std::size_t(label)]));
+    if (nx >= 0 && ny >= 0 && nz >= 0)
+      result.normals.emplace_back(static_cast<float>(values[std::size_t(nx)]), static_cast<float>(values[std::size_t(ny)]),
+                                  static_cast<float>(values[std::size_t(nz)]));
   }
   if (result.points.size() < n) {
     throw FormatError("PCD file '" + path + "' holds " + std::to_string(result.points.size()) +
@@ -159,6 +165,8 @@ LabelledCloud readPcdCloud(const std::string& path, const std::string& label_fie
     return nullptr;
   };
   const auto *x = find("x"), *y = find("y"), *z = find("z"), *label = find(label_field);
+  const auto *nx = find("normal_x"), *ny = find("normal_y"), *nz = find("normal_z");
+  const bool normals = nx != nullptr && ny != nullptr && nz != nullptr;
   if (x == nullptr || y == nullptr || z == nullptr) throw FormatError("PCD file '" + path + "' has no x y z fields");
   const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
   LabelledCloud result;
@@ -169,6 +177,9 @@ LabelledCloud readPcdCloud(const std::string& path, const std::string& label_fie
     result.points.emplace_back(static_cast<float>(fieldValue(record, *x)), static_cast<float>(fieldValue(record, *y)),
                                static_cast<float>(fieldValue(record, *z)));
     if (label != nullptr) result.labels.push_back(toLabel(fieldValue(record, *label)));
+    if (normals)
+      result.normals.emplace_back(static_cast<float>(fieldValue(record, *nx)), static_cast<float>(fieldValue(record, *ny)),
+                                  static_cast<float>(fieldValue(record, *nz)));
   }
   return result;
 }

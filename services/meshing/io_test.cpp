@@ -164,5 +164,39 @@ TEST(Offline, BadArgumentsAndInputsAreUsageErrors) {
   EXPECT_FALSE(isOfflineInvocation({"--dds"}));
 }
 
+TEST(Offline, AnXyzFileWithNormalsIsOrientedByThem) {
+  // A closed sphere as CGAL writes points with normals (x y z nx ny nz): the file's normals orient
+  // the faces, all outward; the same points without normals orient by geometry.
+  TempDir dir;
+  const auto sphere = testing::sampleSphere({0, 0, 0}, 1.0f, 6000, 0.002f, 5);
+  {
+    std::ofstream with(dir.file("n.xyz")), without(dir.file("p.xyz"));
+    for (std::size_t i = 0; i < sphere.points.size(); ++i) {
+      const auto& p = sphere.points[i];
+      const auto& n = sphere.normals[i];
+      with << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
+      without << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    }
+  }
+  std::ostringstream log;
+  ASSERT_EQ(runOffline(parseOfflineArgs({"--cloud", dir.file("n.xyz"), "--out", dir.file("n.ply"), "--leaf", "0.1"}), log),
+            kExitOk)
+      << log.str();
+  EXPECT_NE(log.str().find("oriented by the file's normals"), std::string::npos) << log.str();
+  const Mesh mesh = readMeshPly(dir.file("n.ply")).mesh;
+  ASSERT_GT(mesh.faces.size(), 100u);
+  std::size_t outward = 0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& t = mesh.faces[f];
+    const Eigen::Vector3f a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], c = mesh.vertices[t[2]];
+    if ((b - a).cross(c - a).dot((a + b + c) / 3.0f) > 0) ++outward;
+  }
+  EXPECT_EQ(outward, mesh.faces.size());
+  std::ostringstream plain;
+  ASSERT_EQ(runOffline(parseOfflineArgs({"--cloud", dir.file("p.xyz"), "--out", dir.file("p.ply"), "--leaf", "0.1"}), plain),
+            kExitOk);
+  EXPECT_EQ(plain.str().find("oriented by the file's normals"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace swap::meshing

@@ -41,7 +41,7 @@ struct OfflineCommandLine {
   std::size_t min_hole_edges = 0;
 
   OfflineCommandLine() {
-    app.add_option("--cloud", o.cloud_path, "input cloud: .ply, .pcd or .xyz (x y z [label])")->required();
+    app.add_option("--cloud", o.cloud_path, "input cloud: .ply, .pcd or .xyz/.pwn (x y z [nx ny nz | r g b] [label], or a header naming the columns)")->required();
     app.add_option("--out", o.out_path, "output mesh (.ply)")->required();
     app.add_option("--label", label, "semantic label to mesh (default: all points)");
     app.add_option("--label-field", o.label_field, "name of the label field in PLY and PCD files")->capture_default_str();
@@ -127,23 +127,32 @@ int runOffline(const OfflineOptions& options, std::ostream& log) {
     throw UsageError(e.what());
   }
   std::size_t dropped = 0;
-  std::vector<Eigen::Vector3f> points;
+  std::vector<std::size_t> selected;
   try {
-    points = io::selectPoints(input, options.label, &dropped);
+    selected = io::selectIndices(input, options.label, &dropped);
   } catch (const std::exception& e) {
     throw UsageError(options.cloud_path + ": " + e.what() + " (a label field named '" + options.label_field +
                      "'; --label-field names another)");
   }
+  OrientedCloud cloud;
+  for (const std::size_t i : selected) cloud.points.push_back(input.points[i]);
+  const auto& points = cloud.points;
   if (points.empty()) {
     throw UsageError(options.cloud_path + ": no " + (options.label ? "points with label " + std::to_string(*options.label)
                                                                    : std::string("points")));
   }
   log << "swap_meshing: " << points.size() << " points from " << options.cloud_path;
   if (dropped > 0) log << " (" << dropped << " non-finite dropped)";
+  // No sensor origins offline: the file's normals orient the surface where it has them (every
+  // selected one finite and non-zero), else the orientation falls back to geometry.
+  if (input.hasNormals() &&
+      std::all_of(selected.begin(), selected.end(),
+                  [&](std::size_t i) { return input.normals[i].allFinite() && input.normals[i].norm() > 1e-6f; })) {
+    for (const std::size_t i : selected) cloud.view_dirs.push_back(input.normals[i].normalized());
+    log << " (oriented by the file's normals)";
+  }
   log << '\n';
 
-  OrientedCloud cloud;
-  cloud.points = std::move(points);  // no sensor origins offline: orientation falls back to geometry
   const MeshBuild build = buildMesh(cloud, options.meshing);
   log << "swap_meshing: " << toString(build.status) << ", " << build.subsampled_points << " subsampled, "
       << build.mesh.faces.size() << " faces, " << build.boundary.boundary_edges.size() << " boundary edges, "

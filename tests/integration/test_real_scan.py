@@ -4,7 +4,9 @@ the oni statue (1435 points). The hippo is also scaled to a 25 cm object (point 
 millimetres) and written as .xyz. Each is meshed at a leaf well above, near and well below its
 point spacing; at every leaf the mesh must be a surface (faces about twice the vertices, few
 boundary edges), and the finest leaf must not lose the surface that the spacing-sized leaf found:
-the reconstruction follows the cloud's own spacing (AfsrParams::max_edge_spacing_factor)."""
+the reconstruction follows the cloud's own spacing (AfsrParams::max_edge_spacing_factor).
+Scans with normals as CGAL writes them (kitten.xyz, 5210 points, and oni.pwn: x y z nx ny nz)
+mesh at their spacing oriented by the file's normals."""
 import argparse
 import json
 import os
@@ -54,6 +56,7 @@ def mesh(cloud, leaf, out):
         raise TestFailure(f"{os.path.basename(cloud)} at leaf {leaf}: exit {result.returncode}: {result.stderr.strip()}")
     with open(out[:-4] + ".holes.json") as f:
         report = json.load(f)
+    report["log"] = result.stdout + result.stderr
     edges = 1.5 * report["faces"]
     share = report["boundary_edge_count"] / edges
     print(f"{os.path.basename(cloud)} leaf {leaf:g}: {report['subsampled_points']} points (spacing "
@@ -66,7 +69,7 @@ def mesh(cloud, leaf, out):
 
 def test():
     with tempfile.TemporaryDirectory(prefix="swap-real-scan-") as tmp:
-        hippo, oni = extract(tmp, ["hippo1.ply", "oni.ply"])
+        hippo, oni, kitten, oni_pwn = extract(tmp, ["hippo1.ply", "oni.ply", "kitten.xyz", "oni.pwn"])
         small = os.path.join(tmp, "hippo_25cm.xyz")
         with open(small, "w") as f:
             for x, y, z in ply_points(hippo):
@@ -79,6 +82,11 @@ def test():
             if fine["surface_area_m2"] < 0.9 * near["surface_area_m2"]:
                 raise TestFailure(f"{os.path.basename(cloud)}: the fine leaf meshes {fine['surface_area_m2']:.4g} m^2, "
                                   f"less than 90 % of the {near['surface_area_m2']:.4g} m^2 at the spacing")
+        for cloud in (kitten, oni_pwn):
+            spacing = mesh(cloud, 1e-6, os.path.join(tmp, "probe.ply"))["point_spacing_m"]
+            near = mesh(cloud, spacing, os.path.join(tmp, "near.ply"))
+            if "oriented by the file's normals" not in near["log"]:
+                raise TestFailure(f"{os.path.basename(cloud)}: its normals were not used: {near['log'].strip()}")
 
 
 run(test)
