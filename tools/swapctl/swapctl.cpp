@@ -348,19 +348,24 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
       });
   // Latched topics arrive right after discovery, which a loaded host (or DDS-Security's handshakes)
   // can stretch to seconds, each reader on its own: wait for the status, the map and a mesh of
-  // every semantic the status says is meshed, then until neither a new mesh nor a new service's
-  // heartbeat has come for 1.5 s; at most the timeout.
+  // every semantic the status says is meshed; while the status lists any semantic, for the mesh
+  // reader to match the meshing service (a merely detected semantic may have a mesh already);
+  // then until neither a new mesh, a new mesh writer nor a new service's heartbeat has come for
+  // 1.5 s; at most the timeout.
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   auto last_new = Clock::now();
   std::size_t seen = 0;
   while (Clock::now() < deadline && !g_interrupted) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto mesh_writers = static_cast<std::size_t>(mesh_reader.matchedWriters());
     std::scoped_lock lock(mutex, l.mutex);
-    if (meshes.size() + l.heartbeats.size() != seen) seen = meshes.size() + l.heartbeats.size(), last_new = Clock::now();
+    if (const auto now_seen = meshes.size() + l.heartbeats.size() + mesh_writers; now_seen != seen)
+      seen = now_seen, last_new = Clock::now();
     if (!snapshot || !l.last_status) continue;
     std::size_t meshed = 0;
     for (const auto& s : l.last_status->semantics()) meshed += s.phase() != msgs::mission::SEMANTIC_DETECTED;
+    if (!l.last_status->semantics().empty() && mesh_writers == 0) continue;
     if (meshes.size() >= meshed && Clock::now() - last_new > std::chrono::milliseconds(1500)) break;
   }
   fs::create_directories(dir / "meshes");
