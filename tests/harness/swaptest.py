@@ -21,6 +21,8 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
+import urllib.request
 from datetime import datetime
 
 
@@ -258,3 +260,31 @@ def run(test):
         sys.exit(1)
     print("PASS", flush=True)
     sys.exit(0)
+
+
+# ---- swap_ground's HTTP API (tests/integration/test_ground_view.py, test_security.py)
+
+
+def page_token(port):
+    """The command token swap_ground puts in its page, as the page's script reads it."""
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
+        return re.search(r'<meta name="swap-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
+
+
+def http(port, path, body=None, raw=None, timeout=10, headers=None, token=True):
+    """(status, parsed JSON or text) of a request to swap_ground; a POST carries the page's token."""
+    data = raw if raw is not None else (json.dumps(body).encode() if body is not None else None)
+    h = {"Content-Type": "application/json"} if data is not None else {}
+    if data is not None and token:
+        h["X-Swap-CSRF"] = page_token(port)
+    h.update(headers or {})
+    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=data, headers=h)
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            status, text = r.status, r.read().decode()
+    except urllib.error.HTTPError as e:
+        status, text = e.code, e.read().decode()
+    try:
+        return status, json.loads(text)
+    except ValueError:
+        return status, text

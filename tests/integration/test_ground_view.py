@@ -25,7 +25,7 @@ import urllib.error
 import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import check, config_copy, mission_argv, ProcessGroup, run, start_mission  # noqa: E402
+from swaptest import check, config_copy, http, mission_argv, ProcessGroup, run, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True, help="directory of swap's binaries")
@@ -38,31 +38,6 @@ args = parser.parse_args()
 CHROMIUM_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle=swiftshader",
                   "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
                   "--window-size=1280,800"]
-
-
-def page_token(port):
-    """The command token swap_ground puts in its page, as the page's script reads it."""
-    with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
-        return re.search(r'<meta name="swap-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
-
-
-def http(port, path, body=None, raw=None, timeout=10, headers=None, token=True):
-    """(status, parsed JSON or text) of a request to swap_ground; a POST carries the page's token."""
-    data = raw if raw is not None else (json.dumps(body).encode() if body is not None else None)
-    h = {"Content-Type": "application/json"} if data is not None else {}
-    if data is not None and token:
-        h["X-Swap-CSRF"] = page_token(port)
-    h.update(headers or {})
-    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", data=data, headers=h)
-    try:
-        with urllib.request.urlopen(req, timeout=timeout) as r:
-            status, text = r.status, r.read().decode()
-    except urllib.error.HTTPError as e:
-        status, text = e.code, e.read().decode()
-    try:
-        return status, json.loads(text)
-    except ValueError:
-        return status, text
 
 
 def start_ground(group, name, extra):

@@ -36,13 +36,10 @@ import subprocess
 import sys
 import threading
 import time
-import json
-import urllib.error
-import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
 from twohosts import TwoHosts  # noqa: E402
-from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, config_copy, http, run  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 parser = argparse.ArgumentParser()
@@ -176,26 +173,19 @@ def ground_json(port, path, timeout=60):
     deadline = time.monotonic() + timeout
     while True:
         try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}{path}", timeout=10) as r:
-                state = json.loads(r.read().decode())
-        except (urllib.error.URLError, ValueError):
-            state = None
-        if (state and state.get("planned_path") and state.get("meshes")) or time.monotonic() > deadline:
+            status, state = http(port, path)
+        except OSError:
+            status, state = None, None
+        if status == 200 and isinstance(state, dict) and state.get("planned_path") and state.get("meshes"):
             return state
+        if time.monotonic() > deadline:
+            return state if isinstance(state, dict) else None
         time.sleep(1)
 
 
 def ground_command(port, command):
     """(HTTP status, JSON) of the page's POST /api/command, with the page's token."""
-    with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
-        token = re.search(r'<meta name="swap-csrf" content="([0-9a-f]+)">', r.read().decode()).group(1)
-    req = urllib.request.Request(f"http://127.0.0.1:{port}/api/command", data=json.dumps({"command": command}).encode(),
-                                 headers={"Content-Type": "application/json", "X-Swap-CSRF": token})
-    try:
-        with urllib.request.urlopen(req, timeout=30) as r:
-            return r.status, json.loads(r.read().decode())
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read().decode() or "{}")
+    return http(port, "/api/command", {"command": command}, timeout=30)
 
 
 # ---------------------------------------------------------------- rows 1-6
