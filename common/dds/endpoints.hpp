@@ -94,18 +94,22 @@ class Reader : private fdds::DataReaderListener {
   using Callback = std::function<void(const Message&, const fdds::SampleInfo&)>;
   /// alive / not-alive writer counts after a liveliness change, and the writer concerned.
   using LivelinessCallback = std::function<void(const fdds::LivelinessChangedStatus&)>;
+  /// A writer matched (current_count_change +1) or unmatched (-1): last_publication_handle.
+  using MatchCallback = std::function<void(const fdds::SubscriptionMatchedStatus&)>;
 
   Reader(Participant& participant, const Topic<PubSubType>& spec, Callback on_message = {},
-         LivelinessCallback on_liveliness = {})
+         LivelinessCallback on_liveliness = {}, MatchCallback on_match = {})
       : participant_(participant),
         topic_(spec.name),
         on_message_(std::move(on_message)),
-        on_liveliness_(std::move(on_liveliness)) {
+        on_liveliness_(std::move(on_liveliness)),
+        on_match_(std::move(on_match)) {
     const auto profile = std::string(spec.qos) + "_reader";
-    const bool listen = static_cast<bool>(on_message_) || static_cast<bool>(on_liveliness_);
+    const bool listen = on_message_ || on_liveliness_ || on_match_;
     fdds::StatusMask mask = fdds::StatusMask::none();
     if (on_message_) mask |= fdds::StatusMask::data_available();
     if (on_liveliness_) mask |= fdds::StatusMask::liveliness_changed();
+    if (on_match_) mask |= fdds::StatusMask::subscription_matched();
     reader_ = participant.subscriber().create_datareader_with_profile(
         &participant.topic(spec), profile, listen ? this : nullptr, mask);
     if (!reader_)
@@ -178,11 +182,15 @@ class Reader : private fdds::DataReaderListener {
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     if (on_liveliness_) on_liveliness_(status);
   }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    if (on_match_) on_match_(status);
+  }
 
   Participant& participant_;
   std::string topic_;
   Callback on_message_;
   LivelinessCallback on_liveliness_;
+  MatchCallback on_match_;
   std::atomic<uint64_t> refused_{0};
   fdds::DataReader* reader_ = nullptr;
 };

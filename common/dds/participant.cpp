@@ -223,6 +223,10 @@ std::string Participant::senderIdentity(const fdds::SampleInfo& info) const {
   return discovery_->identity(info.sample_identity.writer_guid().guidPrefix);
 }
 
+std::string Participant::identityOf(const eprosima::fastrtps::rtps::GUID_t& guid) const {
+  return discovery_->identity(guid.guidPrefix);
+}
+
 void Participant::reject(std::string_view topic, const std::string& sender, const std::string& why) const {
   Rejections::process().record(topic, sender, why);
 }

@@ -82,6 +82,8 @@ class Participant {
   /// "unauthenticated:<participant name>" without security; "unknown" for a participant not (yet)
   /// discovered.
   std::string senderIdentity(const fdds::SampleInfo& info) const;
+  /// The same for the participant of an endpoint's GUID.
+  std::string identityOf(const eprosima::fastrtps::rtps::GUID_t& guid) const;
   /// Counts a sample refused on `topic` (rejections.hpp), by a Reader or by a handler's own rules
   /// (which may run later, on another thread: keep senderIdentity(info) until then).
   void reject(std::string_view topic, const std::string& sender, const std::string& why) const;

@@ -6,17 +6,21 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "core/cli.hpp"
 #include "core/log.hpp"
 #include "dds/endpoints.hpp"
+#include "dds/peer_watch.hpp"
 #include "dds/rejections.hpp"
 #include "swap_msgs/healthPubSubTypes.h"
 #include "swap_msgs/simPubSubTypes.h"
@@ -26,6 +30,23 @@ namespace swap::dds {
 namespace {
 
 constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(500);
+/// Restarts for a silent pair so far and the wall time (ms since the epoch) the first silence
+/// began, handed to the re-executed process: "N:MS".
+constexpr const char* kSelfHealEnv = "SWAP_SELF_HEAL";
+/// A silent pair's grace: 15 s, doubled after each restart up to 4 min, so that a pair no
+/// restart repairs (a peer without this service's permissions, say) costs little.
+double healGrace(unsigned heals) { return std::min(240.0, 15.0 * static_cast<double>(1u << std::min(heals, 8u))); }
+
+int64_t epochMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string guidKey(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream out;
+  out << guid;
+  return out.str();
+}
 
 std::string hostName() {
   char buffer[256] = {};
@@ -92,6 +113,13 @@ struct Service::Impl {
   bool withholding = false;  // heartbeats withheld for an overdue pledge (logged once per episode)
   double lag_sum_s = 0.0, lag_max_s = 0.0;  // recordSensorLag
   uint64_t lag_samples = 0;
+  // Self-healing (DDS-Security only): the other services' heartbeats, and restarts so far.
+  std::unique_ptr<Reader<swap::msgs::health::HeartbeatPubSubType>> peer_reader;
+  std::mutex peer_mutex;
+  std::unique_ptr<PeerWatch> peers;
+  unsigned heals = 0;
+  int64_t silent_since_ms = 0;  // when the first silence began (epoch ms), 0: never healed
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); }
 };
 
 Service::WorkPledge::~WorkPledge() {
@@ -123,6 +151,7 @@ Service::Service(std::string name, const ServiceArgs& args)
   options.domain = args.domain;
   participant_ = std::make_unique<Participant>(options);
   impl_->heartbeat = std::make_unique<Writer<swap::msgs::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
+  if (participant_->secure()) watchPeers();
   if (args.clock == "sim") {
     auto manual = std::make_unique<core::ManualClock>();
     auto* raw = manual.get();
@@ -138,12 +167,65 @@ Service::Service(std::string name, const ServiceArgs& args)
   spdlog::info("{} on DDS domain {}, {} clock", name_, participant_->domain(), args.clock);
 }
 
+void Service::watchPeers() {
+  if (const char* env = std::getenv(kSelfHealEnv)) {
+    unsigned heals = 0;
+    long long since = 0;
+    if (std::sscanf(env, "%u:%lld", &heals, &since) == 2) {
+      impl_->heals = heals;
+      impl_->silent_since_ms = since;
+    }
+    unsetenv(kSelfHealEnv);
+  }
+  impl_->peers = std::make_unique<PeerWatch>(name_, PeerWatch::Options{healGrace(impl_->heals), 2.0});
+  const auto own = participant_->get().guid().guidPrefix;
+  impl_->peer_reader = std::make_unique<Reader<swap::msgs::health::HeartbeatPubSubType>>(
+      *participant_, topics::kHealth,
+      [this](const swap::msgs::health::Heartbeat& hb, const fdds::SampleInfo& info) {
+        // Only a service's own identity speaks for it (as the supervisor checks): a heartbeat
+        // in another's name must not make this one restart.
+        if (participant_->senderIdentity(info).rfind("CN=" + defaultIdentity(hb.service()) + ",", 0) != 0) return;
+        std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+        impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(), impl_->seconds());
+      },
+      Reader<swap::msgs::health::HeartbeatPubSubType>::LivelinessCallback{},
+      [this, own](const fdds::SubscriptionMatchedStatus& status) {
+        const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle);
+        if (guid.guidPrefix == own) return;  // this service's own writer
+        std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+        if (status.current_count_change > 0)
+          impl_->peers->writerMatched(guidKey(guid), participant_->identityOf(guid), impl_->seconds());
+        else if (status.current_count_change < 0)
+          impl_->peers->writerUnmatched(guidKey(guid));
+      });
+}
+
+void Service::checkPeers() {
+  if (!impl_->peers || stopping()) return;
+  std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+  const double now = impl_->seconds();
+  if (const auto broken = impl_->peers->broken(now)) {
+    if (impl_->silent_since_ms == 0) impl_->silent_since_ms = epochMs() - static_cast<int64_t>(1e3 * broken->silent_s);
+    ++impl_->heals;
+    spdlog::error("self-heal {}: {}: restarting with a new DDS participant (Fast DDS 2.9.1's secure discovery race)",
+                  impl_->heals, broken->why);
+    const std::string env = std::to_string(impl_->heals) + ":" + std::to_string(impl_->silent_since_ms);
+    setenv(kSelfHealEnv, env.c_str(), 1);
+    requestStop(kExitSelfHeal);
+  } else if (impl_->silent_since_ms != 0 && impl_->peers->whole(now)) {
+    spdlog::info("self-heal {}: healed, every peer heard and hearing this service {:.1f} s after the silence began",
+                 impl_->heals, 1e-3 * static_cast<double>(epochMs() - impl_->silent_since_ms));
+    impl_->silent_since_ms = 0;
+  }
+}
+
 Service::~Service() {
   requestStop(exitCode());
   impl_->heartbeat_wake.notify_all();
   if (impl_->heartbeat_thread.joinable()) impl_->heartbeat_thread.join();
   impl_->state = swap::msgs::health::SERVICE_STOPPING;
   beat();
+  impl_->peer_reader.reset();
   impl_->sim_clock.reset();
   impl_->heartbeat.reset();
   participant_.reset();
@@ -176,6 +258,10 @@ void Service::recordSensorLag(uint64_t stamp_ns) {
 void Service::ready() {
   impl_->state = swap::msgs::health::SERVICE_READY;
   sd_notify(0, "READY=1");
+  if (impl_->peers) {
+    std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+    impl_->peers->start(impl_->seconds());
+  }
   beat();
   impl_->heartbeat_thread = std::thread([this] {
     std::unique_lock<std::mutex> lock(impl_->mutex);
@@ -184,6 +270,7 @@ void Service::ready() {
       if (stopping()) break;
       lock.unlock();
       beat();
+      checkPeers();
       lock.lock();
     }
   });
@@ -220,6 +307,10 @@ void Service::beat() {
   hb.host(hostName());
   hb.uptime(std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->started).count());
   hb.security(participant_->securityState());
+  if (impl_->peers) {
+    std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+    hb.heard(impl_->peers->heard(impl_->seconds()));
+  }
   const auto& rejections = Rejections::process();
   hb.rejected(rejections.total());
   for (const auto& r : rejections.top(bounds::kRejections)) {
@@ -301,8 +392,12 @@ void SignalGuard::attach(Service* service) {
   impl_->service = service;
 }
 
-int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
-               const NodeFactory& make_node) {
+bool Service::restarting() const { return stopping() && exitCode() == kExitSelfHeal; }
+
+namespace {
+
+int runOnce(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
+            const NodeFactory& make_node) {
   SignalGuard signals;  // first, so every thread started later inherits the blocked mask
   int exit_code = 0;
   const auto parsed = parseServiceArgs(name, argc, argv, command_line, exit_code);
@@ -333,6 +428,25 @@ int runService(const std::string& name, int argc, char** argv, const ServiceComm
     spdlog::critical("fatal: {}", e.what());
     return kExitFailure;
   }
+}
+
+}  // namespace
+
+int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
+               const NodeFactory& make_node) {
+  const int code = runOnce(name, argc, argv, command_line, make_node);
+  if (code != kExitSelfHeal) return code;
+  // Everything is torn down (participant deleted, shared-memory ports released, state saved);
+  // SIGINT/SIGTERM stay blocked, so one arriving now waits for the new image's SignalGuard.
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n > 0) {
+    self[n] = '\0';
+    execv(self, argv);  // by its own path: exec'd as /proc/self/exe it would be named "exe"
+  }
+  execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "%s: self-heal: cannot re-execute (%s)\n", name.c_str(), std::strerror(errno));
+  return kExitFailure;  // systemd restarts it
 }
 
 }  // namespace swap::dds

@@ -107,10 +107,15 @@ class Service {
   void requestStop(int exit_code = 0);
   bool stopping() const { return stop_.load(); }
   int exitCode() const { return exit_code_.load(); }
+  /// The stop is a self-heal: the process starts over at once with a new participant, so the
+  /// node keeps what it would keep over a crash (a checkpoint) rather than ending its run.
+  bool restarting() const;
 
  private:
   struct Impl;
   void beat();
+  void watchPeers();   // DDS-Security: the other services' heartbeats (dds/peer_watch.hpp)
+  void checkPeers();   // a pair silent past its grace: stop with kExitSelfHeal
 
   std::string name_;
   ServiceArgs args_;
@@ -135,8 +140,9 @@ class SignalGuard {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Exit codes of a service process.
-enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitConfig = 2 };
+/// Exit codes of a service process. kExitSelfHeal never leaves it: runService re-executes the
+/// program (same pid, arguments and environment) once the service has stopped.
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitConfig = 2, kExitSelfHeal = 75 };
 
 /// What a service does, around the skeleton. Parameters are read in the constructor.
 class Node {
@@ -150,7 +156,8 @@ class Node {
 using NodeFactory = std::function<std::unique_ptr<Node>(Service&, const core::Config&)>;
 
 /// Runs a service's whole life: arguments, logging, config, participant, the node, the loop,
-/// a clean stop on SIGINT/SIGTERM. Returns the process exit code (2 for a config error).
+/// a clean stop on SIGINT/SIGTERM. Returns the process exit code (2 for a config error). A
+/// self-heal (DDS-Security: a pair of participants left silent) re-executes the program.
 int runService(const std::string& name, int argc, char** argv, const ServiceCommandLine& command_line,
                const NodeFactory& make_node);
 

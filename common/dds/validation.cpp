@@ -344,9 +344,11 @@ std::string invalid(const msgs::health::Heartbeat& m) {
       .value("uptime", m.uptime(), 0)
       .value("sensor_lag_mean", m.sensor_lag_mean(), 0)
       .value("sensor_lag_max", m.sensor_lag_max(), 0)
-      .size("rejections", m.rejections().size(), bounds::kRejections);
+      .size("rejections", m.rejections().size(), bounds::kRejections)
+      .size("heard", m.heard().size(), bounds::kHeard);
   for (const auto& r : m.rejections())
     c.text("rejections[].topic", r.topic()).text("rejections[].sender", r.sender()).text("rejections[].last_reason", r.last_reason());
+  for (const auto& h : m.heard()) c.text("heard[]", h);
   return c.why();
 }
 

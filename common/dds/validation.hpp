@@ -41,6 +41,7 @@ inline constexpr std::size_t kSemantics = 65'536;                   ///< ids are
 inline constexpr std::size_t kTimeline = 100'000;
 inline constexpr std::size_t kTrajectory = 1'000'000;               ///< flown path, history samples
 inline constexpr std::size_t kRejections = 64;                      ///< rejection counters in a heartbeat
+inline constexpr std::size_t kHeard = 64;                           ///< services a heartbeat lists as heard
 inline constexpr std::size_t kText = 65'536;                        ///< any string [bytes]
 }  // namespace bounds
 

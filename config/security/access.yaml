@@ -61,7 +61,9 @@ topics:
     # only swap's services beat (the supervisor also checks that a heartbeat's service name is
     # its sender's own identity): an observer or operator cannot fake or erase one
     publish: [sim, vehicle_px4, mapping, planner, supervisor, meshing, ground, foxglove]
-    subscribe: [supervisor, sim, ground/*, operator/*]   # the simulator waits only for a live planner
+    # every service that beats also reads the others' (self-healing discovery, dds/peer_watch.hpp);
+    # the simulator waits only for a live planner
+    subscribe: [supervisor, sim, vehicle_px4, mapping, planner, meshing, ground, foxglove, ground/*, operator/*]
   swap/eval/metrics:
     publish: [sim]
     subscribe: [supervisor, ground/*, operator/*]

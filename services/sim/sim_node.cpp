@@ -129,8 +129,11 @@ SimNode::~SimNode() {
   commands_reader_.reset();
   px4_.reset();
   // A requested stop ends the run: the next start is a new one. After a crash or a SIGKILL the
-  // checkpoint stays, and the restarted simulator resumes from it.
-  if (!params_.state_dir.empty() && service_.stopping()) {
+  // checkpoint stays, and the restarted simulator resumes from it; a self-heal (dds/service.hpp)
+  // is such a restart, with a checkpoint of this very moment.
+  if (!params_.state_dir.empty() && service_.restarting() && params_.vehicle != "px4") {
+    saveCheckpoint();
+  } else if (!params_.state_dir.empty() && service_.stopping()) {
     std::error_code ec;
     std::filesystem::remove(params_.state_dir + "/checkpoint.json", ec);
   }

@@ -145,7 +145,15 @@ swap_add_integration_test(integration.mission_secure test_mission.py TIMEOUT 900
        --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py
        # Not as fast as possible: secure endpoint matching takes seconds of wall time, which at
        # 10-30x would be minutes of mission time before the planner has its map.
-       --real-time-factor 4)
+       --real-time-factor 4
+       # A peer deaf to the planner for 25 s: the planner restarts its participant by itself.
+       --deaf-peer)
+# Ten secure missions in a row, every service started at once (the race's best chance), none
+# retried: whatever Fast DDS 2.9.1's secure discovery race leaves silent heals by itself.
+swap_add_integration_test(slow.secure_missions test_mission.py TIMEOUT 1800 LABELS "slow;security;mission"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --min-coverage 90 --min-explored 500 --secure --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py
+       --real-time-factor 4 --missions 10)
 
 # Slow tier: libFuzzer over cloud validation and integration (clang from Debian), bounded time.
 add_test(NAME slow.mapping_fuzz COMMAND sh ${PROJECT_SOURCE_DIR}/services/mapping/run_fuzz.sh 60

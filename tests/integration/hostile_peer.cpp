@@ -230,7 +230,32 @@ struct Options {
   std::vector<std::string> classes = kClasses;
   std::vector<std::string> topics;  // all when empty
   std::string impersonate;           // crafted heartbeats in this service's name, SERVICE_STOPPING
+  std::string beat_as;               // instead: well-formed heartbeats of this service ...
+  std::vector<std::string> hears;    // ... that hear these services (and no other)
 };
+
+// A peer that hears some services and is deaf to the rest: what one side of a pair left silent
+// by Fast DDS 2.9.1's secure discovery race looks like to the other services' self-healing.
+int beatAs(const Options& o) {
+  dds::ParticipantOptions po;
+  po.name = o.beat_as;
+  dds::Participant participant(po);
+  dds::Writer<msgs::health::HeartbeatPubSubType> writer(participant, dds::topics::kHealth);
+  msgs::health::Heartbeat hb;
+  hb.service(o.beat_as);
+  hb.state(msgs::health::SERVICE_READY);
+  hb.status("hears only some");
+  hb.heard(o.hears);
+  const auto start = std::chrono::steady_clock::now();
+  std::printf("beating as %s, hearing %zu services\n", o.beat_as.c_str(), o.hears.size());
+  std::fflush(stdout);
+  for (uint64_t seq = 1; std::chrono::steady_clock::now() - start < std::chrono::duration<double>(o.seconds); ++seq) {
+    hb.header().seq(seq);
+    writer.write(hb);
+    std::this_thread::sleep_for(500ms);
+  }
+  return 0;
+}
 
 int run(const Options& o) {
   dds::ParticipantOptions po;
@@ -319,7 +344,7 @@ int run(const Options& o) {
 }  // namespace swap
 
 int main(int argc, char** argv) {
-  CLI::App app("swap_hostile_peer: malformed and crafted samples to every swap topic", "swap_hostile_peer");
+  CLI::App app("swap_hostile_peer: malformed and crafted samples to every swap topic, or a half-deaf peer", "swap_hostile_peer");
   swap::Options o;
   app.add_option("--seconds", o.seconds, "[s] for this long")->check(swap::core::positiveNumber());
   app.add_option("--rate", o.rate_hz, "[Hz] samples per second, all topics")->check(swap::core::positiveNumber());
@@ -328,9 +353,12 @@ int main(int argc, char** argv) {
   app.add_option("--topics", o.topics, "to send to (default: all)")->delimiter(',');
   app.add_option("--impersonate", o.impersonate,
                  "with the crafted samples: well-formed heartbeats in this service's name saying it stops");
+  app.add_option("--beat-as", o.beat_as,
+                 "instead: well-formed heartbeats of this service (with its identity) that hear only --hears");
+  app.add_option("--hears", o.hears, "the services --beat-as lists as heard")->delimiter(',');
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   try {
-    return swap::run(o);
+    return o.beat_as.empty() ? swap::run(o) : swap::beatAs(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swap_hostile_peer: %s\n", e.what());
     return 1;

@@ -5,10 +5,14 @@ mission still completes. With --stall-meshing the ground station's meshing is fr
 behind a stalled link: its points queue up) from the start until the supervisor, exploration done,
 waits for the meshes of the semantics mapping has seen: the mission must still inspect them rather
 than fly home. With --secure every process (swapctl export too, as the operator) runs
-with DDS-Security on, from a PKI the test makes with tools/pki/swap_pki.py in its own directory."""
+with DDS-Security on, from a PKI the test makes with tools/pki/swap_pki.py in its own directory; the services start
+all at once, and what Fast DDS 2.9.1's secure discovery race leaves silent they heal themselves
+(dds/peer_watch.hpp; counted from their logs, never retried here). With --deaf-peer a peer deaf to
+the planner makes it restart its participant mid-mission. --missions N runs N in a row."""
 import argparse
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -27,6 +31,9 @@ parser.add_argument("--stall-meshing", action="store_true", help="meshing frozen
 parser.add_argument("--real-time-factor", type=float, default=0, help="simulated s per wall s; 0 = as fast as possible")
 parser.add_argument("--min-explored", type=float, default=0, help="[m^3] explored volume at the end")
 parser.add_argument("--secure", action="store_true", help="DDS-Security on for every process (SWAP_SECURITY=on)")
+parser.add_argument("--deaf-peer", action="store_true",
+                    help="with --secure: a peer deaf to the planner for 25 s; the planner must heal itself")
+parser.add_argument("--missions", type=int, default=1, help="this many missions in a row, each a new set of processes")
 parser.add_argument("--pki-tool", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                                        "tools", "pki", "swap_pki.py"))
 args = parser.parse_args()
@@ -40,6 +47,7 @@ def make_pki(directory):
     steps = [["init", directory] + (["--table", table] if os.path.exists(table) else [])]
     steps += [["issue", n, "--role", "robot", "--dir", directory] for n in ["sim", "mapping", "planner", "supervisor"]]
     steps += [["issue", "meshing", "--role", "ground", "--dir", directory],
+              ["issue", "foxglove", "--role", "ground", "--dir", directory],
               ["issue", "operator", "--role", "operator", "--dir", directory]]
     for step in steps:
         r = subprocess.run([sys.executable, args.pki_tool] + step, capture_output=True, text=True)
@@ -47,28 +55,37 @@ def make_pki(directory):
             raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
 
 
-class SecureDiscoveryRace(Exception):
-    """Fast DDS 2.9.1's secure discovery left a pair of participants without data (a race fixed
-    upstream later). Seen in CI in about one secure mission in three, in two forms only: a
-    heartbeat that never reaches the supervisor, or a mission with nothing mapped."""
+HEAL = re.compile(r"self-heal (\d+): (.*): restarting")
+HEALED = re.compile(r"self-heal (\d+): healed, .* ([0-9.]+) s after the silence began")
 
 
-ATTEMPTS = 3
+def heals(procs):
+    """What the services' self-healing did (dds/peer_watch.hpp): (restarts, seconds to heal)."""
+    restarts, took = [], []
+    for name, p in procs.items():
+        text = p.output()
+        restarts += [f"{name}: {m.group(2)}" for m in HEAL.finditer(text)]
+        took += [float(m.group(2)) for m in HEALED.finditer(text)]
+    return restarts, took
 
 
-def test_again_on_the_race():
-    for attempt in range(1, ATTEMPTS + 1):
-        try:
-            return test()
-        except SecureDiscoveryRace as e:
-            if attempt == ATTEMPTS:
-                raise TestFailure(f"{e}, in {ATTEMPTS} runs: more than Fast DDS's secure discovery race")
-            print(f"{e}: Fast DDS 2.9.1's secure discovery race; run {attempt + 1} of {ATTEMPTS}", flush=True)
+def missions():
+    """--missions N in a row, each complete, no retry; the self-healing counted."""
+    total, times = 0, []
+    for i in range(1, args.missions + 1):
+        restarts, took = test(f"_{i}" if args.missions > 1 else "")
+        total += len(restarts)
+        times += took
+        print(f"mission {i} of {args.missions}: complete, {len(restarts)} self-heal restart(s)"
+              + "".join(f"\n  {r}" for r in restarts), flush=True)
+    if args.secure:
+        print(f"self-healing: {total} restart(s) in {args.missions} mission(s)"
+              + (f", healed after {', '.join(f'{t:.1f}' for t in times)} s" if times else ""), flush=True)
 
 
-def test():
+def test(suffix=""):
     name = "mission" + ("_planner_kill" if args.kill_planner else "") + ("_stall_meshing" if args.stall_meshing else "") \
-        + ("_secure" if args.secure else "")
+        + ("_secure" if args.secure else "") + suffix
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
         if args.secure:
@@ -82,6 +99,9 @@ def test():
             "planner": [b("swap_planner")],
             "supervisor": [b("swap_supervisor"), "--auto-start", "--duration", str(args.duration)],
         }
+        if args.secure:
+            # As deployed: a service that restarts its participant (self-heal) resumes its state.
+            services["supervisor"] += ["--state-dir", f"{out}/supervisor"]
         # While the planner restarts, or meshing works off its backlog, the unpaced simulation runs
         # on at several times the wall clock (time does not stop for them), and the hold timeout and
         # the mesh wait are simulated time: these tests are about holding and resuming, waiting and
@@ -93,32 +113,36 @@ def test():
             supervisor_config["mesh_wait_s"] = 300
         if supervisor_config:
             services["supervisor"] += ["--config", config_copy(args.bin, "supervisor", out, **supervisor_config)]
-        procs = {}
-        for n, argv in services.items():
-            procs[n] = group.start(n, argv)
-            if args.secure:
-                # One at a time, as systemd starts units: Fast DDS 2.9.1's secure discovery has a
-                # data race (fixed upstream later) that can leave a pair of participants that
-                # authenticate at the same moment without data.
-                group.wait_for_output(procs[n], "ready", timeout=60)
-                time.sleep(0.5)
+        # All at once, as systemd starts a target's units: under DDS-Security Fast DDS 2.9.1's
+        # discovery race is most likely then, and the services heal it themselves.
+        procs = {n: group.start(n, argv) for n, argv in services.items()}
         for p in procs.values():
             group.wait_for_output(p, "ready", timeout=60)
         if args.stall_meshing:
             procs["meshing"].popen.send_signal(signal.SIGSTOP)  # before the first scan
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--duration", str(args.duration + 60),
-                                  "--out", f"{out}/sim", "--real-time-factor", str(args.real_time_factor), "--lidar-rate", "2"],
+                                  "--out", f"{out}/sim", "--real-time-factor", str(args.real_time_factor), "--lidar-rate", "2"]
+                          + (["--state-dir", f"{out}/sim-state"] if args.secure else []),
                           exits_by_itself=True)
+        procs["sim"] = sim
         t_start = time.monotonic()
         group.wait_for_output(sim, "ready", timeout=60)
         supervisor = procs["supervisor"]
-        # Fail fast (the supervisor says what it waits for) rather than at the mission timeout.
-        try:
-            group.wait_for_output(supervisor, "mission started", timeout=60)
-        except TestFailure:
-            if args.secure and "automatic start waiting: no heartbeat from" in supervisor.output():
-                raise SecureDiscoveryRace("the supervisor never heard a service's heartbeat")
-            raise
+        # Fail fast (the supervisor says what it waits for) rather than at the mission timeout;
+        # under security a silent pair heals within a minute (15 s grace, then 30 s).
+        group.wait_for_output(supervisor, "mission started", timeout=120 if args.secure else 60)
+        if args.deaf_peer:
+            # Beats as swap_foxglove (a service the mission does not need), hearing every
+            # service but the planner: to the planner, a pair the race left silent.
+            deaf = group.start("deaf-peer", [b("swap_hostile_peer"), "--beat-as", "swap_foxglove", "--seconds", "25",
+                                             "--hears", "swap_mapping,swap_meshing,swap_sim,swap_supervisor"],
+                               env={"SWAP_IDENTITY": "foxglove"}, exits_by_itself=True)
+            group.wait_for_output(procs["planner"], "self-heal 1: swap_foxglove hears", timeout=60)
+            # The same process (same pid: it re-executed itself) ready again with a new participant.
+            group.wait_until(lambda: "ready" in procs["planner"].output().split("self-heal 1:")[-1], 60,
+                             "the planner ready again after its self-heal")
+            group.expect_exit(deaf, 0, timeout=60)
+            group.wait_for_output(procs["planner"], "self-heal 1: healed", timeout=60)
         if args.kill_planner:
             time.sleep(3)  # well into exploration
             group.kill(procs["planner"])
@@ -150,8 +174,6 @@ def test():
         print(f"explored {mission['explored_volume_m3']:.0f} m3, final mode {mission['mode']}; "
               f"wall time {wall:.1f} s from the simulator's start to mission done"
               + (" (DDS-Security on)" if args.secure else ""))
-        if args.secure and mission["explored_volume_m3"] == 0:
-            raise SecureDiscoveryRace("no map data reached the planner (explored 0 m3)")
         if mission["explored_volume_m3"] < args.min_explored:
             raise TestFailure(f"explored volume {mission['explored_volume_m3']:.0f} m3 < {args.min_explored} m3")
         if not os.listdir(f"{out}/report/meshes") or not os.path.exists(f"{out}/report/map.bt"):
@@ -162,6 +184,7 @@ def test():
             raise TestFailure(f"coverage {summary['coverage_percent']:.1f} % < {args.min_coverage} %")
         if args.kill_planner and "hold" not in supervisor.output():
             raise TestFailure("the supervisor did not hold while the planner was gone")
+        return heals(procs)
 
 
-run(test_again_on_the_race)
+run(missions)

@@ -217,14 +217,13 @@ def matrix():
             "mapping": [b("swap_mapping"), "--world", args.world, "--state-dir", f"{out}/mapping"],
             "meshing": [b("swap_meshing"), "--state-dir", f"{out}/meshing"],
             "planner": [b("swap_planner")],
-            "supervisor": [b("swap_supervisor")],
+            # State dirs as deployed: a service that restarts its participant (self-heal) resumes.
+            "supervisor": [b("swap_supervisor"), "--state-dir", f"{out}/supervisor"],
         }
         procs = {n: group.start(n, argv) for n, argv in services.items()}
         sim = group.start("sim", [b("swap_sim"), "--world", args.world, "--out", f"{out}/sim",
-                                  "--real-time-factor", "2", "--lidar-rate", "2"])
+                                  "--real-time-factor", "2", "--lidar-rate", "2", "--state-dir", f"{out}/sim-state"])
         procs["sim"] = sim
-        restart_argv = dict(services, sim=[b("swap_sim"), "--world", args.world, "--out", f"{out}/sim",
-                                           "--real-time-factor", "2", "--lidar-rate", "2"])
         supervisor = procs["supervisor"]
         # Two ground stations (row 9), from the start so that they see the planned paths.
         grounds = {}
@@ -296,16 +295,9 @@ def matrix():
         print(f"robot side ready after {time.monotonic() - t0:.1f} s", flush=True)
 
         def secure_read(label, identity):
-            """An authorised `swapctl status` as `identity`. A participant that Fast DDS 2.9.1's
-            secure discovery race leaves matched without data (README) hears nothing: a new
-            swapctl, a new participant, reads again, twice at most, and says so."""
-            for attempt in range(3):
-                rc, text = ctl(f"{label}-{attempt}", [swapctl, "status", "--timeout", "30"], as_(identity))
-                if rc == 0 or "no mission status" not in text:
-                    break
-                print(f"secure discovery race? {identity}'s status read heard nothing; a new swapctl reads again",
-                      flush=True)
-            return rc, text
+            """An authorised `swapctl status` as `identity` (swapctl itself tries a new participant
+            when the secure discovery race leaves its first one hearing nothing)."""
+            return ctl(label, [swapctl, "status", "--timeout", "30"], as_(identity))
 
         def status(label):
             """Mode and output of an authorised status read (the operator). A new secure participant
@@ -325,20 +317,12 @@ def matrix():
         log_of = lambda: supervisor.output()
         issued = {}  # command kind -> identity printed by swapctl
 
-        def accepted(kind, transient=()):
-            deadline = time.monotonic() + 30
-            attempts = races = 0
-            while True:
+        def accepted(kind, transient=(), patience=30):
+            deadline = time.monotonic() + patience
+            attempts = 0
+            while True:  # only while the mission is not ready for the command (transient answers)
                 attempts += 1
                 rc, text = command(kind, as_("operator"))
-                if rc != 0 and "no supervisor accepts mission commands" in text and races < 2:
-                    # The secure discovery race (README) in the command's direction: this swapctl's
-                    # writer never matched the supervisor. A new swapctl is a new participant.
-                    races += 1
-                    print(f"secure discovery race? swapctl {kind} matched no supervisor; a new swapctl sends it again",
-                          flush=True)
-                    deadline = time.monotonic() + 30
-                    continue
                 if rc == 0 or not any(t in text for t in transient) or time.monotonic() > deadline:
                     break
                 time.sleep(1)
@@ -354,20 +338,8 @@ def matrix():
 
         def row6_start():
             transient = ["heartbeat not alive", "no robot position yet"]
-            try:
-                attempts = accepted("start", transient)
-            except TestFailure:
-                # Fast DDS 2.9.1's secure discovery race (README): the supervisor never hears one
-                # service. The operator's remedy, once: restart that unit.
-                never = re.findall(r"start: (\w+) heartbeat not alive", log_of())
-                if not never:
-                    raise
-                name = {"vehicle": "sim"}.get(never[-1], never[-1])
-                print(f"secure discovery race: the supervisor never heard {name}; restarting it", flush=True)
-                group.kill(procs[name])
-                procs[name] = group.start(f"{name}-restarted", restart_argv[name])
-                group.wait_for_output(procs[name], "ready", timeout=60)
-                attempts = accepted("start", transient)
+            # A service the supervisor never hears heals itself (dds/peer_watch.hpp): 15 s, then 30.
+            attempts = accepted("start", transient, patience=60)
             mode, _ = status("after-start")
             expect(mode in ("exploration", "hole_coverage", "inspection"), f"mode after start is {mode}")
             state["running_mode"] = mode
@@ -445,7 +417,8 @@ def matrix():
             ports = {}
             for label, proc in grounds.items():
                 group.wait_for_output(proc, "listening on http://", timeout=60)
-                ports[label] = int(re.search(r"listening on http://[\d.]+:(\d+)/", proc.output()).group(1))
+                # The last one: a self-heal re-executes swap_ground, and port 0 is a new port each time.
+                ports[label] = int(re.findall(r"listening on http://[\d.]+:(\d+)/", proc.output())[-1])
             state = ground_json(ports["ground"], "/api/state")
             expect(state and state.get("planned_path"), "the ground identity's page shows no planned path")
             expect(state.get("meshes"), "the ground identity's page shows no mesh")

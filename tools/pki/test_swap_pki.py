@@ -229,6 +229,9 @@ class SwapPkiTest(UsageErrors, unittest.TestCase):
         self.assertEqual(writers["swap/mission/command"], {"operator", "alice"})
         # only swap's services beat: an observer or an operator cannot fake a heartbeat
         self.assertEqual(writers["swap/health"], {"sim", "mapping", "planner", "supervisor", "meshing", "ground"})
+        # every service that beats hears the others (self-healing discovery, dds/peer_watch.hpp)
+        readers = {n for n in IDENTITIES if "swap/health" in self.grant(n)["subscribe"]}
+        self.assertLessEqual(writers["swap/health"], readers)
         self.assertEqual(writers["swap/sim/clock"], {"sim"})
         self.assertEqual(writers["swap/semantic/points"], {"mapping"})
         self.assertEqual(self.grant("ground")["publish"], {"swap/health"})

@@ -100,7 +100,11 @@ std::string bar(double fraction, int width) {
   return "[" + std::string(full, '#') + std::string(width - full, '.') + "]";
 }
 
-int status(dds::Participant& p, double timeout_s) {
+/// What status() and command() return when they heard nothing and another participant may
+/// (see freshParticipants).
+constexpr int kHeardNothing = -1;
+
+int status(dds::Participant& p, double timeout_s, bool last = true, double total_s = 0) {
   Listener l(p);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline && !g_interrupted) {
@@ -113,8 +117,9 @@ int status(dds::Participant& p, double timeout_s) {
   }
   std::lock_guard<std::mutex> lock(l.mutex);
   if (!l.last_status) {
+    if (!last) return kHeardNothing;
     std::fprintf(stderr, "swapctl: no mission status on domain %d within %.0f s (is swap_supervisor running?)\n",
-                 p.domain(), timeout_s);
+                 p.domain(), total_s > 0 ? total_s : timeout_s);
     return 1;
   }
   const auto& s = *l.last_status;
@@ -187,7 +192,9 @@ int watch(dds::Participant& p, bool until_done, bool plain) {
 
 // Sends one command and waits for the supervisor's answer in its status (last_command). Exit 0
 // only when the command was accepted; a rejected, undeliverable or unanswered command is an error.
-int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout_s) {
+int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double timeout_s, bool last = true,
+            double total_s = 0) {
+  if (total_s <= 0) total_s = timeout_s;
   const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
   std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> writer;
   try {
@@ -200,7 +207,6 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
   std::mutex mutex;
   std::condition_variable answered;
   std::optional<msgs::mission::CommandReply> reply;
-  const msgs::mission::MissionCommand c = dds::missionCommand(kind, "swapctl");
   const uint64_t id = c.command_id();
   dds::Reader<msgs::mission::MissionStatusPubSubType> status(
       p, dds::topics::kMissionStatus, [&](const msgs::mission::MissionStatus& s, const dds::fdds::SampleInfo&) {
@@ -211,13 +217,15 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
         }
       });
   if (!writer->waitForReaders(1, timeout) || !status.waitForWriters(1, timeout)) {
+    if (!last) return kHeardNothing;
     std::fprintf(stderr, "swapctl: no supervisor accepts mission commands on domain %d within %.0f s "
-                 "(none running, or this identity is not authorised)\n", p.domain(), timeout_s);
+                 "(none running, or this identity is not authorised)\n", p.domain(), total_s);
     return 1;
   }
   std::unique_lock<std::mutex> lock(mutex);
   if (!dds::sendUntilAnswered(*writer, c, lock, answered, [&] { return reply.has_value(); }, timeout)) {
-    std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", timeout_s);
+    if (!last) return kHeardNothing;
+    std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", total_s);
     return 1;
   }
   if (!reply->accepted()) {
@@ -226,6 +234,25 @@ int command(dds::Participant& p, msgs::mission::CommandKind kind, double timeout
   }
   std::printf("accepted (as %s)\n", reply->issuer().c_str());
   return 0;
+}
+
+/// Runs `attempt(participant, seconds, last)` until it hears something. Under DDS-Security a
+/// participant that Fast DDS 2.9.1's secure discovery race left without data never hears the
+/// mission, and a new participant (new GUID, new handshakes) does: after 10 s of silence the
+/// tool tries again with one, within its timeout. Without security, one participant.
+template <class Attempt>
+int freshParticipants(const dds::ParticipantOptions& options, double timeout_s, Attempt attempt) {
+  constexpr double kWindow = 10.0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (int n = 1;; ++n) {
+    dds::Participant p(options);
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const bool last = !p.secure() || left < 2 * kWindow;
+    const int code = attempt(p, last ? std::max(left, 0.1) : kWindow, last);
+    if (code != kHeardNothing || last) return code;
+    std::fprintf(stderr, "swapctl: nothing heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
+                 "discovery race)\n", kWindow, n + 1);
+  }
 }
 
 // One received mesh as meshes/semantic_<id>.ply; false (and a message) when it is skipped.
@@ -461,15 +488,20 @@ int main(int argc, char** argv) {
   options.name = "swapctl";
   options.domain = domain;
   try {
+    if (status->parsed())
+      return swap::freshParticipants(options, timeout_s, [&](auto& p, double t, bool last) { return swap::status(p, t, last, timeout_s); });
+    for (const auto& [sub, kind] : command_of) {
+      if (!sub->parsed()) continue;
+      const auto c = swap::dds::missionCommand(kind, "swapctl");  // one id: acted on once, whoever sends it
+      return swap::freshParticipants(options, timeout_s,
+                                     [&](auto& p, double t, bool last) { return swap::command(p, c, t, last, timeout_s); });
+    }
     swap::dds::Participant participant(options);
-    if (status->parsed()) return swap::status(participant, timeout_s);
     if (watch->parsed()) return swap::watch(participant, until_done, plain);
     if (exporter->parsed()) return swap::exportAll(participant, export_dir, timeout_s);
     record_options.scene = !no_scene;
     if (recorder->parsed()) return swap::recording::record(participant, record_options, swap::g_interrupted);
     if (player->parsed()) return swap::recording::play(participant, play_options, swap::g_interrupted);
-    for (const auto& [sub, kind] : command_of)
-      if (sub->parsed()) return swap::command(participant, kind, timeout_s);
     return 2;
   } catch (const swap::core::ConfigError& e) {
     // A bad environment or identity (SWAP_DOMAIN_ID, SWAP_DDS_PEERS, DDS-Security files).
