@@ -11,11 +11,14 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -178,6 +181,11 @@ Participant::Participant(const ParticipantOptions& options) {
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;
+  // The private key is in this process's memory from now on: no other process of the same user
+  // (another swap service) may read it through /proc/PID/mem, /proc/PID/root or ptrace, and no
+  // core dump may write it out.
+  if (secure_ && prctl(PR_SET_DUMPABLE, 0, 0, 0, 0) != 0)
+    spdlog::warn("DDS-Security: cannot make the process non-dumpable ({})", std::strerror(errno));
   if (options.allow_security) {
     security_state_ = describeSecurity(security);
     if (secure_) spdlog::info("{}", security_state_);

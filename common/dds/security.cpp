@@ -40,16 +40,31 @@ bool validIdentity(const std::string& name) {
   return std::regex_match(name, re);
 }
 
-std::filesystem::path readable(const std::filesystem::path& file, const SecurityOptions& o) {
+std::filesystem::path readable(const std::filesystem::path& file, const SecurityOptions& o,
+                               const std::string& hint = "") {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     const int err = errno;
     throw core::ConfigError(file.string(), "",
                             std::string("cannot read (") + (err ? std::strerror(err) : "unreadable") +
                                 "): DDS security for identity '" + o.identity + "' needs it (SWAP_PKI_DIR=" +
-                                o.pki_dir.string() + ", made by tools/pki/swap_pki.py)");
+                                o.pki_dir.string() + ", made by tools/pki/swap_pki.py)" + hint);
   }
   return file;
+}
+
+// The identity's private key: the unit's credential (systemd LoadCredential=IDENTITY.key:...,
+// which only that unit can read) when there is one, else the PKI directory's key.pem.
+std::filesystem::path privateKey(const SecurityOptions& o) {
+  const std::string credentials = envOr("CREDENTIALS_DIRECTORY", "");
+  if (!credentials.empty()) {
+    const auto credential = std::filesystem::path(credentials) / (o.identity + ".key");
+    // Not a PEM file: the unit's SetCredential= default ("absent"), no key was loaded.
+    std::ifstream in(credential, std::ios::binary);
+    char head[11] = {};
+    if (in.read(head, 10) && std::string(head) == "-----BEGIN") return credential;
+  }
+  return o.pki_dir / "identities" / o.identity / "key.pem";
 }
 
 std::string fileUri(const std::filesystem::path& file) {
@@ -325,7 +340,10 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   const auto permissions_ca = readable(dir / "permissions_ca.pem", o);
   const auto governance = readable(dir / "governance.p7s", o);
   const auto cert = readable(id / "cert.pem", o);
-  const auto key = readable(id / "key.pem", o);
+  // Packaged services keep keys root-only and get their own as a credential (deploy/README.md).
+  const auto key = readable(privateKey(o), o,
+                            "; a packaged service reads it as the systemd credential " + o.identity +
+                                ".key (LoadCredential= in its unit)");
   const auto permissions = readable(id / "permissions.p7s", o);
 
   X509Ptr certificate = loadCertificate(cert);
@@ -397,8 +415,8 @@ std::string describeSecurity(const SecurityOptions& o) {
     subject = " (" + subjectRfc2253(cert.get()) + ")";
   } catch (const core::ConfigError&) {
   }
-  return "DDS-Security on: identity " + o.identity + subject + ", permissions " + (id / "permissions.p7s").string() +
-         ", revocation list " + (o.pki_dir / "identity_crl.pem").string();
+  return "DDS-Security on: identity " + o.identity + subject + ", key " + privateKey(o).string() + ", permissions " +
+         (id / "permissions.p7s").string() + ", revocation list " + (o.pki_dir / "identity_crl.pem").string();
 }
 
 void logFastddsSecurityEvents() {

@@ -37,6 +37,14 @@ constexpr const char* kSelfHealEnv = "SWAP_SELF_HEAL";
 /// restart repairs (a peer without this service's permissions, say) costs little.
 double healGrace(unsigned heals) { return std::min(240.0, 15.0 * static_cast<double>(1u << std::min(heals, 8u))); }
 
+/// Restarts so far, from kSelfHealEnv (0 when not set or malformed).
+unsigned selfHeals() {
+  unsigned heals = 0;
+  long long since = 0;
+  const char* env = std::getenv(kSelfHealEnv);
+  return env && std::sscanf(env, "%u:%lld", &heals, &since) == 2 ? heals : 0;
+}
+
 int64_t epochMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -149,6 +157,10 @@ Service::Service(std::string name, const ServiceArgs& args)
   ParticipantOptions options;
   options.name = name_;
   options.domain = args.domain;
+  // After a self-heal, another participant id than the pid's: other shared-memory ports, in
+  // case what silenced the old participant was its port (a segment it cannot open, say).
+  if (const unsigned heals = selfHeals(); heals > 0)
+    options.participant_id = static_cast<int>((static_cast<unsigned>(getpid()) + 7 * heals) % kParticipantIds);
   participant_ = std::make_unique<Participant>(options);
   impl_->heartbeat = std::make_unique<Writer<swap::msgs::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
   if (participant_->secure()) watchPeers();

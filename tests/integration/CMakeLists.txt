@@ -191,3 +191,8 @@ swap_add_integration_test(integration.record_play test_record_play.py TIMEOUT 30
 swap_add_integration_test(integration.foxglove_live test_foxglove.py TIMEOUT 500 LABELS "ground;interop"
   ARGS --bin $<TARGET_FILE_DIR:swap_foxglove> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
        --node-modules ${SWAP_NODE_MODULES})
+
+# Each service reads its own key only, all as one user: sandboxes as the units set them up.
+swap_add_integration_test(integration.key_isolation test_key_isolation.py TIMEOUT 300 LABELS "security;deploy"
+  ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+       --pki-tool ${PROJECT_SOURCE_DIR}/tools/pki/swap_pki.py)

@@ -894,7 +894,9 @@ IDENTITY_FILES = ("cert.pem", "key.pem", "permissions.p7s", "permissions.xml")
 def cmd_export(a):
     """Copies what the hosts running NAME... need, never a CA key, to OUT (e.g. a staging
     directory that becomes /etc/swap/pki on the robot). With --group, OUT is readable by that
-    group (the services' user, `swap`), keys included (0640); otherwise owner-only."""
+    group (the services' user, `swap`) except the private keys, which stay owner-only (0600):
+    each unit gets its own key as a systemd credential (LoadCredential=), so no service can read
+    another's. Without --group, everything is owner-only."""
     dir_ = Path(a.dir)
     require_pki(dir_)
     out = Path(a.out)
@@ -913,12 +915,12 @@ def cmd_export(a):
             gid = grp.getgrnam(a.group).gr_gid
         except KeyError:
             raise Error(f"no such group '{a.group}'")
-    dmode, kmode = (0o750, 0o640) if gid is not None else (0o700, 0o600)
+    dmode, kmode = (0o750, 0o600) if gid is not None else (0o700, 0o600)
 
     def place(src, dst, mode):
         shutil.copyfile(src, dst)
         os.chmod(dst, mode)
-        if gid is not None:
+        if gid is not None and mode != kmode:
             os.chown(dst, -1, gid)
 
     def mkdir(d):

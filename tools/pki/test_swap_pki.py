@@ -265,6 +265,18 @@ class SwapPkiTest(UsageErrors, unittest.TestCase):
         self.assertEqual((out / "identity_crl.pem").read_text(), (self.dir / "identity_crl.pem").read_text())
         self.assertEqual(run("verify", out, "sim").returncode, 0)
 
+    def test_export_for_the_services_group_keeps_keys_owner_only(self):
+        import grp
+        group = grp.getgrgid(os.getgid()).gr_name  # the test's own: no need for a `swap` group
+        out = self.tmp / "robot-group"
+        run("export", self.dir, out, "mapping", "--group", group)
+        ident = out / "identities" / "mapping"
+        self.assertEqual(stat.S_IMODE(ident.stat().st_mode), 0o750)
+        self.assertEqual(stat.S_IMODE((ident / "cert.pem").stat().st_mode), 0o644)
+        self.assertEqual(stat.S_IMODE((ident / "permissions.p7s").stat().st_mode), 0o644)
+        # each unit gets its own key as a systemd credential: the group never reads one
+        self.assertEqual(stat.S_IMODE((ident / "key.pem").stat().st_mode), 0o600)
+
     # ---- errors: exit 2, one line ----
 
     def test_errors(self):

@@ -152,6 +152,11 @@ int status(dds::Participant& p, double timeout_s, bool last = true, double total
       std::printf("  (sensor lag %.3f s mean, %.3f s max)", hb.first.sensor_lag_mean(), hb.first.sensor_lag_max());
     std::printf("\n");
     if (!hb.first.security().empty()) std::printf("  %s\n", shown(hb.first.security()).c_str());
+    if (!hb.first.heard().empty()) {  // DDS-Security: whom it hears (self-healing discovery)
+      std::string heard;
+      for (const auto& h : hb.first.heard()) heard += (heard.empty() ? "" : ", ") + shown(h);
+      std::printf("  hears %s\n", heard.c_str());
+    }
     // Samples the service refused on receipt, per topic and sender (dds/validation.hpp).
     if (hb.first.rejected() > 0) std::printf("  refused %llu samples\n", static_cast<unsigned long long>(hb.first.rejected()));
     for (const auto& r : hb.first.rejections())
