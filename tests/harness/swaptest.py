@@ -92,6 +92,31 @@ def config_copy(bin_dir, name, out_dir, **overrides):
     return path
 
 
+# ---- DDS-Security: a PKI made with tools/pki/swap_pki.py (tests with --secure)
+
+REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+PKI_TOOL = os.path.join(REPO, "tools", "pki", "swap_pki.py")
+ACCESS_TABLE = os.path.join(REPO, "config", "security", "access.yaml")
+# Every swap process of a mission with its role, and the operator swapctl acts as.
+MISSION_IDENTITIES = [(n, "robot") for n in ["sim", "mapping", "planner", "supervisor"]] + \
+    [("meshing", "ground"), ("ground", "ground"), ("foxglove", "ground"), ("operator", "operator")]
+
+
+def make_pki(directory, identities=MISSION_IDENTITIES, tool=PKI_TOOL):
+    """init + issue (name, role, extra args...) for each identity; TestFailure naming a failed step."""
+    steps = [["init", directory, "--table", ACCESS_TABLE]]
+    steps += [["issue", name, "--role", role, "--dir", directory, *extra] for name, role, *extra in identities]
+    for step in steps:
+        r = subprocess.run([sys.executable, tool] + step, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
+
+
+def secure_env(pki_dir):
+    """The environment of a secure process (each its default identity)."""
+    return {"SWAP_SECURITY": "on", "SWAP_PKI_DIR": pki_dir}
+
+
 def mission_argv(bin_dir, world, out, state=None, duration=600, hold_timeout_s=120):
     """Command lines of a fault-test mission in `world`: every service persisting under `state`
     (default `out`), the simulator at twice the wall clock with a 2 Hz lidar writing to out/sim,

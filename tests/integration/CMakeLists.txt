@@ -177,6 +177,8 @@ endif()
 # swap_ground's web view of a small-world mission in headless Chromium, and its replay of a report.
 swap_add_integration_test(integration.ground_view test_ground_view.py TIMEOUT 240 LABELS ground
   ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml)
+swap_add_integration_test(integration.ground_view_secure test_ground_view.py TIMEOUT 300 LABELS "ground;security"
+  ARGS --bin $<TARGET_FILE_DIR:swap_ground> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml --secure)
 
 # A small-world mission recorded (swapctl record, MCAP) replays (swapctl play) into swapctl status and
 # swap_ground with the live run's final figures, and reads in Foxglove's npm readers (tools/swap deps

@@ -9,6 +9,8 @@ its page on a free port. Checked:
 - bad requests get HTTP errors (malformed or unknown commands 400, unknown paths 404, a huge
   body 413) and swap_ground keeps running;
 - `swap_ground --replay` of the report `swapctl export` wrote serves the same page from files.
+With --secure every process runs with DDS-Security: the page, as the ground identity, still shows
+the planned path and meshes, and its pause goes out as the operator identity (operator_identity).
 Screenshots of both go to the test's directory (ground_live.png, ground_replay.png).
 
     test_ground_view.py --bin DIR --world W [--chromium PATH] [--out DIR]
@@ -25,13 +27,15 @@ import urllib.error
 import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import check, config_copy, http, mission_argv, ProcessGroup, run, start_mission  # noqa: E402
+from swaptest import check, config_copy, http, make_pki, mission_argv, ProcessGroup, run, secure_env, start_mission  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True, help="directory of swap's binaries")
 parser.add_argument("--world", required=True)
 parser.add_argument("--chromium", default=shutil.which("chromium") or "chromium")
 parser.add_argument("--out", help="where the screenshots go (default: the test's log directory)")
+parser.add_argument("--secure", action="store_true",
+                    help="DDS-Security on: the page as the ground identity, its commands as operator_identity")
 args = parser.parse_args()
 
 # Headless Chromium as root (CI) needs --no-sandbox; WebGL comes from SwiftShader (software).
@@ -103,8 +107,13 @@ def test():
         # number to compare) begins within seconds.
         argv["supervisor"][argv["supervisor"].index("--config") + 1] = config_copy(
             args.bin, "supervisor", group.dir, hold_timeout_s=120, exploration_time_s=20, hole_coverage_time_s=10)
+        ground_extra = []
+        if args.secure:
+            make_pki(f"{group.dir}/pki")
+            group.env.update(secure_env(f"{group.dir}/pki"))
+            ground_extra = ["--config", config_copy(args.bin, "ground", group.dir, operator_identity="operator")]
         start_mission(group, argv)
-        ground, port = start_ground(group, "ground", [])
+        ground, port = start_ground(group, "ground", ground_extra)
         t_ground = time.monotonic()
 
         # The API fills from the mission: a mesh with faces, the robot, the map, a planned path,
@@ -121,6 +130,8 @@ def test():
         # while the page and swapctl are compared.
         status, reply = http(port, "/api/command", {"command": "pause"})
         check(status == 200 and reply["accepted"], f"pause from the page: HTTP {status} {reply}")
+        if args.secure:  # the supervisor names the page's operator identity, from its certificate
+            check(reply.get("issuer", "").startswith("CN=operator,"), f"pause from the page: issuer {reply}")
         group.wait_until(lambda: http(port, "/api/state")[1]["mission"]["mode"] == "paused", 15, "mode paused")
         time.sleep(1.0)  # the last mesh revision in flight reaches both readers
 

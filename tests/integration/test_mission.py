@@ -19,7 +19,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, config_copy, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, config_copy, make_pki, run, secure_env  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -38,21 +38,6 @@ parser.add_argument("--pki-tool", default=os.path.join(os.path.dirname(os.path.a
                                                        "tools", "pki", "swap_pki.py"))
 args = parser.parse_args()
 b = lambda name: os.path.join(args.bin, name)
-
-
-def make_pki(directory):
-    """The identities of every process of the mission: robot services, meshing, the operator."""
-    table = os.path.join(os.path.dirname(os.path.abspath(args.pki_tool)), "..", "..", "config", "security",
-                         "access.yaml")
-    steps = [["init", directory] + (["--table", table] if os.path.exists(table) else [])]
-    steps += [["issue", n, "--role", "robot", "--dir", directory] for n in ["sim", "mapping", "planner", "supervisor"]]
-    steps += [["issue", "meshing", "--role", "ground", "--dir", directory],
-              ["issue", "foxglove", "--role", "ground", "--dir", directory],
-              ["issue", "operator", "--role", "operator", "--dir", directory]]
-    for step in steps:
-        r = subprocess.run([sys.executable, args.pki_tool] + step, capture_output=True, text=True)
-        if r.returncode != 0:
-            raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
 
 
 HEAL = re.compile(r"self-heal (\d+): (.*): restarting")
@@ -89,8 +74,8 @@ def test(suffix=""):
     with ProcessGroup(name, env={"SWAP_CLOCK": "sim"}) as group:
         out = group.dir
         if args.secure:
-            make_pki(f"{out}/pki")
-            group.env.update({"SWAP_SECURITY": "on", "SWAP_PKI_DIR": f"{out}/pki"})
+            make_pki(f"{out}/pki", tool=args.pki_tool)
+            group.env.update(secure_env(f"{out}/pki"))
             group.env.pop("SWAP_IDENTITY", None)  # every process its own default identity
             print(f"DDS-Security on, PKI {out}/pki", flush=True)
         services = {
