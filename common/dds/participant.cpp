@@ -178,6 +178,7 @@ Participant::Participant(const ParticipantOptions& options) {
   auto security = options.allow_security ? securityFromEnvironment(options.identity.value_or(defaultIdentity(options.name)))
                                          : SecurityOptions{};
   if (!options.identity_from_environment && options.identity) security.identity = *options.identity;
+  security.domain = domain_;
   if (security.enabled) logFastddsSecurityEvents();
   applySecurity(security, qos);
   secure_ = security.enabled;

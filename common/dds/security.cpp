@@ -239,7 +239,38 @@ void checkIdentity(const std::filesystem::path& ca_file, const std::filesystem::
   }
 }
 
-void checkPermissions(const std::filesystem::path& file, const std::string& content, X509* cert) {
+// Whether a grant's <domains> (<id>N</id>, <id_range><min>A</min><max>B</max></id_range>)
+// hold `domain`; `listed` gets them as text ("17, 20-22").
+bool grantsDomain(const std::string& grant, int domain, std::string& listed) {
+  const std::string domains = between(grant, "<domains>", "</domains>");
+  bool found = false;
+  auto number = [](const std::string& t, int fallback) {
+    try {
+      return t.empty() ? fallback : std::stoi(t);
+    } catch (const std::exception&) {
+      return -1;
+    }
+  };
+  for (size_t at = 0; at < domains.size();) {
+    const auto id = domains.find("<id>", at), range = domains.find("<id_range>", at);
+    if (id == std::string::npos && range == std::string::npos) break;
+    int lo = 0, hi = 0;
+    if (range == std::string::npos || (id != std::string::npos && id < range)) {
+      lo = hi = number(between(domains, "<id>", "</id>", id), -1);
+      at = id + 4;
+    } else {
+      const std::string r = between(domains, "<id_range>", "</id_range>", range);
+      lo = number(between(r, "<min>", "</min>"), 0);
+      hi = number(between(r, "<max>", "</max>"), 232);
+      at = range + 10;
+    }
+    listed += (listed.empty() ? "" : ", ") + (lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi));
+    found = found || (domain >= lo && domain <= hi);
+  }
+  return found;
+}
+
+void checkPermissions(const std::filesystem::path& file, const std::string& content, X509* cert, int domain) {
   const std::string subject = subjectRfc2253(cert);
   const std::time_t now = std::time(nullptr);
   std::string found_out_of_time;
@@ -251,8 +282,15 @@ void checkPermissions(const std::filesystem::path& file, const std::string& cont
     std::time_t nb = 0, na = 0;
     const std::string nb_text = between(grant, "<not_before>", "</not_before>");
     const std::string na_text = between(grant, "<not_after>", "</not_after>");
-    if (grantTime(nb_text, nb) && grantTime(na_text, na) && now >= nb && now <= na) return;
-    found_out_of_time = nb_text + " to " + na_text;
+    if (!grantTime(nb_text, nb) || !grantTime(na_text, na) || now < nb || now > na) {
+      found_out_of_time = nb_text + " to " + na_text;
+      continue;
+    }
+    std::string listed;
+    if (domain < 0 || grantsDomain(grant, domain, listed)) return;
+    invalid(file, "the grant for '" + subject + "' allows domain(s) " + listed + ", not domain " +
+                      std::to_string(domain) + ": an identity of another site or mission (its PKI was made with "
+                      "swap_pki.py init --domain), or SWAP_DOMAIN_ID is not this site's");
   }
   if (!found_out_of_time.empty())
     invalid(file, "the grant for '" + subject + "' is not valid now (valid " + found_out_of_time + ")");
@@ -351,7 +389,7 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   X509Ptr permissions_ca_cert = loadCertificate(permissions_ca);
   verifiedSmime(governance, permissions_ca_cert.get(), permissions_ca);
   checkPermissions(permissions, verifiedSmime(permissions, permissions_ca_cert.get(), permissions_ca),
-                   certificate.get());
+                   certificate.get(), o.domain);
 
   setProperty(qos, "dds.sec.auth.plugin", "builtin.PKI-DH");
   setProperty(qos, "dds.sec.auth.builtin.PKI-DH.identity_ca", fileUri(identity_ca));

@@ -22,6 +22,7 @@ struct SecurityOptions {
   bool enabled = false;
   std::filesystem::path pki_dir = "/etc/swap/pki";
   std::string identity;  ///< the directory name under PKI_DIR/identities, e.g. "mapping"
+  int domain = -1;       ///< the participant's DDS domain, which its grant must allow (-1: not checked)
 };
 
 /// From the environment: SWAP_SECURITY (on|off|1|0|true|false; no default: unset is a
@@ -37,7 +38,7 @@ SecurityOptions securityFromEnvironment(const std::string& default_identity);
 /// "Cannot create participant due to initialization error"): the certificate chains to
 /// identity_ca.pem and is valid now, key.pem belongs to it, governance.p7s and permissions.p7s
 /// verify against permissions_ca.pem, the permissions hold a grant for the certificate's subject
-/// that is valid now. Throws swap::core::ConfigError naming the missing, unreadable or invalid
+/// that is valid now and allows o.domain. Throws swap::core::ConfigError naming the missing, unreadable or invalid
 /// file (or the bad identity name), e.g.
 ///   ".../identities/mapping/cert.pem: certificate rejected: certificate has expired (valid ... to ...)"
 void applySecurity(const SecurityOptions& o, eprosima::fastdds::dds::DomainParticipantQos& qos);

@@ -9,6 +9,9 @@ planner, meshing, supervisor without --auto-start) and then tries, row by row:
                           why; the foreign certificate in a copy of the real PKI: exit 2 locally
   3 expired certificate   exit 2, "expired", names cert.pem
   4 tampered permissions  one byte of the grant flipped: exit 2, names permissions.p7s, signature
+ 10 another site's domain an operator of another site (the same CAs, `init --ca-from`, its grant
+                          for another domain) on this site's domain: exit 2 naming the domains;
+                          valid on its own (the robot side's PKI is made for the test's domain)
   5 no write permission   a valid ground identity (viewer): its abort has no effect, exit 1
   6 authorised operator   start, pause, resume, home: exit 0, the mode follows, the supervisor
                           logs the authenticated identity
@@ -69,9 +72,9 @@ def pki(*argv):
     return r.stdout
 
 
-def make_pki(directory, identities):
-    """init + issue (name, role, extra args...) for each identity."""
-    pki("init", directory, "--table", TABLE)
+def make_pki(directory, identities, init=()):
+    """init (with `init`'s extra args) + issue (name, role, extra args...) for each identity."""
+    pki("init", directory, "--table", TABLE, *init)
     for name, role, *extra in identities:
         pki("issue", name, "--role", role, "--dir", directory, *extra)
 
@@ -202,7 +205,8 @@ def matrix():
             lambda: make_pki(real, [(n, "robot") for n in ["sim", "mapping", "planner", "supervisor"]] +
                              [("meshing", "ground"), ("operator", "operator"), ("viewer", "ground"),
                               ("expired", "operator", "--not-before", "2020-01-01", "--not-after", "2021-01-01"),
-                              ("stolen", "operator"), ("ground", "ground")]),
+                              ("stolen", "operator"), ("ground", "ground")],
+                             init=["--domain", group.domain]),  # the site's domain alone (row 10)
             lambda: make_pki(foreign, [("operator", "operator")]))
         # A laptop keeps the PKI as it was; then its operator identity is revoked, before the
         # robot side starts (Fast DDS reads the revocation list when a participant is created).
@@ -286,9 +290,26 @@ def matrix():
             expect(not problems, "; ".join(problems) + f": '{line}'")
             return f"grant topic '{before}' -> '{after}': exit {rc}: '{line}'"
 
+        def row10():
+            # The same organisation's CAs, another site's domain: it authenticates, and its grant
+            # names the other domain alone.
+            site_b, other = f"{out}/pki-site-b", (group.domain + 1) % 233
+            pki("init", site_b, "--ca-from", real, "--domain", other, "--table", TABLE)
+            pki("issue", "operator", "--role", "operator", "--dir", site_b)
+            rc, line, problems = local_rejection("operator", site_b, f"{site_b}/identities/operator/permissions.p7s",
+                                                 rf"allows domain\(s\) {other}, not domain {group.domain}")
+            # On its own site's domain the same identity is valid: it starts (and finds no mission there).
+            own_rc, own_text = ctl("site-b-own-domain", [swapctl, "status", "--timeout", "2"],
+                                   dict(as_("operator", site_b), SWAP_DOMAIN_ID=str(other)))
+            if own_rc != 1 or "no mission status" not in own_text:
+                problems.append(f"on its own domain {other} it exited {own_rc}: '{first_line(own_text)}'")
+            expect(not problems, "; ".join(problems) + f": '{line}'")
+            return f"exit {rc}: '{line}'; on its own domain {other}: exit {own_rc} (valid, no mission there)"
+
         row(2, "foreign CA (local)", row2_local)
         row(3, "expired certificate", row3)
         row(4, "tampered permissions", row4)
+        row(10, "another site's domain", row10)
 
         for name, p in procs.items():
             group.wait_for_output(p, "ready", timeout=60)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """swap_pki: the DDS-Security PKI of swap (Fast DDS builtin PKI-DH, Access-Control-Permissions).
 
-  swap_pki.py init DIR [--days N] [--table FILE] [--domain N]...
+  swap_pki.py init DIR [--days N] [--table FILE] [--domain N]... [--ca-from SITE_DIR]
                                                       identity CA, permissions CA, signed governance, empty CRL
   swap_pki.py issue NAME --role ROLE [--dir DIR] [--days N] [--not-before ISO] [--not-after ISO] [--force]
                                                       certificate, key and signed permissions of NAME
@@ -661,10 +661,21 @@ def cmd_init(a):
     dir_.mkdir(mode=0o700, parents=True, exist_ok=True)
     os.chmod(dir_, 0o700)
     (dir_ / "identities").mkdir(mode=0o700, exist_ok=True)
-    make_ca(dir_, "identity_ca", "swap identity CA", a.days, "keyCertSign,cRLSign")
-    # The permissions CA signs the S/MIME documents itself: S/MIME verification wants
-    # digitalSignature in its key usage.
-    make_ca(dir_, "permissions_ca", "swap permissions CA", a.days, "keyCertSign,cRLSign,digitalSignature")
+    if a.ca_from:
+        # Another site of the same organisation: its CAs, this site's domains. An identity issued
+        # here authenticates there, and is refused there: its grant names only these domains.
+        src = Path(a.ca_from)
+        for stem in ("identity_ca", "permissions_ca"):
+            for ext, mode in ((".key", 0o600), (".pem", 0o644)):
+                if not (src / f"{stem}{ext}").is_file():
+                    raise Error(f"--ca-from: {src / f'{stem}{ext}'} is missing (a PKI directory made by init)")
+                shutil.copyfile(src / f"{stem}{ext}", dir_ / f"{stem}{ext}")
+                os.chmod(dir_ / f"{stem}{ext}", mode)
+    else:
+        make_ca(dir_, "identity_ca", "swap identity CA", a.days, "keyCertSign,cRLSign")
+        # The permissions CA signs the S/MIME documents itself: S/MIME verification wants
+        # digitalSignature in its key usage.
+        make_ca(dir_, "permissions_ca", "swap permissions CA", a.days, "keyCertSign,cRLSign,digitalSignature")
     shutil.copyfile(table.path, dir_ / "access.yaml")
     os.chmod(dir_ / "access.yaml", 0o644)
     (dir_ / "governance.xml").write_text(governance_xml(domains))
@@ -963,6 +974,8 @@ def main(argv=None):
     s.add_argument("dir", metavar="DIR")
     s.add_argument("--days", type=int, default=CA_DAYS, help=f"CA validity (default {CA_DAYS})")
     s.add_argument("--table", default=str(DEFAULT_TABLE), help="access table (default config/security/access.yaml)")
+    s.add_argument("--ca-from", metavar="SITE_DIR",
+                   help="the CAs of another site's PKI directory (one organisation, one CA, a site per domain)")
     s.add_argument("--domain", action="append", metavar="N",
                    help=f"a domain the PKI serves: N, N,M or N-M; repeatable (default {DOMAIN_MIN}-{DOMAIN_MAX})")
     s = sub.add_parser("issue", help="issue an identity: certificate, key, signed permissions")

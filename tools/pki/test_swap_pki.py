@@ -481,6 +481,18 @@ class DomainTest(UsageErrors, unittest.TestCase):
         self.assertIn("domains:     7\n", r.stdout)
         self.assertIn("domains 7", run("issue", "mapping", "--role", "robot", "--dir", self.dir).stdout)
 
+    def test_a_second_site_shares_the_cas_not_the_domains(self):
+        site_b = self.tmp / "site-b"
+        run("init", site_b, "--ca-from", self.dir, "--domain", "8")
+        for f in ("identity_ca.pem", "permissions_ca.pem"):
+            self.assertEqual((site_b / f).read_bytes(), (self.dir / f).read_bytes(), f)
+        self.assertEqual(stat.S_IMODE((site_b / "identity_ca.key").stat().st_mode), 0o600)
+        run("issue", "operator", "--role", "operator", "--dir", site_b)
+        perm = self.signed(site_b / "identities" / "operator" / "permissions.p7s")
+        self.assertEqual(self.domain_ids(perm.find("permissions/grant/allow_rule/domains")), [("id", "8")])
+        self.assertEqual(run("verify", site_b, "operator").returncode, 0)
+        self.assertUsageError(["init", self.tmp / "site-c", "--ca-from", self.tmp / "nothing"], "--ca-from")
+
     def test_parse_domains(self):
         self.assertEqual(swap_pki.parse_domains(None), list(range(0, 233)))
         self.assertEqual(swap_pki.parse_domains(["1,2", "4", "10-12 200"]), [1, 2, 4, 10, 11, 12, 200])
