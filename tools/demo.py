@@ -222,6 +222,16 @@ def log_tail(path, lines=8):
         return "".join(f.readlines()[-lines:])
 
 
+def estimate_errors(truth, own):
+    """swap's own estimate of each semantic's inspected share (the supervisor's, by its mesh)
+    minus the simulator's ground truth, in points; the planner never sees the truth."""
+    true = {int(s["id"]): s["coverage_percent"] for s in truth or [] if "id" in s}
+    errors = {str(s["id"]): round(100.0 * s["mesh_coverage"] - true[int(s["id"])], 1)
+              for s in own or [] if int(s.get("id", -1)) in true}
+    worst = max(errors.values(), key=abs) if errors else None
+    return {"estimate_error_points": errors, "estimate_error_worst_points": worst}
+
+
 def report(a, out, wall, services):
     sim_summary = json.load(open(os.path.join(out, "sim", "summary.json")))
     rows = list(csv.DictReader(open(os.path.join(out, "sim", "metrics.csv"))))
@@ -266,6 +276,7 @@ def report(a, out, wall, services):
         summary["final_mode"] = m.get("mode")
         summary["semantics"] = m.get("semantics")
         summary["end_reason"] = m.get("end_reason")
+        summary.update(estimate_errors(summary["per_semantic"], summary["semantics"]))
         # Real time: each service's lag behind the sensor (mission clock from a sample's stamp to
         # the end of the service's work on it) and the simulated seconds flown per wall second.
         summary["sensor_lag_s"] = {name: {"mean": v["sensor_lag_mean_s"], "max": v["sensor_lag_max_s"],
@@ -280,6 +291,10 @@ def report(a, out, wall, services):
     print(f"[demo] done in {wall:.0f} s wall: coverage {summary['final_coverage_percent']:.1f} %, "
           f"explored {summary['explored_volume_m3'] or 0:.0f} m3, distance {summary['distance_m'] or 0:.0f} m, "
           f"collisions {summary['collisions']}; report: {out}/summary.json", flush=True)
+    if summary.get("estimate_error_points"):
+        print("[demo] own estimate minus ground truth per semantic [points]: "
+              + ", ".join(f"{k} {v:+.1f}" for k, v in summary["estimate_error_points"].items())
+              + f"; worst {summary['estimate_error_worst_points']:+.1f}", flush=True)
     waits = {k[len("waiting_for_"):]: v for k, v in summary["sim_wall_s"].items() if k.startswith("waiting_for_")}
     if waits:
         print("[demo] the simulator waited " + ", ".join(f"{v:.0f} s for {k}" for k, v in sorted(waits.items())), flush=True)

@@ -189,6 +189,10 @@ def summarise(world, planner, camera, runs, reach):
         mean, std = mean_std(v["values"])
         g["per_semantic"][sid] = {"name": v["name"], "mean": mean, "std": std,
                                   "reachable_percent": (reach or {}).get("semantics", {}).get(sid)}
+    # swap's own estimate against the truth (demo.py estimate_errors): the worst over the runs.
+    worst = [r["summary"].get("estimate_error_worst_points") for r in runs]
+    worst = [w for w in worst if w is not None]
+    g["estimate_error_worst_points"] = max(worst, key=abs) if worst else None
     g["end_reasons"] = [r["summary"].get("end_reason") for r in runs]
     g["run_finals"] = finals
     duration = max(r["curve"][-1][0] for r in runs if r["curve"]) if any(r["curve"] for r in runs) else 0.0
@@ -210,15 +214,16 @@ def fmt(v, digits=1, unit=""):
 
 def table_markdown(groups):
     lines = ["| world | planner | camera | runs | final coverage [%] | of reachable [%] | t 50 % [s] | t 90 % [s] | "
-             "t 95 % [s] | distance [m] | collisions |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "t 95 % [s] | distance [m] | collisions | estimate - truth, worst [points] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for g in groups:
         def t(th):
             mean, n = g[f"time_to_{th}_mean_s"], g[f"time_to_{th}_reached"]
             return fmt(mean, 0) + ("" if n == g["runs"] else f" ({n}/{g['runs']})")
         lines.append(f"| {g['world']} | {g['planner']} | {g['camera']} | {g['runs']} | "
                      f"{fmt(g['final_coverage_mean'])} ± {fmt(g['final_coverage_std'])} | {fmt(g.get('of_reachable_mean'))} | "
-                     f"{t(50)} | {t(90)} | {t(95)} | {fmt(g['distance_mean_m'], 0)} | {g['collisions_total']} |")
+                     f"{t(50)} | {t(90)} | {t(95)} | {fmt(g['distance_mean_m'], 0)} | {g['collisions_total']} | "
+                     f"{'–' if g['estimate_error_worst_points'] is None else format(g['estimate_error_worst_points'], '+.1f')} |")
     lines.append("")
     lines.append("Per semantic (ground truth, mean over runs; reachable share in brackets):")
     lines.append("")

@@ -66,6 +66,19 @@ def test():
                 check(summary["camera"] == "level" and summary["seed"] == k, f"run {k} of {planner}: {summary}")
                 finals.append(summary["final_coverage_percent"])
                 collisions += summary["collisions"]
+            if planner == "swap":
+                # Its own estimate against the truth, per semantic, in every run and the group.
+                worst = []
+                for k in (1, 2):
+                    summary = json.load(open(os.path.join(out, world, f"{planner}-{camera}", f"run{k}", "summary.json")))
+                    errors, truth = summary["estimate_error_points"], {str(t["id"]): t for t in summary["per_semantic"]}
+                    check(errors and set(errors) <= set(truth), f"run {k}: estimate errors {errors}")
+                    for sem in summary["semantics"]:
+                        want = 100 * sem["mesh_coverage"] - truth[str(sem["id"])]["coverage_percent"]
+                        check(abs(errors[str(sem["id"])] - want) < 0.051, f"run {k}: semantic {sem['id']}: {errors}")
+                    worst.append(summary["estimate_error_worst_points"])
+                check(g["estimate_error_worst_points"] == max(worst, key=abs), f"group worst {g} of {worst}")
+                print(f"swap: own estimate minus truth, worst per run {worst} points")
             check(g["runs"] == 2, f"{planner}: {g['runs']} runs")
             check(abs(g["final_coverage_mean"] - statistics.fmean(finals)) < 1e-9, f"{planner}: mean of {finals}")
             check(abs(g["final_coverage_std"] - statistics.stdev(finals)) < 1e-9, f"{planner}: std of {finals}")
