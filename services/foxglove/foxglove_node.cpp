@@ -118,7 +118,13 @@ void FoxgloveNode::subscribeScene() {
       p, dds::topics::kCamera, [&b](const msgs::sensor::CameraView& v, const SampleInfo&) { b.onCamera(v); });
   status_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionStatusPubSubType>>(
       p, dds::topics::kMissionStatus,
-      [&b](const msgs::mission::MissionStatus& s, const SampleInfo&) { b.onStatus(s); });
+      [this, &b](const msgs::mission::MissionStatus& s, const SampleInfo&) {
+        {
+          std::lock_guard<std::mutex> lock(pending_mutex_);
+          if (pending_ && s.last_command().command_id() == pending_->command.command_id()) pending_.reset();
+        }
+        b.onStatus(s);
+      });
   command_reader_ = std::make_unique<dds::Reader<msgs::vehicle::PathCommandPubSubType>>(
       p, dds::topics::kVehicleCommand,
       [&b](const msgs::vehicle::PathCommand& c, const SampleInfo&) { b.onPathCommand(c); });
@@ -129,7 +135,21 @@ void FoxgloveNode::subscribeScene() {
       p, dds::topics::kMapUpdate, [&b](const msgs::mapping::MapUpdate& u, const SampleInfo&) { b.onUpdate(u); });
 }
 
+void FoxgloveNode::resendPending() {
+  std::lock_guard<std::mutex> lock(pending_mutex_);
+  if (!pending_ || !commands_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now >= pending_->deadline) {
+    spdlog::warn("mission command {} unanswered after 10 s", pending_->command.command_id());
+    pending_.reset();
+  } else if (now >= pending_->next) {
+    commands_->write(pending_->command);
+    pending_->next = now + std::chrono::seconds(1);
+  }
+}
+
 void FoxgloveNode::step() {
+  resendPending();
   const uint64_t now = unixNs();
   std::vector<bool> wanted;
   for (const uint32_t id : scene_channels_) wanted.push_back(server_->subscribed(id));
@@ -155,6 +175,11 @@ ClientAnswer FoxgloveNode::onClientMessage(const ClientMessage& m) {
   const auto c = dds::missionCommand(kinds.at(command), "swap_foxglove");
   const uint64_t id = c.command_id();
   if (!commands_->write(c)) return {"not sent: the command could not be written", true};
+  {
+    const auto t = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    pending_ = Pending{c, t + std::chrono::seconds(1), t + std::chrono::seconds(10)};
+  }
   spdlog::info("mission command {} (id {}) from a Foxglove client", command, id);
   return {"sent " + command + " (command " + std::to_string(id) + "); the supervisor answers in swap/mission/status",
           false};

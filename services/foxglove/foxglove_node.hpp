@@ -8,6 +8,8 @@
 // this process's DDS identity (under DDS-Security only an operator's may).
 
 #include <chrono>
+#include <mutex>
+#include <optional>
 #include <memory>
 #include <vector>
 
@@ -46,11 +48,21 @@ class FoxgloveNode : public dds::Node {
   void forwardTopics();
   void subscribeScene();
   ClientAnswer onClientMessage(const ClientMessage& message);
+  /// Writes the command in flight again each second until the supervisor's status answers it
+  /// (its id in last_command) or 10 s pass: a write before the supervisor's reader matched, or
+  /// lost to a pair left silent, is repeated; the supervisor acts on each id once.
+  void resendPending();
 
   dds::Service& service_;
   FoxgloveNodeParams params_;
   std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> commands_;  // with `commands` only
   std::string commands_unavailable_;  // why commands cannot be sent ("" = they can)
+  struct Pending {
+    msgs::mission::MissionCommand command;
+    std::chrono::steady_clock::time_point next, deadline;
+  };
+  std::mutex pending_mutex_;
+  std::optional<Pending> pending_;  // the last command sent, until answered
   std::unique_ptr<Server> server_;  // before the readers: they publish through it
   // The wire's bytes come through a participant of their own: the scene's typed readers of the
   // same topics are in the service's (dds::Participant::rawTopic).
