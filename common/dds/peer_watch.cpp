@@ -30,8 +30,10 @@ void PeerWatch::heartbeat(const std::string& writer, const std::string& service,
   p.heard = heard;
   listed_unheard_.erase(service);
   for (const auto& s : heard) {
-    if (s == self_) p.listed_me = true;
-    else if (!peers_.count(s)) listed_unheard_.try_emplace(s, now);
+    if (s == self_)
+      p.listed_me = true;
+    else if (!peers_.count(s))
+      listed_unheard_.try_emplace(s, now);
   }
 }
 
@@ -48,7 +50,8 @@ std::vector<std::pair<std::string, double>> PeerWatch::silences(double now) cons
   // Hears nobody: heartbeat writers matched, none ever delivered. (One silent writer among
   // others that deliver is left to the rules below: a real service is listed, or lists, and an
   // authorised participant that matches a writer and never writes must not restart everyone.)
-  const bool any_delivered = std::any_of(writers_.begin(), writers_.end(), [](const auto& kv) { return kv.second.delivered; });
+  const bool any_delivered =
+      std::any_of(writers_.begin(), writers_.end(), [](const auto& kv) { return kv.second.delivered; });
   if (!any_delivered && !writers_.empty()) {
     const auto first = std::min_element(writers_.begin(), writers_.end(), [](const auto& a, const auto& b) {
       return a.second.matched_s < b.second.matched_s;
@@ -68,7 +71,8 @@ std::vector<std::pair<std::string, double>> PeerWatch::silences(double now) cons
     const auto listing = std::find_if(peers_.begin(), peers_.end(), [&](const auto& kv) {
       return alive(kv.second, now) && std::count(kv.second.heard.begin(), kv.second.heard.end(), name);
     });
-    if (listing != peers_.end()) out.emplace_back(name + " is heard by " + listing->first + " but never here", since(t));
+    if (listing != peers_.end())
+      out.emplace_back(name + " is heard by " + listing->first + " but never here", since(t));
   }
   return out;
 }

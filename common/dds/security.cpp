@@ -45,10 +45,10 @@ std::filesystem::path readable(const std::filesystem::path& file, const Security
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw core::ConfigError(file.string(), "",
-                            std::string("cannot read (") + (err ? std::strerror(err) : "unreadable") +
-                                "): DDS security for identity '" + o.identity + "' needs it (SWAP_PKI_DIR=" +
-                                o.pki_dir.string() + ", made by tools/pki/swap_pki.py)" + hint);
+    throw core::ConfigError(
+        file.string(), "",
+        std::string("cannot read (") + (err ? std::strerror(err) : "unreadable") + "): DDS security for identity '" +
+            o.identity + "' needs it (SWAP_PKI_DIR=" + o.pki_dir.string() + ", made by tools/pki/swap_pki.py)" + hint);
   }
   return file;
 }
@@ -264,7 +264,8 @@ bool grantsDomain(const std::string& grant, int domain, std::string& listed) {
       hi = number(between(r, "<max>", "</max>"), 232);
       at = range + 10;
     }
-    listed += (listed.empty() ? "" : ", ") + (lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi));
+    listed +=
+        (listed.empty() ? "" : ", ") + (lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi));
     found = found || (domain >= lo && domain <= hi);
   }
   return found;
@@ -289,7 +290,8 @@ void checkPermissions(const std::filesystem::path& file, const std::string& cont
     std::string listed;
     if (domain < 0 || grantsDomain(grant, domain, listed)) return;
     invalid(file, "the grant for '" + subject + "' allows domain(s) " + listed + ", not domain " +
-                      std::to_string(domain) + ": an identity of another site or mission (its PKI was made with "
+                      std::to_string(domain) +
+                      ": an identity of another site or mission (its PKI was made with "
                       "swap_pki.py init --domain), or SWAP_DOMAIN_ID is not this site's");
   }
   if (!found_out_of_time.empty())
@@ -379,9 +381,9 @@ void applySecurity(const SecurityOptions& o, fdds::DomainParticipantQos& qos) {
   const auto governance = readable(dir / "governance.p7s", o);
   const auto cert = readable(id / "cert.pem", o);
   // Packaged services keep keys root-only and get their own as a credential (deploy/README.md).
-  const auto key = readable(privateKey(o), o,
-                            "; a packaged service reads it as the systemd credential " + o.identity +
-                                ".key (LoadCredential= in its unit)");
+  const auto key = readable(
+      privateKey(o), o,
+      "; a packaged service reads it as the systemd credential " + o.identity + ".key (LoadCredential= in its unit)");
   const auto permissions = readable(id / "permissions.p7s", o);
 
   X509Ptr certificate = loadCertificate(cert);

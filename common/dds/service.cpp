@@ -8,10 +8,10 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -37,12 +37,16 @@ constexpr const char* kSelfHealEnv = "SWAP_SELF_HEAL";
 /// restart repairs (a peer without this service's permissions, say) costs little.
 double healGrace(unsigned heals) { return std::min(240.0, 15.0 * static_cast<double>(1u << std::min(heals, 8u))); }
 
-/// Restarts so far, from kSelfHealEnv (0 when not set or malformed).
-unsigned selfHeals() {
+/// What kSelfHealEnv says: restarts so far and when the first silence began ({0, 0}: none).
+struct HealRecord {
   unsigned heals = 0;
-  long long since = 0;
+  long long since_ms = 0;
+};
+HealRecord healRecord() {
+  HealRecord r;
   const char* env = std::getenv(kSelfHealEnv);
-  return env && std::sscanf(env, "%u:%lld", &heals, &since) == 2 ? heals : 0;
+  if (!env || std::sscanf(env, "%u:%lld", &r.heals, &r.since_ms) != 2) return {};
+  return r;
 }
 
 int64_t epochMs() {
@@ -159,7 +163,7 @@ Service::Service(std::string name, const ServiceArgs& args)
   options.domain = args.domain;
   // After a self-heal, another participant id than the pid's: other shared-memory ports, in
   // case what silenced the old participant was its port (a segment it cannot open, say).
-  if (const unsigned heals = selfHeals(); heals > 0)
+  if (const unsigned heals = healRecord().heals; heals > 0)
     options.participant_id = static_cast<int>((static_cast<unsigned>(getpid()) + 7 * heals) % kParticipantIds);
   participant_ = std::make_unique<Participant>(options);
   impl_->heartbeat = std::make_unique<Writer<swap::msgs::health::HeartbeatPubSubType>>(*participant_, topics::kHealth);
@@ -180,15 +184,10 @@ Service::Service(std::string name, const ServiceArgs& args)
 }
 
 void Service::watchPeers() {
-  if (const char* env = std::getenv(kSelfHealEnv)) {
-    unsigned heals = 0;
-    long long since = 0;
-    if (std::sscanf(env, "%u:%lld", &heals, &since) == 2) {
-      impl_->heals = heals;
-      impl_->silent_since_ms = since;
-    }
-    unsetenv(kSelfHealEnv);
-  }
+  const HealRecord record = healRecord();
+  impl_->heals = record.heals;
+  impl_->silent_since_ms = record.since_ms;
+  unsetenv(kSelfHealEnv);
   impl_->peers = std::make_unique<PeerWatch>(name_, PeerWatch::Options{healGrace(impl_->heals), 2.0});
   const auto own = participant_->get().guid().guidPrefix;
   impl_->peer_reader = std::make_unique<Reader<swap::msgs::health::HeartbeatPubSubType>>(
@@ -198,7 +197,8 @@ void Service::watchPeers() {
         // in another's name must not make this one restart.
         if (participant_->senderIdentity(info).rfind("CN=" + defaultIdentity(hb.service()) + ",", 0) != 0) return;
         std::lock_guard<std::mutex> lock(impl_->peer_mutex);
-        impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(), impl_->seconds());
+        impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(),
+                                impl_->seconds());
       },
       Reader<swap::msgs::health::HeartbeatPubSubType>::LivelinessCallback{},
       [this, own](const fdds::SubscriptionMatchedStatus& status) {
@@ -219,8 +219,10 @@ void Service::checkPeers() {
   if (const auto broken = impl_->peers->broken(now)) {
     if (impl_->silent_since_ms == 0) impl_->silent_since_ms = epochMs() - static_cast<int64_t>(1e3 * broken->silent_s);
     ++impl_->heals;
-    spdlog::error("self-heal {}: {}: restarting with a new DDS participant (Fast DDS 2.9.1's secure discovery race)",
-                  impl_->heals, broken->why);
+    spdlog::error(
+        "self-heal {}: {}: restarting with a new DDS participant (a pair left silent, as Fast DDS 2.9.1's "
+        "secure discovery race leaves one)",
+        impl_->heals, broken->why);
     const std::string env = std::to_string(impl_->heals) + ":" + std::to_string(impl_->silent_since_ms);
     setenv(kSelfHealEnv, env.c_str(), 1);
     requestStop(kExitSelfHeal);

@@ -114,8 +114,8 @@ class Service {
  private:
   struct Impl;
   void beat();
-  void watchPeers();   // DDS-Security: the other services' heartbeats (dds/peer_watch.hpp)
-  void checkPeers();   // a pair silent past its grace: stop with kExitSelfHeal
+  void watchPeers();  // DDS-Security: the other services' heartbeats (dds/peer_watch.hpp)
+  void checkPeers();  // a pair silent past its grace: stop with kExitSelfHeal
 
   std::string name_;
   ServiceArgs args_;

@@ -117,8 +117,7 @@ void FoxgloveNode::subscribeScene() {
   camera_reader_ = std::make_unique<dds::Reader<msgs::sensor::CameraViewPubSubType>>(
       p, dds::topics::kCamera, [&b](const msgs::sensor::CameraView& v, const SampleInfo&) { b.onCamera(v); });
   status_reader_ = std::make_unique<dds::Reader<msgs::mission::MissionStatusPubSubType>>(
-      p, dds::topics::kMissionStatus,
-      [this, &b](const msgs::mission::MissionStatus& s, const SampleInfo&) {
+      p, dds::topics::kMissionStatus, [this, &b](const msgs::mission::MissionStatus& s, const SampleInfo&) {
         {
           std::lock_guard<std::mutex> lock(pending_mutex_);
           if (pending_ && s.last_command().command_id() == pending_->command.command_id()) pending_.reset();

@@ -8,9 +8,9 @@
 // this process's DDS identity (under DDS-Security only an operator's may).
 
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <optional>
-#include <memory>
 #include <vector>
 
 #include "core/config.hpp"

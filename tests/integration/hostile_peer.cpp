@@ -344,7 +344,8 @@ int run(const Options& o) {
 }  // namespace swap
 
 int main(int argc, char** argv) {
-  CLI::App app("swap_hostile_peer: malformed and crafted samples to every swap topic, or a half-deaf peer", "swap_hostile_peer");
+  CLI::App app("swap_hostile_peer: malformed and crafted samples to every swap topic, or a half-deaf peer",
+               "swap_hostile_peer");
   swap::Options o;
   app.add_option("--seconds", o.seconds, "[s] for this long")->check(swap::core::positiveNumber());
   app.add_option("--rate", o.rate_hz, "[Hz] samples per second, all topics")->check(swap::core::positiveNumber());

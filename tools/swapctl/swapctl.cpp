@@ -223,8 +223,10 @@ int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double 
       });
   if (!writer->waitForReaders(1, timeout) || !status.waitForWriters(1, timeout)) {
     if (!last) return kHeardNothing;
-    std::fprintf(stderr, "swapctl: no supervisor accepts mission commands on domain %d within %.0f s "
-                 "(none running, or this identity is not authorised)\n", p.domain(), total_s);
+    std::fprintf(stderr,
+                 "swapctl: no supervisor accepts mission commands on domain %d within %.0f s "
+                 "(none running, or this identity is not authorised)\n",
+                 p.domain(), total_s);
     return 1;
   }
   std::unique_lock<std::mutex> lock(mutex);
@@ -255,8 +257,10 @@ int freshParticipants(const dds::ParticipantOptions& options, double timeout_s, 
     const bool last = !p.secure() || left < 2 * kWindow;
     const int code = attempt(p, last ? std::max(left, 0.1) : kWindow, last);
     if (code != kHeardNothing || last) return code;
-    std::fprintf(stderr, "swapctl: nothing heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
-                 "discovery race)\n", kWindow, n + 1);
+    std::fprintf(stderr,
+                 "swapctl: nothing heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
+                 "discovery race)\n",
+                 kWindow, n + 1);
   }
 }
 
@@ -494,12 +498,13 @@ int main(int argc, char** argv) {
   options.domain = domain;
   try {
     if (status->parsed())
-      return swap::freshParticipants(options, timeout_s, [&](auto& p, double t, bool last) { return swap::status(p, t, last, timeout_s); });
+      return swap::freshParticipants(options, timeout_s,
+                                     [&](auto& p, double t, bool last) { return swap::status(p, t, last, timeout_s); });
     for (const auto& [sub, kind] : command_of) {
       if (!sub->parsed()) continue;
       const auto c = swap::dds::missionCommand(kind, "swapctl");  // one id: acted on once, whoever sends it
-      return swap::freshParticipants(options, timeout_s,
-                                     [&](auto& p, double t, bool last) { return swap::command(p, c, t, last, timeout_s); });
+      return swap::freshParticipants(
+          options, timeout_s, [&](auto& p, double t, bool last) { return swap::command(p, c, t, last, timeout_s); });
     }
     swap::dds::Participant participant(options);
     if (watch->parsed()) return swap::watch(participant, until_done, plain);
