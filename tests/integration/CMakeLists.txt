@@ -167,6 +167,12 @@ if(TARGET swap_cyclone_probe)
     ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
          --probe $<TARGET_FILE:swap_cyclone_probe>)
 endif()
+# A third-party driver (Cyclone DDS) feeds a recorded scan to swap_mapping (INTEROP.md input contract).
+if(TARGET swap_cyclone_cloud_feeder)
+  swap_add_integration_test(integration.cloud_feeder test_cloud_feeder.py TIMEOUT 120 LABELS interop
+    ARGS --bin $<TARGET_FILE_DIR:swap_msg_probe> --world ${PROJECT_SOURCE_DIR}/config/worlds/small_test.yaml
+         --feeder $<TARGET_FILE:swap_cyclone_cloud_feeder>)
+endif()
 # A Cyclone DDS program in the place of PX4's Agent: the bridge's PX4 wire, checked by another vendor.
 if(TARGET swap_cyclone_px4_peer)
   swap_add_integration_test(integration.px4_cyclone test_px4_cyclone.py TIMEOUT 120 LABELS "interop;px4"

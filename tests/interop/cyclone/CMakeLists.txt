@@ -22,8 +22,8 @@ message(STATUS "Cyclone DDS ${CycloneDDS_VERSION} found: building swap_cyclone_p
 
 set(SWAP_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../../idl CACHE PATH "swap's IDL files")
 get_filename_component(idl_dir ${SWAP_IDL_DIR} ABSOLUTE)
-# The probe's three topics and every file they include (mission -> planner -> vehicle -> common).
-set(idl_names common vehicle planner mission map semantic)
+# The probe's topics, the feeder's cloud, and every file they include (mission -> planner -> vehicle -> common).
+set(idl_names common vehicle planner mission map semantic sensor)
 set(idl_files)
 foreach(name IN LISTS idl_names)
   list(APPEND idl_files ${idl_dir}/${name}.idl)
@@ -55,6 +55,12 @@ add_executable(swap_cyclone_probe cyclone_probe.c)
 target_link_libraries(swap_cyclone_probe PRIVATE swap_cyclone_msgs m)
 set_target_properties(swap_cyclone_probe PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_compile_options(swap_cyclone_probe PRIVATE -Wall -Wextra)
+
+# swap_cyclone_cloud_feeder: a third-party driver feeding a recorded scan to swap_mapping (issue #35).
+add_executable(swap_cyclone_cloud_feeder cloud_feeder.c)
+target_link_libraries(swap_cyclone_cloud_feeder PRIVATE swap_cyclone_msgs)
+set_target_properties(swap_cyclone_cloud_feeder PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_compile_options(swap_cyclone_cloud_feeder PRIVATE -Wall -Wextra)
 
 # swap_cyclone_px4_peer: a Cyclone DDS program in the place of PX4's Agent (issue #33). Its types
 # are the bridge's own PX4 IDL (idl/px4/) with the modules renamed to px4_msgs::msg::dds_, the
