@@ -190,26 +190,33 @@ void Service::watchPeers() {
   unsetenv(kSelfHealEnv);
   impl_->peers = std::make_unique<PeerWatch>(name_, PeerWatch::Options{healGrace(impl_->heals), 2.0});
   const auto own = participant_->get().guid().guidPrefix;
-  impl_->peer_reader = std::make_unique<Reader<swap::msgs::health::HeartbeatPubSubType>>(
-      *participant_, topics::kHealth,
-      [this](const swap::msgs::health::Heartbeat& hb, const fdds::SampleInfo& info) {
-        // Only a service's own identity speaks for it (as the supervisor checks): a heartbeat
-        // in another's name must not make this one restart.
-        if (participant_->senderIdentity(info).rfind("CN=" + defaultIdentity(hb.service()) + ",", 0) != 0) return;
-        std::lock_guard<std::mutex> lock(impl_->peer_mutex);
-        impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(),
-                                impl_->seconds());
-      },
-      Reader<swap::msgs::health::HeartbeatPubSubType>::LivelinessCallback{},
-      [this, own](const fdds::SubscriptionMatchedStatus& status) {
-        const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle);
-        if (guid.guidPrefix == own) return;  // this service's own writer
-        std::lock_guard<std::mutex> lock(impl_->peer_mutex);
-        if (status.current_count_change > 0)
-          impl_->peers->writerMatched(guidKey(guid), participant_->identityOf(guid), impl_->seconds());
-        else if (status.current_count_change < 0)
-          impl_->peers->writerUnmatched(guidKey(guid));
-      });
+  try {
+    impl_->peer_reader = std::make_unique<Reader<swap::msgs::health::HeartbeatPubSubType>>(
+        *participant_, topics::kHealth,
+        [this](const swap::msgs::health::Heartbeat& hb, const fdds::SampleInfo& info) {
+          // Only a service's own identity speaks for it (as the supervisor checks): a heartbeat
+          // in another's name must not make this one restart.
+          if (participant_->senderIdentity(info).rfind("CN=" + defaultIdentity(hb.service()) + ",", 0) != 0) return;
+          std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+          impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(),
+                                  impl_->seconds());
+        },
+        Reader<swap::msgs::health::HeartbeatPubSubType>::LivelinessCallback{},
+        [this, own](const fdds::SubscriptionMatchedStatus& status) {
+          const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle);
+          if (guid.guidPrefix == own) return;  // this service's own writer
+          std::lock_guard<std::mutex> lock(impl_->peer_mutex);
+          if (status.current_count_change > 0)
+            impl_->peers->writerMatched(guidKey(guid), participant_->identityOf(guid), impl_->seconds());
+          else if (status.current_count_change < 0)
+            impl_->peers->writerUnmatched(guidKey(guid));
+        });
+  } catch (const std::runtime_error& e) {
+    // Permissions issued before the services read each other's heartbeats: run without healing.
+    spdlog::warn("self-healing discovery off: {}; re-issue this identity (swap_pki.py issue {} --force)", e.what(),
+                 defaultIdentity(name_));
+    impl_->peers.reset();
+  }
 }
 
 void Service::checkPeers() {
