@@ -536,4 +536,27 @@ TEST_F(Security, ARevokedCertificateIsRefusedAtStartNamingTheList) {
   EXPECT_TRUE(other.secure());
 }
 
+// Identities issued before the services read each other's heartbeats (a table whose swap/health
+// readers leave the planner out): the service runs, without self-healing, rather than failing.
+TEST_F(Security, AServiceWhosePermissionsPredateSelfHealingStillStarts) {
+  const auto old = dir_.string() + "-old-table";
+  std::filesystem::remove_all(old);
+  const std::string table = old + ".yaml";
+  const std::string tool = std::string("python3 ") + SWAP_SOURCE_DIR + "/tools/pki/swap_pki.py ";
+  ASSERT_EQ(std::system(("sed 's/subscribe: \\[supervisor, sim, vehicle_px4, mapping, planner, /subscribe: [supervisor, "
+                         "sim, vehicle_px4, mapping, /' " + std::string(SWAP_SOURCE_DIR) +
+                         "/config/security/access.yaml > " + table).c_str()),
+            0);
+  ASSERT_EQ(std::system(("grep -q 'vehicle_px4, mapping, meshing' " + table).c_str()), 0) << "the table's line moved";
+  ASSERT_EQ(std::system((tool + "init " + old + " --table " + table + " >/dev/null 2>&1 && " + tool +
+                         "issue planner --role robot --dir " + old + " >/dev/null 2>&1").c_str()),
+            0);
+  setenv("SWAP_PKI_DIR", old.c_str(), 1);
+  dds::ServiceArgs args;
+  args.domain = testOptions().domain;
+  EXPECT_NO_THROW({ dds::Service planner("swap_planner", args); });
+  std::filesystem::remove_all(old);
+  std::filesystem::remove(table);
+}
+
 }  // namespace swap
