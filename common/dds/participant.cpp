@@ -104,6 +104,10 @@ std::string defaultIdentity(const std::string& participant_name) {
   return participant_name == "swapctl" ? "operator" : core::serviceShortName(participant_name);
 }
 
+bool identityOfService(const std::string& identity, const std::string& service) {
+  return identity.rfind("CN=" + defaultIdentity(service) + ",", 0) == 0;
+}
+
 void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos) {
   std::stringstream list(peers);
   for (std::string address; std::getline(list, address, ',');) {

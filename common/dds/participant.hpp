@@ -56,6 +56,9 @@ void addInitialPeers(const std::string& peers, fdds::DomainParticipantQos& qos);
 /// The DDS-Security identity a participant of this name uses by default: "swap_mapping" ->
 /// "mapping", "swapctl" -> "operator" (see config/security/access.yaml).
 std::string defaultIdentity(const std::string& participant_name);
+/// Whether `identity` (a senderIdentity) is the service's own: CN=<defaultIdentity(service)>.
+/// A heartbeat counts only from the identity of the service it names.
+bool identityOfService(const std::string& identity, const std::string& service);
 /// Loads an XML profiles file once per process; throws std::runtime_error naming the file.
 void loadProfiles(const std::filesystem::path& file);
 /// The profiles file that ParticipantOptions{} resolves to.

@@ -196,7 +196,7 @@ void Service::watchPeers() {
         [this](const swap::msgs::health::Heartbeat& hb, const fdds::SampleInfo& info) {
           // Only a service's own identity speaks for it (as the supervisor checks): a heartbeat
           // in another's name must not make this one restart.
-          if (participant_->senderIdentity(info).rfind("CN=" + defaultIdentity(hb.service()) + ",", 0) != 0) return;
+          if (!identityOfService(participant_->senderIdentity(info), hb.service())) return;
           std::lock_guard<std::mutex> lock(impl_->peer_mutex);
           impl_->peers->heartbeat(guidKey(info.sample_identity.writer_guid()), hb.service(), hb.heard(),
                                   impl_->seconds());

@@ -323,7 +323,7 @@ void SupervisorNode::onBeat(const msgs::health::Heartbeat& hb, const dds::fdds::
   if (hb.service() == service_.name()) return;  // our own beat
   if (service_.participant().secure()) {
     const auto identity = service_.participant().senderIdentity(info);
-    if (identity.rfind("CN=" + dds::defaultIdentity(hb.service()) + ",", 0) != 0) {
+    if (!dds::identityOfService(identity, hb.service())) {
       forged_beats_.record(hb.service().substr(0, 64) + " from " + identity);  // names are the sender's: short
       return;
     }

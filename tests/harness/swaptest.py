@@ -102,14 +102,16 @@ MISSION_IDENTITIES = [(n, "robot") for n in ["sim", "mapping", "planner", "super
     [("meshing", "ground"), ("ground", "ground"), ("foxglove", "ground"), ("operator", "operator")]
 
 
-def make_pki(directory, identities=MISSION_IDENTITIES, tool=PKI_TOOL):
-    """init + issue (name, role, extra args...) for each identity; TestFailure naming a failed step."""
-    steps = [["init", directory, "--table", ACCESS_TABLE]]
+def make_pki(directory, identities=MISSION_IDENTITIES, tool=PKI_TOOL, table=ACCESS_TABLE, init=()):
+    """init (with `init`'s extra args) + issue (name, role, extra args...) for each identity;
+    TestFailure naming a failed step."""
+    steps = [["init", directory, "--table", table, *init]]
     steps += [["issue", name, "--role", role, "--dir", directory, *extra] for name, role, *extra in identities]
     for step in steps:
+        step = [str(a) for a in step]
         r = subprocess.run([sys.executable, tool] + step, capture_output=True, text=True)
         if r.returncode != 0:
-            raise TestFailure(f"swap_pki.py {' '.join(step)}: {r.stderr.strip()}")
+            raise TestFailure(f"swap_pki.py {' '.join(step)}: exit {r.returncode}: {r.stderr.strip()}")
 
 
 def secure_env(pki_dir):

@@ -21,7 +21,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
-from swaptest import ProcessGroup, TestFailure, run  # noqa: E402
+from swaptest import ProcessGroup, TestFailure, make_pki, run  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin", required=True)
@@ -67,10 +67,8 @@ def test():
         out = group.dir
         os.chmod(out, 0o755)  # the services' user reaches the PKI and its state directory
         made, host = f"{out}/pki-admin", f"{out}/pki"
-        pki("init", made)
-        for name in ["mapping", "planner", "supervisor"]:
-            pki("issue", name, "--role", "robot", "--dir", made)
-        pki("issue", "operator", "--role", "operator", "--dir", made)
+        make_pki(made, [("mapping", "robot"), ("planner", "robot"), ("supervisor", "robot"), ("operator", "operator")],
+                 tool=args.pki_tool)
         pki("export", made, host, "mapping", "planner", "supervisor", "operator", "--group", GROUP)
         key = lambda identity: f"{host}/identities/{identity}/key.pem"
         for identity in ["mapping", "planner", "supervisor"]:

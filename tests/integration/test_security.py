@@ -30,6 +30,7 @@ would end it, so "mode still paused" and "the supervisor logged no abort" show i
 Each row prints one line of what it saw; the test fails if any row fails.
 """
 import argparse
+import functools
 import os
 import re
 import shutil
@@ -42,6 +43,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "harness"))
 from twohosts import TwoHosts  # noqa: E402
+import swaptest  # noqa: E402
 from swaptest import ProcessGroup, TestFailure, config_copy, http, run  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -72,11 +74,8 @@ def pki(*argv):
     return r.stdout
 
 
-def make_pki(directory, identities, init=()):
-    """init (with `init`'s extra args) + issue (name, role, extra args...) for each identity."""
-    pki("init", directory, "--table", TABLE, *init)
-    for name, role, *extra in identities:
-        pki("issue", name, "--role", role, "--dir", directory, *extra)
+# init + issue, with this test's tool and table
+make_pki = functools.partial(swaptest.make_pki, tool=args.pki_tool, table=TABLE)
 
 
 def copy_public(src, dst):

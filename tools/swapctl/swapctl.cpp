@@ -104,13 +104,15 @@ std::string bar(double fraction, int width) {
 /// (see freshParticipants).
 constexpr int kHeardNothing = -1;
 
-int status(dds::Participant& p, double timeout_s, bool last = true, double total_s = 0) {
+// status() and command() wait `wait_s` with participant `p`; unless it is the `last` one, hearing
+// nothing returns kHeardNothing, else an error naming the whole `timeout_s`.
+int status(dds::Participant& p, double wait_s, bool last, double timeout_s) {
   Listener l(p);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (std::chrono::steady_clock::now() < deadline && !g_interrupted) {
     {
       std::lock_guard<std::mutex> lock(l.mutex);
-      if (l.last_status && std::chrono::steady_clock::now() > deadline - std::chrono::duration<double>(timeout_s) + 1500ms)
+      if (l.last_status && std::chrono::steady_clock::now() > deadline - std::chrono::duration<double>(wait_s) + 1500ms)
         break;
     }
     std::this_thread::sleep_for(50ms);
@@ -119,7 +121,7 @@ int status(dds::Participant& p, double timeout_s, bool last = true, double total
   if (!l.last_status) {
     if (!last) return kHeardNothing;
     std::fprintf(stderr, "swapctl: no mission status on domain %d within %.0f s (is swap_supervisor running?)\n",
-                 p.domain(), total_s > 0 ? total_s : timeout_s);
+                 p.domain(), timeout_s);
     return 1;
   }
   const auto& s = *l.last_status;
@@ -197,10 +199,8 @@ int watch(dds::Participant& p, bool until_done, bool plain) {
 
 // Sends one command and waits for the supervisor's answer in its status (last_command). Exit 0
 // only when the command was accepted; a rejected, undeliverable or unanswered command is an error.
-int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double timeout_s, bool last = true,
-            double total_s = 0) {
-  if (total_s <= 0) total_s = timeout_s;
-  const auto timeout = std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double wait_s, bool last, double timeout_s) {
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(wait_s * 1000));
   std::unique_ptr<dds::Writer<msgs::mission::MissionCommandPubSubType>> writer;
   try {
     writer = std::make_unique<dds::Writer<msgs::mission::MissionCommandPubSubType>>(p, dds::topics::kMissionCommand);
@@ -226,13 +226,13 @@ int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double 
     std::fprintf(stderr,
                  "swapctl: no supervisor accepts mission commands on domain %d within %.0f s "
                  "(none running, or this identity is not authorised)\n",
-                 p.domain(), total_s);
+                 p.domain(), timeout_s);
     return 1;
   }
   std::unique_lock<std::mutex> lock(mutex);
   if (!dds::sendUntilAnswered(*writer, c, lock, answered, [&] { return reply.has_value(); }, timeout)) {
     if (!last) return kHeardNothing;
-    std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", total_s);
+    std::fprintf(stderr, "swapctl: the supervisor did not answer the command within %.0f s\n", timeout_s);
     return 1;
   }
   if (!reply->accepted()) {
