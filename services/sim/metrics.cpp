@@ -57,6 +57,7 @@ std::string summaryJson(const RunSummary& s) {
                   {"failsafes", s.px4->failsafes},
                   {"failsafe_delays_s", s.px4->failsafe_delays_s},
                   {"setpoints_while_released", s.px4->setpoints_while_released},
+                  {"last_setpoint_after_release_s", s.px4->last_setpoint_after_release_s},
                   {"setpoint_interval_ms",
                    {{"count", s.px4->setpoint_intervals},
                     {"p50", s.px4->setpoint_interval_p50_ms},

@@ -46,6 +46,7 @@ struct RunSummary {
     std::string release;
     uint32_t offboard_entries = 0, failsafes = 0;
     uint64_t setpoints_while_released = 0;
+    double last_setpoint_after_release_s = 0;  ///< the latest of those, after PX4 left offboard
     std::vector<double> failsafe_delays_s;  ///< per offboard failsafe: since the stream's last message
     std::vector<std::pair<double, std::string>> events;
     /// Wall-time intervals between the companion's setpoints: count, p50, p99, max [ms], silences.

@@ -83,9 +83,15 @@ void Autopilot::setpoint(const ::px4::common::TrajectorySetpoint_& m, double t) 
   if (released_) {
     if (setpoints_released_ == 0) note(t, "a setpoint arrived after PX4 left offboard");
     ++setpoints_released_;
+    last_released_setpoint_s_ = std::max(last_released_setpoint_s_, t - released_t_);
   }
   sp_ = m;
   has_setpoint_ = true;
+}
+
+void Autopilot::release(double t) {
+  if (!released_) released_t_ = t;
+  released_ = true;
 }
 
 void Autopilot::enter(uint8_t nav_state, double t, const std::string& why) {
@@ -216,7 +222,7 @@ void Autopilot::injectFaults(double now) {
   const auto& f = params_.faults;
   if (f.takeover_at_s >= 0 && t >= f.takeover_at_s && !took_over_) {
     took_over_ = true;
-    if (nav_ == px4::kNavOffboard) released_ = true;
+    if (nav_ == px4::kNavOffboard) release(now);
     intention_ = px4::kNavPosition;
     enter(px4::kNavPosition, now, "pilot takeover");
   }
@@ -236,7 +242,7 @@ void Autopilot::commander(double t) {
   injectFaults(t);
   if (nav_ == px4::kNavOffboard && !offboardSignal(t)) {
     failsafe_ = true;
-    released_ = true;
+    release(t);
     ++failsafes_;
     failsafe_delays_.push_back(t - last_ocm_t_);
     const std::string why = "offboard lost: no OffboardControlMode for COM_OF_LOSS_T, COM_OBL_RC_ACT " +

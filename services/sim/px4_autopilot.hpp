@@ -98,6 +98,9 @@ class Autopilot {
   /// Setpoints that arrived while PX4 had left offboard by itself (takeover, failsafe) and no
   /// switch back was asked: a companion must send none then.
   uint64_t setpointsWhileReleased() const { return setpoints_released_; }
+  /// How long after PX4 left offboard the last of those arrived [s sim]: setpoints already in
+  /// flight when the companion learns of it arrive within its reaction time.
+  double lastReleasedSetpointS() const { return last_released_setpoint_s_; }
   uint32_t offboardEntries() const { return offboard_entries_; }
   uint32_t failsafes() const { return failsafes_; }
   /// Per offboard failsafe: how long after the stream's last OffboardControlMode it began.
@@ -108,6 +111,7 @@ class Autopilot {
   bool offboardSignal(double t) const;
   uint8_t setMode(const ::px4::common::VehicleCommand_& c, double t);
   uint8_t arm(const ::px4::common::VehicleCommand_& c, double t);
+  void release(double t);  // PX4 left offboard by itself
   void enter(uint8_t nav_state, double t, const std::string& why);
   void commander(double t);
   void injectFaults(double t);
@@ -145,6 +149,7 @@ class Autopilot {
   double first_takeoff_ = -1;  // simulated time of the first takeoff; the faults' times count from it
   std::vector<AutopilotEvent> events_;
   uint64_t setpoints_released_ = 0;
+  double released_t_ = 0, last_released_setpoint_s_ = 0;
   uint32_t offboard_entries_ = 0, failsafes_ = 0;
   std::vector<double> failsafe_delays_;
 };

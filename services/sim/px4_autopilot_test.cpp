@@ -131,6 +131,7 @@ TEST(Px4Autopilot, LosingTheStreamTakesTheConfiguredActionAfterComOfLossT) {
   // A companion that goes on sending setpoints now is sending them outside offboard.
   f.run(0.5, true, &f.hover);
   EXPECT_GT(f.ap.setpointsWhileReleased(), 0u);
+  EXPECT_NEAR(f.ap.lastReleasedSetpointS(), 0.55, 0.05);  // the stream's last, 0.5 s on
   EXPECT_EQ(f.ap.navState(), px4::kNavLoiter);  // the stream alone does not bring offboard back
 }
 

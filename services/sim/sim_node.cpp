@@ -510,6 +510,7 @@ void SimNode::writeOutputs() {
       r.offboard_entries = ap.offboardEntries();
       r.failsafes = ap.failsafes();
       r.setpoints_while_released = ap.setpointsWhileReleased();
+      r.last_setpoint_after_release_s = ap.lastReleasedSetpointS();
       r.failsafe_delays_s = ap.failsafeDelays();
       for (const auto& e : ap.events()) r.events.emplace_back(e.t, e.what);
       const auto timing = px4_->setpointTiming();

@@ -208,13 +208,18 @@ def takeover(group, procs, out):
     check(paused, f"no pause in the mission's timeline: {timeline[-3:]}")
     delay = paused[0] - took_over
     print(f"px4 takeover: at t={took_over:.2f} s, the mission paused {delay:.2f} s later; "
-          f"{s['px4']['setpoints_while_released']} setpoints after; mode {mission['mode']}", flush=True)
+          f"{s['px4']['setpoints_while_released']} setpoints after (the last "
+          f"{s['px4']['last_setpoint_after_release_s']:.2f} s after); mode {mission['mode']}", flush=True)
     check(mission["mode"] == "paused", f"mode {mission['mode']}, not paused")
     # Both times are on the simulated clock, stamped one simulation step (20 ms) apart at most: the
     # emulated PX4 stamps the takeover at the end of the step in which it happens, the supervisor
     # its pause with the clock it last received, from the start of that step.
     check(-0.05 <= delay <= 1.0, f"the mission paused {delay:.2f} s after the takeover (not within 0..1 s)")
-    check(s["px4"]["setpoints_while_released"] == 0, f"{s['px4']['setpoints_while_released']} setpoints after it")
+    # Setpoints the bridge wrote before PX4's status reached it still arrive (PX4 ignores them out
+    # of offboard); simulated time runs at most lockstep_lead_s (0.1 s) past each, so a bridge that
+    # stops at once has its last one in within two leads and a step. A bridge that kept on does not.
+    late = s["px4"]["last_setpoint_after_release_s"]
+    check(late <= 0.25, f"setpoints until {late:.2f} s after the takeover: the bridge did not stop")
 
 
 def bridge_kill(group, procs, out):
