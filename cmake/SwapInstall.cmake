@@ -1,7 +1,7 @@
 # Install rules and the Debian package (CPack DEB): `tools/swap package` -> build/<preset>/swap_*.deb.
 #
 #   /usr/bin/swap_*, /usr/bin/swapctl          services and the ground tool
-#   /usr/share/swap/{*.yaml,dds/,worlds/}      read-only data, found at run time as <bin>/../share/swap
+#   /usr/share/swap/{*.yaml,dds/,worlds/,sensors/}  read-only data, found at run time as <bin>/../share/swap
 #   /usr/share/swap/web/                       swap_ground's page and the vendored three.js modules
 #   /usr/share/swap/foxglove/swap-layout.json  a Foxglove layout for swap_foxglove's scene
 #   /etc/swap/*.yaml, /etc/swap/swap.env       conffiles: the site's configuration
@@ -11,13 +11,14 @@ include(GNUInstallDirs)
 set(SWAP_INSTALLED_PROGRAMS swap_sim swap_mapping swap_meshing swap_planner swap_supervisor swap_ground swap_vehicle_px4 swap_foxglove swapctl)
 install(TARGETS ${SWAP_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground vehicle_px4 foxglove)
+# Each service's file, and the robot's range sensor (read by sim, mapping and planner).
+set(SWAP_SERVICE_CONFIGS sim mapping meshing planner supervisor ground vehicle_px4 foxglove sensor)
 foreach(name IN LISTS SWAP_SERVICE_CONFIGS)
   list(APPEND swap_config_files ${PROJECT_SOURCE_DIR}/config/${name}.yaml)
 endforeach()
 install(FILES ${swap_config_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/dds ${PROJECT_SOURCE_DIR}/config/worlds
-                  ${PROJECT_SOURCE_DIR}/config/foxglove DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
+                  ${PROJECT_SOURCE_DIR}/config/foxglove ${PROJECT_SOURCE_DIR}/config/sensors DESTINATION ${CMAKE_INSTALL_DATADIR}/swap)
 # Built by services/ground (the page, three.js from its npm tarball); swap_ground finds it as <data dir>/web.
 install(DIRECTORY ${CMAKE_BINARY_DIR}/share/swap-web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swap/web)
 

@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(sensor)
 add_subdirectory(io)
 add_subdirectory(dds)
 add_subdirectory(map)

@@ -3,8 +3,7 @@ resolution: 0.2               # [m] voxel edge lambda_V (paper, simulation)
 bounds:                       # exploration volume, unless bounds_world names a world file
   min: [-22, -14, 0]
   max: [22, 14, 20]
-max_range: 50                 # [m] longer returns only clear free space
-min_range: 0.3                # [m] shorter returns are dropped (hits on the robot itself)
+sensor: ""                    # the range sensor whose range_m applies (shorter returns dropped, longer only clear free space): "" = sensor.yaml, a preset of sensors/ or a file (--sensor)
 max_points: 262144            # clouds with more points are rejected whole
 threads: 2                    # ray casting threads
 block_pool: true              # the map's nodes (blocks <= 64 B) from swap's pool, without malloc's headers: half the memory (common/core/block_pool.hpp); false = malloc

@@ -33,10 +33,10 @@ exploration:
   homing_speed: 1.5             # [m/s]
   home_reserve_s: 30            # [s]
 
+sensor: ""                      # the range sensor whose field of view the volumetric gain and the hole viewpoints use: "" = sensor.yaml, a preset of sensors/ or a file (--sensor)
+
 gain:
-  depth_hfov_deg: 360           # lidar, paper: 360 x 90 deg
-  depth_vfov_deg: 90
-  depth_range: 8                # [m] gain counted up to here (the lidar's 50 m would be all-seeing)
+  depth_range: 8                # [m] volumetric gain counted up to here, or the sensor's range if shorter (the lidar's 50 m would be all-seeing)
   camera_hfov_deg: 120          # camera, paper: 120 x 90 deg, 7 m
   camera_vfov_deg: 90
   camera_range: 7

@@ -11,14 +11,8 @@ checkpoint_period_s: 0.5     # [s sim] between checkpoints: a restart rolls the 
 vehicle_interface: direct     # direct: fly swap/vehicle/command; px4: an emulated PX4 on PX4's DDS topics, for swap_vehicle_px4 (--vehicle)
 geofence_margin_m: 1.0       # [m] the vehicle beyond the world's bounds by more than this counts as a geofence violation
 
-lidar:
-  horizontal_fov_deg: 360
-  vertical_fov_deg: 90
-  channels: 64
-  points_per_revolution: 1024
-  max_range_m: 50
-  range_noise_sigma_m: 0.0
-  rate_hz: 10
+sensor: ""                   # the range sensor: "" = sensor.yaml (as swap_mapping and swap_planner read it), a preset of sensors/ (os0-128, vlp-16, d455, ...) or a file (--sensor)
+lidar_rate_hz: 0             # [Hz] frames per second; 0 = the sensor's rate_hz (--lidar-rate)
 
 camera:
   horizontal_fov_deg: 120

@@ -40,8 +40,11 @@ def parse_args():
     p.add_argument("--real-time-factor", type=float, default=0.0,
                    help="simulated seconds per wall second; 0 = as fast as the services keep up")
     p.add_argument("--lidar-rate", type=float, default=None,
-                   help="lidar scans per second (default: config/sim.yaml's 10 Hz; a 1850 s mission then takes "
+                   help="range sensor frames per second (default: the sensor's, 10 Hz for the paper's; a 1850 s mission then takes "
                         "about 7 min of wall time on 2 cores, the mapping service's CPU the limit; 2 Hz about 3 min)")
+    p.add_argument("--sensor", default=None,
+                   help="the range sensor of the simulator, mapping and planner: a preset of config/sensors/ "
+                        "(os0-128, os1-64, vlp-16, mid-360, d455) or a file (default: config/sensor.yaml, the paper's)")
     p.add_argument("--foxglove-port", type=int, default=int(os.environ.get("SWAP_FOXGLOVE_PORT", "8765")),
                    help="swap_foxglove's WebSocket port on 127.0.0.1, for Foxglove (0: any free port; "
                         "default $SWAP_FOXGLOVE_PORT, else 8765; -1: do not start it)")
@@ -155,10 +158,11 @@ def main():
     started = time.monotonic()
     print(f"[demo] {a.planner} in {a.world} for {a.duration:.0f} mission seconds, report in {out}", flush=True)
     try:
+        sensor = ["--sensor", a.sensor] if a.sensor else []  # one sensor for all three that read it
         s.start("mapping", [b("swap_mapping"), "--world", a.world, "--state-dir", f"{out}/state/mapping",
-                            "--export-bt", f"{out}/map.bt"])
+                            "--export-bt", f"{out}/map.bt"] + sensor)
         s.start("meshing", [b("swap_meshing"), "--state-dir", f"{out}/state/meshing"])
-        s.start("planner", [b("swap_planner"), "--mode", a.planner])
+        s.start("planner", [b("swap_planner"), "--mode", a.planner] + sensor)
         supervisor = [b("swap_supervisor"), "--auto-start", "--duration", str(a.duration), "--state-dir",
                       f"{out}/state/supervisor"]
         if a.planner != "swap":
@@ -176,7 +180,7 @@ def main():
             print(f"[demo] Foxglove: open connection, Foxglove WebSocket, {url.group(1) if url else '?'}", flush=True)
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
                         f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
-                        "--state-dir", f"{out}/state/sim"]
+                        "--state-dir", f"{out}/state/sim"] + sensor
                 + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate is not None else [])
                 + (["--gimbal", "0:0"] if a.camera == "level" else [])
                 + (["--vehicle", "px4"] if a.vehicle == "px4" else []))

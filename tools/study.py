@@ -4,7 +4,7 @@ camera, several runs each (one after the other: a mission uses both cores), then
 plot of ground-truth coverage over mission time with a band per planner and camera.
 
     tools/swap study [--world W ...] [--planners swap,gbplanner,gbplanner_mod] [--camera level,gimbal]
-                     [--runs N] [--duration S] [--lidar-rate HZ] [--out DIR] [--fresh] [--report-only]
+                     [--runs N] [--duration S] [--sensor NAME] [--lidar-rate HZ] [--out DIR] [--fresh] [--report-only]
 
 Each run is a `tools/swap demo` report directory, OUT/<world>/<planner>-<camera>/run<k> (seed k);
 a run whose summary.json exists is kept unless --fresh, so an interrupted study goes on where it
@@ -38,10 +38,13 @@ def parse_args():
     p.add_argument("--camera", default="level,gimbal", help="comma-separated, of " + ", ".join(CAMERAS))
     p.add_argument("--runs", type=int, default=5, help="runs per planner and camera (seeds 1..N)")
     p.add_argument("--duration", type=float, default=1850.0, help="mission seconds per run")
-    p.add_argument("--lidar-rate", type=float, default=2.0,
-                   help="lidar scans per second in every run (default 2: a run takes about 3 min instead of 7 at "
-                        "the configured 10 Hz, the same for every planner)")
-    p.add_argument("--out", default=os.path.join(ROOT, "out", "study"))
+    p.add_argument("--sensor", default=None,
+                   help="the range sensor of every run, as tools/swap demo --sensor (default: config/sensor.yaml); "
+                        "the report then goes to out/study-<sensor> unless --out")
+    p.add_argument("--lidar-rate", type=float, default=None,
+                   help="range sensor frames per second in every run (default 2, a run takes about 3 min instead "
+                        "of 7 at the paper sensor's 10 Hz, the same for every planner; with --sensor, the sensor's)")
+    p.add_argument("--out", default=None, help="report directory (default out/study, or out/study-<sensor>)")
     p.add_argument("--fresh", action="store_true", help="run again even where a run's report exists")
     p.add_argument("--report-only", action="store_true", help="no missions: aggregate the runs already there")
     p.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin"))
@@ -90,7 +93,8 @@ def run_missions(a):
         started = time.monotonic()
         cmd = [sys.executable, os.path.join(ROOT, "tools/demo.py"), "--bin", a.bin, "--world", w, "--planner", p,
                "--camera", c, "--seed", str(k), "--duration", str(a.duration), "--out", out, "--quiet",
-               "--wall-timeout", str(a.wall_timeout), "--lidar-rate", str(a.lidar_rate)]
+               "--wall-timeout", str(a.wall_timeout)] \
+            + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate else []) + (["--sensor", a.sensor] if a.sensor else [])
         demo = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
             output, _ = demo.communicate()
@@ -295,7 +299,9 @@ def write_report(a, groups):
 
 def main():
     a = parse_args()
-    a.out = os.path.abspath(a.out)
+    if a.lidar_rate is None and not a.sensor:
+        a.lidar_rate = 2.0
+    a.out = os.path.abspath(a.out or os.path.join(ROOT, "out", "study" + (f"-{a.sensor}" if a.sensor else "")))
     if not a.report_only:
         run_missions(a)
     groups = aggregate(a)

@@ -21,7 +21,7 @@ target_link_libraries(swap_mapping_synthetic PUBLIC swap::mapping_core)
 
 # The DDS node and the swap_mapping executable.
 add_library(swap_mapping_node mapping_node.cpp)
-target_link_libraries(swap_mapping_node PUBLIC swap::mapping_core swap::dds swap::map swap::block_pool)
+target_link_libraries(swap_mapping_node PUBLIC swap::mapping_core swap::dds swap::map swap::block_pool PRIVATE swap::sensor)
 add_executable(swap_mapping main.cpp)
 target_link_libraries(swap_mapping PRIVATE swap_mapping_node)
 

@@ -11,5 +11,7 @@ int main(int argc, char** argv) {
        "deltas and snapshots",
        {{"--world", "bounds_world", "exploration bounds from this simulated world file"},
         {"--state-dir", "state_dir", "the map is persisted here and restored at start"},
-        {"--export-bt", "export_bt", "write the map as an OctoMap .bt file on stop"}}});
+        {"--export-bt", "export_bt", "write the map as an OctoMap .bt file on stop"},
+        {"--sensor", "sensor",
+         "the range sensor: a preset of <data dir>/sensors/ (os0-128, vlp-16, d455, ...) or a file"}}});
 }

@@ -14,6 +14,7 @@
 #include "core/world_bounds.hpp"
 #include "map/map_codec.hpp"
 #include "map/map_replica.hpp"
+#include "sensor/range_sensor.hpp"
 
 namespace swap::mapping {
 using namespace swap::map;  // the map codec
@@ -51,8 +52,10 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   // once there and checked at the end.
   auto lo = c.getDoubles("bounds.min", 3);
   auto hi = c.getDoubles("bounds.max", 3);
-  p.filter.max_range_m = c.getDouble("max_range");
-  p.filter.min_range_m = c.getDouble("min_range");
+  // The sensor's range: shorter returns are dropped, longer ones only clear free space.
+  const auto sensor = sensor::loadRangeSensor(c);
+  p.filter.max_range_m = sensor.max_range_m;
+  p.filter.min_range_m = sensor.min_range_m;
   p.filter.max_points = c.getCount("max_points");
   p.stamps.max_age_ns = nanoseconds(c, "stamps.max_age_s");
   p.stamps.reorder_tolerance_ns = nanoseconds(c, "stamps.reorder_tolerance_s");

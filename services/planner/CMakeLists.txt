@@ -16,6 +16,6 @@ swap_add_unit_test(NAME planner_test
   LIBS swap::planner_core)
 
 add_library(swap_planner_node planner_node.cpp)
-target_link_libraries(swap_planner_node PUBLIC swap::planner_core swap::map swap::dds)
+target_link_libraries(swap_planner_node PUBLIC swap::planner_core swap::map swap::dds swap::sensor)
 add_executable(swap_planner main.cpp)
 target_link_libraries(swap_planner PRIVATE swap_planner_node)

@@ -1,6 +1,7 @@
 #include "planner/gain.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -13,8 +14,12 @@ void GainParams::validate() const {
   // The angles are kept in radians but read in degrees (gain.*_deg): checked in degrees, so that an
   // error reads in the unit of the key it names.
   core::ParamCheck()
-      .range("depth_hfov_deg", core::radToDeg(depth_sensor.hfov), {1, 360})
-      .range("depth_vfov_deg", core::radToDeg(depth_sensor.vfov), {1, 180})
+      // The range sensor's field of view is its file's (sensor.yaml), checked there.
+      .rule("depth_sensor",
+            depth_sensor.hfov > 0 && depth_sensor.hfov <= 2 * M_PI + 1e-9 && depth_sensor.vfov > 0 &&
+                depth_sensor.vfov <= M_PI &&
+                std::abs(depth_sensor.elevation) + depth_sensor.vfov / 2 <= M_PI / 2 + 1e-9,
+            "the range sensor's field of view is out of range")
       .range("depth_range", depth_sensor.range, {0.1, 200})
       .range("camera_hfov_deg", core::radToDeg(camera.hfov), {1, 360})
       .range("camera_vfov_deg", core::radToDeg(camera.vfov), {1, 180})
@@ -57,7 +62,7 @@ std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
   const double step = params_.ray_step;
   const int n_el = std::max(1, static_cast<int>(std::round(f.vfov / step)));
   for (int e = 0; e <= n_el; ++e) {
-    const double el = -0.5 * f.vfov + f.vfov * e / n_el;
+    const double el = f.elevation - 0.5 * f.vfov + f.vfov * e / n_el;
     // Fewer azimuth samples towards the poles keeps the spacing on the sphere even.
     const double ring = f.hfov * std::max(0.05, std::cos(el));
     const int n_az = std::max(1, static_cast<int>(std::round(ring / step)));

@@ -18,14 +18,15 @@ namespace swap::planner {
 /// A sensor frustum centred on the robot's heading: hfov = 2 pi is all around.
 struct Frustum {
   double hfov = 2 * M_PI;    ///< [rad]
-  double vfov = M_PI / 2;    ///< [rad], symmetric about the horizontal
+  double vfov = M_PI / 2;    ///< [rad], symmetric about `elevation`
   double range = 8.0;        ///< [m] gain is counted up to here
+  double elevation = 0;      ///< [rad] the field of view's centre above the horizontal (Livox Mid-360: 22.5 deg)
 };
 
 enum class GainKind { kVolumetric, kSurface };
 
 struct GainParams {
-  Frustum depth_sensor;                              ///< for volumetric gain
+  Frustum depth_sensor;                              ///< for volumetric gain: the range sensor's
   Frustum camera{M_PI * 2 / 3, M_PI / 2, 7.0};       ///< for surface gain and camera marks
   double ray_step = 4.0 * M_PI / 180;                ///< [rad] angular spacing of the cast rays
 

@@ -11,14 +11,14 @@
 namespace swap::planner {
 
 void HoleCoverageParams::validate() const {
-  // theta_h_max is read in degrees (theta_h_max_deg). sensor_vfov, edge_max and speed are the gain's
+  // theta_h_max is read in degrees (theta_h_max_deg). sensor, edge_max and speed are the gain's
   // and the exploration's, read and checked there: they go by their field names.
   core::ParamCheck()
       .range("d_v_max", d_v_max, {0.1, 100})
       .range("d_v_min", d_v_min, {0.05, 100})
       .rule("d_v_max", d_v_max > d_v_min, "must be > d_v_min")
       .range("theta_h_max_deg", core::radToDeg(theta_h_max), {1, 180})
-      .above("sensor_vfov", sensor_vfov, 0, M_PI)
+      .above("sensor", sensor.vfov, 0, M_PI)
       .range("samples_per_edge", samples_per_edge, {1, 10000})
       .range("max_edges", max_edges, {1, 100000})
       .range("graph_vertices", graph_vertices, {2, 100000})
@@ -114,7 +114,9 @@ bool seesEdge(const OccupancyGrid& grid, const SemanticModel& semantic, const Ho
   const core::Vec3 d = m - p;
   const double dist = d.norm();
   if (dist > params.d_v_max || dist < 1e-6) return false;
-  if (std::abs(std::asin(std::clamp(d.z() / dist, -1.0, 1.0))) > params.sensor_vfov / 2) return false;
+  // Within the sensor's elevations (its azimuth: the viewpoint is yawed to face the edge).
+  const double elevation = std::asin(std::clamp(d.z() / dist, -1.0, 1.0));
+  if (std::abs(elevation - params.sensor.elevation) > params.sensor.vfov / 2) return false;
   if (holeViewingAngle(semantic, semantic.hole_edges[e], p) >= params.theta_h_max) return false;
   return !occluded(grid, p, m, 0.3);
 }
@@ -132,7 +134,8 @@ std::vector<Candidate> sampleViewpoints(const OccupancyGrid& grid, const Semanti
     for (int s = 0; s < params.samples_per_edge; ++s) {
       const double r = params.d_v_min + u01(rng) * (params.d_v_max - params.d_v_min);
       const double az = 2 * M_PI * u01(rng);
-      const double el = (u01(rng) * 2 - 1) * params.sensor_vfov / 2;
+      // The edge seen from p at elevation -el: within the sensor's elevations.
+      const double el = -params.sensor.elevation + (u01(rng) * 2 - 1) * params.sensor.vfov / 2;
       const core::Vec3 p = m + r * core::Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       if (!grid.inside(p) || !checker.pointFree(p)) continue;
       const double theta = holeViewingAngle(semantic, semantic.hole_edges[e], p);
@@ -237,6 +240,16 @@ HoleCoverageResult HoleCoveragePlanner::plan(const OccupancyGrid& grid, const Se
   for (const auto& s : selected)
     if (s.vertex == target) result.edges_served = s.serves;
   PlannedPath path = pathAlongGraph(g, sp, target, robot_yaw);
+  if (params_.sensor.hfov < 2 * M_PI - 1e-9) {
+    // A sensor that does not see all around faces the edge it was chosen for at the viewpoint.
+    for (const auto& c : candidates)
+      if (c.vertex == target) {
+        const auto& e = semantic.hole_edges[c.edge];
+        const core::Vec3 d = 0.5 * (semantic.vertices[e.v0] + semantic.vertices[e.v1]) - g.position(target);
+        if (d.head<2>().norm() > 1e-6) path.yaws.back() = std::atan2(d.y(), d.x());
+        break;
+      }
+  }
   result.viewpoint = g.position(target);
   result.path = std::move(path);
   result.cost_s = sp.distance[target] / params_.speed;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "planner/collision.hpp"
+#include "planner/gain.hpp"
 #include "planner/graph.hpp"
 #include "planner/plan_types.hpp"
 #include "planner/semantic_model.hpp"
@@ -23,7 +24,7 @@ struct HoleCoverageParams {
   double d_v_max = 4.0;                 ///< [m] farthest viewpoint from its edge
   double d_v_min = 0.8;                 ///< [m] nearest
   double theta_h_max = 75.0 * M_PI / 180;  ///< [rad] theta_H_max (paper: 75 deg)
-  double sensor_vfov = M_PI / 2;        ///< [rad] depth sensor vertical field of view (lidar: 90 deg)
+  Frustum sensor;                          ///< the range sensor's field of view (range unused: d_v_max is)
   int samples_per_edge = 30;
   int max_edges = 150;                  ///< edges evaluated per step (spread over all holes)
   int graph_vertices = 150;             ///< G_H vertices around the robot and the semantic

@@ -61,9 +61,12 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   e.homing_speed = c.getDouble("exploration.homing_speed");
   e.home_reserve_s = c.getDouble("exploration.home_reserve_s");
   e.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the planners take any seed: a file's range
-  p.gain.depth_sensor.hfov = core::degToRad(c.getDouble("gain.depth_hfov_deg"));
-  p.gain.depth_sensor.vfov = core::degToRad(c.getDouble("gain.depth_vfov_deg"));
-  p.gain.depth_sensor.range = c.getDouble("gain.depth_range");
+  // The volumetric gain sees what the range sensor sees, up to depth_range (within its range).
+  p.sensor = sensor::loadRangeSensor(c);
+  p.gain.depth_sensor.hfov = core::degToRad(p.sensor.horizontal_fov_deg);
+  p.gain.depth_sensor.vfov = core::degToRad(p.sensor.verticalFovDeg());
+  p.gain.depth_sensor.elevation = core::degToRad(p.sensor.centreElevationDeg());
+  p.gain.depth_sensor.range = std::min(c.getDouble("gain.depth_range"), p.sensor.max_range_m);
   p.gain.camera.hfov = core::degToRad(c.getDouble("gain.camera_hfov_deg"));
   p.gain.camera.vfov = core::degToRad(c.getDouble("gain.camera_vfov_deg"));
   p.gain.camera.range = c.getDouble("gain.camera_range");
@@ -100,7 +103,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   hc.d_v_max = c.getDouble("hole_coverage.d_v_max");
   hc.d_v_min = c.getDouble("hole_coverage.d_v_min");
   hc.theta_h_max = core::degToRad(c.getDouble("hole_coverage.theta_h_max_deg"));
-  hc.sensor_vfov = p.gain.depth_sensor.vfov;
+  hc.sensor = p.gain.depth_sensor;
   hc.samples_per_edge = c.getWhole("hole_coverage.samples_per_edge");
   hc.max_edges = c.getWhole("hole_coverage.max_edges");
   hc.graph_vertices = c.getWhole("hole_coverage.graph_vertices");
@@ -111,7 +114,7 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
   core::validateConfig(c, [&] { p.exploration.validate(); }, "exploration.");
   core::validateConfig(c, [&] { p.gain.validate(); }, "gain.");
   core::validateConfig(c, [&] { p.inspection.validate(); }, "inspection.");
-  // After the gain and the exploration: its sensor_vfov, edge_max and speed are theirs.
+  // After the gain and the exploration: its sensor, edge_max and speed are theirs.
   core::validateConfig(c, [&] { p.hole_coverage.validate(); }, "hole_coverage.");
   return p;
 }

@@ -19,6 +19,7 @@
 #include "planner/exploration_planner.hpp"
 #include "planner/hole_coverage_planner.hpp"
 #include "planner/inspection_planner.hpp"
+#include "sensor/range_sensor.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
 #include "swap_msgs/semanticPubSubTypes.h"
@@ -31,6 +32,8 @@ enum class PlannerMode { kSwap, kGbplanner, kGbplannerMod };
 
 struct PlannerNodeParams {
   PlannerMode mode = PlannerMode::kSwap;
+  sensor::RangeSensor
+      sensor;  ///< the robot's range sensor (sensor.yaml): the gain's and hole viewpoints' field of view
   ExplorationParams exploration;
   CollisionParams collision;
   GainParams gain;

@@ -22,7 +22,7 @@ add_library(swap_sim_core
 add_library(swap::sim_core ALIAS swap_sim_core)
 target_include_directories(swap_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(swap_sim_core
-  PUBLIC Eigen3::Eigen swap::core swap::io
+  PUBLIC Eigen3::Eigen swap::core swap::io swap::sensor
   PRIVATE embree TBB::tbb yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_features(swap_sim_core PUBLIC cxx_std_17)
 

@@ -2,7 +2,7 @@
 //   swap_sim --world W --path P.csv --out DIR   offline replay of a path (see replay.hpp)
 //   swap_sim --world W --describe               the world's semantics and reachability as JSON
 //   swap_sim [--config F] [--domain N] [--world W] [--duration S] [--out DIR] [--seed N]
-//            [--real-time-factor F] [--lidar-rate HZ] [--gimbal MIN:MAX] [--state-dir DIR]
+//            [--real-time-factor F] [--sensor NAME] [--lidar-rate HZ] [--gimbal MIN:MAX] [--state-dir DIR]
 //            [--vehicle direct|px4] [--px4-release v1.15|v1.16]
 //                                               the simulated robot over DDS
 #include <algorithm>
@@ -29,9 +29,13 @@ int main(int argc, char** argv) {
         {"--out", "output_dir", "metrics.csv and summary.json written here on stop"},
         {"--seed", "seed", "lidar noise seed"},
         {"--real-time-factor", "real_time_factor", "simulated seconds per wall second; 0 = unpaced"},
-        {"--lidar-rate", "lidar.rate_hz", "[Hz] lidar scan rate"},
-        {"--gimbal", "vehicle.gimbal_pitch_range_deg", "MIN:MAX camera pitch range [deg] (0:0 = a level camera)", false, ':'},
+        {"--sensor", "sensor",
+         "the range sensor: a preset of <data dir>/sensors/ (os0-128, vlp-16, d455, ...) or a file"},
+        {"--lidar-rate", "lidar_rate_hz", "[Hz] range sensor frames per second (default: the sensor's)"},
+        {"--gimbal", "vehicle.gimbal_pitch_range_deg", "MIN:MAX camera pitch range [deg] (0:0 = a level camera)", false,
+         ':'},
         {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"},
-        {"--vehicle", "vehicle_interface", "direct (fly swap's path commands) or px4 (an emulated PX4 for swap_vehicle_px4)"},
+        {"--vehicle", "vehicle_interface",
+         "direct (fly swap's path commands) or px4 (an emulated PX4 for swap_vehicle_px4)"},
         {"--px4-release", "px4.release", "the emulated PX4's release: v1.15 or v1.16"}}});
 }

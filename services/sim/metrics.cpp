@@ -32,23 +32,24 @@ std::string summaryJson(const RunSummary& s) {
                          {"coverage_percent", 100.0 * (it == s.per_semantic.end() ? 0.0 : it->second.fraction())}});
   }
   nlohmann::ordered_json doc = {{"world", s.world},
-                                      {"path", s.path},
-                                      {"mode", s.mode},
-                                      {"completed", s.completed},
-                                      {"duration_s", s.duration_s},
-                                      {"distance_m", s.distance_m},
-                                      {"collisions", s.collisions},
-                                      {"start_in_collision", s.start_in_collision},
-                                      {"coverage_percent", 100.0 * s.coverage_fraction},
-                                      {"camera_frames", s.camera_frames},
-                                      {"camera_rate_hz", s.camera_rate_hz},
-                                      {"lidar_rate_hz", s.lidar_rate_hz},
-                                      {"l_max_m", s.l_max_m},
-                                      {"seed", s.seed},
-                                      {"semantics", semantics},
-                                      {"wall_s", s.wall_s},
-                                      {"vehicle", s.vehicle},
-                                      {"geofence_violations", s.geofence_violations}};
+                                {"path", s.path},
+                                {"mode", s.mode},
+                                {"completed", s.completed},
+                                {"duration_s", s.duration_s},
+                                {"distance_m", s.distance_m},
+                                {"collisions", s.collisions},
+                                {"start_in_collision", s.start_in_collision},
+                                {"coverage_percent", 100.0 * s.coverage_fraction},
+                                {"camera_frames", s.camera_frames},
+                                {"camera_rate_hz", s.camera_rate_hz},
+                                {"lidar_rate_hz", s.lidar_rate_hz},
+                                {"sensor", s.sensor},
+                                {"l_max_m", s.l_max_m},
+                                {"seed", s.seed},
+                                {"semantics", semantics},
+                                {"wall_s", s.wall_s},
+                                {"vehicle", s.vehicle},
+                                {"geofence_violations", s.geofence_violations}};
   if (s.px4) {
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (const auto& [t, what] : s.px4->events) events.push_back({{"t", t}, {"event", what}});

@@ -34,6 +34,7 @@ struct RunSummary {
   size_t camera_frames = 0;
   double camera_rate_hz = 0.0;
   double lidar_rate_hz = 0.0;
+  std::string sensor;  ///< the range sensor's name (sensor.yaml's, or a preset's)
   double l_max_m = 0.0;
   uint64_t seed = 0;
   std::vector<SemanticInfo> semantics;

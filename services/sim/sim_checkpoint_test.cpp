@@ -17,8 +17,8 @@ World smallWorld() { return loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/wo
 
 SimulatorParams smallParams() {
   SimulatorParams p;
-  p.lidar.channels = 8;
-  p.lidar.points_per_revolution = 64;
+  p.lidar.sensor.channels = 8;
+  p.lidar.sensor.columns = 64;
   return p;
 }
 

@@ -118,6 +118,7 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   sim_start_ = sim_->time();
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
                sim_->world().semantics().size(), sim_->coverage().lMax());
+  spdlog::info("range sensor {}", params_.sim.lidar.sensor.describe());
 }
 
 SimNode::~SimNode() {
@@ -233,7 +234,7 @@ void SimNode::publishScan() {
   msg.header().frame_id("world");
   msg.header().seq(scan.seq);
   msg.sensor_pose(poseMsg(scan.sensor_pose));
-  msg.max_range(static_cast<float>(params_.sim.lidar.max_range_m));
+  msg.max_range(static_cast<float>(params_.sim.lidar.sensor.max_range_m));
   auto& xyz = msg.xyz();
   xyz.resize(3 * scan.size());
   msg.semantic().resize(scan.size());
@@ -396,7 +397,7 @@ void SimNode::stepOnce() {
   }
   if (t + kEps >= next_scan_) {
     publishScan();
-    next_scan_ += 1.0 / params_.sim.lidar.rate_hz;
+    next_scan_ += 1.0 / params_.sim.lidar.sensor.rate_hz;
   }
   if (t + kEps >= next_frame_) {
     publishCamera();
@@ -529,7 +530,8 @@ void SimNode::writeOutputs() {
     summary.coverage_fraction = sim_->coverage().coveredFraction();
     summary.camera_frames = sim_->cameraFrames();
     summary.camera_rate_hz = params_.sim.camera.rate_hz;
-    summary.lidar_rate_hz = params_.sim.lidar.rate_hz;
+    summary.lidar_rate_hz = params_.sim.lidar.sensor.rate_hz;
+    summary.sensor = params_.sim.lidar.sensor.name;
     summary.l_max_m = sim_->coverage().lMax();
     summary.seed = params_.sim.lidar.seed;
     summary.semantics = sim_->world().semantics();

@@ -11,15 +11,9 @@ SimulatorParams SimulatorParams::fromConfig(const core::Config& c) {
   SimulatorParams p;
   // The sensors', the vehicle's and the coverage's ranges are their validate()'s, declared once
   // there and checked below under each one's section.
-  auto& l = p.lidar;
-  l.horizontal_fov_deg = c.getDouble("lidar.horizontal_fov_deg");
-  l.vertical_fov_deg = c.getDouble("lidar.vertical_fov_deg");
-  l.channels = c.getWhole("lidar.channels");
-  l.points_per_revolution = c.getWhole("lidar.points_per_revolution");
-  l.max_range_m = c.getDouble("lidar.max_range_m");
-  l.range_noise_sigma_m = c.getDouble("lidar.range_noise_sigma_m");
-  l.rate_hz = c.getDouble("lidar.rate_hz");
-  l.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the lidar takes any seed: a file's range
+  p.lidar.sensor = sensor::loadRangeSensor(c);
+  if (const double rate = c.getDouble("lidar_rate_hz", {0, 100}); rate > 0) p.lidar.sensor.rate_hz = rate;
+  p.lidar.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the sensor takes any seed: a file's range
   auto& cam = p.camera;
   cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg");
   cam.vertical_fov_deg = c.getDouble("camera.vertical_fov_deg");
@@ -39,7 +33,6 @@ SimulatorParams SimulatorParams::fromConfig(const core::Config& c) {
   p.coverage.max_incidence_deg = c.getDouble("coverage.theta_i_max_deg");
   p.coverage.max_element_area_m2 = c.getDouble("coverage.max_element_area_m2");
   p.threads = static_cast<int>(c.getInt("threads", {0, 256}));
-  core::validateConfig(c, [&] { p.lidar.validate(); }, "lidar.");
   core::validateConfig(c, [&] { p.camera.validate(); }, "camera.");
   core::validateConfig(c, [&] { p.vehicle.validate(); }, "vehicle.");
   core::validateConfig(c, [&] { p.coverage.validate(); }, "coverage.");
@@ -48,7 +41,9 @@ SimulatorParams SimulatorParams::fromConfig(const core::Config& c) {
 
 Simulator::Simulator(World world, SimulatorParams params) : world_(std::move(world)), params_(std::move(params)) {
   caster_ = std::make_unique<RayCaster>(world_.soup, params_.threads);
-  lidar_ = std::make_unique<Lidar>(*caster_, params_.lidar);
+  std::vector<int32_t> labels;
+  for (const auto& s : world_.semantics()) labels.push_back(s.id);
+  lidar_ = std::make_unique<Lidar>(*caster_, params_.lidar, std::move(labels));
   camera_ = std::make_unique<CameraModel>(params_.camera);
   params_.vehicle.validate();
   checker_ = std::make_unique<CollisionChecker>(*caster_, params_.vehicle.box_size);

@@ -12,8 +12,8 @@ World smallWorld() { return loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/wo
 
 TEST(Simulator, StepsScansAndFramesWithoutAClock) {
   SimulatorParams p;
-  p.lidar.channels = 16;
-  p.lidar.points_per_revolution = 256;
+  p.lidar.sensor.channels = 16;
+  p.lidar.sensor.columns = 256;
   Simulator sim(smallWorld(), p);
   EXPECT_FALSE(sim.startInCollision());
   EXPECT_DOUBLE_EQ(sim.time(), 0.0);

@@ -61,7 +61,8 @@ def check_package(deb, root):
             raise TestFailure(f"{f} is not a conffile")
     for path in (["usr/bin/" + s for s in SERVICES + ["swapctl"]] +
                  ["usr/share/swap/dds/swap_profiles.xml", "usr/share/swap/worlds/small_test.yaml",
-                  "etc/swap/planner.yaml", "lib/systemd/system/swap-robot.target",
+                  "etc/swap/planner.yaml", "etc/swap/sensor.yaml", "usr/share/swap/sensors/vlp-16.yaml",
+                  "lib/systemd/system/swap-robot.target",
                   "lib/systemd/system/swap-ground.target", "lib/systemd/system/swap-sim.target",
                   "lib/systemd/system/swap-foxglove.service",
                   "etc/swap/vehicle_px4.yaml", "etc/swap/foxglove.yaml", "usr/share/swap/foxglove/swap-layout.json",

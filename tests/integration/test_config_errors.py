@@ -1,6 +1,6 @@
 """A service stops at start with exit code 2 and one line naming the key for: malformed YAML,
-an unknown key, a missing key, an out-of-range value, a bad command-line option, and an
-environment without SWAP_SECURITY (a lost /etc/swap/swap.env must not give unsecured services)."""
+an unknown key, a missing key, an out-of-range value, a bad command-line option, an unknown
+range sensor or a bad sensor file (the services that read it), and an environment without SWAP_SECURITY (a lost /etc/swap/swap.env must not give unsecured services)."""
 import argparse
 import os
 import subprocess
@@ -68,6 +68,13 @@ def test():
     expect_refused("out of range", out_of_range, f"key '{NUMERIC_KEY}': must be in")
     expect_refused("bad option", VALID, "--domain: Value 999 not in range", extra=["--domain", "999"])
     expect_refused("no SWAP_SECURITY", VALID, "key 'SWAP_SECURITY': is not set", unset=["SWAP_SECURITY"])
+    if any(line.startswith("sensor:") for line in TOP_LEVEL):  # a service that reads the range sensor
+        expect_refused("unknown sensor", VALID, "key 'sensor': 'vlp-61' is neither a preset", extra=["--sensor", "vlp-61"])
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            f.write("name: mine\npattern: spinning\nhorizontal_fov_deg: 360\nelevation_deg: [-15, 15]\n"
+                    "channels: 0\ncolumns: 1024\nrange_m: [0.3, 50]\nrate_hz: 10\n")
+        expect_refused("bad sensor file", VALID, f"{f.name}: key 'channels': must be in", extra=["--sensor", f.name])
+        os.unlink(f.name)
 
 
 run(test)

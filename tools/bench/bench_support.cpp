@@ -77,11 +77,11 @@ void printJson(const Json& j, int indent) {
   std::fflush(stdout);
 }
 
-SimLidarSource::SimLidarSource(const std::string& world_file, size_t scans, Path path)
+SimLidarSource::SimLidarSource(const std::string& world_file, size_t scans, Path path, sensor::RangeSensor sensor)
     : world_(sim::loadWorld(world_file)),
       caster_(world_.soup),
-      lidar_(caster_, sim::LidarParams{}),
-      name_("swap_sim lidar in " + world_file + (path == Path::kFlight ? " (10 Hz flight)" : "")),
+      lidar_(caster_, sim::LidarParams{sensor}),
+      name_("swap_sim " + sensor.name + " in " + world_file + (path == Path::kFlight ? " (10 Hz flight)" : "")),
       poses_(path == Path::kFlight ? flightPoses(world_, caster_, scans) : lidarPoses(world_, caster_, scans)) {}
 
 mapping::RawCloud SimLidarSource::scan(size_t i) const { return toRawCloud(lidar_.scan(poses_[i], i), maxRangeM()); }

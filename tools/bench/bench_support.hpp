@@ -163,19 +163,20 @@ class WorldMap {
   mapping::Integrator integrator_;
 };
 
-/// The simulator's lidar in a world, from lidarPoses(): the mapping core's scan source for
-/// benchmarks on real scene geometry.
+/// The simulator's range sensor (default: the paper's lidar) in a world, from lidarPoses(): the
+/// mapping core's scan source for benchmarks on real scene geometry.
 class SimLidarSource : public mapping::ScanSource {
  public:
   /// Scans on the survey path (lidarPoses: far apart, mostly new space each) or a 10 Hz flight
   /// (flightPoses: overlapping, as the mapping service meets them in a mission).
   enum class Path { kSurvey, kFlight };
-  SimLidarSource(const std::string& world_file, size_t scans, Path path = Path::kSurvey);
+  SimLidarSource(const std::string& world_file, size_t scans, Path path = Path::kSurvey,
+                 sensor::RangeSensor sensor = {});
   std::string name() const override { return name_; }
   size_t scanCount() const override { return poses_.size(); }
   mapping::RawCloud scan(size_t i) const override;
   mapping::Bounds bounds() const override;
-  double maxRangeM() const override { return lidar_.params().max_range_m; }
+  double maxRangeM() const override { return lidar_.params().sensor.max_range_m; }
 
  private:
   sim::World world_;

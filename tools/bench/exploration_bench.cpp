@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   const auto poses = lidarPoses(world, caster, size_t(stages.back()));
   std::fprintf(stderr, "%zu lidar poses\n", poses.size());
 
-  WorldMap map(world, lidar.params().max_range_m, resolution);
+  WorldMap map(world, lidar.params().sensor.max_range_m, resolution);
 
   const core::Aabb bounds{world.bounds.min(), world.bounds.max()};
   planner::OccupancyGrid grid(bounds, resolution);

@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
   const sim::Lidar lidar(caster, sim::LidarParams{});
   const auto poses = lidarPoses(world, caster, scans);
 
-  WorldMap map(world, lidar.params().max_range_m, resolution);
+  WorldMap map(world, lidar.params().sensor.max_range_m, resolution);
   for (size_t i = 0; i < poses.size(); ++i) map.integrate(lidar.scan(poses[i], i, 0.0, 2));
   const core::Aabb bounds{world.bounds.min(), world.bounds.max()};
   planner::OccupancyGrid grid(bounds, resolution);

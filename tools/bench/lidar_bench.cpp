@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     const double build_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
     LidarParams params;
-    params.range_noise_sigma_m = 0.01;
+    params.sensor.noise.sigma_m = 0.01;
     const Lidar lidar(caster, params);
 
     // Poses spread over the free space of the exploration volume, at flying heights.

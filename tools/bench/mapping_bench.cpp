@@ -1,7 +1,7 @@
 // Benchmark: stock OcTree::insertPointCloud versus swap's Integrator on the same scan sequence,
 // each into its own fresh tree in the same order. Prints one JSON object on stdout.
 //
-//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W | --synthetic]
+//   swap_bench_mapping [--scans N] [--threads T] [--seed S] [--world W [--sensor NAME] | --synthetic]
 //                      [--path survey|flight] [--heap-reserve-mb MB] [--block-pool B] [--json]
 //
 // Scans come from the simulator's lidar (64 x 1024, 360 x 90 deg, 50 m) in the default world:
@@ -50,10 +50,12 @@ using swap::bench::median;
 using swap::bench::msSince;
 using swap::bench::Json;
 
-std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world, bool flight) {
+std::unique_ptr<ScanSource> makeSource(size_t scans, uint32_t seed, const std::string& world, bool flight,
+                                       const std::string& sensor) {
   if (world.empty()) return SyntheticLidarSource::plantPath(scans, seed);
   using Path = swap::bench::SimLidarSource::Path;
-  return std::make_unique<swap::bench::SimLidarSource>(world, scans, flight ? Path::kFlight : Path::kSurvey);
+  return std::make_unique<swap::bench::SimLidarSource>(world, scans, flight ? Path::kFlight : Path::kSurvey,
+                                                       swap::sensor::loadRangeSensor(sensor));
 }
 
 /// A variant's run in its own process: its series and its maps (saved by name).
@@ -155,10 +157,15 @@ int runBench(int argc, char** argv) {
   app.add_option("--path", path, "lidar poses in the world: survey (far apart, new space) or flight (10 Hz at 2 m/s)")
       ->check(CLI::IsMember({"survey", "flight"}))
       ->excludes(synthetic_option);
+  std::string sensor;
+  app.add_option("--sensor", sensor,
+                 "the simulated range sensor in the world: a preset (os0-128, vlp-16, d455, ...) "
+                 "or a file; default: sensor.yaml, the paper's 64 x 1024 lidar")
+      ->excludes(synthetic_option);
   if (const auto code = swap::core::parseCommandLine(app, argc, argv)) return *code;
   if (synthetic) world.clear();
 
-  std::unique_ptr<ScanSource> source = makeSource(scans, seed, world, path == "flight");
+  std::unique_ptr<ScanSource> source = makeSource(scans, seed, world, path == "flight", sensor);
   const double max_range = source->maxRangeM();
   std::fprintf(stderr, "generating %zu scans from %s...\n", scans, source->name().c_str());
   std::vector<RawCloud> clouds;
