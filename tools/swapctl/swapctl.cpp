@@ -243,7 +243,7 @@ int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double 
   return 0;
 }
 
-/// Runs `attempt(participant, seconds, last)` until it hears something. Under DDS-Security a
+/// Runs `attempt(participant, seconds, last)` until it hears what it needs. Under DDS-Security a
 /// participant that Fast DDS 2.9.1's secure discovery race left without data never hears the
 /// mission, and a new participant (new GUID, new handshakes) does: after 10 s of silence the
 /// tool tries again with one, within its timeout. Without security, one participant.
@@ -258,7 +258,7 @@ int freshParticipants(const dds::ParticipantOptions& options, double timeout_s, 
     const int code = attempt(p, last ? std::max(left, 0.1) : kWindow, last);
     if (code != kHeardNothing || last) return code;
     std::fprintf(stderr,
-                 "swapctl: nothing heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
+                 "swapctl: not all heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
                  "discovery race)\n",
                  kWindow, n + 1);
   }
@@ -366,7 +366,11 @@ nlohmann::json missionJson(const msgs::mission::MissionStatus& s, const Heartbea
   return mission;
 }
 
-int exportAll(dds::Participant& p, const std::filesystem::path& dir, double timeout_s) {
+// Waits `wait_s` with participant `p` for the mission's latched state; unless it is the `last`
+// participant, an incomplete one (no status, no map, or fewer meshes than the status says are
+// meshed) returns kHeardNothing, for a new participant to try: under DDS-Security one pair that
+// Fast DDS 2.9.1's discovery race left silent would otherwise cost the export that part.
+int exportAll(dds::Participant& p, const std::filesystem::path& dir, double wait_s, bool last) {
   namespace fs = std::filesystem;
   std::mutex mutex;
   std::map<uint16_t, msgs::semantic::SemanticMesh> meshes;
@@ -389,9 +393,10 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
   // then until neither a new mesh, a new mesh writer nor a new service's heartbeat has come for
   // 1.5 s; at most the timeout.
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   auto last_new = Clock::now();
   std::size_t seen = 0;
+  bool complete = false;
   while (Clock::now() < deadline && !g_interrupted) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto mesh_writers = static_cast<std::size_t>(mesh_reader.matchedWriters());
@@ -402,8 +407,10 @@ int exportAll(dds::Participant& p, const std::filesystem::path& dir, double time
     std::size_t meshed = 0;
     for (const auto& s : l.last_status->semantics()) meshed += s.phase() != msgs::mission::SEMANTIC_DETECTED;
     if (!l.last_status->semantics().empty() && mesh_writers == 0) continue;
-    if (meshes.size() >= meshed && Clock::now() - last_new > std::chrono::milliseconds(1500)) break;
+    complete = meshes.size() >= meshed;
+    if (complete && Clock::now() - last_new > std::chrono::milliseconds(1500)) break;
   }
+  if (!complete && !last && !g_interrupted) return kHeardNothing;
   fs::create_directories(dir / "meshes");
   std::lock_guard<std::mutex> lock(mutex);
   std::lock_guard<std::mutex> lock2(l.mutex);
@@ -506,9 +513,12 @@ int main(int argc, char** argv) {
       return swap::freshParticipants(
           options, timeout_s, [&](auto& p, double t, bool last) { return swap::command(p, c, t, last, timeout_s); });
     }
+    if (exporter->parsed())
+      return swap::freshParticipants(
+          options, timeout_s, [&](auto& p, double t, bool last) { return swap::exportAll(p, export_dir, t, last); });
     swap::dds::Participant participant(options);
     if (watch->parsed()) return swap::watch(participant, until_done, plain);
-    if (exporter->parsed()) return swap::exportAll(participant, export_dir, timeout_s);
+
     record_options.scene = !no_scene;
     if (recorder->parsed()) return swap::recording::record(participant, record_options, swap::g_interrupted);
     if (player->parsed()) return swap::recording::play(participant, play_options, swap::g_interrupted);
