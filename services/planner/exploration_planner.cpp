@@ -286,6 +286,10 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   // Local graph: RRG in the local box.
   const Graph local = sampleLocalGraph(checker, root_p, grid.bounds(), params_, rng_);
   result.local_vertices = local.size();
+  if (local.size() < 2 && tryTurnInPlace(grid, request, result)) {
+    result.compute_s = seconds(start);
+    return result;
+  }
   if (local.size() < 2 && frontiers_.empty()) {
     result.outcome = PlanOutcome::kNoPath;
     result.reason = "no collision-free vertex could be sampled around the robot";
@@ -296,14 +300,39 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
   const auto gains = localGains(local, sp, request.yaw);
   const LocalScores scores = scoreLocalPaths(local, sp, gains, root_p, request.yaw);
   rememberFrontiers(grid, local, sp, gains, scores.order, global_root);
-  if (tryLocalTargets(grid, request, validator, local, sp, scores, global_root, result)) {
+  if (tryLocalTargets(grid, request, validator, local, sp, scores, global_root, result) ||
+      tryTurnInPlace(grid, request, result)) {
     result.compute_s = seconds(start);
+    result.local_vertices = local.size();
     return result;
   }
   result = globalStage(grid, request, checker, global_root);
   result.local_vertices = local.size();
   result.compute_s = seconds(start);
   return result;
+}
+
+bool ExplorationPlanner::tryTurnInPlace(const OccupancyGrid& grid, const ExplorationRequest& request,
+                                        ExplorationResult& result) {
+  // The range sensor's (volumetric) gain only: the surface-gain baseline stays the paper's.
+  const double hfov = gain_params_.depth_sensor.hfov;
+  if (kind_ != GainKind::kVolumetric || hfov >= 2 * M_PI - 1e-9 || !std::isfinite(request.yaw)) return false;
+  // Yaws a quarter of the field of view apart, beyond the one it already looks along.
+  const int n = std::max(4, static_cast<int>(std::ceil(2 * M_PI / (hfov / 4))));
+  std::vector<core::Vec3> positions(size_t(n - 1), request.position);
+  std::vector<double> yaws;
+  for (int k = 1; k < n; ++k) yaws.push_back(core::wrapAngle(request.yaw + 2 * M_PI * k / n));
+  const auto gains = evaluator_->evaluate(positions, yaws, kind_);
+  const auto best = std::max_element(gains.begin(), gains.end()) - gains.begin();
+  if (gainMeasure(gains[size_t(best)], grid) < minLocalGain()) return false;
+  result.outcome = PlanOutcome::kFound;
+  result.path.points = {request.position, request.position};
+  result.path.yaws = {request.yaw, yaws[size_t(best)]};
+  result.gain = gains[size_t(best)];
+  constexpr double kTurnRate = M_PI / 3;  // [rad/s] a multirotor's usual yaw rate limit, for the cost alone
+  result.cost_s = std::abs(core::wrapAngle(yaws[size_t(best)] - request.yaw)) / kTurnRate;
+  result.frontiers = frontierCount();
+  return true;
 }
 
 std::vector<double> ExplorationPlanner::localGains(const Graph& local, const ShortestPaths& sp, double yaw) {

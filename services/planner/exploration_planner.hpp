@@ -101,6 +101,9 @@ class ExplorationPlanner {
   /// Gain in cells as m^3 of unknown space (volumetric) or m^2 of unseen surface (surface gain).
   double gainMeasure(double cells, const OccupancyGrid& grid) const;
   double minLocalGain() const;
+  /// A sensor that does not see all around (a depth camera) first turns where it stands when that
+  /// sees more than the local graph offers: the best yaw's gain, if at least the minimum.
+  bool tryTurnInPlace(const OccupancyGrid& grid, const ExplorationRequest& request, ExplorationResult& result);
   double frontierGain() const;
   int connectToGlobal(const core::Vec3& p, const CollisionChecker& checker);
   PlannedPath pathAlong(const Graph& g, const std::vector<int>& vertices) const;

@@ -70,6 +70,34 @@ TEST(ExplorationPlanner, ATraversedTourJoinsTheGraphAroundIt) {
   EXPECT_LT(home, 1.5 * straight) << "tour " << length << " m, straight " << straight << " m";
 }
 
+TEST(ExplorationPlanner, ANarrowSensorTurnsWhereItStandsFirst) {
+  // Only a 1.2 m cube around the robot is known free, too small for a vertex 0.6 m away (edge_min)
+  // with unknown space counted free within 0.5 m: a depth camera (87 deg) turns on the spot to
+  // see more; a lidar all around has nothing to turn to.
+  octomap::OcTree tree(0.2);
+  testmaps::fill(tree, Vec3(4.4, 4.4, 1.4), Vec3(5.6, 5.6, 2.6), false);
+  const auto grid = testmaps::gridOf(tree, {Vec3(0, 0, 0), Vec3(10, 10, 4)});
+  ExplorationParams params;
+  params.local_half_extent = Vec3(5, 5, 1.5);
+  GainParams gain;
+  gain.depth_sensor = {core::degToRad(87), core::degToRad(58), 6.0, 0.0};
+  CollisionParams collision;
+  collision.clear_radius = 0.5;
+  ExplorationPlanner camera(params, collision, gain, GainKind::kVolumetric);
+  const auto turn = camera.plan(grid, request(Vec3(5, 5, 2), 0.3, 1e6));
+  ASSERT_EQ(turn.outcome, PlanOutcome::kFound) << turn.reason;
+  ASSERT_EQ(turn.path.points.size(), 2u);
+  EXPECT_EQ(turn.path.points[0], Vec3(5, 5, 2));
+  EXPECT_EQ(turn.path.points[1], Vec3(5, 5, 2));
+  EXPECT_DOUBLE_EQ(turn.path.yaws[0], 0.3);
+  EXPECT_GE(std::abs(core::wrapAngle(turn.path.yaws[1] - 0.3)), core::degToRad(87) / 4 - 1e-9);
+  EXPECT_GT(turn.gain, 0);
+  ExplorationPlanner lidar(params, collision, GainParams{}, GainKind::kVolumetric);
+  const auto around = lidar.plan(grid, request(Vec3(5, 5, 2), 0.3, 1e6));
+  EXPECT_FALSE(around.outcome == PlanOutcome::kFound && around.path.points.size() == 2 &&
+               around.path.points[0] == around.path.points[1]);
+}
+
 TEST(ExplorationPlanner, NothingLeftMeansNoGain) {
   octomap::OcTree tree(0.2);
   testmaps::fill(tree, Vec3(0, 0, 0), Vec3(8, 4, 4), false);
