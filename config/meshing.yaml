@@ -2,6 +2,7 @@
 leaf: 0.2                     # [m] subsampling voxel before AFSR (sets the mesh resolution)
 max_edge_length_factor: 4.0   # AFSR never makes an edge longer than factor * max(leaf, point spacing): gaps stay holes
 min_points: 10                # fewer subsampled points: no mesh (a diagnostic instead)
+smoothing_neighbours: 24      # each subsampled point moved onto a jet fitted to this many nearest (a noisy sensor's thick shell thins to its surface); 0 = none
 holes:
   min_perimeter: 1.0          # [m] smaller gaps are ignored
   min_edges: 4

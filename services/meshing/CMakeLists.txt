@@ -12,6 +12,7 @@ set(SWAP_MESHING_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_library(swap_meshing_cgal OBJECT afsr_reconstructor.cpp)
 target_include_directories(swap_meshing_cgal PRIVATE ${SWAP_MESHING_INCLUDE_ROOT})
 target_link_libraries(swap_meshing_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
+target_compile_definitions(swap_meshing_cgal PRIVATE CGAL_EIGEN3_ENABLED)  # jet fitting (jet_smooth_point_set)
 set_target_properties(swap_meshing_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(swap_meshing_pcl OBJECT subsampler.cpp)

@@ -7,12 +7,13 @@
 //  - boost/core/swap.hpp calls an unqualified swap(); if namespace swap is already declared the
 //    call is ambiguous. Third-party headers therefore come before our own header here.
 #undef CGAL_USE_GMPXX
+#include "meshing/afsr_reconstructor.hpp"
+
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/exceptions.h>
-
-#include "meshing/afsr_reconstructor.hpp"
+#include <CGAL/jet_smooth_point_set.h>
 
 #include <algorithm>
 #include <chrono>
@@ -114,6 +115,25 @@ void validate(const AfsrParams& params) {
     throw std::invalid_argument("AfsrParams.max_edge_spacing_factor must be finite (<= 0 disables it)");
   }
   if (params.min_points < 4) throw std::invalid_argument("AfsrParams.min_points must be >= 4");
+}
+
+std::vector<Eigen::Vector3f> jetSmooth(const std::vector<Eigen::Vector3f>& points, int neighbours) {
+  if (neighbours <= 0 || points.size() <= static_cast<std::size_t>(neighbours)) return points;
+  std::vector<Point> cgal_points;
+  cgal_points.reserve(points.size());
+  for (const auto& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
+  try {
+    CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(cgal_points, static_cast<unsigned int>(neighbours));
+  } catch (const std::exception&) {  // CGAL's precondition failures and bad_alloc: keep the points
+    return points;
+  }
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f q(float(cgal_points[i].x()), float(cgal_points[i].y()), float(cgal_points[i].z()));
+    out.push_back(q.allFinite() ? q : points[i]);  // a degenerate fit (collinear neighbours) stays put
+  }
+  return out;
 }
 
 ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& points, const AfsrParams& params) {

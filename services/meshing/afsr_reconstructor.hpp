@@ -54,6 +54,12 @@ struct ReconstructionResult {
   double afsr_ms = 0.0;     ///< advancing front on that triangulation
 };
 
+/// Moves every point onto a quadric (jet) fitted to its `neighbours` nearest points (CGAL's
+/// jet_smooth_point_set): the shell of noisy returns a surface leaves, several voxels thick for a
+/// stereo camera's far range, thins to the surface before AFSR meshes it. Fewer points than
+/// neighbours + 1, or a failed fit, leave the points as they are.
+std::vector<Eigen::Vector3f> jetSmooth(const std::vector<Eigen::Vector3f>& points, int neighbours);
+
 /// Runs Delaunay + AFSR on points; never throws for bad geometry (returns a status instead).
 ReconstructionResult reconstructSurface(const std::vector<Eigen::Vector3f>& points, const AfsrParams& params);
 

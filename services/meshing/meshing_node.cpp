@@ -44,6 +44,7 @@ MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c) {
   m.leaf_m = toFloat(c.getDouble("leaf"));
   m.max_edge_length_factor = toFloat(c.getDouble("max_edge_length_factor"));
   m.min_points = c.getCount("min_points");
+  m.smoothing_neighbours = static_cast<int>(c.getInt("smoothing_neighbours", {0, 200}));
   m.holes.min_perimeter_m = c.getDouble("holes.min_perimeter");
   m.holes.min_edges = c.getCount("holes.min_edges");
   p.r_min_px_per_cm2 = c.getDouble("coverage.r_min_px_per_cm2", {1e-4, 1e6});

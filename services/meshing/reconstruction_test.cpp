@@ -1,16 +1,16 @@
-#include "meshing/semantic_mesher.hpp"
-
-#include "core/geometry.hpp"
-#include "core/params.hpp"
-#include "meshing/test_shapes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <thread>
+
+#include "core/geometry.hpp"
+#include "core/params.hpp"
+#include "meshing/semantic_mesher.hpp"
+#include "meshing/test_shapes.hpp"
 
 namespace swap::meshing {
 namespace {
@@ -200,6 +200,37 @@ TEST(Reconstruction, NoisyPlaneStillMeshes) {
   for (const auto& n : snap->mesh.face_normals) up += n.z() > 0.9f;  // within ~25 deg
   EXPECT_GE(static_cast<double>(up), 0.95 * snap->mesh.faces.size()) << up << " of " << snap->mesh.faces.size();
   EXPECT_NEAR(snap->mesh.surfaceArea(), 4.0, 0.6);
+}
+
+// A stereo camera's far returns: 8 cm noise spreads a plane over several 0.2 m voxel layers.
+TEST(Reconstruction, JetSmoothingThinsANoisyShellAndKeepsACleanShape) {
+  std::mt19937 rng(4);
+  std::normal_distribution<float> noise(0.0f, 0.08f);
+  std::uniform_real_distribution<float> unit(0.0f, 4.0f);
+  std::vector<Eigen::Vector3f> plane;
+  for (int i = 0; i < 40000; ++i) plane.emplace_back(unit(rng), unit(rng), noise(rng));
+  auto rmsOffPlane = [](const Mesh& m) {
+    double sum = 0;
+    for (const auto& v : m.vertices) sum += double(v.z()) * v.z();
+    return std::sqrt(sum / double(m.vertices.size()));
+  };
+  double rms[2] = {0, 0};
+  for (int smooth : {0, 1}) {
+    MesherParams params;
+    params.meshing.leaf_m = 0.2f;
+    params.meshing.smoothing_neighbours = smooth ? 24 : 0;
+    SemanticMesher mesher(params);
+    mesher.addPoints(1, plane, Eigen::Vector3f(2, 2, 5));
+    ASSERT_EQ(mesher.remesh(1).status, ReconstructionStatus::kOk);
+    rms[smooth] = rmsOffPlane(mesher.snapshot(1)->mesh);
+  }
+  EXPECT_LT(rms[1], 0.5 * rms[0]) << "rms off the plane " << rms[0] << " m unsmoothed, " << rms[1] << " m smoothed";
+  // A clean sphere's points stay on it (a quadric fits a sphere locally), and too few points to
+  // fit stay where they are.
+  const auto sphere = testing::sampleSphere({0, 0, 0}, 1.0f, 2000, 0.0f, 3);
+  for (const auto& p : jetSmooth(sphere.points, 24)) EXPECT_NEAR(p.norm(), 1.0f, 0.01f);
+  const std::vector<Eigen::Vector3f> few(sphere.points.begin(), sphere.points.begin() + 10);
+  EXPECT_EQ(jetSmooth(few, 24), few);
 }
 
 TEST(Subsampler, SplitsExtentsThatOverflowPclVoxelIndex) {

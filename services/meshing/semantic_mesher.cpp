@@ -31,6 +31,7 @@ void validate(const MeshingParams& params) {
       .rule("merge_radius_factor", params.merge_radius_factor >= 0.0f && params.merge_radius_factor < 1.0f,
             "must be in [0, 1)")
       .range("min_points", static_cast<double>(params.min_points), {4, 1e6})
+      .range("smoothing_neighbours", params.smoothing_neighbours, {0, 200})
       .range("holes.min_perimeter", params.holes.min_perimeter_m, {0, 1e3})
       .done();
   AfsrParams afsr;
@@ -77,6 +78,7 @@ MeshBuild buildMesh(const OrientedCloud& cloud, const MeshingParams& params) {
   build.input_points = cloud.size();
 
   OrientedCloud sub = voxelDownsample(cloud, params.leaf_m);
+  if (params.smoothing_neighbours > 0) sub.points = jetSmooth(sub.points, params.smoothing_neighbours);
   if (params.merge_radius_factor > 0.0f) sub = mergeClosePoints(sub, params.merge_radius_factor * params.leaf_m);
   build.subsampled_points = sub.size();
   build.timings.subsample_ms = msSince(start);

@@ -41,6 +41,9 @@ struct MeshingParams {
   /// After the voxel grid, centroids closer than factor * leaf_m are merged (see
   /// mergeClosePoints: surfaces along voxel planes otherwise mesh as a zig-zag). 0 disables.
   float merge_radius_factor = 0.5f;
+  /// Before the merge, each centroid moves onto a jet fitted to this many nearest ones (jetSmooth:
+  /// a noisy sensor's thick shell of returns thins to its surface). 0 disables.
+  int smoothing_neighbours = 0;
   double radius_ratio_bound = 5.0;  ///< AFSR, CGAL default; see AfsrParams
   double beta_rad = 0.52;           ///< AFSR, CGAL default; see AfsrParams
   std::size_t min_points = 10;      ///< fewer subsampled points: kTooFewPoints, no mesh
