@@ -13,6 +13,14 @@ geofence_margin_m: 1.0       # [m] the vehicle beyond the world's bounds by more
 
 sensor: ""                   # the range sensor: "" = sensor.yaml (as swap_mapping and swap_planner read it), a preset of sensors/ (os0-128, vlp-16, d455, ...) or a file (--sensor)
 lidar_rate_hz: 0             # [Hz] frames per second; 0 = the sensor's rate_hz (--lidar-rate)
+label_noise: -1              # share of semantic points the simulated segmentation gets wrong, half unlabelled, half another semantic's (--label-noise); -1 = the sensor file's
+
+odometry:                    # the pose estimate's error, as a SLAM front end's (vehicle direct); 0 = the truth
+  drift_percent: 0           # [% of distance flown] position drift, its direction turning every wander_m
+  yaw_drift_deg_per_100m: 0  # yaw drift (it also bends the position as the robot flies on)
+  position_noise_m: 0        # white noise on every estimate (1 sigma)
+  yaw_noise_deg: 0
+  wander_m: 50
 
 camera:
   horizontal_fov_deg: 120

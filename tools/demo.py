@@ -45,6 +45,11 @@ def parse_args():
     p.add_argument("--sensor", default=None,
                    help="the range sensor of the simulator, mapping and planner: a preset of config/sensors/ "
                         "(os0-128, os1-64, vlp-16, mid-360, d455) or a file (default: config/sensor.yaml, the paper's)")
+    p.add_argument("--odometry-drift", type=float, default=None,
+                   help="the pose estimate's drift in %% of the distance flown (config/sim.yaml odometry; default 0)")
+    p.add_argument("--label-noise", type=float, default=None,
+                   help="%% of semantic points the segmentation gets wrong, half unlabelled, half mislabelled "
+                        "(default: the sensor's, 0 for the paper's)")
     p.add_argument("--foxglove-port", type=int, default=int(os.environ.get("SWAP_FOXGLOVE_PORT", "8765")),
                    help="swap_foxglove's WebSocket port on 127.0.0.1, for Foxglove (0: any free port; "
                         "default $SWAP_FOXGLOVE_PORT, else 8765; -1: do not start it)")
@@ -181,6 +186,8 @@ def main():
         s.start("sim", [b("swap_sim"), "--world", a.world, "--duration", str(a.duration + 60), "--out",
                         f"{out}/sim", "--seed", str(a.seed), "--real-time-factor", str(a.real_time_factor),
                         "--state-dir", f"{out}/state/sim"] + sensor
+                + (["--odometry-drift", str(a.odometry_drift)] if a.odometry_drift is not None else [])
+                + (["--label-noise", str(a.label_noise / 100)] if a.label_noise is not None else [])
                 + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate is not None else [])
                 + (["--gimbal", "0:0"] if a.camera == "level" else [])
                 + (["--vehicle", "px4"] if a.vehicle == "px4" else []))

@@ -13,6 +13,7 @@ add_library(swap_sim_core
   coverage.cpp
   collision.cpp
   vehicle.cpp
+  odometry.cpp
   metrics.cpp
   simulator.cpp
   sim_checkpoint.cpp
@@ -45,7 +46,7 @@ swap_add_unit_test(NAME sim_world_test SOURCES world_test.cpp LIBS swap::sim_cor
 swap_add_unit_test(NAME sim_lidar_test SOURCES lidar_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_coverage_test SOURCES coverage_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_collision_test SOURCES collision_test.cpp LIBS swap::sim_core)
-swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp LIBS swap::sim_core)
+swap_add_unit_test(NAME sim_vehicle_test SOURCES vehicle_test.cpp odometry_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_replay_test SOURCES replay_test.cpp LIBS swap::sim_core)
 swap_add_unit_test(NAME sim_px4_autopilot_test SOURCES px4_autopilot_test.cpp LIBS swap_sim_px4)
 swap_add_unit_test(NAME sim_open_requests_test SOURCES open_requests_test.cpp LIBS swap::sim_core)

@@ -2,7 +2,8 @@
 //   swap_sim --world W --path P.csv --out DIR   offline replay of a path (see replay.hpp)
 //   swap_sim --world W --describe               the world's semantics and reachability as JSON
 //   swap_sim [--config F] [--domain N] [--world W] [--duration S] [--out DIR] [--seed N]
-//            [--real-time-factor F] [--sensor NAME] [--lidar-rate HZ] [--gimbal MIN:MAX] [--state-dir DIR]
+//            [--real-time-factor F] [--sensor NAME] [--lidar-rate HZ] [--label-noise SHARE] [--odometry-drift PERCENT]
+//            [--gimbal MIN:MAX] [--state-dir DIR]
 //            [--vehicle direct|px4] [--px4-release v1.15|v1.16]
 //                                               the simulated robot over DDS
 #include <algorithm>
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
         {"--sensor", "sensor",
          "the range sensor: a preset of <data dir>/sensors/ (os0-128, vlp-16, d455, ...) or a file"},
         {"--lidar-rate", "lidar_rate_hz", "[Hz] range sensor frames per second (default: the sensor's)"},
+        {"--label-noise", "label_noise", "share of semantic points mislabelled or unlabelled (default: the sensor's)"},
+        {"--odometry-drift", "odometry.drift_percent",
+         "[% of distance flown] the pose estimate's drift (vehicle direct)"},
         {"--gimbal", "vehicle.gimbal_pitch_range_deg", "MIN:MAX camera pitch range [deg] (0:0 = a level camera)", false,
          ':'},
         {"--state-dir", "state_dir", "checkpoint kept here and resumed at start"},

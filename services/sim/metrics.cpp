@@ -50,6 +50,10 @@ std::string summaryJson(const RunSummary& s) {
                                 {"wall_s", s.wall_s},
                                 {"vehicle", s.vehicle},
                                 {"geofence_violations", s.geofence_violations}};
+  if (s.odometry)
+    doc["odometry"] = {{"distance_m", s.odometry->distance_m},
+                       {"position_error_m", s.odometry->position_error_m},
+                       {"yaw_error_deg", s.odometry->yaw_error_deg}};
   if (s.px4) {
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (const auto& [t, what] : s.px4->events) events.push_back({{"t", t}, {"event", what}});

@@ -35,6 +35,11 @@ struct RunSummary {
   double camera_rate_hz = 0.0;
   double lidar_rate_hz = 0.0;
   std::string sensor;  ///< the range sensor's name (sensor.yaml's, or a preset's)
+  /// With an odometry error: the drift at the end, over the distance flown since it began.
+  struct Odometry {
+    double distance_m = 0, position_error_m = 0, yaw_error_deg = 0;
+  };
+  std::optional<Odometry> odometry;
   double l_max_m = 0.0;
   uint64_t seed = 0;
   std::vector<SemanticInfo> semantics;

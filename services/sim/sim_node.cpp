@@ -1,14 +1,15 @@
 #include "sim/sim_node.hpp"
 
-#include "core/file.hpp"
-#include "core/json_state.hpp"
-#include "sim/sim_checkpoint.hpp"
-
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
 #include <thread>
+
+#include "core/file.hpp"
+#include "core/json_state.hpp"
+#include "core/params.hpp"
+#include "sim/sim_checkpoint.hpp"
 
 namespace swap::sim {
 namespace {
@@ -52,9 +53,26 @@ SimNodeParams SimNodeParams::fromConfig(const core::Config& c) {
   p.vehicle = c.getChoice("vehicle_interface", {"direct", "px4"}, std::string("direct"));
   p.px4 = Px4LinkParams::fromConfig(c);
   p.geofence_margin_m = c.getDouble("geofence_margin_m", {0, 100});
+  auto& o = p.odometry;
+  o.drift_percent = c.getDouble("odometry.drift_percent");
+  o.yaw_drift_deg_per_100m = c.getDouble("odometry.yaw_drift_deg_per_100m");
+  o.position_noise_m = c.getDouble("odometry.position_noise_m");
+  o.yaw_noise_deg = c.getDouble("odometry.yaw_noise_deg");
+  o.wander_m = c.getDouble("odometry.wander_m");
+  o.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));
+  core::validateConfig(
+      c, [&] { o.validate(); }, "odometry.");
+  if (o.any() && p.vehicle == "px4")
+    c.fail("odometry",
+           "an odometry error is the direct vehicle's (with px4 the emulated PX4's odometry is the estimate)");
   p.sim = SimulatorParams::fromConfig(c);
   p.world = core::resolveDataPath(p.world).string();
   return p;
+}
+
+Eigen::Isometry3d SimNode::estimateOf(const Pose4& truth) {
+  if (!odometry_) return Eigen::Isometry3d::Identity();
+  return odometry_->estimate(truth, estimates_++).toIsometry() * truth.toIsometry().inverse();
 }
 
 SimNode::SimNode(dds::Service& service, const core::Config& config)
@@ -119,6 +137,16 @@ SimNode::SimNode(dds::Service& service, const core::Config& config)
   spdlog::info("world {}: {} triangles, {} semantics, l_max {:.2f} m", params_.world, sim_->world().soup.size(),
                sim_->world().semantics().size(), sim_->coverage().lMax());
   spdlog::info("range sensor {}", params_.sim.lidar.sensor.describe());
+  if (params_.odometry.any()) {
+    // From where the vehicle is now (after a resume: the error starts again from the restart).
+    odometry_.emplace(params_.odometry);
+    odometry_->advance(sim_->vehicle().state().pose.position());
+    const auto& o = params_.odometry;
+    spdlog::info(
+        "odometry error: drift {:.2f} % of distance, yaw {:.2f} deg / 100 m, noise {:.3f} m / {:.2f} deg: "
+        "the services see the estimate",
+        o.drift_percent, o.yaw_drift_deg_per_100m, o.position_noise_m, o.yaw_noise_deg);
+  }
 }
 
 SimNode::~SimNode() {
@@ -163,15 +191,18 @@ void SimNode::publishClock(bool paused) {
 
 void SimNode::publishState() {
   const auto& s = sim_->vehicle().state();
+  const Eigen::Isometry3d estimate = estimateOf(s.pose);  // the services see the pose estimate
+  const Eigen::Isometry3d pose = estimate * s.pose.toIsometry();
+  const Eigen::Vector3d velocity = estimate.linear() * s.velocity;
   msgs::vehicle::VehicleState msg;
   msg.header().stamp_ns(core::secondsToNs(s.time_s));
   msg.header().frame_id("world");
   msg.header().seq(++seq_);
-  msg.pose(poseMsg(s.pose.toIsometry()));
-  msg.velocity().x(s.velocity.x());
-  msg.velocity().y(s.velocity.y());
-  msg.velocity().z(s.velocity.z());
-  msg.yaw(s.pose.yaw);
+  msg.pose(poseMsg(pose));
+  msg.velocity().x(velocity.x());
+  msg.velocity().y(velocity.y());
+  msg.velocity().z(velocity.z());
+  msg.yaw(core::wrapAngle(s.pose.yaw + std::atan2(estimate.linear()(1, 0), estimate.linear()(0, 0))));
   msg.path_id(s.path_id);
   msg.path_status(s.path_id == 0 ? msgs::vehicle::PATH_IDLE : s.arrived ? msgs::vehicle::PATH_ARRIVED : msgs::vehicle::PATH_ACTIVE);
   msg.waypoint_index(static_cast<uint32_t>(s.next_waypoint));
@@ -233,16 +264,20 @@ void SimNode::publishScan() {
   msg.header().stamp_ns(core::secondsToNs(scan.stamp));
   msg.header().frame_id("world");
   msg.header().seq(scan.seq);
-  msg.sensor_pose(poseMsg(scan.sensor_pose));
+  // In the estimate's frame, as a robot's driver transforms its scan by the pose estimate.
+  const Eigen::Isometry3d estimate = estimateOf(sim_->vehicle().state().pose);
+  const Eigen::Isometry3f to_estimate = estimate.cast<float>();
+  msg.sensor_pose(poseMsg(estimate * scan.sensor_pose));
   msg.max_range(static_cast<float>(params_.sim.lidar.sensor.max_range_m));
   auto& xyz = msg.xyz();
   xyz.resize(3 * scan.size());
   msg.semantic().resize(scan.size());
   msg.flags().resize(scan.size());
   for (size_t i = 0; i < scan.size(); ++i) {
-    xyz[3 * i] = scan.points[i].x();
-    xyz[3 * i + 1] = scan.points[i].y();
-    xyz[3 * i + 2] = scan.points[i].z();
+    const Eigen::Vector3f p = odometry_ ? Eigen::Vector3f(to_estimate * scan.points[i]) : scan.points[i];
+    xyz[3 * i] = p.x();
+    xyz[3 * i + 1] = p.y();
+    xyz[3 * i + 2] = p.z();
     msg.semantic()[i] = static_cast<uint16_t>(std::clamp<int32_t>(scan.semantic_ids[i], 0, 65535));
     msg.flags()[i] = scan.no_return[i] ? msgs::sensor::POINT_NO_RETURN : 0;
   }
@@ -261,7 +296,7 @@ void SimNode::publishCameraView() {
   view.header().stamp_ns(core::secondsToNs(sim_->time()));
   view.header().frame_id("world");
   view.header().seq(sim_->cameraFrames());
-  view.pose(poseMsg(sim_->cameraPose()));
+  view.pose(poseMsg(estimateOf(sim_->vehicle().state().pose) * sim_->cameraPose()));
   view.hfov(core::degToRad(cam.horizontal_fov_deg));
   view.vfov(core::degToRad(cam.vertical_fov_deg));
   view.width_px(static_cast<uint32_t>(cam.image_width_px));
@@ -305,7 +340,8 @@ void SimNode::applyPathCommands() {
     for (const auto& w : c.waypoints()) {
       finite = finite && std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) &&
                std::isfinite(w.yaw()) && std::isfinite(w.camera_pitch());
-      waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+      const Pose4 commanded{w.x(), w.y(), w.z(), w.yaw()};  // in the estimate's frame
+      waypoints.push_back(odometry_ && finite ? odometry_->toTruth(commanded) : commanded);
       pitches.push_back(w.camera_pitch());
     }
     if (!finite || waypoints.empty() || c.path_id() == 0) {
@@ -381,6 +417,7 @@ void SimNode::stepOnce() {
   } else {
     applyPathCommands();
     sim_->step(params_.step_s);
+    if (odometry_) odometry_->advance(sim_->vehicle().state().pose.position());
   }
   countGeofence();
   const double t = sim_->time();
@@ -532,6 +569,8 @@ void SimNode::writeOutputs() {
     summary.camera_rate_hz = params_.sim.camera.rate_hz;
     summary.lidar_rate_hz = params_.sim.lidar.sensor.rate_hz;
     summary.sensor = params_.sim.lidar.sensor.name;
+    if (odometry_)
+      summary.odometry = {odometry_->distance(), odometry_->positionError(), core::radToDeg(odometry_->yawError())};
     summary.l_max_m = sim_->coverage().lMax();
     summary.seed = params_.sim.lidar.seed;
     summary.semantics = sim_->world().semantics();

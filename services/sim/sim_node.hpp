@@ -29,12 +29,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "core/config.hpp"
 #include "core/geometry.hpp"
 #include "dds/endpoints.hpp"
 #include "dds/service.hpp"
+#include "sim/odometry.hpp"
 #include "sim/open_requests.hpp"
 #include "sim/px4_link.hpp"
 #include "sim/simulator.hpp"
@@ -65,6 +67,7 @@ struct SimNodeParams {
   std::string vehicle = "direct";  ///< direct | px4
   Px4LinkParams px4;               ///< for vehicle px4
   double geofence_margin_m = 1.0;  ///< [m] beyond the world's bounds counts as a geofence violation
+  OdometryErrorParams odometry;    ///< the pose estimate's error (vehicle direct); all 0 = the truth
   SimulatorParams sim;
 
   static SimNodeParams fromConfig(const core::Config& config);
@@ -106,6 +109,10 @@ class SimNode : public dds::Node {
   SimNodeParams params_;
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<Px4Link> px4_;  // vehicle px4
+  std::optional<OdometryError> odometry_;  // what the services see of the pose, when not the truth
+  uint64_t estimates_ = 0;                 // white-noise sample index
+  /// The transform from the truth to the estimate for a pose published now (identity: none).
+  Eigen::Isometry3d estimateOf(const Pose4& truth);
   uint32_t geofence_violations_ = 0;
   bool outside_geofence_ = false;
   std::mutex command_mutex_;

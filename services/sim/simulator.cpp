@@ -13,6 +13,10 @@ SimulatorParams SimulatorParams::fromConfig(const core::Config& c) {
   // there and checked below under each one's section.
   p.lidar.sensor = sensor::loadRangeSensor(c);
   if (const double rate = c.getDouble("lidar_rate_hz", {0, 100}); rate > 0) p.lidar.sensor.rate_hz = rate;
+  if (const double wrong = c.getDouble("label_noise", {-1, 1}); wrong >= 0) {  // the segmentation's, for a study
+    p.lidar.sensor.noise.unlabelled = wrong / 2;
+    p.lidar.sensor.noise.mislabelled = wrong / 2;
+  }
   p.lidar.seed = static_cast<uint64_t>(c.getInt("seed", {0, 1e15}));  // the sensor takes any seed: a file's range
   auto& cam = p.camera;
   cam.horizontal_fov_deg = c.getDouble("camera.horizontal_fov_deg");
