@@ -4,7 +4,8 @@ camera, several runs each (one after the other: a mission uses both cores), then
 plot of ground-truth coverage over mission time with a band per planner and camera.
 
     tools/swap study [--world W ...] [--planners swap,gbplanner,gbplanner_mod] [--camera level,gimbal]
-                     [--runs N] [--duration S] [--sensor NAME] [--lidar-rate HZ] [--out DIR] [--fresh] [--report-only]
+                     [--runs N] [--duration S] [--sensor NAME] [--lidar-rate HZ]
+                     [--odometry-drift 0,0.2,0.5,1] [--label-noise 0,5,15] [--out DIR] [--fresh] [--report-only]
 
 Each run is a `tools/swap demo` report directory, OUT/<world>/<planner>-<camera>/run<k> (seed k);
 a run whose summary.json exists is kept unless --fresh, so an interrupted study goes on where it
@@ -27,6 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PLANNERS = ("swap", "gbplanner", "gbplanner_mod")
 CAMERAS = ("gimbal", "level")
 COLOURS = {"swap": "#1f77b4", "gbplanner": "#d62728", "gbplanner_mod": "#2ca02c"}
+PALETTE = ("#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#ff7f0e")
 THRESHOLDS = (50, 90, 95)
 
 
@@ -44,6 +46,10 @@ def parse_args():
     p.add_argument("--lidar-rate", type=float, default=None,
                    help="range sensor frames per second in every run (default 2, a run takes about 3 min instead "
                         "of 7 at the paper sensor's 10 Hz, the same for every planner; with --sensor, the sensor's)")
+    p.add_argument("--odometry-drift", default=None, metavar="PERCENTS",
+                   help="a degradation axis: runs at each pose-estimate drift, %% of distance (e.g. 0,0.2,0.5,1)")
+    p.add_argument("--label-noise", default=None, metavar="PERCENTS",
+                   help="a degradation axis: runs at each share of semantic points mislabelled or unlabelled (e.g. 0,5,15)")
     p.add_argument("--out", default=None, help="report directory (default out/study, or out/study-<sensor>)")
     p.add_argument("--fresh", action="store_true", help="run again even where a run's report exists")
     p.add_argument("--report-only", action="store_true", help="no missions: aggregate the runs already there")
@@ -51,6 +57,7 @@ def parse_args():
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="per run, as tools/swap demo")
     a = p.parse_args()
     a.world = a.world or [os.path.join(ROOT, "config/worlds/chemical_plant.yaml")]
+    a.variants = variants(p, a)
     a.planners = split_choices(p, "--planners", a.planners, PLANNERS)
     a.camera = split_choices(p, "--camera", a.camera, CAMERAS)
     if a.runs < 1:
@@ -71,30 +78,52 @@ def split_choices(parser, flag, text, allowed):
     return list(dict.fromkeys(items))
 
 
+def variants(parser, a):
+    """The runs' conditions: (label, demo arguments); "" is the nominal one (no drift, the sensor's labels).
+    Each degradation axis is varied alone, the other at its nominal value."""
+    out = {"": []}
+    for flag, text, name, unit in (("--odometry-drift", a.odometry_drift, "drift", "%"),
+                                   ("--label-noise", a.label_noise, "labels", "%")):
+        for item in (text.split(",") if text else []):
+            try:
+                v = float(item)
+            except ValueError:
+                parser.error(f"{flag}: '{item}' is not a number")
+            if not 0 <= v <= 100:
+                parser.error(f"{flag}: {v} is not within 0..100")
+            if v > 0:
+                out[f"{name} {v:g} {unit}"] = [flag, f"{v:g}"]
+    return list(out.items())
+
+
 def world_name(path):
     return os.path.splitext(os.path.basename(path))[0]
 
 
-def run_dir(a, world, planner, camera, k):
-    return os.path.join(a.out, world_name(world), f"{planner}-{camera}", f"run{k}")
+def run_dir(a, world, planner, camera, k, variant=""):
+    condition = "-" + variant.replace(" %", "").replace(" ", "") if variant else ""  # "drift 0.5 %" -> -drift0.5
+    return os.path.join(a.out, world_name(world), f"{planner}-{camera}{condition}", f"run{k}")
 
 
 def run_missions(a):
     # Seed by seed: a study cut short still has about as many runs of every planner and camera.
-    jobs = [(w, p, c, k) for k in range(1, a.runs + 1) for w in a.world for c in a.camera for p in a.planners]
+    jobs = [(w, p, c, k, v) for k in range(1, a.runs + 1) for w in a.world for c in a.camera for p in a.planners
+            for v, _ in a.variants]
     pending = [j for j in jobs if a.fresh or not os.path.exists(os.path.join(run_dir(a, *j), "summary.json"))]
     print(f"[study] {len(jobs)} runs, {len(jobs) - len(pending)} already there, {len(pending)} to fly; out: {a.out}",
           flush=True)
     walls = []
-    for i, (w, p, c, k) in enumerate(pending, 1):
-        out = run_dir(a, w, p, c, k)
+    extra = dict(a.variants)
+    for i, (w, p, c, k, v) in enumerate(pending, 1):
+        out = run_dir(a, w, p, c, k, v)
         eta = f", about {statistics.median(walls) * (len(pending) - i + 1) / 60:.0f} min left" if walls else ""
-        print(f"[study] {i}/{len(pending)}: {world_name(w)} {p} {c} camera run {k}{eta}", flush=True)
+        print(f"[study] {i}/{len(pending)}: {world_name(w)} {p} {c} camera{', ' + v if v else ''} run {k}{eta}", flush=True)
         started = time.monotonic()
         cmd = [sys.executable, os.path.join(ROOT, "tools/demo.py"), "--bin", a.bin, "--world", w, "--planner", p,
                "--camera", c, "--seed", str(k), "--duration", str(a.duration), "--out", out, "--quiet",
                "--wall-timeout", str(a.wall_timeout)] \
-            + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate else []) + (["--sensor", a.sensor] if a.sensor else [])
+            + (["--lidar-rate", str(a.lidar_rate)] if a.lidar_rate else []) + (["--sensor", a.sensor] if a.sensor else []) \
+            + extra[v]
         demo = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
             output, _ = demo.communicate()
@@ -158,20 +187,22 @@ def aggregate(a):
         reach = {c: reachable_share(a, w, c) for c in a.camera}
         for c in a.camera:
             for p in a.planners:
-                runs = []
-                for k in range(1, a.runs + 1):
-                    d = run_dir(a, w, p, c, k)
-                    if os.path.exists(os.path.join(d, "summary.json")) and os.path.exists(os.path.join(d, "metrics.csv")):
-                        summary, curve = load_run(d)
-                        runs.append({"run": k, "dir": os.path.relpath(d, a.out), "summary": summary, "curve": curve})
-                if runs:
-                    groups.append(summarise(w, p, c, runs, reach.get(c)))
+                for v, _ in a.variants:
+                    runs = []
+                    for k in range(1, a.runs + 1):
+                        d = run_dir(a, w, p, c, k, v)
+                        if os.path.exists(os.path.join(d, "summary.json")) and os.path.exists(os.path.join(d, "metrics.csv")):
+                            summary, curve = load_run(d)
+                            runs.append({"run": k, "dir": os.path.relpath(d, a.out), "summary": summary, "curve": curve})
+                    if runs:
+                        groups.append(summarise(w, p, c, runs, reach.get(c), v))
     return groups
 
 
-def summarise(world, planner, camera, runs, reach):
+def summarise(world, planner, camera, runs, reach, variant=""):
     finals = [r["summary"]["final_coverage_percent"] for r in runs]
-    g = {"world": world_name(world), "planner": planner, "camera": camera, "runs": len(runs),
+    g = {"world": world_name(world), "planner": planner + (f" ({variant})" if variant else ""), "camera": camera,
+         "condition": variant, "runs": len(runs),
          "reachable_percent": reach["percent"] if reach else None}
     g["final_coverage_mean"], g["final_coverage_std"] = mean_std(finals)
     if g["reachable_percent"]:
@@ -257,7 +288,7 @@ def svg_plot(world, groups, duration):
               f'<text x="{w / 2}" y="{h - 14}" text-anchor="middle">mission time [s]</text>',
               f'<text x="16" y="{h / 2}" transform="rotate(-90 16 {h / 2})" text-anchor="middle">coverage [%]</text>']
     for i, g in enumerate(groups):
-        colour = COLOURS.get(g["planner"], "#555")
+        colour = COLOURS.get(g["planner"], PALETTE[i % len(PALETTE)])  # a condition: its own colour
         dash = ' stroke-dasharray="6 4"' if g["camera"] == "level" else ""
         band = g["band"]
         upper = " ".join(f"{x(t):.1f},{y(hi):.1f}" for t, _, _, hi, _ in band)

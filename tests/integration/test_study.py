@@ -2,7 +2,7 @@
 of a short small-world mission. Checks: every run's report exists and the aggregate agrees with
 them (mean, std, collisions), the table names every group, the plot has a band and a mean line
 per group, the HTML page embeds plot and table; a second call keeps the runs (resume) and
---report-only flies nothing.
+--report-only flies nothing; a drift axis flies only its new condition and reports it beside.
 
     test_study.py --bin DIR --world W
 """
@@ -106,6 +106,21 @@ def test():
         study(out, env, "--report-only")
         again = json.load(open(os.path.join(out, "study.json")))
         check(again["groups"] == doc["groups"], "--report-only changed the aggregate")
+
+        # A degradation axis: the nominal run is kept, the drifted one flown and reported beside it.
+        log = study(out, env, "--planners", "swap", "--runs", "1", "--odometry-drift", "0,1")
+        check("1 to fly" in log, "the drift axis did not fly exactly its one new run")
+        drifted = json.load(open(os.path.join(out, world, "swap-level-drift1", "run1", "summary.json")))
+        sim = json.load(open(os.path.join(out, world, "swap-level-drift1", "run1", "sim", "summary.json")))
+        check(sim["odometry"]["position_error_m"] > 0 and sim["odometry"]["distance_m"] > 10,
+              f"the drifted run's pose estimate did not drift: {sim.get('odometry')}")
+        axis = {g["planner"]: g for g in json.load(open(os.path.join(out, "study.json")))["groups"]}
+        check(set(axis) == {"swap", "swap (drift 1 %)"}, f"groups {sorted(axis)}")
+        check(axis["swap (drift 1 %)"]["run_finals"] == [drifted["final_coverage_percent"]], "the drifted group's run")
+        check(f"| {world} | swap (drift 1 %) | level | 1 |" in open(os.path.join(out, "table.md")).read(),
+              "the table has no row for the drifted condition")
+        print(f"drift 1 %: {sim['odometry']['position_error_m']:.2f} m over {sim['odometry']['distance_m']:.0f} m, "
+              f"coverage {drifted['final_coverage_percent']:.1f} %, {drifted['collisions']} collisions")
 
 
 run(test)
