@@ -56,6 +56,7 @@ MappingNodeParams MappingNodeParams::fromConfig(const core::Config& c) {
   const auto sensor = sensor::loadRangeSensor(c);
   p.filter.max_range_m = sensor.max_range_m;
   p.filter.min_range_m = sensor.min_range_m;
+  p.sensor = sensor.describe();
   p.filter.max_points = c.getCount("max_points");
   p.stamps.max_age_ns = nanoseconds(c, "stamps.max_age_s");
   p.stamps.reorder_tolerance_ns = nanoseconds(c, "stamps.reorder_tolerance_s");
@@ -92,6 +93,7 @@ MappingNode::MappingNode(dds::Service& service, const core::Config& config)
   namespace fs = std::filesystem;
   if (params_.block_pool) core::enableBlockPool();
   spdlog::info("{}; {}", core::hugePageHeapStatus(), core::blockPoolStatus());
+  spdlog::info("range sensor {}: returns within its range are integrated", params_.sensor);
   if (!params_.state_dir.empty()) {
     fs::create_directories(params_.state_dir);
     const auto map_file = fs::path(params_.state_dir) / "map.swapmap";

@@ -30,6 +30,7 @@
 namespace swap::mapping {
 
 struct MappingNodeParams {
+  std::string sensor;  ///< the range sensor, described (its range is the filter's)
   double resolution = 0.2;
   FilterParams filter;
   StampGateParams stamps;

@@ -7,13 +7,15 @@
 //  - boost/core/swap.hpp calls an unqualified swap(); if namespace swap is already declared the
 //    call is ambiguous. Third-party headers therefore come before our own header here.
 #undef CGAL_USE_GMPXX
-#include "meshing/afsr_reconstructor.hpp"
-
+// clang-format off
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/exceptions.h>
 #include <CGAL/jet_smooth_point_set.h>
+
+#include "meshing/afsr_reconstructor.hpp"
+// clang-format on
 
 #include <algorithm>
 #include <chrono>

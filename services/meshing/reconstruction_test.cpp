@@ -1,3 +1,9 @@
+#include "meshing/semantic_mesher.hpp"
+
+#include "core/geometry.hpp"
+#include "core/params.hpp"
+#include "meshing/test_shapes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,11 +12,6 @@
 #include <limits>
 #include <random>
 #include <thread>
-
-#include "core/geometry.hpp"
-#include "core/params.hpp"
-#include "meshing/semantic_mesher.hpp"
-#include "meshing/test_shapes.hpp"
 
 namespace swap::meshing {
 namespace {

@@ -121,6 +121,8 @@ PlannerNodeParams PlannerNodeParams::fromConfig(const core::Config& c) {
 
 PlannerNode::PlannerNode(dds::Service& service, const core::Config& config)
     : service_(service), params_(PlannerNodeParams::fromConfig(config)) {
+  spdlog::info("range sensor {}: the volumetric gain's field of view to {:.1f} m", params_.sensor.describe(),
+               params_.gain.depth_sensor.range);
   exploration_ = std::make_unique<ExplorationPlanner>(
       params_.exploration, params_.collision, params_.gain,
       params_.mode == PlannerMode::kGbplannerMod ? GainKind::kSurface : GainKind::kVolumetric);

@@ -197,14 +197,17 @@ void Lidar::applyNoise(SegmentedScan& out, const std::vector<Eigen::Vector3f>& d
     }
     double range = ranges[i];
     int32_t label = out.semantic_ids[i];
-    // A mixed pixel: the beam's footprint straddles a depth edge to the next column's surface
+    // A mixed pixel: the beam's footprint straddles a depth edge to a neighbouring column's surface
     // behind it, and the return lands between the two (with no reliable label).
-    const size_t col = i % size_t(cols_);
-    const size_t next = col + 1 < size_t(cols_) ? i + 1 : wraps ? i + 1 - size_t(cols_) : i;
-    if (grid && next != i && ranges[next] > 0 && ranges[next] - range > n.edge_jump_m &&
-        draw(kMixed, i) < n.mixed_pixels) {
-      range += draw(kMixedAt, i) * (ranges[next] - range);
-      label = 0;
+    if (grid) {
+      const size_t col = i % size_t(cols_), cols = size_t(cols_);
+      const size_t next = col + 1 < cols ? i + 1 : wraps ? i + 1 - cols : i;
+      const size_t prev = col > 0 ? i - 1 : wraps ? i + cols - 1 : i;
+      const float behind = std::max(next != i ? ranges[next] : -1.0f, prev != i ? ranges[prev] : -1.0f);
+      if (behind - range > n.edge_jump_m && draw(kMixed, i) < n.mixed_pixels) {
+        range += draw(kMixedAt, i) * (behind - range);
+        label = 0;
+      }
     }
     range = std::max(0.0, range + n.sigma(range) * hashedGaussian(seed, seq, i));
     if (label != 0) {
