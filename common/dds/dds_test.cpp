@@ -353,6 +353,31 @@ TEST(Endpoints, AWorkerWaitsForSamplesAndTakesThemOneAtATime) {
   EXPECT_FALSE(reader.waitForSample(10ms));
 }
 
+TEST(Endpoints, AReaderCreatedWhileLatchedSamplesWaitHandsThemOverSafely) {
+  // A service that starts after the others meets their latched samples at once: its reader's
+  // listener may run before the reader is created (intra-process: inside create_datareader). It
+  // once took samples through the not yet assigned reader and crashed (SIGSEGV in Fast DDS).
+  dds::Participant participant(testOptions());
+  const dds::Topic<msgs::sim::ClockPubSubType> topic{"swap/test/latched", "reliable_latched"};
+  dds::Writer<msgs::sim::ClockPubSubType> writer(participant, topic);
+  msgs::sim::Clock tick;
+  for (uint64_t t = 1; t <= 5; ++t) {
+    tick.time_ns(t);
+    ASSERT_TRUE(writer.write(tick));
+  }
+  for (int round = 0; round < 20; ++round) {
+    std::atomic<int> got{0}, matched{-1};
+    std::unique_ptr<dds::Reader<msgs::sim::ClockPubSubType>> reader;
+    reader = std::make_unique<dds::Reader<msgs::sim::ClockPubSubType>>(
+        participant, topic, [&](const msgs::sim::Clock&, const dds::fdds::SampleInfo&) {
+          ++got;
+          if (matched.load() < 0 && reader) matched = reader->matchedWriters();
+        });
+    EXPECT_TRUE(dds::waitForCount([&] { return got.load(); }, 1, 5s)) << "round " << round;
+    EXPECT_EQ(reader->matchedWriters(), 1);
+  }
+}
+
 TEST(Endpoints, ThrowingHandlerDoesNotStopDelivery) {
   dds::Participant participant(testOptions());
   std::atomic<int> calls{0};

@@ -110,6 +110,8 @@ class Reader : private fdds::DataReaderListener {
     if (on_message_) mask |= fdds::StatusMask::data_available();
     if (on_liveliness_) mask |= fdds::StatusMask::liveliness_changed();
     if (on_match_) mask |= fdds::StatusMask::subscription_matched();
+    // The listener may run before create_datareader returns (a writer already matched, its
+    // latched samples): callbacks use the DataReader they are given, never reader_.
     reader_ = participant.subscriber().create_datareader_with_profile(
         &participant.topic(spec), profile, listen ? this : nullptr, mask);
     if (!reader_)
@@ -117,8 +119,8 @@ class Reader : private fdds::DataReaderListener {
                                (participant.secure() ? permissionHint() : ""));
   }
   ~Reader() override {
-    reader_->set_listener(nullptr);
-    participant_.subscriber().delete_datareader(reader_);
+    reader_.load()->set_listener(nullptr);
+    participant_.subscriber().delete_datareader(reader_.load());
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -129,7 +131,7 @@ class Reader : private fdds::DataReaderListener {
     std::vector<Message> out;
     Received<Message> sample;
     fdds::SampleInfo info;
-    while (out.size() < max_samples && takeNext(sample, info))
+    while (out.size() < max_samples && takeNext(reader_, sample, info))
       if (accepted(sample, info)) out.push_back(sample);
     return out;
   }
@@ -137,25 +139,29 @@ class Reader : private fdds::DataReaderListener {
 
   /// Blocks until a sample is waiting (true) or the timeout passes (false).
   bool waitForSample(std::chrono::milliseconds timeout) {
-    return reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1e3));
+    return reader_.load()->wait_for_unread_message(
+        eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1e3));
   }
 
+  /// Writers matched; 0 while the reader is still being created (a callback of its own may ask).
   int matchedWriters() const {
+    fdds::DataReader* reader = reader_.load();
+    if (!reader) return 0;
     fdds::SubscriptionMatchedStatus status;
-    reader_->get_subscription_matched_status(status);
+    reader->get_subscription_matched_status(status);
     return status.current_count;
   }
   bool waitForWriters(int n, std::chrono::milliseconds timeout) const {
     return waitForCount([this] { return matchedWriters(); }, n, timeout);
   }
-  fdds::DataReader& raw() { return *reader_; }
+  fdds::DataReader& raw() { return *reader_.load(); }
   /// Samples this reader refused (validation.hpp).
   uint64_t refused() const { return refused_.load(); }
 
  private:
-  bool takeNext(Received<Message>& sample, fdds::SampleInfo& info) {
+  bool takeNext(fdds::DataReader* reader, Received<Message>& sample, fdds::SampleInfo& info) {
     // The type support (type_support.hpp) decodes into the Received it is given.
-    return reader_->take_next_sample(static_cast<Message*>(&sample), &info) == ReturnCode::RETCODE_OK;
+    return reader->take_next_sample(static_cast<Message*>(&sample), &info) == ReturnCode::RETCODE_OK;
   }
   bool accepted(const Received<Message>& sample, const fdds::SampleInfo& info) {
     if (!info.valid_data) return false;
@@ -166,10 +172,10 @@ class Reader : private fdds::DataReaderListener {
     participant_.reject(topic_, participant_.senderIdentity(info), why);
     return false;
   }
-  void on_data_available(fdds::DataReader*) override {
+  void on_data_available(fdds::DataReader* reader) override {
     Received<Message> sample;
     fdds::SampleInfo info;
-    while (takeNext(sample, info)) {
+    while (takeNext(reader, sample, info)) {
       if (!accepted(sample, info)) continue;
       // A handler that throws on one bad sample must not take the process (or the listener) down.
       try {
@@ -192,7 +198,7 @@ class Reader : private fdds::DataReaderListener {
   LivelinessCallback on_liveliness_;
   MatchCallback on_match_;
   std::atomic<uint64_t> refused_{0};
-  fdds::DataReader* reader_ = nullptr;
+  std::atomic<fdds::DataReader*> reader_{nullptr};  // set once created; the listener may run before
 };
 
 template <class PubSubType>
