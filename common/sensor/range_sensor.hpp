@@ -54,6 +54,8 @@ struct RangeSensor {
   static RangeSensor fromConfig(const core::Config& c);
 
   double verticalFovDeg() const { return max_elevation_deg - min_elevation_deg; }
+  /// Sees all around (azimuth 360 deg): the first column follows the last.
+  bool allAround() const { return horizontal_fov_deg >= 360.0; }
   /// [deg] the elevation the field of view is centred on (0 for a symmetric one).
   double centreElevationDeg() const { return 0.5 * (min_elevation_deg + max_elevation_deg); }
   /// Rays per frame as the simulator casts them.

@@ -315,10 +315,10 @@ ExplorationResult ExplorationPlanner::plan(const OccupancyGrid& grid, const Expl
 bool ExplorationPlanner::tryTurnInPlace(const OccupancyGrid& grid, const ExplorationRequest& request,
                                         ExplorationResult& result) {
   // The range sensor's (volumetric) gain only: the surface-gain baseline stays the paper's.
-  const double hfov = gain_params_.depth_sensor.hfov;
-  if (kind_ != GainKind::kVolumetric || hfov >= 2 * M_PI - 1e-9 || !std::isfinite(request.yaw)) return false;
+  const Frustum& sensor = gain_params_.depth_sensor;
+  if (kind_ != GainKind::kVolumetric || sensor.allAround() || !std::isfinite(request.yaw)) return false;
   // Yaws a quarter of the field of view apart, beyond the one it already looks along.
-  const int n = std::max(4, static_cast<int>(std::ceil(2 * M_PI / (hfov / 4))));
+  const int n = std::max(4, static_cast<int>(std::ceil(2 * M_PI / (sensor.hfov / 4))));
   std::vector<core::Vec3> positions(size_t(n - 1), request.position);
   std::vector<double> yaws;
   for (int k = 1; k < n; ++k) yaws.push_back(core::wrapAngle(request.yaw + 2 * M_PI * k / n));

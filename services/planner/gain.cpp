@@ -66,7 +66,7 @@ std::vector<core::Vec3> GainEvaluator::rayDirections(const Frustum& f) const {
     // Fewer azimuth samples towards the poles keeps the spacing on the sphere even.
     const double ring = f.hfov * std::max(0.05, std::cos(el));
     const int n_az = std::max(1, static_cast<int>(std::round(ring / step)));
-    const bool full = f.hfov >= 2 * M_PI - 1e-9;
+    const bool full = f.allAround();
     for (int a = 0; a < n_az + (full ? 0 : 1); ++a) {
       const double az = full ? 2 * M_PI * a / n_az : -0.5 * f.hfov + f.hfov * a / std::max(1, n_az);
       rays.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
@@ -215,7 +215,7 @@ double GainEvaluator::gainByTree(const core::Vec3& p, const RayTree& tree, GainK
 }
 
 int GainEvaluator::yawBins(GainKind kind) const {
-  if (frustum(kind).hfov >= 2 * M_PI - 1e-9) return 1;
+  if (frustum(kind).allAround()) return 1;
   return std::max(1, static_cast<int>(std::lround(2 * M_PI / params_.ray_step)));
 }
 

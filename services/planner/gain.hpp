@@ -21,6 +21,8 @@ struct Frustum {
   double vfov = M_PI / 2;    ///< [rad], symmetric about `elevation`
   double range = 8.0;        ///< [m] gain is counted up to here
   double elevation = 0;      ///< [rad] the field of view's centre above the horizontal (Livox Mid-360: 22.5 deg)
+  /// Sees all around: no yaw to choose.
+  bool allAround() const { return hfov >= 2 * M_PI - 1e-9; }
 };
 
 enum class GainKind { kVolumetric, kSurface };

@@ -240,7 +240,7 @@ HoleCoverageResult HoleCoveragePlanner::plan(const OccupancyGrid& grid, const Se
   for (const auto& s : selected)
     if (s.vertex == target) result.edges_served = s.serves;
   PlannedPath path = pathAlongGraph(g, sp, target, robot_yaw);
-  if (params_.sensor.hfov < 2 * M_PI - 1e-9) {
+  if (!params_.sensor.allAround()) {
     // A sensor that does not see all around faces the edge it was chosen for at the viewpoint.
     for (const auto& c : candidates)
       if (c.vertex == target) {

@@ -66,7 +66,7 @@ Lidar::Lidar(const RayCaster& caster, LidarParams params, std::vector<int32_t> l
     case sensor::Pattern::kSpinning: {
       rows_ = s.channels;
       cols_ = s.columns;
-      const bool full_circle = s.horizontal_fov_deg >= 360.0;
+      const bool full_circle = s.allAround();
       for (int c = 0; c < rows_; ++c) {
         const double elevation = rows_ == 1 ? 0.5 * (el_lo + el_hi) : el_lo + (el_hi - el_lo) * c / (rows_ - 1);
         for (int k = 0; k < cols_; ++k) {
@@ -122,7 +122,7 @@ std::vector<Eigen::Vector3f> Lidar::directions(uint64_t seq) const {
   for (int k = 0; k < cols_; ++k) {
     const double g = static_cast<double>(first + uint64_t(k));
     const double u = std::fmod(0.5 + kA1 * g, 1.0), w = std::fmod(0.5 + kA2 * g, 1.0);
-    const double azimuth = s.horizontal_fov_deg >= 360.0 ? -M_PI + 2 * M_PI * u : -h / 2 + h * u;
+    const double azimuth = s.allAround() ? -M_PI + 2 * M_PI * u : -h / 2 + h * u;
     dirs[size_t(k)] = unit(std::asin(z_lo + (z_hi - z_lo) * w), azimuth);
   }
   return dirs;
@@ -179,6 +179,15 @@ SegmentedScan Lidar::scan(const Eigen::Isometry3d& body_pose, uint64_t seq, doub
   return out;
 }
 
+int32_t Lidar::otherLabel(int32_t label, double u) const {
+  const auto others = labels_.size() - static_cast<size_t>(std::count(labels_.begin(), labels_.end(), label));
+  if (others == 0) return 0;
+  size_t k = std::min(others - 1, static_cast<size_t>(u * static_cast<double>(others)));
+  for (int32_t l : labels_)
+    if (l != label && k-- == 0) return l;
+  return 0;
+}
+
 void Lidar::applyNoise(SegmentedScan& out, const std::vector<Eigen::Vector3f>& dirs, const Eigen::Matrix3f& rot,
                        const Eigen::Vector3f& origin, const std::vector<float>& ranges,
                        const std::vector<float>& incidence_cos) const {
@@ -187,7 +196,7 @@ void Lidar::applyNoise(SegmentedScan& out, const std::vector<Eigen::Vector3f>& d
   auto draw = [&](Stream stream, size_t i) { return hashedUniform(seed, seq * kStreams + stream, i); };
   const float grazing_cos = static_cast<float>(std::cos(n.grazing_limit_deg * M_PI / 180.0));
   const bool grid = params_.sensor.pattern != sensor::Pattern::kRosette;
-  const bool wraps = params_.sensor.pattern == sensor::Pattern::kSpinning && params_.sensor.horizontal_fov_deg >= 360.0;
+  const bool wraps = params_.sensor.pattern == sensor::Pattern::kSpinning && params_.sensor.allAround();
   std::vector<uint8_t> keep(ranges.size(), 1);
   for (size_t i = 0; i < ranges.size(); ++i) {
     if (ranges[i] < 0) continue;  // no return: nothing to perturb
@@ -215,10 +224,7 @@ void Lidar::applyNoise(SegmentedScan& out, const std::vector<Eigen::Vector3f>& d
       if (u < n.unlabelled) {
         label = 0;
       } else if (u < n.unlabelled + n.mislabelled) {
-        std::vector<int32_t> others;
-        for (int32_t l : labels_)
-          if (l != label) others.push_back(l);
-        label = others.empty() ? 0 : others[size_t(draw(kLabelPick, i) * others.size()) % others.size()];
+        label = otherLabel(label, draw(kLabelPick, i));
       }
     }
     out.semantic_ids[i] = label;

@@ -62,6 +62,9 @@ class Lidar {
                   const Eigen::Vector3f& origin, const std::vector<float>& ranges,
                   const std::vector<float>& incidence_cos) const;
 
+  /// One of the world's labels other than `label`, picked by `u` in [0, 1); 0 when there is none.
+  int32_t otherLabel(int32_t label, double u) const;
+
   const RayCaster& caster_;
   LidarParams params_;
   std::vector<int32_t> labels_;
