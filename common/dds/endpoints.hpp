@@ -63,11 +63,9 @@ class Writer {
   /// Sends one sample; false if it could not be queued (e.g. history full past max_blocking_time).
   bool write(const Message& message) { return writer_->write(const_cast<Message*>(&message)); }
 
-  int matchedReaders() const {
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    return status.current_count;
-  }
+  int matchedReaders() const { return matchedStatus().current_count; }
+  /// Readers ever matched: it grows with every match, also when one replaces another in between.
+  int readersEverMatched() const { return matchedStatus().total_count; }
   bool waitForReaders(int n, std::chrono::milliseconds timeout) const {
     return waitForCount([this] { return matchedReaders(); }, n, timeout);
   }
@@ -79,6 +77,12 @@ class Writer {
   fdds::DataWriter& raw() { return *writer_; }
 
  private:
+  fdds::PublicationMatchedStatus matchedStatus() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status;
+  }
+
   Participant& participant_;
   fdds::DataWriter* writer_ = nullptr;
 };

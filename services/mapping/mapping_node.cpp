@@ -317,7 +317,15 @@ void MappingNode::persist() {
 
 void MappingNode::step() {
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_snapshot_ >= std::chrono::duration<double>(params_.snapshot_period_s)) publishSnapshot();
+  // A replica that matched late (a planner or meshing started or restarted, or a discovery that
+  // took a while) missed the updates so far and holds the newer ones until a snapshot: it gets one
+  // now, not a period later (seconds in which an unpaced simulation flies on and plans fail).
+  const int update_readers = updates_->readersEverMatched();
+  if (update_readers != update_readers_seen_ ||
+      now - last_snapshot_ >= std::chrono::duration<double>(params_.snapshot_period_s)) {
+    update_readers_seen_ = update_readers;
+    publishSnapshot();
+  }
   if (now - last_persist_ >= std::chrono::duration<double>(params_.persist_period_s)) persist();
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& s = integrator_->statistics();

@@ -78,6 +78,7 @@ class MappingNode : public dds::Node {
   uint64_t semantic_points_ = 0;
   uint64_t cloud_points_ = 0;      // of the accepted clouds, for the link's share of the sensor stream
   std::chrono::steady_clock::time_point last_snapshot_{}, last_persist_{};
+  int update_readers_seen_ = 0;  // swap/map/update readers ever matched, at the last snapshot
   core::RateLimitedWarning rejected_cloud_{"cloud rejected"};
   core::RateLimitedWarning dropped_points_{"points dropped"};
 

@@ -32,18 +32,24 @@ int replica(const std::string& out) {
   dds::Participant participant(options);
   map::MapReplica replica;
   std::atomic<uint64_t> applied{0};
+  std::atomic<bool> following{false};  // an update applied: in sync with the live stream
   dds::Reader<msgs::mapping::MapSnapshotPubSubType> snapshots(
       participant, dds::topics::kMapSnapshot, [&](const msgs::mapping::MapSnapshot& s, const dds::fdds::SampleInfo&) {
         if (replica.applySnapshot(s) == map::MapReplica::Result::kApplied) ++applied;
       });
   dds::Reader<msgs::mapping::MapUpdatePubSubType> updates(
       participant, dds::topics::kMapUpdate, [&](const msgs::mapping::MapUpdate& u, const dds::fdds::SampleInfo&) {
-        if (replica.applyUpdate(u) == map::MapReplica::Result::kApplied) ++applied;
+        if (replica.applyUpdate(u) == map::MapReplica::Result::kApplied) ++applied, following = true;
       });
   std::printf("replica ready\n");
   std::fflush(stdout);
-  bool announced = false;
+  bool announced = false, announced_following = false;
   while (!g_stop) {
+    if (!announced_following && following) {  // for tests of how soon a late replica catches up
+      std::printf("following updates at seq %llu\n", static_cast<unsigned long long>(replica.seq()));
+      std::fflush(stdout);
+      announced_following = true;
+    }
     if (!announced && replica.ready()) {  // for tests that must not stop it before its first snapshot
       std::printf("snapshot received\n");
       std::fflush(stdout);

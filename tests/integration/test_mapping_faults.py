@@ -1,5 +1,7 @@
 """Mapping fault tests over real processes:
-1. a map replica killed with SIGKILL and restarted mid-stream ends equal to the source map;
+1. a map replica killed with SIGKILL and restarted mid-stream follows the live updates within
+   seconds (swap_mapping sends a snapshot when a replica matches, not a period later) and ends
+   equal to the source map;
 2. swap_mapping killed with SIGKILL restores exactly the map it last persisted.
 On the way, swap_mapping's heap: huge pages by default (core/heap.hpp), ordinary ones when the
 environment opts out."""
@@ -22,14 +24,15 @@ b = lambda name: os.path.join(args.bin, name)
 
 
 def fast_config(tmp):
-    """The shipped config with persistence and snapshots every second."""
+    """The shipped config with persistence every second, and periodic snapshots too rare (60 s) to
+    be what lets a late replica catch up."""
     lines = []
     for line in open(args.config):
         key = line.split(":")[0]
         if key == "persist_period_s":
             line = "persist_period_s: 1\n"
         elif key == "snapshot_period_s":
-            line = "snapshot_period_s: 1\n"
+            line = "snapshot_period_s: 60\n"
         lines.append(line)
     path = os.path.join(tmp, "mapping.yaml")
     open(path, "w").writelines(lines)
@@ -90,12 +93,12 @@ def test():
         group.kill(replica)  # SIGKILL mid-stream
         replica = group.start("replica-2", [b("swap_map_probe"), "replica", "--out", replica_file])
         group.wait_for_output(replica, "replica ready")
+        joined = time.monotonic()
+        group.wait_for_output(replica, "following updates", timeout=20)
+        print(f"the restarted replica follows the live updates {time.monotonic() - joined:.1f} s after it started")
         group.expect_exit(driver, 0, timeout=90)
         group.kill(sim, signal.SIGTERM)
-        # The restarted replica has caught up with a snapshot (discovery may take a while on a
-        # loaded machine), then the last updates and a fresh snapshot reach it.
-        group.wait_for_output(replica, "snapshot received", timeout=60)
-        time.sleep(3)
+        time.sleep(3)  # the last updates reach it
         group.kill(replica, signal.SIGTERM)
         group.kill(mapping, signal.SIGTERM)
         compare(group, replica_file, os.path.join(tmp, "source.bt"), "replica after SIGKILL and restart")

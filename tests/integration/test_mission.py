@@ -141,9 +141,13 @@ def test(suffix=""):
             procs["meshing"].popen.send_signal(signal.SIGCONT)
         group.wait_for_output(supervisor, "mission done", timeout=900)
         wall = time.monotonic() - t_start
-        export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout", "20"],
-                             exits_by_itself=True)
-        group.expect_exit(export, 0, timeout=60)
+        # Under security the operator's tool may meet the discovery race too: it tries new
+        # participants (10, then 20 s each) within its timeout.
+        export = group.start("export", [b("swapctl"), "export", f"{out}/report", "--timeout",
+                                        "60" if args.secure else "20"], exits_by_itself=True)
+        group.expect_exit(export, 0, timeout=120)
+        if not os.path.exists(f"{out}/report/mission.json"):
+            raise TestFailure("swapctl export heard no mission status: " + export.output().strip())
         if args.secure:
             # Security really was on: a participant without it sees none of the mission.
             insecure = group.start("insecure-status", [b("swapctl"), "status", "--timeout", "2"],

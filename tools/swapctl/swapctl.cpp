@@ -246,21 +246,22 @@ int command(dds::Participant& p, const msgs::mission::MissionCommand& c, double 
 /// Runs `attempt(participant, seconds, last)` until it hears what it needs. Under DDS-Security a
 /// participant that Fast DDS 2.9.1's secure discovery race left without data never hears the
 /// mission, and a new participant (new GUID, new handshakes) does: after 10 s of silence the
-/// tool tries again with one, within its timeout. Without security, one participant.
+/// tool tries again with one, within its timeout, each new one given twice as long (handshakes
+/// with every service take longer than 10 s on a loaded host). Without security, one participant.
 template <class Attempt>
 int freshParticipants(const dds::ParticipantOptions& options, double timeout_s, Attempt attempt) {
-  constexpr double kWindow = 10.0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  for (int n = 1;; ++n) {
+  double window = 10.0;
+  for (int n = 1;; ++n, window *= 2) {
     dds::Participant p(options);
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    const bool last = !p.secure() || left < 2 * kWindow;
-    const int code = attempt(p, last ? std::max(left, 0.1) : kWindow, last);
+    const bool last = !p.secure() || left < 2 * window;
+    const int code = attempt(p, last ? std::max(left, 0.1) : window, last);
     if (code != kHeardNothing || last) return code;
     std::fprintf(stderr,
                  "swapctl: not all heard in %.0f s: a new DDS participant (%d; Fast DDS 2.9.1's secure "
                  "discovery race)\n",
-                 kWindow, n + 1);
+                 window, n + 1);
   }
 }
 
