@@ -8,6 +8,7 @@ hold_timeout_s: 10               # lost heartbeat longer than this: return home
 planner_timeout_s: 15            # no plan result within this: a failure
 planning_time_budget_s: 10
 max_consecutive_failures: 3
+map_not_ready_timeout_s: 30      # the planner's "map not ready" (expected right after start) becomes a failure after this long
 min_semantic_faces: 20           # smaller meshes are not worth the semantic behaviours
 inspected_share_complete: 0.98
 max_inspection_passes: 3         # tours per semantic: later ones serve faces the first missed
@@ -16,6 +17,7 @@ max_residual_hole_passes: 1      # with time left and nothing else to do, first:
 max_residual_sweeps: 2           # then: sweeps per semantic below target
 min_sweep_time_s: 60             # a sweep starts only with this much time beyond the way home and its reserve
 final_sweep: true                # then one more round for every semantic below 100 %, closest first, before home
+sweep_on_while_budget_left: 0.333  # while more of the budget is left: further residual sweeps for a semantic below target whose last sweep raised its share and whose open faces are not all judged unreachable (1: never)
 mesh_wait_s: 30                  # exploration done: hover this long for the meshes of semantics mapping has seen but meshing has not reported (0: never)
 min_sighted_points: 100          # points of a semantic mapping must have forwarded for that wait
 auto_start: false                # start without a ground command (`--auto-start`)

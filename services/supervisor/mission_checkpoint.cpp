@@ -108,7 +108,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"tours_later", s.tours_later},
                          {"final_swept", s.final_swept},
                          {"holes_timed_out", s.holes_timed_out},
-                         {"residual_hole_passes", s.residual_hole_passes}});
+                         {"residual_hole_passes", s.residual_hole_passes},
+                         {"share_at_sweep_start", s.share_at_sweep_start}});
   }
   json sightings = json::array();
   for (const auto& [id, s] : m.sightings) sightings.push_back({id, s.points, s.given_up});
@@ -192,6 +193,7 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     out.final_swept = s["final_swept"].boolean();
     out.holes_timed_out = s["holes_timed_out"].boolean();
     out.residual_hole_passes = static_cast<uint32_t>(s["residual_hole_passes"].count(UINT32_MAX));
+    out.share_at_sweep_start = s["share_at_sweep_start"].number();
     if (!m.semantics.emplace(st.id, std::move(out)).second)
       s["id"].fail("semantic " + std::to_string(st.id) + " twice");
   }

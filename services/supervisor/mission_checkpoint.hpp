@@ -35,7 +35,7 @@ struct SupervisorCheckpoint {
 };
 
 // 2: residual sweeps, 3: the final sweep, 4: hole rounds again, 5: semantics seen without a mesh
-inline constexpr int kCheckpointVersion = 5;
+inline constexpr int kCheckpointVersion = 6;
 
 /// JSON text of a checkpoint (format "swap-supervisor-checkpoint", version kCheckpointVersion).
 std::string encodeCheckpoint(const SupervisorCheckpoint& checkpoint);

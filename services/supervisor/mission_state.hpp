@@ -26,6 +26,7 @@ struct SemanticRecord {
   bool final_swept = false;                ///< has had (or is in) the mission's final sweep
   bool holes_timed_out = false;            ///< its last hole coverage round ended on T_hc, holes left
   std::uint32_t residual_hole_passes = 0;  ///< hole coverage rounds started again at the end
+  double share_at_sweep_start = 0.0;       ///< inspected share when its latest sweep began
 };
 
 /// A semantic mapping has seen that meshing has not reported yet.

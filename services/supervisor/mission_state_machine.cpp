@@ -161,13 +161,13 @@ void MissionStateMachine::finishExploration(double now_s, StepResult& out, const
   std::string unmeshed;
   if (waitForMeshes(now_s, out, reason, unmeshed)) return;
   if (const auto sweep =
-          scheduler_.sweepCandidate(state_, robotOrHome(), spare())) {  // (a new behaviour ends the wait)
+          scheduler_.sweepCandidate(state_, robotOrHome(), sweepTime())) {  // (a new behaviour ends the wait)
     startSweep(now_s, *sweep, reason + unmeshed);
     return;
   }
   std::string why =
       "nothing left to explore or inspect (" + reason + ")" + scheduler_.belowTargetSummary(state_) + unmeshed;
-  if (scheduler_.sweepCandidate(state_, robotOrHome(), spare(), /*ignore_time=*/true))
+  if (scheduler_.sweepCandidate(state_, robotOrHome(), sweepTime(), /*ignore_time=*/true))
     why += "; no time for another sweep (" + seconds(std::max(0.0, spare())) +
            " to spare before the return home, min_sweep_time_s " + seconds(params_.min_sweep_time_s) + ")";
   enterReturnHome(now_s, out, why);

@@ -137,6 +137,7 @@ class MissionStateMachine {
   SemanticRecord& active() { return state_.semantics.at(state_.active_semantic); }
   Vec3 robotOrHome() const { return budget_.where(state_.home); }
   double spare() const { return budget_.spare(state_, last_now_s_); }
+  SemanticScheduler::SweepTime sweepTime() const { return {spare(), budget_.missionTimeLeft(state_, last_now_s_)}; }
 
   Params params_;
   MissionState state_;

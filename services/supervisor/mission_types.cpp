@@ -96,6 +96,7 @@ void Params::validate() const {
       .range("min_inspection_pass_gain", min_inspection_pass_gain, {0, 1})
       .range("reopen_face_growth", reopen_face_growth, {0, 1e3})
       .range("max_residual_sweeps", max_residual_sweeps, {0, 100})
+      .range("sweep_on_while_budget_left", sweep_on_while_budget_left, {0, 1})
       .range("max_residual_hole_passes", max_residual_hole_passes, {0, 100})
       .range("min_sweep_time_s", min_sweep_time_s, {0, 1e6})
       .range("mesh_wait_s", mesh_wait_s, {0, 3600})

@@ -124,6 +124,11 @@ struct Params {
                                             ///< beyond the way home and its reserve
   bool final_sweep = true;                  ///< after the residual sweeps, one more round for every
                                             ///< semantic not fully inspected, aiming at all faces
+  /// While more than this share of mission_time_budget_s is left, a semantic below target gets
+  /// further residual sweeps past max_residual_sweeps and the final sweep, as long as its last
+  /// sweep raised its share and not all its open faces are judged unreachable (1: never; none
+  /// either when max_residual_sweeps is 0).
+  double sweep_on_while_budget_left = 1.0 / 3.0;
   double mesh_wait_s = 30.0;                ///< exploration done, semantics seen by mapping but not
                                             ///< meshed yet are waited for this long (0: never)
   std::uint32_t min_sighted_points = 100;   ///< points of a semantic mapping must have seen for it

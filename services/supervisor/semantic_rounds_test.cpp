@@ -208,6 +208,39 @@ TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
       << why;
 }
 
+// With most of the budget left, a semantic whose sweeps still raise its share is swept again past
+// max_residual_sweeps, until a sweep inspects nothing more.
+TEST(ResidualSweeps, GoOnWhileTheyGainAndMuchOfTheBudgetIsLeft) {
+  sv::Params p = testParams();
+  p.max_residual_sweeps = 1;
+  p.final_sweep = false;
+  Harness h(p);
+  h.applyAll(script(Start::kInspectionFlying));
+  h.apply(sem(30, 1, kS1, 0, 0.74));
+  h.apply(path(32));
+  h.apply(planResidual(33, PlanStatus::kNoGain, 5));
+  h.apply(plan(34, PlanStatus::kNoGain));  // exploration has nothing left: sweep 1 of 1
+  ASSERT_EQ(h.m.mode(), Mode::kInspection);
+  h.apply(planResidual(35, PlanStatus::kFound, 5, 20.0));
+  h.apply(sem(50, 1, kS1, 0, 0.85));
+  h.apply(path(56));
+  h.apply(planResidual(57, PlanStatus::kNoGain, 5));
+  ASSERT_EQ(h.m.mode(), Mode::kExploration);
+  h.apply(plan(58, PlanStatus::kNoGain));  // 942 s of 1000 left, the sweep gained: another
+  ASSERT_EQ(h.m.mode(), Mode::kInspection) << h.m.status().end_reason;
+  EXPECT_EQ(h.last_plan.effort, 2u);
+  const auto s = findSemantic(h.m.status(), 1);
+  EXPECT_NE(s->last_reason.find("further residual sweep 2: 85.0 % inspected"), std::string::npos) << s->last_reason;
+  h.apply(planResidual(59, PlanStatus::kNoGain, 5));
+  h.apply(plan(60, PlanStatus::kNoGain));
+  ASSERT_EQ(h.m.mode(), Mode::kReturnHome);
+  EXPECT_NE(h.m.status().end_reason.find("semantic 1 at 85.0 % after 2 residual sweeps, 5 of 100 faces judged "
+                                         "unreachable (no collision-free viewpoint within l_max and theta_max "
+                                         "inspects them); its last sweep inspected nothing more"),
+            std::string::npos)
+      << h.m.status().end_reason;
+}
+
 // Found by a default-world mission (seed 1): every sweep failed because the robot could not reach
 // the roadmap, and the end reason named only the faces judged unreachable by an earlier plan.
 TEST(ResidualSweeps, ASweepGivenUpSaysWhyItsPlansFailed) {

@@ -51,16 +51,27 @@ std::optional<SemanticId> SemanticScheduler::closest(const MissionState& m, cons
   return best;
 }
 
-std::optional<Sweep> SemanticScheduler::sweepCandidate(const MissionState& m, const Vec3& from, double spare_s,
+bool SemanticScheduler::sweepsStillGain(const SemanticRecord& record) {
+  const SemanticStatus& s = record.status;
+  const bool gained = s.sweeps == 0 || s.inspected_share > record.share_at_sweep_start + 1e-9;
+  const double open_faces = (1.0 - s.inspected_share) * s.faces;
+  return gained && s.unreachable_faces + 0.5 < open_faces;
+}
+
+std::optional<Sweep> SemanticScheduler::sweepCandidate(const MissionState& m, const Vec3& from, SweepTime time,
                                                        bool ignore_time) const {
-  if (!ignore_time && spare_s < params_.min_sweep_time_s) return std::nullopt;
+  if (!ignore_time && time.spare_s < params_.min_sweep_time_s) return std::nullopt;
   // Hole coverage rounds again come first, closest first: a semantic whose T_hc ran out with
   // holes left may be missing surface its inspected share cannot show (the share is of the mesh),
   // and the grown map may now allow views into them. Then the residual sweeps of the semantics
   // below target: fewest sweeps, then the closest, so every semantic gets its first before any its
-  // second. Then the final sweep, closest first.
-  std::optional<Sweep> holes, residual, final;
-  double holes_cost = std::numeric_limits<double>::infinity(), residual_cost = holes_cost, final_cost = holes_cost;
+  // second. Then the final sweep, closest first. Then, while much of the budget is left, further
+  // residual sweeps of a semantic whose sweeps still gain: going home then would leave work.
+  const bool sweep_on = params_.max_residual_sweeps > 0 &&
+                        time.left_s > params_.sweep_on_while_budget_left * params_.mission_time_budget_s;
+  std::optional<Sweep> holes, residual, final, further;
+  double holes_cost = std::numeric_limits<double>::infinity(), residual_cost = holes_cost, final_cost = holes_cost,
+         further_cost = holes_cost;
   for (const auto& [id, record] : m.semantics) {
     const SemanticStatus& s = record.status;
     // A semantic back from its last hole round may have nothing left to inspect: kHolesDone.
@@ -80,9 +91,13 @@ std::optional<Sweep> SemanticScheduler::sweepCandidate(const MissionState& m, co
     } else if (params_.final_sweep && !record.final_swept && s.inspected_share < 1.0 && d < final_cost) {
       final_cost = d;
       final = Sweep{id, Sweep::Kind::kFinal};
+    } else if (sweep_on && s.inspected_share < params_.inspected_share_complete && sweepsStillGain(record) &&
+               d + 1e9 * s.sweeps < further_cost) {
+      further_cost = d + 1e9 * s.sweeps;
+      further = Sweep{id, Sweep::Kind::kResidual};
     }
   }
-  return holes ? holes : residual ? residual : final;
+  return holes ? holes : residual ? residual : final ? final : further;
 }
 
 double SemanticScheduler::roundTarget(const SemanticRecord& record) const {
@@ -123,6 +138,8 @@ std::string SemanticScheduler::belowTargetSummary(const MissionState& m) const {
     } else {
       out += "no face judged unreachable";
     }
+    if (s.sweeps > 0 && s.inspected_share <= record.share_at_sweep_start + 1e-9)
+      out += "; its last sweep inspected nothing more";
     if (!s.last_reason.empty()) out += "; its last step: " + s.last_reason;
   }
   return out;
@@ -170,10 +187,19 @@ std::string SemanticScheduler::beginSweep(SemanticRecord& record, Sweep::Kind ki
   s.phase = SemanticPhase::kInspection;
   s.inspection_passes = 0;
   record.share_before_tour = s.inspected_share;
-  s.last_reason = final ? "final sweep: " + percent(s.inspected_share) + " inspected"
-                        : "residual sweep " + std::to_string(s.sweeps) + " of " +
-                              std::to_string(params_.max_residual_sweeps) + ": " + percent(s.inspected_share) +
-                              " inspected, below the target " + percent(params_.inspected_share_complete);
+  record.share_at_sweep_start = s.inspected_share;
+  const std::string below =
+      ": " + percent(s.inspected_share) + " inspected, below the target " + percent(params_.inspected_share_complete);
+  const std::uint32_t residual_sweeps = s.sweeps - (record.final_swept && !final ? 1 : 0);
+  if (final)
+    s.last_reason = "final sweep: " + percent(s.inspected_share) + " inspected";
+  else if (residual_sweeps <= params_.max_residual_sweeps)
+    s.last_reason =
+        "residual sweep " + std::to_string(s.sweeps) + " of " + std::to_string(params_.max_residual_sweeps) + below;
+  else
+    s.last_reason = "further residual sweep " + std::to_string(residual_sweeps) + below +
+                    ", its last sweep gained and more than " + percent(params_.sweep_on_while_budget_left) +
+                    " of the budget is left";
   return s.last_reason;
 }
 

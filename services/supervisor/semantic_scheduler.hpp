@@ -35,9 +35,18 @@ class SemanticScheduler {
   /// The closest semantic that wants hole coverage (or inspection), from `from`; deferred ones
   /// and those whose further tours wait come after all others, ties go to the lower id.
   std::optional<SemanticId> closest(const MissionState& m, const Vec3& from, bool for_hole_coverage) const;
-  /// The next sweep due with `spare_s` to spare (or regardless of time, to tell why none came).
-  std::optional<Sweep> sweepCandidate(const MissionState& m, const Vec3& from, double spare_s,
+  /// Time the mission has for the sweeps: to spare beyond the way home and its reserve, and left
+  /// of its budget.
+  struct SweepTime {
+    double spare_s = 0.0;
+    double left_s = 0.0;
+  };
+  /// The next sweep due with the time given (or regardless of time, to tell why none came).
+  std::optional<Sweep> sweepCandidate(const MissionState& m, const Vec3& from, SweepTime time,
                                       bool ignore_time = false) const;
+  /// Whether `record`'s semantic, below target, still has work its planner finds: its latest
+  /// sweep raised its share and not all its open faces are judged unreachable.
+  static bool sweepsStillGain(const SemanticRecord& record);
   /// The inspected share at which a semantic's current inspection round ends.
   double roundTarget(const SemanticRecord& record) const;
   /// Why another tour of `id` should wait for the other semantics' first tours, if it should.

@@ -41,25 +41,63 @@ TEST(SemanticScheduler, SweepsComeHolesFirstThenResidualByFewestSweepsThenFinal)
   MissionState m;
   m.semantics[1] = semantic(1, {1, 0, 0}, SemanticPhase::kInspected, 0, 0.90);  // below target
   m.semantics[2] = semantic(2, {9, 0, 0}, SemanticPhase::kInspected, 0, 0.99);  // above target, below 100 %
-  EXPECT_FALSE(s.sweepCandidate(m, {0, 0, 0}, p.min_sweep_time_s - 1)) << "no time to spare";
-  auto next = s.sweepCandidate(m, {0, 0, 0}, 1000);
+  EXPECT_FALSE(s.sweepCandidate(m, {0, 0, 0}, {p.min_sweep_time_s - 1, 0})) << "no time to spare";
+  auto next = s.sweepCandidate(m, {0, 0, 0}, {1000, 0});
   ASSERT_TRUE(next);
   EXPECT_EQ(next->id, 1);
   EXPECT_EQ(next->kind, Sweep::Kind::kResidual);
   m.semantics[1].status.sweeps = 2;  // its sweeps used up: the final sweep of the closest below 100 %
-  next = s.sweepCandidate(m, {0, 0, 0}, 1000);
+  next = s.sweepCandidate(m, {0, 0, 0}, {1000, 0});
   ASSERT_TRUE(next);
   EXPECT_EQ(next->kind, Sweep::Kind::kFinal);
   EXPECT_EQ(next->id, 1);
   m.semantics[3] = semantic(3, {50, 0, 0}, SemanticPhase::kHolesDone, 2, 0.5);
   m.semantics[3].holes_timed_out = true;  // T_hc ran out with holes left: another round first
-  next = s.sweepCandidate(m, {0, 0, 0}, 1000);
+  next = s.sweepCandidate(m, {0, 0, 0}, {1000, 0});
   ASSERT_TRUE(next);
   EXPECT_EQ(next->id, 3);
   EXPECT_EQ(next->kind, Sweep::Kind::kHoles);
   const auto what = s.beginSweep(m.semantics[3], next->kind);
   EXPECT_EQ(what, "hole coverage again (1 of 1): 2 holes left when T_hc ran out");
   EXPECT_EQ(m.semantics[3].status.phase, SemanticPhase::kHoleCoverage);
+}
+
+// Past its residual sweeps and the final one, a semantic below target is swept on while more than
+// a third of the budget is left, its last sweep raised its share and its planner does not judge
+// every open face unreachable: a mission does not go home early with work left it can do.
+TEST(SemanticScheduler, SweepsGoOnWhileABudgetThirdIsLeftAndTheyGain) {
+  Params p;
+  p.max_residual_sweeps = 2;
+  p.mission_time_budget_s = 1800;
+  const SemanticScheduler s{p};
+  MissionState m;
+  m.semantics[1] = semantic(1, {1, 0, 0}, SemanticPhase::kInspected, 0, 0.80);
+  SemanticRecord& r = m.semantics[1];
+  r.status.sweeps = 3;  // two residual sweeps and the final one
+  r.final_swept = true;
+  r.share_at_sweep_start = 0.70;   // the final sweep raised it by 10 points
+  r.status.unreachable_faces = 5;  // of 20 open
+  const SemanticScheduler::SweepTime much_left{1000, 700}, third_left{1000, 600};
+  auto next = s.sweepCandidate(m, {0, 0, 0}, much_left);
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->kind, Sweep::Kind::kResidual);
+  EXPECT_FALSE(s.sweepCandidate(m, {0, 0, 0}, third_left)) << "a third of the budget left: home";
+  EXPECT_EQ(s.beginSweep(r, next->kind),
+            "further residual sweep 3: 80.0 % inspected, below the target 98.0 %, its last sweep gained and more "
+            "than 33.3 % of the budget is left");
+  EXPECT_DOUBLE_EQ(r.share_at_sweep_start, 0.80);
+  r.status.phase = SemanticPhase::kInspected;
+  EXPECT_FALSE(s.sweepCandidate(m, {0, 0, 0}, much_left)) << "the sweep raised nothing";
+  EXPECT_NE(s.belowTargetSummary(m).find("its last sweep inspected nothing more"), std::string::npos)
+      << s.belowTargetSummary(m);
+  r.status.inspected_share = 0.85;  // it did raise it, but every open face is judged unreachable
+  r.status.unreachable_faces = 15;
+  EXPECT_FALSE(s.sweepCandidate(m, {0, 0, 0}, much_left));
+  r.status.unreachable_faces = 10;
+  EXPECT_TRUE(s.sweepCandidate(m, {0, 0, 0}, much_left));
+  Params never = p;
+  never.sweep_on_while_budget_left = 1.0;
+  EXPECT_FALSE(SemanticScheduler{never}.sweepCandidate(m, {0, 0, 0}, {1000, 1800})) << "disabled";
 }
 
 TEST(SemanticScheduler, AfterATourAnotherFollowsWhileItGainsElseTheRoundEnds) {

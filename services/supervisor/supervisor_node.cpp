@@ -59,6 +59,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.planner_timeout_s = c.getDouble("planner_timeout_s");
   m.planning_time_budget_s = c.getDouble("planning_time_budget_s");
   m.max_consecutive_failures = c.getCount("max_consecutive_failures");
+  m.map_not_ready_timeout_s = c.getDouble("map_not_ready_timeout_s");
   m.min_semantic_faces = c.getCount("min_semantic_faces");
   m.inspected_share_complete = c.getDouble("inspected_share_complete");
   m.max_inspection_passes = c.getCount("max_inspection_passes");
@@ -67,6 +68,7 @@ SupervisorNodeParams SupervisorNodeParams::fromConfig(const core::Config& c) {
   m.max_residual_hole_passes = c.getCount("max_residual_hole_passes");
   m.min_sweep_time_s = c.getDouble("min_sweep_time_s");
   m.final_sweep = c.getBool("final_sweep");
+  m.sweep_on_while_budget_left = c.getDouble("sweep_on_while_budget_left");
   m.mesh_wait_s = c.getDouble("mesh_wait_s");
   m.min_sighted_points = c.getCount("min_sighted_points");
   core::validateConfig(c, [&] { m.validate(); });

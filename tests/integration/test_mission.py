@@ -91,11 +91,16 @@ def test(suffix=""):
         # on at several times the wall clock (time does not stop for them), and the hold timeout and
         # the mesh wait are simulated time: these tests are about holding and resuming, waiting and
         # inspecting; the timeouts have their unit tests.
+        # Likewise a pair that Fast DDS 2.9.1's secure discovery race left silent heals within
+        # about 17 s of wall time (15 s grace), a minute or more of unpaced simulated time: on a
+        # robot those are seconds of a 30 s mesh wait, a 10 s hold or a 30 s map wait.
         supervisor_config = {}
-        if args.kill_planner:
+        if args.kill_planner or args.secure:
             supervisor_config["hold_timeout_s"] = 300
-        if args.stall_meshing:
+        if args.stall_meshing or args.secure:
             supervisor_config["mesh_wait_s"] = 300
+        if args.secure:
+            supervisor_config["map_not_ready_timeout_s"] = 300
         if supervisor_config:
             services["supervisor"] += ["--config", config_copy(args.bin, "supervisor", out, **supervisor_config)]
         # All at once, as systemd starts a target's units: under DDS-Security Fast DDS 2.9.1's
