@@ -67,6 +67,7 @@ class Services:
         self.argv = {}
         self.restarts = {}
         self.restart_events = []  # what died, how and when, for summary.json
+        self.peaks = {}  # peak resident memory per service at mission end [MB]
         os.makedirs(os.path.join(out, "logs"), exist_ok=True)
 
     def start(self, name, argv):
@@ -97,6 +98,18 @@ class Services:
 
     def dead(self):
         return [n for n, p in self.procs.items() if p.poll() is not None]
+
+    def peak_rss_mb(self):
+        """Each running service's peak resident memory so far (VmHWM, since its last exec), in MB."""
+        peaks = {}
+        for name, proc in self.procs.items():
+            try:
+                with open(f"/proc/{proc.pid}/status") as f:
+                    kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+                peaks[name] = round(kb / 1024, 1)
+            except (OSError, StopIteration, ValueError):
+                pass  # ended, or not readable here
+        return peaks
 
     def stop(self, names=None):
         names = names or list(self.procs)
@@ -212,6 +225,7 @@ def main():
                 watch.kill()
                 raise RuntimeError(f"mission not done after {a.wall_timeout:.0f} s wall (see {out}/logs)")
             time.sleep(0.5)
+        s.peaks = s.peak_rss_mb()
         subprocess.run([b("swapctl"), "export", out, "--timeout", "30"], env=env, check=False,
                        stdout=open(os.path.join(out, "logs", "export.log"), "w"), stderr=subprocess.STDOUT)
     finally:
@@ -226,6 +240,22 @@ def main():
         raise RuntimeError(f"the simulator wrote no summary (exit {s.procs['sim'].returncode}); "
                            f"the end of {out}/logs/sim.log:\n" + log_tail(os.path.join(out, "logs", "sim.log")))
     report(a, out, wall, s)
+
+
+ONBOARD = ("mapping", "planner", "supervisor")  # what flies on the robot; meshing may run on the ground
+COMPUTE = re.compile(r"(\w+) (\d+) plans, median (\d+), p95 (\d+), max (\d+)")
+
+
+def plan_compute_ms(planner_log):
+    """The planner's compute time per behaviour from its last 'plan compute [ms]:' line (at stop)."""
+    try:
+        lines = [line for line in open(planner_log, errors="replace") if "plan compute [ms]:" in line]
+    except OSError:
+        return None
+    if not lines:
+        return None
+    return {m.group(1): {"plans": int(m.group(2)), "median": int(m.group(3)), "p95": int(m.group(4)),
+                         "max": int(m.group(5))} for m in COMPUTE.finditer(lines[-1])}
 
 
 def log_tail(path, lines=8):
@@ -277,6 +307,12 @@ def report(a, out, wall, services):
         # Where the simulator's wall time went: casting scans, and waiting for the services it
         # keeps in step with (unpaced, the slowest of them sets the pace).
         "sim_wall_s": {k: round(v, 1) for k, v in (sim_summary.get("wall_s") or {}).items()},
+        # Scale: peak memory per service at the mission's end and the planner's compute time per
+        # plan, by behaviour.
+        "peak_rss_mb": services.peaks,
+        "onboard_peak_rss_mb": round(sum(v for k, v in services.peaks.items() if k in ONBOARD), 1)
+        if services.peaks else None,
+        "plan_compute_ms": plan_compute_ms(os.path.join(out, "logs", "planner.log")),
         **status,
     }
     mission = os.path.join(out, "mission.json")

@@ -179,12 +179,18 @@ struct InspectionPlanner::Plan {
     root = g.addVertex(robot);
   }
   int connect(int v, int max_links);
-  bool joinRobot(int target, const core::Aabb& search_box, double budget_s, uint64_t seed);
+  bool join(int from, int target, const core::Aabb& search_box, double budget_s, uint64_t seed);
+  bool joinRobot(int target, const core::Aabb& search_box, double budget_s, uint64_t seed) {
+    return join(root, target, search_box, budget_s, seed);
+  }
+  bool joinViewpoint(int v);
   void sampleRoadmap();
   void joinRobotToRoadmap();
   void uniformViewpoints(const FaceBuckets& faces, int uniform_count);
   void faceDirectedViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
                               std::chrono::steady_clock::time_point deadline);
+  void systematicViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
+                            std::chrono::steady_clock::time_point deadline);
   std::vector<Viewpoint> reachableViewpoints();
   Cover randomCover(const std::vector<Viewpoint>& reachable, double coverable_area);
   double tourCost(const std::vector<Viewpoint>& reachable, const Cover& cover, uint64_t seed, std::vector<int>& order);
@@ -210,6 +216,7 @@ struct InspectionPlanner::Plan {
   std::vector<Viewpoint> viewpoints;
   std::vector<ShortestPaths> paths_from;  // shortest paths from a vertex, computed lazily
   std::vector<uint8_t> have_paths;
+  int joins_left = 0;  // OMPL joins of views off the roadmap this plan may still try
 };
 
 int InspectionPlanner::Plan::connect(int v, int max_links) {
@@ -224,14 +231,14 @@ int InspectionPlanner::Plan::connect(int v, int max_links) {
   return links;
 }
 
-// Joins the robot to vertex `target` along an OMPL path searched in `search_box`.
-bool InspectionPlanner::Plan::joinRobot(int target, const core::Aabb& search_box, double budget_s, uint64_t seed) {
+// Joins vertex `from` to vertex `target` along an OMPL path searched in `search_box`.
+bool InspectionPlanner::Plan::join(int from, int target, const core::Aabb& search_box, double budget_s, uint64_t seed) {
   PointToPointParams pp;
   pp.seed = seed;
   pp.time_budget_s = budget_s;
-  const auto way = planPointToPoint(checker, search_box, robot, g.position(target), pp);
+  const auto way = planPointToPoint(checker, search_box, g.position(from), g.position(target), pp);
   if (!way) return false;
-  int previous = root;
+  int previous = from;
   for (size_t i = 1; i + 1 < way->size(); ++i) {
     const int v = g.addVertex((*way)[i]);
     g.addEdge(previous, v);
@@ -347,6 +354,67 @@ void InspectionPlanner::Plan::faceDirectedViewpoints(const FaceBuckets& faces, c
         viewpoints.push_back({v, yaw, pitch, std::move(seen)});
       }
     }
+}
+
+// A view no roadmap vertex sees directly (in a corridor, behind a pipe) is joined to the nearest
+// vertex on the roadmap by a short OMPL path, a few per plan.
+bool InspectionPlanner::Plan::joinViewpoint(int v) {
+  if (joins_left <= 0) return false;
+  --joins_left;
+  const core::Vec3 p = g.position(v);
+  int target = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int w = 0; w < g.size(); ++w)
+    if (w != v && !g.edges(w).empty() && (g.position(w) - p).norm() < best)
+      best = (g.position(w) - p).norm(), target = w;
+  if (target < 0) return false;
+  const core::Vec3 margin = core::Vec3::Constant(params.edge_max);
+  const core::Aabb box{p.cwiseMin(g.position(target)) - margin, p.cwiseMax(g.position(target)) + margin};
+  return join(v, target, {box.min.cwiseMax(grid.bounds().min), box.max.cwiseMin(grid.bounds().max)}, 0.05,
+              params.seed + static_cast<uint64_t>(v));
+}
+
+// The faces no candidate sees after the random rounds get swap_sim --describe's systematic search
+// (world_check.cpp), and more: directions on a grid within theta_max of the normal, at the
+// distance of the widest footprint, halfway to l_max, the closest the search allows and closer
+// (a narrow gap), the gimbal's pitch towards the face, a view off the roadmap joined to it. A face
+// is residual only when this has found nothing either.
+void InspectionPlanner::Plan::systematicViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
+                                                   std::chrono::steady_clock::time_point deadline) {
+  const auto& cam = params.camera;
+  std::vector<uint8_t> seen(semantic.faces.size(), 0);
+  for (const auto& vp : viewpoints)
+    for (uint32_t f : vp.faces) seen[f] = 1;
+  const double closest = search.min_view_distance;
+  const std::vector<double> distances = {std::clamp(cam.l_max * std::cos(cam.theta_max), closest, cam.l_max),
+                                         0.5 * (closest + cam.l_max), closest, 0.75 * closest};
+  std::vector<double> tilts;  // tan of the angle off the normal, seven steps across the cone
+  for (int k = -3; k <= 3; ++k) tilts.push_back(std::tan(0.95 * cam.theta_max * k / 3.0));
+  for (uint32_t f : pending) {
+    if (seen[f]) continue;
+    if (std::chrono::steady_clock::now() >= deadline) break;
+    const core::Vec3 c = semantic.centroid(f), n = semantic.normal(f);
+    if (n.isZero()) continue;
+    const core::Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    bool found = false;
+    for (size_t d = 0; d < distances.size() && !found; ++d)
+      for (size_t a = 0; a < tilts.size() && !found; ++a)
+        for (size_t b = 0; b < tilts.size() && !found; ++b) {
+          const core::Vec3 dir = (n + tilts[a] * t1 + tilts[b] * t2).normalized();
+          const core::Vec3 p = c + dir * distances[d];
+          const double yaw = headingTo(p, c), pitch = cam.clampPitch(elevationTo(p, c));
+          // Cheapest first: the camera's limits, then the map.
+          if (!cam.sees(p, yaw, pitch, c, n) || !grid.inside(p) || !checker.pointFree(p) ||
+              occluded(grid, p, c, params.occlusion_end_margin))
+            continue;
+          auto visible = faces.visible(p, yaw, pitch);
+          const int v = g.addVertex(p);
+          if (connect(v, 3) == 0 && !joinViewpoint(v)) continue;
+          for (uint32_t s : visible) seen[s] = 1;
+          viewpoints.push_back({v, yaw, pitch, std::move(visible)});
+          found = true;
+        }
+  }
 }
 
 // The viewpoints the robot can reach. It may have joined a part of the roadmap that no viewpoint
@@ -509,6 +577,8 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   const FaceBuckets faces(semantic, pending, params_, grid);
   p.uniformViewpoints(faces, std::min(p.g.size(), params_.graph_vertices + 1));
   p.faceDirectedViewpoints(faces, pending, deadline);
+  p.joins_left = 8 * (1 + std::clamp(effort, 0, 3));
+  p.systematicViewpoints(faces, pending, deadline);
   result.graph_vertices = p.g.size();
   p.coverAndOrder(p.reachableViewpoints(), pending, deadline, result);
   return done(result.outcome, result.reason);
@@ -525,7 +595,9 @@ void InspectionPlanner::Plan::coverAndOrder(const std::vector<Viewpoint>& reacha
   std::vector<uint8_t> coverable(semantic.faces.size(), 0);
   for (const auto& vp : reachable)
     for (uint32_t f : vp.faces) coverable[f] = 1;
-  result.residual_faces = pending.size() - std::count(coverable.begin(), coverable.end(), 1);
+  for (uint32_t f : pending)
+    if (!coverable[f]) result.residual.push_back(f);
+  result.residual_faces = result.residual.size();
   if (reachable.empty()) {
     // Viewpoints that exist but cannot be reached mean the robot is cut off (try again from
     // elsewhere); none at all with the robot on the roadmap means what is left is residual.

@@ -59,6 +59,7 @@ struct InspectionResult {
   size_t faces_to_inspect = 0;        ///< not yet inspected at planning time
   size_t faces_covered = 0;           ///< covered by the chosen tour
   size_t residual_faces = 0;          ///< no collision-free viewpoint inspects them
+  std::vector<uint32_t> residual;     ///< those faces
   int graph_vertices = 0;
   int candidate_tours = 0;            ///< covers and tours evaluated (fewer than k past the deadline)
   std::vector<double> candidate_costs;  ///< each candidate tour's execution time [s], in order

@@ -2,6 +2,7 @@
 // The DDS node of swap_planner: keeps a map replica (and its dense grid) in sync, answers
 // PlanRequests on a worker thread so planning never blocks map ingestion, publishes PlanResults.
 
+#include <array>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "core/config.hpp"
 #include "core/log.hpp"
@@ -89,6 +91,9 @@ class PlannerNode : public dds::Node {
   ExplorationResult planSemantic(const msgs::planner::PlanRequest& request, const SemanticModel& model,
                                  const core::Vec3& start, double yaw, std::chrono::steady_clock::time_point started,
                                  msgs::planner::PlanResult& result);
+  /// "plan compute [ms]: exploration 812 plans, median 45, p95 120, max 300; ...": for the logs
+  /// at stop (the scaling study reads it).
+  std::string computeTimeSummary() const;
   /// A found path that fails the exact check becomes no_path, with where it failed.
   void rejectIfColliding(ExplorationResult& planned, const FclValidator* validator, const core::Vec3& start) const;
 
@@ -103,6 +108,7 @@ class PlannerNode : public dds::Node {
   std::mutex meshes_mutex_;
   std::map<uint32_t, SemanticModel> meshes_;
   bool have_camera_intrinsics_ = false;
+  std::array<std::vector<double>, 4> compute_ms_;  ///< per behaviour (the IDL's order), worker thread
 
   std::mutex queue_mutex_;  // guards the request queue, superseded_, grid_input_ and stopping_
   std::condition_variable queue_cv_;

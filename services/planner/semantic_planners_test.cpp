@@ -155,6 +155,59 @@ TEST(Inspection, AWallIsCoveredByFewWideViews) {
   EXPECT_LT(double(r.viewpoint_indices.size()), 2.3 * ideal_views) << "ideal " << ideal_views;
 }
 
+// swap_sim --describe's sampling (world_check.cpp): a view 0.6 m out along directions up to 43 deg
+// off the normal in elevation and azimuth, here through the planner's own collision and camera
+// checks on the same grid. True when one of them is free and inspects face f.
+bool describeFindsAView(const OccupancyGrid& grid, const CollisionChecker& checker, const InspectionParams& p,
+                        const SemanticModel& mesh, uint32_t f) {
+  const Vec3 c = mesh.centroid(f), n = mesh.normal(f);
+  const double n_el = std::atan2(n.z(), std::hypot(n.x(), n.y()));
+  const double n_az = std::hypot(n.x(), n.y()) > 1e-9 ? std::atan2(n.y(), n.x()) : 0.0;
+  for (double del : {0, 15, -15, 30, -30, 43, -43})
+    for (double daz : {0, 15, -15, 30, -30, 43, -43}) {
+      const double el = n_el + core::degToRad(del), az = n_az + core::degToRad(daz);
+      const Vec3 eye = c + 0.6 * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      if (!grid.inside(eye) || !checker.pointFree(eye)) continue;
+      const Vec3 d = c - eye;
+      const double yaw = std::atan2(d.y(), d.x()),
+                   pitch = p.camera.clampPitch(std::atan2(d.z(), std::hypot(d.x(), d.y())));
+      if (p.camera.sees(eye, yaw, pitch, c, n) && !occluded(grid, eye, c, p.occlusion_end_margin)) return true;
+    }
+  return false;
+}
+
+// A face is judged unreachable only when a search that could find a view has failed: none of the
+// faces an inspection plan leaves residual has a view by the describe's sampling. Here the box's
+// -y side faces a wall 1 m away: a robot fits in the corridor only within 0.7 m of the side, where
+// views near the widest footprint (1.06 m out) collide.
+TEST(Inspection, NoFaceIsResidualThatTheDescribesSamplingViews) {
+  Scene scene;
+  testmaps::fill(scene.tree, Vec3(3.5, 3.8, 0), Vec3(8.5, 4, 6), true);  // the wall, open at both ends
+  const auto grid = testmaps::gridOf(scene.tree, scene.bounds);
+  const auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 6);
+  InspectionParams params = inspectionParams();
+  params.camera.min_pitch = -M_PI / 2;  // a gimbal: the top is inspectable too
+  params.camera.max_pitch = M_PI / 6;
+  CollisionChecker checker(grid, CollisionParams{});
+  const Vec3 robot(2, 2, 2);
+  checker.prepare(scene.bounds, robot);
+  size_t corridor_faces = 0, viewable = 0;
+  for (uint32_t f = 0; f < box.faces.size(); ++f) {
+    corridor_faces += box.normal(f).y() < -0.9;
+    viewable += describeFindsAView(grid, checker, params, box, f);
+  }
+  for (const int effort : {0, 1}) {
+    const auto r = InspectionPlanner(params, CollisionParams{})
+                       .plan(grid, box, robot, 0.0, std::chrono::steady_clock::time_point::max(), effort);
+    ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
+    size_t wrong = 0;
+    for (uint32_t f : r.residual) wrong += describeFindsAView(grid, checker, params, box, f);
+    EXPECT_EQ(wrong, 0u) << "effort " << effort << ": of " << r.residual.size() << " residual faces (" << corridor_faces
+                         << " face the wall, " << viewable << " of " << box.faces.size()
+                         << " viewable by the describe)";
+  }
+}
+
 TEST(Inspection, AGimbalLetsTheCameraInspectTopFaces) {
   InspectionCamera cam;
   cam.l_max = 1.5;
