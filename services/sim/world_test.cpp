@@ -132,7 +132,8 @@ TEST(WorldParse, TopLevelErrors) {
 }
 
 // The shipped worlds parse, have the promised semantics, and start in free space.
-void checkShippedWorld(const std::string& file, size_t semantics, const Eigen::Vector3d& size) {
+// `kinds`: distinct semantic classes (0: every semantic its own).
+void checkShippedWorld(const std::string& file, size_t semantics, const Eigen::Vector3d& size, size_t kinds = 0) {
   const World w = loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/worlds/" + file);
   EXPECT_EQ(w.semantics().size(), semantics) << file;
   EXPECT_TRUE(w.bounds.sizes().isApprox(size, 1e-9)) << file;
@@ -142,7 +143,7 @@ void checkShippedWorld(const std::string& file, size_t semantics, const Eigen::V
     EXPECT_FALSE(s.semantic_class.empty()) << s.object_name;
     classes.insert(s.semantic_class);
   }
-  EXPECT_EQ(classes.size(), semantics) << file;  // different kinds of things
+  EXPECT_EQ(classes.size(), kinds ? kinds : semantics) << file;  // different kinds of things
   const RayCaster caster(w.soup);
   const CollisionChecker checker(caster, {0.38, 0.38, 0.24});
   EXPECT_FALSE(checker.collides(w.start)) << file;
@@ -178,6 +179,8 @@ TEST(ShippedWorlds, SmallTest) { checkShippedWorld("small_test.yaml", 2, {12, 10
 TEST(ShippedWorlds, Basement) { checkShippedWorld("basement.yaml", 4, {30, 20, 4.5}); }
 TEST(ShippedWorlds, Yard) { checkShippedWorld("yard.yaml", 5, {40, 30, 15}); }
 TEST(ShippedWorlds, ScannedParts) { checkShippedWorld("scanned_parts.yaml", 4, {30, 24, 10}); }
+// The scaling study's site: ten times the default world's volume, sixteen semantics of eleven kinds.
+TEST(ShippedWorlds, LargeSite) { checkShippedWorld("large_site.yaml", 16, {100, 100, 25}, 11); }
 
 // The worlds of other kinds keep what their documentation promises with the shipped gimbal camera:
 // most of their surface, and much of every semantic, can be seen at all (WORLD_FORMAT.md).
@@ -185,7 +188,7 @@ TEST(ShippedWorlds, TheOtherWorldsCanMostlyBeInspected) {
   SimulatorParams gimbal;
   gimbal.vehicle.gimbal_min_pitch_deg = -90;
   gimbal.vehicle.gimbal_max_pitch_deg = 30;
-  for (const std::string file : {"basement.yaml", "yard.yaml", "scanned_parts.yaml"}) {
+  for (const std::string file : {"basement.yaml", "yard.yaml", "scanned_parts.yaml", "large_site.yaml"}) {
     const WorldReport r = checkWorld(Simulator(loadWorld(std::string(SWAP_SOURCE_DIR) + "/config/worlds/" + file), gimbal));
     EXPECT_FALSE(r.start_in_collision) << file;
     EXPECT_GT(r.reachable_fraction, 0.85) << file;
