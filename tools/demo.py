@@ -324,6 +324,10 @@ def report(a, out, wall, services):
         summary["semantics"] = m.get("semantics")
         summary["end_reason"] = m.get("end_reason")
         summary.update(estimate_errors(summary["per_semantic"], summary["semantics"]))
+        # Tours the supervisor scored by the share before and after: one that ended lower lost marks
+        # (or its mesh grew by more than the tour inspected).
+        summary["tours"] = sum(int(s.get("tours", 0)) for s in m.get("semantics") or [])
+        summary["negative_gain_tours"] = sum(int(s.get("negative_gain_tours", 0)) for s in m.get("semantics") or [])
         # Real time: each service's lag behind the sensor (mission clock from a sample's stamp to
         # the end of the service's work on it) and the simulated seconds flown per wall second.
         summary["sensor_lag_s"] = {name: {"mean": v["sensor_lag_mean_s"], "max": v["sensor_lag_max_s"],

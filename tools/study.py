@@ -228,6 +228,8 @@ def summarise(world, planner, camera, runs, reach, variant=""):
     worst = [r["summary"].get("estimate_error_worst_points") for r in runs]
     worst = [w for w in worst if w is not None]
     g["estimate_error_worst_points"] = max(worst, key=abs) if worst else None
+    g["tours_total"] = sum(int(r["summary"].get("tours") or 0) for r in runs)
+    g["negative_gain_tours_total"] = sum(int(r["summary"].get("negative_gain_tours") or 0) for r in runs)
     g["end_reasons"] = [r["summary"].get("end_reason") for r in runs]
     g["run_finals"] = finals
     duration = max(r["curve"][-1][0] for r in runs if r["curve"]) if any(r["curve"] for r in runs) else 0.0
@@ -249,8 +251,8 @@ def fmt(v, digits=1, unit=""):
 
 def table_markdown(groups):
     lines = ["| world | planner | camera | runs | final coverage [%] | of reachable [%] | t 50 % [s] | t 90 % [s] | "
-             "t 95 % [s] | distance [m] | collisions | estimate - truth, worst [points] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "t 95 % [s] | distance [m] | collisions | estimate - truth, worst [points] | tours (gain < 0) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for g in groups:
         def t(th):
             mean, n = g[f"time_to_{th}_mean_s"], g[f"time_to_{th}_reached"]
@@ -258,7 +260,8 @@ def table_markdown(groups):
         lines.append(f"| {g['world']} | {g['planner']} | {g['camera']} | {g['runs']} | "
                      f"{fmt(g['final_coverage_mean'])} ± {fmt(g['final_coverage_std'])} | {fmt(g.get('of_reachable_mean'))} | "
                      f"{t(50)} | {t(90)} | {t(95)} | {fmt(g['distance_mean_m'], 0)} | {g['collisions_total']} | "
-                     f"{'–' if g['estimate_error_worst_points'] is None else format(g['estimate_error_worst_points'], '+.1f')} |")
+                     f"{'–' if g['estimate_error_worst_points'] is None else format(g['estimate_error_worst_points'], '+.1f')} | "
+                     f"{g['tours_total']} ({g['negative_gain_tours_total']}) |")
     lines.append("")
     lines.append("Per semantic (ground truth, mean over runs; reachable share in brackets):")
     lines.append("")

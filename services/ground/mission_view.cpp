@@ -180,10 +180,16 @@ json MissionView::state(SteadyTime now) const {
     const auto& s = *status_;
     json semantics = json::array();
     for (const auto& sem : s.semantics())
-      semantics.push_back({{"id", sem.semantic_id()}, {"phase", std::string(msgs::name(sem.phase()))},
-                           {"coverage", finite(sem.coverage())}, {"holes", sem.holes()},
-                           {"time_spent_s", finite(sem.time_spent())}, {"sweeps", sem.sweeps()},
-                           {"unreachable_faces", sem.unreachable_faces()}, {"note", sem.note()}});
+      semantics.push_back({{"id", sem.semantic_id()},
+                           {"phase", std::string(msgs::name(sem.phase()))},
+                           {"coverage", finite(sem.coverage())},
+                           {"holes", sem.holes()},
+                           {"time_spent_s", finite(sem.time_spent())},
+                           {"sweeps", sem.sweeps()},
+                           {"tours", sem.tours()},
+                           {"negative_gain_tours", sem.negative_gain_tours()},
+                           {"unreachable_faces", sem.unreachable_faces()},
+                           {"note", sem.note()}});
     json timeline = json::array();
     for (const auto& m : s.timeline())
       timeline.push_back({{"t", m.time_ns() * 1e-9}, {"mode", std::string(msgs::name(m.mode()))}, {"semantic", m.semantic_id()},

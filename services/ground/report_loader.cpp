@@ -138,6 +138,8 @@ msgs::mission::SemanticState semanticFromJson(const nlohmann::json& s) {
   sem.time_spent(s.value("time_spent_s", 0.0));
   sem.unreachable_faces(s.value("unreachable_faces", 0u));
   sem.sweeps(s.value("residual_sweeps", 0u));
+  sem.tours(s.value("tours", 0u));
+  sem.negative_gain_tours(s.value("negative_gain_tours", 0u));
   sem.note(s.value("note", std::string()));
   return sem;
 }

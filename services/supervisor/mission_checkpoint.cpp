@@ -98,6 +98,8 @@ std::string encodeCheckpoint(const SupervisorCheckpoint& cp) {
                          {"inspection_passes", st.inspection_passes},
                          {"reopen_count", st.reopen_count},
                          {"sweeps", st.sweeps},
+                         {"tours", st.tours},
+                         {"negative_gain_tours", st.negative_gain_tours},
                          {"unreachable_faces", st.unreachable_faces},
                          {"last_reason", st.last_reason},
                          {"hole_time_this_round_s", s.hole_time_this_round_s},
@@ -182,6 +184,8 @@ SupervisorCheckpoint decodeCheckpoint(const std::string& text) {
     st.inspection_passes = static_cast<uint32_t>(s["inspection_passes"].count(UINT32_MAX));
     st.reopen_count = static_cast<uint32_t>(s["reopen_count"].count(UINT32_MAX));
     st.sweeps = static_cast<uint32_t>(s["sweeps"].count(UINT32_MAX));
+    st.tours = static_cast<uint32_t>(s["tours"].count(UINT32_MAX));
+    st.negative_gain_tours = static_cast<uint32_t>(s["negative_gain_tours"].count(UINT32_MAX));
     st.unreachable_faces = static_cast<uint32_t>(s["unreachable_faces"].count(UINT32_MAX));
     st.last_reason = s["last_reason"].text();
     out.hole_time_this_round_s = s["hole_time_this_round_s"].number();

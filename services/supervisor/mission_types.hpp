@@ -216,6 +216,8 @@ struct SemanticStatus {
   std::uint32_t inspection_passes = 0;  ///< tours flown in the current round
   std::uint32_t reopen_count = 0;       ///< times it was reopened because its mesh grew
   std::uint32_t sweeps = 0;             ///< sweeps started: residual ones, then the final one
+  std::uint32_t tours = 0;              ///< inspection tours flown
+  std::uint32_t negative_gain_tours = 0;  ///< of those, tours after which its share was lower than before
   std::uint32_t unreachable_faces = 0;  ///< the planner's last count of faces no view inspects
   std::string last_reason;              ///< why its phase last changed
 };

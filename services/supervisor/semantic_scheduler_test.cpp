@@ -100,6 +100,18 @@ TEST(SemanticScheduler, SweepsGoOnWhileABudgetThirdIsLeftAndTheyGain) {
   EXPECT_FALSE(SemanticScheduler{never}.sweepCandidate(m, {0, 0, 0}, {1000, 1800})) << "disabled";
 }
 
+TEST(SemanticScheduler, ToursAreCountedAndThoseThatEndedLower) {
+  const SemanticScheduler s{Params{}};
+  MissionState m;
+  m.semantics[1] = semantic(1, {1, 0, 0}, SemanticPhase::kInspection, 0, 0.40);
+  m.semantics[1].share_before_tour = 0.10;
+  s.afterTour(m, 1, false, 1000);                // +30 points
+  m.semantics[1].status.inspected_share = 0.30;  // marks lost on the way
+  s.afterTour(m, 1, false, 1000);
+  EXPECT_EQ(m.semantics[1].status.tours, 2u);
+  EXPECT_EQ(m.semantics[1].status.negative_gain_tours, 1u);
+}
+
 TEST(SemanticScheduler, AfterATourAnotherFollowsWhileItGainsElseTheRoundEnds) {
   Params p;
   p.min_inspection_pass_gain = 0.05;

@@ -473,6 +473,8 @@ void SupervisorNode::publishStatus() {
     ss.time_spent(s.hole_coverage_time_s + s.inspection_time_s);
     ss.unreachable_faces(s.unreachable_faces);
     ss.sweeps(s.sweeps);
+    ss.tours(s.tours);
+    ss.negative_gain_tours(s.negative_gain_tours);
     ss.note(s.last_reason);
     msg.semantics().push_back(ss);
   }

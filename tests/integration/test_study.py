@@ -78,6 +78,13 @@ def test():
                         check(abs(errors[str(sem["id"])] - want) < 0.051, f"run {k}: semantic {sem['id']}: {errors}")
                     worst.append(summary["estimate_error_worst_points"])
                 check(g["estimate_error_worst_points"] == max(worst, key=abs), f"group worst {g} of {worst}")
+                # The tours the supervisor scored, and those that ended with a lower share.
+                tours = [json.load(open(os.path.join(out, world, f"{planner}-{camera}", f"run{k}", "summary.json")))
+                         for k in (1, 2)]
+                check(g["tours_total"] == sum(t["tours"] for t in tours) > 0, f"tours {g['tours_total']}")
+                check(g["negative_gain_tours_total"] == sum(t["negative_gain_tours"] for t in tours),
+                      f"negative-gain tours {g['negative_gain_tours_total']}")
+                print(f"swap: {g['tours_total']} tours, {g['negative_gain_tours_total']} with a negative gain")
                 print(f"swap: own estimate minus truth, worst per run {worst} points")
             check(g["runs"] == 2, f"{planner}: {g['runs']} runs")
             check(abs(g["final_coverage_mean"] - statistics.fmean(finals)) < 1e-9, f"{planner}: mean of {finals}")

@@ -353,6 +353,8 @@ nlohmann::json missionJson(const msgs::mission::MissionStatus& s, const Heartbea
                          {"time_spent_s", sem.time_spent()},
                          {"unreachable_faces", sem.unreachable_faces()},
                          {"residual_sweeps", sem.sweeps()},
+                         {"tours", sem.tours()},
+                         {"negative_gain_tours", sem.negative_gain_tours()},
                          {"note", sem.note()}});
   const nlohmann::json mission = {{"mode", modeName(s.mode())},
                                   {"mission_time_s", s.mission_time()},
