@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/params.hpp"
 #include "planner/point_to_point.hpp"
@@ -377,8 +378,8 @@ bool InspectionPlanner::Plan::joinViewpoint(int v) {
 // The faces no candidate sees after the random rounds get swap_sim --describe's systematic search
 // (world_check.cpp), and more: directions on a grid within theta_max of the normal, at the
 // distance of the widest footprint, halfway to l_max, the closest the search allows and closer
-// (a narrow gap), the gimbal's pitch towards the face, a view off the roadmap joined to it. A face
-// is residual only when this has found nothing either.
+// (a narrow gap), the gimbal's pitch towards the face, a view off the roadmap joined to it. In a
+// residual sweep only: in every plan it made tours 30-65 % longer for a few more faces.
 void InspectionPlanner::Plan::systematicViewpoints(const FaceBuckets& faces, const std::vector<uint32_t>& pending,
                                                    std::chrono::steady_clock::time_point deadline) {
   const auto& cam = params.camera;
@@ -390,6 +391,9 @@ void InspectionPlanner::Plan::systematicViewpoints(const FaceBuckets& faces, con
                                          0.5 * (closest + cam.l_max), closest, 0.75 * closest};
   std::vector<double> tilts;  // tan of the angle off the normal, seven steps across the cone
   for (int k = -3; k <= 3; ++k) tilts.push_back(std::tan(0.95 * cam.theta_max * k / 3.0));
+  // Candidates snap to cell centres: neighbouring faces share most of them, and each cell's
+  // collision check is made once (most of the cost where faces face unknown space).
+  std::unordered_map<size_t, bool> free_at;
   for (uint32_t f : pending) {
     if (seen[f]) continue;
     if (std::chrono::steady_clock::now() >= deadline) break;
@@ -401,12 +405,14 @@ void InspectionPlanner::Plan::systematicViewpoints(const FaceBuckets& faces, con
       for (size_t a = 0; a < tilts.size() && !found; ++a)
         for (size_t b = 0; b < tilts.size() && !found; ++b) {
           const core::Vec3 dir = (n + tilts[a] * t1 + tilts[b] * t2).normalized();
-          const core::Vec3 p = c + dir * distances[d];
+          const Index cell = grid.indexOf(c + dir * distances[d]);
+          if (!grid.inside(cell)) continue;
+          const core::Vec3 p = grid.centre(cell);
           const double yaw = headingTo(p, c), pitch = cam.clampPitch(elevationTo(p, c));
-          // Cheapest first: the camera's limits, then the map.
-          if (!cam.sees(p, yaw, pitch, c, n) || !grid.inside(p) || !checker.pointFree(p) ||
-              occluded(grid, p, c, params.occlusion_end_margin))
-            continue;
+          if (!cam.sees(p, yaw, pitch, c, n)) continue;  // cheapest first: the camera's limits
+          const auto [known, fresh] = free_at.try_emplace(grid.linear(cell), false);
+          if (fresh) known->second = checker.pointFree(p);
+          if (!known->second || occluded(grid, p, c, params.occlusion_end_margin)) continue;
           auto visible = faces.visible(p, yaw, pitch);
           const int v = g.addVertex(p);
           if (connect(v, 3) == 0 && !joinViewpoint(v)) continue;
@@ -577,8 +583,10 @@ InspectionResult InspectionPlanner::plan(const OccupancyGrid& grid, const Semant
   const FaceBuckets faces(semantic, pending, params_, grid);
   p.uniformViewpoints(faces, std::min(p.g.size(), params_.graph_vertices + 1));
   p.faceDirectedViewpoints(faces, pending, deadline);
-  p.joins_left = 8 * (1 + std::clamp(effort, 0, 3));
-  p.systematicViewpoints(faces, pending, deadline);
+  if (effort > 0) {  // a residual sweep: what is left is worth a thorough search (and its verdict)
+    p.joins_left = 8 * std::clamp(effort, 1, 3);
+    p.systematicViewpoints(faces, pending, deadline);
+  }
   result.graph_vertices = p.g.size();
   p.coverAndOrder(p.reachableViewpoints(), pending, deadline, result);
   return done(result.outcome, result.reason);

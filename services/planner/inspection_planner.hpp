@@ -7,7 +7,9 @@
 // camera, for which flat tops are out of reach). Faces no collision-free viewpoint can inspect are
 // residual surface, reported rather than planned for forever. A residual sweep (effort >= 1) searches
 // harder for the faces left: more samples per face, the whole theta_max cone, closer distances,
-// and every face worth a tour.
+// every face worth a tour, and for each face still without a view the systematic search of
+// swap_sim --describe and more (views off the roadmap joined to it): its residual faces are the
+// verdict "unreachable".
 
 #include <chrono>
 #include <random>

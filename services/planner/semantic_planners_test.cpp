@@ -177,12 +177,15 @@ bool describeFindsAView(const OccupancyGrid& grid, const CollisionChecker& check
 }
 
 // A face is judged unreachable only when a search that could find a view has failed: none of the
-// faces an inspection plan leaves residual has a view by the describe's sampling. Here the box's
-// -y side faces a wall 1 m away: a robot fits in the corridor only within 0.7 m of the side, where
-// views near the widest footprint (1.06 m out) collide.
+// faces a residual sweep leaves residual has a view by the describe's sampling. Here the box's -y
+// side faces a wall 1 m away under a roof, a tunnel open at both ends: a robot fits in it only
+// within 0.7 m of the side, where views near the widest footprint (1.06 m out) collide, and views
+// in its middle are more than an edge away from any roadmap vertex outside.
 TEST(Inspection, NoFaceIsResidualThatTheDescribesSamplingViews) {
   Scene scene;
-  testmaps::fill(scene.tree, Vec3(3.5, 3.8, 0), Vec3(8.5, 4, 6), true);  // the wall, open at both ends
+  testmaps::fill(scene.tree, Vec3(3.5, 3.8, 0), Vec3(8.5, 4, 6), true);    // the wall
+  testmaps::fill(scene.tree, Vec3(3.5, 4, 3.2), Vec3(8.5, 5, 3.4), true);  // the roof
+  testmaps::fill(scene.tree, Vec3(3.5, 4, 0), Vec3(8.5, 5, 0.8), true);    // its floor
   const auto grid = testmaps::gridOf(scene.tree, scene.bounds);
   const auto box = boxMesh(Vec3(5, 5, 1), Vec3(7, 7, 3), 6);
   InspectionParams params = inspectionParams();
@@ -196,7 +199,7 @@ TEST(Inspection, NoFaceIsResidualThatTheDescribesSamplingViews) {
     corridor_faces += box.normal(f).y() < -0.9;
     viewable += describeFindsAView(grid, checker, params, box, f);
   }
-  for (const int effort : {0, 1}) {
+  for (const int effort : {1, 2}) {
     const auto r = InspectionPlanner(params, CollisionParams{})
                        .plan(grid, box, robot, 0.0, std::chrono::steady_clock::time_point::max(), effort);
     ASSERT_EQ(r.outcome, PlanOutcome::kFound) << r.reason;
