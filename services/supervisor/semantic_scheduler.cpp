@@ -219,8 +219,8 @@ std::optional<SemanticScheduler::RoundEnd> SemanticScheduler::afterTour(MissionS
   record.share_before_tour = s.inspected_share;
   ++s.inspection_passes;
   ++s.tours;
-  // Marks carried across a remesh by geometry never fall with it (meshing's transferCoverage):
-  // a tour that ends lower says the estimate lost what it had seen.
+  // A tour that ends lower lost marks across a remesh (meshing carries them by geometry, so it
+  // should not), or its mesh grew by more than the tour inspected.
   if (gain < -1e-3) ++s.negative_gain_tours;
   if (s.inspected_share < roundTarget(record) && s.inspection_passes < params_.max_inspection_passes &&
       gain >= params_.min_inspection_pass_gain && !holes_waiting) {  // Algorithm 2: new holes come first
