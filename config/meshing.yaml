@@ -9,7 +9,7 @@ holes:
 coverage:
   r_min_px_per_cm2: 20.67     # minimum resolution; l_max follows per view from its image size and FOV
   theta_i_max_deg: 45
-max_point_range: 50           # [m] semantic points farther from their sensor are dropped
+sensor: ""                    # the range sensor, as the robot's services read it: semantic points farther from their sensor than its range are dropped. "" = sensor.yaml, a preset of sensors/ or a file (--sensor)
 max_semantic_extent: 60       # [m] a point stretching a semantic's box beyond this is dropped
 max_points_per_semantic: 300000
 remesh_period_s: 1.0          # [s wall]

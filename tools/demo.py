@@ -179,7 +179,7 @@ def main():
         sensor = ["--sensor", a.sensor] if a.sensor else []  # one sensor for all three that read it
         s.start("mapping", [b("swap_mapping"), "--world", a.world, "--state-dir", f"{out}/state/mapping",
                             "--export-bt", f"{out}/map.bt"] + sensor)
-        s.start("meshing", [b("swap_meshing"), "--state-dir", f"{out}/state/meshing"])
+        s.start("meshing", [b("swap_meshing"), "--state-dir", f"{out}/state/meshing"] + sensor)
         s.start("planner", [b("swap_planner"), "--mode", a.planner] + sensor)
         supervisor = [b("swap_supervisor"), "--auto-start", "--duration", str(a.duration), "--state-dir",
                       f"{out}/state/supervisor"]

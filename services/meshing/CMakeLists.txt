@@ -37,7 +37,7 @@ target_link_libraries(swap_meshing_core
 
 # The DDS node (ingestion, worker re-meshing, camera marks, publishing, cloud journal).
 add_library(swap_meshing_node meshing_node.cpp cloud_journal.cpp)
-target_link_libraries(swap_meshing_node PUBLIC swap::meshing_core swap::dds swap::map)
+target_link_libraries(swap_meshing_node PUBLIC swap::meshing_core swap::dds swap::map PRIVATE swap::sensor)
 
 add_executable(swap_meshing main.cpp)
 target_link_libraries(swap_meshing PRIVATE swap_meshing_node)

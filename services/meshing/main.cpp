@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
         "swap_meshing", argc, argv,
         {"swap_meshing: per-semantic meshes (Advancing Front), their holes and camera inspection state "
          "(offline mode: swap_meshing --cloud IN --out MESH.ply; its options: swap_meshing --cloud x --help)",
-         {{"--state-dir", "state_dir", "clouds journaled and camera marks saved here, restored at start"}}});
+         {{"--state-dir", "state_dir", "clouds journaled and camera marks saved here, restored at start"},
+          {"--sensor", "sensor",
+           "the range sensor: a preset of <data dir>/sensors/ (os0-128, vlp-16, d455, ...) or a file"}}});
   if (std::find(args.begin(), args.end(), "--help") != args.end() ||
       std::find(args.begin(), args.end(), "-h") != args.end()) {
     std::cout << m::offlineUsage();

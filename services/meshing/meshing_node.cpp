@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <limits>
 
 #include "core/params.hpp"
+#include "sensor/range_sensor.hpp"
 
 namespace swap::meshing {
 
@@ -50,7 +50,10 @@ MeshingNodeParams MeshingNodeParams::fromConfig(const core::Config& c) {
   p.r_min_px_per_cm2 = c.getDouble("coverage.r_min_px_per_cm2", {1e-4, 1e6});
   p.mesher.coverage.l_max_m = 1e4f;  // the limit is set per view from r_min and the view's intrinsics
   p.mesher.coverage.theta_i_max_rad = toFloat(core::degToRad(c.getDouble("coverage.theta_i_max_deg")));
-  p.mesher.max_point_range_m = toFloat(c.getDouble("max_point_range"));
+  // The range sensor's range bounds a plausible point's distance from its sensor.
+  const auto sensor = sensor::loadRangeSensor(c);
+  p.mesher.max_point_range_m = toFloat(sensor.max_range_m);
+  p.sensor = sensor.describe();
   p.mesher.max_semantic_extent_m = toFloat(c.getDouble("max_semantic_extent"));
   p.mesher.max_points_per_semantic = c.getCount("max_points_per_semantic");
   p.remesh_period_s = c.getDouble("remesh_period_s", {0.05, 3600});
@@ -66,6 +69,7 @@ MeshingNode::MeshingNode(dds::Service& service, const core::Config& config)
     : service_(service),
       params_(MeshingNodeParams::fromConfig(config)),
       mesher_(params_.mesher) {
+  spdlog::info("range sensor {}: semantic points farther from it are dropped", params_.sensor);
   if (!params_.state_dir.empty()) {
     journal_ = std::make_unique<CloudJournal>(params_.state_dir);
     const size_t restored = journal_->replay(

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "core/config.hpp"
@@ -34,6 +35,7 @@ struct MeshingNodeParams {
   double marks_period_s = 5.0;        ///< [s wall] camera marks saved this often
   std::string state_dir;              ///< journal + checkpoint; "" = no persistence
   bool occlusion_by_map = true;       ///< views are also blocked by occupied map voxels
+  std::string sensor;                 ///< the range sensor, described (for the log)
 
   static MeshingNodeParams fromConfig(const core::Config& config);
 };
