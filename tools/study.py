@@ -228,6 +228,7 @@ def summarise(world, planner, camera, runs, reach, variant=""):
     worst = [r["summary"].get("estimate_error_worst_points") for r in runs]
     worst = [w for w in worst if w is not None]
     g["estimate_error_worst_points"] = max(worst, key=abs) if worst else None
+    g.update(scale(runs))
     g["tours_total"] = sum(int(r["summary"].get("tours") or 0) for r in runs)
     g["negative_gain_tours_total"] = sum(int(r["summary"].get("negative_gain_tours") or 0) for r in runs)
     g["end_reasons"] = [r["summary"].get("end_reason") for r in runs]
@@ -243,6 +244,25 @@ def summarise(world, planner, camera, runs, reach, variant=""):
         band.append((t, m, min(vals), max(vals), s))
     g["band"] = band
     return g
+
+
+def scale(runs):
+    """How the runs scale: explored volume, the planner's compute time per plan (median over the
+    runs of each run's median and p95, by behaviour) and the peak memory per service (the worst run)."""
+    out = {"explored_mean_m3": mean_std([r["summary"].get("explored_volume_m3") for r in runs])[0],
+           "plan_compute_ms": {}, "peak_rss_mb": {}}
+    for r in runs:
+        for behaviour, v in (r["summary"].get("plan_compute_ms") or {}).items():
+            out["plan_compute_ms"].setdefault(behaviour, {"median": [], "p95": []})
+            out["plan_compute_ms"][behaviour]["median"].append(v["median"])
+            out["plan_compute_ms"][behaviour]["p95"].append(v["p95"])
+        for service, mb in (r["summary"].get("peak_rss_mb") or {}).items():
+            out["peak_rss_mb"][service] = max(mb, out["peak_rss_mb"].get(service, 0.0))
+    for v in out["plan_compute_ms"].values():
+        v["median"], v["p95"] = statistics.median(v["median"]), statistics.median(v["p95"])
+    onboard = [r["summary"].get("onboard_peak_rss_mb") for r in runs]
+    out["onboard_peak_rss_mb"] = max((o for o in onboard if o is not None), default=None)
+    return out
 
 
 def fmt(v, digits=1, unit=""):
@@ -268,6 +288,19 @@ def table_markdown(groups):
     for g in groups:
         parts = [f"{v['name'] or sid} {fmt(v['mean'])} % ({fmt(v['reachable_percent'], 0)})" for sid, v in g["per_semantic"].items()]
         lines.append(f"- {g['world']} {g['planner']} {g['camera']}: " + ", ".join(parts))
+    lines += ["", "Scale (planner compute per plan, median [p95] over the runs; peak resident memory, the worst run):", "",
+              "| world | planner | camera | explored [m3] | exploration plan [ms] | inspection plan [ms] | "
+              "mapping [MB] | planner [MB] | supervisor [MB] | meshing [MB] | onboard [MB] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for g in groups:
+        def plan(behaviour):
+            v = g.get("plan_compute_ms", {}).get(behaviour)
+            return "–" if not v else f"{v['median']:.0f} [{v['p95']:.0f}]"
+        rss = g.get("peak_rss_mb", {})
+        lines.append(f"| {g['world']} | {g['planner']} | {g['camera']} | {fmt(g.get('explored_mean_m3'), 0)} | "
+                     f"{plan('exploration')} | {plan('inspection')} | "
+                     + " | ".join(fmt(rss.get(s), 0) for s in ("mapping", "planner", "supervisor", "meshing"))
+                     + f" | {fmt(g.get('onboard_peak_rss_mb'), 0)} |")
     return "\n".join(lines) + "\n"
 
 

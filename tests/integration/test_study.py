@@ -97,11 +97,23 @@ def test():
             check(len(band) > 5 and all(lo <= mean <= hi for _, mean, lo, hi, _ in band), f"{planner}: band")
             # (the summary rounds to two decimals)
             check(abs(band[-1][1] - g["final_coverage_mean"]) < 0.011, f"{planner}: the band does not end at the finals")
+            # Scale: the planner's compute time per plan and each service's peak memory, from the runs.
+            explore = g["plan_compute_ms"].get("exploration")
+            check(explore and 0 <= explore["median"] <= explore["p95"], f"{planner}: plan compute {g['plan_compute_ms']}")
+            rss = g["peak_rss_mb"]
+            check(all(rss.get(s, 0) > 1 for s in ("mapping", "planner", "supervisor", "meshing", "sim")),
+                  f"{planner}: peak memory {rss}")
+            onboard = [rss[s] for s in ("mapping", "planner", "supervisor")]  # each the worst run's
+            check(max(onboard) < g["onboard_peak_rss_mb"] <= sum(onboard) + 0.5,
+                  f"{planner}: onboard {g['onboard_peak_rss_mb']} of {rss}")
+            print(f"{planner}: exploration plans {explore['median']} ms median, {explore['p95']} ms p95; "
+                  f"peak memory {rss} MB")
         check(groups[("swap", "level")]["final_coverage_mean"] > groups[("gbplanner", "level")]["final_coverage_mean"],
               "SWAP does not inspect more than GBPlanner")
         table = open(os.path.join(out, "table.md")).read()
         for planner in ("swap", "gbplanner"):
             check(f"| {world} | {planner} | level | 2 |" in table, f"table has no row for {planner}:\n{table}")
+        check("Scale (planner compute per plan" in table, f"table has no scale section:\n{table}")
         svg = open(os.path.join(out, f"coverage-{world}.svg")).read()
         check(svg.count("<polygon") == 2 and svg.count("<polyline") == 2, "the plot lacks a band or a line per group")
         page = open(os.path.join(out, "index.html")).read()
