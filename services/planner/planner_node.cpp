@@ -381,15 +381,14 @@ void PlannerNode::work() {
 }
 
 std::string PlannerNode::computeTimeSummary() const {
-  static constexpr std::array<const char*, 4> kNames = {"exploration", "hole_coverage", "inspection", "return_home"};
   std::string out;
   for (std::size_t b = 0; b < compute_ms_.size(); ++b) {
     auto ms = compute_ms_[b];
     if (ms.empty()) continue;
     std::sort(ms.begin(), ms.end());
     const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * ms.size()))]; };
-    out += fmt::format("{}{} {} plans, median {:.0f}, p95 {:.0f}, max {:.0f}", out.empty() ? "" : "; ", kNames[b],
-                       ms.size(), at(0.5), at(0.95), ms.back());
+    out += fmt::format("{}{} {} plans, median {:.0f}, p95 {:.0f}, max {:.0f}", out.empty() ? "" : "; ",
+                       msgs::name(static_cast<msgs::planner::Behaviour>(b)), ms.size(), at(0.5), at(0.95), ms.back());
   }
   return out.empty() ? "none" : out;
 }

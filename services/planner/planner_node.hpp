@@ -22,6 +22,7 @@
 #include "planner/hole_coverage_planner.hpp"
 #include "planner/inspection_planner.hpp"
 #include "sensor/range_sensor.hpp"
+#include "swap_msgs/enum_names.hpp"
 #include "swap_msgs/mapPubSubTypes.h"
 #include "swap_msgs/plannerPubSubTypes.h"
 #include "swap_msgs/semanticPubSubTypes.h"
@@ -108,7 +109,7 @@ class PlannerNode : public dds::Node {
   std::mutex meshes_mutex_;
   std::map<uint32_t, SemanticModel> meshes_;
   bool have_camera_intrinsics_ = false;
-  std::array<std::vector<double>, 4> compute_ms_;  ///< per behaviour (the IDL's order), worker thread
+  std::array<std::vector<double>, msgs::kCountBehaviour> compute_ms_;  ///< per behaviour, worker thread
 
   std::mutex queue_mutex_;  // guards the request queue, superseded_, grid_input_ and stopping_
   std::condition_variable queue_cv_;

@@ -331,10 +331,9 @@ void writeStatusCsv(const std::filesystem::path& dir, const msgs::mission::Missi
 
 // What mission.json holds: the status' figures, its semantics and the services' lag.
 nlohmann::json missionJson(const msgs::mission::MissionStatus& s, const Heartbeats& heartbeats) {
-  const char* behaviours[] = {"exploration", "hole_coverage", "inspection", "return_home"};
   nlohmann::json by_behaviour = nlohmann::json::object();
-  for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < 4; ++i)
-    by_behaviour[behaviours[i]] = s.compute_time_by_behaviour()[i];
+  for (size_t i = 0; i < s.compute_time_by_behaviour().size() && i < static_cast<size_t>(msgs::kCountBehaviour); ++i)
+    by_behaviour[std::string(msgs::name(static_cast<msgs::planner::Behaviour>(i)))] = s.compute_time_by_behaviour()[i];
   // Each service's lag behind the sensor (heartbeats), the real-time check of a mission.
   nlohmann::json services = nlohmann::json::object();
   for (const auto& [name, hb] : heartbeats)
