@@ -208,18 +208,27 @@ TEST(ResidualSweeps, UseTheTimeLeftThenNameTheUnreachableFaces) {
       << why;
 }
 
-// With most of the budget left, a semantic whose sweeps still raise its share is swept again past
-// max_residual_sweeps, until a sweep inspects nothing more.
-TEST(ResidualSweeps, GoOnWhileTheyGainAndMuchOfTheBudgetIsLeft) {
+// One residual sweep and no final one; semantic 1 at 74 % with `residual` faces judged
+// unreachable, its sweep just started (exploration had nothing left).
+sv::Params oneSweep() {
   sv::Params p = testParams();
   p.max_residual_sweeps = 1;
   p.final_sweep = false;
-  Harness h(p);
+  return p;
+}
+void startTheSweep(Harness& h, std::uint32_t residual) {
   h.applyAll(script(Start::kInspectionFlying));
   h.apply(sem(30, 1, kS1, 0, 0.74));
   h.apply(path(32));
-  h.apply(planResidual(33, PlanStatus::kNoGain, 5));
-  h.apply(plan(34, PlanStatus::kNoGain));  // exploration has nothing left: sweep 1 of 1
+  h.apply(planResidual(33, PlanStatus::kNoGain, residual));
+  h.apply(plan(34, PlanStatus::kNoGain));
+}
+
+// With most of the budget left, a semantic whose sweeps still raise its share is swept again past
+// max_residual_sweeps, until a sweep inspects nothing more.
+TEST(ResidualSweeps, GoOnWhileTheyGainAndMuchOfTheBudgetIsLeft) {
+  Harness h(oneSweep());
+  startTheSweep(h, 5);
   ASSERT_EQ(h.m.mode(), Mode::kInspection);
   h.apply(planResidual(35, PlanStatus::kFound, 5, 20.0));
   h.apply(sem(50, 1, kS1, 0, 0.85));
@@ -244,15 +253,8 @@ TEST(ResidualSweeps, GoOnWhileTheyGainAndMuchOfTheBudgetIsLeft) {
 // Found by a default-world mission (seed 1): every sweep failed because the robot could not reach
 // the roadmap, and the end reason named only the faces judged unreachable by an earlier plan.
 TEST(ResidualSweeps, ASweepGivenUpSaysWhyItsPlansFailed) {
-  sv::Params p = testParams();
-  p.max_residual_sweeps = 1;
-  p.final_sweep = false;
-  Harness h(p);
-  h.applyAll(script(Start::kInspectionFlying));
-  h.apply(sem(30, 1, kS1, 0, 0.74));
-  h.apply(path(32));
-  h.apply(planResidual(33, PlanStatus::kNoGain, 40));
-  h.apply(plan(34, PlanStatus::kNoGain));  // exploration has nothing left: the sweep
+  Harness h(oneSweep());
+  startTheSweep(h, 40);
   ASSERT_EQ(h.m.mode(), Mode::kInspection);
   const std::string cut_off = "the robot cannot reach the inspection roadmap";
   h.apply(planFailed(35, PlanStatus::kNoPath, cut_off));

@@ -68,9 +68,10 @@ def test():
                 collisions += summary["collisions"]
             if planner == "swap":
                 # Its own estimate against the truth, per semantic, in every run and the group.
-                worst = []
+                worst, tours = [], []
                 for k in (1, 2):
                     summary = json.load(open(os.path.join(out, world, f"{planner}-{camera}", f"run{k}", "summary.json")))
+                    tours.append(summary)
                     errors, truth = summary["estimate_error_points"], {str(t["id"]): t for t in summary["per_semantic"]}
                     check(errors and set(errors) <= set(truth), f"run {k}: estimate errors {errors}")
                     for sem in summary["semantics"]:
@@ -79,8 +80,6 @@ def test():
                     worst.append(summary["estimate_error_worst_points"])
                 check(g["estimate_error_worst_points"] == max(worst, key=abs), f"group worst {g} of {worst}")
                 # The tours the supervisor scored, and those that ended with a lower share.
-                tours = [json.load(open(os.path.join(out, world, f"{planner}-{camera}", f"run{k}", "summary.json")))
-                         for k in (1, 2)]
                 check(g["tours_total"] == sum(t["tours"] for t in tours) > 0, f"tours {g['tours_total']}")
                 check(g["negative_gain_tours_total"] == sum(t["negative_gain_tours"] for t in tours),
                       f"negative-gain tours {g['negative_gain_tours_total']}")
