@@ -524,9 +524,11 @@ msgs::planner::PlanResult PlannerNode::answer(const msgs::planner::PlanRequest& 
       case msgs::planner::BEHAVIOUR_HOLE_COVERAGE:
       case msgs::planner::BEHAVIOUR_INSPECTION: {
         const auto model = meshOf(request.semantic_id());
+        // Meshes are latched: one not received yet is on its way (a late or healing pair), an
+        // input not ready as the map right after start, retried before it counts as a failure.
         if (!model)
-          return finish(msgs::planner::PLAN_INVALID_REQUEST,
-                        "no mesh of semantic " + std::to_string(request.semantic_id()) + " received");
+          return finish(msgs::planner::PLAN_MAP_NOT_READY,
+                        "no mesh of semantic " + std::to_string(request.semantic_id()) + " received yet");
         planned = planSemantic(request, *model, start, yaw, started, result);
         rejectIfColliding(planned, validator.get(), start);
         if (planned.outcome == PlanOutcome::kFound) exploration_->addTraversedPath(*grid_, planned.path.points);
